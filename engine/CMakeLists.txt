@@ -1,0 +1,46 @@
+# The engine: C++20 + Eigen, no Qt. One static library per layer (docs/architecture.md) so that a
+# test or a tool links only what it needs. Sources are picked up per folder.
+
+function(dartcatch_engine_library name folder)
+  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(_src)
+    add_library(${name} STATIC ${_src})
+    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PUBLIC ${ARGN} PRIVATE dartcatch_warnings)
+    target_compile_features(${name} PUBLIC cxx_std_20)
+  else()  # a layer that has headers only (so far)
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} INTERFACE ${ARGN})
+  endif()
+  add_library(dartcatch::${folder} ALIAS ${name})
+endfunction()
+
+dartcatch_engine_library(dartcatch_common common Eigen3::Eigen yaml-cpp)
+dartcatch_engine_library(dartcatch_model model dartcatch_common)
+dartcatch_engine_library(dartcatch_control control dartcatch_model)
+dartcatch_engine_library(dartcatch_motion motion dartcatch_common)
+dartcatch_engine_library(dartcatch_tracking tracking dartcatch_model)
+dartcatch_engine_library(dartcatch_io io dartcatch_model dartcatch_control dartcatch_motion
+                         dartcatch_tracking)
+target_compile_definitions(dartcatch_io PUBLIC
+  DARTCATCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/resources/config"
+  DARTCATCH_VERSION="${PROJECT_VERSION}")
+
+add_library(dartcatch_engine INTERFACE)
+add_library(dartcatch::engine ALIAS dartcatch_engine)
+target_link_libraries(dartcatch_engine INTERFACE dartcatch_io)
+
+# Offline reference solutions (IPOPT, Debian's coinor-libipopt-dev): never linked into the
+# real-time engine, used by tests and report commands to check the real-time algorithms.
+find_package(PkgConfig)
+if(PkgConfig_FOUND)
+  pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+endif()
+file(GLOB _reference_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
+if(IPOPT_FOUND AND _reference_src)
+  add_library(dartcatch_reference STATIC ${_reference_src})
+  target_include_directories(dartcatch_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(dartcatch_reference PUBLIC dartcatch_engine PkgConfig::IPOPT
+                        PRIVATE dartcatch_warnings)
+endif()

@@ -1,0 +1,37 @@
+#pragma once
+// Parameters of the PD+ controller (Eq. 3.15/3.17), the cable force limits (Eq. 3.10/3.11) and
+// the safety reactions. Defaults in resources/config/controller.yaml.
+
+#include "common/config_node.hpp"
+#include "common/types.hpp"
+
+namespace dartcatch::control {
+
+struct ForceLimits {
+  double tau_min;  ///< [N] lower cable force limit (Eq. 3.11, ERRATA: 10 N)
+  double tau_max;  ///< [N] upper cable force limit (Eq. 3.11: 280 N)
+  double tau_d;    ///< [N] desired pretension τ_d (Sect. 3.1.3: 50 N)
+};
+
+struct ControllerParams {
+  double sample_time;  ///< T_s [s] (8 kHz → 125 µs)
+  double kp;           ///< K_P [N/m] (Eq. 3.17)
+  double kd;           ///< K_D [N·s/m]
+  double kp_phi;       ///< K_P,φ [N·m/rad]
+  double kd_phi;       ///< K_D,φ [N·m·s/rad]
+  ForceLimits forces;
+  /// Controlled stop after a fault: deceleration of the set-point [m/s²] and [rad/s²].
+  double stop_deceleration;
+  double stop_angular_deceleration;
+  /// Largest tolerated tracking error before the controller stops the robot [m] and [rad].
+  double max_position_error;
+  double max_angle_error;
+
+  [[nodiscard]] Matrix3 kp_matrix() const;
+  [[nodiscard]] Matrix3 kd_matrix() const;
+};
+
+/// Reads resources/config/controller.yaml; throws ConfigError naming file, key and range.
+ControllerParams parse_controller_params(const ConfigNode& node);
+
+}  // namespace dartcatch::control

@@ -1,0 +1,21 @@
+#include "io/config.hpp"
+
+namespace dartcatch::io {
+namespace {
+
+ConfigNode open(const std::filesystem::path& dir, const char* name) {
+  return ConfigNode::load_file((dir / name).string());
+}
+
+}  // namespace
+
+std::filesystem::path default_config_dir() { return DARTCATCH_CONFIG_DIR; }
+
+Config load_config(const std::filesystem::path& dir) {
+  Config c;
+  c.robot = model::parse_robot_params(open(dir, "robot.yaml"));
+  c.controller = control::parse_controller_params(open(dir, "controller.yaml"));
+  return c;
+}
+
+}  // namespace dartcatch::io

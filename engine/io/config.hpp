@@ -1,0 +1,25 @@
+#pragma once
+// The whole configuration: one validated, immutable value built from the YAML files in a folder
+// (default resources/config/). Each layer owns its parameter struct and parser; this file only
+// gathers them. Documented key by key in docs/configuration.md.
+
+#include <filesystem>
+#include <string>
+
+#include "control/controller_params.hpp"
+#include "model/robot_params.hpp"
+
+namespace dartcatch::io {
+
+struct Config {
+  model::RobotParams robot;             ///< robot.yaml
+  control::ControllerParams controller;  ///< controller.yaml
+};
+
+/// The folder shipped with the sources (resources/config).
+[[nodiscard]] std::filesystem::path default_config_dir();
+
+/// Loads and validates every file of `dir`. Throws ConfigError with file, key and range.
+[[nodiscard]] Config load_config(const std::filesystem::path& dir = default_config_dir());
+
+}  // namespace dartcatch::io

@@ -1,0 +1,23 @@
+# PD+ controller with winch-inertia compensation (thesis Eq. 3.15/3.17) and cable force limits.
+# Gains: error dynamics M ë + K_D ė + K_P e = 0 (Eq. 3.16) tuned to ω_n = 2π·10 Hz, ζ ≈ 0.95 with
+# the effective inertia M ≈ 9 kg (EE + reflected winches) and 0.37 kg·m² (rotation) — well below
+# the 60–70 Hz cable mode. Units: SI.
+
+rate: 8000               # controller rate f_s [Hz] (T_s = 125 µs)
+
+gains:                   # Eq. 3.17
+  kp: 35000              # K_P [N/m]
+  kd: 1100               # K_D [N·s/m]
+  kp_phi: 1450           # K_P,φ [N·m/rad]
+  kd_phi: 45             # K_D,φ [N·m·s/rad]
+
+cable_forces:            # Eq. 3.10/3.11 with ERRATA (τ_min = 10 N)
+  min: 10                # τ_min [N]
+  max: 280               # τ_max [N]
+  desired: 50            # τ_d [N], the continuous pretension (Sect. 3.1.3)
+
+safety:
+  stop_deceleration: 20          # set-point deceleration of a controlled stop [m/s²]
+  stop_angular_deceleration: 80  # [rad/s²]
+  max_position_error: 0.02       # tracking error that stops the robot [m]
+  max_angle_error: 0.2           # [rad]

@@ -1,0 +1,55 @@
+# Unit, property and closed-loop tests (GoogleTest + rapidcheck) and the benchmark executable.
+
+if(DARTCATCH_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  find_package(rapidcheck REQUIRED)
+  include(GoogleTest)
+
+  # Helpers shared by tests: allocation counter, reference data paths.
+  add_library(dartcatch_test_support STATIC support/alloc_counter.cpp)
+  target_include_directories(dartcatch_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(dartcatch_test_support PUBLIC dartcatch::engine GTest::gtest)
+
+  # One test executable per engine layer: tests/engine/<layer>/*.cpp -> test_<layer>.
+  function(dartcatch_layer_test layer)
+    file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/${layer}/*.cpp)
+    if(NOT _src)
+      return()
+    endif()
+    add_executable(test_${layer} ${_src})
+    target_link_libraries(test_${layer} PRIVATE dartcatch_test_support dartcatch::engine
+                          rapidcheck rapidcheck_gtest GTest::gtest_main ${ARGN})
+    target_compile_definitions(test_${layer} PRIVATE
+                               DARTCATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    gtest_discover_tests(test_${layer} DISCOVERY_MODE PRE_TEST
+                         PROPERTIES LABELS "engine;${layer}" DISCOVERY_TIMEOUT 60)
+  endfunction()
+
+  foreach(layer common model control motion tracking io)
+    dartcatch_layer_test(${layer})
+  endforeach()
+
+  # Tests against the offline IPOPT reference solutions (engine/reference/).
+  if(TARGET dartcatch_reference)
+    file(GLOB _ref_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
+    if(_ref_src)
+      add_executable(test_reference ${_ref_src})
+      target_link_libraries(test_reference PRIVATE dartcatch_test_support dartcatch::engine
+                            dartcatch_reference rapidcheck rapidcheck_gtest GTest::gtest_main)
+      target_compile_definitions(test_reference PRIVATE
+                                 DARTCATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      gtest_discover_tests(test_reference DISCOVERY_MODE PRE_TEST
+                           PROPERTIES LABELS "engine;reference" DISCOVERY_TIMEOUT 60)
+    endif()
+  endif()
+endif()
+
+if(DARTCATCH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB _bench_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  add_executable(dartcatch-bench ${_bench_src})
+  target_include_directories(dartcatch-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(dartcatch-bench PRIVATE dartcatch::engine benchmark::benchmark
+                        benchmark::benchmark_main)
+  target_compile_definitions(dartcatch-bench PRIVATE DARTCATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
