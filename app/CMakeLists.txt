@@ -1,3 +1,17 @@
 find_package(CLI11 REQUIRED)
-add_executable(dartcatch-cli cli/main.cpp)
-target_link_libraries(dartcatch-cli PRIVATE dartcatch::engine CLI11::CLI11 dartcatch_warnings)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui)
+
+# PNG figures for the report commands (QPainter on QImage, no display needed).
+add_library(dartcatch_report STATIC report/plot.cpp)
+target_include_directories(dartcatch_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dartcatch_report PUBLIC Qt6::Gui PRIVATE dartcatch_warnings)
+
+# dartcatch-cli: one file per command group, app/cli/cmd_*.cpp, registered in main.cpp.
+file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(dartcatch-cli ${_cli_src})
+target_link_libraries(dartcatch-cli PRIVATE dartcatch::engine dartcatch_report CLI11::CLI11
+                      dartcatch_warnings)
+if(TARGET dartcatch_reference)
+  target_link_libraries(dartcatch-cli PRIVATE dartcatch_reference)
+  target_compile_definitions(dartcatch-cli PRIVATE DARTCATCH_HAVE_REFERENCE=1)
+endif()

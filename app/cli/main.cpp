@@ -1,11 +1,31 @@
-#include <CLI/CLI.hpp>
+// dartcatch-cli: the headless commands of the Dartcatch engine (docs in README.md).
+
 #include <iostream>
 
+#include "cli/commands.hpp"
+#include "common/config_node.hpp"
 #include "io/config.hpp"
 
 int main(int argc, char** argv) {
+  using namespace dartcatch;
   CLI::App app{"dartcatch-cli: headless commands of the Dartcatch engine"};
   app.require_subcommand(1);
-  CLI11_PARSE(app, argc, argv);
+  cli::GlobalOptions global;
+  global.config_dir = io::default_config_dir().string();
+  app.add_option("--config", global.config_dir, "configuration folder")->capture_default_str();
+
+  cli::register_move_commands(app, global);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const ConfigError& e) {
+    std::cerr << "configuration error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
   return 0;
 }

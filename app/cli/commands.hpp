@@ -1,0 +1,17 @@
+#pragma once
+// Each command group of dartcatch-cli lives in its own app/cli/cmd_<group>.cpp and registers
+// its subcommands here. A command returns its exit status through CLI11's callback by throwing
+// CLI::RuntimeError(code) on failure, after printing a clear message to stderr.
+
+#include <CLI/CLI.hpp>
+
+namespace dartcatch::cli {
+
+/// Common options of every command.
+struct GlobalOptions {
+  std::string config_dir;  ///< --config DIR, default: the shipped resources/config
+};
+
+void register_move_commands(CLI::App& app, const GlobalOptions& global);
+
+}  // namespace dartcatch::cli
