@@ -29,6 +29,15 @@ if(DARTCATCH_BUILD_TESTS)
     dartcatch_layer_test(${layer})
   endforeach()
 
+  # Tests of the application layer (report figures; the GUI tests join them later).
+  if(DARTCATCH_BUILD_APPS)
+    file(GLOB _app_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+    add_executable(test_app ${_app_src})
+    target_link_libraries(test_app PRIVATE dartcatch_report GTest::gtest_main)
+    gtest_discover_tests(test_app DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "app"
+                         ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  endif()
+
   # Tests against the offline IPOPT reference solutions (engine/reference/).
   if(TARGET dartcatch_reference)
     file(GLOB _ref_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
