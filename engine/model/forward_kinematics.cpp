@@ -23,6 +23,10 @@ FkResult forward_kinematics(const CableRobot& robot, const CableVector& q, Pose&
     Matrix3 A = JtJ;
     A.diagonal() *= (1.0 + mu);
     const Pose step = -A.ldlt().solve(g);
+    if (step.norm() < options.step_tolerance) {  // Gauss–Newton step below resolution: done
+      res.status = FkStatus::kConverged;
+      break;
+    }
     const Pose x_try = x + step;
     CableVector l_try;
     Jacobian J_try;
@@ -35,10 +39,6 @@ FkResult forward_kinematics(const CableRobot& robot, const CableVector& q, Pose&
         J = J_try;
         cost = cost_try;
         mu = std::max(mu * 0.1, 1e-12);
-        if (step.norm() < options.step_tolerance) {
-          res.status = FkStatus::kConverged;
-          break;
-        }
         continue;
       }
     }
