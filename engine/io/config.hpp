@@ -7,6 +7,7 @@
 #include <string>
 
 #include "control/controller_params.hpp"
+#include "model/dart_model.hpp"
 #include "model/robot_params.hpp"
 
 namespace dartcatch::io {
@@ -14,6 +15,7 @@ namespace dartcatch::io {
 struct Config {
   model::RobotParams robot;             ///< robot.yaml
   control::ControllerParams controller;  ///< controller.yaml
+  model::DartParams dart;                ///< dart.yaml
 };
 
 /// The folder shipped with the sources (resources/config).
