@@ -25,7 +25,7 @@ if(DARTCATCH_BUILD_TESTS)
                          PROPERTIES LABELS "engine;${layer}" DISCOVERY_TIMEOUT 60)
   endfunction()
 
-  foreach(layer common model control motion tracking io)
+  foreach(layer common model control motion tracking sim io)
     dartcatch_layer_test(${layer})
   endforeach()
 

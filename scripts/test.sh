@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Set-up + the whole test suite, as CI runs it (.ci/run):
+#   1. install missing Debian packages (scripts/setup.sh),
+#   2. release build of everything and all its tests (ctest, GUI tests under xvfb-run),
+#   3. ASan + UBSan build of the engine tests and their run.
+# Usage: scripts/test.sh [--no-sanitizers]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+start=$(date +%s)
+
+scripts/setup.sh
+
+echo "== release build and tests"
+scripts/build.sh release
+ctest --preset release
+
+if [ "${1:-}" != "--no-sanitizers" ]; then
+  echo "== ASan + UBSan build and engine tests"
+  scripts/build.sh asan
+  ctest --preset asan
+fi
+
+echo "== test suite passed in $(( $(date +%s) - start )) s"
