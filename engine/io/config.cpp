@@ -16,6 +16,7 @@ Config load_config(const std::filesystem::path& dir) {
   c.robot = model::parse_robot_params(open(dir, "robot.yaml"));
   c.controller = control::parse_controller_params(open(dir, "controller.yaml"));
   c.dart = model::parse_dart_params(open(dir, "dart.yaml"));
+  c.board = model::parse_board_params(open(dir, "board.yaml"));
   return c;
 }
 

@@ -8,6 +8,7 @@
 
 #include "control/controller_params.hpp"
 #include "model/dart_model.hpp"
+#include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
 
 namespace dartcatch::io {
@@ -16,6 +17,7 @@ struct Config {
   model::RobotParams robot;             ///< robot.yaml
   control::ControllerParams controller;  ///< controller.yaml
   model::DartParams dart;                ///< dart.yaml
+  model::BoardParams board;              ///< board.yaml
 };
 
 /// The folder shipped with the sources (resources/config).
