@@ -17,6 +17,9 @@ Config load_config(const std::filesystem::path& dir) {
   c.controller = control::parse_controller_params(open(dir, "controller.yaml"));
   c.dart = model::parse_dart_params(open(dir, "dart.yaml"));
   c.board = model::parse_board_params(open(dir, "board.yaml"));
+  c.observer = tracking::parse_observer_params(open(dir, "observer.yaml"));
+  c.camera = tracking::parse_camera_params(open(dir, "camera.yaml"));
+  c.thrower = tracking::parse_thrower_params(open(dir, "thrower.yaml"));
   return c;
 }
 

@@ -10,6 +10,9 @@
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
+#include "tracking/camera_params.hpp"
+#include "tracking/observer_params.hpp"
+#include "tracking/synthetic_throw_params.hpp"
 
 namespace dartcatch::io {
 
@@ -18,6 +21,9 @@ struct Config {
   control::ControllerParams controller;  ///< controller.yaml
   model::DartParams dart;                ///< dart.yaml
   model::BoardParams board;              ///< board.yaml
+  tracking::ObserverParams observer;     ///< observer.yaml
+  tracking::CameraParams camera;         ///< camera.yaml
+  tracking::ThrowerParams thrower;       ///< thrower.yaml
 };
 
 /// The folder shipped with the sources (resources/config).
