@@ -15,6 +15,8 @@ Config load_config(const std::filesystem::path& dir) {
   Config c;
   c.robot = model::parse_robot_params(open(dir, "robot.yaml"));
   c.controller = control::parse_controller_params(open(dir, "controller.yaml"));
+  c.force_distribution =
+      control::parse_force_distribution_params(open(dir, "force_distribution.yaml"));
   c.dart = model::parse_dart_params(open(dir, "dart.yaml"));
   c.board = model::parse_board_params(open(dir, "board.yaml"));
   c.observer = tracking::parse_observer_params(open(dir, "observer.yaml"));

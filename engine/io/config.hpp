@@ -7,6 +7,7 @@
 #include <string>
 
 #include "control/controller_params.hpp"
+#include "control/force_distribution_params.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
@@ -19,6 +20,7 @@ namespace dartcatch::io {
 struct Config {
   model::RobotParams robot;             ///< robot.yaml
   control::ControllerParams controller;  ///< controller.yaml
+  control::ForceDistributionParams force_distribution;  ///< force_distribution.yaml
   model::DartParams dart;                ///< dart.yaml
   model::BoardParams board;              ///< board.yaml
   tracking::ObserverParams observer;     ///< observer.yaml
