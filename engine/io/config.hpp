@@ -11,6 +11,7 @@
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
+#include "motion/shaper_params.hpp"
 #include "tracking/camera_params.hpp"
 #include "tracking/observer_params.hpp"
 #include "tracking/synthetic_throw_params.hpp"
@@ -20,6 +21,7 @@ namespace dartcatch::io {
 struct Config {
   model::RobotParams robot;             ///< robot.yaml
   control::ControllerParams controller;  ///< controller.yaml
+  motion::ShaperParams shaper;           ///< shaper.yaml
   control::ForceDistributionParams force_distribution;  ///< force_distribution.yaml
   model::DartParams dart;                ///< dart.yaml
   model::BoardParams board;              ///< board.yaml
