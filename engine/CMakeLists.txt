@@ -23,14 +23,15 @@ dartcatch_engine_library(dartcatch_motion motion dartcatch_common)
 dartcatch_engine_library(dartcatch_tracking tracking dartcatch_model)
 dartcatch_engine_library(dartcatch_sim sim dartcatch_model)
 dartcatch_engine_library(dartcatch_io io dartcatch_model dartcatch_control dartcatch_motion
-                         dartcatch_tracking)
+                         dartcatch_tracking dartcatch_sim)
 target_compile_definitions(dartcatch_io PUBLIC
   DARTCATCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/resources/config"
   DARTCATCH_VERSION="${PROJECT_VERSION}")
 
 add_library(dartcatch_engine INTERFACE)
 add_library(dartcatch::engine ALIAS dartcatch_engine)
-target_link_libraries(dartcatch_engine INTERFACE dartcatch_io dartcatch_sim)
+dartcatch_engine_library(dartcatch_runtime runtime dartcatch_io)
+target_link_libraries(dartcatch_engine INTERFACE dartcatch_runtime)
 
 # Offline reference solutions (IPOPT, Debian's coinor-libipopt-dev): never linked into the
 # real-time engine, used by tests and report commands to check the real-time algorithms.

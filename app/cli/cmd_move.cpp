@@ -1,6 +1,177 @@
-// Placeholder registration until the closed-loop move command lands (lead).
+// `dartcatch-cli move`: positioning tasks in closed loop on the simulated robot (lockstep):
+// trajectory generator → PD+ controller with force distribution → rigid plant of Eq. 2.17.
+// Without --to it runs the thesis's tasks of Sect. 7.2/7.3 (Eq. 7.1, 7.3, 7.4).
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
 #include "cli/commands.hpp"
+#include "io/config.hpp"
+#include "runtime/lockstep_loop.hpp"
 
 namespace dartcatch::cli {
-void register_move_commands(CLI::App&, const GlobalOptions&) {}
+namespace {
+
+struct MoveTask {
+  std::string name;
+  Pose target;
+};
+
+struct MoveResult {
+  std::string name;
+  Pose target;
+  double duration_s = 0;         ///< until the generator finished
+  double max_position_error = 0; ///< ‖(e_x, e_y)‖ of the true pose [m]
+  double max_angle_error = 0;    ///< [rad]
+  double final_error = 0;        ///< ‖true pose − target‖ at the end [m or rad]
+  double min_force = 1e9, max_force = -1e9, max_torque = 0;
+  int fallbacks = 0, faults = 0;
+  std::string fault;
+};
+
+MoveResult run_task(runtime::LockstepLoop& loop, const MoveTask& task, double max_time,
+                    std::ofstream* csv) {
+  MoveResult r;
+  r.name = task.name;
+  r.target = task.target;
+  loop.reset();
+  const int cycles = static_cast<int>(max_time / loop.sample_time());
+  bool finished = false;
+  for (int k = 0; k < cycles; ++k) {
+    const runtime::CycleRecord& c = loop.step(task.target);
+    const Pose e = c.true_pose - c.control.setpoint.position;
+    r.max_position_error = std::max(r.max_position_error, e.head<2>().norm());
+    r.max_angle_error = std::max(r.max_angle_error, std::abs(e.z()));
+    r.min_force = std::min(r.min_force, c.control.cable_force.minCoeff());
+    r.max_force = std::max(r.max_force, c.control.cable_force.maxCoeff());
+    r.max_torque = std::max(r.max_torque, c.control.torque.cwiseAbs().maxCoeff());
+    r.fallbacks += c.status == control::ControlStatus::kFallback;
+    r.faults += c.status == control::ControlStatus::kFault;
+    if (!finished && c.otg == motion::OtgStatus::kFinished) {
+      finished = true;
+      r.duration_s = c.time;
+    }
+    if (csv != nullptr) {
+      *csv << c.time;
+      for (int i = 0; i < 3; ++i) *csv << ',' << c.control.setpoint.position[i];
+      for (int i = 0; i < 3; ++i) *csv << ',' << c.control.pose[i];
+      for (int i = 0; i < 3; ++i) *csv << ',' << c.true_pose[i];
+      for (int i = 0; i < 6; ++i) *csv << ',' << c.control.cable_force[i];
+      for (int i = 0; i < 6; ++i) *csv << ',' << c.control.torque[i];
+      *csv << '\n';
+    }
+  }
+  r.final_error = (loop.plant().pose() - task.target).norm();
+  r.fault = control::to_string(loop.controller().fault());
+  return r;
+}
+
+Pose parse_pose(const std::string& text) {
+  std::stringstream ss(text);
+  Pose p;
+  char sep = 0;
+  if (!(ss >> p.x() >> sep >> p.y() >> sep >> p.z()) || sep != ',') {
+    throw CLI::ValidationError("--to", "expects x,y,phi in m, m, rad, e.g. 0.1,0,0");
+  }
+  return p;
+}
+
+void print_table(const std::vector<MoveResult>& results) {
+  std::cout << std::left << std::setw(26) << "move" << std::right << std::setw(10) << "time"
+            << std::setw(12) << "max |e_xy|" << std::setw(12) << "max |e_phi|" << std::setw(11)
+            << "final" << std::setw(16) << "cable force" << std::setw(11) << "max |T|"
+            << std::setw(11) << "fallbacks" << "  fault\n";
+  std::cout << std::left << std::setw(26) << "" << std::right << std::setw(10) << "[ms]"
+            << std::setw(12) << "[mm]" << std::setw(12) << "[mrad]" << std::setw(11) << "[mm]"
+            << std::setw(16) << "[N]" << std::setw(11) << "[N·m]" << '\n';
+  for (const MoveResult& r : results) {
+    std::ostringstream force;
+    force << std::fixed << std::setprecision(0) << r.min_force << ".." << r.max_force;
+    std::cout << std::left << std::setw(26) << r.name << std::right << std::fixed
+              << std::setprecision(1) << std::setw(10) << r.duration_s * 1e3 << std::setw(12)
+              << std::setprecision(3) << r.max_position_error * 1e3 << std::setw(12)
+              << r.max_angle_error * 1e3 << std::setw(11) << r.final_error * 1e3 << std::setw(16)
+              << force.str() << std::setw(11) << std::setprecision(2) << r.max_torque
+              << std::setw(11) << r.fallbacks << "  " << r.fault << '\n';
+  }
+}
+
+void print_json(const std::vector<MoveResult>& results) {
+  std::cout << "{\"moves\": [";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const MoveResult& r = results[i];
+    std::cout << (i ? ", " : "") << "{\"name\": \"" << r.name << "\", \"target\": ["
+              << r.target.x() << ", " << r.target.y() << ", " << r.target.z()
+              << "], \"duration_ms\": " << r.duration_s * 1e3
+              << ", \"max_position_error_mm\": " << r.max_position_error * 1e3
+              << ", \"max_angle_error_mrad\": " << r.max_angle_error * 1e3
+              << ", \"final_error_mm\": " << r.final_error * 1e3
+              << ", \"min_cable_force_n\": " << r.min_force
+              << ", \"max_cable_force_n\": " << r.max_force
+              << ", \"max_torque_nm\": " << r.max_torque << ", \"fallbacks\": " << r.fallbacks
+              << ", \"faults\": " << r.faults << ", \"fault\": \"" << r.fault << "\"}";
+  }
+  std::cout << "]}\n";
+}
+
+}  // namespace
+
+void register_move_commands(CLI::App& app, const GlobalOptions& global) {
+  struct Options {
+    std::string to;
+    std::string csv;
+    std::string json;
+    double time = 1.0;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "move",
+      "Run positioning tasks in closed loop on the simulated robot (default: the thesis's "
+      "moves of Eq. 7.1, 7.3 and 7.4) and report tracking errors, cable forces and torques");
+  cmd->add_option("--to", opt->to, "one target pose x,y,phi [m, m, rad] instead of the thesis's");
+  cmd->add_option("--time", opt->time, "simulated time per move [s]")
+      ->check(CLI::Range(0.01, 60.0))
+      ->capture_default_str();
+  cmd->add_option("--csv", opt->csv,
+                  "write the trace of the last move: t, x_d(3), x_hat(3), x_true(3), tau(6), T(6)");
+  cmd->add_option("--json", opt->json, "print the results as JSON to '-' (stdout)");
+  cmd->callback([opt, &global] {
+    const io::Config cfg = io::load_config(global.config_dir);
+    std::vector<MoveTask> tasks;
+    if (!opt->to.empty()) {
+      tasks.push_back({"to " + opt->to, parse_pose(opt->to)});
+    } else {
+      tasks = {{"Eq. 7.1 translation", Pose(0.2, 0.2, 0.0)},
+               {"Eq. 7.3 rotation", Pose(0.0, 0.0, std::numbers::pi / 2)},
+               {"Eq. 7.4 0.1 m in x", Pose(0.1, 0.0, 0.0)}};
+    }
+    runtime::LockstepLoop loop(cfg);
+    std::ofstream csv;
+    if (!opt->csv.empty()) {
+      csv.open(opt->csv);
+      if (!csv) throw std::runtime_error("cannot write " + opt->csv);
+      csv << "t,xd,yd,phid,x_hat,y_hat,phi_hat,x_true,y_true,phi_true,tau1,tau2,tau3,tau4,tau5,"
+             "tau6,T1,T2,T3,T4,T5,T6\n";
+    }
+    std::vector<MoveResult> results;
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      const bool last = i + 1 == tasks.size();
+      results.push_back(run_task(loop, tasks[i], opt->time, last && csv ? &csv : nullptr));
+    }
+    if (opt->json == "-") {
+      print_json(results);
+    } else {
+      print_table(results);
+    }
+    for (const MoveResult& r : results) {
+      if (r.faults > 0) throw CLI::RuntimeError("a move ended in a controlled stop", 3);
+    }
+  });
+}
+
 }  // namespace dartcatch::cli

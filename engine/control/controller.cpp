@@ -1,0 +1,232 @@
+#include "control/controller.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <stdexcept>
+
+namespace dartcatch::control {
+
+const char* to_string(SafetyReason r) {
+  switch (r) {
+    case SafetyReason::kNone: return "none";
+    case SafetyReason::kInputNotFinite: return "set-point or measurement is not finite";
+    case SafetyReason::kSetpointOutsideWorkspace: return "set-point outside the workspace";
+    case SafetyReason::kPoseOutsideWorkspace: return "measured pose outside the workspace";
+    case SafetyReason::kKinematicsFailed: return "forward kinematics failed";
+    case SafetyReason::kForceInfeasible: return "no feasible cable force distribution";
+    case SafetyReason::kTorqueLimit: return "motor torque beyond the peak limit";
+    case SafetyReason::kTrackingError: return "tracking error beyond its limit";
+    case SafetyReason::kStopRequested: return "stop requested";
+  }
+  return "unknown";
+}
+
+const char* to_string(ControlMode m) {
+  switch (m) {
+    case ControlMode::kTracking: return "tracking";
+    case ControlMode::kStopping: return "stopping";
+    case ControlMode::kStopped: return "stopped";
+  }
+  return "unknown";
+}
+
+Controller::Controller(const model::RobotParams& robot, const ControllerParams& params,
+                       const ExactSolverParams& exact_solver)
+    : robot_(robot),
+      params_(params),
+      distributor_(params.forces, exact_solver),
+      kp_(params.kp_matrix()),
+      kd_(params.kd_matrix()),
+      m_ee_(robot_.ee_mass_matrix()),
+      gravity_(robot_.gravity_wrench()),
+      last_tau_(CableVector::Constant(params.forces.tau_d)) {
+  if (!(params.kp > 0 && params.kd > 0 && params.kp_phi > 0 && params.kd_phi > 0)) {
+    throw std::invalid_argument("controller gains K_P, K_D, K_P,phi, K_D,phi must be positive");
+  }
+  if (!(params.stop_deceleration > 0 && params.stop_angular_deceleration > 0)) {
+    throw std::invalid_argument("controlled-stop decelerations must be positive");
+  }
+  calibrate(Pose::Zero(), CableVector::Zero());
+}
+
+CableVector Controller::cable_lengths(const CableVector& motor_angle) const {
+  return q_offset_ + robot_.params().winch_ratio * motor_angle;  // Eq. 2.12 integrated
+}
+
+void Controller::calibrate(const Pose& known_pose, const CableVector& motor_angle) {
+  CableVector q;
+  Jacobian J;
+  if (robot_.inverse_kinematics(known_pose, q, &J) == model::PoseStatus::kOk) {
+    q_offset_ = q - robot_.params().winch_ratio * motor_angle;
+    CableVector tau;
+    if (distributor_.solve(J, gravity_, tau).status == ForceStatus::kOk) last_tau_ = tau;
+  }
+  x_hat_ = known_pose;
+  last_valid_setpoint_ = ControllerSetpoint{known_pose, Pose::Zero(), Pose::Zero()};
+  stop_ = last_valid_setpoint_;
+  mode_ = ControlMode::kTracking;
+  fault_ = SafetyReason::kNone;
+}
+
+void Controller::request_stop(SafetyReason reason) { begin_stop(reason); }
+
+bool Controller::clear_fault() {
+  if (mode_ != ControlMode::kStopped) return false;
+  mode_ = ControlMode::kTracking;
+  fault_ = SafetyReason::kNone;
+  last_valid_setpoint_ = stop_;
+  return true;
+}
+
+void Controller::begin_stop(SafetyReason reason) {
+  if (fault_ == SafetyReason::kNone) fault_ = reason;
+  if (mode_ != ControlMode::kTracking) return;
+  mode_ = ControlMode::kStopping;
+  stop_ = last_valid_setpoint_;
+}
+
+// Brakes the stop set-point at constant deceleration along its velocity (translation and
+// rotation separately), integrating exactly over one cycle, and holds it once at rest.
+void Controller::advance_stop() {
+  const double T = params_.sample_time;
+  bool moving = false;
+  // Translation.
+  const Vec2 v = stop_.velocity.head<2>();
+  const double speed = v.norm();
+  if (speed > 0.0) {
+    const Vec2 dir = v / speed;
+    const double dv = params_.stop_deceleration * T;
+    const double t = speed > dv ? T : speed / params_.stop_deceleration;  // time to rest
+    const double a = params_.stop_deceleration;
+    stop_.position.head<2>() += dir * (speed * t - 0.5 * a * t * t);
+    stop_.velocity.head<2>() = speed > dv ? Vec2(dir * (speed - dv)) : Vec2::Zero();
+    stop_.acceleration.head<2>() = speed > dv ? Vec2(-a * dir) : Vec2::Zero();
+    moving = speed > dv;
+  } else {
+    stop_.acceleration.head<2>().setZero();
+  }
+  // Rotation.
+  const double w = stop_.velocity.z();
+  if (w != 0.0) {
+    const double a = params_.stop_angular_deceleration;
+    const double sign = w > 0 ? 1.0 : -1.0;
+    const double dw = a * T;
+    const double t = std::abs(w) > dw ? T : std::abs(w) / a;
+    stop_.position.z() += sign * (std::abs(w) * t - 0.5 * a * t * t);
+    stop_.velocity.z() = std::abs(w) > dw ? w - sign * dw : 0.0;
+    stop_.acceleration.z() = std::abs(w) > dw ? -sign * a : 0.0;
+    moving = moving || std::abs(w) > dw;
+  } else {
+    stop_.acceleration.z() = 0.0;
+  }
+  if (!moving) mode_ = ControlMode::kStopped;
+}
+
+SafetyReason Controller::validate_setpoint(const ControllerSetpoint& s) const {
+  if (!s.position.allFinite() || !s.velocity.allFinite() || !s.acceleration.allFinite()) {
+    return SafetyReason::kInputNotFinite;
+  }
+  if (robot_.check_pose(s.position) != model::PoseStatus::kOk) {
+    return SafetyReason::kSetpointOutsideWorkspace;
+  }
+  return SafetyReason::kNone;
+}
+
+void Controller::hold_last_forces(ControllerOutput& out, SafetyReason reason) {
+  out.cable_force = last_tau_;
+  out.torque = -robot_.params().winch_ratio * last_tau_;  // static: T = −ν_w τ (ERRATA, Eq. 2.13)
+  out.force_method = ForceMethod::kNone;
+  out.reason = reason;
+  begin_stop(reason);
+  out.mode = mode_;
+}
+
+ControlStatus Controller::step(const ControllerSetpoint& setpoint,
+                               const ControllerMeasurement& measurement, ControllerOutput& out) {
+  const model::RobotParams& rp = robot_.params();
+  out.reason = SafetyReason::kNone;
+
+  // Measured pose and velocity.
+  if (!measurement.motor_angle.allFinite() || !measurement.motor_velocity.allFinite()) {
+    hold_last_forces(out, SafetyReason::kInputNotFinite);
+    return ControlStatus::kFault;
+  }
+  Pose x = x_hat_;
+  const model::FkResult fk = model::forward_kinematics(robot_, cable_lengths(measurement.motor_angle), x);
+  out.fk_iterations = fk.iterations;
+  CableVector q;
+  Jacobian J;
+  if (fk.status == model::FkStatus::kInfeasible ||
+      robot_.inverse_kinematics(x, q, &J) != model::PoseStatus::kOk) {
+    hold_last_forces(out, SafetyReason::kKinematicsFailed);
+    return ControlStatus::kFault;
+  }
+  x_hat_ = x;
+  const Matrix3 JtJ = J.transpose() * J;
+  const Pose xd_hat = JtJ.ldlt().solve(J.transpose() * (rp.winch_ratio * measurement.motor_velocity));
+  out.pose = x;
+  out.velocity = xd_hat;
+  if (robot_.check_pose(x) != model::PoseStatus::kOk) {
+    out.reason = SafetyReason::kPoseOutsideWorkspace;
+    begin_stop(out.reason);
+  }
+
+  // The set-point: the caller's while tracking, the braking ramp after a fault.
+  if (mode_ == ControlMode::kTracking) {
+    const SafetyReason bad = validate_setpoint(setpoint);
+    if (bad == SafetyReason::kNone) {
+      last_valid_setpoint_ = setpoint;
+    } else {
+      out.reason = bad;
+      begin_stop(bad);
+    }
+  }
+  if (mode_ != ControlMode::kTracking) advance_stop();
+  const ControllerSetpoint& sp = mode_ == ControlMode::kTracking ? last_valid_setpoint_ : stop_;
+  out.setpoint = sp;
+
+  // PD+ law, Eq. 3.13.
+  out.error = x - sp.position;
+  const Pose e_dot = xd_hat - sp.velocity;
+  out.wrench = m_ee_ * sp.acceleration + gravity_ - kp_ * out.error - kd_ * e_dot;
+
+  CableVector tau;
+  const ForceResult fr = distributor_.solve(J, out.wrench, tau);
+  if (fr.status != ForceStatus::kOk) {
+    hold_last_forces(out, fr.status == ForceStatus::kInfeasible ? SafetyReason::kForceInfeasible
+                                                                : SafetyReason::kInputNotFinite);
+    return ControlStatus::kFault;
+  }
+
+  // Winch inertia compensation, Eq. 3.14, and the control law, Eq. 3.15.
+  Jacobian J_dot;
+  if (!robot_.jacobian_derivative(x, sp.velocity, J_dot)) {
+    hold_last_forces(out, SafetyReason::kKinematicsFailed);
+    return ControlStatus::kFault;
+  }
+  const CableVector T_w =
+      (rp.winch_inertia / rp.winch_ratio) * (J_dot * sp.velocity + J * sp.acceleration);
+  const CableVector T = -rp.winch_ratio * tau + T_w;
+  if (!T.allFinite() || T.cwiseAbs().maxCoeff() > rp.motor_peak_torque) {
+    hold_last_forces(out, SafetyReason::kTorqueLimit);
+    return ControlStatus::kFault;
+  }
+  last_tau_ = tau;
+  out.cable_force = tau;
+  out.torque = T;
+  out.force_method = fr.method;
+
+  if (std::abs(out.error.x()) > params_.max_position_error ||
+      std::abs(out.error.y()) > params_.max_position_error ||
+      std::abs(out.error.z()) > params_.max_angle_error) {
+    if (out.reason == SafetyReason::kNone) out.reason = SafetyReason::kTrackingError;
+    begin_stop(SafetyReason::kTrackingError);
+  }
+  out.mode = mode_;
+  if (fault_ != SafetyReason::kNone || out.reason != SafetyReason::kNone) {
+    return ControlStatus::kFault;
+  }
+  return fr.method == ForceMethod::kExact ? ControlStatus::kFallback : ControlStatus::kOk;
+}
+
+}  // namespace dartcatch::control

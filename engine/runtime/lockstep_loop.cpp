@@ -1,0 +1,45 @@
+#include "runtime/lockstep_loop.hpp"
+
+#include <cmath>
+
+namespace dartcatch::runtime {
+
+LockstepLoop::LockstepLoop(const io::Config& config)
+    : otg_(config.motion),
+      controller_(config.robot, config.controller, config.force_distribution.exact),
+      plant_(config.robot),
+      dt_(config.controller.sample_time),
+      substeps_(static_cast<int>(std::lround(config.simulator.plant_rate * dt_))) {
+  reset();
+}
+
+void LockstepLoop::reset(const Pose& pose) {
+  plant_.reset(pose);
+  motion::TrajectoryPoint rest;
+  rest.position = pose;
+  otg_.reset(rest);
+  controller_.calibrate(pose, plant_.motor_angle());
+  cycle_ = 0;
+  record_ = CycleRecord{};
+}
+
+const CycleRecord& LockstepLoop::step(const Pose& target) {
+  motion::TrajectoryPoint p;
+  const motion::OtgStatus otg = otg_.step(target, p);
+  const CycleRecord& r = step_setpoint({p.position, p.velocity, p.acceleration});
+  record_.otg = otg;
+  return r;
+}
+
+const CycleRecord& LockstepLoop::step_setpoint(const control::ControllerSetpoint& setpoint) {
+  record_.time = static_cast<double>(cycle_++) * dt_;
+  const control::ControllerMeasurement m{plant_.motor_angle(), plant_.motor_velocity()};
+  record_.status = controller_.step(setpoint, m, record_.control);
+  for (int i = 0; i < substeps_; ++i) (void)plant_.step(record_.control.torque, dt_ / substeps_);
+  record_.true_pose = plant_.pose();
+  record_.plant_force = plant_.cable_force();
+  record_.otg = motion::OtgStatus::kFinished;
+  return record_;
+}
+
+}  // namespace dartcatch::runtime

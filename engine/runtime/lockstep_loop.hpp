@@ -1,0 +1,59 @@
+#pragma once
+// Deterministic lockstep run of the motion and control pipeline against a simulated plant:
+//
+//   target ──► OTG (+ jerk filter) ──► PD+ controller ──► rigid plant (Eq. 2.17, RK4)
+//                                          ▲  motor angles ξ, ξ̇  │
+//                                          └────────────────────┘
+//
+// One `step()` is one control cycle T_s; the plant advances plant_rate/control_rate substeps
+// with the torques held. As fast as the CPU allows; the same for a given configuration every
+// time. Used by closed-loop tests and by `dartcatch-cli move`. The real-time executor and the
+// full simulator will take the plant's place behind the drive-bus interface (open issues).
+// Real-time safe after construction (no allocation in step).
+
+#include "control/controller.hpp"
+#include "io/config.hpp"
+#include "motion/trajectory_generator.hpp"
+#include "sim/rigid_plant.hpp"
+
+namespace dartcatch::runtime {
+
+/// Everything one cycle produced, for telemetry, traces and tests.
+struct CycleRecord {
+  double time = 0.0;                     ///< k·T_s [s]
+  control::ControllerOutput control;     ///< torques, forces, x̂, errors, mode, reason
+  control::ControlStatus status = control::ControlStatus::kOk;
+  motion::OtgStatus otg = motion::OtgStatus::kFinished;
+  Pose true_pose = Pose::Zero();         ///< the plant's pose (ground truth) [m, m, rad]
+  CableVector plant_force = CableVector::Zero();  ///< τ carried by the plant's cables [N]
+};
+
+class LockstepLoop {
+ public:
+  /// Throws std::invalid_argument on inconsistent parameters (see the components).
+  explicit LockstepLoop(const io::Config& config);
+
+  /// Everything at rest at `pose`: plant, generator, controller (homing at that pose).
+  void reset(const Pose& pose = Pose::Zero());
+
+  /// One cycle towards `target` through the trajectory generator.
+  [[nodiscard]] const CycleRecord& step(const Pose& target);
+  /// One cycle with an explicit set-point (bypasses the generator; tests, replays).
+  [[nodiscard]] const CycleRecord& step_setpoint(const control::ControllerSetpoint& setpoint);
+
+  [[nodiscard]] motion::TrajectoryGenerator& generator() { return otg_; }
+  [[nodiscard]] control::Controller& controller() { return controller_; }
+  [[nodiscard]] sim::RigidPlant& plant() { return plant_; }
+  [[nodiscard]] double sample_time() const { return dt_; }
+
+ private:
+  motion::TrajectoryGenerator otg_;
+  control::Controller controller_;
+  sim::RigidPlant plant_;
+  double dt_;
+  int substeps_;
+  long cycle_ = 0;
+  CycleRecord record_;
+};
+
+}  // namespace dartcatch::runtime
