@@ -1,5 +1,6 @@
 #include "motion/input_shaper.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -63,7 +64,7 @@ bool InputShaper::at_rest() const {
   if (active_.design.type == ShaperType::kNotch) {
     return steady_ >= 2 && g1_.isZero(0.0) && g2_.isZero(0.0);
   }
-  return steady_ >= active_.design.length();
+  return steady_ >= std::max(active_.design.length(), 1);  // none: two equal inputs
 }
 
 const TrajectoryPoint& InputShaper::step(const TrajectoryPoint& in) {
