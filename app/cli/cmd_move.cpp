@@ -25,7 +25,7 @@ struct MoveTask {
 struct MoveResult {
   std::string name;
   Pose target;
-  double duration_s = 0;         ///< until the generator finished
+  double duration_s = 0;         ///< until the board stays within 0.1 mm / 1 mrad of the target
   double max_position_error = 0; ///< ‖(e_x, e_y)‖ of the true pose [m]
   double max_angle_error = 0;    ///< [rad]
   double final_error = 0;        ///< ‖true pose − target‖ at the end [m or rad]
@@ -41,7 +41,7 @@ MoveResult run_task(runtime::LockstepLoop& loop, const MoveTask& task, double ma
   r.target = task.target;
   loop.reset();
   const int cycles = static_cast<int>(max_time / loop.sample_time());
-  bool finished = false;
+  constexpr double kSettledPosition = 0.1e-3, kSettledAngle = 1e-3;  // [m], [rad]
   for (int k = 0; k < cycles; ++k) {
     const runtime::CycleRecord& c = loop.step(task.target);
     const Pose e = c.true_pose - c.control.setpoint.position;
@@ -52,9 +52,9 @@ MoveResult run_task(runtime::LockstepLoop& loop, const MoveTask& task, double ma
     r.max_torque = std::max(r.max_torque, c.control.torque.cwiseAbs().maxCoeff());
     r.fallbacks += c.status == control::ControlStatus::kFallback;
     r.faults += c.status == control::ControlStatus::kFault;
-    if (!finished && c.otg == motion::OtgStatus::kFinished) {
-      finished = true;
-      r.duration_s = c.time;
+    const Pose off = c.true_pose - task.target;
+    if (off.head<2>().norm() > kSettledPosition || std::abs(off.z()) > kSettledAngle) {
+      r.duration_s = c.time + loop.sample_time();
     }
     if (csv != nullptr) {
       *csv << c.time;
@@ -82,7 +82,7 @@ Pose parse_pose(const std::string& text) {
 }
 
 void print_table(const std::vector<MoveResult>& results) {
-  std::cout << std::left << std::setw(26) << "move" << std::right << std::setw(10) << "time"
+  std::cout << std::left << std::setw(26) << "move" << std::right << std::setw(10) << "settled"
             << std::setw(12) << "max |e_xy|" << std::setw(12) << "max |e_phi|" << std::setw(11)
             << "final" << std::setw(16) << "cable force" << std::setw(11) << "max |T|"
             << std::setw(11) << "fallbacks" << "  fault\n";
@@ -126,6 +126,7 @@ void register_move_commands(CLI::App& app, const GlobalOptions& global) {
     std::string to;
     std::string csv;
     std::string json;
+    std::string shaper;
     double time = 1.0;
   };
   auto opt = std::make_shared<Options>();
@@ -140,8 +141,18 @@ void register_move_commands(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--csv", opt->csv,
                   "write the trace of the last move: t, x_d(3), x_hat(3), x_true(3), tau(6), T(6)");
   cmd->add_option("--json", opt->json, "print the results as JSON to '-' (stdout)");
+  cmd->add_option("--shaper", opt->shaper,
+                  "input shaper instead of shaper.yaml's: none, notch, zv, zvd, ei, robust")
+      ->check(CLI::IsMember({"none", "notch", "zv", "zvd", "ei", "robust"}));
   cmd->callback([opt, &global] {
-    const io::Config cfg = io::load_config(global.config_dir);
+    io::Config cfg = io::load_config(global.config_dir);
+    if (!opt->shaper.empty()) {
+      for (motion::ShaperType t : {motion::ShaperType::kNone, motion::ShaperType::kNotch,
+                                   motion::ShaperType::kZv, motion::ShaperType::kZvd,
+                                   motion::ShaperType::kEi, motion::ShaperType::kRobust}) {
+        if (motion::to_string(t) == opt->shaper) cfg.shaper.type = t;
+      }
+    }
     std::vector<MoveTask> tasks;
     if (!opt->to.empty()) {
       tasks.push_back({"to " + opt->to, parse_pose(opt->to)});

@@ -6,6 +6,7 @@ namespace dartcatch::runtime {
 
 LockstepLoop::LockstepLoop(const io::Config& config)
     : otg_(config.motion),
+      shaper_(config.shaper),
       controller_(config.robot, config.controller, config.force_distribution.exact),
       plant_(config.robot),
       dt_(config.controller.sample_time),
@@ -18,6 +19,7 @@ void LockstepLoop::reset(const Pose& pose) {
   motion::TrajectoryPoint rest;
   rest.position = pose;
   otg_.reset(rest);
+  shaper_.reset(rest);
   controller_.calibrate(pose, plant_.motor_angle());
   cycle_ = 0;
   record_ = CycleRecord{};
@@ -26,8 +28,10 @@ void LockstepLoop::reset(const Pose& pose) {
 const CycleRecord& LockstepLoop::step(const Pose& target) {
   motion::TrajectoryPoint p;
   const motion::OtgStatus otg = otg_.step(target, p);
-  const CycleRecord& r = step_setpoint({p.position, p.velocity, p.acceleration});
+  const motion::TrajectoryPoint& shaped = shaper_.step(p);
+  const CycleRecord& r = step_setpoint({shaped.position, shaped.velocity, shaped.acceleration});
   record_.otg = otg;
+  record_.setpoint_at_rest = otg == motion::OtgStatus::kFinished && shaper_.at_rest();
   return r;
 }
 
@@ -39,6 +43,7 @@ const CycleRecord& LockstepLoop::step_setpoint(const control::ControllerSetpoint
   record_.true_pose = plant_.pose();
   record_.plant_force = plant_.cable_force();
   record_.otg = motion::OtgStatus::kFinished;
+  record_.setpoint_at_rest = true;
   return record_;
 }
 

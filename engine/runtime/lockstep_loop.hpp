@@ -1,9 +1,9 @@
 #pragma once
 // Deterministic lockstep run of the motion and control pipeline against a simulated plant:
 //
-//   target ──► OTG (+ jerk filter) ──► PD+ controller ──► rigid plant (Eq. 2.17, RK4)
-//                                          ▲  motor angles ξ, ξ̇  │
-//                                          └────────────────────┘
+//   target ──► OTG (+ jerk filter) ──► input shaper ──► PD+ controller ──► rigid plant (Eq. 2.17)
+//                                                             ▲  motor angles ξ, ξ̇  │
+//                                                             └────────────────────┘
 //
 // One `step()` is one control cycle T_s; the plant advances plant_rate/control_rate substeps
 // with the torques held. As fast as the CPU allows; the same for a given configuration every
@@ -13,6 +13,7 @@
 
 #include "control/controller.hpp"
 #include "io/config.hpp"
+#include "motion/input_shaper.hpp"
 #include "motion/trajectory_generator.hpp"
 #include "sim/rigid_plant.hpp"
 
@@ -24,6 +25,8 @@ struct CycleRecord {
   control::ControllerOutput control;     ///< torques, forces, x̂, errors, mode, reason
   control::ControlStatus status = control::ControlStatus::kOk;
   motion::OtgStatus otg = motion::OtgStatus::kFinished;
+  /// The generator finished and the shaper is at rest: the set-point no longer moves.
+  bool setpoint_at_rest = true;
   Pose true_pose = Pose::Zero();         ///< the plant's pose (ground truth) [m, m, rad]
   CableVector plant_force = CableVector::Zero();  ///< τ carried by the plant's cables [N]
 };
@@ -36,18 +39,20 @@ class LockstepLoop {
   /// Everything at rest at `pose`: plant, generator, controller (homing at that pose).
   void reset(const Pose& pose = Pose::Zero());
 
-  /// One cycle towards `target` through the trajectory generator.
+  /// One cycle towards `target` through the trajectory generator and the input shaper.
   [[nodiscard]] const CycleRecord& step(const Pose& target);
   /// One cycle with an explicit set-point (bypasses the generator; tests, replays).
   [[nodiscard]] const CycleRecord& step_setpoint(const control::ControllerSetpoint& setpoint);
 
   [[nodiscard]] motion::TrajectoryGenerator& generator() { return otg_; }
+  [[nodiscard]] motion::InputShaper& shaper() { return shaper_; }
   [[nodiscard]] control::Controller& controller() { return controller_; }
   [[nodiscard]] sim::RigidPlant& plant() { return plant_; }
   [[nodiscard]] double sample_time() const { return dt_; }
 
  private:
   motion::TrajectoryGenerator otg_;
+  motion::InputShaper shaper_;
   control::Controller controller_;
   sim::RigidPlant plant_;
   double dt_;
