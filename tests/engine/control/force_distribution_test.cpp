@@ -197,6 +197,49 @@ TEST(ForceDistribution, DistributorAlwaysReturnsTheOptimum) {
   EXPECT_GT(exact, 0);
 }
 
+// Distance t* from the zonotope centre to its boundary along unit direction w.
+double boundary_distance(const model::WrenchZonotope& Z, const Vec3& w) {
+  double t = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < Z.num_normals(); ++i) {
+    const double p = std::abs(Z.normal(i).dot(w));
+    if (p > 0.0) t = std::min(t, Z.half_width(Z.normal(i)) / p);
+  }
+  return t;
+}
+
+TEST(ForceDistribution, ClassificationNearTheFeasibilityBoundary) {
+  // Wrenches on rays from the centre of the producible set, just inside/outside its boundary
+  // (relative offsets 1e-3 and 1e-6): the exact solver must say kOk (with an optimal τ) inside
+  // and kInfeasible outside; exactly on the boundary it returns a τ within the tolerance.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n01;
+  const ExactForceSolver solver(exact_params());
+  for (int k = 0; k < 2000; ++k) {
+    const ForceCase c = test::random_force_case(rng);
+    const model::WrenchZonotope Z(c.J, c.bounds.tau_min, c.bounds.tau_max);
+    const Vec3 w = Vec3(n01(rng), n01(rng), 0.1 * n01(rng)).normalized();
+    const double t = boundary_distance(Z, w);
+    for (double rel : {1e-3, 1e-6}) {
+      CableVector tau;
+      const Wrench inside = Z.centre() + (1.0 - rel) * t * w;
+      ASSERT_EQ(solver.solve(c.J, inside, c.bounds, tau).status, ForceStatus::kOk)
+          << "rel " << rel << " inside\n" << describe(c);
+      const std::string why = kkt_violation(c.J, inside, c.bounds, tau, 1e-7);
+      ASSERT_TRUE(why.empty()) << why << "\n" << describe(c);
+      const Wrench outside = Z.centre() + (1.0 + rel) * t * w;
+      ASSERT_EQ(solver.solve(c.J, outside, c.bounds, tau).status, ForceStatus::kInfeasible)
+          << "rel " << rel << " outside\n" << describe(c);
+    }
+    CableVector tau;
+    const Wrench on = Z.centre() + t * w;
+    if (solver.solve(c.J, on, c.bounds, tau).status == ForceStatus::kOk) {
+      EXPECT_TRUE(((tau - c.bounds.tau_min).array() >= 0).all());
+      EXPECT_TRUE(((c.bounds.tau_max - tau).array() >= 0).all());
+      EXPECT_LT((c.J.transpose() * tau + on).norm(), 1e-5) << describe(c);
+    }
+  }
+}
+
 TEST(ForceDistribution, InvalidInputLeavesForcesUntouched) {
   const ForceDistributor dist(test::shipped_config().controller.forces, exact_params());
   CableVector q;
