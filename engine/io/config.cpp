@@ -23,6 +23,14 @@ Config load_config(const std::filesystem::path& dir) {
   c.observer = tracking::parse_observer_params(open(dir, "observer.yaml"));
   c.camera = tracking::parse_camera_params(open(dir, "camera.yaml"));
   c.thrower = tracking::parse_thrower_params(open(dir, "thrower.yaml"));
+  {
+    const ConfigNode prediction = open(dir, "prediction.yaml");
+    const tracking::ThrowDetectorParams& gates = c.observer.throw_detection;
+    c.impact = tracking::parse_impact_predictor_params(prediction.child("impact"),
+                                                       {gates.valid_z, gates.valid_travel});
+    c.rotation = tracking::parse_rotation_planner_params(prediction.child("rotation"));
+    prediction.reject_unknown_keys();
+  }
   return c;
 }
 

@@ -13,7 +13,9 @@
 #include "model/robot_params.hpp"
 #include "motion/shaper_params.hpp"
 #include "tracking/camera_params.hpp"
+#include "tracking/impact_predictor.hpp"
 #include "tracking/observer_params.hpp"
+#include "tracking/rotation_planner.hpp"
 #include "tracking/synthetic_throw_params.hpp"
 
 namespace dartcatch::io {
@@ -28,6 +30,8 @@ struct Config {
   tracking::ObserverParams observer;     ///< observer.yaml
   tracking::CameraParams camera;         ///< camera.yaml
   tracking::ThrowerParams thrower;       ///< thrower.yaml
+  tracking::ImpactPredictorParams impact;  ///< prediction.yaml, impact (+ observer gates)
+  tracking::RotationPlannerParams rotation;  ///< prediction.yaml, rotation
 };
 
 /// The folder shipped with the sources (resources/config).

@@ -1,0 +1,14 @@
+# Impact prediction (thesis Sect. 6.5) and rotation planning (Sect. 6.6). Units: SI.
+# The validity gates of Sect. 7.4 (ẑ_D < 1.7 m, 0.1 m travelled) are the throw detector's
+# (observer.yaml, throw_detection) and the board plane z_p is board.yaml's surface_z.
+# Every key is documented in docs/configuration.md ("prediction.yaml").
+
+impact:
+  steps: 80                 # N_p [1]: Heun steps over the flight-time estimate (Table A.3, Eq. 6.48)
+  max_steps: 160            # hard bound on Heun steps [1]: the crossing may need a few more than N_p
+  min_approach_speed: 0.5   # no prediction while −v̂_z is below this [m/s] (Eq. 6.47 divides by it)
+  max_flight_time: 2.0      # no prediction if the flight-time estimate T̂_tot exceeds this [s]
+
+rotation:
+  k_phi: 0.5                # K_φ [1] ∈ [0, 1] (Table A.3, Eq. 6.49a): 0 pure translation, 1 full turn
+  r_min: 0.02               # r_min [m] (Eq. 6.49b): nearer the centre φ_p is held (proposed)

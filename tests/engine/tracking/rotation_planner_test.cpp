@@ -1,0 +1,245 @@
+// Rotation planning (thesis Sect. 6.6, Eq. 6.49–6.50): after moving the board to x_set the target
+// point lands on the predicted impact; K_φ extremes; bull special case; r_min hold; workspace
+// clipping; invalid input; real-time safety.
+
+#include "tracking/rotation_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "support/alloc_counter.hpp"
+#include "support/test_config.hpp"
+
+namespace dartcatch::tracking {
+namespace {
+
+using model::Ring;
+using model::TargetArea;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+RotationPlanner planner(double k_phi) {
+  RotationPlannerParams p = test::shipped_config().rotation;
+  p.k_phi = k_phi;
+  return RotationPlanner(p, test::shipped_config().board, test::shipped_config().robot);
+}
+
+/// Where board point b (board frame) is in the robot frame once the board sits at pose x.
+Vec2 board_to_world(const Pose& x, const Vec2& b) {
+  return x.head<2>() + Eigen::Rotation2Dd(x[2]).toRotationMatrix() * b;
+}
+Vec2 world_to_board(const Pose& x, const Vec2& r) {
+  return Eigen::Rotation2Dd(-x[2]).toRotationMatrix() * (r - x.head<2>());
+}
+
+Vec2 random_impact(std::mt19937& rng, double radius) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Vec2 p;
+  do p = Vec2(u(rng), u(rng)) * radius;
+  while (p.norm() > radius);
+  return p;
+}
+
+TEST(RotationPlanner, ShippedParametersFollowTableA3) {
+  EXPECT_DOUBLE_EQ(test::shipped_config().rotation.k_phi, 0.5);
+  EXPECT_GT(test::shipped_config().rotation.r_min, 0.0);
+}
+
+TEST(RotationPlanner, TargetPointLandsOnThePredictedImpact) {
+  std::mt19937 rng(1234);
+  const auto areas = model::all_target_areas();
+  std::uniform_int_distribution<std::size_t> pick(0, areas.size() - 1);
+  std::uniform_real_distribution<double> k(0.0, 1.0);
+  int exact = 0;
+  for (int trial = 0; trial < 5000; ++trial) {
+    const double k_phi = trial % 3 == 0 ? 0.0 : (trial % 3 == 1 ? 1.0 : k(rng));
+    RotationPlanner pl = planner(k_phi);
+    const PlanInput in{random_impact(rng, 0.12), areas[pick(rng)]};
+    PlanOutput out;
+    const PlanStatus st = pl.plan(in, out);
+    ASSERT_NE(st, PlanStatus::kInvalidInput);
+    const Pose& x = out.new_set_point;
+    // Never out of range.
+    ASSERT_LE(x.head<2>().norm(), test::shipped_config().robot.workspace_radius + 1e-12);
+    ASSERT_LE(std::abs(x[2]), test::shipped_config().robot.workspace_phi + 1e-12);
+    if (st == PlanStatus::kTranslationClipped) continue;
+    ++exact;
+    const Vec2 hit = board_to_world(x, pl.board().target_position(in.target));
+    ASSERT_LT((hit - in.predicted_impact).norm(), 1e-12)
+        << "K=" << k_phi << " target " << model::to_string(in.target) << " impact "
+        << in.predicted_impact.transpose() << " x_set " << x.transpose();
+    // And the impact point really scores the chosen area on the moved board.
+    ASSERT_EQ(pl.board().area_at(world_to_board(x, in.predicted_impact)), in.target)
+        << model::to_string(in.target);
+  }
+  EXPECT_GT(exact, 4000);  // most of these impacts are reachable
+}
+
+TEST(RotationPlanner, KPhiZeroIsPureTranslation) {
+  std::mt19937 rng(5);
+  RotationPlanner pl = planner(0.0);
+  for (const TargetArea& a : model::all_target_areas()) {
+    const Vec2 rp = random_impact(rng, 0.1);
+    PlanOutput out;
+    ASSERT_EQ(pl.plan({rp, a}, out), PlanStatus::kOk) << model::to_string(a);
+    EXPECT_EQ(out.new_set_point[2], 0.0);
+    EXPECT_LT((out.new_set_point.head<2>() - (rp - pl.board().target_position(a))).norm(), 1e-15);
+  }
+}
+
+TEST(RotationPlanner, KPhiOneTurnsTheTargetToTheImpactAngle) {
+  std::mt19937 rng(6);
+  RotationPlanner full = planner(1.0), half = planner(0.5);
+  for (int trial = 0; trial < 1000; ++trial) {
+    // Impacts within ±50° of 12 o'clock and clear of r_min, targets within ±36° of it: the turn
+    // K = 1 asks for stays below 86° < phi_max (1.6 rad).
+    const double r = std::uniform_real_distribution<double>(0.03, 0.1)(rng);
+    const double phi = std::uniform_real_distribution<double>(-50, 50)(rng) * kDeg;
+    const Vec2 rp(-r * std::sin(phi), r * std::cos(phi));
+    const TargetArea a{Ring::kTriple, std::array{20, 1, 5, 18, 12}[trial % 5]};
+    PlanOutput of, oh;
+    ASSERT_EQ(full.plan({rp, a}, of), PlanStatus::kOk);
+    ASSERT_EQ(half.plan({rp, a}, oh), PlanStatus::kOk);
+    const double phi_p = std::atan2(-rp.x(), rp.y());
+    EXPECT_NEAR(of.phi_p, phi_p, 1e-15);
+    // K = 1: the rotated target sits at the impact's polar angle, the translation is radial.
+    const Vec2 t_world = Eigen::Rotation2Dd(of.new_set_point[2]).toRotationMatrix() *
+                         full.board().target_position(a);
+    EXPECT_NEAR(std::remainder(std::atan2(-t_world.x(), t_world.y()) - phi_p, 2 * std::numbers::pi),
+                0.0, 1e-12);
+    const Vec2 rs = of.new_set_point.head<2>();
+    EXPECT_LT(std::abs(rs.x() * rp.y() - rs.y() * rp.x()), 1e-14);  // r_set ∥ r̂_p
+    // K = 0.5: half the rotation (Eq. 6.49a is linear in K_φ).
+    EXPECT_NEAR(oh.new_set_point[2], 0.5 * of.new_set_point[2], 1e-15);
+  }
+}
+
+TEST(RotationPlanner, ThesisExampleTripleTwenty) {
+  // T20 (r_t = 0.1026 m, φ_t = 0), impact 8 cm to the right and 3 cm up: φ_p = atan2(−0.08, 0.03).
+  RotationPlanner pl = planner(0.5);
+  PlanOutput out;
+  ASSERT_EQ(pl.plan({Vec2(0.08, 0.03), {Ring::kTriple, 20}}, out), PlanStatus::kOk);
+  const double phi_p = std::atan2(-0.08, 0.03);
+  EXPECT_NEAR(out.new_set_point[2], 0.5 * phi_p, 1e-15);
+  const double r_t = pl.board().target_point({Ring::kTriple, 20}).r;
+  EXPECT_NEAR(out.new_set_point[0], 0.08 + r_t * std::sin(0.5 * phi_p), 1e-15);  // Eq. 6.50
+  EXPECT_NEAR(out.new_set_point[1], 0.03 - r_t * std::cos(0.5 * phi_p), 1e-15);
+}
+
+TEST(RotationPlanner, BullsArePureTranslation) {
+  std::mt19937 rng(8);
+  RotationPlanner pl = planner(1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vec2 rp = random_impact(rng, 0.15);
+    for (Ring ring : {Ring::kBull, Ring::kOuterBull}) {
+      PlanOutput out;
+      ASSERT_EQ(pl.plan({rp, {ring, 0}}, out), PlanStatus::kOk);
+      EXPECT_EQ(out.new_set_point[2], 0.0);
+      EXPECT_LT((out.new_set_point.head<2>() - (rp - pl.board().target_position({ring, 0}))).norm(),
+                1e-15);
+    }
+  }
+}
+
+TEST(RotationPlanner, HoldsThePolarAngleNearTheCentre) {
+  RotationPlanner pl = planner(0.5);
+  const double r_min = pl.params().r_min;
+  PlanOutput out;
+  const TargetArea t20{Ring::kTriple, 20};
+  ASSERT_EQ(pl.plan({Vec2(-0.05, 0.05), t20}, out), PlanStatus::kOk);  // φ_p = 45°
+  EXPECT_NEAR(out.phi_p, 45 * kDeg, 1e-15);
+  ASSERT_EQ(pl.plan({Vec2(0.5 * r_min, -0.3 * r_min), t20}, out), PlanStatus::kOk);
+  EXPECT_NEAR(out.phi_p, 45 * kDeg, 1e-15);  // held (Eq. 6.49b)
+  EXPECT_NEAR(out.new_set_point[2], 22.5 * kDeg, 1e-15);
+  // Still exact: the held angle only changes how the hit is split into rotation and translation.
+  EXPECT_LT((board_to_world(out.new_set_point, pl.board().target_position(t20)) -
+             Vec2(0.5 * r_min, -0.3 * r_min)).norm(), 1e-15);
+  pl.reset();  // φ_p[0] = 0 for the next throw
+  ASSERT_EQ(pl.plan({Vec2(0.5 * r_min, 0.0), t20}, out), PlanStatus::kOk);
+  EXPECT_EQ(out.phi_p, 0.0);
+  ASSERT_EQ(pl.plan({Vec2(1.01 * r_min, 0.0), t20}, out), PlanStatus::kOk);
+  EXPECT_NEAR(out.phi_p, -90 * kDeg, 1e-15);
+}
+
+TEST(RotationPlanner, TurnsTheShortWayRound) {
+  // Impact at φ_p = 170°, target at φ_t = −162° (segment 3 neighbour): wrap(φ_p − φ_t) = −28°.
+  RotationPlanner pl = planner(1.0);
+  const TargetArea a{Ring::kTriple, 17};
+  const double phi_t = pl.board().target_point(a).phi;
+  ASSERT_NEAR(phi_t, -162 * kDeg, 1e-12);
+  PlanOutput out;
+  const Vec2 rp = 0.1 * Vec2(-std::sin(170 * kDeg), std::cos(170 * kDeg));
+  ASSERT_EQ(pl.plan({rp, a}, out), PlanStatus::kOk);
+  EXPECT_NEAR(out.new_set_point[2], -28 * kDeg, 1e-12);
+}
+
+TEST(RotationPlanner, ClipsToTheWorkspaceAndSaysSo) {
+  const double phi_max = test::shipped_config().robot.workspace_phi;
+  const double radius = test::shipped_config().robot.workspace_radius;
+  RotationPlanner pl = planner(1.0);
+  PlanOutput out;
+  // T3 sits at 6 o'clock (φ_t = 180°); an impact at 12 o'clock asks K=1 for a half turn.
+  const TargetArea t3{Ring::kTriple, 3};
+  const Vec2 rp(0.0, 0.05);
+  ASSERT_EQ(pl.plan({rp, t3}, out), PlanStatus::kRotationClipped);
+  EXPECT_TRUE(out.clipped);
+  EXPECT_NEAR(std::abs(out.new_set_point[2]), phi_max, 1e-15);
+  // The translation was recomputed for the clipped angle: still a hit.
+  EXPECT_LT((board_to_world(out.new_set_point, pl.board().target_position(t3)) - rp).norm(),
+            1e-15);
+  // Out of reach: clipped onto the workspace circle, flagged, and the target is missed.
+  RotationPlanner pl0 = planner(0.0);
+  ASSERT_EQ(pl0.plan({Vec2(0.4, 0.2), {Ring::kBull, 0}}, out), PlanStatus::kTranslationClipped);
+  EXPECT_TRUE(out.clipped);
+  EXPECT_NEAR(out.new_set_point.head<2>().norm(), radius, 1e-15);
+  EXPECT_NEAR(out.new_set_point[1] / out.new_set_point[0], 0.5, 1e-12);  // along the request
+  // A random sweep never leaves the workspace, whatever it is asked for.
+  std::mt19937 rng(99);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const auto areas = model::all_target_areas();
+    ASSERT_NE(pl.plan({random_impact(rng, 1.0), areas[static_cast<std::size_t>(trial) % 82]}, out),
+              PlanStatus::kInvalidInput);
+    ASSERT_LE(out.new_set_point.head<2>().norm(), radius * (1 + 1e-15));
+    ASSERT_LE(std::abs(out.new_set_point[2]), phi_max);
+  }
+}
+
+TEST(RotationPlanner, InvalidInputLeavesTheSetPointUnchanged) {
+  RotationPlanner pl = planner(0.5);
+  PlanOutput out;
+  ASSERT_EQ(pl.plan({Vec2(0.02, 0.05), {Ring::kTriple, 20}}, out), PlanStatus::kOk);
+  const PlanOutput before = out;
+  EXPECT_EQ(pl.plan({Vec2(std::nan(""), 0.0), {Ring::kTriple, 20}}, out), PlanStatus::kInvalidInput);
+  EXPECT_EQ(pl.plan({Vec2(0.0, INFINITY), {Ring::kTriple, 20}}, out), PlanStatus::kInvalidInput);
+  EXPECT_EQ(pl.plan({Vec2(0.02, 0.05), {Ring::kMiss, 0}}, out), PlanStatus::kInvalidInput);
+  EXPECT_EQ(pl.plan({Vec2(0.02, 0.05), {Ring::kTriple, 21}}, out), PlanStatus::kInvalidInput);
+  EXPECT_EQ(out.new_set_point, before.new_set_point);
+  EXPECT_EQ(out.phi_p, before.phi_p);
+}
+
+TEST(RotationPlanner, ConfigRangeIsChecked) {
+  EXPECT_NO_THROW(parse_rotation_planner_params(
+      ConfigNode::from_string("{k_phi: 0.5, r_min: 0.02}", "prediction.yaml")));
+  EXPECT_THROW(parse_rotation_planner_params(
+                   ConfigNode::from_string("{k_phi: 1.5, r_min: 0.02}", "prediction.yaml")),
+               ConfigError);
+  EXPECT_THROW(parse_rotation_planner_params(
+                   ConfigNode::from_string("{k_phi: 0.5, rmin: 0.02}", "prediction.yaml")),
+               ConfigError);
+}
+
+TEST(RotationPlanner, PlanningDoesNotAllocate) {
+  RotationPlanner pl = planner(0.5);
+  PlanOutput out;
+  PlanStatus st{};
+  test::AllocationScope scope;
+  for (int i = 0; i < 1000; ++i) st = pl.plan({Vec2(0.0001 * i, 0.05), {Ring::kDouble, 7}}, out);
+  EXPECT_EQ(scope.count(), 0u);
+  EXPECT_EQ(st, PlanStatus::kOk);
+}
+
+}  // namespace
+}  // namespace dartcatch::tracking
