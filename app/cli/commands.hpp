@@ -13,5 +13,6 @@ struct GlobalOptions {
 };
 
 void register_move_commands(CLI::App& app, const GlobalOptions& global);
+void register_shaper_commands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace dartcatch::cli

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", global.config_dir, "configuration folder")->capture_default_str();
 
   cli::register_move_commands(app, global);
+  cli::register_shaper_commands(app, global);
 
   try {
     app.parse(argc, argv);
