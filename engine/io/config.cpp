@@ -16,6 +16,7 @@ Config load_config(const std::filesystem::path& dir) {
   c.robot = model::parse_robot_params(open(dir, "robot.yaml"));
   c.controller = control::parse_controller_params(open(dir, "controller.yaml"));
   c.shaper = motion::parse_shaper_params(open(dir, "shaper.yaml"), c.controller.sample_time);
+  c.motion = motion::parse_motion_params(open(dir, "motion.yaml"), c.controller.sample_time);
   c.force_distribution =
       control::parse_force_distribution_params(open(dir, "force_distribution.yaml"));
   c.dart = model::parse_dart_params(open(dir, "dart.yaml"));

@@ -12,6 +12,7 @@
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
 #include "motion/shaper_params.hpp"
+#include "motion/trajectory.hpp"
 #include "tracking/camera_params.hpp"
 #include "tracking/impact_predictor.hpp"
 #include "tracking/observer_params.hpp"
@@ -24,6 +25,7 @@ struct Config {
   model::RobotParams robot;             ///< robot.yaml
   control::ControllerParams controller;  ///< controller.yaml
   motion::ShaperParams shaper;           ///< shaper.yaml
+  motion::MotionParams motion;           ///< motion.yaml (OTG limits, jerk filter)
   control::ForceDistributionParams force_distribution;  ///< force_distribution.yaml
   model::DartParams dart;                ///< dart.yaml
   model::BoardParams board;              ///< board.yaml
