@@ -24,6 +24,9 @@ dartcatch_engine_library(dartcatch_tracking tracking dartcatch_model)
 dartcatch_engine_library(dartcatch_sim sim dartcatch_model)
 dartcatch_engine_library(dartcatch_io io dartcatch_model dartcatch_control dartcatch_motion
                          dartcatch_tracking dartcatch_sim)
+# The NatNet client and codec (engine/io/natnet/, docs/natnet.md) are part of dartcatch_io.
+file(GLOB _natnet_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/natnet/*.cpp)
+target_sources(dartcatch_io PRIVATE ${_natnet_src})
 target_compile_definitions(dartcatch_io PUBLIC
   DARTCATCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/resources/config"
   DARTCATCH_VERSION="${PROJECT_VERSION}")

@@ -32,6 +32,7 @@ Config load_config(const std::filesystem::path& dir) {
     c.rotation = tracking::parse_rotation_planner_params(prediction.child("rotation"));
     prediction.reject_unknown_keys();
   }
+  c.natnet = natnet::parse_natnet_params(open(dir, "natnet.yaml"));
   return c;
 }
 

@@ -8,6 +8,7 @@
 
 #include "control/controller_params.hpp"
 #include "control/force_distribution_params.hpp"
+#include "io/natnet/natnet_params.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
@@ -34,6 +35,7 @@ struct Config {
   tracking::ThrowerParams thrower;       ///< thrower.yaml
   tracking::ImpactPredictorParams impact;  ///< prediction.yaml, impact (+ observer gates)
   tracking::RotationPlannerParams rotation;  ///< prediction.yaml, rotation
+  io::natnet::NatNetParams natnet;          ///< natnet.yaml (NatNet client, docs/natnet.md)
 };
 
 /// The folder shipped with the sources (resources/config).

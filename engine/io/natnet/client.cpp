@@ -1,0 +1,419 @@
+#include "io/natnet/client.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "io/natnet/codec.hpp"
+
+namespace dartcatch::io::natnet {
+namespace {
+
+constexpr std::size_t kTxSize = 512;
+constexpr std::int32_t kReorderWindow = 1000;  ///< frames back that count as stale, not restart
+constexpr std::int64_t kMaxEchoAge = 5'000'000'000;  ///< echo replies older than 5 s are bogus
+
+std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(seconds * 1e9); }
+
+std::uint32_t parse_ipv4(const std::string& s) {
+  in_addr a{};
+  if (inet_pton(AF_INET, s.c_str(), &a) != 1) {
+    throw std::runtime_error("natnet: '" + s + "' is not an IPv4 address");
+  }
+  return a.s_addr;
+}
+
+[[noreturn]] void throw_errno(const std::string& what) {
+  throw std::runtime_error("natnet: " + what + ": " + std::strerror(errno));
+}
+
+int open_udp(const std::string& what) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) throw_errno("cannot open the " + what + " socket");
+  // Frames come in bursts at 360 Hz; a larger receive buffer rides out a late poll.
+  const int rcvbuf = 1 << 20;
+  (void)::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof(rcvbuf));
+  return fd;
+}
+
+void bind_or_throw(int fd, std::uint32_t addr, std::uint16_t port, const std::string& what) {
+  sockaddr_in sa{};
+  sa.sin_family = AF_INET;
+  sa.sin_addr.s_addr = addr;
+  sa.sin_port = htons(port);
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&sa), sizeof(sa)) != 0) {
+    const int e = errno;
+    ::close(fd);
+    errno = e;
+    char ip[INET_ADDRSTRLEN] = {};
+    inet_ntop(AF_INET, &addr, ip, sizeof(ip));
+    throw_errno("cannot bind the " + what + " socket to " + ip + ":" + std::to_string(port));
+  }
+}
+
+std::uint16_t bound_port(int fd) {
+  sockaddr_in sa{};
+  socklen_t len = sizeof(sa);
+  if (::getsockname(fd, reinterpret_cast<sockaddr*>(&sa), &len) != 0) return 0;
+  return ntohs(sa.sin_port);
+}
+
+/// "Bitstream,4.1" (or with a build number) → version; false if it is not such a reply.
+bool parse_bitstream_reply(std::string_view text, Version& v) {
+  constexpr std::string_view kPrefix = "Bitstream,";
+  if (text.substr(0, kPrefix.size()) != kPrefix) return false;
+  text.remove_prefix(kPrefix.size());
+  int part[2] = {0, 0};
+  int k = 0;
+  bool digits = false;
+  for (const char c : text) {
+    if (c >= '0' && c <= '9' && k < 2) {
+      part[k] = part[k] * 10 + (c - '0');
+      if (part[k] > 255) return false;
+      digits = true;
+    } else if (c == '.' && k < 2) {
+      ++k;
+      if (k == 2) break;
+    } else {
+      break;
+    }
+  }
+  if (!digits) return false;
+  v = Version{static_cast<std::uint8_t>(part[0]), static_cast<std::uint8_t>(part[1]), 0, 0};
+  return true;
+}
+
+}  // namespace
+
+std::int64_t NatNetClient::now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
+}
+
+NatNetClient::NatNetClient(const NatNetParams& params)
+    : params_(params),
+      rx_(new std::uint8_t[kMaxDatagram + 1]),
+      tx_(new std::uint8_t[kTxSize]),
+      scratch_(new Frame) {
+  server_ip_ = parse_ipv4(params_.server_address);
+  const std::uint32_t local = parse_ipv4(params_.local_address);
+
+  command_fd_ = open_udp("command");
+  bind_or_throw(command_fd_, local, 0, "command");
+  local_command_port_ = bound_port(command_fd_);
+
+  data_fd_ = open_udp("data");
+  const int one = 1;
+  (void)::setsockopt(data_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+  try {
+    if (params_.transport == Transport::kMulticast) {
+      bind_or_throw(data_fd_, htonl(INADDR_ANY), params_.data_port, "data");
+      ip_mreq mreq{};
+      mreq.imr_multiaddr.s_addr = parse_ipv4(params_.multicast_group);
+      mreq.imr_interface.s_addr = local;
+      if (::setsockopt(data_fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof(mreq)) != 0) {
+        throw_errno("cannot join multicast group " + params_.multicast_group + " on " +
+                    params_.local_address);
+      }
+      const int zero = 0;  // only the joined group, not every group on this port
+      (void)::setsockopt(data_fd_, IPPROTO_IP, IP_MULTICAST_ALL, &zero, sizeof(zero));
+    } else {
+      bind_or_throw(data_fd_, local, params_.data_port, "data");
+    }
+  } catch (...) {
+    if (data_fd_ >= 0) ::close(data_fd_);
+    ::close(command_fd_);
+    throw;
+  }
+  local_data_port_ = bound_port(data_fd_);
+}
+
+NatNetClient::~NatNetClient() {
+  if (command_fd_ >= 0) ::close(command_fd_);
+  if (data_fd_ >= 0) ::close(data_fd_);
+}
+
+bool NatNetClient::send_command(std::size_t size) {
+  if (size == 0) return false;
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_addr.s_addr = server_ip_;
+  to.sin_port = htons(params_.command_port);
+  const ssize_t n = ::sendto(command_fd_, tx_.get(), size, 0,
+                             reinterpret_cast<const sockaddr*>(&to), sizeof(to));
+  if (n != static_cast<ssize_t>(size)) {
+    ++stats_.socket_errors;
+    stats_.last_errno = errno;
+    return false;
+  }
+  return true;
+}
+
+void NatNetClient::service_timers(std::int64_t now) {
+  const std::span<std::uint8_t> tx(tx_.get(), kTxSize);
+  if (connected_ && params_.transport == Transport::kUnicast && now >= next_keepalive_ns_) {
+    if (send_command(encode_empty(MessageId::kKeepAlive, tx))) ++stats_.keepalives_sent;
+    next_keepalive_ns_ = now + to_ns(params_.keepalive_interval);
+  }
+  if (connected_ && clock_.frequency() != 0 && now >= next_echo_ns_) {
+    if (send_command(encode_echo_request(static_cast<std::uint64_t>(now_ns()), tx))) {
+      ++stats_.echoes_sent;
+    }
+    next_echo_ns_ = now + to_ns(params_.echo_interval);
+  }
+  // Stream lost (Motive restarted, network down): count it and reconnect periodically.
+  if (connected_ && now - last_frame_ns_ > to_ns(params_.stream_timeout)) {
+    if (!stream_lost_) ++stats_.streams_lost;
+    stream_lost_ = true;
+    if (now >= next_connect_ns_) {
+      if (send_command(encode_connect("Dartcatch", params_.bitstream, tx))) ++stats_.connects_sent;
+      next_connect_ns_ = now + to_ns(params_.connect_retry);
+    }
+  }
+}
+
+bool NatNetClient::accept_frame_number(std::int32_t n) {
+  if (!have_frame_number_) {
+    have_frame_number_ = true;
+    last_frame_number_ = n;
+    return true;
+  }
+  const std::int64_t d = static_cast<std::int64_t>(n) - last_frame_number_;
+  if (d <= 0 && d > -kReorderWindow) {
+    ++stats_.stale_frames;
+    return false;
+  }
+  if (d <= 0) {
+    ++stats_.frame_restarts;
+  } else if (d > 1) {
+    stats_.missed_frames += static_cast<std::uint64_t>(d - 1);
+  }
+  last_frame_number_ = n;
+  return true;
+}
+
+bool NatNetClient::handle_datagram(std::span<const std::uint8_t> datagram, std::uint32_t source,
+                                   std::int64_t arrival_ns, Frame& frame, FrameTime& time) {
+  ++stats_.datagrams;
+  if (source != server_ip_) {
+    ++stats_.foreign_host;
+    return false;
+  }
+  Header h;
+  std::span<const std::uint8_t> payload;
+  const DecodeStatus hs = decode_header(datagram, h, payload);
+  if (hs != DecodeStatus::kOk) {
+    stats_.decode.record(hs);
+    return false;
+  }
+  switch (h.id) {
+    case MessageId::kFrameOfData: {
+      if (!connected_) {
+        ++stats_.not_connected;
+        return false;
+      }
+      const DecodeStatus s = decode_frame(datagram, bitstream_, *scratch_);
+      stats_.decode.record(s);
+      if (s != DecodeStatus::kOk) return false;
+      if (!accept_frame_number(scratch_->frame_number)) return false;
+      if (&frame != scratch_.get()) frame = *scratch_;
+      time = clock_.frame_time(frame.suffix, arrival_ns);
+      last_frame_ns_ = arrival_ns;
+      stream_lost_ = false;
+      ++stats_.frames;
+      return true;
+    }
+    case MessageId::kServerInfo: {
+      ServerInfo info;
+      const DecodeStatus s = decode_server_info(datagram, info);
+      stats_.decode.record(s);
+      if (s != DecodeStatus::kOk) return false;
+      if (!is_supported(info.natnet_version)) {
+        stats_.decode.record(DecodeStatus::kUnsupportedVersion);
+        return false;
+      }
+      ++stats_.server_infos;
+      const bool version_changed = !(info.natnet_version == server_info_.natnet_version);
+      server_info_ = info;
+      clock_.set_frequency(info.clock_frequency);
+      if (!connected_ || version_changed) {
+        bitstream_ = info.natnet_version;
+        bitstream_pending_ = params_.transport == Transport::kUnicast &&
+                             params_.bitstream.major != 0 &&
+                             !(Version{params_.bitstream.major, params_.bitstream.minor, 0, 0} ==
+                               Version{bitstream_.major, bitstream_.minor, 0, 0});
+      }
+      if (!connected_) {
+        connected_ = true;
+        last_frame_ns_ = arrival_ns;
+        next_keepalive_ns_ = arrival_ns;
+        next_echo_ns_ = arrival_ns;
+      }
+      stream_lost_ = false;
+      return false;
+    }
+    case MessageId::kEchoResponse: {
+      EchoResponse e;
+      const DecodeStatus s = decode_echo_response(datagram, e);
+      stats_.decode.record(s);
+      if (s != DecodeStatus::kOk) return false;
+      const auto t0 = static_cast<std::int64_t>(e.echoed);
+      if (e.echoed > static_cast<std::uint64_t>(INT64_MAX) || t0 > arrival_ns ||
+          arrival_ns - t0 > kMaxEchoAge) {
+        ++stats_.bad_echo;
+        return false;
+      }
+      ++stats_.echoes_received;
+      clock_.add_echo(t0, arrival_ns, e.server_ticks);
+      return false;
+    }
+    case MessageId::kResponse: {
+      Response r;
+      const DecodeStatus s = decode_response(datagram, r);
+      stats_.decode.record(s);
+      if (s != DecodeStatus::kOk) return false;
+      ++stats_.responses;
+      Version v;
+      if (!r.is_value && parse_bitstream_reply(r.text, v) && is_supported(v)) {
+        bitstream_ = v;
+        bitstream_pending_ = false;
+      }
+      return false;
+    }
+    case MessageId::kMessageString:
+    case MessageId::kUnrecognizedRequest:
+    case MessageId::kModelDef:
+      ++stats_.message_strings;
+      return false;
+    default:
+      ++stats_.unexpected_messages;
+      stats_.decode.record(DecodeStatus::kBadMessageId);
+      return false;
+  }
+}
+
+int NatNetClient::receive(int fd, int budget, Frame& frame, FrameTime& time, bool& got_frame) {
+  int used = 0;
+  got_frame = false;
+  while (used < budget && !got_frame) {
+    sockaddr_in from{};
+    socklen_t len = sizeof(from);
+    const ssize_t n = ::recvfrom(fd, rx_.get(), kMaxDatagram + 1, MSG_DONTWAIT | MSG_TRUNC,
+                                 reinterpret_cast<sockaddr*>(&from), &len);
+    if (n < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) break;
+      ++stats_.socket_errors;
+      stats_.last_errno = errno;
+      return -1;
+    }
+    ++used;
+    const std::int64_t arrival = now_ns();
+    if (static_cast<std::size_t>(n) > kMaxDatagram) {  // MSG_TRUNC: the real length
+      ++stats_.datagrams;
+      if (from.sin_addr.s_addr != server_ip_) {
+        ++stats_.foreign_host;
+      } else {
+        stats_.decode.record(DecodeStatus::kOversized);
+      }
+      continue;
+    }
+    got_frame = handle_datagram(std::span<const std::uint8_t>(rx_.get(), static_cast<std::size_t>(n)),
+                                from.sin_addr.s_addr, arrival, frame, time);
+  }
+  return used;
+}
+
+ConnectStatus NatNetClient::connect() {
+  connected_ = false;
+  const std::int64_t start = now_ns();
+  const std::int64_t deadline = start + to_ns(params_.connect_timeout);
+  const std::span<std::uint8_t> tx(tx_.get(), kTxSize);
+  std::int64_t next_send = start;
+  std::int64_t next_request = 0;
+  int requests_left = 3;
+  // Bounded: one iteration per datagram or per retry period until the deadline.
+  for (int iter = 0; iter < 1'000'000; ++iter) {
+    const std::int64_t now = now_ns();
+    if (connected_ && !bitstream_pending_) return ConnectStatus::kConnected;
+    if (now >= deadline) return connected_ ? ConnectStatus::kConnected : ConnectStatus::kTimeout;
+    if (!connected_ && now >= next_send) {
+      if (send_command(encode_connect("Dartcatch", params_.bitstream, tx))) ++stats_.connects_sent;
+      next_send = now + to_ns(params_.connect_retry);
+    }
+    if (connected_ && bitstream_pending_ && now >= next_request) {
+      if (requests_left-- == 0) return ConnectStatus::kConnected;  // server keeps its version
+      char text[32];
+      std::snprintf(text, sizeof(text), "Bitstream,%d.%d", params_.bitstream.major,
+                    params_.bitstream.minor);
+      (void)send_command(encode_string_message(MessageId::kRequest, text, tx));
+      next_request = now + to_ns(params_.connect_retry);
+    }
+    const std::int64_t wake = std::min(deadline, connected_ ? next_request : next_send);
+    pollfd fds[2] = {{command_fd_, POLLIN, 0}, {data_fd_, POLLIN, 0}};
+    if (wait(fds, wake - now) < 0) return ConnectStatus::kSocketError;
+    FrameTime ignored;
+    bool got = false;
+    for (const pollfd& p : fds) {
+      // Frames that arrive during the handshake are decoded into the scratch frame and dropped.
+      if ((p.revents & POLLIN) != 0 &&
+          receive(p.fd, params_.max_datagrams_per_poll, *scratch_, ignored, got) < 0) {
+        return ConnectStatus::kSocketError;
+      }
+    }
+  }
+  return connected_ ? ConnectStatus::kConnected : ConnectStatus::kTimeout;
+}
+
+int NatNetClient::wait(::pollfd* fds, std::int64_t timeout_ns) {
+  const std::int64_t t = std::max<std::int64_t>(timeout_ns, 0);
+  const timespec ts{static_cast<time_t>(t / 1'000'000'000), static_cast<long>(t % 1'000'000'000)};
+  const int r = ::ppoll(fds, 2, &ts, nullptr);
+  if (r < 0) {
+    if (errno == EINTR) return 0;
+    ++stats_.socket_errors;
+    stats_.last_errno = errno;
+  }
+  return r;
+}
+
+PollStatus NatNetClient::poll(std::chrono::nanoseconds timeout, Frame& frame, FrameTime& time) {
+  const std::int64_t deadline = now_ns() + timeout.count();
+  int budget = params_.max_datagrams_per_poll;
+  // Bounded: every pass either receives ≥ 1 datagram (budget), or waits until the next timer
+  // or the deadline; the timers are ≥ 10 ms apart (natnet.yaml ranges).
+  for (int pass = 0; pass < params_.max_datagrams_per_poll + 4096; ++pass) {
+    const std::int64_t now = now_ns();
+    service_timers(now);
+    if (now >= deadline || budget <= 0) return PollStatus::kTimeout;
+    std::int64_t wake = deadline;
+    if (connected_) {
+      wake = std::min(wake, next_echo_ns_);
+      if (params_.transport == Transport::kUnicast) wake = std::min(wake, next_keepalive_ns_);
+      if (stream_lost_) wake = std::min(wake, next_connect_ns_);
+    }
+    pollfd fds[2] = {{command_fd_, POLLIN, 0}, {data_fd_, POLLIN, 0}};
+    if (wait(fds, wake - now) < 0) return PollStatus::kSocketError;
+    for (const pollfd& p : fds) {
+      if ((p.revents & POLLIN) == 0) continue;
+      bool got = false;
+      const int used = receive(p.fd, budget, frame, time, got);
+      if (used < 0) return PollStatus::kSocketError;
+      budget -= used;
+      if (got) return PollStatus::kFrame;
+    }
+  }
+  return PollStatus::kTimeout;
+}
+
+}  // namespace dartcatch::io::natnet

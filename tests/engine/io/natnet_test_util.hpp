@@ -1,0 +1,468 @@
+#pragma once
+// Shared helpers of the NatNet tests: files of the fuzz corpus (the real Motive captures are in
+// it), seeded random frames for every version, a frame comparison that names the first
+// difference, and a loopback UDP server that answers like Motive and streams encoded frames.
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/natnet/codec.hpp"
+#include "io/natnet/protocol.hpp"
+
+namespace dartcatch::test::natnet {
+
+using namespace dartcatch::io::natnet;
+
+inline std::filesystem::path corpus_dir() {
+  return std::filesystem::path(DARTCATCH_SOURCE_DIR) / "tests/fuzz/corpus/natnet";
+}
+
+inline std::vector<std::uint8_t> read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + p.string());
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+inline std::vector<std::uint8_t> capture(const std::string& name) {
+  return read_file(corpus_dir() / ("motive_" + name));
+}
+
+/// The versions the codec supports, as a server would announce them.
+inline const std::vector<Version>& all_versions() {
+  static const std::vector<Version> v = {{3, 0, 0, 0}, {3, 1, 0, 0}, {4, 0, 0, 0},
+                                         {4, 1, 0, 0}, {4, 2, 0, 0}};
+  return v;
+}
+
+inline std::string to_string(Version v) {
+  return std::to_string(v.major) + "." + std::to_string(v.minor);
+}
+
+/// A random frame whose contents are all representable in `version` (no assets or precision
+/// time before 4.1; no marker sets or skeletons, which the encoder does not write).
+inline void random_frame(std::mt19937& rng, Version version, Frame& f, int max_items = 12) {
+  f.clear();
+  std::uniform_real_distribution<float> pos(-3.0f, 3.0f);
+  std::uniform_int_distribution<int> count(0, max_items);
+  std::uniform_int_distribution<std::int32_t> id(-100000, 1 << 30);
+  std::uniform_int_distribution<int> bits(0, 0xFF);
+  auto vec = [&](std::array<float, 3>& v) {
+    for (float& x : v) x = pos(rng);
+  };
+  auto body = [&](RigidBody& rb) {
+    rb.id = id(rng);
+    vec(rb.position);
+    for (float& q : rb.rotation) q = pos(rng) / 3.0f;
+    rb.mean_error = std::abs(pos(rng)) * 1e-4f;
+    rb.params = static_cast<std::int16_t>(bits(rng) & 1);
+  };
+  auto marker = [&](Marker& m) {
+    m.id = id(rng);
+    vec(m.position);
+    m.size = 0.01f + std::abs(pos(rng)) * 0.01f;
+    m.params = static_cast<std::int16_t>(bits(rng));
+    m.residual = std::abs(pos(rng)) * 1e-4f;
+  };
+  f.version = version;
+  f.frame_number = id(rng);
+  f.legacy_count = count(rng);
+  for (int i = 0; i < f.legacy_count; ++i) vec(f.legacy_markers[static_cast<std::size_t>(i)]);
+  f.rigid_body_count = count(rng);
+  for (int i = 0; i < f.rigid_body_count; ++i) body(f.rigid_bodies[static_cast<std::size_t>(i)]);
+  if (has_section_sizes(version)) {
+    f.asset_count = std::min(count(rng), kMaxAssets);
+    for (int i = 0; i < f.asset_count; ++i) {
+      Asset& a = f.assets[static_cast<std::size_t>(i)];
+      a.id = id(rng);
+      a.rigid_bodies = std::min(count(rng) / 4, kMaxAssetRigidBodies - f.asset_rigid_body_count);
+      a.markers = std::min(count(rng) / 2, kMaxAssetMarkers - f.asset_marker_count);
+      for (int k = 0; k < a.rigid_bodies; ++k) {
+        body(f.asset_rigid_bodies[static_cast<std::size_t>(f.asset_rigid_body_count++)]);
+      }
+      for (int k = 0; k < a.markers; ++k) {
+        marker(f.asset_markers[static_cast<std::size_t>(f.asset_marker_count++)]);
+      }
+    }
+  }
+  f.labeled_count = count(rng);
+  for (int i = 0; i < f.labeled_count; ++i) marker(f.labeled_markers[static_cast<std::size_t>(i)]);
+  f.force_plate_count = count(rng) / 4;
+  for (int i = 0; i < f.force_plate_count; ++i) {
+    f.force_plates[static_cast<std::size_t>(i)] = {id(rng), count(rng) / 2, count(rng) / 3};
+  }
+  f.device_count = count(rng) / 4;
+  for (int i = 0; i < f.device_count; ++i) {
+    f.devices[static_cast<std::size_t>(i)] = {id(rng), count(rng) / 2, count(rng) / 3};
+  }
+  // Devices with zero channels report zero frames after decoding.
+  for (int i = 0; i < f.force_plate_count; ++i) {
+    AnalogDevice& d = f.force_plates[static_cast<std::size_t>(i)];
+    if (d.channels == 0) d.frames = 0;
+  }
+  for (int i = 0; i < f.device_count; ++i) {
+    AnalogDevice& d = f.devices[static_cast<std::size_t>(i)];
+    if (d.channels == 0) d.frames = 0;
+  }
+  std::uniform_int_distribution<std::uint64_t> ticks(0, 1ull << 50);
+  FrameSuffix& x = f.suffix;
+  x.timecode = static_cast<std::uint32_t>(rng());
+  x.timecode_sub = static_cast<std::uint32_t>(rng());
+  x.timestamp = std::uniform_real_distribution<double>(0.0, 1e5)(rng);
+  x.mid_exposure_ticks = ticks(rng);
+  x.data_received_ticks = x.mid_exposure_ticks + ticks(rng) % 100000;
+  x.transmit_ticks = x.data_received_ticks + ticks(rng) % 100000;
+  if (has_section_sizes(version)) {
+    x.precision_seconds = static_cast<std::uint32_t>(rng());
+    x.precision_fraction = static_cast<std::uint32_t>(rng());
+  }
+  x.params = static_cast<std::int16_t>(bits(rng) & 0x0F);
+}
+
+/// "" if the frames agree in everything the wire carries, else the first difference.
+inline std::string frame_difference(const Frame& a, const Frame& b) {
+  std::ostringstream o;
+  auto same = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof(x)) == 0; };
+  auto body = [&](const RigidBody& x, const RigidBody& y) {
+    return x.id == y.id && same(x.position, y.position) && same(x.rotation, y.rotation) &&
+           same(x.mean_error, y.mean_error) && x.params == y.params;
+  };
+  auto marker = [&](const Marker& x, const Marker& y) {
+    return x.id == y.id && same(x.position, y.position) && same(x.size, y.size) &&
+           x.params == y.params && same(x.residual, y.residual);
+  };
+  auto analog = [](const AnalogDevice& x, const AnalogDevice& y) {
+    return x.id == y.id && x.channels == y.channels && x.frames == y.frames;
+  };
+#define DC_CHECK(cond, what)      \
+  if (!(cond)) {                  \
+    o << what;                    \
+    return o.str();               \
+  }
+  DC_CHECK(a.frame_number == b.frame_number, "frame_number " << a.frame_number << " vs "
+                                                             << b.frame_number);
+  DC_CHECK(a.legacy_count == b.legacy_count, "legacy_count");
+  for (int i = 0; i < a.legacy_count; ++i) {
+    DC_CHECK(same(a.legacy_markers[static_cast<std::size_t>(i)],
+                  b.legacy_markers[static_cast<std::size_t>(i)]),
+             "legacy marker " << i);
+  }
+  DC_CHECK(a.rigid_body_count == b.rigid_body_count, "rigid_body_count");
+  for (int i = 0; i < a.rigid_body_count; ++i) {
+    DC_CHECK(body(a.rigid_bodies[static_cast<std::size_t>(i)],
+                  b.rigid_bodies[static_cast<std::size_t>(i)]),
+             "rigid body " << i);
+  }
+  DC_CHECK(a.asset_count == b.asset_count, "asset_count");
+  for (int i = 0; i < a.asset_count; ++i) {
+    const Asset& x = a.assets[static_cast<std::size_t>(i)];
+    const Asset& y = b.assets[static_cast<std::size_t>(i)];
+    DC_CHECK(x.id == y.id && x.rigid_bodies == y.rigid_bodies && x.markers == y.markers,
+             "asset " << i);
+  }
+  DC_CHECK(a.asset_rigid_body_count == b.asset_rigid_body_count, "asset_rigid_body_count");
+  for (int i = 0; i < a.asset_rigid_body_count; ++i) {
+    DC_CHECK(body(a.asset_rigid_bodies[static_cast<std::size_t>(i)],
+                  b.asset_rigid_bodies[static_cast<std::size_t>(i)]),
+             "asset rigid body " << i);
+  }
+  DC_CHECK(a.asset_marker_count == b.asset_marker_count, "asset_marker_count");
+  for (int i = 0; i < a.asset_marker_count; ++i) {
+    DC_CHECK(marker(a.asset_markers[static_cast<std::size_t>(i)],
+                    b.asset_markers[static_cast<std::size_t>(i)]),
+             "asset marker " << i);
+  }
+  DC_CHECK(a.labeled_count == b.labeled_count, "labeled_count");
+  for (int i = 0; i < a.labeled_count; ++i) {
+    DC_CHECK(marker(a.labeled_markers[static_cast<std::size_t>(i)],
+                    b.labeled_markers[static_cast<std::size_t>(i)]),
+             "labeled marker " << i);
+  }
+  DC_CHECK(a.force_plate_count == b.force_plate_count, "force_plate_count");
+  for (int i = 0; i < a.force_plate_count; ++i) {
+    DC_CHECK(analog(a.force_plates[static_cast<std::size_t>(i)],
+                    b.force_plates[static_cast<std::size_t>(i)]),
+             "force plate " << i);
+  }
+  DC_CHECK(a.device_count == b.device_count, "device_count");
+  for (int i = 0; i < a.device_count; ++i) {
+    DC_CHECK(analog(a.devices[static_cast<std::size_t>(i)], b.devices[static_cast<std::size_t>(i)]),
+             "device " << i);
+  }
+  const FrameSuffix& x = a.suffix;
+  const FrameSuffix& y = b.suffix;
+  DC_CHECK(x.timecode == y.timecode && x.timecode_sub == y.timecode_sub, "timecode");
+  DC_CHECK(same(x.timestamp, y.timestamp), "timestamp");
+  DC_CHECK(x.mid_exposure_ticks == y.mid_exposure_ticks &&
+               x.data_received_ticks == y.data_received_ticks &&
+               x.transmit_ticks == y.transmit_ticks,
+           "tick stamps");
+  DC_CHECK(x.precision_seconds == y.precision_seconds &&
+               x.precision_fraction == y.precision_fraction,
+           "precision timestamp");
+  DC_CHECK(x.params == y.params, "frame params");
+#undef DC_CHECK
+  return "";
+}
+
+// ---- loopback server ------------------------------------------------------------------------
+
+struct ServerOptions {
+  Version version{3, 0, 0, 0};
+  bool multicast = false;                ///< stream to group:data_port instead of unicast
+  std::string group = "239.255.42.99";
+  std::uint16_t client_data_port = 0;    ///< multicast destination port
+  double rate_hz = 360.0;
+  std::uint64_t frequency = 10'000'000;  ///< server ticks per second
+  std::int64_t tick_offset_ns = 123'456'789'000;  ///< server clock = steady + this
+  double system_latency = 0.004;         ///< Transmit − MidExposure [s]
+  double software_latency = 0.001;       ///< Transmit − DataReceived [s]
+  bool answer_connect = true;
+  bool allow_bitstream_change = true;
+  int first_frame = 1000;
+  int markers = 3;
+  double max_run_time = 8.0;             ///< the thread ends by itself after this [s]
+};
+
+/// A Motive-like server on 127.0.0.1: NAT_CONNECT → NAT_SERVERINFO, echo replies from its tick
+/// clock, keep-alives counted, "Bitstream,M.m" requests, and frames at rate_hz once a client
+/// connected. Runs on its own thread; stops in the destructor or after max_run_time.
+class LoopbackServer {
+ public:
+  explicit LoopbackServer(ServerOptions opt) : opt_(std::move(opt)), version_(opt_.version) {
+    cmd_fd_ = open_bound(0);
+    data_fd_ = open_bound(0);
+    const in_addr lo{htonl(INADDR_LOOPBACK)};
+    (void)::setsockopt(data_fd_, IPPROTO_IP, IP_MULTICAST_IF, &lo, sizeof(lo));
+    const unsigned char loop = 1;
+    (void)::setsockopt(data_fd_, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof(loop));
+    thread_ = std::thread([this] { run(); });
+  }
+  ~LoopbackServer() {
+    stop_ = true;
+    thread_.join();
+    ::close(cmd_fd_);
+    ::close(data_fd_);
+  }
+
+  [[nodiscard]] std::uint16_t command_port() const { return port_of(cmd_fd_); }
+  /// Server clock ticks → steady_clock ns (the truth the client's clock model estimates).
+  [[nodiscard]] std::int64_t ticks_to_local_ns(std::uint64_t ticks) const {
+    return static_cast<std::int64_t>(static_cast<long double>(ticks) * 1e9L /
+                                     static_cast<long double>(opt_.frequency)) -
+           opt_.tick_offset_ns;
+  }
+  /// Sends raw bytes to the client's command socket from a socket bound to `from_ip`.
+  void send_raw_from(const char* from_ip, const std::vector<std::uint8_t>& bytes) {
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in sa{};
+    sa.sin_family = AF_INET;
+    inet_pton(AF_INET, from_ip, &sa.sin_addr);
+    (void)::bind(fd, reinterpret_cast<sockaddr*>(&sa), sizeof(sa));
+    sockaddr_in to;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      to = client_;
+    }
+    (void)::sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to));
+    ::close(fd);
+  }
+  /// Sends raw bytes to the client from the server's own command socket.
+  void send_raw(const std::vector<std::uint8_t>& bytes) {
+    sockaddr_in to;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      to = client_;
+    }
+    (void)::sendto(cmd_fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&to),
+                   sizeof(to));
+  }
+  void pause_stream(bool paused) { paused_ = paused; }
+
+  std::atomic<int> connects{0};
+  std::atomic<int> keepalives{0};
+  std::atomic<int> echoes{0};
+  std::atomic<int> frames_sent{0};
+  std::atomic<int> requests{0};
+  std::atomic<bool> has_client{false};
+
+ private:
+  static int open_bound(std::uint16_t port) {
+    const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+    sockaddr_in sa{};
+    sa.sin_family = AF_INET;
+    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    sa.sin_port = htons(port);
+    if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&sa), sizeof(sa)) != 0) {
+      throw std::runtime_error("loopback server: cannot bind");
+    }
+    return fd;
+  }
+  static std::uint16_t port_of(int fd) {
+    sockaddr_in sa{};
+    socklen_t len = sizeof(sa);
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&sa), &len);
+    return ntohs(sa.sin_port);
+  }
+  static std::int64_t now_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+  std::uint64_t ticks_at(std::int64_t local_ns) const {
+    return static_cast<std::uint64_t>(static_cast<long double>(local_ns + opt_.tick_offset_ns) *
+                                      static_cast<long double>(opt_.frequency) / 1e9L);
+  }
+  void reply(const sockaddr_in& to, std::size_t n) {
+    if (n > 0) {
+      (void)::sendto(cmd_fd_, tx_.data(), n, 0, reinterpret_cast<const sockaddr*>(&to),
+                     sizeof(to));
+    }
+  }
+  void handle(const std::uint8_t* data, std::size_t n, const sockaddr_in& from) {
+    const std::span<const std::uint8_t> d(data, n);
+    Header h;
+    std::span<const std::uint8_t> payload;
+    if (decode_header(d, h, payload) != DecodeStatus::kOk) return;
+    switch (h.id) {
+      case MessageId::kConnect: {
+        ++connects;
+        if (!opt_.answer_connect) return;
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          client_ = from;
+        }
+        has_client = true;
+        ServerInfo info;
+        std::memcpy(info.application_name.data(), "Motive", 7);
+        info.application_version = {3, 1, 0, 0};
+        info.natnet_version = version_;
+        info.clock_frequency = opt_.frequency;
+        info.data_port = opt_.client_data_port;
+        info.multicast = opt_.multicast;
+        info.multicast_group = {239, 255, 42, 99};
+        reply(from, encode_server_info(info, tx_));
+        return;
+      }
+      case MessageId::kKeepAlive: ++keepalives; return;
+      case MessageId::kEchoRequest: {
+        std::uint64_t t = 0;
+        if (decode_echo_request(d, t) != DecodeStatus::kOk) return;
+        ++echoes;
+        reply(from, encode_echo_response({t, ticks_at(now_ns())}, tx_));
+        return;
+      }
+      case MessageId::kRequest: {
+        ++requests;
+        const std::string text(reinterpret_cast<const char*>(payload.data()),
+                               strnlen(reinterpret_cast<const char*>(payload.data()),
+                                       payload.size()));
+        if (text.rfind("Bitstream,", 0) == 0 && opt_.allow_bitstream_change) {
+          version_ = Version{static_cast<std::uint8_t>(text[10] - '0'),
+                             static_cast<std::uint8_t>(text[12] - '0'), 0, 0};
+          reply(from, encode_response_text("Bitstream," + to_string(version_), tx_));
+        } else {
+          reply(from, encode_string_message(MessageId::kUnrecognizedRequest, "", tx_));
+        }
+        return;
+      }
+      default: return;
+    }
+  }
+  void send_frame(int index) {
+    Frame& f = frame_;
+    f.clear();
+    f.frame_number = opt_.first_frame + index;
+    f.labeled_count = opt_.markers;
+    for (int i = 0; i < opt_.markers; ++i) {
+      Marker& m = f.labeled_markers[static_cast<std::size_t>(i)];
+      m.id = (5 << 16) | (i + 1);
+      m.position = {0.1f * static_cast<float>(i), 1.5f + 0.001f * static_cast<float>(index), 2.0f};
+      m.size = 0.014f;
+      m.params = kMarkerPointCloudSolved | kMarkerHasModel;
+      m.residual = 0.0002f;
+    }
+    const std::int64_t now = now_ns();
+    f.suffix.timestamp = index / opt_.rate_hz;
+    f.suffix.transmit_ticks = ticks_at(now);
+    f.suffix.data_received_ticks =
+        ticks_at(now - static_cast<std::int64_t>(opt_.software_latency * 1e9));
+    f.suffix.mid_exposure_ticks =
+        ticks_at(now - static_cast<std::int64_t>(opt_.system_latency * 1e9));
+    const std::size_t n = encode_frame(f, version_, frame_tx_);
+    sockaddr_in to;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      to = client_;
+    }
+    int fd = cmd_fd_;
+    if (opt_.multicast) {
+      to.sin_family = AF_INET;
+      inet_pton(AF_INET, opt_.group.c_str(), &to.sin_addr);
+      to.sin_port = htons(opt_.client_data_port);
+      fd = data_fd_;
+    }
+    if (n > 0 && ::sendto(fd, frame_tx_.data(), n, 0, reinterpret_cast<sockaddr*>(&to),
+                          sizeof(to)) == static_cast<ssize_t>(n)) {
+      ++frames_sent;
+    }
+  }
+  void run() {
+    const std::int64_t start = now_ns();
+    const auto period = static_cast<std::int64_t>(1e9 / opt_.rate_hz);
+    std::int64_t next_frame = 0;
+    int index = 0;
+    std::vector<std::uint8_t> rx(kMaxDatagram + 1);
+    while (!stop_ && now_ns() - start < static_cast<std::int64_t>(opt_.max_run_time * 1e9)) {
+      pollfd p{cmd_fd_, POLLIN, 0};
+      (void)::poll(&p, 1, 1);
+      for (int k = 0; k < 64; ++k) {
+        sockaddr_in from{};
+        socklen_t len = sizeof(from);
+        const ssize_t n = ::recvfrom(cmd_fd_, rx.data(), rx.size(), 0,
+                                     reinterpret_cast<sockaddr*>(&from), &len);
+        if (n < 0) break;
+        handle(rx.data(), static_cast<std::size_t>(n), from);
+      }
+      const std::int64_t now = now_ns();
+      if (has_client && !paused_ && now >= next_frame) {
+        send_frame(index++);
+        next_frame = (next_frame == 0 ? now : next_frame) + period;
+        if (next_frame < now) next_frame = now + period;  // no bursts after a stall
+      }
+    }
+  }
+
+  ServerOptions opt_;
+  Version version_;
+  int cmd_fd_ = -1;
+  int data_fd_ = -1;
+  std::mutex mutex_;
+  sockaddr_in client_{};
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> paused_{false};
+  std::array<std::uint8_t, 512> tx_{};
+  std::array<std::uint8_t, 65536> frame_tx_{};
+  Frame frame_;
+  std::thread thread_;
+};
+
+}  // namespace dartcatch::test::natnet
