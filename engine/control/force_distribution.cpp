@@ -124,40 +124,42 @@ bool within_bounds(const CableVector& v, const CableForceBounds& b, double tol) 
 // Σ_{k≤3} C(6,k)·2^k = 233 candidate sets; the feasible candidate of least norm is the optimum.
 bool enumerate_faces(const Reduced& r, const Constraints& c, const CableForceBounds& bnd,
                      double tol, Vec3& z_best, int& evaluated) {
+  // Both limits of cable i have the normal ±N_i, so a_cᵀz = b_c reads N_iᵀ z = τ_lim,i − τ_p,i
+  // for either side: one factorisation per cable subset serves all 2^k side choices.
   double best = kInf;
   for (unsigned mask = 0; mask < (1u << kNumCables); ++mask) {
     const int k = std::popcount(mask);
     if (k > kPoseDim) continue;
     std::array<int, kPoseDim> cable{};
+    std::array<int, kPoseDim> idx{};
     int n = 0;
     for (int i = 0; i < kNumCables; ++i) {
-      if ((mask >> i) & 1u) cable[static_cast<std::size_t>(n++)] = i;
+      if ((mask >> i) & 1u) {
+        cable[static_cast<std::size_t>(n)] = i;
+        idx[static_cast<std::size_t>(n++)] = 2 * i;  // the lower-limit normal N_i
+      }
+    }
+    const SmallQR f = small_qr(c, idx, k);
+    if (!f.ok) {
+      evaluated += 1 << k;
+      continue;
     }
     for (unsigned sides = 0; sides < (1u << k); ++sides) {
       ++evaluated;
-      std::array<int, kPoseDim> idx{};
-      Vec3 bk = Vec3::Zero();
-      for (int j = 0; j < k; ++j) {
-        const int ci = 2 * cable[static_cast<std::size_t>(j)] + static_cast<int>((sides >> j) & 1u);
-        idx[static_cast<std::size_t>(j)] = ci;
-        bk[j] = c.b[static_cast<std::size_t>(ci)];
-      }
-      const SmallQR f = small_qr(c, idx, k);
-      if (!f.ok) continue;
-      // Least-norm solution of Aᵀz = b: z = Qa·Ra⁻ᵀ b.
+      // Least-norm solution of N_jᵀ z = β_j (j ∈ S): z = Qa·Ra⁻ᵀ β, β_j = τ_lim,j − τ_p,j.
       Vec3 y = Vec3::Zero();
       for (int j = 0; j < k; ++j) {
-        double s = bk[j];
+        const int i = cable[static_cast<std::size_t>(j)];
+        double s = ((sides >> j) & 1u ? bnd.tau_max[i] : bnd.tau_min[i]) - r.tau_p[i];
         for (int l = 0; l < j; ++l) s -= f.R(l, j) * y[l];
         y[j] = s / f.R(j, j);
       }
+      if (y.squaredNorm() >= best) continue;  // ‖z‖ = ‖y‖ (orthonormal Qa)
       Vec3 z = Vec3::Zero();
       for (int j = 0; j < k; ++j) z += y[j] * f.q[static_cast<std::size_t>(j)];
-      const double nz = z.squaredNorm();
-      if (nz >= best) continue;
       const CableVector v = r.tau_p + r.N * z;
       if (!within_bounds(v, bnd, tol)) continue;
-      best = nz;
+      best = y.squaredNorm();
       z_best = z;
     }
   }

@@ -128,6 +128,29 @@ TEST(ForceDistribution, ExactSolverIsOptimalOrCertifiesInfeasibility) {
   EXPECT_LE(max_steps, exact_params().max_iterations);
 }
 
+TEST(ForceDistribution, EnumerationFallbackFindsTheSameOptimum) {
+  // With a step limit of 1 every case that needs an active constraint goes to the finite
+  // enumeration of the 233 candidate active sets; it must reproduce the active-set optimum.
+  std::mt19937 rng(12);
+  ExactSolverParams p = exact_params();
+  p.max_iterations = 1;
+  const ExactForceSolver limited(p);
+  const ExactForceSolver solver(exact_params());
+  int fallbacks = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const ForceCase c = test::random_force_case(rng, 650.0, 60.0, k % 2 == 1);
+    CableVector t1, t2;
+    ExactInfo info;
+    const ForceResult a = limited.solve(c.J, c.f_d, c.bounds, t1, &info);
+    const ForceResult b = solver.solve(c.J, c.f_d, c.bounds, t2);
+    ASSERT_EQ(a.status, b.status) << describe(c);
+    if (a.status != ForceStatus::kOk) continue;
+    fallbacks += info.used_fallback;
+    ASSERT_LT((t1 - t2).norm(), 1e-9 * t2.norm()) << describe(c);
+  }
+  EXPECT_GT(fallbacks, 500);
+}
+
 TEST(ForceDistribution, ClosedFormSolutionsAreFeasibleAndItsOptimalFlagIsTruthful) {
   // Thesis Sect. 3.1.2: "if the algorithm finds a solution then this solution is guaranteed to
   // be optimal". Checked here against the exact optimum; the closed form flags a returned τ that
