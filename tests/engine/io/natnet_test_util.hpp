@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "io/natnet/codec.hpp"
+#include "io/natnet/natnet_params.hpp"
 #include "io/natnet/protocol.hpp"
 
 namespace dartcatch::test::natnet {
@@ -44,6 +45,27 @@ inline std::vector<std::uint8_t> read_file(const std::filesystem::path& p) {
 
 inline std::vector<std::uint8_t> capture(const std::string& name) {
   return read_file(corpus_dir() / ("motive_" + name));
+}
+
+/// Client parameters for the loopback tests: server 127.0.0.1, ephemeral data port, short
+/// timeouts so that every test ends quickly.
+inline NatNetParams test_params(std::uint16_t server_port = 1510,
+                                Transport transport = Transport::kUnicast,
+                                std::uint16_t data_port = 0) {
+  NatNetParams p;
+  p.server_address = "127.0.0.1";
+  p.local_address = "127.0.0.1";
+  p.command_port = server_port;
+  p.data_port = data_port;
+  p.transport = transport;
+  p.multicast_group = "239.255.42.99";
+  p.connect_timeout = 1.0;
+  p.connect_retry = 0.1;
+  p.keepalive_interval = 0.05;
+  p.echo_interval = 0.02;
+  p.stream_timeout = 0.3;
+  p.max_datagrams_per_poll = 64;
+  return p;
 }
 
 /// The versions the codec supports, as a server would announce them.
