@@ -128,7 +128,12 @@ void run_robustness(const RobustnessOptions& opt, const io::Config& config) {
 
   // 3. Modal mass: the unshaped move leaves `unshaped_amplitude` at the end of the move.
   motion::FrameMode mode{opt.true_frequency, opt.true_damping, 1.0};
-  const int end_none = static_cast<int>(std::lround(shaped[0].settle_time / ts));
+  // Read the residual once the input has ended (the OTG's move, or the shaped one if later).
+  auto end_of = [&](const ShapedMove& s) {
+    return std::max(static_cast<int>(std::lround(s.settle_time / ts)),
+                    static_cast<int>(move.size()));
+  };
+  const int end_none = end_of(shaped[0]);
   const double unit = residual(shaped[0].points, mode, ts, end_none);
   const double modal_mass = m_ee * unit / opt.unshaped_amplitude;
   mode.mass_ratio = m_ee / modal_mass;
@@ -174,7 +179,16 @@ void run_robustness(const RobustnessOptions& opt, const io::Config& config) {
             << " kg; modal mass for " << 1000 * opt.unshaped_amplitude
             << " mm unshaped residual: " << std::setprecision(1) << modal_mass << " kg\n"
             << "shapers designed for f0 " << config.shaper.frequency << " Hz, zeta "
-            << std::setprecision(3) << config.shaper.damping << "\n\n"
+            << std::setprecision(3) << config.shaper.damping;
+  {
+    motion::ShaperParams rp = config.shaper;
+    rp.type = motion::ShaperType::kRobust;
+    const motion::ShaperDesign rd = motion::design_shaper(rp);
+    std::cout << "; robust: " << rd.stages << " ZV stages with zeros at";
+    for (double f : rd.stage_frequencies) std::cout << ' ' << std::setprecision(2) << f;
+    std::cout << " Hz";
+  }
+  std::cout << "\n\n"
             << "shaper   length  reach 1mm  settle 0.1mm  exact rest  overshoot  residual  "
                "ratio   worst ratio over\n"
             << "           [ms]       [ms]          [ms]        [ms]       [mm]      [mm]  "
@@ -182,9 +196,8 @@ void run_robustness(const RobustnessOptions& opt, const io::Config& config) {
   std::vector<report::Series> x_series, frame_series;
   for (std::size_t j = 0; j < shaped.size(); ++j) {
     const ShapedMove& s = shaped[j];
-    const int end = static_cast<int>(std::lround(s.settle_time / ts));
     std::vector<double> trace;
-    const double at_end = residual(s.points, mode, ts, std::max(end, 1));
+    const double at_end = residual(s.points, mode, ts, end_of(s));
     (void)residual(s.points, mode, ts, static_cast<int>(0.8 / ts), &trace);
     const double nominal = residual(s.points, mode, ts, eval) / residual(shaped[0].points, mode, ts, eval);
     const std::string name(motion::to_string(s.type));
