@@ -25,6 +25,7 @@ ObserverParams parse_observer_params(const ConfigNode& node) {
   p.ekf.p_airborne = e.number("p_airborne", 1e-6, 1e12, "units of z²");
   p.ekf.max_dt = e.number("max_dt", 1e-3, 1.0, "s");
   p.ekf.max_innovation = e.number("max_innovation", 1e-3, 1.0, "m");
+  p.ekf.complete_after_reset = static_cast<int>(e.integer("complete_after_reset", 0, 100));
   e.reject_unknown_keys();
   if (p.ekf.min_residual > p.ekf.default_residual) {
     throw e.error("min_residual", "must not exceed default_residual");

@@ -33,6 +33,10 @@ struct EkfParams {
   double p_airborne;          ///< P[j_a] = p_airborne·I at the switch (Eq. 6.39: 10⁸)
   double max_dt;              ///< a larger gap between frames resets the track [s]
   double max_innovation;      ///< a marker innovation beyond this is treated as missing [m]
+  /// After initialise() or the reset of Eq. 6.39 the prior is discarded: until this many updates
+  /// with at least two markers (which fix position and attitude) have been made, a lone marker
+  /// is not used (it leaves attitude and rates unobservable).
+  int complete_after_reset;
 };
 
 /// Throw detection state machine (Sect. 6.4, thresholds of Sect. 7.4).

@@ -25,6 +25,7 @@ ekf:                           # Sect. 6.4
   p_airborne: 1.0e8            # P[j_a] = p_airborne·I at the airborne switch (Eq. 6.39)
   max_dt: 0.1                  # a longer gap between frames drops the track [s]
   max_innovation: 0.05         # a marker farther than this from ŷ_i is treated as missing [m]
+  complete_after_reset: 2      # after P[0] or the Eq. 6.39 reset, lone markers are ignored until this many updates with ≥ 2 markers [1]
 
 throw_detection:               # Sect. 6.4 state machine, thresholds of Sect. 7.4
   arm_z: 1.9                   # the dart must have been seen with ẑ_D above this first [m]

@@ -1,0 +1,129 @@
+#pragma once
+// The per-frame tracking pipeline (thesis Fig. 6.1): camera frame → marker assignment (Sect. 6.3)
+// → EKF (Sect. 6.4) → throw detection (Sect. 6.4/7.4) → impact prediction (Sect. 6.5) →
+// rotation planning (Sect. 6.6) → board set-point x_set, with validity flags and events.
+//
+// Several darts in view: before a throw the tracker follows up to max_tracks darts (a dart in
+// the board, one in the thrower's hand, …), each with its own EKF and throw detector; the
+// markers are claimed track by track so that two tracks never share a marker. The thrown dart
+// is the first track whose detector fires — it was seen on the thrower's side (ẑ_D > arm_z) and
+// then crossed ẑ_D < airborne_z moving towards the board faster than min_speed — so a dart stuck
+// in the board, which never arms, or a dart held still, which never moves fast, is never
+// taken for the throw. From then on only that track is followed. Before a throw the reported
+// track is the fastest one. After the impact event the track is released; the dart in the board
+// is then re-acquired as a static track that can never arm again.
+//
+// step() is real-time safe after construction: no allocation, no exceptions, no I/O, bounded
+// loops (tested with test::AllocationScope).
+
+#include <array>
+#include <cstdint>
+
+#include "model/dart_model.hpp"
+#include "model/dartboard.hpp"
+#include "model/robot_params.hpp"
+#include "tracking/camera_frame.hpp"
+#include "tracking/dart_observer.hpp"
+#include "tracking/impact_predictor.hpp"
+#include "tracking/marker_assignment.hpp"
+#include "tracking/observer_params.hpp"
+#include "tracking/rotation_planner.hpp"
+#include "tracking/throw_detector.hpp"
+
+namespace dartcatch::tracking {
+
+inline constexpr int kMaxTracks = 4;  ///< capacity; observer.yaml tracker.max_tracks ≤ this
+
+/// Events of one frame, as bits of TrackerOutput::events.
+enum TrackerEvent : std::uint32_t {
+  kEventTrackStarted = 1u << 0,         ///< a dart was acquired (Sect. 6.3 without prior)
+  kEventTrackLost = 1u << 1,            ///< a track was dropped (T_lost, gap or divergence)
+  kEventThrowDetected = 1u << 2,        ///< hand-held → airborne switch (Eq. 6.39)
+  kEventFirstValidPrediction = 1u << 3, ///< first impact prediction passing the Sect. 7.4 gates
+  kEventImpact = 1u << 4,               ///< the tip reached the board plane
+  kEventFrameRejected = 1u << 5,        ///< frame older than the tracked state: ignored
+};
+
+enum class TrackerStatus : std::uint8_t {
+  kNoDart,      ///< nothing tracked
+  kHandHeld,    ///< a dart is tracked, not thrown yet
+  kAirborne,    ///< the thrown dart is tracked; see impact_valid / set_point_valid
+};
+
+struct TrackerOutput {
+  std::int64_t frame_number = 0;
+  std::int64_t capture_time_ns = 0;
+  std::int64_t arrival_time_ns = 0;
+  std::uint32_t events = 0;           ///< TrackerEvent bits
+  int active_tracks = 0;
+  int track_id = -1;                  ///< id of the reported track (increments per acquisition)
+
+  // Reported track (the thrown dart, else the fastest one).
+  AssignedMarkers markers;            ///< F, M, B assigned in this frame
+  AssignmentStatus assignment = AssignmentStatus::kNone;
+  ObserverStatus observer = ObserverStatus::kNotInitialised;
+  model::DartState state = model::DartState::Zero();          ///< ẑ⁺ [SI]
+  StateCovariance covariance = StateCovariance::Zero();       ///< P⁺
+  model::FlightStage stage = model::FlightStage::kHandHeld;   ///< u
+  ThrowState throw_state = ThrowState::kHandHeld;
+
+  // Impact prediction (Sect. 6.5) and set-point (Sect. 6.6), airborne only.
+  ImpactStatus impact_status = ImpactStatus::kNotAirborne;
+  ImpactOutput impact;
+  bool impact_valid = false;          ///< impact_status == kOk
+  PlanStatus plan_status = PlanStatus::kInvalidInput;
+  PlanOutput plan;
+  bool set_point_valid = false;       ///< a plan from a valid prediction (may be clipped)
+
+  [[nodiscard]] bool has(TrackerEvent e) const { return (events & e) != 0u; }
+};
+
+class Tracker {
+ public:
+  /// Throws std::invalid_argument / ConfigError for inconsistent parameters.
+  Tracker(const ObserverParams& observer, const model::DartParams& dart,
+          const model::BoardParams& board, const model::RobotParams& robot,
+          const ImpactPredictorParams& impact, const RotationPlannerParams& rotation);
+
+  Tracker(const Tracker&) = delete;  // tracks keep references to model_
+  Tracker& operator=(const Tracker&) = delete;
+
+  /// One camera frame; `target` is the area the board should put under the dart. Real-time safe.
+  TrackerStatus step(const CameraFrame& frame, const model::TargetArea& target,
+                     TrackerOutput& out);
+
+  /// Forgets every track (e.g. when the operator disarms). Real-time safe.
+  void reset();
+
+  [[nodiscard]] const model::DartModel& model() const { return model_; }
+  [[nodiscard]] const MarkerAssignment& assignment() const { return assignment_; }
+  [[nodiscard]] const ImpactPredictor& predictor() const { return predictor_; }
+
+ private:
+  struct Track {
+    Track(const EkfParams& ekf, const model::DartModel& m, const ThrowDetectorParams& t)
+        : observer(ekf, m), detector(t) {}
+    bool active = false;
+    int id = -1;
+    double last_seen = 0.0;
+    bool had_valid_prediction = false;
+    DartObserver observer;
+    ThrowDetector detector;
+    AssignedMarkers markers;
+    AssignmentStatus assignment = AssignmentStatus::kNone;
+    ObserverStatus status = ObserverStatus::kNotInitialised;
+  };
+
+  void drop(Track& t, TrackerOutput& out);
+
+  ObserverParams params_;
+  model::DartModel model_;
+  MarkerAssignment assignment_;
+  ImpactPredictor predictor_;
+  RotationPlanner planner_;
+  std::array<Track, kMaxTracks> tracks_;
+  int primary_ = -1;  ///< index of the airborne track, −1 before a throw
+  int next_id_ = 0;
+};
+
+}  // namespace dartcatch::tracking
