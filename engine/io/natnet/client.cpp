@@ -259,8 +259,8 @@ bool NatNetClient::handle_datagram(std::span<const std::uint8_t> datagram, std::
         last_frame_ns_ = arrival_ns;
         next_keepalive_ns_ = arrival_ns;
         next_echo_ns_ = arrival_ns;
+        stream_lost_ = false;
       }
-      stream_lost_ = false;
       return false;
     }
     case MessageId::kEchoResponse: {
