@@ -105,8 +105,7 @@ ThrowGenerator::ThrowGenerator(const model::DartModel& model, const CameraParams
                                const ThrowerParams& thrower, double board_z)
     : model_(model), camera_(camera), thrower_(thrower), board_z_(board_z) {}
 
-SyntheticThrow ThrowGenerator::generate(std::uint64_t seed, bool extra_dart,
-                                        const Vec2& extra_dart_at) const {
+SyntheticThrow ThrowGenerator::generate(std::uint64_t seed, const Vec3* extra_dart) const {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   auto uni = [&](double lo, double hi) { return lo + (hi - lo) * u01(rng); };
@@ -250,9 +249,7 @@ SyntheticThrow ThrowGenerator::generate(std::uint64_t seed, bool extra_dart,
   const double p_enter = p_miss >= 1.0 ? 1.0 : p_miss * p_leave / (1.0 - p_miss);
   std::array<bool, 6> missing{};  // 3 markers of the thrown dart + 3 of the extra dart
   DartState z_extra = DartState::Zero();
-  z_extra[model::kPosX] = extra_dart_at.x();
-  z_extra[model::kPosY] = extra_dart_at.y();
-  z_extra[model::kPosZ] = board_z_ + model_.params().l_T;  // stuck, pointing at the board
+  if (extra_dart != nullptr) z_extra.head<3>() = *extra_dart;
   const model::MarkerVector y_extra = model_.markers(z_extra);
 
   DartState z_air = z_r;
@@ -293,7 +290,7 @@ SyntheticThrow ThrowGenerator::generate(std::uint64_t seed, bool extra_dart,
       m.flags = kMarkerHasResidual;
       f.add(m);
     };
-    for (int i = 0; i < (extra_dart ? 6 : 3); ++i) {
+    for (int i = 0; i < (extra_dart != nullptr ? 6 : 3); ++i) {
       bool& miss_i = missing[static_cast<std::size_t>(i)];
       miss_i = miss_i ? (u01(rng) >= p_leave) : (u01(rng) < p_enter);
       if (miss_i) continue;

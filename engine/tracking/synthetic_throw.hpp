@@ -48,10 +48,11 @@ class ThrowGenerator {
   ThrowGenerator(const model::DartModel& model, const CameraParams& camera,
                  const ThrowerParams& thrower, double board_z);
 
-  /// The throw of this seed (deterministic). `extra_dart`: also show a second, static dart
-  /// stuck in the board at `extra_dart_at` (x, y) — for the two-darts test.
-  [[nodiscard]] SyntheticThrow generate(std::uint64_t seed, bool extra_dart = false,
-                                        const Vec2& extra_dart_at = Vec2(0.05, 0.05)) const;
+  /// The throw of this seed (deterministic). `extra_dart`: also show a second, static dart with
+  /// its centre of mass there [m], pointing at the board (ϑ = ψ = 0) — for the two-darts tests
+  /// (e.g. one stuck in the board at z = z_p + l_T, or one held still in the other hand).
+  [[nodiscard]] SyntheticThrow generate(std::uint64_t seed,
+                                        const Vec3* extra_dart = nullptr) const;
 
   /// Camera frames of a given truth sequence (used by generate(); exposed for tests).
   [[nodiscard]] const CameraParams& camera() const { return camera_; }

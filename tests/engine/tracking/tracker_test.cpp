@@ -1,0 +1,201 @@
+// The per-frame pipeline (Fig. 6.1): events, two darts, lost tracks, bad frames, no allocation.
+
+#include "tracking/tracker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <memory>
+#include <random>
+
+#include "accuracy_harness.hpp"
+#include "support/alloc_counter.hpp"
+#include "support/test_config.hpp"
+
+namespace dartcatch::tracking {
+namespace {
+
+const model::TargetArea kT20{model::Ring::kTriple, 20};
+
+struct Fixture {
+  const io::Config& c = test::shipped_config();
+  model::DartModel model{c.dart};
+  ThrowGenerator gen{model, c.camera, c.thrower, c.board.surface_z};
+  std::unique_ptr<Tracker> tracker = accuracy::make_tracker(c);
+};
+
+TEST(Tracker, EventsOfOneThrowComeOnceAndInOrder) {
+  Fixture f;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const SyntheticThrow th = f.gen.generate(seed);
+    f.tracker->reset();
+    TrackerOutput out;
+    std::vector<std::uint32_t> order;
+    int started = 0;
+    double t_detect = 0.0, t_first = 0.0;
+    for (const CameraFrame& fr : th.frames) {
+      (void)f.tracker->step(fr, kT20, out);
+      for (std::uint32_t e : {kEventThrowDetected, kEventFirstValidPrediction, kEventImpact}) {
+        if ((out.events & e) != 0u) order.push_back(e);
+      }
+      if (out.has(kEventTrackStarted)) ++started;
+      if (out.has(kEventThrowDetected)) t_detect = fr.capture_time();
+      if (out.has(kEventFirstValidPrediction)) {
+        t_first = fr.capture_time();
+        EXPECT_TRUE(out.impact_valid);
+        EXPECT_TRUE(out.set_point_valid) << "seed " << seed;
+        EXPECT_TRUE(out.plan.new_set_point.allFinite());
+      }
+      if (out.impact_valid) {
+        EXPECT_EQ(out.stage, model::FlightStage::kAirborne);
+        EXPECT_GT(fr.capture_time(), th.release_time) << "seed " << seed;
+      }
+      EXPECT_TRUE(out.state.allFinite());
+      EXPECT_TRUE(out.covariance.allFinite());
+    }
+    EXPECT_EQ(order, (std::vector<std::uint32_t>{kEventThrowDetected, kEventFirstValidPrediction,
+                                                 kEventImpact}))
+        << "seed " << seed;
+    EXPECT_GE(started, 1) << "seed " << seed;
+    EXPECT_GT(t_detect, th.release_time) << "seed " << seed;
+    EXPECT_GT(t_first, t_detect) << "seed " << seed;
+  }
+}
+
+TEST(Tracker, RealTimeStepAllocatesNothing) {
+  Fixture f;
+  const SyntheticThrow th = f.gen.generate(7);
+  TrackerOutput out;
+  std::size_t allocations = 0;
+  int valid = 0;
+  {
+    test::AllocationScope scope;
+    for (const CameraFrame& fr : th.frames) {
+      (void)f.tracker->step(fr, kT20, out);
+      valid += out.impact_valid ? 1 : 0;
+    }
+    allocations = scope.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GT(valid, 50);  // the hot path ran through assignment, EKF, prediction and planning
+}
+
+// Two darts in view: the thrown one must be picked — a dart stuck in the board never arms, a
+// dart held still never moves fast towards the board.
+TEST(Tracker, PicksTheThrownDartWhenASecondDartIsInView) {
+  Fixture f;
+  const double l_t = f.c.dart.l_T;
+  const std::array<Vec3, 3> second{Vec3(0.05, 0.05, f.c.board.surface_z + l_t),   // in the board
+                                   Vec3(-0.10, -0.12, f.c.board.surface_z + l_t),  // in the board
+                                   Vec3(0.30, 0.00, 2.30)};                         // held still
+  for (std::uint64_t seed = 100; seed < 130; ++seed) {
+    const Vec3& other = second[seed % 3];
+    const SyntheticThrow th = f.gen.generate(seed, &other);
+    f.tracker->reset();
+    TrackerOutput out;
+    bool detected = false;
+    int max_tracks = 0;
+    Vec2 last_valid = Vec2::Constant(1e9);
+    for (const CameraFrame& fr : th.frames) {
+      (void)f.tracker->step(fr, kT20, out);
+      max_tracks = std::max(max_tracks, out.active_tracks);
+      if (out.has(kEventThrowDetected)) {
+        detected = true;
+        // The detected track is the thrown dart: it is where the true dart is.
+        const std::size_t k = static_cast<std::size_t>(&fr - th.frames.data());
+        EXPECT_LT((out.state.head<3>() - th.truth[k].z.head<3>()).norm(), 0.01) << "seed " << seed;
+      }
+      if (out.impact_valid && 1e-9 * static_cast<double>(fr.arrival_time_ns) <
+                                  th.impact_time - 0.15) {
+        last_valid = out.impact.new_impact;
+      }
+    }
+    EXPECT_TRUE(detected) << "seed " << seed;
+    EXPECT_EQ(max_tracks, 2) << "seed " << seed << ": both darts should have been followed";
+    EXPECT_LT((last_valid - th.impact_point).norm(), 3e-3) << "seed " << seed;
+  }
+}
+
+TEST(Tracker, BeforeAThrowTheFastestTrackIsReported) {
+  Fixture f;
+  const Vec3 board_dart(0.05, 0.05, f.c.board.surface_z + f.c.dart.l_T);
+  const SyntheticThrow th = f.gen.generate(200, &board_dart);
+  TrackerOutput out;
+  int reported_thrown = 0, launch_frames = 0;
+  for (std::size_t k = 0; k < th.frames.size(); ++k) {
+    (void)f.tracker->step(th.frames[k], kT20, out);
+    const double t = th.frames[k].capture_time();
+    // During the launch (last 60 ms before release) the hand-held dart is the fast one.
+    if (t > th.release_time - 0.06 && t < th.release_time && out.active_tracks == 2) {
+      ++launch_frames;
+      if ((out.state.head<3>() - th.truth[k].z.head<3>()).norm() < 0.01) ++reported_thrown;
+    }
+  }
+  ASSERT_GT(launch_frames, 10);
+  EXPECT_EQ(reported_thrown, launch_frames);
+}
+
+TEST(Tracker, LostDartIsDroppedAfterTLost) {
+  Fixture f;
+  const SyntheticThrow th = f.gen.generate(300);
+  TrackerOutput out;
+  // 100 frames of the hand-held dart, then frames without any marker.
+  for (std::size_t k = 0; k < 100; ++k) (void)f.tracker->step(th.frames[k], kT20, out);
+  ASSERT_EQ(out.active_tracks, 1);
+  CameraFrame empty = th.frames[99];
+  const double lost = f.c.observer.assignment.lost_time;
+  bool dropped = false;
+  double dropped_after = 0.0;
+  for (int j = 1; j < 100 && !dropped; ++j) {
+    empty.clear();
+    empty.capture_time_ns = th.frames[99].capture_time_ns + j * 2777778;
+    (void)f.tracker->step(empty, kT20, out);
+    if (out.has(kEventTrackLost)) {
+      dropped = true;
+      dropped_after = 1e-9 * static_cast<double>(empty.capture_time_ns - th.frames[99].capture_time_ns);
+    }
+  }
+  ASSERT_TRUE(dropped);
+  EXPECT_GT(dropped_after, lost);
+  EXPECT_LT(dropped_after, lost + 0.003);
+  EXPECT_EQ(out.active_tracks, 0);
+}
+
+TEST(Tracker, BadFramesAreSurvived) {
+  Fixture f;
+  const SyntheticThrow th = f.gen.generate(400);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  TrackerOutput out;
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> pick(0, 9);
+  int rejected = 0;
+  for (std::size_t k = 0; k < th.frames.size(); ++k) {
+    CameraFrame fr = th.frames[k];
+    switch (pick(rng)) {
+      case 0:  // NaN and inf markers
+        for (int i = 0; i < fr.count; i += 2) fr.markers[static_cast<std::size_t>(i)].position.x() = nan;
+        break;
+      case 1:  // an old frame arrives late: rejected
+        if (k > 5) fr = th.frames[k - 5];
+        break;
+      case 2:  // the frame is full of ghosts around the dart
+        for (int i = fr.count; i < kMaxFrameMarkers; ++i) {
+          RawMarker g = fr.markers[0];
+          g.position += Vec3(0.01 * (i % 5), 0.013 * (i % 3), -0.007 * (i % 7));
+          fr.add(g);
+        }
+        break;
+      default:
+        break;
+    }
+    (void)f.tracker->step(fr, kT20, out);
+    rejected += out.has(kEventFrameRejected) ? 1 : 0;
+    ASSERT_TRUE(out.state.allFinite()) << "frame " << k;
+    ASSERT_TRUE(out.covariance.allFinite()) << "frame " << k;
+    if (out.impact_valid) ASSERT_TRUE(out.impact.new_impact.allFinite()) << "frame " << k;
+  }
+  EXPECT_GT(rejected, 0);
+}
+
+}  // namespace
+}  // namespace dartcatch::tracking
