@@ -14,6 +14,10 @@ namespace {
 // catch the rounding residue of the two-sample termination (~1e-16 m/s).
 constexpr double kSnapDistance = 1e-12;  // [m] or [rad]
 constexpr double kSnapSpeed = 1e-9;      // [m/s] or [rad/s]
+// The switching-sample blend (see plan_acceleration) runs only if braking would use less than
+// (1 − gap)·a_max, and for at most this many evaluations of Eq. 4.34.
+constexpr double kBlendMinGap = 1e-4;
+constexpr int kBlendIterations = 12;
 
 // Damping α of Eq. 4.27 with the ERRATA guard: α = 1 when not approaching (v̂_r ≤ 0).
 double damping(double speed, double v_r) {
@@ -134,16 +138,36 @@ OtgCase plan_acceleration(PlanarState& s, const Vec2& target, double v_max, doub
     const Vec2 a_brake_raw = a_perp2 * e_perp + a_r2 * e_r;
     const Vec2 a_brake = limit_norm(a_brake_raw, a_max);
     // Switching sample (our addition, objective O3): braking now with ‖â‖ < a_max, as Alg. 4.1
-    // does in the first braking sample, wastes up to one sample of deceleration per sample of
-    // braking (≈3–4 samples on the 0.1 m move). Instead blend â = (1−s)·â_brake + s·â_(I) with
-    // the largest s for which braking at k+1 stays within a_max (bisection, 30 halvings, only
-    // in such samples). Convex: ‖â‖ ≤ a_max and the velocity limit hold for every s.
-    if (a_brake_raw.norm() < a_max) {
-      double lo = 0.0;
-      double hi = 1.0;
+    // does in the first braking sample, wastes deceleration (≈3–4 samples on the 0.1 m move).
+    // Instead blend â = (1−s)·â_brake + s·â_(I) with the largest s for which braking at k+1
+    // stays within a_max: f(s) = need(â(s)) − a_max, f(0) ≤ 0 < f(1), solved by the Illinois
+    // variant of regula falsi (bracketing, superlinear), at most kBlendIterations evaluations and
+    // only in such samples. Convex in â: ‖â‖ ≤ a_max and the velocity limit hold for every s.
+    if (a_brake_raw.norm() < a_max * (1.0 - kBlendMinGap)) {
       double dummy = 1.0;
-      if (braking_need(a_brake, dummy) <= a_max) {
-        for (int i = 0; i < 30; ++i) {
+      double lo = 0.0;
+      double f_lo = braking_need(a_brake, dummy) - a_max;
+      double hi = 1.0;
+      double f_hi = braking_need(a, dummy) - a_max;
+      if (f_lo <= 0.0 && std::isfinite(f_hi)) {
+        int side = 0;
+        for (int i = 0; i < kBlendIterations && hi - lo > 1e-9; ++i) {
+          const double mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+          const double f_mid = braking_need((1.0 - mid) * a_brake + mid * a, dummy) - a_max;
+          if (f_mid <= 0.0) {
+            lo = mid;
+            f_lo = f_mid;
+            if (side == -1) f_hi *= 0.5;
+            side = -1;
+          } else {
+            hi = mid;
+            f_hi = f_mid;
+            if (side == 1) f_lo *= 0.5;
+            side = 1;
+          }
+        }
+      } else if (f_lo <= 0.0) {  // f(1) = ∞ (would pass the set-point): plain bisection
+        for (int i = 0; i < kBlendIterations; ++i) {
           const double mid = 0.5 * (lo + hi);
           if (braking_need((1.0 - mid) * a_brake + mid * a, dummy) <= a_max) {
             lo = mid;
@@ -160,13 +184,10 @@ OtgCase plan_acceleration(PlanarState& s, const Vec2& target, double v_max, doub
   }
 
   // Step VI of the thesis (Eq. 4.35) as the last resort when the deadbeat above is infeasible.
-  if (speed <= a_max * ts && l <= 1.5 * a_max * ts * ts) {
-    if (speed <= kSnapSpeed) {  // at rest but not on the set-point: snap (jump ≤ 3/2 a_max T²)
-      s.r = target;
-      s.v.setZero();
-      s.a.setZero();
-      return OtgCase::kAtRest;
-    }
+  // At rest but off the set-point (where Algorithm 4.1 snaps r̂ to r_set, a jump of up to
+  // 3/2 a_max T²) we let case (I) start instead: one sample later the deadbeat above is feasible
+  // (shown in docs/trajectory-generator.md), so the set-point is reached without any jump.
+  if (speed > kSnapSpeed && speed <= a_max * ts && l <= 1.5 * a_max * ts * ts) {
     s.a = -s.v / ts;
     return OtgCase::kTermination;
   }
