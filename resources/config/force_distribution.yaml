@@ -2,7 +2,7 @@
 # τ_min, τ_max, τ_d are in controller.yaml (cable_forces). Units: SI.
 
 exact_solver:
-  max_iterations: 32       # dual active-set steps before the finite enumeration fallback [1]
+  max_iterations: 16       # dual active-set steps before the finite enumeration fallback [1]
   tolerance: 1.0e-9        # bound tolerance, relative to the largest τ_max − τ_min [1]
 
 # Requirement checked by tests/engine/model/wrench_feasibility_test.cpp (PARAMETERS.md): every
