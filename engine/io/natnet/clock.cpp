@@ -3,6 +3,21 @@
 #include <cstdint>
 
 namespace dartcatch::io::natnet {
+namespace {
+
+// Tick stamps come from the network: every sum saturates instead of overflowing.
+std::int64_t sat_add(std::int64_t a, std::int64_t b) {
+  std::int64_t r = 0;
+  if (__builtin_add_overflow(a, b, &r)) return b > 0 ? INT64_MAX : INT64_MIN;
+  return r;
+}
+std::int64_t sat_sub(std::int64_t a, std::int64_t b) {
+  std::int64_t r = 0;
+  if (__builtin_sub_overflow(a, b, &r)) return b < 0 ? INT64_MAX : INT64_MIN;
+  return r;
+}
+
+}  // namespace
 
 void ServerClock::set_frequency(std::uint64_t ticks_per_second) {
   if (ticks_per_second != frequency_) reset();
@@ -25,14 +40,16 @@ std::int64_t ServerClock::ticks_to_ns(std::uint64_t ticks) const {
           ? rem * 1'000'000'000u / frequency_
           : static_cast<std::uint64_t>(static_cast<long double>(rem) * 1e9L /
                                        static_cast<long double>(frequency_));
+  constexpr std::uint64_t kMaxSeconds = INT64_MAX / 1'000'000'000 - 1;
+  if (s > kMaxSeconds) return INT64_MAX;  // ≈ 292 years: only a hostile stamp gets here
   return static_cast<std::int64_t>(s * 1'000'000'000u + ns);
 }
 
 void ServerClock::add_echo(std::int64_t t0_ns, std::int64_t t1_ns, std::uint64_t server_ticks) {
   if (frequency_ == 0 || t1_ns < t0_ns) return;
   Echo& e = echoes_[static_cast<std::size_t>(next_)];
-  e.rtt_ns = t1_ns - t0_ns;
-  e.offset_ns = t0_ns + e.rtt_ns / 2 - ticks_to_ns(server_ticks);
+  e.rtt_ns = sat_sub(t1_ns, t0_ns);
+  e.offset_ns = sat_sub(t0_ns + e.rtt_ns / 2, ticks_to_ns(server_ticks));
   next_ = (next_ + 1) % kEchoWindow;
   if (count_ < kEchoWindow) ++count_;
   // The newest of the pairs with the smallest round trip in the window.
@@ -52,7 +69,7 @@ std::int64_t ServerClock::round_trip_ns() const {
 
 std::int64_t ServerClock::to_local_ns(std::uint64_t ticks) const {
   const std::int64_t off = best_ < 0 ? 0 : echoes_[static_cast<std::size_t>(best_)].offset_ns;
-  return ticks_to_ns(ticks) + off;
+  return sat_add(ticks_to_ns(ticks), off);
 }
 
 FrameTime ServerClock::frame_time(const FrameSuffix& x, std::int64_t arrival_ns) const {
@@ -69,15 +86,15 @@ FrameTime ServerClock::frame_time(const FrameSuffix& x, std::int64_t arrival_ns)
   if (l.has_system) l.system = seconds(ticks_to_ns(x.transmit_ticks - x.mid_exposure_ticks));
   if (synchronised() && x.transmit_ticks != 0) {
     l.has_transit = true;
-    l.transit = seconds(arrival_ns - to_local_ns(x.transmit_ticks));
+    l.transit = seconds(sat_sub(arrival_ns, to_local_ns(x.transmit_ticks)));
   }
   if (synchronised() && l.has_system) {
     t.synchronised = true;
     t.capture_ns = to_local_ns(x.mid_exposure_ticks);
   } else if (l.has_system) {
-    t.capture_ns = arrival_ns - ticks_to_ns(x.transmit_ticks - x.mid_exposure_ticks);
+    t.capture_ns = sat_sub(arrival_ns, ticks_to_ns(x.transmit_ticks - x.mid_exposure_ticks));
   }
-  l.total = seconds(arrival_ns - t.capture_ns);
+  l.total = seconds(sat_sub(arrival_ns, t.capture_ns));
   return t;
 }
 

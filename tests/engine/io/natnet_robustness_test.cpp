@@ -20,8 +20,31 @@
 namespace dartcatch::test::natnet {
 namespace {
 
+/// A client as the fuzz target holds it: connected to a 3.0 server on 127.0.0.1.
+struct FedClient {
+  NatNetClient client{test_params()};
+  std::unique_ptr<Frame> frame = std::make_unique<Frame>();
+  std::uint32_t server = htonl(INADDR_LOOPBACK);
+  FedClient() {
+    FrameTime t;
+    EXPECT_FALSE(client.handle_datagram(capture("serverinfo_packet_v3.bin"), server, 1, *frame, t));
+    EXPECT_TRUE(client.connected());
+  }
+  /// A rejected datagram must leave the handed-out frame alone.
+  void feed(std::span<const std::uint8_t> d) {
+    frame->frame_number = -7;
+    FrameTime t;
+    if (!client.handle_datagram(d, server, 1'000'000'000, *frame, t)) {
+      ASSERT_EQ(frame->frame_number, -7);
+    }
+    ASSERT_TRUE(is_supported(client.bitstream()));
+  }
+};
+
 /// Decodes `d` as every message type and version; checks the invariants a caller relies on.
-void decode_everything(std::span<const std::uint8_t> d, Frame& f, DecodeStats& stats) {
+void decode_everything(std::span<const std::uint8_t> d, Frame& f, DecodeStats& stats,
+                       FedClient* fed = nullptr) {
+  if (fed != nullptr) fed->feed(d);
   for (const Version v : all_versions()) {
     const DecodeStatus s = decode_frame(d, v, f);
     stats.record(s);
@@ -76,7 +99,7 @@ TEST(NatNetCorpus, HasCapturesAndEncoderPackets) {
     motive += name.rfind("motive_", 0) == 0 ? 1 : 0;
     encoder += name.rfind("encoder_", 0) == 0 ? 1 : 0;
   }
-  EXPECT_EQ(motive, 9);
+  EXPECT_EQ(motive, 9);  // + regression_* inputs found by the fuzzer
   EXPECT_GE(encoder, 10);
 }
 
@@ -87,11 +110,12 @@ TEST(NatNetCorpus, EveryFileAndMutationIsHandled) {
   const auto files = corpus();
   ASSERT_FALSE(files.empty());
   int cases = 0;
+  FedClient fed;
   for (const auto& file : files) {
-    decode_everything(file, *f, stats);
+    decode_everything(file, *f, stats, &fed);
     // Every truncation.
     for (std::size_t n = 0; n < file.size(); ++n) {
-      decode_everything(std::span<const std::uint8_t>(file.data(), n), *f, stats);
+      decode_everything(std::span<const std::uint8_t>(file.data(), n), *f, stats, &fed);
       ++cases;
     }
     // Seeded bit flips, byte overwrites with extreme values, and header-size lies.
@@ -112,7 +136,7 @@ TEST(NatNetCorpus, EveryFileAndMutationIsHandled) {
       }
       SCOPED_TRACE("corpus file of " + std::to_string(file.size()) + " bytes, mutation " +
                    std::to_string(k));
-      decode_everything(m, *f, stats);
+      decode_everything(m, *f, stats, &fed);
       ++cases;
     }
   }
