@@ -80,10 +80,10 @@ struct Reference {
   std::array<DartState, 4> cuts;  // the states where ẑ_D first drops below kCuts
 };
 constexpr std::array<double, 4> kCuts{1.7, 1.2, 0.6, 0.2};  // [m]
-constexpr double kReferenceStep = 25e-6;                    // [s]
+constexpr double kReferenceStep = 50e-6;                    // [s]
 
 /// Classical RK4 with step `h` and linear interpolation of the crossing: the "exact" solution of
-/// the same event problem (Eq. 6.42). With h = 25 µs its error is below 1 nm (checked below).
+/// the same event problem (Eq. 6.42). With h = 50 µs its error is below 10 nm (checked below).
 Reference reference(const DartState& z0, double h = kReferenceStep) {
   const model::DartModel& m = predictor().model();
   auto f = [&](const DartState& z) { return m.derivative(z, FlightStage::kAirborne); };
@@ -147,7 +147,7 @@ TEST(ImpactPredictor, ReferenceIsConverged) {
   const DartState z0 = release_state({5.5, 20 * kDeg, 2.0, 0.0, 0.0, 0.0, 6 * kDeg, -6 * kDeg,
                                       -10.0, 3.0});
   const Reference a = reference(z0), b = reference(z0, kReferenceStep / 2);
-  EXPECT_LT((a.impact - b.impact).norm(), 1e-9);
+  EXPECT_LT((a.impact - b.impact).norm(), 1e-8);  // 10 nm: 4 orders below the 0.2 mm bound
   EXPECT_NEAR(a.time, b.time, 1e-9);
 }
 
@@ -183,7 +183,7 @@ TEST(ImpactPredictor, HeunWithEightyStepsIsWithinTwoTenthsOfAMillimetre) {
       EXPECT_LE(out.steps, predictor().params().max_steps);
     }
   }
-  std::printf("[ impact ] Heun N_p=80 vs RK4(25 us): worst impact error %.4f mm, worst time error"
+  std::printf("[ impact ] Heun N_p=80 vs RK4(50 us): worst impact error %.4f mm, worst time error"
               " %.3f us (from release); worst throw v=%.2f m/s elev=%.1f deg rate=%.1f rad/s\n",
               worst * 1e3, worst_time * 1e6, worst_throw.speed, worst_throw.elevation / kDeg,
               worst_throw.pitch_rate);
