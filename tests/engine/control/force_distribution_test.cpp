@@ -192,6 +192,8 @@ TEST(ForceDistribution, ClosedFormSolutionsAreFeasibleAndItsOptimalFlagIsTruthfu
       ok, suboptimal, worst_gap, failed_but_feasible, max_iter);
   EXPECT_GT(ok, 1000);
   EXPECT_GT(failed_but_feasible, 0);  // Sect. 3.1.2: it can fail although a solution exists
+  // Against Sect. 3.1.2: a returned τ can be feasible but not optimal (docs/force-distribution.md).
+  EXPECT_GT(suboptimal, 0);
 }
 
 TEST(ForceDistribution, DistributorAlwaysReturnsTheOptimum) {
