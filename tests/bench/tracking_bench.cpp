@@ -1,0 +1,103 @@
+// Tracking pipeline (issue 4): one camera frame of an airborne dart through marker assignment,
+// EKF, throw detection, impact prediction (80 Heun steps) and rotation planning. Goal ≤ 30 µs mean.
+// Frames come from seeded synthetic throws (camera.yaml noise: missing markers, 0–3 ghosts).
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+#include "bench/bench_util.hpp"
+#include "io/config.hpp"
+#include "tracking/synthetic_throw.hpp"
+#include "tracking/tracker.hpp"
+
+namespace dartcatch {
+namespace {
+
+using namespace tracking;
+
+const model::TargetArea kT20{model::Ring::kTriple, 20};
+
+struct Throws {
+  io::Config c = io::load_config();
+  model::DartModel model{c.dart};
+  std::vector<SyntheticThrow> throws;
+  Throws() {
+    const ThrowGenerator gen(model, c.camera, c.thrower, c.board.surface_z);
+    for (std::uint64_t s = 0; s < 16; ++s) throws.push_back(gen.generate(5000 + s));
+  }
+};
+
+const Throws& data() {
+  static const Throws t;
+  return t;
+}
+
+/// Feeds `th` up to (not including) the first airborne frame; returns its index.
+std::size_t warm_up(Tracker& tr, const SyntheticThrow& th) {
+  tr.reset();
+  TrackerOutput out;
+  for (std::size_t k = 0; k < th.frames.size(); ++k) {
+    (void)tr.step(th.frames[k], kT20, out);
+    if (out.has(kEventThrowDetected)) return k + 1;
+  }
+  return th.frames.size();
+}
+
+void BM_tracking_frame(benchmark::State& state) {
+  const Throws& d = data();
+  Tracker tr(d.c.observer, d.c.dart, d.c.board, d.c.robot, d.c.impact, d.c.rotation);
+  TrackerOutput out;
+  std::size_t t = 0;
+  std::size_t k = warm_up(tr, d.throws[0]);
+  bench::TailRecorder tail;
+  std::int64_t valid = 0;
+  for (auto _ : state) {
+    const SyntheticThrow* th = &d.throws[t];
+    if (k >= th->frames.size() || th->frames[k].capture_time() > th->impact_time) {
+      state.PauseTiming();
+      t = (t + 1) % d.throws.size();
+      th = &d.throws[t];
+      k = warm_up(tr, *th);
+      state.ResumeTiming();
+    }
+    const auto t0 = bench::now();
+    benchmark::DoNotOptimize(tr.step(th->frames[k], kT20, out));
+    tail.add(t0);
+    valid += out.impact_valid ? 1 : 0;
+    ++k;
+  }
+  tail.report(state);
+  state.counters["valid_fraction"] =
+      static_cast<double>(valid) / static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
+}
+BENCHMARK(BM_tracking_frame);
+
+/// A hand-held frame (assignment + EKF + acquisition of other darts), for comparison.
+void BM_tracking_frame_handheld(benchmark::State& state) {
+  const Throws& d = data();
+  Tracker tr(d.c.observer, d.c.dart, d.c.board, d.c.robot, d.c.impact, d.c.rotation);
+  TrackerOutput out;
+  const SyntheticThrow& th = d.throws[0];
+  // The first 100 frames are hand-held (aiming lasts ≥ 0.5 s); replay them in order, with the
+  // capture times shifted forward on every pass so that time never runs backwards.
+  std::vector<CameraFrame> frames(th.frames.begin(), th.frames.begin() + 100);
+  const std::int64_t period = frames.back().capture_time_ns - frames.front().capture_time_ns + 2777778;
+  std::size_t k = 0;
+  bench::TailRecorder tail;
+  for (auto _ : state) {
+    CameraFrame& f = frames[k % frames.size()];
+    const auto t0 = bench::now();
+    benchmark::DoNotOptimize(tr.step(f, kT20, out));
+    tail.add(t0);
+    if (++k % frames.size() == 0) {
+      for (CameraFrame& g : frames) g.capture_time_ns += period;
+    }
+  }
+  tail.report(state);
+}
+BENCHMARK(BM_tracking_frame_handheld);
+
+}  // namespace
+}  // namespace dartcatch
