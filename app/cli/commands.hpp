@@ -14,6 +14,7 @@ struct GlobalOptions {
 
 void register_move_commands(CLI::App& app, const GlobalOptions& global);
 void register_shaper_commands(CLI::App& app, const GlobalOptions& global);
+void register_natnet_commands(CLI::App& app, const GlobalOptions& global);
 void register_workspace_commands(CLI::App& app, const GlobalOptions& global);
 void register_dart_commands(CLI::App& app, const GlobalOptions& global);
 

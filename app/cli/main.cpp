@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
 
   cli::register_move_commands(app, global);
   cli::register_shaper_commands(app, global);
+  cli::register_natnet_commands(app, global);
   cli::register_workspace_commands(app, global);
   cli::register_dart_commands(app, global);
 

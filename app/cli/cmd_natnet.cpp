@@ -1,0 +1,254 @@
+// `dartcatch-cli natnet-dump --server HOST[:PORT] [--multicast GROUP] --frames N --json -`:
+// connects to a NatNet server (Motive, or the simulator's virtual cameras) as a client and
+// prints one JSON object per decoded frame (docs/natnet.md). Exit status: 0 all frames
+// received, 2 bad arguments, 3 no server answered, 4 the stream stopped, 1 other errors.
+
+#include <arpa/inet.h>
+#include <netdb.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli/commands.hpp"
+#include "io/config.hpp"
+#include "io/natnet/client.hpp"
+
+namespace dartcatch::cli {
+namespace {
+
+using io::natnet::Frame;
+using io::natnet::FrameTime;
+
+struct DumpOptions {
+  std::string server;
+  std::string multicast;
+  std::string local;
+  std::string json = "-";
+  int data_port = 0;
+  int frames = 10;
+  double timeout = 0;
+};
+
+[[noreturn]] void fail(int code, const std::string& message) {
+  std::cerr << "natnet-dump: " << message << "\n";
+  throw CLI::RuntimeError(code);
+}
+
+/// HOST[:PORT] → IPv4 text and port; HOST may be a name (resolved to IPv4 here).
+void parse_server(const std::string& text, std::string& ip, int& port) {
+  std::string host = text;
+  const auto colon = text.rfind(':');
+  if (colon != std::string::npos) {
+    host = text.substr(0, colon);
+    const std::string p = text.substr(colon + 1);
+    char* end = nullptr;
+    const long v = std::strtol(p.c_str(), &end, 10);
+    if (p.empty() || *end != '\0' || v < 1 || v > 65535) {
+      fail(2, "--server '" + text + "': the port must be a number in 1..65535");
+    }
+    port = static_cast<int>(v);
+  }
+  if (host.empty()) fail(2, "--server '" + text + "': missing host");
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  addrinfo* res = nullptr;
+  if (getaddrinfo(host.c_str(), nullptr, &hints, &res) != 0 || res == nullptr) {
+    fail(2, "--server '" + text + "': '" + host + "' is not an IPv4 address or known host name");
+  }
+  char buf[INET_ADDRSTRLEN] = {};
+  inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(res->ai_addr)->sin_addr, buf, sizeof(buf));
+  freeaddrinfo(res);
+  ip = buf;
+}
+
+bool is_ipv4(const std::string& s, bool multicast) {
+  in_addr a{};
+  if (inet_pton(AF_INET, s.c_str(), &a) != 1) return false;
+  return !multicast || (ntohl(a.s_addr) >> 28) == 0xE;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.9g", v);
+  return buf;
+}
+
+std::string version_text(io::natnet::Version v) {
+  return std::to_string(v.major) + "." + std::to_string(v.minor);
+}
+
+void print_frame(std::ostream& out, const Frame& f, const FrameTime& t) {
+  const auto& x = f.suffix;
+  char tc[32];
+  std::snprintf(tc, sizeof(tc), "%02u:%02u:%02u:%02u", (x.timecode >> 24) & 0xFFu,
+                (x.timecode >> 16) & 0xFFu, (x.timecode >> 8) & 0xFFu, x.timecode & 0xFFu);
+  out << "{\"frame\":" << f.frame_number << ",\"bitstream\":\"" << version_text(f.version)
+      << "\",\"timestamp\":" << num(x.timestamp) << ",\"timecode\":\"" << tc
+      << "\",\"params\":" << x.params << ",\"ticks\":{\"mid_exposure\":" << x.mid_exposure_ticks
+      << ",\"data_received\":" << x.data_received_ticks
+      << ",\"transmit\":" << x.transmit_ticks << "}";
+  if (f.version.at_least(4, 1)) {
+    out << ",\"precision_timestamp\":{\"seconds\":" << x.precision_seconds
+        << ",\"fraction\":" << x.precision_fraction << "}";
+  }
+  const auto& l = t.latency;
+  out << ",\"latency_ms\":{\"system\":" << (l.has_system ? num(1e3 * l.system) : "null")
+      << ",\"software\":" << num(1e3 * l.software)
+      << ",\"transit\":" << (l.has_transit ? num(1e3 * l.transit) : "null")
+      << ",\"total\":" << num(1e3 * l.total) << "}"
+      << ",\"capture_time_ns\":" << t.capture_ns << ",\"arrival_time_ns\":" << t.arrival_ns
+      << ",\"clock_synchronised\":" << (t.synchronised ? "true" : "false");
+  auto marker = [&](const io::natnet::Marker& m) {
+    out << "{\"id\":" << m.id << ",\"model\":" << m.model_id() << ",\"member\":" << m.member_id()
+        << ",\"position\":[" << num(m.position[0]) << "," << num(m.position[1]) << ","
+        << num(m.position[2]) << "],\"size\":" << num(m.size)
+        << ",\"residual\":" << num(m.residual) << ",\"params\":" << m.params << "}";
+  };
+  out << ",\"markers\":[";
+  for (int i = 0; i < f.labeled_count; ++i) {
+    if (i > 0) out << ",";
+    marker(f.labeled_markers[static_cast<std::size_t>(i)]);
+  }
+  out << "],\"legacy_markers\":[";
+  for (int i = 0; i < f.legacy_count; ++i) {
+    const auto& p = f.legacy_markers[static_cast<std::size_t>(i)];
+    out << (i > 0 ? "," : "") << "[" << num(p[0]) << "," << num(p[1]) << "," << num(p[2]) << "]";
+  }
+  out << "],\"rigid_bodies\":[";
+  for (int i = 0; i < f.rigid_body_count; ++i) {
+    const auto& b = f.rigid_bodies[static_cast<std::size_t>(i)];
+    out << (i > 0 ? "," : "") << "{\"id\":" << b.id << ",\"position\":[" << num(b.position[0])
+        << "," << num(b.position[1]) << "," << num(b.position[2]) << "],\"rotation\":["
+        << num(b.rotation[0]) << "," << num(b.rotation[1]) << "," << num(b.rotation[2]) << ","
+        << num(b.rotation[3]) << "],\"mean_error\":" << num(b.mean_error)
+        << ",\"params\":" << b.params << "}";
+  }
+  out << "]}\n";
+}
+
+void print_stats(const io::natnet::ClientStats& s) {
+  std::cerr << "natnet-dump: " << s.frames << " frames of " << s.datagrams << " datagrams";
+  if (s.foreign_host > 0) std::cerr << ", " << s.foreign_host << " from other hosts ignored";
+  if (s.stale_frames > 0) std::cerr << ", " << s.stale_frames << " stale";
+  if (s.missed_frames > 0) std::cerr << ", " << s.missed_frames << " frame numbers missed";
+  for (std::size_t i = 1; i < io::natnet::kDecodeStatusCount; ++i) {
+    if (s.decode.count[i] > 0) {
+      std::cerr << ", " << s.decode.count[i] << " dropped ("
+                << io::natnet::to_string(static_cast<io::natnet::DecodeStatus>(i)) << ")";
+    }
+  }
+  std::cerr << "\n";
+}
+
+void run_dump(const DumpOptions& opt, const GlobalOptions& global) {
+  io::natnet::NatNetParams p = io::load_config(global.config_dir).natnet;
+  int port = p.command_port;
+  parse_server(opt.server, p.server_address, port);
+  p.command_port = static_cast<std::uint16_t>(port);
+  if (!opt.multicast.empty()) {
+    if (!is_ipv4(opt.multicast, true)) {
+      fail(2, "--multicast '" + opt.multicast + "' is not an IPv4 multicast group (224.0.0.0/4)");
+    }
+    p.transport = io::natnet::Transport::kMulticast;
+    p.multicast_group = opt.multicast;
+  } else {
+    p.transport = io::natnet::Transport::kUnicast;
+  }
+  if (!opt.local.empty()) {
+    if (!is_ipv4(opt.local, false)) fail(2, "--local '" + opt.local + "' is not an IPv4 address");
+    p.local_address = opt.local;
+  }
+  if (opt.data_port > 0) p.data_port = static_cast<std::uint16_t>(opt.data_port);
+  if (opt.timeout > 0) p.connect_timeout = opt.timeout;
+  const double frame_timeout = opt.timeout > 0 ? opt.timeout : p.stream_timeout;
+
+  std::ofstream file;
+  std::ostream* out = &std::cout;
+  if (opt.json != "-") {
+    file.open(opt.json);
+    if (!file) fail(1, "cannot write '" + opt.json + "'");
+    out = &file;
+  }
+
+  std::unique_ptr<io::natnet::NatNetClient> client;
+  try {
+    client = std::make_unique<io::natnet::NatNetClient>(p);
+  } catch (const std::runtime_error& e) {
+    fail(1, e.what());
+  }
+  const std::string where = p.server_address + ":" + std::to_string(p.command_port);
+  switch (client->connect()) {
+    case io::natnet::ConnectStatus::kConnected: break;
+    case io::natnet::ConnectStatus::kTimeout:
+      fail(3, "no NatNet server answered at " + where + " within " + num(p.connect_timeout) +
+                  " s (is Motive running with streaming enabled, is the address right, does a "
+                  "firewall block UDP " +
+                  std::to_string(p.command_port) + "/" + std::to_string(p.data_port) + "?)");
+    case io::natnet::ConnectStatus::kSocketError:
+      fail(1, "socket error while connecting to " + where + ": " +
+                  std::strerror(client->stats().last_errno));
+  }
+  const auto& info = client->server_info();
+  std::cerr << "natnet-dump: connected to " << info.name() << " "
+            << static_cast<int>(info.application_version.major) << "."
+            << static_cast<int>(info.application_version.minor) << " at " << where
+            << ", bitstream " << version_text(client->bitstream()) << ", "
+            << (p.transport == io::natnet::Transport::kMulticast ? "multicast " + p.multicast_group
+                                                                  : std::string("unicast"))
+            << "\n";
+
+  auto frame = std::make_unique<Frame>();
+  FrameTime t;
+  const auto timeout = std::chrono::nanoseconds(static_cast<std::int64_t>(frame_timeout * 1e9));
+  for (int n = 0; n < opt.frames;) {
+    switch (client->poll(timeout, *frame, t)) {
+      case io::natnet::PollStatus::kFrame:
+        print_frame(*out, *frame, t);
+        ++n;
+        break;
+      case io::natnet::PollStatus::kTimeout:
+        print_stats(client->stats());
+        fail(4, "no frame within " + num(frame_timeout) + " s after " + std::to_string(n) +
+                    " of " + std::to_string(opt.frames) + " frames");
+      case io::natnet::PollStatus::kSocketError:
+        fail(1, std::string("socket error: ") + std::strerror(client->stats().last_errno));
+    }
+  }
+  out->flush();
+  print_stats(client->stats());
+}
+
+}  // namespace
+
+void register_natnet_commands(CLI::App& app, const GlobalOptions& global) {
+  auto opt = std::make_shared<DumpOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "natnet-dump",
+      "Connect to a NatNet server (Motive) and print one JSON object per frame: frame number, "
+      "timestamp, tick stamps, latency and every marker (id, position, size, residual, flags)");
+  cmd->add_option("--server", opt->server, "server HOST[:PORT] (port default: natnet.yaml)")
+      ->required();
+  cmd->add_option("--multicast", opt->multicast,
+                  "receive frames from this multicast GROUP (default: unicast)");
+  cmd->add_option("--data-port", opt->data_port, "data port (default: natnet.yaml)")
+      ->check(CLI::Range(1, 65535));
+  cmd->add_option("--local", opt->local, "local interface IPv4 (default: natnet.yaml)");
+  cmd->add_option("--frames", opt->frames, "number of frames to print")
+      ->check(CLI::Range(1, 100'000'000))
+      ->capture_default_str();
+  cmd->add_option("--json", opt->json, "output file, '-' = stdout")->capture_default_str();
+  cmd->add_option("--timeout", opt->timeout,
+                  "connect and per-frame timeout [s] (default: natnet.yaml timeouts)")
+      ->check(CLI::Range(0.01, 600.0));
+  cmd->callback([opt, &global] { run_dump(*opt, global); });
+}
+
+}  // namespace dartcatch::cli
