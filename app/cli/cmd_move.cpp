@@ -25,12 +25,14 @@ struct MoveTask {
 struct MoveResult {
   std::string name;
   Pose target;
-  double duration_s = 0;         ///< until the board stays within 0.1 mm / 1 mrad of the target
-  double max_position_error = 0; ///< ‖(e_x, e_y)‖ of the true pose [m]
+  double duration_s = 0;         ///< until the board stays within 0.1 mm / 1 mrad of where it ends
+  double max_position_error = 0; ///< ‖(e_x, e_y)‖ of the true pose relative to the frame [m]
   double max_angle_error = 0;    ///< [rad]
   double final_error = 0;        ///< ‖true pose − target‖ at the end [m or rad]
   double min_force = 1e9, max_force = -1e9, max_torque = 0;
   int fallbacks = 0, faults = 0;
+  double slack_s = 0;            ///< time in which some cable of the plant carried no tension [s]
+  double residual_frame = 0;     ///< largest |x_f| once the board has settled [m]
   std::string fault;
 };
 
@@ -41,21 +43,24 @@ MoveResult run_task(runtime::LockstepLoop& loop, const MoveTask& task, double ma
   r.target = task.target;
   loop.reset();
   const int cycles = static_cast<int>(max_time / loop.sample_time());
-  constexpr double kSettledPosition = 0.1e-3, kSettledAngle = 1e-3;  // [m], [rad]
+  std::vector<Pose> board;  // inertial pose per cycle (what a camera sees)
+  std::vector<double> frame;
+  board.reserve(static_cast<std::size_t>(cycles));
+  frame.reserve(static_cast<std::size_t>(cycles));
   for (int k = 0; k < cycles; ++k) {
     const runtime::CycleRecord& c = loop.step(task.target);
-    const Pose e = c.true_pose - c.control.setpoint.position;
+    board.push_back(c.true_pose);
+    frame.push_back(c.frame_displacement);
+    // Tracking error as the thesis measures it (Fig. 7.3): relative to the robot's frame.
+    const Pose e = c.true_pose - Pose(c.frame_displacement, 0, 0) - c.control.setpoint.position;
     r.max_position_error = std::max(r.max_position_error, e.head<2>().norm());
     r.max_angle_error = std::max(r.max_angle_error, std::abs(e.z()));
     r.min_force = std::min(r.min_force, c.control.cable_force.minCoeff());
     r.max_force = std::max(r.max_force, c.control.cable_force.maxCoeff());
     r.max_torque = std::max(r.max_torque, c.control.torque.cwiseAbs().maxCoeff());
     r.fallbacks += c.status == control::ControlStatus::kFallback;
+    if (c.plant_force.minCoeff() <= 0.0) r.slack_s += loop.sample_time();
     r.faults += c.status == control::ControlStatus::kFault;
-    const Pose off = c.true_pose - task.target;
-    if (off.head<2>().norm() > kSettledPosition || std::abs(off.z()) > kSettledAngle) {
-      r.duration_s = c.time + loop.sample_time();
-    }
     if (csv != nullptr) {
       *csv << c.time;
       for (int i = 0; i < 3; ++i) *csv << ',' << c.control.setpoint.position[i];
@@ -65,6 +70,20 @@ MoveResult run_task(runtime::LockstepLoop& loop, const MoveTask& task, double ma
       for (int i = 0; i < 6; ++i) *csv << ',' << c.control.torque[i];
       *csv << '\n';
     }
+  }
+  // Settled: from then on the board stays within 0.1 mm / 1 mrad of where it ends (friction may
+  // leave it short of the target: that is the final error).
+  constexpr double kSettledPosition = 0.1e-3, kSettledAngle = 1e-3;  // [m], [rad]
+  const Pose end = board.back();
+  std::size_t settled = board.size();
+  while (settled > 0) {
+    const Pose off = board[settled - 1] - end;
+    if (off.head<2>().norm() > kSettledPosition || std::abs(off.z()) > kSettledAngle) break;
+    --settled;
+  }
+  r.duration_s = static_cast<double>(settled) * loop.sample_time();
+  for (std::size_t k = settled; k < frame.size(); ++k) {
+    r.residual_frame = std::max(r.residual_frame, std::abs(frame[k]));
   }
   r.final_error = (loop.plant().pose() - task.target).norm();
   r.fault = control::to_string(loop.controller().fault());
@@ -85,10 +104,12 @@ void print_table(const std::vector<MoveResult>& results) {
   std::cout << std::left << std::setw(26) << "move" << std::right << std::setw(10) << "settled"
             << std::setw(12) << "max |e_xy|" << std::setw(12) << "max |e_phi|" << std::setw(11)
             << "final" << std::setw(16) << "cable force" << std::setw(11) << "max |T|"
-            << std::setw(11) << "fallbacks" << "  fault\n";
+            << std::setw(11) << "fallbacks" << std::setw(8) << "slack" << std::setw(9)
+            << "frame" << "  fault\n";
   std::cout << std::left << std::setw(26) << "" << std::right << std::setw(10) << "[ms]"
             << std::setw(12) << "[mm]" << std::setw(12) << "[mrad]" << std::setw(11) << "[mm]"
-            << std::setw(16) << "[N]" << std::setw(11) << "[N·m]" << '\n';
+            << std::setw(16) << "[N]" << std::setw(11) << "[N·m]" << std::setw(11) << ""
+            << std::setw(8) << "[ms]" << std::setw(9) << "[mm]" << '\n';
   for (const MoveResult& r : results) {
     std::ostringstream force;
     force << std::fixed << std::setprecision(0) << r.min_force << ".." << r.max_force;
@@ -97,7 +118,9 @@ void print_table(const std::vector<MoveResult>& results) {
               << std::setprecision(3) << r.max_position_error * 1e3 << std::setw(12)
               << r.max_angle_error * 1e3 << std::setw(11) << r.final_error * 1e3 << std::setw(16)
               << force.str() << std::setw(11) << std::setprecision(2) << r.max_torque
-              << std::setw(11) << r.fallbacks << "  " << r.fault << '\n';
+              << std::setw(11) << r.fallbacks << std::setw(8) << std::setprecision(1)
+              << r.slack_s * 1e3 << std::setw(9) << std::setprecision(3)
+              << r.residual_frame * 1e3 << "  " << r.fault << '\n';
   }
 }
 
@@ -114,7 +137,9 @@ void print_json(const std::vector<MoveResult>& results) {
               << ", \"min_cable_force_n\": " << r.min_force
               << ", \"max_cable_force_n\": " << r.max_force
               << ", \"max_torque_nm\": " << r.max_torque << ", \"fallbacks\": " << r.fallbacks
-              << ", \"faults\": " << r.faults << ", \"fault\": \"" << r.fault << "\"}";
+              << ", \"faults\": " << r.faults << ", \"slack_ms\": " << r.slack_s * 1e3
+              << ", \"residual_frame_mm\": " << r.residual_frame * 1e3 << ", \"fault\": \""
+              << r.fault << "\"}";
   }
   std::cout << "]}\n";
 }
@@ -127,6 +152,7 @@ void register_move_commands(CLI::App& app, const GlobalOptions& global) {
     std::string csv;
     std::string json;
     std::string shaper;
+    std::string plant = "elastic";
     double time = 1.0;
   };
   auto opt = std::make_shared<Options>();
@@ -144,6 +170,11 @@ void register_move_commands(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--shaper", opt->shaper,
                   "input shaper instead of shaper.yaml's: none, notch, zv, zvd, ei, robust")
       ->check(CLI::IsMember({"none", "notch", "zv", "zvd", "ei", "robust"}));
+  cmd->add_option("--plant", opt->plant,
+                  "simulated robot: elastic (full fidelity: elastic cables, friction, frame mode) "
+                  "or rigid (the model of Eq. 2.17)")
+      ->check(CLI::IsMember({"elastic", "rigid"}))
+      ->capture_default_str();
   cmd->callback([opt, &global] {
     io::Config cfg = io::load_config(global.config_dir);
     if (!opt->shaper.empty()) {
@@ -161,7 +192,8 @@ void register_move_commands(CLI::App& app, const GlobalOptions& global) {
                {"Eq. 7.3 rotation", Pose(0.0, 0.0, std::numbers::pi / 2)},
                {"Eq. 7.4 0.1 m in x", Pose(0.1, 0.0, 0.0)}};
     }
-    runtime::LockstepLoop loop(cfg);
+    runtime::LockstepLoop loop(cfg, opt->plant == "rigid" ? sim::PlantKind::kRigid
+                                                          : sim::PlantKind::kElastic);
     std::ofstream csv;
     if (!opt->csv.empty()) {
       csv.open(opt->csv);

@@ -1,10 +1,11 @@
 #pragma once
 // Deterministic lockstep run of the motion and control pipeline against a simulated plant:
 //
-//   target ──► OTG (+ jerk filter) ──► input shaper ──► PD+ controller ──► rigid plant (Eq. 2.17)
+//   target ──► OTG (+ jerk filter) ──► input shaper ──► PD+ controller ──► plant
 //                                                             ▲  motor angles ξ, ξ̇  │
 //                                                             └────────────────────┘
 //
+// The plant is the rigid model of Eq. 2.17 or the full-fidelity elastic plant (sim::PlantKind).
 // One `step()` is one control cycle T_s; the plant advances plant_rate/control_rate substeps
 // with the torques held. As fast as the CPU allows; the same for a given configuration every
 // time. Used by closed-loop tests and by `dartcatch-cli move`. The real-time executor and the
@@ -15,7 +16,7 @@
 #include "io/config.hpp"
 #include "motion/input_shaper.hpp"
 #include "motion/trajectory_generator.hpp"
-#include "sim/rigid_plant.hpp"
+#include "sim/robot_plant.hpp"
 
 namespace dartcatch::runtime {
 
@@ -29,12 +30,13 @@ struct CycleRecord {
   bool setpoint_at_rest = true;
   Pose true_pose = Pose::Zero();         ///< the plant's pose (ground truth) [m, m, rad]
   CableVector plant_force = CableVector::Zero();  ///< τ carried by the plant's cables [N]
+  double frame_displacement = 0.0;       ///< the frame's sideways displacement [m]
 };
 
 class LockstepLoop {
  public:
   /// Throws std::invalid_argument on inconsistent parameters (see the components).
-  explicit LockstepLoop(const io::Config& config);
+  explicit LockstepLoop(const io::Config& config, sim::PlantKind plant = sim::PlantKind::kRigid);
 
   /// Everything at rest at `pose`: plant, generator, controller (homing at that pose).
   void reset(const Pose& pose = Pose::Zero());
@@ -47,14 +49,14 @@ class LockstepLoop {
   [[nodiscard]] motion::TrajectoryGenerator& generator() { return otg_; }
   [[nodiscard]] motion::InputShaper& shaper() { return shaper_; }
   [[nodiscard]] control::Controller& controller() { return controller_; }
-  [[nodiscard]] sim::RigidPlant& plant() { return plant_; }
+  [[nodiscard]] sim::RobotPlant& plant() { return *plant_; }
   [[nodiscard]] double sample_time() const { return dt_; }
 
  private:
   motion::TrajectoryGenerator otg_;
   motion::InputShaper shaper_;
   control::Controller controller_;
-  sim::RigidPlant plant_;
+  std::unique_ptr<sim::RobotPlant> plant_;
   double dt_;
   int substeps_;
   long cycle_ = 0;

@@ -2,11 +2,14 @@
 
 namespace dartcatch::sim {
 
-RigidPlant::RigidPlant(const model::RobotParams& params) : robot_(params) { reset(Pose::Zero()); }
+RigidPlant::RigidPlant(const model::RobotParams& robot, const SimParams& params)
+    : robot_(robot), dt_(1.0 / params.plant_rate) {
+  reset(Pose::Zero());
+}
 
-void RigidPlant::reset(const Pose& pose, const Pose& velocity) {
+void RigidPlant::reset(const Pose& pose) {
   x_ = pose;
-  xd_ = velocity;
+  xd_.setZero();
   (void)robot_.inverse_kinematics(pose, q_home_);
   tau_.setZero();
 }
@@ -27,6 +30,12 @@ model::PoseStatus RigidPlant::step(const CableVector& T, double dt) {
   xd_ += dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
   tau_ = tau;
   return PoseStatus::kOk;
+}
+
+void RigidPlant::advance(const CableVector& T, int steps) {
+  for (int i = 0; i < steps; ++i) {
+    if (step(T, dt_) != model::PoseStatus::kOk) return;  // stuck at the realisable boundary
+  }
 }
 
 CableVector RigidPlant::motor_angle() const {

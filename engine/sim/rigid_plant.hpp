@@ -1,39 +1,39 @@
 #pragma once
 // The robot as the thesis models it (Eq. 2.17): rigid cables, ideal torque, no friction, no frame
-// motion. A reference plant for controller tests and the first headless demo; the
-// full-fidelity plant (elastic cables, friction, frame mode, drives) builds on the same model.
+// motion. The reference plant for controller tests; sim::ElasticPlant is the full-fidelity one.
 //
 // State: pose x and velocity ẋ. Inputs: motor torques T, held constant over a step.
-// Integration: classical Runge–Kutta 4 at the plant rate (32 kHz by default).
+// Integration: classical Runge–Kutta 4 at the plant rate (simulator.yaml: plant_rate).
 // Real-time safe (no allocation).
 
-#include "common/types.hpp"
 #include "model/cable_robot.hpp"
+#include "sim/robot_plant.hpp"
 
 namespace dartcatch::sim {
 
-class RigidPlant {
+class RigidPlant final : public RobotPlant {
  public:
-  explicit RigidPlant(const model::RobotParams& params);
+  RigidPlant(const model::RobotParams& robot, const SimParams& params);
 
-  /// Puts the EE at rest at `pose`; motor angles are zero there (the homing reference).
-  void reset(const Pose& pose, const Pose& velocity = Pose::Zero());
+  void reset(const Pose& pose) override;
+  void advance(const CableVector& T, int steps) override;
 
-  /// Advances by dt [s] with torques T [N·m]. Returns the model's status; on failure (pose left
-  /// the realisable set) the state is unchanged.
+  /// One RK4 step of dt [s]. On failure (the pose left the realisable set) the state is
+  /// unchanged and the status says why.
   [[nodiscard]] model::PoseStatus step(const CableVector& T, double dt);
 
-  [[nodiscard]] const Pose& pose() const { return x_; }
-  [[nodiscard]] const Pose& velocity() const { return xd_; }
-  /// Encoder view: motor angles ξ [rad] and velocities ξ̇ [rad/s] (Eq. 2.12).
-  [[nodiscard]] CableVector motor_angle() const;
-  [[nodiscard]] CableVector motor_velocity() const;
+  [[nodiscard]] CableVector motor_angle() const override;
+  [[nodiscard]] CableVector motor_velocity() const override;
+  [[nodiscard]] Pose pose() const override { return x_; }
+  [[nodiscard]] Pose velocity() const override { return xd_; }
   /// Cable forces τ [N] during the last step (Eq. 2.13; negative = the cable would go slack).
-  [[nodiscard]] const CableVector& cable_force() const { return tau_; }
+  [[nodiscard]] CableVector cable_force() const override { return tau_; }
+  [[nodiscard]] double frame_displacement() const override { return 0.0; }
   [[nodiscard]] const model::CableRobot& robot() const { return robot_; }
 
  private:
   model::CableRobot robot_;
+  double dt_;
   Pose x_ = Pose::Zero(), xd_ = Pose::Zero();
   CableVector q_home_ = CableVector::Zero();
   CableVector tau_ = CableVector::Zero();

@@ -58,7 +58,7 @@ class ClosedLoop {
   }
 
   control::Controller& controller() { return loop_.controller(); }
-  sim::RigidPlant& plant() { return loop_.plant(); }
+  sim::RobotPlant& plant() { return loop_.plant(); }
   runtime::LockstepLoop& loop() { return loop_; }
   double dt() const { return loop_.sample_time(); }
 
