@@ -15,6 +15,7 @@ Config load_config(const std::filesystem::path& dir) {
   Config c;
   c.robot = model::parse_robot_params(open(dir, "robot.yaml"));
   c.controller = control::parse_controller_params(open(dir, "controller.yaml"));
+  c.simulator = sim::parse_sim_params(open(dir, "simulator.yaml"), 1.0 / c.controller.sample_time);
   c.shaper = motion::parse_shaper_params(open(dir, "shaper.yaml"), c.controller.sample_time);
   c.motion = motion::parse_motion_params(open(dir, "motion.yaml"), c.controller.sample_time);
   c.force_distribution =

@@ -12,6 +12,7 @@
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
+#include "sim/sim_params.hpp"
 #include "motion/shaper_params.hpp"
 #include "motion/trajectory.hpp"
 #include "tracking/camera_params.hpp"
@@ -25,6 +26,7 @@ namespace dartcatch::io {
 struct Config {
   model::RobotParams robot;             ///< robot.yaml
   control::ControllerParams controller;  ///< controller.yaml
+  sim::SimParams simulator;              ///< simulator.yaml
   motion::ShaperParams shaper;           ///< shaper.yaml
   motion::MotionParams motion;           ///< motion.yaml (OTG limits, jerk filter)
   control::ForceDistributionParams force_distribution;  ///< force_distribution.yaml
