@@ -160,6 +160,7 @@ TEST(ForceDistribution, ClosedFormSolutionsAreFeasibleAndItsOptimalFlagIsTruthfu
   const double tol = exact_params().tolerance;
   int ok = 0, suboptimal = 0, failed_but_feasible = 0, max_iter = 0;
   double worst_gap = 0.0;
+  std::string worst_case;
   for (int k = 0; k < 10000; ++k) {
     const ForceCase c = test::random_force_case(rng);
     CableVector t_cf, t_ex;
@@ -182,6 +183,12 @@ TEST(ForceDistribution, ClosedFormSolutionsAreFeasibleAndItsOptimalFlagIsTruthfu
       ASSERT_LT((t_cf - t_ex).norm(), 1e-6 * t_ex.norm()) << describe(c);
     } else {
       ++suboptimal;
+      if (gap > worst_gap) {
+        std::ostringstream w;
+        w << describe(c) << "\n  closed form tau = [" << t_cf.transpose() << "]\n  optimum     tau = ["
+          << t_ex.transpose() << "]";
+        worst_case = w.str();
+      }
       worst_gap = std::max(worst_gap, gap);
       EXPECT_GT(gap, 0.0) << "flagged sub-optimal but not worse than the optimum\n" << describe(c);
     }
@@ -190,6 +197,7 @@ TEST(ForceDistribution, ClosedFormSolutionsAreFeasibleAndItsOptimalFlagIsTruthfu
       "closed form: %d successes, %d of them sub-optimal (worst objective gap %.3g N²), "
       "%d feasible cases missed, max %d solves\n",
       ok, suboptimal, worst_gap, failed_but_feasible, max_iter);
+  if (!worst_case.empty()) std::printf("worst sub-optimal case: %s\n", worst_case.c_str());
   EXPECT_GT(ok, 1000);
   EXPECT_GT(failed_but_feasible, 0);  // Sect. 3.1.2: it can fail although a solution exists
   // Against Sect. 3.1.2: a returned τ can be feasible but not optimal (docs/force-distribution.md).
