@@ -43,8 +43,8 @@ void run_flight(const io::Config& cfg, const ThrowOptions& o) {
   model::DartState z;
   const double vx = vh * std::sin(hd), vy = o.speed * std::sin(el), vz = -vh * std::cos(hd);
   const double theta = std::atan2(vy, -vz) + o.aoa * kDeg;
-  z << o.x0, o.y0, o.z0, vx, vy, vz, theta, std::atan2(-vx, -vz) + o.aoa_yaw * kDeg,
-      o.pitch_rate, o.yaw_rate * std::cos(theta);
+  z << o.x0, o.y0, o.z0, vx, vy, vz, theta, std::atan2(-vx, -vz) + o.aoa_yaw * kDeg, o.pitch_rate,
+      o.yaw_rate * std::cos(theta);
 
   tracking::ImpactInput in;
   in.current_state = z;
@@ -108,7 +108,9 @@ void run_flight(const io::Config& cfg, const ThrowOptions& o) {
     csv << ts[i] << ',' << ys[i] << ',' << zs[i] << ',' << pitch[i] << ',' << aoa[i] << '\n';
   }
   report::LinePlot path{"flight path (side view)", "z [m]", "y [m]", {{"dart centre", zs, ys}}};
-  report::LinePlot angles{"pitch and angle of attack", "t [s]", "[deg]",
+  report::LinePlot angles{"pitch and angle of attack",
+                          "t [s]",
+                          "[deg]",
                           {{"pitch theta", ts, pitch}, {"alpha_x", ts, aoa}}};
   const std::string png = (std::filesystem::path(o.out) / "dart_flight.png").string();
   report::save_plots(png, {path, angles}, 2);
@@ -122,8 +124,8 @@ void run_targets(const io::Config& cfg) {
   for (const model::TargetArea& a : model::all_target_areas()) {
     const model::TargetPoint tp = board.target_point(a);
     const Vec2 p = board.target_position(a);
-    std::printf("%-5s %5d %9.3f %9.1f %9.3f %9.3f\n", model::to_string(a).c_str(),
-                model::score(a), tp.r * 1e3, tp.phi / kDeg, p.x() * 1e3, p.y() * 1e3);
+    std::printf("%-5s %5d %9.3f %9.1f %9.3f %9.3f\n", model::to_string(a).c_str(), model::score(a),
+                tp.r * 1e3, tp.phi / kDeg, p.x() * 1e3, p.y() * 1e3);
   }
 }
 
@@ -132,25 +134,33 @@ void run_targets(const io::Config& cfg) {
 void register_dart_commands(CLI::App& app, const GlobalOptions& global) {
   auto opts = std::make_shared<ThrowOptions>();
   CLI::App* flight = app.add_subcommand(
-      "dart-flight", "Integrate one throw of the dart model to the board and predict it (Sect. 6.5)");
-  flight->add_option("--speed", opts->speed, "release speed [m/s]")->capture_default_str()
+      "dart-flight",
+      "Integrate one throw of the dart model to the board and predict it (Sect. 6.5)");
+  flight->add_option("--speed", opts->speed, "release speed [m/s]")
+      ->capture_default_str()
       ->check(CLI::Range(0.5, 30.0));
   flight->add_option("--elevation", opts->elevation, "launch angle above horizontal [deg]")
-      ->capture_default_str()->check(CLI::Range(-60.0, 80.0));
+      ->capture_default_str()
+      ->check(CLI::Range(-60.0, 80.0));
   flight->add_option("--heading", opts->heading, "launch angle to the right [deg]")
-      ->capture_default_str()->check(CLI::Range(-45.0, 45.0));
+      ->capture_default_str()
+      ->check(CLI::Range(-45.0, 45.0));
   flight->add_option("--x0", opts->x0, "release x [m]")->capture_default_str();
   flight->add_option("--y0", opts->y0, "release y [m]")->capture_default_str();
   flight->add_option("--z0", opts->z0, "release z [m] (board plane: board.yaml surface_z)")
       ->capture_default_str();
   flight->add_option("--aoa", opts->aoa, "pitch angle of attack at release [deg]")
-      ->capture_default_str()->check(CLI::Range(-45.0, 45.0));
+      ->capture_default_str()
+      ->check(CLI::Range(-45.0, 45.0));
   flight->add_option("--aoa-yaw", opts->aoa_yaw, "yaw angle of attack at release [deg]")
-      ->capture_default_str()->check(CLI::Range(-45.0, 45.0));
+      ->capture_default_str()
+      ->check(CLI::Range(-45.0, 45.0));
   flight->add_option("--pitch-rate", opts->pitch_rate, "omega_1 at release [rad/s]")
-      ->capture_default_str()->check(CLI::Range(-100.0, 100.0));
+      ->capture_default_str()
+      ->check(CLI::Range(-100.0, 100.0));
   flight->add_option("--yaw-rate", opts->yaw_rate, "psi rate at release [rad/s]")
-      ->capture_default_str()->check(CLI::Range(-100.0, 100.0));
+      ->capture_default_str()
+      ->check(CLI::Range(-100.0, 100.0));
   flight->add_option("--out", opts->out, "folder for dart_flight.csv/.png (optional)");
   flight->callback([opts, &global] { run_flight(io::load_config(global.config_dir), *opts); });
 

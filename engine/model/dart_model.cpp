@@ -18,9 +18,7 @@ double guarded_cos(double theta, bool* clamped) {
   return c < 0.0 ? -kMinCosPitch : kMinCosPitch;
 }
 
-double wrap_angle(double a) {
-  return std::remainder(a, 2.0 * std::numbers::pi);
-}
+double wrap_angle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 using Row = Eigen::Matrix<double, 1, kDartStateDim>;
 
@@ -97,7 +95,7 @@ DartModel::DartModel(const DartParams& params) : p_(params) {}
 Matrix3 DartModel::rotation(const DartState& z) {
   const double st = std::sin(z[kPitch]), ct = std::cos(z[kPitch]);
   const double sp = std::sin(z[kYaw]), cp = std::cos(z[kYaw]);
-  Matrix3 R;  // Eq. 6.3
+  Matrix3 R;                  // Eq. 6.3
   R << cp, sp * st, sp * ct,  //
       0.0, ct, -st,           //
       -sp, cp * st, cp * ct;
@@ -128,8 +126,8 @@ DartState DartModel::derivative(const DartState& z, FlightStage u) const {
   const double ct = guarded_cos(z[kPitch], &clamped);
   DartState f;
   f.head<3>() = z.segment<3>(kVelX);
-  f[kPitch] = z[kOmega1];       // Eq. 6.7: ϑ̇ = ω₁
-  f[kYaw] = z[kOmega2] / ct;    // ψ̇ = ω₂ / cos ϑ
+  f[kPitch] = z[kOmega1];             // Eq. 6.7: ϑ̇ = ω₁
+  f[kYaw] = z[kOmega2] / ct;          // ψ̇ = ω₂ / cos ϑ
   if (u == FlightStage::kHandHeld) {  // Eq. 6.11 (ERRATA: ten entries)
     f.segment<3>(kVelX).setZero();
     f[kOmega1] = 0.0;

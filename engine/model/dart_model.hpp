@@ -33,11 +33,16 @@ using OutputJacobian = Eigen::Matrix<double, kMarkerDim, kDartStateDim>;   ///< 
 
 /// Indices into DartState, so that code reads z[kPitch] rather than z[6].
 enum DartIndex : int {
-  kPosX = 0, kPosY = 1, kPosZ = 2,
-  kVelX = 3, kVelY = 4, kVelZ = 5,
+  kPosX = 0,
+  kPosY = 1,
+  kPosZ = 2,
+  kVelX = 3,
+  kVelY = 4,
+  kVelZ = 5,
   kPitch = 6,  ///< ϑ: rotation about x' [rad]
   kYaw = 7,    ///< ψ: rotation about y [rad]
-  kOmega1 = 8, kOmega2 = 9,
+  kOmega1 = 8,
+  kOmega2 = 9,
 };
 
 /// Switching variable u of Sect. 6.2.2.

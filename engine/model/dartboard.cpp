@@ -43,8 +43,7 @@ BoardParams parse_board_params(const ConfigNode& node) {
   }};
   for (std::size_t i = 1; i < order.size(); ++i) {
     if (!(order[i].second > order[i - 1].second)) {
-      throw r.error(order[i].first, std::string("must be larger than radii.") +
-                                        order[i - 1].first);
+      throw r.error(order[i].first, std::string("must be larger than radii.") + order[i - 1].first);
     }
   }
   const std::vector<double> seg = node.numbers("segments", kNumSegments, kNumSegments, 1, 20, "1");
@@ -88,14 +87,22 @@ TargetArea Dartboard::area_at(const Vec2& p) const {
 
 std::array<double, 2> Dartboard::ring_radii(Ring ring) const {
   switch (ring) {
-    case Ring::kBull: return {0.0, p_.inner_bull_radius};
-    case Ring::kOuterBull: return {p_.inner_bull_radius, p_.outer_bull_radius};
-    case Ring::kInnerSingle: return {p_.outer_bull_radius, p_.triple_inner_radius};
-    case Ring::kTriple: return {p_.triple_inner_radius, p_.triple_outer_radius};
-    case Ring::kOuterSingle: return {p_.triple_outer_radius, p_.double_inner_radius};
-    case Ring::kDouble: return {p_.double_inner_radius, p_.double_outer_radius};
-    case Ring::kMiss: return {p_.double_outer_radius, p_.face_radius};
-    case Ring::kOffBoard: break;
+    case Ring::kBull:
+      return {0.0, p_.inner_bull_radius};
+    case Ring::kOuterBull:
+      return {p_.inner_bull_radius, p_.outer_bull_radius};
+    case Ring::kInnerSingle:
+      return {p_.outer_bull_radius, p_.triple_inner_radius};
+    case Ring::kTriple:
+      return {p_.triple_inner_radius, p_.triple_outer_radius};
+    case Ring::kOuterSingle:
+      return {p_.triple_outer_radius, p_.double_inner_radius};
+    case Ring::kDouble:
+      return {p_.double_inner_radius, p_.double_outer_radius};
+    case Ring::kMiss:
+      return {p_.double_outer_radius, p_.face_radius};
+    case Ring::kOffBoard:
+      break;
   }
   return {p_.face_radius, std::numeric_limits<double>::infinity()};
 }
@@ -113,9 +120,12 @@ TargetPoint Dartboard::target_point(const TargetArea& area) const {
   if (!is_target(area)) return {0.0, 0.0};
   const auto [r1, r2] = ring_radii(area.ring);
   switch (area.ring) {
-    case Ring::kBull: return {0.0, 0.0};
-    case Ring::kOuterBull: return {0.5 * (r1 + r2), 0.0};  // see header: not the centroid
-    default: return {sector_centroid(r1, r2, kSegmentWidth), segment_angle(area.number)};
+    case Ring::kBull:
+      return {0.0, 0.0};
+    case Ring::kOuterBull:
+      return {0.5 * (r1 + r2), 0.0};  // see header: not the centroid
+    default:
+      return {sector_centroid(r1, r2, kSegmentWidth), segment_angle(area.number)};
   }
 }
 
@@ -127,13 +137,16 @@ Vec2 Dartboard::target_position(const TargetArea& area) const {
 bool is_target(const TargetArea& area) {
   switch (area.ring) {
     case Ring::kBull:
-    case Ring::kOuterBull: return area.number == 0;
+    case Ring::kOuterBull:
+      return area.number == 0;
     case Ring::kInnerSingle:
     case Ring::kTriple:
     case Ring::kOuterSingle:
-    case Ring::kDouble: return area.number >= 1 && area.number <= kNumSegments;
+    case Ring::kDouble:
+      return area.number >= 1 && area.number <= kNumSegments;
     case Ring::kMiss:
-    case Ring::kOffBoard: break;
+    case Ring::kOffBoard:
+      break;
   }
   return false;
 }
@@ -141,11 +154,16 @@ bool is_target(const TargetArea& area) {
 int score(const TargetArea& area) {
   if (!is_target(area)) return 0;
   switch (area.ring) {
-    case Ring::kBull: return 50;
-    case Ring::kOuterBull: return 25;
-    case Ring::kTriple: return 3 * area.number;
-    case Ring::kDouble: return 2 * area.number;
-    default: return area.number;
+    case Ring::kBull:
+      return 50;
+    case Ring::kOuterBull:
+      return 25;
+    case Ring::kTriple:
+      return 3 * area.number;
+    case Ring::kDouble:
+      return 2 * area.number;
+    default:
+      return area.number;
   }
 }
 
@@ -165,13 +183,20 @@ std::string to_string(const TargetArea& area) {
   if (!is_target(area)) return "MISS";
   const std::string n = std::to_string(area.number);
   switch (area.ring) {
-    case Ring::kBull: return "BULL";
-    case Ring::kOuterBull: return "OB";
-    case Ring::kTriple: return "T" + n;
-    case Ring::kDouble: return "D" + n;
-    case Ring::kInnerSingle: return "S" + n;
-    case Ring::kOuterSingle: return "SO" + n;
-    default: return "MISS";
+    case Ring::kBull:
+      return "BULL";
+    case Ring::kOuterBull:
+      return "OB";
+    case Ring::kTriple:
+      return "T" + n;
+    case Ring::kDouble:
+      return "D" + n;
+    case Ring::kInnerSingle:
+      return "S" + n;
+    case Ring::kOuterSingle:
+      return "SO" + n;
+    default:
+      return "MISS";
   }
 }
 

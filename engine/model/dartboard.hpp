@@ -26,14 +26,14 @@ inline constexpr int kNumSegments = 20;
 inline constexpr int kNumTargetAreas = 82;  ///< 4 × 20 numbered areas + outer bull + bull
 
 enum class Ring : std::uint8_t {
-  kBull = 0,       ///< "BULL", inner bull (50)
-  kOuterBull,      ///< "OB", outer bull (25)
-  kInnerSingle,    ///< "S<n>", between outer bull and triple ring
-  kTriple,         ///< "T<n>"
-  kOuterSingle,    ///< "SO<n>", between triple and double ring
-  kDouble,         ///< "D<n>"
-  kMiss,           ///< on the board face outside the double ring (scores 0)
-  kOffBoard,       ///< beyond the board face
+  kBull = 0,     ///< "BULL", inner bull (50)
+  kOuterBull,    ///< "OB", outer bull (25)
+  kInnerSingle,  ///< "S<n>", between outer bull and triple ring
+  kTriple,       ///< "T<n>"
+  kOuterSingle,  ///< "SO<n>", between triple and double ring
+  kDouble,       ///< "D<n>"
+  kMiss,         ///< on the board face outside the double ring (scores 0)
+  kOffBoard,     ///< beyond the board face
 };
 
 /// A scoring area: ring and segment number (1…20; 0 for bulls, miss and off-board).

@@ -22,13 +22,20 @@ ImpactPredictorParams parse_impact_predictor_params(const ConfigNode& node,
 
 const char* to_string(ImpactStatus s) {
   switch (s) {
-    case ImpactStatus::kOk: return "ok";
-    case ImpactStatus::kNotAirborne: return "not airborne";
-    case ImpactStatus::kTooEarly: return "too early (travel/height gate)";
-    case ImpactStatus::kNotApproaching: return "not approaching the board";
-    case ImpactStatus::kPastBoard: return "tip already at or behind the board plane";
-    case ImpactStatus::kNoCrossing: return "board plane not reached within max_steps";
-    case ImpactStatus::kNotFinite: return "non-finite input or result";
+    case ImpactStatus::kOk:
+      return "ok";
+    case ImpactStatus::kNotAirborne:
+      return "not airborne";
+    case ImpactStatus::kTooEarly:
+      return "too early (travel/height gate)";
+    case ImpactStatus::kNotApproaching:
+      return "not approaching the board";
+    case ImpactStatus::kPastBoard:
+      return "tip already at or behind the board plane";
+    case ImpactStatus::kNoCrossing:
+      return "board plane not reached within max_steps";
+    case ImpactStatus::kNotFinite:
+      return "non-finite input or result";
   }
   return "?";
 }
@@ -39,8 +46,8 @@ ImpactPredictor::ImpactPredictor(const model::DartParams& dart, const model::Boa
 
 double ImpactPredictor::event(const DartState& z) const {
   // Eq. 6.41
-  return z[model::kPosZ] - model_.params().l_T * std::cos(z[model::kPitch]) *
-                               std::cos(z[model::kYaw]) - surface_z_;
+  return z[model::kPosZ] -
+         model_.params().l_T * std::cos(z[model::kPitch]) * std::cos(z[model::kYaw]) - surface_z_;
 }
 
 ImpactStatus ImpactPredictor::predict(const ImpactInput& in, ImpactOutput& out) const {

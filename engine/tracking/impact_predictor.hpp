@@ -65,12 +65,12 @@ struct ImpactInput {
 };
 
 struct ImpactOutput {
-  Vec2 new_impact = Vec2::Zero();        ///< (x̂_p, ŷ_p) in the robot frame [m] (Eq. 6.46)
-  double new_time_to_impact = 0.0;       ///< t̂_p − t_j [s]
+  Vec2 new_impact = Vec2::Zero();   ///< (x̂_p, ŷ_p) in the robot frame [m] (Eq. 6.46)
+  double new_time_to_impact = 0.0;  ///< t̂_p − t_j [s]
   model::DartState new_impact_state = model::DartState::Zero();  ///< z̄_p (Eq. 6.45)
-  double flight_time_estimate = 0.0;     ///< T̂_tot (Eq. 6.47) [s]
-  int steps = 0;                         ///< n_p: Heun steps taken
-  bool valid = false;                    ///< status == kOk
+  double flight_time_estimate = 0.0;                             ///< T̂_tot (Eq. 6.47) [s]
+  int steps = 0;                                                 ///< n_p: Heun steps taken
+  bool valid = false;                                            ///< status == kOk
 };
 
 class ImpactPredictor {

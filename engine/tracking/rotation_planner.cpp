@@ -22,10 +22,14 @@ RotationPlannerParams parse_rotation_planner_params(const ConfigNode& node) {
 
 const char* to_string(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kOk: return "ok";
-    case PlanStatus::kRotationClipped: return "rotation clipped (target still hit)";
-    case PlanStatus::kTranslationClipped: return "translation clipped (target missed)";
-    case PlanStatus::kInvalidInput: return "invalid input";
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kRotationClipped:
+      return "rotation clipped (target still hit)";
+    case PlanStatus::kTranslationClipped:
+      return "translation clipped (target missed)";
+    case PlanStatus::kInvalidInput:
+      return "invalid input";
   }
   return "?";
 }
@@ -45,8 +49,8 @@ PlanStatus RotationPlanner::plan(const PlanInput& in, PlanOutput& out) {
   if (rp.squaredNorm() > params_.r_min * params_.r_min) phi_p_ = std::atan2(-rp.x(), rp.y());
 
   const model::TargetPoint t = board_.target_point(in.target);
-  const bool centre = in.target.ring == model::Ring::kBull ||
-                      in.target.ring == model::Ring::kOuterBull;
+  const bool centre =
+      in.target.ring == model::Ring::kBull || in.target.ring == model::Ring::kOuterBull;
   // Eq. 6.49a (difference wrapped, see header); bulls: pure translation.
   double phi_set =
       centre ? 0.0 : params_.k_phi * std::remainder(phi_p_ - t.phi, 2.0 * std::numbers::pi);

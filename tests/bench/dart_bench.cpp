@@ -29,7 +29,9 @@ const io::Config& config() {
 /// attack, pitch rate −5 ± 5 rad/s), taken between release and 0.6 m before the board.
 std::vector<DartState> states(std::size_t n) {
   std::mt19937 rng(17);
-  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto u = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
   const double deg = std::numbers::pi / 180.0;
   std::vector<DartState> out;
   while (out.size() < n) {

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -27,8 +26,8 @@ const DartModel& dart() {
 DartState random_state(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   DartState z;
-  z << u(rng) * 0.3, u(rng) * 0.3, 1.0 + u(rng), u(rng) * 1.5, u(rng) * 2.5,
-      -5.0 + 3.0 * u(rng), u(rng) * 0.6, u(rng) * 0.6, u(rng) * 20.0, u(rng) * 20.0;
+  z << u(rng) * 0.3, u(rng) * 0.3, 1.0 + u(rng), u(rng) * 1.5, u(rng) * 2.5, -5.0 + 3.0 * u(rng),
+      u(rng) * 0.6, u(rng) * 0.6, u(rng) * 20.0, u(rng) * 20.0;
   return z;
 }
 
@@ -105,8 +104,8 @@ TEST(DartModel, MarkerJacobianMatchesCentralDifferences) {
     z[kPitch] *= 4.0;  // the output map has no singularity: test large angles too
     z[kYaw] *= 4.0;
     const OutputJacobian Ca = dart().markers_jacobian(z);
-    const auto Cn = numeric_jacobian<kMarkerDim>(
-        [&](const DartState& s) { return dart().markers(s); }, z);
+    const auto Cn =
+        numeric_jacobian<kMarkerDim>([&](const DartState& s) { return dart().markers(s); }, z);
     ASSERT_LT(relative_error(Ca, Cn), 1e-6) << "z=" << z.transpose();
   }
 }
@@ -180,8 +179,9 @@ TEST(DartModel, MarkersLieOnTheAxisAtTheModelDistances) {
     EXPECT_LT((M - F).normalized().cross(e).norm(), 1e-9);  // collinear, F→B along e_zD
     EXPECT_GT((B - F).dot(e), 0.0);
     EXPECT_TRUE(DartModel::rotation(z).col(2).isApprox(e));
-    EXPECT_NEAR((DartModel::rotation(z).transpose() * DartModel::rotation(z) -
-                 Matrix3::Identity()).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(
+        (DartModel::rotation(z).transpose() * DartModel::rotation(z) - Matrix3::Identity()).norm(),
+        0.0, 1e-12);
     // Tip ahead of F, towards the board (Eq. 6.40): r_T = r_D − l_T e_zD.
     EXPECT_TRUE(dart().tip(z).isApprox(z.head<3>() - p.l_T * e));
   }

@@ -45,14 +45,15 @@ TEST(Dartboard, SegmentOrderIsClockwiseFromTwentyAtTwelveOClock) {
   EXPECT_EQ(board().area_at(Vec2(r, 0.0)), (TargetArea{Ring::kInnerSingle, 6}));    // 3 o'clock
   EXPECT_EQ(board().area_at(Vec2(0.0, -r)), (TargetArea{Ring::kInnerSingle, 3}));   // 6 o'clock
   EXPECT_EQ(board().area_at(Vec2(-r, 0.0)), (TargetArea{Ring::kInnerSingle, 11}));  // 9 o'clock
-  const std::array<int, 20> order{20, 1, 18, 4, 13, 6, 10, 15, 2, 17,
-                                  3,  19, 7, 16, 8, 11, 14, 9,  12, 5};
+  const std::array<int, 20> order{20, 1,  18, 4,  13, 6,  10, 15, 2,  17,
+                                  3,  19, 7,  16, 8,  11, 14, 9,  12, 5};
   for (int k = 0; k < 20; ++k) {
     const TargetArea a = board().area_at(polar(0.13, -k * 18 * kDeg));
     EXPECT_EQ(a, (TargetArea{Ring::kOuterSingle, order[static_cast<std::size_t>(k)]})) << k;
-    EXPECT_NEAR(std::remainder(board().segment_angle(order[static_cast<std::size_t>(k)]) +
-                                   k * 18 * kDeg, 2 * std::numbers::pi),
-                0.0, 1e-12);
+    EXPECT_NEAR(
+        std::remainder(board().segment_angle(order[static_cast<std::size_t>(k)]) + k * 18 * kDeg,
+                       2 * std::numbers::pi),
+        0.0, 1e-12);
   }
 }
 
@@ -97,8 +98,8 @@ TEST(Dartboard, SectorCentroidsAgreeWithNumericalIntegration) {
 TEST(Dartboard, WiresSplitRingsAtTheRegulationRadii) {
   std::mt19937 rng(42);
   std::uniform_int_distribution<int> seg(0, 19);
-  const std::array<int, 20> order{20, 1, 18, 4, 13, 6, 10, 15, 2, 17,
-                                  3,  19, 7, 16, 8, 11, 14, 9,  12, 5};
+  const std::array<int, 20> order{20, 1,  18, 4,  13, 6,  10, 15, 2,  17,
+                                  3,  19, 7,  16, 8,  11, 14, 9,  12, 5};
   const double eps = 1e-9;  // 1 nm either side of the wire
   struct Wire {
     double r;
@@ -118,7 +119,8 @@ TEST(Dartboard, WiresSplitRingsAtTheRegulationRadii) {
     const int k = seg(rng);
     const int n = order[static_cast<std::size_t>(k)];
     // Anywhere within the segment but 0.5° away from its edges.
-    const double phi = -k * 18 * kDeg + std::uniform_real_distribution<double>(-8.5, 8.5)(rng) * kDeg;
+    const double phi =
+        -k * 18 * kDeg + std::uniform_real_distribution<double>(-8.5, 8.5)(rng) * kDeg;
     for (const Wire& w : wires) {
       const TargetArea in = board().area_at(polar(w.r - eps, phi));
       const TargetArea out = board().area_at(polar(w.r + eps, phi));
@@ -136,8 +138,8 @@ TEST(Dartboard, WiresSplitRingsAtTheRegulationRadii) {
 }
 
 TEST(Dartboard, SegmentEdgesSplitNeighbours) {
-  const std::array<int, 20> order{20, 1, 18, 4, 13, 6, 10, 15, 2, 17,
-                                  3,  19, 7, 16, 8, 11, 14, 9,  12, 5};
+  const std::array<int, 20> order{20, 1,  18, 4,  13, 6,  10, 15, 2,  17,
+                                  3,  19, 7,  16, 8,  11, 14, 9,  12, 5};
   const double eps = 1e-8;  // [rad]: ≤ 2 nm at these radii
   for (int k = 0; k < 20; ++k) {
     // Edge between clockwise index k and k+1 lies at φ = −(k + 1/2)·18°.

@@ -6,10 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
-#include <array>
 #include <random>
 
 #include "support/alloc_counter.hpp"
@@ -57,7 +57,9 @@ DartState release_state(const Throw& t) {
 }
 
 Throw random_throw(std::mt19937& rng) {
-  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto u = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
   Throw t{};
   t.speed = u(5.0, 6.5);
   t.elevation = u(15.0, 25.0) * kDeg;
@@ -138,14 +140,14 @@ ImpactInput airborne_input(const DartState& z, const Vec3& switch_position) {
 }
 
 TEST(ImpactPredictor, UsesTheShippedParameters) {
-  EXPECT_EQ(predictor().params().steps, 80);  // Table A.3
-  EXPECT_DOUBLE_EQ(predictor().params().gating.valid_z, 1.7);     // Sect. 7.4
+  EXPECT_EQ(predictor().params().steps, 80);                   // Table A.3
+  EXPECT_DOUBLE_EQ(predictor().params().gating.valid_z, 1.7);  // Sect. 7.4
   EXPECT_DOUBLE_EQ(predictor().params().gating.valid_travel, 0.1);
 }
 
 TEST(ImpactPredictor, ReferenceIsConverged) {
-  const DartState z0 = release_state({5.5, 20 * kDeg, 2.0, 0.0, 0.0, 0.0, 6 * kDeg, -6 * kDeg,
-                                      -10.0, 3.0});
+  const DartState z0 =
+      release_state({5.5, 20 * kDeg, 2.0, 0.0, 0.0, 0.0, 6 * kDeg, -6 * kDeg, -10.0, 3.0});
   const Reference a = reference(z0), b = reference(z0, kReferenceStep / 2);
   EXPECT_LT((a.impact - b.impact).norm(), 1e-8);  // 10 nm: 4 orders below the 0.2 mm bound
   EXPECT_NEAR(a.time, b.time, 1e-9);
@@ -183,16 +185,17 @@ TEST(ImpactPredictor, HeunWithEightyStepsIsWithinTwoTenthsOfAMillimetre) {
       EXPECT_LE(out.steps, predictor().params().max_steps);
     }
   }
-  std::printf("[ impact ] Heun N_p=80 vs RK4(50 us): worst impact error %.4f mm, worst time error"
-              " %.3f us (from release); worst throw v=%.2f m/s elev=%.1f deg rate=%.1f rad/s\n",
-              worst * 1e3, worst_time * 1e6, worst_throw.speed, worst_throw.elevation / kDeg,
-              worst_throw.pitch_rate);
+  std::printf(
+      "[ impact ] Heun N_p=80 vs RK4(50 us): worst impact error %.4f mm, worst time error"
+      " %.3f us (from release); worst throw v=%.2f m/s elev=%.1f deg rate=%.1f rad/s\n",
+      worst * 1e3, worst_time * 1e6, worst_throw.speed, worst_throw.elevation / kDeg,
+      worst_throw.pitch_rate);
 }
 
 TEST(ImpactPredictor, DiscretisationErrorIsSecondOrder) {
   // The error the test above bounds is Heun's truncation error: halving T_p divides it by ≈ 4.
-  const DartState z0 = release_state({6.0, 22 * kDeg, 2.05, 0.05, -0.05, 1 * kDeg, 5 * kDeg,
-                                      -4 * kDeg, -9.0, 2.0});
+  const DartState z0 =
+      release_state({6.0, 22 * kDeg, 2.05, 0.05, -0.05, 1 * kDeg, 5 * kDeg, -4 * kDeg, -9.0, 2.0});
   const Reference ref = reference(z0);
   auto error = [&](int steps) {
     ImpactPredictorParams p = ungated().params();
@@ -222,11 +225,12 @@ TEST(ImpactPredictor, ReproducesTheParametersFlightCheck) {
     ImpactOutput out;
     ASSERT_EQ(ungated().predict(airborne_input(z0, z0.head<3>() + Vec3(0, 0, 1)), out),
               ImpactStatus::kOk);
-    std::printf("[ impact ] 5.5 m/s, 20 deg, z0 = 2.0 m, pitch rate %.0f rad/s: flight %.4f s "
-                "(predicted %.4f s), alpha_x in [%.1f, %.1f] deg, pitch at impact %.1f deg, "
-                "impact (%.1f, %.1f) mm\n",
-                rate, ref.time, out.new_time_to_impact, ref.aoa_min / kDeg, ref.aoa_max / kDeg,
-                ref.state[model::kPitch] / kDeg, ref.impact.x() * 1e3, ref.impact.y() * 1e3);
+    std::printf(
+        "[ impact ] 5.5 m/s, 20 deg, z0 = 2.0 m, pitch rate %.0f rad/s: flight %.4f s "
+        "(predicted %.4f s), alpha_x in [%.1f, %.1f] deg, pitch at impact %.1f deg, "
+        "impact (%.1f, %.1f) mm\n",
+        rate, ref.time, out.new_time_to_impact, ref.aoa_min / kDeg, ref.aoa_max / kDeg,
+        ref.state[model::kPitch] / kDeg, ref.impact.x() * 1e3, ref.impact.y() * 1e3);
     EXPECT_NEAR(ref.time, 0.38, 0.01);
     EXPECT_NEAR(out.new_time_to_impact, ref.time, 1e-4);
     if (rate == 0.0) {
@@ -307,14 +311,20 @@ TEST(ImpactPredictor, ConfigRejectsInconsistentSteps) {
   const ImpactGating g{1.7, 0.1};
   EXPECT_NO_THROW(parse_impact_predictor_params(
       ConfigNode::from_string("{steps: 80, max_steps: 160, min_approach_speed: 0.5, "
-                              "max_flight_time: 2}", "prediction.yaml"), g));
+                              "max_flight_time: 2}",
+                              "prediction.yaml"),
+      g));
   EXPECT_THROW(parse_impact_predictor_params(
                    ConfigNode::from_string("{steps: 80, max_steps: 40, min_approach_speed: 0.5, "
-                                           "max_flight_time: 2}", "prediction.yaml"), g),
+                                           "max_flight_time: 2}",
+                                           "prediction.yaml"),
+                   g),
                ConfigError);
   EXPECT_THROW(parse_impact_predictor_params(
                    ConfigNode::from_string("{steps: 80, max_steps: 160, min_approach_speed: 0.5, "
-                                           "max_flight_time: 2, n_p: 3}", "prediction.yaml"), g),
+                                           "max_flight_time: 2, n_p: 3}",
+                                           "prediction.yaml"),
+                   g),
                ConfigError);
 }
 

@@ -156,7 +156,9 @@ TEST(RotationPlanner, HoldsThePolarAngleNearTheCentre) {
   EXPECT_NEAR(out.new_set_point[2], 22.5 * kDeg, 1e-15);
   // Still exact: the held angle only changes how the hit is split into rotation and translation.
   EXPECT_LT((board_to_world(out.new_set_point, pl.board().target_position(t20)) -
-             Vec2(0.5 * r_min, -0.3 * r_min)).norm(), 1e-15);
+             Vec2(0.5 * r_min, -0.3 * r_min))
+                .norm(),
+            1e-15);
   pl.reset();  // φ_p[0] = 0 for the next throw
   ASSERT_EQ(pl.plan({Vec2(0.5 * r_min, 0.0), t20}, out), PlanStatus::kOk);
   EXPECT_EQ(out.phi_p, 0.0);
@@ -188,8 +190,7 @@ TEST(RotationPlanner, ClipsToTheWorkspaceAndSaysSo) {
   EXPECT_TRUE(out.clipped);
   EXPECT_NEAR(std::abs(out.new_set_point[2]), phi_max, 1e-15);
   // The translation was recomputed for the clipped angle: still a hit.
-  EXPECT_LT((board_to_world(out.new_set_point, pl.board().target_position(t3)) - rp).norm(),
-            1e-15);
+  EXPECT_LT((board_to_world(out.new_set_point, pl.board().target_position(t3)) - rp).norm(), 1e-15);
   // Out of reach: clipped onto the workspace circle, flagged, and the target is missed.
   RotationPlanner pl0 = planner(0.0);
   ASSERT_EQ(pl0.plan({Vec2(0.4, 0.2), {Ring::kBull, 0}}, out), PlanStatus::kTranslationClipped);
@@ -212,7 +213,8 @@ TEST(RotationPlanner, InvalidInputLeavesTheSetPointUnchanged) {
   PlanOutput out;
   ASSERT_EQ(pl.plan({Vec2(0.02, 0.05), {Ring::kTriple, 20}}, out), PlanStatus::kOk);
   const PlanOutput before = out;
-  EXPECT_EQ(pl.plan({Vec2(std::nan(""), 0.0), {Ring::kTriple, 20}}, out), PlanStatus::kInvalidInput);
+  EXPECT_EQ(pl.plan({Vec2(std::nan(""), 0.0), {Ring::kTriple, 20}}, out),
+            PlanStatus::kInvalidInput);
   EXPECT_EQ(pl.plan({Vec2(0.0, INFINITY), {Ring::kTriple, 20}}, out), PlanStatus::kInvalidInput);
   EXPECT_EQ(pl.plan({Vec2(0.02, 0.05), {Ring::kMiss, 0}}, out), PlanStatus::kInvalidInput);
   EXPECT_EQ(pl.plan({Vec2(0.02, 0.05), {Ring::kTriple, 21}}, out), PlanStatus::kInvalidInput);
