@@ -17,5 +17,6 @@ void register_shaper_commands(CLI::App& app, const GlobalOptions& global);
 void register_natnet_commands(CLI::App& app, const GlobalOptions& global);
 void register_workspace_commands(CLI::App& app, const GlobalOptions& global);
 void register_dart_commands(CLI::App& app, const GlobalOptions& global);
+void register_trajectory_commands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace dartcatch::cli

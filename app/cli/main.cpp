@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   cli::register_natnet_commands(app, global);
   cli::register_workspace_commands(app, global);
   cli::register_dart_commands(app, global);
+  cli::register_trajectory_commands(app, global);
 
   try {
     app.parse(argc, argv);
