@@ -76,7 +76,8 @@ void run_map(const io::Config& cfg, const MapOptions& o) {
       throw CLI::ValidationError("--tau-d", "must lie within the cable force limits");
     }
     const control::ForceDistributor dist(
-        control::CableForceBounds::uniform(lim.tau_min, lim.tau_max, tau_d), cfg.force_distribution.exact);
+        control::CableForceBounds::uniform(lim.tau_min, lim.tau_max, tau_d),
+        cfg.force_distribution.exact);
     std::vector<report::CategoryMap> panels;
     std::printf("tau_d = %g N (limits %g..%g N), phi = %g rad%s\n", tau_d, lim.tau_min, lim.tau_max,
                 o.phi, o.with_gravity ? ", gravity added" : "");
@@ -104,7 +105,7 @@ void run_map(const io::Config& cfg, const MapOptions& o) {
             }
             const Vec3 d = dir == 0 ? Vec3(x.x() / r, x.y() / r, 0.0)    // e_r, Eq. 3.9
                                     : Vec3(-x.y() / r, x.x() / r, 0.0);  // e_φ
-            Wrench fd = f * d;  // Eq. 3.8
+            Wrench fd = f * d;                                           // Eq. 3.8
             if (o.with_gravity) fd += robot.gravity_wrench();
             CableVector t_cf, t_ex;
             const control::ForceResult cf = dist.closed_form(J, fd, t_cf);
@@ -118,22 +119,23 @@ void run_map(const io::Config& cfg, const MapOptions& o) {
             }
             ++count[cat];
             m.cells[static_cast<std::size_t>((iy + n) * side + (ix + n))] = cat;
-            csv << tau_d << ',' << dir_names[dir] << ',' << f << ',' << x.x() << ',' << x.y()
-                << ',' << x.z() << ',' << cat << ',' << control::to_string(cf.status) << ','
+            csv << tau_d << ',' << dir_names[dir] << ',' << f << ',' << x.x() << ',' << x.y() << ','
+                << x.z() << ',' << cat << ',' << control::to_string(cf.status) << ','
                 << cf.iterations << ',' << (cf.optimal ? 1 : 0) << ','
                 << control::to_string(ex.status) << ',' << info.active_set_steps << ','
                 << info.margin << '\n';
           }
         }
-        std::printf("  %-5s f = %6g N: optimal %5d, sub-optimal %4d, closed form fails %4d, "
-                    "infeasible %5d\n",
-                    dir_names[dir], f, count[0], count[1], count[2], count[3]);
+        std::printf(
+            "  %-5s f = %6g N: optimal %5d, sub-optimal %4d, closed form fails %4d, "
+            "infeasible %5d\n",
+            dir_names[dir], f, count[0], count[1], count[2], count[3]);
         panels.push_back(std::move(m));
       }
     }
-    const std::string png = (std::filesystem::path(o.out) /
-                             ("workspace_map_tau_d_" + number_text(tau_d) + "N.png"))
-                                .string();
+    const std::string png =
+        (std::filesystem::path(o.out) / ("workspace_map_tau_d_" + number_text(tau_d) + "N.png"))
+            .string();
     report::save_maps(png, panels, static_cast<int>(o.magnitudes.size()));
     std::printf("  wrote %s\n", png.c_str());
   }

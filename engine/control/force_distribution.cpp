@@ -187,7 +187,8 @@ DualResult dual_active_set(const Constraints& c, int max_steps, double tol, Vec3
       bool active = false;
       for (int j = 0; j < k; ++j) active = active || act[static_cast<std::size_t>(j)] == ci;
       if (active) continue;
-      const double viol = c.b[static_cast<std::size_t>(ci)] - c.a[static_cast<std::size_t>(ci)].dot(z);
+      const double viol =
+          c.b[static_cast<std::size_t>(ci)] - c.a[static_cast<std::size_t>(ci)].dot(z);
       if (viol > worst) {
         worst = viol;
         p = ci;
@@ -213,7 +214,7 @@ DualResult dual_active_set(const Constraints& c, int max_steps, double tol, Vec3
       const double dd = d.squaredNorm();
       const bool dependent = !(std::sqrt(dd) > kDependentSine * ap.norm());
       const double t1 = dependent ? kInf : (bp - ap.dot(z)) / dd;  // full step
-      double t2 = kInf;                                             // partial step
+      double t2 = kInf;                                            // partial step
       int drop = -1;
       for (int j = 0; j < k; ++j) {
         if (r[j] > 0.0) {
@@ -248,18 +249,24 @@ DualResult dual_active_set(const Constraints& c, int max_steps, double tol, Vec3
 
 const char* to_string(ForceStatus s) {
   switch (s) {
-    case ForceStatus::kOk: return "ok";
-    case ForceStatus::kInfeasible: return "infeasible";
-    case ForceStatus::kInvalidInput: return "invalid input";
+    case ForceStatus::kOk:
+      return "ok";
+    case ForceStatus::kInfeasible:
+      return "infeasible";
+    case ForceStatus::kInvalidInput:
+      return "invalid input";
   }
   return "unknown";
 }
 
 const char* to_string(ForceMethod m) {
   switch (m) {
-    case ForceMethod::kClosedForm: return "closed form";
-    case ForceMethod::kExact: return "exact";
-    case ForceMethod::kNone: return "none";
+    case ForceMethod::kClosedForm:
+      return "closed form";
+    case ForceMethod::kExact:
+      return "exact";
+    case ForceMethod::kNone:
+      return "none";
   }
   return "unknown";
 }
@@ -334,8 +341,10 @@ ForceResult closed_form_distribution(const Jacobian& J, const Wrench& f_d,
         }
         out[i] = tau_fixed[i];
         // KKT sign of the bound multiplier: at τ_min the unconstrained value must lie below it.
-        if (tau_fixed[i] == bnd.tau_min[i]) kkt = kkt && unclamped[i] <= bnd.tau_min[i] + tol;
-        else kkt = kkt && unclamped[i] >= bnd.tau_max[i] - tol;
+        if (tau_fixed[i] == bnd.tau_min[i])
+          kkt = kkt && unclamped[i] <= bnd.tau_min[i] + tol;
+        else
+          kkt = kkt && unclamped[i] >= bnd.tau_max[i] - tol;
       }
       tau = out;
       res.status = ForceStatus::kOk;

@@ -64,8 +64,8 @@ struct CableForceBounds {
 /// Improved closed-form method, Algorithm 3.1. `tolerance` is relative to max(τ_max − τ_min),
 /// used for the bound checks and the KKT check. Real-time safe.
 [[nodiscard]] ForceResult closed_form_distribution(const Jacobian& J, const Wrench& f_d,
-                                                   const CableForceBounds& bounds,
-                                                   double tolerance, CableVector& tau);
+                                                   const CableForceBounds& bounds, double tolerance,
+                                                   CableVector& tau);
 
 /// Diagnostics of ExactForceSolver::solve().
 struct ExactInfo {
@@ -73,7 +73,7 @@ struct ExactInfo {
   double margin = 0.0;
   /// If infeasible: unit n with n·f_d > max_τ n·(−J_ikᵀ τ) (infeasibility certificate).
   Vec3 certificate = Vec3::Zero();
-  int active_set_steps = 0;  ///< dual active-set steps
+  int active_set_steps = 0;    ///< dual active-set steps
   bool used_fallback = false;  ///< the step limit or a degenerate step sent it to the enumeration
   int active_bounds = 0;       ///< number of cables at a limit in the solution
 };

@@ -40,7 +40,8 @@ WrenchZonotope::WrenchZonotope(const Jacobian& J, const CableVector& tau_min,
       normal_[static_cast<std::size_t>(num_normals_++)] = u;
       if (!full_dim_) {
         double rest = 0.0;
-        for (int k = 0; k < kNumCables; ++k) rest += std::abs(u.dot(gen_[static_cast<std::size_t>(k)]));
+        for (int k = 0; k < kNumCables; ++k)
+          rest += std::abs(u.dot(gen_[static_cast<std::size_t>(k)]));
         full_dim_ = rest > kFlatFraction * scale;
       }
     }
@@ -89,8 +90,10 @@ WrenchSetCheck check_wrench_set(const WrenchZonotope& Z, const WrenchCylinder& K
       const double room = Z.half_width(n) - n.dot(d);  // h_Z(n) − n·centre_K
       const double need = spread.support(n);           // h_{K − centre_K}(n) ≥ 0
       margin = std::min(margin, room - need);
-      if (need > 0.0) scale = std::min(scale, room / need);
-      else if (room < 0.0) scale = 0.0;
+      if (need > 0.0)
+        scale = std::min(scale, room / need);
+      else if (room < 0.0)
+        scale = 0.0;
     }
   }
   out.margin = margin;

@@ -1,12 +1,11 @@
 #include "reference/force_reference.hpp"
 
-#include <coin/IpIpoptApplication.hpp>
-#include <coin/IpSolveStatistics.hpp>
-#include <coin/IpTNLP.hpp>
-
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
+#include <coin/IpTNLP.hpp>
 #include <limits>
 #include <stdexcept>
 
@@ -54,8 +53,10 @@ class ForceNlp : public Ipopt::TNLP {
   bool eval_grad_f(Index, const Number* x, bool, Number* g) override {
     const CableVector t = Eigen::Map<const CableVector>(x);
     Eigen::Map<CableVector> out(g);
-    if (phase1_) out = J_ * (J_.transpose() * t + f_);
-    else out = t - b_.tau_d;
+    if (phase1_)
+      out = J_ * (J_.transpose() * t + f_);
+    else
+      out = t - b_.tau_d;
     return true;
   }
   bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
@@ -107,9 +108,9 @@ class ForceNlp : public Ipopt::TNLP {
     }
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Index, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number obj,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Index, const Number* x, const Number*, const Number*,
+                         Index, const Number*, const Number*, Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
     x_ = Eigen::Map<const CableVector>(x);
     obj_ = obj;
   }
@@ -158,7 +159,8 @@ ReferenceResult IpoptForceSolver::solve(const Jacobian& J, const Wrench& f_d,
   r.ipopt_status = static_cast<int>(st);
   r.tau = nlp->x_;
   r.objective = nlp->obj_;
-  r.iterations = Ipopt::IsValid(impl_->app->Statistics()) ? impl_->app->Statistics()->IterationCount() : 0;
+  r.iterations =
+      Ipopt::IsValid(impl_->app->Statistics()) ? impl_->app->Statistics()->IterationCount() : 0;
   const double scale = (b.tau_max - b.tau_min).maxCoeff();
   const bool in_box = ((r.tau - b.tau_min).array() >= -1e-7 * scale).all() &&
                       ((b.tau_max - r.tau).array() >= -1e-7 * scale).all();
@@ -180,7 +182,8 @@ ReferenceResult IpoptForceSolver::phase1(const Jacobian& J, const Wrench& f_d,
   r.ipopt_status = static_cast<int>(st);
   r.tau = nlp->x_;
   r.objective = (J.transpose() * r.tau + f_d).norm();
-  r.iterations = Ipopt::IsValid(impl_->app->Statistics()) ? impl_->app->Statistics()->IterationCount() : 0;
+  r.iterations =
+      Ipopt::IsValid(impl_->app->Statistics()) ? impl_->app->Statistics()->IterationCount() : 0;
   r.status = (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level)
                  ? ReferenceStatus::kSolved
                  : ReferenceStatus::kFailed;
@@ -206,8 +209,10 @@ ReferenceResult enumerate_kkt(const Jacobian& J, const Wrench& f_d, const Refere
     Jacobian JF = Jacobian::Zero();
     CableVector tau = CableVector::Zero();
     for (int i = 0; i < kNumCables; ++i) {
-      if (pattern[i] == 1) JF.row(i) = J.row(i);
-      else tau[i] = pattern[i] == 0 ? b.tau_min[i] : b.tau_max[i];
+      if (pattern[i] == 1)
+        JF.row(i) = J.row(i);
+      else
+        tau[i] = pattern[i] == 0 ? b.tau_min[i] : b.tau_max[i];
     }
     // Free cables: min ‖τ_F − τ_d,F‖ s.t. J_Fᵀ τ_F = −f_d − J_Bᵀ τ_B: τ_F = τ_d,F + J_F λ.
     const Vec3 rhs = -f_d - J.transpose() * tau;

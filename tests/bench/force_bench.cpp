@@ -47,7 +47,8 @@ const std::vector<ForceCase>& hard_cases() {
       const ForceCase c = test::random_force_case(rng, 650.0, 60.0);
       CableVector t;
       control::ExactInfo info;
-      if (solver.solve(c.J, c.f_d, c.bounds, t, &info).status != control::ForceStatus::kOk) continue;
+      if (solver.solve(c.J, c.f_d, c.bounds, t, &info).status != control::ForceStatus::kOk)
+        continue;
       const control::ForceResult cf =
           control::closed_form_distribution(c.J, c.f_d, c.bounds, exact_params().tolerance, t);
       const bool cf_bad = cf.status != control::ForceStatus::kOk || !cf.optimal;
@@ -124,9 +125,8 @@ BENCHMARK(BM_force_distribution_exact_enumeration);
 
 void BM_force_distribution_distributor_typical(benchmark::State& state) {
   const control::ForceDistributor dist(test::shipped_config().controller.forces, exact_params());
-  run(state, typical_cases(), [&](const ForceCase& c, CableVector& tau) {
-    return dist.solve(c.J, c.f_d, tau).status;
-  });
+  run(state, typical_cases(),
+      [&](const ForceCase& c, CableVector& tau) { return dist.solve(c.J, c.f_d, tau).status; });
 }
 BENCHMARK(BM_force_distribution_distributor_typical);
 

@@ -69,7 +69,8 @@ TEST(ForceReference, ExactSolverMatchesKktEnumerationAndIpopt) {
       const double rel = (tau - e.tau).norm() / e.tau.norm();
       worst_rel_enum = std::max(worst_rel_enum, rel);
       ASSERT_LT(rel, 1e-6) << "tau = " << tau.transpose() << "\nenum = " << e.tau.transpose()
-                           << "\n" << describe(c);
+                           << "\n"
+                           << describe(c);
       if (use_ipopt) {
         ++ipopt_checked;
         const auto t0 = std::chrono::steady_clock::now();
@@ -77,12 +78,13 @@ TEST(ForceReference, ExactSolverMatchesKktEnumerationAndIpopt) {
         ipopt_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                         .count();
         ipopt_iters += ip.iterations;
-        ASSERT_EQ(ip.status, ReferenceStatus::kSolved)
-            << "IPOPT status " << ip.ipopt_status << "\n" << describe(c);
+        ASSERT_EQ(ip.status, ReferenceStatus::kSolved) << "IPOPT status " << ip.ipopt_status << "\n"
+                                                       << describe(c);
         const double rel_ip = (tau - ip.tau).norm() / ip.tau.norm();
         worst_rel_ipopt = std::max(worst_rel_ipopt, rel_ip);
-        ASSERT_LT(rel_ip, 1e-6) << "tau = " << tau.transpose() << "\nipopt = "
-                                << ip.tau.transpose() << "\n" << describe(c);
+        ASSERT_LT(rel_ip, 1e-6) << "tau = " << tau.transpose() << "\nipopt = " << ip.tau.transpose()
+                                << "\n"
+                                << describe(c);
       }
       // Closed form (Algorithm 3.1): whenever it returns τ, compare with the optimum.
       CableVector t_cf;
@@ -111,12 +113,13 @@ TEST(ForceReference, ExactSolverMatchesKktEnumerationAndIpopt) {
   std::printf(
       "reference: %d feasible, %d infeasible, %d within %.0e of the boundary (skipped)\n"
       "  enumeration: worst relative difference %.3g\n"
-      "  IPOPT: %d optimal cases (worst relative difference %.3g, %.2f ms, %.1f iterations per solve), %d "
+      "  IPOPT: %d optimal cases (worst relative difference %.3g, %.2f ms, %.1f iterations per "
+      "solve), %d "
       "infeasible cases confirmed by phase 1\n"
       "  closed form: %d successes on feasible cases, %d differ from the optimum, %d with a "
       "wrong optimal flag\n",
-      feasible, infeasible, boundary, kBoundaryBand, worst_rel_enum, ipopt_checked,
-      worst_rel_ipopt, ipopt_ms / std::max(ipopt_checked, 1),
+      feasible, infeasible, boundary, kBoundaryBand, worst_rel_enum, ipopt_checked, worst_rel_ipopt,
+      ipopt_ms / std::max(ipopt_checked, 1),
       static_cast<double>(ipopt_iters) / std::max(ipopt_checked, 1), ipopt_infeasible, cf_ok,
       cf_suboptimal, cf_flagged_wrongly);
   EXPECT_GE(feasible + infeasible, 9990);

@@ -59,7 +59,8 @@ inline ForceCase random_force_case(std::mt19937& rng, double force_max = 350.0,
     c.bounds.tau_d.setConstant(l.tau_min + (l.tau_max - l.tau_min) * u01(rng));
   } else {
     for (int i = 0; i < kNumCables; ++i) {
-      c.bounds.tau_d[i] = c.bounds.tau_min[i] + (c.bounds.tau_max[i] - c.bounds.tau_min[i]) * u01(rng);
+      c.bounds.tau_d[i] =
+          c.bounds.tau_min[i] + (c.bounds.tau_max[i] - c.bounds.tau_min[i]) * u01(rng);
     }
   }
   return c;

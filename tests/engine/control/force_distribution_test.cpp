@@ -185,8 +185,8 @@ TEST(ForceDistribution, ClosedFormSolutionsAreFeasibleAndItsOptimalFlagIsTruthfu
       ++suboptimal;
       if (gap > worst_gap) {
         std::ostringstream w;
-        w << describe(c) << "\n  closed form tau = [" << t_cf.transpose() << "]\n  optimum     tau = ["
-          << t_ex.transpose() << "]";
+        w << describe(c) << "\n  closed form tau = [" << t_cf.transpose()
+          << "]\n  optimum     tau = [" << t_ex.transpose() << "]";
         worst_case = w.str();
       }
       worst_gap = std::max(worst_gap, gap);
@@ -256,12 +256,14 @@ TEST(ForceDistribution, ClassificationNearTheFeasibilityBoundary) {
       CableVector tau;
       const Wrench inside = Z.centre() + (1.0 - rel) * t * w;
       ASSERT_EQ(solver.solve(c.J, inside, c.bounds, tau).status, ForceStatus::kOk)
-          << "rel " << rel << " inside\n" << describe(c);
+          << "rel " << rel << " inside\n"
+          << describe(c);
       const std::string why = kkt_violation(c.J, inside, c.bounds, tau, 1e-7);
       ASSERT_TRUE(why.empty()) << why << "\n" << describe(c);
       const Wrench outside = Z.centre() + (1.0 + rel) * t * w;
       ASSERT_EQ(solver.solve(c.J, outside, c.bounds, tau).status, ForceStatus::kInfeasible)
-          << "rel " << rel << " outside\n" << describe(c);
+          << "rel " << rel << " outside\n"
+          << describe(c);
     }
     CableVector tau;
     const Wrench on = Z.centre() + t * w;

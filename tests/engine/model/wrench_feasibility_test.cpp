@@ -48,7 +48,8 @@ TEST(WrenchZonotope, SupportEqualsMaximumOverTheSixtyFourCorners) {
     double best = -std::numeric_limits<double>::infinity();
     for (unsigned corner = 0; corner < 64; ++corner) {
       CableVector tau;
-      for (int i = 0; i < kNumCables; ++i) tau[i] = (corner >> i) & 1u ? limits_max()[i] : limits_min()[i];
+      for (int i = 0; i < kNumCables; ++i)
+        tau[i] = (corner >> i) & 1u ? limits_max()[i] : limits_min()[i];
       best = std::max(best, n.dot(-J.transpose() * tau));  // f = −J_ikᵀ τ (Eq. 2.11)
     }
     EXPECT_NEAR(Z.support(n), best, 1e-9 * std::abs(best) + 1e-9);
@@ -102,8 +103,10 @@ TEST(WrenchZonotope, CylinderScaleIsTight) {
           worst = std::min(worst, Z.margin(w));
         }
       }
-      if (f < 1.0) EXPECT_GE(worst, -1e-9) << "scale " << chk.scale;
-      else EXPECT_LT(worst, 0.0) << "scale " << chk.scale;
+      if (f < 1.0)
+        EXPECT_GE(worst, -1e-9) << "scale " << chk.scale;
+      else
+        EXPECT_LT(worst, 0.0) << "scale " << chk.scale;
     }
   }
 }
@@ -133,8 +136,8 @@ TEST(WrenchFeasibleWorkspace, ShippedGeometryMeetsTheRequirement) {
                                CableVector::Constant(cfg.controller.forces.tau_max));
         const WrenchSetCheck chk = check_wrench_set(Z, K);
         ++poses;
-        EXPECT_TRUE(chk.contained) << "pose " << x.transpose() << " margin " << chk.margin
-                                   << " scale " << chk.scale;
+        EXPECT_TRUE(chk.contained)
+            << "pose " << x.transpose() << " margin " << chk.margin << " scale " << chk.scale;
         if (chk.scale < min_scale) {
           min_scale = chk.scale;
           worst = x;
