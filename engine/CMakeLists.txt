@@ -27,7 +27,7 @@ dartcatch_engine_library(dartcatch_io io dartcatch_model dartcatch_control dartc
 # The NatNet client and codec (engine/io/natnet/, docs/natnet.md) are part of dartcatch_io.
 file(GLOB _natnet_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/natnet/*.cpp)
 target_sources(dartcatch_io PRIVATE ${_natnet_src})
-target_compile_definitions(dartcatch_io PUBLIC
+target_compile_definitions(dartcatch_io PRIVATE
   DARTCATCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/resources/config"
   DARTCATCH_VERSION="${PROJECT_VERSION}")
 
