@@ -33,11 +33,11 @@ namespace {
 
 struct ReferenceOptions {
   std::string out;
-  double step_deg = 10.0;  ///< α₀ grid [deg]
-  int intervals = 300;     ///< N of the transcription (the thesis used a 200-point grid)
-  double speed = 1.0;      ///< ‖v₀‖ [m/s] (Eq. 4.40)
-  double v_max = 1.0;      ///< [m/s] (Eq. 4.41)
-  double a_max = 1.0;      ///< [m/s²] (Eq. 4.41)
+  double step_deg = 10.0;   ///< α₀ grid [deg]
+  int intervals = 300;      ///< N of the transcription (the thesis used a 200-point grid)
+  double speed = 1.0;       ///< ‖v₀‖ [m/s] (Eq. 4.40)
+  double v_max = 1.0;       ///< [m/s] (Eq. 4.41)
+  double a_max = 1.0;       ///< [m/s²] (Eq. 4.41)
   double a_max_fast = 2.0;  ///< Fig. 4.6(b) [m/s²]
 };
 
@@ -78,14 +78,14 @@ void run_reference(const ReferenceOptions& opt, const io::Config& config) {
               << std::setw(12) << c.t_otg << std::setw(12) << c.t_opt << std::setprecision(2)
               << std::setw(13) << 100.0 * c.excess << std::setprecision(4) << std::setw(18)
               << c.otg_max_speed << (c.solved ? "" : "   (IPOPT failed)") << "\n";
-    csv << deg << "," << std::setprecision(9) << c.t_otg << "," << c.t_opt << "," << c.excess
-        << "," << (c.solved ? 1 : 0) << "," << c.otg_max_speed << "\n";
+    csv << deg << "," << std::setprecision(9) << c.t_otg << "," << c.t_opt << "," << c.excess << ","
+        << (c.solved ? 1 : 0) << "," << c.otg_max_speed << "\n";
     cases.push_back(c);
   }
 
   // Fig. 4.4: paths for every third angle (0°, 30°, ... with the default 10° step).
-  report::LinePlot paths{"Fig. 4.4: OTG (solid) vs time-optimal (dashed)", "x [m]", "y [m]", {},
-                         true};
+  report::LinePlot paths{
+      "Fig. 4.4: OTG (solid) vs time-optimal (dashed)", "x [m]", "y [m]", {}, true};
   std::ofstream pcsv(opt.out + "/paths.csv");
   pcsv << "alpha0_deg,kind,x_m,y_m\n";
   int colour = 0;
@@ -103,8 +103,8 @@ void run_reference(const ReferenceOptions& opt, const io::Config& config) {
   report::save_plots(opt.out + "/fig4_4_paths.png", {paths});
 
   // Fig. 4.5: excess time over α₀.
-  report::LinePlot excess{"Fig. 4.5: relative excess time of the OTG", "alpha0 [deg]",
-                          "dt_rel [%]", {}, false};
+  report::LinePlot excess{
+      "Fig. 4.5: relative excess time of the OTG", "alpha0 [deg]", "dt_rel [%]", {}, false};
   report::Series ex;
   ex.name = "(t_OTG - t_opt) / t_opt";
   for (const auto& c : cases) {
@@ -126,8 +126,8 @@ void run_reference(const ReferenceOptions& opt, const io::Config& config) {
                                                    r_set, opt.v_max, a, ts, opt.intervals);
     all_solved = all_solved && c.solved;
     std::ostringstream title;
-    title << "Fig. 4.6: a_max = " << a << " m/s^2, dt_rel = " << std::setprecision(2)
-          << std::fixed << 100.0 * c.excess << " %";
+    title << "Fig. 4.6: a_max = " << a << " m/s^2, dt_rel = " << std::setprecision(2) << std::fixed
+          << 100.0 * c.excess << " %";
     report::LinePlot lp{title.str(), "x [m]", "y [m]", {}, true};
     lp.series.push_back(path_series(c.otg_path, "OTG", "#1f77b4", false));
     lp.series.push_back(path_series(c.opt_path, "time-optimal", "#d62728", true));

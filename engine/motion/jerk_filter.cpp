@@ -34,10 +34,10 @@ JerkFilterCoefficients make_iir(int n, double pole, double ts) {
   const Eigen::MatrixXd phi = c.phi.topLeftCorner(n, n);
   const Eigen::VectorXd gamma = c.gamma.head(n);
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd::Identity(n, n) - phi);
-  const Eigen::VectorXd s0 = lu.solve(gamma);                      // u = 1
-  const Eigen::VectorXd s1_d1 = s0;                                // u = k
+  const Eigen::VectorXd s0 = lu.solve(gamma);  // u = 1
+  const Eigen::VectorXd s1_d1 = s0;            // u = k
   const Eigen::VectorXd s1 = lu.solve(-phi * s1_d1);
-  const Eigen::VectorXd s2_d2 = s0;                                // u = k²
+  const Eigen::VectorXd s2_d2 = s0;  // u = k²
   const Eigen::VectorXd s2_d1 = lu.solve(-2.0 * phi * s2_d2);
   const Eigen::VectorXd s2 = lu.solve(-phi * s2_d1 + phi * s2_d2);
   c.steady.col(0).head(n) = s0;

@@ -43,8 +43,7 @@ struct JerkFilterCoefficients {
       Eigen::Matrix<double, kMaxIirOrder, 1>::Zero();  ///< Γ
   /// Steady-state filter states for the unit polynomial inputs u[k] = 1, k, k² (k ≤ 0), seen at
   /// k = 0: used by reset() to start from a moving state. Columns 0..2.
-  Eigen::Matrix<double, kMaxIirOrder, 3> steady =
-      Eigen::Matrix<double, kMaxIirOrder, 3>::Zero();
+  Eigen::Matrix<double, kMaxIirOrder, 3> steady = Eigen::Matrix<double, kMaxIirOrder, 3>::Zero();
   /// Output at k = 0 for u[k] = k and u[k] = k² (the filter's first and second moments with
   /// sign): FIR −(N−1)/2 and (N−1)(2N−1)/6.
   double gain_k = 0.0;

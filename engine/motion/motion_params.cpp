@@ -30,8 +30,8 @@ constexpr Range kSampleTime{"sample_time", 1e-6, 0.1, "s"};
 void check(const Range& r, double value) {
   if (!(value >= r.lo && value <= r.hi)) {  // also rejects NaN
     std::ostringstream os;
-    os << "motion parameter '" << r.name << "' = " << value << " is out of range [" << r.lo
-       << ", " << r.hi << "] " << r.unit;
+    os << "motion parameter '" << r.name << "' = " << value << " is out of range [" << r.lo << ", "
+       << r.hi << "] " << r.unit;
     throw std::invalid_argument(os.str());
   }
 }

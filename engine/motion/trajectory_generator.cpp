@@ -107,7 +107,7 @@ OtgCase plan_acceleration(PlanarState& s, const Vec2& target, double v_max, doub
   // V.) Switching: can case (II) still brake in the next sample if `a` is used now?
   // Returns ‖â_d,2[k+1]‖ of Eq. 4.34 (0 if the braking case does not apply) and α₂.
   auto braking_need = [&](const Vec2& a_try, double& alpha2) {
-    const Vec2 v1 = s.v + a_try * ts;                      // Eq. 4.31
+    const Vec2 v1 = s.v + a_try * ts;                        // Eq. 4.31
     const Vec2 r1 = s.r + s.v * ts + 0.5 * a_try * ts * ts;  // Eq. 4.32
     const Vec2 d1 = target - r1;
     const double l1 = d1.norm();
@@ -246,8 +246,8 @@ OtgStatus TrajectoryGenerator::step(const Pose& target, TrajectoryPoint& out) {
   const double ts = params_.sample_time;
   integrate(translation_, ts);
   integrate(rotation_, ts);
-  translation_case_ = plan_acceleration(translation_, last_target_.head<2>(),
-                                        params_.limits.v_max, params_.limits.a_max, ts);
+  translation_case_ = plan_acceleration(translation_, last_target_.head<2>(), params_.limits.v_max,
+                                        params_.limits.a_max, ts);
   rotation_case_ = plan_acceleration(rotation_, Vec2(last_target_(2), 0.0),
                                      params_.limits.omega_max, params_.limits.omega_dot_max, ts);
   TrajectoryPoint u;

@@ -1,11 +1,10 @@
 #include "reference/otg_reference.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
-
-#include <algorithm>
-#include <cmath>
 
 #include "motion/trajectory_generator.hpp"
 
@@ -72,8 +71,8 @@ class TimeOptimalNlp : public Ipopt::TNLP {
   bool get_starting_point(Index, bool, Number* x, bool, Number*, Number*, Index, bool,
                           Number*) override {
     double T = guess_.duration;
-    const bool have = T > 0.0 && guess_.position.size() >= 2 &&
-                      guess_.position.size() == guess_.velocity.size();
+    const bool have =
+        T > 0.0 && guess_.position.size() >= 2 && guess_.position.size() == guess_.velocity.size();
     if (!have) {
       const double d = (p_.r_set - p_.r0).norm();
       T = std::max(2.0 * std::sqrt(d / p_.a_max) + p_.v0.norm() / p_.a_max, 0.1);
@@ -204,8 +203,8 @@ class TimeOptimalNlp : public Ipopt::TNLP {
       for (int c = 0; c < 2; ++c) {
         const double lr = values ? lambda[4 * i + c] : 0.0;
         const double lv = values ? lambda[4 * i + 2 + c] : 0.0;
-        put(iv(i, c), iT(), -lr / n_);                  // ∂²g_r/∂v∂T
-        put(ia(i, c), iT(), -lr * h / n_ - lv / n_);    // ∂²g_r/∂a∂T + ∂²g_v/∂a∂T
+        put(iv(i, c), iT(), -lr / n_);                // ∂²g_r/∂v∂T
+        put(ia(i, c), iT(), -lr * h / n_ - lv / n_);  // ∂²g_r/∂a∂T + ∂²g_v/∂a∂T
       }
     }
     for (int i = 0; i <= n_; ++i) {
@@ -219,9 +218,9 @@ class TimeOptimalNlp : public Ipopt::TNLP {
     return true;
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Index, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Index, const Number* x, const Number*, const Number*,
+                         Index, const Number*, const Number*, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
     out_.duration = x[iT()];
     out_.position.resize(static_cast<std::size_t>(n_ + 1));
     out_.velocity.resize(static_cast<std::size_t>(n_ + 1));
@@ -265,8 +264,7 @@ TimeOptimalSolution solve_time_optimal(const TimeOptimalProblem& problem,
   for (const Vec2& a : out.acceleration) {
     out.max_acceleration = std::max(out.max_acceleration, a.norm());
   }
-  const bool ok_status =
-      st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
+  const bool ok_status = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
   const bool ok_bounds = (out.position.back() - problem.r_set).norm() < 1e-7 &&
                          out.velocity.back().norm() < 1e-7 &&
                          out.max_speed <= problem.v_max * (1 + 1e-7) &&
@@ -310,9 +308,9 @@ TimeOptimalGuess otg_guess(const TimeOptimalProblem& problem, double sample_time
   return guess;
 }
 
-ExcessTimeCase compare_with_optimum(double alpha0, double speed, const Vec2& r_set,
-                                    double v_max, double a_max, double sample_time,
-                                    int intervals, int path_stride) {
+ExcessTimeCase compare_with_optimum(double alpha0, double speed, const Vec2& r_set, double v_max,
+                                    double a_max, double sample_time, int intervals,
+                                    int path_stride) {
   ExcessTimeCase out;
   out.alpha0 = alpha0;
   TimeOptimalProblem problem;

@@ -41,9 +41,9 @@ struct TimeOptimalSolution {
   bool solved = false;
   int ipopt_status = 0;  ///< Ipopt::ApplicationReturnStatus
   int iterations = 0;
-  double duration = 0.0;       ///< T [s]
-  std::vector<Vec2> position;  ///< N + 1 nodes
-  std::vector<Vec2> velocity;  ///< N + 1 nodes
+  double duration = 0.0;           ///< T [s]
+  std::vector<Vec2> position;      ///< N + 1 nodes
+  std::vector<Vec2> velocity;      ///< N + 1 nodes
   std::vector<Vec2> acceleration;  ///< N intervals
   double max_speed = 0.0;          ///< max ‖v_i‖ (check: ≤ v_max)
   double max_acceleration = 0.0;   ///< max ‖a_i‖ (check: ≤ a_max)
@@ -64,10 +64,10 @@ struct TimeOptimalSolution {
 /// (Eq. 4.40), set-point r_set, limits v_max/a_max (Eq. 4.41), OTG without jerk filter (as in the
 /// thesis) at `sample_time`; compared with solve_time_optimal() started from the OTG's path.
 struct ExcessTimeCase {
-  double alpha0 = 0.0;     ///< α₀ [rad]
-  double t_otg = 0.0;      ///< first sample at rest on the set-point [s]
-  double t_opt = 0.0;      ///< T of Eq. 4.39 [s]
-  double excess = 0.0;     ///< Δt_rel = (t_OTG − t_opt)/t_opt (Eq. 4.42)
+  double alpha0 = 0.0;  ///< α₀ [rad]
+  double t_otg = 0.0;   ///< first sample at rest on the set-point [s]
+  double t_opt = 0.0;   ///< T of Eq. 4.39 [s]
+  double excess = 0.0;  ///< Δt_rel = (t_OTG − t_opt)/t_opt (Eq. 4.42)
   bool solved = false;
   std::vector<Vec2> otg_path;  ///< OTG positions, every `path_stride`-th sample
   std::vector<Vec2> opt_path;  ///< optimum's nodes

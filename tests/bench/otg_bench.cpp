@@ -43,9 +43,7 @@ void run(benchmark::State& state, motion::JerkFilterType type) {
 
 void BM_otg_step(benchmark::State& state) { run(state, motion::JerkFilterType::kFir); }
 void BM_otg_step_iir(benchmark::State& state) { run(state, motion::JerkFilterType::kIir); }
-void BM_otg_step_unfiltered(benchmark::State& state) {
-  run(state, motion::JerkFilterType::kNone);
-}
+void BM_otg_step_unfiltered(benchmark::State& state) { run(state, motion::JerkFilterType::kNone); }
 
 BENCHMARK(BM_otg_step);
 BENCHMARK(BM_otg_step_iir);

@@ -2,13 +2,13 @@
 // the scenario of Fig. 4.4/4.5 (Eq. 4.40/4.41: r₀ = 0, r_set = [1, 0] m, ‖v₀‖ = 1 m/s at angle
 // α₀, v_max = 1 m/s, a_max = 1 m/s², f_s = 8 kHz, no jerk filter).
 
+#include "reference/otg_reference.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <numbers>
-
-#include "reference/otg_reference.hpp"
 
 namespace dartcatch::reference {
 namespace {
@@ -42,13 +42,12 @@ TEST(OtgReference, ExcessTimeOfFig45) {
   // α₀ = 0°: coast 0.5 s then brake 1 s → T* = 1.5 s; α₀ = 180°: brake 1 s (0.5 m away), then
   // 1.5 m from rest with v_max: 1.5 + 1 → T* = 3.5 s. Both straight: the OTG is optimal (O3).
   for (const double deg : {0.0, 45.0, 90.0, 120.0, 180.0}) {
-    const ExcessTimeCase c =
-        compare_with_optimum(deg * std::numbers::pi / 180.0, 1.0, Vec2(1.0, 0.0), 1.0, 1.0, kTs,
-                             300);
+    const ExcessTimeCase c = compare_with_optimum(deg * std::numbers::pi / 180.0, 1.0,
+                                                  Vec2(1.0, 0.0), 1.0, 1.0, kTs, 300);
     ASSERT_TRUE(c.solved) << "α0 " << deg;
     // The OTG can never beat the optimum (beyond the transcription's own error, ≤ 1 sample).
-    EXPECT_GE(c.t_otg, c.t_opt - kTs) << "α0 " << deg << " t_otg " << c.t_otg << " t_opt "
-                                      << c.t_opt;
+    EXPECT_GE(c.t_otg, c.t_opt - kTs)
+        << "α0 " << deg << " t_otg " << c.t_otg << " t_opt " << c.t_opt;
     EXPECT_LE(c.otg_max_speed, 1.0 + 1e-9);
     if (deg == 0.0) EXPECT_NEAR(c.t_opt, 1.5, 1e-3);
     if (deg == 180.0) EXPECT_NEAR(c.t_opt, 3.5, 1e-3);

@@ -2,12 +2,13 @@
 // Eq. 4.38 discretised exactly (ZOH). DC gain 1, non-negative impulse responses, the FIR's
 // trapezoid, the IIR's match with the continuous step response, consistent reset.
 
+#include "motion/jerk_filter.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "motion/jerk_filter.hpp"
 #include "otg_test_util.hpp"
 
 namespace dartcatch::motion {
@@ -125,8 +126,7 @@ TEST(JerkFilter, ResetToAMovingOutputIsConsistent) {
         const Pose r = x.position + x.velocity * t + 0.5 * x.acceleration * t * t;
         ASSERT_LT((out.position - r).cwiseAbs().maxCoeff(), 1e-10)
             << "type " << static_cast<int>(type) << " trial " << trial << " k " << k;
-        ASSERT_LT((out.velocity - (x.velocity + x.acceleration * t)).cwiseAbs().maxCoeff(),
-                  1e-9);
+        ASSERT_LT((out.velocity - (x.velocity + x.acceleration * t)).cwiseAbs().maxCoeff(), 1e-9);
         ASSERT_LT((out.acceleration - x.acceleration).cwiseAbs().maxCoeff(), 1e-9);
       }
     }

@@ -44,9 +44,8 @@ TEST(OtgApi, MotionYamlErrorsNameFileKeyAndRange) {
   const std::string ok_limits =
       "limits: {v_max: 2.5, a_max: 30, omega_max: 12, omega_dot_max: 120}\n";
   EXPECT_EQ(parse_error(ok_limits + ok_filter), "");
-  const std::string e1 =
-      parse_error("limits: {v_max: -1, a_max: 30, omega_max: 12, omega_dot_max: 120}\n" +
-                  ok_filter);
+  const std::string e1 = parse_error(
+      "limits: {v_max: -1, a_max: 30, omega_max: 12, omega_dot_max: 120}\n" + ok_filter);
   EXPECT_NE(e1.find("motion.yaml"), std::string::npos) << e1;
   EXPECT_NE(e1.find("limits.v_max"), std::string::npos) << e1;
   EXPECT_NE(e1.find("m/s"), std::string::npos) << e1;
@@ -90,8 +89,8 @@ TEST(OtgApi, InvalidTargetKeepsTheLastSetPointAndContinuesSmoothly) {
   const TrajectoryPoint before = out;
   const double ts = shipped_motion().sample_time;
   EXPECT_EQ(otg.step(Pose(std::nan(""), 0.0, 0.0), out), OtgStatus::kInvalidTarget);
-  EXPECT_LT((out.position - (before.position + before.velocity * ts +
-                             0.5 * before.acceleration * ts * ts))
+  EXPECT_LT((out.position -
+             (before.position + before.velocity * ts + 0.5 * before.acceleration * ts * ts))
                 .norm(),
             1e-12);
   const auto s = run(otg, Pose(0.1, 0.0, 0.0), 20000);
@@ -113,9 +112,9 @@ TEST(OtgApi, ResetWhileMovingContinuesTheGivenState) {
     otg.reset(x);
     TrajectoryPoint out;
     (void)otg.step(Pose(0.2, 0.1, 0.2), out);
-    EXPECT_LT((out.position - (x.position + x.velocity * ts + 0.5 * x.acceleration * ts * ts))
-                  .norm(),
-              1e-9)
+    EXPECT_LT(
+        (out.position - (x.position + x.velocity * ts + 0.5 * x.acceleration * ts * ts)).norm(),
+        1e-9)
         << "filter " << static_cast<int>(type);
     EXPECT_LT((out.velocity - (x.velocity + x.acceleration * ts)).norm(), 1e-6);
     if (type == JerkFilterType::kFir) {  // the acceleration moves by at most the jerk bound

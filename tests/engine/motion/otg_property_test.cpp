@@ -72,11 +72,10 @@ struct Scenario {
     os.precision(17);
     os << "filter " << static_cast<int>(params.filter.type) << " v_max " << params.limits.v_max
        << " a_max " << params.limits.a_max << " omega_max " << params.limits.omega_max
-       << " omega_dot_max " << params.limits.omega_dot_max << " j_step "
-       << params.filter.jerk_step << "\n start r " << start.position.transpose() << " v "
-       << start.velocity.transpose() << " a " << start.acceleration.transpose()
-       << "\n target " << target.transpose() << " target2 " << target2.transpose()
-       << " switch_at " << switch_at;
+       << " omega_dot_max " << params.limits.omega_dot_max << " j_step " << params.filter.jerk_step
+       << "\n start r " << start.position.transpose() << " v " << start.velocity.transpose()
+       << " a " << start.acceleration.transpose() << "\n target " << target.transpose()
+       << " target2 " << target2.transpose() << " switch_at " << switch_at;
     return os.str();
   }
 };
@@ -175,12 +174,12 @@ Check run_checks(const Scenario& sc) {
 
   // F: bound on the time from the last set-point change.
   auto time_bound = [&](const TrajectoryPoint& from, const Pose& target) {
-    const double tr = stop_and_go_time(from.velocity.head<2>().norm(),
-                                       (target - from.position).head<2>().norm(), lim.v_max,
-                                       lim.a_max);
-    const double rot = stop_and_go_time(std::abs(from.velocity(2)),
-                                        std::abs(target(2) - from.position(2)), lim.omega_max,
-                                        lim.omega_dot_max);
+    const double tr =
+        stop_and_go_time(from.velocity.head<2>().norm(), (target - from.position).head<2>().norm(),
+                         lim.v_max, lim.a_max);
+    const double rot =
+        stop_and_go_time(std::abs(from.velocity(2)), std::abs(target(2) - from.position(2)),
+                         lim.omega_max, lim.omega_dot_max);
     const double filter = p.filter.type == JerkFilterType::kFir   ? fir_length(p) * ts
                           : p.filter.type == JerkFilterType::kIir ? 0.12
                                                                   : 0.0;
@@ -226,8 +225,8 @@ Check run_checks(const Scenario& sc) {
     // C
     for (const auto& [now, before, name] :
          {std::tuple{&out, &prev_out, "filtered"}, std::tuple{&un, &prev_un, "unfiltered"}}) {
-      const Pose r_pred = before->position + before->velocity * ts +
-                          0.5 * before->acceleration * ts * ts;
+      const Pose r_pred =
+          before->position + before->velocity * ts + 0.5 * before->acceleration * ts * ts;
       const Pose v_pred = before->velocity + before->acceleration * ts;
       if ((now->position - r_pred).cwiseAbs().maxCoeff() > 1e-9) {
         c.fail(std::string(name) + " position not continuous: " +
@@ -274,14 +273,13 @@ Check run_checks(const Scenario& sc) {
     prev_un = un;
     if (st == OtgStatus::kFinished && !finished) {
       finished = true;
-      if (!(out.position == target) || !out.velocity.isZero(0.0) ||
-          !out.acceleration.isZero(0.0)) {
+      if (!(out.position == target) || !out.velocity.isZero(0.0) || !out.acceleration.isZero(0.0)) {
         c.fail("finished but not exactly at rest on the set-point", k);
       }
       if ((k - seg_start) * ts > bound) {
-        c.fail("took " + std::to_string((k - seg_start) * ts) + " s > bound " +
-                   std::to_string(bound),
-               k);
+        c.fail(
+            "took " + std::to_string((k - seg_start) * ts) + " s > bound " + std::to_string(bound),
+            k);
       }
       if (sc.switch_at < 0 || k >= sc.switch_at) break;
     }
@@ -300,8 +298,7 @@ void sweep(JerkFilterType filter, bool random_limits, std::uint64_t seed) {
     const Check c = run_checks(sc);
     if (!c.ok) {
       ++failures;
-      ADD_FAILURE() << "seed " << seed << " case " << i << ": " << c.why << "\n"
-                    << sc.describe();
+      ADD_FAILURE() << "seed " << seed << " case " << i << ": " << c.why << "\n" << sc.describe();
     }
   }
   std::printf("largest winding around a set-point: %.1f°\n", g_max_swept * 180 / std::numbers::pi);
@@ -319,16 +316,15 @@ TEST(OtgProperty, JerkBoundsOfTheShippedFilters) {
   // IIR n = 3, p = −400/s: the impulse response peaks at t = 2/λ with h = 2λe⁻² = 108.3/s, so a
   // step of a_max gives ≈ 30·108.3 = 3248 m/s³ (the thesis: "similar" to the FIR's), a reversal
   // twice that.
-  EXPECT_NEAR(jerk_bound(shipped_motion(JerkFilterType::kIir), 30.0), 2 * 30 * 2 * 400 *
-                                                                          std::exp(-2.0),
-              60.0);
+  EXPECT_NEAR(jerk_bound(shipped_motion(JerkFilterType::kIir), 30.0),
+              2 * 30 * 2 * 400 * std::exp(-2.0), 60.0);
 }
 
 // rapidcheck: the same checks, shrinking to a minimal failing scenario.
 RC_GTEST_PROP(OtgRapidcheck, LimitsContinuityAndTermination, ()) {
   const auto seed = *rc::gen::inRange<std::uint64_t>(0, 1u << 30);
-  const auto filter = *rc::gen::element(JerkFilterType::kNone, JerkFilterType::kFir,
-                                        JerkFilterType::kIir);
+  const auto filter =
+      *rc::gen::element(JerkFilterType::kNone, JerkFilterType::kFir, JerkFilterType::kIir);
   std::mt19937_64 rng(seed);
   const Scenario sc = random_scenario(rng, true, filter);
   const Check c = run_checks(sc);

@@ -85,10 +85,10 @@ TEST_P(OtgStraightMove, FromRestIsTimeOptimalWithinOneSample) {
 
 INSTANTIATE_TEST_SUITE_P(
     Moves, OtgStraightMove,
-    ::testing::Values(StraightCase{Pose(0.1, 0.0, 0.0), JerkFilterType::kNone},   // Eq. 5.1
+    ::testing::Values(StraightCase{Pose(0.1, 0.0, 0.0), JerkFilterType::kNone},  // Eq. 5.1
                       StraightCase{Pose(0.1, 0.0, 0.0), JerkFilterType::kFir},
                       StraightCase{Pose(0.1, 0.0, 0.0), JerkFilterType::kIir},
-                      StraightCase{Pose(0.3, 0.0, 0.0), JerkFilterType::kNone},   // Eq. 4.44
+                      StraightCase{Pose(0.3, 0.0, 0.0), JerkFilterType::kNone},  // Eq. 4.44
                       StraightCase{Pose(0.3, 0.0, 0.0), JerkFilterType::kFir},
                       StraightCase{Pose(0.3, 0.0, 0.0), JerkFilterType::kIir},
                       StraightCase{Pose(-0.12, 0.21, 0.0), JerkFilterType::kNone},  // oblique

@@ -2,9 +2,8 @@
 // Shared helpers of the OTG tests: default parameters from the shipped motion.yaml and a
 // recorder that runs the generator and keeps every sample.
 
-#include <vector>
-
 #include <string>
+#include <vector>
 
 #include "control/controller_params.hpp"
 #include "motion/trajectory_generator.hpp"
@@ -19,8 +18,7 @@ inline const MotionParams& shipped_motion() {
     const std::string dir = std::string(DARTCATCH_SOURCE_DIR) + "/resources/config/";
     const auto controller =
         control::parse_controller_params(ConfigNode::load_file(dir + "controller.yaml"));
-    return parse_motion_params(ConfigNode::load_file(dir + "motion.yaml"),
-                               controller.sample_time);
+    return parse_motion_params(ConfigNode::load_file(dir + "motion.yaml"), controller.sample_time);
   }();
   return p;
 }
@@ -58,7 +56,7 @@ inline std::vector<Sample> run(TrajectoryGenerator& otg, const Pose& target, int
 /// Index of the first sample from which on the status is kFinished, or -1.
 inline int finish_index(const std::vector<Sample>& s) {
   return !s.empty() && s.back().status == OtgStatus::kFinished ? static_cast<int>(s.size()) - 1
-                                                                 : -1;
+                                                               : -1;
 }
 
 /// Index of the first sample of the unfiltered trajectory at rest on its final target.
