@@ -59,10 +59,10 @@ void decode_everything(std::span<const std::uint8_t> d, Frame& f, DecodeStats& s
     ASSERT_LE(f.device_count, kMaxAnalogDevices);
     if (s == DecodeStatus::kOk) {
       // What decodes re-encodes and decodes to the same frame (differential check).
-      std::vector<std::uint8_t> out(kMaxDatagram);
+      static std::vector<std::uint8_t> out(kMaxDatagram);  // reused: this runs ~10^5 times
+      static auto g = std::make_unique<Frame>();
       const std::size_t n = encode_frame(f, v, out);
       ASSERT_GT(n, 0u);
-      auto g = std::make_unique<Frame>();
       ASSERT_EQ(decode_frame(std::span<const std::uint8_t>(out.data(), n), v, *g),
                 DecodeStatus::kOk);
       // Marker sets and skeletons are counted, not re-encoded.
