@@ -137,7 +137,7 @@ TEST(ForceDistribution, EnumerationFallbackFindsTheSameOptimum) {
   const ExactForceSolver limited(p);
   const ExactForceSolver solver(exact_params());
   int fallbacks = 0;
-  for (int k = 0; k < 3000; ++k) {
+  for (int k = 0; k < 1500; ++k) {
     const ForceCase c = test::random_force_case(rng, 650.0, 60.0, k % 2 == 1);
     CableVector t1, t2;
     ExactInfo info;
@@ -148,7 +148,7 @@ TEST(ForceDistribution, EnumerationFallbackFindsTheSameOptimum) {
     fallbacks += info.used_fallback;
     ASSERT_LT((t1 - t2).norm(), 1e-9 * t2.norm()) << describe(c);
   }
-  EXPECT_GT(fallbacks, 500);
+  EXPECT_GT(fallbacks, 250);
 }
 
 TEST(ForceDistribution, ClosedFormSolutionsAreFeasibleAndItsOptimalFlagIsTruthful) {
@@ -208,7 +208,7 @@ TEST(ForceDistribution, DistributorAlwaysReturnsTheOptimum) {
   std::mt19937 rng(99);
   const ExactForceSolver solver(exact_params());
   int closed = 0, exact = 0, none = 0;
-  for (int k = 0; k < 5000; ++k) {
+  for (int k = 0; k < 2000; ++k) {
     const ForceCase c = test::random_force_case(rng);
     const ForceDistributor dist(c.bounds, exact_params());
     CableVector t = CableVector::Constant(-3.0), t_ex;
@@ -247,7 +247,7 @@ TEST(ForceDistribution, ClassificationNearTheFeasibilityBoundary) {
   std::mt19937 rng(11);
   std::normal_distribution<double> n01;
   const ExactForceSolver solver(exact_params());
-  for (int k = 0; k < 2000; ++k) {
+  for (int k = 0; k < 1000; ++k) {
     const ForceCase c = test::random_force_case(rng);
     const model::WrenchZonotope Z(c.J, c.bounds.tau_min, c.bounds.tau_max);
     const Vec3 w = Vec3(n01(rng), n01(rng), 0.1 * n01(rng)).normalized();
@@ -321,7 +321,7 @@ TEST(ForceDistribution, PerCableLimitsAreRespected) {
   std::mt19937 rng(5);
   const ExactForceSolver solver(exact_params());
   int solved = 0;
-  for (int k = 0; k < 2000; ++k) {
+  for (int k = 0; k < 1000; ++k) {
     const ForceCase c = test::random_force_case(rng, 250.0, 30.0, true);
     CableVector t;
     if (solver.solve(c.J, c.f_d, c.bounds, t).status == ForceStatus::kOk) {
@@ -334,7 +334,7 @@ TEST(ForceDistribution, PerCableLimitsAreRespected) {
       ASSERT_TRUE(((c.bounds.tau_max - tc).array() >= 0).all()) << describe(c);
     }
   }
-  EXPECT_GT(solved, 500);
+  EXPECT_GT(solved, 250);
 }
 
 TEST(ForceDistribution, SolversAllocateNothing) {

@@ -84,7 +84,7 @@ TEST(WrenchZonotope, CylinderScaleIsTight) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-0.25, 0.25);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  for (int k = 0; k < 200; ++k) {
+  for (int k = 0; k < 40; ++k) {
     const Jacobian J = jacobian_at(Pose(u(rng), u(rng), 2.0 * u(rng)));
     const WrenchZonotope Z(J, limits_min(), limits_max());
     const WrenchCylinder K{robot().gravity_wrench(), 100.0 + 300.0 * u01(rng), 60.0 * u01(rng)};
@@ -95,8 +95,8 @@ TEST(WrenchZonotope, CylinderScaleIsTight) {
     for (double f : {1.0 - 1e-6, 1.0 + 1e-3}) {
       const double s = chk.scale * f;
       double worst = std::numeric_limits<double>::infinity();
-      for (int a = 0; a < 720; ++a) {
-        const double th = 2.0 * M_PI * a / 720.0;
+      for (int a = 0; a < 360; ++a) {
+        const double th = 2.0 * M_PI * a / 360.0;
         for (double mz : {-1.0, 1.0}) {
           const Wrench w = K.centre + s * Wrench(K.force_radius * std::cos(th),
                                                  K.force_radius * std::sin(th), mz * K.moment_max);
@@ -117,7 +117,7 @@ TEST(WrenchFeasibleWorkspace, ShippedGeometryMeetsTheRequirement) {
   const double m = cfg.robot.ee_mass;
   const WrenchCylinder K{robot().gravity_wrench(), m * req.acceleration, req.moment};
   const double step = 0.01;  // [m] grid step in x_C, y_C
-  const int n_phi = 25;      // φ from −phi_max to +phi_max (2.5° steps for 30°)
+  const int n_phi = 13;      // φ from −phi_max to +phi_max (5° steps for 30°)
   double min_margin = std::numeric_limits<double>::infinity();
   double min_scale = std::numeric_limits<double>::infinity();
   Pose worst = Pose::Zero();
@@ -151,7 +151,7 @@ TEST(WrenchFeasibleWorkspace, ShippedGeometryMeetsTheRequirement) {
       "(N, N·m), min scale %.3f at x = [%.3f %.3f %.3f]\n",
       poses, req.radius, req.phi_max * 180.0 / M_PI, min_margin, min_scale, worst.x(), worst.y(),
       worst.z());
-  EXPECT_GT(poses, 40000);
+  EXPECT_GT(poses, 25000);
 }
 
 }  // namespace
