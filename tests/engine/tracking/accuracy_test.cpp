@@ -1,8 +1,8 @@
 // Flight prediction accuracy on seeded synthetic throws (issue goal: p95 < 3 mm at 150 ms before
 // impact). Prints the table of docs/benchmarks.md ("Flight prediction accuracy"):
 //   build/tests/test_tracking --gtest_filter='FlightPredictionAccuracy.*'
-// DARTCATCH_ACCURACY_THROWS=<n> overrides the number of throws (default 500; 60 in Debug builds,
-// where the sanitizers make each throw ~20× slower).
+// DARTCATCH_ACCURACY_THROWS=<n> overrides the number of throws (default 500; 20 in Debug builds,
+// where the sanitizers make each throw ~30× slower).
 
 #include <gtest/gtest.h>
 
@@ -10,17 +10,14 @@
 #include <iostream>
 
 #include "accuracy_harness.hpp"
+#include "tracking_test_util.hpp"
 
 namespace dartcatch::tracking {
 namespace {
 
 int throw_count() {
   if (const char* env = std::getenv("DARTCATCH_ACCURACY_THROWS")) return std::max(1, std::atoi(env));
-#ifdef NDEBUG
-  return 500;
-#else
-  return 60;
-#endif
+  return test_util::sweep(500, 20);
 }
 
 TEST(FlightPredictionAccuracy, SyntheticThrowsMeetTheGoalAt150msBeforeImpact) {

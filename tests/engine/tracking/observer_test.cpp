@@ -219,7 +219,7 @@ RC_GTEST_PROP(DartObserverProperty, CovarianceStaysSymmetricPositiveDefinite, ()
   double t = 0.0;
   obs.initialise(measure(truth, rng, 5e-4, 2e-4), t);
   const int switch_at = static_cast<int>(std::abs(u(rng)) * 20.0);
-  for (int j = 1; j < 60; ++j) {
+  for (int j = 1; j < test_util::sweep(60, 30); ++j) {
     if (j == switch_at) obs.switch_to_airborne();
     const double dt = (j % 13 == 0) ? 0.0 : (1.0 + 0.5 * u(rng)) / 360.0;
     truth = rk4(truth, dt);

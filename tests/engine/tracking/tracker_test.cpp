@@ -11,6 +11,7 @@
 #include "accuracy_harness.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_config.hpp"
+#include "tracking_test_util.hpp"
 
 namespace dartcatch::tracking {
 namespace {
@@ -26,7 +27,7 @@ struct Fixture {
 
 TEST(Tracker, EventsOfOneThrowComeOnceAndInOrder) {
   Fixture f;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(test_util::sweep(20, 5)); ++seed) {
     const SyntheticThrow th = f.gen.generate(seed);
     f.tracker->reset();
     TrackerOutput out;
@@ -88,7 +89,7 @@ TEST(Tracker, PicksTheThrownDartWhenASecondDartIsInView) {
   const std::array<Vec3, 3> second{Vec3(0.05, 0.05, f.c.board.surface_z + l_t),   // in the board
                                    Vec3(-0.10, -0.12, f.c.board.surface_z + l_t),  // in the board
                                    Vec3(0.30, 0.00, 2.30)};                         // held still
-  for (std::uint64_t seed = 100; seed < 130; ++seed) {
+  for (std::uint64_t seed = 100; seed < 100u + static_cast<std::uint64_t>(test_util::sweep(30, 6)); ++seed) {
     const Vec3& other = second[seed % 3];
     const SyntheticThrow th = f.gen.generate(seed, &other);
     f.tracker->reset();

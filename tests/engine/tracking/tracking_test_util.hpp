@@ -10,6 +10,18 @@
 
 namespace dartcatch::tracking::test_util {
 
+/// A sweep size: `release` in optimised builds, `debug` in Debug/sanitizer builds, where each
+/// synthetic throw costs ~30× more (CI runs both).
+constexpr int sweep(int release, int debug) {
+#ifdef NDEBUG
+  (void)debug;
+  return release;
+#else
+  (void)release;
+  return debug;
+#endif
+}
+
 inline const model::DartModel& dart_model() {
   static const model::DartModel m(test::shipped_config().dart);
   return m;
