@@ -249,6 +249,13 @@ ShaperDesign design_shaper(const ShaperParams& p) {
         (peak > v ? hi : lo) = mid;
       }
       d.impulses = ei_impulses(nd, k, lo);
+      const double hump = ei_hump(d.impulses, p.sample_time, p.frequency, p.damping, half_width);
+      if (std::abs(hump - v) > 1e-3 * v) {
+        std::ostringstream s;
+        s << "shaper parameter 'ei_tolerance' = " << v << " cannot be met with damping "
+          << p.damping << " (EI hump " << hump << "); lower the damping or use zvd/robust";
+        throw std::invalid_argument(s.str());
+      }
       break;
     }
     case ShaperType::kRobust: {

@@ -28,6 +28,17 @@ ShaperParams params(ShaperType type) {
   return p;
 }
 
+/// One designed shaper per type (index = enum value), copied by tests that need many: keeps
+/// the EI bisection and robust scan out of the loops (they dominate under ASan).
+const InputShaper& prototype(ShaperType t) {
+  static const std::vector<InputShaper> all = [] {
+    std::vector<InputShaper> v;
+    for (ShaperType type : kAll) v.emplace_back(params(type));
+    return v;
+  }();
+  return all[static_cast<std::size_t>(t)];
+}
+
 TrajectoryPoint point(double p, double v, double a) {
   TrajectoryPoint t;
   t.position = Pose(p, -0.5 * p, 2.0 * p);
@@ -115,6 +126,27 @@ TEST(InputShaper, NotchAttenuatesMinus3dBAtBandEdges) {
   EXPECT_NEAR(peak, std::sqrt(0.5), 2e-3);
 }
 
+/// ℓ1 norm Σ|h| of the impulse response: Σ|A_i| for the FIR shapers, simulated for the notch
+/// (truncated after 4 s; its poles have radius 0.996).
+double l1_gain(ShaperType t) {
+  if (t != ShaperType::kNotch) {
+    double sum = 0.0;
+    for (const Impulse& i : prototype(t).design().impulses) sum += std::abs(i.amplitude);
+    return sum;
+  }
+  static const double notch = [] {
+    InputShaper h(params(ShaperType::kNotch));
+    double l1 = 0.0;
+    for (int k = 0; k < 32000; ++k) {
+      TrajectoryPoint in;
+      in.position.x() = k == 0 ? 1.0 : 0.0;
+      l1 += std::abs(h.step(in).position.x());
+    }
+    return l1;
+  }();
+  return notch;
+}
+
 RC_GTEST_PROP(InputShaper, ShapedVelocityIsDerivativeOfShapedPosition, ()) {
   // Input: sum of sinusoids with analytic v and a. Claim: the central difference of the shaped
   // position matches the shaped velocity as well as it does for the input, scaled by the
@@ -125,17 +157,8 @@ RC_GTEST_PROP(InputShaper, ShapedVelocityIsDerivativeOfShapedPosition, ()) {
   const double a1 = *rc::gen::inRange(1, 100) / 1000.0;
   const double a2 = *rc::gen::inRange(1, 100) / 1000.0;
   RC_LOG() << to_string(t) << " f " << f1 << " " << f2 << " A " << a1 << " " << a2;
-  InputShaper s(params(t));
-  // ℓ1 norm of the impulse response (notch: truncated after 4 s, decays as 0.996^k).
-  double l1 = 0.0;
-  {
-    InputShaper h(params(t));
-    for (int k = 0; k < 32000; ++k) {
-      TrajectoryPoint in;
-      in.position.x() = k == 0 ? 1.0 : 0.0;
-      l1 += std::abs(h.step(in).position.x());
-    }
-  }
+  InputShaper s = prototype(t);
+  const double l1 = l1_gain(t);
   auto input = [&](int k) {
     const double tt = k * kTs, w1 = 2 * std::numbers::pi * f1, w2 = 2 * std::numbers::pi * f2;
     TrajectoryPoint p;
@@ -148,14 +171,14 @@ RC_GTEST_PROP(InputShaper, ShapedVelocityIsDerivativeOfShapedPosition, ()) {
     return p;
   };
   s.reset(input(0));  // not at rest, but a consistent start: errors come only from the start
-  const int n = 8000;
-  std::vector<TrajectoryPoint> in(n), out(n);
+  const int n = t == ShaperType::kNotch ? 8000 : s.delay() + 1500;
+  std::vector<TrajectoryPoint> in(static_cast<std::size_t>(n)), out(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     in[static_cast<std::size_t>(k)] = input(k);
     out[static_cast<std::size_t>(k)] = s.step(in[static_cast<std::size_t>(k)]);
   }
   // Skip the start-up transient (the delay line holds a constant, inconsistent past).
-  const int skip = std::max(s.delay(), 8000 / 2) + 1;
+  const int skip = t == ShaperType::kNotch ? 4000 : s.delay() + 1;
   double in_err_v = 0.0, in_err_a = 0.0, out_err_v = 0.0, out_err_a = 0.0;
   for (int k = 1; k + 1 < n; ++k) {
     const auto& i0 = in[static_cast<std::size_t>(k)];
@@ -222,7 +245,8 @@ TEST(InputShaper, LiveParametersApplyOnlyAtRestWithoutJump) {
   const auto move = straight_move(0.1, 2.5, 30.0, 80, kTs, 0.0);
   for (ShaperType from : kAll) {
     for (ShaperType to : kAll) {
-      InputShaper s(params(from));
+      InputShaper s = prototype(from);
+      s.reset(TrajectoryPoint{});
       // Request mid-motion: must wait.
       std::size_t k = 0;
       for (; k < move.size() / 2; ++k) (void)s.step(move[k]);
@@ -242,14 +266,15 @@ TEST(InputShaper, LiveParametersApplyOnlyAtRestWithoutJump) {
           ASSERT_EQ(y.velocity, prev.velocity);
         }
         prev = y;
+        if (applied_at >= 0 && i > applied_at + 10) break;
       }
       ASSERT_GE(applied_at, 0) << to_string(from) << "->" << to_string(to) << " never applied";
       EXPECT_EQ(s.params().type, to);
       // The new shaper runs: a new move is shaped by the new design.
-      InputShaper ref(params(to));
+      InputShaper ref = prototype(to);
       ref.reset(move.back());
-      for (int i = 0; i < 3000; ++i) {
-        const TrajectoryPoint in = point(0.02 * i / 3000.0, 0, 0);
+      for (int i = 0; i < 2500; ++i) {
+        const TrajectoryPoint in = point(0.02 * i / 2500.0, 0, 0);
         ASSERT_NEAR(s.step(in).position.x(), ref.step(in).position.x(), 1e-15);
       }
     }

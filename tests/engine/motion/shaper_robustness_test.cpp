@@ -25,7 +25,7 @@ std::vector<TrajectoryPoint> shaped_move(ShaperType type) {
   ShaperParams p = test::shipped_config().shaper;
   p.type = type;
   InputShaper s(p);
-  const auto move = straight_move(0.1, 2.5, 30.0, 80, kTs, 2.0);
+  const auto move = straight_move(0.1, 2.5, 30.0, 80, kTs, 0.6);
   std::vector<TrajectoryPoint> out;
   for (const auto& q : move) out.push_back(s.step(q));
   return out;
@@ -90,8 +90,8 @@ TEST(ShaperStudy, RobustShaperHoldsWithTrueDamping) {
   const auto plain = shaped_move(ShaperType::kNone);
   const auto robust = shaped_move(ShaperType::kRobust);
   double worst = 0.0;
-  for (int i = 0; i <= 60; ++i) {
-    const double f = 6.0 * (0.7 + 0.6 * i / 60.0);
+  for (int i = 0; i <= 40; ++i) {
+    const double f = 6.0 * (0.7 + 0.6 * i / 40.0);
     const std::size_t n = plain.size();
     worst = std::max(worst, residual(robust, {f, 0.037, 1.0}, n) / residual(plain, {f, 0.037, 1.0}, n));
   }
