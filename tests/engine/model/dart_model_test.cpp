@@ -219,6 +219,7 @@ TEST(DartModel, AlignedDartFeelsOnlyGravityAndMisalignmentRestoresIt) {
 TEST(DartModel, EvaluationsDoNotAllocate) {
   std::mt19937 rng(9);
   const DartState z = random_state(rng);
+  (void)dart();  // the shared model is built (config loaded) on first use: not part of the step
   test::AllocationScope scope;
   DartState f = dart().derivative(z, FlightStage::kAirborne);
   DartJacobian J = dart().derivative_jacobian(z, FlightStage::kAirborne);

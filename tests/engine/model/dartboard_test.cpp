@@ -203,6 +203,7 @@ TEST(Dartboard, ConfigRejectsBadGeometry) {
 }
 
 TEST(Dartboard, LookupsDoNotAllocate) {
+  (void)board();  // built (config loaded) on first use: not part of a lookup
   test::AllocationScope scope;
   int sum = 0;
   for (int i = 0; i < 1000; ++i) {
