@@ -46,3 +46,35 @@ BENCHMARK(BM_controller_step);
 
 }  // namespace
 }  // namespace dartcatch
+
+namespace dartcatch {
+namespace {
+
+// One 125 µs control cycle of the lockstep simulation: generator, shaper, controller and
+// plant_rate/rate plant steps. The simulator issue asks for ≥ 20× real time: ≤ 6.25 µs per cycle
+// for the robot's part of the budget.
+void lockstep_cycle(benchmark::State& state, sim::PlantKind kind) {
+  const io::Config cfg = io::load_config();
+  runtime::LockstepLoop loop(cfg, kind);
+  const Pose targets[2] = {Pose(0.1, 0.0, 0.0), Pose(0.0, 0.1, 0.3)};
+  int k = 0;
+  bench::TailRecorder tail;
+  for (auto _ : state) {
+    const auto t0 = bench::now();
+    benchmark::DoNotOptimize(loop.step(targets[(k++ / 4000) & 1]).control.torque.data());
+    tail.add(t0);
+  }
+  tail.report(state);
+  state.counters["real_time_factor"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * cfg.controller.sample_time,
+      benchmark::Counter::kIsRate);
+}
+void BM_lockstep_cycle_elastic(benchmark::State& state) {
+  lockstep_cycle(state, sim::PlantKind::kElastic);
+}
+void BM_lockstep_cycle_rigid(benchmark::State& state) { lockstep_cycle(state, sim::PlantKind::kRigid); }
+BENCHMARK(BM_lockstep_cycle_elastic);
+BENCHMARK(BM_lockstep_cycle_rigid);
+
+}  // namespace
+}  // namespace dartcatch
