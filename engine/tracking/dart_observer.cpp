@@ -99,8 +99,7 @@ ObserverStatus DartObserver::update(const AssignedMarkers& markers) {
       ++usable;
     }
   }
-  if (usable == 0 ||
-      (usable < 2 && complete_updates_ < params_.complete_after_reset)) {
+  if (usable == 0 || (usable < 2 && complete_updates_ < params_.complete_after_reset)) {
     return ObserverStatus::kNoMeasurement;
   }
   if (usable >= 2) ++complete_updates_;

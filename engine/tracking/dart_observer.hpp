@@ -84,8 +84,7 @@ class DartObserver {
 
   /// Position and axis angles of a complete triple: [x_D, y_D, z_D, ϑ, ψ] via the axis
   /// e_zD = (r_B − r_F)/‖r_B − r_F‖ and r_D = r_F + l_D e_zD (Eq. 6.3, 6.10).
-  [[nodiscard]] static DartState fit_complete(const AssignedMarkers& m,
-                                              const model::DartParams& p);
+  [[nodiscard]] static DartState fit_complete(const AssignedMarkers& m, const model::DartParams& p);
 
  private:
   [[nodiscard]] ObserverStatus diverged();

@@ -7,8 +7,8 @@
 namespace dartcatch::tracking {
 namespace {
 
-constexpr int kMaxNeighbours = 8;     // per marker in acquisition
-constexpr int kMaxTriples = 16;       // candidate darts per frame before the disjoint pick
+constexpr int kMaxNeighbours = 8;  // per marker in acquisition
+constexpr int kMaxTriples = 16;    // candidate darts per frame before the disjoint pick
 
 // The six orders of a triple (a, b, c) → (F, M, B).
 constexpr std::array<std::array<int, 3>, 6> kPermutations{
@@ -83,7 +83,8 @@ int MarkerAssignment::acquire(const CameraFrame& frame, const MarkerMask& exclud
     std::array<int, kMaxNeighbours> nb{};
     int num_nb = 0;
     for (int j = i + 1; j < n && num_nb < kMaxNeighbours; ++j) {
-      if (usable(j) && (pos(j) - pos(i)).squaredNorm() <= r2) nb[static_cast<std::size_t>(num_nb++)] = j;
+      if (usable(j) && (pos(j) - pos(i)).squaredNorm() <= r2)
+        nb[static_cast<std::size_t>(num_nb++)] = j;
     }
     for (int a = 0; a < num_nb; ++a) {
       for (int b = a + 1; b < num_nb; ++b) {
@@ -113,8 +114,9 @@ int MarkerAssignment::acquire(const CameraFrame& frame, const MarkerMask& exclud
         if (num_triples < kMaxTriples) {
           triples[static_cast<std::size_t>(num_triples++)] = {best_order, best};
         } else {  // keep the best kMaxTriples
-          auto worst = std::max_element(triples.begin(), triples.end(),
-                                        [](const Triple& x, const Triple& y) { return x.cost < y.cost; });
+          auto worst =
+              std::max_element(triples.begin(), triples.end(),
+                               [](const Triple& x, const Triple& y) { return x.cost < y.cost; });
           if (best < worst->cost) *worst = {best_order, best};
         }
       }
@@ -184,7 +186,9 @@ AssignmentStatus MarkerAssignment::track(const CameraFrame& frame, const MarkerM
   // Best fit of 0..3 markers (Fig. 6.8b). Choice −1 leaves the slot empty.
   std::array<int, 3> best{-1, -1, -1};
   double best_cost = kNumDartMarkers * gate2;
-  auto pos = [&](int i) -> const Vec3& { return frame.markers[static_cast<std::size_t>(i)].position; };
+  auto pos = [&](int i) -> const Vec3& {
+    return frame.markers[static_cast<std::size_t>(i)].position;
+  };
   for (int a = -1; a < num_cand[0]; ++a) {
     const int f = a < 0 ? -1 : cand[0][static_cast<std::size_t>(a)];
     const double cf = a < 0 ? gate2 : cand_d2[0][static_cast<std::size_t>(a)];

@@ -33,15 +33,18 @@ inline constexpr int kMaxDartsPerFrame = 4;        ///< complete darts `acquire`
 
 /// The dart's markers found in one frame, in the order F, M, B.
 struct AssignedMarkers {
-  std::array<Vec3, kNumDartMarkers> position{};   ///< [m]
-  std::array<double, kNumDartMarkers> residual{}; ///< ρ_i [m]; < 0: the source gave none
+  std::array<Vec3, kNumDartMarkers> position{};        ///< [m]
+  std::array<double, kNumDartMarkers> residual{};      ///< ρ_i [m]; < 0: the source gave none
   std::array<int, kNumDartMarkers> index{-1, -1, -1};  ///< index in the frame, −1 = missing
   double cost = 0.0;  ///< acquire: Σ|distance error| [m]; track: the cost above [m²]
 
   [[nodiscard]] bool present(int slot) const { return index[static_cast<std::size_t>(slot)] >= 0; }
   [[nodiscard]] int count() const;
   [[nodiscard]] Vec3 centroid() const;  ///< mean of the present markers [m]
-  void clear() { index = {-1, -1, -1}; cost = 0.0; }
+  void clear() {
+    index = {-1, -1, -1};
+    cost = 0.0;
+  }
 };
 
 enum class AssignmentStatus {

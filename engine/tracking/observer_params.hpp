@@ -21,18 +21,18 @@ struct AssignmentParams {
 
 /// Discrete EKF on the measurement times t_j (Sect. 6.4).
 struct EkfParams {
-  double nominal_rate;        ///< frame rate at which Q₁/Q₂ are per-step values [Hz]
-  StateVector q_handheld;     ///< diag Q₁ per nominal step (Eq. 6.29), units of z²
-  StateVector q_airborne;     ///< diag Q₂ per nominal step (Eq. 6.29)
-  double r_mk;                ///< R_mk [m] of Eq. 6.28: marker variance = R_mk·ρ_i·axis_scale
-  Vec3 axis_scale;            ///< per-axis factor of the marker variance (x noisier, Sect. 7.4) [1]
-  double default_residual;    ///< ρ used when the source gives none [m]
-  double min_residual;        ///< ρ is clamped from below to this [m]
-  double missing_residual;    ///< ρ of a missing marker (thesis: 10⁹ m)
-  double p_initial;           ///< P[0] = p_initial·I (Eq. 6.30: 10⁶)
-  double p_airborne;          ///< P[j_a] = p_airborne·I at the switch (Eq. 6.39: 10⁸)
-  double max_dt;              ///< a larger gap between frames resets the track [s]
-  double max_innovation;      ///< a marker innovation beyond this is treated as missing [m]
+  double nominal_rate;      ///< frame rate at which Q₁/Q₂ are per-step values [Hz]
+  StateVector q_handheld;   ///< diag Q₁ per nominal step (Eq. 6.29), units of z²
+  StateVector q_airborne;   ///< diag Q₂ per nominal step (Eq. 6.29)
+  double r_mk;              ///< R_mk [m] of Eq. 6.28: marker variance = R_mk·ρ_i·axis_scale
+  Vec3 axis_scale;          ///< per-axis factor of the marker variance (x noisier, Sect. 7.4) [1]
+  double default_residual;  ///< ρ used when the source gives none [m]
+  double min_residual;      ///< ρ is clamped from below to this [m]
+  double missing_residual;  ///< ρ of a missing marker (thesis: 10⁹ m)
+  double p_initial;         ///< P[0] = p_initial·I (Eq. 6.30: 10⁶)
+  double p_airborne;        ///< P[j_a] = p_airborne·I at the switch (Eq. 6.39: 10⁸)
+  double max_dt;            ///< a larger gap between frames resets the track [s]
+  double max_innovation;    ///< a marker innovation beyond this is treated as missing [m]
   /// After initialise() or the reset of Eq. 6.39 the prior is discarded: until this many updates
   /// with at least two markers (which fix position and attitude) have been made, a lone marker
   /// is not used (it leaves attitude and rates unobservable).
@@ -41,16 +41,16 @@ struct EkfParams {
 
 /// Throw detection state machine (Sect. 6.4, thresholds of Sect. 7.4).
 struct ThrowDetectorParams {
-  double arm_z;               ///< a track must have been seen with ẑ_D above this [m]
-  double airborne_z;          ///< airborne once ẑ_D below this (Sect. 7.4: 1.8 m) [m]
-  double min_speed;           ///< … and −ż_D above this [m/s]
-  double valid_z;             ///< prediction used once ẑ_D below this (1.7 m) [m]
-  double valid_travel;        ///< … and the dart travelled this far since the switch (0.1 m) [m]
-  double impact_margin;       ///< impacted once the tip is this close to the board plane [m]
+  double arm_z;          ///< a track must have been seen with ẑ_D above this [m]
+  double airborne_z;     ///< airborne once ẑ_D below this (Sect. 7.4: 1.8 m) [m]
+  double min_speed;      ///< … and −ż_D above this [m/s]
+  double valid_z;        ///< prediction used once ẑ_D below this (1.7 m) [m]
+  double valid_travel;   ///< … and the dart travelled this far since the switch (0.1 m) [m]
+  double impact_margin;  ///< impacted once the tip is this close to the board plane [m]
 };
 
 struct TrackerParams {
-  int max_tracks;             ///< darts followed at once before a throw (1..kMaxTracks)
+  int max_tracks;  ///< darts followed at once before a throw (1..kMaxTracks)
 };
 
 struct ObserverParams {

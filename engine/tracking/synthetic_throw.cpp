@@ -1,7 +1,6 @@
 #include "tracking/synthetic_throw.hpp"
 
 #include <Eigen/LU>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -124,8 +123,8 @@ SyntheticThrow ThrowGenerator::generate(std::uint64_t seed, const Vec3* extra_da
   const double omega2 = sym(tp.yaw_rate_spread);
   auto release = [&](double el, double az) {
     DartState z = DartState::Zero();
-    const Vec3 v = speed * Vec3(std::sin(az) * std::cos(el), std::sin(el),
-                                -std::cos(az) * std::cos(el));
+    const Vec3 v =
+        speed * Vec3(std::sin(az) * std::cos(el), std::sin(el), -std::cos(az) * std::cos(el));
     z.head<3>() = p_r;
     z.segment<3>(3) = v;
     // Eq. 6.14 solved for the attitude: ϑ = α_x + atan2(ẏ, −ż), ψ = α_y + atan2(−ẋ, −ż).
@@ -237,7 +236,7 @@ SyntheticThrow ThrowGenerator::generate(std::uint64_t seed, const Vec3* extra_da
     }
     z[model::kPitch] = val[3];
     z[model::kYaw] = val[4];
-    z[model::kOmega1] = rate[3];                    // ω₁ = ϑ̇ (Eq. 6.7)
+    z[model::kOmega1] = rate[3];                     // ω₁ = ϑ̇ (Eq. 6.7)
     z[model::kOmega2] = rate[4] * std::cos(val[3]);  // ω₂ = ψ̇ cos ϑ
     return z;
   };
@@ -276,8 +275,8 @@ SyntheticThrow ThrowGenerator::generate(std::uint64_t seed, const Vec3* extra_da
     CameraFrame f;
     f.frame_number = frame_no;
     f.capture_time_ns = static_cast<std::int64_t>(std::llround(t * 1e9));
-    double arrival = t + uni(camera_.latency_min, camera_.latency_max) +
-                     camera_.latency_jitter * n01(rng);
+    double arrival =
+        t + uni(camera_.latency_min, camera_.latency_max) + camera_.latency_jitter * n01(rng);
     arrival = std::max({arrival, t + camera_.latency_min, last_arrival});
     last_arrival = arrival;
     f.arrival_time_ns = static_cast<std::int64_t>(std::llround(arrival * 1e9));

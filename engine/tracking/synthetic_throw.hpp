@@ -22,9 +22,9 @@
 namespace dartcatch::tracking {
 
 struct TruthSample {
-  double t;                 ///< capture time [s]
-  model::DartState z;       ///< true state (velocities of the hand-held phase are filled too)
-  model::FlightStage stage; ///< hand-held until release
+  double t;                  ///< capture time [s]
+  model::DartState z;        ///< true state (velocities of the hand-held phase are filled too)
+  model::FlightStage stage;  ///< hand-held until release
 };
 
 struct SyntheticThrow {
@@ -35,7 +35,7 @@ struct SyntheticThrow {
   Vec2 impact_point = Vec2::Zero();  ///< true (x, y) of the tip at impact [m]
   Vec2 aim_point = Vec2::Zero();     ///< the sampled aim point [m]
   model::DartState release_state = model::DartState::Zero();
-  double elevation = 0.0;            ///< release velocity above horizontal [rad]
+  double elevation = 0.0;  ///< release velocity above horizontal [rad]
 };
 
 /// Integrates the airborne model with RK4 (step dt) from z until the tip reaches z_p; returns
@@ -51,8 +51,7 @@ class ThrowGenerator {
   /// The throw of this seed (deterministic). `extra_dart`: also show a second, static dart with
   /// its centre of mass there [m], pointing at the board (ϑ = ψ = 0) — for the two-darts tests
   /// (e.g. one stuck in the board at z = z_p + l_T, or one held still in the other hand).
-  [[nodiscard]] SyntheticThrow generate(std::uint64_t seed,
-                                        const Vec3* extra_dart = nullptr) const;
+  [[nodiscard]] SyntheticThrow generate(std::uint64_t seed, const Vec3* extra_dart = nullptr) const;
 
   /// Camera frames of a given truth sequence (used by generate(); exposed for tests).
   [[nodiscard]] const CameraParams& camera() const { return camera_; }

@@ -8,21 +8,21 @@
 namespace dartcatch::tracking {
 
 struct ThrowerParams {
-  Vec2 handheld_duration;   ///< [min, max] of the aiming phase [s]
-  double aim_sway;          ///< amplitude of the slow aiming motion per axis [m]
-  double aim_sway_angle;    ///< amplitude of the aiming motion of ϑ and ψ [rad]
-  Vec2 aim_sway_frequency;  ///< [min, max] of the aiming motion's frequency [Hz]
-  double launch_duration;   ///< acceleration to release [s]
-  Vec2 release_z;           ///< [min, max] of z at release [m]
-  double release_x;         ///< release x uniform in ±release_x [m]
-  double release_y;         ///< release y uniform in ±release_y around the bull height [m]
-  Vec2 speed;               ///< [min, max] release speed [m/s]
-  double aim_sigma;         ///< σ of the aimed point on the board around the bull [m]
-  double angle_of_attack;   ///< |α_x|, |α_y| uniform within this at release [rad]
-  double pitch_rate_mean;   ///< ω₁ at release: mean … [rad/s]
-  double pitch_rate_spread; ///< … ± uniform spread [rad/s]
-  double yaw_rate_spread;   ///< ω₂ at release uniform in ± this [rad/s]
-  double after_impact;      ///< frames are generated this long after impact [s]
+  Vec2 handheld_duration;    ///< [min, max] of the aiming phase [s]
+  double aim_sway;           ///< amplitude of the slow aiming motion per axis [m]
+  double aim_sway_angle;     ///< amplitude of the aiming motion of ϑ and ψ [rad]
+  Vec2 aim_sway_frequency;   ///< [min, max] of the aiming motion's frequency [Hz]
+  double launch_duration;    ///< acceleration to release [s]
+  Vec2 release_z;            ///< [min, max] of z at release [m]
+  double release_x;          ///< release x uniform in ±release_x [m]
+  double release_y;          ///< release y uniform in ±release_y around the bull height [m]
+  Vec2 speed;                ///< [min, max] release speed [m/s]
+  double aim_sigma;          ///< σ of the aimed point on the board around the bull [m]
+  double angle_of_attack;    ///< |α_x|, |α_y| uniform within this at release [rad]
+  double pitch_rate_mean;    ///< ω₁ at release: mean … [rad/s]
+  double pitch_rate_spread;  ///< … ± uniform spread [rad/s]
+  double yaw_rate_spread;    ///< ω₂ at release uniform in ± this [rad/s]
+  double after_impact;       ///< frames are generated this long after impact [s]
 };
 
 /// Reads resources/config/thrower.yaml; throws ConfigError naming file, key and range.

@@ -122,8 +122,9 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
           if (free_slot < 0) free_slot = i;
           continue;
         }
-        known = known || ((tr.observer.position() - c).cwiseAbs().array() <
-                          params_.assignment.search_box).all();
+        known =
+            known ||
+            ((tr.observer.position() - c).cwiseAbs().array() < params_.assignment.search_box).all();
       }
       if (known || free_slot < 0) continue;
       Track& tr = tracks_[static_cast<std::size_t>(free_slot)];
@@ -162,7 +163,8 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
     }
   }
   out.active_tracks = 0;
-  for (int i = 0; i < max_tracks; ++i) out.active_tracks += tracks_[static_cast<std::size_t>(i)].active ? 1 : 0;
+  for (int i = 0; i < max_tracks; ++i)
+    out.active_tracks += tracks_[static_cast<std::size_t>(i)].active ? 1 : 0;
   if (report < 0) {
     out.track_id = -1;
     out.markers.clear();

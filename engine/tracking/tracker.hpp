@@ -36,44 +36,44 @@ inline constexpr int kMaxTracks = 4;  ///< capacity; observer.yaml tracker.max_t
 
 /// Events of one frame, as bits of TrackerOutput::events.
 enum TrackerEvent : std::uint32_t {
-  kEventTrackStarted = 1u << 0,         ///< a dart was acquired (Sect. 6.3 without prior)
-  kEventTrackLost = 1u << 1,            ///< a track was dropped (T_lost, gap or divergence)
-  kEventThrowDetected = 1u << 2,        ///< hand-held → airborne switch (Eq. 6.39)
-  kEventFirstValidPrediction = 1u << 3, ///< first impact prediction passing the Sect. 7.4 gates
-  kEventImpact = 1u << 4,               ///< the tip reached the board plane
-  kEventFrameRejected = 1u << 5,        ///< frame older than the tracked state: ignored
+  kEventTrackStarted = 1u << 0,          ///< a dart was acquired (Sect. 6.3 without prior)
+  kEventTrackLost = 1u << 1,             ///< a track was dropped (T_lost, gap or divergence)
+  kEventThrowDetected = 1u << 2,         ///< hand-held → airborne switch (Eq. 6.39)
+  kEventFirstValidPrediction = 1u << 3,  ///< first impact prediction passing the Sect. 7.4 gates
+  kEventImpact = 1u << 4,                ///< the tip reached the board plane
+  kEventFrameRejected = 1u << 5,         ///< frame older than the tracked state: ignored
 };
 
 enum class TrackerStatus : std::uint8_t {
-  kNoDart,      ///< nothing tracked
-  kHandHeld,    ///< a dart is tracked, not thrown yet
-  kAirborne,    ///< the thrown dart is tracked; see impact_valid / set_point_valid
+  kNoDart,    ///< nothing tracked
+  kHandHeld,  ///< a dart is tracked, not thrown yet
+  kAirborne,  ///< the thrown dart is tracked; see impact_valid / set_point_valid
 };
 
 struct TrackerOutput {
   std::int64_t frame_number = 0;
   std::int64_t capture_time_ns = 0;
   std::int64_t arrival_time_ns = 0;
-  std::uint32_t events = 0;           ///< TrackerEvent bits
+  std::uint32_t events = 0;  ///< TrackerEvent bits
   int active_tracks = 0;
-  int track_id = -1;                  ///< id of the reported track (increments per acquisition)
+  int track_id = -1;  ///< id of the reported track (increments per acquisition)
 
   // Reported track (the thrown dart, else the fastest one).
-  AssignedMarkers markers;            ///< F, M, B assigned in this frame
+  AssignedMarkers markers;  ///< F, M, B assigned in this frame
   AssignmentStatus assignment = AssignmentStatus::kNone;
   ObserverStatus observer = ObserverStatus::kNotInitialised;
-  model::DartState state = model::DartState::Zero();          ///< ẑ⁺ [SI]
-  StateCovariance covariance = StateCovariance::Zero();       ///< P⁺
-  model::FlightStage stage = model::FlightStage::kHandHeld;   ///< u
+  model::DartState state = model::DartState::Zero();         ///< ẑ⁺ [SI]
+  StateCovariance covariance = StateCovariance::Zero();      ///< P⁺
+  model::FlightStage stage = model::FlightStage::kHandHeld;  ///< u
   ThrowState throw_state = ThrowState::kHandHeld;
 
   // Impact prediction (Sect. 6.5) and set-point (Sect. 6.6), airborne only.
   ImpactStatus impact_status = ImpactStatus::kNotAirborne;
   ImpactOutput impact;
-  bool impact_valid = false;          ///< impact_status == kOk
+  bool impact_valid = false;  ///< impact_status == kOk
   PlanStatus plan_status = PlanStatus::kInvalidInput;
   PlanOutput plan;
-  bool set_point_valid = false;       ///< a plan from a valid prediction (may be clipped)
+  bool set_point_valid = false;  ///< a plan from a valid prediction (may be clipped)
 
   [[nodiscard]] bool has(TrackerEvent e) const { return (events & e) != 0u; }
 };
@@ -89,8 +89,7 @@ class Tracker {
   Tracker& operator=(const Tracker&) = delete;
 
   /// One camera frame; `target` is the area the board should put under the dart. Real-time safe.
-  TrackerStatus step(const CameraFrame& frame, const model::TargetArea& target,
-                     TrackerOutput& out);
+  TrackerStatus step(const CameraFrame& frame, const model::TargetArea& target, TrackerOutput& out);
 
   /// Forgets every track (e.g. when the operator disarms). Real-time safe.
   void reset();

@@ -70,7 +70,8 @@ void BM_tracking_frame(benchmark::State& state) {
   }
   tail.report(state);
   state.counters["valid_fraction"] =
-      static_cast<double>(valid) / static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
+      static_cast<double>(valid) /
+      static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
 }
 BENCHMARK(BM_tracking_frame);
 
@@ -83,7 +84,8 @@ void BM_tracking_frame_handheld(benchmark::State& state) {
   // The first 100 frames are hand-held (aiming lasts ≥ 0.5 s); replay them in order, with the
   // capture times shifted forward on every pass so that time never runs backwards.
   std::vector<CameraFrame> frames(th.frames.begin(), th.frames.begin() + 100);
-  const std::int64_t period = frames.back().capture_time_ns - frames.front().capture_time_ns + 2777778;
+  const std::int64_t period =
+      frames.back().capture_time_ns - frames.front().capture_time_ns + 2777778;
   std::size_t k = 0;
   bench::TailRecorder tail;
   for (auto _ : state) {

@@ -21,11 +21,11 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct ThrowResult {
   std::uint64_t seed = 0;
-  double flight_time = kNaN;       ///< [s]
-  double detection_delay = kNaN;   ///< arrival of the detecting frame − release [s]
-  double first_valid_delay = kNaN; ///< arrival of the first valid prediction − detection [s]
-  double first_valid_lead = kNaN;  ///< impact − arrival of the first valid prediction [s]
-  double first_valid_error = kNaN; ///< [m]
+  double flight_time = kNaN;        ///< [s]
+  double detection_delay = kNaN;    ///< arrival of the detecting frame − release [s]
+  double first_valid_delay = kNaN;  ///< arrival of the first valid prediction − detection [s]
+  double first_valid_lead = kNaN;   ///< impact − arrival of the first valid prediction [s]
+  double first_valid_error = kNaN;  ///< [m]
   std::array<double, 4> error{kNaN, kNaN, kNaN, kNaN};  ///< at kHorizons [m]
   bool impact_event = false;
 };
@@ -118,7 +118,8 @@ inline Summary summarise(const std::vector<ThrowResult>& rs) {
   s.first_valid_lead = col([](const ThrowResult& r) { return r.first_valid_lead; });
   s.first_valid_error = col([](const ThrowResult& r) { return r.first_valid_error; });
   s.flight_time = col([](const ThrowResult& r) { return r.flight_time; });
-  for (std::size_t h = 0; h < 4; ++h) s.error[h] = col([h](const ThrowResult& r) { return r.error[h]; });
+  for (std::size_t h = 0; h < 4; ++h)
+    s.error[h] = col([h](const ThrowResult& r) { return r.error[h]; });
   for (const auto& r : rs) s.impact_events += r.impact_event ? 1 : 0;
   return s;
 }

@@ -16,7 +16,8 @@ namespace dartcatch::tracking {
 namespace {
 
 int throw_count() {
-  if (const char* env = std::getenv("DARTCATCH_ACCURACY_THROWS")) return std::max(1, std::atoi(env));
+  if (const char* env = std::getenv("DARTCATCH_ACCURACY_THROWS"))
+    return std::max(1, std::atoi(env));
   return test_util::sweep(500, 20);
 }
 
@@ -27,7 +28,8 @@ TEST(FlightPredictionAccuracy, SyntheticThrowsMeetTheGoalAt150msBeforeImpact) {
   auto tracker = accuracy::make_tracker(c);
   std::vector<accuracy::ThrowResult> results;
   const int n = throw_count();
-  for (int i = 0; i < n; ++i) results.push_back(accuracy::run_throw(gen, *tracker, 1000u + static_cast<std::uint64_t>(i)));
+  for (int i = 0; i < n; ++i)
+    results.push_back(accuracy::run_throw(gen, *tracker, 1000u + static_cast<std::uint64_t>(i)));
   const accuracy::Summary s = accuracy::summarise(results);
   std::cout << accuracy::table(s);
   std::vector<accuracy::ThrowResult> worst = results;
@@ -42,7 +44,8 @@ TEST(FlightPredictionAccuracy, SyntheticThrowsMeetTheGoalAt150msBeforeImpact) {
   // Every throw detected, predicted before 150 ms ahead of impact, and the goal met.
   for (const auto& r : results) {
     EXPECT_FALSE(std::isnan(r.detection_delay)) << "seed " << r.seed << ": throw not detected";
-    EXPECT_FALSE(std::isnan(r.error[1])) << "seed " << r.seed << ": no valid prediction 150 ms ahead";
+    EXPECT_FALSE(std::isnan(r.error[1]))
+        << "seed " << r.seed << ": no valid prediction 150 ms ahead";
   }
   EXPECT_EQ(s.error[1].n, n);
   EXPECT_LT(s.error[1].p95, 3e-3) << "p95 impact error 150 ms before impact";

@@ -1,8 +1,6 @@
 // EKF of thesis Sect. 6.4 (Eq. 6.23–6.39): convergence, the equivalence of the sequential and the
 // batch update, covariance health and degenerate input.
 
-#include "tracking/dart_observer.hpp"
-
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
@@ -13,6 +11,7 @@
 #include <random>
 
 #include "support/test_config.hpp"
+#include "tracking/dart_observer.hpp"
 #include "tracking_test_util.hpp"
 
 namespace dartcatch::tracking {
@@ -33,8 +32,8 @@ AssignedMarkers measure(const DartState& z, std::mt19937& rng, double sigma_x, d
     if (s == drop_slot) continue;
     const auto su = static_cast<std::size_t>(s);
     m.index[su] = s;
-    m.position[su] = Vec3(y.segment<3>(3 * s)) +
-                     Vec3(sigma_x * n(rng), sigma_yz * n(rng), sigma_yz * n(rng));
+    m.position[su] =
+        Vec3(y.segment<3>(3 * s)) + Vec3(sigma_x * n(rng), sigma_yz * n(rng), sigma_yz * n(rng));
     m.residual[su] = 3e-4;
   }
   return m;
@@ -184,9 +183,9 @@ TEST(DartObserver, DegenerateInputNeverProducesNaN) {
     ASSERT_EQ(obs.update(measure(truth, rng, 2e-4, 2e-4)), ObserverStatus::kOk);
   }
   AssignedMarkers m = measure(truth, rng, 2e-4, 2e-4);
-  m.position[0] = Vec3(nan, 0.0, 2.0);                 // NaN marker → ignored
-  m.position[2] = m.position[2] + Vec3(1.0, 0, 0);     // 1 m jump → beyond max_innovation
-  m.residual[1] = nan;                                 // NaN residual → default
+  m.position[0] = Vec3(nan, 0.0, 2.0);              // NaN marker → ignored
+  m.position[2] = m.position[2] + Vec3(1.0, 0, 0);  // 1 m jump → beyond max_innovation
+  m.residual[1] = nan;                              // NaN residual → default
   EXPECT_EQ(obs.update(m), ObserverStatus::kOk);
   EXPECT_TRUE(obs.state().allFinite());
   EXPECT_TRUE(obs.covariance().allFinite());

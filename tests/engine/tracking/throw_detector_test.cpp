@@ -28,11 +28,20 @@ Trace run(double z0, double v, double duration, double board_z = 0.0, double l_t
   for (double t = 0.0; t <= duration; t += 1.0 / 360.0) {
     const Vec3 p(0.0, 0.0, z0 + v * t);
     switch (d.step(p, Vec3(0.0, 0.0, v), p.z() - l_t - board_z)) {
-      case ThrowEvent::kArmed: tr.armed = p.z(); break;
-      case ThrowEvent::kThrowDetected: tr.detected = p.z(); break;
-      case ThrowEvent::kPredictionValid: tr.valid = p.z(); break;
-      case ThrowEvent::kImpact: tr.impact = p.z(); break;
-      case ThrowEvent::kNone: break;
+      case ThrowEvent::kArmed:
+        tr.armed = p.z();
+        break;
+      case ThrowEvent::kThrowDetected:
+        tr.detected = p.z();
+        break;
+      case ThrowEvent::kPredictionValid:
+        tr.valid = p.z();
+        break;
+      case ThrowEvent::kImpact:
+        tr.impact = p.z();
+        break;
+      case ThrowEvent::kNone:
+        break;
     }
   }
   return tr;
@@ -46,7 +55,8 @@ TEST(ThrowDetector, ThrowTowardsTheBoardGoesThroughEveryStateInOrder) {
   EXPECT_GT(tr.detected, params().airborne_z - 5.5 / 360.0 - 1e-12);
   // Valid once 0.1 m travelled and below 1.7 m.
   EXPECT_LE(tr.valid, std::min(params().valid_z, tr.detected - params().valid_travel) + 1e-12);
-  EXPECT_GT(tr.valid, std::min(params().valid_z, tr.detected - params().valid_travel) - 5.5 / 360.0);
+  EXPECT_GT(tr.valid,
+            std::min(params().valid_z, tr.detected - params().valid_travel) - 5.5 / 360.0);
   EXPECT_LE(tr.impact, 0.03 + params().impact_margin + 1e-12);
 }
 

@@ -27,7 +27,8 @@ struct Fixture {
 
 TEST(Tracker, EventsOfOneThrowComeOnceAndInOrder) {
   Fixture f;
-  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(test_util::sweep(20, 5)); ++seed) {
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(test_util::sweep(20, 5));
+       ++seed) {
     const SyntheticThrow th = f.gen.generate(seed);
     f.tracker->reset();
     TrackerOutput out;
@@ -86,10 +87,11 @@ TEST(Tracker, RealTimeStepAllocatesNothing) {
 TEST(Tracker, PicksTheThrownDartWhenASecondDartIsInView) {
   Fixture f;
   const double l_t = f.c.dart.l_T;
-  const std::array<Vec3, 3> second{Vec3(0.05, 0.05, f.c.board.surface_z + l_t),   // in the board
+  const std::array<Vec3, 3> second{Vec3(0.05, 0.05, f.c.board.surface_z + l_t),    // in the board
                                    Vec3(-0.10, -0.12, f.c.board.surface_z + l_t),  // in the board
-                                   Vec3(0.30, 0.00, 2.30)};                         // held still
-  for (std::uint64_t seed = 100; seed < 100u + static_cast<std::uint64_t>(test_util::sweep(30, 6)); ++seed) {
+                                   Vec3(0.30, 0.00, 2.30)};                        // held still
+  for (std::uint64_t seed = 100; seed < 100u + static_cast<std::uint64_t>(test_util::sweep(30, 6));
+       ++seed) {
     const Vec3& other = second[seed % 3];
     const SyntheticThrow th = f.gen.generate(seed, &other);
     f.tracker->reset();
@@ -106,8 +108,8 @@ TEST(Tracker, PicksTheThrownDartWhenASecondDartIsInView) {
         const std::size_t k = static_cast<std::size_t>(&fr - th.frames.data());
         EXPECT_LT((out.state.head<3>() - th.truth[k].z.head<3>()).norm(), 0.01) << "seed " << seed;
       }
-      if (out.impact_valid && 1e-9 * static_cast<double>(fr.arrival_time_ns) <
-                                  th.impact_time - 0.15) {
+      if (out.impact_valid &&
+          1e-9 * static_cast<double>(fr.arrival_time_ns) < th.impact_time - 0.15) {
         last_valid = out.impact.new_impact;
       }
     }
@@ -153,7 +155,8 @@ TEST(Tracker, LostDartIsDroppedAfterTLost) {
     (void)f.tracker->step(empty, kT20, out);
     if (out.has(kEventTrackLost)) {
       dropped = true;
-      dropped_after = 1e-9 * static_cast<double>(empty.capture_time_ns - th.frames[99].capture_time_ns);
+      dropped_after =
+          1e-9 * static_cast<double>(empty.capture_time_ns - th.frames[99].capture_time_ns);
     }
   }
   ASSERT_TRUE(dropped);
@@ -174,7 +177,8 @@ TEST(Tracker, BadFramesAreSurvived) {
     CameraFrame fr = th.frames[k];
     switch (pick(rng)) {
       case 0:  // NaN and inf markers
-        for (int i = 0; i < fr.count; i += 2) fr.markers[static_cast<std::size_t>(i)].position.x() = nan;
+        for (int i = 0; i < fr.count; i += 2)
+          fr.markers[static_cast<std::size_t>(i)].position.x() = nan;
         break;
       case 1:  // an old frame arrives late: rejected
         if (k > 5) fr = th.frames[k - 5];

@@ -73,7 +73,8 @@ inline void shuffle(CameraFrame& f, std::mt19937& rng, std::array<int, 3>* idx =
   CameraFrame g = f;
   std::vector<int> where(perm.size());
   for (int i = 0; i < f.count; ++i) {
-    g.markers[static_cast<std::size_t>(i)] = f.markers[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])];
+    g.markers[static_cast<std::size_t>(i)] =
+        f.markers[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])];
     where[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])] = i;
   }
   for (auto* p : {idx, idx2}) {
