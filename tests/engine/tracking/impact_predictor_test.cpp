@@ -82,7 +82,13 @@ struct Reference {
   std::array<DartState, 4> cuts;  // the states where ẑ_D first drops below kCuts
 };
 constexpr std::array<double, 4> kCuts{1.7, 1.2, 0.6, 0.2};  // [m]
-constexpr double kReferenceStep = 50e-6;                    // [s]
+// 40 seeded throws in Release; fewer in Debug/sanitizer builds, where each is ~20× slower.
+#ifdef NDEBUG
+constexpr int kThrows = 40;
+#else
+constexpr int kThrows = 12;
+#endif
+constexpr double kReferenceStep = 50e-6;  // [s]
 
 /// Classical RK4 with step `h` and linear interpolation of the crossing: the "exact" solution of
 /// the same event problem (Eq. 6.42). With h = 50 µs its error is below 10 nm (checked below).
@@ -159,7 +165,7 @@ TEST(ImpactPredictor, HeunWithEightyStepsIsWithinTwoTenthsOfAMillimetre) {
   std::mt19937 rng(20231);
   double worst = 0.0, worst_time = 0.0;
   Throw worst_throw{};
-  for (int trial = 0; trial < 40; ++trial) {
+  for (int trial = 0; trial < kThrows; ++trial) {
     const Throw t = random_throw(rng);
     const DartState z0 = release_state(t);
     const Reference ref = reference(z0);
@@ -333,6 +339,7 @@ TEST(ImpactPredictor, PredictionDoesNotAllocate) {
   const ImpactInput in = airborne_input(z0, z0.head<3>() + Vec3(0, 0, 0.5));
   ImpactOutput out;
   ImpactStatus st{};
+  (void)predictor();  // built (config loaded) on first use: not part of a prediction
   test::AllocationScope scope;
   for (int i = 0; i < 100; ++i) st = predictor().predict(in, out);
   EXPECT_EQ(scope.count(), 0u);
