@@ -93,8 +93,8 @@ void print_frame(std::ostream& out, const Frame& f, const FrameTime& t) {
   out << "{\"frame\":" << f.frame_number << ",\"bitstream\":\"" << version_text(f.version)
       << "\",\"timestamp\":" << num(x.timestamp) << ",\"timecode\":\"" << tc
       << "\",\"params\":" << x.params << ",\"ticks\":{\"mid_exposure\":" << x.mid_exposure_ticks
-      << ",\"data_received\":" << x.data_received_ticks
-      << ",\"transmit\":" << x.transmit_ticks << "}";
+      << ",\"data_received\":" << x.data_received_ticks << ",\"transmit\":" << x.transmit_ticks
+      << "}";
   if (f.version.at_least(4, 1)) {
     out << ",\"precision_timestamp\":{\"seconds\":" << x.precision_seconds
         << ",\"fraction\":" << x.precision_fraction << "}";
@@ -109,8 +109,8 @@ void print_frame(std::ostream& out, const Frame& f, const FrameTime& t) {
   auto marker = [&](const io::natnet::Marker& m) {
     out << "{\"id\":" << m.id << ",\"model\":" << m.model_id() << ",\"member\":" << m.member_id()
         << ",\"position\":[" << num(m.position[0]) << "," << num(m.position[1]) << ","
-        << num(m.position[2]) << "],\"size\":" << num(m.size)
-        << ",\"residual\":" << num(m.residual) << ",\"params\":" << m.params << "}";
+        << num(m.position[2]) << "],\"size\":" << num(m.size) << ",\"residual\":" << num(m.residual)
+        << ",\"params\":" << m.params << "}";
   };
   out << ",\"markers\":[";
   for (int i = 0; i < f.labeled_count; ++i) {
@@ -186,7 +186,8 @@ void run_dump(const DumpOptions& opt, const GlobalOptions& global) {
   }
   const std::string where = p.server_address + ":" + std::to_string(p.command_port);
   switch (client->connect()) {
-    case io::natnet::ConnectStatus::kConnected: break;
+    case io::natnet::ConnectStatus::kConnected:
+      break;
     case io::natnet::ConnectStatus::kTimeout:
       fail(3, "no NatNet server answered at " + where + " within " + num(p.connect_timeout) +
                   " s (is Motive running with streaming enabled, is the address right, does a "
@@ -199,10 +200,10 @@ void run_dump(const DumpOptions& opt, const GlobalOptions& global) {
   const auto& info = client->server_info();
   std::cerr << "natnet-dump: connected to " << info.name() << " "
             << static_cast<int>(info.application_version.major) << "."
-            << static_cast<int>(info.application_version.minor) << " at " << where
-            << ", bitstream " << version_text(client->bitstream()) << ", "
+            << static_cast<int>(info.application_version.minor) << " at " << where << ", bitstream "
+            << version_text(client->bitstream()) << ", "
             << (p.transport == io::natnet::Transport::kMulticast ? "multicast " + p.multicast_group
-                                                                  : std::string("unicast"))
+                                                                 : std::string("unicast"))
             << "\n";
 
   auto frame = std::make_unique<Frame>();
@@ -216,8 +217,8 @@ void run_dump(const DumpOptions& opt, const GlobalOptions& global) {
         break;
       case io::natnet::PollStatus::kTimeout:
         print_stats(client->stats());
-        fail(4, "no frame within " + num(frame_timeout) + " s after " + std::to_string(n) +
-                    " of " + std::to_string(opt.frames) + " frames");
+        fail(4, "no frame within " + num(frame_timeout) + " s after " + std::to_string(n) + " of " +
+                    std::to_string(opt.frames) + " frames");
       case io::natnet::PollStatus::kSocketError:
         fail(1, std::string("socket error: ") + std::strerror(client->stats().last_errno));
     }

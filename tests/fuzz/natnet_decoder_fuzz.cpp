@@ -25,9 +25,9 @@ namespace {
 
 using namespace dartcatch::io::natnet;
 
-constexpr std::array<Version, 5> kVersions = {
-    Version{3, 0, 0, 0}, Version{3, 1, 0, 0}, Version{4, 0, 0, 0}, Version{4, 1, 0, 0},
-    Version{4, 2, 0, 0}};
+constexpr std::array<Version, 5> kVersions = {Version{3, 0, 0, 0}, Version{3, 1, 0, 0},
+                                              Version{4, 0, 0, 0}, Version{4, 1, 0, 0},
+                                              Version{4, 2, 0, 0}};
 
 void check(bool ok) {
   if (!ok) __builtin_trap();

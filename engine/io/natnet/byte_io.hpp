@@ -59,8 +59,8 @@ class ByteReader {
       ok_ = false;
       return {};
     }
-    const auto len = static_cast<std::size_t>(static_cast<const std::uint8_t*>(nul) -
-                                              (bytes_.data() + offset_));
+    const auto len =
+        static_cast<std::size_t>(static_cast<const std::uint8_t*>(nul) - (bytes_.data() + offset_));
     const std::string_view s(reinterpret_cast<const char*>(bytes_.data() + offset_), len);
     offset_ += len + 1;
     return s;

@@ -150,8 +150,8 @@ bool NatNetClient::send_command(std::size_t size) {
   to.sin_family = AF_INET;
   to.sin_addr.s_addr = server_ip_;
   to.sin_port = htons(params_.command_port);
-  const ssize_t n = ::sendto(command_fd_, tx_.get(), size, 0,
-                             reinterpret_cast<const sockaddr*>(&to), sizeof(to));
+  const ssize_t n =
+      ::sendto(command_fd_, tx_.get(), size, 0, reinterpret_cast<const sockaddr*>(&to), sizeof(to));
   if (n != static_cast<ssize_t>(size)) {
     ++stats_.socket_errors;
     stats_.last_errno = errno;
@@ -328,8 +328,9 @@ int NatNetClient::receive(int fd, int budget, Frame& frame, FrameTime& time, boo
       }
       continue;
     }
-    got_frame = handle_datagram(std::span<const std::uint8_t>(rx_.get(), static_cast<std::size_t>(n)),
-                                from.sin_addr.s_addr, arrival, frame, time);
+    got_frame =
+        handle_datagram(std::span<const std::uint8_t>(rx_.get(), static_cast<std::size_t>(n)),
+                        from.sin_addr.s_addr, arrival, frame, time);
   }
   return used;
 }

@@ -38,8 +38,8 @@ enum class ConnectStatus : std::uint8_t {
 };
 
 enum class PollStatus : std::uint8_t {
-  kFrame,        ///< `frame` and `time` hold a new frame
-  kTimeout,      ///< no frame within the timeout (or the datagram budget of one call)
+  kFrame,    ///< `frame` and `time` hold a new frame
+  kTimeout,  ///< no frame within the timeout (or the datagram budget of one call)
   kSocketError,
 };
 
@@ -60,10 +60,10 @@ struct ClientStats {
   std::uint64_t keepalives_sent = 0;
   std::uint64_t echoes_sent = 0;
   std::uint64_t echoes_received = 0;
-  std::uint64_t streams_lost = 0;         ///< no frame for timeouts.stream
+  std::uint64_t streams_lost = 0;  ///< no frame for timeouts.stream
   std::uint64_t socket_errors = 0;
   int last_errno = 0;
-  DecodeStats decode;                     ///< malformed datagrams, per reason
+  DecodeStats decode;  ///< malformed datagrams, per reason
 };
 
 class NatNetClient {
@@ -130,9 +130,9 @@ class NatNetClient {
   bool stream_lost_ = false;
   bool have_frame_number_ = false;
   std::int32_t last_frame_number_ = 0;
-  std::unique_ptr<std::uint8_t[]> rx_;   ///< receive buffer, kMaxDatagram + 1 bytes
-  std::unique_ptr<std::uint8_t[]> tx_;   ///< send buffer, 512 bytes
-  std::unique_ptr<Frame> scratch_;       ///< decode target; copied out only on success
+  std::unique_ptr<std::uint8_t[]> rx_;  ///< receive buffer, kMaxDatagram + 1 bytes
+  std::unique_ptr<std::uint8_t[]> tx_;  ///< send buffer, 512 bytes
+  std::unique_ptr<Frame> scratch_;      ///< decode target; copied out only on success
 };
 
 }  // namespace dartcatch::io::natnet

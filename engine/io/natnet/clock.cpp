@@ -35,11 +35,10 @@ std::int64_t ServerClock::ticks_to_ns(std::uint64_t ticks) const {
   const std::uint64_t s = ticks / frequency_;
   const std::uint64_t rem = ticks % frequency_;
   constexpr std::uint64_t kExactLimit = UINT64_MAX / 1'000'000'000u;  // rem·1e9 fits: f < 1.8e10
-  const std::uint64_t ns =
-      frequency_ <= kExactLimit
-          ? rem * 1'000'000'000u / frequency_
-          : static_cast<std::uint64_t>(static_cast<long double>(rem) * 1e9L /
-                                       static_cast<long double>(frequency_));
+  const std::uint64_t ns = frequency_ <= kExactLimit
+                               ? rem * 1'000'000'000u / frequency_
+                               : static_cast<std::uint64_t>(static_cast<long double>(rem) * 1e9L /
+                                                            static_cast<long double>(frequency_));
   constexpr std::uint64_t kMaxSeconds = INT64_MAX / 1'000'000'000 - 1;
   if (s > kMaxSeconds) return INT64_MAX;  // ≈ 292 years: only a hostile stamp gets here
   return static_cast<std::int64_t>(s * 1'000'000'000u + ns);

@@ -23,12 +23,12 @@ namespace dartcatch::io::natnet {
 
 /// Latencies of one frame, from its tick stamps (§6.6).
 struct FrameLatency {
-  bool has_system = false;     ///< MidExposure ≠ 0 (SC43: only then is it "available")
-  double system = 0.0;         ///< (Transmit − MidExposure)/f [s]
-  double software = 0.0;       ///< (Transmit − DataReceived)/f [s]
-  bool has_transit = false;    ///< echo-synchronised: transit is known
-  double transit = 0.0;        ///< arrival − Transmit on the local clock [s] (sync error ± RTT/2)
-  double total = 0.0;          ///< arrival − capture time [s]
+  bool has_system = false;   ///< MidExposure ≠ 0 (SC43: only then is it "available")
+  double system = 0.0;       ///< (Transmit − MidExposure)/f [s]
+  double software = 0.0;     ///< (Transmit − DataReceived)/f [s]
+  bool has_transit = false;  ///< echo-synchronised: transit is known
+  double transit = 0.0;      ///< arrival − Transmit on the local clock [s] (sync error ± RTT/2)
+  double total = 0.0;        ///< arrival − capture time [s]
 };
 
 /// Times of one frame on the engine's clock.

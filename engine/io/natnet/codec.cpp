@@ -9,11 +9,11 @@ namespace dartcatch::io::natnet {
 namespace {
 
 constexpr std::size_t kVec3Size = 12;
-constexpr std::size_t kRigidBodySize = 38;  // §6.1
-constexpr std::size_t kMarkerSize = 26;     // §6.2
-constexpr std::size_t kSuffixSize = 46;     // §6.6, 3.0 … 4.0
-constexpr std::size_t kSuffixSize41 = 54;   // §6.6, 4.1+ (precision timestamps)
-constexpr std::size_t kSenderSize = 264;    // sSender: char[256] + 2 × uint8[4] (§3.1)
+constexpr std::size_t kRigidBodySize = 38;    // §6.1
+constexpr std::size_t kMarkerSize = 26;       // §6.2
+constexpr std::size_t kSuffixSize = 46;       // §6.6, 3.0 … 4.0
+constexpr std::size_t kSuffixSize41 = 54;     // §6.6, 4.1+ (precision timestamps)
+constexpr std::size_t kSenderSize = 264;      // sSender: char[256] + 2 × uint8[4] (§3.1)
 constexpr std::size_t kServerInfoSize = 279;  // §3.2
 
 // ---- decoding -------------------------------------------------------------------------------
@@ -82,9 +82,9 @@ void read_marker(ByteReader& r, Marker& m) {
   m.residual = r.read<float>();
 }
 
-#define DC_TRY(expr)                                    \
-  do {                                                  \
-    const DecodeStatus dc_status_ = (expr);             \
+#define DC_TRY(expr)                                        \
+  do {                                                      \
+    const DecodeStatus dc_status_ = (expr);                 \
     if (dc_status_ != DecodeStatus::kOk) return dc_status_; \
   } while (false)
 
@@ -152,7 +152,8 @@ DecodeStatus read_assets(ByteReader& r, bool sized, Frame& f) {
       return DecodeStatus::kTooManyItems;
     }
     for (int k = 0; k < a.rigid_bodies; ++k) {
-      read_rigid_body(r, f.asset_rigid_bodies[static_cast<std::size_t>(f.asset_rigid_body_count++)]);
+      read_rigid_body(r,
+                      f.asset_rigid_bodies[static_cast<std::size_t>(f.asset_rigid_body_count++)]);
     }
     DC_TRY(read_count(r, kMarkerSize, a.markers));
     if (a.markers > kMaxAssetMarkers - f.asset_marker_count) return DecodeStatus::kTooManyItems;
@@ -176,8 +177,8 @@ DecodeStatus read_labeled(ByteReader& r, bool sized, Frame& f) {
 }
 
 /// Force plates and devices share one layout (§5 rows 8 and 9).
-DecodeStatus read_analog(ByteReader& r, bool sized, std::array<AnalogDevice, kMaxAnalogDevices>& out,
-                         int& count) {
+DecodeStatus read_analog(ByteReader& r, bool sized,
+                         std::array<AnalogDevice, kMaxAnalogDevices>& out, int& count) {
   int n = 0;
   Section s;
   DC_TRY(begin_section(r, sized, 8, n, s));  // id + nChannels
@@ -264,16 +265,26 @@ void write_analog(ByteWriter& w, bool sized, const std::array<AnalogDevice, kMax
 
 std::string_view to_string(DecodeStatus s) {
   switch (s) {
-    case DecodeStatus::kOk: return "ok";
-    case DecodeStatus::kTruncated: return "truncated";
-    case DecodeStatus::kBadMessageId: return "bad_message_id";
-    case DecodeStatus::kSizeMismatch: return "size_mismatch";
-    case DecodeStatus::kTooManyItems: return "too_many_items";
-    case DecodeStatus::kBadCount: return "bad_count";
-    case DecodeStatus::kUnsupportedVersion: return "unsupported_version";
-    case DecodeStatus::kBadString: return "bad_string";
-    case DecodeStatus::kOversized: return "oversized";
-    case DecodeStatus::kCount_: break;
+    case DecodeStatus::kOk:
+      return "ok";
+    case DecodeStatus::kTruncated:
+      return "truncated";
+    case DecodeStatus::kBadMessageId:
+      return "bad_message_id";
+    case DecodeStatus::kSizeMismatch:
+      return "size_mismatch";
+    case DecodeStatus::kTooManyItems:
+      return "too_many_items";
+    case DecodeStatus::kBadCount:
+      return "bad_count";
+    case DecodeStatus::kUnsupportedVersion:
+      return "unsupported_version";
+    case DecodeStatus::kBadString:
+      return "bad_string";
+    case DecodeStatus::kOversized:
+      return "oversized";
+    case DecodeStatus::kCount_:
+      break;
   }
   return "unknown";
 }
@@ -286,9 +297,10 @@ std::uint64_t DecodeStats::failures() const {
 
 std::string_view ServerInfo::name() const {
   const void* nul = std::memchr(application_name.data(), 0, application_name.size());
-  const std::size_t n = nul == nullptr ? application_name.size()
-                                       : static_cast<std::size_t>(static_cast<const char*>(nul) -
-                                                                  application_name.data());
+  const std::size_t n =
+      nul == nullptr
+          ? application_name.size()
+          : static_cast<std::size_t>(static_cast<const char*>(nul) - application_name.data());
   return {application_name.data(), n};
 }
 
@@ -469,7 +481,8 @@ std::size_t encode_frame(const Frame& f, Version version, std::span<std::uint8_t
         write_rigid_body(w, f.asset_rigid_bodies[static_cast<std::size_t>(rb++)]);
       }
       w.write<std::int32_t>(nmk);
-      for (int k = 0; k < nmk; ++k) write_marker(w, f.asset_markers[static_cast<std::size_t>(mk++)]);
+      for (int k = 0; k < nmk; ++k)
+        write_marker(w, f.asset_markers[static_cast<std::size_t>(mk++)]);
     }
     end_section(w, sized, at);
   }

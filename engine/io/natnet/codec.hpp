@@ -44,8 +44,8 @@ struct Header {
 /// A NAT_RESPONSE (§3.3): a 4-byte value, or a NUL-terminated string.
 struct Response {
   bool is_value = false;
-  std::uint32_t value = 0;   ///< raw bits when is_value (int32 or float per command)
-  std::string_view text;     ///< points into the datagram when !is_value
+  std::uint32_t value = 0;  ///< raw bits when is_value (int32 or float per command)
+  std::string_view text;    ///< points into the datagram when !is_value
 };
 [[nodiscard]] DecodeStatus decode_response(std::span<const std::uint8_t> datagram,
                                            Response& response);

@@ -31,18 +31,18 @@ struct CoordinateMapping {
 };
 
 struct NatNetParams {
-  std::string server_address;   ///< IPv4 of the Motive host
-  std::string local_address;    ///< IPv4 of the local interface (bind / multicast join)
+  std::string server_address;  ///< IPv4 of the Motive host
+  std::string local_address;   ///< IPv4 of the local interface (bind / multicast join)
   std::uint16_t command_port = 1510;
   std::uint16_t data_port = 1511;
   Transport transport = Transport::kMulticast;
-  std::string multicast_group;  ///< IPv4 in 224.0.0.0/4
-  Version bitstream;            ///< requested bitstream version; 0.0 = the server's own
-  double connect_timeout = 0;   ///< give up the handshake after [s]
-  double connect_retry = 0;     ///< resend NAT_CONNECT every [s]
-  double keepalive_interval = 0;  ///< NAT_KEEPALIVE period, unicast only [s]
-  double echo_interval = 0;       ///< NAT_ECHOREQUEST period for clock sync [s]
-  double stream_timeout = 0;      ///< no frame for this long: stream lost [s]
+  std::string multicast_group;     ///< IPv4 in 224.0.0.0/4
+  Version bitstream;               ///< requested bitstream version; 0.0 = the server's own
+  double connect_timeout = 0;      ///< give up the handshake after [s]
+  double connect_retry = 0;        ///< resend NAT_CONNECT every [s]
+  double keepalive_interval = 0;   ///< NAT_KEEPALIVE period, unicast only [s]
+  double echo_interval = 0;        ///< NAT_ECHOREQUEST period for clock sync [s]
+  double stream_timeout = 0;       ///< no frame for this long: stream lost [s]
   int max_datagrams_per_poll = 0;  ///< bound of one poll() call's receive loop
   CoordinateMapping coordinates;
 };

@@ -127,7 +127,9 @@ struct Marker {
   float size = 0;                   ///< diameter [m]
   std::int16_t params = 0;          ///< MarkerParam bits
   float residual = 0;               ///< [m] per ray (NT41; §6.2 on the units)
-  [[nodiscard]] int model_id() const { return static_cast<int>(static_cast<std::uint32_t>(id) >> 16); }
+  [[nodiscard]] int model_id() const {
+    return static_cast<int>(static_cast<std::uint32_t>(id) >> 16);
+  }
   [[nodiscard]] int member_id() const { return id & 0xFFFF; }
 };
 
@@ -150,9 +152,9 @@ struct AnalogDevice {
 /// The frame suffix (§6.6). Tick stamps are the server's high-resolution clock
 /// (ServerInfo::clock_frequency ticks per second).
 struct FrameSuffix {
-  std::uint32_t timecode = 0;      ///< SMPTE hh:mm:ss:ff packed in bytes 3..0
-  std::uint32_t timecode_sub = 0;  ///< subframe
-  double timestamp = 0;            ///< seconds since the server's software start [s]
+  std::uint32_t timecode = 0;             ///< SMPTE hh:mm:ss:ff packed in bytes 3..0
+  std::uint32_t timecode_sub = 0;         ///< subframe
+  double timestamp = 0;                   ///< seconds since the server's software start [s]
   std::uint64_t mid_exposure_ticks = 0;   ///< CameraMidExposureTimestamp (0 = unavailable)
   std::uint64_t data_received_ticks = 0;  ///< CameraDataReceivedTimestamp
   std::uint64_t transmit_ticks = 0;       ///< TransmitTimestamp
@@ -172,8 +174,8 @@ struct Frame {
   std::array<std::array<float, 3>, kMaxLegacyMarkers> legacy_markers{};  ///< "other" markers [m]
   int rigid_body_count = 0;
   std::array<RigidBody, kMaxRigidBodies> rigid_bodies{};
-  int skeletons = 0;               ///< skeletons (checked, counted)
-  int skeleton_rigid_bodies = 0;   ///< their bones over all skeletons
+  int skeletons = 0;              ///< skeletons (checked, counted)
+  int skeleton_rigid_bodies = 0;  ///< their bones over all skeletons
   int asset_count = 0;
   std::array<Asset, kMaxAssets> assets{};
   int asset_rigid_body_count = 0;
@@ -195,10 +197,10 @@ struct Frame {
 struct ServerInfo {
   std::array<char, 256> application_name{};  ///< NUL-terminated ("Motive")
   Version application_version;
-  Version natnet_version;              ///< the bitstream version the server streams
-  std::uint64_t clock_frequency = 0;   ///< ticks per second (NatNet ≥ 3.0; else 0)
-  std::uint16_t data_port = 0;         ///< (NatNet ≥ 3.0)
-  bool multicast = false;              ///< (NatNet ≥ 3.0)
+  Version natnet_version;                         ///< the bitstream version the server streams
+  std::uint64_t clock_frequency = 0;              ///< ticks per second (NatNet ≥ 3.0; else 0)
+  std::uint16_t data_port = 0;                    ///< (NatNet ≥ 3.0)
+  bool multicast = false;                         ///< (NatNet ≥ 3.0)
   std::array<std::uint8_t, 4> multicast_group{};  ///< network byte order (NatNet ≥ 3.0)
 
   [[nodiscard]] std::string_view name() const;

@@ -72,9 +72,9 @@ TEST(NatNetClock, ArrivalBasedBeforeFirstEcho) {
   ServerClock c;
   c.set_frequency(10'000'000);
   FrameSuffix x;
-  x.mid_exposure_ticks = 1'000'000;    // 0.1 s
-  x.data_received_ticks = 1'040'000;   // +4 ms
-  x.transmit_ticks = 1'045'000;        // +4.5 ms
+  x.mid_exposure_ticks = 1'000'000;   // 0.1 s
+  x.data_received_ticks = 1'040'000;  // +4 ms
+  x.transmit_ticks = 1'045'000;       // +4.5 ms
   const FrameTime t = c.frame_time(x, 7'000'000'000);
   EXPECT_FALSE(t.synchronised);
   EXPECT_EQ(t.capture_ns, 7'000'000'000 - 4'500'000);  // arrival − system latency

@@ -1,9 +1,10 @@
 // natnet.yaml: the shipped file loads into io::Config; bad values name file, key and range.
 
+#include "io/natnet/natnet_params.hpp"
+
 #include <gtest/gtest.h>
 
 #include "common/config_node.hpp"
-#include "io/natnet/natnet_params.hpp"
 #include "support/test_config.hpp"
 
 namespace dartcatch::io::natnet {

@@ -125,9 +125,15 @@ TEST(NatNetCorpus, EveryFileAndMutationIsHandled) {
       for (int e = 0; e < edits && !m.empty(); ++e) {
         const std::size_t at = rng() % m.size();
         switch (rng() % 3) {
-          case 0: m[at] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;
-          case 1: m[at] = (rng() % 2) != 0 ? 0xFF : 0x7F; break;
-          default: m[at] = static_cast<std::uint8_t>(rng()); break;
+          case 0:
+            m[at] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+            break;
+          case 1:
+            m[at] = (rng() % 2) != 0 ? 0xFF : 0x7F;
+            break;
+          default:
+            m[at] = static_cast<std::uint8_t>(rng());
+            break;
         }
       }
       if (rng() % 8 == 0 && m.size() >= 4) {
@@ -155,7 +161,7 @@ std::vector<std::uint8_t> hostile_frame(std::int32_t count, int actual) {
   ByteWriter w(d);
   w.write<std::uint16_t>(7);
   w.write<std::uint16_t>(0);
-  w.write<std::int32_t>(1);  // frame number
+  w.write<std::int32_t>(1);                              // frame number
   for (int s = 0; s < 4; ++s) w.write<std::int32_t>(0);  // sets, legacy, bodies, skeletons
   w.write<std::int32_t>(count);
   w.write_zeros(static_cast<std::size_t>(actual) * 26u);

@@ -136,8 +136,7 @@ TEST(NatNetRoundTrip, ServerPacketsRoundTrip) {
   EXPECT_EQ(rate, 120.0f);
   for (const char* text : {"Bitstream,4.1", "abc", ""}) {
     const std::size_t nt = encode_response_text(text, out);
-    ASSERT_EQ(decode_response(std::span<const std::uint8_t>(out.data(), nt), r),
-              DecodeStatus::kOk);
+    ASSERT_EQ(decode_response(std::span<const std::uint8_t>(out.data(), nt), r), DecodeStatus::kOk);
     EXPECT_FALSE(r.is_value) << text;
     EXPECT_EQ(r.text, text);
   }

@@ -70,8 +70,8 @@ inline NatNetParams test_params(std::uint16_t server_port = 1510,
 
 /// The versions the codec supports, as a server would announce them.
 inline const std::vector<Version>& all_versions() {
-  static const std::vector<Version> v = {{3, 0, 0, 0}, {3, 1, 0, 0}, {4, 0, 0, 0},
-                                         {4, 1, 0, 0}, {4, 2, 0, 0}};
+  static const std::vector<Version> v = {
+      {3, 0, 0, 0}, {3, 1, 0, 0}, {4, 0, 0, 0}, {4, 1, 0, 0}, {4, 2, 0, 0}};
   return v;
 }
 
@@ -174,13 +174,13 @@ inline std::string frame_difference(const Frame& a, const Frame& b) {
   auto analog = [](const AnalogDevice& x, const AnalogDevice& y) {
     return x.id == y.id && x.channels == y.channels && x.frames == y.frames;
   };
-#define DC_CHECK(cond, what)      \
-  if (!(cond)) {                  \
-    o << what;                    \
-    return o.str();               \
+#define DC_CHECK(cond, what) \
+  if (!(cond)) {             \
+    o << what;               \
+    return o.str();          \
   }
-  DC_CHECK(a.frame_number == b.frame_number, "frame_number " << a.frame_number << " vs "
-                                                             << b.frame_number);
+  DC_CHECK(a.frame_number == b.frame_number,
+           "frame_number " << a.frame_number << " vs " << b.frame_number);
   DC_CHECK(a.legacy_count == b.legacy_count, "legacy_count");
   for (int i = 0; i < a.legacy_count; ++i) {
     DC_CHECK(same(a.legacy_markers[static_cast<std::size_t>(i)],
@@ -237,9 +237,9 @@ inline std::string frame_difference(const Frame& a, const Frame& b) {
                x.data_received_ticks == y.data_received_ticks &&
                x.transmit_ticks == y.transmit_ticks,
            "tick stamps");
-  DC_CHECK(x.precision_seconds == y.precision_seconds &&
-               x.precision_fraction == y.precision_fraction,
-           "precision timestamp");
+  DC_CHECK(
+      x.precision_seconds == y.precision_seconds && x.precision_fraction == y.precision_fraction,
+      "precision timestamp");
   DC_CHECK(x.params == y.params, "frame params");
 #undef DC_CHECK
   return "";
@@ -249,19 +249,19 @@ inline std::string frame_difference(const Frame& a, const Frame& b) {
 
 struct ServerOptions {
   Version version{3, 0, 0, 0};
-  bool multicast = false;                ///< stream to group:data_port instead of unicast
+  bool multicast = false;  ///< stream to group:data_port instead of unicast
   std::string group = "239.255.42.99";
-  std::uint16_t client_data_port = 0;    ///< multicast destination port
+  std::uint16_t client_data_port = 0;  ///< multicast destination port
   double rate_hz = 360.0;
-  std::uint64_t frequency = 10'000'000;  ///< server ticks per second
+  std::uint64_t frequency = 10'000'000;           ///< server ticks per second
   std::int64_t tick_offset_ns = 123'456'789'000;  ///< server clock = steady + this
-  double system_latency = 0.004;         ///< Transmit − MidExposure [s]
-  double software_latency = 0.001;       ///< Transmit − DataReceived [s]
+  double system_latency = 0.004;                  ///< Transmit − MidExposure [s]
+  double software_latency = 0.001;                ///< Transmit − DataReceived [s]
   bool answer_connect = true;
   bool allow_bitstream_change = true;
   int first_frame = 1000;
   int markers = 3;
-  double max_run_time = 8.0;             ///< the thread ends by itself after this [s]
+  double max_run_time = 8.0;  ///< the thread ends by itself after this [s]
 };
 
 /// A Motive-like server on 127.0.0.1: NAT_CONNECT → NAT_SERVERINFO, echo replies from its tick
@@ -355,8 +355,7 @@ class LoopbackServer {
   }
   void reply(const sockaddr_in& to, std::size_t n) {
     if (n > 0) {
-      (void)::sendto(cmd_fd_, tx_.data(), n, 0, reinterpret_cast<const sockaddr*>(&to),
-                     sizeof(to));
+      (void)::sendto(cmd_fd_, tx_.data(), n, 0, reinterpret_cast<const sockaddr*>(&to), sizeof(to));
     }
   }
   void handle(const std::uint8_t* data, std::size_t n, const sockaddr_in& from) {
@@ -384,7 +383,9 @@ class LoopbackServer {
         reply(from, encode_server_info(info, tx_));
         return;
       }
-      case MessageId::kKeepAlive: ++keepalives; return;
+      case MessageId::kKeepAlive:
+        ++keepalives;
+        return;
       case MessageId::kEchoRequest: {
         std::uint64_t t = 0;
         if (decode_echo_request(d, t) != DecodeStatus::kOk) return;
@@ -394,9 +395,9 @@ class LoopbackServer {
       }
       case MessageId::kRequest: {
         ++requests;
-        const std::string text(reinterpret_cast<const char*>(payload.data()),
-                               strnlen(reinterpret_cast<const char*>(payload.data()),
-                                       payload.size()));
+        const std::string text(
+            reinterpret_cast<const char*>(payload.data()),
+            strnlen(reinterpret_cast<const char*>(payload.data()), payload.size()));
         if (text.rfind("Bitstream,", 0) == 0 && opt_.allow_bitstream_change) {
           version_ = Version{static_cast<std::uint8_t>(text[10] - '0'),
                              static_cast<std::uint8_t>(text[12] - '0'), 0, 0};
@@ -406,7 +407,8 @@ class LoopbackServer {
         }
         return;
       }
-      default: return;
+      default:
+        return;
     }
   }
   void send_frame(int index) {
@@ -459,8 +461,8 @@ class LoopbackServer {
       for (int k = 0; k < 64; ++k) {
         sockaddr_in from{};
         socklen_t len = sizeof(from);
-        const ssize_t n = ::recvfrom(cmd_fd_, rx.data(), rx.size(), 0,
-                                     reinterpret_cast<sockaddr*>(&from), &len);
+        const ssize_t n =
+            ::recvfrom(cmd_fd_, rx.data(), rx.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
         if (n < 0) break;
         handle(rx.data(), static_cast<std::size_t>(n), from);
       }
