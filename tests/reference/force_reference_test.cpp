@@ -1,6 +1,7 @@
 // The real-time force distribution solvers (control/force_distribution.hpp) against independent
 // references (engine/reference/force_reference.hpp): a brute-force KKT enumeration over all 3⁶
-// active-set patterns on 10,000 random cases, and IPOPT 3.11 (tol 1e-12) on 1,000 of them.
+// active-set patterns on 10,000 random cases, and IPOPT 3.11 (tol 1e-12) on 1,000 of them (a fifth
+// of both in Debug/sanitizer builds).
 
 #include "reference/force_reference.hpp"
 
@@ -27,6 +28,14 @@ using test::ForceCase;
 // set (|zonotope margin|) are not classified: there "feasible" depends on the tolerances.
 constexpr double kBoundaryBand = 1e-6;
 
+// The full sweep in optimised builds; Debug/sanitizer builds (CI's ASan+UBSan job) run a fifth of
+// it, IPOPT on every tenth case in both.
+#ifdef NDEBUG
+constexpr int kCases = 10000;
+#else
+constexpr int kCases = 2000;
+#endif
+
 std::string describe(const ForceCase& c) {
   std::ostringstream s;
   s.precision(17);
@@ -48,7 +57,7 @@ TEST(ForceReference, ExactSolverMatchesKktEnumerationAndIpopt) {
   int cf_ok = 0, cf_suboptimal = 0, cf_flagged_wrongly = 0;
   long ipopt_iters = 0;
   double worst_rel_enum = 0.0, worst_rel_ipopt = 0.0, ipopt_ms = 0.0;
-  for (int k = 0; k < 10000; ++k) {
+  for (int k = 0; k < kCases; ++k) {
     const ForceCase c = test::random_force_case(rng, 650.0, 60.0, k % 4 == 3);
     const model::WrenchZonotope Z(c.J, c.bounds.tau_min, c.bounds.tau_max);
     const double margin = Z.margin(c.f_d);
@@ -122,9 +131,9 @@ TEST(ForceReference, ExactSolverMatchesKktEnumerationAndIpopt) {
       ipopt_ms / std::max(ipopt_checked, 1),
       static_cast<double>(ipopt_iters) / std::max(ipopt_checked, 1), ipopt_infeasible, cf_ok,
       cf_suboptimal, cf_flagged_wrongly);
-  EXPECT_GE(feasible + infeasible, 9990);
-  EXPECT_GE(ipopt_checked + ipopt_infeasible, 1000 - 10);
-  EXPECT_GT(ipopt_infeasible, 100);
+  EXPECT_GE(feasible + infeasible, kCases - 10);
+  EXPECT_GE(ipopt_checked + ipopt_infeasible, kCases / 10 - 10);
+  EXPECT_GT(ipopt_infeasible, kCases / 100);
   EXPECT_EQ(cf_flagged_wrongly, 0);
 }
 
