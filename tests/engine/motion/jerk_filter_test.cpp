@@ -89,7 +89,7 @@ TEST(JerkFilter, ImpulseResponsesAreNonNegativeWithUnitSum) {
       TrajectoryPoint in;
       TrajectoryPoint out;
       double sum = 0.0;
-      for (int k = 0; k < 20000; ++k) {
+      for (int k = 0; k < 4000; ++k) {  // 4000 T_s = 0.5 s: the IIR tail is < 1e-12 by then
         in.velocity.z() = k == 0 ? 1.0 : 0.0;
         f.step(in, out);
         ASSERT_GE(out.velocity.z(), 0.0) << "type " << static_cast<int>(type) << " k " << k;

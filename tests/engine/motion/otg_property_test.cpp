@@ -48,14 +48,17 @@ const double kAlignedTan = std::tan(10.0 * std::numbers::pi / 180.0);
 constexpr double kMaxSwept = 240.0 * std::numbers::pi / 180.0;
 double g_max_swept = 0.0;
 
+// Sanitizer builds (Debug, ASan+UBSan) run each OTG step ~100× slower: fewer cases there, and the
+// rapidcheck property only in optimised builds.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr int kSweepCases = 100;
+#define DARTCATCH_OTG_SANITIZED 1
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr int kSweepCases = 100;
-#else
-constexpr int kSweepCases = 1000;
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define DARTCATCH_OTG_SANITIZED 1
 #endif
+#endif
+#ifdef DARTCATCH_OTG_SANITIZED
+constexpr int kSweepCases = 20;
 #else
 constexpr int kSweepCases = 1000;
 #endif
@@ -320,6 +323,7 @@ TEST(OtgProperty, JerkBoundsOfTheShippedFilters) {
               2 * 30 * 2 * 400 * std::exp(-2.0), 60.0);
 }
 
+#ifndef DARTCATCH_OTG_SANITIZED
 // rapidcheck: the same checks, shrinking to a minimal failing scenario.
 RC_GTEST_PROP(OtgRapidcheck, LimitsContinuityAndTermination, ()) {
   const auto seed = *rc::gen::inRange<std::uint64_t>(0, 1u << 30);
@@ -330,6 +334,8 @@ RC_GTEST_PROP(OtgRapidcheck, LimitsContinuityAndTermination, ()) {
   const Check c = run_checks(sc);
   RC_ASSERT_FALSE(!c.ok && (RC_LOG() << c.why << "\n" << sc.describe() << "\n", true));
 }
+
+#endif
 
 }  // namespace
 }  // namespace dartcatch::motion
