@@ -74,6 +74,7 @@ MoveResult run_task(runtime::LockstepLoop& loop, const MoveTask& task, double ma
   // Settled: from then on the board stays within 0.1 mm / 1 mrad of where it ends (friction may
   // leave it short of the target: that is the final error).
   constexpr double kSettledPosition = 0.1e-3, kSettledAngle = 1e-3;  // [m], [rad]
+  if (board.empty()) return r;
   const Pose end = board.back();
   std::size_t settled = board.size();
   while (settled > 0) {
