@@ -1,7 +1,7 @@
 // The real-time force distribution solvers (control/force_distribution.hpp) against independent
 // references (engine/reference/force_reference.hpp): a brute-force KKT enumeration over all 3⁶
-// active-set patterns on 10,000 random cases, and IPOPT 3.11 (tol 1e-12) on 1,000 of them (a fifth
-// of both in Debug/sanitizer builds).
+// active-set patterns on 10,000 random cases, and IPOPT 3.11 (tol 1e-12) on 1,000 of them (fewer
+// in Debug/sanitizer builds, see kCases).
 
 #include "reference/force_reference.hpp"
 
@@ -28,12 +28,14 @@ using test::ForceCase;
 // set (|zonotope margin|) are not classified: there "feasible" depends on the tolerances.
 constexpr double kBoundaryBand = 1e-6;
 
-// The full sweep in optimised builds; Debug/sanitizer builds (CI's ASan+UBSan job) run a fifth of
-// it, IPOPT on every tenth case in both.
+// The full sweep in optimised builds; Debug/sanitizer builds (CI's ASan+UBSan job) run a tenth of
+// it with IPOPT on every 25th case (every tenth in optimised builds).
 #ifdef NDEBUG
 constexpr int kCases = 10000;
+constexpr int kIpoptStride = 10;
 #else
-constexpr int kCases = 2000;
+constexpr int kCases = 1000;
+constexpr int kIpoptStride = 25;  // IPOPT's allocations are slow under ASan
 #endif
 
 std::string describe(const ForceCase& c) {
@@ -70,7 +72,7 @@ TEST(ForceReference, ExactSolverMatchesKktEnumerationAndIpopt) {
       continue;
     }
     const ReferenceResult e = enumerate_kkt(c.J, c.f_d, ref_bounds(c.bounds), 1e-7);
-    const bool use_ipopt = k % 10 == 0;
+    const bool use_ipopt = k % kIpoptStride == 0;
     if (r.status == ForceStatus::kOk) {
       ++feasible;
       ASSERT_EQ(e.status, ReferenceStatus::kSolved) << "enumeration finds no KKT point\n"
@@ -132,8 +134,8 @@ TEST(ForceReference, ExactSolverMatchesKktEnumerationAndIpopt) {
       static_cast<double>(ipopt_iters) / std::max(ipopt_checked, 1), ipopt_infeasible, cf_ok,
       cf_suboptimal, cf_flagged_wrongly);
   EXPECT_GE(feasible + infeasible, kCases - 10);
-  EXPECT_GE(ipopt_checked + ipopt_infeasible, kCases / 10 - 10);
-  EXPECT_GT(ipopt_infeasible, kCases / 100);
+  EXPECT_GE(ipopt_checked + ipopt_infeasible, kCases / kIpoptStride - 10);
+  EXPECT_GT(ipopt_infeasible, kCases / kIpoptStride / 10);
   EXPECT_EQ(cf_flagged_wrongly, 0);
 }
 
