@@ -38,14 +38,7 @@ constexpr int kCases = 1000;
 constexpr int kIpoptStride = 25;  // IPOPT's allocations are slow under ASan
 #endif
 
-std::string describe(const ForceCase& c) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "x = [" << c.x.transpose() << "], f_d = [" << c.f_d.transpose() << "], tau_min = ["
-    << c.bounds.tau_min.transpose() << "], tau_max = [" << c.bounds.tau_max.transpose()
-    << "], tau_d = [" << c.bounds.tau_d.transpose() << "]";
-  return s.str();
-}
+using test::describe;
 
 ReferenceBounds ref_bounds(const control::CableForceBounds& b) {
   return {b.tau_min, b.tau_max, b.tau_d};

@@ -3,6 +3,8 @@
 // tests and benchmarks: a realisable pose of the shipped robot, a wrench and τ_d.
 
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "common/types.hpp"
 #include "control/force_distribution.hpp"
@@ -64,6 +66,16 @@ inline ForceCase random_force_case(std::mt19937& rng, double force_max = 350.0,
     }
   }
   return c;
+}
+
+/// The case in full precision, for failure messages.
+inline std::string describe(const ForceCase& c) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "x = [" << c.x.transpose() << "], f_d = [" << c.f_d.transpose() << "], tau_min = ["
+    << c.bounds.tau_min.transpose() << "], tau_max = [" << c.bounds.tau_max.transpose()
+    << "], tau_d = [" << c.bounds.tau_d.transpose() << "]";
+  return s.str();
 }
 
 }  // namespace dartcatch::test

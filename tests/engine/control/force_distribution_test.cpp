@@ -24,14 +24,7 @@ using test::ForceCase;
 
 const ExactSolverParams& exact_params() { return test::shipped_config().force_distribution.exact; }
 
-std::string describe(const ForceCase& c) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "x = [" << c.x.transpose() << "], f_d = [" << c.f_d.transpose() << "], tau_min = ["
-    << c.bounds.tau_min.transpose() << "], tau_max = [" << c.bounds.tau_max.transpose()
-    << "], tau_d = [" << c.bounds.tau_d.transpose() << "]";
-  return s.str();
-}
+using test::describe;
 
 double objective(const CableVector& tau, const CableForceBounds& b) {
   return 0.5 * (tau - b.tau_d).squaredNorm();
