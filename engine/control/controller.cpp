@@ -166,7 +166,7 @@ ControlStatus Controller::step(const ControllerSetpoint& setpoint,
   const Pose xd_hat = JtJ.ldlt().solve(J.transpose() * (rp.winch_ratio * measurement.motor_velocity));
   out.pose = x;
   out.velocity = xd_hat;
-  if (robot_.check_pose(x) != model::PoseStatus::kOk) {
+  if (!robot_.within_workspace(x)) {  // realisable: its inverse kinematics just succeeded
     out.reason = SafetyReason::kPoseOutsideWorkspace;
     begin_stop(out.reason);
   }

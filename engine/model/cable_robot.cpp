@@ -107,11 +107,13 @@ bool CableRobot::jacobian_derivative(const Pose& x, const Pose& xd, Jacobian& J_
   return true;
 }
 
+bool CableRobot::within_workspace(const Pose& x) const {
+  return x.head<2>().norm() <= p_.workspace_radius && std::abs(x.z()) <= p_.workspace_phi;
+}
+
 PoseStatus CableRobot::check_pose(const Pose& x) const {
   if (!x.allFinite()) return PoseStatus::kNotFinite;
-  if (x.head<2>().norm() > p_.workspace_radius || std::abs(x.z()) > p_.workspace_phi) {
-    return PoseStatus::kOutsideWorkspace;
-  }
+  if (!within_workspace(x)) return PoseStatus::kOutsideWorkspace;
   CableVector q;
   return inverse_kinematics(x, q);
 }

@@ -53,6 +53,9 @@ class CableRobot {
 
   /// kOk if x lies in the configured workspace and is realisable, else the first reason.
   [[nodiscard]] PoseStatus check_pose(const Pose& x) const;
+  /// Only the configured workspace bounds (|(x_C, y_C)| and |φ|), for a pose whose inverse
+  /// kinematics is already known to be fine.
+  [[nodiscard]] bool within_workspace(const Pose& x) const;
 
   /// Mass matrix M(x) = M_EE + I_w/ν_w² J_ikᵀ J_ik (Eq. 2.17).
   [[nodiscard]] Matrix3 mass_matrix(const Jacobian& J) const;
