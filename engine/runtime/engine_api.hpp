@@ -1,0 +1,202 @@
+#pragma once
+// What an operator front end (the Qt application, a script) sees of the running system: the
+// catch state machine's states, one Snapshot of everything worth showing, decimated telemetry
+// for plots, and the operator's commands. The front end never computes physics: it shows
+// snapshots and sends commands (issue 8).
+//
+// Implemented by the simulated engine (make_simulated_engine: the embedded simulator, paced by
+// the clock, control and tracking on their own threads). Every member function is thread safe
+// and non-blocking for the caller: commands are queued to the engine's threads; snapshot() is a
+// copy of the latest value published by the control thread.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/types.hpp"
+#include "io/config.hpp"
+#include "model/dartboard.hpp"
+
+namespace dartcatch::runtime {
+
+/// The catch state machine (issue 6):
+///   disabled → enabling → ready → armed → tracking → catching → hold → returning → ready,
+///   fault from any state (emergency stop included, with a reason), fault → disabled by reset.
+enum class CatchState : std::uint8_t {
+  kDisabled = 0,  ///< drives off (CiA 402 switch-on disabled), no torque
+  kEnabling,      ///< drives going through the CiA 402 enable sequence, pretension
+  kReady,         ///< board held at home, no target
+  kArmed,         ///< target chosen, waiting for a dart in hand
+  kTracking,      ///< a dart is tracked in the thrower's hand
+  kCatching,      ///< the dart is airborne: the board follows the prediction
+  kHold,          ///< after impact: the board holds its pose for a moment
+  kReturning,     ///< moving back home
+  kFault,         ///< stopped (controlled stop, cables tensioned) — see the reason
+};
+inline constexpr int kNumCatchStates = 9;
+[[nodiscard]] const char* to_string(CatchState s);
+/// States in which parameter changes are applied at once (no motion planned or running):
+/// disabled, ready, fault. Elsewhere a change is queued until the next safe state.
+[[nodiscard]] bool is_safe_state(CatchState s);
+
+/// Why the system went to kFault.
+enum class FaultReason : std::uint8_t {
+  kNone = 0,
+  kEmergencyStop,     ///< the operator's emergency stop
+  kController,        ///< a controller safety reaction (see Snapshot::controller_reason)
+  kCameraSilent,      ///< no camera frame for watchdog.camera_timeout while tracking/catching
+  kDriveCommLost,     ///< no valid drive process data for watchdog.drive_timeout
+  kDriveFault,        ///< a drive reported CiA 402 fault
+  kOverruns,          ///< watchdog.max_consecutive_overruns control overruns in a row
+  kEnableTimeout,     ///< the drives did not reach operation enabled in time
+};
+[[nodiscard]] const char* to_string(FaultReason r);
+
+inline constexpr int kSnapshotMarkers = 32;
+inline constexpr int kSnapshotPathPoints = 48;
+
+/// The outcome of the last throw (simulation: ground truth of the simulated dart).
+struct ThrowResult {
+  bool valid = false;
+  int index = 0;                              ///< throw counter of the session
+  model::TargetArea target;                   ///< what was chosen
+  model::TargetArea area;                     ///< what was hit (kMiss / kOffBoard possible)
+  double miss_distance = 0.0;                 ///< to the target point [m]
+  Vec2 impact_board = Vec2::Zero();           ///< impact point in board coordinates [m]
+  double release_to_detection = 0.0;          ///< [s]
+  double release_to_first_prediction = 0.0;   ///< [s]
+  double release_to_settled = 0.0;            ///< board at rest [s]
+  double release_to_impact = 0.0;             ///< [s]
+};
+
+/// Everything the front end shows, published by the control thread (≈ 60–250 Hz). Trivially
+/// copyable.
+struct Snapshot {
+  double time = 0.0;  ///< engine time [s]
+  CatchState state = CatchState::kDisabled;
+  FaultReason fault = FaultReason::kNone;
+  std::uint8_t controller_reason = 0;  ///< control::SafetyReason if fault == kController
+  std::array<char, 160> reason{};      ///< human-readable fault text ("" if none)
+
+  bool target_set = false;
+  model::TargetArea target;
+
+  // Board / end effector.
+  Pose home = Pose::Zero();
+  Pose board_setpoint = Pose::Zero();         ///< what tracking asked for (x_set)
+  Pose board_otg_setpoint = Pose::Zero();     ///< after the trajectory generator
+  Pose board_shaped_setpoint = Pose::Zero();  ///< after the input shaper (x_d)
+  Pose board_pose = Pose::Zero();             ///< x̂ (forward kinematics of the encoders)
+  Pose board_true = Pose::Zero();             ///< simulation: the true pose, camera frame
+  bool has_truth = false;
+  CableVector cable_force = CableVector::Zero();   ///< τ* commanded [N]
+  CableVector plant_force = CableVector::Zero();   ///< simulation: carried by the cables [N]
+  CableVector motor_torque = CableVector::Zero();  ///< T_d [N·m]
+  double force_min = 0.0;  ///< τ_min [N]
+  double force_max = 0.0;  ///< τ_max [N]
+  double frame_displacement = 0.0;  ///< simulation: frame sideways displacement [m]
+
+  // Cameras and tracking (robot frame).
+  int raw_marker_count = 0;
+  std::array<Vec3, kSnapshotMarkers> raw_markers{};
+  bool dart_tracked = false;
+  bool dart_airborne = false;
+  std::array<Vec3, 3> dart_markers{};       ///< F, M, B of the estimate ẑ (model output h(ẑ))
+  std::array<Vec3, 3> true_dart_markers{};  ///< simulation
+  bool true_dart_visible = false;
+  bool impact_valid = false;
+  Vec2 predicted_impact = Vec2::Zero();  ///< (x̂_p, ŷ_p) [m]
+  double predicted_time_to_impact = 0.0;  ///< [s]
+  int path_count = 0;                     ///< estimated flight path ahead of the dart
+  std::array<Vec3, kSnapshotPathPoints> predicted_path{};
+  Vec3 target_world = Vec3::Zero();  ///< the target point on the board at its current pose
+
+  ThrowResult last_throw;
+  int throws = 0;  ///< throws completed in this session
+  int hits = 0;    ///< … that hit the chosen area
+
+  // Health.
+  double control_rate = 0.0;    ///< measured [Hz]
+  std::uint64_t overruns = 0;   ///< control cycles that missed their deadline
+  double camera_rate = 0.0;     ///< measured [Hz]
+  double camera_latency = 0.0;  ///< arrival − mid-exposure, last frame [s]
+  std::array<std::uint16_t, 6> statusword{};  ///< CiA 402 per axis
+  bool params_pending = false;  ///< a tuning change waits for a safe state
+  bool auto_throw = false;
+};
+
+/// One decimated sample for the live plots (≈ 1 kHz).
+struct TelemetrySample {
+  double time = 0.0;  ///< [s]
+  CatchState state = CatchState::kDisabled;
+  Pose setpoint = Pose::Zero();  ///< x_d (shaped) [m, m, rad]
+  Pose pose = Pose::Zero();      ///< x̂
+  Pose error = Pose::Zero();     ///< x̂ − x_d
+  CableVector cable_force = CableVector::Zero();   ///< [N]
+  CableVector motor_torque = CableVector::Zero();  ///< [N·m]
+  double frame_displacement = 0.0;                 ///< [m]
+  bool impact_valid = false;
+  Vec2 predicted_impact = Vec2::Zero();  ///< [m]
+};
+
+struct CommandResult {
+  enum class Kind : std::uint8_t { kAccepted, kQueued, kRefused };
+  Kind kind = Kind::kAccepted;
+  std::string message;  ///< why refused / what is pending
+  [[nodiscard]] bool ok() const { return kind != Kind::kRefused; }
+};
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+
+  /// Starts the engine's threads (idempotent). The simulated engine starts in kDisabled.
+  virtual void start() = 0;
+  /// Stops the threads (the drives are disabled first). Called by the destructor too.
+  virtual void stop() = 0;
+
+  /// The latest snapshot.
+  [[nodiscard]] virtual Snapshot snapshot() const = 0;
+  /// Moves decimated telemetry samples published since the last call into `out`; returns how
+  /// many. Samples beyond the buffer's capacity are dropped (oldest first).
+  virtual std::size_t drain_telemetry(std::span<TelemetrySample> out) = 0;
+
+  // Operator commands: refused (with the reason) where the state machine does not allow them.
+  virtual CommandResult enable() = 0;   ///< disabled → enabling → ready
+  virtual CommandResult disable() = 0;  ///< → disabled (from ready / fault)
+  virtual CommandResult arm(const model::TargetArea& target) = 0;  ///< ready → armed
+  virtual CommandResult disarm() = 0;                             ///< armed/tracking → ready
+  virtual CommandResult emergency_stop() = 0;  ///< any state → fault (controlled stop); always
+  virtual CommandResult reset_fault() = 0;     ///< fault (stopped) → ready
+  /// Simulation: the simulated player throws now (needs a dart: armed or ready).
+  virtual CommandResult throw_now() = 0;
+  /// Simulation: a throw every `period` seconds while armed.
+  virtual CommandResult set_auto_throw(bool on, double period) = 0;
+  /// Simulation: thrower profile by name (amateur, fast, slow, left_handed, wild).
+  virtual CommandResult set_profile(const std::string& profile) = 0;
+  [[nodiscard]] virtual std::vector<std::string> profiles() const = 0;
+
+  /// Tuning: the motion limits, jerk filter, input shaper, rotation weight and observer noise
+  /// of `config` replace the running ones — at once in a safe state, else queued (pending).
+  virtual CommandResult apply_tuning(const io::Config& config) = 0;
+  /// The configuration in force (tuning included).
+  [[nodiscard]] virtual io::Config config() const = 0;
+};
+
+struct SimulatedEngineOptions {
+  std::uint64_t seed = 1;
+  std::string profile = "amateur";
+  bool auto_enable = true;     ///< enable the drives and go to ready at start
+  bool auto_throw = false;     ///< a throw every auto_throw_period while armed
+  double auto_throw_period = 4.0;  ///< [s]
+  std::string log_folder;      ///< flight recorder folder ("" = no logs)
+};
+
+/// The embedded simulator behind the Engine interface, real-time paced.
+[[nodiscard]] std::unique_ptr<Engine> make_simulated_engine(const io::Config& config,
+                                                            const SimulatedEngineOptions& options);
+
+}  // namespace dartcatch::runtime
