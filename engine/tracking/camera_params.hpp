@@ -2,10 +2,15 @@
 // Noise model of the tracking cameras (resources/config/camera.yaml; PARAMETERS.md "Tracking
 // cameras"). Consumed by the synthetic throws of the tests and by the simulator's cameras.
 
+#include <array>
+
 #include "common/config_node.hpp"
 #include "common/types.hpp"
 
 namespace dartcatch::tracking {
+
+/// Most static markers per group (board, frame) in camera.yaml static_markers.
+inline constexpr int kMaxStaticMarkers = 8;
 
 struct CameraParams {
   double rate;                 ///< frame rate [Hz]
@@ -19,6 +24,13 @@ struct CameraParams {
   double latency_min;          ///< [s]
   double latency_max;          ///< [s]
   double latency_jitter;       ///< σ [s]
+  /// Static markers (camera.yaml static_markers; the simulator's cameras show them, default none):
+  /// on the board [x_b, y_b] in board coordinates and z in the robot frame [m], they move with
+  /// the board pose (r + R(φ) b); on the frame, fixed in the robot frame [m].
+  int board_marker_count = 0;
+  std::array<Vec3, kMaxStaticMarkers> board_markers{};
+  int frame_marker_count = 0;
+  std::array<Vec3, kMaxStaticMarkers> frame_markers{};
 };
 
 /// Reads resources/config/camera.yaml; throws ConfigError naming file, key and range.

@@ -1,0 +1,50 @@
+#pragma once
+// Parameters of the simulator's stochastic thrower (resources/config/thrower.yaml, documented in
+// docs/configuration.md and docs/simulator.md): named player profiles and the "true" dart that
+// differs from the estimator's model (thesis Sect. 6.2; shared/spec/PARAMETERS.md "Throws").
+// Parsing allocates and throws (ConfigError naming file, key and range); not real-time.
+
+#include <string>
+#include <vector>
+
+#include "common/config_node.hpp"
+#include "common/types.hpp"
+#include "tracking/synthetic_throw_params.hpp"
+
+namespace dartcatch::sim {
+
+/// One player. The release spread is the tracking::ThrowerParams of ThrowGenerator; the extra
+/// keys give the throw a hand: a right-handed throw is sampled, then a left-handed profile
+/// mirrors it in x (x → −x, ẋ → −ẋ, ψ → −ψ, ω₂ → −ω₂, roll rate → −roll rate).
+struct ThrowerProfile {
+  std::string name;                ///< "amateur", "fast", …
+  tracking::ThrowerParams throws;  ///< release spread (handheld, release, after_impact)
+  bool left_handed = false;        ///< mirror every sampled throw in x
+  double release_x_offset = 0.0;   ///< centre of the release x of a right-hander [m]
+  double launch_x_offset = 0.0;    ///< the launch starts this far further in x [m]
+  double yaw_rate_mean = 0.0;      ///< mean ω₂ at release of a right-hander [rad/s]
+  double roll_rate_mean = 0.0;     ///< spin p about the dart axis at release [rad/s]
+  double roll_rate_spread = 0.0;   ///< … ± uniform spread [rad/s]
+};
+
+/// The true dart: what the estimator's model (Eq. 6.21) leaves out (docs/simulator.md).
+struct TrueDartParams {
+  double aero_perturbation;  ///< C_f, C_d, C_l each × (1 + U(−a, a)) per throw [1]
+  double axial_drag;         ///< k_a: axial deceleration k_a (v·e_zD)² against v·e_zD [1/m]
+  double inertia_ratio;      ///< κ = I_axial / I_⊥ of the gyroscopic pitch–yaw coupling [1]
+  double integration_rate;   ///< fixed RK4 rate of the true flight [Hz]
+  double wall_depth;         ///< a dart missing the face stops this far behind z_p [m]
+};
+
+struct ThrowerSimParams {
+  std::vector<ThrowerProfile> profiles;  ///< in file order; profiles[0] is the default
+  TrueDartParams true_dart;
+  /// The profile of this name, or nullptr.
+  [[nodiscard]] const ThrowerProfile* find(std::string_view name) const;
+};
+
+/// Reads resources/config/thrower.yaml; throws ConfigError naming file, key and range. The
+/// profile list must contain "amateur" (the values ThrowGenerator uses) and unique names.
+[[nodiscard]] ThrowerSimParams parse_thrower_sim_params(const ConfigNode& node);
+
+}  // namespace dartcatch::sim
