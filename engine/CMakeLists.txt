@@ -22,8 +22,18 @@ dartcatch_engine_library(dartcatch_control control dartcatch_model)
 dartcatch_engine_library(dartcatch_motion motion dartcatch_common)
 dartcatch_engine_library(dartcatch_tracking tracking dartcatch_model)
 dartcatch_engine_library(dartcatch_sim sim dartcatch_model)
+# Real-time primitives (engine/runtime/rt/, docs/runtime.md): bootstrap, periodic clock,
+# histograms, mailbox, ring, threads. Own library below io so that io::Config can hold their
+# parameters; part of the runtime layer (namespace dartcatch::runtime).
+file(GLOB _rt_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/rt/*.cpp)
+add_library(dartcatch_rt STATIC ${_rt_src})
+target_include_directories(dartcatch_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dartcatch_rt PUBLIC dartcatch_common Threads::Threads
+                      PRIVATE dartcatch_warnings)
+target_compile_features(dartcatch_rt PUBLIC cxx_std_20)
+add_library(dartcatch::rt ALIAS dartcatch_rt)
 dartcatch_engine_library(dartcatch_io io dartcatch_model dartcatch_control dartcatch_motion
-                         dartcatch_tracking dartcatch_sim)
+                         dartcatch_tracking dartcatch_sim dartcatch_rt)
 # The NatNet client and codec (engine/io/natnet/, docs/natnet.md) are part of dartcatch_io.
 file(GLOB _natnet_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/natnet/*.cpp)
 target_sources(dartcatch_io PRIVATE ${_natnet_src})
