@@ -37,9 +37,26 @@ dartcatch_engine_library(dartcatch_io io dartcatch_model dartcatch_control dartc
 # The NatNet client and codec (engine/io/natnet/, docs/natnet.md) are part of dartcatch_io.
 file(GLOB _natnet_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/natnet/*.cpp)
 target_sources(dartcatch_io PRIVATE ${_natnet_src})
+# The flight recorder (engine/io/log/, docs/log-format.md): HDF5 through its C API.
+enable_language(C)  # FindHDF5 try-compiles a C file
+find_package(HDF5 REQUIRED COMPONENTS C)
+file(GLOB _log_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/log/*.cpp)
+target_sources(dartcatch_io PRIVATE ${_log_src})
+target_include_directories(dartcatch_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(dartcatch_io PRIVATE ${HDF5_DEFINITIONS})
+target_link_libraries(dartcatch_io PUBLIC ${HDF5_LIBRARIES} Threads::Threads)
+# Software version in every throw log: the project version and `git describe` at configure time.
+find_package(Git QUIET)
+set(DARTCATCH_GIT_DESCRIBE "")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE DARTCATCH_GIT_DESCRIBE
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
 target_compile_definitions(dartcatch_io PRIVATE
   DARTCATCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/resources/config"
-  DARTCATCH_VERSION="${PROJECT_VERSION}")
+  DARTCATCH_VERSION="${PROJECT_VERSION}"
+  DARTCATCH_GIT_DESCRIBE="${DARTCATCH_GIT_DESCRIBE}")
 
 add_library(dartcatch_engine INTERFACE)
 add_library(dartcatch::engine ALIAS dartcatch_engine)

@@ -201,6 +201,7 @@ struct RecorderParams {
   int compression = 0;      ///< deflate level 0 (off) … 9
   double drain_period = 0;  ///< logger thread polling period [s]
   bool fsync = true;        ///< fsync each file before the rename (power-loss safety)
+  double replay_lead_time = 0;  ///< replay reports the prediction this long before impact [s]
 };
 /// Reads recorder.yaml; `folder` is left empty. Throws ConfigError.
 [[nodiscard]] RecorderParams parse_recorder_params(const ConfigNode& node);
@@ -271,9 +272,11 @@ class FlightRecorder {
   [[nodiscard]] const RecorderParams& params() const { return params_; }
   [[nodiscard]] std::filesystem::path session_index() const;
 
-  struct Impl;  // the rings and the logger (throw_log_recorder.cpp)
+  struct Impl;  // the rings and the logger (recorder.cpp)
 
  private:
+  PushStatus end_throw_incomplete();
+
   RecorderParams params_;
   std::unique_ptr<Impl> impl_;
   bool open_ = false;        ///< producer side: a throw is open
