@@ -37,6 +37,9 @@ dartcatch_engine_library(dartcatch_io io dartcatch_model dartcatch_control dartc
 # The NatNet client and codec (engine/io/natnet/, docs/natnet.md) are part of dartcatch_io.
 file(GLOB _natnet_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/natnet/*.cpp)
 target_sources(dartcatch_io PRIVATE ${_natnet_src})
+# The drive bus (engine/io/drive_bus/, docs/drive-bus.md) too.
+file(GLOB _drive_bus_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/drive_bus/*.cpp)
+target_sources(dartcatch_io PRIVATE ${_drive_bus_src})
 # The flight recorder (engine/io/log/, docs/log-format.md): HDF5 through its C API.
 enable_language(C)  # FindHDF5 try-compiles a C file
 find_package(HDF5 REQUIRED COMPONENTS C)

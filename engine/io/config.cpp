@@ -34,6 +34,13 @@ Config load_config(const std::filesystem::path& dir) {
     prediction.reject_unknown_keys();
   }
   c.natnet = natnet::parse_natnet_params(open(dir, "natnet.yaml"));
+  {
+    const ConfigNode drives = open(dir, "drives.yaml");
+    c.drives = sim::parse_drive_params(drives.child("drive"), 1.0 / c.controller.sample_time,
+                                       c.simulator.plant_rate);
+    c.drive_bus = parse_drive_bus_params(drives.child("bus"));
+    drives.reject_unknown_keys();
+  }
   return c;
 }
 

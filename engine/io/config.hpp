@@ -8,10 +8,12 @@
 
 #include "control/controller_params.hpp"
 #include "control/force_distribution_params.hpp"
+#include "io/drive_bus/drive_bus_params.hpp"
 #include "io/natnet/natnet_params.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
+#include "sim/drive_params.hpp"
 #include "sim/sim_params.hpp"
 #include "motion/shaper_params.hpp"
 #include "motion/trajectory.hpp"
@@ -38,6 +40,8 @@ struct Config {
   tracking::ImpactPredictorParams impact;  ///< prediction.yaml, impact (+ observer gates)
   tracking::RotationPlannerParams rotation;  ///< prediction.yaml, rotation
   io::natnet::NatNetParams natnet;          ///< natnet.yaml (NatNet client, docs/natnet.md)
+  sim::DriveParams drives;                  ///< drives.yaml, drive (simulated CiA 402 drives)
+  io::DriveBusParams drive_bus;             ///< drives.yaml, bus (docs/drive-bus.md)
 };
 
 /// The folder shipped with the sources (resources/config).

@@ -1,0 +1,251 @@
+#include "io/drive_bus/udp_drive_bus.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <stdexcept>
+#include <string>
+
+namespace dartcatch::io {
+namespace {
+
+std::string ip_text(std::uint32_t address) {
+  char ip[INET_ADDRSTRLEN] = {};
+  inet_ntop(AF_INET, &address, ip, sizeof(ip));
+  return ip;
+}
+
+std::int64_t now_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
+
+/// Waits up to `ns` for the socket to become readable (ppoll; no allocation).
+bool wait_readable(int fd, std::int64_t ns) {
+  if (ns <= 0) return false;
+  pollfd p{fd, POLLIN, 0};
+  timespec t{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
+  return ::ppoll(&p, 1, &t, nullptr) > 0 && (p.revents & POLLIN) != 0;
+}
+
+sockaddr_in address_of(std::uint32_t ip, std::uint16_t port_host_order) {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = ip;
+  a.sin_port = htons(port_host_order);
+  return a;
+}
+
+constexpr int kMaxDatagramsPerCall = 64;  // bound of one drain loop
+
+}  // namespace
+
+UdpSocket::UdpSocket(std::uint32_t address, std::uint16_t port, const char* what) {
+  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) {
+    throw std::runtime_error(std::string("drive bus: cannot open the ") + what +
+                             " socket: " + std::strerror(errno));
+  }
+  const sockaddr_in a = address_of(address, port);
+  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) != 0) {
+    const int e = errno;
+    ::close(fd_);
+    throw std::runtime_error(std::string("drive bus: cannot bind the ") + what + " socket to " +
+                             ip_text(address) + ":" + std::to_string(port) + ": " +
+                             std::strerror(e));
+  }
+  sockaddr_in bound{};
+  socklen_t len = sizeof(bound);
+  ::getsockname(fd_, reinterpret_cast<sockaddr*>(&bound), &len);
+  port_ = ntohs(bound.sin_port);
+}
+
+UdpSocket::~UdpSocket() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+// --------------------------------------------------------------------------------------------
+// Engine end
+
+UdpDriveBus::UdpDriveBus(const DriveBusParams& params)
+    : params_(params),
+      peer_ip_(parse_ipv4(params.peer_host)),
+      socket_(parse_ipv4(params.local_host), params.local_port, "drive bus") {}
+
+bool UdpDriveBus::drain() {
+  bool got = false;
+  for (int i = 0; i < kMaxDatagramsPerCall; ++i) {
+    sockaddr_in from{};
+    socklen_t len = sizeof(from);
+    const ssize_t n = ::recvfrom(socket_.fd(), rx_buf_, sizeof(rx_buf_), MSG_DONTWAIT | MSG_TRUNC,
+                                 reinterpret_cast<sockaddr*>(&from), &len);
+    if (n < 0) {
+      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {
+        ++stats_.socket_errors;  // e.g. ECONNREFUSED after an ICMP port unreachable
+        stats_.last_errno = errno;
+        continue;
+      }
+      break;
+    }
+    ++stats_.received;
+    if (from.sin_addr.s_addr != peer_ip_ || ntohs(from.sin_port) != params_.peer_port) {
+      ++stats_.foreign_host;
+      continue;
+    }
+    BusHeader h;
+    cia402::TxArray tx;
+    const auto size = static_cast<std::size_t>(n);
+    if (size > kFeedbackSize ||
+        decode_feedback({rx_buf_, size}, h, tx) != WireStatus::kOk) {
+      ++stats_.malformed;
+      continue;
+    }
+    if (have_feedback_ && !sequence_newer(h.sequence, last_header_.sequence)) {
+      ++stats_.old_sequence;
+      continue;
+    }
+    if (have_feedback_) stats_.sequence_gaps += h.sequence - last_header_.sequence - 1u;
+    if (got) ++stats_.superseded;
+    have_feedback_ = true;
+    last_header_ = h;
+    last_tx_ = tx;
+    got = true;
+  }
+  return got;
+}
+
+BusStatus UdpDriveBus::exchange(const cia402::RxArray& rx, cia402::TxArray& tx) {
+  ++stats_.cycles;
+  ++cycle_;
+  bool send_failed = false;
+  const std::size_t size =
+      encode_command(++sequence_, have_feedback_ ? last_header_.sequence : 0u, cycle_, rx,
+                     {tx_buf_, sizeof(tx_buf_)});
+  const sockaddr_in to = address_of(peer_ip_, params_.peer_port);
+  if (::sendto(socket_.fd(), tx_buf_, size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to),
+               sizeof(to)) == static_cast<ssize_t>(size)) {
+    ++stats_.sent;
+  } else {
+    ++stats_.socket_errors;
+    stats_.last_errno = errno;
+    send_failed = true;
+  }
+
+  bool got = drain();
+  if (params_.reply_wait > 0.0 && !send_failed) {
+    // Optional lockstep over UDP: wait (bounded) for the reply to this very command.
+    const std::int64_t deadline =
+        now_ns() + static_cast<std::int64_t>(std::llround(params_.reply_wait * 1e9));
+    while (!(have_feedback_ && last_header_.ack == sequence_)) {
+      if (!wait_readable(socket_.fd(), deadline - now_ns())) break;
+      got = drain() || got;
+    }
+  }
+
+  tx = last_tx_;
+  if (got) {
+    ++stats_.accepted;
+    missing_ = 0;
+    timed_out_ = false;
+    return send_failed ? BusStatus::kSocketError : BusStatus::kOk;
+  }
+  ++stats_.missing;
+  if (missing_ < params_.timeout_cycles) ++missing_;
+  if (!have_feedback_ || missing_ >= params_.timeout_cycles) {
+    if (!timed_out_) ++stats_.timeouts;
+    timed_out_ = true;
+  }
+  if (send_failed) return BusStatus::kSocketError;
+  return timed_out_ ? BusStatus::kTimeout : BusStatus::kStale;
+}
+
+// --------------------------------------------------------------------------------------------
+// Simulator end
+
+UdpDrivePeer::UdpDrivePeer(const DriveBusParams& params, int port)
+    : params_(params),
+      engine_ip_(parse_ipv4(params.local_host)),
+      socket_(parse_ipv4(params.peer_host),
+              port >= 0 ? static_cast<std::uint16_t>(port) : params.peer_port, "drive peer") {
+  if (params.local_port != 0) engine_port_ = htons(params.local_port);
+}
+
+bool UdpDrivePeer::receive(cia402::RxArray& rx, double timeout_s) {
+  if (timeout_s > 0.0) {
+    (void)wait_readable(socket_.fd(), static_cast<std::int64_t>(std::llround(timeout_s * 1e9)));
+  }
+  bool got = false;
+  for (int i = 0; i < kMaxDatagramsPerCall; ++i) {
+    sockaddr_in from{};
+    socklen_t len = sizeof(from);
+    const ssize_t n = ::recvfrom(socket_.fd(), rx_buf_, sizeof(rx_buf_), MSG_DONTWAIT | MSG_TRUNC,
+                                 reinterpret_cast<sockaddr*>(&from), &len);
+    if (n < 0) {
+      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {
+        ++stats_.socket_errors;
+        stats_.last_errno = errno;
+        continue;
+      }
+      break;
+    }
+    ++stats_.received;
+    if (from.sin_addr.s_addr != engine_ip_ ||
+        (params_.local_port != 0 && ntohs(from.sin_port) != params_.local_port)) {
+      ++stats_.foreign_host;
+      continue;
+    }
+    BusHeader h;
+    cia402::RxArray cmd;
+    const auto size = static_cast<std::size_t>(n);
+    if (size > kCommandSize || decode_command({rx_buf_, size}, h, cmd) != WireStatus::kOk) {
+      ++stats_.malformed;
+      continue;
+    }
+    if (have_command_ && !sequence_newer(h.sequence, last_header_.sequence)) {
+      ++stats_.old_sequence;
+      continue;
+    }
+    if (have_command_) stats_.sequence_gaps += h.sequence - last_header_.sequence - 1u;
+    if (got) ++stats_.superseded;
+    have_command_ = true;
+    last_header_ = h;
+    engine_port_ = from.sin_port;
+    rx = cmd;
+    got = true;
+  }
+  ++stats_.cycles;
+  if (got) {
+    ++stats_.accepted;
+  } else {
+    ++stats_.missing;
+  }
+  return got;
+}
+
+bool UdpDrivePeer::send(const cia402::TxArray& tx, std::uint64_t cycle) {
+  if (engine_port_ == 0) return false;
+  const std::size_t size = encode_feedback(++sequence_, have_command_ ? last_header_.sequence : 0u,
+                                           cycle, tx, {tx_buf_, sizeof(tx_buf_)});
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_addr.s_addr = engine_ip_;
+  to.sin_port = engine_port_;
+  if (::sendto(socket_.fd(), tx_buf_, size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to),
+               sizeof(to)) != static_cast<ssize_t>(size)) {
+    ++stats_.socket_errors;
+    stats_.last_errno = errno;
+    return false;
+  }
+  ++stats_.sent;
+  return true;
+}
+
+}  // namespace dartcatch::io
