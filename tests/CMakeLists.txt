@@ -25,7 +25,8 @@ if(DARTCATCH_BUILD_TESTS)
                          PROPERTIES LABELS "engine;${layer}" DISCOVERY_TIMEOUT 60)
   endfunction()
 
-  foreach(layer common model control motion tracking sim io)
+  # test_runtime carries the labels engine;runtime: the tsan preset runs the label runtime.
+  foreach(layer common model control motion tracking sim io runtime)
     dartcatch_layer_test(${layer})
   endforeach()
 

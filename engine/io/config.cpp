@@ -34,6 +34,7 @@ Config load_config(const std::filesystem::path& dir) {
     prediction.reject_unknown_keys();
   }
   c.natnet = natnet::parse_natnet_params(open(dir, "natnet.yaml"));
+  c.realtime = runtime::parse_realtime_params(open(dir, "realtime.yaml"));
   {
     const ConfigNode drives = open(dir, "drives.yaml");
     c.drives = sim::parse_drive_params(drives.child("drive"), 1.0 / c.controller.sample_time,

@@ -10,6 +10,7 @@
 #include "control/force_distribution_params.hpp"
 #include "io/drive_bus/drive_bus_params.hpp"
 #include "io/natnet/natnet_params.hpp"
+#include "runtime/rt/realtime_params.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
@@ -40,6 +41,7 @@ struct Config {
   tracking::ImpactPredictorParams impact;  ///< prediction.yaml, impact (+ observer gates)
   tracking::RotationPlannerParams rotation;  ///< prediction.yaml, rotation
   io::natnet::NatNetParams natnet;          ///< natnet.yaml (NatNet client, docs/natnet.md)
+  runtime::RealtimeParams realtime;         ///< realtime.yaml (thread priorities, CPUs, overruns)
   sim::DriveParams drives;                  ///< drives.yaml, drive (simulated CiA 402 drives)
   io::DriveBusParams drive_bus;             ///< drives.yaml, bus (docs/drive-bus.md)
 };
