@@ -25,6 +25,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(engine)
 if(DARTCATCH_BUILD_APPS)
+  add_subdirectory(ui)
   add_subdirectory(app)
 endif()
 if(DARTCATCH_BUILD_TESTS OR DARTCATCH_BUILD_BENCHMARKS)

@@ -39,6 +39,29 @@ if(DARTCATCH_BUILD_TESTS)
                          ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
   endif()
 
+  # GUI tests (Qt Test, tests/ui/*.cpp, one executable with its own main). QOpenGLWidget needs a
+  # real X server: under xvfb-run when it exists, else the offscreen platform (the views then
+  # take the 2D fallback). Screenshots go to ${CMAKE_BINARY_DIR}/artifacts.
+  if(DARTCATCH_BUILD_APPS AND TARGET dartcatch_ui)
+    find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+    file(GLOB _ui_test_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui/*.cpp
+         ${CMAKE_CURRENT_SOURCE_DIR}/ui/*.hpp)
+    add_executable(test_ui ${_ui_test_src})
+    set_target_properties(test_ui PROPERTIES AUTOMOC ON)
+    target_link_libraries(test_ui PRIVATE dartcatch_ui Qt6::Test)
+    target_compile_definitions(test_ui PRIVATE DARTCATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                               DARTCATCH_ARTIFACT_DIR="${CMAKE_BINARY_DIR}/artifacts")
+    find_program(DARTCATCH_XVFB_RUN xvfb-run)
+    if(DARTCATCH_XVFB_RUN)
+      add_test(NAME test_ui COMMAND ${DARTCATCH_XVFB_RUN} -a -s "-screen 0 1920x1200x24"
+               $<TARGET_FILE:test_ui>)
+    else()
+      add_test(NAME test_ui COMMAND test_ui)
+      set_tests_properties(test_ui PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;DARTCATCH_NO_GL=1")
+    endif()
+    set_tests_properties(test_ui PROPERTIES LABELS "ui" TIMEOUT 120)
+  endif()
+
   # Tests against the offline IPOPT reference solutions (engine/reference/).
   if(TARGET dartcatch_reference)
     file(GLOB _ref_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)

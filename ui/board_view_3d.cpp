@@ -1,0 +1,618 @@
+#include "ui/board_view_3d.hpp"
+
+#include <QElapsedTimer>
+#include <QMouseEvent>
+#include <QOffscreenSurface>
+#include <QOpenGLContext>
+#include <QPainter>
+#include <QSurfaceFormat>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "ui/board_painter.hpp"
+#include "ui/style.hpp"
+
+namespace dartcatch::ui {
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+constexpr float kFloorY = -1.73f;  // regulation bull height above the floor [m]
+constexpr float kOcheZ = 2.37f;    // oche distance from the board face [m]
+constexpr float kBoardThickness = 0.035f;
+constexpr float kDrumHeight = 0.06f;
+
+const char* kLitVertex = R"(#version 330 core
+layout(location = 0) in vec3 pos;
+layout(location = 1) in vec3 nrm;
+layout(location = 2) in vec4 col;
+uniform mat4 mvp;
+uniform mat3 normal_view;
+out vec3 v_n;
+out vec4 v_c;
+void main() {
+  gl_Position = mvp * vec4(pos, 1.0);
+  v_n = normal_view * nrm;
+  v_c = col;
+})";
+const char* kLitFragment = R"(#version 330 core
+in vec3 v_n;
+in vec4 v_c;
+out vec4 frag;
+void main() {
+  float len = length(v_n);
+  if (len < 0.5) { frag = v_c; return; }
+  vec3 n = v_n / len;
+  float d = abs(dot(n, normalize(vec3(0.35, 0.55, 1.0))));
+  float rim = pow(1.0 - abs(n.z), 3.0) * 0.15;
+  frag = vec4(v_c.rgb * (0.32 + 0.68 * d) + rim, v_c.a);
+})";
+const char* kTexVertex = R"(#version 330 core
+layout(location = 0) in vec3 pos;
+layout(location = 1) in vec2 uv;
+uniform mat4 mvp;
+out vec2 v_uv;
+void main() { gl_Position = mvp * vec4(pos, 1.0); v_uv = uv; })";
+const char* kTexFragment = R"(#version 330 core
+in vec2 v_uv;
+uniform sampler2D tex;
+out vec4 frag;
+void main() {
+  vec4 c = texture(tex, v_uv);
+  if (c.a < 0.5) discard;
+  frag = vec4(c.rgb / max(c.a, 1e-3) * 0.95, 1.0);
+})";
+
+using V3 = QVector3D;
+V3 v3(const Vec3& v) { return {float(v.x()), float(v.y()), float(v.z())}; }
+
+void push(GlMesh& m, const V3& p, const V3& n, const QColor& c) {
+  m.push_back(GlVertex{{p.x(), p.y(), p.z()},
+                       {n.x(), n.y(), n.z()},
+                       {float(c.redF()), float(c.greenF()), float(c.blueF()), float(c.alphaF())}});
+}
+
+void add_line(GlMesh& m, const V3& a, const V3& b, const QColor& c) {
+  push(m, a, {}, c);
+  push(m, b, {}, c);
+}
+
+// Two unit vectors perpendicular to d (and to each other).
+void basis(const V3& d, V3& u, V3& w) {
+  const V3 ref = std::abs(d.y()) < 0.9f ? V3(0, 1, 0) : V3(1, 0, 0);
+  u = V3::crossProduct(d, ref).normalized();
+  w = V3::crossProduct(d, u).normalized();
+}
+
+// A lit tube (cylinder without caps) from a to b.
+void add_tube(GlMesh& m, const V3& a, const V3& b, float radius, const QColor& c, int sides = 10) {
+  const V3 d = b - a;
+  if (d.length() < 1e-6f) return;
+  V3 u, w;
+  basis(d.normalized(), u, w);
+  for (int k = 0; k < sides; ++k) {
+    const float t0 = 2 * kPi * k / sides, t1 = 2 * kPi * (k + 1) / sides;
+    const V3 n0 = std::cos(t0) * u + std::sin(t0) * w, n1 = std::cos(t1) * u + std::sin(t1) * w;
+    push(m, a + radius * n0, n0, c);
+    push(m, b + radius * n0, n0, c);
+    push(m, b + radius * n1, n1, c);
+    push(m, a + radius * n0, n0, c);
+    push(m, b + radius * n1, n1, c);
+    push(m, a + radius * n1, n1, c);
+  }
+}
+
+// A closed cylinder along z with centre (x, y), from z0 to z1.
+void add_cylinder_z(GlMesh& m, float x, float y, float z0, float z1, float radius,
+                    const QColor& side, const QColor& cap, int sides = 48) {
+  const V3 a(x, y, z0), b(x, y, z1);
+  add_tube(m, a, b, radius, side, sides);
+  for (int k = 0; k < sides; ++k) {
+    const float t0 = 2 * kPi * k / sides, t1 = 2 * kPi * (k + 1) / sides;
+    const V3 p0(std::cos(t0) * radius, std::sin(t0) * radius, 0);
+    const V3 p1(std::cos(t1) * radius, std::sin(t1) * radius, 0);
+    for (const auto& [c, nz] : {std::pair{a, -1.0f}, std::pair{b, 1.0f}}) {
+      push(m, c, {0, 0, nz}, cap);
+      push(m, c + p0, {0, 0, nz}, cap);
+      push(m, c + p1, {0, 0, nz}, cap);
+    }
+  }
+}
+
+void add_box(GlMesh& m, const V3& centre, const V3& half, const QColor& c) {
+  static const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                                  {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  static const float normals[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
+                                      {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
+  V3 corner[8];
+  for (int i = 0; i < 8; ++i) {
+    corner[i] = centre + V3((i & 4) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(),
+                            (i & 1) ? half.z() : -half.z());
+  }
+  for (int f = 0; f < 6; ++f) {
+    const V3 n(normals[f][0], normals[f][1], normals[f][2]);
+    const int* q = faces[f];
+    for (int idx : {q[0], q[1], q[2], q[0], q[2], q[3]}) push(m, corner[idx], n, c);
+  }
+}
+
+void add_sphere(GlMesh& m, const V3& centre, float radius, const QColor& c, int stacks = 8,
+                int slices = 14) {
+  auto point = [&](int i, int j) {
+    const float th = kPi * i / stacks, ph = 2 * kPi * j / slices;
+    return V3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+  };
+  for (int i = 0; i < stacks; ++i) {
+    for (int j = 0; j < slices; ++j) {
+      const V3 a = point(i, j), b = point(i + 1, j), d = point(i + 1, j + 1), e = point(i, j + 1);
+      for (const V3& n : {a, b, d, a, d, e}) push(m, centre + radius * n, n, c);
+    }
+  }
+}
+
+// A flat ring (annulus) in the plane z = centre.z(), facing +z.
+void add_ring_z(GlMesh& m, const V3& centre, float r0, float r1, const QColor& c, int sides = 40) {
+  for (int k = 0; k < sides; ++k) {
+    const float t0 = 2 * kPi * k / sides, t1 = 2 * kPi * (k + 1) / sides;
+    const V3 a0 = centre + r0 * V3(std::cos(t0), std::sin(t0), 0);
+    const V3 a1 = centre + r0 * V3(std::cos(t1), std::sin(t1), 0);
+    const V3 b0 = centre + r1 * V3(std::cos(t0), std::sin(t0), 0);
+    const V3 b1 = centre + r1 * V3(std::cos(t1), std::sin(t1), 0);
+    for (const V3& p : {a0, b0, b1, a0, b1, a1}) push(m, p, {}, c);
+  }
+}
+
+}  // namespace
+
+QVector3D OrbitCamera::eye() const {
+  const float yaw = yaw_deg * kPi / 180.0f, pitch = pitch_deg * kPi / 180.0f;
+  return focus + distance * V3(std::cos(pitch) * std::sin(yaw), std::sin(pitch),
+                               std::cos(pitch) * std::cos(yaw));
+}
+
+OrbitCamera OrbitCamera::preset(ViewPreset view) {
+  OrbitCamera c;
+  switch (view) {
+    case ViewPreset::kOverview:
+      break;
+    case ViewPreset::kThrower:  // from behind the oche, at eye height
+      c.focus = {0.0f, 0.0f, 0.0f};
+      c.yaw_deg = 0.0f;
+      c.pitch_deg = 3.0f;
+      c.distance = 3.2f;
+      break;
+    case ViewPreset::kSide:  // the flight in profile, board on the left
+      c.focus = {0.0f, 0.0f, 1.0f};
+      c.yaw_deg = 90.0f;
+      c.pitch_deg = 6.0f;
+      c.distance = 5.6f;
+      break;
+    case ViewPreset::kTop:
+      c.focus = {0.0f, 0.0f, 1.0f};
+      c.yaw_deg = 0.0f;
+      c.pitch_deg = 88.0f;
+      c.distance = 4.4f;
+      break;
+  }
+  return c;
+}
+
+void set_default_gl_format() {
+  QSurfaceFormat f;
+  f.setRenderableType(QSurfaceFormat::OpenGL);
+  f.setVersion(3, 3);
+  f.setProfile(QSurfaceFormat::CoreProfile);
+  f.setDepthBufferSize(24);
+  f.setSamples(4);
+  QSurfaceFormat::setDefaultFormat(f);
+}
+
+bool opengl_available(QString* why) {
+  auto fail = [&](const QString& text) {
+    if (why) *why = text;
+    return false;
+  };
+  if (qEnvironmentVariableIntValue("DARTCATCH_NO_GL") != 0) {
+    return fail(QObject::tr("OpenGL disabled (DARTCATCH_NO_GL=1)"));
+  }
+  QOpenGLContext ctx;
+  QSurfaceFormat f = QSurfaceFormat::defaultFormat();
+  f.setVersion(3, 3);
+  f.setProfile(QSurfaceFormat::CoreProfile);
+  ctx.setFormat(f);
+  if (!ctx.create() || !ctx.isValid()) return fail(QObject::tr("no OpenGL context"));
+  const auto v = ctx.format().version();
+  if (v < qMakePair(3, 3)) {
+    return fail(QObject::tr("OpenGL %1.%2 < 3.3 core").arg(v.first).arg(v.second));
+  }
+  QOffscreenSurface surface;
+  surface.setFormat(ctx.format());
+  surface.create();
+  if (!surface.isValid() || !ctx.makeCurrent(&surface)) {
+    return fail(QObject::tr("OpenGL context cannot be made current"));
+  }
+  ctx.doneCurrent();
+  return true;
+}
+
+BoardView3D::BoardView3D(const model::RobotParams& robot, const model::BoardParams& board,
+                         QWidget* parent)
+    : QOpenGLWidget(parent), robot_(robot), board_(board) {
+  setMinimumSize(320, 240);
+  setFocusPolicy(Qt::ClickFocus);
+  set_cable_geometry(scene_, robot_, board_.params().surface_z, Pose::Zero());
+  setToolTip(tr("Left drag: orbit · right/middle drag: pan · wheel: zoom"));
+}
+
+BoardView3D::~BoardView3D() {
+  if (!ready_) return;
+  makeCurrent();
+  board_texture_.reset();
+  for (auto* b : {&static_tri_vbo_, &static_line_vbo_, &dyn_tri_vbo_, &dyn_line_vbo_, &board_vbo_}) {
+    b->destroy();
+  }
+  for (auto* a : {&static_tri_vao_, &static_line_vao_, &dyn_tri_vao_, &dyn_line_vao_, &board_vao_}) {
+    a->destroy();
+  }
+  lit_.reset();
+  textured_.reset();
+  doneCurrent();
+}
+
+void BoardView3D::setScene(const SceneFrame& scene) {
+  scene_ = scene;
+  update();
+}
+
+void BoardView3D::setView(ViewPreset view) {
+  camera_ = OrbitCamera::preset(view);
+  update();
+}
+
+void BoardView3D::initializeGL() {
+  if (!context() || !context()->isValid()) {
+    emit glFailed(tr("no valid OpenGL context"));
+    return;
+  }
+  const auto v = context()->format().version();
+  if (v < qMakePair(3, 3)) {
+    emit glFailed(tr("OpenGL %1.%2 found, 3.3 core needed").arg(v.first).arg(v.second));
+    return;
+  }
+  initializeOpenGLFunctions();
+  lit_ = std::make_unique<QOpenGLShaderProgram>();
+  textured_ = std::make_unique<QOpenGLShaderProgram>();
+  const bool ok = lit_->addShaderFromSourceCode(QOpenGLShader::Vertex, kLitVertex) &&
+                  lit_->addShaderFromSourceCode(QOpenGLShader::Fragment, kLitFragment) &&
+                  lit_->link() &&
+                  textured_->addShaderFromSourceCode(QOpenGLShader::Vertex, kTexVertex) &&
+                  textured_->addShaderFromSourceCode(QOpenGLShader::Fragment, kTexFragment) &&
+                  textured_->link();
+  if (!ok) {
+    emit glFailed(tr("shader compilation failed: %1 %2").arg(lit_->log(), textured_->log()));
+    return;
+  }
+  board_texture_ = std::make_unique<QOpenGLTexture>(board_image(board_, 1024));
+  board_texture_->setMinificationFilter(QOpenGLTexture::LinearMipMapLinear);
+  board_texture_->setMagnificationFilter(QOpenGLTexture::Linear);
+  board_texture_->setWrapMode(QOpenGLTexture::ClampToEdge);
+
+  for (auto* b : {&static_tri_vbo_, &static_line_vbo_, &dyn_tri_vbo_, &dyn_line_vbo_}) {
+    b->setUsagePattern(QOpenGLBuffer::DynamicDraw);
+  }
+  auto setup = [&](QOpenGLVertexArrayObject& vao, QOpenGLBuffer& vbo) {
+    vao.create();
+    vao.bind();
+    vbo.create();
+    vbo.bind();
+    glEnableVertexAttribArray(0);
+    glEnableVertexAttribArray(1);
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                          reinterpret_cast<void*>(offsetof(Vertex, p)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                          reinterpret_cast<void*>(offsetof(Vertex, n)));
+    glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                          reinterpret_cast<void*>(offsetof(Vertex, c)));
+    vao.release();
+  };
+  setup(static_tri_vao_, static_tri_vbo_);
+  setup(static_line_vao_, static_line_vbo_);
+  setup(dyn_tri_vao_, dyn_tri_vbo_);
+  setup(dyn_line_vao_, dyn_line_vbo_);
+  board_vao_.create();
+  board_vao_.bind();
+  board_vbo_.create();
+  board_vbo_.bind();
+  glEnableVertexAttribArray(0);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(TexVertex),
+                        reinterpret_cast<void*>(offsetof(TexVertex, p)));
+  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(TexVertex),
+                        reinterpret_cast<void*>(offsetof(TexVertex, uv)));
+  board_vao_.release();
+
+  build_static_geometry();
+  static_tri_vbo_.bind();
+  static_tri_vbo_.allocate(static_tris_.data(), int(static_tris_.size() * sizeof(Vertex)));
+  static_line_vbo_.bind();
+  static_line_vbo_.allocate(static_lines_.data(), int(static_lines_.size() * sizeof(Vertex)));
+  ready_ = true;
+}
+
+void BoardView3D::resizeGL(int, int) {}
+
+void BoardView3D::build_static_geometry() {
+  static_tris_.clear();
+  static_lines_.clear();
+  const float zp = float(board_.params().surface_z);
+  const float zf = zp + float(kDrumDepth) - 0.05f;  // frame plane, behind the winches
+
+  // Floor grid (0.25 m), the oche line and the board's plumb line.
+  const QColor grid = style::kGrid, grid_major(0x4b, 0x55, 0x63);
+  for (int i = -8; i <= 8; ++i) {
+    const float x = 0.25f * i;
+    add_line(static_lines_, {x, kFloorY, -1.0f}, {x, kFloorY, 3.0f}, i % 4 == 0 ? grid_major : grid);
+  }
+  for (int i = -4; i <= 12; ++i) {
+    const float z = 0.25f * i;
+    add_line(static_lines_, {-2.0f, kFloorY, z}, {2.0f, kFloorY, z}, i % 4 == 0 ? grid_major : grid);
+  }
+  add_box(static_tris_, {0.0f, kFloorY + 0.01f, kOcheZ}, {0.3f, 0.01f, 0.02f}, QColor(0xd9, 0x77, 0x06));
+
+  // Aluminium frame: two posts, top and lower cross beams, brackets to the three stations.
+  const QColor alu = style::kFrame;
+  const float post_x = 1.38f, top_y = 1.38f, beam = 0.022f;
+  add_box(static_tris_, {-post_x, 0.5f * (kFloorY + top_y), zf}, {beam, 0.5f * (top_y - kFloorY), beam}, alu);
+  add_box(static_tris_, {post_x, 0.5f * (kFloorY + top_y), zf}, {beam, 0.5f * (top_y - kFloorY), beam}, alu);
+  add_box(static_tris_, {0.0f, top_y, zf}, {post_x + beam, beam, beam}, alu);
+  add_box(static_tris_, {0.0f, -1.05f, zf}, {post_x, beam, beam}, alu);
+  // Feet.
+  for (float x : {-post_x, post_x}) {
+    add_box(static_tris_, {x, kFloorY + 0.01f, zf + 0.2f}, {0.03f, 0.01f, 0.45f}, alu.darker(130));
+  }
+  // Winch stations: pairs of anchors (robot.yaml), each a motor + drum block, bracketed to the
+  // frame along the station's outward direction.
+  const QColor motor(0x4b, 0x55, 0x63), drum(0xc0, 0xc6, 0xcc);
+  for (int i = 0; i < kNumCables; i += 2) {
+    const Vec3 a = scene_.anchor[size_t(i)], b = scene_.anchor[size_t(i + 1)];
+    const V3 mid = 0.5f * (v3(a) + v3(b));
+    const V3 out = V3(mid.x(), mid.y(), 0).normalized();
+    // Bracket to the nearest frame member.
+    V3 to;
+    if (mid.y() > 0.8f) {
+      to = {mid.x(), top_y, zf};
+    } else {
+      to = {mid.x() > 0 ? post_x : -post_x, mid.y(), zf};
+    }
+    add_tube(static_tris_, V3(mid.x(), mid.y(), zf) + 0.06f * out, to, 0.018f, alu.darker(115), 8);
+    add_box(static_tris_, V3(mid.x(), mid.y(), zf) + 0.04f * out, {0.05f, 0.05f, 0.02f}, alu.darker(120));
+    for (const Vec3& anchor : {a, b}) {
+      const V3 p = v3(anchor);
+      add_box(static_tris_, p + 0.05f * out + V3(0, 0, -0.02f), {0.035f, 0.035f, 0.035f}, motor);
+      add_cylinder_z(static_tris_, p.x(), p.y(), p.z() - 0.012f, p.z() + 0.012f, 0.018f, drum,
+                     drum.darker(110), 16);
+    }
+  }
+}
+
+void BoardView3D::build_dynamic_geometry() {
+  dyn_tris_.clear();
+  dyn_lines_.clear();
+  const float zp = float(board_.params().surface_z);
+  const Pose& x = scene_.board_pose;
+  const float r_face = float(board_.params().face_radius);
+  const double face = board_.params().face_radius;
+
+  // Board body (behind the face) and the winch drum.
+  add_cylinder_z(dyn_tris_, float(x[0]), float(x[1]), zp - kBoardThickness, zp - 0.0005f, r_face,
+                 QColor(0x2a, 0x2a, 0x2a), QColor(0x22, 0x22, 0x22), 64);
+  float gz0 = 1e9f, gz1 = -1e9f;
+  for (const auto& c : robot_.cables) {
+    gz0 = std::min(gz0, float(c.groove_z));
+    gz1 = std::max(gz1, float(c.groove_z));
+  }
+  const float drum_z0 = zp + float(kDrumDepth) + gz0 - 0.006f;
+  const float drum_z1 = std::min(zp - kBoardThickness, zp + float(kDrumDepth) + gz1 + 0.006f);
+  add_cylinder_z(dyn_tris_, float(x[0]), float(x[1]), drum_z0, drum_z1,
+                 float(robot_.disk_radius), QColor(0x9c, 0xa3, 0xaf), QColor(0x6b, 0x72, 0x7b), 64);
+
+  // Cables coloured by tension.
+  for (int i = 0; i < kNumCables; ++i) {
+    const QColor c = style::tension_color(scene_.force[i], scene_.tau_min, scene_.tau_max);
+    add_tube(dyn_tris_, v3(scene_.anchor[size_t(i)]), v3(scene_.attach[size_t(i)]), 0.0045f, c, 8);
+  }
+
+  // Shaped set-point as a ring just in front of the face.
+  if (scene_.show_setpoint) {
+    const Pose& s = scene_.board_setpoint;
+    add_ring_z(dyn_tris_, V3(float(s[0]), float(s[1]), zp + 0.004f),
+               r_face + 0.004f, r_face + 0.012f, style::kSetpoint, 64);
+  }
+
+  // Camera data: raw markers, the dart, its predicted path, impact and target.
+  for (int i = 0; i < std::min(scene_.raw_count, kMaxRawMarkers); ++i) {
+    add_sphere(dyn_tris_, v3(scene_.raw[size_t(i)]), 0.006f, style::kRawMarker, 5, 8);
+  }
+  if (scene_.dart_tracked) {
+    add_tube(dyn_tris_, v3(scene_.dart[0]), v3(scene_.dart[2]), 0.0025f, QColor(0xe5, 0xe7, 0xeb), 6);
+    for (const Vec3& p : scene_.dart) add_sphere(dyn_tris_, v3(p), 0.008f, style::kDart, 6, 10);
+  }
+  for (int i = 1; i < std::min(scene_.path_count, kMaxPathPoints); ++i) {
+    add_tube(dyn_tris_, v3(scene_.path[size_t(i - 1)]), v3(scene_.path[size_t(i)]), 0.002f,
+             style::kPath, 6);
+  }
+  if (scene_.impact_valid) {
+    const V3 p = v3(scene_.impact) + V3(0, 0, 0.003f);
+    add_sphere(dyn_tris_, p, 0.009f, style::kImpact, 6, 12);
+    add_ring_z(dyn_tris_, p, 0.016f, 0.021f, style::kImpact, 32);
+  }
+  if (scene_.target_set) {
+    const V3 p = v3(scene_.target) + V3(0, 0, 0.002f);
+    add_ring_z(dyn_tris_, p, 0.010f, 0.015f, style::kAccent, 32);
+    add_line(dyn_lines_, p + V3(-0.025f, 0, 0), p + V3(0.025f, 0, 0), style::kAccent);
+    add_line(dyn_lines_, p + V3(0, -0.025f, 0), p + V3(0, 0.025f, 0), style::kAccent);
+  }
+  if (scene_.has_outcome) {
+    add_sphere(dyn_tris_, v3(scene_.outcome) + V3(0, 0, 0.004f), 0.006f, QColor(Qt::white), 5, 10);
+  }
+
+  // Board face: a textured disk at the pose (board point (bx, by) → texture (½ + bx/2R, ½ − by/2R)).
+  board_face_.clear();
+  const int sides = 96;
+  const Vec3 centre = board_to_world(x, Vec2::Zero(), zp);
+  auto vertex = [&](double bx, double by) {
+    const Vec3 w = board_to_world(x, Vec2(bx, by), zp);
+    return TexVertex{{float(w.x()), float(w.y()), float(w.z())},
+                     {float(0.5 + bx / (2 * face)), float(0.5 - by / (2 * face))}};
+  };
+  for (int k = 0; k < sides; ++k) {
+    const double t0 = 2 * std::numbers::pi * k / sides, t1 = 2 * std::numbers::pi * (k + 1) / sides;
+    board_face_.push_back(TexVertex{{float(centre.x()), float(centre.y()), float(centre.z())}, {0.5f, 0.5f}});
+    board_face_.push_back(vertex(face * std::cos(t0), face * std::sin(t0)));
+    board_face_.push_back(vertex(face * std::cos(t1), face * std::sin(t1)));
+  }
+}
+
+void BoardView3D::draw(QOpenGLBuffer& vbo, QOpenGLVertexArrayObject& vao, const Mesh& mesh,
+                       GLenum mode, const QMatrix4x4& mvp, const QMatrix4x4& view) {
+  if (mesh.empty()) return;
+  lit_->bind();
+  lit_->setUniformValue("mvp", mvp);
+  lit_->setUniformValue("normal_view", view.normalMatrix());
+  vao.bind();
+  vbo.bind();
+  glDrawArrays(mode, 0, GLsizei(mesh.size()));
+  vao.release();
+}
+
+void BoardView3D::paintGL() {
+  static QElapsedTimer since_start;
+  if (!since_start.isValid()) since_start.start();
+  const qint64 now = since_start.nsecsElapsed();
+  if (last_frame_ns_ > 0) {
+    const double dt = double(now - last_frame_ns_) * 1e-9;
+    if (dt > 0) fps_ = fps_ <= 0 ? 1.0 / dt : 0.9 * fps_ + 0.1 / dt;
+  }
+  last_frame_ns_ = now;
+
+  glClearColor(float(style::kBackground.redF()), float(style::kBackground.greenF()),
+               float(style::kBackground.blueF()), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (!ready_) return;
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+
+  QMatrix4x4 proj, view;
+  const float aspect = float(width()) / float(std::max(1, height()));
+  proj.perspective(40.0f, aspect, 0.05f, 60.0f);
+  const bool top = camera_.pitch_deg > 80.0f;
+  view.lookAt(camera_.eye(), camera_.focus, top ? V3(0, 0, -1) : V3(0, 1, 0));
+  const QMatrix4x4 mvp = proj * view;
+
+  build_dynamic_geometry();
+  draw(static_tri_vbo_, static_tri_vao_, static_tris_, GL_TRIANGLES, mvp, view);
+  draw(static_line_vbo_, static_line_vao_, static_lines_, GL_LINES, mvp, view);
+  dyn_tri_vbo_.bind();
+  dyn_tri_vbo_.allocate(dyn_tris_.data(), int(dyn_tris_.size() * sizeof(Vertex)));
+  dyn_line_vbo_.bind();
+  dyn_line_vbo_.allocate(dyn_lines_.data(), int(dyn_lines_.size() * sizeof(Vertex)));
+  draw(dyn_tri_vbo_, dyn_tri_vao_, dyn_tris_, GL_TRIANGLES, mvp, view);
+  draw(dyn_line_vbo_, dyn_line_vao_, dyn_lines_, GL_LINES, mvp, view);
+
+  textured_->bind();
+  textured_->setUniformValue("mvp", mvp);
+  textured_->setUniformValue("tex", 0);
+  glActiveTexture(GL_TEXTURE0);
+  board_texture_->bind();
+  board_vao_.bind();
+  board_vbo_.bind();
+  board_vbo_.allocate(board_face_.data(), int(board_face_.size() * sizeof(TexVertex)));
+  glDrawArrays(GL_TRIANGLES, 0, GLsizei(board_face_.size()));
+  board_vao_.release();
+  board_texture_->release();
+  textured_->release();
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  paint_overlay();
+}
+
+void BoardView3D::paint_overlay() {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  QFont f = font();
+  f.setPixelSize(12);
+  p.setFont(f);
+  // Tension colour bar, bottom left.
+  const QRectF bar(16, height() - 34, 180, 10);
+  QLinearGradient g(bar.topLeft(), bar.topRight());
+  for (int i = 0; i <= 10; ++i) {
+    const double tau = scene_.tau_min + (scene_.tau_max - scene_.tau_min) * i / 10.0;
+    g.setColorAt(i / 10.0, style::tension_color(tau, scene_.tau_min, scene_.tau_max));
+  }
+  p.fillRect(bar, g);
+  p.setPen(style::kTextDim);
+  p.drawText(QPointF(bar.left(), bar.top() - 6), tr("cable tension τ [N]"));
+  p.drawText(QRectF(bar.left(), bar.bottom() + 2, 60, 16), Qt::AlignLeft,
+             QString::number(scene_.tau_min, 'f', 0));
+  p.drawText(QRectF(bar.right() - 60, bar.bottom() + 2, 60, 16), Qt::AlignRight,
+             QString::number(scene_.tau_max, 'f', 0));
+  // Legend, bottom right.
+  struct Item {
+    QColor c;
+    QString text;
+  };
+  const Item items[] = {{style::kDart, tr("dart markers")},
+                        {style::kPath, tr("predicted path")},
+                        {style::kImpact, tr("predicted impact")},
+                        {style::kAccent, tr("target point")},
+                        {style::kSetpoint, tr("shaped set-point")}};
+  double y = height() - 16.0 - 16.0 * (std::size(items) - 1);
+  for (const Item& it : items) {
+    p.setPen(Qt::NoPen);
+    p.setBrush(it.c);
+    p.drawEllipse(QPointF(width() - 130, y - 4), 4, 4);
+    p.setPen(style::kTextDim);
+    p.drawText(QPointF(width() - 120, y), it.text);
+    y += 16;
+  }
+  // Pose read-out, top left.
+  const Pose& x = scene_.board_pose;
+  p.setPen(style::kText);
+  p.drawText(QPointF(16, 22), tr("board  x %1 mm   y %2 mm   φ %3°")
+                                  .arg(x[0] * 1e3, 6, 'f', 1)
+                                  .arg(x[1] * 1e3, 6, 'f', 1)
+                                  .arg(x[2] * 180.0 / std::numbers::pi, 6, 'f', 1));
+  p.end();
+}
+
+void BoardView3D::mousePressEvent(QMouseEvent* e) { last_mouse_ = e->position().toPoint(); }
+
+void BoardView3D::mouseMoveEvent(QMouseEvent* e) {
+  const QPoint d = e->position().toPoint() - last_mouse_;
+  last_mouse_ = e->position().toPoint();
+  if (e->buttons() & Qt::LeftButton) {
+    camera_.yaw_deg -= 0.4f * float(d.x());
+    camera_.pitch_deg = std::clamp(camera_.pitch_deg + 0.4f * float(d.y()), -85.0f, 88.0f);
+  } else if (e->buttons() & (Qt::RightButton | Qt::MiddleButton)) {
+    const V3 fwd = (camera_.focus - camera_.eye()).normalized();
+    V3 right = V3::crossProduct(fwd, V3(0, 1, 0)).normalized();
+    if (right.lengthSquared() < 0.5f) right = V3(1, 0, 0);
+    const V3 up = V3::crossProduct(right, fwd).normalized();
+    const float k = camera_.distance * 0.0015f;
+    camera_.focus += (-float(d.x()) * right + float(d.y()) * up) * k;
+  }
+  update();
+}
+
+void BoardView3D::wheelEvent(QWheelEvent* e) {
+  const float steps = float(e->angleDelta().y()) / 120.0f;
+  camera_.distance = std::clamp(camera_.distance * std::pow(0.88f, steps), 0.4f, 20.0f);
+  update();
+}
+
+}  // namespace dartcatch::ui

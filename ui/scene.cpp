@@ -1,0 +1,64 @@
+#include "ui/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dartcatch::ui {
+
+Vec3 board_to_world(const Pose& x, const Vec2& p, double surface_z) {
+  const double c = std::cos(x[2]), s = std::sin(x[2]);
+  return {x[0] + c * p.x() - s * p.y(), x[1] + s * p.x() + c * p.y(), surface_z};
+}
+
+void set_cable_geometry(SceneFrame& scene, const model::RobotParams& robot, double surface_z,
+                        const Pose& x) {
+  const Vec2 centre(x[0], x[1]);
+  const double r = robot.disk_radius;
+  for (int i = 0; i < kNumCables; ++i) {
+    const auto& cable = robot.cables[static_cast<std::size_t>(i)];
+    const Vec2 d = cable.anchor - centre;
+    const double rho = d.norm();
+    Vec2 tangent = centre;
+    if (rho > r) {
+      // Tangent point of the line from A to the drum circle: at angle ±acos(r/ρ) from the
+      // direction C→A; the side follows the winding sense s (Eq. 2.4).
+      const double alpha = std::acos(r / rho) * (cable.wrap > 0 ? -1.0 : 1.0);
+      const double c = std::cos(alpha), s = std::sin(alpha);
+      const Vec2 u = d / rho;
+      tangent = centre + r * Vec2(c * u.x() - s * u.y(), s * u.x() + c * u.y());
+    }
+    scene.anchor[static_cast<std::size_t>(i)] =
+        Vec3(cable.anchor.x(), cable.anchor.y(), surface_z + kDrumDepth + cable.anchor_z);
+    scene.attach[static_cast<std::size_t>(i)] =
+        Vec3(tangent.x(), tangent.y(), surface_z + kDrumDepth + cable.groove_z);
+  }
+}
+
+SceneFrame make_scene(const runtime::Snapshot& snap, const model::RobotParams& robot,
+                      const model::BoardParams& board) {
+  SceneFrame s;
+  const double zp = board.surface_z;
+  s.board_pose = snap.board_pose;
+  s.board_setpoint = snap.board_shaped_setpoint;
+  s.show_setpoint = snap.state != runtime::CatchState::kDisabled;
+  set_cable_geometry(s, robot, zp, snap.board_pose);
+  s.force = snap.cable_force;
+  s.tau_min = snap.force_min;
+  s.tau_max = snap.force_max > snap.force_min ? snap.force_max : snap.force_min + 1.0;
+  s.raw_count = std::min(snap.raw_marker_count, kMaxRawMarkers);
+  for (int i = 0; i < s.raw_count; ++i) s.raw[size_t(i)] = snap.raw_markers[size_t(i)];
+  s.dart_tracked = snap.dart_tracked;
+  s.dart = snap.dart_markers;
+  s.path_count = std::min({snap.path_count, kMaxPathPoints, runtime::kSnapshotPathPoints});
+  for (int i = 0; i < s.path_count; ++i) s.path[size_t(i)] = snap.predicted_path[size_t(i)];
+  s.impact_valid = snap.impact_valid;
+  s.impact = Vec3(snap.predicted_impact.x(), snap.predicted_impact.y(), zp);
+  s.target_set = snap.target_set;
+  s.target = snap.target_world;
+  if (snap.target_set) s.target_area = snap.target;
+  s.has_outcome = snap.last_throw.valid;
+  s.outcome = board_to_world(snap.board_pose, snap.last_throw.impact_board, zp);
+  return s;
+}
+
+}  // namespace dartcatch::ui

@@ -1,0 +1,60 @@
+#pragma once
+// SceneFrame: what the board views draw, in the robot frame (x right, y up, z towards the thrower,
+// metres; thesis Sect. 2.1 and board.yaml). Filled from one engine snapshot by make_scene(); the
+// views only draw it. Drawing geometry only (cable tangent points on the drum), no physics.
+
+#include <array>
+#include <optional>
+
+#include "common/types.hpp"
+#include "model/dartboard.hpp"
+#include "model/robot_params.hpp"
+#include "runtime/engine_api.hpp"
+
+namespace dartcatch::ui {
+
+inline constexpr int kMaxRawMarkers = 32;
+inline constexpr int kMaxPathPoints = 64;
+
+/// The views draw the winch drum and the anchors this far behind the board face, keeping their
+/// relative heights (groove_z, anchor_z of robot.yaml): in robot.yaml the groove planes lie at
+/// 0…50 mm, which would put the cables in front of the face at z_p = 0. [m]
+inline constexpr double kDrumDepth = -0.07;
+
+struct SceneFrame {
+  Pose board_pose = Pose::Zero();      ///< x̂: estimated EE pose [m, m, rad]
+  Pose board_setpoint = Pose::Zero();  ///< shaped set-point [m, m, rad]
+  bool show_setpoint = false;
+  std::array<Vec3, kNumCables> anchor{};  ///< drawn anchor points A_i [m]
+  std::array<Vec3, kNumCables> attach{};  ///< drawn tangent points on the drum [m]
+  CableVector force = CableVector::Zero();  ///< τ [N]
+  double tau_min = 0.0, tau_max = 1.0;      ///< colour scale: blue at τ_min, red at τ_max [N]
+  int raw_count = 0;
+  std::array<Vec3, kMaxRawMarkers> raw{};  ///< unassigned camera markers [m]
+  bool dart_tracked = false;
+  std::array<Vec3, 3> dart{};  ///< the dart's three markers (tip side first) [m]
+  int path_count = 0;
+  std::array<Vec3, kMaxPathPoints> path{};  ///< predicted flight path [m]
+  bool impact_valid = false;
+  Vec3 impact = Vec3::Zero();  ///< predicted impact point on the board plane [m]
+  bool target_set = false;
+  Vec3 target = Vec3::Zero();  ///< the chosen area's target point on the moving board [m]
+  std::optional<model::TargetArea> target_area;
+  bool has_outcome = false;
+  Vec3 outcome = Vec3::Zero();  ///< where the last dart hit [m]
+};
+
+/// Board point p (board coordinates [m]) at EE pose x, on the board face z = z_p.
+[[nodiscard]] Vec3 board_to_world(const Pose& x, const Vec2& p, double surface_z);
+
+/// Fills the cable part of `scene` (anchors, tangent points) for pose x.
+void set_cable_geometry(SceneFrame& scene, const model::RobotParams& robot, double surface_z,
+                        const Pose& x);
+
+/// The scene of one engine snapshot: x̂, x_d, τ*, camera markers, the estimated dart, its
+/// predicted path and impact, the target point and the last throw's impact.
+[[nodiscard]] SceneFrame make_scene(const runtime::Snapshot& snapshot,
+                                    const model::RobotParams& robot,
+                                    const model::BoardParams& board);
+
+}  // namespace dartcatch::ui

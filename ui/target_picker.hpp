@@ -1,0 +1,66 @@
+#pragma once
+// TargetPicker: a 2D regulation dartboard on which the operator chooses one of the 82 scoring
+// areas (issue 8 "Target picker"). Mouse: hover highlights, click chooses; keyboard: type a name
+// ("T20", "d5", "bull") + Enter, arrows step the segment (←/→) or the ring (↑/↓). The chosen area
+// stays marked and its name is shown. Hit test: Dartboard::area_at on the inverse-transformed
+// mouse point, so the picker agrees with the engine's own geometry.
+
+#include <QString>
+#include <QWidget>
+#include <optional>
+
+#include "model/dartboard.hpp"
+
+namespace dartcatch::ui {
+
+class TargetPicker : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit TargetPicker(const model::BoardParams& board, QWidget* parent = nullptr);
+
+  [[nodiscard]] std::optional<model::TargetArea> target() const { return selected_; }
+  [[nodiscard]] std::optional<model::TargetArea> hovered() const { return hovered_; }
+  [[nodiscard]] const model::Dartboard& board() const { return board_; }
+  /// Widget pixel of board point p [m] (tests and overlays).
+  [[nodiscard]] QPointF to_widget(const Vec2& p) const;
+  /// Board point [m] of a widget pixel.
+  [[nodiscard]] Vec2 to_board(const QPointF& pixel) const;
+  /// The text typed so far (keyboard entry).
+  [[nodiscard]] QString typed() const { return typed_; }
+
+  QSize sizeHint() const override { return {340, 380}; }
+  QSize minimumSizeHint() const override { return {220, 250}; }
+  bool hasHeightForWidth() const override { return true; }
+  int heightForWidth(int w) const override { return w + kCaptionHeight; }
+
+ public slots:
+  /// Marks `area` as chosen without emitting targetChosen (e.g. the engine's current target).
+  void setTarget(std::optional<dartcatch::model::TargetArea> area);
+
+ signals:
+  /// The operator chose an area (click, Enter on a typed name, arrow keys).
+  void targetChosen(dartcatch::model::TargetArea area);
+
+ protected:
+  void paintEvent(QPaintEvent*) override;
+  void mouseMoveEvent(QMouseEvent*) override;
+  void mousePressEvent(QMouseEvent*) override;
+  void leaveEvent(QEvent*) override;
+  void keyPressEvent(QKeyEvent*) override;
+
+ private:
+  static constexpr int kCaptionHeight = 44;
+  [[nodiscard]] QRectF board_rect() const;
+  [[nodiscard]] std::optional<model::TargetArea> area_under(const QPointF& pixel) const;
+  void choose(const model::TargetArea& area);
+  void step(int segment_delta, int ring_delta);
+
+  model::Dartboard board_;
+  std::optional<model::TargetArea> selected_;
+  std::optional<model::TargetArea> hovered_;
+  QString typed_;
+  bool typed_invalid_ = false;
+};
+
+}  // namespace dartcatch::ui
