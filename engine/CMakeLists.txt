@@ -45,7 +45,7 @@ enable_language(C)  # FindHDF5 try-compiles a C file
 find_package(HDF5 REQUIRED COMPONENTS C)
 file(GLOB _log_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/log/*.cpp)
 target_sources(dartcatch_io PRIVATE ${_log_src})
-target_include_directories(dartcatch_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_include_directories(dartcatch_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})  # tests tamper
 target_compile_definitions(dartcatch_io PRIVATE ${HDF5_DEFINITIONS})
 target_link_libraries(dartcatch_io PUBLIC ${HDF5_LIBRARIES} Threads::Threads)
 # Software version in every throw log: the project version and `git describe` at configure time.

@@ -1,17 +1,41 @@
 #include "io/config.hpp"
 
+#include <fstream>
+#include <sstream>
+
 namespace dartcatch::io {
 namespace {
 
-ConfigNode open(const std::filesystem::path& dir, const char* name) {
-  return ConfigNode::load_file((dir / name).string());
+/// Where the YAML files come from: a folder, or texts by file name (a log, `--set` overrides);
+/// optionally keeping every text read (load_config_with_texts).
+struct ConfigSource {
+  std::filesystem::path folder;
+  const ConfigTexts* texts = nullptr;
+  std::string origin;
+  ConfigTexts* record = nullptr;
+};
+
+ConfigNode open(const ConfigSource& src, const char* name) {
+  if (src.texts != nullptr) {
+    const auto it = src.texts->find(name);
+    if (it == src.texts->end()) throw ConfigError(src.origin + name + ": missing");
+    return ConfigNode::from_string(it->second, src.origin + name);
+  }
+  const std::string file = (src.folder / name).string();
+  if (src.record == nullptr) return ConfigNode::load_file(file);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(file + ": cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  (*src.record)[name] = text.str();
+  return ConfigNode::from_string(text.str(), file);
 }
 
 }  // namespace
 
 std::filesystem::path default_config_dir() { return DARTCATCH_CONFIG_DIR; }
 
-Config load_config(const std::filesystem::path& dir) {
+Config build_config(const ConfigSource& dir) {
   Config c;
   c.robot = model::parse_robot_params(open(dir, "robot.yaml"));
   c.controller = control::parse_controller_params(open(dir, "controller.yaml"));
@@ -42,7 +66,30 @@ Config load_config(const std::filesystem::path& dir) {
     c.drive_bus = parse_drive_bus_params(drives.child("bus"));
     drives.reject_unknown_keys();
   }
+  c.recorder = parse_recorder_params(open(dir, "recorder.yaml"));
   return c;
+}
+
+Config load_config(const std::filesystem::path& dir) {
+  ConfigSource src;
+  src.folder = dir;
+  return build_config(src);
+}
+
+LoadedConfig load_config_with_texts(const std::filesystem::path& dir) {
+  LoadedConfig out;
+  ConfigSource src;
+  src.folder = dir;
+  src.record = &out.texts;
+  out.config = build_config(src);
+  return out;
+}
+
+Config load_config_from_texts(const ConfigTexts& texts, const std::string& origin) {
+  ConfigSource src;
+  src.texts = &texts;
+  src.origin = origin;
+  return build_config(src);
 }
 
 }  // namespace dartcatch::io

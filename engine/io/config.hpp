@@ -4,11 +4,15 @@
 // gathers them. Documented key by key in docs/configuration.md.
 
 #include <filesystem>
+#include <map>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "control/controller_params.hpp"
 #include "control/force_distribution_params.hpp"
 #include "io/drive_bus/drive_bus_params.hpp"
+#include "io/log/recorder_params.hpp"
 #include "io/natnet/natnet_params.hpp"
 #include "runtime/rt/realtime_params.hpp"
 #include "model/dart_model.hpp"
@@ -44,12 +48,39 @@ struct Config {
   runtime::RealtimeParams realtime;         ///< realtime.yaml (thread priorities, CPUs, overruns)
   sim::DriveParams drives;                  ///< drives.yaml, drive (simulated CiA 402 drives)
   io::DriveBusParams drive_bus;             ///< drives.yaml, bus (docs/drive-bus.md)
+  io::RecorderParams recorder;              ///< recorder.yaml (flight recorder, docs/log-format.md)
 };
+
+/// The YAML text of configuration files by file name ("robot.yaml" → text), as loaded (overrides
+/// applied). The flight recorder stores them in every throw file (/config).
+using ConfigTexts = std::map<std::string, std::string>;
 
 /// The folder shipped with the sources (resources/config).
 [[nodiscard]] std::filesystem::path default_config_dir();
 
 /// Loads and validates every file of `dir`. Throws ConfigError with file, key and range.
 [[nodiscard]] Config load_config(const std::filesystem::path& dir = default_config_dir());
+
+struct LoadedConfig {
+  Config config;
+  ConfigTexts texts;  ///< the text of every file load_config read
+};
+/// load_config() that also keeps the text of every file it read (flight recorder, replay).
+[[nodiscard]] LoadedConfig load_config_with_texts(
+    const std::filesystem::path& dir = default_config_dir());
+/// Builds and validates a Config from texts (a throw log's /config, `--set` overrides applied).
+/// `origin` prefixes the file names in messages ("throw_0007.h5:/config/"). A missing file is a
+/// ConfigError naming it.
+[[nodiscard]] Config load_config_from_texts(const ConfigTexts& texts,
+                                            const std::string& origin = "");
+
+/// Applies one override `<file>.<key path>=<value>` to the texts before parsing, e.g.
+/// "motion.v_max=2.0", "prediction.rotation.k_phi=0", "camera.noise.0=1e-4" (sequence index).
+/// The value is YAML ("2.0", "[0, 1, 2]", "true", "name"). Throws ConfigError for a malformed
+/// assignment, an unknown file, or an unknown key (listing the valid keys of that file); a value
+/// out of range is found later by the parser (load_config_from_texts). config_override.cpp.
+void apply_override(ConfigTexts& texts, std::string_view assignment);
+/// Every leaf key path of one YAML text ("v_max", "jerk_filter.enabled", "offset.0", …).
+[[nodiscard]] std::vector<std::string> config_keys(const std::string& yaml);
 
 }  // namespace dartcatch::io

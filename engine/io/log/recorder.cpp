@@ -290,6 +290,8 @@ void FlightRecorder::Impl::finish(const Marker* end) {
       const ThrowOutcome* outcome = end != nullptr && end->has_outcome ? &end->outcome : nullptr;
       if (!cur->file->close(outcome, drops, &error)) {
         cur->file.reset();
+        std::error_code ec;
+        fs::remove(part, ec);
         fail(error);
       } else {
         cur->file.reset();

@@ -1,4 +1,5 @@
 #include "io/log/throw_log.hpp"
+#include "io/log/recorder_params.hpp"
 
 #include <algorithm>
 #include <cstring>

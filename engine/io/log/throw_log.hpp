@@ -27,6 +27,8 @@
 
 #include "common/config_node.hpp"
 #include "common/types.hpp"
+#include "io/config.hpp"
+#include "io/log/recorder_params.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "tracking/camera_frame.hpp"
@@ -36,10 +38,6 @@ namespace dartcatch::io {
 
 /// Version of the file layout (root attribute `schema_version`); the reader refuses others.
 inline constexpr int kLogSchemaVersion = 1;
-
-/// The YAML text of every configuration file, by file name ("robot.yaml" → text), as loaded
-/// (overrides applied). Stored in each throw file under /config.
-using ConfigTexts = std::map<std::string, std::string>;
 
 using Array3 = std::array<double, 3>;
 using Array6 = std::array<double, kNumCables>;
@@ -191,24 +189,9 @@ static_assert(std::is_trivially_copyable_v<ThrowOutcome>);
 // ---------------------------------------------------------------------------------------------
 // Recorder
 
-/// resources/config/recorder.yaml (docs/configuration.md "recorder.yaml").
-struct RecorderParams {
-  std::string folder;       ///< where throw files and session.csv go (not in the YAML: chosen at start)
-  int cycle_ring = 0;       ///< capacity of the cycle ring [samples]
-  int frame_ring = 0;       ///< capacity of the frame ring [samples]
-  int event_ring = 0;       ///< capacity of the event ring [samples]
-  int chunk_rows = 0;       ///< HDF5 chunk / write batch [rows]
-  int compression = 0;      ///< deflate level 0 (off) … 9
-  double drain_period = 0;  ///< logger thread polling period [s]
-  bool fsync = true;        ///< fsync each file before the rename (power-loss safety)
-  double replay_lead_time = 0;  ///< replay reports the prediction this long before impact [s]
-};
-/// Reads recorder.yaml; `folder` is left empty. Throws ConfigError.
-[[nodiscard]] RecorderParams parse_recorder_params(const ConfigNode& node);
-
 /// What every file of the session carries besides the samples.
 struct RecorderContext {
-  ConfigTexts config;            ///< the full parameter set (io::load_config_texts)
+  ConfigTexts config;            ///< the full parameter set (io::load_config_with_texts)
   std::string software_version;  ///< default: io::software_version()
 };
 

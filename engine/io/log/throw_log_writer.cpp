@@ -99,6 +99,7 @@ struct Table {
 
   bool append(const void* data, std::size_t n, std::size_t stride, std::string* error) {
     if (n == 0) return true;
+    errno = 0;
     const auto* base = static_cast<const unsigned char*>(data);
     for (std::size_t i = 0; i < columns.size(); ++i) {
       const Column& c = columns[i];
@@ -125,8 +126,9 @@ struct Table {
       }
       if (!ok) {
         const int e = errno;
-        *error = "write of dataset " + std::string(c.name) + " failed: " + h5::error_text();
-        if (e != 0) *error += " (" + std::string(std::strerror(e)) + ")";
+        *error = "write of dataset " + std::string(c.name) + " failed: " +
+                 (e != 0 ? std::string(std::strerror(e)) : std::string("HDF5 error")) +
+                 " (HDF5: " + h5::error_text() + ")";
         return false;
       }
     }
@@ -294,8 +296,9 @@ bool ThrowFileWriter::close(const ThrowOutcome* o, const ThrowDrops& d, std::str
   const int e = errno;
   const bool closed = impl_->file.reset();
   if (!ok || !closed) {
-    *error = path_.string() + ": closing failed: " + h5::error_text();
-    if (e != 0) *error += " (" + std::string(std::strerror(e)) + ")";
+    *error = path_.string() + ": closing failed: " +
+             (e != 0 ? std::string(std::strerror(e)) : std::string("HDF5 error")) +
+             " (HDF5: " + h5::error_text() + ")";
     return false;
   }
   return true;

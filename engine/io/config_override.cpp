@@ -1,0 +1,154 @@
+// `--set <file>.<key path>=<value>` overrides on the YAML texts (io::apply_override).
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include "io/config.hpp"
+
+namespace dartcatch::io {
+namespace {
+
+std::string trim(std::string_view s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return std::string(s.substr(a, b - a));
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t p = s.find(sep, start);
+    out.push_back(s.substr(start, p == std::string::npos ? std::string::npos : p - start));
+    if (p == std::string::npos) break;
+    start = p + 1;
+  }
+  return out;
+}
+
+bool is_scalar_list(const YAML::Node& n) {
+  if (!n.IsSequence()) return false;
+  for (const auto& e : n) {
+    if (!e.IsScalar()) return false;
+  }
+  return true;
+}
+
+void collect_keys(const YAML::Node& n, const std::string& prefix, std::vector<std::string>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      const std::string key = prefix.empty() ? kv.first.as<std::string>()
+                                             : prefix + "." + kv.first.as<std::string>();
+      collect_keys(kv.second, key, out);
+    }
+  } else if (n.IsSequence() && !is_scalar_list(n)) {
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      collect_keys(n[i], prefix + "." + std::to_string(i), out);
+    }
+  } else {
+    out.push_back(prefix);
+  }
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& k : v) {
+    if (!s.empty()) s += ", ";
+    s += k;
+  }
+  return s;
+}
+
+YAML::Node parse(const std::string& text, const std::string& origin) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ": malformed YAML: " + e.msg);
+  }
+}
+
+bool parse_index(const std::string& s, std::size_t* out) {
+  if (s.empty() || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return false;
+  }
+  *out = static_cast<std::size_t>(std::stoul(s));
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::string> config_keys(const std::string& yaml) {
+  std::vector<std::string> out;
+  collect_keys(parse(yaml, "configuration"), "", out);
+  return out;
+}
+
+void apply_override(ConfigTexts& texts, std::string_view assignment) {
+  const std::string what = "--set '" + std::string(assignment) + "'";
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string_view::npos) {
+    throw ConfigError(what + ": expected <file>.<key>=<value>, e.g. motion.v_max=2.0");
+  }
+  const std::string lhs = trim(assignment.substr(0, eq));
+  const std::string rhs = trim(assignment.substr(eq + 1));
+  const std::size_t dot = lhs.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 >= lhs.size() || rhs.empty()) {
+    throw ConfigError(what + ": expected <file>.<key>=<value>, e.g. motion.v_max=2.0");
+  }
+  const std::string file = lhs.substr(0, dot) + ".yaml";
+  const auto it = texts.find(file);
+  if (it == texts.end()) {
+    std::vector<std::string> files;
+    for (const auto& [name, text] : texts) files.push_back(name.substr(0, name.rfind(".yaml")));
+    throw ConfigError(what + ": no configuration file '" + file + "' (files: " + join(files) +
+                      ")");
+  }
+  YAML::Node root = parse(it->second, file);
+  const std::vector<std::string> path = split(lhs.substr(dot + 1), '.');
+  const auto unknown = [&](const std::string& key) {
+    std::vector<std::string> keys;
+    collect_keys(root, "", keys);
+    return ConfigError(what + ": unknown key '" + key + "' in " + file +
+                       "; valid keys: " + join(keys));
+  };
+  // Walk to the parent of the last segment; yaml-cpp nodes are references into the tree.
+  YAML::Node parent = root;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    std::size_t index = 0;
+    if (parent.IsMap() && parent[path[i]]) {
+      parent = parent[path[i]];
+    } else if (parent.IsSequence() && parse_index(path[i], &index) && index < parent.size()) {
+      parent = parent[index];
+    } else {
+      throw unknown(lhs.substr(dot + 1));
+    }
+  }
+  const std::string& last = path.back();
+  std::size_t index = 0;
+  YAML::Node target;
+  if (parent.IsMap() && parent[last]) {
+    target = parent[last];
+  } else if (parent.IsSequence() && parse_index(last, &index) && index < parent.size()) {
+    target = parent[index];
+  } else {
+    throw unknown(lhs.substr(dot + 1));
+  }
+  if (target.IsMap() || (target.IsSequence() && !is_scalar_list(target))) {
+    throw ConfigError(what + ": '" + lhs.substr(dot + 1) + "' in " + file +
+                      " is a section, not a value; set one of its keys");
+  }
+  const YAML::Node value = parse(rhs, what);
+  if (parent.IsMap()) {
+    parent[last] = value;
+  } else {
+    parent[index] = value;
+  }
+  YAML::Emitter out;
+  out << root;
+  it->second = std::string(out.c_str()) + "\n";
+}
+
+}  // namespace dartcatch::io
