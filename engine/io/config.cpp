@@ -48,7 +48,8 @@ Config build_config(const ConfigSource& dir) {
   c.board = model::parse_board_params(open(dir, "board.yaml"));
   c.observer = tracking::parse_observer_params(open(dir, "observer.yaml"));
   c.camera = tracking::parse_camera_params(open(dir, "camera.yaml"));
-  c.thrower = tracking::parse_thrower_params(open(dir, "thrower.yaml"));
+  c.thrower_sim = sim::parse_thrower_sim_params(open(dir, "thrower.yaml"));
+  c.thrower = c.thrower_sim.find("amateur")->throws;
   {
     const ConfigNode prediction = open(dir, "prediction.yaml");
     const tracking::ThrowDetectorParams& gates = c.observer.throw_detection;

@@ -20,6 +20,7 @@
 #include "model/robot_params.hpp"
 #include "sim/drive_params.hpp"
 #include "sim/sim_params.hpp"
+#include "sim/thrower_params.hpp"
 #include "motion/shaper_params.hpp"
 #include "motion/trajectory.hpp"
 #include "tracking/camera_params.hpp"
@@ -41,7 +42,8 @@ struct Config {
   model::BoardParams board;              ///< board.yaml
   tracking::ObserverParams observer;     ///< observer.yaml
   tracking::CameraParams camera;         ///< camera.yaml
-  tracking::ThrowerParams thrower;       ///< thrower.yaml
+  tracking::ThrowerParams thrower;       ///< thrower.yaml, profile "amateur" (ThrowGenerator)
+  sim::ThrowerSimParams thrower_sim;     ///< thrower.yaml: profiles + true dart (simulator)
   tracking::ImpactPredictorParams impact;  ///< prediction.yaml, impact (+ observer gates)
   tracking::RotationPlannerParams rotation;  ///< prediction.yaml, rotation
   io::natnet::NatNetParams natnet;          ///< natnet.yaml (NatNet client, docs/natnet.md)

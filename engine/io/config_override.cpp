@@ -115,13 +115,15 @@ void apply_override(ConfigTexts& texts, std::string_view assignment) {
                        "; valid keys: " + join(keys));
   };
   // Walk to the parent of the last segment; yaml-cpp nodes are references into the tree.
-  YAML::Node parent = root;
+  YAML::Node parent;
+  parent.reset(root);
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     std::size_t index = 0;
+    // Node::reset rebinds; operator= would assign the child's value into the tree.
     if (parent.IsMap() && parent[path[i]]) {
-      parent = parent[path[i]];
+      parent.reset(parent[path[i]]);
     } else if (parent.IsSequence() && parse_index(path[i], &index) && index < parent.size()) {
-      parent = parent[index];
+      parent.reset(parent[index]);
     } else {
       throw unknown(lhs.substr(dot + 1));
     }
@@ -130,9 +132,9 @@ void apply_override(ConfigTexts& texts, std::string_view assignment) {
   std::size_t index = 0;
   YAML::Node target;
   if (parent.IsMap() && parent[last]) {
-    target = parent[last];
+    target.reset(parent[last]);
   } else if (parent.IsSequence() && parse_index(last, &index) && index < parent.size()) {
-    target = parent[index];
+    target.reset(parent[index]);
   } else {
     throw unknown(lhs.substr(dot + 1));
   }

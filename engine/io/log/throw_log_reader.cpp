@@ -194,6 +194,10 @@ class Reader {
         h5::Id ds(H5Dopen2(g.get(), name, H5P_DEFAULT), H5Dclose);
         if (!ds) fail(std::string("cannot open /config/") + name);
         h5::Id t(H5Dget_type(ds.get()), H5Tclose);
+        h5::Id sp(H5Dget_space(ds.get()), H5Sclose);
+        if (H5Sget_simple_extent_npoints(sp.get()) != 1) {
+          fail(std::string("/config/") + name + " is not one string");
+        }
         if (H5Tget_class(t.get()) != H5T_STRING || H5Tis_variable_str(t.get()) > 0) {
           fail(std::string("/config/") + name + " is not a fixed-length string");
         }

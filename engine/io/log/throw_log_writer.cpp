@@ -223,8 +223,13 @@ bool ThrowFileWriter::open(const std::filesystem::path& path, const RecorderPara
       h5::Id t(H5Tcopy(H5T_C_S1), H5Tclose);
       H5Tset_size(t.get(), text.empty() ? 1 : text.size());
       H5Tset_strpad(t.get(), H5T_STR_NULLPAD);
-      h5::Id space(H5Screate(H5S_SCALAR), H5Sclose);
-      h5::Id ds(H5Dcreate2(g.get(), name.c_str(), t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+      // One string in a chunked 1-element dataset: chunks carry a Fletcher-32 checksum.
+      const hsize_t one = 1;
+      h5::Id space(H5Screate_simple(1, &one, nullptr), H5Sclose);
+      h5::Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+      H5Pset_chunk(dcpl.get(), 1, &one);
+      H5Pset_fletcher32(dcpl.get());
+      h5::Id ds(H5Dcreate2(g.get(), name.c_str(), t.get(), space.get(), H5P_DEFAULT, dcpl.get(),
                            H5P_DEFAULT),
                 H5Dclose);
       const std::string padded = text.empty() ? std::string(1, '\0') : text;
