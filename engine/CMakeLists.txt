@@ -21,7 +21,7 @@ dartcatch_engine_library(dartcatch_model model dartcatch_common)
 dartcatch_engine_library(dartcatch_control control dartcatch_model)
 dartcatch_engine_library(dartcatch_motion motion dartcatch_common)
 dartcatch_engine_library(dartcatch_tracking tracking dartcatch_model)
-dartcatch_engine_library(dartcatch_sim sim dartcatch_model)
+dartcatch_engine_library(dartcatch_sim sim dartcatch_tracking)
 # Real-time primitives (engine/runtime/rt/, docs/runtime.md): bootstrap, periodic clock,
 # histograms, mailbox, ring, threads. Own library below io so that io::Config can hold their
 # parameters; part of the runtime layer (namespace dartcatch::runtime).

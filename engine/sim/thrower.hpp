@@ -50,11 +50,11 @@ struct ThrowOutcome {
 struct ThrowDraw {
   tracking::ThrowSample sample;  ///< release sample (right-handed, before mirroring)
   model::DartState release_state = model::DartState::Zero();  ///< as released (mirrored)
-  double elevation = 0.0;       ///< release velocity above horizontal [rad]
-  double speed = 0.0;           ///< release speed [m/s]
-  Vec2 aim_point = Vec2::Zero();  ///< aimed point, robot frame at the board plane [m]
+  double elevation = 0.0;                  ///< release velocity above horizontal [rad]
+  double speed = 0.0;                      ///< release speed [m/s]
+  Vec2 aim_point = Vec2::Zero();           ///< aimed point, robot frame at the board plane [m]
   double C_f = 0.0, C_d = 0.0, C_l = 0.0;  ///< the true dart's constants of this throw
-  double roll_rate = 0.0;       ///< p [rad/s]
+  double roll_rate = 0.0;                  ///< p [rad/s]
 };
 
 class SimulatedThrower {
@@ -80,7 +80,7 @@ class SimulatedThrower {
   /// True marker positions F, M, B in the camera frame [m] (valid unless kIdle).
   [[nodiscard]] std::array<Vec3, 3> markers() const;
   /// The true state at the last advance() time, in the estimator's layout (Eq. 6.8).
-  [[nodiscard]] model::DartState true_state() const { return z_now_; }
+  [[nodiscard]] model::DartState true_state() const;
   [[nodiscard]] const ThrowOutcome& outcome() const { return outcome_; }
   [[nodiscard]] double release_time() const { return release_time_; }
 
@@ -92,13 +92,18 @@ class SimulatedThrower {
   [[nodiscard]] TrueState true_derivative(const TrueState& s) const;
 
  private:
-  void finish(const TrueState& s, double t, const Pose& board_pose);
+  /// Integrates the flight on the grid towards t until the tip falls below z_p − level; returns
+  /// true with *t_cross and *s_cross set when it crossed at or before t.
+  bool fly(double t, double level, double* t_cross, TrueState* s_cross);
+  void hit_board(const TrueState& s, double t_cross, double t, const Pose& board_pose);
   [[nodiscard]] TrueState rk4(const TrueState& s, double h) const;
   [[nodiscard]] double tip_height(const TrueState& s) const;
+  [[nodiscard]] model::DartState stuck_state(const Pose& board_pose) const;
 
   ThrowerProfile profile_;
   TrueDartParams true_;
-  model::DartModel nominal_;  ///< the estimator's model (aiming, markers, tip)
+  model::DartModel nominal_;     ///< the estimator's model (aiming)
+  model::DartModel true_model_;  ///< this throw's perturbed constants
   model::Dartboard board_;
   tracking::ThrowRng rng_;
   tracking::HandMotion hand_;
@@ -109,15 +114,16 @@ class SimulatedThrower {
   ThrowOutcome outcome_{};
   double t0_ = 0.0, release_time_ = 0.0, t_now_ = 0.0;
   double step_ = 0.0;     ///< RK4 step [s]
-  std::int64_t k_ = 0;    ///< grid index: s_ is the state at release_time_ + k_·step_
+  double grid_t0_ = 0.0;  ///< origin of the RK4 grid: the release (then the face crossing) [s]
+  std::int64_t k_ = 0;    ///< grid index: s_ is the state at grid_t0_ + k_·step_
   TrueState s_ = TrueState::Zero();
+  bool at_wall_ = false;  ///< kMissedBoard: the dart has reached the wall and stays there
   model::DartState z_now_ = model::DartState::Zero();
   Pose last_pose_ = Pose::Zero();
   double last_pose_t_ = 0.0;
-  Vec3 stuck_offset_ = Vec3::Zero();  ///< at impact: r_D − tip, world frame, unrotated
-  Vec2 stuck_tip_board_ = Vec2::Zero();
-  double stuck_phi_ = 0.0;            ///< board φ at impact [rad]
-  Vec3 stuck_tip_world_ = Vec3::Zero();
+  model::DartState z_impact_ = model::DartState::Zero();  ///< kStuck: state at impact, at rest
+  Pose impact_pose_ = Pose::Zero();                       ///< board pose at impact
+  Pose pose_now_ = Pose::Zero();                          ///< board pose of the last advance()
 };
 
 }  // namespace dartcatch::sim

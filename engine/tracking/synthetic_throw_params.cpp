@@ -11,7 +11,7 @@ Vec2 range(const ConfigNode& n, const char* key, double lo, double hi, const cha
 
 }  // namespace
 
-ThrowerParams parse_thrower_params(const ConfigNode& node) {
+ThrowerParams parse_thrower_params(const ConfigNode& node, double after_impact) {
   ThrowerParams p{};
   const ConfigNode h = node.child("handheld");
   p.handheld_duration = range(h, "duration", 0.0, 10.0, "s");
@@ -31,7 +31,7 @@ ThrowerParams parse_thrower_params(const ConfigNode& node) {
   p.pitch_rate_spread = r.number("pitch_rate_spread", 0.0, 100.0, "rad/s");
   p.yaw_rate_spread = r.number("yaw_rate_spread", 0.0, 100.0, "rad/s");
   r.reject_unknown_keys();
-  p.after_impact = node.number("after_impact", 0.0, 1.0, "s");
+  p.after_impact = after_impact;
   node.reject_unknown_keys();
   return p;
 }

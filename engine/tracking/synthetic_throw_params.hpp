@@ -1,6 +1,8 @@
 #pragma once
 // Release spread of a (proposed) amateur thrower for synthetic throws (shared/spec/PARAMETERS.md
-// "Throws"); resources/config/thrower.yaml, documented in docs/configuration.md.
+// "Throws"); one profile of resources/config/thrower.yaml (the file is read by
+// sim::parse_thrower_sim_params; io::Config::thrower is its "amateur" profile), documented in
+// docs/configuration.md.
 
 #include "common/config_node.hpp"
 #include "common/types.hpp"
@@ -25,7 +27,9 @@ struct ThrowerParams {
   double after_impact;       ///< frames are generated this long after impact [s]
 };
 
-/// Reads resources/config/thrower.yaml; throws ConfigError naming file, key and range.
-ThrowerParams parse_thrower_params(const ConfigNode& node);
+/// Reads the `handheld` and `release` sections of one profile of thrower.yaml (and rejects any
+/// key of `node` not read before or here); `after_impact` [s] is the file's top-level key.
+/// Throws ConfigError naming file, key and range.
+ThrowerParams parse_thrower_params(const ConfigNode& node, double after_impact);
 
 }  // namespace dartcatch::tracking

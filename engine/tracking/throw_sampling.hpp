@@ -31,10 +31,10 @@ struct ThrowRng {
     u01.reset();
     n01.reset();
   }
-  double uniform() { return u01(engine); }                       ///< U(0, 1)
+  double uniform() { return u01(engine); }                                     ///< U(0, 1)
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }  ///< U(lo, hi)
-  double symmetric(double a) { return uniform(-a, a); }          ///< U(−a, a)
-  double normal() { return n01(engine); }                        ///< N(0, 1)
+  double symmetric(double a) { return uniform(-a, a); }                        ///< U(−a, a)
+  double normal() { return n01(engine); }                                      ///< N(0, 1)
 };
 
 /// The random part of a release (before aiming): what ThrowerParams spreads.
@@ -48,7 +48,7 @@ struct ThrowSample {
   double omega2 = 0.0;            ///< ω₂ [rad/s]
 };
 
-/// Draws a release sample (order: x, y, z, speed, aim x, aim y, α_x, α_y, ω₁, ω₂).
+/// Draws a release sample (order: z, y, x, speed, aim y, aim x, α_x, α_y, ω₁, ω₂).
 [[nodiscard]] ThrowSample sample_release(ThrowRng& rng, const ThrowerParams& tp);
 
 /// The release state for a velocity direction (elevation above horizontal, azimuth towards +x),

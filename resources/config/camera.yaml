@@ -17,3 +17,6 @@ latency:
   min: 0.003                   # arrival − mid-exposure, uniform in [min, max] … [s]
   max: 0.005                   # [s]
   jitter: 0.0002               # … plus Gaussian jitter of this σ, never below min [s]
+static_markers:                # markers the simulator's cameras always see (default none)
+  board: []                    # on the board: x, y in board coordinates, z in the robot frame, per marker [m]
+  frame: []                    # on the frame: x, y, z in the robot frame, per marker [m]
