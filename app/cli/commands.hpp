@@ -18,5 +18,6 @@ void register_natnet_commands(CLI::App& app, const GlobalOptions& global);
 void register_workspace_commands(CLI::App& app, const GlobalOptions& global);
 void register_dart_commands(CLI::App& app, const GlobalOptions& global);
 void register_trajectory_commands(CLI::App& app, const GlobalOptions& global);
+void register_log_commands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace dartcatch::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   cli::register_workspace_commands(app, global);
   cli::register_dart_commands(app, global);
   cli::register_trajectory_commands(app, global);
+  cli::register_log_commands(app, global);
 
   try {
     app.parse(argc, argv);
