@@ -15,3 +15,7 @@ if(TARGET dartcatch_reference)
   target_link_libraries(dartcatch-cli PRIVATE dartcatch_reference)
   target_compile_definitions(dartcatch-cli PRIVATE DARTCATCH_HAVE_REFERENCE=1)
 endif()
+
+# dartcatch-sim: the simulator as a separate process (README, docs/drive-bus.md). Engine only.
+add_executable(dartcatch-sim sim/main.cpp)
+target_link_libraries(dartcatch-sim PRIVATE dartcatch::engine CLI11::CLI11 dartcatch_warnings)

@@ -39,6 +39,21 @@ if(DARTCATCH_BUILD_TESTS)
                          ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
   endif()
 
+  # The simulator as a separate process (tests/process/*.cpp): starts dartcatch-sim as a child
+  # and talks to it over loopback sockets, as the engine would.
+  if(DARTCATCH_BUILD_APPS AND TARGET dartcatch-sim)
+    file(GLOB _process_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/process/*.cpp)
+    if(_process_src)
+      add_executable(test_process ${_process_src})
+      target_link_libraries(test_process PRIVATE dartcatch_test_support dartcatch::engine
+                            GTest::gtest_main)
+      target_compile_definitions(test_process PRIVATE
+                                 DARTCATCH_SIM_EXE="$<TARGET_FILE:dartcatch-sim>")
+      add_dependencies(test_process dartcatch-sim)
+      gtest_discover_tests(test_process DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "app;process")
+    endif()
+  endif()
+
   # GUI tests (Qt Test, tests/ui/*.cpp, one executable with its own main). QOpenGLWidget needs a
   # real X server: under xvfb-run when it exists, else the offscreen platform (the views then
   # take the 2D fallback). Screenshots go to ${CMAKE_BINARY_DIR}/artifacts.

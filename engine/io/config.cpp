@@ -62,8 +62,8 @@ Config build_config(const ConfigSource& dir) {
   c.realtime = runtime::parse_realtime_params(open(dir, "realtime.yaml"));
   {
     const ConfigNode drives = open(dir, "drives.yaml");
-    c.drives = sim::parse_drive_params(drives.child("drive"), 1.0 / c.controller.sample_time,
-                                       c.simulator.plant_rate);
+    c.drives = sim::parse_drive_params(drives.child("drive"), c.robot,
+                                       1.0 / c.controller.sample_time, c.simulator.plant_rate);
     c.drive_bus = parse_drive_bus_params(drives.child("bus"));
     drives.reject_unknown_keys();
   }

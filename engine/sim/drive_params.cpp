@@ -18,7 +18,8 @@ bool whole_multiple(double a, double b) {
 
 }  // namespace
 
-DriveParams parse_drive_params(const ConfigNode& node, double control_rate, double plant_rate) {
+DriveParams parse_drive_params(const ConfigNode& node, const model::RobotParams& robot,
+                               double control_rate, double plant_rate) {
   DriveParams p{};
   p.torque_loop_rate = node.number("torque_loop_rate", 100.0, 1e6, "Hz");
   if (!whole_multiple(p.torque_loop_rate, control_rate)) {
@@ -28,11 +29,8 @@ DriveParams parse_drive_params(const ConfigNode& node, double control_rate, doub
     throw node.error("torque_loop_rate", "must divide simulator.yaml's plant_rate");
   }
   p.time_constant = node.number("time_constant", 1e-6, 0.1, "s");
-  p.peak_torque = node.number("peak_torque", 1e-3, 1e3, "N·m");
-  p.continuous_torque = node.number("continuous_torque", 1e-3, 1e3, "N·m");
-  if (p.continuous_torque > p.peak_torque) {
-    throw node.error("continuous_torque", "must not exceed peak_torque");
-  }
+  p.peak_torque = robot.motor_peak_torque;
+  p.continuous_torque = robot.motor_continuous_torque;
   p.thermal_time_constant = node.number("thermal_time_constant", 1e-3, 1e4, "s");
   p.torque_constant = node.number("torque_constant", 1e-3, 100.0, "N·m/A");
   p.max_current = node.number("max_current", 1e-3, 1e3, "A");

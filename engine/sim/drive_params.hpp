@@ -5,14 +5,15 @@
 // docs/drive-bus.md. Parsed once at start-up; not real-time code.
 
 #include "common/config_node.hpp"
+#include "model/robot_params.hpp"
 
 namespace dartcatch::sim {
 
 struct DriveParams {
   double torque_loop_rate;   ///< rate of the drive's torque loop [Hz] (32 kHz, Sect. 7.1)
   double time_constant;      ///< first-order lag of the torque loop [s]
-  double peak_torque;        ///< torque limit [N·m] (PARAMETERS.md: 6 N·m)
-  double continuous_torque;  ///< rated torque [N·m] (2 N·m): the I²t warning threshold
+  double peak_torque;        ///< torque limit [N·m] (robot.yaml winch.peak_torque: 6 N·m)
+  double continuous_torque;  ///< rated torque [N·m] (winch.continuous_torque: 2 N·m): I²t warning
   double thermal_time_constant;  ///< filter of the I²t (mean-square torque) estimate [s]
   double torque_constant;    ///< k_t [N·m/A]
   double max_current;        ///< current limit [A]: torque limit k_t·I_max
@@ -29,10 +30,12 @@ struct DriveParams {
   [[nodiscard]] double torque_limit() const;
 };
 
-/// Reads the `drive` section of drives.yaml. `control_rate` [Hz] (controller.yaml) and
+/// Reads the `drive` section of drives.yaml; the motor's peak and continuous torque come from
+/// robot.yaml (`robot`, one place for them). `control_rate` [Hz] (controller.yaml) and
 /// `plant_rate` [Hz] (simulator.yaml): the torque loop rate must be a whole multiple of the
 /// control rate and divide the plant rate. Throws ConfigError naming file, key and range.
-[[nodiscard]] DriveParams parse_drive_params(const ConfigNode& node, double control_rate,
+[[nodiscard]] DriveParams parse_drive_params(const ConfigNode& node,
+                                             const model::RobotParams& robot, double control_rate,
                                              double plant_rate);
 
 }  // namespace dartcatch::sim

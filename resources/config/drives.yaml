@@ -1,15 +1,15 @@
 # Servo drives and the drive bus (docs/drive-bus.md; docs/configuration.md "drives.yaml").
 # `drive`: the simulated CiA 402 drives (engine/sim/cia402_drive.hpp), defaults from
-# shared/spec/PARAMETERS.md. `bus`: the process-data link between engine and drives.
+# shared/spec/PARAMETERS.md. The motor's peak (6 N·m) and continuous (2 N·m) torque are
+# robot.yaml's winch.peak_torque / winch.continuous_torque: the drive limits at the peak and
+# warns (I²t) above the continuous torque. `bus`: the process-data link between engine and drives.
 
 drive:
   torque_loop_rate: 32000     # servo torque loop [Hz] (thesis Sect. 7.1: 32 kHz); divides simulator.yaml's plant_rate
   time_constant: 1.5e-4       # first-order lag of the torque loop [s] (≈ 5 torque-loop periods)
-  peak_torque: 6.0            # torque limit [N·m] (PARAMETERS.md)
-  continuous_torque: 2.0      # rated torque [N·m] (PARAMETERS.md): I²t warning above it
   thermal_time_constant: 5.0  # filter of the I²t (mean-square torque) estimate [s]
   torque_constant: 0.8        # k_t [N·m/A]
-  max_current: 10.0           # current limit [A] (k_t·I_max = 8 N·m: the peak torque limits first)
+  max_current: 10.0           # current limit [A] (k_t·I_max = 8 N·m: robot.yaml's peak torque limits first)
   encoder_counts: 131072      # encoder resolution [counts/rev] (2^17)
   velocity_filter_time: 2.5e-4  # first-order filter of the differentiated encoder [s]
   quick_stop_ramp: 200.0      # quick stop: torque ramps to 0 at this rate [N·m/s] (6 N·m in 30 ms)

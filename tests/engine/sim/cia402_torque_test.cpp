@@ -20,8 +20,10 @@ using test_util::shipped_drive;
 
 TEST(DriveParams, ShippedValuesFollowParametersMd) {
   const DriveParams p = shipped_drive();
-  EXPECT_DOUBLE_EQ(p.peak_torque, 6.0);        // PARAMETERS.md: peak motor torque 6 N·m
-  EXPECT_DOUBLE_EQ(p.continuous_torque, 2.0);  // continuous 2 N·m
+  // PARAMETERS.md: peak motor torque 6 N·m, continuous 2 N·m (robot.yaml, one place).
+  EXPECT_DOUBLE_EQ(p.peak_torque, 6.0);
+  EXPECT_DOUBLE_EQ(p.continuous_torque, 2.0);
+  EXPECT_EQ(p.peak_torque, dartcatch::test::shipped_config().robot.motor_peak_torque);
   EXPECT_DOUBLE_EQ(p.torque_loop_rate, 32000.0);  // servo torque loop 32 kHz
   EXPECT_GE(p.time_constant, 1e-4);  // brief: lag 0.1–0.2 ms
   EXPECT_LE(p.time_constant, 2e-4);
@@ -33,8 +35,6 @@ TEST(DriveParams, RefusesImpossibleValues) {
   const char* good = R"(
 torque_loop_rate: 32000
 time_constant: 1.5e-4
-peak_torque: 6.0
-continuous_torque: 2.0
 thermal_time_constant: 5.0
 torque_constant: 0.8
 max_current: 10.0
@@ -47,7 +47,9 @@ over_torque_time: 0.05
 max_speed: 300.0
 watchdog_cycles: 16
 )";
-  EXPECT_NO_THROW((void)parse_drive_params(ConfigNode::from_string(good, "t"), 8000, 32000));
+  const model::RobotParams& robot = dartcatch::test::shipped_config().robot;
+  EXPECT_NO_THROW(
+      (void)parse_drive_params(ConfigNode::from_string(good, "t"), robot, 8000, 32000));
   const struct {
     const char* key;
     const char* value;
@@ -55,8 +57,6 @@ watchdog_cycles: 16
   } bad[] = {
       {"time_constant", "-1e-4", "time_constant"},
       {"time_constant", "0", "time_constant"},
-      {"peak_torque", "-6", "peak_torque"},
-      {"continuous_torque", "7", "must not exceed peak_torque"},
       {"torque_constant", "0", "torque_constant"},
       {"encoder_counts", "1", "encoder_counts"},
       {"encoder_counts", "1.5", "encoder_counts"},
@@ -72,7 +72,7 @@ watchdog_cycles: 16
     const std::size_t end = yaml.find('\n', at + 1);
     yaml.replace(at, end - at, key + b.value);
     try {
-      (void)parse_drive_params(ConfigNode::from_string(yaml, "drives.yaml"), 8000, 32000);
+      (void)parse_drive_params(ConfigNode::from_string(yaml, "drives.yaml"), robot, 8000, 32000);
       ADD_FAILURE() << b.key << " = " << b.value << " accepted";
     } catch (const ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(b.expected), std::string::npos)
@@ -80,8 +80,9 @@ watchdog_cycles: 16
     }
   }
   std::string unknown = std::string(good) + "time_constnat: 1\n";
-  EXPECT_THROW((void)parse_drive_params(ConfigNode::from_string(unknown, "t"), 8000, 32000),
-               ConfigError);
+  EXPECT_THROW(
+      (void)parse_drive_params(ConfigNode::from_string(unknown, "t"), robot, 8000, 32000),
+      ConfigError);
 }
 
 TEST(Cia402Torque, FirstOrderLagReaches63PercentAtTheTimeConstant) {

@@ -1,0 +1,293 @@
+// dartcatch-sim: the simulated robot as a separate process (issue 5, "Modes and process").
+//
+// Runs the plant (elastic by default) behind six simulated CiA 402 drives and the thrower and
+// cameras of runtime::SimWorld, and talks to the engine over loopback sockets only: the drives'
+// process data over the UDP drive-bus protocol (docs/drive-bus.md, io::UdpDrivePeer).
+//
+// Pacing: `--pace realtime` advances one control cycle per period on absolute deadlines
+// (clock_nanosleep) and sends the drives' feedback every cycle; `--pace driven` advances one
+// cycle per command datagram received, as fast as the engine sends them (the engine's
+// UdpDriveBus with reply_wait > 0 then runs a deterministic lockstep over UDP).
+// In both modes a command is answered with the feedback latched before the drives apply it.
+//
+// Faults: `--inject "T:axis N FAULT"` (repeatable) at simulated time T [s], and with `--stdin`
+// the same commands without "T:" typed on standard input, plus "quit".
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common/config_node.hpp"
+#include "io/config.hpp"
+#include "io/drive_bus/udp_drive_bus.hpp"
+#include "model/dartboard.hpp"
+#include "runtime/sim_world.hpp"
+#include "sim/cia402_drive.hpp"
+
+namespace {
+
+using namespace dartcatch;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+struct Options {
+  std::string config_dir = io::default_config_dir().string();
+  std::string plant = "elastic";
+  int drive_port = -1;   ///< −1: drives.yaml bus.peer_port
+  int engine_port = -1;  ///< −1: drives.yaml bus.local_port (0 = any port of the engine host)
+  int natnet_port = -1;  ///< −1: natnet.yaml command_port
+  std::string multicast;
+  std::string profile = "amateur";
+  std::uint64_t seed = 1;
+  double throw_every = 0.0;
+  std::string target = "T20";
+  double duration = 0.0;
+  std::string pace = "realtime";
+  std::vector<std::string> inject;
+  bool read_stdin = false;
+};
+
+struct TimedFault {
+  double time;
+  sim::FaultCommand command;
+  std::string text;
+};
+
+/// "T:axis N FAULT" → time and command; throws std::invalid_argument naming the problem.
+TimedFault parse_timed_fault(const std::string& s) {
+  const std::size_t colon = s.find(':');
+  if (colon == std::string::npos) {
+    throw std::invalid_argument("--inject '" + s +
+                                "': expected 'T:axis N FAULT' (T = simulated time [s])");
+  }
+  const std::string t = s.substr(0, colon);
+  std::size_t used = 0;
+  double time = -1.0;
+  try {
+    time = std::stod(t, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != t.size() || !(time >= 0.0)) {
+    throw std::invalid_argument("--inject '" + s + "': time '" + t +
+                                "' is not a number of seconds >= 0");
+  }
+  return {time, sim::parse_fault_command(s.substr(colon + 1)), s.substr(colon + 1)};
+}
+
+std::int64_t mono_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
+
+void sleep_until_ns(std::int64_t ns) {
+  timespec t{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, nullptr) == EINTR && !g_stop) {
+  }
+}
+
+/// Reads the complete lines waiting on stdin (non-blocking); false at end of input.
+bool poll_stdin(std::string& pending, std::vector<std::string>& lines) {
+  pollfd p{STDIN_FILENO, POLLIN, 0};
+  while (::poll(&p, 1, 0) > 0 && (p.revents & (POLLIN | POLLHUP)) != 0) {
+    char buf[256];
+    const ssize_t n = ::read(STDIN_FILENO, buf, sizeof(buf));
+    if (n <= 0) return false;
+    pending.append(buf, static_cast<std::size_t>(n));
+  }
+  std::size_t nl;
+  while ((nl = pending.find('\n')) != std::string::npos) {
+    lines.push_back(pending.substr(0, nl));
+    pending.erase(0, nl + 1);
+  }
+  return true;
+}
+
+int run(const Options& opt) {
+  const io::Config config = io::load_config(opt.config_dir);
+  const sim::PlantKind plant = opt.plant == "rigid" ? sim::PlantKind::kRigid : sim::PlantKind::kElastic;
+  const std::optional<model::TargetArea> target = model::parse_target(opt.target);
+  if (!target) throw std::invalid_argument("--target '" + opt.target + "' is not a board area");
+  std::vector<TimedFault> faults;
+  for (const std::string& s : opt.inject) faults.push_back(parse_timed_fault(s));
+  std::sort(faults.begin(), faults.end(),
+            [](const TimedFault& a, const TimedFault& b) { return a.time < b.time; });
+
+  runtime::SimWorld world(config, plant, opt.profile, opt.seed);
+  io::DriveBusParams bus = config.drive_bus;
+  if (opt.engine_port >= 0) bus.local_port = static_cast<std::uint16_t>(opt.engine_port);
+  io::UdpDrivePeer peer(bus, opt.drive_port);
+  const bool driven = opt.pace == "driven";
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::printf("dartcatch-sim: drives on udp %s:%u, engine %s:%s, plant %s, pace %s\n",
+              bus.peer_host.c_str(), static_cast<unsigned>(peer.port()), bus.local_host.c_str(),
+              bus.local_port == 0 ? "any" : std::to_string(bus.local_port).c_str(),
+              opt.plant.c_str(), opt.pace.c_str());
+  std::fflush(stdout);
+
+  const double dt = world.sample_time();
+  const auto period_ns = static_cast<std::int64_t>(std::llround(dt * 1e9));
+  cia402::RxArray rx{};
+  std::size_t next_fault = 0;
+  double next_throw = opt.throw_every > 0.0 ? opt.throw_every : -1.0;
+  std::uint64_t throws = 0;
+  std::uint64_t overruns = 0;
+  std::string stdin_pending;
+  std::vector<std::string> lines;
+  bool stdin_open = opt.read_stdin;
+  std::int64_t next_stdin_ns = 0;
+  const std::int64_t start_ns = mono_ns();
+  std::int64_t deadline = start_ns;
+
+  while (!g_stop && (opt.duration <= 0.0 || world.time() < opt.duration - 1e-12)) {
+    const double t = world.time();
+    while (next_fault < faults.size() && faults[next_fault].time <= t + 1e-12) {
+      world.inject(faults[next_fault].command);
+      std::printf("t=%.4f s: injected '%s'\n", t, faults[next_fault].text.c_str());
+      ++next_fault;
+    }
+    if (stdin_open && mono_ns() >= next_stdin_ns) {
+      next_stdin_ns = mono_ns() + 10000000;  // every 10 ms
+      lines.clear();
+      stdin_open = poll_stdin(stdin_pending, lines);
+      for (const std::string& line : lines) {
+        if (line == "quit") {
+          g_stop = true;
+          break;
+        }
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        try {
+          world.inject(sim::parse_fault_command(line));
+          std::printf("t=%.4f s: injected '%s'\n", t, line.c_str());
+        } catch (const std::invalid_argument& e) {
+          std::fprintf(stderr, "dartcatch-sim: %s\n", e.what());
+        }
+      }
+      std::fflush(stdout);
+    }
+    if (next_throw >= 0.0 && t >= next_throw) {
+      world.remove_dart();
+      world.start_throw(opt.seed + (++throws), t, *target);
+      next_throw += opt.throw_every;
+    }
+
+    if (driven) {
+      if (!peer.receive(rx, 0.05)) continue;  // no command: no time passes
+      (void)peer.send(world.feedback(), static_cast<std::uint64_t>(world.drives().cycles()));
+      world.advance(rx);
+    } else {
+      const bool got = peer.receive(rx, 0.0);
+      (void)peer.send(world.feedback(), static_cast<std::uint64_t>(world.drives().cycles()));
+      if (got) {
+        world.advance(rx);
+      } else {
+        world.advance_without_data();
+      }
+      deadline += period_ns;
+      const std::int64_t now = mono_ns();
+      if (now > deadline) {
+        ++overruns;
+        if (now - deadline > 100 * period_ns) deadline = now;  // far behind: do not catch up
+      } else {
+        sleep_until_ns(deadline);
+      }
+    }
+    while (world.next_arrived_frame() != nullptr) {
+      // NatNet streaming of the camera frames joins here (io::natnet::NatNetServer).
+    }
+  }
+
+  const double wall = static_cast<double>(mono_ns() - start_ns) * 1e-9;
+  const io::BusStats& s = peer.stats();
+  std::printf(
+      "dartcatch-sim: %ld cycles, %.3f s simulated in %.3f s (%.1fx real time), %llu overruns; "
+      "bus: %llu received, %llu accepted, %llu sent, %llu foreign, %llu malformed, %llu old, "
+      "%llu gaps; %llu throws\n",
+      world.drives().cycles(), world.time(), wall, wall > 0.0 ? world.time() / wall : 0.0,
+      static_cast<unsigned long long>(overruns), static_cast<unsigned long long>(s.received),
+      static_cast<unsigned long long>(s.accepted), static_cast<unsigned long long>(s.sent),
+      static_cast<unsigned long long>(s.foreign_host), static_cast<unsigned long long>(s.malformed),
+      static_cast<unsigned long long>(s.old_sequence),
+      static_cast<unsigned long long>(s.sequence_gaps), static_cast<unsigned long long>(throws));
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    const sim::Cia402Drive& d = world.drives().drive(i);
+    std::printf("  axis %d: %s, fault %s, torque %.3f N·m\n", i + 1, cia402::to_string(d.state()),
+                sim::to_string(d.fault()), d.torque());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dartcatch-sim: the simulated robot (plant, CiA 402 drives, cameras, thrower) as "
+               "a separate process; see README.md and docs/drive-bus.md"};
+  Options opt;
+  app.add_option("--config", opt.config_dir, "configuration folder")->capture_default_str();
+  app.add_option("--plant", opt.plant, "robot plant")
+      ->check(CLI::IsMember({"elastic", "rigid"}))
+      ->capture_default_str();
+  app.add_option("--drive-port", opt.drive_port,
+                 "UDP port of the drives (default drives.yaml bus.peer_port; 0 = ephemeral)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--engine-port", opt.engine_port,
+                 "accept commands only from this UDP port of the engine host (default drives.yaml "
+                 "bus.local_port; 0 = any port)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--natnet-port", opt.natnet_port,
+                 "NatNet command port (default natnet.yaml command_port; data port per "
+                 "docs/natnet.md)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--multicast", opt.multicast, "stream NatNet frames to this multicast group")
+      ->check(CLI::ValidIPV4);
+  app.add_option("--profile", opt.profile, "thrower profile (thrower.yaml)")->capture_default_str();
+  app.add_option("--seed", opt.seed, "random seed (cameras, throws)")->capture_default_str();
+  app.add_option("--throw-every", opt.throw_every, "start a throw every this many seconds (0 = never)")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--target", opt.target, "board area the thrower aims at (e.g. T20, D16, BULL)")
+      ->capture_default_str();
+  app.add_option("--duration", opt.duration, "stop after this much simulated time [s] (0 = run)")
+      ->check(CLI::Range(0.0, 1e7))
+      ->capture_default_str();
+  app.add_option("--pace", opt.pace, "realtime: one cycle per period; driven: one per command")
+      ->check(CLI::IsMember({"realtime", "driven"}))
+      ->capture_default_str();
+  app.add_option("--inject", opt.inject, "fault at a simulated time, 'T:axis N FAULT' (FAULT: "
+                                         "overtorque, overspeed, communication); repeatable");
+  app.add_flag("--stdin", opt.read_stdin,
+               "read fault commands 'axis N FAULT' (and 'quit') from standard input");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return run(opt);
+  } catch (const ConfigError& e) {
+    std::cerr << "dartcatch-sim: configuration error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "dartcatch-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "dartcatch-sim: error: " << e.what() << "\n";
+    return 1;
+  }
+}

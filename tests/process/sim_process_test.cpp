@@ -1,0 +1,204 @@
+// dartcatch-sim as a separate process (issue 5, "Modes and process"; issue 7, "Drive bus"):
+// the test starts it as a child, connects a UdpDriveBus over loopback, enables the six drives
+// through the CiA 402 sequence, commands a constant pretension torque, reads the positions
+// back, injects a fault on the simulator's standard input, and checks that bad command lines
+// are refused with a clear message.
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "common/cia402.hpp"
+#include "io/drive_bus/udp_drive_bus.hpp"
+#include "support/test_config.hpp"
+
+namespace dartcatch {
+namespace {
+
+/// A child process with its stdin and (merged) stdout/stderr on pipes.
+class Child {
+ public:
+  explicit Child(const std::vector<std::string>& args) {
+    int in[2], out[2];
+    if (::pipe2(in, O_CLOEXEC) != 0 || ::pipe2(out, O_CLOEXEC) != 0) return;
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(in[0], STDIN_FILENO);
+      ::dup2(out[1], STDOUT_FILENO);
+      ::dup2(out[1], STDERR_FILENO);
+      std::vector<char*> argv;
+      argv.push_back(const_cast<char*>(DARTCATCH_SIM_EXE));
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execv(DARTCATCH_SIM_EXE, argv.data());
+      ::_exit(127);
+    }
+    ::close(in[0]);
+    ::close(out[1]);
+    stdin_ = in[1];
+    stdout_ = out[0];
+  }
+  ~Child() {
+    if (pid_ > 0 && !exited_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    if (stdin_ >= 0) ::close(stdin_);
+    if (stdout_ >= 0) ::close(stdout_);
+  }
+
+  /// Reads output until `needle` appears or `timeout_s` passes; returns everything read.
+  std::string read_until(const std::string& needle, double timeout_s) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (output_.find(needle) == std::string::npos && std::chrono::steady_clock::now() < end) {
+      pollfd p{stdout_, POLLIN, 0};
+      if (::poll(&p, 1, 20) <= 0) continue;
+      char buf[4096];
+      const ssize_t n = ::read(stdout_, buf, sizeof(buf));
+      if (n <= 0) break;
+      output_.append(buf, static_cast<std::size_t>(n));
+    }
+    return output_;
+  }
+  void write_line(const std::string& line) {
+    const std::string s = line + "\n";
+    ASSERT_EQ(::write(stdin_, s.data(), s.size()), static_cast<ssize_t>(s.size()));
+  }
+  /// Waits for the exit (after `signal`, if non-zero); returns the exit status or −1.
+  int wait(int signal, double timeout_s) {
+    if (signal != 0) ::kill(pid_, signal);
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    int status = 0;
+    while (std::chrono::steady_clock::now() < end) {
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        exited_ = true;
+        (void)read_until("\x01", 0.05);  // drain
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      ::usleep(5000);
+    }
+    return -1;
+  }
+  [[nodiscard]] bool started() const { return pid_ > 0; }
+
+ private:
+  pid_t pid_ = -1;
+  int stdin_ = -1;
+  int stdout_ = -1;
+  bool exited_ = false;
+  std::string output_;
+};
+
+int port_from_banner(const std::string& out) {
+  const std::string key = "drives on udp 127.0.0.1:";
+  const std::size_t at = out.find(key);
+  if (at == std::string::npos) return -1;
+  return std::stoi(out.substr(at + key.size()));
+}
+
+cia402::State state(const cia402::TxArray& tx, int i) {
+  return cia402::state_of(tx[static_cast<std::size_t>(i)].statusword);
+}
+
+TEST(SimProcess, EnablesTheDrivesOverUdpAndHoldsAPretension) {
+  Child sim({"--pace", "driven", "--drive-port", "0", "--engine-port", "0", "--stdin"});
+  ASSERT_TRUE(sim.started());
+  const std::string banner = sim.read_until("pace driven", 20.0);
+  const int port = port_from_banner(banner);
+  ASSERT_GT(port, 0) << banner;
+
+  const io::Config& cfg = test::shipped_config();
+  io::DriveBusParams p = cfg.drive_bus;
+  p.backend = io::DriveBusBackend::kUdp;
+  p.peer_port = static_cast<std::uint16_t>(port);
+  p.local_port = 0;
+  p.reply_wait = 1.0;  // lockstep over UDP: each command waits for its reply
+  io::UdpDriveBus bus(p);
+
+  cia402::RxArray rx{};
+  cia402::TxArray tx{};
+  const auto all = [&](std::uint16_t cw, double torque) {
+    for (auto& r : rx) r = {cw, cia402::kModeCyclicSyncTorque, torque};
+  };
+  all(cia402::kDisableVoltage, 0.0);
+  for (int k = 0; k < 4000 && state(tx, 5) != cia402::State::kSwitchOnDisabled; ++k) {
+    ASSERT_EQ(bus.exchange(rx, tx), io::BusStatus::kOk) << "cycle " << k << "\n" << banner;
+  }
+  ASSERT_EQ(state(tx, 0), cia402::State::kSwitchOnDisabled);
+
+  // CiA 402 enable sequence; T = −ν_w·τ_d is the motor torque of the desired pretension.
+  const double pretension_torque = -cfg.robot.winch_ratio * cfg.controller.forces.tau_d;
+  for (const std::uint16_t cw :
+       {cia402::kShutdown, cia402::kSwitchOn, cia402::kEnableOperation}) {
+    all(cw, pretension_torque);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(bus.exchange(rx, tx), io::BusStatus::kOk);
+  }
+  const cia402::TxArray enabled = tx;
+  for (int k = 0; k < 800; ++k) ASSERT_EQ(bus.exchange(rx, tx), io::BusStatus::kOk);  // 0.1 s
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    const auto& t = tx[static_cast<std::size_t>(i)];
+    EXPECT_EQ(state(tx, i), cia402::State::kOperationEnabled) << "axis " << i + 1;
+    EXPECT_EQ(t.mode_display, cia402::kModeCyclicSyncTorque);
+    EXPECT_NEAR(t.torque, pretension_torque, 1e-6) << "axis " << i + 1;
+    // Positions come back and stay within a few centimetres of cable of where they started.
+    const double moved = cia402::counts_to_rad(t.position - enabled[static_cast<std::size_t>(i)].position,
+                                               cfg.drives.encoder_counts);
+    EXPECT_LT(std::abs(moved * cfg.robot.winch_ratio), 0.05) << "axis " << i + 1;
+  }
+  EXPECT_EQ(bus.stats().missing, 0u);
+  EXPECT_EQ(bus.stats().malformed, 0u);
+  EXPECT_EQ(bus.stats().foreign_host, 0u);
+  EXPECT_EQ(bus.last_header().ack, bus.stats().sent);
+
+  // A fault typed on the simulator's stdin reaches axis 3.
+  sim.write_line("axis 3 overtorque");
+  bool faulted = false;
+  for (int k = 0; k < 20000 && !faulted; ++k) {
+    ASSERT_EQ(bus.exchange(rx, tx), io::BusStatus::kOk);
+    faulted = state(tx, 2) == cia402::State::kFault;
+    if (k % 8 == 0) ::usleep(1000);  // the simulator reads stdin every 10 ms of wall time
+  }
+  EXPECT_TRUE(faulted) << sim.read_until("injected", 0.1);
+  EXPECT_EQ(tx[2].error_code, 0x8311);
+  EXPECT_EQ(state(tx, 1), cia402::State::kOperationEnabled) << "other axes unaffected";
+  sim.write_line("axis 9 overtorque");  // refused with a message, the simulator keeps running
+  EXPECT_NE(sim.read_until("is not a number in 1..6", 5.0).find("axis '9'"), std::string::npos);
+
+  EXPECT_EQ(sim.wait(SIGTERM, 10.0), 0);
+  const std::string out = sim.read_until("axis 6:", 1.0);
+  EXPECT_NE(out.find("axis 3: fault, fault overtorque"), std::string::npos) << out;
+}
+
+TEST(SimProcess, RefusesBadCommandLines) {
+  const struct {
+    std::vector<std::string> args;
+    const char* expected;
+  } bad[] = {
+      {{"--inject", "axis 3 overtorque"}, "expected 'T:axis N FAULT'"},
+      {{"--inject", "0.5:axis 3 overheat"}, "unknown fault 'overheat'"},
+      {{"--profile", "nobody", "--duration", "0.01"}, "unknown thrower profile 'nobody'"},
+      {{"--plant", "soft"}, "soft not in"},
+      {{"--target", "T25"}, "--target 'T25'"},
+      {{"--drive-port", "70000"}, "--drive-port"},
+  };
+  for (const auto& b : bad) {
+    Child sim(b.args);
+    ASSERT_TRUE(sim.started());
+    const int code = sim.wait(0, 20.0);
+    const std::string out = sim.read_until(b.expected, 1.0);
+    EXPECT_NE(code, 0) << b.args[0] << " " << b.args[1];
+    EXPECT_NE(out.find(b.expected), std::string::npos) << out;
+  }
+}
+
+}  // namespace
+}  // namespace dartcatch
