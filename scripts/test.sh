@@ -2,7 +2,8 @@
 # Set-up + the whole test suite, as CI runs it (.ci/run):
 #   1. install missing Debian packages (scripts/setup.sh),
 #   2. release build of everything and all its tests (ctest, GUI tests under xvfb-run),
-#   3. ASan + UBSan build of the engine tests and their run.
+#   3. ASan + UBSan build of the engine tests and their run,
+#   4. ThreadSanitizer build of test_runtime and the tests labelled runtime.
 # Usage: scripts/test.sh [--no-sanitizers]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,6 +19,10 @@ if [ "${1:-}" != "--no-sanitizers" ]; then
   echo "== ASan + UBSan build and engine tests"
   scripts/build.sh asan
   ctest --preset asan
+
+  echo "== ThreadSanitizer build (test_runtime only) and runtime tests"
+  scripts/build.sh tsan
+  ctest --preset tsan
 fi
 
 echo "== test suite passed in $(( $(date +%s) - start )) s"

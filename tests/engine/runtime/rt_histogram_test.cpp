@@ -111,7 +111,10 @@ TEST(RtHistogram, SnapshotsWhileRecording) {
   auto h = std::make_unique<LatencyHistogram>();
   std::atomic<bool> done{false};
   std::thread writer([&] {
-    for (std::uint64_t i = 0; i < n; ++i) h->record(static_cast<std::int64_t>(i % 100'000));
+    for (std::uint64_t i = 0; i < n; ++i) {
+      h->record(static_cast<std::int64_t>(i % 100'000));
+      if (i % 64 == 63) std::this_thread::yield();  // interleave with the reader
+    }
     done.store(true, std::memory_order_release);
   });
   auto snap = std::make_unique<H>();
@@ -127,7 +130,7 @@ TEST(RtHistogram, SnapshotsWhileRecording) {
   h->snapshot(*snap);
   EXPECT_EQ(backwards, 0u);
   EXPECT_EQ(snap->count, n);
-  EXPECT_EQ(snap->max_ns, 99'999);
+  EXPECT_EQ(snap->max_ns, static_cast<std::int64_t>(std::min<std::uint64_t>(n, 100'000) - 1));
   EXPECT_EQ(snap->min_ns, 0);
   EXPECT_GT(snapshots, 0u);
 }

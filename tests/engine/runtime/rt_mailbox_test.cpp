@@ -85,7 +85,10 @@ TEST(RtMailbox, ConcurrentWriterAndReaderSeeOnlyCompleteNewerValues) {
   Mailbox<Payload> box;
   std::atomic<bool> done{false};
   std::thread writer([&] {
-    for (std::uint64_t id = 1; id <= n; ++id) box.write(make(id));
+    for (std::uint64_t id = 1; id <= n; ++id) {
+      box.write(make(id));
+      if (id % 16 == 0) std::this_thread::yield();  // interleave with the reader
+    }
     done.store(true, std::memory_order_release);
   });
   std::uint64_t last = 0, fetched = 0, torn = 0, backwards = 0;
