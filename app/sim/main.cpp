@@ -2,7 +2,8 @@
 //
 // Runs the plant (elastic by default) behind six simulated CiA 402 drives and the thrower and
 // cameras of runtime::SimWorld, and talks to the engine over loopback sockets only: the drives'
-// process data over the UDP drive-bus protocol (docs/drive-bus.md, io::UdpDrivePeer).
+// process data over the UDP drive-bus protocol (docs/drive-bus.md, io::UdpDrivePeer), the
+// camera frames as NatNet from a virtual Motive (io::natnet::NatNetServer, docs/natnet.md).
 //
 // Pacing: `--pace realtime` advances one control cycle per period on absolute deadlines
 // (clock_nanosleep) and sends the drives' feedback every cycle; `--pace driven` advances one
@@ -32,6 +33,7 @@
 #include "common/config_node.hpp"
 #include "io/config.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
+#include "io/natnet/server.hpp"
 #include "model/dartboard.hpp"
 #include "runtime/sim_world.hpp"
 #include "sim/cia402_drive.hpp"
@@ -132,6 +134,14 @@ int run(const Options& opt) {
   if (opt.engine_port >= 0) bus.local_port = static_cast<std::uint16_t>(opt.engine_port);
   io::UdpDrivePeer peer(bus, opt.drive_port);
   const bool driven = opt.pace == "driven";
+  io::natnet::NatNetServerParams natnet = config.natnet_server;
+  if (opt.natnet_port >= 0) natnet.command_port = static_cast<std::uint16_t>(opt.natnet_port);
+  if (!opt.multicast.empty()) {
+    natnet.transport = io::natnet::Transport::kMulticast;
+    natnet.multicast_group = opt.multicast;
+  }
+  io::natnet::NatNetServer server(natnet, config.natnet.coordinates);
+  const auto sim_ns = [&world] { return static_cast<std::int64_t>(std::llround(world.time() * 1e9)); };
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -139,6 +149,11 @@ int run(const Options& opt) {
               bus.peer_host.c_str(), static_cast<unsigned>(peer.port()), bus.local_host.c_str(),
               bus.local_port == 0 ? "any" : std::to_string(bus.local_port).c_str(),
               opt.plant.c_str(), opt.pace.c_str());
+  std::printf("dartcatch-sim: natnet on udp %s:%u (command), %s\n", natnet.address.c_str(),
+              static_cast<unsigned>(server.command_port()),
+              natnet.transport == io::natnet::Transport::kMulticast
+                  ? ("multicast " + natnet.multicast_group + ":" + std::to_string(natnet.data_port)).c_str()
+                  : "unicast to connected clients");
   std::fflush(stdout);
 
   const double dt = world.sample_time();
@@ -187,8 +202,9 @@ int run(const Options& opt) {
       next_throw += opt.throw_every;
     }
 
+    (void)server.poll_commands(sim_ns());  // connect handshake, echo, keep-alive
     if (driven) {
-      if (!peer.receive(rx, 0.05)) continue;  // no command: no time passes
+      if (!peer.receive(rx, 0.01)) continue;  // no command: no time passes
       (void)peer.send(world.feedback(), static_cast<std::uint64_t>(world.drives().cycles()));
       world.advance(rx);
     } else {
@@ -208,8 +224,8 @@ int run(const Options& opt) {
         sleep_until_ns(deadline);
       }
     }
-    while (world.next_arrived_frame() != nullptr) {
-      // NatNet streaming of the camera frames joins here (io::natnet::NatNetServer).
+    while (const tracking::CameraFrame* f = world.next_arrived_frame()) {
+      (void)server.publish(*f, sim_ns());
     }
   }
 
@@ -225,6 +241,9 @@ int run(const Options& opt) {
       static_cast<unsigned long long>(s.foreign_host), static_cast<unsigned long long>(s.malformed),
       static_cast<unsigned long long>(s.old_sequence),
       static_cast<unsigned long long>(s.sequence_gaps), static_cast<unsigned long long>(throws));
+  std::printf("  natnet: %llu frames published, %d clients, %llu send errors\n",
+              static_cast<unsigned long long>(server.stats().frames_published),
+              server.client_count(), static_cast<unsigned long long>(server.stats().send_errors));
   for (int i = 0; i < cia402::kAxes; ++i) {
     const sim::Cia402Drive& d = world.drives().drive(i);
     std::printf("  axis %d: %s, fault %s, torque %.3f N·m\n", i + 1, cia402::to_string(d.state()),

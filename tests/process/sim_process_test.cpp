@@ -14,11 +14,13 @@
 
 #include <chrono>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "common/cia402.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
+#include "io/natnet/client.hpp"
 #include "support/test_config.hpp"
 
 namespace dartcatch {
@@ -176,6 +178,50 @@ TEST(SimProcess, EnablesTheDrivesOverUdpAndHoldsAPretension) {
   EXPECT_EQ(sim.wait(SIGTERM, 10.0), 0);
   const std::string out = sim.read_until("axis 6:", 1.0);
   EXPECT_NE(out.find("axis 3: fault, fault overtorque"), std::string::npos) << out;
+}
+
+int natnet_port_from_banner(const std::string& out) {
+  const std::string key = "natnet on udp 127.0.0.1:";
+  const std::size_t at = out.find(key);
+  if (at == std::string::npos) return -1;
+  return std::stoi(out.substr(at + key.size()));
+}
+
+TEST(SimProcess, StreamsCameraFramesOverNatNet) {
+  Child sim({"--pace", "realtime", "--drive-port", "0", "--natnet-port", "0", "--throw-every",
+             "0.3", "--duration", "30"});
+  ASSERT_TRUE(sim.started());
+  const std::string banner = sim.read_until("(command)", 20.0);
+  const int port = natnet_port_from_banner(banner);
+  ASSERT_GT(port, 0) << banner;
+
+  io::natnet::NatNetParams p = test::shipped_config().natnet;
+  p.server_address = p.local_address = "127.0.0.1";
+  p.command_port = static_cast<std::uint16_t>(port);
+  p.data_port = 0;
+  p.transport = io::natnet::Transport::kUnicast;
+  p.connect_timeout = 5.0;
+  io::natnet::NatNetClient client(p);
+  ASSERT_EQ(client.connect(), io::natnet::ConnectStatus::kConnected) << banner;
+  auto frame = std::make_unique<io::natnet::Frame>();
+  io::natnet::FrameTime time;
+  int frames = 0, with_markers = 0;
+  std::int32_t last = -1;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while ((frames < 100 || with_markers < 5) && std::chrono::steady_clock::now() < end) {
+    if (client.poll(std::chrono::milliseconds(50), *frame, time) != io::natnet::PollStatus::kFrame) {
+      continue;
+    }
+    ++frames;
+    EXPECT_GT(frame->frame_number, last);
+    last = frame->frame_number;
+    if (frame->labeled_count >= 3) ++with_markers;  // the dart's three markers in view
+  }
+  EXPECT_GE(frames, 100) << "360 Hz frames expected";
+  EXPECT_GE(with_markers, 5) << "a throw every 0.3 s should put the dart in view";
+  EXPECT_EQ(client.stats().foreign_host, 0u);
+  EXPECT_EQ(client.stats().decode.failures(), 0u);
+  EXPECT_EQ(sim.wait(SIGTERM, 10.0), 0);
 }
 
 TEST(SimProcess, RefusesBadCommandLines) {
