@@ -59,6 +59,7 @@ Config build_config(const ConfigSource& dir) {
     prediction.reject_unknown_keys();
   }
   c.natnet = natnet::parse_natnet_params(open(dir, "natnet.yaml"));
+  c.natnet_server = natnet::parse_natnet_server_params(open(dir, "natnet_server.yaml"));
   c.realtime = runtime::parse_realtime_params(open(dir, "realtime.yaml"));
   {
     const ConfigNode drives = open(dir, "drives.yaml");

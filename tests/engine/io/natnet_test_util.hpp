@@ -1,7 +1,7 @@
 #pragma once
 // Shared helpers of the NatNet tests: files of the fuzz corpus (the real Motive captures are in
 // it), seeded random frames for every version, a frame comparison that names the first
-// difference, and a loopback UDP server that answers like Motive and streams encoded frames.
+// difference, and the real NatNetServer on a thread that answers like Motive and streams frames.
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -28,6 +28,7 @@
 #include "io/natnet/codec.hpp"
 #include "io/natnet/natnet_params.hpp"
 #include "io/natnet/protocol.hpp"
+#include "io/natnet/server.hpp"
 
 namespace dartcatch::test::natnet {
 
@@ -264,33 +265,24 @@ struct ServerOptions {
   double max_run_time = 8.0;  ///< the thread ends by itself after this [s]
 };
 
-/// A Motive-like server on 127.0.0.1: NAT_CONNECT → NAT_SERVERINFO, echo replies from its tick
-/// clock, keep-alives counted, "Bitstream,M.m" requests, and frames at rate_hz once a client
-/// connected. Runs on its own thread; stops in the destructor or after max_run_time.
+/// The real io::natnet::NatNetServer on 127.0.0.1 driven by its own thread on the steady clock:
+/// it answers like Motive (NAT_CONNECT, echoes, keep-alives, "Bitstream,M.m") and streams
+/// frames of `markers` labeled markers at rate_hz once a client connected. Stops in the
+/// destructor or after max_run_time. The counters mirror the server's stats.
 class LoopbackServer {
  public:
-  explicit LoopbackServer(ServerOptions opt) : opt_(std::move(opt)), version_(opt_.version) {
-    cmd_fd_ = open_bound(0);
-    data_fd_ = open_bound(0);
-    const in_addr lo{htonl(INADDR_LOOPBACK)};
-    (void)::setsockopt(data_fd_, IPPROTO_IP, IP_MULTICAST_IF, &lo, sizeof(lo));
-    const unsigned char loop = 1;
-    (void)::setsockopt(data_fd_, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof(loop));
+  explicit LoopbackServer(ServerOptions opt) : opt_(std::move(opt)), server_(params(opt_)) {
     thread_ = std::thread([this] { run(); });
   }
   ~LoopbackServer() {
     stop_ = true;
     thread_.join();
-    ::close(cmd_fd_);
-    ::close(data_fd_);
   }
 
-  [[nodiscard]] std::uint16_t command_port() const { return port_of(cmd_fd_); }
+  [[nodiscard]] std::uint16_t command_port() const { return server_.command_port(); }
   /// Server clock ticks → steady_clock ns (the truth the client's clock model estimates).
   [[nodiscard]] std::int64_t ticks_to_local_ns(std::uint64_t ticks) const {
-    return static_cast<std::int64_t>(static_cast<long double>(ticks) * 1e9L /
-                                     static_cast<long double>(opt_.frequency)) -
-           opt_.tick_offset_ns;
+    return server_.ticks_to_ns(ticks);
   }
   /// Sends raw bytes to the client's command socket from a socket bound to `from_ip`.
   void send_raw_from(const char* from_ip, const std::vector<std::uint8_t>& bytes) {
@@ -299,23 +291,21 @@ class LoopbackServer {
     sa.sin_family = AF_INET;
     inet_pton(AF_INET, from_ip, &sa.sin_addr);
     (void)::bind(fd, reinterpret_cast<sockaddr*>(&sa), sizeof(sa));
-    sockaddr_in to;
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      to = client_;
+      std::uint16_t port = 0;
+      server_.client_address(0, &to.sin_addr.s_addr, &port);
+      to.sin_port = htons(port);
     }
     (void)::sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to));
     ::close(fd);
   }
   /// Sends raw bytes to the client from the server's own command socket.
   void send_raw(const std::vector<std::uint8_t>& bytes) {
-    sockaddr_in to;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      to = client_;
-    }
-    (void)::sendto(cmd_fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&to),
-                   sizeof(to));
+    std::lock_guard<std::mutex> lock(mutex_);
+    (void)server_.send_to_clients(bytes);
   }
   void pause_stream(bool paused) { paused_ = paused; }
 
@@ -327,89 +317,27 @@ class LoopbackServer {
   std::atomic<bool> has_client{false};
 
  private:
-  static int open_bound(std::uint16_t port) {
-    const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
-    sockaddr_in sa{};
-    sa.sin_family = AF_INET;
-    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    sa.sin_port = htons(port);
-    if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&sa), sizeof(sa)) != 0) {
-      throw std::runtime_error("loopback server: cannot bind");
-    }
-    return fd;
-  }
-  static std::uint16_t port_of(int fd) {
-    sockaddr_in sa{};
-    socklen_t len = sizeof(sa);
-    ::getsockname(fd, reinterpret_cast<sockaddr*>(&sa), &len);
-    return ntohs(sa.sin_port);
+  static NatNetServerParams params(const ServerOptions& o) {
+    NatNetServerParams p;
+    p.address = "127.0.0.1";
+    p.command_port = 0;
+    p.transport = o.multicast ? Transport::kMulticast : Transport::kUnicast;
+    p.multicast_group = o.group;
+    p.data_port = o.client_data_port;
+    p.bitstream = o.version;
+    p.allow_bitstream_change = o.allow_bitstream_change;
+    p.answer_connect = o.answer_connect;
+    p.use_connect_version = false;  // the client's "Bitstream,M.m" path is what these tests see
+    p.clock_frequency = o.frequency;
+    p.tick_offset_ns = o.tick_offset_ns;
+    p.software_latency = o.software_latency;
+    p.client_timeout = 1000.0;
+    return p;
   }
   static std::int64_t now_ns() {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(
                std::chrono::steady_clock::now().time_since_epoch())
         .count();
-  }
-  std::uint64_t ticks_at(std::int64_t local_ns) const {
-    return static_cast<std::uint64_t>(static_cast<long double>(local_ns + opt_.tick_offset_ns) *
-                                      static_cast<long double>(opt_.frequency) / 1e9L);
-  }
-  void reply(const sockaddr_in& to, std::size_t n) {
-    if (n > 0) {
-      (void)::sendto(cmd_fd_, tx_.data(), n, 0, reinterpret_cast<const sockaddr*>(&to), sizeof(to));
-    }
-  }
-  void handle(const std::uint8_t* data, std::size_t n, const sockaddr_in& from) {
-    const std::span<const std::uint8_t> d(data, n);
-    Header h;
-    std::span<const std::uint8_t> payload;
-    if (decode_header(d, h, payload) != DecodeStatus::kOk) return;
-    switch (h.id) {
-      case MessageId::kConnect: {
-        ++connects;
-        if (!opt_.answer_connect) return;
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          client_ = from;
-        }
-        has_client = true;
-        ServerInfo info;
-        std::memcpy(info.application_name.data(), "Motive", 7);
-        info.application_version = {3, 1, 0, 0};
-        info.natnet_version = version_;
-        info.clock_frequency = opt_.frequency;
-        info.data_port = opt_.client_data_port;
-        info.multicast = opt_.multicast;
-        info.multicast_group = {239, 255, 42, 99};
-        reply(from, encode_server_info(info, tx_));
-        return;
-      }
-      case MessageId::kKeepAlive:
-        ++keepalives;
-        return;
-      case MessageId::kEchoRequest: {
-        std::uint64_t t = 0;
-        if (decode_echo_request(d, t) != DecodeStatus::kOk) return;
-        ++echoes;
-        reply(from, encode_echo_response({t, ticks_at(now_ns())}, tx_));
-        return;
-      }
-      case MessageId::kRequest: {
-        ++requests;
-        const std::string text(
-            reinterpret_cast<const char*>(payload.data()),
-            strnlen(reinterpret_cast<const char*>(payload.data()), payload.size()));
-        if (text.rfind("Bitstream,", 0) == 0 && opt_.allow_bitstream_change) {
-          version_ = Version{static_cast<std::uint8_t>(text[10] - '0'),
-                             static_cast<std::uint8_t>(text[12] - '0'), 0, 0};
-          reply(from, encode_response_text("Bitstream," + to_string(version_), tx_));
-        } else {
-          reply(from, encode_string_message(MessageId::kUnrecognizedRequest, "", tx_));
-        }
-        return;
-      }
-      default:
-        return;
-    }
   }
   void send_frame(int index) {
     Frame& f = frame_;
@@ -426,46 +354,28 @@ class LoopbackServer {
     }
     const std::int64_t now = now_ns();
     f.suffix.timestamp = index / opt_.rate_hz;
-    f.suffix.transmit_ticks = ticks_at(now);
+    f.suffix.transmit_ticks = server_.ticks_at(now);
     f.suffix.data_received_ticks =
-        ticks_at(now - static_cast<std::int64_t>(opt_.software_latency * 1e9));
+        server_.ticks_at(now - static_cast<std::int64_t>(opt_.software_latency * 1e9));
     f.suffix.mid_exposure_ticks =
-        ticks_at(now - static_cast<std::int64_t>(opt_.system_latency * 1e9));
-    const std::size_t n = encode_frame(f, version_, frame_tx_);
-    sockaddr_in to;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      to = client_;
-    }
-    int fd = cmd_fd_;
-    if (opt_.multicast) {
-      to.sin_family = AF_INET;
-      inet_pton(AF_INET, opt_.group.c_str(), &to.sin_addr);
-      to.sin_port = htons(opt_.client_data_port);
-      fd = data_fd_;
-    }
-    if (n > 0 && ::sendto(fd, frame_tx_.data(), n, 0, reinterpret_cast<sockaddr*>(&to),
-                          sizeof(to)) == static_cast<ssize_t>(n)) {
-      ++frames_sent;
-    }
+        server_.ticks_at(now - static_cast<std::int64_t>(opt_.system_latency * 1e9));
+    if (server_.publish(f) > 0) ++frames_sent;
   }
   void run() {
     const std::int64_t start = now_ns();
     const auto period = static_cast<std::int64_t>(1e9 / opt_.rate_hz);
     std::int64_t next_frame = 0;
     int index = 0;
-    std::vector<std::uint8_t> rx(kMaxDatagram + 1);
     while (!stop_ && now_ns() - start < static_cast<std::int64_t>(opt_.max_run_time * 1e9)) {
-      pollfd p{cmd_fd_, POLLIN, 0};
-      (void)::poll(&p, 1, 1);
-      for (int k = 0; k < 64; ++k) {
-        sockaddr_in from{};
-        socklen_t len = sizeof(from);
-        const ssize_t n =
-            ::recvfrom(cmd_fd_, rx.data(), rx.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
-        if (n < 0) break;
-        handle(rx.data(), static_cast<std::size_t>(n), from);
-      }
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+      std::lock_guard<std::mutex> lock(mutex_);
+      (void)server_.poll_commands(now_ns());
+      const ServerStats& s = server_.stats();
+      connects = static_cast<int>(s.connects);
+      keepalives = static_cast<int>(s.keepalives);
+      echoes = static_cast<int>(s.echoes);
+      requests = static_cast<int>(s.requests);
+      has_client = server_.client_count() > 0;
       const std::int64_t now = now_ns();
       if (has_client && !paused_ && now >= next_frame) {
         send_frame(index++);
@@ -476,15 +386,10 @@ class LoopbackServer {
   }
 
   ServerOptions opt_;
-  Version version_;
-  int cmd_fd_ = -1;
-  int data_fd_ = -1;
+  NatNetServer server_;
   std::mutex mutex_;
-  sockaddr_in client_{};
   std::atomic<bool> stop_{false};
   std::atomic<bool> paused_{false};
-  std::array<std::uint8_t, 512> tx_{};
-  std::array<std::uint8_t, 65536> frame_tx_{};
   Frame frame_;
   std::thread thread_;
 };
