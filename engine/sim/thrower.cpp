@@ -116,6 +116,7 @@ void SimulatedThrower::start(std::uint64_t seed, double t0, const model::TargetA
   k_ = 0;
   s_.head<model::kDartStateDim>() = z_r;
   s_[model::kDartStateDim] = roll;
+  next_valid_ = false;
   at_wall_ = false;
   z_now_ = hand_.state(0.0);
   outcome_ = ThrowOutcome{};
@@ -157,7 +158,11 @@ bool SimulatedThrower::fly(double t, double level, double* t_cross, TrueState* s
   auto height = [&](const TrueState& s) { return tip_height(s) + level; };
   while (true) {
     const double t_k = grid_t0_ + static_cast<double>(k_) * step_;
-    const TrueState next = rk4(s_, step_);
+    if (!next_valid_) {
+      next_ = rk4(s_, step_);
+      next_valid_ = true;
+    }
+    const TrueState& next = next_;
     const double hn = height(next);
     if (!next.allFinite()) return false;
     if (hn <= 0.0) {
@@ -194,6 +199,7 @@ bool SimulatedThrower::fly(double t, double level, double* t_cross, TrueState* s
     }
     if (t_k + step_ > t || static_cast<double>(k_) * step_ > kMaxFlight) break;
     s_ = next;
+    next_valid_ = false;
     ++k_;
   }
   const double t_k = grid_t0_ + static_cast<double>(k_) * step_;
@@ -232,6 +238,7 @@ void SimulatedThrower::hit_board(const TrueState& s, double t_cross, double t,
     s_ = s;
     k_ = 0;
     grid_t0_ = t_cross;  // the grid restarts at the crossing
+    next_valid_ = false;
   }
 }
 

@@ -117,6 +117,8 @@ class SimulatedThrower {
   double grid_t0_ = 0.0;  ///< origin of the RK4 grid: the release (then the face crossing) [s]
   std::int64_t k_ = 0;    ///< grid index: s_ is the state at grid_t0_ + k_·step_
   TrueState s_ = TrueState::Zero();
+  TrueState next_ = TrueState::Zero();  ///< rk4(s_, step_), kept between calls
+  bool next_valid_ = false;
   bool at_wall_ = false;  ///< kMissedBoard: the dart has reached the wall and stays there
   model::DartState z_now_ = model::DartState::Zero();
   Pose last_pose_ = Pose::Zero();

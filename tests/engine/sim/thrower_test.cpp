@@ -306,7 +306,11 @@ TEST(Thrower, BoardPlacedByTheRotationPlannerCatchesTheTrueImpact) {
     in.predicted_impact = th.outcome().tip_world.head<2>();
     in.target = target;
     tracking::PlanOutput out;
-    ASSERT_EQ(planner.plan(in, out), tracking::PlanStatus::kOk);
+    const tracking::PlanStatus status = planner.plan(in, out);
+    // kRotationClipped still puts the target point exactly onto the impact point.
+    ASSERT_TRUE(status == tracking::PlanStatus::kOk ||
+                status == tracking::PlanStatus::kRotationClipped)
+        << tracking::to_string(status);
     run(th, 21, out.new_set_point, 8000.0, target);
     EXPECT_EQ(th.outcome().area, target) << model::to_string(th.outcome().area);
     EXPECT_LT(th.outcome().miss_distance, 1e-9);
