@@ -4,6 +4,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 
 #include <cerrno>
 #include <cstdint>
@@ -62,7 +63,7 @@ std::string RtGrant::describe() const {
 
 bool RtReport::all_granted() const {
   for (const RtGrant* g :
-       {&memory_lock, &fifo, &affinity, &name, &stack_prefault, &heap_prefault}) {
+       {&memory_lock, &fifo, &affinity, &timer_slack, &name, &stack_prefault, &heap_prefault}) {
     if (g->requested && !g->granted) return false;
   }
   return true;
@@ -73,6 +74,7 @@ std::string RtReport::summary() const {
   s += ": mlockall " + memory_lock.describe();
   s += "; SCHED_FIFO " + std::to_string(fifo_priority) + " " + fifo.describe();
   s += "; cpu " + std::to_string(cpu) + " " + affinity.describe();
+  s += "; timer slack " + timer_slack.describe();
   s += "; name " + name.describe();
   s += "; stack prefault " + stack_prefault.describe();
   s += "; heap prefault " + heap_prefault.describe();
@@ -141,6 +143,12 @@ RtReport apply_rt_request(const RtRequest& request) {
       CPU_SET(static_cast<std::size_t>(request.cpu), &cpus);
       set(r.affinity, pthread_setaffinity_np(pthread_self(), sizeof(cpus), &cpus));
     }
+  }
+  if (request.timer_slack_ns > 0) {
+    set(r.timer_slack,
+        prctl(PR_SET_TIMERSLACK, static_cast<unsigned long>(request.timer_slack_ns), 0, 0, 0) == 0
+            ? 0
+            : errno);
   }
   if (request.fifo_priority != 0) {
     const int lo = sched_get_priority_min(SCHED_FIFO);

@@ -23,6 +23,10 @@ struct RtRequest {
   int cpu = -1;
   /// pthread_setname_np of the calling thread (≤ 15 characters); empty = keep the name.
   std::string thread_name;
+  /// prctl(PR_SET_TIMERSLACK) of the calling thread [ns]: how much later than asked the kernel
+  /// may end a sleep to coalesce wake-ups (Linux default 50 µs for normal threads; SCHED_FIFO
+  /// threads have none). 0 = keep the default.
+  long timer_slack_ns = 0;
   /// Touch this much stack now so that the cycle never faults a new stack page [bytes]; 0 = no.
   std::size_t prefault_stack_bytes = 0;
   /// Allocate, touch and free this much heap and keep it in malloc's pool (mallopt: no trimming,
@@ -44,6 +48,7 @@ struct RtReport {
   RtGrant memory_lock;      ///< mlockall(MCL_CURRENT | MCL_FUTURE)
   RtGrant fifo;             ///< pthread_setschedparam(SCHED_FIFO, fifo_priority)
   RtGrant affinity;         ///< pthread_setaffinity_np({cpu})
+  RtGrant timer_slack;      ///< prctl(PR_SET_TIMERSLACK, timer_slack_ns)
   RtGrant name;             ///< pthread_setname_np(thread_name)
   RtGrant stack_prefault;   ///< prefault_stack_bytes touched
   RtGrant heap_prefault;    ///< prefault_heap_bytes touched and kept

@@ -9,6 +9,7 @@ ThreadRtParams parse_thread(const ConfigNode& node) {
   p.cpu = static_cast<int>(node.integer("cpu", -1, 1023));
   p.prefault_stack_bytes =
       static_cast<std::size_t>(node.integer("prefault_stack", 0, 64L * 1024 * 1024));
+  p.timer_slack_ns = node.integer("timer_slack", 0, 1'000'000);
   node.reject_unknown_keys();
   return p;
 }
@@ -23,6 +24,7 @@ RtRequest ThreadRtParams::request(const char* name, bool lock_memory,
   r.cpu = cpu;
   r.thread_name = name;
   r.prefault_stack_bytes = prefault_stack_bytes;
+  r.timer_slack_ns = timer_slack_ns;
   r.prefault_heap_bytes = prefault_heap_bytes;
   return r;
 }

@@ -16,6 +16,7 @@ struct ThreadRtParams {
   int fifo_priority = 0;                 ///< SCHED_FIFO 1..99, 0 = normal scheduling
   int cpu = -1;                          ///< pinned CPU, −1 = any
   std::size_t prefault_stack_bytes = 0;  ///< [bytes]
+  long timer_slack_ns = 0;               ///< PR_SET_TIMERSLACK [ns], 0 = kernel default
   /// The bootstrap request of a thread called `name` (memory locking: see RealtimeParams).
   [[nodiscard]] RtRequest request(const char* name, bool lock_memory,
                                   std::size_t prefault_heap_bytes) const;

@@ -6,6 +6,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 
 #include <string>
 #include <thread>
@@ -46,8 +47,8 @@ TEST(RtBootstrap, NothingRequestedNothingDone) {
   on_thread([] {
     const RtReport r = apply_rt_request(RtRequest{});
     EXPECT_TRUE(r.all_granted());
-    for (const RtGrant* g :
-         {&r.memory_lock, &r.fifo, &r.affinity, &r.name, &r.stack_prefault, &r.heap_prefault}) {
+    for (const RtGrant* g : {&r.memory_lock, &r.fifo, &r.affinity, &r.timer_slack, &r.name,
+                             &r.stack_prefault, &r.heap_prefault}) {
       EXPECT_FALSE(g->requested);
       expect_consistent(*g, "empty request");
     }
@@ -95,6 +96,16 @@ TEST(RtBootstrap, AffinityMatchesTheReport) {
     const RtReport bad = apply_rt_request(q);
     EXPECT_FALSE(bad.affinity.granted);
     expect_consistent(bad.affinity, "cpu 100000");
+  });
+}
+
+TEST(RtBootstrap, TimerSlackIsSet) {
+  on_thread([] {
+    RtRequest q;
+    q.timer_slack_ns = 1;
+    const RtReport r = apply_rt_request(q);
+    EXPECT_TRUE(r.timer_slack.granted) << r.summary();
+    EXPECT_EQ(prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0), 1);
   });
 }
 

@@ -18,10 +18,12 @@ control:
   fifo_priority: 80
   cpu: 1
   prefault_stack: 262144
+  timer_slack: 1
 tracking:
   fifo_priority: 0
   cpu: -1
   prefault_stack: 0
+  timer_slack: 0
 )";
 
 TEST(RtParams, ShippedConfigurationUsesSkipAndFifo) {
@@ -47,6 +49,8 @@ TEST(RtParams, ParsesEveryKeyIntoTheRequest) {
   EXPECT_EQ(q.thread_name, "dc-control");
   EXPECT_EQ(q.prefault_stack_bytes, 262144u);
   EXPECT_EQ(q.prefault_heap_bytes, 1048576u);
+  EXPECT_EQ(q.timer_slack_ns, 1);
+  EXPECT_EQ(p.tracking.timer_slack_ns, 0);
 }
 
 TEST(RtParams, ErrorsNameTheKey) {

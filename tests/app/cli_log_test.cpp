@@ -1,0 +1,103 @@
+// dartcatch-cli export / replay as a user runs them (child process): results, exit status, and
+// bad input refused with a message naming it and nothing overwritten.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "engine/io/log_test_util.hpp"
+#include "io/log/throw_log_writer.hpp"
+
+namespace dartcatch {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::stringstream ss;
+  ss << std::ifstream(p).rdbuf();
+  return ss.str();
+}
+
+CliRun cli(const test_log::TempDir& dir, const std::string& args) {
+  const fs::path out = dir.path / "stdout.txt", err = dir.path / "stderr.txt";
+  const std::string cmd = std::string(DARTCATCH_CLI_EXE) + " " + args + " > " + out.string() +
+                          " 2> " + err.string();
+  const int rc = std::system(cmd.c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+}
+
+struct LogDir {
+  test_log::TempDir dir{"cli_log"};
+  fs::path file = dir.path / "throw_0003.h5";
+  LogDir() {
+    io::ThrowLog log = test_log::make_log(61, 400, 3);
+    io::write_throw_log(file, log, test_log::recorder_params(dir.path));
+  }
+};
+
+TEST(CliLog, ExportWritesCsvAndNeverOverwritesWithoutForce) {
+  LogDir d;
+  const fs::path out = d.dir.path / "csv";
+  CliRun r = cli(d.dir, "export " + d.file.string() + " --csv --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"throw_0003_cycles.csv", "throw_0003_frames.csv", "throw_0003_events.csv"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+    EXPECT_NE(r.out.find(f), std::string::npos) << r.out;
+  }
+  std::ofstream(out / "throw_0003_cycles.csv") << "edited\n";
+  r = cli(d.dir, "export " + d.file.string() + " --csv --out " + out.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("throw_0003_cycles.csv: exists"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(out / "throw_0003_cycles.csv"), "edited\n");
+  r = cli(d.dir, "export " + d.file.string() + " --csv --out " + out.string() + " --force");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(slurp(out / "throw_0003_cycles.csv"), "edited\n");
+}
+
+TEST(CliLog, ReplayWithoutOverridesIsIdentical) {
+  LogDir d;
+  CliRun r = cli(d.dir, "replay " + d.file.string() + " --json -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"identical\": true"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"max_set_point\": 0,"), std::string::npos) << r.out;
+  r = cli(d.dir, "replay " + d.file.string() + " --set prediction.rotation.k_phi=0");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("differs from frame"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("prediction 150 ms before impact"), std::string::npos) << r.out;
+}
+
+TEST(CliLog, BadInputIsRefusedNamingIt) {
+  LogDir d;
+  CliRun r = cli(d.dir, "replay " + d.file.string() + " --set motion.limits.v_mx=2");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("unknown key 'limits.v_mx' in motion.yaml; valid keys: limits.v_max"),
+            std::string::npos)
+      << r.err;
+  r = cli(d.dir, "replay " + d.file.string() + " --set motion.limits.v_max=-3");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("/config/motion.yaml: key 'limits.v_max'"), std::string::npos) << r.err;
+  // A truncated log: refused, naming the file; export writes nothing.
+  const fs::path cut = d.dir.path / "throw_0004.h5";
+  {
+    const std::string bytes = slurp(d.file);
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  r = cli(d.dir, "replay " + cut.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("throw_0004.h5"), std::string::npos) << r.err;
+  r = cli(d.dir, "export " + cut.string() + " --csv");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_FALSE(fs::exists(d.dir.path / "throw_0004_cycles.csv"));
+}
+
+}  // namespace
+}  // namespace dartcatch
