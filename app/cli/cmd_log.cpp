@@ -109,8 +109,7 @@ void run_replay(const ReplayOptions& o) {
   row("final set-point [m, m, rad]", sp(r.original.has_final_set_point, r.original.final_set_point),
       sp(r.replayed.has_final_set_point, r.replayed.final_set_point));
   std::printf("max |Δ set-point|: %.6g m, %.6g rad; frames with different validity: %d\n",
-              r.max_set_point_difference, r.max_set_point_angle_difference,
-              r.validity_differences);
+              r.max_set_point_difference, r.max_set_point_angle_difference, r.validity_differences);
   std::printf("%s\n", r.identical ? "identical to the original run (bit for bit)"
                                   : ("differs from " + r.first_difference).c_str());
 }

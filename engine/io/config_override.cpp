@@ -40,8 +40,8 @@ bool is_scalar_list(const YAML::Node& n) {
 void collect_keys(const YAML::Node& n, const std::string& prefix, std::vector<std::string>& out) {
   if (n.IsMap()) {
     for (const auto& kv : n) {
-      const std::string key = prefix.empty() ? kv.first.as<std::string>()
-                                             : prefix + "." + kv.first.as<std::string>();
+      const std::string key =
+          prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
       collect_keys(kv.second, key, out);
     }
   } else if (n.IsSequence() && !is_scalar_list(n)) {
@@ -103,8 +103,7 @@ void apply_override(ConfigTexts& texts, std::string_view assignment) {
   if (it == texts.end()) {
     std::vector<std::string> files;
     for (const auto& [name, text] : texts) files.push_back(name.substr(0, name.rfind(".yaml")));
-    throw ConfigError(what + ": no configuration file '" + file + "' (files: " + join(files) +
-                      ")");
+    throw ConfigError(what + ": no configuration file '" + file + "' (files: " + join(files) + ")");
   }
   YAML::Node root = parse(it->second, file);
   const std::vector<std::string> path = split(lhs.substr(dot + 1), '.');

@@ -29,8 +29,8 @@ std::string slurp(const fs::path& p) {
 
 CliRun cli(const test_log::TempDir& dir, const std::string& args) {
   const fs::path out = dir.path / "stdout.txt", err = dir.path / "stderr.txt";
-  const std::string cmd = std::string(DARTCATCH_CLI_EXE) + " " + args + " > " + out.string() +
-                          " 2> " + err.string();
+  const std::string cmd =
+      std::string(DARTCATCH_CLI_EXE) + " " + args + " > " + out.string() + " 2> " + err.string();
   const int rc = std::system(cmd.c_str());
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
 }
@@ -49,7 +49,8 @@ TEST(CliLog, ExportWritesCsvAndNeverOverwritesWithoutForce) {
   const fs::path out = d.dir.path / "csv";
   CliRun r = cli(d.dir, "export " + d.file.string() + " --csv --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* f : {"throw_0003_cycles.csv", "throw_0003_frames.csv", "throw_0003_events.csv"}) {
+  for (const char* f :
+       {"throw_0003_cycles.csv", "throw_0003_frames.csv", "throw_0003_events.csv"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
     EXPECT_NE(r.out.find(f), std::string::npos) << r.out;
   }

@@ -16,7 +16,6 @@ namespace dartcatch::io {
 /// Refuses (LogError naming the file) if any of them exists unless `overwrite`; then nothing
 /// is written. Each file is written to "<name>.tmp" and renamed. Returns the files written.
 std::vector<std::filesystem::path> export_csv(const ThrowLog& log,
-                                              const std::filesystem::path& out_dir,
-                                              bool overwrite);
+                                              const std::filesystem::path& out_dir, bool overwrite);
 
 }  // namespace dartcatch::io

@@ -13,12 +13,12 @@ namespace dartcatch::io::log_schema {
 enum class ColumnType : std::uint8_t { kF64, kI64, kI32, kU32, kU16, kU8, kChar };
 
 struct Column {
-  const char* name;   ///< dataset name inside the group
-  ColumnType type;    ///< element type (kChar: a fixed-length string of dim1 bytes per row)
+  const char* name;    ///< dataset name inside the group
+  ColumnType type;     ///< element type (kChar: a fixed-length string of dim1 bytes per row)
   std::size_t offset;  ///< offsetof the field in the sample struct
-  int dim1;           ///< 0: scalar per row; else elements per row (kChar: string length)
-  int dim2;           ///< 0: vector per row; else a dim1 × dim2 matrix per row (row-major)
-  const char* unit;   ///< "m", "rad", "N", "1", "enum <Type>", …
+  int dim1;            ///< 0: scalar per row; else elements per row (kChar: string length)
+  int dim2;            ///< 0: vector per row; else a dim1 × dim2 matrix per row (row-major)
+  const char* unit;    ///< "m", "rad", "N", "1", "enum <Type>", …
   const char* description;
 };
 

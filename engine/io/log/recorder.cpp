@@ -298,8 +298,8 @@ void FlightRecorder::Impl::finish(const Marker* end) {
         if (params.fsync && !fsync_path(part, false)) {
           fail(part.string() + ": fsync failed: " + errno_text(errno));
         } else if (std::rename(part.c_str(), cur->final_path.c_str()) != 0) {
-          const std::string msg = cur->final_path.string() + ": rename from .part failed: " +
-                                  errno_text(errno);
+          const std::string msg =
+              cur->final_path.string() + ": rename from .part failed: " + errno_text(errno);
           std::error_code ec;
           fs::remove(part, ec);
           fail(msg);
@@ -388,8 +388,9 @@ FlightRecorder::FlightRecorder(const RecorderParams& params, RecorderContext con
   if (params.cycle_ring < 1 || params.frame_ring < 1 || params.event_ring < 1 ||
       params.chunk_rows < 1 || params.compression < 0 || params.compression > 9 ||
       !(params.drain_period > 0.0)) {
-    throw std::invalid_argument("FlightRecorder: ring sizes, chunk_rows and drain_period must be "
-                                "positive, compression 0…9 (recorder.yaml)");
+    throw std::invalid_argument(
+        "FlightRecorder: ring sizes, chunk_rows and drain_period must be "
+        "positive, compression 0…9 (recorder.yaml)");
   }
   if (params.folder.empty()) throw std::invalid_argument("FlightRecorder: no folder given");
   if (context.software_version.empty()) context.software_version = software_version();
@@ -448,8 +449,9 @@ PushStatus FlightRecorder::end_throw_incomplete() {
 
 namespace {
 template <class S>
-PushStatus push_to(Ring<S>& ring, std::uint32_t seq, const S& s, std::atomic<std::uint64_t>& dropped,
-                   std::uint64_t& throw_dropped, std::atomic<std::uint64_t>& pushed) {
+PushStatus push_to(Ring<S>& ring, std::uint32_t seq, const S& s,
+                   std::atomic<std::uint64_t>& dropped, std::uint64_t& throw_dropped,
+                   std::atomic<std::uint64_t>& pushed) {
   if (!ring.push(Tagged<S>{seq, s})) {
     dropped.fetch_add(1, std::memory_order_relaxed);
     ++throw_dropped;
@@ -514,8 +516,7 @@ RecorderHealth FlightRecorder::health() const {
 }
 
 bool FlightRecorder::wait_idle(double timeout_s) {
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   for (;;) {
     const std::uint64_t pushed = impl_->pushed.load(std::memory_order_acquire);
     const bool idle = impl_->consumed.load(std::memory_order_acquire) == pushed &&

@@ -9,14 +9,14 @@
 namespace dartcatch::io {
 
 struct RecorderParams {
-  std::string folder;  ///< where throw files and session.csv go (not in the YAML: chosen at start)
-  int cycle_ring = 0;  ///< capacity of the cycle ring [samples]
-  int frame_ring = 0;  ///< capacity of the frame ring [samples]
-  int event_ring = 0;  ///< capacity of the event ring [samples]
-  int chunk_rows = 0;  ///< HDF5 write batch and largest chunk [rows]
+  std::string folder;   ///< where throw files and session.csv go (not in the YAML: chosen at start)
+  int cycle_ring = 0;   ///< capacity of the cycle ring [samples]
+  int frame_ring = 0;   ///< capacity of the frame ring [samples]
+  int event_ring = 0;   ///< capacity of the event ring [samples]
+  int chunk_rows = 0;   ///< HDF5 write batch and largest chunk [rows]
   int compression = 0;  ///< deflate level 0 (off) … 9
-  double drain_period = 0.0;  ///< logger thread polling period [s]
-  bool fsync = true;          ///< fsync each file before the rename (power-loss safety)
+  double drain_period = 0.0;      ///< logger thread polling period [s]
+  bool fsync = true;              ///< fsync each file before the rename (power-loss safety)
   double replay_lead_time = 0.0;  ///< replay reports the prediction this long before impact [s]
 };
 

@@ -21,8 +21,8 @@ ReplayFrameRun run_of(const FrameSample& s) {
   return r;
 }
 
-void summarise(const std::vector<ReplayFrame>& frames, bool replayed, double t_impact,
-               double lead, ReplaySummary& s) {
+void summarise(const std::vector<ReplayFrame>& frames, bool replayed, double t_impact, double lead,
+               ReplaySummary& s) {
   for (const ReplayFrame& f : frames) {
     const ReplayFrameRun& r = replayed ? f.replayed : f.original;
     if (!s.detected && (r.events & tracking::kEventThrowDetected) != 0u) {
@@ -144,7 +144,8 @@ ReplayResult replay_tracking(const ThrowLog& log, const Config& config, double l
     if (f.original.set_point_valid && f.replayed.set_point_valid) {
       const Pose d = f.replayed.set_point - f.original.set_point;
       r.max_set_point_difference = std::max(r.max_set_point_difference, d.head<2>().norm());
-      r.max_set_point_angle_difference = std::max(r.max_set_point_angle_difference, std::abs(d.z()));
+      r.max_set_point_angle_difference =
+          std::max(r.max_set_point_angle_difference, std::abs(d.z()));
     }
     r.frames.push_back(f);
   }
@@ -180,9 +181,9 @@ std::string to_json(const ReplayResult& r, const ThrowLog& log) {
   o += ", \"difference\": {";
   o += "\"detection_time\": " + diff(r.original.detected, r.replayed.detected,
                                      r.original.detection_time, r.replayed.detection_time);
-  o += ", \"first_valid_prediction_time\": " +
-       diff(r.original.first_valid, r.replayed.first_valid, r.original.first_valid_time,
-            r.replayed.first_valid_time);
+  o += ", \"first_valid_prediction_time\": " + diff(r.original.first_valid, r.replayed.first_valid,
+                                                    r.original.first_valid_time,
+                                                    r.replayed.first_valid_time);
   const bool lead = r.original.has_lead_prediction && r.replayed.has_lead_prediction;
   o += ", \"lead_prediction\": " +
        (lead ? num((r.replayed.lead_prediction - r.original.lead_prediction).norm())

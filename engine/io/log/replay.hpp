@@ -44,7 +44,7 @@ struct ReplaySummary {
   bool impact_event = false;
   double impact_event_time = 0.0;  ///< the tracker's impact event [s]
   bool has_lead_prediction = false;
-  double lead_prediction_time = 0.0;   ///< frame of the prediction at t_impact − lead [s]
+  double lead_prediction_time = 0.0;    ///< frame of the prediction at t_impact − lead [s]
   Vec2 lead_prediction = Vec2::Zero();  ///< last valid prediction at or before t_impact − lead [m]
   bool has_final_prediction = false;
   Vec2 final_prediction = Vec2::Zero();  ///< last valid prediction of the throw [m]

@@ -1,8 +1,9 @@
 #include "io/log/throw_log.hpp"
-#include "io/log/recorder_params.hpp"
 
 #include <algorithm>
 #include <cstring>
+
+#include "io/log/recorder_params.hpp"
 
 namespace dartcatch::io {
 

@@ -64,12 +64,12 @@ struct CycleSample {
   Array6 motor_torque{};            ///< T_d motor torques [N·m]
   Array6 plant_force{};             ///< simulation: forces carried by the plant's cables [N]
   std::array<std::uint16_t, kNumCables> statusword{};  ///< CiA 402 statusword per drive
-  std::uint8_t control_mode = 0;    ///< control::ControlMode
-  std::uint8_t control_status = 0;  ///< control::ControlStatus
-  std::uint8_t safety_reason = 0;   ///< control::SafetyReason
-  std::uint8_t otg_status = 0;      ///< motion::OtgStatus
-  std::uint8_t catch_state = 0;     ///< runtime::CatchState
-  std::uint8_t has_truth = 0;       ///< 1: true_pose, frame_displacement, plant_force are sim truth
+  std::uint8_t control_mode = 0;                       ///< control::ControlMode
+  std::uint8_t control_status = 0;                     ///< control::ControlStatus
+  std::uint8_t safety_reason = 0;                      ///< control::SafetyReason
+  std::uint8_t otg_status = 0;                         ///< motion::OtgStatus
+  std::uint8_t catch_state = 0;                        ///< runtime::CatchState
+  std::uint8_t has_truth = 0;  ///< 1: true_pose, frame_displacement, plant_force are sim truth
 };
 
 /// One camera frame: the raw frame (tracking::CameraFrame), the tracker's output for it
@@ -92,17 +92,17 @@ struct FrameSample {
   std::uint32_t events = 0;  ///< tracking::TrackerEvent bits
   std::int32_t active_tracks = 0;
   std::int32_t track_id = -1;
-  std::array<Array3, tracking::kNumDartMarkers> assigned_position{};  ///< F, M, B [m]
-  Array3 assigned_residual{};                                         ///< ρ_i [m]
+  std::array<Array3, tracking::kNumDartMarkers> assigned_position{};               ///< F, M, B [m]
+  Array3 assigned_residual{};                                                      ///< ρ_i [m]
   std::array<std::int32_t, tracking::kNumDartMarkers> assigned_index{-1, -1, -1};  ///< in frame
   double assignment_cost = 0.0;
-  std::uint8_t assignment_status = 0;  ///< tracking::AssignmentStatus
-  std::uint8_t observer_status = 0;    ///< tracking::ObserverStatus
-  std::uint8_t stage = 0;              ///< model::FlightStage u
-  std::uint8_t throw_state = 0;        ///< tracking::ThrowState
-  Array10 state{};                     ///< EKF ẑ⁺ (Eq. 6.8) [SI]
+  std::uint8_t assignment_status = 0;                      ///< tracking::AssignmentStatus
+  std::uint8_t observer_status = 0;                        ///< tracking::ObserverStatus
+  std::uint8_t stage = 0;                                  ///< model::FlightStage u
+  std::uint8_t throw_state = 0;                            ///< tracking::ThrowState
+  Array10 state{};                                         ///< EKF ẑ⁺ (Eq. 6.8) [SI]
   std::array<Array10, model::kDartStateDim> covariance{};  ///< P⁺ (row-major) [SI²]
-  std::uint8_t impact_status = 0;  ///< tracking::ImpactStatus
+  std::uint8_t impact_status = 0;                          ///< tracking::ImpactStatus
   std::uint8_t impact_valid = 0;
   std::array<double, 2> impact_point{};  ///< (x̂_p, ŷ_p) robot frame [m] (Eq. 6.46)
   double time_to_impact = 0.0;           ///< t̂_p − t_j [s]
@@ -122,28 +122,28 @@ struct FrameSample {
 };
 
 enum class EventKind : std::uint8_t {
-  kThrowDetected = 0,          ///< hand-held → airborne
-  kFirstValidPrediction = 1,   ///< first impact prediction passing the Sect. 7.4 gates
-  kBoardSettled = 2,           ///< the board reached its final set-point and is at rest
-  kImpact = 3,                 ///< the dart hit the board plane
-  kFault = 4,                  ///< a fault (text: the reason)
-  kStateChange = 5,            ///< catch state machine transition (text: "armed → tracking")
-  kOther = 6,                  ///< anything else worth a line
+  kThrowDetected = 0,         ///< hand-held → airborne
+  kFirstValidPrediction = 1,  ///< first impact prediction passing the Sect. 7.4 gates
+  kBoardSettled = 2,          ///< the board reached its final set-point and is at rest
+  kImpact = 3,                ///< the dart hit the board plane
+  kFault = 4,                 ///< a fault (text: the reason)
+  kStateChange = 5,           ///< catch state machine transition (text: "armed → tracking")
+  kOther = 6,                 ///< anything else worth a line
 };
 [[nodiscard]] const char* to_string(EventKind k);
 
 inline constexpr int kEventTextSize = 64;
 
 struct EventSample {
-  double time = 0.0;  ///< engine time [s]
-  std::uint8_t kind = 0;  ///< EventKind
+  double time = 0.0;                        ///< engine time [s]
+  std::uint8_t kind = 0;                    ///< EventKind
   std::array<char, kEventTextSize> text{};  ///< NUL-terminated, truncated to 63 characters
 };
 
 /// Written at begin_throw(). Plain: the logger turns the target into its name.
 struct ThrowHeader {
-  std::uint32_t index = 0;       ///< throw counter of the session; file throw_<index:04>.h5
-  double start_time = 0.0;       ///< engine time of begin_throw [s]
+  std::uint32_t index = 0;        ///< throw counter of the session; file throw_<index:04>.h5
+  double start_time = 0.0;        ///< engine time of begin_throw [s]
   std::int64_t wall_time_ns = 0;  ///< std::chrono::system_clock at begin_throw [ns since epoch]
   model::TargetArea target{model::Ring::kBull, 0};  ///< the chosen area
   std::array<char, 32> thrower_profile{};  ///< simulation: thrower profile name ("" on hardware)
@@ -153,14 +153,14 @@ struct ThrowHeader {
 
 /// Written at end_throw().
 struct ThrowOutcome {
-  double end_time = 0.0;         ///< engine time of end_throw [s]
-  std::uint8_t has_impact = 0;   ///< the dart reached the board
-  std::uint8_t truth = 0;        ///< 1: area/impact are simulation truth, 0: estimated
+  double end_time = 0.0;        ///< engine time of end_throw [s]
+  std::uint8_t has_impact = 0;  ///< the dart reached the board
+  std::uint8_t truth = 0;       ///< 1: area/impact are simulation truth, 0: estimated
   model::TargetArea area{model::Ring::kMiss, 0};  ///< area hit (kMiss / kOffBoard possible)
-  double miss_distance = 0.0;     ///< impact point to the target point [m]
-  std::array<double, 2> impact_board{};  ///< impact point in board coordinates [m]
-  double impact_time = 0.0;       ///< engine time of the impact [s]
-  double release_time = 0.0;      ///< simulation: engine time of the release [s] (0: unknown)
+  double miss_distance = 0.0;                     ///< impact point to the target point [m]
+  std::array<double, 2> impact_board{};           ///< impact point in board coordinates [m]
+  double impact_time = 0.0;                       ///< engine time of the impact [s]
+  double release_time = 0.0;  ///< simulation: engine time of the release [s] (0: unknown)
 };
 
 /// Real-time helpers: copy the tracking types into a FrameSample (no allocation).
@@ -205,8 +205,8 @@ enum class PushStatus : std::uint8_t {
 };
 
 enum class RecorderState : std::uint8_t {
-  kOk = 0,        ///< writing, or idle
-  kWriteFailed,   ///< the last file could not be written (disk full, I/O error): see message
+  kOk = 0,          ///< writing, or idle
+  kWriteFailed,     ///< the last file could not be written (disk full, I/O error): see message
   kFolderUnusable,  ///< the folder cannot be created or written: nothing is recorded
 };
 [[nodiscard]] const char* to_string(RecorderState s);
@@ -216,9 +216,9 @@ struct RecorderHealth {
   RecorderState state = RecorderState::kOk;
   std::string message;  ///< human-readable reason of the last failure ("" if none)
   std::uint64_t throws_begun = 0;
-  std::uint64_t throws_written = 0;   ///< closed, renamed and in session.csv
-  std::uint64_t throws_failed = 0;    ///< given up (write error): the .part file is removed
-  std::uint64_t cycles_dropped = 0;   ///< ring full on push
+  std::uint64_t throws_written = 0;  ///< closed, renamed and in session.csv
+  std::uint64_t throws_failed = 0;   ///< given up (write error): the .part file is removed
+  std::uint64_t cycles_dropped = 0;  ///< ring full on push
   std::uint64_t frames_dropped = 0;
   std::uint64_t events_dropped = 0;
   std::uint64_t markers_dropped = 0;  ///< begin/end lost (ring full): the throw is incomplete
@@ -262,8 +262,8 @@ class FlightRecorder {
 
   RecorderParams params_;
   std::unique_ptr<Impl> impl_;
-  bool open_ = false;        ///< producer side: a throw is open
-  std::uint32_t seq_ = 0;    ///< producer side: sequence number of the open throw
+  bool open_ = false;      ///< producer side: a throw is open
+  std::uint32_t seq_ = 0;  ///< producer side: sequence number of the open throw
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -285,7 +285,7 @@ struct ThrowLog {
   std::string thrower_profile;  ///< header.thrower_profile as text
   bool has_outcome = false;     ///< false: the throw was closed without end_throw (shutdown)
   ThrowOutcome outcome;
-  std::string area_name;        ///< model::to_string(outcome.area)
+  std::string area_name;  ///< model::to_string(outcome.area)
   ConfigTexts config;
   std::uint64_t cycles_dropped = 0;  ///< during this throw (ring full)
   std::uint64_t frames_dropped = 0;

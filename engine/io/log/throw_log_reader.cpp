@@ -75,7 +75,8 @@ class Reader {
       h5::Id ds(H5Dopen2(g.get(), c.name, H5P_DEFAULT), H5Dclose);
       if (!ds) fail("missing dataset " + name);
       h5::Id space(H5Dget_space(ds.get()), H5Sclose);
-      const int want_rank = (c.type == ColumnType::kChar || c.dim1 == 0) ? 1 : (c.dim2 == 0 ? 2 : 3);
+      const int want_rank =
+          (c.type == ColumnType::kChar || c.dim1 == 0) ? 1 : (c.dim2 == 0 ? 2 : 3);
       std::array<hsize_t, 3> dims{0, 0, 0};
       const int rank = H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
       if (rank != want_rank) {
@@ -173,7 +174,8 @@ class Reader {
       {
         h5::Id a = open_attr(g.get(), "impact_board", w);
         h5::Id s(H5Aget_space(a.get()), H5Sclose);
-        if (H5Sget_simple_extent_npoints(s.get()) != 2) fail("/outcome/impact_board is not 2 values");
+        if (H5Sget_simple_extent_npoints(s.get()) != 2)
+          fail("/outcome/impact_board is not 2 values");
         if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, o.impact_board.data()) < 0) {
           fail("cannot read /outcome/impact_board");
         }

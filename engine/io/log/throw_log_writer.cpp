@@ -70,9 +70,9 @@ struct Table {
       std::array<hsize_t, 3> max = shape(c, H5S_UNLIMITED);
       // Chunks of ~64 KiB, at most chunk_rows rows: small throws stay small files.
       const std::size_t rb = log_schema::row_bytes(c);
-      std::array<hsize_t, 3> chunk = shape(
-          c, static_cast<hsize_t>(std::clamp<std::size_t>(65536 / rb, 1,
-                                                          static_cast<std::size_t>(params.chunk_rows))));
+      std::array<hsize_t, 3> chunk =
+          shape(c, static_cast<hsize_t>(std::clamp<std::size_t>(
+                       65536 / rb, 1, static_cast<std::size_t>(params.chunk_rows))));
       h5::Id space(H5Screate_simple(r, dims.data(), max.data()), H5Sclose);
       h5::Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
       H5Pset_chunk(dcpl.get(), r, chunk.data());
@@ -87,8 +87,8 @@ struct Table {
                 H5Dclose);
       if (!ds || !attr_str(ds.get(), "unit", c.unit) ||
           !attr_str(ds.get(), "description", c.description)) {
-        *error = std::string("cannot create dataset /") + name + "/" + c.name + ": " +
-                 h5::error_text();
+        *error =
+            std::string("cannot create dataset /") + name + "/" + c.name + ": " + h5::error_text();
         return false;
       }
       sets.push_back(std::move(ds));
@@ -119,8 +119,8 @@ struct Table {
         h5::Id fspace(H5Dget_space(ds), H5Sclose);
         h5::Id mspace(H5Screate_simple(r, count.data(), nullptr), H5Sclose);
         ok = fspace && mspace &&
-             H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr,
-                                 count.data(), nullptr) >= 0 &&
+             H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                                 nullptr) >= 0 &&
              H5Dwrite(ds, memory_types[i].get(), mspace.get(), fspace.get(), H5P_DEFAULT,
                       scratch.data()) >= 0;
       }
@@ -205,16 +205,15 @@ bool ThrowFileWriter::open(const std::filesystem::path& path, const RecorderPara
   const hid_t f = impl_->file.get();
   const std::string profile(h.thrower_profile.data(),
                             strnlen(h.thrower_profile.data(), h.thrower_profile.size()));
-  const bool ok =
-      attr_i32(f, "schema_version", kLogSchemaVersion) &&
-      attr_str(f, "software_version", context.software_version) &&
-      attr_u64(f, "throw_index", h.index) && attr_f64(f, "start_time", h.start_time) &&
-      attr_i64(f, "wall_time_ns", h.wall_time_ns) &&
-      attr_str(f, "target", model::to_string(h.target)) &&
-      attr_i32(f, "target_ring", static_cast<std::int32_t>(h.target.ring)) &&
-      attr_i32(f, "target_number", h.target.number) && attr_str(f, "thrower_profile", profile) &&
-      attr_u64(f, "seed", h.seed) && attr_i32(f, "simulated", h.simulated) &&
-      attr_i32(f, "complete", 0);
+  const bool ok = attr_i32(f, "schema_version", kLogSchemaVersion) &&
+                  attr_str(f, "software_version", context.software_version) &&
+                  attr_u64(f, "throw_index", h.index) && attr_f64(f, "start_time", h.start_time) &&
+                  attr_i64(f, "wall_time_ns", h.wall_time_ns) &&
+                  attr_str(f, "target", model::to_string(h.target)) &&
+                  attr_i32(f, "target_ring", static_cast<std::int32_t>(h.target.ring)) &&
+                  attr_i32(f, "target_number", h.target.number) &&
+                  attr_str(f, "thrower_profile", profile) && attr_u64(f, "seed", h.seed) &&
+                  attr_i32(f, "simulated", h.simulated) && attr_i32(f, "complete", 0);
   if (!ok) return fail("cannot write the header attributes");
   {
     h5::Id g(H5Gcreate2(f, "config", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);

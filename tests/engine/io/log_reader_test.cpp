@@ -73,9 +73,9 @@ TEST(ThrowLogReader, RefusesTruncatedFilesNamingThem) {
   LogFile f;
   const std::vector<char> full = bytes_of(f.path);
   const fs::path cut = f.dir.path / "cut.h5";
-  for (const std::size_t size : {std::size_t{0}, std::size_t{7}, std::size_t{100},
-                                 std::size_t{4096}, full.size() / 3, full.size() / 2,
-                                 full.size() - 100, full.size() - 1}) {
+  for (const std::size_t size :
+       {std::size_t{0}, std::size_t{7}, std::size_t{100}, std::size_t{4096}, full.size() / 3,
+        full.size() / 2, full.size() - 100, full.size() - 1}) {
     write_bytes(cut, std::vector<char>(full.begin(), full.begin() + static_cast<long>(size)));
     const std::string msg = refusal(cut);
     EXPECT_NE(msg, "") << "truncated to " << size << " of " << full.size() << " bytes: accepted";
@@ -106,8 +106,8 @@ TEST(ThrowLogReader, FlippedBytesAreRefusedOrHarmless) {
       ++refused;
     }
   }
-  std::printf("flipped bytes: %d refused, %d in unused space (file %zu bytes)\n", refused,
-              harmless, full.size());
+  std::printf("flipped bytes: %d refused, %d in unused space (file %zu bytes)\n", refused, harmless,
+              full.size());
   EXPECT_GE(refused, n * 3 / 4);
 }
 
@@ -164,8 +164,8 @@ TEST(ThrowLogReader, RefusesOtherFiles) {
   { std::ofstream(dir.path / "text.h5") << "index,file\n1,throw_0001.h5\n"; }
   EXPECT_NE(refusal(dir.path / "text.h5").find("text.h5: not an HDF5 file"), std::string::npos);
   // An HDF5 file that is not a throw log.
-  const hid_t f = H5Fcreate((dir.path / "other.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT,
-                            H5P_DEFAULT);
+  const hid_t f =
+      H5Fcreate((dir.path / "other.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   H5Fclose(f);
   EXPECT_NE(refusal(dir.path / "other.h5").find("missing attribute /schema_version"),
             std::string::npos)

@@ -3,10 +3,10 @@
 // unusable folder and file-size limit reported; SIGKILL mid-throw loses only that throw.
 
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <poll.h>
 
 #include <algorithm>
 #include <cstring>
@@ -83,7 +83,8 @@ std::vector<fs::path> files_with(const fs::path& dir, const std::string& suffix)
   std::vector<fs::path> out;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string n = e.path().filename().string();
-    if (n.size() >= suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    if (n.size() >= suffix.size() &&
+        n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0) {
       out.push_back(e.path());
     }
   }
@@ -98,7 +99,8 @@ TEST(LogSchema, ColumnsCoverEveryFieldOfTheSamples) {
   // field missing from the table (never written) leaves a gap ≥ its size.
   auto check = [](std::span<const Column> cols, std::size_t size, const char* what) {
     std::vector<Column> v(cols.begin(), cols.end());
-    std::sort(v.begin(), v.end(), [](const Column& a, const Column& b) { return a.offset < b.offset; });
+    std::sort(v.begin(), v.end(),
+              [](const Column& a, const Column& b) { return a.offset < b.offset; });
     std::size_t end = 0;
     for (const Column& c : v) {
       EXPECT_GE(c.offset, end) << what << "." << c.name << " overlaps";
@@ -176,7 +178,8 @@ TEST(FlightRecorder, FullRingDropsAndCountsWithoutBlocking) {
     const PushStatus s = rec.push(test_log::synthetic_cycle(k, 1.0 / 8000, rng));
     (s == PushStatus::kOk ? ok : dropped) += 1;
   }
-  const double push_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double push_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(rec.end_throw(log.outcome), PushStatus::kOk);
   ASSERT_TRUE(rec.wait_idle(30.0));
   EXPECT_GT(dropped, 0);
@@ -348,7 +351,7 @@ TEST(FlightRecorder, KilledMidThrowLosesOnlyThatThrow) {
   ASSERT_EQ(parts.size(), 1u);
   EXPECT_EQ(parts[0].filename(), "throw_0004.h5.part");
   EXPECT_GT(fs::file_size(parts[0]), 0u);
-  EXPECT_THROW((void)read_throw_log(parts[0]), LogError);  // never mistaken for a complete log
+  EXPECT_THROW((void)read_throw_log(parts[0]), LogError);    // never mistaken for a complete log
   EXPECT_EQ(lines_of(dir.path / "session.csv").size(), 4u);  // header + the three closed throws
 }
 
