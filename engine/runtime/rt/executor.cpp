@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <future>
+#include <memory>
 #include <stdexcept>
 
 namespace dartcatch::runtime {
@@ -31,15 +32,16 @@ void PeriodicThread::start(Cycle cycle) {
   cycle_time_.reset();
   running_.store(true, std::memory_order_release);
 
-  std::promise<std::int64_t> bootstrapped;
-  std::future<std::int64_t> first_deadline = bootstrapped.get_future();
-  thread_ = std::thread([this, &bootstrapped] {
+  // Shared, not a local: set_value() may still be returning when start() has returned.
+  auto bootstrapped = std::make_shared<std::promise<void>>();
+  std::future<void> done = bootstrapped->get_future();
+  thread_ = std::thread([this, bootstrapped] {
     report_ = apply_rt_request(params_.rt);
     const std::int64_t first = monotonic_ns() + params_.period_ns;
-    bootstrapped.set_value(first);
+    bootstrapped->set_value();
     run(first);
   });
-  first_deadline.wait();  // report_ is written before set_value: readable from here on
+  done.wait();  // report_ is written before set_value: readable from here on
 }
 
 void PeriodicThread::stop() {
@@ -111,11 +113,11 @@ void EventThread::start(Handler handler) {
   handler_time_.reset();
   running_.store(true, std::memory_order_release);
 
-  std::promise<void> bootstrapped;
-  std::future<void> done = bootstrapped.get_future();
-  thread_ = std::thread([this, &bootstrapped] {
+  auto bootstrapped = std::make_shared<std::promise<void>>();
+  std::future<void> done = bootstrapped->get_future();
+  thread_ = std::thread([this, bootstrapped] {
     report_ = apply_rt_request(params_.rt);
-    bootstrapped.set_value();
+    bootstrapped->set_value();
     run();
   });
   done.wait();
