@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace dartcatch::sim {
@@ -11,6 +13,12 @@ using model::DartState;
 
 /// Longest flight before a throw that never reaches the board is ended as a miss [s].
 constexpr double kMaxFlight = 3.0;
+/// Aiming accepted when the estimator's model lands this close to the aim point [m] …
+constexpr double kAimTolerance = 1e-4;
+/// … with a release direction below this elevation [rad] (60°: no lobs, no solver excursions).
+constexpr double kMaxElevation = 60.0 * std::numbers::pi / 180.0;
+/// Draws per throw before the last one is taken as it is.
+constexpr int kMaxDraws = 8;
 
 Matrix3 rot_z(double phi) {
   const double c = std::cos(phi), s = std::sin(phi);
@@ -72,29 +80,47 @@ SimulatedThrower::SimulatedThrower(const ThrowerSimParams& params, const model::
 void SimulatedThrower::start(std::uint64_t seed, double t0, const model::TargetArea& target) {
   const tracking::ThrowerParams& tp = profile_.throws;
   rng_.seed(seed);
-  tracking::ThrowSample sample = tracking::sample_release(rng_, tp);
-  sample.position.x() += profile_.release_x_offset;
-  sample.omega2 += profile_.yaw_rate_mean;
-  const double t_hold = rng_.uniform(tp.handheld_duration[0], tp.handheld_duration[1]);
-  hand_.sample(rng_, tp);
-  const double a = true_.aero_perturbation;
+  const double z_p = board_.params().surface_z;
+  double t_hold = 0.0, roll = 0.0;
   model::DartParams dp = nominal_.params();
-  dp.C_f *= 1.0 + rng_.symmetric(a);
-  dp.C_d *= 1.0 + rng_.symmetric(a);
-  dp.C_l *= 1.0 + rng_.symmetric(a);
-  true_model_ = model::DartModel(dp);
-  double roll = profile_.roll_rate_mean + rng_.symmetric(profile_.roll_rate_spread);
-  draw_ = ThrowDraw{};
-  draw_.sample = sample;
-  if (profile_.left_handed) {  // mirror in x: x, ẋ, ψ, ω₂ and the spin change sign
-    sample.position.x() = -sample.position.x();
-    sample.aim_point.x() = -sample.aim_point.x();
-    sample.alpha_y = -sample.alpha_y;
-    sample.omega2 = -sample.omega2;
-    roll = -roll;
+  tracking::ThrowSample sample;
+  tracking::Aim aim;
+  DartState z_r = DartState::Zero();
+  // A draw the aiming cannot solve (the estimator's model does not reach the aim point at that
+  // speed and height: no release direction within kMaxElevation hits it) is drawn again; after
+  // kMaxDraws the last one is thrown as it is (draw().aim_error tells).
+  for (int attempt = 0; attempt < kMaxDraws; ++attempt) {
+    sample = tracking::sample_release(rng_, tp);
+    sample.position.x() += profile_.release_x_offset;
+    sample.omega2 += profile_.yaw_rate_mean;
+    t_hold = rng_.uniform(tp.handheld_duration[0], tp.handheld_duration[1]);
+    hand_.sample(rng_, tp);
+    const double a = true_.aero_perturbation;
+    dp = nominal_.params();
+    dp.C_f *= 1.0 + rng_.symmetric(a);
+    dp.C_d *= 1.0 + rng_.symmetric(a);
+    dp.C_l *= 1.0 + rng_.symmetric(a);
+    roll = profile_.roll_rate_mean + rng_.symmetric(profile_.roll_rate_spread);
+    draw_ = ThrowDraw{};
+    draw_.sample = sample;
+    if (profile_.left_handed) {  // mirror in x: x, ẋ, ψ, ω₂ and the spin change sign
+      sample.position.x() = -sample.position.x();
+      sample.aim_point.x() = -sample.aim_point.x();
+      sample.alpha_y = -sample.alpha_y;
+      sample.omega2 = -sample.omega2;
+      roll = -roll;
+    }
+    aim = tracking::aim_release(nominal_, sample, z_p);
+    z_r = tracking::release_state(sample, aim.elevation, aim.azimuth);
+    DartState hit;
+    double t_hit = 0.0;
+    draw_.aim_error = tracking::fly_to_board(nominal_, z_r, z_p, 2e-3, 3.0, &hit, &t_hit)
+                          ? (nominal_.tip(hit).head<2>() - sample.aim_point).norm()
+                          : std::numeric_limits<double>::infinity();
+    draw_.redraws = attempt;
+    if (draw_.aim_error < kAimTolerance && std::abs(aim.elevation) < kMaxElevation) break;
   }
-  const tracking::Aim aim = tracking::aim_release(nominal_, sample, board_.params().surface_z);
-  const DartState z_r = tracking::release_state(sample, aim.elevation, aim.azimuth);
+  true_model_ = model::DartModel(dp);
   const double launch_x =
       profile_.left_handed ? -profile_.launch_x_offset : profile_.launch_x_offset;
   hand_.set_path(z_r, t_hold, tp.launch_duration, Vec3(launch_x, 0.0, 0.0), profile_.left_handed);

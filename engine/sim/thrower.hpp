@@ -55,6 +55,10 @@ struct ThrowDraw {
   Vec2 aim_point = Vec2::Zero();           ///< aimed point, robot frame at the board plane [m]
   double C_f = 0.0, C_d = 0.0, C_l = 0.0;  ///< the true dart's constants of this throw
   double roll_rate = 0.0;                  ///< p [rad/s]
+  /// |tip − aim point| of the ESTIMATOR's model from this release [m] (how well the aiming
+  /// converged; the true dart's deviation comes on top); +inf if it never reaches the board.
+  double aim_error = 0.0;
+  int redraws = 0;  ///< draws discarded because the aiming could not solve them (≤ 7)
 };
 
 class SimulatedThrower {

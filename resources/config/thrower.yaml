@@ -69,7 +69,7 @@ profiles:
       sway_frequency: [0.3, 1.5]   # [Hz]
       launch_duration: 0.12        # [s]
     release:
-      z: [1.9, 2.1]                # [m]
+      z: [1.75, 1.95]              # leans further in: 4.5 m/s barely carries 2.1 m (v²/g = 2.06 m) [m]
       x: 0.05                      # [m]
       y: 0.1                       # [m]
       speed: [4.5, 5.5]            # [m/s]

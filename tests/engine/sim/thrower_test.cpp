@@ -130,6 +130,7 @@ struct ProfileStats {
   double elev_mean = 0, elev_min = 1e9, elev_max = -1e9;
   double flight_mean = 0, flight_min = 1e9, flight_max = -1e9;
   double omega1_mean = 0, aim_x_sd = 0, aim_y_sd = 0, aoa_max = 0, x_mean = 0, omega2_mean = 0;
+  double aim_error_max = 0;
   int impacted = 0;
 };
 
@@ -139,7 +140,10 @@ ProfileStats stats(std::string_view profile, int n) {
   for (int i = 0; i < n; ++i) {
     run(th, 1000 + i, Pose::Zero(), 360.0);  // the result does not depend on the call rate
     const ThrowDraw& d = th.draw();
-    const double el = d.elevation, fl = th.outcome().impact_time - th.outcome().release_time;
+    const double el = d.elevation;
+    // A dart beside the face crosses the board plane too: its flight time is the crossing's.
+    const double fl = th.outcome().impact_time - th.outcome().release_time;
+    s.aim_error_max = std::max(s.aim_error_max, d.aim_error);
     s.speed_mean += d.speed / n;
     s.speed_min = std::min(s.speed_min, d.speed);
     s.speed_max = std::max(s.speed_max, d.speed);
@@ -168,10 +172,11 @@ std::string describe(const ProfileStats& s) {
   std::snprintf(buf, sizeof buf,
                 "speed %.3f [%.3f, %.3f] m/s, elevation %.1f [%.1f, %.1f] deg, flight %.3f "
                 "[%.3f, %.3f] s, omega1 %.2f rad/s, aim sd %.4f/%.4f m, |aoa| <= %.1f deg, "
-                "x %.4f m, omega2 %.2f, impacted %d",
+                "x %.4f m, omega2 %.2f, impacted %d, aim error <= %.2g m",
                 s.speed_mean, s.speed_min, s.speed_max, s.elev_mean / kDeg, s.elev_min / kDeg,
                 s.elev_max / kDeg, s.flight_mean, s.flight_min, s.flight_max, s.omega1_mean,
-                s.aim_x_sd, s.aim_y_sd, s.aoa_max / kDeg, s.x_mean, s.omega2_mean, s.impacted);
+                s.aim_x_sd, s.aim_y_sd, s.aoa_max / kDeg, s.x_mean, s.omega2_mean, s.impacted,
+                s.aim_error_max);
   return buf;
 }
 
@@ -190,6 +195,7 @@ const ProfileStats& cached_stats(const std::string& profile) {
 void expect_matches_profile(std::string_view name, const ProfileStats& s, int n_throws) {
   const tracking::ThrowerParams& p = test::shipped_config().thrower_sim.find(name)->throws;
   SCOPED_TRACE(std::string(name) + ": " + describe(s));
+  std::printf("%s (%d throws): %s\n", std::string(name).c_str(), n_throws, describe(s).c_str());
   const double n = n_throws;
   const double width = p.speed[1] - p.speed[0];
   EXPECT_GE(s.speed_min, p.speed[0]);
@@ -207,6 +213,11 @@ void expect_matches_profile(std::string_view name, const ProfileStats& s, int n_
               4.0 * 2.0 * p.yaw_rate_spread / std::sqrt(12.0 * n) + 1e-12);
   EXPECT_NEAR(s.x_mean, sign * prof.release_x_offset,
               4.0 * 2.0 * p.release_x / std::sqrt(12.0 * n) + 1e-12);
+  // The aiming converged for every throw: the estimator's model hits the aim point.
+  EXPECT_LT(s.aim_error_max, 1e-4);
+  EXPECT_GT(s.elev_min, -10.0 * kDeg);
+  EXPECT_LT(s.elev_max, 50.0 * kDeg);
+  EXPECT_GT(s.flight_min, 0.2);
   EXPECT_LE(s.aoa_max, p.angle_of_attack + 1e-9);
   EXPECT_GT(s.aoa_max, 0.9 * p.angle_of_attack);
 }
@@ -387,6 +398,8 @@ TEST(Thrower, TrueDartDeviatesFromTheEstimatorsModel) {
     EXPECT_LE(std::abs(th.draw().C_f / cfg.dart.C_f - 1.0), a + 1e-12);
     EXPECT_LE(std::abs(th.draw().C_l / cfg.dart.C_l - 1.0), a + 1e-12);
   }
+  std::printf("true dart vs aim point over %d amateur throws: mean %.2f mm, worst %.2f mm\n", n,
+              1e3 * mean, 1e3 * worst);
   EXPECT_GT(mean, 1e-3) << "mean deviation " << mean;
   EXPECT_LT(worst, 0.08) << "worst deviation " << worst;
 }
