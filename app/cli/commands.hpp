@@ -20,5 +20,6 @@ void register_dart_commands(CLI::App& app, const GlobalOptions& global);
 void register_trajectory_commands(CLI::App& app, const GlobalOptions& global);
 void register_log_commands(CLI::App& app, const GlobalOptions& global);
 void register_rt_commands(CLI::App& app, const GlobalOptions& global);
+void register_simulate_commands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace dartcatch::cli

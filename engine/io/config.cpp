@@ -69,6 +69,7 @@ Config build_config(const ConfigSource& dir) {
     drives.reject_unknown_keys();
   }
   c.recorder = parse_recorder_params(open(dir, "recorder.yaml"));
+  c.runtime = runtime::parse_catch_params(open(dir, "runtime.yaml"));
   return c;
 }
 

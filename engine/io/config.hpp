@@ -14,6 +14,7 @@
 #include "io/drive_bus/drive_bus_params.hpp"
 #include "io/log/recorder_params.hpp"
 #include "io/natnet/natnet_params.hpp"
+#include "io/runtime_params.hpp"
 #include "io/natnet/server.hpp"
 #include "runtime/rt/realtime_params.hpp"
 #include "model/dart_model.hpp"
@@ -48,6 +49,7 @@ struct Config {
   tracking::ImpactPredictorParams impact;  ///< prediction.yaml, impact (+ observer gates)
   tracking::RotationPlannerParams rotation;  ///< prediction.yaml, rotation
   io::natnet::NatNetParams natnet;          ///< natnet.yaml (NatNet client, docs/natnet.md)
+  runtime::CatchParams runtime;             ///< runtime.yaml (catch state machine, watchdogs)
   io::natnet::NatNetServerParams natnet_server;  ///< natnet_server.yaml (simulator's Motive)
   runtime::RealtimeParams realtime;         ///< realtime.yaml (thread priorities, CPUs, overruns)
   sim::DriveParams drives;                  ///< drives.yaml, drive (simulated CiA 402 drives)

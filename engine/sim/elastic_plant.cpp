@@ -175,6 +175,7 @@ void ElasticPlant::step(const CableVector& T) {
   s_.velocity += h * xdd_;
   s_.winch_velocity += h * (xi_dd_ + (T - last_torque_) / robot_.params().winch_inertia);
   s_.frame_velocity += h * frame_dd_;
+  hold_braked_winches();
   s_.pose += dt_ * s_.velocity;
   s_.winch_angle += dt_ * s_.winch_velocity;
   s_.frame_x += dt_ * s_.frame_velocity;
@@ -183,6 +184,14 @@ void ElasticPlant::step(const CableVector& T) {
   s_.velocity += h * xdd_;
   s_.winch_velocity += h * xi_dd_;
   s_.frame_velocity += h * frame_dd_;
+  hold_braked_winches();
+}
+
+void ElasticPlant::hold_braked_winches() {
+  if (brakes_ == 0) return;
+  for (int i = 0; i < kNumCables; ++i) {
+    if ((brakes_ >> i) & 1u) s_.winch_velocity[i] = 0.0;  // held: the brake takes any torque
+  }
 }
 
 double ElasticPlant::energy(const CableVector& T) const {

@@ -69,6 +69,8 @@ class ElasticPlant final : public RobotPlant {
     for (int i = 0; i < n; ++i) step(T);
   }
 
+  void set_brakes(std::uint8_t mask) override { brakes_ = mask; }
+  [[nodiscard]] std::uint8_t brakes() const override { return brakes_; }
   [[nodiscard]] CableVector motor_angle() const override { return s_.winch_angle; }
   [[nodiscard]] CableVector motor_velocity() const override { return s_.winch_velocity; }
   [[nodiscard]] Pose pose() const override { return s_.pose; }
@@ -93,6 +95,7 @@ class ElasticPlant final : public RobotPlant {
   /// Forces at the current state (cables, friction) and the accelerations they cause.
   void evaluate(const CableVector& T, Pose& xdd, CableVector& xi_dd, double& frame_dd);
   Vec2 surface_force(const Vec2& v_rel, const Vec2& applied);
+  void hold_braked_winches();
   double surface_torque(double w_rel, double applied);
 
   model::CableRobot robot_;
@@ -100,6 +103,7 @@ class ElasticPlant final : public RobotPlant {
   double dt_;
   double frame_k_, frame_c_;
   CableVector u0_ = CableVector::Zero();  ///< unstretched lengths at ξ = 0
+  std::uint8_t brakes_ = 0;               ///< bit i: winch i held by its brake
   CableVector stiffness_ = CableVector::Zero();  ///< k_i = EA/u_i,0 [N/m]
   CableVector holding_ = CableVector::Zero();
   CableVector last_torque_ = CableVector::Zero();

@@ -33,6 +33,10 @@ model::PoseStatus RigidPlant::step(const CableVector& T, double dt) {
 }
 
 void RigidPlant::advance(const CableVector& T, int steps) {
+  if (brakes_ != 0) {  // rigid cables: a held winch fixes its cable length; see set_brakes()
+    xd_.setZero();
+    return;
+  }
   for (int i = 0; i < steps; ++i) {
     if (step(T, dt_) != model::PoseStatus::kOk) return;  // stuck at the realisable boundary
   }

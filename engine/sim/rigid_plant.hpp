@@ -17,6 +17,11 @@ class RigidPlant final : public RobotPlant {
 
   void reset(const Pose& pose) override;
   void advance(const CableVector& T, int steps) override;
+  /// With rigid cables, one held winch already pins the EE to a 2-D set and three pin it
+  /// completely; this model simplifies to "any brake holds the EE at rest" (the elastic plant
+  /// holds each winch on its own).
+  void set_brakes(std::uint8_t mask) override { brakes_ = mask; }
+  [[nodiscard]] std::uint8_t brakes() const override { return brakes_; }
 
   /// One RK4 step of dt [s]. On failure (the pose left the realisable set) the state is
   /// unchanged and the status says why.
@@ -34,6 +39,7 @@ class RigidPlant final : public RobotPlant {
  private:
   model::CableRobot robot_;
   double dt_;
+  std::uint8_t brakes_ = 0;
   Pose x_ = Pose::Zero(), xd_ = Pose::Zero();
   CableVector q_home_ = CableVector::Zero();
   CableVector tau_ = CableVector::Zero();

@@ -24,6 +24,11 @@ class RobotPlant {
   virtual void reset(const Pose& pose) = 0;
   /// Advances `steps` plant steps of 1/plant_rate with the torques T [N·m] held.
   virtual void advance(const CableVector& T, int steps) = 0;
+  /// Holding brakes of the winches (bit i: winch i held at its angle, its motor torque has no
+  /// effect). A CiA 402 drive engages its brake whenever it is not in "operation enabled", so a
+  /// disabled or faulted axis keeps its cable length instead of letting the cable run slack.
+  virtual void set_brakes(std::uint8_t mask) = 0;
+  [[nodiscard]] virtual std::uint8_t brakes() const = 0;
 
   /// Encoders: motor angles ξ [rad] and velocities ξ̇ [rad/s].
   [[nodiscard]] virtual CableVector motor_angle() const = 0;

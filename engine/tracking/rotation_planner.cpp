@@ -16,6 +16,7 @@ RotationPlannerParams parse_rotation_planner_params(const ConfigNode& node) {
   RotationPlannerParams p{};
   p.k_phi = node.number("k_phi", 0.0, 1.0, "1");
   p.r_min = node.number("r_min", 0.0, 0.5, "m");
+  p.phi_max = node.number("phi_max", 0.0, 3.2, "rad");
   node.reject_unknown_keys();
   return p;
 }
@@ -39,7 +40,7 @@ RotationPlanner::RotationPlanner(const RotationPlannerParams& params,
     : params_(params),
       board_(board),
       workspace_radius_(robot.workspace_radius),
-      workspace_phi_(robot.workspace_phi) {}
+      workspace_phi_(std::min(robot.workspace_phi, params.phi_max)) {}
 
 PlanStatus RotationPlanner::plan(const PlanInput& in, PlanOutput& out) {
   const Vec2& rp = in.predicted_impact;

@@ -14,7 +14,8 @@
 // Deviation from the printed Eq. 6.49a: φ_p − φ_t is wrapped to (−π, π], so the board never turns
 // the long way round (e.g. φ_p = 170°, φ_t = −170° asks for 20°, not 340°).
 //
-// Workspace: x_set is never sent out of range. If |φ_set| > phi_max it is clipped and r_set is
+// Workspace: x_set is never sent out of range. If |φ_set| > phi_max (rotation.phi_max, at most
+// robot.yaml's workspace.phi_max) it is clipped and r_set is
 // recomputed with the clipped angle (Eq. 6.50), so the target still lands on the impact point if
 // that translation is reachable (status kRotationClipped). If ‖r_set‖ > radius, r_set is scaled
 // back onto the workspace circle and the target will miss (status kTranslationClipped).
@@ -34,6 +35,10 @@ namespace dartcatch::tracking {
 struct RotationPlannerParams {
   double k_phi;  ///< K_φ ∈ [0, 1] (Eq. 6.49a): 0.5
   double r_min;  ///< [m] below this impact radius φ_p is held (Eq. 6.49b)
+  /// [rad] largest |φ_set| planned for a catch (the smaller of this and robot.yaml's
+  /// workspace.phi_max): the wrench-feasible workspace was verified for |φ| ≤ 30°, and beyond
+  /// that the elastic cables go slack at the accelerations of a catch.
+  double phi_max;
 };
 
 /// Reads the `rotation` section of resources/config/prediction.yaml.

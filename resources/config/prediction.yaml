@@ -12,3 +12,5 @@ impact:
 rotation:
   k_phi: 0.5                # K_φ [1] ∈ [0, 1] (Table A.3, Eq. 6.49a): 0 pure translation, 1 full turn
   r_min: 0.02               # r_min [m] (Eq. 6.49b): nearer the centre φ_p is held (proposed)
+  phi_max: 0.52             # largest |φ_set| of a catch [rad] (≤ robot.yaml workspace.phi_max): the
+                            # verified wrench-feasible range |φ| ≤ 30°; beyond it cables go slack

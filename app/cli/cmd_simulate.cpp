@@ -1,0 +1,238 @@
+// `dartcatch-cli simulate`: N throws of the simulated player against the simulated robot in
+// deterministic lockstep, in parallel over the cores (issue 6). Prints a summary table, or with
+// `--json -` one JSON object (keys in docs/benchmarks.md "Closed loop"); `--detail` adds every
+// throw under `throws_detail`.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "cli/commands.hpp"
+#include "io/config.hpp"
+#include "runtime/monte_carlo.hpp"
+
+namespace dartcatch::cli {
+
+namespace {
+
+/// JSON number: finite values as is, NaN/Inf as null.
+std::string num(double v, double scale = 1.0) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s << std::setprecision(6) << v * scale;
+  return s.str();
+}
+
+void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::ThrowReport>& r,
+                const std::string& target, const std::string& profile, std::uint64_t seed,
+                bool detail, double wall) {
+  std::ostream& o = std::cout;
+  o << "{\"throws\": " << s.throws << ", \"hits\": " << s.hits
+    << ", \"hit_rate\": " << num(s.hit_rate) << ", \"target\": \"" << target
+    << "\", \"profile\": \"" << profile << "\", \"seed\": " << seed
+    << ", \"impacted\": " << s.impacted << ", \"faults\": " << s.faults
+    << ", \"miss_mm\": {\"median\": " << num(s.miss_median, 1e3)
+    << ", \"p95\": " << num(s.miss_p95, 1e3) << ", \"max\": " << num(s.miss_max, 1e3) << "}"
+    << ", \"prediction_error_mm_150ms\": {\"median\": " << num(s.prediction_150_median, 1e3)
+    << ", \"p95\": " << num(s.prediction_150_p95, 1e3) << "}"
+    << ", \"prediction_error_mm_final\": {\"median\": " << num(s.prediction_final_median, 1e3)
+    << ", \"p95\": " << num(s.prediction_final_p95, 1e3) << "}"
+    << ", \"positioning_error_mm\": {\"median\": " << num(s.positioning_median, 1e3)
+    << ", \"p95\": " << num(s.positioning_p95, 1e3) << "}"
+    << ", \"release_to_detection_ms\": {\"median\": " << num(s.detection_median, 1e3)
+    << ", \"p95\": " << num(s.detection_p95, 1e3) << "}"
+    << ", \"release_to_first_prediction_ms\": {\"median\": "
+    << num(s.first_prediction_median, 1e3) << ", \"p95\": " << num(s.first_prediction_p95, 1e3)
+    << "}"
+    << ", \"release_to_settled_ms\": {\"median\": " << num(s.settled_median, 1e3)
+    << ", \"p95\": " << num(s.settled_p95, 1e3) << "}"
+    << ", \"release_to_impact_ms\": {\"median\": " << num(s.impact_median, 1e3)
+    << ", \"p95\": " << num(s.impact_p95, 1e3) << "}"
+    << ", \"latency_us\": {\"p50\": " << num(s.latency_p50, 1e6)
+    << ", \"p99\": " << num(s.latency_p99, 1e6) << ", \"max\": " << num(s.latency_max, 1e6)
+    << "}, \"force_fallbacks\": " << s.force_fallbacks << ", \"overruns\": 0"
+    << ", \"slack_cycles\": " << s.slack_cycles
+    << ", \"settled_after_impact\": " << s.settled_after_impact
+    << ", \"wall_time_s\": " << num(wall);
+  if (detail) {
+    o << ", \"throws_detail\": [";
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const runtime::ThrowReport& t = r[i];
+      o << (i ? ", " : "") << "{\"index\": " << t.index << ", \"seed\": " << t.seed
+        << ", \"hit\": " << (t.hit ? "true" : "false")
+        << ", \"area\": \"" << (t.impacted ? model::to_string(t.outcome.area) : "NONE")
+        << "\", \"miss_mm\": " << num(t.miss_distance, 1e3)
+        << ", \"impact_board_mm\": [" << num(t.outcome.impact_board.x(), 1e3) << ", "
+        << num(t.outcome.impact_board.y(), 1e3) << "]"
+        << ", \"prediction_error_mm_150ms\": " << num(t.prediction_error_150ms, 1e3)
+        << ", \"prediction_error_mm_final\": " << num(t.prediction_error_final, 1e3)
+        << ", \"positioning_error_mm\": " << num(t.positioning_error, 1e3)
+        << ", \"frame_displacement_mm\": " << num(t.frame_displacement, 1e3)
+        << ", \"detection_ms\": " << num(t.detection, 1e3)
+        << ", \"first_prediction_ms\": " << num(t.first_prediction, 1e3)
+        << ", \"settled_ms\": " << num(t.settled, 1e3) << ", \"impact_ms\": " << num(t.impact, 1e3)
+        << ", \"force_fallbacks\": " << t.force_fallbacks
+        << ", \"slack_cycles\": " << t.slack_cycles << ", \"state\": \""
+        << runtime::to_string(t.final_state) << "\", \"fault\": \"" << t.fault_text << "\"}";
+    }
+    o << "]";
+  }
+  o << "}\n";
+}
+
+void print_table(const runtime::MonteCarloSummary& s, const std::string& target,
+                 const std::string& profile, double wall) {
+  auto ms = [](double v) { return std::isfinite(v) ? v * 1e3 : NAN; };
+  std::printf("%d throws at %s, profile %s (%.1f s wall)\n", s.throws, target.c_str(),
+              profile.c_str(), wall);
+  std::printf("  hits                      %d (%.1f %%), on the board %d, faults %d\n", s.hits,
+              100.0 * s.hit_rate, s.impacted, s.faults);
+  std::printf("  %-34s %9s %9s\n", "", "median", "p95");
+  std::printf("  %-34s %9.2f %9.2f   max %.2f\n", "miss distance [mm]", ms(s.miss_median),
+              ms(s.miss_p95), ms(s.miss_max));
+  std::printf("  %-34s %9.2f %9.2f\n", "prediction error 150 ms before [mm]",
+              ms(s.prediction_150_median), ms(s.prediction_150_p95));
+  std::printf("  %-34s %9.2f %9.2f\n", "prediction error, last [mm]",
+              ms(s.prediction_final_median), ms(s.prediction_final_p95));
+  std::printf("  %-34s %9.2f %9.2f\n", "positioning error at impact [mm]",
+              ms(s.positioning_median), ms(s.positioning_p95));
+  std::printf("  %-34s %9.1f %9.1f\n", "release → detection [ms]", ms(s.detection_median),
+              ms(s.detection_p95));
+  std::printf("  %-34s %9.1f %9.1f\n", "release → first prediction [ms]",
+              ms(s.first_prediction_median), ms(s.first_prediction_p95));
+  std::printf("  %-34s %9.1f %9.1f\n", "release → board at rest [ms]", ms(s.settled_median),
+              ms(s.settled_p95));
+  std::printf("  %-34s %9.1f %9.1f\n", "release → impact [ms]", ms(s.impact_median),
+              ms(s.impact_p95));
+  std::printf("  latency frame → torque [µs]      p50 %.1f  p99 %.1f  max %.1f\n",
+              s.latency_p50 * 1e6, s.latency_p99 * 1e6, s.latency_max * 1e6);
+  std::printf("  force fallbacks %ld, slack-cable cycles %ld, board moving at impact %d\n",
+              s.force_fallbacks, s.slack_cycles, s.settled_after_impact);
+}
+
+}  // namespace
+
+void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
+  struct Options {
+    int throws = 100;
+    std::string target = "T20";
+    std::uint64_t seed = 1;
+    std::string profile = "amateur";
+    std::string plant = "elastic";
+    std::string shaper;
+    std::string json;
+    bool detail = false;
+    int threads = 0;
+    double v_max = 0.0, a_max = 0.0, omega_max = 0.0, omega_dot_max = 0.0, k_phi = -1.0;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate",
+      "Simulate N throws of the simulated player against the simulated robot in lockstep (in "
+      "parallel over the cores) and report hits, miss distances, prediction errors, timings "
+      "and latencies");
+  cmd->add_option("--throws", opt->throws, "number of throws (> 0)")->capture_default_str();
+  cmd->add_option("--target", opt->target,
+                  "target area: T1…T20, D1…D20, S1…S20, SO1…SO20, OB, BULL")
+      ->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "seed of the run")->capture_default_str();
+  cmd->add_option("--profile", opt->profile,
+                  "thrower profile (thrower.yaml: amateur, fast, slow, left_handed, wild)")
+      ->capture_default_str();
+  cmd->add_option("--plant", opt->plant, "simulated robot: elastic or rigid")
+      ->check(CLI::IsMember({"elastic", "rigid"}))
+      ->capture_default_str();
+  cmd->add_option("--shaper", opt->shaper,
+                  "input shaper instead of shaper.yaml's: none, notch, zv, zvd, ei, robust")
+      ->check(CLI::IsMember({"none", "notch", "zv", "zvd", "ei", "robust"}));
+  cmd->add_option("--v-max", opt->v_max, "OTG speed limit instead of motion.yaml's [m/s]");
+  cmd->add_option("--a-max", opt->a_max, "OTG acceleration limit [m/s²]");
+  cmd->add_option("--omega-max", opt->omega_max, "OTG angular speed limit [rad/s]");
+  cmd->add_option("--omega-dot-max", opt->omega_dot_max, "OTG angular acceleration limit [rad/s²]");
+  cmd->add_option("--k-phi", opt->k_phi, "rotation weight K_φ ∈ [0, 1] (Eq. 6.49a)");
+  cmd->add_option("--threads", opt->threads, "worker threads (0: one per core)")
+      ->capture_default_str();
+  cmd->add_option("--json", opt->json, "print one JSON object to '-' (stdout)");
+  cmd->add_flag("--detail", opt->detail, "with --json: every throw under throws_detail");
+  cmd->callback([opt, &global] {
+    auto fail = [](const std::string& m) {
+      std::cerr << "simulate: " << m << '\n';
+      throw CLI::RuntimeError(2);
+    };
+    if (opt->throws <= 0) fail("--throws must be positive (got " + std::to_string(opt->throws) + ")");
+    if (!opt->json.empty() && opt->json != "-") fail("--json takes '-' (stdout)");
+    const std::optional<model::TargetArea> target = model::parse_target(opt->target);
+    if (!target) {
+      fail("unknown target '" + opt->target +
+           "': use T1…T20, D1…D20, S1…S20, SO1…SO20, OB or BULL");
+    }
+    io::Config cfg = io::load_config(global.config_dir);
+    if (cfg.thrower_sim.find(opt->profile) == nullptr) {
+      std::string names;
+      for (const std::string& n : sim::SimulatedThrower::profile_names(cfg.thrower_sim)) {
+        names += (names.empty() ? "" : ", ") + n;
+      }
+      fail("unknown profile '" + opt->profile + "': one of " + names);
+    }
+    if (!opt->shaper.empty()) {
+      for (motion::ShaperType t : {motion::ShaperType::kNone, motion::ShaperType::kNotch,
+                                   motion::ShaperType::kZv, motion::ShaperType::kZvd,
+                                   motion::ShaperType::kEi, motion::ShaperType::kRobust}) {
+        if (motion::to_string(t) == opt->shaper) cfg.shaper.type = t;
+      }
+    }
+    auto limit = [&](double v, double& field, const char* name) {
+      if (v == 0.0) return;
+      if (!(v > 0.0)) fail(std::string(name) + " must be positive");
+      field = v;
+    };
+    limit(opt->v_max, cfg.motion.limits.v_max, "--v-max");
+    limit(opt->a_max, cfg.motion.limits.a_max, "--a-max");
+    limit(opt->omega_max, cfg.motion.limits.omega_max, "--omega-max");
+    limit(opt->omega_dot_max, cfg.motion.limits.omega_dot_max, "--omega-dot-max");
+    if (opt->k_phi != -1.0) {
+      if (!(opt->k_phi >= 0.0 && opt->k_phi <= 1.0)) fail("--k-phi must lie in [0, 1]");
+      cfg.rotation.k_phi = opt->k_phi;
+    }
+
+    runtime::MonteCarloOptions mo;
+    mo.throws = opt->throws;
+    mo.target = *target;
+    mo.seed = opt->seed;
+    mo.profile = opt->profile;
+    mo.plant = opt->plant == "rigid" ? sim::PlantKind::kRigid : sim::PlantKind::kElastic;
+    mo.threads = opt->threads;
+    const bool bar = ::isatty(STDERR_FILENO) != 0;
+    auto progress = [bar](int done, int total) {
+      if (!bar) return;
+      const int width = 40, filled = done * width / total;
+      std::fprintf(stderr, "\r[%.*s%*s] %d/%d", filled, "########################################",
+                   width - filled, "", done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<runtime::ThrowReport> reports;
+    try {
+      reports = runtime::run_monte_carlo(cfg, mo, progress);
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const runtime::MonteCarloSummary s = runtime::summarise(reports);
+    const std::string name = model::to_string(*target);
+    if (opt->json == "-") {
+      print_json(s, reports, name, opt->profile, opt->seed, opt->detail, wall);
+    } else {
+      print_table(s, name, opt->profile, wall);
+    }
+  });
+}
+
+}  // namespace dartcatch::cli

@@ -1,0 +1,26 @@
+#include "io/runtime_params.hpp"
+
+namespace dartcatch::runtime {
+
+CatchParams parse_catch_params(const ConfigNode& node) {
+  CatchParams p{};
+  p.home = node.vector<3>("home", -0.6, 0.6, "m, m, rad");
+  p.hold_time = node.number("hold_time", 0.0, 10.0, "s");
+  p.impact_timeout = node.number("impact_timeout", 0.01, 5.0, "s");
+  p.lost_dart_timeout = node.number("lost_dart_timeout", 0.01, 10.0, "s");
+  p.settle_tolerance = node.number("settle_tolerance", 1e-6, 0.05, "m");
+  p.settle_angle_tolerance = node.number("settle_angle_tolerance", 1e-6, 0.5, "rad");
+  p.home_tolerance = node.number("home_tolerance", 1e-5, 0.05, "m");
+  const ConfigNode w = node.child("watchdog");
+  p.watchdog.camera_timeout = w.number("camera_timeout", 0.005, 10.0, "s");
+  p.watchdog.drive_timeout_cycles = static_cast<int>(w.integer("drive_timeout_cycles", 1, 10000));
+  p.watchdog.max_consecutive_overruns = static_cast<int>(w.integer("max_consecutive_overruns", 1, 10000));
+  p.watchdog.enable_timeout = w.number("enable_timeout", 0.001, 10.0, "s");
+  w.reject_unknown_keys();
+  p.snapshot_rate = node.number("snapshot_rate", 1.0, 1000.0, "Hz");
+  p.telemetry_rate = node.number("telemetry_rate", 1.0, 8000.0, "Hz");
+  node.reject_unknown_keys();
+  return p;
+}
+
+}  // namespace dartcatch::runtime

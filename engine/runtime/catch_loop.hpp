@@ -1,0 +1,108 @@
+#pragma once
+// The whole system in deterministic lockstep (issue 6): simulated world (plant, CiA 402 drives,
+// thrower, cameras) + tracking stage + control stage, one control cycle T_s per step(), as fast
+// as the CPU allows and the same for a given configuration and seed every time. Used by tests,
+// by `dartcatch-cli simulate` (Monte Carlo over many throws) and by whole-loop replays.
+//
+// One cycle k at t_k = k·T_s:
+//   1. every camera frame that has arrived by t_k goes through the tracking stage;
+//   2. the control stage reads the drives' feedback of cycle k−1 and the newest tracking
+//      message, runs state machine → OTG → shaper → PD+ → CiA 402 master;
+//   3. the world advances to t_{k+1} with those process data.
+// A frame that arrives in (t_{k−1}, t_k] is thus used by the torque command of cycle k: the
+// simulated part of the engine latency is t_k − arrival (0…T_s), plus the measured CPU time
+// (thread CPU clock, so preemption on a loaded machine does not count) of the tracking step and
+// the control step.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "runtime/catch_stages.hpp"
+#include "runtime/sim_world.hpp"
+
+namespace dartcatch::runtime {
+
+/// One simulated throw and what became of it (all times relative to the release [s]; NaN where
+/// not reached).
+struct ThrowReport {
+  int index = 0;
+  std::uint64_t seed = 0;
+  model::TargetArea target;
+  std::string profile;
+  sim::ThrowOutcome outcome;  ///< ground truth of the simulated dart
+  bool impacted = false;      ///< the dart hit the board face
+  bool hit = false;           ///< … in the chosen area
+  double miss_distance = 0.0; ///< to the target point [m]
+  double detection = 0.0;         ///< throw detected [s after release]
+  double first_prediction = 0.0;  ///< first valid prediction
+  double settled = 0.0;           ///< shaped set-point at rest for the last time before impact
+  double impact = 0.0;            ///< the tip met the board (truth)
+  /// |predicted − true impact point| of the newest valid prediction made ≥ 150 ms before the
+  /// impact (from frames captured by then) [m]; NaN if there was none.
+  double prediction_error_150ms = 0.0;
+  /// … of the last valid prediction before the impact [m].
+  double prediction_error_final = 0.0;
+  /// |planned − true position of the target point| at the impact [m]: where the board's target
+  /// point was meant to be (x_set) against where it was (true pose, frame vibration included).
+  double positioning_error = 0.0;
+  double frame_displacement = 0.0;  ///< at the impact [m]
+  int force_fallbacks = 0;          ///< cycles that needed the exact force solver
+  std::vector<double> latency;      ///< frame arrival → torque command [s], catching frames
+  CatchState final_state = CatchState::kReady;
+  FaultReason fault = FaultReason::kNone;
+  std::string fault_text;
+  int slack_cycles = 0;  ///< cycles with a slack cable (elastic plant)
+};
+
+struct CatchLoopOptions {
+  sim::PlantKind plant = sim::PlantKind::kElastic;
+  std::string profile = "amateur";
+  std::uint64_t seed = 1;
+};
+
+class CatchLoop {
+ public:
+  /// Throws std::invalid_argument (unknown profile, bad configuration).
+  CatchLoop(const io::Config& config, const CatchLoopOptions& options);
+
+  /// World and engine at rest at home, drives powered up (disabled), state kDisabled.
+  void reset(std::uint64_t seed);
+  /// As reset(), then enables the drives and runs until kReady (throws std::runtime_error if
+  /// the drives do not come up).
+  void reset_ready(std::uint64_t seed);
+
+  /// One control cycle. Real-time safe.
+  const ControlRecord& step();
+
+  CommandResult command(OperatorCommand c, const model::TargetArea& target = {});
+
+  /// One whole throw: reset_ready, arm `target`, the player throws (seed), until the hold after
+  /// the impact is over (or a fault, or `timeout` seconds). Allocates (the report).
+  ThrowReport run_throw(const model::TargetArea& target, std::uint64_t seed, int index = 0,
+                        double timeout = 6.0);
+
+  [[nodiscard]] SimWorld& world() { return world_; }
+  [[nodiscard]] TrackingStage& tracking() { return tracking_; }
+  [[nodiscard]] ControlStage& control() { return control_; }
+  [[nodiscard]] const ControlRecord& record() const { return control_.record(); }
+  [[nodiscard]] double time() const { return world_.time(); }
+  /// Simulates a drive bus that delivers no feedback (lockstep watchdog tests).
+  void set_drive_link_lost(bool lost) { link_lost_ = lost; }
+  /// CPU time of the last step()'s tracking and control work [s].
+  [[nodiscard]] double last_compute() const { return last_compute_; }
+
+ private:
+  SimWorld world_;
+  TrackingStage tracking_;
+  ControlStage control_;
+  std::string profile_;
+  model::Dartboard board_;
+  bool link_lost_ = false;
+  double last_compute_ = 0.0;
+  bool frame_this_cycle_ = false;
+  std::int64_t frame_arrival_ns_ = 0;
+};
+
+}  // namespace dartcatch::runtime

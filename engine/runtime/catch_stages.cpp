@@ -1,0 +1,203 @@
+#include "runtime/catch_stages.hpp"
+
+#include <time.h>
+
+#include <stdexcept>
+
+namespace dartcatch::runtime {
+
+namespace {
+
+}  // namespace
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+namespace {
+
+}  // namespace
+
+// ---- tracking ---------------------------------------------------------------------------------
+
+TrackingStage::TrackingStage(const io::Config& c)
+    : tracker_(std::make_unique<tracking::Tracker>(c.observer, c.dart, c.board, c.robot, c.impact,
+                                                   c.rotation)) {}
+
+void TrackingStage::reset() {
+  tracker_->reset();
+  msg_ = TrackingMessage{};
+  out_ = tracking::TrackerOutput{};
+}
+
+const TrackingMessage& TrackingStage::process(const tracking::CameraFrame& frame,
+                                              const TrackingRequest& req) {
+  if (req.reset_count != reset_seen_) {
+    reset_seen_ = req.reset_count;
+    tracker_->reset();
+  }
+  const double t0 = thread_cpu_seconds();
+  const tracking::TrackerStatus status = tracker_->step(frame, req.target, out_);
+  msg_.compute_seconds = thread_cpu_seconds() - t0;
+  ++msg_.frames;
+  msg_.arrival_ns = frame.arrival_time_ns;
+  msg_.capture_ns = frame.capture_time_ns;
+  msg_.status = status;
+  msg_.events = out_.events;
+  if (out_.has(tracking::kEventThrowDetected)) ++msg_.throws_detected;
+  if (out_.has(tracking::kEventImpact)) ++msg_.impacts;
+  msg_.set_point_valid = out_.set_point_valid;
+  if (out_.set_point_valid) msg_.set_point = out_.plan.new_set_point;
+  msg_.impact_valid = out_.impact_valid;
+  if (out_.impact_valid) {
+    msg_.predicted_impact = out_.impact.new_impact;
+    msg_.time_to_impact = out_.impact.new_time_to_impact;
+    msg_.predicted_impact_time = frame.capture_time() + out_.impact.new_time_to_impact;
+  }
+  msg_.dart_airborne = status == tracking::TrackerStatus::kAirborne;
+  msg_.state = out_.state;
+  if (status != tracking::TrackerStatus::kNoDart) {
+    const model::MarkerVector y = tracker_->model().markers(out_.state);
+    for (int m = 0; m < 3; ++m) msg_.dart_markers[static_cast<std::size_t>(m)] = y.segment<3>(3 * m);
+  }
+  return msg_;
+}
+
+void TrackingStage::reconfigure(const io::Config& c) {
+  // Tracker is not assignable (its tracks hold references to its model): build a new one.
+  tracker_ = std::make_unique<tracking::Tracker>(c.observer, c.dart, c.board, c.robot, c.impact,
+                                                 c.rotation);
+}
+
+// ---- control ----------------------------------------------------------------------------------
+
+ControlStage::ControlStage(const io::Config& c)
+    : otg_(c.motion),
+      shaper_(c.shaper),
+      controller_(c.robot, c.controller, c.force_distribution.exact),
+      supervisor_(c.runtime),
+      master_(c.drives.encoder_counts),
+      master_counts_(c.drives.encoder_counts),
+      home_(c.runtime.home) {
+  if (!controller_.robot().within_workspace(home_)) {
+    throw std::invalid_argument("runtime.yaml: home lies outside robot.yaml's workspace");
+  }
+}
+
+void ControlStage::rest_at(const Pose& pose) {
+  motion::TrajectoryPoint rest;
+  rest.position = pose;
+  otg_.reset(rest);
+  shaper_.reset(rest);
+}
+
+void ControlStage::reset(const cia402::TxArray& tx, CatchState state) {
+  master_ = DriveMaster(master_counts_);
+  master_.feedback(tx);
+  controller_.calibrate(home_, master_.motor_angle());
+  rest_at(home_);
+  supervisor_.force_state(state);
+  ++request_.reset_count;
+  last_frames_ = 0;
+  last_detected_ = last_impacts_ = 0;
+  last_frame_time_ = -1.0;
+  cycles_without_drive_data_ = 0;
+  last_state_ = state;
+  rec_ = ControlRecord{};
+  rec_.state = state;
+  rec_.control.pose = home_;
+  rec_.otg.position = rec_.shaped.position = home_;
+}
+
+CommandResult::Kind ControlStage::command(OperatorCommand c, const model::TargetArea& target,
+                                          const char** why) {
+  const CommandResult::Kind k = supervisor_.command(c, target, why);
+  if (k != CommandResult::Kind::kRefused && supervisor_.target_set()) {
+    request_.target = supervisor_.target();
+  }
+  if (c == OperatorCommand::kResetFault && k != CommandResult::Kind::kRefused) {
+    master_.request_fault_reset();
+  }
+  return k;
+}
+
+const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, bool fresh,
+                                        const TrackingMessage& tracking,
+                                        int consecutive_overruns) {
+  if (fresh) {
+    master_.feedback(tx);
+    cycles_without_drive_data_ = 0;
+  } else {
+    ++cycles_without_drive_data_;
+  }
+
+  // The newest tracking result, as events of this cycle.
+  SupervisorInput in;
+  in.time = t;
+  rec_.new_tracking = tracking.frames != last_frames_;
+  if (rec_.new_tracking) {
+    last_frames_ = tracking.frames;
+    last_frame_time_ = 1e-9 * static_cast<double>(tracking.arrival_ns);
+    in.frame_processed = true;
+    in.tracker_status = tracking.status;
+    if (tracking.throws_detected != last_detected_) in.tracker_events |= tracking::kEventThrowDetected;
+    if (tracking.impacts != last_impacts_) in.tracker_events |= tracking::kEventImpact;
+    last_detected_ = tracking.throws_detected;
+    last_impacts_ = tracking.impacts;
+    in.set_point_valid = tracking.set_point_valid;
+    in.set_point = tracking.set_point;
+    in.predicted_impact_time = tracking.predicted_impact_time;
+  }
+  in.last_frame_time = last_frame_time_;
+  in.drives_enabled = master_.all_enabled();
+  in.drive_fault = master_.any_fault();
+  in.drive_fault_axis = master_.first_fault_axis();
+  in.cycles_without_drive_data = cycles_without_drive_data_;
+  in.consecutive_overruns = consecutive_overruns;
+  in.control_mode = controller_.mode();
+  in.control_reason = controller_.fault();
+  in.pose = rec_.control.pose;
+  in.setpoint_at_rest = rec_.setpoint_at_rest;
+
+  const SupervisorOutput& so = supervisor_.step(in);
+  if (so.reset_tracker) ++request_.reset_count;
+  if (so.request_stop) controller_.request_stop(so.stop_reason);
+  if (so.clear_controller_fault && controller_.clear_fault()) {
+    rest_at(controller_.stop_setpoint().position);
+  }
+  const CatchState s = so.state;
+  if (s == CatchState::kEnabling && last_state_ == CatchState::kDisabled) {
+    rest_at(rec_.control.pose);  // the brakes held the board where it is: start from there
+  }
+  last_state_ = s;
+
+  // Motion: while disabled the generator rests at the measured pose (the brakes hold it).
+  rec_.time = t;
+  rec_.state = s;
+  rec_.target = so.target;
+  if (s == CatchState::kDisabled) {
+    rest_at(rec_.control.pose);
+    rec_.otg = otg_.output();
+    rec_.shaped = rec_.otg;
+    rec_.setpoint_at_rest = true;
+  } else {
+    const motion::OtgStatus os = otg_.step(so.target, rec_.otg);
+    rec_.shaped = shaper_.step(rec_.otg);
+    rec_.setpoint_at_rest = os == motion::OtgStatus::kFinished && shaper_.at_rest();
+  }
+  const control::ControllerMeasurement m{master_.motor_angle(), master_.motor_velocity()};
+  rec_.status = controller_.step(
+      {rec_.shaped.position, rec_.shaped.velocity, rec_.shaped.acceleration}, m, rec_.control);
+  master_.command(so.drives_on, rec_.control.torque, rec_.rx);
+  return rec_;
+}
+
+void ControlStage::reconfigure(const io::Config& c) {
+  std::string error;
+  if (!otg_.request_params(c.motion, &error)) throw std::invalid_argument(error);
+  if (!shaper_.request_params(c.shaper, &error)) throw std::invalid_argument(error);
+}
+
+}  // namespace dartcatch::runtime

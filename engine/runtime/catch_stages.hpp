@@ -1,0 +1,153 @@
+#pragma once
+// The two halves of the running system of thesis Fig. 1.2, each usable on its own thread:
+//
+//   camera frame ──► TrackingStage ──TrackingMessage──► ControlStage ──RxPDO──► drives
+//                  (tracker: EKF, detection,          (catch state machine, OTG, input
+//                   prediction, rotation planning)     shaper, PD+ controller, CiA 402 master)
+//                        ▲                                      │
+//                        └──────────TrackingRequest─────────────┘ (target, forget tracks)
+//
+// In lockstep (CatchLoop) both run on one thread, the tracking stage first in each cycle; in
+// real-time mode (SimulatedEngine) the tracking stage runs on the tracking thread, woken by
+// frames, and the messages travel through lock-free latest-value mailboxes. Messages are plain
+// values; events are cumulative counters so that none is lost when two frames arrive within one
+// control cycle. Both stages are real-time safe after construction (no allocation, no locks, no
+// exceptions in their per-frame / per-cycle calls).
+
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "control/controller.hpp"
+#include "io/config.hpp"
+#include "motion/input_shaper.hpp"
+#include "motion/trajectory_generator.hpp"
+#include "runtime/catch_supervisor.hpp"
+#include "runtime/drive_master.hpp"
+#include "tracking/tracker.hpp"
+
+namespace dartcatch::runtime {
+
+/// CPU time of the calling thread [s] (CLOCK_THREAD_CPUTIME_ID: not inflated by preemption).
+[[nodiscard]] double thread_cpu_seconds();
+
+/// Control → tracking: what to aim for.
+struct TrackingRequest {
+  model::TargetArea target{model::Ring::kTriple, 20};
+  std::uint32_t reset_count = 0;  ///< forget every track when this changes
+};
+
+/// Tracking → control: the newest tracking result.
+struct TrackingMessage {
+  std::uint64_t frames = 0;          ///< frames processed so far (0: none yet)
+  std::int64_t arrival_ns = 0;       ///< arrival of the newest frame [ns]
+  std::int64_t capture_ns = 0;       ///< its mid-exposure [ns]
+  tracking::TrackerStatus status = tracking::TrackerStatus::kNoDart;
+  std::uint32_t events = 0;          ///< events of the newest frame (display)
+  std::uint32_t throws_detected = 0;  ///< cumulative count of kEventThrowDetected
+  std::uint32_t impacts = 0;          ///< cumulative count of kEventImpact
+  bool set_point_valid = false;
+  Pose set_point = Pose::Zero();      ///< x_set (Sect. 6.6)
+  bool impact_valid = false;
+  Vec2 predicted_impact = Vec2::Zero();  ///< [m]
+  double predicted_impact_time = 0.0;    ///< absolute [s]
+  double time_to_impact = 0.0;           ///< [s] from the frame's capture
+  std::array<Vec3, 3> dart_markers{};    ///< h(ẑ): F, M, B of the estimate [m]
+  bool dart_airborne = false;
+  model::DartState state = model::DartState::Zero();
+  double compute_seconds = 0.0;  ///< CPU time of the newest tracker step [s]
+};
+
+class TrackingStage {
+ public:
+  explicit TrackingStage(const io::Config& config);
+
+  /// One camera frame. Real-time safe.
+  const TrackingMessage& process(const tracking::CameraFrame& frame, const TrackingRequest& req);
+
+  /// Forgets every track and the last message (a new episode). Real-time safe.
+  void reset();
+
+  [[nodiscard]] const TrackingMessage& message() const { return msg_; }
+  [[nodiscard]] const tracking::TrackerOutput& output() const { return out_; }
+  [[nodiscard]] tracking::Tracker& tracker() { return *tracker_; }
+  /// Replaces the observer noise and rotation weight (tuning; not real-time: rebuilds the
+  /// tracker). Call only between throws.
+  void reconfigure(const io::Config& config);
+
+ private:
+  std::unique_ptr<tracking::Tracker> tracker_;  ///< rebuilt by reconfigure()
+  tracking::TrackerOutput out_;
+  TrackingMessage msg_;
+  std::uint32_t reset_seen_ = 0;
+};
+
+/// What one control cycle did (telemetry, logs, tests).
+struct ControlRecord {
+  double time = 0.0;  ///< [s]
+  CatchState state = CatchState::kDisabled;
+  Pose target = Pose::Zero();                ///< OTG target (x_set or home)
+  motion::TrajectoryPoint otg;               ///< before shaping
+  motion::TrajectoryPoint shaped;            ///< after shaping (x_d)
+  control::ControllerOutput control;
+  control::ControlStatus status = control::ControlStatus::kOk;
+  bool setpoint_at_rest = true;
+  bool new_tracking = false;  ///< a tracking message newer than the last cycle's was used
+  cia402::RxArray rx{};
+};
+
+class ControlStage {
+ public:
+  /// Throws std::invalid_argument if home is outside the workspace (and what the parts throw).
+  explicit ControlStage(const io::Config& config);
+
+  /// Homing at `home` with the drives' feedback `tx` (encoders), everything at rest there,
+  /// state `state`.
+  void reset(const cia402::TxArray& tx, CatchState state);
+
+  /// One control cycle at time t: reads the drive feedback `tx` of the last cycle and the newest
+  /// tracking message, runs the state machine, the OTG, the shaper and the controller, and fills
+  /// the RxPDOs for the drives. `drive_data_fresh`: the bus delivered new feedback this cycle.
+  /// Real-time safe.
+  const ControlRecord& step(double t, const cia402::TxArray& tx, bool drive_data_fresh,
+                            const TrackingMessage& tracking, int consecutive_overruns);
+
+  /// An operator command (applied at once, on the control thread). Real-time safe.
+  CommandResult::Kind command(OperatorCommand c, const model::TargetArea& target,
+                              const char** why);
+
+  /// What the tracking stage should do.
+  [[nodiscard]] const TrackingRequest& request() const { return request_; }
+  [[nodiscard]] const CatchSupervisor& supervisor() const { return supervisor_; }
+  [[nodiscard]] CatchSupervisor& supervisor() { return supervisor_; }
+  [[nodiscard]] const DriveMaster& drives() const { return master_; }
+  [[nodiscard]] const ControlRecord& record() const { return rec_; }
+  [[nodiscard]] control::Controller& controller() { return controller_; }
+  [[nodiscard]] motion::TrajectoryGenerator& generator() { return otg_; }
+  [[nodiscard]] motion::InputShaper& shaper() { return shaper_; }
+  [[nodiscard]] const Pose& home() const { return home_; }
+  /// Replaces the motion limits, jerk filter and shaper (tuning; not real-time: the shaper and
+  /// generator are rebuilt at the current set-point). Only in a safe state.
+  void reconfigure(const io::Config& config);
+
+ private:
+  void rest_at(const Pose& pose);
+
+  motion::TrajectoryGenerator otg_;
+  motion::InputShaper shaper_;
+  control::Controller controller_;
+  CatchSupervisor supervisor_;
+  DriveMaster master_;
+  long master_counts_;
+  Pose home_;
+  TrackingRequest request_;
+  ControlRecord rec_;
+  std::uint64_t last_frames_ = 0;
+  std::uint32_t last_detected_ = 0;
+  std::uint32_t last_impacts_ = 0;
+  double last_frame_time_ = -1.0;
+  int cycles_without_drive_data_ = 0;
+  CatchState last_state_ = CatchState::kDisabled;
+};
+
+}  // namespace dartcatch::runtime

@@ -1,0 +1,274 @@
+#include "runtime/catch_supervisor.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace dartcatch::runtime {
+
+const char* to_string(CatchState s) {
+  switch (s) {
+    case CatchState::kDisabled: return "disabled";
+    case CatchState::kEnabling: return "enabling";
+    case CatchState::kReady: return "ready";
+    case CatchState::kArmed: return "armed";
+    case CatchState::kTracking: return "tracking";
+    case CatchState::kCatching: return "catching";
+    case CatchState::kHold: return "hold";
+    case CatchState::kReturning: return "returning";
+    case CatchState::kFault: return "fault";
+  }
+  return "?";
+}
+
+bool is_safe_state(CatchState s) {
+  return s == CatchState::kDisabled || s == CatchState::kReady || s == CatchState::kFault;
+}
+
+const char* to_string(FaultReason r) {
+  switch (r) {
+    case FaultReason::kNone: return "none";
+    case FaultReason::kEmergencyStop: return "emergency stop";
+    case FaultReason::kController: return "controller safety reaction";
+    case FaultReason::kCameraSilent: return "camera stream silent";
+    case FaultReason::kDriveCommLost: return "drive communication lost";
+    case FaultReason::kDriveFault: return "drive fault";
+    case FaultReason::kOverruns: return "control overruns";
+    case FaultReason::kEnableTimeout: return "drives did not enable";
+  }
+  return "?";
+}
+
+const char* to_string(OperatorCommand c) {
+  switch (c) {
+    case OperatorCommand::kEnable: return "enable";
+    case OperatorCommand::kDisable: return "disable";
+    case OperatorCommand::kArm: return "arm";
+    case OperatorCommand::kDisarm: return "disarm";
+    case OperatorCommand::kEmergencyStop: return "emergency stop";
+    case OperatorCommand::kResetFault: return "reset fault";
+  }
+  return "?";
+}
+
+CatchSupervisor::CatchSupervisor(const CatchParams& params) : params_(params) {
+  out_.target = params_.home;
+}
+
+void CatchSupervisor::force_state(CatchState s) {
+  out_.state = s;
+  entered_ = now_;
+  if (s != CatchState::kFault) {
+    fault_ = FaultReason::kNone;
+    reason_[0] = '\0';
+  }
+}
+
+void CatchSupervisor::enter(CatchState s, double t) {
+  if (out_.state == s) return;
+  out_.state = s;
+  out_.state_changed = true;
+  entered_ = t;
+}
+
+void CatchSupervisor::raise(FaultReason f, const char* text, int axis) {
+  if (out_.state == CatchState::kFault) return;  // the first reason is kept
+  fault_ = f;
+  if (axis >= 0) {
+    std::snprintf(reason_.data(), reason_.size(), "%s (axis %d)", text, axis + 1);
+  } else {
+    std::snprintf(reason_.data(), reason_.size(), "%s", text);
+  }
+  pending_stop_ = true;
+  enter(CatchState::kFault, now_);
+}
+
+CommandResult::Kind CatchSupervisor::command(OperatorCommand c, const model::TargetArea& target,
+                                             const char** why) {
+  using K = CommandResult::Kind;
+  const CatchState s = out_.state;
+  *why = "";
+  switch (c) {
+    case OperatorCommand::kEmergencyStop:
+      raise(FaultReason::kEmergencyStop, "emergency stop by the operator");
+      return K::kAccepted;
+    case OperatorCommand::kEnable:
+      if (s != CatchState::kDisabled) {
+        *why = "enable: the drives are already enabled";
+        return K::kRefused;
+      }
+      enter(CatchState::kEnabling, now_);
+      return K::kAccepted;
+    case OperatorCommand::kDisable:
+      if (s != CatchState::kReady && s != CatchState::kFault && s != CatchState::kEnabling) {
+        *why = "disable: only when ready or in fault (the board must be at rest)";
+        return K::kRefused;
+      }
+      enter(CatchState::kDisabled, now_);
+      return K::kAccepted;
+    case OperatorCommand::kArm:
+      if (!model::is_target(target)) {
+        *why = "arm: not one of the 82 target areas";
+        return K::kRefused;
+      }
+      if (s == CatchState::kArmed || s == CatchState::kTracking) {  // change the target
+        target_ = target;
+        target_set_ = true;
+        return K::kAccepted;
+      }
+      if (s != CatchState::kReady) {
+        *why = "arm: only when ready (board at home, drives on)";
+        return K::kRefused;
+      }
+      target_ = target;
+      target_set_ = true;
+      pending_tracker_reset_ = true;
+      enter(CatchState::kArmed, now_);
+      return K::kAccepted;
+    case OperatorCommand::kDisarm:
+      if (s == CatchState::kArmed || s == CatchState::kTracking) {
+        pending_tracker_reset_ = true;
+        enter(CatchState::kReady, now_);
+        return K::kAccepted;
+      }
+      if (s == CatchState::kCatching || s == CatchState::kHold) {
+        pending_tracker_reset_ = true;
+        enter(CatchState::kReturning, now_);
+        return K::kAccepted;
+      }
+      *why = "disarm: not armed";
+      return K::kRefused;
+    case OperatorCommand::kResetFault:
+      if (s != CatchState::kFault) {
+        *why = "reset: there is no fault";
+        return K::kRefused;
+      }
+      pending_clear_ = true;  // applied in step() once the controller has stopped
+      return K::kQueued;
+  }
+  *why = "unknown command";
+  return K::kRefused;
+}
+
+const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
+  now_ = in.time;
+  out_.state_changed = false;
+  out_.request_stop = false;
+  out_.stop_reason = control::SafetyReason::kNone;
+  out_.clear_controller_fault = false;
+  out_.reset_tracker = false;
+  out_.throw_finished = false;
+  const double t = in.time;
+  const CatchState s = out_.state;
+
+  // Watchdogs and the controller's own safety reactions (any state but disabled).
+  if (s != CatchState::kDisabled && s != CatchState::kFault) {
+    const WatchdogParams& w = params_.watchdog;
+    if (in.control_reason != control::SafetyReason::kNone &&
+        in.control_reason != control::SafetyReason::kStopRequested) {
+      raise(FaultReason::kController, control::to_string(in.control_reason));
+    } else if (in.drive_fault) {
+      raise(FaultReason::kDriveFault, "a drive reported a CiA 402 fault", in.drive_fault_axis);
+    } else if (in.cycles_without_drive_data >= w.drive_timeout_cycles) {
+      raise(FaultReason::kDriveCommLost, "no drive process data");
+    } else if (in.consecutive_overruns >= w.max_consecutive_overruns) {
+      raise(FaultReason::kOverruns, "control cycles overran their deadline repeatedly");
+    } else if ((s == CatchState::kArmed || s == CatchState::kTracking ||
+                s == CatchState::kCatching) &&
+               (in.last_frame_time < 0.0 ? t - entered_ > w.camera_timeout
+                                         : t - in.last_frame_time > w.camera_timeout)) {
+      raise(FaultReason::kCameraSilent, "no camera frame within the timeout");
+    } else if (s == CatchState::kEnabling && t - entered_ > w.enable_timeout) {
+      raise(FaultReason::kEnableTimeout, "the drives did not reach operation enabled in time");
+    }
+  }
+
+  if (in.frame_processed && in.tracker_status != tracking::TrackerStatus::kNoDart) {
+    last_dart_seen_ = t;
+  }
+
+  switch (out_.state) {
+    case CatchState::kDisabled:
+      out_.target = params_.home;
+      break;
+    case CatchState::kEnabling:
+      if (in.drives_enabled) enter(CatchState::kReady, t);
+      break;
+    case CatchState::kReady:
+      out_.target = params_.home;
+      break;
+    case CatchState::kArmed:
+      out_.target = params_.home;
+      if (in.frame_processed && in.tracker_status != tracking::TrackerStatus::kNoDart) {
+        enter(CatchState::kTracking, t);
+      }
+      break;
+    case CatchState::kTracking:
+      out_.target = params_.home;
+      if (in.frame_processed && (in.tracker_events & tracking::kEventThrowDetected) != 0u) {
+        timing_ = ThrowTiming{};
+        timing_.detected = t;
+        have_set_point_ = false;
+        enter(CatchState::kCatching, t);
+      } else if (t - last_dart_seen_ > params_.lost_dart_timeout) {
+        pending_tracker_reset_ = true;
+        enter(CatchState::kArmed, t);
+      }
+      break;
+    case CatchState::kCatching:
+      if (in.frame_processed && in.set_point_valid) {
+        last_set_point_ = in.set_point;
+        have_set_point_ = true;
+        timing_.predicted_impact = in.predicted_impact_time;
+        if (timing_.first_prediction < 0.0) timing_.first_prediction = t;
+      }
+      out_.target = have_set_point_ ? last_set_point_ : params_.home;
+      if (in.frame_processed && (in.tracker_events & tracking::kEventImpact) != 0u) {
+        timing_.impact = t;
+        enter(CatchState::kHold, t);
+      } else if ((timing_.predicted_impact > 0.0 &&
+                  t > timing_.predicted_impact + params_.impact_timeout) ||
+                 (timing_.predicted_impact <= 0.0 && t - entered_ > 2.0)) {
+        enter(CatchState::kHold, t);  // the dart vanished or missed the board: throw over
+      }
+      break;
+    case CatchState::kHold:
+      if (t - entered_ >= params_.hold_time) {
+        out_.throw_finished = true;
+        pending_tracker_reset_ = true;
+        enter(CatchState::kReturning, t);
+      }
+      break;
+    case CatchState::kReturning:
+      out_.target = params_.home;
+      if (in.setpoint_at_rest && (in.pose.head<2>() - params_.home.head<2>()).norm() <
+                                     params_.home_tolerance) {
+        enter(CatchState::kReady, t);
+      }
+      break;
+    case CatchState::kFault:
+      if (pending_clear_ && in.control_mode == control::ControlMode::kStopped &&
+          !in.drive_fault && in.cycles_without_drive_data < params_.watchdog.drive_timeout_cycles) {
+        pending_clear_ = false;
+        out_.clear_controller_fault = true;
+        fault_ = FaultReason::kNone;
+        reason_[0] = '\0';
+        pending_tracker_reset_ = true;
+        enter(in.drives_enabled ? CatchState::kReturning : CatchState::kEnabling, t);
+      }
+      break;
+  }
+
+  out_.drives_on = out_.state != CatchState::kDisabled;
+  if (pending_stop_) {
+    pending_stop_ = false;
+    out_.request_stop = true;
+    out_.stop_reason = control::SafetyReason::kStopRequested;
+  }
+  if (pending_tracker_reset_) {
+    pending_tracker_reset_ = false;
+    out_.reset_tracker = true;
+  }
+  return out_;
+}
+
+}  // namespace dartcatch::runtime

@@ -1,0 +1,132 @@
+#pragma once
+// The catch state machine (issue 6): which state the system is in, which operator commands it
+// accepts, where the board should go, and when a watchdog stops it.
+//
+//   disabled ─enable→ enabling ─drives on→ ready ─arm→ armed ─dart in hand→ tracking
+//   tracking ─throw detected→ catching ─impact (or impact_timeout)→ hold ─hold_time→ returning
+//   returning ─at home→ ready;   armed/tracking ─disarm→ ready;   catching ─disarm→ returning
+//   any state ─emergency stop / controller safety reaction / watchdog→ fault
+//   fault ─reset (once stopped, drives healthy)→ returning;   ready/fault ─disable→ disabled
+//
+// Watchdogs, each with its reaction (all end in a controlled stop with the cables tensioned,
+// the controller's stop ramp of Sect. 3.2; a faulted drive's winch is held by its brake):
+//   camera silent for camera_timeout while armed/tracking/catching → fault kCameraSilent;
+//   no valid drive data for drive_timeout_cycles → fault kDriveCommLost;
+//   a drive in CiA 402 fault → fault kDriveFault;
+//   max_consecutive_overruns control overruns in a row → fault kOverruns;
+//   drives not enabled within enable_timeout → fault kEnableTimeout.
+//
+// step() is called once per control cycle with what the cycle observed; it is real-time safe
+// (no allocation, no exceptions, no locks). Commands are applied by the control thread too
+// (the front end queues them), so no synchronisation is needed here.
+
+#include <array>
+#include <cstdint>
+
+#include "control/controller.hpp"
+#include "model/dartboard.hpp"
+#include "io/runtime_params.hpp"
+#include "runtime/engine_api.hpp"
+#include "tracking/tracker.hpp"
+
+namespace dartcatch::runtime {
+
+enum class OperatorCommand : std::uint8_t {
+  kEnable,
+  kDisable,
+  kArm,
+  kDisarm,
+  kEmergencyStop,
+  kResetFault,
+};
+[[nodiscard]] const char* to_string(OperatorCommand c);
+
+/// What one control cycle observed (inputs of the state machine).
+struct SupervisorInput {
+  double time = 0.0;                ///< [s]
+  bool drives_enabled = false;      ///< all six drives in "operation enabled"
+  bool drive_fault = false;         ///< any drive in CiA 402 fault
+  int drive_fault_axis = -1;        ///< first faulted axis (0…5)
+  int cycles_without_drive_data = 0;
+  int consecutive_overruns = 0;
+  double last_frame_time = -1.0;    ///< arrival of the last camera frame [s], < 0: none yet
+  control::ControlMode control_mode = control::ControlMode::kTracking;
+  control::SafetyReason control_reason = control::SafetyReason::kNone;  ///< latched
+  Pose pose = Pose::Zero();          ///< x̂
+  bool setpoint_at_rest = true;      ///< OTG finished and shaper at rest
+  // The tracker's newest output this cycle (if a frame was processed).
+  bool frame_processed = false;
+  tracking::TrackerStatus tracker_status = tracking::TrackerStatus::kNoDart;
+  std::uint32_t tracker_events = 0;
+  bool set_point_valid = false;
+  Pose set_point = Pose::Zero();
+  double predicted_impact_time = 0.0;  ///< absolute [s] (capture time + time to impact)
+};
+
+/// Timing marks of the current throw (absolute times [s], < 0 = not reached).
+struct ThrowTiming {
+  double detected = -1.0;
+  double first_prediction = -1.0;
+  double impact = -1.0;
+  double predicted_impact = -1.0;
+};
+
+/// What the cycle should do (outputs of the state machine).
+struct SupervisorOutput {
+  CatchState state = CatchState::kDisabled;
+  bool state_changed = false;
+  Pose target = Pose::Zero();          ///< where the trajectory generator goes
+  bool drives_on = false;              ///< command the CiA 402 enable sequence
+  bool request_stop = false;           ///< start the controller's controlled stop this cycle
+  control::SafetyReason stop_reason = control::SafetyReason::kNone;
+  bool clear_controller_fault = false;  ///< leave the controller's kStopped (reset)
+  bool reset_tracker = false;          ///< forget tracks (disarm, new throw)
+  bool throw_finished = false;         ///< hold → returning this cycle: ThrowTiming complete
+};
+
+class CatchSupervisor {
+ public:
+  explicit CatchSupervisor(const CatchParams& params);
+
+  /// Applies an operator command now; refused (with the reason in `why`, a static string) where
+  /// the state machine does not allow it. Real-time safe.
+  [[nodiscard]] CommandResult::Kind command(OperatorCommand c, const model::TargetArea& target,
+                                            const char** why);
+
+  /// One control cycle. Real-time safe.
+  const SupervisorOutput& step(const SupervisorInput& in);
+
+  [[nodiscard]] CatchState state() const { return out_.state; }
+  [[nodiscard]] FaultReason fault() const { return fault_; }
+  /// Human-readable reason of the fault ("" if none).
+  [[nodiscard]] const char* reason() const { return reason_.data(); }
+  [[nodiscard]] bool target_set() const { return target_set_; }
+  [[nodiscard]] const model::TargetArea& target() const { return target_; }
+  [[nodiscard]] const ThrowTiming& timing() const { return timing_; }
+  [[nodiscard]] const CatchParams& params() const { return params_; }
+  /// Forces a state (tests and Monte-Carlo episodes that start at ready with drives on).
+  void force_state(CatchState s);
+
+ private:
+  void enter(CatchState s, double t);
+  void raise(FaultReason f, const char* text, int axis = -1);
+
+  CatchParams params_;
+  SupervisorOutput out_;
+  FaultReason fault_ = FaultReason::kNone;
+  std::array<char, 160> reason_{};
+  model::TargetArea target_;
+  bool target_set_ = false;
+  double entered_ = 0.0;        ///< time the current state was entered [s]
+  double last_dart_seen_ = -1.0;
+  Pose last_set_point_ = Pose::Zero();
+  bool have_set_point_ = false;
+  ThrowTiming timing_;
+  // Commands latched until the next step().
+  bool pending_stop_ = false;
+  bool pending_clear_ = false;
+  bool pending_tracker_reset_ = false;
+  double now_ = 0.0;
+};
+
+}  // namespace dartcatch::runtime

@@ -1,0 +1,119 @@
+#include "runtime/monte_carlo.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace dartcatch::runtime {
+
+std::uint64_t throw_seed(std::uint64_t seed, int index) {
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(index) + 1u;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+std::vector<ThrowReport> run_monte_carlo(const io::Config& config, const MonteCarloOptions& o,
+                                         const std::function<void(int, int)>& progress) {
+  if (o.throws <= 0) throw std::invalid_argument("the number of throws must be positive");
+  if (!model::is_target(o.target)) throw std::invalid_argument("not one of the 82 target areas");
+  int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, o.throws);
+  // Every throw runs on a freshly built loop (≈ 1 ms): warm-started solvers and filters then
+  // carry nothing from one throw to the next, so throw i is the same whatever thread ran it.
+  // One loop is built here first so that bad options (an unknown profile) fail on this thread.
+  const CatchLoopOptions lo{o.plant, o.profile, o.seed};
+  (void)CatchLoop(config, lo);
+
+  std::vector<ThrowReport> reports(static_cast<std::size_t>(o.throws));
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
+    try {
+      for (int i = next++; i < o.throws; i = next++) {
+        CatchLoop loop(config, lo);
+        reports[static_cast<std::size_t>(i)] = loop.run_throw(o.target, throw_seed(o.seed, i), i);
+        const int d = ++done;
+        if (progress) {
+          const std::lock_guard lock(progress_mutex);
+          progress(d, o.throws);
+        }
+      }
+    } catch (...) {
+      const std::lock_guard lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next = o.throws;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  return reports;
+}
+
+double percentile(std::vector<double> v, double q) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+MonteCarloSummary summarise(const std::vector<ThrowReport>& reports) {
+  MonteCarloSummary s;
+  s.throws = static_cast<int>(reports.size());
+  std::vector<double> miss, p150, pfin, pos, det, first, settled, impact, latency;
+  for (const ThrowReport& r : reports) {
+    s.hits += r.hit ? 1 : 0;
+    s.impacted += r.impacted ? 1 : 0;
+    s.faults += r.fault != FaultReason::kNone ? 1 : 0;
+    miss.push_back(r.miss_distance);
+    p150.push_back(r.prediction_error_150ms);
+    pfin.push_back(r.prediction_error_final);
+    pos.push_back(r.positioning_error);
+    det.push_back(r.detection);
+    first.push_back(r.first_prediction);
+    settled.push_back(r.settled);
+    impact.push_back(r.impact);
+    if (std::isfinite(r.settled) && std::isfinite(r.impact) && r.settled > r.impact) {
+      ++s.settled_after_impact;
+    }
+    latency.insert(latency.end(), r.latency.begin(), r.latency.end());
+    s.force_fallbacks += r.force_fallbacks;
+    s.slack_cycles += r.slack_cycles;
+  }
+  s.hit_rate = s.throws > 0 ? static_cast<double>(s.hits) / s.throws : 0.0;
+  s.miss_median = percentile(miss, 0.5);
+  s.miss_p95 = percentile(miss, 0.95);
+  s.miss_max = percentile(miss, 1.0);
+  s.prediction_150_median = percentile(p150, 0.5);
+  s.prediction_150_p95 = percentile(p150, 0.95);
+  s.prediction_final_median = percentile(pfin, 0.5);
+  s.prediction_final_p95 = percentile(pfin, 0.95);
+  s.positioning_median = percentile(pos, 0.5);
+  s.positioning_p95 = percentile(pos, 0.95);
+  s.detection_median = percentile(det, 0.5);
+  s.detection_p95 = percentile(det, 0.95);
+  s.first_prediction_median = percentile(first, 0.5);
+  s.first_prediction_p95 = percentile(first, 0.95);
+  s.settled_median = percentile(settled, 0.5);
+  s.settled_p95 = percentile(settled, 0.95);
+  s.impact_median = percentile(impact, 0.5);
+  s.impact_p95 = percentile(impact, 0.95);
+  s.latency_p50 = percentile(latency, 0.5);
+  s.latency_p99 = percentile(latency, 0.99);
+  s.latency_max = percentile(latency, 1.0);
+  return s;
+}
+
+}  // namespace dartcatch::runtime

@@ -1,0 +1,60 @@
+#pragma once
+// Many simulated throws in lockstep, in parallel over the cores (`dartcatch-cli simulate`,
+// docs/benchmarks.md "Closed loop"). Each throw runs on a fresh CatchLoop and throw i always
+// gets the seed throw_seed(seed, i), so the results do not depend on the number of threads.
+// Offline: allocates, throws std::invalid_argument on bad options.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "runtime/catch_loop.hpp"
+
+namespace dartcatch::runtime {
+
+struct MonteCarloOptions {
+  int throws = 100;
+  model::TargetArea target{model::Ring::kTriple, 20};
+  std::uint64_t seed = 1;
+  std::string profile = "amateur";
+  sim::PlantKind plant = sim::PlantKind::kElastic;
+  int threads = 0;  ///< 0: one per hardware thread
+};
+
+/// Seed of throw `index` of a run with `seed` (SplitMix64 of the pair).
+[[nodiscard]] std::uint64_t throw_seed(std::uint64_t seed, int index);
+
+/// Runs the throws; `progress(done, total)` is called from worker threads (serialised) after
+/// each throw if given. Reports are in throw order.
+[[nodiscard]] std::vector<ThrowReport> run_monte_carlo(
+    const io::Config& config, const MonteCarloOptions& options,
+    const std::function<void(int, int)>& progress = {});
+
+/// Percentile q ∈ [0, 1] of the finite values (linear interpolation); NaN if there are none.
+[[nodiscard]] double percentile(std::vector<double> values, double q);
+
+struct MonteCarloSummary {
+  int throws = 0;
+  int hits = 0;
+  int impacted = 0;
+  int faults = 0;
+  double hit_rate = 0.0;
+  double miss_median = 0.0, miss_p95 = 0.0, miss_max = 0.0;               ///< [m]
+  double prediction_150_median = 0.0, prediction_150_p95 = 0.0;           ///< [m]
+  double prediction_final_median = 0.0, prediction_final_p95 = 0.0;       ///< [m]
+  double positioning_median = 0.0, positioning_p95 = 0.0;                 ///< [m]
+  double detection_median = 0.0, detection_p95 = 0.0;                     ///< [s]
+  double first_prediction_median = 0.0, first_prediction_p95 = 0.0;       ///< [s]
+  double settled_median = 0.0, settled_p95 = 0.0;                         ///< [s]
+  double impact_median = 0.0, impact_p95 = 0.0;                           ///< [s]
+  double latency_p50 = 0.0, latency_p99 = 0.0, latency_max = 0.0;         ///< [s]
+  long force_fallbacks = 0;
+  long slack_cycles = 0;
+  int settled_after_impact = 0;  ///< throws whose board was still moving at the impact
+};
+
+[[nodiscard]] MonteCarloSummary summarise(const std::vector<ThrowReport>& reports);
+
+}  // namespace dartcatch::runtime

@@ -1,0 +1,102 @@
+#include "runtime/sim_world.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace dartcatch::runtime {
+
+namespace {
+std::int64_t to_ns(double t) { return std::llround(t * 1e9); }
+}  // namespace
+
+SimWorld::SimWorld(const io::Config& config, sim::PlantKind plant, std::string_view profile,
+                   std::uint64_t seed)
+    : thrower_params_(config.thrower_sim),
+      dart_(config.dart),
+      board_(config.board),
+      plant_(sim::make_plant(plant, config.robot, config.simulator)),
+      thrower_(std::make_unique<sim::SimulatedThrower>(thrower_params_, dart_, board_, profile)),
+      cameras_(config.camera, seed),
+      drives_(config.drives, 1.0 / config.controller.sample_time, config.simulator.plant_rate),
+      dt_(config.controller.sample_time) {
+  reset(config.runtime.home, seed);
+}
+
+void SimWorld::set_profile(std::string_view profile) {
+  thrower_ = std::make_unique<sim::SimulatedThrower>(thrower_params_, dart_, board_, profile);
+  dart_visible_ = false;
+}
+
+void SimWorld::reset(const Pose& home, std::uint64_t seed) {
+  plant_->reset(home);
+  plant_->set_brakes(0x3F);  // drives power up disabled: brakes on
+  drives_.reset(*plant_);
+  cameras_.reset(seed);
+  cameras_silent_ = false;
+  time_ = 0.0;
+  cycle_ = 0;
+  dart_visible_ = false;
+  head_ = count_ = 0;
+}
+
+void SimWorld::start_throw(std::uint64_t seed, double t0, const model::TargetArea& target) {
+  thrower_->start(seed, t0, target);
+  dart_visible_ = true;
+}
+
+void SimWorld::expose_until(double t) {
+  while (cameras_.next_exposure_time() <= t + 1e-12) {
+    const double te = cameras_.next_exposure_time();
+    const Pose board = plant_->pose();
+    std::array<Vec3, 3> markers{};
+    int n = 0;
+    if (dart_visible_) {
+      thrower_->advance(te, board);
+      if (thrower_->phase() != sim::ThrowPhase::kIdle) {
+        markers = thrower_->markers();
+        n = 3;
+      }
+    }
+    cameras_.set_board_pose(board);
+    if (count_ == kInFlight) {  // cannot happen with latencies ≤ kInFlight frame periods
+      ++frames_dropped_;
+      head_ = (head_ + 1) % kInFlight;
+      --count_;
+    }
+    tracking::CameraFrame& f = in_flight_[static_cast<std::size_t>((head_ + count_) % kInFlight)];
+    cameras_.capture(std::span<const Vec3>(markers.data(), static_cast<std::size_t>(n)), f);
+    if (!cameras_silent_) ++count_;  // a silent stream: exposed, never delivered
+  }
+}
+
+void SimWorld::advance(const cia402::RxArray& rx) {
+  drives_.write(rx);
+  advance_without_data();
+}
+
+void SimWorld::advance_without_data() {
+  std::uint8_t brakes = 0;
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    if (drives_.drive(i).state() != cia402::State::kOperationEnabled) {
+      brakes |= static_cast<std::uint8_t>(1u << i);
+    }
+  }
+  plant_->set_brakes(brakes);
+  drives_.advance(*plant_);
+  ++cycle_;
+  time_ = static_cast<double>(cycle_) * dt_;
+  expose_until(time_);
+  if (dart_visible_) thrower_->advance(time_, plant_->pose());
+}
+
+const tracking::CameraFrame* SimWorld::next_arrived_frame() {
+  if (count_ == 0) return nullptr;
+  const tracking::CameraFrame& f = in_flight_[static_cast<std::size_t>(head_)];
+  if (f.arrival_time_ns > to_ns(time_)) return nullptr;
+  delivered_ = f;
+  head_ = (head_ + 1) % kInFlight;
+  --count_;
+  return &delivered_;
+}
+
+}  // namespace dartcatch::runtime

@@ -1,0 +1,92 @@
+#pragma once
+// The simulated world of one catch loop: the robot plant (elastic by default) behind six CiA 402
+// drives (sim::DriveSet), the thrower with its true dart, and the virtual cameras (issue 5).
+// Advanced one control cycle at a time with the process data the master wrote; camera frames
+// come out with their simulated arrival times.
+//
+// Within a cycle the drives run their torque loop and the plant its substeps. A camera exposure
+// inside the cycle sees the dart advanced to the exposure instant; the board pose handed to the
+// thrower for the impact test is the one at the end of the cycle (≤ 125 µs old: ≤ 0.3 mm at
+// 2.5 m/s, and the board is at rest at a well-timed impact). Frames wait in a small in-flight
+// queue until their arrival time (3–5 ms of latency).
+// A drive that is not in "operation enabled" holds its winch with the brake (CiA 402 brake
+// control), so a disabled or faulted axis keeps its cable length and tension.
+//
+// Real-time safe after construction (no allocation in advance()).
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+
+#include "io/config.hpp"
+#include "common/cia402.hpp"
+#include "sim/camera_system.hpp"
+#include "sim/cia402_drive.hpp"
+#include "sim/robot_plant.hpp"
+#include "sim/thrower.hpp"
+#include "tracking/camera_frame.hpp"
+
+namespace dartcatch::runtime {
+
+class SimWorld {
+ public:
+  /// Throws std::invalid_argument (unknown profile, unrealisable home pose, …).
+  SimWorld(const io::Config& config, sim::PlantKind plant, std::string_view profile,
+           std::uint64_t seed);
+
+  /// Everything at rest at `home`, time 0, no dart, cameras restarted with `seed`.
+  void reset(const Pose& home, std::uint64_t seed);
+
+  /// Advances one control cycle with the master's process data. Real-time safe.
+  void advance(const cia402::RxArray& rx);
+  /// Advances one control cycle in which no process data reached the drives (a lost bus).
+  void advance_without_data();
+  /// The drives' feedback at the end of the last cycle.
+  [[nodiscard]] const cia402::TxArray& feedback() const { return drives_.read(); }
+  /// Injects a drive fault (lockstep tests, the simulator's command line).
+  void inject(const sim::FaultCommand& c) { drives_.inject(c); }
+  /// Stops delivering camera frames (a lost camera stream) until resumed.
+  void set_cameras_silent(bool silent) { cameras_silent_ = silent; }
+
+  /// The next frame that has arrived by now (arrival ≤ time()), or nullptr. Real-time safe.
+  [[nodiscard]] const tracking::CameraFrame* next_arrived_frame();
+
+  /// A throw starts at time t0 [s] (the player picks up a dart). Real-time safe.
+  void start_throw(std::uint64_t seed, double t0, const model::TargetArea& target);
+  /// The player pulls the dart out of the board: no dart in view until the next throw.
+  void remove_dart() { dart_visible_ = false; }
+  /// Replaces the thrower's profile (throws std::invalid_argument if unknown; not real-time).
+  void set_profile(std::string_view profile);
+
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] sim::RobotPlant& plant() { return *plant_; }
+  [[nodiscard]] const sim::RobotPlant& plant() const { return *plant_; }
+  [[nodiscard]] const sim::SimulatedThrower& thrower() const { return *thrower_; }
+  [[nodiscard]] const sim::DriveSet& drives() const { return drives_; }
+  [[nodiscard]] bool dart_visible() const { return dart_visible_; }
+  [[nodiscard]] double sample_time() const { return dt_; }
+
+ private:
+  void expose_until(double t);
+
+  sim::ThrowerSimParams thrower_params_;
+  model::DartParams dart_;
+  model::BoardParams board_;
+  std::unique_ptr<sim::RobotPlant> plant_;
+  std::unique_ptr<sim::SimulatedThrower> thrower_;
+  sim::CameraSystem cameras_;
+  sim::DriveSet drives_;
+  double dt_;
+  bool cameras_silent_ = false;
+  double time_ = 0.0;
+  long cycle_ = 0;
+  bool dart_visible_ = false;
+  static constexpr int kInFlight = 16;  ///< frames in flight (5 ms at 360 Hz: ≤ 2)
+  std::array<tracking::CameraFrame, kInFlight> in_flight_{};
+  int head_ = 0, count_ = 0;
+  tracking::CameraFrame delivered_{};
+  std::uint64_t frames_dropped_ = 0;  ///< in-flight queue full (never expected)
+};
+
+}  // namespace dartcatch::runtime

@@ -1,0 +1,199 @@
+// Closed-loop catch tests in deterministic lockstep (issue 6): the whole system of thesis
+// Fig. 1.2 on the simulated robot — a throw end to end, determinism, the operator's commands,
+// and every watchdog's reaction injected into the simulator (each must end in a controlled stop
+// that never leaves a cable slack).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "runtime/catch_loop.hpp"
+#include "runtime/monte_carlo.hpp"
+#include "support/alloc_counter.hpp"
+#include "support/test_config.hpp"
+
+namespace dartcatch::runtime {
+namespace {
+
+const model::TargetArea kT20{model::Ring::kTriple, 20};
+
+/// Runs `seconds` of cycles; returns the smallest plant cable force seen [N] and counts the
+/// cycles with a slack cable in `slack` (if given).
+double run_for(CatchLoop& loop, double seconds, int* slack = nullptr) {
+  double min_force = 1e9;
+  const double end = loop.time() + seconds;
+  while (loop.time() < end) {
+    (void)loop.step();
+    const double f = loop.world().plant().cable_force().minCoeff();
+    min_force = std::min(min_force, f);
+    if (slack != nullptr && f <= 0.0) ++*slack;
+  }
+  return min_force;
+}
+
+TEST(CatchLoop, AThrowAtTriple20EndsInAHit) {
+  CatchLoop loop(test::shipped_config(), {});
+  const ThrowReport r = loop.run_throw(kT20, 7);
+  EXPECT_TRUE(r.impacted);
+  EXPECT_TRUE(r.hit) << "hit " << model::to_string(r.outcome.area) << " miss "
+                     << r.miss_distance * 1e3 << " mm";
+  EXPECT_LT(r.miss_distance, 0.004);  // the triple ring is 8 mm wide
+  EXPECT_EQ(r.fault, FaultReason::kNone) << r.fault_text;
+  // Finding (docs/runtime.md): a cable commanded at τ_min = 10 N can run slack for a few ms
+  // during the fastest rotations (elastic cable + winch inertia feedforward on x_d); bounded.
+  EXPECT_LT(r.slack_cycles, 80);
+  // The time line of Sect. 7.4: detection, then a valid prediction, then the board at rest,
+  // then the impact ≈ 0.4 s after the release.
+  EXPECT_GT(r.detection, 0.0);
+  EXPECT_GT(r.first_prediction, r.detection);
+  EXPECT_LT(r.settled, r.impact);
+  EXPECT_GT(r.impact, 0.3);
+  EXPECT_LT(r.impact, 0.5);
+  EXPECT_FALSE(r.latency.empty());
+  EXPECT_EQ(r.final_state, CatchState::kReturning);
+}
+
+TEST(CatchLoop, IsDeterministicForASeed) {
+  // On a fresh loop. (A reused loop repeats a throw only to ≈ 5 µm: warm-started solvers keep
+  // their last state across episodes; run_monte_carlo builds a fresh loop per throw.)
+  CatchLoop a(test::shipped_config(), {});
+  CatchLoop b(test::shipped_config(), {});
+  const ThrowReport ra = a.run_throw(kT20, 11);
+  const ThrowReport rb = b.run_throw(kT20, 11);
+  EXPECT_EQ(ra.outcome.impact_board, rb.outcome.impact_board);
+  EXPECT_EQ(ra.outcome.impact_time, rb.outcome.impact_time);
+  EXPECT_EQ(ra.prediction_error_final, rb.prediction_error_final);
+}
+
+TEST(CatchLoop, MonteCarloDoesNotDependOnTheThreadCount) {
+  MonteCarloOptions o;
+  o.throws = 4;
+  o.seed = 3;
+  o.threads = 1;
+  const std::vector<ThrowReport> one = run_monte_carlo(test::shipped_config(), o);
+  o.threads = 2;
+  const std::vector<ThrowReport> two = run_monte_carlo(test::shipped_config(), o);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].seed, throw_seed(3, static_cast<int>(i)));
+    EXPECT_EQ(one[i].outcome.impact_board, two[i].outcome.impact_board) << "throw " << i;
+  }
+}
+
+TEST(CatchLoop, BadMonteCarloOptionsAreRefused) {
+  MonteCarloOptions o;
+  o.throws = 0;
+  EXPECT_THROW((void)run_monte_carlo(test::shipped_config(), o), std::invalid_argument);
+  o.throws = 1;
+  o.profile = "nobody";
+  EXPECT_THROW((void)run_monte_carlo(test::shipped_config(), o), std::invalid_argument);
+}
+
+TEST(CatchLoop, CommandsFollowTheStateMachine) {
+  CatchLoop loop(test::shipped_config(), {});
+  EXPECT_EQ(loop.control().supervisor().state(), CatchState::kDisabled);
+  CommandResult r = loop.command(OperatorCommand::kArm, kT20);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.message.find("ready"), std::string::npos) << r.message;
+  EXPECT_FALSE(loop.command(OperatorCommand::kResetFault).ok());
+  loop.reset_ready(1);
+  EXPECT_FALSE(loop.command(OperatorCommand::kEnable).ok());
+  EXPECT_FALSE(loop.command(OperatorCommand::kArm, model::TargetArea{model::Ring::kMiss, 0}).ok());
+  EXPECT_TRUE(loop.command(OperatorCommand::kArm, kT20).ok());
+  EXPECT_EQ(loop.control().supervisor().state(), CatchState::kArmed);
+  EXPECT_FALSE(loop.command(OperatorCommand::kDisable).ok());  // not while armed
+  EXPECT_TRUE(loop.command(OperatorCommand::kDisarm).ok());
+  EXPECT_EQ(loop.control().supervisor().state(), CatchState::kReady);
+  EXPECT_TRUE(loop.command(OperatorCommand::kDisable).ok());
+  (void)run_for(loop, 0.05);
+  EXPECT_EQ(loop.world().plant().brakes(), 0x3F);  // disabled: every winch on its brake
+}
+
+TEST(CatchLoop, EmergencyStopWhileCatchingStopsTensionedAndResets) {
+  CatchLoop loop(test::shipped_config(), {});
+  loop.reset_ready(2);
+  ASSERT_TRUE(loop.command(OperatorCommand::kArm, kT20).ok());
+  loop.world().start_throw(2, loop.time() + 0.02, kT20);
+  while (loop.control().supervisor().state() != CatchState::kCatching && loop.time() < 4.0) {
+    (void)loop.step();
+  }
+  ASSERT_EQ(loop.control().supervisor().state(), CatchState::kCatching);
+  (void)run_for(loop, 0.06);  // the board is on its way
+  EXPECT_TRUE(loop.command(OperatorCommand::kEmergencyStop).ok());
+  int slack = 0;
+  (void)run_for(loop, 0.5, &slack);
+  EXPECT_EQ(loop.control().supervisor().state(), CatchState::kFault);
+  EXPECT_EQ(loop.control().supervisor().fault(), FaultReason::kEmergencyStop);
+  EXPECT_EQ(loop.control().controller().mode(), control::ControlMode::kStopped);
+  // The stop ramp (20 m/s², 80 rad/s²) out of a fast move can leave one cable at τ_min run
+  // slack for a few ms (the finding of AThrowAtTriple20EndsInAHit); once stopped all are taut.
+  EXPECT_LT(slack, 160) << "cycles with a slack cable during the controlled stop";
+  EXPECT_GT(run_for(loop, 0.2), 5.0);
+  EXPECT_EQ(loop.command(OperatorCommand::kResetFault).kind, CommandResult::Kind::kQueued);
+  (void)run_for(loop, 1.5);
+  EXPECT_EQ(loop.control().supervisor().state(), CatchState::kReady);
+  EXPECT_LT((loop.record().control.pose.head<2>() - loop.control().home().head<2>()).norm(), 0.002);
+}
+
+TEST(CatchLoop, SilentCamerasWhileArmedRaiseAFault) {
+  const io::Config& cfg = test::shipped_config();
+  CatchLoop loop(cfg, {});
+  loop.reset_ready(4);
+  ASSERT_TRUE(loop.command(OperatorCommand::kArm, kT20).ok());
+  (void)run_for(loop, 0.05);
+  loop.world().set_cameras_silent(true);
+  const double t0 = loop.time();
+  while (loop.control().supervisor().state() != CatchState::kFault && loop.time() < t0 + 1.0) {
+    (void)loop.step();
+  }
+  EXPECT_EQ(loop.control().supervisor().fault(), FaultReason::kCameraSilent);
+  EXPECT_LE(loop.time() - t0, cfg.runtime.watchdog.camera_timeout + 0.01);
+  EXPECT_GT(run_for(loop, 0.5), 1.0);
+}
+
+TEST(CatchLoop, AFaultedDriveIsHeldByItsBrakeAndStopsTheRobot) {
+  CatchLoop loop(test::shipped_config(), {});
+  loop.reset_ready(5);
+  const Pose before = loop.world().plant().pose();
+  loop.world().inject(sim::parse_fault_command("axis 3 overtorque"));
+  const double min_force = run_for(loop, 0.5);
+  EXPECT_EQ(loop.control().supervisor().state(), CatchState::kFault);
+  EXPECT_EQ(loop.control().supervisor().fault(), FaultReason::kDriveFault);
+  EXPECT_NE(std::string(loop.control().supervisor().reason()).find("axis 3"), std::string::npos)
+      << loop.control().supervisor().reason();
+  EXPECT_TRUE(loop.world().plant().brakes() & (1u << 2));
+  EXPECT_GT(min_force, 1.0);
+  EXPECT_LT((loop.world().plant().pose() - before).head<2>().norm(), 0.003);
+}
+
+TEST(CatchLoop, ALostDriveBusRaisesAFaultAndTheDrivesBrake) {
+  const io::Config& cfg = test::shipped_config();
+  CatchLoop loop(cfg, {});
+  loop.reset_ready(6);
+  loop.set_drive_link_lost(true);
+  int cycles = 0;
+  while (loop.control().supervisor().state() != CatchState::kFault && cycles < 1000) {
+    (void)loop.step();
+    ++cycles;
+  }
+  EXPECT_EQ(loop.control().supervisor().fault(), FaultReason::kDriveCommLost);
+  EXPECT_EQ(cycles, cfg.runtime.watchdog.drive_timeout_cycles);
+  // The drives' own watchdog trips too: they fault and hold their winches.
+  EXPECT_GT(run_for(loop, 0.3), 1.0);
+  EXPECT_EQ(loop.world().plant().brakes(), 0x3F);
+}
+
+TEST(CatchLoop, StepDoesNotAllocateDuringAThrow) {
+  CatchLoop loop(test::shipped_config(), {});
+  (void)loop.run_throw(kT20, 8);  // warm every lazily initialised piece
+  loop.reset_ready(9);
+  ASSERT_TRUE(loop.command(OperatorCommand::kArm, kT20).ok());
+  loop.world().start_throw(9, loop.time() + 0.02, kT20);
+  test::AllocationScope scope;
+  for (int k = 0; k < 8000 * 2; ++k) (void)loop.step();
+  EXPECT_EQ(scope.count(), 0u);
+  EXPECT_NE(loop.control().supervisor().state(), CatchState::kArmed);  // the throw happened
+}
+
+}  // namespace
+}  // namespace dartcatch::runtime

@@ -1,0 +1,133 @@
+// The catch state machine on its own (issue 6): transitions, refused commands, watchdogs that
+// are hard to provoke in the closed loop (overruns, enable timeout).
+
+#include <gtest/gtest.h>
+
+#include "runtime/catch_supervisor.hpp"
+#include "support/test_config.hpp"
+
+namespace dartcatch::runtime {
+namespace {
+
+const model::TargetArea kT20{model::Ring::kTriple, 20};
+
+struct Harness {
+  CatchSupervisor sup{test::shipped_config().runtime};
+  SupervisorInput in;
+  Harness() {
+    in.drives_enabled = true;
+    in.last_frame_time = 0.0;
+  }
+  const SupervisorOutput& cycle(double dt = 125e-6) {
+    in.time += dt;
+    in.last_frame_time = in.time;  // cameras streaming
+    const SupervisorOutput& o = sup.step(in);
+    in.frame_processed = false;
+    in.tracker_events = 0;
+    return o;
+  }
+  CommandResult::Kind cmd(OperatorCommand c, const model::TargetArea& t = kT20) {
+    const char* why = "";
+    return sup.command(c, t, &why);
+  }
+};
+
+TEST(CatchSupervisor, WalksThroughACatch) {
+  Harness h;
+  EXPECT_EQ(h.sup.state(), CatchState::kDisabled);
+  EXPECT_FALSE(h.cycle().drives_on);
+  EXPECT_EQ(h.cmd(OperatorCommand::kEnable), CommandResult::Kind::kAccepted);
+  EXPECT_TRUE(h.cycle().drives_on);
+  EXPECT_EQ(h.sup.state(), CatchState::kReady);  // drives report enabled
+  EXPECT_EQ(h.cmd(OperatorCommand::kArm), CommandResult::Kind::kAccepted);
+  EXPECT_TRUE(h.cycle().reset_tracker);
+  h.in.frame_processed = true;
+  h.in.tracker_status = tracking::TrackerStatus::kHandHeld;
+  h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kTracking);
+  h.in.frame_processed = true;
+  h.in.tracker_events = tracking::kEventThrowDetected;
+  h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kCatching);
+  h.in.frame_processed = true;
+  h.in.set_point_valid = true;
+  h.in.set_point = Pose(0.05, -0.02, 0.1);
+  h.in.predicted_impact_time = h.in.time + 0.3;
+  EXPECT_EQ(h.cycle().target, Pose(0.05, -0.02, 0.1));
+  h.in.set_point_valid = false;
+  EXPECT_EQ(h.cycle().target, Pose(0.05, -0.02, 0.1));  // held between frames
+  h.in.frame_processed = true;
+  h.in.tracker_events = tracking::kEventImpact;
+  h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kHold);
+  bool finished = false;
+  for (int k = 0; k < 8000 && h.sup.state() == CatchState::kHold; ++k) finished |= h.cycle().throw_finished;
+  EXPECT_TRUE(finished);
+  EXPECT_EQ(h.sup.state(), CatchState::kReturning);
+  h.in.setpoint_at_rest = true;
+  h.in.pose = test::shipped_config().runtime.home;
+  h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kReady);
+}
+
+TEST(CatchSupervisor, ConsecutiveOverrunsRaiseAFault) {
+  Harness h;
+  (void)h.cmd(OperatorCommand::kEnable);
+  h.cycle();
+  h.in.consecutive_overruns = test::shipped_config().runtime.watchdog.max_consecutive_overruns - 1;
+  h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kReady);
+  ++h.in.consecutive_overruns;
+  const SupervisorOutput& o = h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kFault);
+  EXPECT_EQ(h.sup.fault(), FaultReason::kOverruns);
+  EXPECT_TRUE(o.request_stop);
+  EXPECT_TRUE(o.drives_on);  // a controlled stop needs the drives
+}
+
+TEST(CatchSupervisor, DrivesThatDoNotEnableRaiseAFault) {
+  Harness h;
+  h.in.drives_enabled = false;
+  (void)h.cmd(OperatorCommand::kEnable);
+  const double timeout = test::shipped_config().runtime.watchdog.enable_timeout;
+  while (h.sup.state() == CatchState::kEnabling && h.in.time < 2.0 * timeout) h.cycle();
+  EXPECT_EQ(h.sup.fault(), FaultReason::kEnableTimeout);
+  EXPECT_NEAR(h.in.time, timeout, 1e-3);
+}
+
+TEST(CatchSupervisor, TheFirstFaultReasonIsKept) {
+  Harness h;
+  (void)h.cmd(OperatorCommand::kEnable);
+  h.cycle();
+  (void)h.cmd(OperatorCommand::kEmergencyStop);
+  h.in.drive_fault = true;
+  h.in.drive_fault_axis = 2;
+  h.cycle();
+  EXPECT_EQ(h.sup.fault(), FaultReason::kEmergencyStop);
+  EXPECT_STREQ(h.sup.reason(), "emergency stop by the operator");
+  // Reset waits for the controller to have stopped and the drive fault to be gone.
+  EXPECT_EQ(h.cmd(OperatorCommand::kResetFault), CommandResult::Kind::kQueued);
+  h.in.control_mode = control::ControlMode::kStopped;
+  h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kFault);
+  h.in.drive_fault = false;
+  EXPECT_TRUE(h.cycle().clear_controller_fault);
+  EXPECT_EQ(h.sup.state(), CatchState::kReturning);
+  EXPECT_EQ(h.sup.fault(), FaultReason::kNone);
+}
+
+TEST(CatchSupervisor, RefusedCommandsSayWhy) {
+  Harness h;
+  const char* why = "";
+  EXPECT_EQ(h.sup.command(OperatorCommand::kDisarm, kT20, &why), CommandResult::Kind::kRefused);
+  EXPECT_STRNE(why, "");
+  EXPECT_EQ(h.sup.command(OperatorCommand::kArm, kT20, &why), CommandResult::Kind::kRefused);
+  EXPECT_NE(std::string(why).find("ready"), std::string::npos);
+  // Emergency stop always works, even from disabled.
+  EXPECT_EQ(h.sup.command(OperatorCommand::kEmergencyStop, kT20, &why),
+            CommandResult::Kind::kAccepted);
+  EXPECT_EQ(h.sup.state(), CatchState::kFault);
+}
+
+}  // namespace
+}  // namespace dartcatch::runtime
