@@ -121,7 +121,8 @@ bool poll_stdin(std::string& pending, std::vector<std::string>& lines) {
 
 int run(const Options& opt) {
   const io::Config config = io::load_config(opt.config_dir);
-  const sim::PlantKind plant = opt.plant == "rigid" ? sim::PlantKind::kRigid : sim::PlantKind::kElastic;
+  const sim::PlantKind plant =
+      opt.plant == "rigid" ? sim::PlantKind::kRigid : sim::PlantKind::kElastic;
   const std::optional<model::TargetArea> target = model::parse_target(opt.target);
   if (!target) throw std::invalid_argument("--target '" + opt.target + "' is not a board area");
   std::vector<TimedFault> faults;
@@ -141,7 +142,9 @@ int run(const Options& opt) {
     natnet.multicast_group = opt.multicast;
   }
   io::natnet::NatNetServer server(natnet, config.natnet.coordinates);
-  const auto sim_ns = [&world] { return static_cast<std::int64_t>(std::llround(world.time() * 1e9)); };
+  const auto sim_ns = [&world] {
+    return static_cast<std::int64_t>(std::llround(world.time() * 1e9));
+  };
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -149,11 +152,12 @@ int run(const Options& opt) {
               bus.peer_host.c_str(), static_cast<unsigned>(peer.port()), bus.local_host.c_str(),
               bus.local_port == 0 ? "any" : std::to_string(bus.local_port).c_str(),
               opt.plant.c_str(), opt.pace.c_str());
-  std::printf("dartcatch-sim: natnet on udp %s:%u (command), %s\n", natnet.address.c_str(),
-              static_cast<unsigned>(server.command_port()),
-              natnet.transport == io::natnet::Transport::kMulticast
-                  ? ("multicast " + natnet.multicast_group + ":" + std::to_string(natnet.data_port)).c_str()
-                  : "unicast to connected clients");
+  std::printf(
+      "dartcatch-sim: natnet on udp %s:%u (command), %s\n", natnet.address.c_str(),
+      static_cast<unsigned>(server.command_port()),
+      natnet.transport == io::natnet::Transport::kMulticast
+          ? ("multicast " + natnet.multicast_group + ":" + std::to_string(natnet.data_port)).c_str()
+          : "unicast to connected clients");
   std::fflush(stdout);
 
   const double dt = world.sample_time();
@@ -255,8 +259,9 @@ int run(const Options& opt) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dartcatch-sim: the simulated robot (plant, CiA 402 drives, cameras, thrower) as "
-               "a separate process; see README.md and docs/drive-bus.md"};
+  CLI::App app{
+      "dartcatch-sim: the simulated robot (plant, CiA 402 drives, cameras, thrower) as "
+      "a separate process; see README.md and docs/drive-bus.md"};
   Options opt;
   app.add_option("--config", opt.config_dir, "configuration folder")->capture_default_str();
   app.add_option("--plant", opt.plant, "robot plant")
@@ -277,7 +282,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ValidIPV4);
   app.add_option("--profile", opt.profile, "thrower profile (thrower.yaml)")->capture_default_str();
   app.add_option("--seed", opt.seed, "random seed (cameras, throws)")->capture_default_str();
-  app.add_option("--throw-every", opt.throw_every, "start a throw every this many seconds (0 = never)")
+  app.add_option("--throw-every", opt.throw_every,
+                 "start a throw every this many seconds (0 = never)")
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   app.add_option("--target", opt.target, "board area the thrower aims at (e.g. T20, D16, BULL)")
@@ -288,8 +294,9 @@ int main(int argc, char** argv) {
   app.add_option("--pace", opt.pace, "realtime: one cycle per period; driven: one per command")
       ->check(CLI::IsMember({"realtime", "driven"}))
       ->capture_default_str();
-  app.add_option("--inject", opt.inject, "fault at a simulated time, 'T:axis N FAULT' (FAULT: "
-                                         "overtorque, overspeed, communication); repeatable");
+  app.add_option("--inject", opt.inject,
+                 "fault at a simulated time, 'T:axis N FAULT' (FAULT: "
+                 "overtorque, overspeed, communication); repeatable");
   app.add_flag("--stdin", opt.read_stdin,
                "read fault commands 'axis N FAULT' (and 'quit') from standard input");
   try {

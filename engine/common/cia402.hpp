@@ -60,14 +60,22 @@ enum class State : std::uint8_t {
 /// in the states that have the power stage's supply enabled).
 [[nodiscard]] constexpr std::uint16_t statusword_bits(State s) {
   switch (s) {
-    case State::kNotReadyToSwitchOn: return 0x0000;
-    case State::kSwitchOnDisabled: return 0x0040;
-    case State::kReadyToSwitchOn: return 0x0031;
-    case State::kSwitchedOn: return 0x0033;
-    case State::kOperationEnabled: return 0x0037;
-    case State::kQuickStopActive: return 0x0017;
-    case State::kFaultReactionActive: return 0x001F;
-    case State::kFault: return 0x0008;
+    case State::kNotReadyToSwitchOn:
+      return 0x0000;
+    case State::kSwitchOnDisabled:
+      return 0x0040;
+    case State::kReadyToSwitchOn:
+      return 0x0031;
+    case State::kSwitchedOn:
+      return 0x0033;
+    case State::kOperationEnabled:
+      return 0x0037;
+    case State::kQuickStopActive:
+      return 0x0017;
+    case State::kFaultReactionActive:
+      return 0x001F;
+    case State::kFault:
+      return 0x0008;
   }
   return 0x0008;
 }
@@ -86,14 +94,22 @@ enum class State : std::uint8_t {
 
 [[nodiscard]] constexpr const char* to_string(State s) {
   switch (s) {
-    case State::kNotReadyToSwitchOn: return "not ready to switch on";
-    case State::kSwitchOnDisabled: return "switch on disabled";
-    case State::kReadyToSwitchOn: return "ready to switch on";
-    case State::kSwitchedOn: return "switched on";
-    case State::kOperationEnabled: return "operation enabled";
-    case State::kQuickStopActive: return "quick stop active";
-    case State::kFaultReactionActive: return "fault reaction active";
-    case State::kFault: return "fault";
+    case State::kNotReadyToSwitchOn:
+      return "not ready to switch on";
+    case State::kSwitchOnDisabled:
+      return "switch on disabled";
+    case State::kReadyToSwitchOn:
+      return "ready to switch on";
+    case State::kSwitchedOn:
+      return "switched on";
+    case State::kOperationEnabled:
+      return "operation enabled";
+    case State::kQuickStopActive:
+      return "quick stop active";
+    case State::kFaultReactionActive:
+      return "fault reaction active";
+    case State::kFault:
+      return "fault";
   }
   return "?";
 }
@@ -109,9 +125,9 @@ struct RxPdo {
 struct TxPdo {
   std::uint16_t statusword = 0;
   std::int8_t mode_display = kModeNone;
-  std::int32_t position = 0;  ///< encoder [counts], wraps modulo 2³²
-  double velocity = 0.0;      ///< the drive's filtered velocity estimate [rad/s]
-  double torque = 0.0;        ///< actual torque [N·m]
+  std::int32_t position = 0;     ///< encoder [counts], wraps modulo 2³²
+  double velocity = 0.0;         ///< the drive's filtered velocity estimate [rad/s]
+  double torque = 0.0;           ///< actual torque [N·m]
   std::uint16_t error_code = 0;  ///< 0x603F, 0 without fault
 };
 

@@ -13,20 +13,28 @@ using cia402::State;
 
 std::uint16_t error_code(Fault f) {
   switch (f) {
-    case Fault::kNone: return 0x0000;
-    case Fault::kOverTorque: return 0x8311;     // excess torque
-    case Fault::kOverSpeed: return 0x8400;      // velocity (speed controller)
-    case Fault::kCommunication: return 0x8130;  // life guard / heartbeat (process data lost)
+    case Fault::kNone:
+      return 0x0000;
+    case Fault::kOverTorque:
+      return 0x8311;  // excess torque
+    case Fault::kOverSpeed:
+      return 0x8400;  // velocity (speed controller)
+    case Fault::kCommunication:
+      return 0x8130;  // life guard / heartbeat (process data lost)
   }
   return 0x1000;  // generic error
 }
 
 const char* to_string(Fault f) {
   switch (f) {
-    case Fault::kNone: return "none";
-    case Fault::kOverTorque: return "overtorque";
-    case Fault::kOverSpeed: return "overspeed";
-    case Fault::kCommunication: return "communication";
+    case Fault::kNone:
+      return "none";
+    case Fault::kOverTorque:
+      return "overtorque";
+    case Fault::kOverSpeed:
+      return "overspeed";
+    case Fault::kCommunication:
+      return "communication";
   }
   return "?";
 }
@@ -86,8 +94,8 @@ Cia402Drive::Cia402Drive(const DriveParams& params) : params_(params) {
   }
   h_ = 1.0 / params.torque_loop_rate;
   lag_ = -std::expm1(-h_ / params.time_constant);
-  vel_gain_ = params.velocity_filter_time > 0.0 ? -std::expm1(-h_ / params.velocity_filter_time)
-                                                : 1.0;
+  vel_gain_ =
+      params.velocity_filter_time > 0.0 ? -std::expm1(-h_ / params.velocity_filter_time) : 1.0;
   heat_gain_ = -std::expm1(-h_ / params.thermal_time_constant);
   limit_ = params.torque_limit();
   count_per_rad_ = static_cast<double>(params.encoder_counts) / (2.0 * std::numbers::pi);
@@ -214,7 +222,8 @@ void Cia402Drive::command(const cia402::RxPdo& rx, bool fresh) {
         state_ = State::kOperationEnabled;  // 16
       }
       break;
-    default: break;
+    default:
+      break;
   }
   if (!power_stage_on()) {
     torque_ = 0.0;
@@ -307,10 +316,11 @@ int whole_ratio(double a, double b, const char* what) {
 }  // namespace
 
 DriveSet::DriveSet(const DriveParams& p, double control_rate, double plant_rate)
-    : drives_{Cia402Drive(p), Cia402Drive(p), Cia402Drive(p), Cia402Drive(p), Cia402Drive(p),
-              Cia402Drive(p)},
-      ticks_per_cycle_(whole_ratio(p.torque_loop_rate, control_rate,
-                                   "torque_loop_rate must be a whole multiple of the control rate")),
+    : drives_{Cia402Drive(p), Cia402Drive(p), Cia402Drive(p),
+              Cia402Drive(p), Cia402Drive(p), Cia402Drive(p)},
+      ticks_per_cycle_(
+          whole_ratio(p.torque_loop_rate, control_rate,
+                      "torque_loop_rate must be a whole multiple of the control rate")),
       steps_per_tick_(whole_ratio(plant_rate, p.torque_loop_rate,
                                   "the plant rate must be a whole multiple of torque_loop_rate")) {
   for (int i = 0; i < cia402::kAxes; ++i) tx_[static_cast<std::size_t>(i)] = drives_[i].feedback();
@@ -338,7 +348,8 @@ void DriveSet::advance(RobotPlant& plant) {
   for (std::size_t k = 0; k < drives_.size(); ++k) drives_[k].command(rx_[k], fresh_);
   fresh_ = false;
   for (int t = 0; t < ticks_per_cycle_; ++t) {
-    for (int i = 0; i < cia402::kAxes; ++i) torque_[i] = drives_[static_cast<std::size_t>(i)].tick();
+    for (int i = 0; i < cia402::kAxes; ++i)
+      torque_[i] = drives_[static_cast<std::size_t>(i)].tick();
     plant.advance(torque_, steps_per_tick_);
     const CableVector xi = plant.motor_angle();
     for (int i = 0; i < cia402::kAxes; ++i) drives_[static_cast<std::size_t>(i)].sample(xi[i]);

@@ -108,12 +108,12 @@ class Cia402Drive {
   std::int8_t last_mode_request_ = cia402::kModeNone;
   bool mode_refused_ = false;
   bool last_fault_reset_bit_ = false;
-  double target_ = 0.0;        ///< latched target torque [N·m]
+  double target_ = 0.0;           ///< latched target torque [N·m]
   double quick_stop_from_ = 0.0;  ///< the ramp's current demand [N·m]
-  double torque_ = 0.0;        ///< actual torque (lag state) [N·m]
-  double timer_ = 0.0;         ///< boot / fault reaction time left [s]
+  double torque_ = 0.0;           ///< actual torque (lag state) [N·m]
+  double timer_ = 0.0;            ///< boot / fault reaction time left [s]
   double over_torque_for_ = 0.0;  ///< [s]
-  double mean_square_ = 0.0;   ///< I²t filter [N²·m²]
+  double mean_square_ = 0.0;      ///< I²t filter [N²·m²]
   bool limited_ = false;
   bool thermal_warning_ = false;
   long refused_modes_ = 0;

@@ -15,16 +15,16 @@ struct DriveParams {
   double peak_torque;        ///< torque limit [N·m] (robot.yaml winch.peak_torque: 6 N·m)
   double continuous_torque;  ///< rated torque [N·m] (winch.continuous_torque: 2 N·m): I²t warning
   double thermal_time_constant;  ///< filter of the I²t (mean-square torque) estimate [s]
-  double torque_constant;    ///< k_t [N·m/A]
-  double max_current;        ///< current limit [A]: torque limit k_t·I_max
-  long encoder_counts;       ///< encoder resolution [counts/rev]
-  double velocity_filter_time;  ///< first-order filter of the differentiated encoder [s]
-  double quick_stop_ramp;    ///< torque ramp to zero on quick stop [N·m/s]
-  double boot_time;          ///< "not ready to switch on" after power-up [s]
-  double fault_reaction_time;  ///< "fault reaction active" before "fault" [s]
-  double over_torque_time;   ///< command beyond peak_torque for longer than this → fault [s]
-  double max_speed;          ///< |motor speed| above this → over-speed fault [rad/s]
-  long watchdog_cycles;      ///< no new process data for more control cycles → fault
+  double torque_constant;        ///< k_t [N·m/A]
+  double max_current;            ///< current limit [A]: torque limit k_t·I_max
+  long encoder_counts;           ///< encoder resolution [counts/rev]
+  double velocity_filter_time;   ///< first-order filter of the differentiated encoder [s]
+  double quick_stop_ramp;        ///< torque ramp to zero on quick stop [N·m/s]
+  double boot_time;              ///< "not ready to switch on" after power-up [s]
+  double fault_reaction_time;    ///< "fault reaction active" before "fault" [s]
+  double over_torque_time;       ///< command beyond peak_torque for longer than this → fault [s]
+  double max_speed;              ///< |motor speed| above this → over-speed fault [rad/s]
+  long watchdog_cycles;          ///< no new process data for more control cycles → fault
 
   /// The effective torque limit min(peak, k_t·I_max) [N·m].
   [[nodiscard]] double torque_limit() const;

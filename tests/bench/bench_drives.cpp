@@ -28,9 +28,7 @@ const io::Config& config() {
 class NullPlant final : public sim::RobotPlant {
  public:
   void reset(const Pose&) override {}
-  void advance(const CableVector& T, int steps) override {
-    angle_ += 1e-6 * steps * T;
-  }
+  void advance(const CableVector& T, int steps) override { angle_ += 1e-6 * steps * T; }
   void set_brakes(std::uint8_t m) override { brakes_ = m; }
   std::uint8_t brakes() const override { return brakes_; }
   CableVector motor_angle() const override { return angle_; }

@@ -5,12 +5,11 @@
 // are refused with a clear message.
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstring>
@@ -139,8 +138,7 @@ TEST(SimProcess, EnablesTheDrivesOverUdpAndHoldsAPretension) {
 
   // CiA 402 enable sequence; T = −ν_w·τ_d is the motor torque of the desired pretension.
   const double pretension_torque = -cfg.robot.winch_ratio * cfg.controller.forces.tau_d;
-  for (const std::uint16_t cw :
-       {cia402::kShutdown, cia402::kSwitchOn, cia402::kEnableOperation}) {
+  for (const std::uint16_t cw : {cia402::kShutdown, cia402::kSwitchOn, cia402::kEnableOperation}) {
     all(cw, pretension_torque);
     for (int k = 0; k < 3; ++k) ASSERT_EQ(bus.exchange(rx, tx), io::BusStatus::kOk);
   }
@@ -152,8 +150,8 @@ TEST(SimProcess, EnablesTheDrivesOverUdpAndHoldsAPretension) {
     EXPECT_EQ(t.mode_display, cia402::kModeCyclicSyncTorque);
     EXPECT_NEAR(t.torque, pretension_torque, 1e-6) << "axis " << i + 1;
     // Positions come back and stay within a few centimetres of cable of where they started.
-    const double moved = cia402::counts_to_rad(t.position - enabled[static_cast<std::size_t>(i)].position,
-                                               cfg.drives.encoder_counts);
+    const double moved = cia402::counts_to_rad(
+        t.position - enabled[static_cast<std::size_t>(i)].position, cfg.drives.encoder_counts);
     EXPECT_LT(std::abs(moved * cfg.robot.winch_ratio), 0.05) << "axis " << i + 1;
   }
   EXPECT_EQ(bus.stats().missing, 0u);
@@ -209,7 +207,8 @@ TEST(SimProcess, StreamsCameraFramesOverNatNet) {
   std::int32_t last = -1;
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while ((frames < 100 || with_markers < 5) && std::chrono::steady_clock::now() < end) {
-    if (client.poll(std::chrono::milliseconds(50), *frame, time) != io::natnet::PollStatus::kFrame) {
+    if (client.poll(std::chrono::milliseconds(50), *frame, time) !=
+        io::natnet::PollStatus::kFrame) {
       continue;
     }
     ++frames;

@@ -9,10 +9,14 @@ namespace dartcatch::io {
 
 const char* to_string(BusStatus s) {
   switch (s) {
-    case BusStatus::kOk: return "ok";
-    case BusStatus::kStale: return "stale";
-    case BusStatus::kTimeout: return "timeout";
-    case BusStatus::kSocketError: return "socket error";
+    case BusStatus::kOk:
+      return "ok";
+    case BusStatus::kStale:
+      return "stale";
+    case BusStatus::kTimeout:
+      return "timeout";
+    case BusStatus::kSocketError:
+      return "socket error";
   }
   return "?";
 }

@@ -17,7 +17,7 @@ std::uint32_t parse_ipv4(const std::string& text) {
 DriveBusParams parse_drive_bus_params(const ConfigNode& node) {
   DriveBusParams p;
   p.backend = node.choice("backend", {"in_process", "udp"}) == "udp" ? DriveBusBackend::kUdp
-                                                                      : DriveBusBackend::kInProcess;
+                                                                     : DriveBusBackend::kInProcess;
   const auto host = [&](const char* key) {
     std::string s = node.text(key);
     try {

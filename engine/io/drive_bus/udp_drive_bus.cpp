@@ -103,8 +103,7 @@ bool UdpDriveBus::drain() {
     BusHeader h;
     cia402::TxArray tx;
     const auto size = static_cast<std::size_t>(n);
-    if (size > kFeedbackSize ||
-        decode_feedback({rx_buf_, size}, h, tx) != WireStatus::kOk) {
+    if (size > kFeedbackSize || decode_feedback({rx_buf_, size}, h, tx) != WireStatus::kOk) {
       ++stats_.malformed;
       continue;
     }
@@ -126,9 +125,8 @@ BusStatus UdpDriveBus::exchange(const cia402::RxArray& rx, cia402::TxArray& tx) 
   ++stats_.cycles;
   ++cycle_;
   bool send_failed = false;
-  const std::size_t size =
-      encode_command(++sequence_, have_feedback_ ? last_header_.sequence : 0u, cycle_, rx,
-                     {tx_buf_, sizeof(tx_buf_)});
+  const std::size_t size = encode_command(++sequence_, have_feedback_ ? last_header_.sequence : 0u,
+                                          cycle_, rx, {tx_buf_, sizeof(tx_buf_)});
   const sockaddr_in to = address_of(peer_ip_, params_.peer_port);
   if (::sendto(socket_.fd(), tx_buf_, size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to),
                sizeof(to)) == static_cast<ssize_t>(size)) {

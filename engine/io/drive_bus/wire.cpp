@@ -11,13 +11,20 @@ using natnet::ByteWriter;
 
 const char* to_string(WireStatus s) {
   switch (s) {
-    case WireStatus::kOk: return "ok";
-    case WireStatus::kWrongSize: return "wrong size";
-    case WireStatus::kBadMagic: return "bad magic";
-    case WireStatus::kBadVersion: return "unsupported version";
-    case WireStatus::kBadKind: return "wrong kind";
-    case WireStatus::kBadAxisCount: return "wrong axis count";
-    case WireStatus::kBadValue: return "bad value";
+    case WireStatus::kOk:
+      return "ok";
+    case WireStatus::kWrongSize:
+      return "wrong size";
+    case WireStatus::kBadMagic:
+      return "bad magic";
+    case WireStatus::kBadVersion:
+      return "unsupported version";
+    case WireStatus::kBadKind:
+      return "wrong kind";
+    case WireStatus::kBadAxisCount:
+      return "wrong axis count";
+    case WireStatus::kBadValue:
+      return "bad value";
   }
   return "?";
 }

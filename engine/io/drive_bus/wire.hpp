@@ -36,10 +36,10 @@ enum class BusKind : std::uint8_t { kCommand = 1, kFeedback = 2 };
 struct BusHeader {
   BusKind kind = BusKind::kCommand;
   std::uint32_t sequence = 0;  ///< the sender's datagram counter (+1 per datagram, wraps)
-  std::uint32_t ack = 0;  ///< feedback: sequence of the newest command received; command: of
-                          ///< the newest feedback received
-  std::uint64_t cycle = 0;  ///< the sender's cycle counter (engine: control cycles; simulator:
-                            ///< drive cycles advanced)
+  std::uint32_t ack = 0;       ///< feedback: sequence of the newest command received; command: of
+                               ///< the newest feedback received
+  std::uint64_t cycle = 0;     ///< the sender's cycle counter (engine: control cycles; simulator:
+                               ///< drive cycles advanced)
 };
 
 enum class WireStatus : std::uint8_t {

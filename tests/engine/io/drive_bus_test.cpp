@@ -3,9 +3,11 @@
 // foreign hosts and ports, malformed datagrams, sequence numbers, timeout detection, lockstep
 // with reply_wait against a peer thread), the in-process backend, and the bus parameters.
 
+#include "io/drive_bus/drive_bus.hpp"
+
 #include <arpa/inet.h>
-#include <netinet/in.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <rapidcheck/gtest.h>
 #include <sys/socket.h>
 
@@ -15,7 +17,6 @@
 #include <thread>
 #include <vector>
 
-#include "io/drive_bus/drive_bus.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
 #include "io/drive_bus/wire.hpp"
 #include "sim/cia402_drive.hpp"
@@ -41,8 +42,11 @@ RxArray sample_rx(int k) {
 TxArray sample_tx(int k) {
   TxArray tx{};
   for (int i = 0; i < cia402::kAxes; ++i) {
-    tx[static_cast<std::size_t>(i)] = {static_cast<std::uint16_t>(0x0237 + i), 10,
-                                       -100000 * i + k, 0.5 * i - 3.0, 0.01 * k - i,
+    tx[static_cast<std::size_t>(i)] = {static_cast<std::uint16_t>(0x0237 + i),
+                                       10,
+                                       -100000 * i + k,
+                                       0.5 * i - 3.0,
+                                       0.01 * k - i,
                                        static_cast<std::uint16_t>(i == 3 ? 0x8311 : 0)};
   }
   return tx;
@@ -112,8 +116,7 @@ TEST(DriveBusWire, RejectsMalformedDatagramsWithoutTouchingTheOutputs) {
   };
   const std::vector<std::uint8_t> base(good, good + 96);
   for (std::size_t n = 0; n < 96; ++n) {
-    check({base.begin(), base.begin() + static_cast<long>(n)}, WireStatus::kWrongSize,
-          "truncated");
+    check({base.begin(), base.begin() + static_cast<long>(n)}, WireStatus::kWrongSize, "truncated");
   }
   std::vector<std::uint8_t> d = base;
   d.push_back(0);
@@ -193,8 +196,7 @@ struct RawPeer {
     to.sin_family = AF_INET;
     to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     to.sin_port = htons(port);
-    ASSERT_EQ(::sendto(socket.fd(), data, n, 0, reinterpret_cast<const sockaddr*>(&to),
-                       sizeof(to)),
+    ASSERT_EQ(::sendto(socket.fd(), data, n, 0, reinterpret_cast<const sockaddr*>(&to), sizeof(to)),
               static_cast<ssize_t>(n));
   }
   void send_feedback(std::uint16_t port, std::uint32_t seq, const TxArray& tx) const {
@@ -412,7 +414,9 @@ TEST(UdpDriveBus, LockstepWithReplyWaitEnablesTheDrives) {
   const auto all = [&](std::uint16_t cw, double torque) {
     for (auto& r : rx) r = {cw, cia402::kModeCyclicSyncTorque, torque};
   };
-  const auto state = [&](int i) { return cia402::state_of(tx[static_cast<std::size_t>(i)].statusword); };
+  const auto state = [&](int i) {
+    return cia402::state_of(tx[static_cast<std::size_t>(i)].statusword);
+  };
   all(cia402::kDisableVoltage, 0.0);
   int k = 0;
   for (; k < 2000 && state(0) != cia402::State::kSwitchOnDisabled; ++k) {

@@ -63,9 +63,9 @@ TEST(Cia402StateMachine, TransitionTable) {
     for (const Transition& t : table) {
       Cia402Drive d(shipped_drive());
       drive_to(d, t.from);
-      d.command({static_cast<std::uint16_t>(t.controlword | extra),
-                 cia402::kModeCyclicSyncTorque, 0.0},
-                true);
+      d.command(
+          {static_cast<std::uint16_t>(t.controlword | extra), cia402::kModeCyclicSyncTorque, 0.0},
+          true);
       EXPECT_EQ(d.state(), t.to) << cia402::to_string(t.from) << " + controlword 0x" << std::hex
                                  << (t.controlword | extra) << " (transition " << t.name
                                  << ") gave " << cia402::to_string(d.state());
@@ -81,9 +81,9 @@ TEST(Cia402StateMachine, StatuswordPatterns) {
     std::uint16_t mask, value;
   };
   const Pattern patterns[] = {
-      {State::kNotReadyToSwitchOn, 0x4F, 0x00}, {State::kSwitchOnDisabled, 0x4F, 0x40},
-      {State::kReadyToSwitchOn, 0x6F, 0x21},    {State::kSwitchedOn, 0x6F, 0x23},
-      {State::kOperationEnabled, 0x6F, 0x27},   {State::kQuickStopActive, 0x6F, 0x07},
+      {State::kNotReadyToSwitchOn, 0x4F, 0x00},  {State::kSwitchOnDisabled, 0x4F, 0x40},
+      {State::kReadyToSwitchOn, 0x6F, 0x21},     {State::kSwitchedOn, 0x6F, 0x23},
+      {State::kOperationEnabled, 0x6F, 0x27},    {State::kQuickStopActive, 0x6F, 0x07},
       {State::kFaultReactionActive, 0x4F, 0x0F}, {State::kFault, 0x4F, 0x08},
   };
   for (const Pattern& p : patterns) {
@@ -176,7 +176,7 @@ TEST(Cia402StateMachine, TorqueOnlyInOperationEnabled) {
   for (const State s : {State::kSwitchOnDisabled, State::kReadyToSwitchOn, State::kSwitchedOn}) {
     Cia402Drive d(shipped_drive());
     drive_to(d, s);
-    const std::uint16_t hold = s == State::kSwitchOnDisabled ? cia402::kDisableVoltage
+    const std::uint16_t hold = s == State::kSwitchOnDisabled  ? cia402::kDisableVoltage
                                : s == State::kReadyToSwitchOn ? cia402::kShutdown
                                                               : cia402::kSwitchOn;
     for (int i = 0; i < 20; ++i) cycle(d, hold, 4.0);

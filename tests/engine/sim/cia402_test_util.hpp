@@ -48,8 +48,11 @@ inline void drive_to(Cia402Drive& d, State target) {
     case State::kNotReadyToSwitchOn:
       d.reset(0.0);
       return;
-    case State::kSwitchOnDisabled: return;
-    case State::kReadyToSwitchOn: cycle(d, cia402::kShutdown); break;
+    case State::kSwitchOnDisabled:
+      return;
+    case State::kReadyToSwitchOn:
+      cycle(d, cia402::kShutdown);
+      break;
     case State::kSwitchedOn:
       cycle(d, cia402::kShutdown);
       cycle(d, cia402::kSwitchOn);

@@ -25,7 +25,7 @@ TEST(DriveParams, ShippedValuesFollowParametersMd) {
   EXPECT_DOUBLE_EQ(p.continuous_torque, 2.0);
   EXPECT_EQ(p.peak_torque, dartcatch::test::shipped_config().robot.motor_peak_torque);
   EXPECT_DOUBLE_EQ(p.torque_loop_rate, 32000.0);  // servo torque loop 32 kHz
-  EXPECT_GE(p.time_constant, 1e-4);  // brief: lag 0.1–0.2 ms
+  EXPECT_GE(p.time_constant, 1e-4);               // brief: lag 0.1–0.2 ms
   EXPECT_LE(p.time_constant, 2e-4);
   EXPECT_EQ(p.encoder_counts, 1L << 17);
   EXPECT_DOUBLE_EQ(p.torque_limit(), 6.0);  // k_t·I_max = 8 N·m: the peak limits first
@@ -48,21 +48,16 @@ max_speed: 300.0
 watchdog_cycles: 16
 )";
   const model::RobotParams& robot = dartcatch::test::shipped_config().robot;
-  EXPECT_NO_THROW(
-      (void)parse_drive_params(ConfigNode::from_string(good, "t"), robot, 8000, 32000));
+  EXPECT_NO_THROW((void)parse_drive_params(ConfigNode::from_string(good, "t"), robot, 8000, 32000));
   const struct {
     const char* key;
     const char* value;
     const char* expected;
   } bad[] = {
-      {"time_constant", "-1e-4", "time_constant"},
-      {"time_constant", "0", "time_constant"},
-      {"torque_constant", "0", "torque_constant"},
-      {"encoder_counts", "1", "encoder_counts"},
-      {"encoder_counts", "1.5", "encoder_counts"},
-      {"torque_loop_rate", "12000", "whole multiple"},
-      {"torque_loop_rate", "24000", "must divide"},
-      {"watchdog_cycles", "0", "watchdog_cycles"},
+      {"time_constant", "-1e-4", "time_constant"},  {"time_constant", "0", "time_constant"},
+      {"torque_constant", "0", "torque_constant"},  {"encoder_counts", "1", "encoder_counts"},
+      {"encoder_counts", "1.5", "encoder_counts"},  {"torque_loop_rate", "12000", "whole multiple"},
+      {"torque_loop_rate", "24000", "must divide"}, {"watchdog_cycles", "0", "watchdog_cycles"},
   };
   for (const auto& b : bad) {
     std::string yaml = good;
@@ -80,9 +75,8 @@ watchdog_cycles: 16
     }
   }
   std::string unknown = std::string(good) + "time_constnat: 1\n";
-  EXPECT_THROW(
-      (void)parse_drive_params(ConfigNode::from_string(unknown, "t"), robot, 8000, 32000),
-      ConfigError);
+  EXPECT_THROW((void)parse_drive_params(ConfigNode::from_string(unknown, "t"), robot, 8000, 32000),
+               ConfigError);
 }
 
 TEST(Cia402Torque, FirstOrderLagReaches63PercentAtTheTimeConstant) {
