@@ -91,7 +91,7 @@ TEST(ThrowLogReader, FlippedBytesAreRefusedOrHarmless) {
   const fs::path bad = f.dir.path / "flipped.h5";
   std::mt19937_64 rng(2024);
   int refused = 0, harmless = 0;
-  const int n = 60;
+  const int n = test_log::sweep(60, 24);
   for (int k = 0; k < n; ++k) {
     std::vector<char> b = full;
     const std::size_t pos = std::uniform_int_distribution<std::size_t>(0, b.size() - 1)(rng);

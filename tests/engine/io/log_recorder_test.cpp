@@ -167,23 +167,23 @@ TEST(FlightRecorder, FullRingDropsAndCountsWithoutBlocking) {
   test_log::TempDir dir("rec_drop");
   RecorderParams p = test_log::recorder_params(dir.path);
   p.cycle_ring = 16;
-  p.drain_period = 0.05;  // the logger sleeps: the ring must overflow
+  p.drain_period = 0.1;  // the logger sleeps: the ring must overflow
   FlightRecorder rec(p, context());
   ThrowLog log = test_log::make_log(4, 0);
-  ASSERT_EQ(rec.begin_throw(log.header), PushStatus::kOk);
   std::mt19937_64 rng(1);
+  std::vector<CycleSample> samples;
+  for (long k = 0; k < 5000; ++k) samples.push_back(test_log::synthetic_cycle(k, 1.0 / 8000, rng));
+  ASSERT_EQ(rec.begin_throw(log.header), PushStatus::kOk);
   int ok = 0, dropped = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < 5000; ++k) {
-    const PushStatus s = rec.push(test_log::synthetic_cycle(k, 1.0 / 8000, rng));
-    (s == PushStatus::kOk ? ok : dropped) += 1;
-  }
+  for (const CycleSample& s : samples) (rec.push(s) == PushStatus::kOk ? ok : dropped) += 1;
   const double push_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // A push that waited for the logger would wait for its wake-up (drain_period = 0.1 s).
+  EXPECT_LT(push_time, 0.05) << "5000 pushes took " << push_time << " s: they must not wait";
   ASSERT_EQ(rec.end_throw(log.outcome), PushStatus::kOk);
   ASSERT_TRUE(rec.wait_idle(30.0));
   EXPECT_GT(dropped, 0);
-  EXPECT_LT(push_time, 0.04) << "5000 pushes took " << push_time << " s: they must not wait";
   const RecorderHealth h = rec.health();
   EXPECT_EQ(h.cycles_dropped, static_cast<std::uint64_t>(dropped));
   const ThrowLog got = read_throw_log(dir.path / "throw_0001.h5");

@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 const double kLead = test_log::shipped().config.recorder.replay_lead_time;
 
 TEST(Replay, WithTheLoggedConfigurationIsBitExact) {
-  for (std::uint64_t seed = 41; seed < 41 + 4; ++seed) {
+  for (std::uint64_t seed = 41; seed < 41 + test_log::sweep(4, 2); ++seed) {
     test_log::TempDir dir("replay_exact");
     const fs::path path = dir.path / "throw_0001.h5";
     write_throw_log(path, test_log::make_log(seed, 10), test_log::recorder_params(dir.path));

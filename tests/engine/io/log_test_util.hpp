@@ -22,6 +22,18 @@ namespace dartcatch::test_log {
 
 namespace fs = std::filesystem;
 
+/// A sweep size: `release` in optimised builds, `debug` in Debug/sanitizer builds (synthetic
+/// throws cost ~30× more there).
+constexpr int sweep(int release, int debug) {
+#ifdef NDEBUG
+  (void)debug;
+  return release;
+#else
+  (void)release;
+  return debug;
+#endif
+}
+
 /// The shipped configuration and the text of every file it was built from.
 inline const io::LoadedConfig& shipped() {
   static const io::LoadedConfig c = io::load_config_with_texts();
