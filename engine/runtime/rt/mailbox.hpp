@@ -29,8 +29,10 @@ namespace dartcatch::runtime {
 /// Cache-line size used to keep writer and reader state apart [bytes].
 inline constexpr std::size_t kCacheLine = 64;
 
+/// T: a plain value whose copy does not allocate (fixed-size Eigen members are fine; they are
+/// not "trivially copyable" in the type-trait sense, hence the weaker constraint).
 template <class T>
-requires std::is_trivially_copyable_v<T> && std::is_default_constructible_v<T>
+requires std::is_copy_assignable_v<T> && std::is_default_constructible_v<T>
 class Mailbox {
  public:
   Mailbox() = default;

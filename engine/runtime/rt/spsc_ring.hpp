@@ -26,7 +26,7 @@
 namespace dartcatch::runtime {
 
 template <class T, std::size_t N>
-requires(N >= 2 && (N & (N - 1)) == 0 && std::is_nothrow_copy_assignable_v<T> &&
+requires(N >= 2 && (N & (N - 1)) == 0 && std::is_copy_assignable_v<T> &&
          std::is_default_constructible_v<T>) class SpscRing {
  public:
   static constexpr std::size_t kCapacity = N;
