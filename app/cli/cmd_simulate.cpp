@@ -16,6 +16,7 @@
 
 #include "cli/commands.hpp"
 #include "io/config.hpp"
+#include "io/log/throw_log.hpp"
 #include "runtime/monte_carlo.hpp"
 
 namespace dartcatch::cli {
@@ -128,6 +129,7 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     std::string plant = "elastic";
     std::string shaper;
     std::string json;
+    std::string log;
     bool detail = false;
     int threads = 0;
     double v_max = 0.0, a_max = 0.0, omega_max = 0.0, omega_dot_max = 0.0, k_phi = -1.0;
@@ -161,6 +163,9 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--json", opt->json, "print one JSON object to '-' (stdout)");
   cmd->add_flag("--detail", opt->detail, "with --json: every throw under throws_detail");
+  cmd->add_option("--log", opt->log,
+                  "record every throw into this folder (HDF5 throw logs + session.csv, "
+                  "docs/log-format.md); runs single-threaded");
   cmd->callback([opt, &global] {
     auto fail = [](const std::string& m) {
       std::cerr << "simulate: " << m << '\n';
@@ -173,7 +178,8 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
       fail("unknown target '" + opt->target +
            "': use T1…T20, D1…D20, S1…S20, SO1…SO20, OB or BULL");
     }
-    io::Config cfg = io::load_config(global.config_dir);
+    io::LoadedConfig loaded = io::load_config_with_texts(global.config_dir);
+    io::Config& cfg = loaded.config;
     if (cfg.thrower_sim.find(opt->profile) == nullptr) {
       std::string names;
       for (const std::string& n : sim::SimulatedThrower::profile_names(cfg.thrower_sim)) {
@@ -209,6 +215,16 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     mo.profile = opt->profile;
     mo.plant = opt->plant == "rigid" ? sim::PlantKind::kRigid : sim::PlantKind::kElastic;
     mo.threads = opt->threads;
+    std::unique_ptr<io::FlightRecorder> recorder;
+    if (!opt->log.empty()) {
+      io::RecorderParams rp = cfg.recorder;
+      rp.folder = opt->log;
+      recorder = std::make_unique<io::FlightRecorder>(rp, io::RecorderContext{loaded.texts, io::software_version()});
+      if (recorder->health().state != io::RecorderState::kOk) {
+        fail("--log " + opt->log + ": " + recorder->health().message);
+      }
+      mo.recorder = recorder.get();
+    }
     const bool bar = ::isatty(STDERR_FILENO) != 0;
     auto progress = [bar](int done, int total) {
       if (!bar) return;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -17,6 +18,11 @@ Vec2 board_to_world(const Pose& pose, const Vec2& b) {
 }
 
 double since_release(double t, double release) { return t < 0.0 ? kNaN : t - release; }
+
+template <int N>
+void put(std::array<double, static_cast<std::size_t>(N)>& dst, const Eigen::Matrix<double, N, 1>& v) {
+  io::copy_to<N>(dst, v);
+}
 
 }  // namespace
 
@@ -65,10 +71,17 @@ const ControlRecord& CatchLoop::step() {
     (void)tracking_.process(*f, control_.request());
     frame_this_cycle_ = true;
     frame_arrival_ns_ = f->arrival_time_ns;
+    if (recorder_ != nullptr && recorder_->recording()) {
+      io::fill_frame_sample(*f, tracking_.output(), frame_sample_);
+      io::fill_frame_truth(world_.thrower().true_state(),
+                           static_cast<std::uint8_t>(world_.thrower().phase()), frame_sample_);
+      (void)recorder_->push(frame_sample_);
+    }
   }
   const ControlRecord& rec =
       control_.step(t, world_.feedback(), !link_lost_, tracking_.message(), 0);
   last_compute_ = thread_cpu_seconds() - t0;
+  if (recorder_ != nullptr && recorder_->recording()) record_cycle(rec);
   if (!link_lost_) {
     world_.advance(rec.rx);
   } else {
@@ -77,6 +90,50 @@ const ControlRecord& CatchLoop::step() {
     world_.advance_without_data();
   }
   return rec;
+}
+
+void CatchLoop::record_cycle(const ControlRecord& rec) {
+  io::CycleSample& c = cycle_sample_;
+  c.time = rec.time;
+  put<3>(c.target, rec.target);
+  put<3>(c.otg_pose, rec.otg.position);
+  put<3>(c.otg_vel, rec.otg.velocity);
+  put<3>(c.otg_acc, rec.otg.acceleration);
+  put<3>(c.shaped_pose, rec.shaped.position);
+  put<3>(c.shaped_vel, rec.shaped.velocity);
+  put<3>(c.shaped_acc, rec.shaped.acceleration);
+  put<3>(c.measured_pose, rec.control.pose);
+  put<3>(c.true_pose, world_.plant().pose());
+  c.frame_displacement = world_.plant().frame_displacement();
+  put<6>(c.force_setpoint, rec.control.cable_force);
+  put<6>(c.motor_torque, rec.control.torque);
+  put<6>(c.plant_force, world_.plant().cable_force());
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    c.statusword[static_cast<std::size_t>(i)] = control_.drives().statusword(i);
+  }
+  c.control_mode = static_cast<std::uint8_t>(rec.control.mode);
+  c.control_status = static_cast<std::uint8_t>(rec.status);
+  c.safety_reason = static_cast<std::uint8_t>(rec.control.reason);
+  c.otg_status = 0;
+  c.catch_state = static_cast<std::uint8_t>(rec.state);
+  c.has_truth = 1;
+  (void)recorder_->push(c);
+  if (rec.state != recorded_state_) {
+    char text[io::kEventTextSize];
+    std::snprintf(text, sizeof text, "%s -> %s", to_string(recorded_state_), to_string(rec.state));
+    (void)recorder_->push_event(rec.time, io::EventKind::kStateChange, text);
+    if (rec.state == CatchState::kCatching) {
+      (void)recorder_->push_event(rec.time, io::EventKind::kThrowDetected, "throw detected");
+    }
+    if (rec.state == CatchState::kFault) {
+      (void)recorder_->push_event(rec.time, io::EventKind::kFault, control_.supervisor().reason());
+    }
+    recorded_state_ = rec.state;
+  }
+  if (frame_this_cycle_ && tracking_.output().has(tracking::kEventFirstValidPrediction)) {
+    (void)recorder_->push_event(rec.time, io::EventKind::kFirstValidPrediction,
+                                "first valid prediction");
+  }
 }
 
 ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t seed, int index,
@@ -91,6 +148,20 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   if (!armed.ok()) throw std::invalid_argument(armed.message);
   const double t_start = time() + 0.02;
   world_.start_throw(seed, t_start, target);
+  if (recorder_ != nullptr) {
+    io::ThrowHeader h;
+    h.index = static_cast<std::uint32_t>(index);
+    h.start_time = time();
+    h.wall_time_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count();
+    h.target = target;
+    std::snprintf(h.thrower_profile.data(), h.thrower_profile.size(), "%s", profile_.c_str());
+    h.seed = seed;
+    h.simulated = 1;
+    recorded_state_ = control_.supervisor().state();
+    (void)recorder_->begin_throw(h);
+  }
 
   struct Prediction {
     double capture;
@@ -172,6 +243,24 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
     const Vec2 b = board_.target_position(target);
     r.positioning_error =
         (board_to_world(plan_at_impact, b) - board_to_world(true_at_impact, b)).norm();
+  }
+  if (recorder_ != nullptr) {
+    if (std::isfinite(r.settled)) {
+      (void)recorder_->push_event(release + r.settled, io::EventKind::kBoardSettled, "board at rest");
+    }
+    if (r.impacted) {
+      (void)recorder_->push_event(r.outcome.impact_time, io::EventKind::kImpact, "impact");
+    }
+    io::ThrowOutcome o;
+    o.end_time = time();
+    o.has_impact = r.impacted ? 1 : 0;
+    o.truth = 1;
+    o.area = r.impacted ? r.outcome.area : model::TargetArea{model::Ring::kOffBoard, 0};
+    o.miss_distance = r.impacted ? r.outcome.miss_distance : 0.0;
+    o.impact_board = {r.outcome.impact_board.x(), r.outcome.impact_board.y()};
+    o.impact_time = r.outcome.impact_time;
+    o.release_time = release;
+    (void)recorder_->end_throw(o);
   }
   r.final_state = control_.supervisor().state();
   r.fault = control_.supervisor().fault();

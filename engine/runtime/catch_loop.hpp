@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "io/log/throw_log.hpp"
 #include "runtime/catch_stages.hpp"
 #include "runtime/sim_world.hpp"
 
@@ -88,12 +89,17 @@ class CatchLoop {
   [[nodiscard]] ControlStage& control() { return control_; }
   [[nodiscard]] const ControlRecord& record() const { return control_.record(); }
   [[nodiscard]] double time() const { return world_.time(); }
+  /// Records every throw of run_throw() into `recorder` (nullptr: none). The recorder's logger
+  /// thread writes the files; step() only pushes into its rings.
+  void set_recorder(io::FlightRecorder* recorder) { recorder_ = recorder; }
   /// Simulates a drive bus that delivers no feedback (lockstep watchdog tests).
   void set_drive_link_lost(bool lost) { link_lost_ = lost; }
   /// CPU time of the last step()'s tracking and control work [s].
   [[nodiscard]] double last_compute() const { return last_compute_; }
 
  private:
+  void record_cycle(const ControlRecord& rec);
+
   SimWorld world_;
   TrackingStage tracking_;
   ControlStage control_;
@@ -102,6 +108,10 @@ class CatchLoop {
   bool link_lost_ = false;
   double last_compute_ = 0.0;
   bool frame_this_cycle_ = false;
+  io::FlightRecorder* recorder_ = nullptr;
+  io::CycleSample cycle_sample_;
+  io::FrameSample frame_sample_;
+  CatchState recorded_state_ = CatchState::kDisabled;
   std::int64_t frame_arrival_ns_ = 0;
 };
 

@@ -21,7 +21,7 @@ std::vector<ThrowReport> run_monte_carlo(const io::Config& config, const MonteCa
   if (o.throws <= 0) throw std::invalid_argument("the number of throws must be positive");
   if (!model::is_target(o.target)) throw std::invalid_argument("not one of the 82 target areas");
   int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, o.throws);
+  threads = o.recorder != nullptr ? 1 : std::clamp(threads, 1, o.throws);
   // Every throw runs on a freshly built loop (≈ 1 ms): warm-started solvers and filters then
   // carry nothing from one throw to the next, so throw i is the same whatever thread ran it.
   // One loop is built here first so that bad options (an unknown profile) fail on this thread.
@@ -38,7 +38,10 @@ std::vector<ThrowReport> run_monte_carlo(const io::Config& config, const MonteCa
     try {
       for (int i = next++; i < o.throws; i = next++) {
         CatchLoop loop(config, lo);
+        loop.set_recorder(o.recorder);
         reports[static_cast<std::size_t>(i)] = loop.run_throw(o.target, throw_seed(o.seed, i), i);
+        // Lockstep runs ≈ 40× faster than real time: let the logger catch up between throws.
+        if (o.recorder != nullptr) (void)o.recorder->wait_idle(30.0);
         const int d = ++done;
         if (progress) {
           const std::lock_guard lock(progress_mutex);

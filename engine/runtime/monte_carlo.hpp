@@ -21,6 +21,9 @@ struct MonteCarloOptions {
   std::string profile = "amateur";
   sim::PlantKind plant = sim::PlantKind::kElastic;
   int threads = 0;  ///< 0: one per hardware thread
+  /// Records every throw (throw_<i>.h5 + session.csv); the run is then single-threaded, since a
+  /// recorder's rings have one producer. nullptr: no logs.
+  io::FlightRecorder* recorder = nullptr;
 };
 
 /// Seed of throw `index` of a run with `seed` (SplitMix64 of the pair).
