@@ -19,3 +19,20 @@ endif()
 # dartcatch-sim: the simulator as a separate process (README, docs/drive-bus.md). Engine only.
 add_executable(dartcatch-sim sim/main.cpp)
 target_link_libraries(dartcatch-sim PRIVATE dartcatch::engine CLI11::CLI11 dartcatch_warnings)
+
+# dartcatch: the operator GUI (ui/, docs/operator-app.md) on the embedded simulator. Built once
+# the runtime provides make_simulated_engine.
+file(GLOB _runtime_src ${PROJECT_SOURCE_DIR}/engine/runtime/*.cpp)
+set(_have_sim_engine OFF)
+foreach(_f ${_runtime_src})
+  file(STRINGS ${_f} _hit REGEX "make_simulated_engine\\(")
+  if(_hit)
+    set(_have_sim_engine ON)
+  endif()
+endforeach()
+if(TARGET dartcatch_ui AND _have_sim_engine)
+  add_executable(dartcatch gui/main.cpp)
+  target_link_libraries(dartcatch PRIVATE dartcatch_ui dartcatch_warnings)
+else()
+  message(STATUS "dartcatch GUI: not built (runtime::make_simulated_engine not implemented yet)")
+endif()

@@ -93,6 +93,24 @@ void TargetPicker::step(int segment_delta, int ring_delta) {
   choose(a);
 }
 
+bool TargetPicker::event(QEvent* e) {
+  // Keys of the keyboard entry go to the picker while it has the focus, not to the window's
+  // single-key shortcuts (T = throw, 1–4 = views). Space and Esc stay shortcuts (arm, stop).
+  if (e->type() == QEvent::ShortcutOverride) {
+    auto* k = static_cast<QKeyEvent*>(e);
+    const bool entry = (k->text().size() == 1 && k->text()[0].isLetterOrNumber()) ||
+                       k->key() == Qt::Key_Backspace || k->key() == Qt::Key_Return ||
+                       k->key() == Qt::Key_Enter || k->key() == Qt::Key_Left ||
+                       k->key() == Qt::Key_Right || k->key() == Qt::Key_Up ||
+                       k->key() == Qt::Key_Down;
+    if (entry && k->modifiers() == Qt::NoModifier) {
+      e->accept();
+      return true;
+    }
+  }
+  return QWidget::event(e);
+}
+
 void TargetPicker::paintEvent(QPaintEvent*) {
   QPainter painter(this);
   painter.setRenderHint(QPainter::Antialiasing);

@@ -43,6 +43,7 @@ class TargetPicker : public QWidget {
   void targetChosen(dartcatch::model::TargetArea area);
 
  protected:
+  bool event(QEvent*) override;
   void paintEvent(QPaintEvent*) override;
   void mouseMoveEvent(QMouseEvent*) override;
   void mousePressEvent(QMouseEvent*) override;

@@ -1,0 +1,315 @@
+// MainWindow against a scripted engine: clicking an area and arming sets the engine's target,
+// Esc stops from anywhere, a throw's result is shown, buttons follow the state machine, invalid
+// tuning values are refused with the parser's message, a change outside a safe state is queued
+// ("pending"), the 2D fallback without OpenGL, live plots, screenshots.
+#include <QApplication>
+#include <QFile>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTest>
+#include <algorithm>
+#include <cmath>
+
+#include "fake_engine.hpp"
+#include "ui/board_view_3d.hpp"
+#include "ui/main_window.hpp"
+#include "ui/plot_panel.hpp"
+#include "ui/target_picker.hpp"
+#include "ui/tuning_panel.hpp"
+#include "ui_test.hpp"
+
+using dartcatch::model::Ring;
+using dartcatch::model::TargetArea;
+using dartcatch::ui::MainWindow;
+using dartcatch::ui_test::FakeEngine;
+
+namespace {
+
+struct Fixture {
+  FakeEngine* engine = nullptr;
+  std::unique_ptr<MainWindow> window;
+
+  explicit Fixture(dartcatch::ui::MainWindowOptions options = {}) {
+    auto e = std::make_unique<FakeEngine>(dartcatch::ui_test::shipped_config());
+    engine = e.get();
+    auto texts = dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+    window = std::make_unique<MainWindow>(std::move(e), std::move(texts), options);
+    window->resize(1600, 980);
+    window->show();
+    [[maybe_unused]] const bool exposed = QTest::qWaitForWindowExposed(window.get());
+    // Shortcuts need an active window (no window manager under xvfb: activate it ourselves).
+    QApplication::setActiveWindow(window.get());
+    window->activateWindow();
+    [[maybe_unused]] const bool active = QTest::qWaitForWindowActive(window.get());
+    window->tick();
+  }
+  bool sent(const std::string& command) const {
+    return std::find(engine->commands.begin(), engine->commands.end(), command) !=
+           engine->commands.end();
+  }
+  QPushButton* button(const QString& text) const {
+    for (QPushButton* b : window->findChildren<QPushButton*>()) {
+      if (b->text().startsWith(text)) return b;
+    }
+    return nullptr;
+  }
+  void click_area(const TargetArea& a) const {
+    auto* p = window->picker();
+    QTest::mouseClick(p, Qt::LeftButton, {},
+                      p->to_widget(p->board().target_position(a)).toPoint());
+  }
+};
+
+// Telemetry as the engine would send it (test data): a 1 kHz step response with decaying ring.
+std::vector<dartcatch::runtime::TelemetrySample> step_telemetry(double t0, int n) {
+  std::vector<dartcatch::runtime::TelemetrySample> v(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    auto& s = v[std::size_t(i)];
+    s.time = t0 + 1e-3 * i;
+    const double u = 1.0 - std::exp(-s.time * 6.0) * std::cos(2 * 3.14159 * 6.0 * s.time);
+    s.setpoint = dartcatch::Pose(0.1, -0.05, 0.5) * std::min(1.0, s.time / 0.4);
+    s.pose = dartcatch::Pose(0.1, -0.05, 0.5) * u;
+    s.error = s.pose - s.setpoint;
+    for (int k = 0; k < 6; ++k) {
+      s.cable_force[k] = 50 + 40 * std::sin(3 * s.time + k);
+      s.motor_torque[k] = s.cable_force[k] * 0.02;
+    }
+    s.frame_displacement = 0.0005 * std::exp(-s.time) * std::sin(2 * 3.14159 * 6 * s.time);
+    s.impact_valid = std::fmod(s.time, 2.0) > 1.0 && std::fmod(s.time, 2.0) < 1.35;
+    s.predicted_impact = dartcatch::Vec2(0.02 + 0.01 * (s.time - 1.0), 0.1);
+  }
+  return v;
+}
+
+class WindowTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void clickingAnAreaAndArmingSetsTheEngineTarget() {
+    Fixture f;
+    QCOMPARE(f.window->stateText(), QString("DISABLED"));
+    QVERIFY(!f.button("Arm")->isEnabled());
+    QTest::mouseClick(f.button("Enable"), Qt::LeftButton);
+    f.window->tick();
+    QCOMPARE(f.window->stateText(), QString("READY"));
+    QVERIFY(!f.button("Arm")->isEnabled());  // no target yet
+    f.click_area(TargetArea{Ring::kTriple, 20});
+    f.window->tick();
+    QVERIFY(f.button("Arm")->isEnabled());
+    QTest::mouseClick(f.button("Arm"), Qt::LeftButton);
+    f.window->tick();
+    QVERIFY(f.sent("arm T20"));
+    QVERIFY(f.engine->snap.target == (TargetArea{Ring::kTriple, 20}));
+    QCOMPARE(f.window->stateText(), QString("ARMED"));
+    // A new click while armed re-arms on the new area.
+    f.click_area(TargetArea{Ring::kDouble, 3});
+    f.window->tick();
+    QVERIFY(f.engine->snap.target == (TargetArea{Ring::kDouble, 3}));
+    QCOMPARE(f.window->stateText(), QString("ARMED"));
+  }
+
+  void spaceArmsAndDisarms() {
+    Fixture f;
+    f.window->enableDrives();
+    f.window->tick();
+    f.click_area(TargetArea{Ring::kBull, 0});
+    f.window->setFocus();
+    QTest::keyClick(f.window.get(), Qt::Key_Space);
+    f.window->tick();
+    QVERIFY(f.sent("arm BULL"));
+    QTest::keyClick(f.window.get(), Qt::Key_Space);
+    f.window->tick();
+    QVERIFY(f.sent("disarm"));
+    QCOMPARE(f.window->stateText(), QString("READY"));
+  }
+
+  void escapeStopsFromAnyWidget() {
+    Fixture f;
+    f.window->enableDrives();
+    f.window->tick();
+    auto* edit = f.window->tuning()->findChild<QLineEdit*>("motion.limits.v_max");
+    QVERIFY(edit);
+    edit->setFocus();
+    QTest::keyClick(edit, Qt::Key_Escape);
+    QVERIFY(f.sent("emergency_stop"));
+    f.window->tick();
+    QCOMPARE(f.window->stateText(), QString("FAULT"));
+    QVERIFY2(f.window->reasonText().contains("operator emergency stop"),
+             qPrintable(f.window->reasonText()));
+    QVERIFY(f.button("Reset fault")->isEnabled());
+    QVERIFY(f.button("EMERGENCY")->isEnabled());
+    // Also with the focus in the picker (its keyboard entry must not swallow Esc).
+    f.window->picker()->setFocus();
+    f.engine->commands.clear();
+    QTest::keyClick(f.window->picker(), Qt::Key_Escape);
+    QVERIFY(f.sent("emergency_stop"));
+  }
+
+  void armAndThrowShowsTheHit() {
+    Fixture f;
+    f.window->enableDrives();
+    f.window->tick();
+    f.click_area(TargetArea{Ring::kTriple, 19});
+    f.window->arm();
+    f.window->tick();
+    f.window->setFocus();
+    QTest::keyClick(f.window.get(), Qt::Key_T);
+    QVERIFY(f.sent("throw_now"));
+    f.window->tick();
+    const QString text = f.window->lastThrowText();
+    QVERIFY2(text.contains("T19") && text.contains("✔") && text.contains("4.2 mm"),
+             qPrintable(text));
+    QVERIFY(f.window->logText().contains("throw #1: target T19, hit T19"));
+    // A miss is shown as such.
+    f.engine->throw_hits = TargetArea{Ring::kOuterSingle, 3};
+    f.window->throwNow();
+    f.window->tick();
+    QVERIFY2(f.window->lastThrowText().contains("SO3") && f.window->lastThrowText().contains("✘"),
+             qPrintable(f.window->lastThrowText()));
+  }
+
+  void typingInThePickerDoesNotTriggerShortcuts() {
+    Fixture f;
+    f.window->enableDrives();
+    f.window->tick();
+    f.window->picker()->setFocus();
+    QTest::keyClicks(f.window->picker(), "T20");
+    QVERIFY(!f.sent("throw_now"));
+    QTest::keyClick(f.window->picker(), Qt::Key_Return);
+    QVERIFY(f.window->picker()->target() == (TargetArea{Ring::kTriple, 20}));
+  }
+
+  void invalidTuningValueIsRefusedWithItsMessage() {
+    Fixture f;
+    auto* tuning = f.window->tuning();
+    QVERIFY(tuning->setValue("motion.limits.v_max", "-1"));
+    QVERIFY(!tuning->validate().has_value());
+    const QString msg = tuning->errorText("motion.limits.v_max");
+    QVERIFY2(msg.contains("limits.v_max") && msg.contains("range"), qPrintable(msg));
+    auto* apply = tuning->findChild<QPushButton*>("apply");
+    QTest::mouseClick(apply, Qt::LeftButton);
+    QVERIFY(!f.sent("apply_tuning"));
+    // Not a number: the parser's message too.
+    QVERIFY(tuning->setValue("motion.limits.v_max", "fast"));
+    QVERIFY(!tuning->validate().has_value());
+    QVERIFY(!tuning->errorText("motion.limits.v_max").isEmpty());
+    // Shaper frequency out of range names the shaper's key.
+    QVERIFY(tuning->setValue("motion.limits.v_max", "2.0"));
+    QVERIFY(tuning->setValue("shaper.frequency", "0"));
+    QVERIFY(!tuning->validate().has_value());
+    QVERIFY2(tuning->errorText("shaper.frequency").contains("frequency"),
+             qPrintable(tuning->errorText("shaper.frequency")));
+    QVERIFY(tuning->errorText("motion.limits.v_max").isEmpty());
+  }
+
+  void validTuningIsAppliedInASafeStateAndQueuedOtherwise() {
+    Fixture f;
+    auto* tuning = f.window->tuning();
+    QVERIFY(tuning->setValue("motion.limits.v_max", "2.0"));
+    QVERIFY(tuning->setValue("prediction.rotation.k_phi", "0.25"));
+    QTest::mouseClick(tuning->findChild<QPushButton*>("apply"), Qt::LeftButton);
+    QVERIFY(f.sent("apply_tuning"));
+    QCOMPARE(f.engine->config().motion.limits.v_max, 2.0);
+    QCOMPARE(f.engine->config().rotation.k_phi, 0.25);
+    // Armed: queued, "pending" shown.
+    f.window->enableDrives();
+    f.window->tick();
+    f.click_area(TargetArea{Ring::kTriple, 20});
+    f.window->arm();
+    f.window->tick();
+    QVERIFY(tuning->setValue("shaper.type", "zvd"));
+    QTest::mouseClick(tuning->findChild<QPushButton*>("apply"), Qt::LeftButton);
+    QVERIFY(f.engine->snap.params_pending);
+    f.window->tick();
+    auto* pending = f.window->findChild<QLabel*>("status_pending");
+    QVERIFY(pending && pending->text().contains("PENDING"));
+    QVERIFY(f.engine->pending_.shaper.type == dartcatch::motion::ShaperType::kZvd);
+  }
+
+  void tuningSavesAndLoadsTheUserOverlay() {
+    Fixture f;
+    auto* tuning = f.window->tuning();
+    QVERIFY(tuning->setValue("motion.limits.a_max", "25"));
+    QVERIFY(tuning->setValue("observer.ekf.r_mk", "2e-4"));
+    const QString path = dartcatch::ui::TuningPanel::overlay_path();
+    QVERIFY(path.contains("dartcatch-test") || path.contains("qttest"));  // test-mode folder
+    QVERIFY(tuning->save());
+    tuning->revert();
+    QCOMPARE(tuning->value("motion.limits.a_max"), QString("30"));
+    QVERIFY(tuning->load());
+    QCOMPARE(tuning->value("motion.limits.a_max"), QString("25"));
+    QCOMPARE(tuning->value("observer.ekf.r_mk"), QString("2e-4"));
+    QFile::remove(path);
+  }
+
+  void withoutOpenGlTheWindowShowsThe2dView() {
+    dartcatch::ui::MainWindowOptions opt;
+    opt.force_2d = true;
+    Fixture f(opt);
+    QVERIFY(!f.window->using_gl());
+    const QImage img = f.window->grabBoardView();
+    QVERIFY(dartcatch::ui_test::pixel_stddev(img) > 8);
+    QVERIFY(f.window->logText().contains("OpenGL unavailable"));
+    qputenv("DARTCATCH_NO_GL", "1");
+    QString why;
+    QVERIFY(!dartcatch::ui::opengl_available(&why));
+    QVERIFY(why.contains("DARTCATCH_NO_GL"));
+    qunsetenv("DARTCATCH_NO_GL");
+  }
+
+  void livePlotsAreBoundedAndDecimated() {
+    dartcatch::ui::PlotPanel panel(5000);
+    panel.resize(1000, 320);
+    const auto samples = step_telemetry(0.0, 8000);  // more than the capacity
+    panel.append(samples);
+    QCOMPARE(panel.size(), std::size_t(5000));
+    panel.refresh();
+    for (int chart = 0; chart < panel.chartCount(); ++chart) {
+      const int n = panel.pointCount(chart, 0);
+      QVERIFY2(n > 0 && n <= 1400, qPrintable(QString("chart %1: %2 points").arg(chart).arg(n)));
+    }
+    panel.setPaused(true);
+    const int before = panel.pointCount(0, 0);
+    panel.append(step_telemetry(8.0, 10));
+    QTest::qWait(100);  // the panel's own timer must not redraw while paused
+    QCOMPARE(panel.pointCount(0, 0), before);
+  }
+
+  void screenshots() {
+    Fixture f;
+    f.window->enableDrives();
+    f.window->tick();
+    f.click_area(TargetArea{Ring::kTriple, 20});
+    f.window->arm();
+    f.engine->telemetry = step_telemetry(0.0, 3000);
+    f.engine->snap.time = 3.0;
+    f.engine->snap.statusword.fill(0x0237);
+    f.window->throwNow();
+    f.engine->snap.state = dartcatch::runtime::CatchState::kArmed;
+    f.window->tick();
+    f.window->plots()->refresh();
+    QTest::qWait(50);
+    const QImage win = f.window->grab().toImage();
+    QVERIFY(win.save(dartcatch::ui_test::artifact_path("main_window")));
+    QVERIFY(dartcatch::ui_test::pixel_stddev(win) > 10);
+    QVERIFY(dartcatch::ui_test::distinct_colors(win) > 100);
+    for (int chart : {0, 2}) {
+      f.window->plots()->showChart(chart);
+      f.window->plots()->refresh();
+      const QImage img = f.window->plots()->grab().toImage();
+      QVERIFY(img.save(dartcatch::ui_test::artifact_path(QString("plots_%1").arg(chart))));
+      QVERIFY(dartcatch::ui_test::pixel_stddev(img) > 5);
+    }
+    const QImage tune = f.window->tuning()->grab().toImage();
+    QVERIFY(tune.save(dartcatch::ui_test::artifact_path("tuning_panel")));
+    QVERIFY(dartcatch::ui_test::pixel_stddev(tune) > 5);
+  }
+};
+
+dartcatch::ui_test::Register<WindowTest> reg;
+
+}  // namespace
+
+#include "window_test.moc"

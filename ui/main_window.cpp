@@ -1,0 +1,506 @@
+#include "ui/main_window.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDateTime>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QShortcut>
+#include <QStackedWidget>
+#include <QStatusBar>
+#include <QTimer>
+#include <QToolButton>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "ui/board_view_2d.hpp"
+#include "ui/board_view_3d.hpp"
+#include "ui/plot_panel.hpp"
+#include "ui/scene.hpp"
+#include "ui/style.hpp"
+#include "ui/target_picker.hpp"
+#include "ui/tuning_panel.hpp"
+
+namespace dartcatch::ui {
+namespace {
+
+using runtime::CatchState;
+
+QColor state_color(CatchState s) {
+  switch (s) {
+    case CatchState::kDisabled: return QColor(0x6b, 0x72, 0x7b);
+    case CatchState::kEnabling: return style::kWarn;
+    case CatchState::kReady: return style::kOk;
+    case CatchState::kArmed: return style::kAccent;
+    case CatchState::kTracking: return style::kEstimate;
+    case CatchState::kCatching: return style::kImpact;
+    case CatchState::kHold: return QColor(0xa7, 0x8b, 0xfa);
+    case CatchState::kReturning: return QColor(0x2d, 0xd4, 0xbf);
+    case CatchState::kFault: return style::kFault;
+  }
+  return style::kText;
+}
+
+QString state_name(CatchState s) { return QString(runtime::to_string(s)).toUpper(); }
+
+QString area_name(const model::TargetArea& a) { return QString::fromStdString(model::to_string(a)); }
+
+// CiA 402 statusword → short state name (DS402 state machine, bits 0–3, 5, 6).
+QString drive_state(std::uint16_t sw) {
+  if ((sw & 0x4F) == 0x08) return "FAULT";
+  if ((sw & 0x6F) == 0x27) return "OE";   // operation enabled
+  if ((sw & 0x6F) == 0x23) return "SO";   // switched on
+  if ((sw & 0x6F) == 0x21) return "RTSO"; // ready to switch on
+  if ((sw & 0x4F) == 0x40) return "SOD";  // switch on disabled
+  if ((sw & 0x6F) == 0x07) return "QS";   // quick stop active
+  return QString("0x%1").arg(sw, 4, 16, QChar('0'));
+}
+
+}  // namespace
+
+MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts texts,
+                       const MainWindowOptions& options, QWidget* parent)
+    : QMainWindow(parent), engine_(std::move(engine)), config_(engine_->config()) {
+  setWindowTitle(tr("Dartcatch — operator"));
+  resize(1600, 980);
+  telemetry_.resize(8192);
+
+  // Centre: view presets above the board view.
+  auto* centre = new QWidget(this);
+  auto* cl = new QVBoxLayout(centre);
+  cl->setContentsMargins(0, 0, 0, 0);
+  cl->setSpacing(0);
+  auto* presets = new QWidget(centre);
+  presets->setStyleSheet(QString("background: %1").arg(style::css(style::kPanel)));
+  auto* pl = new QHBoxLayout(presets);
+  pl->setContentsMargins(8, 4, 8, 4);
+  pl->addWidget(new QLabel(tr("View"), presets));
+  views_ = new QStackedWidget(centre);
+  view2d_ = new BoardView2D(config_.robot, config_.board, views_);
+  views_->addWidget(view2d_);
+  QString gl_why;
+  if (!options.force_2d && opengl_available(&gl_why)) {
+    view3d_ = new BoardView3D(config_.robot, config_.board, views_);
+    views_->addWidget(view3d_);
+    views_->setCurrentWidget(view3d_);
+    connect(view3d_, &BoardView3D::glFailed, this, [this](const QString& why) { use_2d_view(why); });
+  } else {
+    use_2d_view(options.force_2d ? tr("--no-gl") : gl_why);
+  }
+  const std::pair<ViewPreset, QString> preset_list[] = {{ViewPreset::kOverview, tr("Overview")},
+                                                        {ViewPreset::kThrower, tr("Thrower")},
+                                                        {ViewPreset::kSide, tr("Side")},
+                                                        {ViewPreset::kTop, tr("Top")}};
+  int key = 1;
+  for (const auto& [preset, name] : preset_list) {
+    auto* b = new QToolButton(presets);
+    b->setText(QString("%1  %2").arg(name).arg(key));
+    b->setToolTip(tr("%1 view (key %2)").arg(name).arg(key));
+    b->setEnabled(view3d_ != nullptr);
+    const ViewPreset p = preset;
+    connect(b, &QToolButton::clicked, this, [this, p] {
+      if (view3d_) view3d_->setView(p);
+    });
+    auto* sc = new QShortcut(QKeySequence(Qt::Key_0 + key), this);
+    connect(sc, &QShortcut::activated, b, &QToolButton::click);
+    pl->addWidget(b);
+    ++key;
+  }
+  pl->addStretch(1);
+  status_view_ = new QLabel(presets);
+  status_view_->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));
+  pl->addWidget(status_view_);
+  cl->addWidget(presets);
+  cl->addWidget(views_, 1);
+  setCentralWidget(centre);
+
+  // Left: operation.
+  auto* op_dock = new QDockWidget(tr("Operation"), this);
+  op_dock->setObjectName("operation");
+  op_dock->setFeatures(QDockWidget::DockWidgetMovable);
+  auto* scroll = new QScrollArea(op_dock);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  scroll->setWidget(build_operation_panel());
+  scroll->setMinimumWidth(380);
+  op_dock->setWidget(scroll);
+  addDockWidget(Qt::LeftDockWidgetArea, op_dock);
+
+  // Right: tuning; bottom: plots.
+  tuning_ = new TuningPanel(std::move(texts), this);
+  auto* tune_dock = new QDockWidget(tr("Tuning"), this);
+  tune_dock->setObjectName("tuning");
+  auto* tscroll = new QScrollArea(tune_dock);
+  tscroll->setWidgetResizable(true);
+  tscroll->setFrameShape(QFrame::NoFrame);
+  tscroll->setWidget(tuning_);
+  tscroll->setMinimumWidth(330);
+  tune_dock->setWidget(tscroll);
+  addDockWidget(Qt::RightDockWidgetArea, tune_dock);
+  connect(tuning_, &TuningPanel::applyRequested, this, [this](const io::Config& cfg) {
+    const runtime::CommandResult r = engine_->apply_tuning(cfg);
+    report(tr("apply tuning"), r);
+    const QString msg = r.kind == runtime::CommandResult::Kind::kAccepted ? tr("applied")
+                        : r.kind == runtime::CommandResult::Kind::kQueued
+                            ? tr("queued: applied at the next safe state")
+                            : tr("refused: %1").arg(QString::fromStdString(r.message));
+    tuning_->setApplyResult(msg, r.ok());
+  });
+
+  plots_ = new PlotPanel(30000, this);
+  auto* plot_dock = new QDockWidget(tr("Live plots"), this);
+  plot_dock->setObjectName("plots");
+  plot_dock->setWidget(plots_);
+  addDockWidget(Qt::BottomDockWidgetArea, plot_dock);
+  resizeDocks({plot_dock}, {300}, Qt::Vertical);
+
+  build_status_bar();
+
+  // Shortcuts. Esc: one key, always, wherever the focus is.
+  auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
+  esc->setContext(Qt::ApplicationShortcut);
+  connect(esc, &QShortcut::activated, this, &MainWindow::emergencyStop);
+  auto* space = new QShortcut(QKeySequence(Qt::Key_Space), this);
+  connect(space, &QShortcut::activated, this, &MainWindow::toggleArm);
+  auto* t = new QShortcut(QKeySequence(Qt::Key_T), this);
+  connect(t, &QShortcut::activated, this, &MainWindow::throwNow);
+
+  timer_ = new QTimer(this);
+  timer_->setTimerType(Qt::PreciseTimer);
+  timer_->setInterval(16);  // ≈ 60 Hz
+  connect(timer_, &QTimer::timeout, this, &MainWindow::tick);
+  timer_->start();
+  log(tr("engine started; configuration loaded"), style::kTextDim);
+  if (!gl_message_.isEmpty()) log(gl_message_, style::kWarn);
+  tick();
+}
+
+MainWindow::~MainWindow() {
+  timer_->stop();
+  engine_->stop();
+}
+
+QWidget* MainWindow::build_operation_panel() {
+  auto* panel = new QWidget;
+  auto* v = new QVBoxLayout(panel);
+  v->setContentsMargins(8, 8, 8, 8);
+  v->setSpacing(8);
+
+  // State (always visible) and fault reason.
+  state_ = new QLabel(panel);
+  state_->setObjectName("state");
+  state_->setAlignment(Qt::AlignCenter);
+  state_->setMinimumHeight(40);
+  v->addWidget(state_);
+  reason_ = new QLabel(panel);
+  reason_->setObjectName("reason");
+  reason_->setWordWrap(true);
+  reason_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  v->addWidget(reason_);
+
+  // Commands.
+  auto* cmd = new QGroupBox(tr("Commands"), panel);
+  auto* g = new QGridLayout(cmd);
+  g->setSpacing(6);
+  enable_ = new QPushButton(tr("Enable drives"), cmd);
+  disable_ = new QPushButton(tr("Disable"), cmd);
+  arm_ = new QPushButton(tr("Arm   [Space]"), cmd);
+  disarm_ = new QPushButton(tr("Disarm   [Space]"), cmd);
+  reset_ = new QPushButton(tr("Reset fault"), cmd);
+  stop_ = new QPushButton(tr("EMERGENCY STOP   [Esc]"), cmd);
+  stop_->setObjectName("estop");
+  stop_->setMinimumHeight(46);
+  stop_->setStyleSheet(
+      "QPushButton#estop { background: #b91c1c; color: white; font-weight: bold; font-size: 11pt;"
+      " border: 1px solid #7f1d1d; border-radius: 4px; }"
+      "QPushButton#estop:hover { background: #dc2626; }");
+  arm_->setStyleSheet("QPushButton:enabled { background: #0e7490; font-weight: bold; }");
+  for (QPushButton* b : {enable_, disable_, arm_, disarm_, reset_}) b->setMinimumHeight(28);
+  g->addWidget(enable_, 0, 0);
+  g->addWidget(disable_, 0, 1);
+  g->addWidget(arm_, 1, 0);
+  g->addWidget(disarm_, 1, 1);
+  g->addWidget(reset_, 2, 0, 1, 2);
+  g->addWidget(stop_, 3, 0, 1, 2);
+  connect(enable_, &QPushButton::clicked, this, &MainWindow::enableDrives);
+  connect(disable_, &QPushButton::clicked, this, &MainWindow::disableDrives);
+  connect(arm_, &QPushButton::clicked, this, &MainWindow::arm);
+  connect(disarm_, &QPushButton::clicked, this, &MainWindow::disarm);
+  connect(reset_, &QPushButton::clicked, this, &MainWindow::resetFault);
+  connect(stop_, &QPushButton::clicked, this, &MainWindow::emergencyStop);
+  for (QPushButton* b : {enable_, disable_, arm_, disarm_, reset_, stop_}) {
+    b->setFocusPolicy(Qt::NoFocus);  // Space stays the arm key
+  }
+
+  // Target.
+  auto* tgt = new QGroupBox(tr("Target"), panel);
+  auto* tl = new QVBoxLayout(tgt);
+  picker_ = new TargetPicker(config_.board, tgt);
+  tl->addWidget(picker_);
+  target_ = new QLabel(tgt);
+  target_->setObjectName("target");
+  target_->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));
+  tl->addWidget(target_);
+  connect(picker_, &TargetPicker::targetChosen, this, [this](const model::TargetArea& a) {
+    log(tr("target %1 chosen").arg(area_name(a)), style::kText);
+    if (snap_.state == CatchState::kArmed) {  // change the armed target at once
+      report(tr("disarm"), engine_->disarm());
+      report(tr("arm %1").arg(area_name(a)), engine_->arm(a));
+    }
+    update_controls();
+  });
+
+  // Simulated player.
+  auto* sim = new QGroupBox(tr("Simulated player"), panel);
+  auto* sl = new QGridLayout(sim);
+  throw_ = new QPushButton(tr("Throw   [T]"), sim);
+  throw_->setFocusPolicy(Qt::NoFocus);
+  throw_->setMinimumHeight(28);
+  auto_throw_ = new QCheckBox(tr("auto-throw every"), sim);
+  auto_period_ = new QDoubleSpinBox(sim);
+  auto_period_->setRange(1.0, 60.0);
+  auto_period_->setValue(4.0);
+  auto_period_->setSuffix(" s");
+  auto_period_->setDecimals(1);
+  profile_ = new QComboBox(sim);
+  for (const std::string& p : engine_->profiles()) profile_->addItem(QString::fromStdString(p));
+  sl->addWidget(throw_, 0, 0, 1, 3);
+  sl->addWidget(auto_throw_, 1, 0, 1, 2);
+  sl->addWidget(auto_period_, 1, 2);
+  sl->addWidget(new QLabel(tr("thrower profile"), sim), 2, 0, 1, 2);
+  sl->addWidget(profile_, 2, 2);
+  connect(throw_, &QPushButton::clicked, this, &MainWindow::throwNow);
+  auto send_auto = [this] {
+    report(auto_throw_->isChecked() ? tr("auto-throw on") : tr("auto-throw off"),
+           engine_->set_auto_throw(auto_throw_->isChecked(), auto_period_->value()));
+  };
+  connect(auto_throw_, &QCheckBox::toggled, this, send_auto);
+  connect(auto_period_, &QDoubleSpinBox::editingFinished, this, [this, send_auto] {
+    if (auto_throw_->isChecked()) send_auto();
+  });
+  connect(profile_, &QComboBox::currentTextChanged, this, [this](const QString& p) {
+    report(tr("profile %1").arg(p), engine_->set_profile(p.toStdString()));
+  });
+
+  // Last throw.
+  auto* res = new QGroupBox(tr("Last throw"), panel);
+  auto* rl = new QVBoxLayout(res);
+  last_throw_ = new QLabel(tr("no throw yet"), res);
+  last_throw_->setObjectName("last_throw");
+  last_throw_->setTextFormat(Qt::RichText);
+  last_throw_->setWordWrap(true);
+  session_ = new QLabel(res);
+  rl->addWidget(last_throw_);
+  rl->addWidget(session_);
+
+  // Event log.
+  auto* lg = new QGroupBox(tr("Events"), panel);
+  auto* ll = new QVBoxLayout(lg);
+  log_ = new QPlainTextEdit(lg);
+  log_->setReadOnly(true);
+  log_->setMaximumBlockCount(500);
+  log_->setMinimumHeight(110);
+  log_->setFocusPolicy(Qt::ClickFocus);
+  QFont mono("DejaVu Sans Mono");
+  mono.setPointSizeF(8.5);
+  log_->setFont(mono);
+  ll->addWidget(log_);
+
+  v->addWidget(cmd);
+  v->addWidget(tgt);
+  v->addWidget(sim);
+  v->addWidget(res);
+  v->addWidget(lg, 1);
+  return panel;
+}
+
+void MainWindow::build_status_bar() {
+  auto make = [this](const QString& name) {
+    auto* l = new QLabel(this);
+    l->setObjectName(name);
+    statusBar()->addPermanentWidget(l);
+    return l;
+  };
+  status_control_ = make("status_control");
+  status_camera_ = make("status_camera");
+  status_drives_ = make("status_drives");
+  status_pending_ = make("status_pending");
+}
+
+void MainWindow::use_2d_view(const QString& why) {
+  gl_failed_ = view3d_ != nullptr;
+  views_->setCurrentWidget(view2d_);
+  view2d_->setMessage(tr("OpenGL 3.3 unavailable (%1): showing the 2D front view").arg(why));
+  gl_message_ = tr("OpenGL unavailable (%1): 2D view").arg(why);
+  if (log_) log(gl_message_, style::kWarn);
+}
+
+QWidget* MainWindow::boardView() const { return views_->currentWidget(); }
+
+QImage MainWindow::grabBoardView() {
+  if (using_gl() && views_->currentWidget() == view3d_) return view3d_->grabFramebuffer();
+  return view2d_->grab().toImage();
+}
+
+QString MainWindow::stateText() const { return state_->text(); }
+QString MainWindow::reasonText() const { return reason_->text(); }
+QString MainWindow::lastThrowText() const { return last_throw_->text(); }
+QString MainWindow::logText() const { return log_->toPlainText(); }
+
+void MainWindow::log(const QString& text, const QColor& color) {
+  const QString stamp = have_snapshot_ ? QString::asprintf("%8.3f s", snap_.time) : QString("       -  ");
+  log_->appendHtml(QString("<span style='color:%1'>%2</span>&nbsp;&nbsp;<span style='color:%3'>%4</span>")
+                       .arg(style::css(style::kTextDim), stamp, style::css(color), text.toHtmlEscaped()));
+}
+
+void MainWindow::report(const QString& what, const runtime::CommandResult& r) {
+  const QString msg = QString::fromStdString(r.message);
+  switch (r.kind) {
+    case runtime::CommandResult::Kind::kAccepted:
+      log(what + (msg.isEmpty() ? "" : ": " + msg), style::kText);
+      break;
+    case runtime::CommandResult::Kind::kQueued:
+      log(what + tr(" queued") + (msg.isEmpty() ? "" : ": " + msg), style::kWarn);
+      break;
+    case runtime::CommandResult::Kind::kRefused:
+      log(what + tr(" refused: ") + msg, style::kFault);
+      statusBar()->showMessage(what + tr(" refused: ") + msg, 5000);
+      break;
+  }
+}
+
+void MainWindow::enableDrives() { report(tr("enable"), engine_->enable()); }
+void MainWindow::disableDrives() { report(tr("disable"), engine_->disable()); }
+void MainWindow::arm() {
+  const auto t = picker_->target();
+  if (!t) {
+    log(tr("arm: choose a target area first"), style::kWarn);
+    statusBar()->showMessage(tr("Choose a target area first"), 4000);
+    return;
+  }
+  report(tr("arm %1").arg(area_name(*t)), engine_->arm(*t));
+}
+void MainWindow::disarm() { report(tr("disarm"), engine_->disarm()); }
+void MainWindow::toggleArm() {
+  if (snap_.state == CatchState::kArmed || snap_.state == CatchState::kTracking) {
+    disarm();
+  } else if (snap_.state == CatchState::kReady) {
+    arm();
+  }
+}
+void MainWindow::emergencyStop() {
+  report(tr("EMERGENCY STOP"), engine_->emergency_stop());
+}
+void MainWindow::resetFault() { report(tr("reset fault"), engine_->reset_fault()); }
+void MainWindow::throwNow() { report(tr("throw"), engine_->throw_now()); }
+
+void MainWindow::update_controls() {
+  const CatchState s = snap_.state;
+  enable_->setEnabled(s == CatchState::kDisabled);
+  disable_->setEnabled(s == CatchState::kReady || s == CatchState::kFault);
+  arm_->setEnabled(s == CatchState::kReady && picker_->target().has_value());
+  disarm_->setEnabled(s == CatchState::kArmed || s == CatchState::kTracking);
+  reset_->setEnabled(s == CatchState::kFault);
+  stop_->setEnabled(true);  // always
+  throw_->setEnabled(s == CatchState::kReady || s == CatchState::kArmed);
+}
+
+void MainWindow::tick() {
+  const runtime::Snapshot snap = engine_->snapshot();
+  const bool state_changed = !have_snapshot_ || snap.state != snap_.state;
+  const CatchState before = snap_.state;
+  snap_ = snap;
+  have_snapshot_ = true;
+  if (state_changed) {
+    log(tr("state %1 → %2").arg(state_name(before), state_name(snap.state)), state_color(snap.state));
+  }
+
+  // State badge and reason (always visible).
+  const QColor sc = state_color(snap.state);
+  state_->setText(state_name(snap.state));
+  state_->setStyleSheet(QString("background: %1; color: #111418; font-size: 15pt; font-weight: bold;"
+                                " border-radius: 4px; padding: 4px;")
+                            .arg(style::css(sc)));
+  const QString reason = QString::fromUtf8(snap.reason.data());
+  if (snap.state == CatchState::kFault || !reason.isEmpty()) {
+    reason_->setText(tr("<b>%1</b>%2")
+                         .arg(QString(runtime::to_string(snap.fault)).toHtmlEscaped(),
+                              reason.isEmpty() ? QString() : ": " + reason.toHtmlEscaped()));
+    reason_->setStyleSheet(QString("color: %1").arg(style::css(style::kFault)));
+  } else {
+    reason_->setText(tr("no fault"));
+    reason_->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));
+  }
+  if (snap.target_set) {
+    target_->setText(tr("engine target: %1 (%2 pts)").arg(area_name(snap.target)).arg(model::score(snap.target)));
+    if (snap.state != CatchState::kReady && snap.state != CatchState::kDisabled) {
+      picker_->setTarget(snap.target);
+    }
+  } else {
+    target_->setText(tr("engine target: none — click an area, then Arm"));
+  }
+
+  // Last throw.
+  const runtime::ThrowResult& t = snap.last_throw;
+  if (t.valid && t.index != last_throw_index_) {
+    last_throw_index_ = t.index;
+    const bool hit = t.area == t.target;
+    last_throw_->setText(
+        tr("<span style='font-size:13pt'><b>#%1</b> &nbsp; target <b>%2</b> &nbsp; hit "
+           "<b style='color:%3'>%4 %5</b></span><br>miss %6 mm · detected %7 ms · first "
+           "prediction %8 ms · settled %9 ms · impact %10 ms")
+            .arg(t.index)
+            .arg(area_name(t.target))
+            .arg(style::css(hit ? style::kOk : style::kFault))
+            .arg(area_name(t.area))
+            .arg(hit ? "✔" : "✘")
+            .arg(t.miss_distance * 1e3, 0, 'f', 1)
+            .arg(t.release_to_detection * 1e3, 0, 'f', 0)
+            .arg(t.release_to_first_prediction * 1e3, 0, 'f', 0)
+            .arg(t.release_to_settled * 1e3, 0, 'f', 0)
+            .arg(t.release_to_impact * 1e3, 0, 'f', 0));
+    log(tr("throw #%1: target %2, hit %3, miss %4 mm")
+            .arg(t.index)
+            .arg(area_name(t.target), area_name(t.area))
+            .arg(t.miss_distance * 1e3, 0, 'f', 1),
+        hit ? style::kOk : style::kFault);
+  }
+  session_->setText(tr("session: %1 / %2 hits").arg(snap.hits).arg(snap.throws));
+
+  // Views and plots.
+  const SceneFrame scene = make_scene(snap, config_.robot, config_.board);
+  if (using_gl()) view3d_->setScene(scene);
+  if (!using_gl() || views_->currentWidget() == view2d_) view2d_->setScene(scene);
+  const std::size_t n = engine_->drain_telemetry(telemetry_);
+  plots_->append(std::span<const runtime::TelemetrySample>(telemetry_.data(), n));
+  plots_->setForceLimits(snap.force_min, snap.force_max);
+
+  // Status bar.
+  status_control_->setText(tr("control %1 kHz · overruns %2")
+                               .arg(snap.control_rate * 1e-3, 0, 'f', 2)
+                               .arg(snap.overruns));
+  status_camera_->setText(tr("camera %1 fps · latency %2 ms")
+                              .arg(snap.camera_rate, 0, 'f', 0)
+                              .arg(snap.camera_latency * 1e3, 0, 'f', 1));
+  QStringList drives;
+  for (std::uint16_t sw : snap.statusword) drives << drive_state(sw);
+  status_drives_->setText(tr("drives %1").arg(drives.join(' ')));
+  status_drives_->setToolTip(tr("CiA 402 state per axis: OE operation enabled, SO switched on, "
+                                "RTSO ready to switch on, SOD switch-on disabled, QS quick stop"));
+  status_pending_->setText(snap.params_pending ? tr("PARAMETERS PENDING") : tr("parameters in force"));
+  status_pending_->setStyleSheet(snap.params_pending ? QString("color: %1; font-weight: bold").arg(style::css(style::kWarn))
+                                                     : QString("color: %1").arg(style::css(style::kTextDim)));
+  tuning_->setPending(snap.params_pending);
+  status_view_->setText(using_gl() ? tr("OpenGL · %1 fps").arg(view3d_->frames_per_second(), 0, 'f', 0)
+                                   : tr("2D view (no OpenGL)"));
+  update_controls();
+}
+
+}  // namespace dartcatch::ui
