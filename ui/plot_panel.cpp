@@ -95,15 +95,15 @@ PlotPanel::PlotPanel(std::size_t capacity, QWidget* parent)
     Chart& c = add_chart(tr("Board position"), tr("x, y [mm]"), tr("φ [°]"));
     add_signal(c, "x_d", style::kSetpoint, [](const S& s) { return s.setpoint[0] * kMm; });
     add_signal(c, "y_d", style::kSetpoint.darker(140), [](const S& s) { return s.setpoint[1] * kMm; });
-    add_signal(c, "x̂", style::kEstimate, [](const S& s) { return s.pose[0] * kMm; });
-    add_signal(c, "ŷ", style::kEstimate.darker(140), [](const S& s) { return s.pose[1] * kMm; });
+    add_signal(c, "x_est", style::kEstimate, [](const S& s) { return s.pose[0] * kMm; });
+    add_signal(c, "y_est", style::kEstimate.darker(140), [](const S& s) { return s.pose[1] * kMm; });
     add_signal(c, "φ_d", QColor(0xfb, 0xbf, 0x24), [](const S& s) { return s.setpoint[2] * kDeg; },
                {}, false, true);
-    add_signal(c, "φ̂", QColor(0xf9, 0x73, 0x16), [](const S& s) { return s.pose[2] * kDeg; }, {},
+    add_signal(c, "φ_est", QColor(0xf9, 0x73, 0x16), [](const S& s) { return s.pose[2] * kDeg; }, {},
                false, true);
   }
   {
-    Chart& c = add_chart(tr("Tracking error x̂ − x_d"), tr("e_x, e_y [mm]"), tr("e_φ [mrad]"));
+    Chart& c = add_chart(tr("Tracking error x_est − x_d"), tr("e_x, e_y [mm]"), tr("e_φ [mrad]"));
     add_signal(c, "e_x", QColor(0x60, 0xa5, 0xfa), [](const S& s) { return s.error[0] * kMm; });
     add_signal(c, "e_y", QColor(0x34, 0xd3, 0x99), [](const S& s) { return s.error[1] * kMm; });
     add_signal(c, "e_φ", QColor(0xfb, 0xbf, 0x24), [](const S& s) { return s.error[2] * 1e3; }, {},
@@ -134,11 +134,11 @@ PlotPanel::PlotPanel(std::size_t capacity, QWidget* parent)
     }
   }
   {
-    Chart& c = add_chart(tr("Predicted impact point"), tr("x̂_p, ŷ_p [mm]"));
+    Chart& c = add_chart(tr("Predicted impact point"), tr("x_p, y_p [mm]"));
     auto valid = [](const S& s) { return s.impact_valid; };
-    add_signal(c, "x̂_p", style::kImpact, [](const S& s) { return s.predicted_impact.x() * kMm; },
+    add_signal(c, "x_p", style::kImpact, [](const S& s) { return s.predicted_impact.x() * kMm; },
                valid, true);
-    add_signal(c, "ŷ_p", style::kPath, [](const S& s) { return s.predicted_impact.y() * kMm; },
+    add_signal(c, "y_p", style::kPath, [](const S& s) { return s.predicted_impact.y() * kMm; },
                valid, true);
   }
   {
@@ -322,7 +322,7 @@ void PlotPanel::refresh() {
     return;
   }
   const double t1 = at(count_ - 1).time;
-  const double t0 = t1 - window_->value();
+  const double t0 = std::max(at(0).time, t1 - window_->value());
   // First sample in the window (times are ordered).
   std::size_t lo = 0, hi = count_;
   while (lo < hi) {
@@ -385,6 +385,7 @@ void PlotPanel::refresh() {
       }
       const double pad = std::max(0.08 * (mx - mn), 1e-3 * std::max(1.0, std::abs(mx)));
       axis->setRange(mn - pad, mx + pad);
+      axis->applyNiceNumbers();
     };
     fit(c.y, ymin, ymax);
     fit(c.y2, y2min, y2max);

@@ -38,7 +38,7 @@ const std::vector<Spec>& specs() {
       {"motion.limits.v_max", "v_max", "m/s", "Trajectory limits (Eq. 4.2/4.3)", {}},
       {"motion.limits.a_max", "a_max", "m/s²", "Trajectory limits (Eq. 4.2/4.3)", {}},
       {"motion.limits.omega_max", "ω_max", "rad/s", "Trajectory limits (Eq. 4.2/4.3)", {}},
-      {"motion.limits.omega_dot_max", "ω̇_max", "rad/s²", "Trajectory limits (Eq. 4.2/4.3)", {}},
+      {"motion.limits.omega_dot_max", "ω_dot_max", "rad/s²", "Trajectory limits (Eq. 4.2/4.3)", {}},
       {"motion.jerk_filter.type", "filter", "", "Jerk filter (Sect. 4.3.3)", {"none", "fir", "iir"}},
       {"motion.jerk_filter.jerk_step", "j_step", "m/s³", "Jerk filter (Sect. 4.3.3)", {}},
       {"motion.jerk_filter.iir_order", "IIR order n", "1", "Jerk filter (Sect. 4.3.3)", {}},
@@ -51,8 +51,8 @@ const std::vector<Spec>& specs() {
       {"shaper.ei.tolerance", "V_tol (EI)", "1", "Input shaper (ch. 5)", {}},
       {"shaper.robust.band", "band δ", "1", "Input shaper (ch. 5)", {}},
       {"shaper.robust.tolerance", "V_tol (band)", "1", "Input shaper (ch. 5)", {}},
-      {"prediction.rotation.k_phi", "K_φ", "1", "Rotation & observer", {}},
-      {"observer.ekf.r_mk", "R_mk (noise)", "m", "Rotation & observer", {}},
+      {"prediction.rotation.k_phi", "K_φ", "1", "Rotation && observer", {}},
+      {"observer.ekf.r_mk", "R_mk (noise)", "m", "Rotation && observer", {}},
   };
   return s;
 }
