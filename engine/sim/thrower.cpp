@@ -192,30 +192,12 @@ bool SimulatedThrower::fly(double t, double level, double* t_cross, TrueState* s
     const double hn = height(next);
     if (!next.allFinite()) return false;
     if (hn <= 0.0) {
-      // Illinois regula falsi on the step length (as tracking::fly_to_board).
-      double a = 0.0, b = step_, ha = height(s_), hb = hn, h = b;
-      TrueState zs = next;
-      int side = 0;
-      for (int it = 0; it < 60 && ha > 0.0; ++it) {
-        h = b - hb * (b - a) / (hb - ha);
-        zs = rk4(s_, h);
-        const double hs = height(zs);
-        if (std::abs(hs) < 1e-13) break;
-        if ((hs > 0.0) == (ha > 0.0)) {
-          a = h;
-          ha = hs;
-          if (side == -1) hb *= 0.5;
-          side = -1;
-        } else {
-          b = h;
-          hb = hs;
-          if (side == +1) ha *= 0.5;
-          side = +1;
-        }
-      }
-      if (ha <= 0.0) {  // already below at the grid point (cannot happen after a step above)
-        h = 0.0;
-        zs = s_;
+      const double h0 = height(s_);
+      TrueState zs = s_;
+      double h = 0.0;
+      if (h0 > 0.0) {  // (always, after a step that ended above)
+        h = tracking::refine_crossing([&](double len) { return rk4(s_, len); }, height, step_, h0,
+                                      hn, &zs);
       }
       if (t_k + h <= t) {
         *t_cross = t_k + h;

@@ -73,28 +73,9 @@ bool fly_to_board(const model::DartModel& m, const DartState& z0, double z_p, do
     const double hn = height(zn);
     if (!zn.allFinite()) return false;
     if (hn <= 0.0) {
-      // Illinois regula falsi on the step length.
-      double a = 0.0, b = dt, ha = height(z), hb = hn;
       DartState zs = zn;
-      double s = b;
-      int side = 0;
-      for (int it = 0; it < 60; ++it) {
-        s = b - hb * (b - a) / (hb - ha);
-        zs = rk4_airborne(m, z, s);
-        const double hs = height(zs);
-        if (std::abs(hs) < 1e-13) break;
-        if ((hs > 0.0) == (ha > 0.0)) {
-          a = s;
-          ha = hs;
-          if (side == -1) hb *= 0.5;
-          side = -1;
-        } else {
-          b = s;
-          hb = hs;
-          if (side == +1) ha *= 0.5;
-          side = +1;
-        }
-      }
+      const double s = refine_crossing([&](double len) { return rk4_airborne(m, z, len); }, height,
+                                       dt, height(z), hn, &zs);
       *z_hit = zs;
       *t_hit = t + s;
       return true;

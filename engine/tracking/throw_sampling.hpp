@@ -9,6 +9,7 @@
 // steps); the draws happen in a fixed order so that a seed always gives the same throw.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -71,6 +72,34 @@ struct Aim {
 /// RK4 over `duration` in equal steps no longer than max_dt.
 [[nodiscard]] model::DartState integrate_airborne(const model::DartModel& m, model::DartState z,
                                                   double duration, double max_dt);
+/// Illinois regula falsi on a step length s ∈ [0, h] for the zero of height(step(s)), given
+/// ha = height(step(0)) > 0 and hb = height(step(h)) ≤ 0 (≤ 60 iterations, |height| < 1e-13).
+/// Returns s; *at = step(s). Used for the tip meeting a plane within one RK4 step.
+template <class State, class Step, class Height>
+double refine_crossing(const Step& step, const Height& height, double h, double ha, double hb,
+                       State* at) {
+  double a = 0.0, b = h, s = b;
+  int side = 0;
+  for (int it = 0; it < 60; ++it) {
+    s = b - hb * (b - a) / (hb - ha);
+    *at = step(s);
+    const double hs = height(*at);
+    if (std::abs(hs) < 1e-13) break;
+    if ((hs > 0.0) == (ha > 0.0)) {
+      a = s;
+      ha = hs;
+      if (side == -1) hb *= 0.5;
+      side = -1;
+    } else {
+      b = s;
+      hb = hs;
+      if (side == +1) ha *= 0.5;
+      side = +1;
+    }
+  }
+  return s;
+}
+
 /// Airborne flight (RK4, step dt) until the tip reaches z_p, the crossing refined by Illinois
 /// regula falsi on the step length; the state and time [s after z0] then. False if the tip does
 /// not arrive within t_max or the state diverges.

@@ -34,18 +34,6 @@ int receive_frames(NatNetClient& client, int n, Check&& check) {
   return got;
 }
 
-std::uint16_t free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in sa{};
-  sa.sin_family = AF_INET;
-  sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&sa), sizeof(sa));
-  socklen_t len = sizeof(sa);
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&sa), &len);
-  ::close(fd);
-  return ntohs(sa.sin_port);
-}
-
 TEST(NatNetClient, UnicastEveryVersion) {
   for (const Version v : all_versions()) {
     SCOPED_TRACE("bitstream " + to_string(v));

@@ -198,15 +198,7 @@ TEST(NatNetServer, ClientsAreForgottenOnDisconnectAndAfterSilence) {
 TEST(NatNetServer, MulticastRoundTrip) {
   NatNetServerParams p = server_params({4, 1, 0, 0});
   p.transport = Transport::kMulticast;
-  const int probe = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in sa{};
-  sa.sin_family = AF_INET;
-  sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(probe, reinterpret_cast<sockaddr*>(&sa), sizeof(sa));
-  socklen_t len = sizeof(sa);
-  ::getsockname(probe, reinterpret_cast<sockaddr*>(&sa), &len);
-  ::close(probe);
-  p.data_port = ntohs(sa.sin_port);
+  p.data_port = free_udp_port();
   NatNetServer server(p);
   NatNetClient client(test_params(server.command_port(), Transport::kMulticast, p.data_port));
   ASSERT_EQ(connect(server, client), ConnectStatus::kConnected);

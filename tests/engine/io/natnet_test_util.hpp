@@ -69,6 +69,19 @@ inline NatNetParams test_params(std::uint16_t server_port = 1510,
   return p;
 }
 
+/// A UDP port on 127.0.0.1 that was free a moment ago (multicast tests need a fixed data port).
+inline std::uint16_t free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in sa{};
+  sa.sin_family = AF_INET;
+  sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&sa), sizeof(sa));
+  socklen_t len = sizeof(sa);
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&sa), &len);
+  ::close(fd);
+  return ntohs(sa.sin_port);
+}
+
 /// The versions the codec supports, as a server would announce them.
 inline const std::vector<Version>& all_versions() {
   static const std::vector<Version> v = {
@@ -309,12 +322,25 @@ class LoopbackServer {
   }
   void pause_stream(bool paused) { paused_ = paused; }
 
-  std::atomic<int> connects{0};
-  std::atomic<int> keepalives{0};
-  std::atomic<int> echoes{0};
+  /// One of the server's counters, read under the lock (so a reply the client has already
+  /// seen is always counted).
+  class Counter {
+   public:
+    Counter(LoopbackServer* s, std::uint64_t ServerStats::*field) : s_(s), field_(field) {}
+    [[nodiscard]] int load() const {
+      std::lock_guard<std::mutex> lock(s_->mutex_);
+      return static_cast<int>(s_->server_.stats().*field_);
+    }
+
+   private:
+    LoopbackServer* s_;
+    std::uint64_t ServerStats::*field_;
+  };
+  Counter connects{this, &ServerStats::connects};
+  Counter keepalives{this, &ServerStats::keepalives};
+  Counter echoes{this, &ServerStats::echoes};
+  Counter requests{this, &ServerStats::requests};
   std::atomic<int> frames_sent{0};
-  std::atomic<int> requests{0};
-  std::atomic<bool> has_client{false};
 
  private:
   static NatNetServerParams params(const ServerOptions& o) {
@@ -367,17 +393,12 @@ class LoopbackServer {
     std::int64_t next_frame = 0;
     int index = 0;
     while (!stop_ && now_ns() - start < static_cast<std::int64_t>(opt_.max_run_time * 1e9)) {
-      std::this_thread::sleep_for(std::chrono::microseconds(500));
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
       std::lock_guard<std::mutex> lock(mutex_);
-      (void)server_.poll_commands(now_ns());
-      const ServerStats& s = server_.stats();
-      connects = static_cast<int>(s.connects);
-      keepalives = static_cast<int>(s.keepalives);
-      echoes = static_cast<int>(s.echoes);
-      requests = static_cast<int>(s.requests);
-      has_client = server_.client_count() > 0;
+      while (server_.poll_commands(now_ns(), 1) > 0) {
+      }  // one datagram per call: echo replies carry the server clock at their handling
       const std::int64_t now = now_ns();
-      if (has_client && !paused_ && now >= next_frame) {
+      if (server_.client_count() > 0 && !paused_ && now >= next_frame) {
         send_frame(index++);
         next_frame = (next_frame == 0 ? now : next_frame) + period;
         if (next_frame < now) next_frame = now + period;  // no bursts after a stall
