@@ -2,6 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <fstream>
+#include <map>
+
 #include <QComboBox>
 #include <QDir>
 #include <QFile>
@@ -16,6 +19,7 @@
 #include <QTimer>
 #include <QVBoxLayout>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "common/config_node.hpp"
@@ -323,19 +327,42 @@ QString TuningPanel::overlay_path() {
   return QStandardPaths::writableLocation(QStandardPaths::AppConfigLocation) + "/tuning.yaml";
 }
 
+namespace {
+
+/// The overlay as a tree of keys (file → section → key → value), emitted as nested maps.
+struct KeyTree {
+  std::map<std::string, KeyTree> children;
+  std::string value;
+  void write(YAML::Emitter& out) const {
+    if (children.empty()) {
+      out << value;
+      return;
+    }
+    out << YAML::BeginMap;
+    for (const auto& [k, c] : children) {
+      out << YAML::Key << k << YAML::Value;
+      c.write(out);
+    }
+    out << YAML::EndMap;
+  }
+};
+
+}  // namespace
+
 bool TuningPanel::save(const QString& path_in) {
   const QString path = path_in.isEmpty() ? overlay_path() : path_in;
   QDir().mkpath(QFileInfo(path).absolutePath());
-  YAML::Node root;
+  KeyTree root;
   for (const Field& f : fields_) {
-    const QStringList parts = f.key.split('.');
-    YAML::Node n = root;
-    for (int i = 0; i + 1 < parts.size(); ++i) n.reset(n[parts[i].toStdString()]);
-    n[parts.back().toStdString()] = value(f.key).toStdString();
+    KeyTree* node = &root;
+    for (const QString& part : f.key.split('.')) node = &node->children[part.toStdString()];
+    node->value = value(f.key).toStdString();
   }
+  YAML::Emitter emitted;
+  root.write(emitted);
   std::ofstream out(path.toStdString());
   out << "# Dartcatch tuning overlay: <file>: <key>: value, applied over resources/config.\n"
-      << root << "\n";
+      << emitted.c_str() << "\n";
   const bool ok = static_cast<bool>(out);
   setApplyResult(ok ? tr("saved to %1").arg(path) : tr("cannot write %1").arg(path), ok);
   return ok;

@@ -17,6 +17,7 @@ RotationPlannerParams parse_rotation_planner_params(const ConfigNode& node) {
   p.k_phi = node.number("k_phi", 0.0, 1.0, "1");
   p.r_min = node.number("r_min", 0.0, 0.5, "m");
   p.phi_max = node.number("phi_max", 0.0, 3.2, "rad");
+  p.radius_margin = node.number("radius_margin", 0.0, 0.1, "m");
   node.reject_unknown_keys();
   return p;
 }
@@ -39,7 +40,7 @@ RotationPlanner::RotationPlanner(const RotationPlannerParams& params,
                                  const model::BoardParams& board, const model::RobotParams& robot)
     : params_(params),
       board_(board),
-      workspace_radius_(robot.workspace_radius),
+      workspace_radius_(std::max(0.0, robot.workspace_radius - params.radius_margin)),
       workspace_phi_(std::min(robot.workspace_phi, params.phi_max)) {}
 
 PlanStatus RotationPlanner::plan(const PlanInput& in, PlanOutput& out) {

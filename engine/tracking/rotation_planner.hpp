@@ -39,6 +39,10 @@ struct RotationPlannerParams {
   /// workspace.phi_max): the wrench-feasible workspace was verified for |φ| ≤ 30°, and beyond
   /// that the elastic cables go slack at the accelerations of a catch.
   double phi_max;
+  /// [m] set-points stay this far inside robot.yaml's workspace radius, so that the trajectory
+  /// generator's overshoot after a large jump (≤ 2.4 mm, docs/trajectory-generator.md) never
+  /// carries the set-point out of the workspace (the controller would stop the robot).
+  double radius_margin;
 };
 
 /// Reads the `rotation` section of resources/config/prediction.yaml.

@@ -14,3 +14,5 @@ rotation:
   r_min: 0.02               # r_min [m] (Eq. 6.49b): nearer the centre φ_p is held (proposed)
   phi_max: 0.52             # largest |φ_set| of a catch [rad] (≤ robot.yaml workspace.phi_max): the
                             # verified wrench-feasible range |φ| ≤ 30°; beyond it cables go slack
+  radius_margin: 0.005      # set-points stay this far inside robot.yaml's workspace radius [m], so
+                            # the OTG's overshoot (≤ 2.4 mm) never leaves the workspace
