@@ -21,9 +21,13 @@ using model::Ring;
 using model::TargetArea;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+/// The equations of Sect. 6.6 with only robot.yaml's workspace as the limit (no catch-specific
+/// rotation limit or margin); ShippedCatchLimits checks those.
 RotationPlanner planner(double k_phi) {
   RotationPlannerParams p = test::shipped_config().rotation;
   p.k_phi = k_phi;
+  p.phi_max = 10.0;
+  p.radius_margin = 0.0;
   return RotationPlanner(p, test::shipped_config().board, test::shipped_config().robot);
 }
 
@@ -208,6 +212,21 @@ TEST(RotationPlanner, ClipsToTheWorkspaceAndSaysSo) {
   }
 }
 
+TEST(RotationPlanner, ShippedCatchLimits) {
+  const io::Config& c = test::shipped_config();
+  ASSERT_LT(c.rotation.phi_max, c.robot.workspace_phi);
+  RotationPlannerParams p = c.rotation;
+  p.k_phi = 1.0;
+  RotationPlanner pl(p, c.board, c.robot);
+  PlanOutput out;
+  const TargetArea t3{Ring::kTriple, 3};  // 6 o'clock: K=1 asks for a half turn
+  ASSERT_EQ(pl.plan({Vec2(0.0, 0.05), t3}, out), PlanStatus::kRotationClipped);
+  EXPECT_NEAR(std::abs(out.new_set_point[2]), c.rotation.phi_max, 1e-15);
+  ASSERT_EQ(pl.plan({Vec2(0.4, 0.2), {Ring::kBull, 0}}, out), PlanStatus::kTranslationClipped);
+  EXPECT_NEAR(out.new_set_point.head<2>().norm(), c.robot.workspace_radius - c.rotation.radius_margin,
+              1e-15);
+}
+
 TEST(RotationPlanner, InvalidInputLeavesTheSetPointUnchanged) {
   RotationPlanner pl = planner(0.5);
   PlanOutput out;
@@ -224,9 +243,9 @@ TEST(RotationPlanner, InvalidInputLeavesTheSetPointUnchanged) {
 
 TEST(RotationPlanner, ConfigRangeIsChecked) {
   EXPECT_NO_THROW(parse_rotation_planner_params(
-      ConfigNode::from_string("{k_phi: 0.5, r_min: 0.02}", "prediction.yaml")));
+      ConfigNode::from_string("{k_phi: 0.5, r_min: 0.02, phi_max: 0.5, radius_margin: 0.005}", "prediction.yaml")));
   EXPECT_THROW(parse_rotation_planner_params(
-                   ConfigNode::from_string("{k_phi: 1.5, r_min: 0.02}", "prediction.yaml")),
+                   ConfigNode::from_string("{k_phi: 1.5, r_min: 0.02, phi_max: 0.5, radius_margin: 0.005}", "prediction.yaml")),
                ConfigError);
   EXPECT_THROW(parse_rotation_planner_params(
                    ConfigNode::from_string("{k_phi: 0.5, rmin: 0.02}", "prediction.yaml")),
