@@ -13,10 +13,12 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "cli/commands.hpp"
 #include "io/config.hpp"
 #include "io/log/throw_log.hpp"
+#include "runtime/engine_api.hpp"
 #include "runtime/monte_carlo.hpp"
 
 namespace dartcatch::cli {
@@ -247,6 +249,89 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
       print_json(s, reports, name, opt->profile, opt->seed, opt->detail, wall);
     } else {
       print_table(s, name, opt->profile, wall);
+    }
+  });
+}
+
+
+void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
+  struct Options {
+    double seconds = 30.0;
+    std::string target = "T20";
+    std::string profile = "amateur";
+    double throw_every = 3.0;
+    std::uint64_t seed = 1;
+    std::string json;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "realtime",
+      "Run the engine paced by the clock against the embedded simulator (the operator "
+      "application's engine, without the window): arm a target, let the simulated player throw "
+      "every few seconds, and report hits, control rate, overruns and the engine latency");
+  cmd->add_option("--seconds", opt->seconds, "how long to run [s]")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->capture_default_str();
+  cmd->add_option("--target", opt->target, "target area (T20, D5, BULL, …)")->capture_default_str();
+  cmd->add_option("--profile", opt->profile, "thrower profile")->capture_default_str();
+  cmd->add_option("--throw-every", opt->throw_every, "seconds between throws")
+      ->check(CLI::Range(1.0, 60.0))
+      ->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "seed")->capture_default_str();
+  cmd->add_option("--json", opt->json, "print one JSON object to '-' (stdout)");
+  cmd->callback([opt, &global] {
+    auto fail = [](const std::string& m) {
+      std::cerr << "realtime: " << m << '\n';
+      throw CLI::RuntimeError(2);
+    };
+    const std::optional<model::TargetArea> target = model::parse_target(opt->target);
+    if (!target) fail("unknown target '" + opt->target + "'");
+    const io::Config cfg = io::load_config(global.config_dir);
+    if (cfg.thrower_sim.find(opt->profile) == nullptr) fail("unknown profile '" + opt->profile + "'");
+    runtime::SimulatedEngineOptions eo;
+    eo.seed = opt->seed;
+    eo.profile = opt->profile;
+    auto engine = runtime::make_simulated_engine(cfg, eo);
+    engine->start();
+    auto wait_state = [&](runtime::CatchState s, double timeout) {
+      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+      while (engine->snapshot().state != s && std::chrono::steady_clock::now() < end) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      return engine->snapshot().state == s;
+    };
+    if (!wait_state(runtime::CatchState::kReady, 10.0)) {
+      fail(std::string("the engine did not get ready: ") + engine->snapshot().reason.data());
+    }
+    if (const runtime::CommandResult r = engine->arm(*target); !r.ok()) fail(r.message);
+    (void)engine->set_auto_throw(true, opt->throw_every);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::this_thread::sleep_for(std::chrono::duration<double>(opt->seconds));
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const runtime::Snapshot s = engine->snapshot();
+    engine->stop();
+    const double minutes = wall / 60.0;
+    if (opt->json == "-") {
+      std::cout << "{\"seconds\": " << num(wall) << ", \"throws\": " << s.throws
+                << ", \"hits\": " << s.hits << ", \"state\": \"" << runtime::to_string(s.state)
+                << "\", \"fault\": \"" << s.reason.data() << "\", \"control_rate_hz\": "
+                << num(s.control_rate) << ", \"control_cycles\": " << s.control_cycles
+                << ", \"overruns\": " << s.overruns
+                << ", \"overruns_per_minute\": " << num(static_cast<double>(s.overruns) / minutes)
+                << ", \"latency_us\": {\"p50\": " << num(s.latency_p50, 1e6)
+                << ", \"p99\": " << num(s.latency_p99, 1e6) << ", \"max\": " << num(s.latency_max, 1e6)
+                << "}, \"wake_latency_p99_us\": " << num(s.wake_latency_p99, 1e6)
+                << ", \"camera_rate_hz\": " << num(s.camera_rate) << "}\n";
+    } else {
+      std::printf("%.1f s real time at %s: %d throws, %d hits; state %s %s\n", wall,
+                  model::to_string(*target).c_str(), s.throws, s.hits, runtime::to_string(s.state),
+                  s.reason.data());
+      std::printf("  control %.0f Hz, %llu cycles, %llu overruns (%.0f per minute), wake p99 %.1f µs\n",
+                  s.control_rate, static_cast<unsigned long long>(s.control_cycles),
+                  static_cast<unsigned long long>(s.overruns),
+                  static_cast<double>(s.overruns) / minutes, s.wake_latency_p99 * 1e6);
+      std::printf("  latency frame → torque [µs]: p50 %.1f  p99 %.1f  max %.1f; cameras %.0f Hz\n",
+                  s.latency_p50 * 1e6, s.latency_p99 * 1e6, s.latency_max * 1e6, s.camera_rate);
     }
   });
 }

@@ -21,5 +21,6 @@ void register_trajectory_commands(CLI::App& app, const GlobalOptions& global);
 void register_log_commands(CLI::App& app, const GlobalOptions& global);
 void register_rt_commands(CLI::App& app, const GlobalOptions& global);
 void register_simulate_commands(CLI::App& app, const GlobalOptions& global);
+void register_realtime_commands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace dartcatch::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   cli::register_log_commands(app, global);
   cli::register_rt_commands(app, global);
   cli::register_simulate_commands(app, global);
+  cli::register_realtime_commands(app, global);
 
   try {
     app.parse(argc, argv);

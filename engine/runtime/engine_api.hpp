@@ -123,6 +123,11 @@ struct Snapshot {
   std::uint64_t overruns = 0;   ///< control cycles that missed their deadline
   double camera_rate = 0.0;     ///< measured [Hz]
   double camera_latency = 0.0;  ///< arrival − mid-exposure, last frame [s]
+  /// Engine latency: a camera frame handed to the tracking thread → the first torque command
+  /// that used its result, since start [s] (p50, p99, max; 0 before the first frame).
+  double latency_p50 = 0.0, latency_p99 = 0.0, latency_max = 0.0;
+  double wake_latency_p99 = 0.0;  ///< control thread: actual start − deadline, p99 [s]
+  std::uint64_t control_cycles = 0;  ///< cycles run since start
   std::array<std::uint16_t, 6> statusword{};  ///< CiA 402 per axis
   bool params_pending = false;  ///< a tuning change waits for a safe state
   bool auto_throw = false;

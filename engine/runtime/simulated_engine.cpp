@@ -24,6 +24,7 @@
 #include "runtime/catch_stages.hpp"
 #include "runtime/engine_api.hpp"
 #include "runtime/rt/executor.hpp"
+#include "runtime/rt/latency_histogram.hpp"
 #include "runtime/rt/mailbox.hpp"
 #include "runtime/rt/spsc_ring.hpp"
 #include "runtime/sim_world.hpp"
@@ -343,7 +344,7 @@ class SimulatedEngine final : public Engine {
                                              static_cast<int>(st.consecutive_overruns));
     world_.advance(rec.rx);
     if (fresh && latest_.handed_ns > 0) {
-      latency_ns_ = monotonic_ns() - latest_.handed_ns;  // frame handed → torque sent
+      latency_.record(monotonic_ns() - latest_.handed_ns);  // frame handed → torque sent
     }
     state_.store(static_cast<std::uint8_t>(rec.state));
 
@@ -475,6 +476,19 @@ class SimulatedEngine final : public Engine {
     for (int i = 0; i < cia402::kAxes; ++i) {
       s.statusword[static_cast<std::size_t>(i)] = control_.drives().statusword(i);
     }
+    if (cycle_ % (snapshot_every_ * 30) == 0) {  // ≈ 4 Hz: the percentiles scan 1,024 bins
+      latency_.snapshot(hist_);
+      latency_p50_ = 1e-9 * static_cast<double>(hist_.p50());
+      latency_p99_ = 1e-9 * static_cast<double>(hist_.p99());
+      latency_max_ = 1e-9 * static_cast<double>(hist_.max_ns);
+      control_thread_.wake_latency().snapshot(hist_);
+      wake_p99_ = 1e-9 * static_cast<double>(hist_.p99());
+    }
+    s.latency_p50 = latency_p50_;
+    s.latency_p99 = latency_p99_;
+    s.latency_max = latency_max_;
+    s.wake_latency_p99 = wake_p99_;
+    s.control_cycles = static_cast<std::uint64_t>(control_thread_.stats().cycles);
     s.params_pending = params_pending_.load();
     s.auto_throw = auto_throw_;
     snapshots_.commit();
@@ -572,7 +586,9 @@ class SimulatedEngine final : public Engine {
   } rate_window_;
   std::uint64_t frames_seen_ = 0;
   double control_rate_ = 0.0, camera_rate_ = 0.0, camera_latency_ = 0.0;
-  std::int64_t latency_ns_ = 0;
+  LatencyHistogram latency_;
+  HistogramSnapshot hist_;
+  double latency_p50_ = 0.0, latency_p99_ = 0.0, latency_max_ = 0.0, wake_p99_ = 0.0;
   model::DartModel path_model_;
   model::Dartboard board_;
 };
