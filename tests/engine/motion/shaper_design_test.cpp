@@ -105,6 +105,7 @@ RC_GTEST_PROP(ShaperDesign, ZvCancelsAnyDesignMode, ()) {
   ShaperParams p = thesis_params(*rc::gen::element(ShaperType::kZv, ShaperType::kZvd));
   p.frequency = *rc::gen::inRange(100, 3000) / 100.0;
   p.damping = *rc::gen::inRange(0, 200) / 1000.0;
+  p.max_duration = 5.0;  // a ZVD for 1 Hz lasts ≈ 1 s: the property is cancellation, not length
   const ShaperDesign d = design_shaper(p);
   const double v = residual_vibration(d.impulses, d.sample_time, p.frequency, p.damping);
   RC_LOG() << "f0 " << p.frequency << " zeta " << p.damping << " V " << v;
