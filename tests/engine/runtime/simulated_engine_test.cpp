@@ -25,6 +25,18 @@ bool wait_for(const Engine& e, Pred pred, double seconds) {
   return pred(e.snapshot());
 }
 
+/// The shipped configuration for a test on a shared machine: no memory locking or SCHED_FIFO,
+/// and no overrun watchdog (under sanitizers a cycle can take longer than 125 µs; the watchdog
+/// itself is tested in CatchSupervisor.ConsecutiveOverrunsRaiseAFault).
+io::Config test_config() {
+  io::Config cfg = test::shipped_config();
+  cfg.realtime.lock_memory = false;
+  cfg.realtime.control.fifo_priority = 0;
+  cfg.realtime.tracking.fifo_priority = 0;
+  cfg.runtime.watchdog.max_consecutive_overruns = 10000;
+  return cfg;
+}
+
 SimulatedEngineOptions quiet_options() {
   SimulatedEngineOptions o;
   o.seed = 5;
@@ -32,22 +44,19 @@ SimulatedEngineOptions quiet_options() {
 }
 
 TEST(SimulatedEngine, ArmThrowAndCatch) {
-  io::Config cfg = test::shipped_config();
-  cfg.realtime.lock_memory = false;  // tests share the machine
-  cfg.realtime.control.fifo_priority = 0;
-  cfg.realtime.tracking.fifo_priority = 0;
-  auto e = make_simulated_engine(cfg, quiet_options());
+  auto e = make_simulated_engine(test_config(), quiet_options());
   e->start();
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 5.0))
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0))
       << to_string(e->snapshot().state) << " " << e->snapshot().reason.data();
   EXPECT_FALSE(e->throw_now().kind == CommandResult::Kind::kRefused);  // ready: a throw anyway
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 1; }, 8.0));
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 1; }, 60.0));
   EXPECT_TRUE(e->arm(kT20).ok());
   EXPECT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
-  // The dart of the first throw is pulled after 1 s; then the next throw.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
-  EXPECT_TRUE(e->throw_now().ok()) << e->throw_now().message;
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 2; }, 8.0));
+  // The dart of the first throw is pulled 1 s (simulated) after it landed; then the next throw.
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return !s.true_dart_visible; }, 30.0));
+  const CommandResult thrown = e->throw_now();
+  EXPECT_TRUE(thrown.ok()) << thrown.message;
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 2; }, 60.0));
   const Snapshot s = e->snapshot();
   EXPECT_EQ(s.last_throw.target, kT20);
   EXPECT_TRUE(s.last_throw.area == kT20) << model::to_string(s.last_throw.area) << " miss "
@@ -60,13 +69,9 @@ TEST(SimulatedEngine, ArmThrowAndCatch) {
 }
 
 TEST(SimulatedEngine, TuningIsValidatedAndWaitsForASafeState) {
-  io::Config cfg = test::shipped_config();
-  cfg.realtime.lock_memory = false;
-  cfg.realtime.control.fifo_priority = 0;
-  cfg.realtime.tracking.fifo_priority = 0;
-  auto e = make_simulated_engine(cfg, quiet_options());
+  auto e = make_simulated_engine(test_config(), quiet_options());
   e->start();
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 5.0));
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
   io::Config bad = e->config();
   bad.motion.limits.v_max = -1.0;
   const CommandResult r = e->apply_tuning(bad);
