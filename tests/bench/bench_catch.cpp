@@ -11,6 +11,7 @@
 #include "bench/bench_util.hpp"
 #include "io/config.hpp"
 #include "runtime/catch_loop.hpp"
+#include "runtime/drive_master.hpp"
 
 namespace dartcatch {
 namespace {
@@ -66,6 +67,43 @@ void BM_catch_cycle(benchmark::State& state) {
   tail.report(state);
 }
 BENCHMARK(BM_catch_cycle)->Iterations(200000);
+
+}  // namespace
+}  // namespace dartcatch
+
+namespace dartcatch {
+namespace {
+
+/// The simulator alone at full fidelity (issue 5 "Speed"): six CiA 402 drives + elastic plant at
+/// 32 kHz, the thrower's true dart, 360 Hz cameras, for one throw of ≈ 2 s; the drives hold the
+/// plant's static torques (no engine in the loop). realtime_factor = simulated s per CPU s.
+void BM_sim_world_throw(benchmark::State& state) {
+  const io::Config cfg = io::load_config();
+  const model::TargetArea t20{model::Ring::kTriple, 20};
+  runtime::SimWorld world(cfg, sim::PlantKind::kElastic, "amateur", 1);
+  runtime::DriveMaster master(cfg.drives.encoder_counts);
+  cia402::RxArray rx{};
+  double simulated = 0.0, cpu = 0.0;
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    world.reset(cfg.runtime.home, seed);
+    const CableVector holding = -cfg.robot.winch_ratio * world.plant().cable_force();
+    world.start_throw(seed++, 0.05, t20);
+    const double c0 = cpu_seconds();
+    int frames = 0;
+    while (world.time() < 2.0) {
+      master.feedback(world.feedback());
+      master.command(true, holding, rx);
+      world.advance(rx);
+      while (world.next_arrived_frame() != nullptr) ++frames;
+    }
+    cpu += cpu_seconds() - c0;
+    simulated += world.time();
+    benchmark::DoNotOptimize(frames);
+  }
+  state.counters["realtime_factor"] = simulated / cpu;
+}
+BENCHMARK(BM_sim_world_throw)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace
 }  // namespace dartcatch
