@@ -25,7 +25,9 @@ if(DARTCATCH_BUILD_TESTS)
                          PROPERTIES LABELS "engine;${layer}" DISCOVERY_TIMEOUT 60)
   endfunction()
 
-  # test_runtime carries the labels engine;runtime: the tsan preset runs the label runtime.
+  # Note: gtest_discover_tests' LABELS "engine;${layer}" arrives as the single label engine
+  # (set_tests_properties takes the second word for a property name). The tsan preset selects
+  # label engine in a build that contains only test_runtime.
   foreach(layer common model control motion tracking sim io runtime)
     dartcatch_layer_test(${layer})
   endforeach()
