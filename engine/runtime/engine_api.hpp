@@ -4,13 +4,15 @@
 // for plots, and the operator's commands. The front end never computes physics: it shows
 // snapshots and sends commands (issue 8).
 //
-// Implemented by the simulated engine (make_simulated_engine: the embedded simulator, paced by
-// the clock, control and tracking on their own threads). Every member function is thread safe
+// Implemented by the simulated engine (make_simulated_engine: the embedded simulator) and the
+// robot engine (make_robot_engine: NatNet cameras and the UDP drive bus), both paced by the
+// clock with control and tracking on their own threads (paced_engine.hpp). Every member function is thread safe
 // and non-blocking for the caller: commands are queued to the engine's threads; snapshot() is a
 // copy of the latest value published by the control thread.
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <span>
 #include <string>
@@ -18,6 +20,7 @@
 
 #include "common/types.hpp"
 #include "io/config.hpp"
+#include "io/log/throw_log.hpp"
 #include "model/dartboard.hpp"
 
 namespace dartcatch::runtime {
@@ -129,6 +132,8 @@ struct Snapshot {
   double wake_latency_p99 = 0.0;  ///< control thread: actual start − deadline, p99 [s]
   std::uint64_t control_cycles = 0;  ///< cycles run since start
   std::array<std::uint16_t, 6> statusword{};  ///< CiA 402 per axis
+  bool drive_link_ok = true;   ///< the drive bus delivers feedback (not timed out)
+  bool camera_link_ok = true;  ///< camera frames arrive (no stream timeout)
   bool params_pending = false;  ///< a tuning change waits for a safe state
   bool auto_throw = false;
 };
@@ -154,9 +159,23 @@ struct CommandResult {
   [[nodiscard]] bool ok() const { return kind != Kind::kRefused; }
 };
 
+/// What an engine is connected to (shown in the window title and the status bar).
+struct EngineInfo {
+  /// True for the embedded simulator: a simulated player exists (throw_now, set_auto_throw,
+  /// set_profile work) and snapshots carry the simulation's ground truth.
+  bool simulated = true;
+  std::string description;  ///< "embedded simulator" / "robot: cameras HOST:PORT, drives HOST:PORT"
+  std::filesystem::path log_folder;  ///< flight recorder folder ("" = not recording)
+};
+
 class Engine {
  public:
   virtual ~Engine() = default;
+
+  [[nodiscard]] virtual EngineInfo info() const = 0;
+  /// The flight recorder's counters and status (not real-time; state kOk and zeros when not
+  /// recording).
+  [[nodiscard]] virtual io::RecorderHealth recorder_health() const = 0;
 
   /// Starts the engine's threads (idempotent). The simulated engine starts in kDisabled.
   virtual void start() = 0;
@@ -203,5 +222,22 @@ struct SimulatedEngineOptions {
 /// The embedded simulator behind the Engine interface, real-time paced.
 [[nodiscard]] std::unique_ptr<Engine> make_simulated_engine(const io::Config& config,
                                                             const SimulatedEngineOptions& options);
+
+struct RobotEngineOptions {
+  /// NatNet server (Motive, or dartcatch-sim's virtual cameras) "HOST[:PORT]"; "" = natnet.yaml.
+  std::string camera_server;
+  /// UDP drive-bus peer (dartcatch-sim, a drive gateway) "HOST[:PORT]"; "" = drives.yaml bus.
+  std::string drive_peer;
+  bool auto_enable = false;  ///< enable the drives at start (the operator presses Enable otherwise)
+  std::string log_folder;    ///< flight recorder folder ("" = no logs)
+};
+
+/// An engine for an external robot: camera frames from a NatNet client, drive process data over
+/// the UDP drive bus, paced by the clock. The same state machine, stages and threads as the
+/// simulated engine; no simulated player (throw_now etc. are refused with the reason). Throws
+/// std::runtime_error naming the server if the sockets cannot be opened or no camera server
+/// answers within natnet.yaml's connect timeout.
+[[nodiscard]] std::unique_ptr<Engine> make_robot_engine(const io::Config& config,
+                                                        const RobotEngineOptions& options);
 
 }  // namespace dartcatch::runtime

@@ -89,6 +89,11 @@ class SimulatedEngine final : public Engine {
 
   ~SimulatedEngine() override { stop(); }
 
+  [[nodiscard]] EngineInfo info() const override {
+    return {true, "embedded simulator", options_.log_folder};
+  }
+  [[nodiscard]] io::RecorderHealth recorder_health() const override { return {}; }
+
   void start() override {
     const std::lock_guard lock(lifecycle_);
     if (control_thread_.running()) return;

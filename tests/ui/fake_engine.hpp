@@ -26,6 +26,11 @@ class FakeEngine : public runtime::Engine {
   std::vector<std::string> commands;
   model::TargetArea throw_hits{model::Ring::kMiss, 0};  ///< kMiss = hit the armed target
 
+  runtime::EngineInfo info_{true, "fake engine (tests)", {}};
+  io::RecorderHealth health;
+
+  [[nodiscard]] runtime::EngineInfo info() const override { return info_; }
+  [[nodiscard]] io::RecorderHealth recorder_health() const override { return health; }
   void start() override {}
   void stop() override {}
   [[nodiscard]] runtime::Snapshot snapshot() const override { return snap; }
