@@ -144,8 +144,8 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   tscroll->setMinimumWidth(330);
   tune_dock->setWidget(tscroll);
   addDockWidget(Qt::RightDockWidgetArea, tune_dock);
-  connect(tuning_, &TuningPanel::applyRequested, this, [this](const io::Config& cfg) {
-    const runtime::CommandResult r = engine_->apply_tuning(cfg);
+  connect(tuning_, &TuningPanel::applyRequested, this, [this](const io::LoadedConfig& tuned) {
+    const runtime::CommandResult r = engine_->apply_tuning(tuned);
     report(tr("apply tuning"), r);
     const QString msg = r.kind == runtime::CommandResult::Kind::kAccepted ? tr("applied")
                         : r.kind == runtime::CommandResult::Kind::kQueued

@@ -6,8 +6,8 @@
 namespace dartcatch::ui {
 
 Vec3 board_to_world(const Pose& x, const Vec2& p, double surface_z) {
-  const double c = std::cos(x[2]), s = std::sin(x[2]);
-  return {x[0] + c * p.x() - s * p.y(), x[1] + s * p.x() + c * p.y(), surface_z};
+  const Vec2 w = model::board_to_world(x, p);
+  return {w.x(), w.y(), surface_z};
 }
 
 void set_cable_geometry(SceneFrame& scene, const model::RobotParams& robot, double surface_z,

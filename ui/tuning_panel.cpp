@@ -265,7 +265,7 @@ std::vector<std::string> TuningPanel::assignments() const {
   return out;
 }
 
-std::optional<io::Config> TuningPanel::validate() {
+std::optional<io::LoadedConfig> TuningPanel::validate() {
   clear_errors();
   result_->clear();
   io::ConfigTexts texts = texts_;
@@ -292,7 +292,8 @@ std::optional<io::Config> TuningPanel::validate() {
     }
   }
   try {
-    return io::load_config_from_texts(texts, "tuning: ");
+    io::Config config = io::load_config_from_texts(texts, "tuning: ");
+    return io::LoadedConfig{std::move(config), std::move(texts)};
   } catch (const std::exception& e) {
     // The parser names file and key ("tuning: motion.yaml: key 'limits.v_max' = …"): show the
     // message at the field it names.

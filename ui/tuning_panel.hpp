@@ -35,7 +35,7 @@ class TuningPanel : public QWidget {
   /// The message shown next to a field ("" when valid).
   [[nodiscard]] QString errorText(const QString& key) const;
   /// Validates all fields now; the Config if every value is accepted.
-  std::optional<io::Config> validate();
+  std::optional<io::LoadedConfig> validate();
   /// The overlay file of Save/Load.
   [[nodiscard]] static QString overlay_path();
   /// The tuned keys as assignments "<file>.<key>=<value>" (what Save writes, as YAML).
@@ -53,7 +53,7 @@ class TuningPanel : public QWidget {
 
  signals:
   /// "Apply" with a valid configuration.
-  void applyRequested(const dartcatch::io::Config& config);
+  void applyRequested(const dartcatch::io::LoadedConfig& tuned);
 
  private:
   struct Field {

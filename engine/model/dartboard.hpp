@@ -12,6 +12,7 @@
 // parse_target(), to_string() and parse_board_params() are not.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -102,5 +103,18 @@ class Dartboard {
 [[nodiscard]] std::string to_string(const TargetArea& area);
 /// Inverse of to_string for the 82 target names (case-insensitive); nullopt otherwise.
 [[nodiscard]] std::optional<TargetArea> parse_target(std::string_view name);
+
+/// Where board point `b` (board frame, [m]) lies in the robot frame's x-y plane when the board
+/// sits at pose x = [x, y, φ]: r + R(φ) b (Eq. 6.49). Real-time safe.
+[[nodiscard]] inline Vec2 board_to_world(const Pose& x, const Vec2& b) {
+  const double c = std::cos(x[2]), s = std::sin(x[2]);
+  return {x[0] + c * b.x() - s * b.y(), x[1] + s * b.x() + c * b.y()};
+}
+/// The inverse: the board point under robot-frame point `w`, R(φ)ᵀ (w − r). Real-time safe.
+[[nodiscard]] inline Vec2 world_to_board(const Pose& x, const Vec2& w) {
+  const double c = std::cos(x[2]), s = std::sin(x[2]);
+  const Vec2 d(w.x() - x[0], w.y() - x[1]);
+  return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+}
 
 }  // namespace dartcatch::model

@@ -12,17 +12,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Vec2 board_to_world(const Pose& pose, const Vec2& b) {
-  const double c = std::cos(pose.z()), s = std::sin(pose.z());
-  return Vec2(pose.x() + c * b.x() - s * b.y(), pose.y() + s * b.x() + c * b.y());
-}
-
 double since_release(double t, double release) { return t < 0.0 ? kNaN : t - release; }
-
-template <int N>
-void put(std::array<double, static_cast<std::size_t>(N)>& dst, const Eigen::Matrix<double, N, 1>& v) {
-  io::copy_to<N>(dst, v);
-}
 
 }  // namespace
 
@@ -73,8 +63,7 @@ const ControlRecord& CatchLoop::step() {
     frame_arrival_ns_ = f->arrival_time_ns;
     if (recorder_ != nullptr && recorder_->recording()) {
       io::fill_frame_sample(*f, tracking_.output(), frame_sample_);
-      io::fill_frame_truth(world_.thrower().true_state(),
-                           static_cast<std::uint8_t>(world_.thrower().phase()), frame_sample_);
+      world_.fill_truth(frame_sample_);
       (void)recorder_->push(frame_sample_);
     }
   }
@@ -93,43 +82,10 @@ const ControlRecord& CatchLoop::step() {
 }
 
 void CatchLoop::record_cycle(const ControlRecord& rec) {
-  io::CycleSample& c = cycle_sample_;
-  c.time = rec.time;
-  put<3>(c.target, rec.target);
-  put<3>(c.otg_pose, rec.otg.position);
-  put<3>(c.otg_vel, rec.otg.velocity);
-  put<3>(c.otg_acc, rec.otg.acceleration);
-  put<3>(c.shaped_pose, rec.shaped.position);
-  put<3>(c.shaped_vel, rec.shaped.velocity);
-  put<3>(c.shaped_acc, rec.shaped.acceleration);
-  put<3>(c.measured_pose, rec.control.pose);
-  put<3>(c.true_pose, world_.plant().pose());
-  c.frame_displacement = world_.plant().frame_displacement();
-  put<6>(c.force_setpoint, rec.control.cable_force);
-  put<6>(c.motor_torque, rec.control.torque);
-  put<6>(c.plant_force, world_.plant().cable_force());
-  for (int i = 0; i < cia402::kAxes; ++i) {
-    c.statusword[static_cast<std::size_t>(i)] = control_.drives().statusword(i);
-  }
-  c.control_mode = static_cast<std::uint8_t>(rec.control.mode);
-  c.control_status = static_cast<std::uint8_t>(rec.status);
-  c.safety_reason = static_cast<std::uint8_t>(rec.control.reason);
-  c.otg_status = 0;
-  c.catch_state = static_cast<std::uint8_t>(rec.state);
-  c.has_truth = 1;
-  (void)recorder_->push(c);
-  if (rec.state != recorded_state_) {
-    char text[io::kEventTextSize];
-    std::snprintf(text, sizeof text, "%s -> %s", to_string(recorded_state_), to_string(rec.state));
-    (void)recorder_->push_event(rec.time, io::EventKind::kStateChange, text);
-    if (rec.state == CatchState::kCatching) {
-      (void)recorder_->push_event(rec.time, io::EventKind::kThrowDetected, "throw detected");
-    }
-    if (rec.state == CatchState::kFault) {
-      (void)recorder_->push_event(rec.time, io::EventKind::kFault, control_.supervisor().reason());
-    }
-    recorded_state_ = rec.state;
-  }
+  fill_cycle_sample(rec, control_.drives(), cycle_sample_);
+  world_.fill_truth(cycle_sample_);
+  (void)recorder_->push(cycle_sample_);
+  record_state_events(*recorder_, rec, control_.supervisor().reason(), recorded_state_);
   if (frame_this_cycle_ && tracking_.output().has(tracking::kEventFirstValidPrediction)) {
     (void)recorder_->push_event(rec.time, io::EventKind::kFirstValidPrediction,
                                 "first valid prediction");
@@ -169,12 +125,8 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   };
   std::vector<Prediction> predictions;
   predictions.reserve(512);
-  struct Sample {
-    double t;
-    Pose x_d;
-  };
-  std::vector<Sample> shaped;  // shaped set-point while catching, up to the impact
-  shaped.reserve(8192);
+  // Shaped set-point while catching, up to the impact (16,384 cycles: 2 s).
+  SettleDetector settle(control_.supervisor().params(), 16384);
   r.latency.reserve(256);
   bool stuck = false;
   Pose true_at_impact = Pose::Zero(), plan_at_impact = Pose::Zero();
@@ -190,7 +142,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
                             last_compute_);
       }
     }
-    if (s == CatchState::kCatching && !stuck) shaped.push_back({rec.time, rec.shaped.position});
+    if (s == CatchState::kCatching && !stuck) settle.add(rec.time, rec.shaped.position);
     if (rec.status == control::ControlStatus::kFallback) ++r.force_fallbacks;
     if ((world_.plant().cable_force().array() <= 0.0).any()) ++r.slack_cycles;
     if (!stuck && world_.thrower().phase() == sim::ThrowPhase::kStuck) {
@@ -218,19 +170,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   r.first_prediction = since_release(tm.first_prediction, release);
   // Board at rest: from then on up to the impact, the shaped set-point stays within the
   // tolerances of its value at the impact.
-  r.settled = kNaN;
-  if (!shaped.empty()) {
-    const CatchParams& cp = control_.supervisor().params();
-    const Pose last = shaped.back().x_d;
-    double settled = shaped.front().t;
-    for (const Sample& q : shaped) {
-      if ((q.x_d.head<2>() - last.head<2>()).norm() > cp.settle_tolerance ||
-          std::abs(q.x_d.z() - last.z()) > cp.settle_angle_tolerance) {
-        settled = q.t;
-      }
-    }
-    r.settled = settled - release;
-  }
+  r.settled = settle.settled_time() - release;
   r.impact = r.impacted ? r.outcome.impact_time - release : kNaN;
   r.prediction_error_150ms = r.prediction_error_final = kNaN;
   r.positioning_error = kNaN;
@@ -242,7 +182,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
     }
     const Vec2 b = board_.target_position(target);
     r.positioning_error =
-        (board_to_world(plan_at_impact, b) - board_to_world(true_at_impact, b)).norm();
+        (model::board_to_world(plan_at_impact, b) - model::board_to_world(true_at_impact, b)).norm();
   }
   if (recorder_ != nullptr) {
     if (std::isfinite(r.settled)) {

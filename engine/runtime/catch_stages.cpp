@@ -2,6 +2,11 @@
 
 #include <time.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
 #include <stdexcept>
 
 namespace dartcatch::runtime {
@@ -34,9 +39,10 @@ void TrackingStage::reset() {
 
 const TrackingMessage& TrackingStage::process(const tracking::CameraFrame& frame,
                                               const TrackingRequest& req) {
-  if (req.reset_count != reset_seen_) {
+  if (req.reset_count != reset_seen_) {  // as freshly built: a log from here replays exactly
     reset_seen_ = req.reset_count;
     tracker_->reset();
+    out_ = tracking::TrackerOutput{};
   }
   const double t0 = thread_cpu_seconds();
   const tracking::TrackerStatus status = tracker_->step(frame, req.target, out_);
@@ -198,6 +204,71 @@ void ControlStage::reconfigure(const io::Config& c) {
   std::string error;
   if (!otg_.request_params(c.motion, &error)) throw std::invalid_argument(error);
   if (!shaper_.request_params(c.shaper, &error)) throw std::invalid_argument(error);
+}
+
+SettleDetector::SettleDetector(const CatchParams& params, std::size_t capacity)
+    : tolerance_(params.settle_tolerance),
+      angle_tolerance_(params.settle_angle_tolerance),
+      samples_(std::max<std::size_t>(capacity, 1)) {}
+
+void SettleDetector::add(double t, const Pose& x_d) {
+  samples_[head_] = {t, x_d};
+  head_ = (head_ + 1) % samples_.size();
+  count_ = std::min(count_ + 1, samples_.size());
+}
+
+double SettleDetector::settled_time() const {
+  if (count_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  const std::size_t n = samples_.size();
+  const std::size_t first = (head_ + n - count_) % n;
+  const Pose& last = samples_[(head_ + n - 1) % n].x_d;
+  double settled = samples_[first].t;
+  for (std::size_t k = 0; k < count_; ++k) {
+    const Sample& q = samples_[(first + k) % n];
+    if ((q.x_d.head<2>() - last.head<2>()).norm() > tolerance_ ||
+        std::abs(q.x_d.z() - last.z()) > angle_tolerance_) {
+      settled = q.t;
+    }
+  }
+  return settled;
+}
+
+void fill_cycle_sample(const ControlRecord& rec, const DriveMaster& drives, io::CycleSample& c) {
+  c.time = rec.time;
+  io::copy_to<3>(c.target, rec.target);
+  io::copy_to<3>(c.otg_pose, rec.otg.position);
+  io::copy_to<3>(c.otg_vel, rec.otg.velocity);
+  io::copy_to<3>(c.otg_acc, rec.otg.acceleration);
+  io::copy_to<3>(c.shaped_pose, rec.shaped.position);
+  io::copy_to<3>(c.shaped_vel, rec.shaped.velocity);
+  io::copy_to<3>(c.shaped_acc, rec.shaped.acceleration);
+  io::copy_to<3>(c.measured_pose, rec.control.pose);
+  io::copy_to<6>(c.force_setpoint, rec.control.cable_force);
+  io::copy_to<6>(c.motor_torque, rec.control.torque);
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    c.statusword[static_cast<std::size_t>(i)] = drives.statusword(i);
+  }
+  c.control_mode = static_cast<std::uint8_t>(rec.control.mode);
+  c.control_status = static_cast<std::uint8_t>(rec.status);
+  c.safety_reason = static_cast<std::uint8_t>(rec.control.reason);
+  c.otg_status = 0;
+  c.catch_state = static_cast<std::uint8_t>(rec.state);
+  c.has_truth = 0;
+}
+
+void record_state_events(io::FlightRecorder& recorder, const ControlRecord& rec,
+                         const char* fault_reason, CatchState& recorded_state) {
+  if (rec.state == recorded_state) return;
+  char text[io::kEventTextSize];
+  std::snprintf(text, sizeof text, "%s -> %s", to_string(recorded_state), to_string(rec.state));
+  (void)recorder.push_event(rec.time, io::EventKind::kStateChange, text);
+  if (rec.state == CatchState::kCatching) {
+    (void)recorder.push_event(rec.time, io::EventKind::kThrowDetected, "throw detected");
+  }
+  if (rec.state == CatchState::kFault) {
+    (void)recorder.push_event(rec.time, io::EventKind::kFault, fault_reason);
+  }
+  recorded_state = rec.state;
 }
 
 }  // namespace dartcatch::runtime

@@ -17,9 +17,11 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "control/controller.hpp"
 #include "io/config.hpp"
+#include "io/log/throw_log.hpp"
 #include "motion/input_shaper.hpp"
 #include "motion/trajectory_generator.hpp"
 #include "runtime/catch_supervisor.hpp"
@@ -118,6 +120,8 @@ class ControlStage {
 
   /// What the tracking stage should do.
   [[nodiscard]] const TrackingRequest& request() const { return request_; }
+  /// Asks the tracking stage to forget every track (a new throw episode). Real-time safe.
+  void request_tracker_reset() { ++request_.reset_count; }
   [[nodiscard]] const CatchSupervisor& supervisor() const { return supervisor_; }
   [[nodiscard]] CatchSupervisor& supervisor() { return supervisor_; }
   [[nodiscard]] const DriveMaster& drives() const { return master_; }
@@ -149,5 +153,36 @@ class ControlStage {
   int cycles_without_drive_data_ = 0;
   CatchState last_state_ = CatchState::kDisabled;
 };
+
+/// "Board at rest" of a throw (the Sect. 7.4 timeline): the last moment the shaped set-point
+/// x_d was farther than runtime.yaml's settle tolerances from its value at the impact. Fed every
+/// control cycle while catching (up to the impact); asked at the end of the throw. Keeps the
+/// newest `capacity` samples (a longer catch reports the oldest one kept). Real-time safe after
+/// construction.
+class SettleDetector {
+ public:
+  SettleDetector(const CatchParams& params, std::size_t capacity);
+  void clear() { count_ = head_ = 0; }
+  void add(double t, const Pose& x_d);
+  /// The settle time [s]; NaN if nothing was added.
+  [[nodiscard]] double settled_time() const;
+
+ private:
+  struct Sample {
+    double t;
+    Pose x_d;
+  };
+  double tolerance_, angle_tolerance_;
+  std::vector<Sample> samples_;
+  std::size_t head_ = 0, count_ = 0;
+};
+
+/// One control cycle as a flight-recorder row (simulation truth fields left as they are: the
+/// caller fills them). Real-time safe.
+void fill_cycle_sample(const ControlRecord& rec, const DriveMaster& drives, io::CycleSample& out);
+/// The flight-recorder events of a state change ("armed -> tracking", throw detected, the
+/// fault's reason); `recorded_state` is the last state recorded, updated. Real-time safe.
+void record_state_events(io::FlightRecorder& recorder, const ControlRecord& rec,
+                         const char* fault_reason, CatchState& recorded_state);
 
 }  // namespace dartcatch::runtime

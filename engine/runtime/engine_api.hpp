@@ -64,6 +64,8 @@ inline constexpr int kSnapshotPathPoints = 48;
 /// The outcome of the last throw (simulation: ground truth of the simulated dart).
 struct ThrowResult {
   bool valid = false;
+  bool truth = true;  ///< area and miss are simulation truth; false: estimated from the last
+                      ///< prediction and x̂ (a robot), timings after release then unknown (NaN)
   int index = 0;                              ///< throw counter of the session
   model::TargetArea target;                   ///< what was chosen
   model::TargetArea area;                     ///< what was hit (kMiss / kOffBoard possible)
@@ -204,8 +206,10 @@ class Engine {
   [[nodiscard]] virtual std::vector<std::string> profiles() const = 0;
 
   /// Tuning: the motion limits, jerk filter, input shaper, rotation weight and observer noise
-  /// of `config` replace the running ones — at once in a safe state, else queued (pending).
-  virtual CommandResult apply_tuning(const io::Config& config) = 0;
+  /// of `tuned.config` replace the running ones — at once in a safe state, else queued
+  /// (pending). `tuned.texts`, the files it was parsed from, go into later throw logs so that
+  /// a replay uses the parameters in force.
+  virtual CommandResult apply_tuning(const io::LoadedConfig& tuned) = 0;
   /// The configuration in force (tuning included).
   [[nodiscard]] virtual io::Config config() const = 0;
 };
@@ -217,6 +221,7 @@ struct SimulatedEngineOptions {
   bool auto_throw = false;     ///< a throw every auto_throw_period while armed
   double auto_throw_period = 4.0;  ///< [s]
   std::string log_folder;      ///< flight recorder folder ("" = no logs)
+  io::ConfigTexts config_texts;  ///< the files `config` came from: written into every throw log
 };
 
 /// The embedded simulator behind the Engine interface, real-time paced.
@@ -224,12 +229,16 @@ struct SimulatedEngineOptions {
                                                             const SimulatedEngineOptions& options);
 
 struct RobotEngineOptions {
-  /// NatNet server (Motive, or dartcatch-sim's virtual cameras) "HOST[:PORT]"; "" = natnet.yaml.
+  /// NatNet server (Motive, or dartcatch-sim's virtual cameras) "IPv4[:COMMAND_PORT]"; "" =
+  /// natnet.yaml as it stands (address, ports and transport). Given: unicast unless
+  /// camera_multicast names a group.
   std::string camera_server;
-  /// UDP drive-bus peer (dartcatch-sim, a drive gateway) "HOST[:PORT]"; "" = drives.yaml bus.
+  std::string camera_multicast;  ///< with camera_server: receive frames from this group
+  /// UDP drive-bus peer (dartcatch-sim, a drive gateway) "IPv4[:PORT]"; "" = drives.yaml bus.
   std::string drive_peer;
   bool auto_enable = false;  ///< enable the drives at start (the operator presses Enable otherwise)
   std::string log_folder;    ///< flight recorder folder ("" = no logs)
+  io::ConfigTexts config_texts;  ///< the files `config` came from: written into every throw log
 };
 
 /// An engine for an external robot: camera frames from a NatNet client, drive process data over

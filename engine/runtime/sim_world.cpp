@@ -99,4 +99,15 @@ const tracking::CameraFrame* SimWorld::next_arrived_frame() {
   return &delivered_;
 }
 
+void SimWorld::fill_truth(io::CycleSample& c) const {
+  io::copy_to<3>(c.true_pose, plant_->pose());
+  c.frame_displacement = plant_->frame_displacement();
+  io::copy_to<6>(c.plant_force, plant_->cable_force());
+  c.has_truth = 1;
+}
+
+void SimWorld::fill_truth(io::FrameSample& f) const {
+  io::fill_frame_truth(thrower_->true_state(), static_cast<std::uint8_t>(thrower_->phase()), f);
+}
+
 }  // namespace dartcatch::runtime

@@ -20,6 +20,7 @@
 #include <string_view>
 
 #include "io/config.hpp"
+#include "io/log/throw_log.hpp"
 #include "common/cia402.hpp"
 #include "sim/camera_system.hpp"
 #include "sim/cia402_drive.hpp"
@@ -58,6 +59,11 @@ class SimWorld {
   void remove_dart() { dart_visible_ = false; }
   /// Replaces the thrower's profile (throws std::invalid_argument if unknown; not real-time).
   void set_profile(std::string_view profile);
+
+  /// The simulation truth of a flight-recorder row (true pose, frame displacement, cable
+  /// forces / the true dart and its phase). Real-time safe.
+  void fill_truth(io::CycleSample& c) const;
+  void fill_truth(io::FrameSample& f) const;
 
   [[nodiscard]] double time() const { return time_; }
   [[nodiscard]] sim::RobotPlant& plant() { return *plant_; }

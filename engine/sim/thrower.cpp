@@ -224,9 +224,7 @@ void SimulatedThrower::hit_board(const TrueState& s, double t_cross, double t,
   const Pose pose = last_pose_ + w * (board_pose - last_pose_);
   const DartState z = s.head<model::kDartStateDim>();
   const Vec3 tip = nominal_.tip(z);
-  // A board point b lands at r + R(φ) b (rotation_planner.hpp), so b = R(φ)ᵀ (tip − r).
-  const Vec2 b =
-      rot_z(pose[2]).topLeftCorner<2, 2>().transpose() * (tip.head<2>() - pose.head<2>());
+  const Vec2 b = model::world_to_board(pose, tip.head<2>());
   outcome_.impact_time = t_cross;
   outcome_.tip_world = tip;
   outcome_.impact_board = b;

@@ -33,7 +33,8 @@ inline constexpr int kMaxDartsPerFrame = 4;        ///< complete darts `acquire`
 
 /// The dart's markers found in one frame, in the order F, M, B.
 struct AssignedMarkers {
-  std::array<Vec3, kNumDartMarkers> position{};        ///< [m]
+  /// [m]; zero where missing (Eigen does not initialise: logs and replays compare bits)
+  std::array<Vec3, kNumDartMarkers> position{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   std::array<double, kNumDartMarkers> residual{};      ///< ρ_i [m]; < 0: the source gave none
   std::array<int, kNumDartMarkers> index{-1, -1, -1};  ///< index in the frame, −1 = missing
   double cost = 0.0;  ///< acquire: Σ|distance error| [m]; track: the cost above [m²]
@@ -42,6 +43,8 @@ struct AssignedMarkers {
   [[nodiscard]] int count() const;
   [[nodiscard]] Vec3 centroid() const;  ///< mean of the present markers [m]
   void clear() {
+    position.fill(Vec3::Zero());
+    residual.fill(0.0);
     index = {-1, -1, -1};
     cost = 0.0;
   }

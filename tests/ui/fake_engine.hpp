@@ -108,7 +108,8 @@ class FakeEngine : public runtime::Engine {
   [[nodiscard]] std::vector<std::string> profiles() const override {
     return {"amateur", "fast", "slow", "left_handed", "wild"};
   }
-  runtime::CommandResult apply_tuning(const io::Config& c) override {
+  runtime::CommandResult apply_tuning(const io::LoadedConfig& tuned) override {
+    const io::Config& c = tuned.config;
     commands.push_back("apply_tuning");
     if (runtime::is_safe_state(snap.state)) {
       config_ = c;

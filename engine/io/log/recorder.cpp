@@ -79,7 +79,8 @@ struct FlightRecorder::Impl {
         markers(64) {}
 
   RecorderParams params;
-  RecorderContext context;
+  std::mutex context_mutex;
+  RecorderContext context;  // guarded by context_mutex (set_context)
   Ring<CycleSample> cycles;
   Ring<FrameSample> frames;
   Ring<EventSample> events;
@@ -261,7 +262,12 @@ void FlightRecorder::Impl::open_throw(const Marker& m) {
   part += ".part";
   auto file = std::make_unique<ThrowFileWriter>();
   std::string error;
-  if (!file->open(part, params, m.header, context, &error)) {
+  RecorderContext ctx;
+  {
+    const std::lock_guard lock(context_mutex);
+    ctx = context;
+  }
+  if (!file->open(part, params, m.header, ctx, &error)) {
     const int e = errno;
     const bool folder_problem = e == EACCES || e == EROFS || e == ENOENT || e == ENOTDIR ||
                                 e == EPERM || ::access(folder.c_str(), W_OK) != 0;
@@ -382,6 +388,12 @@ bool FlightRecorder::Impl::append_index(const fs::path& file, const ThrowHeader&
 }
 
 // ---------------------------------------------------------------------------------------------
+
+void FlightRecorder::set_context(RecorderContext context) {
+  if (context.software_version.empty()) context.software_version = software_version();
+  const std::lock_guard lock(impl_->context_mutex);
+  impl_->context = std::move(context);
+}
 
 FlightRecorder::FlightRecorder(const RecorderParams& params, RecorderContext context)
     : params_(params) {

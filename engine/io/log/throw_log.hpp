@@ -248,6 +248,9 @@ class FlightRecorder {
   [[nodiscard]] bool recording() const { return open_; }
 
   // Non-real-time side.
+  /// Replaces the configuration texts written into the files of throws begun from now on
+  /// (tuning changed the parameters; replay must see the ones in force). Any thread.
+  void set_context(RecorderContext context);
   [[nodiscard]] RecorderHealth health() const;
   /// Waits until every queued sample is written and no file is open (tests, shutdown).
   /// Returns false on timeout.

@@ -4,9 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <thread>
 
+#include "io/log/replay.hpp"
 #include "runtime/engine_api.hpp"
 #include "support/test_config.hpp"
 
@@ -56,7 +62,10 @@ TEST(SimulatedEngine, ArmThrowAndCatch) {
   ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return !s.true_dart_visible; }, 30.0));
   const CommandResult thrown = e->throw_now();
   EXPECT_TRUE(thrown.ok()) << thrown.message;
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 2; }, 60.0));
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 2; }, 60.0))
+      << "state " << to_string(e->snapshot().state) << " (" << e->snapshot().reason.data()
+      << "), throws " << e->snapshot().throws << ", dart visible "
+      << e->snapshot().true_dart_visible;
   const Snapshot s = e->snapshot();
   EXPECT_EQ(s.last_throw.target, kT20);
   EXPECT_TRUE(s.last_throw.area == kT20) << model::to_string(s.last_throw.area) << " miss "
@@ -72,17 +81,17 @@ TEST(SimulatedEngine, TuningIsValidatedAndWaitsForASafeState) {
   auto e = make_simulated_engine(test_config(), quiet_options());
   e->start();
   ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
-  io::Config bad = e->config();
-  bad.motion.limits.v_max = -1.0;
+  io::LoadedConfig bad{e->config(), {}};
+  bad.config.motion.limits.v_max = -1.0;
   const CommandResult r = e->apply_tuning(bad);
   EXPECT_EQ(r.kind, CommandResult::Kind::kRefused);
   EXPECT_NE(r.message.find("v_max"), std::string::npos) << r.message;
-  io::Config slower = e->config();
-  slower.motion.limits.v_max = 1.5;
+  io::LoadedConfig slower{e->config(), {}};
+  slower.config.motion.limits.v_max = 1.5;
   EXPECT_EQ(e->apply_tuning(slower).kind, CommandResult::Kind::kAccepted);
   EXPECT_EQ(e->config().motion.limits.v_max, 1.5);
   ASSERT_TRUE(e->arm(kT20).ok());
-  slower.motion.limits.v_max = 1.2;
+  slower.config.motion.limits.v_max = 1.2;
   EXPECT_EQ(e->apply_tuning(slower).kind, CommandResult::Kind::kQueued);
   EXPECT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.params_pending; }, 1.0));
   ASSERT_TRUE(e->disarm().ok());
@@ -93,6 +102,57 @@ TEST(SimulatedEngine, TuningIsValidatedAndWaitsForASafeState) {
   EXPECT_TRUE(e->emergency_stop().ok());
   EXPECT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.fault == FaultReason::kEmergencyStop; }, 2.0));
   e->stop();
+}
+
+// The real-time engine feeds the flight recorder: one file per armed episode (arm → back home)
+// with cycles, frames and the key events; its frames replay bit for bit through the tracker
+// (the episode starts with a reset tracker) with the configuration written into the file.
+TEST(SimulatedEngine, RecordsTheArmedThrowAndTheLogReplaysBitExact) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("dartcatch_engine_log_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  SimulatedEngineOptions o = quiet_options();
+  o.log_folder = dir.string();
+  o.config_texts = io::load_config_with_texts().texts;
+  Snapshot done;
+  {
+    auto e = make_simulated_engine(test_config(), o);
+    EXPECT_EQ(e->info().log_folder, dir);
+    EXPECT_TRUE(e->info().simulated);
+    e->start();
+    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+    ASSERT_TRUE(e->arm(kT20).ok());
+    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
+    const CommandResult thrown = e->throw_now();
+    ASSERT_TRUE(thrown.ok()) << thrown.message;
+    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 1; }, 60.0));
+    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0))
+        << to_string(e->snapshot().state);
+    done = e->snapshot();
+    EXPECT_EQ(e->recorder_health().state, io::RecorderState::kOk) << e->recorder_health().message;
+  }  // the engine's destructor flushes the recorder
+
+  const io::ThrowLog log = io::read_throw_log(dir / "throw_0001.h5");
+  EXPECT_EQ(log.header.target, kT20);
+  EXPECT_EQ(log.header.simulated, 1);
+  ASSERT_TRUE(log.has_outcome);
+  EXPECT_EQ(log.outcome.truth, 1);
+  EXPECT_TRUE(log.outcome.area == done.last_throw.area) << log.area_name;
+  EXPECT_NEAR(log.outcome.miss_distance, done.last_throw.miss_distance, 1e-12);
+  EXPECT_GT(log.cycles.size(), 2000u);  // ≥ 0.25 s at 8 kHz
+  EXPECT_GT(log.frames.size(), 90u);    // ≥ 0.25 s at 360 Hz
+  EXPECT_EQ(log.cycles_dropped + log.frames_dropped + log.events_dropped, 0u);
+  for (io::EventKind k : {io::EventKind::kThrowDetected, io::EventKind::kFirstValidPrediction,
+                          io::EventKind::kBoardSettled, io::EventKind::kImpact}) {
+    EXPECT_TRUE(std::any_of(log.events.begin(), log.events.end(),
+                            [k](const io::EventSample& ev) { return ev.kind == std::uint8_t(k); }))
+        << "missing event " << io::to_string(k);
+  }
+  EXPECT_TRUE(std::isfinite(done.last_throw.release_to_settled));
+  const io::Config logged = io::load_config_from_texts(log.config, "log: ");
+  const io::ReplayResult r = io::replay_tracking(log, logged, 0.150);
+  EXPECT_TRUE(r.identical) << r.first_difference;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

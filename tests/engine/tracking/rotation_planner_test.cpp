@@ -31,13 +31,8 @@ RotationPlanner planner(double k_phi) {
   return RotationPlanner(p, test::shipped_config().board, test::shipped_config().robot);
 }
 
-/// Where board point b (board frame) is in the robot frame once the board sits at pose x.
-Vec2 board_to_world(const Pose& x, const Vec2& b) {
-  return x.head<2>() + Eigen::Rotation2Dd(x[2]).toRotationMatrix() * b;
-}
-Vec2 world_to_board(const Pose& x, const Vec2& r) {
-  return Eigen::Rotation2Dd(-x[2]).toRotationMatrix() * (r - x.head<2>());
-}
+using model::board_to_world;
+using model::world_to_board;
 
 Vec2 random_impact(std::mt19937& rng, double radius) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -1,0 +1,752 @@
+// The clock-paced engine (paced_engine.hpp): threads, commands, tuning, throw episodes, the
+// flight recorder, snapshots and telemetry — the same for the embedded simulator and a robot.
+
+#include "runtime/paced_engine.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <mutex>
+#include <thread>
+
+#include "runtime/rt/executor.hpp"
+#include "runtime/rt/latency_histogram.hpp"
+#include "runtime/rt/mailbox.hpp"
+#include "runtime/rt/spsc_ring.hpp"
+
+namespace dartcatch::runtime {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+/// States of an armed episode: a throw file is open while the state is one of these.
+bool in_episode(CatchState s) {
+  return s == CatchState::kArmed || s == CatchState::kTracking || s == CatchState::kCatching ||
+         s == CatchState::kHold;
+}
+
+enum class CommandKind : std::uint8_t {
+  kOperator,  ///< an OperatorCommand
+  kThrowNow,
+  kAutoThrow,
+};
+
+struct Command {
+  std::uint64_t id = 0;
+  CommandKind kind = CommandKind::kOperator;
+  OperatorCommand op = OperatorCommand::kEnable;
+  model::TargetArea target;
+  bool flag = false;
+  double value = 0.0;
+};
+
+/// A frame the tracking thread processed, for the recorder and the snapshot's markers.
+struct ProcessedFrame {
+  io::FrameSample sample;
+  std::uint32_t reset_count = 0;  ///< TrackingRequest::reset_count it was processed under
+};
+
+/// A tracking result with the wall-clock time its frame reached the engine.
+struct TimedMessage {
+  TrackingMessage msg;
+  std::int64_t handed_ns = 0;
+};
+
+class PacedEngine final : public Engine {
+ public:
+  PacedEngine(const io::Config& config, std::unique_ptr<PacedBackend> backend,
+              const PacedEngineOptions& options)
+      : config_(config),
+        texts_(options.config_texts),
+        options_(options),
+        backend_(std::move(backend)),
+        info_(backend_->info()),
+        tracking_(config_),
+        control_(config_),
+        control_thread_(control_params(config_)),
+        tracking_thread_(tracking_params(config_)),
+        settle_(config_.runtime, kSettleCapacity),
+        auto_throw_(options.auto_throw),
+        auto_period_(options.auto_throw_period),
+        board_(config_.board),
+        path_model_(config_.dart) {
+    const double rate = 1.0 / config_.controller.sample_time;
+    telemetry_every_ = std::max(1L, std::lround(rate / config_.runtime.telemetry_rate));
+    snapshot_every_ = std::max(1L, std::lround(rate / config_.runtime.snapshot_rate));
+    if (!options.log_folder.empty()) {
+      io::RecorderParams rp = config_.recorder;
+      rp.folder = options.log_folder;
+      recorder_ = std::make_unique<io::FlightRecorder>(
+          rp, io::RecorderContext{texts_, io::software_version()});
+    }
+    info_.log_folder = options.log_folder;
+    backend_->reset(control_.home());
+    bool fresh = false, link = false;
+    control_.reset(backend_->feedback(fresh, link), CatchState::kDisabled);
+  }
+
+  ~PacedEngine() override { stop(); }
+
+  [[nodiscard]] EngineInfo info() const override { return info_; }
+  [[nodiscard]] io::RecorderHealth recorder_health() const override {
+    return recorder_ ? recorder_->health() : io::RecorderHealth{};
+  }
+
+  void start() override {
+    const std::lock_guard lock(lifecycle_);
+    if (control_thread_.running()) return;
+    service_stop_ = false;
+    service_ = std::thread([this] {  // applies queued tuning once a safe state is reached
+      while (!service_stop_.load()) {
+        (void)apply_pending_if_safe();
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    });
+    start_threads();
+    if (options_.auto_enable && !enabled_once_) {
+      enabled_once_ = true;
+      (void)submit({.kind = CommandKind::kOperator, .op = OperatorCommand::kEnable});
+    }
+  }
+
+  void stop() override {
+    service_stop_ = true;
+    if (service_.joinable()) service_.join();
+    const std::lock_guard lock(lifecycle_);
+    control_thread_.stop();
+    tracking_thread_.stop();
+    backend_->stop();
+    if (recorder_ && recorder_->recording()) {
+      io::ThrowOutcome o;  // closed as it stands: no outcome known
+      o.end_time = backend_->time();
+      (void)recorder_->end_throw(o);
+    }
+  }
+
+  [[nodiscard]] Snapshot snapshot() const override {
+    const std::lock_guard lock(reader_);
+    std::uint64_t seq = 0;
+    (void)snapshots_.read(last_snapshot_, seq);
+    return last_snapshot_;
+  }
+
+  std::size_t drain_telemetry(std::span<TelemetrySample> out) override {
+    const std::lock_guard lock(reader_);
+    std::size_t n = 0;
+    while (n < out.size() && telemetry_.pop(out[n])) ++n;
+    return n;
+  }
+
+  CommandResult enable() override { return op(OperatorCommand::kEnable); }
+  CommandResult disable() override { return op(OperatorCommand::kDisable); }
+  CommandResult arm(const model::TargetArea& target) override {
+    return submit({.kind = CommandKind::kOperator, .op = OperatorCommand::kArm, .target = target});
+  }
+  CommandResult disarm() override { return op(OperatorCommand::kDisarm); }
+  CommandResult emergency_stop() override { return op(OperatorCommand::kEmergencyStop); }
+  CommandResult reset_fault() override { return op(OperatorCommand::kResetFault); }
+  CommandResult throw_now() override { return submit({.kind = CommandKind::kThrowNow}); }
+  CommandResult set_auto_throw(bool on, double period) override {
+    if (!info_.simulated) return no_player();
+    if (on && !(period >= 1.0 && period <= 60.0)) {
+      return {CommandResult::Kind::kRefused, "auto throw: the period must lie in [1, 60] s"};
+    }
+    return submit({.kind = CommandKind::kAutoThrow, .flag = on, .value = period});
+  }
+
+  CommandResult set_profile(const std::string& profile) override {
+    if (!info_.simulated) return no_player();
+    const std::vector<std::string> names = profiles();
+    if (std::find(names.begin(), names.end(), profile) == names.end()) {
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      return {CommandResult::Kind::kRefused, "unknown profile '" + profile + "': one of " + list};
+    }
+    CommandResult inner;
+    const CommandResult r = paused([&] { inner = backend_->set_profile(profile); });
+    return r.ok() ? inner : r;
+  }
+
+  [[nodiscard]] std::vector<std::string> profiles() const override { return backend_->profiles(); }
+
+  CommandResult apply_tuning(const io::LoadedConfig& tuned) override {
+    const io::Config& c = tuned.config;
+    // Validate by building the parts (throws with the field's name and range).
+    try {
+      motion::TrajectoryGenerator otg(c.motion);
+      motion::InputShaper shaper(c.shaper);
+      tracking::Tracker tracker(c.observer, c.dart, c.board, c.robot, c.impact, c.rotation);
+    } catch (const std::exception& e) {
+      return {CommandResult::Kind::kRefused, e.what()};
+    }
+    {
+      const std::lock_guard lock(pending_mutex_);
+      pending_ = tuned;
+      has_pending_ = true;
+      params_pending_.store(true);
+    }
+    return apply_pending_if_safe()
+               ? CommandResult{CommandResult::Kind::kAccepted, ""}
+               : CommandResult{CommandResult::Kind::kQueued,
+                               "pending: applied when the system is in a safe state (ready, "
+                               "disabled or fault)"};
+  }
+
+  [[nodiscard]] io::Config config() const override {
+    const std::lock_guard lock(pending_mutex_);
+    return config_;
+  }
+
+ private:
+  /// Shaped set-points kept for "board at rest" (2 s at 8 kHz; a flight lasts < 1 s).
+  static constexpr std::size_t kSettleCapacity = 16384;
+
+  static CommandResult no_player() {
+    return {CommandResult::Kind::kRefused, "no simulated player: this engine drives a robot"};
+  }
+
+  static PeriodicThreadParams control_params(const io::Config& c) {
+    PeriodicThreadParams p;
+    p.period_ns = std::llround(c.controller.sample_time * 1e9);
+    p.policy = c.realtime.overrun_policy;
+    p.rt = c.realtime.control.request("dc-control", c.realtime.lock_memory,
+                                      c.realtime.prefault_heap_bytes);
+    return p;
+  }
+  static PeriodicThreadParams tracking_params(const io::Config& c) {
+    PeriodicThreadParams p;
+    p.period_ns = 250'000;  // polls the backend's frames at 4 kHz: ≤ 250 µs added latency
+    p.policy = OverrunPolicy::kSkip;
+    p.rt = c.realtime.tracking.request("dc-tracking", false, 0);
+    return p;
+  }
+
+  void start_threads() {
+    backend_->start();
+    tracking_thread_.start([this](const CycleTiming&) { tracking_cycle(); });
+    control_thread_.start([this](const CycleTiming& t) { control_cycle(t); });
+  }
+
+  CommandResult op(OperatorCommand c) { return submit({.kind = CommandKind::kOperator, .op = c}); }
+
+  /// Queues a command for the control thread and waits (≤ 0.2 s) for its result.
+  CommandResult submit(Command c) {
+    std::unique_lock lock(producer_);
+    c.id = ++next_id_;
+    if (!commands_.push(c)) return {CommandResult::Kind::kRefused, "command queue full"};
+    if (!control_thread_.running()) {
+      return {CommandResult::Kind::kQueued, "the engine is not running: applied at start"};
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+    while (result_id_.load(std::memory_order_acquire) < c.id) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        return {CommandResult::Kind::kQueued, "no answer from the control thread yet"};
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(50));
+    }
+    return {static_cast<CommandResult::Kind>(result_kind_.load()), result_text_.load()};
+  }
+
+  /// Runs `f` with both threads paused, only in a safe state (simulated time pauses too).
+  template <class F>
+  CommandResult paused(F&& f) {
+    const std::lock_guard lock(lifecycle_);
+    const CatchState s = static_cast<CatchState>(state_.load());
+    if (!is_safe_state(s)) {
+      return {CommandResult::Kind::kRefused,
+              std::string("only in a safe state (ready, disabled, fault), not ") + to_string(s)};
+    }
+    const bool was_running = control_thread_.running();
+    control_thread_.stop();
+    tracking_thread_.stop();
+    f();
+    if (was_running) {
+      tracking_thread_.start([this](const CycleTiming&) { tracking_cycle(); });
+      control_thread_.start([this](const CycleTiming& t) { control_cycle(t); });
+    }
+    return {CommandResult::Kind::kAccepted, ""};
+  }
+
+  bool apply_pending_if_safe() {
+    if (!params_pending_.load()) return false;
+    if (!is_safe_state(static_cast<CatchState>(state_.load()))) return false;
+    const CommandResult r = paused([&] {
+      const std::lock_guard lock(pending_mutex_);
+      if (!has_pending_) return;
+      const io::Config& p = pending_.config;
+      config_.motion = p.motion;
+      config_.shaper = p.shaper;
+      config_.rotation = p.rotation;
+      config_.observer = p.observer;
+      control_.reconfigure(config_);
+      tracking_.reconfigure(config_);
+      // Later throw files carry the files the tuning came from (replay uses them).
+      if (recorder_ && !pending_.texts.empty()) {
+        texts_ = pending_.texts;
+        recorder_->set_context(io::RecorderContext{texts_, io::software_version()});
+      }
+      has_pending_ = false;
+      params_pending_.store(false);
+    });
+    return r.ok();
+  }
+
+  // ---- control thread --------------------------------------------------------------------
+
+  void post(std::uint64_t id, CommandResult::Kind kind, const char* text) {
+    result_kind_.store(static_cast<std::uint8_t>(kind));
+    result_text_.store(text);
+    result_id_.store(id, std::memory_order_release);
+  }
+
+  void handle(const Command& c, double t) {
+    switch (c.kind) {
+      case CommandKind::kOperator: {
+        const char* why = "";
+        const CommandResult::Kind k = control_.command(c.op, c.target, &why);
+        post(c.id, k, why);
+        return;
+      }
+      case CommandKind::kThrowNow: {
+        const char* why = "";
+        const CommandResult::Kind k =
+            backend_->throw_now(control_.supervisor().state(), aim(), &why);
+        post(c.id, k, why);
+        return;
+      }
+      case CommandKind::kAutoThrow:
+        auto_throw_ = c.flag;
+        if (c.flag) auto_period_ = c.value;
+        player_idle_since_ = t;
+        post(c.id, CommandResult::Kind::kAccepted, "");
+        return;
+    }
+  }
+
+  /// Where the simulated player aims: the armed target (T20 when none is chosen).
+  [[nodiscard]] model::TargetArea aim() const {
+    const CatchSupervisor& sup = control_.supervisor();
+    return sup.target_set() ? sup.target() : model::TargetArea{model::Ring::kTriple, 20};
+  }
+
+  void control_cycle(const CycleTiming& timing) {
+    const double t = backend_->time();
+    Command c;
+    while (commands_.pop(c)) handle(c, t);
+
+    bool fresh = false;
+    const cia402::TxArray& tx = backend_->feedback(fresh, drive_link_ok_);
+    tracking_out_.write(control_.request());
+    std::uint64_t seq = 0;
+    const bool new_message = tracking_in_.read(latest_, seq) && seq != last_seq_;
+    last_seq_ = seq;
+    const PeriodicStats st = control_thread_.stats();
+    const ControlRecord& rec =
+        control_.step(t, tx, fresh, latest_.msg, static_cast<int>(st.consecutive_overruns));
+    backend_->command(rec.rx);
+    if (new_message && latest_.handed_ns > 0) {
+      latency_.record(monotonic_ns() - latest_.handed_ns);  // frame handed → torque sent
+    }
+    state_.store(static_cast<std::uint8_t>(rec.state));
+
+    // Frames the tracking thread processed: the snapshot's markers and the recorder.
+    while (frames_.pop(processed_)) {
+      const io::FrameSample& f = processed_.sample;
+      ++frames_seen_;
+      camera_latency_ = 1e-9 * static_cast<double>(f.arrival_time_ns - f.capture_time_ns);
+      last_markers_ = std::min(f.marker_count, kSnapshotMarkers);
+      for (int i = 0; i < last_markers_; ++i) {
+        const auto& p = f.marker_position[static_cast<std::size_t>(i)];
+        raw_markers_[static_cast<std::size_t>(i)] = Vec3(p[0], p[1], p[2]);
+      }
+      // Only frames of the tracker reset at the episode's start (replay is then bit-exact).
+      if (recorder_ && recorder_->recording() && processed_.reset_count == episode_reset_) {
+        backend_->fill_truth(processed_.sample);
+        (void)recorder_->push(processed_.sample);
+        if ((f.events & tracking::kEventFirstValidPrediction) != 0) {
+          (void)recorder_->push_event(rec.time, io::EventKind::kFirstValidPrediction,
+                                      "first valid prediction");
+        }
+      }
+    }
+
+    track_episode(rec);
+    const PlayerStatus player = backend_->after_cycle(rec);
+    if (player.throw_finished) finish_simulated_throw();
+    if (episode_open_ && !in_episode(rec.state)) end_episode(rec);
+    if (!in_episode(rec.state)) last_state_ = rec.state;
+    auto_throw(rec, player, t);
+
+    ++cycle_;
+    rate_window_.cycles++;
+    if (cycle_ % telemetry_every_ == 0) publish_telemetry(rec);
+    if (cycle_ % snapshot_every_ == 0) publish_snapshot(rec, timing);
+  }
+
+  /// Throw episodes: one file from arm to the return home (or fault, disarm).
+  void track_episode(const ControlRecord& rec) {
+    const CatchState s = rec.state;
+    if (!episode_open_ && s == CatchState::kArmed) begin_episode(rec);
+    if (!episode_open_) return;
+    if (s == CatchState::kCatching) settle_.add(rec.time, rec.shaped.position);
+    if (s == CatchState::kHold && last_state_ == CatchState::kCatching) {
+      board_at_impact_ = rec.control.pose;
+      impact_seen_ = true;
+      if (latest_.msg.impact_valid) last_prediction_ = latest_.msg.predicted_impact;
+    }
+    if (s == CatchState::kCatching && latest_.msg.impact_valid) {
+      last_prediction_ = latest_.msg.predicted_impact;
+    }
+    if (recorder_ && recorder_->recording()) record_cycle(rec);
+    last_state_ = s;
+  }
+
+  void begin_episode(const ControlRecord& rec) {
+    episode_open_ = true;
+    impact_seen_ = false;
+    settle_.clear();
+    episode_target_ = control_.supervisor().target();
+    control_.request_tracker_reset();  // the file starts with a fresh tracker (replay)
+    episode_reset_ = control_.request().reset_count;
+    if (!recorder_) return;
+    io::ThrowHeader h;
+    h.index = static_cast<std::uint32_t>(++episodes_);
+    h.start_time = rec.time;
+    h.wall_time_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count();
+    h.target = episode_target_;
+    std::snprintf(h.thrower_profile.data(), h.thrower_profile.size(), "%s", backend_->profile());
+    h.seed = options_.seed;
+    h.simulated = info_.simulated ? 1 : 0;
+    recorded_state_ = CatchState::kReady;
+    (void)recorder_->begin_throw(h);
+  }
+
+  void end_episode(const ControlRecord& rec) {
+    episode_open_ = false;
+    const double settled = settle_.settled_time();
+    const BackendOutcome b = backend_->outcome();
+    if (!b.known && impact_seen_) estimate_result(rec);
+    if (!recorder_ || !recorder_->recording()) return;
+    record_cycle(rec);  // the state change that ended the episode
+    if (std::isfinite(settled)) {
+      (void)recorder_->push_event(settled, io::EventKind::kBoardSettled, "board at rest");
+    }
+    io::ThrowOutcome o;
+    o.end_time = rec.time;
+    if (b.known) {
+      o.truth = 1;
+      o.has_impact = b.impacted ? 1 : 0;
+      o.area = b.impacted ? b.area : model::TargetArea{model::Ring::kOffBoard, 0};
+      o.impact_board = {b.impact_board.x(), b.impact_board.y()};
+      o.miss_distance = b.impacted ? (b.impact_board - board_.target_position(episode_target_)).norm()
+                                   : 0.0;
+      o.impact_time = b.impact_time;
+      o.release_time = std::isfinite(b.release_time) ? b.release_time : 0.0;
+    } else if (impact_seen_) {
+      o.truth = 0;
+      o.has_impact = 1;
+      o.area = result_.area;
+      o.impact_board = {result_.impact_board.x(), result_.impact_board.y()};
+      o.miss_distance = result_.miss_distance;
+      o.impact_time = control_.supervisor().timing().impact;
+    }
+    if (o.has_impact) (void)recorder_->push_event(o.impact_time, io::EventKind::kImpact, "impact");
+    (void)recorder_->end_throw(o);
+  }
+
+  /// A robot: the throw's result from the last prediction and the board pose at the impact.
+  void estimate_result(const ControlRecord& rec) {
+    (void)rec;
+    ThrowResult& r = result_;
+    const ThrowTiming& tm = control_.supervisor().timing();
+    r = ThrowResult{};
+    r.valid = true;
+    r.truth = false;
+    r.index = ++throws_;
+    r.target = episode_target_;
+    r.impact_board = model::world_to_board(board_at_impact_, last_prediction_);
+    r.area = board_.area_at(r.impact_board);
+    r.miss_distance = (r.impact_board - board_.target_position(episode_target_)).norm();
+    r.release_to_detection = r.release_to_first_prediction = r.release_to_impact = kNaN;
+    r.release_to_settled = kNaN;  // the release time is unknown on a robot
+    (void)tm;
+    if (r.area == episode_target_) ++hits_;
+  }
+
+  /// The simulated player's throw is over: the result from the simulator's ground truth.
+  void finish_simulated_throw() {
+    const BackendOutcome o = backend_->outcome();
+    const ThrowTiming& tm = control_.supervisor().timing();
+    ThrowResult& r = result_;
+    r = ThrowResult{};
+    r.valid = true;
+    r.truth = true;
+    r.index = ++throws_;
+    r.target = o.target;
+    r.area = o.impacted ? o.area : model::TargetArea{model::Ring::kOffBoard, 0};
+    r.impact_board = o.impact_board;
+    r.miss_distance = o.impacted ? (o.impact_board - board_.target_position(o.target)).norm() : kNaN;
+    const double release = o.release_time;
+    auto rel = [release](double t) { return t < 0.0 ? kNaN : t - release; };
+    const bool caught = o.armed;  // the board tried: the timings belong to this throw
+    r.release_to_detection = caught ? rel(tm.detected) : kNaN;
+    r.release_to_first_prediction = caught ? rel(tm.first_prediction) : kNaN;
+    const double settled = caught ? settle_.settled_time() : kNaN;
+    r.release_to_settled = std::isfinite(settled) ? settled - release : kNaN;
+    r.release_to_impact = o.impacted ? o.impact_time - release : kNaN;
+    if (o.impacted && o.area == o.target) ++hits_;
+  }
+
+  void auto_throw(const ControlRecord& rec, const PlayerStatus& player, double t) {
+    if (!info_.simulated) return;
+    if (!player.idle) player_idle_since_ = t;
+    if (!auto_throw_ || !player.idle) return;
+    if (rec.state == CatchState::kReady && last_target_set_) {
+      (void)control_.command(OperatorCommand::kArm, last_target_, &ignored_);
+    }
+    if (control_.supervisor().target_set()) {
+      last_target_ = control_.supervisor().target();
+      last_target_set_ = true;
+    }
+    if (rec.state == CatchState::kArmed && t - player_idle_since_ > auto_period_) {
+      (void)backend_->throw_now(rec.state, aim(), &ignored_);
+    }
+  }
+
+  void record_cycle(const ControlRecord& rec) {
+    fill_cycle_sample(rec, control_.drives(), cycle_sample_);
+    backend_->fill_truth(cycle_sample_);
+    (void)recorder_->push(cycle_sample_);
+    record_state_events(*recorder_, rec, control_.supervisor().reason(), recorded_state_);
+  }
+
+  void publish_telemetry(const ControlRecord& rec) {
+    TelemetrySample s;
+    s.time = rec.time;
+    s.state = rec.state;
+    s.setpoint = rec.shaped.position;
+    s.pose = rec.control.pose;
+    s.error = rec.control.error;
+    s.cable_force = rec.control.cable_force;
+    s.motor_torque = rec.control.torque;
+    s.frame_displacement = backend_->frame_displacement();
+    s.impact_valid = latest_.msg.impact_valid && latest_.msg.dart_airborne;
+    s.predicted_impact = latest_.msg.predicted_impact;
+    (void)telemetry_.push(s);
+  }
+
+  void publish_snapshot(const ControlRecord& rec, const CycleTiming& timing) {
+    Snapshot& s = snapshots_.begin_write();
+    const CatchSupervisor& sup = control_.supervisor();
+    s.time = rec.time;
+    s.state = rec.state;
+    s.fault = sup.fault();
+    s.controller_reason = static_cast<std::uint8_t>(control_.controller().fault());
+    std::snprintf(s.reason.data(), s.reason.size(), "%s", sup.reason());
+    s.target_set = sup.target_set();
+    s.target = sup.target();
+    s.home = control_.home();
+    s.board_setpoint = rec.target;
+    s.board_otg_setpoint = rec.otg.position;
+    s.board_shaped_setpoint = rec.shaped.position;
+    s.board_pose = rec.control.pose;
+    s.board_true = rec.control.pose;
+    s.has_truth = false;
+    s.cable_force = rec.control.cable_force;
+    s.plant_force = rec.control.cable_force;
+    s.motor_torque = rec.control.torque;
+    s.force_min = config_.controller.forces.tau_min;
+    s.force_max = config_.controller.forces.tau_max;
+    s.frame_displacement = 0.0;
+    s.true_dart_visible = false;
+    backend_->fill_truth(s);
+
+    const TrackingMessage& m = latest_.msg;
+    s.raw_marker_count = last_markers_;
+    std::copy_n(raw_markers_.begin(), last_markers_, s.raw_markers.begin());
+    s.dart_tracked = m.status != tracking::TrackerStatus::kNoDart;
+    s.dart_airborne = m.dart_airborne;
+    s.dart_markers = m.dart_markers;
+    s.impact_valid = m.impact_valid && m.dart_airborne;
+    s.predicted_impact = m.predicted_impact;
+    s.predicted_time_to_impact = m.time_to_impact;
+    s.path_count = 0;
+    if (s.dart_tracked && m.dart_airborne) fill_path(m.state, s);
+    const Vec2 target = sup.target_set() ? board_.target_position(sup.target()) : Vec2::Zero();
+    const Vec2 w = model::board_to_world(s.board_true, target);
+    s.target_world = Vec3(w.x(), w.y(), config_.board.surface_z);
+    s.last_throw = result_;
+    s.throws = throws_;
+    s.hits = hits_;
+    const std::int64_t now = timing.wake_ns;
+    if (rate_window_.start_ns == 0) rate_window_ = {now, 0, frames_seen_};
+    if (now - rate_window_.start_ns > 500'000'000) {
+      const double dt = 1e-9 * static_cast<double>(now - rate_window_.start_ns);
+      control_rate_ = static_cast<double>(rate_window_.cycles) / dt;
+      camera_rate_ = static_cast<double>(frames_seen_ - rate_window_.frames) / dt;
+      rate_window_ = {now, 0, frames_seen_};
+    }
+    s.control_rate = control_rate_;
+    s.overruns = static_cast<std::uint64_t>(control_thread_.stats().overruns);
+    s.camera_rate = camera_rate_;
+    s.camera_latency = camera_latency_;
+    for (int i = 0; i < cia402::kAxes; ++i) {
+      s.statusword[static_cast<std::size_t>(i)] = control_.drives().statusword(i);
+    }
+    s.drive_link_ok = drive_link_ok_;
+    s.camera_link_ok = backend_->camera_link_ok();
+    if (cycle_ % (snapshot_every_ * 30) == 0) {  // ≈ 4 Hz: the percentiles scan 1,024 bins
+      latency_.snapshot(hist_);
+      latency_p50_ = 1e-9 * static_cast<double>(hist_.p50());
+      latency_p99_ = 1e-9 * static_cast<double>(hist_.p99());
+      latency_max_ = 1e-9 * static_cast<double>(hist_.max_ns);
+      control_thread_.wake_latency().snapshot(hist_);
+      wake_p99_ = 1e-9 * static_cast<double>(hist_.p99());
+    }
+    s.latency_p50 = latency_p50_;
+    s.latency_p99 = latency_p99_;
+    s.latency_max = latency_max_;
+    s.wake_latency_p99 = wake_p99_;
+    s.control_cycles = static_cast<std::uint64_t>(control_thread_.stats().cycles);
+    s.params_pending = params_pending_.load();
+    s.auto_throw = auto_throw_;
+    snapshots_.commit();
+  }
+
+  /// The estimated flight path ahead: the estimator's airborne model, Euler steps of 10 ms.
+  void fill_path(const model::DartState& z0, Snapshot& s) const {
+    model::DartState z = z0;
+    for (int i = 0; i < kSnapshotPathPoints; ++i) {
+      s.predicted_path[static_cast<std::size_t>(i)] = z.head<3>();
+      s.path_count = i + 1;
+      if (z.z() < config_.board.surface_z) break;
+      z += 0.01 * path_model_.derivative(z, model::FlightStage::kAirborne);
+    }
+  }
+
+  // ---- tracking thread -------------------------------------------------------------------
+
+  void tracking_cycle() {
+    TrackingRequest req;
+    std::uint64_t seq = 0;
+    (void)tracking_out_.read(req, seq);
+    std::int64_t handed = 0;
+    while (backend_->poll_frame(frame_, handed)) {
+      TimedMessage& out = tracking_in_.begin_write();
+      out.msg = tracking_.process(frame_, req);
+      out.handed_ns = handed;
+      tracking_in_.commit();
+      io::fill_frame_sample(frame_, tracking_.output(), frame_out_.sample);
+      frame_out_.reset_count = req.reset_count;
+      if (!frames_.push(frame_out_)) ++frames_dropped_;
+    }
+  }
+
+  io::Config config_;
+  io::ConfigTexts texts_;
+  PacedEngineOptions options_;
+  std::unique_ptr<PacedBackend> backend_;
+  EngineInfo info_;
+  TrackingStage tracking_;
+  ControlStage control_;
+  PeriodicThread control_thread_;
+  PeriodicThread tracking_thread_;
+  std::unique_ptr<io::FlightRecorder> recorder_;
+
+  // Front end → control.
+  std::mutex producer_;
+  std::uint64_t next_id_ = 0;
+  SpscRing<Command, 64> commands_;
+  std::atomic<std::uint64_t> result_id_{0};
+  std::atomic<std::uint8_t> result_kind_{0};
+  std::atomic<const char*> result_text_{""};
+  std::mutex lifecycle_;
+  std::thread service_;
+  std::atomic<bool> service_stop_{false};
+  bool enabled_once_ = false;
+  mutable std::mutex pending_mutex_;
+  io::LoadedConfig pending_;
+  bool has_pending_ = false;
+  std::atomic<bool> params_pending_{false};
+  std::atomic<std::uint8_t> state_{0};
+
+  // Control ↔ tracking.
+  tracking::CameraFrame frame_;      ///< tracking thread
+  ProcessedFrame frame_out_;               ///< tracking thread
+  SpscRing<ProcessedFrame, 32> frames_;   ///< tracking → control
+  std::uint64_t frames_dropped_ = 0;      ///< tracking thread: ring full
+  ProcessedFrame processed_;              ///< control thread
+  std::uint32_t episode_reset_ = 0;       ///< reset count of the open episode
+  Mailbox<TrackingRequest> tracking_out_;
+  Mailbox<TimedMessage> tracking_in_;
+  TimedMessage latest_;
+  std::uint64_t last_seq_ = 0;
+  int last_markers_ = 0;
+  std::array<Vec3, kSnapshotMarkers> raw_markers_{};
+
+  // Control → front end.
+  mutable std::mutex reader_;
+  mutable Mailbox<Snapshot> snapshots_;
+  mutable Snapshot last_snapshot_;
+  SpscRing<TelemetrySample, 4096> telemetry_;
+  long cycle_ = 0;
+  long telemetry_every_ = 8;
+  long snapshot_every_ = 66;
+
+  // Throws and episodes.
+  SettleDetector settle_;
+  bool episode_open_ = false;
+  bool impact_seen_ = false;
+  int episodes_ = 0;
+  model::TargetArea episode_target_;
+  CatchState last_state_ = CatchState::kDisabled;
+  CatchState recorded_state_ = CatchState::kDisabled;
+  Pose board_at_impact_ = Pose::Zero();
+  Vec2 last_prediction_ = Vec2::Zero();
+  io::CycleSample cycle_sample_;
+  bool auto_throw_;
+  double auto_period_;
+  double player_idle_since_ = 0.0;
+  model::TargetArea last_target_;
+  bool last_target_set_ = false;
+  const char* ignored_ = "";
+  ThrowResult result_;
+  int throws_ = 0, hits_ = 0;
+
+  // Health.
+  struct RateWindow {
+    std::int64_t start_ns = 0;
+    long cycles = 0;
+    std::uint64_t frames = 0;
+  } rate_window_;
+  std::uint64_t frames_seen_ = 0;
+  bool drive_link_ok_ = true;
+  double control_rate_ = 0.0, camera_rate_ = 0.0, camera_latency_ = 0.0;
+  LatencyHistogram latency_;
+  HistogramSnapshot hist_;
+  double latency_p50_ = 0.0, latency_p99_ = 0.0, latency_max_ = 0.0, wake_p99_ = 0.0;
+  model::Dartboard board_;
+  model::DartModel path_model_;
+};
+
+}  // namespace
+
+std::unique_ptr<Engine> make_paced_engine(const io::Config& config,
+                                          std::unique_ptr<PacedBackend> backend,
+                                          const PacedEngineOptions& options) {
+  return std::make_unique<PacedEngine>(config, std::move(backend), options);
+}
+
+}  // namespace dartcatch::runtime

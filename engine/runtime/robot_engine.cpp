@@ -1,0 +1,213 @@
+// The engine for an external robot (engine_api.hpp, make_robot_engine): a PacedBackend whose
+// drive feedback comes over the UDP drive bus (docs/drive-bus.md) and whose camera frames come
+// from a NatNet client (docs/natnet.md) — dartcatch-sim, or Motive and a drive gateway.
+//
+// Clocks: the engine's time is CLOCK_MONOTONIC since the engine was built; the NatNet client
+// maps every frame's mid-exposure onto the same clock (echo-synchronised, io/natnet/clock.hpp),
+// and the frames are shifted by the same epoch, so set-points and predictions share one time.
+// The client waits for datagrams on its own receiver thread (woken by the socket, not polled);
+// the frames reach the tracking thread through an SPSC ring. The drive bus is exchanged once per
+// control cycle on the control thread: one non-blocking sendto and recvfrom.
+
+#include <arpa/inet.h>
+
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "io/drive_bus/udp_drive_bus.hpp"
+#include "io/natnet/client.hpp"
+#include "runtime/paced_engine.hpp"
+#include "runtime/rt/bootstrap.hpp"
+#include "runtime/rt/spsc_ring.hpp"
+
+namespace dartcatch::runtime {
+
+namespace {
+
+/// "IPv4[:PORT]" → address and port (kept if absent); throws std::invalid_argument naming `what`.
+void parse_endpoint(const std::string& text, const char* what, std::string& host,
+                    std::uint16_t& port) {
+  std::string h = text;
+  const std::size_t colon = text.rfind(':');
+  if (colon != std::string::npos) {
+    h = text.substr(0, colon);
+    const std::string p = text.substr(colon + 1);
+    std::size_t used = 0;
+    long v = -1;
+    try {
+      v = std::stol(p, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (p.empty() || used != p.size() || v < 1 || v > 65535) {
+      throw std::invalid_argument(std::string(what) + " '" + text +
+                                  "': the port must be a number in 1..65535");
+    }
+    port = static_cast<std::uint16_t>(v);
+  }
+  try {
+    (void)io::parse_ipv4(h);
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument(std::string(what) + " '" + text + "': '" + h +
+                                "' is not an IPv4 address");
+  }
+  host = h;
+}
+
+class RobotBackend final : public PacedBackend {
+ public:
+  RobotBackend(const io::Config& config, const RobotEngineOptions& options)
+      : natnet_(natnet_params(config, options)),
+        bus_params_(bus_params(config, options)),
+        bus_(bus_params_),
+        epoch_ns_(io::natnet::NatNetClient::now_ns()),
+        rt_(config.realtime.tracking.request("dc-cameras", false, 0)) {
+    info_.simulated = false;
+    info_.description = "robot: cameras " + natnet_.params().server_address + ":" +
+                        std::to_string(natnet_.params().command_port) + " (" +
+                        (natnet_.params().transport == io::natnet::Transport::kMulticast
+                             ? "multicast " + natnet_.params().multicast_group
+                             : std::string("unicast")) +
+                        "), drives " + bus_params_.peer_host + ":" +
+                        std::to_string(bus_params_.peer_port);
+    if (natnet_.connect() != io::natnet::ConnectStatus::kConnected) {
+      throw std::runtime_error("no NatNet camera server answered at " +
+                               natnet_.params().server_address + ":" +
+                               std::to_string(natnet_.params().command_port) + " within " +
+                               std::to_string(natnet_.params().connect_timeout) +
+                               " s (is Motive / dartcatch-sim running and streaming?)");
+    }
+  }
+  ~RobotBackend() override { stop(); }
+
+  [[nodiscard]] EngineInfo info() const override { return info_; }
+  [[nodiscard]] double time() const override {
+    return 1e-9 * static_cast<double>(io::natnet::NatNetClient::now_ns() - epoch_ns_);
+  }
+
+  void start() override {
+    if (receiver_.joinable()) return;
+    stop_ = false;
+    receiver_ = std::thread([this] { receive_loop(); });
+  }
+  void stop() override {
+    stop_ = true;
+    if (receiver_.joinable()) receiver_.join();
+  }
+
+  [[nodiscard]] const cia402::TxArray& feedback(bool& fresh, bool& link_ok) override {
+    fresh = status_ == io::BusStatus::kOk;
+    link_ok = status_ != io::BusStatus::kTimeout;
+    return tx_;
+  }
+  void command(const cia402::RxArray& rx) override { status_ = bus_.exchange(rx, tx_); }
+
+  [[nodiscard]] bool poll_frame(tracking::CameraFrame& out, std::int64_t& handed_ns) override {
+    if (!frames_.pop(out)) return false;
+    handed_ns = out.arrival_time_ns + epoch_ns_;
+    return true;
+  }
+  [[nodiscard]] bool camera_link_ok() const override { return camera_ok_.load(); }
+
+  void fill_truth(Snapshot&) const override {}
+  void fill_truth(io::CycleSample&) const override {}
+  void fill_truth(io::FrameSample&) const override {}
+  [[nodiscard]] double frame_displacement() const override { return 0.0; }
+
+  CommandResult::Kind throw_now(CatchState, const model::TargetArea&, const char** why) override {
+    *why = "no simulated player: this engine drives a robot (a person throws)";
+    return CommandResult::Kind::kRefused;
+  }
+  PlayerStatus after_cycle(const ControlRecord&) override { return {}; }
+  [[nodiscard]] BackendOutcome outcome() const override { return {}; }
+  CommandResult set_profile(const std::string&) override {
+    return {CommandResult::Kind::kRefused, "no simulated player: this engine drives a robot"};
+  }
+  [[nodiscard]] std::vector<std::string> profiles() const override { return {}; }
+  void reset(const Pose&) override {}
+  [[nodiscard]] const char* profile() const override { return ""; }
+
+ private:
+  static io::natnet::NatNetParams natnet_params(const io::Config& c, const RobotEngineOptions& o) {
+    io::natnet::NatNetParams p = c.natnet;
+    if (!o.camera_server.empty()) {
+      parse_endpoint(o.camera_server, "camera server", p.server_address, p.command_port);
+      p.transport = io::natnet::Transport::kUnicast;
+      if (!o.camera_multicast.empty()) {
+        try {
+          const std::uint32_t g = io::parse_ipv4(o.camera_multicast);
+          if ((ntohl(g) >> 28) != 0xE) throw std::invalid_argument("");
+        } catch (const std::invalid_argument&) {
+          throw std::invalid_argument("camera multicast group '" + o.camera_multicast +
+                                      "' is not an IPv4 multicast address (224.0.0.0/4)");
+        }
+        p.transport = io::natnet::Transport::kMulticast;
+        p.multicast_group = o.camera_multicast;
+      } else {
+        p.data_port = 0;  // unicast: the frames come back to the command socket's peer
+      }
+    }
+    return p;
+  }
+  static io::DriveBusParams bus_params(const io::Config& c, const RobotEngineOptions& o) {
+    io::DriveBusParams p = c.drive_bus;
+    p.backend = io::DriveBusBackend::kUdp;
+    p.reply_wait = 0.0;  // paced by the clock: never wait for the peer inside a cycle
+    if (!o.drive_peer.empty()) parse_endpoint(o.drive_peer, "drive peer", p.peer_host, p.peer_port);
+    return p;
+  }
+
+  /// The receiver thread: blocks in the client's poll (≤ 20 ms, then the keep-alive and echo
+  /// timers and the stop flag), converts each frame to the robot frame and the engine clock.
+  void receive_loop() {
+    (void)apply_rt_request(rt_);
+    auto frame = std::make_unique<io::natnet::Frame>();
+    io::natnet::FrameTime t;
+    const auto stream_timeout_ns =
+        static_cast<std::int64_t>(natnet_.params().stream_timeout * 1e9);
+    std::int64_t last_frame_ns = io::natnet::NatNetClient::now_ns();
+    while (!stop_.load()) {
+      const io::natnet::PollStatus s = natnet_.poll(std::chrono::milliseconds(20), *frame, t);
+      const std::int64_t now = io::natnet::NatNetClient::now_ns();
+      if (s == io::natnet::PollStatus::kFrame) {
+        last_frame_ns = now;
+        (void)io::natnet::to_camera_frame(*frame, t, natnet_.params().coordinates, slot_);
+        slot_.capture_time_ns -= epoch_ns_;
+        slot_.arrival_time_ns -= epoch_ns_;
+        if (!frames_.push(slot_)) ++dropped_;
+      }
+      camera_ok_.store(now - last_frame_ns < stream_timeout_ns);
+    }
+  }
+
+  EngineInfo info_;
+  io::natnet::NatNetClient natnet_;
+  io::DriveBusParams bus_params_;
+  io::UdpDriveBus bus_;
+  std::int64_t epoch_ns_;
+  RtRequest rt_;
+  cia402::TxArray tx_{};
+  io::BusStatus status_ = io::BusStatus::kTimeout;
+  SpscRing<tracking::CameraFrame, 64> frames_;  ///< receiver → tracking thread
+  tracking::CameraFrame slot_;                  ///< receiver thread
+  std::uint64_t dropped_ = 0;                   ///< receiver thread: ring full
+  std::atomic<bool> camera_ok_{true};
+  std::atomic<bool> stop_{false};
+  std::thread receiver_;
+};
+
+}  // namespace
+
+std::unique_ptr<Engine> make_robot_engine(const io::Config& config,
+                                          const RobotEngineOptions& options) {
+  PacedEngineOptions o;
+  o.auto_enable = options.auto_enable;
+  o.log_folder = options.log_folder;
+  o.config_texts = options.config_texts;
+  return make_paced_engine(config, std::make_unique<RobotBackend>(config, options), o);
+}
+
+}  // namespace dartcatch::runtime
