@@ -116,6 +116,11 @@ void BoardView2D::paintEvent(QPaintEvent*) {
     p.setBrush(Qt::NoBrush);
     p.drawEllipse(px(scene_.impact), 6, 6);
   }
+  if (scene_.rerun_impact_valid) {  // replay: the re-run's prediction
+    p.setPen(QPen(style::kRerun, 2, Qt::DashLine));
+    p.setBrush(Qt::NoBrush);
+    p.drawEllipse(px(scene_.rerun_impact), 9, 9);
+  }
 
   // Banner and read-out.
   QFont f = font();

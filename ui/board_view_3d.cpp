@@ -448,6 +448,11 @@ void BoardView3D::build_dynamic_geometry() {
     add_sphere(dyn_tris_, p, 0.009f, style::kImpact, 6, 12);
     add_ring_z(dyn_tris_, p, 0.016f, 0.021f, style::kImpact, 32);
   }
+  if (scene_.rerun_impact_valid) {  // replay: the re-run's prediction, a hollow ring
+    const V3 p = v3(scene_.rerun_impact) + V3(0, 0, 0.004f);
+    add_ring_z(dyn_tris_, p, 0.011f, 0.016f, style::kRerun, 32);
+    add_sphere(dyn_tris_, p, 0.004f, style::kRerun, 5, 10);
+  }
   if (scene_.target_set) {
     const V3 p = v3(scene_.target) + V3(0, 0, 0.002f);
     add_ring_z(dyn_tris_, p, 0.010f, 0.015f, style::kAccent, 32);
@@ -570,9 +575,12 @@ void BoardView3D::paint_overlay() {
                         {style::kPath, tr("predicted path")},
                         {style::kImpact, tr("predicted impact")},
                         {style::kAccent, tr("target point")},
-                        {style::kSetpoint, tr("shaped set-point")}};
-  double y = height() - 16.0 - 16.0 * (std::size(items) - 1);
-  for (const Item& it : items) {
+                        {style::kSetpoint, tr("shaped set-point")},
+                        {style::kRerun, tr("re-run impact")}};
+  const int shown = int(std::size(items)) - (scene_.rerun_impact_valid ? 0 : 1);
+  double y = height() - 16.0 - 16.0 * (shown - 1);
+  for (int k = 0; k < shown; ++k) {
+    const Item& it = items[k];
     p.setPen(Qt::NoPen);
     p.setBrush(it.c);
     p.drawEllipse(QPointF(width() - 130, y - 4), 4, 4);

@@ -42,6 +42,8 @@ struct SceneFrame {
   std::optional<model::TargetArea> target_area;
   bool has_outcome = false;
   Vec3 outcome = Vec3::Zero();  ///< where the last dart hit [m]
+  bool rerun_impact_valid = false;  ///< replay: a re-run's predicted impact (second marker)
+  Vec3 rerun_impact = Vec3::Zero();  ///< [m]
 };
 
 /// Board point p (board coordinates [m]) at EE pose x, on the board face z = z_p.

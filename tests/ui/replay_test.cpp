@@ -1,0 +1,438 @@
+// Replay and inspection (issue 8) on real throw logs: three throws of the lockstep catch loop
+// (runtime::CatchLoop) recorded by the flight recorder into a temporary folder, plus a corrupt
+// file. The browser lists them as read_throw_log reads them, sorts and filters; a throw plays at
+// 2× by wall time (advance() called directly, and by the window's own timer); scrubbing to an
+// event marker shows that event's sample; two cursors read Δt and values; Re-run is identical
+// with the log's configuration and differs with another observer noise; CSV and PNG exports;
+// a screenshot of the window goes to the artefact folder.
+#include <QAbstractScrollArea>
+#include <QComboBox>
+#include <QDir>
+#include <QFile>
+#include <QLabel>
+#include <QLineEdit>
+#include <QSignalSpy>
+#include <QTableView>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTextStream>
+#include <QToolButton>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "io/log/throw_log.hpp"
+#include "runtime/catch_loop.hpp"
+#include "ui/replay_browser.hpp"
+#include "ui/replay_data.hpp"
+#include "ui/replay_plots.hpp"
+#include "ui/replay_timeline.hpp"
+#include "ui/replay_window.hpp"
+#include "ui/tuning_panel.hpp"
+#include "ui_test.hpp"
+
+namespace {
+
+namespace io = dartcatch::io;
+namespace ui = dartcatch::ui;
+using dartcatch::model::Ring;
+using dartcatch::model::TargetArea;
+
+// The logs, written once for the whole test object.
+struct Logs {
+  QTemporaryDir dir;
+  io::ConfigTexts texts;
+  std::vector<QString> files;  ///< the three throw files
+  QString corrupt;
+
+  Logs() {
+    texts = io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+    const io::Config& cfg = dartcatch::ui_test::shipped_config();
+    io::RecorderParams rp = cfg.recorder;
+    rp.folder = dir.path().toStdString();
+    rp.fsync = false;
+    {
+      io::FlightRecorder recorder(rp, {texts, ""});
+      struct Throw {
+        const char* profile;
+        TargetArea target;
+        std::uint64_t seed;
+      };
+      const Throw throws[] = {{"amateur", {Ring::kTriple, 20}, 7},
+                              {"amateur", {Ring::kDouble, 5}, 8},
+                              {"wild", {Ring::kOuterSingle, 11}, 5}};
+      int index = 1;
+      for (const Throw& t : throws) {
+        dartcatch::runtime::CatchLoopOptions o;
+        o.profile = t.profile;
+        dartcatch::runtime::CatchLoop loop(cfg, o);
+        loop.set_recorder(&recorder);
+        (void)loop.run_throw(t.target, t.seed, index++);
+      }
+      if (!recorder.wait_idle(60.0)) qFatal("the recorder did not finish");
+    }
+    for (const QFileInfo& f : QDir(dir.path()).entryInfoList({"throw_*.h5"}, QDir::Files, QDir::Name)) {
+      files.push_back(f.absoluteFilePath());
+    }
+    corrupt = dir.filePath("throw_0099.h5");
+    QFile bad(corrupt);
+    if (!bad.open(QIODevice::WriteOnly)) qFatal("cannot write the corrupt file");
+    bad.write(QByteArray(4096, 'x'));
+  }
+};
+
+Logs& logs() {
+  static Logs l;
+  return l;
+}
+
+std::unique_ptr<ui::ReplayWindow> make_window() {
+  auto w = std::make_unique<ui::ReplayWindow>(dartcatch::ui_test::shipped_config());
+  w->resize(1680, 1000);
+  w->show();
+  [[maybe_unused]] const bool exposed = QTest::qWaitForWindowExposed(w.get());
+  w->setFolder(logs().dir.path());
+  return w;
+}
+
+// The rows of the view (proxy order) as file names.
+QStringList shown_files(const ui::ThrowBrowser* b) {
+  QStringList out;
+  for (int r = 0; r < b->proxy()->rowCount(); ++r) out << b->shownEntry(r).file;
+  return out;
+}
+
+class ReplayTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() {
+    QElapsedTimer t;
+    t.start();
+    QCOMPARE(int(logs().files.size()), 3);
+    qInfo("three throws logged in %.1f s", double(t.elapsed()) * 1e-3);
+  }
+
+  void browserListsEveryThrowAsTheReaderReadsIt() {
+    auto w = make_window();
+    ui::ThrowTableModel* m = w->browser()->model();
+    QCOMPARE(m->rowCount(), 4);
+    for (const QString& f : logs().files) {
+      const io::ThrowLog log = io::read_throw_log(f.toStdString());
+      const int row = m->rowOf(QFileInfo(f).fileName());
+      QVERIFY2(row >= 0, qPrintable(f));
+      const ui::ThrowEntry& e = m->entry(row);
+      QVERIFY(e.readable);
+      QCOMPARE(e.index, int(log.header.index));
+      QCOMPARE(e.target.toStdString(), log.target_name);
+      QCOMPARE(e.area.toStdString(), log.area_name);
+      QCOMPARE(e.hit, log.outcome.area == log.header.target);
+      QVERIFY(log.has_outcome && log.outcome.has_impact);
+      QCOMPARE(e.miss_distance, log.outcome.miss_distance);
+      auto cell = [&](int col) { return m->data(m->index(row, col)).toString(); };
+      QCOMPARE(cell(ui::ThrowTableModel::kTarget), QString::fromStdString(log.target_name));
+      QCOMPARE(cell(ui::ThrowTableModel::kArea), QString::fromStdString(log.area_name));
+      QCOMPARE(cell(ui::ThrowTableModel::kMiss),
+               QString::number(log.outcome.miss_distance * 1e3, 'f', 1));
+      // Key timings: the events of the log, after the release.
+      QVERIFY(e.from_release);
+      for (const io::EventSample& ev : log.events) {
+        if (ev.kind == std::uint8_t(io::EventKind::kImpact)) {
+          QCOMPARE(e.impact, ev.time - log.outcome.release_time);
+        }
+      }
+      QVERIFY(e.detection > 0 && e.first_prediction > e.detection && e.impact > e.settled);
+    }
+    // The corrupt file: listed as unreadable with the reader's message.
+    const int bad = m->rowOf("throw_0099.h5");
+    QVERIFY(bad >= 0);
+    QVERIFY(!m->entry(bad).readable);
+    QString reader_message;
+    try {
+      (void)io::read_throw_log(logs().corrupt.toStdString());
+    } catch (const io::LogError& e) {
+      reader_message = QString::fromUtf8(e.what());
+    }
+    QVERIFY(!reader_message.isEmpty());
+    QCOMPARE(m->entry(bad).error, reader_message);
+    QVERIFY2(m->data(m->index(bad, ui::ThrowTableModel::kResult)).toString().startsWith("unreadable"),
+             qPrintable(m->data(m->index(bad, ui::ThrowTableModel::kResult)).toString()));
+    QVERIFY(m->data(m->index(bad, 0), Qt::ToolTipRole).toString().contains(reader_message));
+    // Opening it is refused with the reader's message, not a crash.
+    QVERIFY(!w->openThrow(logs().corrupt));
+    QVERIFY2(w->errorText().contains(reader_message), qPrintable(w->errorText()));
+  }
+
+  void browserSortsAndFilters() {
+    auto w = make_window();
+    ui::ThrowBrowser* b = w->browser();
+    b->view()->sortByColumn(ui::ThrowTableModel::kMiss, Qt::AscendingOrder);
+    std::vector<double> miss;
+    for (int r = 0; r < b->proxy()->rowCount(); ++r) miss.push_back(b->shownEntry(r).miss_distance);
+    QCOMPARE(int(miss.size()), 4);
+    QVERIFY(std::is_sorted(miss.begin(), miss.begin() + 3));
+    QVERIFY(std::isnan(miss[3]));  // the unreadable file (no miss) sorts last
+    b->view()->sortByColumn(ui::ThrowTableModel::kMiss, Qt::DescendingOrder);
+    QVERIFY(b->shownEntry(0).miss_distance >= b->shownEntry(1).miss_distance);
+    QVERIFY(std::isnan(b->shownEntry(3).miss_distance));  // unknown last in both orders
+    b->view()->sortByColumn(ui::ThrowTableModel::kIndex, Qt::AscendingOrder);
+    QCOMPARE(shown_files(b), (QStringList{"throw_0001.h5", "throw_0002.h5", "throw_0003.h5",
+                                          "throw_0099.h5"}));
+    // Free text, target and result filters.
+    QTest::keyClicks(b->filterEdit(), "d5");
+    QCOMPARE(shown_files(b), QStringList{"throw_0002.h5"});
+    b->filterEdit()->clear();
+    QCOMPARE(b->proxy()->rowCount(), 4);
+    const int t20 = b->targetBox()->findData("T20");
+    QVERIFY(t20 > 0);
+    b->targetBox()->setCurrentIndex(t20);
+    QCOMPARE(shown_files(b), QStringList{"throw_0001.h5"});
+    b->targetBox()->setCurrentIndex(0);
+    b->resultBox()->setCurrentIndex(b->resultBox()->findData("unreadable"));
+    QCOMPARE(shown_files(b), QStringList{"throw_0099.h5"});
+    int hits = 0;
+    for (int r = 0; r < b->model()->rowCount(); ++r) hits += b->model()->entry(r).hit;
+    b->resultBox()->setCurrentIndex(b->resultBox()->findData("hit"));
+    QCOMPARE(b->proxy()->rowCount(), hits);
+    b->resultBox()->setCurrentIndex(b->resultBox()->findData("miss"));
+    QCOMPARE(b->proxy()->rowCount(), 3 - hits);
+  }
+
+  void newThrowsAppearAsTheyLand() {
+    auto w = make_window();
+    QCOMPARE(w->browser()->model()->rowCount(), 4);
+    const QString copy = logs().dir.filePath("throw_0004.h5");
+    QVERIFY(QFile::copy(logs().files[0], copy));
+    // QFileSystemWatcher (debounced 300 ms), else the 2 s poll.
+    QTRY_COMPARE_WITH_TIMEOUT(w->browser()->model()->rowCount(), 5, 8000);
+    QVERIFY(QFile::remove(copy));
+    QTRY_COMPARE_WITH_TIMEOUT(w->browser()->model()->rowCount(), 4, 8000);
+  }
+
+  void playbackFollowsWallTimeTimesSpeed() {
+    auto w = make_window();
+    QVERIFY2(w->openThrow(logs().files[0]), qPrintable(w->errorText()));
+    const ui::ReplayLog& r = *w->replayLog();
+    w->setSpeed(2.0);
+    w->seek(r.begin);
+    w->play();
+    QVERIFY(w->playing());
+    w->advance(0.5);  // 0.5 s of wall time at 2× → 1 s of log time
+    QCOMPARE(w->playbackTime(), r.begin + 1.0);
+    // The shown sample is the one at the playback time (binary search), not one per tick.
+    const std::size_t ci = std::size_t(w->shownCycle());
+    QVERIFY(r.cycle_times[ci] <= w->playbackTime());
+    QVERIFY(ci + 1 == r.cycle_times.size() || r.cycle_times[ci + 1] > w->playbackTime());
+    QVERIFY2(ci > 7000, qPrintable(QString("cycle %1").arg(ci)));  // 8 kHz: ≈ 8000 cycles per s
+    // Fifty ticks of 10 ms: the same advance as one of 0.5 s.
+    w->seek(r.begin);
+    for (int i = 0; i < 50; ++i) w->advance(0.01);
+    QVERIFY(std::abs(w->playbackTime() - (r.begin + 1.0)) < 1e-9);
+    // Pause stops the clock; the speed is clamped to 0.05…4.
+    w->pause();
+    w->advance(1.0);
+    QVERIFY(std::abs(w->playbackTime() - (r.begin + 1.0)) < 1e-9);
+    w->setSpeed(10.0);
+    QCOMPARE(w->speed(), 4.0);
+    w->setSpeed(0.001);
+    QCOMPARE(w->speed(), 0.05);
+    // Played past the end: stops at the end.
+    w->setSpeed(4.0);
+    w->play();
+    w->advance(100.0);
+    QCOMPARE(w->playbackTime(), r.end);
+    QVERIFY(!w->playing());
+    // The window's own timer measures the wall time: ≈ speed × elapsed, never more.
+    w->setSpeed(2.0);
+    w->seek(r.begin);
+    QElapsedTimer wall;
+    w->play();
+    wall.start();
+    QTest::qWait(400);
+    const double advanced = w->playbackTime() - r.begin;
+    const double elapsed = double(wall.nsecsElapsed()) * 1e-9;
+    QVERIFY2(advanced <= 2.0 * elapsed + 1e-3 && advanced > 0.2,
+             qPrintable(QString("advanced %1 s in %2 s wall").arg(advanced).arg(elapsed)));
+  }
+
+  void scrubbingToAnEventMarkerShowsItsSample() {
+    auto w = make_window();
+    QVERIFY(w->openThrow(logs().files[0]));
+    const ui::ReplayLog& r = *w->replayLog();
+    ui::ReplayTimeline* tl = w->timeline();
+    QCOMPARE(int(tl->markers().size()) >= 4, true);
+    int kinds = 0;
+    for (const io::EventSample& ev : r.events) {
+      if (ev.kind > std::uint8_t(io::EventKind::kImpact)) continue;
+      kinds |= 1 << ev.kind;
+      w->seek(r.begin);
+      const int x = int(std::lround(tl->xForTime(ev.time)));
+      QTest::mouseClick(tl, Qt::LeftButton, {}, QPoint(x, tl->height() / 2));
+      QCOMPARE(w->playbackTime(), ev.time);  // snapped to the marker
+      const std::size_t ci = std::size_t(w->shownCycle());
+      const io::CycleSample& c = r.log.cycles[ci];
+      QVERIFY(c.time <= ev.time);
+      QVERIFY(ci + 1 == r.log.cycles.size() || r.log.cycles[ci + 1].time > ev.time);
+      const dartcatch::runtime::Snapshot& s = w->shownSnapshot();
+      QCOMPARE(int(s.state), int(c.catch_state));
+      QCOMPARE(s.board_pose[0], c.measured_pose[0]);
+      QCOMPARE(s.board_shaped_setpoint[1], c.shaped_pose[1]);
+      QCOMPARE(s.cable_force[3], c.force_setpoint[3]);
+      if (ev.kind == std::uint8_t(io::EventKind::kThrowDetected)) {
+        QCOMPARE(int(s.state), int(dartcatch::runtime::CatchState::kCatching));
+      }
+      if (ev.kind == std::uint8_t(io::EventKind::kImpact)) QVERIFY(s.last_throw.valid);
+    }
+    QCOMPARE(kinds, 0xF);  // detected, first valid prediction, settled, impact
+    // Keys: next/previous event.
+    w->seek(r.begin);
+    w->jumpEvent(1);
+    QCOMPARE(w->playbackTime(), tl->markers().front().time);
+  }
+
+  void cursorsReadDeltaTAndValues() {
+    auto w = make_window();
+    QVERIFY(w->openThrow(logs().files[0]));
+    const ui::ReplayLog& r = *w->replayLog();
+    ui::ReplayPlots* p = w->plots();
+    p->showChart(3);  // board pose: cycle signals x_d, y_d, x_est, y_est
+    QCOMPARE(p->chart(3).series[0].name, QString("x_d"));
+    const double ta = r.begin + 0.4, tb = r.begin + 0.65;
+    p->setCursor(0, ta);
+    p->setCursor(1, tb);
+    QCOMPARE(*p->deltaT(), tb - ta);
+    QVERIFY2(p->readoutText().contains("Δt = 250.00 ms"), qPrintable(p->readoutText()));
+    for (const double t : {ta, tb}) {
+      const int which = t == ta ? 0 : 1;
+      const io::CycleSample& c = r.log.cycles[std::size_t(ui::index_at(r.cycle_times, t))];
+      QCOMPARE(p->cursorValue(which, 0), c.shaped_pose[0] * 1e3);
+      QCOMPARE(p->cursorValue(which, 3), c.measured_pose[1] * 1e3);
+    }
+    // A mouse press in the chart moves cursor A to the time under the mouse.
+    auto* view = p->shownChartWidget();
+    QWidget* viewport = qobject_cast<QAbstractScrollArea*>(view)->viewport();
+    QTest::mouseClick(viewport, Qt::LeftButton, {},
+                      QPoint(viewport->width() / 2, viewport->height() / 2));
+    QVERIFY(p->cursor(0).has_value());
+    QVERIFY(std::abs(*p->cursor(0) - ta) > 1e-6);
+    QVERIFY(*p->cursor(0) > r.begin && *p->cursor(0) < r.end);
+  }
+
+  void rerunIsIdenticalWithTheLogsConfigurationAndDiffersWithAnotherNoise() {
+    auto w = make_window();
+    QVERIFY(w->openThrow(logs().files[0]));
+    ui::TuningPanel panel(logs().texts);  // the fields at the shipped (= the log's) values
+    w->setTuningSource([&panel] { return panel.assignments(); });
+    QVERIFY2(w->rerun(), qPrintable(w->errorText()));
+    const io::ReplayResult& same = *w->rerunResult();
+    QVERIFY2(same.identical, same.first_difference.c_str());
+    QVERIFY2(w->rerunSummaryText().contains("identical"), qPrintable(w->rerunSummaryText()));
+    QCOMPARE(same.max_set_point_difference, 0.0);
+    QCOMPARE(same.validity_differences, 0);
+    QCOMPARE(int(w->plots()->chart(0).series.size()), 4);  // x_set, y_set + re-run overlays
+    // Another marker noise R_mk: the tracker's outputs change.
+    const double r_mk = panel.value("observer.ekf.r_mk").toDouble();
+    QVERIFY(panel.setValue("observer.ekf.r_mk", QString::number(r_mk * 20.0)));
+    QVERIFY(w->rerun());
+    QVERIFY(!w->rerunResult()->identical);
+    QVERIFY2(w->rerunSummaryText().contains("differs"), qPrintable(w->rerunSummaryText()));
+    QVERIFY(w->rerunResult()->max_set_point_difference > 1e-4);
+    // A refused value: the parser's message, no result.
+    QVERIFY(panel.setValue("observer.ekf.r_mk", "-1"));
+    QVERIFY(!w->rerun());
+    QVERIFY(w->rerunResult() == nullptr);
+    QVERIFY2(w->errorText().contains("r_mk"), qPrintable(w->errorText()));
+  }
+
+  void csvExportWritesTheShownSeries() {
+    auto w = make_window();
+    QVERIFY(w->openThrow(logs().files[0]));
+    const ui::ReplayLog& r = *w->replayLog();
+    QTemporaryDir out;
+    w->plots()->showChart(0);  // set-point x/y: one sample per camera frame
+    const QString path = out.filePath("shown.csv");
+    const long rows = w->exportCsv(path);
+    QCOMPARE(rows, long(r.frame_times.size()));
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    QTextStream in(&f);
+    QCOMPARE(in.readLine(), QString("time,x_set,y_set"));
+    long n = 0;
+    QString last;
+    while (!in.atEnd()) {
+      last = in.readLine();
+      ++n;
+    }
+    QCOMPARE(n, rows);
+    QCOMPARE(last.split(',').size(), 3);
+    QCOMPARE(last.split(',')[0].toDouble(), r.frame_times.back());
+    const io::FrameSample& lf = r.log.frames.back();
+    if (lf.set_point_valid) {
+      QCOMPARE(last.split(',')[1].toDouble(), lf.set_point[0] * 1e3);
+    } else {
+      QCOMPARE(last.split(',')[1], QString());  // no valid set-point: an empty cell
+    }
+    // A zoomed range: only its rows.
+    const double t0 = r.begin + 0.2, t1 = r.begin + 0.3;
+    w->plots()->setShownRange(t0, t1);
+    const long zoomed = w->exportCsv(out.filePath("zoom.csv"));
+    const long expect = std::count_if(r.frame_times.begin(), r.frame_times.end(),
+                                      [&](double t) { return t >= t0 && t <= t1; });
+    QCOMPARE(zoomed, expect);
+    QVERIFY(zoomed > 10 && zoomed < rows);
+  }
+
+  void pngExportsAreNotBlank() {
+    auto w = make_window();
+    QVERIFY(w->openThrow(logs().files[0]));
+    w->seek(w->replayLog()->begin + 0.5);
+    QTemporaryDir out;
+    QVERIFY(w->savePlotPng(out.filePath("plot.png")));
+    QVERIFY(w->saveViewPng(out.filePath("view.png")));
+    for (const char* name : {"plot.png", "view.png"}) {
+      const QImage img(out.filePath(name));
+      QVERIFY2(!img.isNull(), name);
+      QVERIFY2(dartcatch::ui_test::pixel_stddev(img) > 8, name);
+      QVERIFY2(dartcatch::ui_test::distinct_colors(img) > 30, name);
+    }
+  }
+
+  void screenshotOfTheReplayWindow() {
+    auto w = make_window();
+    QVERIFY(w->openThrow(logs().files[0]));
+    const ui::ReplayLog& r = *w->replayLog();
+    ui::TuningPanel panel(logs().texts);
+    const double r_mk = panel.value("observer.ekf.r_mk").toDouble();
+    QVERIFY(panel.setValue("observer.ekf.r_mk", QString::number(r_mk * 20.0)));
+    w->setTuningSource([&panel] { return panel.assignments(); });
+    QVERIFY(w->rerun());
+    double detected = r.begin, first = r.begin, impact = r.end;
+    for (const io::EventSample& ev : r.events) {
+      if (ev.kind == std::uint8_t(io::EventKind::kThrowDetected)) detected = ev.time;
+      if (ev.kind == std::uint8_t(io::EventKind::kFirstValidPrediction)) first = ev.time;
+      if (ev.kind == std::uint8_t(io::EventKind::kImpact)) impact = ev.time;
+    }
+    w->plots()->showChart(0);
+    w->plots()->setShownRange(detected - 0.1, impact + 0.3);
+    w->plots()->setCursor(0, first);
+    w->plots()->setCursor(1, impact);
+    w->seek(first + 0.5 * (impact - first));
+    for (QToolButton* b : w->findChildren<QToolButton*>()) {
+      if (b->text().startsWith("Thrower")) b->click();
+    }
+    QTest::qWait(100);
+    const QImage img = w->grab().toImage();
+    QVERIFY(img.save(dartcatch::ui_test::artifact_path("replay_window")));
+    const QImage view = w->grabView();
+    QVERIFY(view.save(dartcatch::ui_test::artifact_path("replay_view")));
+    QVERIFY(dartcatch::ui_test::pixel_stddev(view) > 8);
+    QVERIFY(dartcatch::ui_test::pixel_stddev(img) > 8);
+    QVERIFY(dartcatch::ui_test::distinct_colors(img) > 100);
+  }
+};
+
+dartcatch::ui_test::Register<ReplayTest> reg;
+
+}  // namespace
+
+#include "replay_test.moc"

@@ -1,0 +1,420 @@
+#include "ui/replay_data.hpp"
+
+#include <QFileInfo>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <stdexcept>
+
+#include "ui/style.hpp"
+
+namespace dartcatch::ui {
+namespace {
+
+constexpr double kMm = 1e3;
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+const QColor kCable[kNumCables] = {QColor(0x60, 0xa5, 0xfa), QColor(0x34, 0xd3, 0x99),
+                                   QColor(0xfb, 0xbf, 0x24), QColor(0xf8, 0x71, 0x71),
+                                   QColor(0xc0, 0x84, 0xfc), QColor(0x2d, 0xd4, 0xbf)};
+// Re-run overlays: a second hue per coordinate, drawn dashed.
+const QColor kRerunX = style::kRerun;
+const QColor kRerunY{0xa3, 0xe6, 0x35};
+
+Vec3 vec3(const io::Array3& a) { return {a[0], a[1], a[2]}; }
+Pose pose(const io::Array3& a) { return {a[0], a[1], a[2]}; }
+
+// The first event of `kind` relative to `ref` [s], NaN if none.
+double first_event(const io::ThrowLog& log, io::EventKind kind, double ref) {
+  double best = kNaN;
+  for (const io::EventSample& e : log.events) {
+    if (e.kind == static_cast<std::uint8_t>(kind) && !(e.time - ref >= best)) best = e.time - ref;
+  }
+  return best;
+}
+
+}  // namespace
+
+ThrowEntry summarize_throw(const io::ThrowLog& log) {
+  ThrowEntry e;
+  e.path = log.path;
+  e.file = QString::fromStdString(log.path.filename().string());
+  e.readable = true;
+  e.index = static_cast<int>(log.header.index);
+  e.wall_time = QDateTime::fromMSecsSinceEpoch(log.header.wall_time_ns / 1'000'000);
+  e.start_time = log.header.start_time;
+  e.target = QString::fromStdString(log.target_name);
+  e.profile = QString::fromStdString(log.thrower_profile);
+  e.has_outcome = log.has_outcome;
+  if (log.has_outcome) {
+    e.area = QString::fromStdString(log.area_name);
+    e.has_impact = log.outcome.has_impact != 0;
+    e.hit = log.outcome.area == log.header.target;
+    e.miss_distance = e.has_impact ? log.outcome.miss_distance : kNaN;
+  }
+  e.from_release = log.has_outcome && log.outcome.release_time > 0.0;
+  e.reference_time = e.from_release ? log.outcome.release_time : log.header.start_time;
+  e.detection = first_event(log, io::EventKind::kThrowDetected, e.reference_time);
+  e.first_prediction = first_event(log, io::EventKind::kFirstValidPrediction, e.reference_time);
+  e.settled = first_event(log, io::EventKind::kBoardSettled, e.reference_time);
+  e.impact = first_event(log, io::EventKind::kImpact, e.reference_time);
+  e.cycles = static_cast<int>(log.cycles.size());
+  e.frames = static_cast<int>(log.frames.size());
+  return e;
+}
+
+ThrowEntry read_throw_entry(const std::filesystem::path& path) {
+  ThrowEntry e;
+  try {
+    e = summarize_throw(io::read_throw_log(path));
+  } catch (const std::exception& ex) {
+    e = ThrowEntry{};
+    e.path = path;
+    e.file = QString::fromStdString(path.filename().string());
+    e.readable = false;
+    e.error = QString::fromUtf8(ex.what());
+  }
+  const QFileInfo info(QString::fromStdString(path.string()));
+  e.size = info.size();
+  e.modified = info.lastModified();
+  return e;
+}
+
+std::ptrdiff_t index_at(std::span<const double> times, double t) {
+  if (times.empty()) return -1;
+  const auto it = std::upper_bound(times.begin(), times.end(), t);
+  return it == times.begin() ? 0 : (it - times.begin()) - 1;
+}
+
+void PlaybackClock::setRange(double begin, double end) {
+  begin_ = begin;
+  end_ = std::max(begin, end);
+  time_ = std::clamp(time_, begin_, end_);
+}
+
+double PlaybackClock::advance(double wall_seconds) {
+  if (!playing_ || !(wall_seconds > 0.0)) return time_;
+  time_ += wall_seconds * speed_;
+  if (time_ >= end_) {
+    time_ = end_;
+    playing_ = false;
+  }
+  return time_;
+}
+
+void PlaybackClock::seek(double t) { time_ = std::clamp(t, begin_, end_); }
+
+void PlaybackClock::play() {
+  if (time_ >= end_) time_ = begin_;
+  playing_ = end_ > begin_;
+}
+
+void PlaybackClock::setSpeed(double speed) {
+  speed_ = std::isfinite(speed) ? std::clamp(speed, kMinSpeed, kMaxSpeed) : 1.0;
+}
+
+ReplayLog open_replay_log(const std::filesystem::path& path) {
+  ReplayLog r;
+  r.log = io::read_throw_log(path);
+  r.config = io::load_config_from_texts(r.log.config, path.filename().string() + ":/config/");
+  r.cycle_times.reserve(r.log.cycles.size());
+  for (const io::CycleSample& c : r.log.cycles) r.cycle_times.push_back(c.time);
+  r.frame_times.reserve(r.log.frames.size());
+  for (const io::FrameSample& f : r.log.frames) r.frame_times.push_back(f.time);
+  r.events = r.log.events;
+  std::stable_sort(r.events.begin(), r.events.end(),
+                   [](const io::EventSample& a, const io::EventSample& b) { return a.time < b.time; });
+  double b = std::numeric_limits<double>::infinity(), e = -b;
+  for (const std::vector<double>* v : {&r.cycle_times, &r.frame_times}) {
+    if (v->empty()) continue;
+    b = std::min(b, v->front());
+    e = std::max(e, v->back());
+  }
+  if (!std::isfinite(b)) b = e = r.log.header.start_time;
+  r.begin = b;
+  r.end = e;
+  return r;
+}
+
+bool is_marker_event(std::uint8_t kind) {
+  return kind <= static_cast<std::uint8_t>(io::EventKind::kFault);
+}
+
+QColor event_color(std::uint8_t kind) {
+  switch (static_cast<io::EventKind>(kind)) {
+    case io::EventKind::kThrowDetected: return style::kEstimate;
+    case io::EventKind::kFirstValidPrediction: return style::kImpact;
+    case io::EventKind::kBoardSettled: return style::kSetpoint;
+    case io::EventKind::kImpact: return style::kDart;
+    case io::EventKind::kFault: return style::kFault;
+    default: return style::kTextDim;
+  }
+}
+
+QString event_label(std::uint8_t kind) {
+  switch (static_cast<io::EventKind>(kind)) {
+    case io::EventKind::kThrowDetected: return QStringLiteral("detected");
+    case io::EventKind::kFirstValidPrediction: return QStringLiteral("first pred.");
+    case io::EventKind::kBoardSettled: return QStringLiteral("settled");
+    case io::EventKind::kImpact: return QStringLiteral("impact");
+    case io::EventKind::kFault: return QStringLiteral("fault");
+    default: return QString::fromUtf8(io::to_string(static_cast<io::EventKind>(kind)));
+  }
+}
+
+runtime::Snapshot snapshot_at(const ReplayLog& r, double t, const model::Dartboard& board) {
+  runtime::Snapshot s;
+  const io::ThrowLog& log = r.log;
+  s.time = t;
+  s.force_min = r.config.controller.forces.tau_min;
+  s.force_max = r.config.controller.forces.tau_max;
+  s.target_set = true;
+  s.target = log.header.target;
+  const std::ptrdiff_t ci = index_at(r.cycle_times, t);
+  if (ci >= 0) {
+    const io::CycleSample& c = log.cycles[static_cast<std::size_t>(ci)];
+    s.state = static_cast<runtime::CatchState>(
+        std::min<int>(c.catch_state, runtime::kNumCatchStates - 1));
+    s.board_setpoint = pose(c.target);
+    s.board_otg_setpoint = pose(c.otg_pose);
+    s.board_shaped_setpoint = pose(c.shaped_pose);
+    s.board_pose = pose(c.measured_pose);
+    s.has_truth = c.has_truth != 0;
+    s.board_true = s.has_truth ? pose(c.true_pose) : s.board_pose;
+    for (int i = 0; i < kNumCables; ++i) {
+      s.cable_force[i] = c.force_setpoint[static_cast<std::size_t>(i)];
+      s.plant_force[i] = c.plant_force[static_cast<std::size_t>(i)];
+      s.motor_torque[i] = c.motor_torque[static_cast<std::size_t>(i)];
+    }
+    s.statusword = c.statusword;
+    s.frame_displacement = c.frame_displacement;
+  }
+  const std::ptrdiff_t fi = index_at(r.frame_times, t);
+  if (fi >= 0 && r.frame_times[static_cast<std::size_t>(fi)] <= t) {
+    const io::FrameSample& f = log.frames[static_cast<std::size_t>(fi)];
+    s.raw_marker_count = std::clamp(f.marker_count, 0, runtime::kSnapshotMarkers);
+    for (int i = 0; i < s.raw_marker_count; ++i) {
+      s.raw_markers[static_cast<std::size_t>(i)] = vec3(f.marker_position[static_cast<std::size_t>(i)]);
+    }
+    // The dart: its three assigned markers F, M, B (measurements; the live view shows h(ẑ)).
+    s.dart_tracked = f.track_id >= 0 &&
+                     std::all_of(f.assigned_index.begin(), f.assigned_index.end(),
+                                 [](std::int32_t k) { return k >= 0; });
+    for (std::size_t i = 0; i < 3; ++i) s.dart_markers[i] = vec3(f.assigned_position[i]);
+    s.impact_valid = f.impact_valid != 0;
+    s.predicted_impact = Vec2(f.impact_point[0], f.impact_point[1]);
+    s.predicted_time_to_impact = f.time_to_impact;
+    s.camera_rate = 0.0;
+  }
+  const Vec2 tp = board.target_position(log.header.target);
+  const double c = std::cos(s.board_pose[2]), sn = std::sin(s.board_pose[2]);
+  s.target_world = Vec3(s.board_pose[0] + c * tp.x() - sn * tp.y(),
+                        s.board_pose[1] + sn * tp.x() + c * tp.y(), board.params().surface_z);
+  if (log.has_outcome && log.outcome.has_impact != 0 && t >= log.outcome.impact_time) {
+    runtime::ThrowResult& lt = s.last_throw;
+    lt.valid = true;
+    lt.index = static_cast<int>(log.header.index);
+    lt.target = log.header.target;
+    lt.area = log.outcome.area;
+    lt.miss_distance = log.outcome.miss_distance;
+    lt.impact_board = Vec2(log.outcome.impact_board[0], log.outcome.impact_board[1]);
+  }
+  return s;
+}
+
+std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::ReplayResult* rerun) {
+  const io::ThrowLog& log = r.log;
+  auto frame_series = [&](const QString& name, const QColor& color, bool scatter, auto valid,
+                          auto value) {
+    ReplaySeries s;
+    s.name = name;
+    s.color = color;
+    s.scatter = scatter;
+    for (const io::FrameSample& f : log.frames) {
+      s.t.push_back(f.time);
+      s.v.push_back(valid(f) ? value(f) : kNaN);
+    }
+    return s;
+  };
+  auto rerun_series = [&](const QString& name, const QColor& color, bool scatter, auto valid,
+                          auto value) {
+    ReplaySeries s;
+    s.name = name;
+    s.color = color;
+    s.scatter = scatter;
+    s.dashed = true;
+    for (const io::ReplayFrame& f : rerun->frames) {
+      s.t.push_back(f.time);
+      s.v.push_back(valid(f.replayed) ? value(f.replayed) : kNaN);
+    }
+    return s;
+  };
+  auto cycle_series = [&](const QString& name, const QColor& color, auto value) {
+    ReplaySeries s;
+    s.name = name;
+    s.color = color;
+    s.t = r.cycle_times;
+    s.v.reserve(log.cycles.size());
+    for (const io::CycleSample& c : log.cycles) s.v.push_back(value(c));
+    return s;
+  };
+  const auto sp_valid = [](const auto& f) { return f.set_point_valid != 0; };
+  const auto rr_sp_valid = [](const io::ReplayFrameRun& f) { return f.set_point_valid; };
+  const auto ip_valid = [](const auto& f) { return f.impact_valid != 0; };
+  const auto rr_ip_valid = [](const io::ReplayFrameRun& f) { return f.impact_valid; };
+
+  std::vector<ReplayChart> charts;
+  {
+    ReplayChart c{QObject::tr("Set-point x/y"), QObject::tr("x, y [mm]"), {}};
+    c.series.push_back(frame_series("x_set", style::kSetpoint, false, sp_valid,
+                                    [](const io::FrameSample& f) { return f.set_point[0] * kMm; }));
+    c.series.push_back(frame_series("y_set", style::kEstimate, false, sp_valid,
+                                    [](const io::FrameSample& f) { return f.set_point[1] * kMm; }));
+    if (rerun != nullptr) {
+      c.series.push_back(rerun_series("x_set re-run", kRerunX, false, rr_sp_valid,
+                                      [](const io::ReplayFrameRun& f) { return f.set_point[0] * kMm; }));
+      c.series.push_back(rerun_series("y_set re-run", kRerunY, false, rr_sp_valid,
+                                      [](const io::ReplayFrameRun& f) { return f.set_point[1] * kMm; }));
+    }
+    charts.push_back(std::move(c));
+  }
+  {
+    ReplayChart c{QObject::tr("Set-point φ"), QObject::tr("φ [°]"), {}};
+    c.series.push_back(frame_series("φ_set", style::kDart, false, sp_valid,
+                                    [](const io::FrameSample& f) { return f.set_point[2] * kDeg; }));
+    if (rerun != nullptr) {
+      c.series.push_back(rerun_series("φ_set re-run", kRerunX, false, rr_sp_valid,
+                                      [](const io::ReplayFrameRun& f) { return f.set_point[2] * kDeg; }));
+    }
+    charts.push_back(std::move(c));
+  }
+  {
+    ReplayChart c{QObject::tr("Prediction"), QObject::tr("x_p, y_p [mm]"), {}};
+    c.series.push_back(frame_series("x_p", style::kImpact, true, ip_valid,
+                                    [](const io::FrameSample& f) { return f.impact_point[0] * kMm; }));
+    c.series.push_back(frame_series("y_p", style::kPath, true, ip_valid,
+                                    [](const io::FrameSample& f) { return f.impact_point[1] * kMm; }));
+    if (rerun != nullptr) {
+      c.series.push_back(rerun_series("x_p re-run", kRerunX, true, rr_ip_valid,
+                                      [](const io::ReplayFrameRun& f) { return f.impact.x() * kMm; }));
+      c.series.push_back(rerun_series("y_p re-run", kRerunY, true, rr_ip_valid,
+                                      [](const io::ReplayFrameRun& f) { return f.impact.y() * kMm; }));
+    }
+    charts.push_back(std::move(c));
+  }
+  {
+    ReplayChart c{QObject::tr("Board pose"), QObject::tr("x, y [mm]"), {}};
+    c.series.push_back(cycle_series("x_d", style::kSetpoint,
+                                    [](const io::CycleSample& s) { return s.shaped_pose[0] * kMm; }));
+    c.series.push_back(cycle_series("y_d", style::kSetpoint.darker(140),
+                                    [](const io::CycleSample& s) { return s.shaped_pose[1] * kMm; }));
+    c.series.push_back(cycle_series("x_est", style::kEstimate,
+                                    [](const io::CycleSample& s) { return s.measured_pose[0] * kMm; }));
+    c.series.push_back(cycle_series("y_est", style::kEstimate.darker(140),
+                                    [](const io::CycleSample& s) { return s.measured_pose[1] * kMm; }));
+    charts.push_back(std::move(c));
+  }
+  {
+    ReplayChart c{QObject::tr("Forces τ*"), QObject::tr("τ [N]"), {}};
+    for (int i = 0; i < kNumCables; ++i) {
+      c.series.push_back(cycle_series(QString("τ%1").arg(i + 1), kCable[i], [i](const io::CycleSample& s) {
+        return s.force_setpoint[static_cast<std::size_t>(i)];
+      }));
+    }
+    charts.push_back(std::move(c));
+  }
+  return charts;
+}
+
+double value_at(const ReplaySeries& s, double t) {
+  const std::ptrdiff_t i = index_at(s.t, t);
+  if (i < 0 || s.t[static_cast<std::size_t>(i)] > t) return kNaN;
+  return s.v[static_cast<std::size_t>(i)];
+}
+
+std::size_t write_series_csv(const std::filesystem::path& file,
+                             std::span<const ReplaySeries> series, double t0, double t1) {
+  std::vector<double> times;
+  for (const ReplaySeries& s : series) {
+    for (double t : s.t) {
+      if (t >= t0 && t <= t1) times.push_back(t);
+    }
+  }
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  std::ofstream out(file, std::ios::trunc);
+  if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
+  out << "time";
+  for (const ReplaySeries& s : series) {
+    std::string name = s.name.toStdString();
+    std::replace(name.begin(), name.end(), ',', ';');
+    out << ',' << name;
+  }
+  out << '\n';
+  std::vector<std::size_t> pos(series.size(), 0);
+  char buf[40];
+  for (double t : times) {
+    std::snprintf(buf, sizeof buf, "%.17g", t);
+    out << buf;
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      const ReplaySeries& s = series[k];
+      std::size_t& j = pos[k];
+      while (j < s.t.size() && s.t[j] < t) ++j;
+      out << ',';
+      if (j < s.t.size() && s.t[j] == t && std::isfinite(s.v[j])) {
+        std::snprintf(buf, sizeof buf, "%.17g", s.v[j]);
+        out << buf;
+      }
+    }
+    out << '\n';
+  }
+  out.flush();
+  if (!out) throw std::runtime_error(file.string() + ": write failed");
+  return times.size();
+}
+
+io::Config rerun_config(const io::ThrowLog& log, const std::vector<std::string>& assignments) {
+  io::ConfigTexts texts = log.config;
+  for (const std::string& a : assignments) io::apply_override(texts, a);
+  return io::load_config_from_texts(texts, "re-run: ");
+}
+
+QString rerun_summary(const io::ReplayResult& r) {
+  QStringList lines;
+  if (r.identical) {
+    lines << QObject::tr("<b style='color:%1'>identical</b> to the recorded run (every tracker "
+                         "output bit for bit, %2 frames)")
+                 .arg(style::css(style::kOk))
+                 .arg(r.frames.size());
+  } else {
+    lines << QObject::tr("<b style='color:%1'>differs</b> from the recorded run: first at %2")
+                 .arg(style::css(style::kWarn), QString::fromStdString(r.first_difference).toHtmlEscaped());
+  }
+  lines << QObject::tr("max set-point difference %1 mm, %2 mrad; validity differs in %3 frames")
+               .arg(r.max_set_point_difference * kMm, 0, 'f', 2)
+               .arg(r.max_set_point_angle_difference * 1e3, 0, 'f', 2)
+               .arg(r.validity_differences);
+  auto point = [](bool has, const Vec2& p) {
+    return has ? QString("(%1, %2) mm").arg(p.x() * kMm, 0, 'f', 1).arg(p.y() * kMm, 0, 'f', 1)
+               : QObject::tr("none");
+  };
+  lines << QObject::tr("final prediction: recorded %1, re-run %2")
+               .arg(point(r.original.has_final_prediction, r.original.final_prediction),
+                    point(r.replayed.has_final_prediction, r.replayed.final_prediction));
+  if (r.original.has_final_prediction && r.replayed.has_final_prediction) {
+    lines.last() += QObject::tr(" — Δ %1 mm")
+                        .arg((r.replayed.final_prediction - r.original.final_prediction).norm() * kMm,
+                             0, 'f', 2);
+  }
+  auto when = [](bool has, double t) {
+    return has ? QString("%1 s").arg(t, 0, 'f', 4) : QObject::tr("—");
+  };
+  lines << QObject::tr("first valid prediction: recorded %1, re-run %2")
+               .arg(when(r.original.first_valid, r.original.first_valid_time),
+                    when(r.replayed.first_valid, r.replayed.first_valid_time));
+  return lines.join("<br>");
+}
+
+}  // namespace dartcatch::ui

@@ -1,0 +1,155 @@
+#pragma once
+// The data side of replay and inspection (issue 8 "Replay and inspection"), no widgets: what the
+// throw browser lists of one log file, the playback clock, the sample shown at a playback time,
+// the engine Snapshot rebuilt from a log's rows (the views draw snapshots; nothing is simulated
+// here), the plotted signals of a log (and of a re-run) and their CSV export.
+//
+// Replay is tied to sample timestamps, never to the UI timer (PlotJuggler #486): the playback
+// time advances by wall-clock elapsed × speed (PlaybackClock::advance), and the sample shown is
+// the last one at or before the playback time, found by binary search (index_at).
+// Offline: everything here allocates; nothing is real-time.
+
+#include <QColor>
+#include <QDateTime>
+#include <QString>
+#include <QStringList>
+#include <cstddef>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "io/log/replay.hpp"
+#include "io/log/throw_log.hpp"
+#include "model/dartboard.hpp"
+#include "runtime/engine_api.hpp"
+
+namespace dartcatch::ui {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// What the throw browser shows of one file (io::read_throw_log, or the reader's message).
+struct ThrowEntry {
+  std::filesystem::path path;
+  QString file;             ///< file name
+  qint64 size = 0;          ///< [bytes]
+  QDateTime modified;       ///< file modification time (cache key with size)
+  bool readable = false;
+  QString error;            ///< the reader's message (io::LogError::what) if !readable
+  int index = 0;            ///< throw counter of the session
+  QDateTime wall_time;      ///< begin_throw, local time
+  double start_time = 0.0;  ///< engine time of begin_throw [s]
+  QString target;           ///< "T20"
+  QString area;             ///< area hit ("T20", "MISS", "OFF"); "" without outcome
+  QString profile;          ///< simulated thrower profile
+  bool has_outcome = false;
+  bool has_impact = false;
+  bool hit = false;             ///< area == target
+  double miss_distance = kNaN;  ///< [m]
+  /// Key timings relative to `reference_time` [s] (NaN: no such event in the log).
+  double detection = kNaN, first_prediction = kNaN, settled = kNaN, impact = kNaN;
+  double reference_time = 0.0;  ///< the release (simulation) or, if unknown, begin_throw [s]
+  bool from_release = false;    ///< reference_time is the release
+  int cycles = 0, frames = 0;
+};
+
+/// The browser row of a log that was read.
+[[nodiscard]] ThrowEntry summarize_throw(const io::ThrowLog& log);
+/// Reads `path` (io::read_throw_log) and summarises it; an unreadable file gives readable =
+/// false and the reader's message, never an exception.
+[[nodiscard]] ThrowEntry read_throw_entry(const std::filesystem::path& path);
+
+/// Last index i with times[i] ≤ t (binary search; times ascending); 0 if t precedes them all,
+/// −1 if `times` is empty.
+[[nodiscard]] std::ptrdiff_t index_at(std::span<const double> times, double t);
+
+/// Playback time [s] over [begin, end]: paused or playing at `speed` × wall clock. The owner
+/// calls advance() with the wall time elapsed (the window from a QElapsedTimer on its UI timer,
+/// tests directly), so playback follows the timestamps whatever the UI frame rate.
+class PlaybackClock {
+ public:
+  static constexpr double kMinSpeed = 0.05;
+  static constexpr double kMaxSpeed = 4.0;
+
+  void setRange(double begin, double end);
+  /// Adds wall_seconds × speed while playing; stops (pauses) at the end. Returns the new time.
+  double advance(double wall_seconds);
+  void seek(double t);  ///< clamped to the range
+  void play();          ///< from the beginning if at the end
+  void pause() { playing_ = false; }
+  void setSpeed(double speed);  ///< clamped to [kMinSpeed, kMaxSpeed]
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] double speed() const { return speed_; }
+  [[nodiscard]] bool playing() const { return playing_; }
+  [[nodiscard]] double begin() const { return begin_; }
+  [[nodiscard]] double end() const { return end_; }
+
+ private:
+  double begin_ = 0.0, end_ = 0.0, time_ = 0.0, speed_ = 1.0;
+  bool playing_ = false;
+};
+
+/// A log opened for playback: the rows plus their timestamps (for index_at) and its events in
+/// time order.
+struct ReplayLog {
+  io::ThrowLog log;
+  io::Config config;  ///< rebuilt from the log's /config (io::load_config_from_texts)
+  std::vector<double> cycle_times, frame_times;
+  std::vector<io::EventSample> events;  ///< sorted by time
+  double begin = 0.0, end = 0.0;        ///< first and last timestamp of any row [s]
+};
+/// Throws io::LogError (unreadable) or std::exception from the configuration parser.
+[[nodiscard]] ReplayLog open_replay_log(const std::filesystem::path& path);
+
+/// Event kinds drawn as markers on the timeline and the plots.
+[[nodiscard]] bool is_marker_event(std::uint8_t kind);
+[[nodiscard]] QColor event_color(std::uint8_t kind);
+[[nodiscard]] QString event_label(std::uint8_t kind);  ///< short: "detected", "first pred."
+
+/// The engine Snapshot at playback time t, from the cycle and the frame shown at t (index_at):
+/// set-points, x̂, true pose, forces, torques, catch state, raw markers, the dart's assigned
+/// markers, the predicted impact, the target point on the board at x̂, and the throw's outcome
+/// once its impact time has passed. No predicted path (that would need the flight model).
+[[nodiscard]] runtime::Snapshot snapshot_at(const ReplayLog& r, double t,
+                                            const model::Dartboard& board);
+
+/// One plotted signal: samples (t [s], value [unit of the chart]); NaN values are gaps.
+struct ReplaySeries {
+  QString name;
+  QColor color;
+  bool dashed = false;   ///< re-run overlay
+  bool scatter = false;  ///< sparse samples (valid predictions only)
+  std::vector<double> t, v;
+};
+/// One chart: a title, the y label, its series.
+struct ReplayChart {
+  QString title;
+  QString y_label;
+  std::vector<ReplaySeries> series;
+};
+/// The charts of a log: set-point x/y, φ, predicted impact, board pose, cable forces; with a
+/// re-run, its set-point and prediction as dashed overlays in the first three.
+[[nodiscard]] std::vector<ReplayChart> build_replay_charts(const ReplayLog& r,
+                                                           const io::ReplayResult* rerun);
+
+/// Value of a series at t: the last sample at or before t (NaN before the first).
+[[nodiscard]] double value_at(const ReplaySeries& s, double t);
+
+/// Writes the series with samples in [t0, t1] as CSV: header `time,<name>,…`, one row per
+/// distinct timestamp of any series (ascending), a cell empty where that series has no sample
+/// at that time; 17 significant digits. Returns the number of data rows; throws
+/// std::runtime_error naming the file if it cannot be written.
+std::size_t write_series_csv(const std::filesystem::path& file,
+                             std::span<const ReplaySeries> series, double t0, double t1);
+
+/// Configuration of a re-run: the log's configuration texts with `assignments`
+/// ("<file>.<key>=<value>", the tuning panel's fields) applied, rebuilt by the engine's parsers.
+/// Throws with the parser's message.
+[[nodiscard]] io::Config rerun_config(const io::ThrowLog& log,
+                                      const std::vector<std::string>& assignments);
+
+/// The re-run summary in words ("identical to the recorded run" or what differs).
+[[nodiscard]] QString rerun_summary(const io::ReplayResult& r);
+
+}  // namespace dartcatch::ui
