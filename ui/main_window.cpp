@@ -1,5 +1,6 @@
 #include "ui/main_window.hpp"
 
+#include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDateTime>
@@ -9,9 +10,12 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QSettings>
 #include <QShortcut>
 #include <QStackedWidget>
 #include <QStatusBar>
@@ -22,7 +26,9 @@
 
 #include "ui/board_view_2d.hpp"
 #include "ui/board_view_3d.hpp"
+#include "ui/connection_dialog.hpp"
 #include "ui/plot_panel.hpp"
+#include "ui/replay_window.hpp"
 #include "ui/scene.hpp"
 #include "ui/style.hpp"
 #include "ui/target_picker.hpp"
@@ -67,8 +73,12 @@ QString drive_state(std::uint16_t sw) {
 
 MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts texts,
                        const MainWindowOptions& options, QWidget* parent)
-    : QMainWindow(parent), engine_(std::move(engine)), config_(engine_->config()) {
-  setWindowTitle(tr("Dartcatch — operator"));
+    : QMainWindow(parent),
+      engine_(std::move(engine)),
+      info_(engine_->info()),
+      factory_(options.engine_factory),
+      config_(engine_->config()) {
+  connection_ = options.connection.value_or(ConnectionSettings::defaults(config_));
   resize(1600, 980);
   telemetry_.resize(8192);
 
@@ -132,6 +142,9 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   scroll->setMinimumWidth(380);
   op_dock->setWidget(scroll);
   addDockWidget(Qt::LeftDockWidgetArea, op_dock);
+  // The operation column runs the full height (the last throw and the event log stay visible
+  // without scrolling); the plots span the view and the tuning column.
+  setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
 
   // Right: tuning; bottom: plots.
   tuning_ = new TuningPanel(std::move(texts), this);
@@ -163,6 +176,21 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
 
   build_status_bar();
 
+  auto* file = menuBar()->addMenu(tr("&File"));
+  QAction* connection = file->addAction(tr("&Connection…"), this, &MainWindow::openConnectionDialog);
+  connection->setObjectName("action_connection");
+  connection->setEnabled(static_cast<bool>(factory_));
+  connection->setToolTip(tr("Embedded simulator or a robot (camera server, drive bus)"));
+  file->addSeparator();
+  QAction* replay = file->addAction(tr("&Replay and inspection…"), this, [this] { openReplay(); });
+  replay->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  replay->setToolTip(tr("Browse, play back, re-run and export the logged throws"));
+  QAction* open_logs = file->addAction(tr("&Open log folder…"), this,
+                                       [this] { openReplay()->openFolderDialog(); });
+  open_logs->setShortcut(QKeySequence::Open);
+  file->addSeparator();
+  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+
   // Shortcuts. Esc: one key, always, wherever the focus is.
   auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
   esc->setContext(Qt::ApplicationShortcut);
@@ -177,14 +205,36 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   timer_->setInterval(16);  // ≈ 60 Hz
   connect(timer_, &QTimer::timeout, this, &MainWindow::tick);
   timer_->start();
-  log(tr("engine started; configuration loaded"), style::kTextDim);
+  health_timer_ = new QTimer(this);
+  health_timer_->setInterval(250);  // the recorder's counters: 4 Hz is plenty, not every frame
+  connect(health_timer_, &QTimer::timeout, this, &MainWindow::poll_recorder);
+  health_timer_->start();
+  update_engine_info();
+  log(tr("engine started (%1); configuration loaded").arg(QString::fromStdString(info_.description)),
+      style::kTextDim);
   if (!gl_message_.isEmpty()) log(gl_message_, style::kWarn);
   tick();
 }
 
 MainWindow::~MainWindow() {
   timer_->stop();
-  engine_->stop();
+  if (engine_) engine_->stop();
+}
+
+ReplayWindow* MainWindow::openReplay(const QString& folder) {
+  if (!replay_) {
+    ReplayWindowOptions o;
+    o.force_2d = !using_gl();
+    replay_ = std::make_unique<ReplayWindow>(config_, o);
+    // Re-run: the log's configuration plus the tuning panel's fields as they stand now.
+    replay_->setTuningSource([this] { return tuning_->assignments(); });
+    if (folder.isEmpty()) replay_->setFolder(QString::fromStdString(info_.log_folder.string()));
+  }
+  if (!folder.isEmpty()) replay_->setFolder(folder);
+  replay_->show();
+  replay_->raise();
+  replay_->activateWindow();
+  return replay_.get();
 }
 
 QWidget* MainWindow::build_operation_panel() {
@@ -243,6 +293,7 @@ QWidget* MainWindow::build_operation_panel() {
   auto* tgt = new QGroupBox(tr("Target"), panel);
   auto* tl = new QVBoxLayout(tgt);
   picker_ = new TargetPicker(config_.board, tgt);
+  picker_->setMaximumHeight(290);  // the whole column fits a 1600×980 window without scrolling
   tl->addWidget(picker_);
   target_ = new QLabel(tgt);
   target_->setObjectName("target");
@@ -259,6 +310,8 @@ QWidget* MainWindow::build_operation_panel() {
 
   // Simulated player.
   auto* sim = new QGroupBox(tr("Simulated player"), panel);
+  sim->setObjectName("simulated_player");
+  sim_group_ = sim;
   auto* sl = new QGridLayout(sim);
   throw_ = new QPushButton(tr("Throw   [T]"), sim);
   throw_->setFocusPolicy(Qt::NoFocus);
@@ -297,6 +350,7 @@ QWidget* MainWindow::build_operation_panel() {
   last_throw_->setTextFormat(Qt::RichText);
   last_throw_->setWordWrap(true);
   session_ = new QLabel(res);
+  session_->setObjectName("session");
   rl->addWidget(last_throw_);
   rl->addWidget(session_);
 
@@ -328,6 +382,12 @@ void MainWindow::build_status_bar() {
     statusBar()->addPermanentWidget(l);
     return l;
   };
+  status_engine_ = new QLabel(this);  // left, stretching: what the engine is connected to
+  status_engine_->setObjectName("status_engine");
+  // Takes what the permanent fields leave (a long robot description must not clip them).
+  status_engine_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  statusBar()->addWidget(status_engine_, 1);
+  status_recorder_ = make("status_recorder");
   status_control_ = make("status_control");
   status_camera_ = make("status_camera");
   status_drives_ = make("status_drives");
@@ -401,6 +461,125 @@ void MainWindow::emergencyStop() {
 void MainWindow::resetFault() { report(tr("reset fault"), engine_->reset_fault()); }
 void MainWindow::throwNow() { report(tr("throw"), engine_->throw_now()); }
 
+void MainWindow::setEngine(std::unique_ptr<runtime::Engine> engine,
+                           const ConnectionSettings& connection) {
+  if (engine_) engine_->stop();
+  engine_ = std::move(engine);
+  info_ = engine_->info();
+  connection_ = connection;
+  config_ = engine_->config();
+  have_snapshot_ = false;
+  snap_ = {};
+  last_throw_index_ = -1;
+  last_throw_->setText(tr("no throw yet"));
+  plots_->clear();
+  {
+    const QSignalBlocker block(profile_);  // refilling is not the operator choosing a profile
+    profile_->clear();
+    for (const std::string& p : engine_->profiles()) profile_->addItem(QString::fromStdString(p));
+  }
+  const QSignalBlocker block(auto_throw_);
+  auto_throw_->setChecked(false);
+  update_engine_info();
+  log(tr("engine: %1").arg(QString::fromStdString(info_.description)), style::kText);
+  tick();
+}
+
+bool MainWindow::connectTo(const ConnectionSettings& c) {
+  if (!factory_) return false;
+  // The old engine goes first: a robot engine holds the drive bus's UDP port. Its configuration
+  // (tuning included) goes on in the new one.
+  const io::Config config = engine_->config();
+  engine_->stop();
+  engine_.reset();
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  std::unique_ptr<runtime::Engine> next;
+  QString error;
+  try {
+    next = factory_(c, config);
+  } catch (const std::exception& e) {
+    error = QString::fromUtf8(e.what());
+  }
+  ConnectionSettings in_force = c;
+  if (!next) {
+    in_force.mode = ConnectionSettings::Mode::kSimulator;
+    try {
+      next = factory_(in_force, config);
+    } catch (const std::exception& e) {  // cannot happen with a valid configuration
+      error += tr("\nThe embedded simulator did not start either: %1").arg(QString::fromUtf8(e.what()));
+    }
+  }
+  QApplication::restoreOverrideCursor();
+  const bool running = next != nullptr;
+  if (running) {
+    setEngine(std::move(next), in_force);
+  } else {  // no engine at all: nothing to show or command any more
+    timer_->stop();
+    health_timer_->stop();
+  }
+  if (error.isEmpty()) return true;
+  log(tr("connection to %1 failed: %2").arg(c.description(), error), style::kFault);
+  auto* box = new QMessageBox(QMessageBox::Critical, tr("Connection failed"),
+                              tr("Could not connect to the %1.").arg(c.description()),
+                              QMessageBox::Ok, this);
+  box->setObjectName("connection_error");
+  box->setInformativeText(error + (running ? tr("\n\nThe window goes on with the embedded simulator.")
+                                        : QString()));
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  if (!running) connect(box, &QMessageBox::finished, this, &QWidget::close);
+  box->open();  // not modal for the event loop: the engine keeps being shown
+  return false;
+}
+
+void MainWindow::openConnectionDialog() {
+  if (!factory_) return;
+  ConnectionDialog dialog(connection_, ConnectionSettings::defaults(config_), this);
+  if (dialog.exec() != QDialog::Accepted) return;
+  const std::optional<ConnectionSettings> c = dialog.settings();
+  if (!c) return;  // OK is disabled while a field is invalid
+  QSettings settings;
+  save_connection_settings(settings, *c);
+  connectTo(*c);
+}
+
+void MainWindow::update_engine_info() {
+  const QString description = QString::fromStdString(info_.description);
+  setWindowTitle(tr("Dartcatch — operator — %1").arg(description));
+  status_engine_->setText(description);
+  status_engine_->setToolTip(
+      description + "\n" +
+      (info_.log_folder.empty()
+           ? tr("not recording (start with --log DIR)")
+           : tr("throw logs in %1").arg(QString::fromStdString(info_.log_folder.string()))));
+  sim_group_->setEnabled(info_.simulated);
+  sim_group_->setToolTip(info_.simulated ? QString() : tr("no simulated player on a real robot"));
+  poll_recorder();
+}
+
+void MainWindow::poll_recorder() {
+  if (info_.log_folder.empty()) {
+    status_recorder_->setText(tr("recorder off"));
+    status_recorder_->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));
+    return;
+  }
+  const io::RecorderHealth h = engine_->recorder_health();
+  const std::uint64_t drops = h.cycles_dropped + h.frames_dropped + h.events_dropped + h.markers_dropped;
+  const bool failing = h.state != io::RecorderState::kOk;
+  QString text = tr("recorder %1 throws · drops %2").arg(h.throws_written).arg(drops);
+  if (h.throws_failed > 0) text += tr(" · %1 failed").arg(h.throws_failed);
+  if (failing) {
+    text = tr("recorder %1: %2 · %3").arg(io::to_string(h.state), QString::fromStdString(h.message), text);
+  }
+  status_recorder_->setText(text);
+  status_recorder_->setToolTip(
+      tr("flight recorder: throws written, samples dropped (ring full), last file %1")
+          .arg(QString::fromStdString(h.last_file.string())));
+  status_recorder_->setStyleSheet(
+      failing || drops > 0 || h.throws_failed > 0
+          ? QString("color: %1; font-weight: bold").arg(style::css(failing ? style::kFault : style::kWarn))
+          : QString());
+}
+
 void MainWindow::update_controls() {
   const CatchState s = snap_.state;
   enable_->setEnabled(s == CatchState::kDisabled);
@@ -415,6 +594,10 @@ void MainWindow::update_controls() {
 void MainWindow::tick() {
   const runtime::Snapshot snap = engine_->snapshot();
   const bool state_changed = !have_snapshot_ || snap.state != snap_.state;
+  if (!have_snapshot_ && auto_throw_->isChecked() != snap.auto_throw) {
+    const QSignalBlocker block(auto_throw_);  // started with --auto-throw: show it, send nothing
+    auto_throw_->setChecked(snap.auto_throw);
+  }
   const CatchState before = snap_.state;
   snap_ = snap;
   have_snapshot_ = true;
@@ -452,9 +635,13 @@ void MainWindow::tick() {
   if (t.valid && t.index != last_throw_index_) {
     last_throw_index_ = t.index;
     const bool hit = t.area == t.target;
+    // A robot's result is estimated (last prediction and x̂); its timings after release are NaN.
+    const auto ms = [](double s) {
+      return std::isfinite(s) ? QString::number(s * 1e3, 'f', 0) : QString("–");
+    };
     last_throw_->setText(
         tr("<span style='font-size:13pt'><b>#%1</b> &nbsp; target <b>%2</b> &nbsp; hit "
-           "<b style='color:%3'>%4 %5</b></span><br>miss %6 mm · detected %7 ms · first "
+           "<b style='color:%3'>%4 %5</b></span>%11<br>miss %6 mm · detected %7 ms · first "
            "prediction %8 ms · settled %9 ms · impact %10 ms")
             .arg(t.index)
             .arg(area_name(t.target))
@@ -462,10 +649,9 @@ void MainWindow::tick() {
             .arg(area_name(t.area))
             .arg(hit ? "✔" : "✘")
             .arg(t.miss_distance * 1e3, 0, 'f', 1)
-            .arg(t.release_to_detection * 1e3, 0, 'f', 0)
-            .arg(t.release_to_first_prediction * 1e3, 0, 'f', 0)
-            .arg(t.release_to_settled * 1e3, 0, 'f', 0)
-            .arg(t.release_to_impact * 1e3, 0, 'f', 0));
+            .arg(ms(t.release_to_detection), ms(t.release_to_first_prediction),
+                 ms(t.release_to_settled), ms(t.release_to_impact))
+            .arg(t.truth ? QString() : tr(" &nbsp;(estimated)")));
     log(tr("throw #%1: target %2, hit %3, miss %4 mm")
             .arg(t.index)
             .arg(area_name(t.target), area_name(t.area))
@@ -486,12 +672,20 @@ void MainWindow::tick() {
   status_control_->setText(tr("control %1 kHz · overruns %2")
                                .arg(snap.control_rate * 1e-3, 0, 'f', 2)
                                .arg(snap.overruns));
-  status_camera_->setText(tr("camera %1 fps · latency %2 ms")
-                              .arg(snap.camera_rate, 0, 'f', 0)
-                              .arg(snap.camera_latency * 1e3, 0, 'f', 1));
+  const auto link_style = [](bool ok) {
+    return ok ? QString() : QString("color: %1; font-weight: bold").arg(style::css(style::kFault));
+  };
+  status_camera_->setText(snap.camera_link_ok
+                              ? tr("camera %1 fps · latency %2 ms")
+                                    .arg(snap.camera_rate, 0, 'f', 0)
+                                    .arg(snap.camera_latency * 1e3, 0, 'f', 1)
+                              : tr("camera LINK LOST (no frames)"));
+  status_camera_->setStyleSheet(link_style(snap.camera_link_ok));
   QStringList drives;
   for (std::uint16_t sw : snap.statusword) drives << drive_state(sw);
-  status_drives_->setText(tr("drives %1").arg(drives.join(' ')));
+  status_drives_->setText(snap.drive_link_ok ? tr("drives %1").arg(drives.join(' '))
+                                             : tr("drives LINK LOST (no feedback) %1").arg(drives.join(' ')));
+  status_drives_->setStyleSheet(link_style(snap.drive_link_ok));
   status_drives_->setToolTip(tr("CiA 402 state per axis: OE operation enabled, SO switched on, "
                                 "RTSO ready to switch on, SOD switch-on disabled, QS quick stop"));
   status_pending_->setText(snap.params_pending ? tr("PARAMETERS PENDING") : tr("parameters in force"));

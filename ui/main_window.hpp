@@ -2,8 +2,10 @@
 // MainWindow (issue 8 "Main window"): the operator application around one runtime::Engine.
 // Centre: the 3D view (or the 2D fallback). Left: state and fault reason (always visible), the
 // target picker, Enable/Arm/Disarm/Reset and the emergency stop, the simulated player (Throw,
-// auto-throw, profile), the last throw, an event log. Docks: live plots, tuning. Status bar:
-// control rate and overruns, camera rate and latency, drive states, pending parameters.
+// auto-throw, profile; disabled on a robot engine), the last throw, an event log. Docks: live
+// plots, tuning. Status bar: what the engine is connected to, the flight recorder, control rate
+// and overruns, camera rate, latency and link, drive states and link, pending parameters.
+// File ▸ Connection… switches between the embedded simulator and a robot (setEngine).
 // A 60 Hz timer pulls the latest snapshot and the telemetry; the window only presents them and
 // sends commands (thin window: no physics here).
 // Shortcuts: Esc = emergency stop (application-wide, always), Space = arm/disarm,
@@ -11,17 +13,21 @@
 
 #include <QMainWindow>
 #include <QString>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "io/config.hpp"
 #include "runtime/engine_api.hpp"
+#include "ui/connection_settings.hpp"
 
 class QLabel;
 class QPushButton;
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QGroupBox;
 class QPlainTextEdit;
 class QStackedWidget;
 class QTimer;
@@ -33,9 +39,20 @@ class BoardView3D;
 class PlotPanel;
 class TargetPicker;
 class TuningPanel;
+class ReplayWindow;
+
+/// Creates and starts an engine for a connection with a configuration (the one in force, tuning
+/// included; the application calls make_simulated_engine or make_robot_engine); throws
+/// std::exception with a message the window shows.
+using EngineFactory = std::function<std::unique_ptr<runtime::Engine>(const ConnectionSettings&,
+                                                                     const io::Config&)>;
 
 struct MainWindowOptions {
   bool force_2d = false;  ///< --no-gl: never create the OpenGL view
+  /// File ▸ Connection… restarts the engine through this; empty: the action is disabled.
+  EngineFactory engine_factory;
+  /// The connection of the engine given to the constructor (shown in the dialog).
+  std::optional<ConnectionSettings> connection;
 };
 
 class MainWindow : public QMainWindow {
@@ -61,6 +78,23 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QString logText() const;
   /// Grabs the board view (GL framebuffer or the 2D widget).
   [[nodiscard]] QImage grabBoardView();
+  /// The simulated-player group (disabled with a tooltip on a robot engine).
+  [[nodiscard]] QGroupBox* simulatedPlayerGroup() const { return sim_group_; }
+  [[nodiscard]] const ConnectionSettings& connectionSettings() const { return connection_; }
+
+  /// Replaces the running engine (the old one is stopped and destroyed first); resets the
+  /// last-throw panel and the plots, and shows `engine->info().description`.
+  void setEngine(std::unique_ptr<runtime::Engine> engine, const ConnectionSettings& connection);
+  /// Releases the engine, creates one for `c` with the factory. If that fails: an error dialog
+  /// (object name "connection_error", not modal), and the window goes on with the embedded
+  /// simulator. Returns whether `c` is now in force.
+  bool connectTo(const ConnectionSettings& c);
+
+  /// The replay and inspection window (docs/operator-app.md "Replay and inspection"), created
+  /// on first use on the engine's log folder, or on `folder` if given; shown and raised.
+  /// File ▸ Replay…, File ▸ Open log folder…, `dartcatch --replay DIR`.
+  ReplayWindow* openReplay(const QString& folder = {});
+  [[nodiscard]] ReplayWindow* replayWindow() const { return replay_.get(); }
 
  public slots:
   void enableDrives();
@@ -71,6 +105,8 @@ class MainWindow : public QMainWindow {
   void emergencyStop();
   void resetFault();
   void throwNow();
+  /// File ▸ Connection…: the dialog; OK saves the choice (QSettings) and calls connectTo().
+  void openConnectionDialog();
   /// One UI frame: snapshot → widgets, telemetry → plots (the 60 Hz timer calls it).
   void tick();
 
@@ -81,8 +117,13 @@ class MainWindow : public QMainWindow {
   void report(const QString& what, const runtime::CommandResult& r);
   void log(const QString& text, const QColor& color);
   void update_controls();
+  void update_engine_info();
+  void poll_recorder();
 
   std::unique_ptr<runtime::Engine> engine_;
+  runtime::EngineInfo info_;
+  EngineFactory factory_;
+  ConnectionSettings connection_;
   io::Config config_;
   runtime::Snapshot snap_{};
   bool have_snapshot_ = false;
@@ -112,15 +153,20 @@ class MainWindow : public QMainWindow {
   QCheckBox* auto_throw_ = nullptr;
   QDoubleSpinBox* auto_period_ = nullptr;
   QComboBox* profile_ = nullptr;
+  QGroupBox* sim_group_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
 
+  QLabel* status_engine_ = nullptr;
+  QLabel* status_recorder_ = nullptr;
   QLabel* status_control_ = nullptr;
   QLabel* status_camera_ = nullptr;
   QLabel* status_drives_ = nullptr;
   QLabel* status_pending_ = nullptr;
   QLabel* status_view_ = nullptr;
   QTimer* timer_ = nullptr;
+  QTimer* health_timer_ = nullptr;  ///< recorder health, 4 Hz
   int last_throw_index_ = -1;
+  std::unique_ptr<ReplayWindow> replay_;  ///< second window (replay), created on first use
 };
 
 }  // namespace dartcatch::ui

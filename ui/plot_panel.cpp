@@ -25,6 +25,16 @@
 namespace dartcatch::ui {
 namespace {
 
+/// The 1-2-5 step nearest above `raw` (> 0): 0.5, 1, 2, 5, 10 …
+double nice_step(double raw) {
+  if (!(raw > 0)) return 1.0;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0}) {
+    if (m * p >= raw) return m * p;
+  }
+  return 10.0 * p;
+}
+
 constexpr int kMaxBuckets = 700;  // min/max pairs per series and refresh: ≤ 1400 points
 constexpr double kMm = 1e3;
 constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -377,14 +387,21 @@ void PlotPanel::refresh() {
     }
     if (c.zoomed) continue;
     c.x->setRange(t0, std::max(t1, t0 + 1e-3));
+    // Time ticks on round seconds (1-2-5 steps, about five per window), not at the window's edge.
+    c.x->setTickType(QValueAxis::TicksDynamic);
+    c.x->setTickAnchor(0.0);
+    c.x->setTickInterval(nice_step((t1 - t0) / 5.0));
     auto fit = [](QValueAxis* axis, double mn, double mx) {
       if (!axis) return;
       if (!std::isfinite(mn) || !std::isfinite(mx)) {
         axis->setRange(-1, 1);
         return;
       }
-      const double pad = std::max(0.08 * (mx - mn), 1e-3 * std::max(1.0, std::abs(mx)));
-      axis->setRange(mn - pad, mx + pad);
+      // At least one unit (mm, °, N, N·m) tall: a signal at rest is a line at its value, not
+      // noise blown up to ±0.002.
+      const double mid = 0.5 * (mn + mx), half = std::max(0.5 * (mx - mn), 0.5);
+      const double pad = 0.08 * half;
+      axis->setRange(mid - half - pad, mid + half + pad);
       axis->applyNiceNumbers();
     };
     fit(c.y, ymin, ymax);

@@ -1,0 +1,121 @@
+// The window against the real embedded simulator (issue 8 "Tests": "arming and throwing in the
+// simulator ends in a hit shown in the window"): runtime::make_simulated_engine with its clock-
+// paced control and tracking threads, not the scripted FakeEngine. The test clicks T20 in the
+// picker, presses Arm and Throw like an operator and waits for the window to show the result,
+// then saves a screenshot of the window after the hit. Waits are generous (the machine is shared);
+// only the outcome is checked, never a timing.
+#include <QApplication>
+#include <QLabel>
+#include <QPushButton>
+#include <QTest>
+#include <cstdio>
+
+#include "runtime/engine_api.hpp"
+#include "ui/main_window.hpp"
+#include "ui/target_picker.hpp"
+#include "ui_test.hpp"
+
+using dartcatch::model::Ring;
+using dartcatch::model::TargetArea;
+using dartcatch::runtime::CatchState;
+
+namespace {
+
+/// The shipped configuration for a test on a loaded 2-core machine: no memory locking or
+/// SCHED_FIFO, and the overrun watchdog effectively off — a cycle can miss its 125 µs deadline
+/// when other builds run (or under sanitizers), and a fault from that would fail this test for a
+/// reason it does not test (the watchdog has its own: CatchSupervisor.ConsecutiveOverrunsRaiseAFault).
+dartcatch::io::Config loaded_machine_config() {
+  dartcatch::io::Config cfg = dartcatch::ui_test::shipped_config();
+  cfg.realtime.lock_memory = false;
+  cfg.realtime.control.fifo_priority = 0;
+  cfg.realtime.tracking.fifo_priority = 0;
+  cfg.runtime.watchdog.max_consecutive_overruns = 10000;
+  return cfg;
+}
+
+/// Simulator seed of this test: with it the amateur's first throw at T20 is caught on T20 (the
+/// closed loop hits 99.7 % of such throws, docs/benchmarks.md; the seed makes it repeatable).
+constexpr std::uint64_t kSeed = 5;
+
+QPushButton* button(const QWidget* w, const QString& text) {
+  for (QPushButton* b : w->findChildren<QPushButton*>()) {
+    if (b->text().startsWith(text)) return b;
+  }
+  return nullptr;
+}
+
+class SimEngineTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void armingAndThrowingInTheSimulatorEndsInAHitShownInTheWindow() {
+    dartcatch::runtime::SimulatedEngineOptions options;
+    options.seed = kSeed;
+    auto engine = dartcatch::runtime::make_simulated_engine(loaded_machine_config(), options);
+    engine->start();
+    auto texts =
+        dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+    dartcatch::ui::MainWindow window(std::move(engine), std::move(texts));
+    window.resize(1600, 980);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.engine().info().simulated);
+
+    // The simulated engine enables its drives at start: READY within a few seconds.
+    QTRY_VERIFY2_WITH_TIMEOUT(window.stateText() == "READY", qPrintable(window.stateText()), 20000);
+    QPushButton* arm = button(&window, "Arm");
+    QPushButton* throw_button = button(&window, "Throw");
+    QVERIFY(arm && throw_button);
+    QVERIFY(!arm->isEnabled());  // no target yet
+
+    // Click T20 on the picker, as the operator does.
+    const TargetArea t20{Ring::kTriple, 20};
+    auto* picker = window.picker();
+    QTest::mouseClick(picker, Qt::LeftButton, {},
+                      picker->to_widget(picker->board().target_position(t20)).toPoint());
+    QVERIFY(picker->target() == t20);
+    QTRY_VERIFY_WITH_TIMEOUT(arm->isEnabled(), 2000);
+    QTest::mouseClick(arm, Qt::LeftButton);
+    QTRY_VERIFY2_WITH_TIMEOUT(window.stateText() == "ARMED", qPrintable(window.stateText()), 5000);
+    QVERIFY(window.lastSnapshot().target_set && window.lastSnapshot().target == t20);
+
+    QVERIFY(throw_button->isEnabled());
+    QTest::mouseClick(throw_button, Qt::LeftButton);
+    QVERIFY2(!window.logText().contains("throw refused"), qPrintable(window.logText()));
+
+    // Release, flight, catch, hold: the result appears in the window.
+    QTRY_VERIFY_WITH_TIMEOUT(window.lastSnapshot().throws >= 1, 20000);
+    QTRY_VERIFY_WITH_TIMEOUT(window.lastThrowText().contains("#1"), 2000);
+    const QString text = window.lastThrowText();
+    const auto& result = window.lastSnapshot().last_throw;
+    std::printf("throw #1: target %s, hit %s, miss %.1f mm; window: %s\n",
+                dartcatch::model::to_string(result.target).c_str(),
+                dartcatch::model::to_string(result.area).c_str(), result.miss_distance * 1e3,
+                qPrintable(text));
+    QVERIFY2(text.contains("target <b>T20</b>"), qPrintable(text));
+    QVERIFY2(text.contains("T20 ✔"), qPrintable(text));  // hit: the area and the tick
+    QVERIFY2(text.contains(" mm"), qPrintable(text));
+    auto* session = window.findChild<QLabel*>("session");
+    QVERIFY(session != nullptr);
+    QTRY_COMPARE_WITH_TIMEOUT(session->text(), QString("session: 1 / 1 hits"), 2000);
+    QVERIFY2(window.logText().contains("throw #1: target T20, hit T20"), qPrintable(window.logText()));
+    QCOMPARE(window.stateText() == "FAULT", false);
+
+    // A screenshot of the window after the hit, checked not to be blank.
+    QTest::qWait(300);  // a few frames of the 3D view with the dart in the board
+    const QImage shot = window.grab().toImage();
+    QVERIFY(shot.save(dartcatch::ui_test::artifact_path("main_window_sim_hit")));
+    QVERIFY(dartcatch::ui_test::pixel_stddev(shot) > 10);
+    QVERIFY(dartcatch::ui_test::distinct_colors(shot) > 100);
+    const QImage view = window.grabBoardView();
+    QVERIFY(view.save(dartcatch::ui_test::artifact_path("board_view_sim_hit")));
+    QVERIFY(dartcatch::ui_test::pixel_stddev(view) > 5);
+  }
+};
+
+dartcatch::ui_test::Register<SimEngineTest> reg;
+
+}  // namespace
+
+#include "sim_engine_test.moc"
