@@ -21,8 +21,10 @@
 #include <cmath>
 #include <fstream>
 
+#include "fake_engine.hpp"
 #include "io/log/throw_log.hpp"
 #include "runtime/catch_loop.hpp"
+#include "ui/main_window.hpp"
 #include "ui/replay_browser.hpp"
 #include "ui/replay_data.hpp"
 #include "ui/replay_plots.hpp"
@@ -395,6 +397,36 @@ class ReplayTest : public QObject {
       QVERIFY2(dartcatch::ui_test::pixel_stddev(img) > 8, name);
       QVERIFY2(dartcatch::ui_test::distinct_colors(img) > 30, name);
     }
+  }
+
+  void theMainWindowOpensReplayOnTheEngineLogFolder() {
+    auto engine = std::make_unique<dartcatch::ui_test::FakeEngine>(dartcatch::ui_test::shipped_config());
+    engine->info_.log_folder = logs().dir.path().toStdString();
+    ui::MainWindow main(std::move(engine), logs().texts);
+    main.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&main));
+    ui::ReplayWindow* w = main.openReplay();
+    QVERIFY(w != nullptr && w->isVisible());
+    QVERIFY(QTest::qWaitForWindowExposed(w));
+    QCOMPARE(w->folder(), logs().dir.path());
+    QCOMPARE(w->browser()->model()->rowCount(), 4);
+    QCOMPARE(main.openReplay(), w);  // one replay window
+    // Double click on a row opens that throw.
+    ui::ThrowBrowser* b = w->browser();
+    b->view()->sortByColumn(ui::ThrowTableModel::kIndex, Qt::AscendingOrder);
+    const QRect cell = b->view()->visualRect(b->proxy()->index(1, ui::ThrowTableModel::kTarget));
+    QVERIFY2(cell.isValid(), "row 1 not laid out");
+    QTest::mouseClick(b->view()->viewport(), Qt::LeftButton, {}, cell.center());  // selects
+    QTest::mouseDClick(b->view()->viewport(), Qt::LeftButton, {}, cell.center());
+    QVERIFY2(w->hasThrow(), qPrintable(w->errorText()));
+    QCOMPARE(w->replayLog()->log.header.index, 2u);
+    // Re-run takes the live window's tuning panel as it stands.
+    QVERIFY(w->rerun());
+    QVERIFY(w->rerunResult()->identical);
+    const double r_mk = main.tuning()->value("observer.ekf.r_mk").toDouble();
+    QVERIFY(main.tuning()->setValue("observer.ekf.r_mk", QString::number(r_mk * 20.0)));
+    QVERIFY(w->rerun());
+    QVERIFY(!w->rerunResult()->identical);
   }
 
   void screenshotOfTheReplayWindow() {
