@@ -262,6 +262,7 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
     double throw_every = 3.0;
     std::uint64_t seed = 1;
     std::string json;
+    std::string camera, multicast, drives, log;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -279,6 +280,12 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--seed", opt->seed, "seed")->capture_default_str();
   cmd->add_option("--json", opt->json, "print one JSON object to '-' (stdout)");
+  cmd->add_option("--camera", opt->camera,
+                  "robot: NatNet camera server IPv4[:PORT] (Motive, dartcatch-sim); with --camera "
+                  "or --drives the engine drives an external robot and nobody is simulated");
+  cmd->add_option("--multicast", opt->multicast, "robot: camera frames from this multicast group");
+  cmd->add_option("--drives", opt->drives, "robot: UDP drive-bus peer IPv4[:PORT]");
+  cmd->add_option("--log", opt->log, "flight recorder folder: one HDF5 file per armed throw");
   cmd->callback([opt, &global] {
     auto fail = [](const std::string& m) {
       std::cerr << "realtime: " << m << '\n';
@@ -286,12 +293,33 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
     };
     const std::optional<model::TargetArea> target = model::parse_target(opt->target);
     if (!target) fail("unknown target '" + opt->target + "'");
-    const io::Config cfg = io::load_config(global.config_dir);
+    const io::LoadedConfig loaded = io::load_config_with_texts(global.config_dir);
+    const io::Config& cfg = loaded.config;
     if (cfg.thrower_sim.find(opt->profile) == nullptr) fail("unknown profile '" + opt->profile + "'");
-    runtime::SimulatedEngineOptions eo;
-    eo.seed = opt->seed;
-    eo.profile = opt->profile;
-    auto engine = runtime::make_simulated_engine(cfg, eo);
+    const bool robot = !opt->camera.empty() || !opt->drives.empty();
+    std::unique_ptr<runtime::Engine> engine;
+    try {
+      if (robot) {
+        runtime::RobotEngineOptions ro;
+        ro.camera_server = opt->camera;
+        ro.camera_multicast = opt->multicast;
+        ro.drive_peer = opt->drives;
+        ro.auto_enable = true;
+        ro.log_folder = opt->log;
+        ro.config_texts = loaded.texts;
+        engine = runtime::make_robot_engine(cfg, ro);
+      } else {
+        runtime::SimulatedEngineOptions eo;
+        eo.seed = opt->seed;
+        eo.profile = opt->profile;
+        eo.log_folder = opt->log;
+        eo.config_texts = loaded.texts;
+        engine = runtime::make_simulated_engine(cfg, eo);
+      }
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
+    std::cerr << "realtime: " << engine->info().description << '\n';
     engine->start();
     auto wait_state = [&](runtime::CatchState s, double timeout) {
       const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
@@ -304,12 +332,20 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
       fail(std::string("the engine did not get ready: ") + engine->snapshot().reason.data());
     }
     if (const runtime::CommandResult r = engine->arm(*target); !r.ok()) fail(r.message);
-    (void)engine->set_auto_throw(true, opt->throw_every);
+    if (!robot) (void)engine->set_auto_throw(true, opt->throw_every);
     const auto t0 = std::chrono::steady_clock::now();
-    std::this_thread::sleep_for(std::chrono::duration<double>(opt->seconds));
+    const auto t_end = t0 + std::chrono::duration<double>(opt->seconds);
+    while (std::chrono::steady_clock::now() < t_end) {
+      // A robot has no simulated player to re-arm: arm again after each catch, as an operator.
+      if (robot && engine->snapshot().state == runtime::CatchState::kReady) {
+        (void)engine->arm(*target);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const runtime::Snapshot s = engine->snapshot();
     engine->stop();
+    const io::RecorderHealth rh = engine->recorder_health();
     const double minutes = wall / 60.0;
     if (opt->json == "-") {
       std::cout << "{\"seconds\": " << num(wall) << ", \"throws\": " << s.throws
@@ -321,7 +357,8 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
                 << ", \"latency_us\": {\"p50\": " << num(s.latency_p50, 1e6)
                 << ", \"p99\": " << num(s.latency_p99, 1e6) << ", \"max\": " << num(s.latency_max, 1e6)
                 << "}, \"wake_latency_p99_us\": " << num(s.wake_latency_p99, 1e6)
-                << ", \"camera_rate_hz\": " << num(s.camera_rate) << "}\n";
+                << ", \"camera_rate_hz\": " << num(s.camera_rate)
+                << ", \"throws_logged\": " << rh.throws_written << "}\n";
     } else {
       std::printf("%.1f s real time at %s: %d throws, %d hits; state %s %s\n", wall,
                   model::to_string(*target).c_str(), s.throws, s.hits, runtime::to_string(s.state),

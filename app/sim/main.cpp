@@ -35,6 +35,7 @@
 #include "io/drive_bus/udp_drive_bus.hpp"
 #include "io/natnet/server.hpp"
 #include "model/dartboard.hpp"
+#include "runtime/rt/bootstrap.hpp"
 #include "runtime/sim_world.hpp"
 #include "sim/cia402_drive.hpp"
 
@@ -148,6 +149,14 @@ int run(const Options& opt) {
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  if (!driven) {
+    // Paced by the clock: the engine's control-thread bootstrap (SCHED_FIFO, memory locking) but
+    // not its CPU: the engine pins its control thread there, and both would share one core.
+    runtime::RtRequest rq = config.realtime.control.request(
+        "dc-sim", config.realtime.lock_memory, config.realtime.prefault_heap_bytes);
+    rq.cpu = -1;
+    std::printf("dartcatch-sim: %s\n", runtime::apply_rt_request(rq).summary().c_str());
+  }
   std::printf("dartcatch-sim: drives on udp %s:%u, engine %s:%s, plant %s, pace %s\n",
               bus.peer_host.c_str(), static_cast<unsigned>(peer.port()), bus.local_host.c_str(),
               bus.local_port == 0 ? "any" : std::to_string(bus.local_port).c_str(),
@@ -173,6 +182,7 @@ int run(const Options& opt) {
   std::int64_t next_stdin_ns = 0;
   const std::int64_t start_ns = mono_ns();
   std::int64_t deadline = start_ns;
+  sim::ThrowPhase last_phase = world.thrower().phase();
 
   while (!g_stop && (opt.duration <= 0.0 || world.time() < opt.duration - 1e-12)) {
     const double t = world.time();
@@ -231,6 +241,23 @@ int run(const Options& opt) {
     while (const tracking::CameraFrame* f = world.next_arrived_frame()) {
       (void)server.publish(*f, sim_ns());
     }
+    // The ground truth of each throw, for the operator and the tests (the engine never sees it).
+    const sim::ThrowPhase phase = world.thrower().phase();
+    if (phase != last_phase &&
+        (phase == sim::ThrowPhase::kStuck || phase == sim::ThrowPhase::kMissedBoard)) {
+      const sim::ThrowOutcome& o = world.thrower().outcome();
+      if (o.impacted) {
+        std::printf("t=%.4f s: throw %llu landed in %s, %.2f mm from the %s target point\n",
+                    world.time(), static_cast<unsigned long long>(throws),
+                    model::to_string(o.area).c_str(), o.miss_distance * 1e3,
+                    model::to_string(*target).c_str());
+      } else {
+        std::printf("t=%.4f s: throw %llu missed the board\n", world.time(),
+                    static_cast<unsigned long long>(throws));
+      }
+      std::fflush(stdout);
+    }
+    last_phase = phase;
   }
 
   const double wall = static_cast<double>(mono_ns() - start_ns) * 1e-9;

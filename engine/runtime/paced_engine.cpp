@@ -155,7 +155,10 @@ class PacedEngine final : public Engine {
   CommandResult disarm() override { return op(OperatorCommand::kDisarm); }
   CommandResult emergency_stop() override { return op(OperatorCommand::kEmergencyStop); }
   CommandResult reset_fault() override { return op(OperatorCommand::kResetFault); }
-  CommandResult throw_now() override { return submit({.kind = CommandKind::kThrowNow}); }
+  CommandResult throw_now() override {
+    if (!info_.simulated) return no_player();
+    return submit({.kind = CommandKind::kThrowNow});
+  }
   CommandResult set_auto_throw(bool on, double period) override {
     if (!info_.simulated) return no_player();
     if (on && !(period >= 1.0 && period <= 60.0)) {

@@ -17,7 +17,7 @@ drive:
   fault_reaction_time: 1.0e-3 # "fault reaction active" (torque off) before "fault" [s]
   over_torque_time: 0.05      # target torque beyond peak_torque for longer than this → fault [s]
   max_speed: 300.0            # |motor speed| above this → over-speed fault [rad/s] (6 m/s of cable)
-  watchdog_cycles: 16         # no new process data for this many control cycles → fault [1] (2 ms)
+  watchdog_cycles: 80         # no new process data for this many control cycles → fault [1] (10 ms; tolerates a shared VM's stalls over UDP)
 
 bus:
   backend: in_process         # in_process (lockstep with the simulator) | udp (dartcatch-sim, docs/drive-bus.md)
@@ -25,5 +25,5 @@ bus:
   peer_port: 3402             # the peer's UDP port (dartcatch-sim --drive-port) [1]
   local_host: 127.0.0.1       # IPv4 the engine's socket binds to (loopback by default)
   local_port: 3403            # the engine's UDP port; 0 = ephemeral (the peer then accepts any port of local_host) [1]
-  timeout_cycles: 8           # no valid feedback for this many control cycles → timeout [1] (1 ms)
+  timeout_cycles: 40          # no valid feedback for this many control cycles → timeout [1] (5 ms)
   reply_wait: 0.0             # wait up to this long for the reply to this cycle's datagram [s]; 0 = never wait (real time)

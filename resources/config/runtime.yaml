@@ -11,7 +11,7 @@ home_tolerance: 0.002          # returning → ready once x̂ is within this of 
 
 watchdog:
   camera_timeout: 0.1          # no camera frame this long while armed, tracking or catching → fault [s]
-  drive_timeout_cycles: 16     # control cycles without valid drive process data → fault [cycles]
+  drive_timeout_cycles: 80     # control cycles without valid drive process data → fault [cycles] (10 ms)
   max_consecutive_overruns: 16 # control-cycle overruns in a row → fault [cycles] (real-time mode)
   enable_timeout: 0.5          # the drives must reach "operation enabled" within this [s]
 
