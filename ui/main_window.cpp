@@ -104,25 +104,7 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   } else {
     use_2d_view(options.force_2d ? tr("--no-gl") : gl_why);
   }
-  const std::pair<ViewPreset, QString> preset_list[] = {{ViewPreset::kOverview, tr("Overview")},
-                                                        {ViewPreset::kThrower, tr("Thrower")},
-                                                        {ViewPreset::kSide, tr("Side")},
-                                                        {ViewPreset::kTop, tr("Top")}};
-  int key = 1;
-  for (const auto& [preset, name] : preset_list) {
-    auto* b = new QToolButton(presets);
-    b->setText(QString("%1  %2").arg(name).arg(key));
-    b->setToolTip(tr("%1 view (key %2)").arg(name).arg(key));
-    b->setEnabled(view3d_ != nullptr);
-    const ViewPreset p = preset;
-    connect(b, &QToolButton::clicked, this, [this, p] {
-      if (view3d_) view3d_->setView(p);
-    });
-    auto* sc = new QShortcut(QKeySequence(Qt::Key_0 + key), this);
-    connect(sc, &QShortcut::activated, b, &QToolButton::click);
-    pl->addWidget(b);
-    ++key;
-  }
+  add_view_presets(pl, this, view3d_);
   pl->addStretch(1);
   status_view_ = new QLabel(presets);
   status_view_->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));
@@ -635,23 +617,25 @@ void MainWindow::tick() {
   if (t.valid && t.index != last_throw_index_) {
     last_throw_index_ = t.index;
     const bool hit = t.area == t.target;
-    // A robot's result is estimated (last prediction and x̂); its timings after release are NaN.
-    const auto ms = [](double s) {
-      return std::isfinite(s) ? QString::number(s * 1e3, 'f', 0) : QString("–");
-    };
-    last_throw_->setText(
-        tr("<span style='font-size:13pt'><b>#%1</b> &nbsp; target <b>%2</b> &nbsp; hit "
-           "<b style='color:%3'>%4 %5</b></span>%11<br>miss %6 mm · detected %7 ms · first "
-           "prediction %8 ms · settled %9 ms · impact %10 ms")
-            .arg(t.index)
-            .arg(area_name(t.target))
-            .arg(style::css(hit ? style::kOk : style::kFault))
-            .arg(area_name(t.area))
-            .arg(hit ? "✔" : "✘")
-            .arg(t.miss_distance * 1e3, 0, 'f', 1)
-            .arg(ms(t.release_to_detection), ms(t.release_to_first_prediction),
-                 ms(t.release_to_settled), ms(t.release_to_impact))
-            .arg(t.truth ? QString() : tr(" &nbsp;(estimated)")));
+    // A robot's result is estimated (last prediction and x̂); its timings after release are NaN
+    // (unknown) and left out.
+    QStringList details{tr("miss %1 mm").arg(t.miss_distance * 1e3, 0, 'f', 1)};
+    const std::pair<QString, double> timings[] = {{tr("detected"), t.release_to_detection},
+                                                  {tr("first prediction"), t.release_to_first_prediction},
+                                                  {tr("settled"), t.release_to_settled},
+                                                  {tr("impact"), t.release_to_impact}};
+    for (const auto& [name, seconds] : timings) {
+      if (std::isfinite(seconds)) details << tr("%1 %2 ms").arg(name).arg(seconds * 1e3, 0, 'f', 0);
+    }
+    last_throw_->setText(tr("<span style='font-size:13pt'><b>#%1</b> &nbsp; target <b>%2</b> &nbsp; "
+                            "hit <b style='color:%3'>%4 %5</b></span>%6<br>%7")
+                             .arg(t.index)
+                             .arg(area_name(t.target))
+                             .arg(style::css(hit ? style::kOk : style::kFault))
+                             .arg(area_name(t.area))
+                             .arg(hit ? "✔" : "✘")
+                             .arg(t.truth ? QString() : tr(" &nbsp;(estimated)"))
+                             .arg(details.join(" · ")));
     log(tr("throw #%1: target %2, hit %3, miss %4 mm")
             .arg(t.index)
             .arg(area_name(t.target), area_name(t.area))

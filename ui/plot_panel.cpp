@@ -152,8 +152,9 @@ PlotPanel::PlotPanel(std::size_t capacity, QWidget* parent)
                valid, true);
   }
   {
-    Chart& c = add_chart(tr("Frame vibration"), tr("displacement [mm]"));
-    add_signal(c, "frame", QColor(0xa3, 0xe6, 0x35), [](const S& s) { return s.frame_displacement * kMm; });
+    // In µm: the frame moves a few µm to tenths of a mm (a mm scale shows a flat line).
+    Chart& c = add_chart(tr("Frame vibration"), tr("sideways [µm]"));
+    add_signal(c, "frame", QColor(0xa3, 0xe6, 0x35), [](const S& s) { return s.frame_displacement * 1e6; });
   }
 
   connect(opengl_, &QCheckBox::toggled, this, [this](bool on) {

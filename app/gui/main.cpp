@@ -1,7 +1,7 @@
 // dartcatch: the operator application (docs/operator-app.md), on the embedded simulator or a
 // robot (an external NatNet camera server and UDP drive bus, e.g. dartcatch-sim).
 //   dartcatch [--config DIR] [--no-gl] [--profile NAME] [--seed N] [--auto-throw]
-//             [--arm AREA] [--log DIR] [--screenshot FILE --quit-after S]
+//             [--enable] [--arm AREA] [--log DIR] [--screenshot FILE --quit-after S]
 //             [--camera HOST[:PORT] [--multicast GROUP]] [--drives HOST[:PORT]] [--simulator]
 //             [--replay DIR]
 // Without --camera / --drives / --simulator the connection saved by File ▸ Connection… is used.
@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
       "GROUP");
   const QCommandLineOption drives("drives", "Robot: UDP drive-bus peer (dartcatch-sim), IPv4 and port.",
                                   "HOST[:PORT]");
+  const QCommandLineOption enable("enable",
+                                  "Robot: enable the drives at start (else press Enable).");
   const QCommandLineOption arm_at("arm", "Choose AREA (T20, D16, BULL …) and arm once ready.",
                                    "AREA");
   const QCommandLineOption simulator("simulator",
@@ -58,7 +60,7 @@ int main(int argc, char** argv) {
   const QCommandLineOption replay("replay", "Open the replay window on the throw logs of DIR.",
                                   "DIR");
   cli.addOptions({config_opt, no_gl, profile, seed, auto_throw, log_dir, shot, quit, camera,
-                  multicast, drives, simulator, arm_at, replay});
+                  multicast, drives, simulator, enable, arm_at, replay});
   cli.process(app);
   const auto usage_error = [](const QString& what) {
     std::fprintf(stderr, "dartcatch: %s\n", qPrintable(what));
@@ -149,9 +151,13 @@ int main(int argc, char** argv) {
   window_options.connection = start;
   ui::MainWindow window(std::move(engine), std::move(loaded.texts), window_options);
   window.show();
-  if (connection.mode == ui::ConnectionSettings::Mode::kRobot && !window.connectTo(connection)) {
-    std::fprintf(stderr, "dartcatch: %s: not connected, running the embedded simulator\n",
-                 qPrintable(connection.description()));
+  if (connection.mode == ui::ConnectionSettings::Mode::kRobot) {
+    if (!window.connectTo(connection)) {
+      std::fprintf(stderr, "dartcatch: %s: not connected, running the embedded simulator\n",
+                   qPrintable(connection.description()));
+    } else if (cli.isSet(enable)) {
+      window.enableDrives();
+    }
   }
   if (arm_area) {  // arm as soon as the drives are ready (the robot: after Enable)
     window.picker()->setTarget(*arm_area);

@@ -14,6 +14,7 @@
 #include <QSettings>
 #include <QTemporaryDir>
 #include <QTest>
+#include <limits>
 #include <stdexcept>
 
 #include "fake_engine.hpp"
@@ -225,6 +226,22 @@ class ConnectionTest : public QObject {
     // The new engine is the one commanded.
     w.window->enableDrives();
     QVERIFY(!w.engine().commands.empty() && w.engine().commands.back() == "enable");
+    // A robot's result is estimated: said so, unknown timings (NaN) left out.
+    auto& t = w.engine().snap.last_throw;
+    t.valid = true;
+    t.truth = false;
+    t.index = 1;
+    t.target = t.area = dartcatch::model::TargetArea{dartcatch::model::Ring::kTriple, 20};
+    t.miss_distance = 0.0012;
+    t.release_to_detection = 0.05;
+    t.release_to_first_prediction = t.release_to_settled = t.release_to_impact =
+        std::numeric_limits<double>::quiet_NaN();
+    w.window->tick();
+    const QString text = w.window->lastThrowText();
+    QVERIFY2(text.contains("(estimated)") && text.contains("miss 1.2 mm") &&
+                 text.contains("detected 50 ms") && !text.contains("nan") &&
+                 !text.contains("impact"),
+             qPrintable(text));
     // And back to the simulator.
     QVERIFY(w.window->connectTo(shipped_defaults()));
     QVERIFY(w.window->simulatedPlayerGroup()->isEnabled());

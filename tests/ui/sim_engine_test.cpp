@@ -12,6 +12,7 @@
 
 #include "runtime/engine_api.hpp"
 #include "ui/main_window.hpp"
+#include "ui/plot_panel.hpp"
 #include "ui/target_picker.hpp"
 #include "ui_test.hpp"
 
@@ -63,7 +64,8 @@ class SimEngineTest : public QObject {
     QVERIFY(window.engine().info().simulated);
 
     // The simulated engine enables its drives at start: READY within a few seconds.
-    QTRY_VERIFY2_WITH_TIMEOUT(window.stateText() == "READY", qPrintable(window.stateText()), 20000);
+    QTRY_VERIFY2_WITH_TIMEOUT(window.stateText() == "READY",
+                              qPrintable(window.stateText() + ": " + window.reasonText()), 20000);
     QPushButton* arm = button(&window, "Arm");
     QPushButton* throw_button = button(&window, "Throw");
     QVERIFY(arm && throw_button);
@@ -77,7 +79,8 @@ class SimEngineTest : public QObject {
     QVERIFY(picker->target() == t20);
     QTRY_VERIFY_WITH_TIMEOUT(arm->isEnabled(), 2000);
     QTest::mouseClick(arm, Qt::LeftButton);
-    QTRY_VERIFY2_WITH_TIMEOUT(window.stateText() == "ARMED", qPrintable(window.stateText()), 5000);
+    QTRY_VERIFY2_WITH_TIMEOUT(window.stateText() == "ARMED",
+                              qPrintable(window.stateText() + ": " + window.reasonText()), 5000);
     QVERIFY(window.lastSnapshot().target_set && window.lastSnapshot().target == t20);
 
     QVERIFY(throw_button->isEnabled());
@@ -111,6 +114,15 @@ class SimEngineTest : public QObject {
     const QImage view = window.grabBoardView();
     QVERIFY(view.save(dartcatch::ui_test::artifact_path("board_view_sim_hit")));
     QVERIFY(dartcatch::ui_test::pixel_stddev(view) > 5);
+    // Every live plot has data from the real engine's telemetry (none is left empty).
+    auto* plots = window.plots();
+    for (int chart = 0; chart < plots->chartCount(); ++chart) {
+      plots->showChart(chart);
+      plots->refresh();
+      QVERIFY2(plots->pointCount(chart, 0) > 0, qPrintable(QString("chart %1 is empty").arg(chart)));
+      const QImage img = plots->grab().toImage();
+      QVERIFY(img.save(dartcatch::ui_test::artifact_path(QString("plots_sim_%1").arg(chart))));
+    }
   }
 };
 
