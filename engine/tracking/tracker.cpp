@@ -28,6 +28,7 @@ void Tracker::reset() {
     t.detector.reset();
   }
   primary_ = -1;
+  next_id_ = 0;  // as freshly built: a log that starts here replays bit for bit
   planner_.reset();
 }
 

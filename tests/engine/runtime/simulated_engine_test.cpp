@@ -32,14 +32,17 @@ bool wait_for(const Engine& e, Pred pred, double seconds) {
 }
 
 /// The shipped configuration for a test on a shared machine: no memory locking or SCHED_FIFO,
-/// and no overrun watchdog (under sanitizers a cycle can take longer than 125 µs; the watchdog
-/// itself is tested in CatchSupervisor.ConsecutiveOverrunsRaiseAFault).
+/// no overrun watchdog (under sanitizers a cycle can take longer than 125 µs; the watchdog
+/// itself is tested in CatchSupervisor.ConsecutiveOverrunsRaiseAFault), and a camera watchdog
+/// of 1 s instead of 0.1 s (a starved tracking thread at normal priority fell 100 ms behind
+/// once on a loaded VM; CatchLoop.SilentCamerasWhileArmedRaiseAFault tests the watchdog).
 io::Config test_config() {
   io::Config cfg = test::shipped_config();
   cfg.realtime.lock_memory = false;
   cfg.realtime.control.fifo_priority = 0;
   cfg.realtime.tracking.fifo_priority = 0;
   cfg.runtime.watchdog.max_consecutive_overruns = 10000;
+  cfg.runtime.watchdog.camera_timeout = 1.0;
   return cfg;
 }
 
@@ -121,13 +124,17 @@ TEST(SimulatedEngine, RecordsTheArmedThrowAndTheLogReplaysBitExact) {
     EXPECT_TRUE(e->info().simulated);
     e->start();
     ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+    // A throw while not armed first: the tracker has a history (tracks, ids) before the episode.
+    ASSERT_TRUE(e->throw_now().ok());
+    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 1; }, 60.0));
+    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return !s.true_dart_visible; }, 30.0));
     ASSERT_TRUE(e->arm(kT20).ok());
     ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
     const CommandResult thrown = e->throw_now();
     ASSERT_TRUE(thrown.ok()) << thrown.message;
-    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 1; }, 60.0));
+    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 2; }, 60.0));
     ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0))
-        << to_string(e->snapshot().state);
+        << to_string(e->snapshot().state) << ": " << e->snapshot().reason.data();
     done = e->snapshot();
     EXPECT_EQ(e->recorder_health().state, io::RecorderState::kOk) << e->recorder_health().message;
   }  // the engine's destructor flushes the recorder
