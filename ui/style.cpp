@@ -55,4 +55,10 @@ void apply(QApplication& app) {
       "QLineEdit[invalid=\"true\"] { border: 1px solid #ef4444; background: #3a2326; }");
 }
 
+QString fixed(double v, int decimals, int width) {
+  QString text = QString::number(v, 'f', decimals);
+  if (text.startsWith('-') && text.mid(1).toDouble() == 0.0) text.remove(0, 1);
+  return text.rightJustified(width, ' ');
+}
+
 }  // namespace dartcatch::ui::style

@@ -35,6 +35,10 @@ inline const QColor kFault{0xef, 0x44, 0x44};
 /// Fusion style, dark palette, 10 pt UI font, tool-tip and group-box styling.
 void apply(QApplication& app);
 
+/// `v` with `decimals` decimals, right-aligned in `width` characters; a value that rounds to zero
+/// prints as "0.0", never "-0.0" (read-outs of a board at rest).
+[[nodiscard]] QString fixed(double v, int decimals, int width = 0);
+
 /// A colour as "#rrggbb" for style sheets.
 [[nodiscard]] inline QString css(const QColor& c) { return c.name(QColor::HexRgb); }
 
