@@ -5,13 +5,16 @@
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
 #include <QPainter>
+#include <QShortcut>
 #include <QSurfaceFormat>
+#include <QToolButton>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "ui/board_painter.hpp"
+#include "ui/board_view_2d.hpp"
 #include "ui/style.hpp"
 
 namespace dartcatch::ui {
@@ -196,6 +199,42 @@ OrbitCamera OrbitCamera::preset(ViewPreset view) {
       break;
   }
   return c;
+}
+
+BoardViews make_board_views(QStackedWidget* stack, const model::RobotParams& robot,
+                            const model::BoardParams& board, bool force_2d) {
+  BoardViews v;
+  v.view2d = new BoardView2D(robot, board, stack);
+  stack->addWidget(v.view2d);
+  if (!force_2d && opengl_available(&v.why_not)) {
+    v.view3d = new BoardView3D(robot, board, stack);
+    stack->addWidget(v.view3d);
+    stack->setCurrentWidget(v.view3d);
+  }
+  return v;
+}
+
+void add_view_presets(QHBoxLayout* layout, QWidget* owner, BoardView3D* view) {
+  const std::pair<ViewPreset, QString> presets[] = {{ViewPreset::kOverview, QObject::tr("Overview")},
+                                                    {ViewPreset::kThrower, QObject::tr("Thrower")},
+                                                    {ViewPreset::kSide, QObject::tr("Side")},
+                                                    {ViewPreset::kTop, QObject::tr("Top")}};
+  int key = 1;
+  for (const auto& [preset, name] : presets) {
+    auto* b = new QToolButton(layout->parentWidget());
+    b->setText(QString("%1  %2").arg(name).arg(key));
+    b->setToolTip(QObject::tr("%1 view (key %2)").arg(name).arg(key));
+    b->setEnabled(view != nullptr);
+    b->setFocusPolicy(Qt::NoFocus);
+    if (view != nullptr) {
+      const ViewPreset p = preset;
+      QObject::connect(b, &QToolButton::clicked, view, [view, p] { view->setView(p); });
+    }
+    auto* sc = new QShortcut(QKeySequence(Qt::Key_0 + key), owner);
+    QObject::connect(sc, &QShortcut::activated, b, &QToolButton::click);
+    layout->addWidget(b);
+    ++key;
+  }
 }
 
 void set_default_gl_format() {

@@ -6,12 +6,14 @@
 // Mouse: left drag orbits, right/middle drag pans, wheel zooms; presets: thrower, side, top.
 // Draws the latest SceneFrame given to setScene(); the owner calls it from its UI timer.
 
+#include <QHBoxLayout>
 #include <QOpenGLBuffer>
 #include <QOpenGLExtraFunctions>
 #include <QOpenGLShaderProgram>
 #include <QOpenGLTexture>
 #include <QOpenGLVertexArrayObject>
 #include <QOpenGLWidget>
+#include <QStackedWidget>
 #include <QVector3D>
 #include <memory>
 #include <vector>
@@ -40,6 +42,21 @@ struct OrbitCamera {
 
 /// The default surface format of the application: core 3.3, depth buffer, 4× multisampling.
 void set_default_gl_format();
+
+class BoardView2D;
+class BoardView3D;
+/// The board views of a window, added to `stack`: the 2D view always, and the 3D view on top
+/// unless `force_2d` or no OpenGL 3.3 core context can be made (`why_not` then says why).
+struct BoardViews {
+  BoardView2D* view2d = nullptr;
+  BoardView3D* view3d = nullptr;
+  QString why_not;
+};
+[[nodiscard]] BoardViews make_board_views(QStackedWidget* stack, const model::RobotParams& robot,
+                                          const model::BoardParams& board, bool force_2d);
+/// The preset buttons "Overview 1" … "Top 4" into `layout` (disabled when `view` is null), keys
+/// 1–4 as shortcuts of `owner`; the buttons take no focus.
+void add_view_presets(QHBoxLayout* layout, QWidget* owner, BoardView3D* view);
 
 /// One vertex of the lit geometry; a zero normal draws the colour unlit (lines, overlays).
 struct GlVertex {

@@ -93,16 +93,13 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   pl->setContentsMargins(8, 4, 8, 4);
   pl->addWidget(new QLabel(tr("View"), presets));
   views_ = new QStackedWidget(centre);
-  view2d_ = new BoardView2D(config_.robot, config_.board, views_);
-  views_->addWidget(view2d_);
-  QString gl_why;
-  if (!options.force_2d && opengl_available(&gl_why)) {
-    view3d_ = new BoardView3D(config_.robot, config_.board, views_);
-    views_->addWidget(view3d_);
-    views_->setCurrentWidget(view3d_);
+  const BoardViews bv = make_board_views(views_, config_.robot, config_.board, options.force_2d);
+  view2d_ = bv.view2d;
+  view3d_ = bv.view3d;
+  if (view3d_ != nullptr) {
     connect(view3d_, &BoardView3D::glFailed, this, [this](const QString& why) { use_2d_view(why); });
   } else {
-    use_2d_view(options.force_2d ? tr("--no-gl") : gl_why);
+    use_2d_view(options.force_2d ? tr("--no-gl") : bv.why_not);
   }
   add_view_presets(pl, this, view3d_);
   pl->addStretch(1);

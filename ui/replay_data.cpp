@@ -8,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "ui/scene.hpp"
 #include "ui/style.hpp"
 
 namespace dartcatch::ui {
@@ -208,10 +209,8 @@ runtime::Snapshot snapshot_at(const ReplayLog& r, double t, const model::Dartboa
     s.predicted_time_to_impact = f.time_to_impact;
     s.camera_rate = 0.0;
   }
-  const Vec2 tp = board.target_position(log.header.target);
-  const double c = std::cos(s.board_pose[2]), sn = std::sin(s.board_pose[2]);
-  s.target_world = Vec3(s.board_pose[0] + c * tp.x() - sn * tp.y(),
-                        s.board_pose[1] + sn * tp.x() + c * tp.y(), board.params().surface_z);
+  s.target_world = board_to_world(s.board_pose, board.target_position(log.header.target),
+                                  board.params().surface_z);
   if (log.has_outcome && log.outcome.has_impact != 0 && t >= log.outcome.impact_time) {
     runtime::ThrowResult& lt = s.last_throw;
     lt.valid = true;

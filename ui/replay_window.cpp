@@ -62,38 +62,15 @@ ReplayWindow::ReplayWindow(const io::Config& config, const ReplayWindowOptions& 
   hl->addWidget(state_);
 
   views_ = new QStackedWidget(centre);
-  view2d_ = new BoardView2D(config_.robot, config_.board, views_);
-  views_->addWidget(view2d_);
-  QString gl_why;
-  if (!options.force_2d && opengl_available(&gl_why)) {
-    view3d_ = new BoardView3D(config_.robot, config_.board, views_);
-    views_->addWidget(view3d_);
-    views_->setCurrentWidget(view3d_);
-    view3d_->setView(ViewPreset::kOverview);
+  const BoardViews bv = make_board_views(views_, config_.robot, config_.board, options.force_2d);
+  view2d_ = bv.view2d;
+  view3d_ = bv.view3d;
+  if (view3d_ != nullptr) {
     connect(view3d_, &BoardView3D::glFailed, this, [this](const QString& why) { use_2d_view(why); });
   } else {
-    use_2d_view(options.force_2d ? tr("2D requested") : gl_why);
+    use_2d_view(options.force_2d ? tr("2D requested") : bv.why_not);
   }
-  const std::pair<ViewPreset, QString> presets[] = {{ViewPreset::kOverview, tr("Overview")},
-                                                    {ViewPreset::kThrower, tr("Thrower")},
-                                                    {ViewPreset::kSide, tr("Side")},
-                                                    {ViewPreset::kTop, tr("Top")}};
-  int key = 1;
-  for (const auto& [preset, name] : presets) {
-    auto* b = new QToolButton(head);
-    b->setText(QString("%1  %2").arg(name).arg(key));
-    b->setToolTip(tr("%1 view (key %2)").arg(name).arg(key));
-    b->setEnabled(view3d_ != nullptr);
-    b->setFocusPolicy(Qt::NoFocus);
-    const ViewPreset p = preset;
-    connect(b, &QToolButton::clicked, this, [this, p] {
-      if (view3d_) view3d_->setView(p);
-    });
-    auto* sc = new QShortcut(QKeySequence(Qt::Key_0 + key), this);
-    connect(sc, &QShortcut::activated, b, &QToolButton::click);
-    hl->addWidget(b);
-    ++key;
-  }
+  add_view_presets(hl, this, view3d_);
 
   plots_ = new ReplayPlots(centre);
   auto* split = new QSplitter(Qt::Vertical, centre);
