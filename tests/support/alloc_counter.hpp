@@ -9,6 +9,8 @@ namespace dartcatch::test {
 
 /// Number of operator-new calls on this thread since the program started.
 std::size_t allocation_count();
+/// … on all threads (an engine's own threads: subtract the calling thread's).
+std::size_t process_allocation_count();
 
 /// Counts the allocations made while it is alive: `AllocationScope s; step(); s.count() == 0`.
 class AllocationScope {

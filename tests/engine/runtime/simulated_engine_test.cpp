@@ -14,6 +14,7 @@
 
 #include "io/log/replay.hpp"
 #include "runtime/engine_api.hpp"
+#include "support/alloc_counter.hpp"
 #include "support/test_config.hpp"
 
 namespace dartcatch::runtime {
@@ -160,6 +161,27 @@ TEST(SimulatedEngine, RecordsTheArmedThrowAndTheLogReplaysBitExact) {
   const io::ReplayResult r = io::replay_tracking(log, logged, 0.150);
   EXPECT_TRUE(r.identical) << r.first_difference;
   std::filesystem::remove_all(dir);
+}
+
+// The engine's own threads (control at 8 kHz, tracking, the idle service thread) allocate
+// nothing while a throw is tracked, caught and the board returns home: every allocation of the
+// process in that window is the test thread's own (it only sleeps).
+TEST(SimulatedEngine, ItsThreadsAllocateNothingDuringACatch) {
+  auto e = make_simulated_engine(test_config(), quiet_options());
+  e->start();
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  ASSERT_TRUE(e->arm(kT20).ok());
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
+  ASSERT_TRUE(e->throw_now().ok());
+  const std::size_t process0 = test::process_allocation_count();
+  const std::size_t mine0 = test::allocation_count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const std::size_t engine = (test::process_allocation_count() - process0) -
+                             (test::allocation_count() - mine0);
+  const Snapshot s = e->snapshot();
+  EXPECT_EQ(engine, 0u);
+  EXPECT_GE(s.throws, 1) << "the window should cover a whole throw: " << to_string(s.state);
+  e->stop();
 }
 
 }  // namespace
