@@ -147,8 +147,8 @@ QVariant ThrowTableModel::data(const QModelIndex& index, int role) const {
   }
   if (role != Qt::DisplayRole) return {};
   if (!e.readable) {
-    if (col == kResult) return tr("unreadable: %1").arg(e.error.section(": ", 1));
-    if (col == kFile) return e.file;
+    if (col == kResult) return tr("✘ unreadable");
+    if (col == kFile) return tr("%1 — %2").arg(e.file, e.error.section(": ", 1));
     return col == kIndex ? QString() : QStringLiteral("—");
   }
   switch (col) {
@@ -174,8 +174,8 @@ QVariant ThrowTableModel::data(const QModelIndex& index, int role) const {
 QVariant ThrowTableModel::headerData(int section, Qt::Orientation o, int role) const {
   if (o != Qt::Horizontal) return {};
   static const char* const kNames[kColumnCount] = {
-      "#", "time", "target", "area", "result", "miss [mm]", "detect [ms]", "1st pred. [ms]",
-      "settled [ms]", "impact [ms]", "profile", "file"};
+      "#", "time", "target", "area", "result", "miss\n[mm]", "detect\n[ms]", "1st pred.\n[ms]",
+      "settled\n[ms]", "impact\n[ms]", "profile", "file"};
   static const char* const kTips[kColumnCount] = {
       "throw counter of the session",
       "wall-clock time of the throw start",
@@ -278,9 +278,13 @@ ThrowBrowser::ThrowBrowser(QWidget* parent) : QWidget(parent) {
   view_->setWordWrap(false);
   view_->verticalHeader()->hide();
   view_->verticalHeader()->setDefaultSectionSize(22);
-  view_->horizontalHeader()->setStretchLastSection(true);
-  view_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  view_->horizontalHeader()->setSectionResizeMode(ThrowTableModel::kFile, QHeaderView::Stretch);
+  QHeaderView* header = view_->horizontalHeader();
+  header->setStretchLastSection(true);
+  header->setMinimumSectionSize(30);
+  header->setSectionResizeMode(QHeaderView::Interactive);
+  // Widths that show every column but the file name in a 640 px dock (drag to change).
+  const int widths[ThrowTableModel::kColumnCount] = {34, 66, 52, 52, 98, 54, 54, 66, 58, 58, 70, 200};
+  for (int c = 0; c < ThrowTableModel::kColumnCount; ++c) header->resizeSection(c, widths[c]);
   v->addWidget(view_, 1);
   count_ = new QLabel(this);
   count_->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));

@@ -90,7 +90,7 @@ ReplayWindow::ReplayWindow(const io::Config& config, const ReplayWindowOptions& 
   bdock->setObjectName("replay_throws");
   bdock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   bdock->setWidget(browser_);
-  browser_->setMinimumWidth(560);
+  browser_->setMinimumWidth(640);
   addDockWidget(Qt::LeftDockWidgetArea, bdock);
   connect(browser_, &ThrowBrowser::throwActivated, this, [this](const QString& p) { openThrow(p); });
 

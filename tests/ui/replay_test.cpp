@@ -157,9 +157,10 @@ class ReplayTest : public QObject {
     }
     QVERIFY(!reader_message.isEmpty());
     QCOMPARE(m->entry(bad).error, reader_message);
-    QVERIFY2(m->data(m->index(bad, ui::ThrowTableModel::kResult)).toString().startsWith("unreadable"),
+    QVERIFY2(m->data(m->index(bad, ui::ThrowTableModel::kResult)).toString().endsWith("unreadable"),
              qPrintable(m->data(m->index(bad, ui::ThrowTableModel::kResult)).toString()));
     QVERIFY(m->data(m->index(bad, 0), Qt::ToolTipRole).toString().contains(reader_message));
+    QVERIFY(m->data(m->index(bad, ui::ThrowTableModel::kFile)).toString().contains("not an HDF5 file"));
     // Opening it is refused with the reader's message, not a crash.
     QVERIFY(!w->openThrow(logs().corrupt));
     QVERIFY2(w->errorText().contains(reader_message), qPrintable(w->errorText()));
