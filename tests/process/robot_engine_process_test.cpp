@@ -22,16 +22,6 @@ namespace {
 using runtime::CatchState;
 using runtime::Snapshot;
 
-template <class Pred>
-bool wait_for(const runtime::Engine& e, Pred pred, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred(e.snapshot())) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return pred(e.snapshot());
-}
-
 /// The shipped configuration with the engine's threads unpinned (dartcatch-sim, SCHED_FIFO
 /// too, must not share their core), no overrun watchdog (its own test is
 /// CatchSupervisor.ConsecutiveOverrunsRaiseAFault), an ephemeral local drive-bus port and a

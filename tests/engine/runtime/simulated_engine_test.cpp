@@ -15,6 +15,7 @@
 #include "io/log/replay.hpp"
 #include "runtime/engine_api.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/engine_wait.hpp"
 #include "support/test_config.hpp"
 
 namespace dartcatch::runtime {
@@ -22,15 +23,7 @@ namespace {
 
 const model::TargetArea kT20{model::Ring::kTriple, 20};
 
-template <class Pred>
-bool wait_for(const Engine& e, Pred pred, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred(e.snapshot())) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return pred(e.snapshot());
-}
+using test::wait_for;
 
 /// The shipped configuration for a test on a shared machine: no memory locking or SCHED_FIFO,
 /// no overrun watchdog (under sanitizers a cycle can take longer than 125 µs; the watchdog
