@@ -133,9 +133,8 @@ void BoardView2D::paintEvent(QPaintEvent*) {
   }
   p.setPen(style::kText);
   p.drawText(QPointF(14, 46), tr("front view (thrower)   board  x %1 mm   y %2 mm   φ %3°")
-                                  .arg(x[0] * 1e3, 6, 'f', 1)
-                                  .arg(x[1] * 1e3, 6, 'f', 1)
-                                  .arg(x[2] * 180.0 / std::numbers::pi, 6, 'f', 1));
+                                  .arg(style::fixed(x[0] * 1e3, 1, 6), style::fixed(x[1] * 1e3, 1, 6),
+                                       style::fixed(x[2] * 180.0 / std::numbers::pi, 1, 6)));
   p.setPen(style::kTextDim);
   p.drawText(QPointF(14, height() - 12),
              tr("cable tension: blue %1 N → red %2 N   ·   dashed circle: workspace")

@@ -631,9 +631,8 @@ void BoardView3D::paint_overlay() {
   const Pose& x = scene_.board_pose;
   p.setPen(style::kText);
   p.drawText(QPointF(16, 22), tr("board  x %1 mm   y %2 mm   φ %3°")
-                                  .arg(x[0] * 1e3, 6, 'f', 1)
-                                  .arg(x[1] * 1e3, 6, 'f', 1)
-                                  .arg(x[2] * 180.0 / std::numbers::pi, 6, 'f', 1));
+                                  .arg(style::fixed(x[0] * 1e3, 1, 6), style::fixed(x[1] * 1e3, 1, 6),
+                                       style::fixed(x[2] * 180.0 / std::numbers::pi, 1, 6)));
   p.end();
 }
 

@@ -41,7 +41,7 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 
 const QColor kCable[kNumCables] = {QColor(0x60, 0xa5, 0xfa), QColor(0x34, 0xd3, 0x99),
                                    QColor(0xfb, 0xbf, 0x24), QColor(0xf8, 0x71, 0x71),
-                                   QColor(0xc0, 0x84, 0xfc), QColor(0x2d, 0xd4, 0xbf)};
+                                   QColor(0xc0, 0x84, 0xfc), QColor(0xe5, 0xe7, 0xeb)};  // 6: light grey (teal was τ2's twin)
 
 // Chart views whose rubber-band zoom marks the chart as zoomed (auto-scroll stops).
 class ZoomView : public QChartView {
@@ -215,6 +215,10 @@ PlotPanel::Chart& PlotPanel::add_chart(const QString& title, const QString& y_la
     a->setLabelsColor(style::kTextDim);
     a->setTitleBrush(style::kTextDim);
     a->setLabelFormat("%.4g");
+    // Ticks on multiples of a 1-2-5 step (refresh() sets the step); from the first frame on.
+    a->setTickType(QValueAxis::TicksDynamic);
+    a->setTickAnchor(0.0);
+    a->setTickInterval(1.0);
   };
   c.x = new QValueAxis;
   style_axis(c.x, tr("engine time [s]"));
@@ -388,9 +392,7 @@ void PlotPanel::refresh() {
     }
     if (c.zoomed) continue;
     c.x->setRange(t0, std::max(t1, t0 + 1e-3));
-    // Time ticks on round seconds (1-2-5 steps, about five per window), not at the window's edge.
-    c.x->setTickType(QValueAxis::TicksDynamic);
-    c.x->setTickAnchor(0.0);
+    // Time ticks on round seconds (about five per window), not at the window's edge.
     c.x->setTickInterval(nice_step((t1 - t0) / 5.0));
     auto fit = [](QValueAxis* axis, double mn, double mx) {
       if (!axis) return;
@@ -402,8 +404,15 @@ void PlotPanel::refresh() {
       // noise blown up to ±0.002.
       const double mid = 0.5 * (mn + mx), half = std::max(0.5 * (mx - mn), 0.5);
       const double pad = 0.08 * half;
-      axis->setRange(mid - half - pad, mid + half + pad);
-      axis->applyNiceNumbers();
+      // A signal that is never negative (cable forces) keeps its axis at 0, not at −100.
+      const double lo = mn >= 0.0 ? std::max(0.0, mid - half - pad) : mid - half - pad;
+      const double hi = mid + half + pad;
+      // Round ends and ticks on a 1-2-5 step (QValueAxis::applyNiceNumbers can end up with
+      // 133.3-wide ticks whose labels are elided).
+      const double step = nice_step((hi - lo) / 4.0);
+      const double a = std::floor(lo / step) * step, b = std::ceil(hi / step) * step;
+      axis->setRange(a, b);
+      axis->setTickInterval(step);
     };
     fit(c.y, ymin, ymax);
     fit(c.y2, y2min, y2max);
