@@ -30,19 +30,28 @@ QVariant sortable(double v) { return std::isfinite(v) ? QVariant(v) : QVariant()
 
 // Entries already read in this process (reopening the window, several windows), by path; valid
 // while size and modification time match. UI thread only.
-ThrowEntry cached_entry(const QFileInfo& fi) {
-  static std::map<QString, ThrowEntry> cache;
-  const QString key = fi.absoluteFilePath();
-  const auto it = cache.find(key);
-  if (it != cache.end() && it->second.size == fi.size() && it->second.modified == fi.lastModified()) {
+std::map<QString, ThrowEntry>& cache() {
+  static std::map<QString, ThrowEntry> c;
+  return c;
+}
+
+// The cached entry of a file, or a "reading…" placeholder.
+ThrowEntry listed_entry(const QFileInfo& fi) {
+  const auto it = cache().find(fi.absoluteFilePath());
+  if (it != cache().end() && it->second.size == fi.size() && it->second.modified == fi.lastModified()) {
     return it->second;
   }
-  ThrowEntry e = read_throw_entry(key.toStdString());
-  cache[key] = e;
+  ThrowEntry e;
+  e.path = fi.absoluteFilePath().toStdString();
+  e.file = fi.fileName();
+  e.size = fi.size();
+  e.modified = fi.lastModified();
+  e.loading = true;
   return e;
 }
 
 QString result_of(const ThrowEntry& e) {
+  if (e.loading) return QStringLiteral("loading");
   if (!e.readable) return QStringLiteral("unreadable");
   if (!e.has_outcome) return QStringLiteral("none");
   return e.hit ? QStringLiteral("hit") : QStringLiteral("miss");
@@ -52,7 +61,13 @@ QString result_of(const ThrowEntry& e) {
 
 ThrowTableModel::ThrowTableModel(QObject* parent) : QAbstractTableModel(parent) {}
 
+ThrowTableModel::~ThrowTableModel() {
+  stop_ = true;
+  if (worker_.joinable()) worker_.join();
+}
+
 void ThrowTableModel::setFolder(const QString& folder) {
+  stop_ = true;  // the reader gives up the old folder after its current file
   beginResetModel();
   folder_ = folder;
   rows_.clear();
@@ -73,23 +88,23 @@ int ThrowTableModel::rescan() {
   const QFileInfoList files =
       dir.entryInfoList({QStringLiteral("throw_*.h5")}, QDir::Files, QDir::Name);
   QSet<QString> present;
-  int read = 0;
+  int listed = 0;
   for (const QFileInfo& fi : files) {
     present.insert(fi.fileName());
     const int row = rowOf(fi.fileName());
     if (row >= 0) {
       const ThrowEntry& old = rows_[static_cast<std::size_t>(row)];
       if (old.size == fi.size() && old.modified == fi.lastModified()) continue;
-      rows_[static_cast<std::size_t>(row)] = cached_entry(fi);
+      rows_[static_cast<std::size_t>(row)] = listed_entry(fi);
       emit dataChanged(index(row, 0), index(row, kColumnCount - 1));
     } else {
-      ThrowEntry e = cached_entry(fi);
+      ThrowEntry e = listed_entry(fi);
       const int at = static_cast<int>(rows_.size());
       beginInsertRows({}, at, at);
       rows_.push_back(std::move(e));
       endInsertRows();
     }
-    ++read;
+    ++listed;
   }
   for (int row = static_cast<int>(rows_.size()) - 1; row >= 0; --row) {
     if (present.contains(rows_[static_cast<std::size_t>(row)].file)) continue;
@@ -97,7 +112,55 @@ int ThrowTableModel::rescan() {
     rows_.erase(rows_.begin() + row);
     endRemoveRows();
   }
-  return read;
+  start_reading();
+  return listed;
+}
+
+void ThrowTableModel::start_reading() {
+  if (worker_.joinable()) return;  // reader_done() starts the next batch
+  std::vector<std::filesystem::path> todo;
+  for (const ThrowEntry& e : rows_) {
+    if (e.loading) {
+      todo.push_back(e.path);
+      in_flight_.insert(QString::fromStdString(e.path.string()));
+    }
+  }
+  if (todo.empty()) return;
+  stop_ = false;
+  // HDF5 is built thread-safe on Debian (H5_HAVE_THREADSAFE): reading here while the recorder
+  // writes on its own thread is allowed. Results come back as queued calls on this object
+  // (dropped by Qt if it is gone by then; the destructor joins).
+  worker_ = std::thread([this, todo = std::move(todo)] {
+    for (const std::filesystem::path& p : todo) {
+      if (stop_) break;
+      ThrowEntry e = read_throw_entry(p);
+      QMetaObject::invokeMethod(this, [this, e = std::move(e)] { deliver(e); }, Qt::QueuedConnection);
+    }
+    QMetaObject::invokeMethod(this, [this] { reader_done(); }, Qt::QueuedConnection);
+  });
+}
+
+void ThrowTableModel::deliver(const ThrowEntry& e) {
+  const QString key = QString::fromStdString(e.path.string());
+  in_flight_.erase(key);
+  cache()[key] = e;
+  int row = -1;
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    if (rows_[i].path == e.path) row = static_cast<int>(i);
+  }
+  if (row < 0) return;  // removed meanwhile, or another folder by now
+  ThrowEntry& r = rows_[static_cast<std::size_t>(row)];
+  if (r.size != e.size || r.modified != e.modified) return;  // changed meanwhile: read again
+  r = e;
+  emit dataChanged(index(row, 0), index(row, kColumnCount - 1));
+  emit entryLoaded(row);
+}
+
+void ThrowTableModel::reader_done() {
+  if (worker_.joinable()) worker_.join();
+  in_flight_.clear();
+  start_reading();  // files listed (or changed) while the thread ran
+  if (!loading()) emit idle();
 }
 
 int ThrowTableModel::rowCount(const QModelIndex& parent) const {
@@ -112,6 +175,12 @@ QVariant ThrowTableModel::data(const QModelIndex& index, int role) const {
   const ThrowEntry& e = rows_[static_cast<std::size_t>(index.row())];
   const int col = index.column();
   if (role == kResultRole) return result_of(e);
+  if (e.loading) {
+    if (role == Qt::DisplayRole) {
+      return col == kFile ? e.file : col == kResult ? tr("reading…") : QString();
+    }
+    return role == Qt::ForegroundRole ? QVariant(style::kTextDim) : QVariant();
+  }
   if (role == Qt::ToolTipRole) {
     if (!e.readable) return tr("%1 cannot be read:\n%2").arg(e.file, e.error);
     return tr("%1, %2 — %3 control cycles, %4 camera frames; timings after the %5")
@@ -307,6 +376,7 @@ ThrowBrowser::ThrowBrowser(QWidget* parent) : QWidget(parent) {
   connect(proxy_, &QAbstractItemModel::modelReset, this, update_count);
   connect(proxy_, &QAbstractItemModel::layoutChanged, this, update_count);
   connect(model_, &QAbstractItemModel::dataChanged, this, update_count);
+  connect(model_, &ThrowTableModel::idle, this, &ThrowBrowser::update_targets);
 
   connect(text_, &QLineEdit::textChanged, proxy_, &ThrowFilterProxy::setText);
   connect(target_, &QComboBox::currentIndexChanged, this,
@@ -362,7 +432,7 @@ void ThrowBrowser::rescan() {
   if (watcher_->directories().isEmpty() && QFileInfo(model_->folder()).isDir()) {
     watcher_->addPath(model_->folder());  // the recorder creates the folder at its first throw
   }
-  if (model_->rescan() > 0) update_targets();
+  (void)model_->rescan();
 }
 
 void ThrowBrowser::update_targets() {

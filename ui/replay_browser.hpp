@@ -5,12 +5,16 @@
 // — sorted and filtered through a QSortFilterProxyModel (free text, target, hit/miss/unreadable).
 // A file the reader refuses is listed as unreadable with the reader's message (tool tip and
 // "result" column), never a crash. The folder is watched (QFileSystemWatcher plus a 2 s poll):
-// new throws appear as they land; a file is read once per (size, modification time).
+// new throws appear as they land. A file is read once per (size, modification time), on a
+// background thread (a whole log takes ≈ 0.1 s): its row shows "reading…" until then.
 
 #include <QAbstractTableModel>
 #include <QSortFilterProxyModel>
 #include <QString>
 #include <QWidget>
+#include <atomic>
+#include <set>
+#include <thread>
 #include <vector>
 
 #include "ui/replay_data.hpp"
@@ -50,10 +54,14 @@ class ThrowTableModel : public QAbstractTableModel {
   static constexpr int kResultRole = Qt::UserRole + 2;
 
   explicit ThrowTableModel(QObject* parent = nullptr);
+  /// Stops the reader thread (after the file it is reading).
+  ~ThrowTableModel() override;
 
-  /// Rescans the folder: new or changed files are read, vanished ones removed. Returns the
-  /// number of files (re)read.
+  /// Rescans the folder: new or changed files are listed and queued for reading, vanished ones
+  /// removed. Returns the number of files (re)listed.
   int rescan();
+  /// True while files are being read (tests wait for false).
+  [[nodiscard]] bool loading() const { return !in_flight_.empty() || worker_.joinable(); }
   void setFolder(const QString& folder);
   [[nodiscard]] const QString& folder() const { return folder_; }
   [[nodiscard]] const ThrowEntry& entry(int row) const { return rows_[static_cast<std::size_t>(row)]; }
@@ -64,9 +72,21 @@ class ThrowTableModel : public QAbstractTableModel {
   QVariant data(const QModelIndex& index, int role = Qt::DisplayRole) const override;
   QVariant headerData(int section, Qt::Orientation o, int role = Qt::DisplayRole) const override;
 
+ signals:
+  /// A file was read (its row changed); `idle`: nothing is being read any more.
+  void entryLoaded(int row);
+  void idle();
+
  private:
+  void start_reading();
+  void deliver(const ThrowEntry& e);
+  void reader_done();
+
   QString folder_;
   std::vector<ThrowEntry> rows_;
+  std::set<QString> in_flight_;  ///< paths handed to the reader thread
+  std::thread worker_;           ///< at most one; joined when it reports done
+  std::atomic<bool> stop_{false};
 };
 
 /// Filter: free text (file, target, area, profile, error; case-insensitive), the target name

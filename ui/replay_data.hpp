@@ -36,6 +36,7 @@ struct ThrowEntry {
   qint64 size = 0;          ///< [bytes]
   QDateTime modified;       ///< file modification time (cache key with size)
   bool readable = false;
+  bool loading = false;     ///< listed, being read (browser: a background thread)
   QString error;            ///< the reader's message (io::LogError::what) if !readable
   int index = 0;            ///< throw counter of the session
   QDateTime wall_time;      ///< begin_throw, local time

@@ -88,12 +88,20 @@ Logs& logs() {
   return l;
 }
 
+// Waits until the browser's reader thread has read every listed file.
+void wait_listed(ui::ThrowBrowser* b) {
+  if (!QTest::qWaitFor([b] { return !b->model()->loading(); }, 60000)) {
+    qWarning("the throw browser is still reading after 60 s");
+  }
+}
+
 std::unique_ptr<ui::ReplayWindow> make_window() {
   auto w = std::make_unique<ui::ReplayWindow>(dartcatch::ui_test::shipped_config());
   w->resize(1680, 1000);
   w->show();
   [[maybe_unused]] const bool exposed = QTest::qWaitForWindowExposed(w.get());
   w->setFolder(logs().dir.path());
+  wait_listed(w->browser());
   return w;
 }
 
@@ -113,6 +121,12 @@ class ReplayTest : public QObject {
     t.start();
     QCOMPARE(int(logs().files.size()), 3);
     qInfo("three throws logged in %.1f s", double(t.elapsed()) * 1e-3);
+    // What a browser row costs (docs/operator-app.md): reading one whole file.
+    t.restart();
+    const ui::ThrowEntry e = ui::read_throw_entry(logs().files[0].toStdString());
+    qInfo("%s: %.1f MB, %d cycles, %d frames, read in %lld ms", qPrintable(e.file),
+          double(e.size) / 1e6, e.cycles, e.frames, t.elapsed());
+    QVERIFY(e.readable);
   }
 
   void browserListsEveryThrowAsTheReaderReadsIt() {
@@ -208,6 +222,10 @@ class ReplayTest : public QObject {
     QVERIFY(QFile::copy(logs().files[0], copy));
     // QFileSystemWatcher (debounced 300 ms), else the 2 s poll.
     QTRY_COMPARE_WITH_TIMEOUT(w->browser()->model()->rowCount(), 5, 8000);
+    wait_listed(w->browser());
+    const int row = w->browser()->model()->rowOf("throw_0004.h5");
+    QVERIFY(w->browser()->model()->entry(row).readable);
+    QCOMPARE(w->browser()->model()->entry(row).target, QString("T20"));
     QVERIFY(QFile::remove(copy));
     QTRY_COMPARE_WITH_TIMEOUT(w->browser()->model()->rowCount(), 4, 8000);
   }
@@ -410,6 +428,7 @@ class ReplayTest : public QObject {
     QVERIFY(w != nullptr && w->isVisible());
     QVERIFY(QTest::qWaitForWindowExposed(w));
     QCOMPARE(w->folder(), logs().dir.path());
+    wait_listed(w->browser());
     QCOMPARE(w->browser()->model()->rowCount(), 4);
     QCOMPARE(main.openReplay(), w);  // one replay window
     // Double click on a row opens that throw.
