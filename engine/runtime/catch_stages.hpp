@@ -120,8 +120,6 @@ class ControlStage {
 
   /// What the tracking stage should do.
   [[nodiscard]] const TrackingRequest& request() const { return request_; }
-  /// Asks the tracking stage to forget every track (a new throw episode). Real-time safe.
-  void request_tracker_reset() { ++request_.reset_count; }
   [[nodiscard]] const CatchSupervisor& supervisor() const { return supervisor_; }
   [[nodiscard]] CatchSupervisor& supervisor() { return supervisor_; }
   [[nodiscard]] const DriveMaster& drives() const { return master_; }

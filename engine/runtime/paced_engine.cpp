@@ -317,6 +317,9 @@ class PacedEngine final : public Engine {
       case CommandKind::kOperator: {
         const char* why = "";
         const CommandResult::Kind k = control_.command(c.op, c.target, &why);
+        // The new state before the answer: a front end that acts on "accepted" (e.g. tuning
+        // right after arm) must already see it.
+        state_.store(static_cast<std::uint8_t>(control_.supervisor().state()));
         post(c.id, k, why);
         return;
       }
@@ -419,7 +422,8 @@ class PacedEngine final : public Engine {
     impact_seen_ = false;
     settle_.clear();
     episode_target_ = control_.supervisor().target();
-    control_.request_tracker_reset();  // the file starts with a fresh tracker (replay)
+    // The supervisor reset the tracker at the arm (in this cycle's step): the file holds only
+    // frames processed after that reset, so that a replay reproduces it bit for bit.
     episode_reset_ = control_.request().reset_count;
     if (!recorder_) return;
     io::ThrowHeader h;

@@ -16,9 +16,9 @@
 // it from the tracking thread through a ring of their own). Changes that must allocate (tuning,
 // thrower profile) are applied in a safe state by pausing both threads (docs/runtime.md).
 //
-// A throw file spans one armed episode: from the arm command (the tracker is reset there, so
-// that `dartcatch-cli replay` reproduces the file bit for bit) to the return home, a fault, or
-// a disarm.
+// A throw file spans one armed episode: from the arm command (the state machine resets the
+// tracker there; only frames processed after that reset are written, so that `dartcatch-cli
+// replay` reproduces the file bit for bit) to the return home, a fault, or a disarm.
 
 #include <cstdint>
 #include <limits>

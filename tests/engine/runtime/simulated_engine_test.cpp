@@ -168,12 +168,14 @@ TEST(SimulatedEngine, ItsThreadsAllocateNothingDuringACatch) {
   ASSERT_TRUE(e->throw_now().ok());
   const std::size_t process0 = test::process_allocation_count();
   const std::size_t mine0 = test::allocation_count();
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  // Until the throw is over and the board is home again (wait_for allocates nothing; the
+  // sanitizer builds run slower than real time, hence the generous limit).
+  const bool done = wait_for(
+      *e, [](const Snapshot& s) { return s.throws >= 1 && s.state == CatchState::kReady; }, 60.0);
   const std::size_t engine = (test::process_allocation_count() - process0) -
                              (test::allocation_count() - mine0);
-  const Snapshot s = e->snapshot();
+  EXPECT_TRUE(done) << "the window should cover a whole throw: " << to_string(e->snapshot().state);
   EXPECT_EQ(engine, 0u);
-  EXPECT_GE(s.throws, 1) << "the window should cover a whole throw: " << to_string(s.state);
   e->stop();
 }
 
