@@ -111,6 +111,7 @@ int ThrowTableModel::rescan() {
     beginRemoveRows({}, row, row);
     rows_.erase(rows_.begin() + row);
     endRemoveRows();
+    ++listed;
   }
   start_reading();
   return listed;
@@ -432,7 +433,7 @@ void ThrowBrowser::rescan() {
   if (watcher_->directories().isEmpty() && QFileInfo(model_->folder()).isDir()) {
     watcher_->addPath(model_->folder());  // the recorder creates the folder at its first throw
   }
-  (void)model_->rescan();
+  if (model_->rescan() > 0) update_targets();  // cached rows (no reader pass, so no idle())
 }
 
 void ThrowBrowser::update_targets() {

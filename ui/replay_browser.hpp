@@ -58,7 +58,7 @@ class ThrowTableModel : public QAbstractTableModel {
   ~ThrowTableModel() override;
 
   /// Rescans the folder: new or changed files are listed and queued for reading, vanished ones
-  /// removed. Returns the number of files (re)listed.
+  /// removed. Returns the number of rows added, changed or removed.
   int rescan();
   /// True while files are being read (tests wait for false).
   [[nodiscard]] bool loading() const { return !in_flight_.empty() || worker_.joinable(); }
