@@ -24,15 +24,19 @@ using dartcatch::runtime::CatchState;
 namespace {
 
 /// The shipped configuration for a test on a loaded 2-core machine: no memory locking or
-/// SCHED_FIFO, and the overrun watchdog effectively off — a cycle can miss its 125 µs deadline
-/// when other builds run (or under sanitizers), and a fault from that would fail this test for a
-/// reason it does not test (the watchdog has its own: CatchSupervisor.ConsecutiveOverrunsRaiseAFault).
+/// SCHED_FIFO, the overrun watchdog effectively off — a cycle can miss its 125 µs deadline when
+/// other builds run (or under sanitizers) — and a camera watchdog of 1 s instead of 0.1 s (the
+/// tracking thread was starved for longer than 0.1 s once while armed here: "camera stream
+/// silent"). A fault from either would fail this test for a reason it does not test; the
+/// watchdogs have their own tests (CatchSupervisor.ConsecutiveOverrunsRaiseAFault,
+/// CatchLoop.SilentCamerasWhileArmedRaiseAFault).
 dartcatch::io::Config loaded_machine_config() {
   dartcatch::io::Config cfg = dartcatch::ui_test::shipped_config();
   cfg.realtime.lock_memory = false;
   cfg.realtime.control.fifo_priority = 0;
   cfg.realtime.tracking.fifo_priority = 0;
   cfg.runtime.watchdog.max_consecutive_overruns = 10000;
+  cfg.runtime.watchdog.camera_timeout = 1.0;
   return cfg;
 }
 
@@ -85,9 +89,9 @@ class SimEngineTest : public QObject {
     QVERIFY(window.lastSnapshot().target_set && window.lastSnapshot().target == t20);
 
     QVERIFY(throw_button->isEnabled());
-    // Throw. Should the engine refuse (seen once in about a dozen runs, in the whole suite on a
-    // loaded machine, reason not captured; it is printed now), the operator clicks again — for
-    // at most 10 s.
+    // Throw. Should the engine refuse (seen once in about a dozen runs of the whole suite on a
+    // loaded machine, probably the camera watchdog's fault above; the reason is printed now),
+    // the operator clicks again — for at most 10 s.
     QElapsedTimer since_first_click;
     since_first_click.start();
     while (true) {
