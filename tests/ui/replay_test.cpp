@@ -449,6 +449,22 @@ class ReplayTest : public QObject {
     QVERIFY(!w->rerunResult()->identical);
   }
 
+  void theTwoDFallbackPlaysToo() {
+    ui::ReplayWindowOptions o;
+    o.force_2d = true;
+    ui::ReplayWindow w(dartcatch::ui_test::shipped_config(), o);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(!w.using_gl());
+    QVERIFY(w.openThrow(logs().files[1]));
+    w.seek(w.replayLog()->begin + 0.5 * (w.replayLog()->end - w.replayLog()->begin));
+    const QImage img = w.grabView();
+    QVERIFY(img.save(dartcatch::ui_test::artifact_path("replay_view_2d")));
+    QVERIFY(dartcatch::ui_test::pixel_stddev(img) > 8);
+    QVERIFY(dartcatch::ui_test::distinct_colors(img) > 50);
+  }
+
   void screenshotOfTheReplayWindow() {
     auto w = make_window();
     QVERIFY(w->openThrow(logs().files[0]));
