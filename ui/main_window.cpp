@@ -231,6 +231,10 @@ QWidget* MainWindow::build_operation_panel() {
   reason_ = new QLabel(panel);
   reason_->setObjectName("reason");
   reason_->setWordWrap(true);
+  // Two lines reserved: a fault reason that wraps is never cut to its first line (the scroll
+  // area does not always re-lay the panel out when the text grows).
+  reason_->setMinimumHeight(2 * reason_->fontMetrics().lineSpacing() + 4);
+  reason_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
   reason_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   v->addWidget(reason_);
 
@@ -240,8 +244,10 @@ QWidget* MainWindow::build_operation_panel() {
   g->setSpacing(6);
   enable_ = new QPushButton(tr("Enable drives"), cmd);
   disable_ = new QPushButton(tr("Disable"), cmd);
+  disable_->setToolTip(tr("Disable the drives (ready or fault)"));
   arm_ = new QPushButton(tr("Arm   [Space]"), cmd);
-  disarm_ = new QPushButton(tr("Disarm   [Space]"), cmd);
+  disarm_ = new QPushButton(tr("Disarm"), cmd);
+  disarm_->setToolTip(tr("Disarm [Space]"));
   reset_ = new QPushButton(tr("Reset fault"), cmd);
   stop_ = new QPushButton(tr("EMERGENCY STOP   [Esc]"), cmd);
   stop_->setObjectName("estop");
@@ -252,12 +258,14 @@ QWidget* MainWindow::build_operation_panel() {
       "QPushButton#estop:hover { background: #dc2626; }");
   arm_->setStyleSheet("QPushButton:enabled { background: #0e7490; font-weight: bold; }");
   for (QPushButton* b : {enable_, disable_, arm_, disarm_, reset_}) b->setMinimumHeight(28);
+  // Three columns: drives (enable, disable, reset), arming, and the stop across (compact: the
+  // last throw and the event log stay in view).
   g->addWidget(enable_, 0, 0);
   g->addWidget(disable_, 0, 1);
-  g->addWidget(arm_, 1, 0);
-  g->addWidget(disarm_, 1, 1);
-  g->addWidget(reset_, 2, 0, 1, 2);
-  g->addWidget(stop_, 3, 0, 1, 2);
+  g->addWidget(reset_, 0, 2);
+  g->addWidget(arm_, 1, 0, 1, 2);
+  g->addWidget(disarm_, 1, 2);
+  g->addWidget(stop_, 2, 0, 1, 3);
   connect(enable_, &QPushButton::clicked, this, &MainWindow::enableDrives);
   connect(disable_, &QPushButton::clicked, this, &MainWindow::disableDrives);
   connect(arm_, &QPushButton::clicked, this, &MainWindow::arm);
@@ -544,7 +552,10 @@ void MainWindow::poll_recorder() {
   const io::RecorderHealth h = engine_->recorder_health();
   const std::uint64_t drops = h.cycles_dropped + h.frames_dropped + h.events_dropped + h.markers_dropped;
   const bool failing = h.state != io::RecorderState::kOk;
-  QString text = tr("recorder %1 throws · drops %2").arg(h.throws_written).arg(drops);
+  QString text = (h.throws_written == 1 ? tr("recorder %1 throw · drops %2")
+                                         : tr("recorder %1 throws · drops %2"))
+                     .arg(h.throws_written)
+                     .arg(drops);
   if (h.throws_failed > 0) text += tr(" · %1 failed").arg(h.throws_failed);
   if (failing) {
     text = tr("recorder %1: %2 · %3").arg(io::to_string(h.state), QString::fromStdString(h.message), text);
