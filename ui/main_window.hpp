@@ -47,6 +47,11 @@ class ReplayWindow;
 using EngineFactory = std::function<std::unique_ptr<runtime::Engine>(const ConnectionSettings&,
                                                                      const io::Config&)>;
 
+/// The application's factory: make_simulated_engine(config, simulator) for the simulator,
+/// make_robot_engine(config, to_robot_engine(c) + the simulator options' log folder and config
+/// texts) for a robot; the engine is started.
+[[nodiscard]] EngineFactory make_engine_factory(const runtime::SimulatedEngineOptions& simulator);
+
 struct MainWindowOptions {
   bool force_2d = false;  ///< --no-gl: never create the OpenGL view
   /// File ▸ Connection… restarts the engine through this; empty: the action is disabled.

@@ -119,20 +119,7 @@ int main(int argc, char** argv) {
   options.auto_throw = cli.isSet(auto_throw);
   options.log_folder = cli.value(log_dir).toStdString();
   options.config_texts = loaded.texts;  // into every throw log
-  const ui::EngineFactory factory = [options](const ui::ConnectionSettings& c,
-                                              const io::Config& config) {
-    std::unique_ptr<runtime::Engine> e;
-    if (c.mode == ui::ConnectionSettings::Mode::kRobot) {
-      runtime::RobotEngineOptions robot = ui::to_robot_engine(c);
-      robot.log_folder = options.log_folder;
-      robot.config_texts = options.config_texts;
-      e = runtime::make_robot_engine(config, robot);
-    } else {
-      e = runtime::make_simulated_engine(config, options);
-    }
-    e->start();
-    return e;
-  };
+  const ui::EngineFactory factory = ui::make_engine_factory(options);
   // The window always starts on the simulator; a robot is connected next, so that a robot that
   // does not answer is an error dialog over a usable window (MainWindow::connectTo).
   ui::ConnectionSettings start = connection;

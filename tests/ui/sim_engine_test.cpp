@@ -6,7 +6,9 @@
 // only the outcome is checked, never a timing.
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QGroupBox>
 #include <QLabel>
+#include <QMessageBox>
 #include <QPushButton>
 #include <QTest>
 #include <cstdio>
@@ -141,6 +143,41 @@ class SimEngineTest : public QObject {
       const QImage img = plots->grab().toImage();
       QVERIFY(img.save(dartcatch::ui_test::artifact_path(QString("plots_sim_%1").arg(chart))));
     }
+  }
+
+  /// The application's own factory (make_robot_engine) against a camera server that does not
+  /// exist: after natnet.yaml's connect timeout an error dialog names the server, and the window
+  /// goes on with a real simulated engine that commands reach.
+  void aRobotThatDoesNotAnswerIsAnErrorDialogOverAUsableSimulator() {
+    dartcatch::io::Config cfg = loaded_machine_config();
+    cfg.natnet.connect_timeout = 0.5;  // the test need not wait the shipped 2 s
+    cfg.drive_bus.local_port = 0;      // ephemeral: another test may hold drives.yaml's 3403
+    dartcatch::runtime::SimulatedEngineOptions sim;
+    sim.seed = kSeed;
+    dartcatch::ui::MainWindowOptions o;
+    o.engine_factory = dartcatch::ui::make_engine_factory(sim);
+    auto texts =
+        dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+    dartcatch::ui::ConnectionSettings start = dartcatch::ui::ConnectionSettings::defaults(cfg);
+    dartcatch::ui::MainWindow window(o.engine_factory(start, cfg), std::move(texts), o);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    // Nobody answers NatNet on 127.0.0.1:9 (discard) — unicast, so no multicast join either.
+    dartcatch::ui::ConnectionSettings robot = start;
+    robot.mode = dartcatch::ui::ConnectionSettings::Mode::kRobot;
+    robot.camera = {"127.0.0.1", 9};
+    robot.camera_multicast = false;
+    robot.drives = {"127.0.0.1", 9};
+    QVERIFY(!window.connectTo(robot));
+    auto* box = window.findChild<QMessageBox*>("connection_error");
+    QVERIFY(box != nullptr && box->isVisible());
+    std::printf("connection error shown: %s\n", qPrintable(box->informativeText()));
+    QVERIFY2(box->informativeText().contains("127.0.0.1:9"), qPrintable(box->informativeText()));
+    QVERIFY(window.engine().info().simulated);
+    QVERIFY(window.simulatedPlayerGroup()->isEnabled());
+    QTRY_VERIFY2_WITH_TIMEOUT(window.stateText() == "READY",
+                              qPrintable(window.stateText() + ": " + window.reasonText()), 20000);
+    box->close();
   }
 };
 

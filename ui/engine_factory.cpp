@@ -1,0 +1,21 @@
+#include "ui/main_window.hpp"
+
+namespace dartcatch::ui {
+
+EngineFactory make_engine_factory(const runtime::SimulatedEngineOptions& simulator) {
+  return [simulator](const ConnectionSettings& c, const io::Config& config) {
+    std::unique_ptr<runtime::Engine> e;
+    if (c.mode == ConnectionSettings::Mode::kRobot) {
+      runtime::RobotEngineOptions robot = to_robot_engine(c);
+      robot.log_folder = simulator.log_folder;
+      robot.config_texts = simulator.config_texts;
+      e = runtime::make_robot_engine(config, robot);
+    } else {
+      e = runtime::make_simulated_engine(config, simulator);
+    }
+    e->start();
+    return e;
+  };
+}
+
+}  // namespace dartcatch::ui
