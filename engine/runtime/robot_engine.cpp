@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -74,11 +75,14 @@ class RobotBackend final : public PacedBackend {
                         "), drives " + bus_params_.peer_host + ":" +
                         std::to_string(bus_params_.peer_port);
     if (natnet_.connect() != io::natnet::ConnectStatus::kConnected) {
-      throw std::runtime_error("no NatNet camera server answered at " +
-                               natnet_.params().server_address + ":" +
-                               std::to_string(natnet_.params().command_port) + " within " +
-                               std::to_string(natnet_.params().connect_timeout) +
-                               " s (is Motive / dartcatch-sim running and streaming?)");
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "no NatNet camera server answered at %s:%u within %.1f s (is Motive / "
+                    "dartcatch-sim running and streaming?)",
+                    natnet_.params().server_address.c_str(),
+                    static_cast<unsigned>(natnet_.params().command_port),
+                    natnet_.params().connect_timeout);
+      throw std::runtime_error(text);
     }
   }
   ~RobotBackend() override { stop(); }
