@@ -82,7 +82,7 @@ if(DARTCATCH_BUILD_TESTS)
       add_test(NAME test_ui COMMAND test_ui)
       set_tests_properties(test_ui PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;DARTCATCH_NO_GL=1")
     endif()
-    set_tests_properties(test_ui PROPERTIES LABELS "ui" TIMEOUT 120)
+    set_tests_properties(test_ui PROPERTIES LABELS "ui" TIMEOUT 300)  # 30–60 s here; CI may be slower
   endif()
 
   # Tests against the offline IPOPT reference solutions (engine/reference/).

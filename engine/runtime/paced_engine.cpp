@@ -45,7 +45,7 @@ struct Command {
   std::uint64_t id = 0;
   CommandKind kind = CommandKind::kOperator;
   OperatorCommand op = OperatorCommand::kEnable;
-  model::TargetArea target;
+  model::TargetArea target{};
   bool flag = false;
   double value = 0.0;
 };
