@@ -206,15 +206,7 @@ PlotPanel::Chart& PlotPanel::add_chart(const QString& title, const QString& y_la
   c.chart->legend()->setLabelColor(style::kText);
   c.chart->setAnimationOptions(QChart::NoAnimation);
   auto style_axis = [](QValueAxis* a, const QString& label) {
-    a->setTitleText(label);
-    QFont f = a->titleFont();
-    f.setPointSizeF(8.5);
-    f.setBold(false);
-    a->setTitleFont(f);
-    a->setGridLineColor(style::kGrid);
-    a->setLabelsColor(style::kTextDim);
-    a->setTitleBrush(style::kTextDim);
-    a->setLabelFormat("%.4g");
+    style::value_axis(a, label);
     // Ticks on multiples of a 1-2-5 step (refresh() sets the step); from the first frame on.
     a->setTickType(QValueAxis::TicksDynamic);
     a->setTickAnchor(0.0);

@@ -168,15 +168,7 @@ void ReplayPlots::setCharts(std::vector<ReplayChart> charts, double begin, doubl
     c.chart->legend()->setLabelColor(style::kText);
     auto axis = [](const QString& title) {
       auto* a = new QValueAxis;
-      a->setTitleText(title);
-      QFont f = a->titleFont();
-      f.setPointSizeF(8.5);
-      f.setBold(false);
-      a->setTitleFont(f);
-      a->setGridLineColor(style::kGrid);
-      a->setLabelsColor(style::kTextDim);
-      a->setTitleBrush(style::kTextDim);
-      a->setLabelFormat("%.4g");
+      style::value_axis(a, title);
       return a;
     };
     c.x = axis(tr("engine time [s]"));

@@ -4,6 +4,7 @@
 #include <QFont>
 #include <QPalette>
 #include <QStyleFactory>
+#include <QValueAxis>
 #include <algorithm>
 
 namespace dartcatch::ui::style {
@@ -59,6 +60,18 @@ QString fixed(double v, int decimals, int width) {
   QString text = QString::number(v, 'f', decimals);
   if (text.startsWith('-') && text.mid(1).toDouble() == 0.0) text.remove(0, 1);
   return text.rightJustified(width, ' ');
+}
+
+void value_axis(QValueAxis* a, const QString& title) {
+  a->setTitleText(title);
+  QFont f = a->titleFont();
+  f.setPointSizeF(8.5);
+  f.setBold(false);
+  a->setTitleFont(f);
+  a->setGridLineColor(kGrid);
+  a->setLabelsColor(kTextDim);
+  a->setTitleBrush(kTextDim);
+  a->setLabelFormat("%.4g");
 }
 
 }  // namespace dartcatch::ui::style

@@ -8,6 +8,8 @@
 
 class QApplication;
 
+class QValueAxis;
+
 namespace dartcatch::ui::style {
 
 inline const QColor kBackground{0x1d, 0x21, 0x27};
@@ -38,6 +40,10 @@ void apply(QApplication& app);
 /// `v` with `decimals` decimals, right-aligned in `width` characters; a value that rounds to zero
 /// prints as "0.0", never "-0.0" (read-outs of a board at rest).
 [[nodiscard]] QString fixed(double v, int decimals, int width = 0);
+
+/// A Qt Charts value axis in the application's look (title 8.5 pt, grid and label colours,
+/// "%.4g" labels), for the live and the replay plots.
+void value_axis(QValueAxis* axis, const QString& title);
 
 /// A colour as "#rrggbb" for style sheets.
 [[nodiscard]] inline QString css(const QColor& c) { return c.name(QColor::HexRgb); }
