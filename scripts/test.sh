@@ -19,9 +19,10 @@ if [ "${1:-}" != "--no-sanitizers" ]; then
   echo "== ASan + UBSan build and engine tests"
   scripts/build.sh asan
   # A test that fails here runs once more (a second failure fails the stage; the first stays in
-  # the log): FlightRecorder.FileSizeLimitIsReportedAndTheNextThrowWorksAgain hung once in about
-  # fifteen runs — its logger did not go idle within 30 s after the disk-full (EFBIG) throw — and
-  # was not reproduced in thirteen runs by itself (open, see the issue notes).
+  # the log): FlightRecorder.FileSizeLimitIsReportedAndTheNextThrowWorksAgain fails about one run
+  # in five when two run at once under ASan — wait_idle() does not return within 30 s after the
+  # disk-full (EFBIG) throw while the logger thread sits idle: a bookkeeping bug in the recorder,
+  # open (see the issue notes).
   ctest --preset asan --repeat until-pass:2
 
   echo "== ThreadSanitizer build (test_runtime only) and runtime tests"
