@@ -56,7 +56,11 @@ TEST(SimulatedEngine, ArmThrowAndCatch) {
   EXPECT_TRUE(e->arm(kT20).ok());
   EXPECT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
   // The dart of the first throw is pulled 1 s (simulated) after it landed; then the next throw.
+  // While it was still in the board the armed tracker may have followed it (tracking) and
+  // returns to armed lost_dart_timeout after it is gone: wait for that (slow under TSan).
   ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return !s.true_dart_visible; }, 30.0));
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 30.0))
+      << to_string(e->snapshot().state);
   const CommandResult thrown = e->throw_now();
   EXPECT_TRUE(thrown.ok()) << thrown.message;
   ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 2; }, 60.0))
