@@ -692,7 +692,7 @@ class PacedEngine final : public Engine {
   // Control ↔ tracking.
   tracking::CameraFrame frame_;      ///< tracking thread
   ProcessedFrame frame_out_;               ///< tracking thread
-  SpscRing<ProcessedFrame, 32> frames_;   ///< tracking → control
+  SpscRing<ProcessedFrame, 128> frames_;  ///< tracking → control (0.35 s of frames)
   std::uint64_t frames_dropped_ = 0;      ///< tracking thread: ring full
   ProcessedFrame processed_;              ///< control thread
   std::uint32_t episode_reset_ = 0;       ///< reset count of the open episode
