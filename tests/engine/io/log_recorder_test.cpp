@@ -191,6 +191,26 @@ TEST(FlightRecorder, FullRingDropsAndCountsWithoutBlocking) {
   EXPECT_EQ(got.cycles_dropped, static_cast<std::uint64_t>(dropped));
 }
 
+// The test helper that records a whole log must end the throw even when the ring overflowed:
+// it once stopped at the first drop, left the throw open, and wait_idle() waited for ever (the
+// FileSizeLimit test hung whenever its logger fell behind under load).
+TEST(FlightRecorder, RecordingALogThatOverflowsTheRingStillEndsTheThrow) {
+  test_log::TempDir dir("rec_overflow");
+  RecorderParams p = test_log::recorder_params(dir.path);
+  p.cycle_ring = 16;
+  p.drain_period = 0.1;  // the logger sleeps: the ring must overflow
+  FlightRecorder rec(p, context());
+  const ThrowLog log = test_log::make_log(8, 3000, 1);
+  EXPECT_FALSE(test_log::record(rec, log)) << "pushes were dropped: record() says so";
+  ASSERT_TRUE(rec.wait_idle(10.0)) << "the throw was not ended after the drops";
+  const RecorderHealth h = rec.health();
+  EXPECT_EQ(h.throws_written, 1u);
+  EXPECT_GT(h.cycles_dropped, 0u);
+  const ThrowLog got = read_throw_log(dir.path / "throw_0001.h5");
+  EXPECT_TRUE(got.has_outcome);
+  EXPECT_EQ(got.cycles.size() + got.cycles_dropped, log.cycles.size());
+}
+
 TEST(FlightRecorder, OnlyBetweenBeginAndEndAndBeginClosesAnOpenThrow) {
   test_log::TempDir dir("rec_seq");
   FlightRecorder rec(test_log::recorder_params(dir.path), context());

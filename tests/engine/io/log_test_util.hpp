@@ -149,18 +149,23 @@ inline io::ThrowLog make_log(std::uint64_t seed, int cycles = 800, std::uint32_t
 
 /// Pushes a log through a recorder as the control thread would (returns false if any push
 /// failed).
+/// Records `log` as the control thread would: every sample is pushed and the throw is always
+/// ended (if it has an outcome), even after a drop (a full ring). True when every push was accepted. (It once stopped
+/// pushing at the first drop and so never ended the throw: wait_idle then waited for a file
+/// that was never closed — the "FileSizeLimit" test hung whenever the logger fell 4 s behind.)
 inline bool record(io::FlightRecorder& rec, const io::ThrowLog& log) {
   bool ok = rec.begin_throw(log.header) == io::PushStatus::kOk;
+  auto accept = [&ok](io::PushStatus s) { ok = (s == io::PushStatus::kOk) && ok; };
   std::size_t f = 0, e = 0;
   for (const io::CycleSample& c : log.cycles) {
-    ok = ok && rec.push(c) == io::PushStatus::kOk;
+    accept(rec.push(c));
     if (f < log.frames.size() && log.frames[f].time <= c.time + log.header.start_time) {
-      ok = ok && rec.push(log.frames[f++]) == io::PushStatus::kOk;
+      accept(rec.push(log.frames[f++]));
     }
   }
-  for (; f < log.frames.size(); ++f) ok = ok && rec.push(log.frames[f]) == io::PushStatus::kOk;
-  for (; e < log.events.size(); ++e) ok = ok && rec.push(log.events[e]) == io::PushStatus::kOk;
-  if (log.has_outcome) ok = ok && rec.end_throw(log.outcome) == io::PushStatus::kOk;
+  for (; f < log.frames.size(); ++f) accept(rec.push(log.frames[f]));
+  for (; e < log.events.size(); ++e) accept(rec.push(log.events[e]));
+  if (log.has_outcome) accept(rec.end_throw(log.outcome));  // else the next begin closes it
   return ok;
 }
 
