@@ -550,7 +550,9 @@ void MainWindow::poll_recorder() {
     return;
   }
   const io::RecorderHealth h = engine_->recorder_health();
-  const std::uint64_t drops = h.cycles_dropped + h.frames_dropped + h.events_dropped + h.markers_dropped;
+  // The engine's own tracking → control ring loses frames for the log too (Snapshot).
+  const std::uint64_t drops = h.cycles_dropped + h.frames_dropped + h.events_dropped +
+                              h.markers_dropped + snap_.frames_unlogged;
   const bool failing = h.state != io::RecorderState::kOk;
   QString text = (h.throws_written == 1 ? tr("recorder %1 throw · drops %2")
                                          : tr("recorder %1 throws · drops %2"))
@@ -562,7 +564,14 @@ void MainWindow::poll_recorder() {
   }
   status_recorder_->setText(text);
   status_recorder_->setToolTip(
-      tr("flight recorder: throws written, samples dropped (ring full), last file %1")
+      tr("flight recorder: throws written, samples dropped (a ring full: %1 cycles, %2 frames, "
+         "%3 events, %4 markers in the recorder, %5 frames between tracking and control), last "
+         "file %6")
+          .arg(h.cycles_dropped)
+          .arg(h.frames_dropped)
+          .arg(h.events_dropped)
+          .arg(h.markers_dropped)
+          .arg(snap_.frames_unlogged)
           .arg(QString::fromStdString(h.last_file.string())));
   status_recorder_->setStyleSheet(
       failing || drops > 0 || h.throws_failed > 0

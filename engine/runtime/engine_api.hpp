@@ -136,6 +136,10 @@ struct Snapshot {
   std::array<std::uint16_t, 6> statusword{};  ///< CiA 402 per axis
   bool drive_link_ok = true;   ///< the drive bus delivers feedback (not timed out)
   bool camera_link_ok = true;  ///< camera frames arrive (no stream timeout)
+  /// Processed camera frames the control thread never received because the tracking → control
+  /// ring was full (the control thread fell > 0.35 s behind): missing from the flight log.
+  /// Tracking itself used them; only the log lacks them. Since start.
+  std::uint64_t frames_unlogged = 0;
   bool params_pending = false;  ///< a tuning change waits for a safe state
   bool auto_throw = false;
 };

@@ -614,6 +614,7 @@ class PacedEngine final : public Engine {
     }
     s.drive_link_ok = drive_link_ok_;
     s.camera_link_ok = backend_->camera_link_ok();
+    s.frames_unlogged = frames_dropped_.load(std::memory_order_relaxed);
     if (cycle_ % (snapshot_every_ * 30) == 0) {  // ≈ 4 Hz: the percentiles scan 1,024 bins
       latency_.snapshot(hist_);
       latency_p50_ = 1e-9 * static_cast<double>(hist_.p50());
@@ -657,7 +658,7 @@ class PacedEngine final : public Engine {
       tracking_in_.commit();
       io::fill_frame_sample(frame_, tracking_.output(), frame_out_.sample);
       frame_out_.reset_count = req.reset_count;
-      if (!frames_.push(frame_out_)) ++frames_dropped_;
+      if (!frames_.push(frame_out_)) frames_dropped_.fetch_add(1, std::memory_order_relaxed);
     }
   }
 
@@ -693,7 +694,7 @@ class PacedEngine final : public Engine {
   tracking::CameraFrame frame_;      ///< tracking thread
   ProcessedFrame frame_out_;               ///< tracking thread
   SpscRing<ProcessedFrame, 128> frames_;  ///< tracking → control (0.35 s of frames)
-  std::uint64_t frames_dropped_ = 0;      ///< tracking thread: ring full
+  std::atomic<std::uint64_t> frames_dropped_{0};  ///< tracking thread: ring full
   ProcessedFrame processed_;              ///< control thread
   std::uint32_t episode_reset_ = 0;       ///< reset count of the open episode
   Mailbox<TrackingRequest> tracking_out_;

@@ -147,6 +147,8 @@ TEST(SimulatedEngine, RecordsTheArmedThrowAndTheLogReplaysBitExact) {
   EXPECT_GT(log.cycles.size(), 2000u);  // ≥ 0.25 s at 8 kHz
   EXPECT_GT(log.frames.size(), 90u);    // ≥ 0.25 s at 360 Hz
   EXPECT_EQ(log.cycles_dropped + log.frames_dropped + log.events_dropped, 0u);
+  // Frames the control thread never received (tracking → control ring full) are not in the log.
+  EXPECT_EQ(done.frames_unlogged, 0u) << "the control thread fell behind the tracking thread";
   for (io::EventKind k : {io::EventKind::kThrowDetected, io::EventKind::kFirstValidPrediction,
                           io::EventKind::kBoardSettled, io::EventKind::kImpact}) {
     EXPECT_TRUE(std::any_of(log.events.begin(), log.events.end(),
