@@ -18,6 +18,8 @@ ReplayFrameRun run_of(const FrameSample& s) {
   r.impact = Vec2(s.impact_point[0], s.impact_point[1]);
   r.set_point_valid = s.set_point_valid != 0;
   r.set_point = Pose(s.set_point[0], s.set_point[1], s.set_point[2]);
+  r.track_id = s.track_id;
+  r.time_to_impact = s.time_to_impact;
   return r;
 }
 

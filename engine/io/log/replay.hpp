@@ -8,9 +8,9 @@
 // the same frames gives the same outputs, provided the original run reset the tracker at the
 // start of the throw (the catch loop does, at begin_throw). `identical` says so field by field.
 //
-// Whole-loop replay (OTG → shaper → controller → simulated plant driven by the replayed
-// set-points) is the runtime layer's: it can take ReplayResult::frames[i].replayed set-points
-// as its input; this file stops at the tracker.
+// Whole-loop replay (the control stage and the simulated plant driven by the replayed tracker
+// outputs) is the runtime layer's: runtime::rerun_motion (runtime/motion_replay.hpp) takes this
+// result; this file stops at the tracker.
 
 #include <string>
 #include <vector>
@@ -28,6 +28,8 @@ struct ReplayFrameRun {
   Vec2 impact = Vec2::Zero();  ///< predicted impact (x̂_p, ŷ_p) [m]
   bool set_point_valid = false;
   Pose set_point = Pose::Zero();  ///< x_set [m, m, rad]
+  std::int32_t track_id = -1;     ///< reported track (−1: no dart, TrackerStatus::kNoDart)
+  double time_to_impact = 0.0;    ///< t̂_p − capture time [s] (valid with impact_valid)
 };
 
 struct ReplayFrame {

@@ -1,0 +1,182 @@
+// Motion re-run of throw logs (issue 8, Re-run "overlays the new prediction and board motion"):
+// a throw of the lockstep catch loop recorded by the flight recorder, re-simulated by
+// runtime::rerun_motion. With the log's own configuration the re-simulation reproduces the
+// recorded board motion and area; a halved v_max moves the board later; a log without a valid
+// prediction gives a plain result.
+
+#include "runtime/motion_replay.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "io/log/replay.hpp"
+#include "io/log/throw_log.hpp"
+#include "runtime/catch_loop.hpp"
+#include "support/test_config.hpp"
+
+namespace dartcatch::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+
+const model::TargetArea kT20{model::Ring::kTriple, 20};
+
+/// One recorded throw of a fresh catch loop (as `dartcatch-cli simulate` records it).
+io::ThrowLog record_throw(const model::TargetArea& target, std::uint64_t seed) {
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("dartcatch_motion_replay_" + std::to_string(::getpid()) + "_" +
+       std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+  fs::create_directories(dir);
+  const io::LoadedConfig loaded = io::load_config_with_texts();
+  io::RecorderParams rp = loaded.config.recorder;
+  rp.folder = dir.string();
+  rp.fsync = false;
+  {
+    io::FlightRecorder recorder(rp, {loaded.texts, ""});
+    CatchLoop loop(loaded.config, {});
+    loop.set_recorder(&recorder);
+    (void)loop.run_throw(target, seed, 1);
+    EXPECT_TRUE(recorder.wait_idle(60.0));
+  }
+  io::ThrowLog log = io::read_throw_log(dir / "throw_0001.h5");
+  fs::remove_all(dir);
+  return log;
+}
+
+const io::ThrowLog& t20_log() {
+  static const io::ThrowLog log = record_throw(kT20, 7);
+  return log;
+}
+
+io::Config config_with(const io::ThrowLog& log, const char* assignment) {
+  io::ConfigTexts texts = log.config;
+  if (assignment != nullptr) io::apply_override(texts, assignment);
+  return io::load_config_from_texts(texts);
+}
+
+double lead(const io::Config& c) { return c.recorder.replay_lead_time; }
+
+TEST(MotionReplay, WithTheLogsConfigurationReproducesTheRecordedMotion) {
+  const io::ThrowLog& log = t20_log();
+  ASSERT_TRUE(log.has_outcome && log.outcome.has_impact && log.outcome.truth);
+  const io::Config config = config_with(log, nullptr);
+  const io::ReplayResult replay = io::replay_tracking(log, config, lead(config));
+  ASSERT_TRUE(replay.identical) << replay.first_difference;
+  const MotionReplayResult r = rerun_motion(log, config, replay);
+  std::printf("original run vs log: max %.3g m, %.3g rad; re-run vs original: %.3g m\n",
+              r.original_max_position_error, r.original_max_angle_error,
+              r.rerun_max_position_change);
+  EXPECT_EQ(r.impact_source, ImpactSource::kSimulationTruth);
+  EXPECT_TRUE(r.recorded_truth);
+  // Measured: 0 (the same world and control stage fed the same messages at the same cycles are
+  // deterministic). Tolerance 10 µm / 0.1 mrad: what a warm-started solver may leave behind.
+  EXPECT_LT(r.original_max_position_error, 1e-5);
+  EXPECT_LT(r.original_max_angle_error, 1e-4);
+  // The re-run with the same configuration is the original run.
+  EXPECT_EQ(r.rerun_max_position_change, 0.0);
+  EXPECT_EQ(r.settle_delay, 0.0);
+  ASSERT_TRUE(r.recorded.valid && r.original.impact.valid && r.rerun.impact.valid);
+  EXPECT_EQ(r.recorded.area, log.outcome.area);
+  EXPECT_EQ(r.original.impact.area, log.outcome.area) << model::to_string(r.original.impact.area);
+  EXPECT_EQ(r.rerun.impact.area, log.outcome.area);
+  EXPECT_NEAR(r.rerun.impact.miss_distance, log.outcome.miss_distance, 1e-4);
+  EXPECT_TRUE(r.rerun.impact.hit);
+  EXPECT_TRUE(r.original.had_set_point);
+  EXPECT_FALSE(r.original.faulted) << r.original.fault;
+  // The settle time of the re-simulation is the one the catch loop logged.
+  EXPECT_NEAR(r.original.settled_time, r.recorded_settled_time, 1e-9);
+  EXPECT_TRUE(r.note.empty()) << r.note;
+  // ≤ 2 kHz samples over the whole log.
+  ASSERT_GE(r.rerun.samples.size(), 2u);
+  const double span = log.cycles.back().time - log.cycles.front().time;
+  EXPECT_NEAR(r.rerun.samples.back().time, log.cycles.back().time, 1e-9);
+  EXPECT_LE(static_cast<double>(r.rerun.samples.size()), span * 2000.0 + 2.0);
+  EXPECT_GE(static_cast<double>(r.rerun.samples.size()), span * 2000.0 - 2.0);
+}
+
+/// The re-run of the T20 log with v_max = `fraction` × the speed the logged catch move reached.
+MotionReplayResult rerun_with_slower_move(double fraction) {
+  const io::ThrowLog& log = t20_log();
+  // The catch move of this throw peaks at 1.1 m/s, below motion.yaml's v_max = 2.5 m/s (which
+  // halved changes nothing): scale the speed the move reached instead.
+  double v_peak = 0.0;
+  for (const io::CycleSample& c : log.cycles) {
+    v_peak = std::max(v_peak, std::hypot(c.otg_vel[0], c.otg_vel[1]));
+  }
+  EXPECT_GT(v_peak, 0.2);
+  const std::string assignment = "motion.limits.v_max=" + std::to_string(fraction * v_peak);
+  const io::Config slow = config_with(log, assignment.c_str());
+  EXPECT_NEAR(slow.motion.limits.v_max, fraction * v_peak, 1e-6);
+  const io::ReplayResult replay = io::replay_tracking(log, slow, lead(slow));
+  EXPECT_TRUE(replay.identical);  // tracking does not depend on the motion limits
+  MotionReplayResult r = rerun_motion(log, slow, replay);
+  std::printf(
+      "v_max %.3f m/s (%.2f × peak): settled %+.1f ms, max pose change %.2f mm, miss "
+      "%.2f → %.2f mm (%s → %s)\n",
+      fraction * v_peak, fraction, r.settle_delay * 1e3, r.rerun_max_position_change * 1e3,
+      r.original.impact.miss_distance * 1e3, r.rerun.impact.miss_distance * 1e3,
+      model::to_string(r.original.impact.area).c_str(),
+      model::to_string(r.rerun.impact.area).c_str());
+  EXPECT_LT(r.original_max_position_error, 1e-5);  // the original run keeps the log's config
+  EXPECT_TRUE(r.rerun.had_set_point);
+  EXPECT_TRUE(r.rerun.impact.valid);
+  return r;
+}
+
+TEST(MotionReplay, ASlowerMoveChangesTheMotionAndSettlesLater) {
+  // Halved: the board lags up to ~7 mm behind on the way; it still arrives with the late
+  // set-point corrections that decide the settle time (measured: +0.0 ms).
+  const MotionReplayResult half = rerun_with_slower_move(0.5);
+  EXPECT_GT(half.rerun_max_position_change, 0.004);
+  EXPECT_GE(half.settle_delay, 0.0);
+  EXPECT_NE(half.rerun.impact.board, half.original.impact.board);
+  // 0.3 × : the 46 mm move takes ~140 ms instead of ~90 ms — the board settles later.
+  const MotionReplayResult slow = rerun_with_slower_move(0.3);
+  EXPECT_GT(slow.settle_delay, 0.005);
+  EXPECT_GT(slow.rerun_max_position_change, half.rerun_max_position_change);
+}
+
+TEST(MotionReplay, ALogWithoutAValidPredictionGivesAPlainResult) {
+  // The log's frames with every tracker output stripped of its prediction and set-point, and no
+  // outcome: neither run leaves home, and no impact is known.
+  io::ThrowLog log = t20_log();
+  log.has_outcome = false;
+  const io::Config config = config_with(log, nullptr);
+  io::ReplayResult replay = io::replay_tracking(log, config, lead(config));
+  for (io::ReplayFrame& f : replay.frames) {
+    for (io::ReplayFrameRun* run : {&f.original, &f.replayed}) {
+      run->impact_valid = run->set_point_valid = false;
+    }
+  }
+  replay.original.has_final_prediction = replay.replayed.has_final_prediction = false;
+  replay.original.impact_event = false;
+  const MotionReplayResult r = rerun_motion(log, config, replay);
+  EXPECT_FALSE(r.original.had_set_point);
+  EXPECT_FALSE(r.rerun.had_set_point);
+  EXPECT_EQ(r.impact_source, ImpactSource::kNone);
+  EXPECT_FALSE(r.rerun.impact.valid);
+  EXPECT_EQ(r.rerun_max_position_change, 0.0);
+  EXPECT_NE(r.note.find("no valid set-point"), std::string::npos) << r.note;
+  EXPECT_FALSE(r.rerun.faulted) << r.rerun.fault;
+  const Pose home = config.runtime.home;
+  for (const MotionSample& s : r.rerun.samples) {
+    ASSERT_LT((s.target - home).norm(), 1e-12) << "t = " << s.time;
+    ASSERT_LT((s.pose - home).head<2>().norm(), 2e-3) << "t = " << s.time;
+  }
+}
+
+TEST(MotionReplay, ReplayOfAnotherLogIsRefused) {
+  const io::ThrowLog& log = t20_log();
+  const io::Config config = config_with(log, nullptr);
+  io::ReplayResult replay = io::replay_tracking(log, config, lead(config));
+  replay.frames.pop_back();
+  EXPECT_THROW((void)rerun_motion(log, config, replay), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dartcatch::runtime
