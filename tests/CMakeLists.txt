@@ -72,6 +72,7 @@ if(DARTCATCH_BUILD_TESTS)
     add_executable(test_ui ${_ui_test_src})
     set_target_properties(test_ui PROPERTIES AUTOMOC ON)
     target_link_libraries(test_ui PRIVATE dartcatch_ui Qt6::Test)
+    target_include_directories(test_ui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/*.hpp
     target_compile_definitions(test_ui PRIVATE DARTCATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                DARTCATCH_ARTIFACT_DIR="${CMAKE_BINARY_DIR}/artifacts")
     find_program(DARTCATCH_XVFB_RUN xvfb-run)

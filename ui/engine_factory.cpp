@@ -3,15 +3,17 @@
 namespace dartcatch::ui {
 
 EngineFactory make_engine_factory(const runtime::SimulatedEngineOptions& simulator) {
-  return [simulator](const ConnectionSettings& c, const io::Config& config) {
+  return [simulator](const ConnectionSettings& c, const io::LoadedConfig& config) {
     std::unique_ptr<runtime::Engine> e;
     if (c.mode == ConnectionSettings::Mode::kRobot) {
       runtime::RobotEngineOptions robot = to_robot_engine(c);
       robot.log_folder = simulator.log_folder;
-      robot.config_texts = simulator.config_texts;
-      e = runtime::make_robot_engine(config, robot);
+      robot.config_texts = config.texts;
+      e = runtime::make_robot_engine(config.config, robot);
     } else {
-      e = runtime::make_simulated_engine(config, simulator);
+      runtime::SimulatedEngineOptions sim = simulator;
+      sim.config_texts = config.texts;
+      e = runtime::make_simulated_engine(config.config, sim);
     }
     e->start();
     return e;

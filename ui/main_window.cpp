@@ -6,6 +6,7 @@
 #include <QDateTime>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
+#include <QEventLoop>
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -23,6 +24,8 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 #include <cmath>
+#include <exception>
+#include <thread>
 
 #include "ui/board_view_2d.hpp"
 #include "ui/board_view_3d.hpp"
@@ -137,6 +140,7 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   tune_dock->setWidget(tscroll);
   addDockWidget(Qt::RightDockWidgetArea, tune_dock);
   connect(tuning_, &TuningPanel::applyRequested, this, [this](const io::LoadedConfig& tuned) {
+    if (!engine_) return;
     const runtime::CommandResult r = engine_->apply_tuning(tuned);
     report(tr("apply tuning"), r);
     const QString msg = r.kind == runtime::CommandResult::Kind::kAccepted ? tr("applied")
@@ -288,7 +292,7 @@ QWidget* MainWindow::build_operation_panel() {
   tl->addWidget(target_);
   connect(picker_, &TargetPicker::targetChosen, this, [this](const model::TargetArea& a) {
     log(tr("target %1 chosen").arg(area_name(a)), style::kText);
-    if (snap_.state == CatchState::kArmed) {  // change the armed target at once
+    if (engine_ && snap_.state == CatchState::kArmed) {  // change the armed target at once
       report(tr("disarm"), engine_->disarm());
       report(tr("arm %1").arg(area_name(a)), engine_->arm(a));
     }
@@ -318,6 +322,7 @@ QWidget* MainWindow::build_operation_panel() {
   sl->addWidget(profile_, 2, 2);
   connect(throw_, &QPushButton::clicked, this, &MainWindow::throwNow);
   auto send_auto = [this] {
+    if (!engine_) return;  // connectTo() waits (a disabled spin box emits editingFinished)
     report(auto_throw_->isChecked() ? tr("auto-throw on") : tr("auto-throw off"),
            engine_->set_auto_throw(auto_throw_->isChecked(), auto_period_->value()));
   };
@@ -326,6 +331,7 @@ QWidget* MainWindow::build_operation_panel() {
     if (auto_throw_->isChecked()) send_auto();
   });
   connect(profile_, &QComboBox::currentTextChanged, this, [this](const QString& p) {
+    if (!engine_) return;
     report(tr("profile %1").arg(p), engine_->set_profile(p.toStdString()));
   });
 
@@ -423,9 +429,16 @@ void MainWindow::report(const QString& what, const runtime::CommandResult& r) {
   }
 }
 
-void MainWindow::enableDrives() { report(tr("enable"), engine_->enable()); }
-void MainWindow::disableDrives() { report(tr("disable"), engine_->disable()); }
+// While connectTo() waits there is no engine: the controls are disabled, and a shortcut that
+// still fires does nothing.
+void MainWindow::enableDrives() {
+  if (engine_) report(tr("enable"), engine_->enable());
+}
+void MainWindow::disableDrives() {
+  if (engine_) report(tr("disable"), engine_->disable());
+}
 void MainWindow::arm() {
+  if (!engine_) return;
   const auto t = picker_->target();
   if (!t) {
     log(tr("arm: choose a target area first"), style::kWarn);
@@ -434,7 +447,9 @@ void MainWindow::arm() {
   }
   report(tr("arm %1").arg(area_name(*t)), engine_->arm(*t));
 }
-void MainWindow::disarm() { report(tr("disarm"), engine_->disarm()); }
+void MainWindow::disarm() {
+  if (engine_) report(tr("disarm"), engine_->disarm());
+}
 void MainWindow::toggleArm() {
   if (snap_.state == CatchState::kArmed || snap_.state == CatchState::kTracking) {
     disarm();
@@ -443,10 +458,14 @@ void MainWindow::toggleArm() {
   }
 }
 void MainWindow::emergencyStop() {
-  report(tr("EMERGENCY STOP"), engine_->emergency_stop());
+  if (engine_) report(tr("EMERGENCY STOP"), engine_->emergency_stop());
 }
-void MainWindow::resetFault() { report(tr("reset fault"), engine_->reset_fault()); }
-void MainWindow::throwNow() { report(tr("throw"), engine_->throw_now()); }
+void MainWindow::resetFault() {
+  if (engine_) report(tr("reset fault"), engine_->reset_fault());
+}
+void MainWindow::throwNow() {
+  if (engine_) report(tr("throw"), engine_->throw_now());
+}
 
 void MainWindow::setEngine(std::unique_ptr<runtime::Engine> engine,
                            const ConnectionSettings& connection) {
@@ -472,18 +491,46 @@ void MainWindow::setEngine(std::unique_ptr<runtime::Engine> engine,
   tick();
 }
 
+std::unique_ptr<runtime::Engine> MainWindow::create_engine(const ConnectionSettings& c,
+                                                           const io::LoadedConfig& config) {
+  std::unique_ptr<runtime::Engine> made;
+  std::exception_ptr failure;
+  QEventLoop loop;
+  std::thread worker([&] {
+    try {
+      made = factory_(c, config);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    QMetaObject::invokeMethod(&loop, &QEventLoop::quit, Qt::QueuedConnection);
+  });
+  loop.exec();  // returns early only if the application quits; the join below still waits
+  worker.join();
+  if (failure) std::rethrow_exception(failure);
+  return made;
+}
+
 bool MainWindow::connectTo(const ConnectionSettings& c) {
-  if (!factory_) return false;
+  if (!factory_ || connecting_) return false;
   // The old engine goes first: a robot engine holds the drive bus's UDP port. Its configuration
-  // (tuning included) goes on in the new one.
-  const io::Config config = engine_->config();
+  // (tuning included) and the files it came from go on in the new one.
+  const io::LoadedConfig config{engine_->config(), engine_->config_texts()};
   engine_->stop();
   engine_.reset();
-  QApplication::setOverrideCursor(Qt::WaitCursor);
+  // The window keeps drawing while the factory works on a worker thread; nothing can be
+  // commanded meanwhile (there is no engine): the controls are disabled and say why.
+  connecting_ = true;
+  state_->setText(tr("CONNECTING"));
+  reason_->setText(tr("connecting to the %1…").arg(c.description()));
+  log(tr("connecting to the %1…").arg(c.description()), style::kTextDim);
+  centralWidget()->setEnabled(false);
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) dock->setEnabled(false);
+  menuBar()->setEnabled(false);
+  QApplication::setOverrideCursor(Qt::BusyCursor);
   std::unique_ptr<runtime::Engine> next;
   QString error;
   try {
-    next = factory_(c, config);
+    next = create_engine(c, config);
   } catch (const std::exception& e) {
     error = QString::fromUtf8(e.what());
   }
@@ -491,12 +538,16 @@ bool MainWindow::connectTo(const ConnectionSettings& c) {
   if (!next) {
     in_force.mode = ConnectionSettings::Mode::kSimulator;
     try {
-      next = factory_(in_force, config);
+      next = create_engine(in_force, config);
     } catch (const std::exception& e) {  // cannot happen with a valid configuration
       error += tr("\nThe embedded simulator did not start either: %1").arg(QString::fromUtf8(e.what()));
     }
   }
   QApplication::restoreOverrideCursor();
+  centralWidget()->setEnabled(true);
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) dock->setEnabled(true);
+  menuBar()->setEnabled(true);
+  connecting_ = false;
   const bool running = next != nullptr;
   if (running) {
     setEngine(std::move(next), in_force);
@@ -544,6 +595,7 @@ void MainWindow::update_engine_info() {
 }
 
 void MainWindow::poll_recorder() {
+  if (!engine_) return;
   if (info_.log_folder.empty()) {
     status_recorder_->setText(tr("recorder off"));
     status_recorder_->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));
@@ -591,6 +643,7 @@ void MainWindow::update_controls() {
 }
 
 void MainWindow::tick() {
+  if (!engine_) return;  // connectTo() waits for the next engine
   const runtime::Snapshot snap = engine_->snapshot();
   const bool state_changed = !have_snapshot_ || snap.state != snap_.state;
   if (!have_snapshot_ && auto_throw_->isChecked() != snap.auto_throw) {

@@ -42,14 +42,16 @@ class TuningPanel;
 class ReplayWindow;
 
 /// Creates and starts an engine for a connection with a configuration (the one in force, tuning
-/// included; the application calls make_simulated_engine or make_robot_engine); throws
-/// std::exception with a message the window shows.
+/// included, and the files it came from, for the throw logs; the application calls
+/// make_simulated_engine or make_robot_engine); throws std::exception with a message the window
+/// shows. Called on a worker thread (a robot that does not answer takes the NatNet connect
+/// timeout): it must not touch widgets.
 using EngineFactory = std::function<std::unique_ptr<runtime::Engine>(const ConnectionSettings&,
-                                                                     const io::Config&)>;
+                                                                     const io::LoadedConfig&)>;
 
 /// The application's factory: make_simulated_engine(config, simulator) for the simulator,
-/// make_robot_engine(config, to_robot_engine(c) + the simulator options' log folder and config
-/// texts) for a robot; the engine is started.
+/// make_robot_engine(config, to_robot_engine(c) + the simulator options' log folder) for a
+/// robot, both with the given configuration's texts; the engine is started.
 [[nodiscard]] EngineFactory make_engine_factory(const runtime::SimulatedEngineOptions& simulator);
 
 struct MainWindowOptions {
@@ -90,10 +92,15 @@ class MainWindow : public QMainWindow {
   /// Replaces the running engine (the old one is stopped and destroyed first); resets the
   /// last-throw panel and the plots, and shows `engine->info().description`.
   void setEngine(std::unique_ptr<runtime::Engine> engine, const ConnectionSettings& connection);
-  /// Releases the engine, creates one for `c` with the factory. If that fails: an error dialog
+  /// Releases the engine, creates one for `c` with the factory — on a worker thread, while the
+  /// window goes on drawing with its controls disabled and "connecting to …" shown (a robot that
+  /// does not answer takes the NatNet connect timeout) — with the configuration in force and its
+  /// texts (tuning included: later throw logs carry them). If that fails: an error dialog
   /// (object name "connection_error", not modal), and the window goes on with the embedded
   /// simulator. Returns whether `c` is now in force.
   bool connectTo(const ConnectionSettings& c);
+  /// True while connectTo() waits for the factory.
+  [[nodiscard]] bool connecting() const { return connecting_; }
 
   /// The replay and inspection window (docs/operator-app.md "Replay and inspection"), created
   /// on first use on the engine's log folder, or on `folder` if given; shown and raised.
@@ -125,7 +132,12 @@ class MainWindow : public QMainWindow {
   void update_engine_info();
   void poll_recorder();
 
-  std::unique_ptr<runtime::Engine> engine_;
+  /// The factory on a worker thread; the event loop runs meanwhile. Throws what it throws.
+  std::unique_ptr<runtime::Engine> create_engine(const ConnectionSettings& c,
+                                                 const io::LoadedConfig& config);
+
+  std::unique_ptr<runtime::Engine> engine_;  ///< null only while connectTo() waits
+  bool connecting_ = false;
   runtime::EngineInfo info_;
   EngineFactory factory_;
   ConnectionSettings connection_;

@@ -118,7 +118,6 @@ int main(int argc, char** argv) {
   options.profile = cli.value(profile).toStdString();
   options.auto_throw = cli.isSet(auto_throw);
   options.log_folder = cli.value(log_dir).toStdString();
-  options.config_texts = loaded.texts;  // into every throw log
   const ui::EngineFactory factory = ui::make_engine_factory(options);
   // The window always starts on the simulator; a robot is connected next, so that a robot that
   // does not answer is an error dialog over a usable window (MainWindow::connectTo).
@@ -126,7 +125,7 @@ int main(int argc, char** argv) {
   start.mode = ui::ConnectionSettings::Mode::kSimulator;
   std::unique_ptr<runtime::Engine> engine;
   try {
-    engine = factory(start, loaded.config);
+    engine = factory(start, loaded);  // its texts go into every throw log
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dartcatch: cannot start the engine: %s\n", e.what());
     QMessageBox::critical(nullptr, "Dartcatch", QString::fromUtf8(e.what()));

@@ -216,6 +216,9 @@ class Engine {
   virtual CommandResult apply_tuning(const io::LoadedConfig& tuned) = 0;
   /// The configuration in force (tuning included).
   [[nodiscard]] virtual io::Config config() const = 0;
+  /// The files the configuration in force came from (the start's, replaced by each applied
+  /// tuning's): what the throw logs carry, and what an engine that replaces this one goes on with.
+  [[nodiscard]] virtual io::ConfigTexts config_texts() const = 0;
 };
 
 struct SimulatedEngineOptions {

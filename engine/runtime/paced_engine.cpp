@@ -210,6 +210,11 @@ class PacedEngine final : public Engine {
     return config_;
   }
 
+  [[nodiscard]] io::ConfigTexts config_texts() const override {
+    const std::lock_guard lock(pending_mutex_);
+    return texts_;
+  }
+
  private:
   /// Shaped set-points kept for "board at rest" (2 s at 8 kHz; a flight lasts < 1 s).
   static constexpr std::size_t kSettleCapacity = 16384;
@@ -294,9 +299,9 @@ class PacedEngine final : public Engine {
       control_.reconfigure(config_);
       tracking_.reconfigure(config_);
       // Later throw files carry the files the tuning came from (replay uses them).
-      if (recorder_ && !pending_.texts.empty()) {
+      if (!pending_.texts.empty()) {
         texts_ = pending_.texts;
-        recorder_->set_context(io::RecorderContext{texts_, io::software_version()});
+        if (recorder_) recorder_->set_context(io::RecorderContext{texts_, io::software_version()});
       }
       has_pending_ = false;
       params_pending_.store(false);

@@ -5,6 +5,8 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QDialogButtonBox>
+#include <QDockWidget>
+#include <QElapsedTimer>
 #include <QGroupBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -14,8 +16,10 @@
 #include <QSettings>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 #include "fake_engine.hpp"
 #include "ui/connection_dialog.hpp"
@@ -50,16 +54,21 @@ struct WindowWithFactory {
   std::unique_ptr<MainWindow> window;
   int made = 0;
   bool robot_fails = false;
+  dartcatch::io::ConfigTexts texts_given;  ///< what the factory was given last
+  int factory_delay_ms = 0;                ///< a robot that takes its time to answer
 
   WindowWithFactory() {
     dartcatch::ui::MainWindowOptions o;
-    o.engine_factory = [this](const ConnectionSettings& c, const dartcatch::io::Config& config) {
+    o.engine_factory = [this](const ConnectionSettings& c, const dartcatch::io::LoadedConfig& config) {
       ++made;
+      texts_given = config.texts;
+      if (factory_delay_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(factory_delay_ms));
       if (c.mode == ConnectionSettings::Mode::kRobot && robot_fails) {
         throw std::runtime_error("no NatNet server answered at " + c.camera.text().toStdString() +
                                  " within 2 s");
       }
-      auto e = std::make_unique<FakeEngine>(config);
+      auto e = std::make_unique<FakeEngine>(config.config);
+      e->texts_ = config.texts;
       e->info_.simulated = c.mode == ConnectionSettings::Mode::kSimulator;
       e->info_.description = c.description().toStdString();
       return std::unique_ptr<dartcatch::runtime::Engine>(std::move(e));
@@ -272,6 +281,49 @@ class ConnectionTest : public QObject {
     QCOMPARE(w.window->stateText(), QString("READY"));
     QVERIFY(w.window->simulatedPlayerGroup()->isEnabled());
     box->close();
+  }
+
+  /// The factory runs on a worker thread: the window goes on drawing while a robot takes its
+  /// time, says so, and accepts no command (there is no engine meanwhile).
+  void theWindowStaysLiveWhileConnectingAndCommandsWait() {
+    WindowWithFactory w;
+    w.factory_delay_ms = 600;
+    bool seen_connecting = false, controls_disabled = false;
+    QString state_seen;
+    QTimer::singleShot(200, w.window.get(), [&] {
+      seen_connecting = w.window->connecting();
+      controls_disabled = !w.window->centralWidget()->isEnabled() &&
+                          !w.window->findChild<QDockWidget*>("operation")->isEnabled();
+      state_seen = w.window->stateText();
+      w.window->enableDrives();  // a shortcut that still fires: no engine, nothing happens
+      w.window->emergencyStop();
+      w.window->tick();
+    });
+    QElapsedTimer clock;
+    clock.start();
+    QVERIFY(w.window->connectTo(robot("10.0.0.5", "10.0.0.7")));
+    QVERIFY2(clock.elapsed() >= 600, "connectTo returns when the engine is there");
+    QVERIFY2(seen_connecting, "the event loop ran while the factory worked");
+    QVERIFY(controls_disabled);
+    QCOMPARE(state_seen, QString("CONNECTING"));
+    QVERIFY(!w.window->connecting());
+    QVERIFY(w.window->centralWidget()->isEnabled());
+    QVERIFY(w.engine().commands.empty());  // the commands above reached no engine
+    QVERIFY(!w.engine().info().simulated);
+  }
+
+  /// Tuning applied before a switch goes on in the next engine, with the files it came from
+  /// (the next engine's throw logs carry them, not the start's).
+  void aConnectionSwitchKeepsTheTuningAndItsTexts() {
+    WindowWithFactory w;
+    dartcatch::io::LoadedConfig tuned{w.engine().config(), {}};
+    tuned.config.motion.limits.v_max *= 0.5;
+    tuned.texts["motion.yaml"] = "# tuned in the window\n";
+    QVERIFY(w.engine().apply_tuning(tuned).ok());
+    QVERIFY(w.window->connectTo(robot("10.0.0.5", "10.0.0.7")));
+    QCOMPARE(w.engine().config().motion.limits.v_max, tuned.config.motion.limits.v_max);
+    QCOMPARE(w.texts_given, tuned.texts);
+    QCOMPARE(w.engine().config_texts(), tuned.texts);
   }
 
   void theStatusBarShowsTheRecorderAndTheLinks() {

@@ -113,6 +113,7 @@ class FakeEngine : public runtime::Engine {
     commands.push_back("apply_tuning");
     if (runtime::is_safe_state(snap.state)) {
       config_ = c;
+      texts_ = tuned.texts;
       return {};
     }
     pending_ = c;
@@ -120,6 +121,8 @@ class FakeEngine : public runtime::Engine {
     return {runtime::CommandResult::Kind::kQueued, "applied when the board is at rest"};
   }
   [[nodiscard]] io::Config config() const override { return config_; }
+  [[nodiscard]] io::ConfigTexts config_texts() const override { return texts_; }
+  io::ConfigTexts texts_;
 
   io::Config pending_;
 

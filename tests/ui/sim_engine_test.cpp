@@ -14,6 +14,7 @@
 #include <cstdio>
 
 #include "runtime/engine_api.hpp"
+#include "support/engine_wait.hpp"
 #include "ui/main_window.hpp"
 #include "ui/plot_panel.hpp"
 #include "ui/target_picker.hpp"
@@ -25,21 +26,9 @@ using dartcatch::runtime::CatchState;
 
 namespace {
 
-/// The shipped configuration for a test on a loaded 2-core machine: no memory locking or
-/// SCHED_FIFO, the overrun watchdog effectively off — a cycle can miss its 125 µs deadline when
-/// other builds run (or under sanitizers) — and a camera watchdog of 1 s instead of 0.1 s (the
-/// tracking thread was starved for longer than 0.1 s once while armed here: "camera stream
-/// silent"). A fault from either would fail this test for a reason it does not test; the
-/// watchdogs have their own tests (CatchSupervisor.ConsecutiveOverrunsRaiseAFault,
-/// CatchLoop.SilentCamerasWhileArmedRaiseAFault).
+/// The shipped configuration for real threads on a loaded machine (tests/support/engine_wait.hpp).
 dartcatch::io::Config loaded_machine_config() {
-  dartcatch::io::Config cfg = dartcatch::ui_test::shipped_config();
-  cfg.realtime.lock_memory = false;
-  cfg.realtime.control.fifo_priority = 0;
-  cfg.realtime.tracking.fifo_priority = 0;
-  cfg.runtime.watchdog.max_consecutive_overruns = 10000;
-  cfg.runtime.watchdog.camera_timeout = 1.0;
-  return cfg;
+  return dartcatch::test::for_shared_machine(dartcatch::ui_test::shipped_config());
 }
 
 /// Simulator seed of this test: with it the amateur's first throw at T20 is caught on T20 (the
@@ -159,7 +148,7 @@ class SimEngineTest : public QObject {
     auto texts =
         dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
     dartcatch::ui::ConnectionSettings start = dartcatch::ui::ConnectionSettings::defaults(cfg);
-    dartcatch::ui::MainWindow window(o.engine_factory(start, cfg), std::move(texts), o);
+    dartcatch::ui::MainWindow window(o.engine_factory(start, {cfg, texts}), std::move(texts), o);
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     // Nobody answers NatNet on 127.0.0.1:9 (discard) — unicast, so no multicast join either.

@@ -30,15 +30,7 @@ using test::wait_for;
 /// itself is tested in CatchSupervisor.ConsecutiveOverrunsRaiseAFault), and a camera watchdog
 /// of 1 s instead of 0.1 s (a starved tracking thread at normal priority fell 100 ms behind
 /// once on a loaded VM; CatchLoop.SilentCamerasWhileArmedRaiseAFault tests the watchdog).
-io::Config test_config() {
-  io::Config cfg = test::shipped_config();
-  cfg.realtime.lock_memory = false;
-  cfg.realtime.control.fifo_priority = 0;
-  cfg.realtime.tracking.fifo_priority = 0;
-  cfg.runtime.watchdog.max_consecutive_overruns = 10000;
-  cfg.runtime.watchdog.camera_timeout = 1.0;
-  return cfg;
-}
+io::Config test_config() { return test::for_shared_machine(test::shipped_config()); }
 
 SimulatedEngineOptions quiet_options() {
   SimulatedEngineOptions o;
@@ -87,17 +79,21 @@ TEST(SimulatedEngine, TuningIsValidatedAndWaitsForASafeState) {
   const CommandResult r = e->apply_tuning(bad);
   EXPECT_EQ(r.kind, CommandResult::Kind::kRefused);
   EXPECT_NE(r.message.find("v_max"), std::string::npos) << r.message;
-  io::LoadedConfig slower{e->config(), {}};
+  io::LoadedConfig slower{e->config(), {{"motion.yaml", "# v_max 1.5\n"}}};
   slower.config.motion.limits.v_max = 1.5;
   EXPECT_EQ(e->apply_tuning(slower).kind, CommandResult::Kind::kAccepted);
   EXPECT_EQ(e->config().motion.limits.v_max, 1.5);
+  EXPECT_EQ(e->config_texts(), slower.texts);  // what later logs and a next engine carry
   ASSERT_TRUE(e->arm(kT20).ok());
   slower.config.motion.limits.v_max = 1.2;
+  slower.texts["motion.yaml"] = "# v_max 1.2\n";
   EXPECT_EQ(e->apply_tuning(slower).kind, CommandResult::Kind::kQueued);
+  EXPECT_EQ(e->config_texts().at("motion.yaml"), "# v_max 1.5\n");  // queued: not yet
   EXPECT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.params_pending; }, 1.0));
   ASSERT_TRUE(e->disarm().ok());
   EXPECT_TRUE(wait_for(*e, [](const Snapshot& s) { return !s.params_pending; }, 3.0));
   EXPECT_EQ(e->config().motion.limits.v_max, 1.2);
+  EXPECT_EQ(e->config_texts(), slower.texts);
   EXPECT_EQ(e->set_profile("nobody").kind, CommandResult::Kind::kRefused);
   EXPECT_TRUE(e->set_profile("fast").ok());
   EXPECT_TRUE(e->emergency_stop().ok());
