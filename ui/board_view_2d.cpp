@@ -74,6 +74,17 @@ void BoardView2D::paintEvent(QPaintEvent*) {
   p.rotate(-x[2] * 180.0 / std::numbers::pi);
   p.drawImage(QRectF(-face, -face, 2 * face, 2 * face), board_image_);
   p.restore();
+  if (scene_.rerun_board_valid) {  // replay: the re-run's board, a dashed ghost outline
+    const Pose& g = scene_.rerun_board;
+    p.save();
+    p.translate(T.map(QPointF(g[0], g[1])));
+    p.rotate(-g[2] * 180.0 / std::numbers::pi);
+    p.setPen(QPen(style::kRerun, 2, Qt::DashLine));
+    p.setBrush(Qt::NoBrush);
+    p.drawEllipse(QPointF(0, 0), face, face);
+    p.drawLine(QPointF(0, -0.1 * face), QPointF(0, -face));  // to the top of segment 20: φ
+    p.restore();
+  }
   if (scene_.show_setpoint) {
     p.setPen(QPen(style::kSetpoint, 1.5, Qt::DashLine));
     p.setBrush(Qt::NoBrush);

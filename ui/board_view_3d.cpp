@@ -166,6 +166,18 @@ void add_ring_z(GlMesh& m, const V3& centre, float r0, float r1, const QColor& c
   }
 }
 
+// Replay: the re-run's board as a ghost outline at pose x — a ring just outside the face's rim
+// (outside the shaped set-point's ring, which sits at +4…12 mm), the bull and a spoke to the top
+// of segment 20 (so that φ shows), just in front of the face plane z_p.
+void add_ghost_board(GlMesh& m, const Pose& x, float zp, float r_face, const QColor& c) {
+  const V3 centre{static_cast<float>(x[0]), static_cast<float>(x[1]), zp + 0.006f};
+  add_ring_z(m, centre, r_face + 0.016f, r_face + 0.024f, c, 64);
+  add_ring_z(m, centre, 0.014f, 0.018f, c, 24);
+  const float phi = static_cast<float>(x[2]);
+  const V3 up{-std::sin(phi), std::cos(phi), 0.0f};  // the board's +y rotated by φ
+  add_tube(m, centre + 0.018f * up, centre + (r_face - 0.004f) * up, 0.0015f, c, 6);
+}
+
 }  // namespace
 
 QVector3D OrbitCamera::eye() const {
@@ -491,6 +503,9 @@ void BoardView3D::build_dynamic_geometry() {
     const V3 p = v3(scene_.rerun_impact) + V3(0, 0, 0.004f);
     add_ring_z(dyn_tris_, p, 0.011f, 0.016f, style::kRerun, 32);
     add_sphere(dyn_tris_, p, 0.004f, style::kRerun, 5, 10);
+  }
+  if (scene_.rerun_board_valid) {  // replay: the re-run's board
+    add_ghost_board(dyn_tris_, scene_.rerun_board, zp, r_face, style::kRerun);
   }
   if (scene_.target_set) {
     const V3 p = v3(scene_.target) + V3(0, 0, 0.002f);

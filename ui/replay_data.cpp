@@ -125,8 +125,9 @@ ReplayLog open_replay_log(const std::filesystem::path& path) {
   r.frame_times.reserve(r.log.frames.size());
   for (const io::FrameSample& f : r.log.frames) r.frame_times.push_back(f.time);
   r.events = r.log.events;
-  std::stable_sort(r.events.begin(), r.events.end(),
-                   [](const io::EventSample& a, const io::EventSample& b) { return a.time < b.time; });
+  std::stable_sort(
+      r.events.begin(), r.events.end(),
+      [](const io::EventSample& a, const io::EventSample& b) { return a.time < b.time; });
   double b = std::numeric_limits<double>::infinity(), e = -b;
   for (const std::vector<double>* v : {&r.cycle_times, &r.frame_times}) {
     if (v->empty()) continue;
@@ -145,23 +146,35 @@ bool is_marker_event(std::uint8_t kind) {
 
 QColor event_color(std::uint8_t kind) {
   switch (static_cast<io::EventKind>(kind)) {
-    case io::EventKind::kThrowDetected: return style::kEstimate;
-    case io::EventKind::kFirstValidPrediction: return style::kImpact;
-    case io::EventKind::kBoardSettled: return style::kSetpoint;
-    case io::EventKind::kImpact: return style::kDart;
-    case io::EventKind::kFault: return style::kFault;
-    default: return style::kTextDim;
+    case io::EventKind::kThrowDetected:
+      return style::kEstimate;
+    case io::EventKind::kFirstValidPrediction:
+      return style::kImpact;
+    case io::EventKind::kBoardSettled:
+      return style::kSetpoint;
+    case io::EventKind::kImpact:
+      return style::kDart;
+    case io::EventKind::kFault:
+      return style::kFault;
+    default:
+      return style::kTextDim;
   }
 }
 
 QString event_label(std::uint8_t kind) {
   switch (static_cast<io::EventKind>(kind)) {
-    case io::EventKind::kThrowDetected: return QStringLiteral("detected");
-    case io::EventKind::kFirstValidPrediction: return QStringLiteral("first pred.");
-    case io::EventKind::kBoardSettled: return QStringLiteral("settled");
-    case io::EventKind::kImpact: return QStringLiteral("impact");
-    case io::EventKind::kFault: return QStringLiteral("fault");
-    default: return QString::fromUtf8(io::to_string(static_cast<io::EventKind>(kind)));
+    case io::EventKind::kThrowDetected:
+      return QStringLiteral("detected");
+    case io::EventKind::kFirstValidPrediction:
+      return QStringLiteral("first pred.");
+    case io::EventKind::kBoardSettled:
+      return QStringLiteral("settled");
+    case io::EventKind::kImpact:
+      return QStringLiteral("impact");
+    case io::EventKind::kFault:
+      return QStringLiteral("fault");
+    default:
+      return QString::fromUtf8(io::to_string(static_cast<io::EventKind>(kind)));
   }
 }
 
@@ -197,13 +210,21 @@ runtime::Snapshot snapshot_at(const ReplayLog& r, double t, const model::Dartboa
     const io::FrameSample& f = log.frames[static_cast<std::size_t>(fi)];
     s.raw_marker_count = std::clamp(f.marker_count, 0, runtime::kSnapshotMarkers);
     for (int i = 0; i < s.raw_marker_count; ++i) {
-      s.raw_markers[static_cast<std::size_t>(i)] = vec3(f.marker_position[static_cast<std::size_t>(i)]);
+      s.raw_markers[static_cast<std::size_t>(i)] =
+          vec3(f.marker_position[static_cast<std::size_t>(i)]);
     }
     // The dart: its three assigned markers F, M, B (measurements; the live view shows h(ẑ)).
-    s.dart_tracked = f.track_id >= 0 &&
-                     std::all_of(f.assigned_index.begin(), f.assigned_index.end(),
-                                 [](std::int32_t k) { return k >= 0; });
+    s.dart_tracked =
+        f.track_id >= 0 && std::all_of(f.assigned_index.begin(), f.assigned_index.end(),
+                                       [](std::int32_t k) { return k >= 0; });
     for (std::size_t i = 0; i < 3; ++i) s.dart_markers[i] = vec3(f.assigned_position[i]);
+    // The flight path ahead, from the logged estimate ẑ, as the live engine draws it.
+    s.dart_airborne = f.stage == static_cast<std::uint8_t>(model::FlightStage::kAirborne);
+    if (s.dart_tracked && s.dart_airborne) {
+      model::DartState z;
+      for (int k = 0; k < model::kDartStateDim; ++k) z[k] = f.state[static_cast<std::size_t>(k)];
+      runtime::fill_predicted_path(model::DartModel(r.config.dart), z, board.params().surface_z, s);
+    }
     s.impact_valid = f.impact_valid != 0;
     s.predicted_impact = Vec2(f.impact_point[0], f.impact_point[1]);
     s.predicted_time_to_impact = f.time_to_impact;
@@ -223,7 +244,8 @@ runtime::Snapshot snapshot_at(const ReplayLog& r, double t, const model::Dartboa
   return s;
 }
 
-std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::ReplayResult* rerun) {
+std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::ReplayResult* rerun,
+                                             const runtime::MotionReplayResult* motion) {
   const io::ThrowLog& log = r.log;
   auto frame_series = [&](const QString& name, const QColor& color, bool scatter, auto valid,
                           auto value) {
@@ -250,6 +272,19 @@ std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::Repla
     }
     return s;
   };
+  auto motion_series = [&](const QString& name, const QColor& color, auto value) {
+    ReplaySeries s;
+    s.name = name;
+    s.color = color;
+    s.dashed = true;
+    s.t.reserve(motion->rerun.samples.size());
+    s.v.reserve(motion->rerun.samples.size());
+    for (const runtime::MotionSample& m : motion->rerun.samples) {
+      s.t.push_back(m.time);
+      s.v.push_back(value(m));
+    }
+    return s;
+  };
   auto cycle_series = [&](const QString& name, const QColor& color, auto value) {
     ReplaySeries s;
     s.name = name;
@@ -272,55 +307,88 @@ std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::Repla
     c.series.push_back(frame_series("y_set", style::kEstimate, false, sp_valid,
                                     [](const io::FrameSample& f) { return f.set_point[1] * kMm; }));
     if (rerun != nullptr) {
-      c.series.push_back(rerun_series("x_set re-run", kRerunX, false, rr_sp_valid,
-                                      [](const io::ReplayFrameRun& f) { return f.set_point[0] * kMm; }));
-      c.series.push_back(rerun_series("y_set re-run", kRerunY, false, rr_sp_valid,
-                                      [](const io::ReplayFrameRun& f) { return f.set_point[1] * kMm; }));
+      c.series.push_back(
+          rerun_series("x_set re-run", kRerunX, false, rr_sp_valid,
+                       [](const io::ReplayFrameRun& f) { return f.set_point[0] * kMm; }));
+      c.series.push_back(
+          rerun_series("y_set re-run", kRerunY, false, rr_sp_valid,
+                       [](const io::ReplayFrameRun& f) { return f.set_point[1] * kMm; }));
     }
     charts.push_back(std::move(c));
   }
   {
     ReplayChart c{QObject::tr("Set-point φ"), QObject::tr("φ [°]"), {}};
-    c.series.push_back(frame_series("φ_set", style::kDart, false, sp_valid,
-                                    [](const io::FrameSample& f) { return f.set_point[2] * kDeg; }));
+    c.series.push_back(
+        frame_series("φ_set", style::kDart, false, sp_valid,
+                     [](const io::FrameSample& f) { return f.set_point[2] * kDeg; }));
     if (rerun != nullptr) {
-      c.series.push_back(rerun_series("φ_set re-run", kRerunX, false, rr_sp_valid,
-                                      [](const io::ReplayFrameRun& f) { return f.set_point[2] * kDeg; }));
+      c.series.push_back(
+          rerun_series("φ_set re-run", kRerunX, false, rr_sp_valid,
+                       [](const io::ReplayFrameRun& f) { return f.set_point[2] * kDeg; }));
     }
     charts.push_back(std::move(c));
   }
   {
     ReplayChart c{QObject::tr("Prediction"), QObject::tr("x_p, y_p [mm]"), {}};
-    c.series.push_back(frame_series("x_p", style::kImpact, true, ip_valid,
-                                    [](const io::FrameSample& f) { return f.impact_point[0] * kMm; }));
-    c.series.push_back(frame_series("y_p", style::kPath, true, ip_valid,
-                                    [](const io::FrameSample& f) { return f.impact_point[1] * kMm; }));
+    c.series.push_back(
+        frame_series("x_p", style::kImpact, true, ip_valid,
+                     [](const io::FrameSample& f) { return f.impact_point[0] * kMm; }));
+    c.series.push_back(
+        frame_series("y_p", style::kPath, true, ip_valid,
+                     [](const io::FrameSample& f) { return f.impact_point[1] * kMm; }));
     if (rerun != nullptr) {
-      c.series.push_back(rerun_series("x_p re-run", kRerunX, true, rr_ip_valid,
-                                      [](const io::ReplayFrameRun& f) { return f.impact.x() * kMm; }));
-      c.series.push_back(rerun_series("y_p re-run", kRerunY, true, rr_ip_valid,
-                                      [](const io::ReplayFrameRun& f) { return f.impact.y() * kMm; }));
+      c.series.push_back(
+          rerun_series("x_p re-run", kRerunX, true, rr_ip_valid,
+                       [](const io::ReplayFrameRun& f) { return f.impact.x() * kMm; }));
+      c.series.push_back(
+          rerun_series("y_p re-run", kRerunY, true, rr_ip_valid,
+                       [](const io::ReplayFrameRun& f) { return f.impact.y() * kMm; }));
     }
     charts.push_back(std::move(c));
   }
   {
     ReplayChart c{QObject::tr("Board pose"), QObject::tr("x, y [mm]"), {}};
-    c.series.push_back(cycle_series("x_d", style::kSetpoint,
-                                    [](const io::CycleSample& s) { return s.shaped_pose[0] * kMm; }));
-    c.series.push_back(cycle_series("y_d", style::kSetpoint.darker(140),
-                                    [](const io::CycleSample& s) { return s.shaped_pose[1] * kMm; }));
-    c.series.push_back(cycle_series("x_est", style::kEstimate,
-                                    [](const io::CycleSample& s) { return s.measured_pose[0] * kMm; }));
-    c.series.push_back(cycle_series("y_est", style::kEstimate.darker(140),
-                                    [](const io::CycleSample& s) { return s.measured_pose[1] * kMm; }));
+    c.series.push_back(cycle_series(
+        "x_d", style::kSetpoint, [](const io::CycleSample& s) { return s.shaped_pose[0] * kMm; }));
+    c.series.push_back(
+        cycle_series("y_d", style::kSetpoint.darker(140),
+                     [](const io::CycleSample& s) { return s.shaped_pose[1] * kMm; }));
+    c.series.push_back(cycle_series("x_est", style::kEstimate, [](const io::CycleSample& s) {
+      return s.measured_pose[0] * kMm;
+    }));
+    c.series.push_back(
+        cycle_series("y_est", style::kEstimate.darker(140),
+                     [](const io::CycleSample& s) { return s.measured_pose[1] * kMm; }));
+    if (motion != nullptr) {
+      c.series.push_back(motion_series("x_est re-run", kRerunX, [](const runtime::MotionSample& m) {
+        return m.estimate.x() * kMm;
+      }));
+      c.series.push_back(motion_series("y_est re-run", kRerunY, [](const runtime::MotionSample& m) {
+        return m.estimate.y() * kMm;
+      }));
+    }
+    charts.push_back(std::move(c));
+  }
+  {
+    ReplayChart c{QObject::tr("Board φ"), QObject::tr("φ [°]"), {}};
+    c.series.push_back(cycle_series(
+        "φ_d", style::kSetpoint, [](const io::CycleSample& s) { return s.shaped_pose[2] * kDeg; }));
+    c.series.push_back(cycle_series("φ_est", style::kEstimate, [](const io::CycleSample& s) {
+      return s.measured_pose[2] * kDeg;
+    }));
+    if (motion != nullptr) {
+      c.series.push_back(motion_series("φ_est re-run", kRerunX, [](const runtime::MotionSample& m) {
+        return m.estimate.z() * kDeg;
+      }));
+    }
     charts.push_back(std::move(c));
   }
   {
     ReplayChart c{QObject::tr("Forces τ*"), QObject::tr("τ [N]"), {}};
     for (int i = 0; i < kNumCables; ++i) {
-      c.series.push_back(cycle_series(QString("τ%1").arg(i + 1), kCable[i], [i](const io::CycleSample& s) {
-        return s.force_setpoint[static_cast<std::size_t>(i)];
-      }));
+      c.series.push_back(cycle_series(
+          QString("τ%1").arg(i + 1), kCable[i],
+          [i](const io::CycleSample& s) { return s.force_setpoint[static_cast<std::size_t>(i)]; }));
     }
     charts.push_back(std::move(c));
   }
@@ -383,13 +451,15 @@ io::Config rerun_config(const io::ThrowLog& log, const std::vector<std::string>&
 QString rerun_summary(const io::ReplayResult& r) {
   QStringList lines;
   if (r.identical) {
-    lines << QObject::tr("<b style='color:%1'>identical</b> to the recorded run (every tracker "
-                         "output bit for bit, %2 frames)")
+    lines << QObject::tr(
+                 "<b style='color:%1'>identical</b> to the recorded run (every tracker "
+                 "output bit for bit, %2 frames)")
                  .arg(style::css(style::kOk))
                  .arg(r.frames.size());
   } else {
     lines << QObject::tr("<b style='color:%1'>differs</b> from the recorded run: first at %2")
-                 .arg(style::css(style::kWarn), QString::fromStdString(r.first_difference).toHtmlEscaped());
+                 .arg(style::css(style::kWarn),
+                      QString::fromStdString(r.first_difference).toHtmlEscaped());
   }
   lines << QObject::tr("max set-point difference %1 mm, %2 mrad; validity differs in %3 frames")
                .arg(r.max_set_point_difference * kMm, 0, 'f', 2)
@@ -403,9 +473,10 @@ QString rerun_summary(const io::ReplayResult& r) {
                .arg(point(r.original.has_final_prediction, r.original.final_prediction),
                     point(r.replayed.has_final_prediction, r.replayed.final_prediction));
   if (r.original.has_final_prediction && r.replayed.has_final_prediction) {
-    lines.last() += QObject::tr(" — Δ %1 mm")
-                        .arg((r.replayed.final_prediction - r.original.final_prediction).norm() * kMm,
-                             0, 'f', 2);
+    lines.last() +=
+        QObject::tr(" — Δ %1 mm")
+            .arg((r.replayed.final_prediction - r.original.final_prediction).norm() * kMm, 0, 'f',
+                 2);
   }
   auto when = [](bool has, double t) {
     return has ? QString("%1 s").arg(t, 0, 'f', 4) : QObject::tr("—");
@@ -413,6 +484,49 @@ QString rerun_summary(const io::ReplayResult& r) {
   lines << QObject::tr("first valid prediction: recorded %1, re-run %2")
                .arg(when(r.original.first_valid, r.original.first_valid_time),
                     when(r.replayed.first_valid, r.replayed.first_valid_time));
+  return lines.join("<br>");
+}
+
+std::optional<Pose> rerun_pose_at(const runtime::MotionReplayResult& m, double t) {
+  const std::vector<runtime::MotionSample>& s = m.rerun.samples;
+  const auto it = std::upper_bound(
+      s.begin(), s.end(), t, [](double x, const runtime::MotionSample& a) { return x < a.time; });
+  if (it == s.begin()) return std::nullopt;
+  return std::prev(it)->estimate;
+}
+
+QString motion_summary(const runtime::MotionReplayResult& m) {
+  auto area = [](const runtime::MotionImpact& i) {
+    return i.valid ? QString("<b>%1</b> %2 mm")
+                         .arg(QString::fromStdString(model::to_string(i.area)))
+                         .arg(i.miss_distance * kMm, 0, 'f', 1)
+                   : QObject::tr("no area");
+  };
+  QStringList lines;
+  QString head =
+      QObject::tr("board: recorded %1 · re-run %2").arg(area(m.recorded), area(m.rerun.impact));
+  if (std::isfinite(m.settle_delay)) {
+    const double ms = m.settle_delay * 1e3;
+    head += std::abs(ms) < 0.05 ? QObject::tr(", board settled at the same time")
+                                : QObject::tr(", board settled %1 ms %2")
+                                      .arg(std::abs(ms), 0, 'f', 1)
+                                      .arg(ms > 0 ? QObject::tr("later") : QObject::tr("earlier"));
+  }
+  lines << head;
+  lines << QObject::tr("board motion differs from the recorded run's by up to %1 mm, %2 mrad")
+               .arg(m.rerun_max_position_change * kMm, 0, 'f', 2)
+               .arg(m.rerun_max_angle_change * 1e3, 0, 'f', 2);
+  lines << QObject::tr(
+               "impact point: %1; re-simulation of the recorded run within %2 mm, %3 mrad "
+               "of the logged %4 pose")
+               .arg(QString::fromUtf8(runtime::to_string(m.impact_source)))
+               .arg(m.original_max_position_error * kMm, 0, 'f', 3)
+               .arg(m.original_max_angle_error * 1e3, 0, 'f', 3)
+               .arg(m.recorded_truth ? QObject::tr("true") : QObject::tr("measured"));
+  if (!m.note.empty()) {
+    lines << QString("<span style='color:%1'>%2</span>")
+                 .arg(style::css(style::kWarn), QString::fromStdString(m.note).toHtmlEscaped());
+  }
   return lines.join("<br>");
 }
 

@@ -24,6 +24,7 @@
 #include "io/log/throw_log.hpp"
 #include "model/dartboard.hpp"
 #include "runtime/engine_api.hpp"
+#include "runtime/motion_replay.hpp"
 
 namespace dartcatch::ui {
 
@@ -32,9 +33,9 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// What the throw browser shows of one file (io::read_throw_log, or the reader's message).
 struct ThrowEntry {
   std::filesystem::path path;
-  QString file;             ///< file name
-  qint64 size = 0;          ///< [bytes]
-  QDateTime modified;       ///< file modification time (cache key with size)
+  QString file;        ///< file name
+  qint64 size = 0;     ///< [bytes]
+  QDateTime modified;  ///< file modification time (cache key with size)
   bool readable = false;
   bool loading = false;     ///< listed, being read (browser: a background thread)
   QString error;            ///< the reader's message (io::LogError::what) if !readable
@@ -129,10 +130,13 @@ struct ReplayChart {
   QString y_label;
   std::vector<ReplaySeries> series;
 };
-/// The charts of a log: set-point x/y, φ, predicted impact, board pose, cable forces; with a
-/// re-run, its set-point and prediction as dashed overlays in the first three.
-[[nodiscard]] std::vector<ReplayChart> build_replay_charts(const ReplayLog& r,
-                                                           const io::ReplayResult* rerun);
+/// The charts of a log: set-point x/y, φ, predicted impact, board pose x/y, board φ, cable
+/// forces; with a re-run, its set-point and prediction as dashed overlays in the first three,
+/// and with its motion re-run (`motion`) the re-simulated board pose x̂ dashed in the board pose
+/// charts.
+[[nodiscard]] std::vector<ReplayChart> build_replay_charts(
+    const ReplayLog& r, const io::ReplayResult* rerun,
+    const runtime::MotionReplayResult* motion = nullptr);
 
 /// Value of a series at t: the last sample at or before t (NaN before the first).
 [[nodiscard]] double value_at(const ReplaySeries& s, double t);
@@ -152,5 +156,12 @@ std::size_t write_series_csv(const std::filesystem::path& file,
 
 /// The re-run summary in words ("identical to the recorded run" or what differs).
 [[nodiscard]] QString rerun_summary(const io::ReplayResult& r);
+/// The motion re-run in words: "recorded T20 0.8 mm · re-run T20 1.4 mm, board settled 12 ms
+/// later", where the impact point came from, and how closely the re-simulation with the logged
+/// tracker outputs follows the recorded pose.
+[[nodiscard]] QString motion_summary(const runtime::MotionReplayResult& m);
+/// The re-run's board pose x̂ at playback time t (the last sample at or before t); nullopt
+/// before the first sample.
+[[nodiscard]] std::optional<Pose> rerun_pose_at(const runtime::MotionReplayResult& m, double t);
 
 }  // namespace dartcatch::ui

@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
+#include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGroupBox>
@@ -66,7 +67,8 @@ ReplayWindow::ReplayWindow(const io::Config& config, const ReplayWindowOptions& 
   view2d_ = bv.view2d;
   view3d_ = bv.view3d;
   if (view3d_ != nullptr) {
-    connect(view3d_, &BoardView3D::glFailed, this, [this](const QString& why) { use_2d_view(why); });
+    connect(view3d_, &BoardView3D::glFailed, this,
+            [this](const QString& why) { use_2d_view(why); });
   } else {
     use_2d_view(options.force_2d ? tr("2D requested") : bv.why_not);
   }
@@ -92,7 +94,8 @@ ReplayWindow::ReplayWindow(const io::Config& config, const ReplayWindowOptions& 
   bdock->setWidget(browser_);
   browser_->setMinimumWidth(640);
   addDockWidget(Qt::LeftDockWidgetArea, bdock);
-  connect(browser_, &ThrowBrowser::throwActivated, this, [this](const QString& p) { openThrow(p); });
+  connect(browser_, &ThrowBrowser::throwActivated, this,
+          [this](const QString& p) { openThrow(p); });
 
   // Right: the throw, re-run, export.
   auto* idock = new QDockWidget(tr("Inspect"), this);
@@ -121,7 +124,10 @@ ReplayWindow::ReplayWindow(const io::Config& config, const ReplayWindowOptions& 
   show_time();
 }
 
-ReplayWindow::~ReplayWindow() { timer_->stop(); }
+ReplayWindow::~ReplayWindow() {
+  timer_->stop();
+  if (worker_.joinable()) worker_.join();  // its queued report is dropped with this object
+}
 
 void ReplayWindow::build_transport(QWidget* parent, QVBoxLayout* layout) {
   auto* bar = new QWidget(parent);
@@ -202,8 +208,10 @@ QWidget* ReplayWindow::build_inspector() {
   auto* rl = new QVBoxLayout(rg);
   auto* rtext = new QLabel(tr("Replays the logged camera frames through tracking and rotation "
                               "planning with the log's configuration plus the tuning panel's "
-                              "current values; overlays the new set-point and prediction "
-                              "(dashed, teal) on the recorded ones."),
+                              "current values, then re-simulates the board (control stage and "
+                              "simulated plant); overlays the new set-point, prediction and "
+                              "board pose (dashed, teal; a ghost board in the view) on the "
+                              "recorded ones."),
                            rg);
   rtext->setWordWrap(true);
   rtext->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));
@@ -231,8 +239,9 @@ QWidget* ReplayWindow::build_inspector() {
     el->addWidget(b);
   };
   auto ask = [this](const QString& title, const QString& suffix, const QString& filter) {
-    const QString stem = replay_ ? QFileInfo(QString::fromStdString(replay_->log.path.string())).completeBaseName()
-                                 : QString("replay");
+    const QString stem =
+        replay_ ? QFileInfo(QString::fromStdString(replay_->log.path.string())).completeBaseName()
+                : QString("replay");
     return QFileDialog::getSaveFileName(this, title, stem + suffix, filter);
   };
   add(tr("Shown signals as CSV…   [Ctrl+E]"), [this, ask] {
@@ -263,7 +272,8 @@ void ReplayWindow::build_menus() {
   });
   file->addSeparator();
   QAction* csv = file->addAction(tr("Export shown signals as CSV…"), this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Export shown signals"), {}, tr("CSV (*.csv)"));
+    const QString p =
+        QFileDialog::getSaveFileName(this, tr("Export shown signals"), {}, tr("CSV (*.csv)"));
     if (!p.isEmpty()) exportCsv(p);
   });
   csv->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
@@ -296,10 +306,13 @@ void ReplayWindow::build_menus() {
   act(tr("Faster (×2)"), QKeySequence(Qt::Key_Plus), [this] { setSpeed(clock_.speed() * 2); });
   act(tr("Slower (÷2)"), QKeySequence(Qt::Key_Minus), [this] { setSpeed(clock_.speed() / 2); });
   play->addSeparator();
-  act(tr("Cursor A here"), QKeySequence(Qt::Key_A), [this] { plots_->setCursor(0, clock_.time()); });
-  act(tr("Cursor B here"), QKeySequence(Qt::Key_B), [this] { plots_->setCursor(1, clock_.time()); });
+  act(tr("Cursor A here"), QKeySequence(Qt::Key_A),
+      [this] { plots_->setCursor(0, clock_.time()); });
+  act(tr("Cursor B here"), QKeySequence(Qt::Key_B),
+      [this] { plots_->setCursor(1, clock_.time()); });
   QMenu* rr = menuBar()->addMenu(tr("&Re-run"));
-  QAction* r = rr->addAction(tr("Re-run with the tuning panel's parameters"), this, [this] { rerun(); });
+  QAction* r =
+      rr->addAction(tr("Re-run with the tuning panel's parameters"), this, [this] { rerun(); });
   r->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
 }
 
@@ -312,7 +325,8 @@ void ReplayWindow::use_2d_view(const QString& why) {
 void ReplayWindow::message(const QString& text, bool error) {
   if (error) error_ = text;
   statusBar()->showMessage(text, error ? 0 : 6000);
-  statusBar()->setStyleSheet(error ? QString("color: %1").arg(style::css(style::kFault)) : QString());
+  statusBar()->setStyleSheet(error ? QString("color: %1").arg(style::css(style::kFault))
+                                   : QString());
 }
 
 void ReplayWindow::setFolder(const QString& folder) {
@@ -330,28 +344,28 @@ void ReplayWindow::openFolderDialog() {
 }
 
 bool ReplayWindow::openThrow(const QString& path) {
-  std::unique_ptr<ReplayLog> r;
+  std::shared_ptr<const ReplayLog> r;
   try {
-    r = std::make_unique<ReplayLog>(open_replay_log(path.toStdString()));
+    r = std::make_shared<const ReplayLog>(open_replay_log(path.toStdString()));
   } catch (const std::exception& e) {
     message(tr("cannot open: %1").arg(QString::fromUtf8(e.what())), true);
     return false;
   }
   error_.clear();
   replay_ = std::move(r);
-  rerun_.reset();
+  rerun_.reset();  // a re-run still running is of the previous throw: rerun_done drops it
+  motion_.reset();
   rerun_label_->clear();
-  rerun_button_->setEnabled(true);
+  rerun_button_->setEnabled(!rerunRunning());
   clock_.pause();
   clock_.setRange(replay_->begin, replay_->end);
   clock_.seek(replay_->begin);
   const ThrowEntry e = summarize_throw(replay_->log);
   const io::ThrowLog& log = replay_->log;
-  const QString result =
-      !e.has_outcome ? tr("no outcome")
-                     : QString("<b style='color:%1'>%2 %3</b>")
-                           .arg(style::css(e.hit ? style::kOk : style::kFault), e.area,
-                                e.hit ? "✔" : "✘");
+  const QString result = !e.has_outcome ? tr("no outcome")
+                                        : QString("<b style='color:%1'>%2 %3</b>")
+                                              .arg(style::css(e.hit ? style::kOk : style::kFault),
+                                                   e.area, e.hit ? "✔" : "✘");
   title_->setText(tr("<b>#%1</b> &nbsp; %2 &nbsp; target <b>%3</b> &nbsp; hit %4 &nbsp; "
                      "<span style='color:%5'>%6</span>")
                       .arg(e.index)
@@ -363,8 +377,9 @@ bool ReplayWindow::openThrow(const QString& path) {
          "board settled: %10<br>impact: %11<br><br>%12 cycles, %13 frames, %14 events<br>"
          "dropped: %15 cycles, %16 frames<br>software %17")
           .arg(e.target, result,
-               std::isfinite(e.miss_distance) ? QString("%1 mm").arg(e.miss_distance * 1e3, 0, 'f', 1)
-                                              : QString("—"),
+               std::isfinite(e.miss_distance)
+                   ? QString("%1 mm").arg(e.miss_distance * 1e3, 0, 'f', 1)
+                   : QString("—"),
                e.profile.isEmpty() ? QString("—") : e.profile)
           .arg(log.header.seed)
           .arg(log.header.simulated ? tr(" (simulated)") : QString())
@@ -395,7 +410,8 @@ bool ReplayWindow::openThrow(const QString& path) {
 
 void ReplayWindow::set_charts() {
   if (!replay_) return;
-  plots_->setCharts(build_replay_charts(*replay_, rerun_.get()), replay_->begin, replay_->end);
+  plots_->setCharts(build_replay_charts(*replay_, rerun_.get(), motion_.get()), replay_->begin,
+                    replay_->end);
 }
 
 void ReplayWindow::advance(double wall_seconds) {
@@ -481,6 +497,12 @@ void ReplayWindow::show_time() {
     scene.rerun_impact_valid = rr.impact_valid;
     scene.rerun_impact = Vec3(rr.impact.x(), rr.impact.y(), config_.board.surface_z);
   }
+  if (motion_) {
+    if (const std::optional<Pose> g = rerun_pose_at(*motion_, t)) {
+      scene.rerun_board_valid = true;
+      scene.rerun_board = *g;
+    }
+  }
   if (using_gl()) view3d_->setScene(scene);
   if (!using_gl() || views_->currentWidget() == view2d_) view2d_->setScene(scene);
   timeline_->setTime(t);
@@ -489,37 +511,124 @@ void ReplayWindow::show_time() {
                            .arg(t, 0, 'f', 4)
                            .arg((t - replay_->begin) * 1e3, 0, 'f', 0)
                            .arg((replay_->end - replay_->begin) * 1e3, 0, 'f', 0));
-  state_->setText(QString("<span style='color:%1'>%2</span>")
-                      .arg(style::css(style::kTextDim),
-                           QString(runtime::to_string(snap_.state)).toUpper()));
+  state_->setText(
+      QString("<span style='color:%1'>%2</span>")
+          .arg(style::css(style::kTextDim), QString(runtime::to_string(snap_.state)).toUpper()));
 }
+
+struct ReplayWindow::RerunOutput {
+  std::shared_ptr<const ReplayLog> log;  ///< the throw it is of
+  std::unique_ptr<io::ReplayResult> tracking;
+  std::unique_ptr<runtime::MotionReplayResult> motion;
+  std::string error;               ///< why tracking or motion failed ("" if not)
+  double seconds[2] = {0.0, 0.0};  ///< wall time of tracking, motion [s]
+};
 
 bool ReplayWindow::rerun() {
   if (!replay_) return false;
+  if (rerunRunning()) {
+    error_ = tr("a re-run is still running");
+    message(error_, true);
+    return false;
+  }
   const std::vector<std::string> assignments = tuning_ ? tuning_() : std::vector<std::string>{};
+  std::optional<io::Config> cfg;
   try {
-    const io::Config cfg = rerun_config(replay_->log, assignments);
-    rerun_ = std::make_unique<io::ReplayResult>(
-        io::replay_tracking(replay_->log, cfg, cfg.recorder.replay_lead_time));
+    cfg = rerun_config(replay_->log, assignments);
   } catch (const std::exception& e) {
     rerun_.reset();
+    motion_.reset();
+    error_ = QString::fromUtf8(e.what());
     rerun_label_->setText(QString("<span style='color:%1'>%2</span>")
-                              .arg(style::css(style::kFault), QString::fromUtf8(e.what()).toHtmlEscaped()));
-    message(tr("re-run refused: %1").arg(QString::fromUtf8(e.what())), true);
+                              .arg(style::css(style::kFault), error_.toHtmlEscaped()));
+    message(tr("re-run refused: %1").arg(error_), true);
     set_charts();
     return false;
   }
   error_.clear();
-  rerun_label_->setText(rerun_summary(*rerun_) +
-                        tr("<br><span style='color:%1'>%2 tuned keys applied</span>")
-                            .arg(style::css(style::kTextDim))
-                            .arg(assignments.size()));
+  rerun_assignments_ = assignments.size();
+  rerun_button_->setEnabled(false);
+  rerun_button_->setText(tr("running…"));
+  rerun_label_->setText(
+      QString("<span style='color:%1'>%2</span>")
+          .arg(style::css(style::kTextDim), tr("re-running tracking, then the board motion…")));
+  // Tracking (~0.05 s) and motion (~0.5 s: two runs of the logged cycles at 8 kHz) off the GUI
+  // thread; the result comes back as a queued call (dropped if the window is gone by then).
+  worker_ = std::thread([this, log = replay_, config = std::move(*cfg)] {
+    auto out = std::make_shared<RerunOutput>();
+    out->log = log;
+    QElapsedTimer clock;
+    clock.start();
+    try {
+      out->tracking = std::make_unique<io::ReplayResult>(
+          io::replay_tracking(log->log, config, config.recorder.replay_lead_time));
+      out->seconds[0] = double(clock.nsecsElapsed()) * 1e-9;
+      clock.restart();
+      out->motion = std::make_unique<runtime::MotionReplayResult>(
+          runtime::rerun_motion(log->log, config, *out->tracking));
+      out->seconds[1] = double(clock.nsecsElapsed()) * 1e-9;
+    } catch (const std::exception& e) {
+      out->error = e.what();
+    }
+    QMetaObject::invokeMethod(
+        this, [this, out] { rerun_done(out); }, Qt::QueuedConnection);
+  });
+  return true;
+}
+
+void ReplayWindow::rerun_done(std::shared_ptr<RerunOutput> out) {
+  if (worker_.joinable()) worker_.join();
+  rerun_button_->setText(tr("Re-run with tuning   [Ctrl+R]"));
+  rerun_button_->setEnabled(replay_ != nullptr);
+  if (out->log != replay_) {  // another throw was opened meanwhile
+    emit rerunFinished(false);
+    return;
+  }
+  rerun_ = std::move(out->tracking);
+  motion_ = std::move(out->motion);
+  rerun_seconds_[0] = out->seconds[0];
+  rerun_seconds_[1] = out->seconds[1];
+  if (!rerun_) {
+    error_ = QString::fromStdString(out->error);
+    rerun_label_->setText(QString("<span style='color:%1'>%2</span>")
+                              .arg(style::css(style::kFault), error_.toHtmlEscaped()));
+    message(tr("re-run failed: %1").arg(error_), true);
+    set_charts();
+    show_time();
+    emit rerunFinished(false);
+    return;
+  }
+  QString text = rerun_summary(*rerun_);
+  if (motion_) {
+    text += "<br>" + motion_summary(*motion_);
+  } else {
+    error_ = QString::fromStdString(out->error);
+    text += QString("<br><span style='color:%1'>%2</span>")
+                .arg(style::css(style::kFault),
+                     tr("board motion not re-run: %1").arg(error_).toHtmlEscaped());
+  }
+  text += tr("<br><span style='color:%1'>%2 tuned keys applied · tracking %3 ms, motion %4 ms"
+             "</span>")
+              .arg(style::css(style::kTextDim))
+              .arg(rerun_assignments_)
+              .arg(rerun_seconds_[0] * 1e3, 0, 'f', 0)
+              .arg(rerun_seconds_[1] * 1e3, 0, 'f', 0);
+  rerun_label_->setText(text);
   set_charts();
   show_time();
   message(rerun_->identical ? tr("re-run: identical to the recorded run")
                             : tr("re-run: differs from the recorded run"),
           false);
-  return true;
+  emit rerunFinished(motion_ != nullptr);
+}
+
+bool ReplayWindow::waitForRerun(int timeout_ms) {
+  if (!rerunRunning()) return true;
+  QEventLoop loop;
+  connect(this, &ReplayWindow::rerunFinished, &loop, &QEventLoop::quit);
+  QTimer::singleShot(timeout_ms, &loop, &QEventLoop::quit);
+  loop.exec();
+  return !rerunRunning();
 }
 
 QString ReplayWindow::rerunSummaryText() const { return rerun_label_->text(); }

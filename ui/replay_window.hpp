@@ -10,8 +10,11 @@
 // tick (QElapsedTimer) and calls advance(wall_seconds); the shown cycle and frame are the last
 // ones at or before the playback time (binary search), whatever the timer's rate.
 // Re-run: io::replay_tracking on the log's raw frames with the log's configuration plus the
-// tuning panel's fields (TuningSource); the new set-point and prediction are overlaid dashed in
-// the plots and as a second impact marker in the 3D view, with a summary.
+// tuning panel's fields (TuningSource), then runtime::rerun_motion (the control stage and the
+// simulated plant driven by the re-run's tracker outputs), on a worker thread (≈ 0.5 s for a
+// throw; the button shows "running…", the window stays responsive). The new set-point,
+// prediction and board pose are overlaid dashed in the plots, the re-run's impact marker and a
+// ghost outline of its board in the 3D / 2D view, with a summary naming both areas.
 // Keys: Space play/pause, ←/→ previous/next camera frame, [ / ] previous/next event,
 // Home/End, + / − speed ×2 / ÷2, A / B cursor at the playback position, Ctrl+R re-run,
 // Ctrl+O open folder, Ctrl+E export CSV, Ctrl+W close.
@@ -23,12 +26,14 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "io/config.hpp"
 #include "io/log/replay.hpp"
 #include "model/dartboard.hpp"
 #include "runtime/engine_api.hpp"
+#include "runtime/motion_replay.hpp"
 #include "ui/replay_data.hpp"
 
 class QDoubleSpinBox;
@@ -89,11 +94,20 @@ class ReplayWindow : public QMainWindow {
   [[nodiscard]] const runtime::Snapshot& shownSnapshot() const { return snap_; }
 
   // Re-run.
-  /// Re-runs tracking with the log's configuration plus the tuning source's fields; false
-  /// (message in errorText()) if the configuration is refused.
+  /// Starts the re-run (tracking, then motion) with the log's configuration plus the tuning
+  /// source's fields on a worker thread; false (message in errorText()) if the configuration is
+  /// refused or a re-run is still running. rerunFinished() reports the end.
   bool rerun();
+  [[nodiscard]] bool rerunRunning() const { return worker_.joinable(); }
+  /// Processes events until the running re-run has finished (tests); false on timeout.
+  bool waitForRerun(int timeout_ms = 60000);
   [[nodiscard]] const io::ReplayResult* rerunResult() const { return rerun_.get(); }
+  /// The motion re-run (nullptr: none, or it failed — errorText() says why).
+  [[nodiscard]] const runtime::MotionReplayResult* motionResult() const { return motion_.get(); }
   [[nodiscard]] QString rerunSummaryText() const;
+  /// Wall time of the last re-run's tracking and motion parts [s].
+  [[nodiscard]] double rerunTrackingSeconds() const { return rerun_seconds_[0]; }
+  [[nodiscard]] double rerunMotionSeconds() const { return rerun_seconds_[1]; }
 
   // Export.
   /// The shown chart's series in the shown time range; returns the data rows (−1: error).
@@ -113,7 +127,12 @@ class ReplayWindow : public QMainWindow {
   void stepFrame(int direction);
   void jumpEvent(int direction);
 
+ signals:
+  void rerunFinished(bool ok);
+
  private:
+  struct RerunOutput;
+  void rerun_done(std::shared_ptr<RerunOutput> out);
   void build_transport(QWidget* parent, QVBoxLayout* layout);
   QWidget* build_inspector();
   void build_menus();
@@ -126,8 +145,12 @@ class ReplayWindow : public QMainWindow {
   io::Config config_;
   model::Dartboard board_;
   TuningSource tuning_;
-  std::unique_ptr<ReplayLog> replay_;
+  std::shared_ptr<const ReplayLog> replay_;  ///< shared with a running re-run's thread
   std::unique_ptr<io::ReplayResult> rerun_;
+  std::unique_ptr<runtime::MotionReplayResult> motion_;
+  std::thread worker_;  ///< the running re-run (joined when it reports, or by the destructor)
+  std::size_t rerun_assignments_ = 0;
+  double rerun_seconds_[2] = {0.0, 0.0};
   PlaybackClock clock_;
   runtime::Snapshot snap_{};
   std::ptrdiff_t shown_cycle_ = -1, shown_frame_ = -1;

@@ -44,6 +44,8 @@ struct SceneFrame {
   Vec3 outcome = Vec3::Zero();  ///< where the last dart hit [m]
   bool rerun_impact_valid = false;  ///< replay: a re-run's predicted impact (second marker)
   Vec3 rerun_impact = Vec3::Zero();  ///< [m]
+  bool rerun_board_valid = false;    ///< replay: the re-run's board (a ghost outline)
+  Pose rerun_board = Pose::Zero();   ///< its pose x̂ [m, m, rad]
 };
 
 /// Board point p (board coordinates [m]) at EE pose x, on the board face z = z_p.

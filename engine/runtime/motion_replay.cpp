@@ -185,6 +185,7 @@ MotionRun run_once(const io::Config& config, const RunInputs& in,
       s.target = rec.target;
       s.shaped = rec.shaped.position;
       s.pose = pose;
+      s.estimate = rec.control.pose;
       s.force = force;
       run.samples.push_back(s);
     }

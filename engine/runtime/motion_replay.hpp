@@ -46,11 +46,12 @@ struct MotionReplayOptions {
 
 /// One output sample.
 struct MotionSample {
-  double time = 0.0;                        ///< the log's clock [s]
-  CatchState state = CatchState::kArmed;    ///< the control stage's state
-  Pose target = Pose::Zero();               ///< OTG target [m, m, rad]
-  Pose shaped = Pose::Zero();               ///< x_d after the input shaper [m, m, rad]
-  Pose pose = Pose::Zero();                 ///< the plant's (true) pose [m, m, rad]
+  double time = 0.0;                      ///< the log's clock [s]
+  CatchState state = CatchState::kArmed;  ///< the control stage's state
+  Pose target = Pose::Zero();             ///< OTG target [m, m, rad]
+  Pose shaped = Pose::Zero();             ///< x_d after the input shaper [m, m, rad]
+  Pose pose = Pose::Zero();               ///< the plant's (true) pose [m, m, rad]
+  Pose estimate = Pose::Zero();  ///< x̂ from the encoders (the log's measured_pose) [m, m, rad]
   CableVector force = CableVector::Zero();  ///< forces carried by the plant's cables [N]
 };
 

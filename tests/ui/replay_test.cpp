@@ -11,6 +11,7 @@
 #include <QFile>
 #include <QLabel>
 #include <QLineEdit>
+#include <QPushButton>
 #include <QSignalSpy>
 #include <QTableView>
 #include <QTemporaryDir>
@@ -73,7 +74,8 @@ struct Logs {
       }
       if (!recorder.wait_idle(60.0)) qFatal("the recorder did not finish");
     }
-    for (const QFileInfo& f : QDir(dir.path()).entryInfoList({"throw_*.h5"}, QDir::Files, QDir::Name)) {
+    for (const QFileInfo& f :
+         QDir(dir.path()).entryInfoList({"throw_*.h5"}, QDir::Files, QDir::Name)) {
       files.push_back(f.absoluteFilePath());
     }
     corrupt = dir.filePath("throw_0099.h5");
@@ -174,7 +176,8 @@ class ReplayTest : public QObject {
     QVERIFY2(m->data(m->index(bad, ui::ThrowTableModel::kResult)).toString().endsWith("unreadable"),
              qPrintable(m->data(m->index(bad, ui::ThrowTableModel::kResult)).toString()));
     QVERIFY(m->data(m->index(bad, 0), Qt::ToolTipRole).toString().contains(reader_message));
-    QVERIFY(m->data(m->index(bad, ui::ThrowTableModel::kFile)).toString().contains("not an HDF5 file"));
+    QVERIFY(
+        m->data(m->index(bad, ui::ThrowTableModel::kFile)).toString().contains("not an HDF5 file"));
     // Opening it is refused with the reader's message, not a crash.
     QVERIFY(!w->openThrow(logs().corrupt));
     QVERIFY2(w->errorText().contains(reader_message), qPrintable(w->errorText()));
@@ -193,8 +196,8 @@ class ReplayTest : public QObject {
     QVERIFY(b->shownEntry(0).miss_distance >= b->shownEntry(1).miss_distance);
     QVERIFY(std::isnan(b->shownEntry(3).miss_distance));  // unknown last in both orders
     b->view()->sortByColumn(ui::ThrowTableModel::kIndex, Qt::AscendingOrder);
-    QCOMPARE(shown_files(b), (QStringList{"throw_0001.h5", "throw_0002.h5", "throw_0003.h5",
-                                          "throw_0099.h5"}));
+    QCOMPARE(shown_files(b),
+             (QStringList{"throw_0001.h5", "throw_0002.h5", "throw_0003.h5", "throw_0099.h5"}));
     // Free text, target and result filters.
     QTest::keyClicks(b->filterEdit(), "d5");
     QCOMPARE(shown_files(b), QStringList{"throw_0002.h5"});
@@ -345,6 +348,7 @@ class ReplayTest : public QObject {
     ui::TuningPanel panel(logs().texts);  // the fields at the shipped (= the log's) values
     w->setTuningSource([&panel] { return panel.assignments(); });
     QVERIFY2(w->rerun(), qPrintable(w->errorText()));
+    QVERIFY(w->waitForRerun());
     const io::ReplayResult& same = *w->rerunResult();
     QVERIFY2(same.identical, same.first_difference.c_str());
     QVERIFY2(w->rerunSummaryText().contains("identical"), qPrintable(w->rerunSummaryText()));
@@ -355,6 +359,7 @@ class ReplayTest : public QObject {
     const double r_mk = panel.value("observer.ekf.r_mk").toDouble();
     QVERIFY(panel.setValue("observer.ekf.r_mk", QString::number(r_mk * 20.0)));
     QVERIFY(w->rerun());
+    QVERIFY(w->waitForRerun());
     QVERIFY(!w->rerunResult()->identical);
     QVERIFY2(w->rerunSummaryText().contains("differs"), qPrintable(w->rerunSummaryText()));
     QVERIFY(w->rerunResult()->max_set_point_difference > 1e-4);
@@ -363,6 +368,70 @@ class ReplayTest : public QObject {
     QVERIFY(!w->rerun());
     QVERIFY(w->rerunResult() == nullptr);
     QVERIFY2(w->errorText().contains("r_mk"), qPrintable(w->errorText()));
+  }
+
+  void rerunOverlaysTheReSimulatedBoardMotion() {
+    auto w = make_window();
+    QVERIFY(w->openThrow(logs().files[0]));  // T20, seed 7
+    const ui::ReplayLog& r = *w->replayLog();
+    ui::TuningPanel panel(logs().texts);
+    w->setTuningSource([&panel] { return panel.assignments(); });
+    // The log's own parameters: the re-simulation is the recorded motion.
+    QVERIFY(w->rerun());
+    QVERIFY(w->rerunRunning());  // off the GUI thread: rerun() returned at once
+    QCOMPARE(w->findChild<QPushButton*>("replay_rerun")->text(), QString("running…"));
+    QVERIFY(w->waitForRerun());
+    const dartcatch::runtime::MotionReplayResult* same = w->motionResult();
+    QVERIFY2(same != nullptr, qPrintable(w->errorText()));
+    qInfo("re-run: tracking %.0f ms, motion %.0f ms; recorded pose reproduced within %.3g m",
+          w->rerunTrackingSeconds() * 1e3, w->rerunMotionSeconds() * 1e3,
+          same->original_max_position_error);
+    QVERIFY(same->original_max_position_error < 1e-5);
+    QCOMPARE(same->rerun_max_position_change, 0.0);
+    QVERIFY(same->rerun.impact.valid);
+    QCOMPARE(same->rerun.impact.area, r.log.outcome.area);
+    const QString area = QString::fromStdString(dartcatch::model::to_string(r.log.outcome.area));
+    QVERIFY2(w->rerunSummaryText().contains("recorded <b>" + area + "</b>") &&
+                 w->rerunSummaryText().contains("re-run <b>" + area + "</b>") &&
+                 w->rerunSummaryText().contains("settled at the same time"),
+             qPrintable(w->rerunSummaryText()));
+    // Board pose chart: x_d, y_d, x_est, y_est + the re-run's x̂, ŷ dashed; φ chart likewise.
+    const ui::ReplayChart& pose = w->plots()->chart(3);
+    QCOMPARE(int(pose.series.size()), 6);
+    QCOMPARE(pose.series[4].name, QString("x_est re-run"));
+    QVERIFY(pose.series[4].dashed);
+    QCOMPARE(w->plots()->chart(4).series.back().name, QString("φ_est re-run"));
+    // The ghost board at the playback time is the re-run's pose.
+    const double t_mid = r.begin + 0.5 * (r.end - r.begin);
+    w->seek(t_mid);
+    QVERIFY(ui::rerun_pose_at(*same, t_mid).has_value());
+
+    // A slower board (v_max 0.35 m/s, the move reached 1.1 m/s): the overlay departs from the
+    // recorded pose, the board settles later, and the summary says both.
+    QVERIFY(panel.setValue("motion.limits.v_max", "0.35"));
+    QVERIFY(w->rerun());
+    QVERIFY(w->waitForRerun());
+    const dartcatch::runtime::MotionReplayResult* slow = w->motionResult();
+    QVERIFY(slow != nullptr);
+    QVERIFY(w->rerunResult()->identical);  // tracking does not depend on the motion limits
+    QVERIFY2(slow->rerun_max_position_change > 0.005, qPrintable(w->rerunSummaryText()));
+    QVERIFY(slow->settle_delay > 0.005);
+    QVERIFY2(w->rerunSummaryText().contains("ms later"), qPrintable(w->rerunSummaryText()));
+    double max_diff = 0.0;
+    const ui::ReplayChart& p2 = w->plots()->chart(3);
+    for (std::size_t i = 0; i < p2.series[4].t.size(); ++i) {
+      const double rec = ui::value_at(p2.series[2], p2.series[4].t[i]);  // x_est recorded
+      if (std::isfinite(rec)) max_diff = std::max(max_diff, std::abs(p2.series[4].v[i] - rec));
+    }
+    QVERIFY2(max_diff > 3.0, qPrintable(QString::number(max_diff)));  // [mm]
+    // CSV of the shown chart carries the re-run columns.
+    QTemporaryDir out;
+    w->plots()->showChart(3);
+    QVERIFY(w->exportCsv(out.filePath("pose.csv")) > 100);
+    QFile f(out.filePath("pose.csv"));
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    QCOMPARE(QTextStream(&f).readLine(),
+             QString("time,x_d,y_d,x_est,y_est,x_est re-run,y_est re-run"));
   }
 
   void csvExportWritesTheShownSeries() {
@@ -419,7 +488,8 @@ class ReplayTest : public QObject {
   }
 
   void theMainWindowOpensReplayOnTheEngineLogFolder() {
-    auto engine = std::make_unique<dartcatch::ui_test::FakeEngine>(dartcatch::ui_test::shipped_config());
+    auto engine =
+        std::make_unique<dartcatch::ui_test::FakeEngine>(dartcatch::ui_test::shipped_config());
     engine->info_.log_folder = logs().dir.path().toStdString();
     ui::MainWindow main(std::move(engine), logs().texts);
     main.show();
@@ -442,10 +512,12 @@ class ReplayTest : public QObject {
     QCOMPARE(w->replayLog()->log.header.index, 2u);
     // Re-run takes the live window's tuning panel as it stands.
     QVERIFY(w->rerun());
+    QVERIFY(w->waitForRerun());
     QVERIFY(w->rerunResult()->identical);
     const double r_mk = main.tuning()->value("observer.ekf.r_mk").toDouble();
     QVERIFY(main.tuning()->setValue("observer.ekf.r_mk", QString::number(r_mk * 20.0)));
     QVERIFY(w->rerun());
+    QVERIFY(w->waitForRerun());
     QVERIFY(!w->rerunResult()->identical);
   }
 
@@ -458,7 +530,26 @@ class ReplayTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(!w.using_gl());
     QVERIFY(w.openThrow(logs().files[1]));
-    w.seek(w.replayLog()->begin + 0.5 * (w.replayLog()->end - w.replayLog()->begin));
+    // A re-run with a slower board: its ghost outline at the time it lags the most.
+    ui::TuningPanel panel(logs().texts);
+    QVERIFY(panel.setValue("motion.limits.v_max", "0.35"));
+    w.setTuningSource([&panel] { return panel.assignments(); });
+    QVERIFY(w.rerun());
+    QVERIFY(w.waitForRerun());
+    QVERIFY(w.motionResult() != nullptr);
+    const ui::ReplayChart& pose = w.plots()->chart(3);
+    double t_lag = w.replayLog()->begin, lag = 0.0;
+    for (std::size_t i = 0; i < pose.series[4].t.size(); ++i) {
+      const double t = pose.series[4].t[i];
+      const double d = std::hypot(pose.series[4].v[i] - ui::value_at(pose.series[2], t),
+                                  pose.series[5].v[i] - ui::value_at(pose.series[3], t));
+      if (d > lag) {
+        lag = d;
+        t_lag = t;
+      }
+    }
+    QVERIFY2(lag > 5.0, qPrintable(QString::number(lag)));  // [mm]
+    w.seek(t_lag);
     const QImage img = w.grabView();
     QVERIFY(img.save(dartcatch::ui_test::artifact_path("replay_view_2d")));
     QVERIFY(dartcatch::ui_test::pixel_stddev(img) > 8);
@@ -472,15 +563,19 @@ class ReplayTest : public QObject {
     ui::TuningPanel panel(logs().texts);
     const double r_mk = panel.value("observer.ekf.r_mk").toDouble();
     QVERIFY(panel.setValue("observer.ekf.r_mk", QString::number(r_mk * 20.0)));
+    // A slower board as well: the ghost board lags behind the recorded one in the view.
+    QVERIFY(panel.setValue("motion.limits.v_max", "0.35"));
     w->setTuningSource([&panel] { return panel.assignments(); });
     QVERIFY(w->rerun());
+    QVERIFY(w->waitForRerun());
+    QVERIFY(w->motionResult() != nullptr);
     double detected = r.begin, first = r.begin, impact = r.end;
     for (const io::EventSample& ev : r.events) {
       if (ev.kind == std::uint8_t(io::EventKind::kThrowDetected)) detected = ev.time;
       if (ev.kind == std::uint8_t(io::EventKind::kFirstValidPrediction)) first = ev.time;
       if (ev.kind == std::uint8_t(io::EventKind::kImpact)) impact = ev.time;
     }
-    w->plots()->showChart(0);
+    w->plots()->showChart(3);  // board pose: the re-run's x̂, ŷ dashed over the recorded
     w->plots()->setShownRange(detected - 0.1, impact + 0.3);
     w->plots()->setCursor(0, first);
     w->plots()->setCursor(1, impact);
