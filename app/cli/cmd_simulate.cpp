@@ -63,6 +63,9 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
     << "}, \"force_fallbacks\": " << s.force_fallbacks << ", \"overruns\": 0"
     << ", \"slack_cycles\": " << s.slack_cycles
     << ", \"settled_after_impact\": " << s.settled_after_impact
+    << ", \"ekf_updates_rejected\": " << s.updates_rejected
+    << ", \"throws_with_rejected_updates\": " << s.throws_with_rejections
+    << ", \"ekf_restarts\": " << s.filter_restarts
     << ", \"wall_time_s\": " << num(wall);
   if (detail) {
     o << ", \"throws_detail\": [";
@@ -82,7 +85,9 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
         << ", \"first_prediction_ms\": " << num(t.first_prediction, 1e3)
         << ", \"settled_ms\": " << num(t.settled, 1e3) << ", \"impact_ms\": " << num(t.impact, 1e3)
         << ", \"force_fallbacks\": " << t.force_fallbacks
-        << ", \"slack_cycles\": " << t.slack_cycles << ", \"state\": \""
+        << ", \"slack_cycles\": " << t.slack_cycles
+        << ", \"ekf_updates_rejected\": " << t.updates_rejected
+        << ", \"ekf_restarts\": " << t.filter_restarts << ", \"state\": \""
         << runtime::to_string(t.final_state) << "\", \"fault\": \"" << t.fault_text << "\"}";
     }
     o << "]";
@@ -118,6 +123,8 @@ void print_table(const runtime::MonteCarloSummary& s, const std::string& target,
               s.latency_p50 * 1e6, s.latency_p99 * 1e6, s.latency_max * 1e6);
   std::printf("  force fallbacks %ld, slack-cable cycles %ld, board moving at impact %d\n",
               s.force_fallbacks, s.slack_cycles, s.settled_after_impact);
+  std::printf("  EKF updates rejected %ld (in %d throws), airborne filter restarts %ld\n",
+              s.updates_rejected, s.throws_with_rejections, s.filter_restarts);
 }
 
 }  // namespace

@@ -59,6 +59,8 @@ const ControlRecord& CatchLoop::step() {
   frame_this_cycle_ = false;
   while (const tracking::CameraFrame* f = world_.next_arrived_frame()) {
     (void)tracking_.process(*f, control_.request());
+    if (tracking_.output().has(tracking::kEventUpdateRejected)) ++updates_rejected_;
+    if (tracking_.output().has(tracking::kEventFilterRestarted)) ++filter_restarts_;
     frame_this_cycle_ = true;
     frame_arrival_ns_ = f->arrival_time_ns;
     if (recorder_ != nullptr && recorder_->recording()) {
@@ -129,6 +131,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   SettleDetector settle(control_.supervisor().params(), 16384);
   r.latency.reserve(256);
   bool stuck = false;
+  updates_rejected_ = filter_restarts_ = 0;
   Pose true_at_impact = Pose::Zero(), plan_at_impact = Pose::Zero();
   CatchState previous = control_.supervisor().state();
   while (time() < t_start + timeout) {
@@ -150,6 +153,8 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
       true_at_impact = world_.plant().pose();
       plan_at_impact = rec.target;
       r.frame_displacement = world_.plant().frame_displacement();
+      r.updates_rejected = updates_rejected_;  // the flight's, not the stopped dart's
+      r.filter_restarts = filter_restarts_;
     }
     if (s == CatchState::kFault) break;
     if (previous == CatchState::kHold && s == CatchState::kReturning) break;
@@ -160,6 +165,10 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
     previous = s;
   }
 
+  if (!stuck) {
+    r.updates_rejected = updates_rejected_;
+    r.filter_restarts = filter_restarts_;
+  }
   r.outcome = world_.thrower().outcome();
   r.impacted = r.outcome.impacted;
   r.hit = r.impacted && r.outcome.area == target;

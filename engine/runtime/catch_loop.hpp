@@ -55,6 +55,10 @@ struct ThrowReport {
   FaultReason fault = FaultReason::kNone;
   std::string fault_text;
   int slack_cycles = 0;  ///< cycles with a slack cable (elastic plant)
+  /// Frames whose EKF update the observer.yaml ekf.max_nis gate rejected, and restarts of the
+  /// airborne filter (tracker.restart_after_rejections), processed before the dart's impact.
+  int updates_rejected = 0;
+  int filter_restarts = 0;
 };
 
 struct CatchLoopOptions {
@@ -113,6 +117,8 @@ class CatchLoop {
   io::FrameSample frame_sample_;
   CatchState recorded_state_ = CatchState::kDisabled;
   std::int64_t frame_arrival_ns_ = 0;
+  int updates_rejected_ = 0;  ///< frames with tracking::kEventUpdateRejected
+  int filter_restarts_ = 0;   ///< frames with tracking::kEventFilterRestarted
 };
 
 }  // namespace dartcatch::runtime

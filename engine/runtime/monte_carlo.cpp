@@ -94,6 +94,9 @@ MonteCarloSummary summarise(const std::vector<ThrowReport>& reports) {
     latency.insert(latency.end(), r.latency.begin(), r.latency.end());
     s.force_fallbacks += r.force_fallbacks;
     s.slack_cycles += r.slack_cycles;
+    s.updates_rejected += r.updates_rejected;
+    s.throws_with_rejections += r.updates_rejected > 0 ? 1 : 0;
+    s.filter_restarts += r.filter_restarts;
   }
   s.hit_rate = s.throws > 0 ? static_cast<double>(s.hits) / s.throws : 0.0;
   s.miss_median = percentile(miss, 0.5);

@@ -56,6 +56,9 @@ struct MonteCarloSummary {
   long force_fallbacks = 0;
   long slack_cycles = 0;
   int settled_after_impact = 0;  ///< throws whose board was still moving at the impact
+  long updates_rejected = 0;      ///< EKF updates rejected by ekf.max_nis, all throws
+  int throws_with_rejections = 0; ///< throws with at least one
+  long filter_restarts = 0;       ///< airborne filter restarts, all throws
 };
 
 [[nodiscard]] MonteCarloSummary summarise(const std::vector<ThrowReport>& reports);

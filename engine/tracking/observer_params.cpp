@@ -26,6 +26,7 @@ ObserverParams parse_observer_params(const ConfigNode& node) {
   p.ekf.max_dt = e.number("max_dt", 1e-3, 1.0, "s");
   p.ekf.max_innovation = e.number("max_innovation", 1e-3, 1.0, "m");
   p.ekf.complete_after_reset = static_cast<int>(e.integer("complete_after_reset", 0, 100));
+  p.ekf.max_nis = e.number("max_nis", 0.0, 1e12, "1");
   e.reject_unknown_keys();
   if (p.ekf.min_residual > p.ekf.default_residual) {
     throw e.error("min_residual", "must not exceed default_residual");
@@ -45,6 +46,8 @@ ObserverParams parse_observer_params(const ConfigNode& node) {
 
   const ConfigNode k = node.child("tracker");
   p.tracker.max_tracks = static_cast<int>(k.integer("max_tracks", 1, 4));
+  p.tracker.restart_after_rejections =
+      static_cast<int>(k.integer("restart_after_rejections", 0, 1000));
   k.reject_unknown_keys();
   node.reject_unknown_keys();
   return p;

@@ -37,6 +37,9 @@ struct EkfParams {
   /// with at least two markers (which fix position and attitude) have been made, a lone marker
   /// is not used (it leaves attitude and rates unobservable).
   int complete_after_reset;
+  /// Consistency gate on a whole measurement update: its normalised innovation squared
+  /// νᵀ (C P⁻ Cᵀ + R)⁻¹ ν above this rejects the update (0: no gate) [1].
+  double max_nis;
 };
 
 /// Throw detection state machine (Sect. 6.4, thresholds of Sect. 7.4).
@@ -51,6 +54,10 @@ struct ThrowDetectorParams {
 
 struct TrackerParams {
   int max_tracks;  ///< darts followed at once before a throw (1..kMaxTracks)
+  /// After this many consecutive updates of the airborne track rejected by ekf.max_nis, the
+  /// airborne filter restarts from the frame's complete triple (Eq. 6.39) instead of losing the
+  /// track after T_lost (0: never) [1].
+  int restart_after_rejections;
 };
 
 struct ObserverParams {

@@ -79,6 +79,21 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
         }
       }
       tr.status = tr.observer.update(tr.markers);  // (C), (D)
+      tr.rejections = tr.status == ObserverStatus::kRejected ? tr.rejections + 1 : 0;
+      if (tr.status == ObserverStatus::kRejected) {
+        out.events |= kEventUpdateRejected;
+        const int restart = params_.tracker.restart_after_rejections;
+        if (i == primary_ && restart > 0 && tr.rejections >= restart &&
+            tr.assignment == AssignmentStatus::kComplete) {
+          // The airborne filter contradicts the markers frame after frame: start it again
+          // from this triple (Eq. 6.39) rather than dropping the thrown dart after T_lost.
+          tr.observer.restart_airborne(tr.markers, t);
+          tr.status = tr.observer.predict(t);  // Δt = 0: ŷ only
+          if (tr.status == ObserverStatus::kOk) tr.status = tr.observer.update(tr.markers);
+          tr.rejections = 0;
+          out.events |= kEventFilterRestarted;
+        }
+      }
       if (tr.status == ObserverStatus::kDiverged) {
         if (i == primary_) primary_ = -1;
         drop(tr, out);
@@ -133,6 +148,7 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
       tr.id = next_id_++;
       tr.last_seen = t;
       tr.had_valid_prediction = false;
+      tr.rejections = 0;
       tr.markers = found[static_cast<std::size_t>(d)];
       tr.assignment = AssignmentStatus::kComplete;
       tr.detector.reset();
@@ -173,6 +189,8 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
     out.observer = ObserverStatus::kNotInitialised;
     out.throw_state = ThrowState::kHandHeld;
     out.stage = model::FlightStage::kHandHeld;
+    out.nis = 0.0;
+    out.rejected_updates = 0;
     return TrackerStatus::kNoDart;
   }
   Track& tr = tracks_[static_cast<std::size_t>(report)];
@@ -184,6 +202,8 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
   out.covariance = tr.observer.covariance();
   out.stage = tr.observer.stage();
   out.throw_state = tr.detector.state();
+  out.nis = tr.observer.last_nis();
+  out.rejected_updates = tr.observer.rejected_updates();
   if (report != primary_) return TrackerStatus::kHandHeld;
 
   // --- impact prediction (Sect. 6.5) and rotation planning (Sect. 6.6) ----------------------

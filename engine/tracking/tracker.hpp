@@ -42,6 +42,8 @@ enum TrackerEvent : std::uint32_t {
   kEventFirstValidPrediction = 1u << 3,  ///< first impact prediction passing the Sect. 7.4 gates
   kEventImpact = 1u << 4,                ///< the tip reached the board plane
   kEventFrameRejected = 1u << 5,         ///< frame older than the tracked state: ignored
+  kEventUpdateRejected = 1u << 6,        ///< a track's EKF update failed the ekf.max_nis gate
+  kEventFilterRestarted = 1u << 7,       ///< the airborne EKF restarted after rejected updates
 };
 
 enum class TrackerStatus : std::uint8_t {
@@ -66,6 +68,8 @@ struct TrackerOutput {
   StateCovariance covariance = StateCovariance::Zero();      ///< P⁺
   model::FlightStage stage = model::FlightStage::kHandHeld;  ///< u
   ThrowState throw_state = ThrowState::kHandHeld;
+  double nis = 0.0;          ///< normalised innovation squared of its last update [1]
+  int rejected_updates = 0;  ///< its updates rejected by the ekf.max_nis gate
 
   // Impact prediction (Sect. 6.5) and set-point (Sect. 6.6), airborne only.
   ImpactStatus impact_status = ImpactStatus::kNotAirborne;
@@ -106,6 +110,7 @@ class Tracker {
     int id = -1;
     double last_seen = 0.0;
     bool had_valid_prediction = false;
+    int rejections = 0;  ///< consecutive updates rejected by the ekf.max_nis gate
     DartObserver observer;
     ThrowDetector detector;
     AssignedMarkers markers;

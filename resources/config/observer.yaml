@@ -26,6 +26,7 @@ ekf:                           # Sect. 6.4
   max_dt: 0.1                  # a longer gap between frames drops the track [s]
   max_innovation: 0.05         # a marker farther than this from ŷ_i is treated as missing [m]
   complete_after_reset: 2      # after P[0] or the Eq. 6.39 reset, lone markers are ignored until this many updates with ≥ 2 markers [1]
+  max_nis: 100                 # an update whose normalised innovation squared νᵀ(C P⁻ Cᵀ + R)⁻¹ν exceeds this is rejected (0: no gate) [1]
 
 throw_detection:               # Sect. 6.4 state machine, thresholds of Sect. 7.4
   arm_z: 1.9                   # the dart must have been seen with ẑ_D above this first [m]
@@ -37,3 +38,4 @@ throw_detection:               # Sect. 6.4 state machine, thresholds of Sect. 7.
 
 tracker:
   max_tracks: 3                # darts followed at once before a throw (1..4)
+  restart_after_rejections: 3  # the airborne EKF restarts from the frame's triple after this many consecutive rejected updates (0: never) [1]

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -84,6 +86,73 @@ TEST(DartObserver, TracksAnAirborneDartAfterTheResetOfEq639) {
   EXPECT_LT(std::abs(e[model::kOmega1]) + std::abs(e[model::kOmega2]), 1.0) << e.transpose();
 }
 
+TEST(DartObserver, AnUpdateThatContradictsTheCovarianceIsRejectedAndCounted) {
+  std::mt19937 rng(23);
+  DartObserver obs(ekf_params(), dart_model());
+  DartState truth = dart_state(Vec3(0.0, 0.0, 1.9), 0.35, 0.0, Vec3(0.0, 1.8, -6.0));
+  double t = 5.0;
+  obs.initialise(measure(truth, rng, 5e-4, 2e-4), t);
+  obs.switch_to_airborne();
+  double worst_nis = 0.0;
+  for (int j = 1; j <= 40; ++j) {  // consistent frames: accepted, NIS of the order of 9
+    for (int k = 0; k < 10; ++k) truth = rk4(truth, 1.0 / 3600.0);
+    t += 1.0 / 360.0;
+    ASSERT_EQ(obs.predict(t), ObserverStatus::kOk);
+    ASSERT_EQ(obs.update(measure(truth, rng, 5e-4, 2e-4)), ObserverStatus::kOk) << "frame " << j;
+    if (j > 5) worst_nis = std::max(worst_nis, obs.last_nis());
+  }
+  EXPECT_LT(worst_nis, ekf_params().max_nis);
+  // The markers 1 cm off in x (within the 2 cm assignment and 5 cm innovation gates, 20 σ).
+  for (int k = 0; k < 10; ++k) truth = rk4(truth, 1.0 / 3600.0);
+  t += 1.0 / 360.0;
+  ASSERT_EQ(obs.predict(t), ObserverStatus::kOk);
+  const DartState prior = obs.state();
+  const StateCovariance P_prior = obs.covariance();
+  AssignedMarkers off = measure(truth, rng, 5e-4, 2e-4);
+  for (Vec3& r : off.position) r.x() += 0.01;
+  EXPECT_EQ(obs.update(off), ObserverStatus::kRejected);
+  EXPECT_GT(obs.last_nis(), ekf_params().max_nis);
+  EXPECT_EQ(obs.rejected_updates(), 1);
+  EXPECT_EQ(obs.state(), prior);  // ẑ⁻ and P⁻ kept
+  EXPECT_EQ(obs.covariance(), P_prior);
+  // Without the gate the same update is taken.
+  EkfParams p = ekf_params();
+  p.max_nis = 0.0;
+  DartObserver ungated(p, dart_model());
+  ungated.initialise(measure(truth, rng, 0.0, 0.0), t);
+  ASSERT_EQ(ungated.predict(t), ObserverStatus::kOk);
+  EXPECT_EQ(ungated.update(off), ObserverStatus::kOk);
+}
+
+TEST(DartObserver, SquareRootFormKeepsPPositiveAtTheConditionOfEq639) {
+  // P = 10⁸·I against marker variances of 2·10⁻⁸ m²: the covariance form of Eq. 6.38 must
+  // cancel 16 digits and came out indefinite on simulated throw 773 (closed_loop_throw_test.cpp
+  // is the test that failed before the fix). Here: over 50 seeded airborne starts, S Sᵀ is the
+  // reported P and P stays positive definite (scale-free check).
+  std::mt19937 rng(24);
+  for (int trial = 0; trial < 50; ++trial) {
+    DartObserver obs(ekf_params(), dart_model());
+    std::normal_distribution<double> n(0.0, 1.0);
+    DartState truth = dart_state(Vec3(0.05 * n(rng), 0.05 * n(rng), 1.85), 0.3 + 0.05 * n(rng),
+                                 0.05 * n(rng), Vec3(0.2 * n(rng), 1.7, -6.0));
+    double t = 1.0;
+    obs.initialise(measure(truth, rng, 5e-4, 2e-4), t);
+    obs.switch_to_airborne();
+    for (int j = 1; j <= 30; ++j) {
+      for (int k = 0; k < 10; ++k) truth = rk4(truth, 1.0 / 3600.0);
+      t += 1.0 / 360.0;
+      ASSERT_EQ(obs.predict(t), ObserverStatus::kOk);
+      ASSERT_EQ(obs.update(measure(truth, rng, 5e-4, 2e-4, j % 7 == 0 ? j % 3 : -1)),
+                ObserverStatus::kOk)
+          << "trial " << trial << " frame " << j;
+      ASSERT_GT(min_eigenvalue(obs.covariance()), 0.0) << "trial " << trial << " frame " << j;
+      const StateCovariance& S = obs.covariance_factor();
+      ASSERT_LT((S * S.transpose() - obs.covariance()).norm(), 1e-12 * obs.covariance().norm());
+    }
+    EXPECT_LT((obs.state() - truth).head<3>().norm(), 1e-3) << "trial " << trial;
+  }
+}
+
 TEST(DartObserver, SequentialUpdateEqualsTheBatchUpdateOfEq636to638) {
   std::mt19937 rng(22);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -119,6 +188,7 @@ TEST(DartObserver, SequentialUpdateEqualsTheBatchUpdateOfEq636to638) {
     // Same prior in the observer: set P through a reset to p_initial = 1e-3.
     EkfParams q = p;
     q.p_initial = 1e-3;
+    q.max_nis = 0.0;  // 2 mm noise against σ = 0.2 mm: the consistency gate would reject it
     DartObserver obs2(q, dart_model());
     obs2.initialise(init, 0.0);
     ASSERT_EQ(obs2.predict(0.0), ObserverStatus::kOk);

@@ -202,5 +202,66 @@ TEST(Tracker, BadFramesAreSurvived) {
   EXPECT_GT(rejected, 0);
 }
 
+
+// The defined reaction to an airborne filter that contradicts its markers (ekf.max_nis gate):
+// after tracker.restart_after_rejections rejected updates in a row it restarts from the frame's
+// triple (Eq. 6.39) instead of losing the thrown dart after T_lost. Provoked by shifting every
+// marker 1 cm in x from 60 ms after the detection on (a camera bumped mid-flight: within the
+// 2 cm assignment gate, 20 σ of the marker noise).
+struct BumpResult {
+  int rejected = 0, restarts = 0, lost = 0, impacts = 0;
+  Vec2 last_prediction = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+};
+
+BumpResult run_bumped_throw(const io::Config& c, const SyntheticThrow& th, const Vec3& bump) {
+  const std::unique_ptr<Tracker> tracker = accuracy::make_tracker(c);
+  TrackerOutput out;
+  double detected = std::numeric_limits<double>::infinity();
+  BumpResult r;
+  for (const CameraFrame& original : th.frames) {
+    CameraFrame fr = original;
+    const double t = fr.capture_time();
+    if (t > detected + 0.060) {
+      for (int i = 0; i < fr.count; ++i) fr.markers[static_cast<std::size_t>(i)].position += bump;
+    }
+    (void)tracker->step(fr, kT20, out);
+    if (out.has(kEventThrowDetected)) detected = t;
+    if (t > detected && t < th.impact_time) {
+      r.rejected += out.has(kEventUpdateRejected) ? 1 : 0;
+      r.restarts += out.has(kEventFilterRestarted) ? 1 : 0;
+      r.lost += out.has(kEventTrackLost) ? 1 : 0;
+      if (out.impact_valid) r.last_prediction = out.impact.new_impact;
+    }
+    r.impacts += out.has(kEventImpact) ? 1 : 0;
+  }
+  return r;
+}
+
+TEST(Tracker, AnAirborneFilterThatContradictsItsMarkersRestartsInsteadOfLosingTheDart) {
+  Fixture f;
+  const Vec3 bump(0.01, 0.0, 0.0);
+  const int restart_after = f.c.observer.tracker.restart_after_rejections;
+  ASSERT_GT(restart_after, 0);
+  for (std::uint64_t seed : {501u, 502u, 503u}) {
+    const SyntheticThrow th = f.gen.generate(seed);
+    const BumpResult r = run_bumped_throw(f.c, th, bump);
+    EXPECT_EQ(r.rejected, restart_after) << "seed " << seed;
+    EXPECT_EQ(r.restarts, 1) << "seed " << seed;
+    EXPECT_EQ(r.lost, 0) << "seed " << seed;
+    EXPECT_EQ(r.impacts, 1) << "seed " << seed;
+    // The restarted filter follows the (shifted) markers: the impact 1 cm to the right.
+    const Vec2 shifted = th.impact_point + bump.head<2>();
+    EXPECT_LT((r.last_prediction - shifted).norm(), 0.002)
+        << "seed " << seed << ": " << r.last_prediction.transpose() << " vs "
+        << shifted.transpose();
+    // Without the restart the gate keeps rejecting and T_lost drops the thrown dart.
+    io::Config no_restart = f.c;
+    no_restart.observer.tracker.restart_after_rejections = 0;
+    const BumpResult d = run_bumped_throw(no_restart, th, bump);
+    EXPECT_EQ(d.restarts, 0);
+    EXPECT_GE(d.lost, 1) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace dartcatch::tracking
