@@ -249,8 +249,16 @@ MotionReplayResult rerun_motion(const io::ThrowLog& log, const io::Config& confi
     r.impact_time = log.outcome.impact_time;
   } else if (replay.original.impact_event) {
     r.impact_time = replay.original.impact_event_time;
-  } else if (replay.original.has_final_prediction) {
-    r.impact_time = replay.impact_reference_time;
+  } else {
+    // No impact logged: the time the last valid prediction of the recorded run gave.
+    for (std::size_t i = replay.frames.size(); i-- > 0;) {
+      const io::ReplayFrameRun& f = replay.frames[i].original;
+      if (f.impact_valid) {
+        r.impact_time =
+            1e-9 * static_cast<double>(log.frames[i].capture_time_ns) + f.time_to_impact;
+        break;
+      }
+    }
   }
   // The recorded board pose at that time: the first logged cycle at or after it.
   std::optional<Pose> recorded_pose;

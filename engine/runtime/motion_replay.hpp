@@ -91,7 +91,9 @@ struct MotionReplayResult {
   MotionRun original;  ///< driven by the logged tracker outputs
   MotionRun rerun;     ///< driven by the re-run's tracker outputs
   ImpactSource impact_source = ImpactSource::kNone;
-  double impact_time = 0.0;          ///< [s] (log clock)
+  /// [s] (log clock): the logged outcome's, else the recorded run's impact event, else the
+  /// impact time its last valid prediction gave; NaN if none.
+  double impact_time = 0.0;
   Vec2 impact_world = Vec2::Zero();  ///< the dart's impact point, robot frame [m]
   // The log itself.
   bool recorded_truth = false;         ///< the logged pose is the simulator's true pose

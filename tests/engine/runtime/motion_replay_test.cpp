@@ -1,55 +1,28 @@
 // Motion re-run of throw logs (issue 8, Re-run "overlays the new prediction and board motion"):
 // a throw of the lockstep catch loop recorded by the flight recorder, re-simulated by
 // runtime::rerun_motion. With the log's own configuration the re-simulation reproduces the
-// recorded board motion and area; a halved v_max moves the board later; a log without a valid
+// recorded board motion and area; a lower v_max moves the board later; a log without a valid
 // prediction gives a plain result.
 
 #include "runtime/motion_replay.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cmath>
-#include <filesystem>
+#include <vector>
 
 #include "io/log/replay.hpp"
 #include "io/log/throw_log.hpp"
 #include "runtime/catch_loop.hpp"
-#include "support/test_config.hpp"
+#include "support/recorded_throw.hpp"
 
 namespace dartcatch::runtime {
 namespace {
 
-namespace fs = std::filesystem;
-
 const model::TargetArea kT20{model::Ring::kTriple, 20};
 
-/// One recorded throw of a fresh catch loop (as `dartcatch-cli simulate` records it).
-io::ThrowLog record_throw(const model::TargetArea& target, std::uint64_t seed) {
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("dartcatch_motion_replay_" + std::to_string(::getpid()) + "_" +
-       std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  fs::create_directories(dir);
-  const io::LoadedConfig loaded = io::load_config_with_texts();
-  io::RecorderParams rp = loaded.config.recorder;
-  rp.folder = dir.string();
-  rp.fsync = false;
-  {
-    io::FlightRecorder recorder(rp, {loaded.texts, ""});
-    CatchLoop loop(loaded.config, {});
-    loop.set_recorder(&recorder);
-    (void)loop.run_throw(target, seed, 1);
-    EXPECT_TRUE(recorder.wait_idle(60.0));
-  }
-  io::ThrowLog log = io::read_throw_log(dir / "throw_0001.h5");
-  fs::remove_all(dir);
-  return log;
-}
-
 const io::ThrowLog& t20_log() {
-  static const io::ThrowLog log = record_throw(kT20, 7);
+  static const io::ThrowLog log = test::record_catch_loop_throw(kT20, 7);
   return log;
 }
 
@@ -128,24 +101,41 @@ MotionReplayResult rerun_with_slower_move(double fraction) {
   return r;
 }
 
+/// Debug / sanitizer builds: a 2 s throw re-simulated costs ~10–30 s there; fewer runs.
+constexpr bool kOptimised =
+#ifdef NDEBUG
+    true;
+#else
+    false;
+#endif
+
 TEST(MotionReplay, ASlowerMoveChangesTheMotionAndSettlesLater) {
+  // 0.3 × : the 46 mm move takes ~140 ms instead of ~90 ms — the board settles later
+  // (measured +33.4 ms, the pose up to 12.6 mm off the recorded run's).
+  const MotionReplayResult slow = rerun_with_slower_move(0.3);
+  EXPECT_GT(slow.settle_delay, 0.005);
+  EXPECT_GT(slow.rerun_max_position_change, 0.008);
+  EXPECT_NE(slow.rerun.impact.board, slow.original.impact.board);
+  if (!kOptimised) return;
   // Halved: the board lags up to ~7 mm behind on the way; it still arrives with the late
   // set-point corrections that decide the settle time (measured: +0.0 ms).
   const MotionReplayResult half = rerun_with_slower_move(0.5);
   EXPECT_GT(half.rerun_max_position_change, 0.004);
+  EXPECT_LT(half.rerun_max_position_change, slow.rerun_max_position_change);
   EXPECT_GE(half.settle_delay, 0.0);
   EXPECT_NE(half.rerun.impact.board, half.original.impact.board);
-  // 0.3 × : the 46 mm move takes ~140 ms instead of ~90 ms — the board settles later.
-  const MotionReplayResult slow = rerun_with_slower_move(0.3);
-  EXPECT_GT(slow.settle_delay, 0.005);
-  EXPECT_GT(slow.rerun_max_position_change, half.rerun_max_position_change);
 }
 
 TEST(MotionReplay, ALogWithoutAValidPredictionGivesAPlainResult) {
   // The log's frames with every tracker output stripped of its prediction and set-point, and no
-  // outcome: neither run leaves home, and no impact is known.
+  // outcome: neither run leaves home, and no impact is known. (Debug builds: its first 0.3 s.)
   io::ThrowLog log = t20_log();
   log.has_outcome = false;
+  if (!kOptimised) {
+    const double t_end = log.cycles.front().time + 0.3;
+    std::erase_if(log.cycles, [&](const io::CycleSample& c) { return c.time > t_end; });
+    std::erase_if(log.frames, [&](const io::FrameSample& f) { return f.time > t_end; });
+  }
   const io::Config config = config_with(log, nullptr);
   io::ReplayResult replay = io::replay_tracking(log, config, lead(config));
   for (io::ReplayFrame& f : replay.frames) {

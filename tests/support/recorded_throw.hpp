@@ -1,0 +1,44 @@
+#pragma once
+// One throw of a fresh lockstep catch loop (runtime::CatchLoop, elastic plant) recorded by the
+// flight recorder into a temporary folder and read back — a real throw log, as
+// `dartcatch-cli simulate --log` writes it. For the motion re-run tests and benchmarks.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "io/config.hpp"
+#include "io/log/throw_log.hpp"
+#include "runtime/catch_loop.hpp"
+
+namespace dartcatch::test {
+
+/// Records throw #1 at `target` with `seed` under the shipped configuration. Throws
+/// std::runtime_error if the recorder does not finish.
+inline io::ThrowLog record_catch_loop_throw(const model::TargetArea& target, std::uint64_t seed) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("dartcatch_recorded_throw_" + std::to_string(::getpid()) + "_" +
+       std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+  fs::create_directories(dir);
+  const io::LoadedConfig loaded = io::load_config_with_texts();
+  io::RecorderParams rp = loaded.config.recorder;
+  rp.folder = dir.string();
+  rp.fsync = false;
+  {
+    io::FlightRecorder recorder(rp, {loaded.texts, ""});
+    runtime::CatchLoop loop(loaded.config, {});
+    loop.set_recorder(&recorder);
+    (void)loop.run_throw(target, seed, 1);
+    if (!recorder.wait_idle(60.0)) throw std::runtime_error("the flight recorder did not finish");
+  }
+  io::ThrowLog log = io::read_throw_log(dir / "throw_0001.h5");
+  fs::remove_all(dir);
+  return log;
+}
+
+}  // namespace dartcatch::test
