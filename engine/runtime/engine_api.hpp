@@ -21,6 +21,7 @@
 #include "common/types.hpp"
 #include "io/config.hpp"
 #include "io/log/throw_log.hpp"
+#include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 
 namespace dartcatch::runtime {
@@ -143,6 +144,13 @@ struct Snapshot {
   bool params_pending = false;  ///< a tuning change waits for a safe state
   bool auto_throw = false;
 };
+
+/// Snapshot::predicted_path: the flight path ahead of an airborne dart from the estimate ẑ, the
+/// airborne model (Eq. 6.21) in Euler steps of 10 ms until the board plane `surface_z` [m] or
+/// kSnapshotPathPoints. The engine fills it so; a replay of a log's ẑ does the same.
+/// Real-time safe.
+void fill_predicted_path(const model::DartModel& model, const model::DartState& z0,
+                         double surface_z, Snapshot& s);
 
 /// One decimated sample for the live plots (≈ 1 kHz).
 struct TelemetrySample {

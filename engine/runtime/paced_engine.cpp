@@ -62,6 +62,22 @@ struct TimedMessage {
   std::int64_t handed_ns = 0;
 };
 
+}  // namespace
+
+void fill_predicted_path(const model::DartModel& model, const model::DartState& z0,
+                         double surface_z, Snapshot& s) {
+  model::DartState z = z0;
+  s.path_count = 0;
+  for (int i = 0; i < kSnapshotPathPoints; ++i) {
+    s.predicted_path[static_cast<std::size_t>(i)] = z.head<3>();
+    s.path_count = i + 1;
+    if (z.z() < surface_z) break;
+    z += 0.01 * model.derivative(z, model::FlightStage::kAirborne);
+  }
+}
+
+namespace {
+
 class PacedEngine final : public Engine {
  public:
   PacedEngine(const io::Config& config, std::unique_ptr<PacedBackend> backend,
@@ -595,7 +611,9 @@ class PacedEngine final : public Engine {
     s.predicted_impact = m.predicted_impact;
     s.predicted_time_to_impact = m.time_to_impact;
     s.path_count = 0;
-    if (s.dart_tracked && m.dart_airborne) fill_path(m.state, s);
+    if (s.dart_tracked && m.dart_airborne) {
+      fill_predicted_path(path_model_, m.state, config_.board.surface_z, s);
+    }
     const Vec2 target = sup.target_set() ? board_.target_position(sup.target()) : Vec2::Zero();
     const Vec2 w = model::board_to_world(s.board_true, target);
     s.target_world = Vec3(w.x(), w.y(), config_.board.surface_z);
@@ -636,17 +654,6 @@ class PacedEngine final : public Engine {
     s.params_pending = params_pending_.load();
     s.auto_throw = auto_throw_;
     snapshots_.commit();
-  }
-
-  /// The estimated flight path ahead: the estimator's airborne model, Euler steps of 10 ms.
-  void fill_path(const model::DartState& z0, Snapshot& s) const {
-    model::DartState z = z0;
-    for (int i = 0; i < kSnapshotPathPoints; ++i) {
-      s.predicted_path[static_cast<std::size_t>(i)] = z.head<3>();
-      s.path_count = i + 1;
-      if (z.z() < config_.board.surface_z) break;
-      z += 0.01 * path_model_.derivative(z, model::FlightStage::kAirborne);
-    }
   }
 
   // ---- tracking thread -------------------------------------------------------------------

@@ -314,6 +314,27 @@ class ReplayTest : public QObject {
     QCOMPARE(w->playbackTime(), tl->markers().front().time);
   }
 
+  /// At the first valid prediction the replayed view draws the flight path ahead from the
+  /// logged estimate, as the live engine does: it starts at the estimate and ends at the board.
+  void theReplayedFlightShowsThePredictedPath() {
+    const ui::ReplayLog r = ui::open_replay_log(logs().files[0].toStdString());
+    const auto ev = std::find_if(r.events.begin(), r.events.end(), [](const io::EventSample& e) {
+      return e.kind == std::uint8_t(io::EventKind::kFirstValidPrediction);
+    });
+    QVERIFY(ev != r.events.end());
+    const dartcatch::model::Dartboard board(r.config.board);
+    const dartcatch::runtime::Snapshot s = ui::snapshot_at(r, ev->time, board);
+    QVERIFY(s.dart_airborne);
+    QVERIFY2(s.path_count > 3, qPrintable(QString::number(s.path_count)));
+    const double z0 = s.predicted_path[0].z(), z1 = s.predicted_path[s.path_count - 1].z();
+    const double surface = r.config.board.surface_z;
+    QVERIFY2(z1 < surface && z1 > surface - 0.5, qPrintable(QString("path ends at z = %1").arg(z1)));
+    QVERIFY(z0 > surface);
+    // Before the throw the dart is in the hand: no path.
+    const dartcatch::runtime::Snapshot before = ui::snapshot_at(r, r.begin, board);
+    QCOMPARE(before.path_count, 0);
+  }
+
   void cursorsReadDeltaTAndValues() {
     auto w = make_window();
     QVERIFY(w->openThrow(logs().files[0]));
