@@ -1,13 +1,17 @@
 #include "ui/board_view_3d.hpp"
 
-#include <QElapsedTimer>
+#include <QGuiApplication>
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QOpenGLFramebufferObject>
+#include <QOpenGLFunctions>
+#include <QOpenGLPaintDevice>
 #include <QPainter>
 #include <QShortcut>
 #include <QSurfaceFormat>
 #include <QToolButton>
+#include <QVBoxLayout>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -249,14 +253,29 @@ void add_view_presets(QHBoxLayout* layout, QWidget* owner, BoardView3D* view) {
   }
 }
 
+namespace {
+int g_samples = -1;    // set_gl_samples: -1 automatic
+QString g_renderer;    // GL_RENDERER seen by opengl_available
+}  // namespace
+
 void set_default_gl_format() {
   QSurfaceFormat f;
   f.setRenderableType(QSurfaceFormat::OpenGL);
   f.setVersion(3, 3);
   f.setProfile(QSurfaceFormat::CoreProfile);
   f.setDepthBufferSize(24);
-  f.setSamples(4);
   QSurfaceFormat::setDefaultFormat(f);
+}
+
+void set_gl_samples(int samples) { g_samples = samples < 0 ? -1 : samples; }
+QString gl_renderer() { return g_renderer; }
+bool gl_software_renderer() {
+  const QString r = g_renderer.toLower();
+  return r.contains("llvmpipe") || r.contains("softpipe") || r.contains("swrast");
+}
+int gl_samples() {
+  if (g_samples >= 0) return g_samples;
+  return gl_software_renderer() ? 0 : 4;
 }
 
 bool opengl_available(QString* why) {
@@ -283,20 +302,49 @@ bool opengl_available(QString* why) {
   if (!surface.isValid() || !ctx.makeCurrent(&surface)) {
     return fail(QObject::tr("OpenGL context cannot be made current"));
   }
+  g_renderer = QString::fromLatin1(
+      reinterpret_cast<const char*>(ctx.functions()->glGetString(GL_RENDERER)));
   ctx.doneCurrent();
   return true;
 }
 
-BoardView3D::BoardView3D(const model::RobotParams& robot, const model::BoardParams& board,
-                         QWidget* parent)
-    : QOpenGLWidget(parent), robot_(robot), board_(board) {
-  setMinimumSize(320, 240);
-  setFocusPolicy(Qt::ClickFocus);
+BoardGlWindow::BoardGlWindow(BoardView3D* owner, const model::RobotParams& robot,
+                             const model::BoardParams& board)
+    : owner_(owner), robot_(robot), board_(board) {
   set_cable_geometry(scene_, robot_, board_.params().surface_z, Pose::Zero());
-  setToolTip(tr("Left drag: orbit · right/middle drag: pan · wheel: zoom"));
+  connect(this, &QOpenGLWindow::frameSwapped, this, [this] { meter_.frame(); });
+  QSurfaceFormat f = QSurfaceFormat::defaultFormat();
+  f.setSamples(gl_samples());
+  setFormat(f);
+  // Keys stay with the main window (its shortcuts: 1–4, Space, T); the mouse orbits here.
+  setFlag(Qt::WindowDoesNotAcceptFocus);
 }
 
-BoardView3D::~BoardView3D() {
+BoardView3D::BoardView3D(const model::RobotParams& robot, const model::BoardParams& board,
+                         QWidget* parent)
+    : QWidget(parent), gl_(new BoardGlWindow(this, robot, board)) {
+  setMinimumSize(320, 240);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  QWidget* container = QWidget::createWindowContainer(gl_, this);
+  container->setToolTip(tr("Left drag: orbit · right/middle drag: pan · wheel: zoom"));
+  layout->addWidget(container);
+}
+
+BoardView3D::~BoardView3D() = default;
+
+QImage grab_with_3d_views(QWidget* widget) {
+  QImage image = widget->grab().toImage();
+  QPainter p(&image);
+  for (BoardView3D* v : widget->findChildren<BoardView3D*>()) {
+    if (!v->isVisible()) continue;
+    const QImage gl = v->grabFramebuffer();
+    if (!gl.isNull()) p.drawImage(QRect(v->mapTo(widget, QPoint(0, 0)), v->size()), gl);
+  }
+  return image;
+}
+
+BoardGlWindow::~BoardGlWindow() {
   if (!ready_) return;
   makeCurrent();
   board_texture_.reset();
@@ -311,24 +359,25 @@ BoardView3D::~BoardView3D() {
   doneCurrent();
 }
 
-void BoardView3D::setScene(const SceneFrame& scene) {
+void BoardGlWindow::setScene(const SceneFrame& scene) {
   scene_ = scene;
   update();
 }
 
-void BoardView3D::setView(ViewPreset view) {
+void BoardGlWindow::setView(ViewPreset view) {
   camera_ = OrbitCamera::preset(view);
   update();
 }
 
-void BoardView3D::initializeGL() {
+void BoardGlWindow::initializeGL() {
   if (!context() || !context()->isValid()) {
-    emit glFailed(tr("no valid OpenGL context"));
+    emit owner_->glFailed(QObject::tr("no valid OpenGL context"));
     return;
   }
   const auto v = context()->format().version();
   if (v < qMakePair(3, 3)) {
-    emit glFailed(tr("OpenGL %1.%2 found, 3.3 core needed").arg(v.first).arg(v.second));
+    emit owner_->glFailed(
+        QObject::tr("OpenGL %1.%2 found, 3.3 core needed").arg(v.first).arg(v.second));
     return;
   }
   initializeOpenGLFunctions();
@@ -341,7 +390,8 @@ void BoardView3D::initializeGL() {
                   textured_->addShaderFromSourceCode(QOpenGLShader::Fragment, kTexFragment) &&
                   textured_->link();
   if (!ok) {
-    emit glFailed(tr("shader compilation failed: %1 %2").arg(lit_->log(), textured_->log()));
+    emit owner_->glFailed(
+        QObject::tr("shader compilation failed: %1 %2").arg(lit_->log(), textured_->log()));
     return;
   }
   board_texture_ = std::make_unique<QOpenGLTexture>(board_image(board_, 1024));
@@ -392,9 +442,9 @@ void BoardView3D::initializeGL() {
   ready_ = true;
 }
 
-void BoardView3D::resizeGL(int, int) {}
+void BoardGlWindow::resizeGL(int, int) {}
 
-void BoardView3D::build_static_geometry() {
+void BoardGlWindow::build_static_geometry() {
   static_tris_.clear();
   static_lines_.clear();
   const float zp = float(board_.params().surface_z);
@@ -448,7 +498,7 @@ void BoardView3D::build_static_geometry() {
   }
 }
 
-void BoardView3D::build_dynamic_geometry() {
+void BoardGlWindow::build_dynamic_geometry() {
   dyn_tris_.clear();
   dyn_lines_.clear();
   const float zp = float(board_.params().surface_z);
@@ -534,7 +584,7 @@ void BoardView3D::build_dynamic_geometry() {
   }
 }
 
-void BoardView3D::draw(QOpenGLBuffer& vbo, QOpenGLVertexArrayObject& vao, const Mesh& mesh,
+void BoardGlWindow::draw(QOpenGLBuffer& vbo, QOpenGLVertexArrayObject& vao, const Mesh& mesh,
                        GLenum mode, const QMatrix4x4& mvp, const QMatrix4x4& view) {
   if (mesh.empty()) return;
   lit_->bind();
@@ -546,16 +596,7 @@ void BoardView3D::draw(QOpenGLBuffer& vbo, QOpenGLVertexArrayObject& vao, const 
   vao.release();
 }
 
-void BoardView3D::paintGL() {
-  static QElapsedTimer since_start;
-  if (!since_start.isValid()) since_start.start();
-  const qint64 now = since_start.nsecsElapsed();
-  if (last_frame_ns_ > 0) {
-    const double dt = double(now - last_frame_ns_) * 1e-9;
-    if (dt > 0) fps_ = fps_ <= 0 ? 1.0 / dt : 0.9 * fps_ + 0.1 / dt;
-  }
-  last_frame_ns_ = now;
-
+void BoardGlWindow::paintGL() {
   glClearColor(float(style::kBackground.redF()), float(style::kBackground.greenF()),
                float(style::kBackground.blueF()), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -597,13 +638,36 @@ void BoardView3D::paintGL() {
   textured_->release();
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);
-  paint_overlay();
+  if (overlay_device_ != nullptr) {
+    QPainter p(overlay_device_);
+    paint_overlay(p);
+  } else {
+    QPainter p(this);
+    paint_overlay(p);
+  }
 }
 
-void BoardView3D::paint_overlay() {
-  QPainter p(this);
+QImage BoardGlWindow::render_image() {
+  if (!ready_ || !isExposed()) return {};
+  makeCurrent();
+  const QSize px = size() * devicePixelRatio();
+  QOpenGLFramebufferObject fbo(px, QOpenGLFramebufferObject::CombinedDepthStencil);
+  fbo.bind();
+  QOpenGLPaintDevice device(px);
+  device.setDevicePixelRatio(devicePixelRatio());
+  overlay_device_ = &device;
+  glViewport(0, 0, px.width(), px.height());
+  paintGL();
+  overlay_device_ = nullptr;
+  fbo.release();
+  QImage image = fbo.toImage();
+  doneCurrent();
+  return image;
+}
+
+void BoardGlWindow::paint_overlay(QPainter& p) {
   p.setRenderHint(QPainter::Antialiasing);
-  QFont f = font();
+  QFont f = QGuiApplication::font();
   f.setPixelSize(12);
   p.setFont(f);
   // Tension colour bar, bottom left.
@@ -648,12 +712,11 @@ void BoardView3D::paint_overlay() {
   p.drawText(QPointF(16, 22), tr("board  x %1 mm   y %2 mm   φ %3°")
                                   .arg(style::fixed(x[0] * 1e3, 1, 6), style::fixed(x[1] * 1e3, 1, 6),
                                        style::fixed(x[2] * 180.0 / std::numbers::pi, 1, 6)));
-  p.end();
 }
 
-void BoardView3D::mousePressEvent(QMouseEvent* e) { last_mouse_ = e->position().toPoint(); }
+void BoardGlWindow::mousePressEvent(QMouseEvent* e) { last_mouse_ = e->position().toPoint(); }
 
-void BoardView3D::mouseMoveEvent(QMouseEvent* e) {
+void BoardGlWindow::mouseMoveEvent(QMouseEvent* e) {
   const QPoint d = e->position().toPoint() - last_mouse_;
   last_mouse_ = e->position().toPoint();
   if (e->buttons() & Qt::LeftButton) {
@@ -670,7 +733,7 @@ void BoardView3D::mouseMoveEvent(QMouseEvent* e) {
   update();
 }
 
-void BoardView3D::wheelEvent(QWheelEvent* e) {
+void BoardGlWindow::wheelEvent(QWheelEvent* e) {
   const float steps = float(e->angleDelta().y()) / 120.0f;
   camera_.distance = std::clamp(camera_.distance * std::pow(0.88f, steps), 0.4f, 20.0f);
   update();

@@ -5,6 +5,7 @@
 // dart's markers and shaft, raw markers, the predicted path, impact and target points.
 // Mouse: left drag orbits, right/middle drag pans, wheel zooms; presets: thrower, side, top.
 // Draws the latest SceneFrame given to setScene(); the owner calls it from its UI timer.
+// Drawn in a QOpenGLWindow inside a window container (see BoardGlWindow).
 
 #include <QHBoxLayout>
 #include <QOpenGLBuffer>
@@ -12,7 +13,9 @@
 #include <QOpenGLShaderProgram>
 #include <QOpenGLTexture>
 #include <QOpenGLVertexArrayObject>
-#include <QOpenGLWidget>
+#include <QOpenGLWindow>
+#include <QPainter>
+#include <QWidget>
 #include <QStackedWidget>
 #include <QVector3D>
 #include <memory>
@@ -20,6 +23,7 @@
 
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
+#include "ui/frame_rate.hpp"
 #include "ui/scene.hpp"
 
 namespace dartcatch::ui {
@@ -40,8 +44,20 @@ struct OrbitCamera {
 /// DARTCATCH_NO_GL=1 in the environment forces false (tests of the fallback).
 [[nodiscard]] bool opengl_available(QString* why = nullptr);
 
-/// The default surface format of the application: core 3.3, depth buffer, 4× multisampling.
+/// The default surface format of the application: core 3.3, depth buffer (no multisampling: the
+/// 3D view chooses its own sample count, see gl_samples()).
 void set_default_gl_format();
+
+/// Multisampling of the 3D view: `samples` ≥ 0 (0 = off) as chosen (`dartcatch --gl-samples N`),
+/// or -1 = automatic: off on a software rasteriser (Mesa llvmpipe/softpipe/swrast, where 4×
+/// costs most of the frame), 4 on a GPU. Call before the views are made.
+void set_gl_samples(int samples);
+/// The sample count the 3D view uses (after opengl_available() has seen the renderer).
+[[nodiscard]] int gl_samples();
+/// GL_RENDERER of the context opengl_available() made (empty before, or without OpenGL).
+[[nodiscard]] QString gl_renderer();
+/// True if gl_renderer() names a software rasteriser (llvmpipe, softpipe, swrast).
+[[nodiscard]] bool gl_software_renderer();
 
 class BoardView2D;
 class BoardView3D;
@@ -66,26 +82,25 @@ struct GlVertex {
 };
 using GlMesh = std::vector<GlVertex>;
 
-class BoardView3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
-  Q_OBJECT
-
+/// The OpenGL window that draws the scene (inside BoardView3D's window container). A QOpenGLWindow
+/// and not a QOpenGLWidget: a QOpenGLWidget makes Qt compose the whole top-level window with
+/// OpenGL on every frame (on Mesa llvmpipe that composition cost more than the scene itself,
+/// docs/benchmarks.md "Operator application: frame rate of the window"); a native GL child
+/// window swaps only its own pixels and the widgets around it stay raster.
+class BoardGlWindow : public QOpenGLWindow, protected QOpenGLExtraFunctions {
  public:
-  BoardView3D(const model::RobotParams& robot, const model::BoardParams& board,
-              QWidget* parent = nullptr);
-  ~BoardView3D() override;
+  BoardGlWindow(BoardView3D* owner, const model::RobotParams& robot,
+                const model::BoardParams& board);
+  ~BoardGlWindow() override;
 
   void setScene(const SceneFrame& scene);
   void setView(ViewPreset view);
   [[nodiscard]] const OrbitCamera& camera() const { return camera_; }
-  /// True once initializeGL compiled the shaders (false: the owner should show the 2D view).
   [[nodiscard]] bool ready() const { return ready_; }
-  [[nodiscard]] double frames_per_second() const { return fps_; }
-
-  QSize sizeHint() const override { return {900, 640}; }
-
- signals:
-  /// initializeGL failed (no context, shader compile error): the reason in plain words.
-  void glFailed(const QString& reason);
+  [[nodiscard]] const FrameRateMeter& meter() const { return meter_; }
+  /// Renders the current scene into an offscreen framebuffer and returns it (empty while the
+  /// window is not exposed). QOpenGLWindow::grabFramebuffer() would return the last frame shown.
+  [[nodiscard]] QImage render_image();
 
  protected:
   void initializeGL() override;
@@ -107,8 +122,9 @@ class BoardView3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void build_dynamic_geometry();
   void draw(QOpenGLBuffer& vbo, QOpenGLVertexArrayObject& vao, const Mesh& mesh, GLenum mode,
             const QMatrix4x4& mvp, const QMatrix4x4& view);
-  void paint_overlay();
+  void paint_overlay(QPainter& p);
 
+  BoardView3D* owner_;
   model::RobotParams robot_;
   model::Dartboard board_;
   SceneFrame scene_;
@@ -124,8 +140,43 @@ class BoardView3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   std::vector<TexVertex> board_face_;
 
   QPoint last_mouse_;
-  qint64 last_frame_ns_ = 0;
-  double fps_ = 0.0;
+  FrameRateMeter meter_;
+  QPaintDevice* overlay_device_ = nullptr;  ///< render_image(): the overlay's target
 };
+
+/// The 3D view as a widget: a window container around a BoardGlWindow.
+class BoardView3D : public QWidget {
+  Q_OBJECT
+
+ public:
+  BoardView3D(const model::RobotParams& robot, const model::BoardParams& board,
+              QWidget* parent = nullptr);
+  ~BoardView3D() override;
+
+  void setScene(const SceneFrame& scene) { gl_->setScene(scene); }
+  void setView(ViewPreset view) { gl_->setView(view); }
+  [[nodiscard]] const OrbitCamera& camera() const { return gl_->camera(); }
+  /// True once initializeGL compiled the shaders (false: the owner should show the 2D view).
+  [[nodiscard]] bool ready() const { return gl_->ready(); }
+  /// Frames presented per second (counted on frameSwapped, i.e. frames drawn, not timer ticks).
+  [[nodiscard]] double frames_per_second() const { return gl_->meter().rate(); }
+  /// Frames presented since construction.
+  [[nodiscard]] qint64 frames_drawn() const { return gl_->meter().frames(); }
+  /// The view as an image (renders a frame; empty while the view is not shown).
+  [[nodiscard]] QImage grabFramebuffer() { return gl_->render_image(); }
+
+  QSize sizeHint() const override { return {900, 640}; }
+
+ signals:
+  /// initializeGL failed (no context, shader compile error): the reason in plain words.
+  void glFailed(const QString& reason);
+
+ private:
+  BoardGlWindow* gl_;  ///< owned by the window container
+};
+
+/// `widget` as an image with the pixels of every visible 3D view in it (QWidget::grab() leaves a
+/// native GL child window blank): --screenshot.
+[[nodiscard]] QImage grab_with_3d_views(QWidget* widget);
 
 }  // namespace dartcatch::ui

@@ -185,8 +185,8 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
 
   timer_ = new QTimer(this);
   timer_->setTimerType(Qt::PreciseTimer);
-  timer_->setInterval(16);  // ≈ 60 Hz
-  connect(timer_, &QTimer::timeout, this, &MainWindow::tick);
+  timer_->setInterval(int(1000 / kTargetFps));  // ≈ 60 Hz
+  connect(timer_, &QTimer::timeout, this, [this] { frame(++frames_ % 6 == 0); });  // status 10 Hz
   timer_->start();
   health_timer_ = new QTimer(this);
   health_timer_->setInterval(250);  // the recorder's counters: 4 Hz is plenty, not every frame
@@ -642,8 +642,15 @@ void MainWindow::update_controls() {
   throw_->setEnabled(s == CatchState::kReady || s == CatchState::kArmed);
 }
 
-void MainWindow::tick() {
+void MainWindow::tick() { frame(true); }
+
+void MainWindow::frame(bool status) {
   if (!engine_) return;  // connectTo() waits for the next engine
+  // A style sheet set again, even the same one, re-polishes the widget and lays it out again:
+  // only when it changes (this runs at 60 Hz).
+  const auto set_style = [](QWidget* w, const QString& css) {
+    if (w->styleSheet() != css) w->setStyleSheet(css);
+  };
   const runtime::Snapshot snap = engine_->snapshot();
   const bool state_changed = !have_snapshot_ || snap.state != snap_.state;
   if (!have_snapshot_ && auto_throw_->isChecked() != snap.auto_throw) {
@@ -660,18 +667,18 @@ void MainWindow::tick() {
   // State badge and reason (always visible).
   const QColor sc = state_color(snap.state);
   state_->setText(state_name(snap.state));
-  state_->setStyleSheet(QString("background: %1; color: #111418; font-size: 15pt; font-weight: bold;"
-                                " border-radius: 4px; padding: 4px;")
-                            .arg(style::css(sc)));
+  set_style(state_, QString("background: %1; color: #111418; font-size: 15pt; font-weight: bold;"
+                            " border-radius: 4px; padding: 4px;")
+                        .arg(style::css(sc)));
   const QString reason = QString::fromUtf8(snap.reason.data());
   if (snap.state == CatchState::kFault || !reason.isEmpty()) {
     reason_->setText(tr("<b>%1</b>%2")
                          .arg(QString(runtime::to_string(snap.fault)).toHtmlEscaped(),
                               reason.isEmpty() ? QString() : ": " + reason.toHtmlEscaped()));
-    reason_->setStyleSheet(QString("color: %1").arg(style::css(style::kFault)));
+    set_style(reason_, QString("color: %1").arg(style::css(style::kFault)));
   } else {
     reason_->setText(tr("no fault"));
-    reason_->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));
+    set_style(reason_, QString("color: %1").arg(style::css(style::kTextDim)));
   }
   if (snap.target_set) {
     target_->setText(tr("engine target: %1 (%2 pts)").arg(area_name(snap.target)).arg(model::score(snap.target)));
@@ -722,7 +729,11 @@ void MainWindow::tick() {
   plots_->append(std::span<const runtime::TelemetrySample>(telemetry_.data(), n));
   plots_->setForceLimits(snap.force_min, snap.force_max);
 
-  // Status bar.
+  tuning_->setPending(snap.params_pending);
+  update_controls();
+  // Status bar: at 10 Hz from the timer (numbers that change every frame are unreadable at 60 Hz
+  // and each new text lays the status bar out again), every call of tick().
+  if (!status) return;
   status_control_->setText(tr("control %1 kHz · overruns %2")
                                .arg(snap.control_rate * 1e-3, 0, 'f', 2)
                                .arg(snap.overruns));
@@ -734,21 +745,23 @@ void MainWindow::tick() {
                                     .arg(snap.camera_rate, 0, 'f', 0)
                                     .arg(snap.camera_latency * 1e3, 0, 'f', 1)
                               : tr("camera LINK LOST (no frames)"));
-  status_camera_->setStyleSheet(link_style(snap.camera_link_ok));
+  set_style(status_camera_, link_style(snap.camera_link_ok));
   QStringList drives;
   for (std::uint16_t sw : snap.statusword) drives << drive_state(sw);
   status_drives_->setText(snap.drive_link_ok ? tr("drives %1").arg(drives.join(' '))
                                              : tr("drives LINK LOST (no feedback) %1").arg(drives.join(' ')));
-  status_drives_->setStyleSheet(link_style(snap.drive_link_ok));
+  set_style(status_drives_, link_style(snap.drive_link_ok));
   status_drives_->setToolTip(tr("CiA 402 state per axis: OE operation enabled, SO switched on, "
                                 "RTSO ready to switch on, SOD switch-on disabled, QS quick stop"));
   status_pending_->setText(snap.params_pending ? tr("PARAMETERS PENDING") : tr("parameters in force"));
-  status_pending_->setStyleSheet(snap.params_pending ? QString("color: %1; font-weight: bold").arg(style::css(style::kWarn))
-                                                     : QString("color: %1").arg(style::css(style::kTextDim)));
-  tuning_->setPending(snap.params_pending);
-  status_view_->setText(using_gl() ? tr("OpenGL · %1 fps").arg(view3d_->frames_per_second(), 0, 'f', 0)
+  set_style(status_pending_, snap.params_pending ? QString("color: %1; font-weight: bold").arg(style::css(style::kWarn))
+                                                 : QString("color: %1").arg(style::css(style::kTextDim)));
+  // The frame rate the 3D view really presents (frameSwapped), amber when it cannot keep up.
+  const double fps = using_gl() ? view3d_->frames_per_second() : 0.0;
+  status_view_->setText(using_gl() ? frame_rate_text(tr("OpenGL 3D"), fps, kTargetFps)
                                    : tr("2D view (no OpenGL)"));
-  update_controls();
+  set_style(status_view_, QString("color: %1").arg(style::css(
+                              using_gl() && fps < 0.9 * kTargetFps ? style::kWarn : style::kTextDim)));
 }
 
 }  // namespace dartcatch::ui

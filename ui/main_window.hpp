@@ -119,7 +119,8 @@ class MainWindow : public QMainWindow {
   void throwNow();
   /// File ▸ Connection…: the dialog; OK saves the choice (QSettings) and calls connectTo().
   void openConnectionDialog();
-  /// One UI frame: snapshot → widgets, telemetry → plots (the 60 Hz timer calls it).
+  /// One UI frame: snapshot → widgets, telemetry → plots, and the status bar (the 60 Hz timer
+  /// calls frame(), which updates the status bar at 10 Hz only).
   void tick();
 
  private:
@@ -129,6 +130,7 @@ class MainWindow : public QMainWindow {
   void report(const QString& what, const runtime::CommandResult& r);
   void log(const QString& text, const QColor& color);
   void update_controls();
+  void frame(bool status);  ///< one UI frame; `status`: the status bar too
   void update_engine_info();
   void poll_recorder();
 
@@ -181,6 +183,8 @@ class MainWindow : public QMainWindow {
   QLabel* status_pending_ = nullptr;
   QLabel* status_view_ = nullptr;
   QTimer* timer_ = nullptr;
+  static constexpr double kTargetFps = 60.0;  ///< the UI timer and the 3D view's target rate
+  unsigned frames_ = 0;                      ///< UI timer ticks (status bar every 6th)
   QTimer* health_timer_ = nullptr;  ///< recorder health, 4 Hz
   int last_throw_index_ = -1;
   std::unique_ptr<ReplayWindow> replay_;  ///< second window (replay), created on first use

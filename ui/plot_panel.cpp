@@ -35,6 +35,11 @@ double nice_step(double raw) {
   return 10.0 * p;
 }
 
+// A changed tick interval lays the axis out again: only when it changes.
+void set_tick_interval(QValueAxis* axis, double step) {
+  if (axis->tickInterval() != step) axis->setTickInterval(step);
+}
+
 constexpr int kMaxBuckets = 700;  // min/max pairs per series and refresh: ≤ 1400 points
 constexpr double kMm = 1e3;
 constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -182,7 +187,9 @@ PlotPanel::PlotPanel(std::size_t capacity, QWidget* parent)
     refresh();
   });
   timer_ = new QTimer(this);
-  timer_->setInterval(40);  // 25 Hz
+  // 15 Hz: enough to read a chart, and a chart frame (axis layout, path stroking) costs the GUI
+  // thread as much as a 3D frame (docs/benchmarks.md, frame rate of the window).
+  timer_->setInterval(66);
   connect(timer_, &QTimer::timeout, this, [this] {
     if (dirty_ && !pause_->isChecked()) refresh();
   });
@@ -228,6 +235,7 @@ PlotPanel::Chart& PlotPanel::add_chart(const QString& title, const QString& y_la
   Chart& ref = charts_.back();
   // The view keeps a pointer to `zoomed`: charts_ must not reallocate (reserve below).
   ref.view = new ZoomView(ref.chart, &ref.zoomed);
+  ref.view->viewport()->installEventFilter(this);  // counts the frames drawn
   auto* page = new QWidget;
   auto* layout = new QVBoxLayout(page);
   layout->setContentsMargins(0, 0, 0, 0);
@@ -315,6 +323,11 @@ int PlotPanel::pointCount(int chart, int signal) const {
   return int(charts_.at(std::size_t(chart)).signals_.at(std::size_t(signal)).series->count());
 }
 
+bool PlotPanel::eventFilter(QObject* watched, QEvent* event) {
+  if (event->type() == QEvent::Paint) meter_.frame();
+  return QWidget::eventFilter(watched, event);
+}
+
 void PlotPanel::showChart(int chart) { tabs_->setCurrentIndex(chart); }
 QWidget* PlotPanel::chartWidget(int chart) const {
   return charts_.at(std::size_t(chart)).view;
@@ -346,7 +359,9 @@ void PlotPanel::refresh() {
     for (Signal& s : c.signals_) {
       QList<QPointF> pts;
       if (s.box->isChecked() && n > 0) {
-        const std::size_t buckets = std::min<std::size_t>(kMaxBuckets, n);
+        // One min/max pair per two pixels of the plot: no more points than pixels.
+        const auto px = std::size_t(std::max(2.0, c.chart->plotArea().width()));
+        const std::size_t buckets = std::min({std::size_t(kMaxBuckets), px / 2, n});
         pts.reserve(qsizetype(2 * buckets));
         for (std::size_t b = 0; b < buckets; ++b) {
           const std::size_t i0 = first + b * n / buckets, i1 = first + (b + 1) * n / buckets;
@@ -385,11 +400,11 @@ void PlotPanel::refresh() {
     if (c.zoomed) continue;
     c.x->setRange(t0, std::max(t1, t0 + 1e-3));
     // Time ticks on round seconds (about five per window), not at the window's edge.
-    c.x->setTickInterval(nice_step((t1 - t0) / 5.0));
-    auto fit = [](QValueAxis* axis, double mn, double mx) {
+    set_tick_interval(c.x, nice_step((t1 - t0) / 5.0));
+    auto fit = [&](QValueAxis* axis, double mn, double mx) {
       if (!axis) return;
       if (!std::isfinite(mn) || !std::isfinite(mx)) {
-        axis->setRange(-1, 1);
+        if (axis->min() != -1 || axis->max() != 1) axis->setRange(-1, 1);
         return;
       }
       // At least one unit (mm, °, N, N·m) tall: a signal at rest is a line at its value, not
@@ -403,8 +418,8 @@ void PlotPanel::refresh() {
       // 133.3-wide ticks whose labels are elided).
       const double step = nice_step((hi - lo) / 4.0);
       const double a = std::floor(lo / step) * step, b = std::ceil(hi / step) * step;
-      axis->setRange(a, b);
-      axis->setTickInterval(step);
+      if (axis->min() != a || axis->max() != b) axis->setRange(a, b);  // else no axis re-layout
+      set_tick_interval(axis, step);
     };
     fit(c.y, ymin, ymax);
     fit(c.y2, y2min, y2max);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "runtime/engine_api.hpp"
+#include "ui/frame_rate.hpp"
 
 class QCheckBox;
 class QDoubleSpinBox;
@@ -36,7 +37,7 @@ class PlotPanel : public QWidget {
   void append(std::span<const runtime::TelemetrySample> samples);
   /// τ_min / τ_max lines of the force chart [N].
   void setForceLimits(double tau_min, double tau_max);
-  /// Recomputes every visible series now (also called by the panel's 25 Hz timer).
+  /// Recomputes every visible series now (also called by the panel's 15 Hz timer).
   void refresh();
   void clear();
 
@@ -50,6 +51,12 @@ class PlotPanel : public QWidget {
   void showChart(int chart);
   /// The chart widget of one tab (screenshots).
   [[nodiscard]] QWidget* chartWidget(int chart) const;
+  /// Chart frames painted per second (paint events of the chart views) and since construction.
+  [[nodiscard]] double frames_per_second() const { return meter_.rate(); }
+  [[nodiscard]] qint64 frames_drawn() const { return meter_.frames(); }
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
   struct Signal {
@@ -87,6 +94,7 @@ class PlotPanel : public QWidget {
   QTimer* timer_ = nullptr;
   double tau_min_ = 0.0, tau_max_ = 0.0;
   bool dirty_ = false;
+  FrameRateMeter meter_;
 };
 
 }  // namespace dartcatch::ui

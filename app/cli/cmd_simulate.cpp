@@ -127,6 +127,27 @@ void print_table(const runtime::MonteCarloSummary& s, const std::string& target,
               s.updates_rejected, s.throws_with_rejections, s.filter_restarts);
 }
 
+/// The --target and --profile of simulate and realtime: the area, or the error message naming
+/// what is allowed.
+std::optional<model::TargetArea> target_and_profile(const std::string& target,
+                                                    const std::string& profile,
+                                                    const io::Config& cfg, std::string* error) {
+  const std::optional<model::TargetArea> area = model::parse_target(target);
+  if (!area) {
+    *error = "unknown target '" + target + "': use T1…T20, D1…D20, S1…S20, SO1…SO20, OB or BULL";
+    return std::nullopt;
+  }
+  if (cfg.thrower_sim.find(profile) == nullptr) {
+    std::string names;
+    for (const std::string& n : sim::SimulatedThrower::profile_names(cfg.thrower_sim)) {
+      names += (names.empty() ? "" : ", ") + n;
+    }
+    *error = "unknown profile '" + profile + "': one of " + names;
+    return std::nullopt;
+  }
+  return area;
+}
+
 }  // namespace
 
 void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
@@ -182,20 +203,12 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     };
     if (opt->throws <= 0) fail("--throws must be positive (got " + std::to_string(opt->throws) + ")");
     if (!opt->json.empty() && opt->json != "-") fail("--json takes '-' (stdout)");
-    const std::optional<model::TargetArea> target = model::parse_target(opt->target);
-    if (!target) {
-      fail("unknown target '" + opt->target +
-           "': use T1…T20, D1…D20, S1…S20, SO1…SO20, OB or BULL");
-    }
     io::LoadedConfig loaded = io::load_config_with_texts(global.config_dir);
     io::Config& cfg = loaded.config;
-    if (cfg.thrower_sim.find(opt->profile) == nullptr) {
-      std::string names;
-      for (const std::string& n : sim::SimulatedThrower::profile_names(cfg.thrower_sim)) {
-        names += (names.empty() ? "" : ", ") + n;
-      }
-      fail("unknown profile '" + opt->profile + "': one of " + names);
-    }
+    std::string error;
+    const std::optional<model::TargetArea> target =
+        target_and_profile(opt->target, opt->profile, cfg, &error);
+    if (!target) fail(error);
     if (!opt->shaper.empty()) {
       for (motion::ShaperType t : {motion::ShaperType::kNone, motion::ShaperType::kNotch,
                                    motion::ShaperType::kZv, motion::ShaperType::kZvd,
@@ -298,11 +311,12 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
       std::cerr << "realtime: " << m << '\n';
       throw CLI::RuntimeError(2);
     };
-    const std::optional<model::TargetArea> target = model::parse_target(opt->target);
-    if (!target) fail("unknown target '" + opt->target + "'");
     const io::LoadedConfig loaded = io::load_config_with_texts(global.config_dir);
     const io::Config& cfg = loaded.config;
-    if (cfg.thrower_sim.find(opt->profile) == nullptr) fail("unknown profile '" + opt->profile + "'");
+    std::string error;
+    const std::optional<model::TargetArea> target =
+        target_and_profile(opt->target, opt->profile, cfg, &error);
+    if (!target) fail(error);
     const bool robot = !opt->camera.empty() || !opt->drives.empty();
     std::unique_ptr<runtime::Engine> engine;
     try {

@@ -100,5 +100,19 @@ TEST(CliLog, BadInputIsRefusedNamingIt) {
   EXPECT_FALSE(fs::exists(d.dir.path / "throw_0004_cycles.csv"));
 }
 
+// simulate and realtime refuse a bad --target or --profile before anything runs, naming what is
+// allowed (one check for both commands).
+TEST(CliLog, SimulateAndRealtimeNameABadTargetOrProfile) {
+  LogDir d;
+  for (const char* command : {"simulate --throws 1", "realtime --seconds 1"}) {
+    CliRun r = cli(d.dir, std::string(command) + " --target T21");
+    EXPECT_EQ(r.status, 2) << command;
+    EXPECT_NE(r.err.find("unknown target 'T21': use T1…T20"), std::string::npos) << r.err;
+    r = cli(d.dir, std::string(command) + " --profile pro");
+    EXPECT_EQ(r.status, 2) << command;
+    EXPECT_NE(r.err.find("unknown profile 'pro': one of amateur"), std::string::npos) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace dartcatch
