@@ -10,12 +10,16 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <span>
 #include <vector>
 
 #include "runtime/catch_loop.hpp"
 #include "runtime/monte_carlo.hpp"
+#include "sim/camera_system.hpp"
+#include "sim/thrower.hpp"
 #include "support/test_config.hpp"
 #include "tracking/tracker.hpp"
 
@@ -26,7 +30,7 @@ const model::TargetArea kT20{model::Ring::kTriple, 20};
 
 struct RecordedFrame {
   CameraFrame frame;
-  Vec3 true_position;  ///< r_D at the capture time [m] (truth, see record_throw); NaN if unknown
+  Vec3 true_position;  ///< r_D at the capture time [m] (truth); NaN once the dart has stopped
 };
 
 struct RecordedThrow {
@@ -37,35 +41,59 @@ struct RecordedThrow {
 };
 
 // The frames of throw `index` of a `simulate` run with `run_seed`, as run_monte_carlo makes them:
-// a fresh CatchLoop, reset_ready, arm, the throw starts 20 ms later. The frames are taken out of
-// the world before the engine sees them, so the board stays at home; the dart's flight and the
-// camera noise do not depend on the board before the impact. The true position at the capture
-// time is the thrower's state when the frame arrived, moved back by the velocity times the
-// latency (≤ 5 ms: the error, ≤ ½·g·(5 ms)², is ≈ 0.1 mm).
+// a fresh CatchLoop, reset_ready (the drives' enable sequence sets the start time), arm, the
+// throw starts 20 ms later. The frames depend only on the camera seed and exposure grid
+// (sim::CameraSystem from t = 0) and the thrower (its RK4 grid does not depend on how often it
+// is advanced), not on the robot, before the impact — so after the enable sequence the world is
+// replayed without the 8 kHz control loop (which costs minutes under ASan), as SimWorld's
+// expose_until does it, with the board held at home. Frames come in capture order (arrival
+// times are non-decreasing). The true r_D is taken at each exposure.
 RecordedThrow record_throw(std::uint64_t run_seed, int index) {
   const io::Config& cfg = test::shipped_config();
   const std::uint64_t seed = runtime::throw_seed(run_seed, index);
-  runtime::CatchLoop loop(cfg, runtime::CatchLoopOptions{sim::PlantKind::kRigid, "amateur",
-                                                         run_seed});
-  loop.reset_ready(seed);
-  EXPECT_TRUE(loop.command(runtime::OperatorCommand::kArm, kT20).ok());
-  const double t_start = loop.time() + 0.02;
-  loop.world().start_throw(seed, t_start, kT20);
-  RecordedThrow r;
-  while (loop.time() < t_start + 3.0) {
-    while (const CameraFrame* f = loop.world().next_arrived_frame()) {
-      const model::DartState z = loop.world().thrower().true_state();
-      const double latency = loop.time() - f->capture_time();
-      const bool flying = loop.world().thrower().phase() == sim::ThrowPhase::kAirborne;
-      r.frames.push_back({*f, flying ? Vec3(z.head<3>() - latency * z.segment<3>(3))
-                                     : Vec3::Constant(std::nan(""))});
-    }
-    (void)loop.step();
-    const sim::ThrowPhase phase = loop.world().thrower().phase();
-    const bool over = phase == sim::ThrowPhase::kStuck || phase == sim::ThrowPhase::kMissedBoard;
-    if (over && loop.time() > loop.world().thrower().outcome().impact_time + 0.05) break;
+  double t_armed = 0.0;
+  Pose home = Pose::Zero();
+  {
+    runtime::CatchLoop loop(cfg, runtime::CatchLoopOptions{sim::PlantKind::kRigid, "amateur",
+                                                           run_seed});
+    loop.reset_ready(seed);
+    EXPECT_TRUE(loop.command(runtime::OperatorCommand::kArm, kT20).ok());
+    t_armed = loop.time();
+    home = loop.control().home();
   }
-  const sim::ThrowOutcome& o = loop.world().thrower().outcome();
+  const double t_start = t_armed + 0.02;  // as CatchLoop::run_throw
+  sim::SimulatedThrower thrower(cfg.thrower_sim, cfg.dart, cfg.board, "amateur");
+  sim::CameraSystem cameras(cfg.camera, seed);
+  cameras.set_board_pose(home);
+  bool started = false;
+  RecordedThrow r;
+  RecordedFrame rf;
+  for (;;) {
+    const double te = cameras.next_exposure_time();
+    if (!started && te > t_armed + 1e-12) {  // frames up to t_armed were exposed without it
+      thrower.start(seed, t_start, kT20);
+      started = true;
+    }
+    std::array<Vec3, 3> markers{};
+    int n = 0;
+    if (started) {
+      thrower.advance(te, home);
+      if (thrower.phase() != sim::ThrowPhase::kIdle) {
+        markers = thrower.markers();
+        n = 3;
+      }
+    }
+    cameras.capture(std::span<const Vec3>(markers.data(), static_cast<std::size_t>(n)), rf.frame);
+    const bool flying = thrower.phase() == sim::ThrowPhase::kAirborne ||
+                        thrower.phase() == sim::ThrowPhase::kHandHeld;
+    rf.true_position = flying ? Vec3(thrower.true_state().head<3>())
+                              : Vec3::Constant(std::nan(""));
+    r.frames.push_back(rf);
+    const sim::ThrowPhase phase = thrower.phase();
+    const bool over = phase == sim::ThrowPhase::kStuck || phase == sim::ThrowPhase::kMissedBoard;
+    if ((over && te > thrower.outcome().impact_time + 0.05) || te > t_start + 3.0) break;
+  }
+  const sim::ThrowOutcome& o = thrower.outcome();
   r.release_time = o.release_time;
   r.impact_time = o.impacted ? o.impact_time : std::nan("");
   r.impact = o.tip_world.head<2>();
