@@ -107,6 +107,7 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   add_view_presets(pl, this, view3d_);
   pl->addStretch(1);
   status_view_ = new QLabel(presets);
+  status_view_->setObjectName("status_view");  // the 3D view's frame rate (tests)
   status_view_->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));
   pl->addWidget(status_view_);
   cl->addWidget(presets);
