@@ -242,7 +242,8 @@ TEST(Tracker, AnAirborneFilterThatContradictsItsMarkersRestartsInsteadOfLosingTh
   const Vec3 bump(0.01, 0.0, 0.0);
   const int restart_after = f.c.observer.tracker.restart_after_rejections;
   ASSERT_GT(restart_after, 0);
-  for (std::uint64_t seed : {501u, 502u, 503u}) {
+  for (int k = 0; k < test_util::sweep(3, 1); ++k) {
+    const std::uint64_t seed = 501 + static_cast<std::uint64_t>(k);
     const SyntheticThrow th = f.gen.generate(seed);
     const BumpResult r = run_bumped_throw(f.c, th, bump);
     EXPECT_EQ(r.rejected, restart_after) << "seed " << seed;
