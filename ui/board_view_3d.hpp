@@ -1,5 +1,5 @@
 #pragma once
-// BoardView3D: the robot in 3D (issue 8 "3D view"), core-profile OpenGL 3.3 on QOpenGLWidget:
+// BoardView3D: the robot in 3D (issue 8 "3D view"), core-profile OpenGL 3.3 in a QOpenGLWindow:
 // frame and winch stations, six cables coloured by tension (blue at τ_min → red at τ_max), the
 // drum and a segmented, numbered dartboard at the snapshot pose (texture from board_painter), the
 // dart's markers and shaft, raw markers, the predicted path, impact and target points.

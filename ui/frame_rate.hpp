@@ -1,6 +1,6 @@
 #pragma once
 // FrameRateMeter: frames actually drawn per second (issue 8 "3D view: 60 fps"). The owner calls
-// frame() once per presented frame (QOpenGLWidget::frameSwapped, a chart's paint event), not
+// frame() once per presented frame (QOpenGLWindow::frameSwapped, a chart's paint event), not
 // per timer tick; rate() is the count over the last completed window of `window_s` seconds, so
 // a window that cannot keep up shows its real rate, not a smoothed guess.
 
