@@ -127,10 +127,10 @@ TEST(DartObserver, AnUpdateThatContradictsTheCovarianceIsRejectedAndCounted) {
 TEST(DartObserver, SquareRootFormKeepsPPositiveAtTheConditionOfEq639) {
   // P = 10⁸·I against marker variances of 2·10⁻⁸ m²: the covariance form of Eq. 6.38 must
   // cancel 16 digits and came out indefinite on simulated throw 773 (closed_loop_throw_test.cpp
-  // is the test that failed before the fix). Here: over 50 seeded airborne starts, S Sᵀ is the
-  // reported P and P stays positive definite (scale-free check).
+  // is the test that failed before the fix). Here: over seeded airborne starts, S Sᵀ is the
+  // reported P and P stays positive definite (scale-free check). 50 starts (10 in Debug).
   std::mt19937 rng(24);
-  for (int trial = 0; trial < 50; ++trial) {
+  for (int trial = 0; trial < test_util::sweep(50, 10); ++trial) {
     DartObserver obs(ekf_params(), dart_model());
     std::normal_distribution<double> n(0.0, 1.0);
     DartState truth = dart_state(Vec3(0.05 * n(rng), 0.05 * n(rng), 1.85), 0.3 + 0.05 * n(rng),
