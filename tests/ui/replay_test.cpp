@@ -25,6 +25,7 @@
 #include "fake_engine.hpp"
 #include "io/log/throw_log.hpp"
 #include "runtime/catch_loop.hpp"
+#include "ui/board_view_3d.hpp"
 #include "ui/main_window.hpp"
 #include "ui/replay_browser.hpp"
 #include "ui/replay_data.hpp"
@@ -605,7 +606,7 @@ class ReplayTest : public QObject {
       if (b->text().startsWith("Thrower")) b->click();
     }
     QTest::qWait(100);
-    const QImage img = w->grab().toImage();
+    const QImage img = ui::grab_with_3d_views(w.get());  // a plain grab lacks the GL window
     QVERIFY(img.save(dartcatch::ui_test::artifact_path("replay_window")));
     const QImage view = w->grabView();
     QVERIFY(view.save(dartcatch::ui_test::artifact_path("replay_view")));

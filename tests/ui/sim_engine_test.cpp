@@ -15,6 +15,7 @@
 
 #include "runtime/engine_api.hpp"
 #include "support/engine_wait.hpp"
+#include "ui/board_view_3d.hpp"
 #include "ui/main_window.hpp"
 #include "ui/plot_panel.hpp"
 #include "ui/target_picker.hpp"
@@ -115,7 +116,7 @@ class SimEngineTest : public QObject {
 
     // A screenshot of the window after the hit, checked not to be blank.
     QTest::qWait(300);  // a few frames of the 3D view with the dart in the board
-    const QImage shot = window.grab().toImage();
+    const QImage shot = dartcatch::ui::grab_with_3d_views(&window);  // a plain grab lacks the GL window
     QVERIFY(shot.save(dartcatch::ui_test::artifact_path("main_window_sim_hit")));
     QVERIFY(dartcatch::ui_test::pixel_stddev(shot) > 10);
     QVERIFY(dartcatch::ui_test::distinct_colors(shot) > 100);
