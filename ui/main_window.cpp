@@ -27,6 +27,7 @@
 #include <exception>
 #include <thread>
 
+#include "common/cia402.hpp"
 #include "ui/board_view_2d.hpp"
 #include "ui/board_view_3d.hpp"
 #include "ui/connection_dialog.hpp"
@@ -61,16 +62,8 @@ QString state_name(CatchState s) { return QString(runtime::to_string(s)).toUpper
 
 QString area_name(const model::TargetArea& a) { return QString::fromStdString(model::to_string(a)); }
 
-// CiA 402 statusword → short state name (DS402 state machine, bits 0–3, 5, 6).
-QString drive_state(std::uint16_t sw) {
-  if ((sw & 0x4F) == 0x08) return "FAULT";
-  if ((sw & 0x6F) == 0x27) return "OE";   // operation enabled
-  if ((sw & 0x6F) == 0x23) return "SO";   // switched on
-  if ((sw & 0x6F) == 0x21) return "RTSO"; // ready to switch on
-  if ((sw & 0x4F) == 0x40) return "SOD";  // switch on disabled
-  if ((sw & 0x6F) == 0x07) return "QS";   // quick stop active
-  return QString("0x%1").arg(sw, 4, 16, QChar('0'));
-}
+// CiA 402 statusword → the short state name (one decoding: common/cia402.hpp).
+QString drive_state(std::uint16_t sw) { return cia402::short_name(cia402::state_of(sw)); }
 
 }  // namespace
 
@@ -647,6 +640,7 @@ void MainWindow::tick() { frame(true); }
 
 void MainWindow::frame(bool status) {
   if (!engine_) return;  // connectTo() waits for the next engine
+  engine_->heartbeat();  // the window shows life (runtime.yaml watchdog.operator_timeout)
   // A style sheet set again, even the same one, re-polishes the widget and lays it out again:
   // only when it changes (this runs at 60 Hz).
   const auto set_style = [](QWidget* w, const QString& css) {

@@ -345,6 +345,7 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
     auto wait_state = [&](runtime::CatchState s, double timeout) {
       const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
       while (engine->snapshot().state != s && std::chrono::steady_clock::now() < end) {
+        engine->heartbeat();
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
       return engine->snapshot().state == s;
@@ -357,6 +358,7 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto t_end = t0 + std::chrono::duration<double>(opt->seconds);
     while (std::chrono::steady_clock::now() < t_end) {
+      engine->heartbeat();  // this loop is the operator (runtime.yaml watchdog.operator_timeout)
       // A robot has no simulated player to re-arm: arm again after each catch, as an operator.
       if (robot && engine->snapshot().state == runtime::CatchState::kReady) {
         (void)engine->arm(*target);

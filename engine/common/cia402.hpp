@@ -114,6 +114,30 @@ enum class State : std::uint8_t {
   return "?";
 }
 
+/// The short name an operator display writes for a state (status bar, `dartcatch-cli console`):
+/// OE, SO, RTSO, SOD, QS, FAULT; NRTSO and FRA for the two transient states.
+[[nodiscard]] constexpr const char* short_name(State s) {
+  switch (s) {
+    case State::kNotReadyToSwitchOn:
+      return "NRTSO";
+    case State::kSwitchOnDisabled:
+      return "SOD";
+    case State::kReadyToSwitchOn:
+      return "RTSO";
+    case State::kSwitchedOn:
+      return "SO";
+    case State::kOperationEnabled:
+      return "OE";
+    case State::kQuickStopActive:
+      return "QS";
+    case State::kFaultReactionActive:
+      return "FRA";
+    case State::kFault:
+      return "FAULT";
+  }
+  return "?";
+}
+
 /// Master → drive, once per control cycle (RxPDO: 0x6040, 0x6060, 0x6071).
 struct RxPdo {
   std::uint16_t controlword = 0;

@@ -85,41 +85,59 @@ void Controller::begin_stop(SafetyReason reason) {
   stop_ = last_valid_setpoint_;
 }
 
-// Brakes the stop set-point at constant deceleration along its velocity (translation and
-// rotation separately), integrating exactly over one cycle, and holds it once at rest.
+namespace {
+
+/// One cycle T of a jerk-limited brake of (v, a) towards rest, for a vector of dimension N: the
+/// acceleration slews at ≤ j_max towards a_des = −v̂ · min(a_max, √(2 j_max |v|)) — the largest
+/// deceleration from which the acceleration can still return to zero (at j_max, a change of
+/// a²/(2 j_max) in velocity) as the velocity reaches zero. Position and velocity integrate the
+/// piecewise-constant jerk exactly. Returns false once at rest (v and a zero).
+template <int N>
+bool brake_step(Eigen::Matrix<double, N, 1>& r, Eigen::Matrix<double, N, 1>& v,
+                Eigen::Matrix<double, N, 1>& a, double a_max, double j_max, double T) {
+  using V = Eigen::Matrix<double, N, 1>;
+  const double speed = v.norm();
+  if (speed <= 0.5 * j_max * T * T && a.norm() <= j_max * T) {  // within one cycle of rest
+    r += v * T;
+    v.setZero();
+    a.setZero();
+    return false;
+  }
+  const V a_des = speed > 0.0 ? V(-v / speed * std::min(a_max, std::sqrt(2.0 * j_max * speed)))
+                              : V::Zero();
+  V da = a_des - a;
+  const double step = j_max * T;
+  if (da.norm() > step) da *= step / da.norm();
+  const V j = da / T;
+  r += v * T + 0.5 * a * T * T + j * (T * T * T / 6.0);
+  v += a * T + 0.5 * j * T * T;
+  a += da;
+  // Never reverse: a velocity that would change sign has reached rest.
+  if (v.dot(v - a * T) < 0.0) v.setZero();
+  return true;
+}
+
+}  // namespace
+
+// Brakes the stop set-point (translation and rotation separately) with the deceleration and
+// jerk of controller.yaml `safety`, and holds it once at rest. A jerk-limited ramp: a step in
+// the set-point's acceleration (the catch's +a_max to the stop's −a) excites the elastic cables
+// and winches enough to leave a cable slack for milliseconds (tests/…/catch_loop_test.cpp).
 void Controller::advance_stop() {
   const double T = params_.sample_time;
-  bool moving = false;
-  // Translation.
-  const Vec2 v = stop_.velocity.head<2>();
-  const double speed = v.norm();
-  if (speed > 0.0) {
-    const Vec2 dir = v / speed;
-    const double dv = params_.stop_deceleration * T;
-    const double t = speed > dv ? T : speed / params_.stop_deceleration;  // time to rest
-    const double a = params_.stop_deceleration;
-    stop_.position.head<2>() += dir * (speed * t - 0.5 * a * t * t);
-    stop_.velocity.head<2>() = speed > dv ? Vec2(dir * (speed - dv)) : Vec2::Zero();
-    stop_.acceleration.head<2>() = speed > dv ? Vec2(-a * dir) : Vec2::Zero();
-    moving = speed > dv;
-  } else {
-    stop_.acceleration.head<2>().setZero();
-  }
-  // Rotation.
-  const double w = stop_.velocity.z();
-  if (w != 0.0) {
-    const double a = params_.stop_angular_deceleration;
-    const double sign = w > 0 ? 1.0 : -1.0;
-    const double dw = a * T;
-    const double t = std::abs(w) > dw ? T : std::abs(w) / a;
-    stop_.position.z() += sign * (std::abs(w) * t - 0.5 * a * t * t);
-    stop_.velocity.z() = std::abs(w) > dw ? w - sign * dw : 0.0;
-    stop_.acceleration.z() = std::abs(w) > dw ? -sign * a : 0.0;
-    moving = moving || std::abs(w) > dw;
-  } else {
-    stop_.acceleration.z() = 0.0;
-  }
-  if (!moving) mode_ = ControlMode::kStopped;
+  Vec2 r = stop_.position.head<2>(), v = stop_.velocity.head<2>(), a = stop_.acceleration.head<2>();
+  const bool moving = brake_step<2>(r, v, a, params_.stop_deceleration, params_.stop_jerk, T);
+  stop_.position.head<2>() = r;
+  stop_.velocity.head<2>() = v;
+  stop_.acceleration.head<2>() = a;
+  Eigen::Matrix<double, 1, 1> rp(stop_.position.z()), vp(stop_.velocity.z()),
+      ap(stop_.acceleration.z());
+  const bool turning = brake_step<1>(rp, vp, ap, params_.stop_angular_deceleration,
+                                     params_.stop_angular_jerk, T);
+  stop_.position.z() = rp(0);
+  stop_.velocity.z() = vp(0);
+  stop_.acceleration.z() = ap(0);
+  if (!moving && !turning) mode_ = ControlMode::kStopped;
 }
 
 SafetyReason Controller::validate_setpoint(const ControllerSetpoint& s) const {

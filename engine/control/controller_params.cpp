@@ -28,6 +28,8 @@ ControllerParams parse_controller_params(const ConfigNode& node) {
   const ConfigNode s = node.child("safety");
   p.stop_deceleration = s.number("stop_deceleration", 0.1, 1000.0, "m/s²");
   p.stop_angular_deceleration = s.number("stop_angular_deceleration", 0.1, 10000.0, "rad/s²");
+  p.stop_jerk = s.number("stop_jerk", 1.0, 1e6, "m/s³");
+  p.stop_angular_jerk = s.number("stop_angular_jerk", 1.0, 1e7, "rad/s³");
   p.max_position_error = s.number("max_position_error", 1e-4, 1.0, "m");
   p.max_angle_error = s.number("max_angle_error", 1e-4, 3.2, "rad");
   s.reject_unknown_keys();

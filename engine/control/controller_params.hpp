@@ -23,6 +23,9 @@ struct ControllerParams {
   /// Controlled stop after a fault: deceleration of the set-point [m/s²] and [rad/s²].
   double stop_deceleration;
   double stop_angular_deceleration;
+  /// … and its jerk [m/s³] and [rad/s³]: the stop's deceleration builds up at this rate.
+  double stop_jerk;
+  double stop_angular_jerk;
   /// Largest tolerated tracking error before the controller stops the robot [m] and [rad].
   double max_position_error;
   double max_angle_error;

@@ -16,7 +16,13 @@ CatchParams parse_catch_params(const ConfigNode& node) {
   p.watchdog.drive_timeout_cycles = static_cast<int>(w.integer("drive_timeout_cycles", 1, 10000));
   p.watchdog.max_consecutive_overruns = static_cast<int>(w.integer("max_consecutive_overruns", 1, 10000));
   p.watchdog.enable_timeout = w.number("enable_timeout", 0.001, 10.0, "s");
+  p.watchdog.operator_timeout = w.number("operator_timeout", 0.05, 10.0, "s");
   w.reject_unknown_keys();
+  const ConfigNode st = node.child("stop");
+  p.stop.max_time = st.number("max_time", 0.01, 10.0, "s");
+  p.stop.rest_speed = st.number("rest_speed", 1e-5, 1.0, "m/s");
+  p.stop.rest_angular_speed = st.number("rest_angular_speed", 1e-5, 10.0, "rad/s");
+  st.reject_unknown_keys();
   p.snapshot_rate = node.number("snapshot_rate", 1.0, 1000.0, "Hz");
   p.telemetry_rate = node.number("telemetry_rate", 1.0, 8000.0, "Hz");
   node.reject_unknown_keys();

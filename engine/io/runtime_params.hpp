@@ -14,6 +14,18 @@ struct WatchdogParams {
   int drive_timeout_cycles;      ///< control cycles without valid drive process data → fault
   int max_consecutive_overruns;  ///< control overruns in a row → fault
   double enable_timeout;         ///< drives must reach operation enabled within this [s]
+  /// No Engine::heartbeat() from the front end this long while armed/tracking/catching →
+  /// controlled stop, fault "operator heartbeat lost" [s] (real-time engines only).
+  double operator_timeout;
+};
+
+/// The category-1 stop (IEC 60204-1 §9.2.2): the controller's stop ramp brings the board to rest
+/// with the cables tensioned (Sect. 3.2), then the drives are disabled and their brakes hold.
+struct StopParams {
+  double max_time;            ///< the drives are disabled at the latest this long after the
+                              ///< stop began, at rest or not [s]
+  double rest_speed;          ///< "at rest": stop ramp done and |ẋ̂, ẏ̂| below this [m/s]
+  double rest_angular_speed;  ///< … and |φ̂̇| below this [rad/s]
 };
 
 struct CatchParams {
@@ -27,6 +39,7 @@ struct CatchParams {
   double settle_angle_tolerance;  ///< … and within this angle [rad]
   double home_tolerance;           ///< returning → ready once x̂ is this close to home [m]
   WatchdogParams watchdog;
+  StopParams stop;
   double snapshot_rate;   ///< snapshots published for the front end [Hz]
   double telemetry_rate;  ///< decimated telemetry samples [Hz]
 };

@@ -131,4 +131,11 @@ bool InputShaper::request_params(const ShaperParams& params, std::string* error)
   }
 }
 
+bool InputShaper::stage(Filter& filter) {
+  if (filter.params.sample_time != active_.params.sample_time) return false;
+  std::swap(pending_, filter);
+  pending_valid_ = true;
+  return true;
+}
+
 }  // namespace dartcatch::motion

@@ -49,6 +49,24 @@ class InputShaper {
   [[nodiscard]] bool request_params(const ShaperParams& params, std::string* error = nullptr);
   [[nodiscard]] bool has_pending_params() const { return pending_valid_; }
 
+  using Sample = Eigen::Matrix<double, 9, 1>;  ///< [position; velocity; acceleration]
+  /// A designed filter with its delay line (made by prepare(), staged by stage()).
+  struct Filter {
+    ShaperParams params;
+    ShaperDesign design;
+    std::vector<Sample> ring;     ///< delay line, length()+1 samples (FIR)
+    std::vector<int> tap_delay;   ///< all impulses except the last (reference) one
+    std::vector<double> tap_amp;
+    int ref_delay = 0;            ///< delay of the last impulse
+  };
+  /// Live tuning in two halves, for a real-time thread: prepare() validates, designs and
+  /// allocates (throws std::invalid_argument naming the field; not real-time safe, any thread);
+  /// stage() stages the result as request_params() does, swapping it with whatever was staged
+  /// before — that comes back in `filter`, to be freed by its owner off the real-time thread.
+  /// stage() neither allocates nor frees; false (nothing staged) if the sample time differs.
+  [[nodiscard]] static Filter prepare(const ShaperParams& params) { return make_filter(params); }
+  [[nodiscard]] bool stage(Filter& filter);
+
   /// True if the input has been constant long enough that the output equals it exactly and
   /// will not change while the input stays constant.
   [[nodiscard]] bool at_rest() const;
@@ -66,17 +84,6 @@ class InputShaper {
   static constexpr double kNotchFlush = 1e-12;
 
  private:
-  using Sample = Eigen::Matrix<double, 9, 1>;  ///< [position; velocity; acceleration]
-
-  struct Filter {
-    ShaperParams params;
-    ShaperDesign design;
-    std::vector<Sample> ring;     ///< delay line, length()+1 samples (FIR)
-    std::vector<int> tap_delay;   ///< all impulses except the last (reference) one
-    std::vector<double> tap_amp;
-    int ref_delay = 0;            ///< delay of the last impulse
-  };
-
   static Filter make_filter(const ShaperParams& params);
   void restart(const Sample& x);
   [[nodiscard]] const Sample& delayed(int n) const;

@@ -262,6 +262,15 @@ OtgStatus TrajectoryGenerator::step(const Pose& target, TrajectoryPoint& out) {
   return finished ? OtgStatus::kFinished : OtgStatus::kWorking;
 }
 
+bool TrajectoryGenerator::stage(const MotionParams& params,
+                                const JerkFilterCoefficients& coefficients) {
+  if (params.sample_time != params_.sample_time) return false;
+  pending_coefficients_ = coefficients;
+  pending_ = params;
+  pending_valid_ = true;
+  return true;
+}
+
 bool TrajectoryGenerator::request_params(const MotionParams& params, std::string* error) {
   try {
     if (params.sample_time != params_.sample_time) {

@@ -75,6 +75,10 @@ class TrajectoryGenerator {
   [[nodiscard]] bool request_params(const MotionParams& params, std::string* error = nullptr);
   /// True while a requested parameter set waits for the trajectory to come to rest.
   [[nodiscard]] bool has_pending_params() const { return pending_valid_; }
+  /// Live tuning for a real-time thread: stages `params` with their `coefficients`, both made
+  /// and validated off that thread (validate_motion_params, make_jerk_filter_coefficients), as
+  /// request_params() does. False (nothing staged) if the sample time differs. Real-time safe.
+  [[nodiscard]] bool stage(const MotionParams& params, const JerkFilterCoefficients& coefficients);
 
   [[nodiscard]] const MotionParams& params() const { return params_; }
   /// The unfiltered (acceleration-limited, unbounded jerk) trajectory of the last step.

@@ -71,10 +71,32 @@ const TrackingMessage& TrackingStage::process(const tracking::CameraFrame& frame
   return msg_;
 }
 
-void TrackingStage::reconfigure(const io::Config& c) {
-  // Tracker is not assignable (its tracks hold references to its model): build a new one.
-  tracker_ = std::make_unique<tracking::Tracker>(c.observer, c.dart, c.board, c.robot, c.impact,
-                                                 c.rotation);
+std::unique_ptr<PreparedTuning> prepare_tuning(const io::Config& in_force,
+                                               const io::Config& tuned) {
+  auto p = std::make_unique<PreparedTuning>();
+  p->config = in_force;
+  p->config.motion = tuned.motion;
+  p->config.shaper = tuned.shaper;
+  p->config.rotation = tuned.rotation;
+  p->config.observer = tuned.observer;
+  const io::Config& c = p->config;
+  if (c.motion.sample_time != in_force.motion.sample_time ||
+      c.shaper.sample_time != in_force.shaper.sample_time) {
+    throw std::invalid_argument("tuning: the sample time cannot change while the engine runs");
+  }
+  motion::validate_motion_params(c.motion);
+  p->jerk = motion::make_jerk_filter_coefficients(c.motion);
+  p->shaper = motion::InputShaper::prepare(c.shaper);
+  // A Tracker is not assignable (its tracks hold references to its model): a new one.
+  p->tracker = std::make_unique<tracking::Tracker>(c.observer, c.dart, c.board, c.robot, c.impact,
+                                                   c.rotation);
+  return p;
+}
+
+void TrackingStage::apply_tuning(PreparedTuning& tuning) {
+  if (!tuning.tracker) return;
+  tracker_.swap(tuning.tracker);
+  out_ = tracking::TrackerOutput{};
 }
 
 // ---- control ----------------------------------------------------------------------------------
@@ -126,12 +148,18 @@ CommandResult::Kind ControlStage::command(OperatorCommand c, const model::Target
   if (c == OperatorCommand::kResetFault && k != CommandResult::Kind::kRefused) {
     master_.request_fault_reset();
   }
+  // Enabling acknowledges a drive fault first (e.g. the communication fault 0x8130 a drive bus
+  // peer gives its drives when a new engine session takes over): fault → switch on disabled →
+  // the enable sequence. Enable is the operator's deliberate act.
+  if (c == OperatorCommand::kEnable && k != CommandResult::Kind::kRefused && master_.any_fault()) {
+    master_.request_fault_reset();
+  }
   return k;
 }
 
 const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, bool fresh,
                                         const TrackingMessage& tracking,
-                                        int consecutive_overruns) {
+                                        int consecutive_overruns, bool operator_silent) {
   if (fresh) {
     master_.feedback(tx);
     cycles_without_drive_data_ = 0;
@@ -162,9 +190,11 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   in.drive_fault_axis = master_.first_fault_axis();
   in.cycles_without_drive_data = cycles_without_drive_data_;
   in.consecutive_overruns = consecutive_overruns;
+  in.operator_silent = operator_silent;
   in.control_mode = controller_.mode();
   in.control_reason = controller_.fault();
   in.pose = rec_.control.pose;
+  in.velocity = rec_.control.velocity;
   in.setpoint_at_rest = rec_.setpoint_at_rest;
 
   const SupervisorOutput& so = supervisor_.step(in);
@@ -200,10 +230,10 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   return rec_;
 }
 
-void ControlStage::reconfigure(const io::Config& c) {
-  std::string error;
-  if (!otg_.request_params(c.motion, &error)) throw std::invalid_argument(error);
-  if (!shaper_.request_params(c.shaper, &error)) throw std::invalid_argument(error);
+void ControlStage::apply_tuning(PreparedTuning& tuning) {
+  // Both return false only for a changed sample time, which prepare_tuning never makes.
+  (void)otg_.stage(tuning.config.motion, tuning.jerk);
+  (void)shaper_.stage(tuning.shaper);
 }
 
 SettleDetector::SettleDetector(const CatchParams& params, std::size_t capacity)

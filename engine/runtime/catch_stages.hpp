@@ -33,6 +33,25 @@ namespace dartcatch::runtime {
 /// CPU time of the calling thread [s] (CLOCK_THREAD_CPUTIME_ID: not inflated by preemption).
 [[nodiscard]] double thread_cpu_seconds();
 
+/// A tuning change made ready for the real-time threads (docs/runtime.md "Live tuning"):
+/// prepare_tuning() validates and builds everything that allocates — the new tracker, the
+/// shaper's filter, the jerk filter's coefficients — off the real-time threads; the stages then
+/// take it over at a cycle boundary without allocating or freeing (ControlStage::apply_tuning,
+/// TrackingStage::apply_tuning), and what they replaced comes back in it, to be freed by its
+/// owner off those threads.
+struct PreparedTuning {
+  io::Config config;  ///< the whole configuration in force afterwards
+  motion::JerkFilterCoefficients jerk;
+  motion::InputShaper::Filter shaper;
+  std::unique_ptr<tracking::Tracker> tracker;
+};
+
+/// Takes the tunable parts of `tuned` (motion limits, jerk filter, input shaper, rotation
+/// weight, observer noise) into a copy of `in_force` and prepares them. Throws
+/// std::invalid_argument (or ConfigError) naming the field and its range. Not real-time safe.
+[[nodiscard]] std::unique_ptr<PreparedTuning> prepare_tuning(const io::Config& in_force,
+                                                             const io::Config& tuned);
+
 /// Control → tracking: what to aim for.
 struct TrackingRequest {
   model::TargetArea target{model::Ring::kTriple, 20};
@@ -73,12 +92,12 @@ class TrackingStage {
   [[nodiscard]] const TrackingMessage& message() const { return msg_; }
   [[nodiscard]] const tracking::TrackerOutput& output() const { return out_; }
   [[nodiscard]] tracking::Tracker& tracker() { return *tracker_; }
-  /// Replaces the observer noise and rotation weight (tuning; not real-time: rebuilds the
-  /// tracker). Call only between throws.
-  void reconfigure(const io::Config& config);
+  /// Takes over the prepared tracker (observer noise, rotation weight); the one it replaces goes
+  /// back into `tuning`. Forgets every track. Real-time safe; call only between throws.
+  void apply_tuning(PreparedTuning& tuning);
 
  private:
-  std::unique_ptr<tracking::Tracker> tracker_;  ///< rebuilt by reconfigure()
+  std::unique_ptr<tracking::Tracker> tracker_;  ///< replaced by apply_tuning()
   tracking::TrackerOutput out_;
   TrackingMessage msg_;
   std::uint32_t reset_seen_ = 0;
@@ -109,10 +128,11 @@ class ControlStage {
 
   /// One control cycle at time t: reads the drive feedback `tx` of the last cycle and the newest
   /// tracking message, runs the state machine, the OTG, the shaper and the controller, and fills
-  /// the RxPDOs for the drives. `drive_data_fresh`: the bus delivered new feedback this cycle.
-  /// Real-time safe.
+  /// the RxPDOs for the drives. `drive_data_fresh`: the bus delivered new feedback this cycle;
+  /// `operator_silent`: the front end's heartbeat timed out (real-time engines). Real-time safe.
   const ControlRecord& step(double t, const cia402::TxArray& tx, bool drive_data_fresh,
-                            const TrackingMessage& tracking, int consecutive_overruns);
+                            const TrackingMessage& tracking, int consecutive_overruns,
+                            bool operator_silent = false);
 
   /// An operator command (applied at once, on the control thread). Real-time safe.
   CommandResult::Kind command(OperatorCommand c, const model::TargetArea& target,
@@ -128,9 +148,10 @@ class ControlStage {
   [[nodiscard]] motion::TrajectoryGenerator& generator() { return otg_; }
   [[nodiscard]] motion::InputShaper& shaper() { return shaper_; }
   [[nodiscard]] const Pose& home() const { return home_; }
-  /// Replaces the motion limits, jerk filter and shaper (tuning; not real-time: the shaper and
-  /// generator are rebuilt at the current set-point). Only in a safe state.
-  void reconfigure(const io::Config& config);
+  /// Stages the prepared motion limits, jerk filter and shaper: each takes them over at its
+  /// next rest (TrajectoryGenerator::stage, InputShaper::stage); the shaper filter staged before
+  /// goes back into `tuning`. Real-time safe; call in a safe state (no motion planned).
+  void apply_tuning(PreparedTuning& tuning);
 
  private:
   void rest_at(const Pose& pose);

@@ -34,6 +34,17 @@ const char* to_string(FaultReason r) {
     case FaultReason::kDriveFault: return "drive fault";
     case FaultReason::kOverruns: return "control overruns";
     case FaultReason::kEnableTimeout: return "drives did not enable";
+    case FaultReason::kOperatorHeartbeat: return "operator heartbeat lost";
+    case FaultReason::kShutdown: return "engine shutdown";
+  }
+  return "?";
+}
+
+const char* to_string(StopPhase p) {
+  switch (p) {
+    case StopPhase::kNone: return "none";
+    case StopPhase::kDecelerating: return "decelerating";
+    case StopPhase::kDrivesOff: return "drives off";
   }
   return "?";
 }
@@ -46,6 +57,7 @@ const char* to_string(OperatorCommand c) {
     case OperatorCommand::kDisarm: return "disarm";
     case OperatorCommand::kEmergencyStop: return "emergency stop";
     case OperatorCommand::kResetFault: return "reset fault";
+    case OperatorCommand::kShutdown: return "shutdown";
   }
   return "?";
 }
@@ -60,6 +72,8 @@ void CatchSupervisor::force_state(CatchState s) {
   if (s != CatchState::kFault) {
     fault_ = FaultReason::kNone;
     reason_[0] = '\0';
+    stop_phase_ = StopPhase::kNone;
+    shutdown_ = false;
   }
 }
 
@@ -70,16 +84,45 @@ void CatchSupervisor::enter(CatchState s, double t) {
   entered_ = t;
 }
 
-void CatchSupervisor::raise(FaultReason f, const char* text, int axis) {
-  if (out_.state == CatchState::kFault) return;  // the first reason is kept
+void CatchSupervisor::set_reason(FaultReason f, const char* text, int axis) {
   fault_ = f;
   if (axis >= 0) {
     std::snprintf(reason_.data(), reason_.size(), "%s (axis %d)", text, axis + 1);
   } else {
     std::snprintf(reason_.data(), reason_.size(), "%s", text);
   }
-  pending_stop_ = true;
+}
+
+void CatchSupervisor::raise(FaultReason f, const char* text, int axis) {
+  if (out_.state == CatchState::kFault) return;  // the first reason is kept
+  set_reason(f, text, axis);
+  begin_stop();
   enter(CatchState::kFault, now_);
+}
+
+void CatchSupervisor::begin_stop() {
+  const CatchState s = out_.state;
+  stop_began_ = now_;
+  if (s == CatchState::kDisabled || s == CatchState::kEnabling) {
+    stop_phase_ = StopPhase::kDrivesOff;  // nothing moves: never enable anything for a stop
+    return;
+  }
+  stop_phase_ = StopPhase::kDecelerating;
+  pending_stop_ = true;
+}
+
+void CatchSupervisor::step_stop(const SupervisorInput& in) {
+  if (stop_phase_ != StopPhase::kDecelerating) return;
+  const StopParams& p = params_.stop;
+  const bool at_rest = in.control_mode == control::ControlMode::kStopped &&
+                       in.velocity.head<2>().norm() < p.rest_speed &&
+                       std::abs(in.velocity.z()) < p.rest_angular_speed;
+  const bool link_lost = in.cycles_without_drive_data >= params_.watchdog.drive_timeout_cycles;
+  // A faulted drive's winch is on its brake: five winches cannot stop the board under control
+  // (tests: 900+ slack cycles), six brakes can — all off at once.
+  if (at_rest || link_lost || in.drive_fault || in.time - stop_began_ >= p.max_time) {
+    stop_phase_ = StopPhase::kDrivesOff;
+  }
 }
 
 CommandResult::Kind CatchSupervisor::command(OperatorCommand c, const model::TargetArea& target,
@@ -89,7 +132,18 @@ CommandResult::Kind CatchSupervisor::command(OperatorCommand c, const model::Tar
   *why = "";
   switch (c) {
     case OperatorCommand::kEmergencyStop:
+      if (s == CatchState::kFault && fault_ == FaultReason::kShutdown) {
+        // During a shutdown: the stop goes on, but ends as a fault to be acknowledged.
+        shutdown_ = false;
+        set_reason(FaultReason::kEmergencyStop, "emergency stop by the operator", -1);
+        return K::kAccepted;
+      }
       raise(FaultReason::kEmergencyStop, "emergency stop by the operator");
+      return K::kAccepted;
+    case OperatorCommand::kShutdown:
+      if (s == CatchState::kDisabled) return K::kAccepted;
+      shutdown_ = true;
+      if (s != CatchState::kFault) raise(FaultReason::kShutdown, "engine shutdown: controlled stop");
       return K::kAccepted;
     case OperatorCommand::kEnable:
       if (s != CatchState::kDisabled) {
@@ -103,6 +157,11 @@ CommandResult::Kind CatchSupervisor::command(OperatorCommand c, const model::Tar
         *why = "disable: only when ready or in fault (the board must be at rest)";
         return K::kRefused;
       }
+      if (s == CatchState::kFault && stop_phase_ == StopPhase::kDecelerating) {
+        *why = "disable: the controlled stop is running; the drives go off when it is complete";
+        return K::kRefused;
+      }
+      stop_phase_ = StopPhase::kNone;
       enter(CatchState::kDisabled, now_);
       return K::kAccepted;
     case OperatorCommand::kArm:
@@ -142,7 +201,7 @@ CommandResult::Kind CatchSupervisor::command(OperatorCommand c, const model::Tar
         *why = "reset: there is no fault";
         return K::kRefused;
       }
-      pending_clear_ = true;  // applied in step() once the controller has stopped
+      pending_clear_ = true;  // applied in step() once the stop is complete and the drives healthy
       return K::kQueued;
   }
   *why = "unknown command";
@@ -177,6 +236,10 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
                (in.last_frame_time < 0.0 ? t - entered_ > w.camera_timeout
                                          : t - in.last_frame_time > w.camera_timeout)) {
       raise(FaultReason::kCameraSilent, "no camera frame within the timeout");
+    } else if ((s == CatchState::kArmed || s == CatchState::kTracking ||
+                s == CatchState::kCatching) &&
+               in.operator_silent) {
+      raise(FaultReason::kOperatorHeartbeat, "operator heartbeat lost (front end not responding)");
     } else if (s == CatchState::kEnabling && t - entered_ > w.enable_timeout) {
       raise(FaultReason::kEnableTimeout, "the drives did not reach operation enabled in time");
     }
@@ -189,6 +252,8 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
   switch (out_.state) {
     case CatchState::kDisabled:
       out_.target = params_.home;
+      // Disabled out of a fault (disable instead of reset): the controller's latched stop ends.
+      out_.clear_controller_fault = in.control_mode == control::ControlMode::kStopped;
       break;
     case CatchState::kEnabling:
       if (in.drives_enabled) enter(CatchState::kReady, t);
@@ -246,19 +311,30 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
       }
       break;
     case CatchState::kFault:
-      if (pending_clear_ && in.control_mode == control::ControlMode::kStopped &&
-          !in.drive_fault && in.cycles_without_drive_data < params_.watchdog.drive_timeout_cycles) {
-        pending_clear_ = false;
+      step_stop(in);
+      if (stop_phase_ != StopPhase::kDrivesOff) break;
+      if (shutdown_ || (pending_clear_ && !in.drive_fault &&
+                        in.cycles_without_drive_data < params_.watchdog.drive_timeout_cycles)) {
+        // Stop complete: the fault is acknowledged (reset) or the engine shuts down. Disabled,
+        // not ready: re-enabling the drives is the operator's deliberate act (IEC 60204-1
+        // §9.2.5.4.2: resetting a stop must not restart the machine).
+        pending_clear_ = shutdown_ = false;
         out_.clear_controller_fault = true;
         fault_ = FaultReason::kNone;
         reason_[0] = '\0';
         pending_tracker_reset_ = true;
-        enter(in.drives_enabled ? CatchState::kReturning : CatchState::kEnabling, t);
+        stop_phase_ = StopPhase::kNone;
+        enter(CatchState::kDisabled, t);
       }
       break;
   }
 
-  out_.drives_on = out_.state != CatchState::kDisabled;
+  switch (out_.state) {
+    case CatchState::kDisabled: out_.drives_on = false; break;
+    case CatchState::kFault: out_.drives_on = stop_phase_ == StopPhase::kDecelerating; break;
+    default: out_.drives_on = true; break;
+  }
+  out_.stop_phase = out_.state == CatchState::kFault ? stop_phase_ : StopPhase::kNone;
   if (pending_stop_) {
     pending_stop_ = false;
     out_.request_stop = true;

@@ -6,15 +6,25 @@
 //   tracking ─throw detected→ catching ─impact (or impact_timeout)→ hold ─hold_time→ returning
 //   returning ─at home→ ready;   armed/tracking ─disarm→ ready;   catching ─disarm→ returning
 //   any state ─emergency stop / controller safety reaction / watchdog→ fault
-//   fault ─reset (once stopped, drives healthy)→ returning;   ready/fault ─disable→ disabled
+//   fault ─reset (stop complete, drives healthy)→ disabled;   ready/enabling ─disable→ disabled
+//   any state with the drives on ─shutdown→ fault (kShutdown) ─stop complete→ disabled
 //
-// Watchdogs, each with its reaction (all end in a controlled stop with the cables tensioned,
-// the controller's stop ramp of Sect. 3.2; a faulted drive's winch is held by its brake):
+// Every fault is a category-1 stop (IEC 60204-1 §9.2.2, StopPhase): entered from a state with
+// the drives commanded on (ready … returning), the controller's stop ramp (Sect. 3.2)
+// decelerates the board with the cables tensioned (kDecelerating); once the ramp is done and the
+// measured board is at rest, or after stop.max_time, the drives are disabled and their brakes
+// hold the winches (kDrivesOff). Entered from disabled or enabling, the drives go off at once;
+// nothing is ever enabled by a stop. With the drive bus lost nothing commanded arrives: the
+// drives go off at once (the drives' own watchdog has stopped them).
+//
+// Watchdogs, each with its reaction (all a category-1 stop as above; a faulted drive's winch is
+// held by its brake):
 //   camera silent for camera_timeout while armed/tracking/catching → fault kCameraSilent;
 //   no valid drive data for drive_timeout_cycles → fault kDriveCommLost;
 //   a drive in CiA 402 fault → fault kDriveFault;
 //   max_consecutive_overruns control overruns in a row → fault kOverruns;
-//   drives not enabled within enable_timeout → fault kEnableTimeout.
+//   drives not enabled within enable_timeout → fault kEnableTimeout;
+//   no operator heartbeat for operator_timeout while armed/tracking/catching → kOperatorHeartbeat.
 //
 // step() is called once per control cycle with what the cycle observed; it is real-time safe
 // (no allocation, no exceptions, no locks). Commands are applied by the control thread too
@@ -38,6 +48,7 @@ enum class OperatorCommand : std::uint8_t {
   kDisarm,
   kEmergencyStop,
   kResetFault,
+  kShutdown,  ///< the engine stops: category-1 stop, then disabled (not a fault afterwards)
 };
 [[nodiscard]] const char* to_string(OperatorCommand c);
 
@@ -52,7 +63,9 @@ struct SupervisorInput {
   double last_frame_time = -1.0;    ///< arrival of the last camera frame [s], < 0: none yet
   control::ControlMode control_mode = control::ControlMode::kTracking;
   control::SafetyReason control_reason = control::SafetyReason::kNone;  ///< latched
+  bool operator_silent = false;      ///< no front-end heartbeat for watchdog.operator_timeout
   Pose pose = Pose::Zero();          ///< x̂
+  Pose velocity = Pose::Zero();      ///< ẋ̂ (stop complete: at rest)
   bool setpoint_at_rest = true;      ///< OTG finished and shaper at rest
   // The tracker's newest output this cycle (if a frame was processed).
   bool frame_processed = false;
@@ -77,6 +90,7 @@ struct SupervisorOutput {
   bool state_changed = false;
   Pose target = Pose::Zero();          ///< where the trajectory generator goes
   bool drives_on = false;              ///< command the CiA 402 enable sequence
+  StopPhase stop_phase = StopPhase::kNone;  ///< the category-1 stop of a fault
   bool request_stop = false;           ///< start the controller's controlled stop this cycle
   control::SafetyReason stop_reason = control::SafetyReason::kNone;
   bool clear_controller_fault = false;  ///< leave the controller's kStopped (reset)
@@ -100,6 +114,7 @@ class CatchSupervisor {
   [[nodiscard]] FaultReason fault() const { return fault_; }
   /// Human-readable reason of the fault ("" if none).
   [[nodiscard]] const char* reason() const { return reason_.data(); }
+  [[nodiscard]] StopPhase stop_phase() const { return stop_phase_; }
   [[nodiscard]] bool target_set() const { return target_set_; }
   [[nodiscard]] const model::TargetArea& target() const { return target_; }
   [[nodiscard]] const ThrowTiming& timing() const { return timing_; }
@@ -110,6 +125,10 @@ class CatchSupervisor {
  private:
   void enter(CatchState s, double t);
   void raise(FaultReason f, const char* text, int axis = -1);
+  void set_reason(FaultReason f, const char* text, int axis);
+  /// kDecelerating from a state with the drives on, else kDrivesOff at once.
+  void begin_stop();
+  void step_stop(const SupervisorInput& in);
 
   CatchParams params_;
   SupervisorOutput out_;
@@ -122,6 +141,9 @@ class CatchSupervisor {
   Pose last_set_point_ = Pose::Zero();
   bool have_set_point_ = false;
   ThrowTiming timing_;
+  StopPhase stop_phase_ = StopPhase::kNone;
+  double stop_began_ = 0.0;   ///< [s]
+  bool shutdown_ = false;     ///< the stop ends in kDisabled (engine shutdown)
   // Commands latched until the next step().
   bool pending_stop_ = false;
   bool pending_clear_ = false;

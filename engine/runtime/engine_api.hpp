@@ -38,13 +38,22 @@ enum class CatchState : std::uint8_t {
   kCatching,      ///< the dart is airborne: the board follows the prediction
   kHold,          ///< after impact: the board holds its pose for a moment
   kReturning,     ///< moving back home
-  kFault,         ///< stopped (controlled stop, cables tensioned) — see the reason
+  kFault,         ///< stopping or stopped — see the reason and StopPhase
 };
 inline constexpr int kNumCatchStates = 9;
 [[nodiscard]] const char* to_string(CatchState s);
 /// States in which parameter changes are applied at once (no motion planned or running):
 /// disabled, ready, fault. Elsewhere a change is queued until the next safe state.
 [[nodiscard]] bool is_safe_state(CatchState s);
+
+/// The category-1 stop (IEC 60204-1) of a fault: the board decelerates with the drives enabled
+/// and the cables tensioned, then the drives are disabled and their brakes hold the winches.
+enum class StopPhase : std::uint8_t {
+  kNone = 0,      ///< no stop (not in kFault)
+  kDecelerating,  ///< the controller's stop ramp, drives enabled
+  kDrivesOff,     ///< stop complete: drives disabled (switch on disabled), brakes engaged
+};
+[[nodiscard]] const char* to_string(StopPhase p);
 
 /// Why the system went to kFault.
 enum class FaultReason : std::uint8_t {
@@ -56,6 +65,9 @@ enum class FaultReason : std::uint8_t {
   kDriveFault,        ///< a drive reported CiA 402 fault
   kOverruns,          ///< watchdog.max_consecutive_overruns control overruns in a row
   kEnableTimeout,     ///< the drives did not reach operation enabled in time
+  kOperatorHeartbeat,  ///< no Engine::heartbeat() for watchdog.operator_timeout while armed,
+                       ///< tracking or catching (a hung front end)
+  kShutdown,           ///< the engine is stopping: a controlled stop that ends in kDisabled
 };
 [[nodiscard]] const char* to_string(FaultReason r);
 
@@ -86,6 +98,7 @@ struct Snapshot {
   FaultReason fault = FaultReason::kNone;
   std::uint8_t controller_reason = 0;  ///< control::SafetyReason if fault == kController
   std::array<char, 160> reason{};      ///< human-readable fault text ("" if none)
+  StopPhase stop_phase = StopPhase::kNone;  ///< in kFault: decelerating or drives off
 
   bool target_set = false;
   model::TargetArea target;
@@ -193,8 +206,15 @@ class Engine {
 
   /// Starts the engine's threads (idempotent). The simulated engine starts in kDisabled.
   virtual void start() = 0;
-  /// Stops the threads (the drives are disabled first). Called by the destructor too.
+  /// Brings the robot to the category-1 stop (decelerate, then disable the drives; bounded by
+  /// runtime.yaml `stop.max_time`), then ends the threads; the state is kDisabled afterwards.
+  /// Idempotent; called by the destructor too. Blocks the caller for the stop (≤ ~1 s).
   virtual void stop() = 0;
+
+  /// The front end shows life: call at least every runtime.yaml `watchdog.operator_timeout` / 2
+  /// (the window's frame timer, a script's own thread). While armed, tracking or catching, none
+  /// for operator_timeout → controlled stop, fault kOperatorHeartbeat. Wait-free, any thread.
+  virtual void heartbeat() = 0;
 
   /// The latest snapshot.
   [[nodiscard]] virtual Snapshot snapshot() const = 0;
@@ -207,8 +227,13 @@ class Engine {
   virtual CommandResult disable() = 0;  ///< → disabled (from ready / fault)
   virtual CommandResult arm(const model::TargetArea& target) = 0;  ///< ready → armed
   virtual CommandResult disarm() = 0;                             ///< armed/tracking → ready
-  virtual CommandResult emergency_stop() = 0;  ///< any state → fault (controlled stop); always
-  virtual CommandResult reset_fault() = 0;     ///< fault (stopped) → ready
+  /// Any state → fault "emergency stop", a category-1 stop: from a state with the drives
+  /// enabled the board decelerates, then the drives are disabled; from disabled nothing is
+  /// enabled. Wait-free (an atomic flag the control cycle reads), never refused, any thread.
+  virtual CommandResult emergency_stop() = 0;
+  /// Fault, stop complete (drives off) → disabled: the drives' faults are reset, nothing is
+  /// enabled (the operator enables again). Queued until the stop is complete.
+  virtual CommandResult reset_fault() = 0;
   /// Simulation: the simulated player throws now (needs a dart: armed or ready).
   virtual CommandResult throw_now() = 0;
   /// Simulation: a throw every `period` seconds while armed.

@@ -15,6 +15,7 @@
 #include "runtime/rt/executor.hpp"
 #include "runtime/rt/latency_histogram.hpp"
 #include "runtime/rt/mailbox.hpp"
+#include "runtime/rt/periodic_clock.hpp"
 #include "runtime/rt/spsc_ring.hpp"
 
 namespace dartcatch::runtime {
@@ -22,12 +23,6 @@ namespace dartcatch::runtime {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 /// States of an armed episode: a throw file is open while the state is one of these.
 bool in_episode(CatchState s) {
@@ -95,7 +90,8 @@ class PacedEngine final : public Engine {
         auto_throw_(options.auto_throw),
         auto_period_(options.auto_throw_period),
         board_(config_.board),
-        path_model_(config_.dart) {
+        path_model_(config_.dart),
+        operator_timeout_ns_(std::llround(config_.runtime.watchdog.operator_timeout * 1e9)) {
     const double rate = 1.0 / config_.controller.sample_time;
     telemetry_every_ = std::max(1L, std::lround(rate / config_.runtime.telemetry_rate));
     snapshot_every_ = std::max(1L, std::lround(rate / config_.runtime.snapshot_rate));
@@ -111,7 +107,12 @@ class PacedEngine final : public Engine {
     control_.reset(backend_->feedback(fresh, link), CatchState::kDisabled);
   }
 
-  ~PacedEngine() override { stop(); }
+  ~PacedEngine() override {
+    stop();
+    for (std::atomic<PreparedTuning*>* slot : {&tuning_slot_, &tracker_slot_, &applied_slot_}) {
+      delete slot->exchange(nullptr);
+    }
+  }
 
   [[nodiscard]] EngineInfo info() const override { return info_; }
   [[nodiscard]] io::RecorderHealth recorder_health() const override {
@@ -122,12 +123,13 @@ class PacedEngine final : public Engine {
     const std::lock_guard lock(lifecycle_);
     if (control_thread_.running()) return;
     service_stop_ = false;
-    service_ = std::thread([this] {  // applies queued tuning once a safe state is reached
+    service_ = std::thread([this] {  // frees what the real-time threads handed back
       while (!service_stop_.load()) {
-        (void)apply_pending_if_safe();
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        collect_applied_tuning();
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
       }
     });
+    heartbeat();  // the front end's grace period starts now
     start_threads();
     if (options_.auto_enable && !enabled_once_) {
       enabled_once_ = true;
@@ -136,9 +138,21 @@ class PacedEngine final : public Engine {
   }
 
   void stop() override {
+    const std::lock_guard lock(lifecycle_);
+    if (control_thread_.running()) {
+      // The category-1 stop first (catch_supervisor.hpp): the control thread decelerates the
+      // board and disables the drives; bounded by stop.max_time (+ margin for a loaded machine).
+      shutdown_request_.store(true, std::memory_order_release);
+      const auto deadline = std::chrono::steady_clock::now() +
+                            std::chrono::duration<double>(config_.runtime.stop.max_time + 1.0);
+      while (static_cast<CatchState>(state_.load()) != CatchState::kDisabled &&
+             std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
     service_stop_ = true;
     if (service_.joinable()) service_.join();
-    const std::lock_guard lock(lifecycle_);
+    collect_applied_tuning();
     control_thread_.stop();
     tracking_thread_.stop();
     backend_->stop();
@@ -169,7 +183,13 @@ class PacedEngine final : public Engine {
     return submit({.kind = CommandKind::kOperator, .op = OperatorCommand::kArm, .target = target});
   }
   CommandResult disarm() override { return op(OperatorCommand::kDisarm); }
-  CommandResult emergency_stop() override { return op(OperatorCommand::kEmergencyStop); }
+  CommandResult emergency_stop() override {
+    estop_request_.store(true, std::memory_order_release);  // the control cycle's first read
+    return {CommandResult::Kind::kAccepted, ""};
+  }
+  void heartbeat() override {
+    heartbeat_ns_.store(monotonic_ns(), std::memory_order_relaxed);
+  }
   CommandResult reset_fault() override { return op(OperatorCommand::kResetFault); }
   CommandResult throw_now() override {
     if (!info_.simulated) return no_player();
@@ -199,26 +219,43 @@ class PacedEngine final : public Engine {
   [[nodiscard]] std::vector<std::string> profiles() const override { return backend_->profiles(); }
 
   CommandResult apply_tuning(const io::LoadedConfig& tuned) override {
-    const io::Config& c = tuned.config;
-    // Validate by building the parts (throws with the field's name and range).
+    // Validated and built here, off the real-time threads (throws with the field's name and
+    // range); handed over through tuning_slot_ (docs/runtime.md "Live tuning").
+    std::unique_ptr<PreparedTuning> p;
     try {
-      motion::TrajectoryGenerator otg(c.motion);
-      motion::InputShaper shaper(c.shaper);
-      tracking::Tracker tracker(c.observer, c.dart, c.board, c.robot, c.impact, c.rotation);
+      p = prepare_tuning(config(), tuned.config);
     } catch (const std::exception& e) {
       return {CommandResult::Kind::kRefused, e.what()};
     }
     {
       const std::lock_guard lock(pending_mutex_);
-      pending_ = tuned;
-      has_pending_ = true;
+      pending_texts_ = tuned.texts;
+      // A set the control thread has not taken yet is replaced (the newest wins).
+      delete tuning_slot_.exchange(p.release(), std::memory_order_acq_rel);
       params_pending_.store(true);
     }
-    return apply_pending_if_safe()
-               ? CommandResult{CommandResult::Kind::kAccepted, ""}
-               : CommandResult{CommandResult::Kind::kQueued,
-                               "pending: applied when the system is in a safe state (ready, "
-                               "disabled or fault)"};
+    {
+      const std::lock_guard lock(lifecycle_);
+      if (!control_thread_.running()) {  // nothing runs: hand it over on this thread
+        if (PreparedTuning* q = tuning_slot_.exchange(nullptr, std::memory_order_acq_rel)) {
+          control_.apply_tuning(*q);
+          tracking_.apply_tuning(*q);
+          applied_slot_.store(q, std::memory_order_release);
+        }
+        collect_applied_tuning();
+        return {CommandResult::Kind::kAccepted, ""};
+      }
+    }
+    // In a safe state the threads take it over within a few cycles.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+    while (is_safe_state(static_cast<CatchState>(state_.load())) &&
+           std::chrono::steady_clock::now() < deadline) {
+      if (!params_pending_.load()) return {CommandResult::Kind::kAccepted, ""};
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (!params_pending_.load()) return {CommandResult::Kind::kAccepted, ""};
+    return {CommandResult::Kind::kQueued,
+            "pending: applied when the system is in a safe state (ready, disabled or fault)"};
   }
 
   [[nodiscard]] io::Config config() const override {
@@ -301,28 +338,44 @@ class PacedEngine final : public Engine {
     return {CommandResult::Kind::kAccepted, ""};
   }
 
-  bool apply_pending_if_safe() {
-    if (!params_pending_.load()) return false;
-    if (!is_safe_state(static_cast<CatchState>(state_.load()))) return false;
-    const CommandResult r = paused([&] {
+  /// Service thread (and stop()): the tuning the real-time threads took over is in force —
+  /// the configuration and the throw logs' texts follow, and what it replaced is freed here.
+  void collect_applied_tuning() {
+    PreparedTuning* done = applied_slot_.load(std::memory_order_acquire);
+    if (done == nullptr) return;
+    {
       const std::lock_guard lock(pending_mutex_);
-      if (!has_pending_) return;
-      const io::Config& p = pending_.config;
-      config_.motion = p.motion;
-      config_.shaper = p.shaper;
-      config_.rotation = p.rotation;
-      config_.observer = p.observer;
-      control_.reconfigure(config_);
-      tracking_.reconfigure(config_);
-      // Later throw files carry the files the tuning came from (replay uses them).
-      if (!pending_.texts.empty()) {
-        texts_ = pending_.texts;
+      // Only the tuned parts: the control thread reads other parts of config_.
+      config_.motion = done->config.motion;
+      config_.shaper = done->config.shaper;
+      config_.rotation = done->config.rotation;
+      config_.observer = done->config.observer;
+      if (!pending_texts_.empty()) {  // later throw files carry the files it came from
+        texts_ = pending_texts_;
         if (recorder_) recorder_->set_context(io::RecorderContext{texts_, io::software_version()});
       }
-      has_pending_ = false;
-      params_pending_.store(false);
-    });
-    return r.ok();
+      if (tuning_slot_.load() == nullptr) params_pending_.store(false);
+    }
+    applied_slot_.store(nullptr, std::memory_order_release);  // the next handover may begin
+    delete done;  // the replaced tracker and shaper filter
+  }
+
+  /// Control thread: takes over a prepared tuning at a cycle boundary in a safe state (no
+  /// motion planned); the tracking thread swaps the tracker next. Wait-free.
+  void take_tuning() {
+    if (tuning_slot_.load(std::memory_order_relaxed) == nullptr || handover_in_flight() ||
+        has_deferred_) {
+      return;
+    }
+    if (!is_safe_state(control_.supervisor().state())) return;
+    PreparedTuning* p = tuning_slot_.exchange(nullptr, std::memory_order_acq_rel);
+    if (p == nullptr) return;
+    control_.apply_tuning(*p);
+    tracker_slot_.store(p, std::memory_order_release);
+  }
+  [[nodiscard]] bool handover_in_flight() const {
+    return tracker_slot_.load(std::memory_order_acquire) != nullptr ||
+           applied_slot_.load(std::memory_order_acquire) != nullptr;
   }
 
   // ---- control thread --------------------------------------------------------------------
@@ -368,8 +421,35 @@ class PacedEngine final : public Engine {
 
   void control_cycle(const CycleTiming& timing) {
     const double t = backend_->time();
-    Command c;
-    while (commands_.pop(c)) handle(c, t);
+    // The stop requests first: wait-free flags, independent of the command ring.
+    if (estop_request_.load(std::memory_order_acquire) && estop_request_.exchange(false)) {
+      (void)control_.command(OperatorCommand::kEmergencyStop, {}, &ignored_);
+    }
+    if (shutdown_request_.load(std::memory_order_acquire) && shutdown_request_.exchange(false)) {
+      (void)control_.command(OperatorCommand::kShutdown, {}, &ignored_);
+    }
+    take_tuning();
+    // An arm waits while a tuning handover is in flight, so that its throw file and tracker
+    // belong to the parameters in force (commands after it wait too: their order is kept).
+    for (;;) {
+      if (has_deferred_) {
+        if (handover_in_flight()) break;
+        has_deferred_ = false;
+        handle(deferred_, t);
+        continue;
+      }
+      Command c;
+      if (!commands_.pop(c)) break;
+      if (c.kind == CommandKind::kOperator && c.op == OperatorCommand::kArm &&
+          handover_in_flight()) {
+        deferred_ = c;
+        has_deferred_ = true;
+        break;
+      }
+      handle(c, t);
+    }
+    const bool operator_silent =
+        timing.wake_ns - heartbeat_ns_.load(std::memory_order_relaxed) > operator_timeout_ns_;
 
     bool fresh = false;
     const cia402::TxArray& tx = backend_->feedback(fresh, drive_link_ok_);
@@ -379,7 +459,8 @@ class PacedEngine final : public Engine {
     last_seq_ = seq;
     const PeriodicStats st = control_thread_.stats();
     const ControlRecord& rec =
-        control_.step(t, tx, fresh, latest_.msg, static_cast<int>(st.consecutive_overruns));
+        control_.step(t, tx, fresh, latest_.msg, static_cast<int>(st.consecutive_overruns),
+                      operator_silent);
     backend_->command(rec.rx);
     if (new_message && latest_.handed_ns > 0) {
       latency_.record(monotonic_ns() - latest_.handed_ns);  // frame handed → torque sent
@@ -583,6 +664,7 @@ class PacedEngine final : public Engine {
     s.fault = sup.fault();
     s.controller_reason = static_cast<std::uint8_t>(control_.controller().fault());
     std::snprintf(s.reason.data(), s.reason.size(), "%s", sup.reason());
+    s.stop_phase = rec.state == CatchState::kFault ? sup.stop_phase() : StopPhase::kNone;
     s.target_set = sup.target_set();
     s.target = sup.target();
     s.home = control_.home();
@@ -659,6 +741,10 @@ class PacedEngine final : public Engine {
   // ---- tracking thread -------------------------------------------------------------------
 
   void tracking_cycle() {
+    if (PreparedTuning* p = tracker_slot_.exchange(nullptr, std::memory_order_acq_rel)) {
+      tracking_.apply_tuning(*p);  // at a frame boundary, in a safe state (take_tuning)
+      applied_slot_.store(p, std::memory_order_release);
+    }
     TrackingRequest req;
     std::uint64_t seq = 0;
     (void)tracking_out_.read(req, seq);
@@ -697,9 +783,19 @@ class PacedEngine final : public Engine {
   std::atomic<bool> service_stop_{false};
   bool enabled_once_ = false;
   mutable std::mutex pending_mutex_;
-  io::LoadedConfig pending_;
-  bool has_pending_ = false;
+  io::ConfigTexts pending_texts_;  ///< the files of the newest tuning (pending_mutex_)
   std::atomic<bool> params_pending_{false};
+  // Tuning handover, each slot owned by one side at a time: front end → control thread →
+  // tracking thread → service thread (frees it). Wait-free on the real-time threads.
+  std::atomic<PreparedTuning*> tuning_slot_{nullptr};
+  std::atomic<PreparedTuning*> tracker_slot_{nullptr};
+  std::atomic<PreparedTuning*> applied_slot_{nullptr};
+  Command deferred_;  ///< control thread: an arm waiting for a handover to finish
+  bool has_deferred_ = false;
+  // Stop requests and the operator's heartbeat: atomics read by the control cycle.
+  std::atomic<bool> estop_request_{false};
+  std::atomic<bool> shutdown_request_{false};
+  std::atomic<std::int64_t> heartbeat_ns_{0};
   std::atomic<std::uint8_t> state_{0};
 
   // Control ↔ tracking.
@@ -759,6 +855,7 @@ class PacedEngine final : public Engine {
   double latency_p50_ = 0.0, latency_p99_ = 0.0, latency_max_ = 0.0, wake_p99_ = 0.0;
   model::Dartboard board_;
   model::DartModel path_model_;
+  std::int64_t operator_timeout_ns_;
 };
 
 }  // namespace

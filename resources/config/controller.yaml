@@ -19,5 +19,7 @@ cable_forces:            # Eq. 3.10/3.11 with ERRATA (τ_min = 10 N)
 safety:
   stop_deceleration: 20          # set-point deceleration of a controlled stop [m/s²]
   stop_angular_deceleration: 80  # [rad/s²]
+  stop_jerk: 1000                # its jerk: the deceleration builds up in 20 ms [m/s³]
+  stop_angular_jerk: 4000        # [rad/s³]
   max_position_error: 0.02       # tracking error that stops the robot [m]
   max_angle_error: 0.2           # [rad]

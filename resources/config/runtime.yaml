@@ -11,9 +11,19 @@ home_tolerance: 0.002          # returning → ready once x̂ is within this of 
 
 watchdog:
   camera_timeout: 0.1          # no camera frame this long while armed, tracking or catching → fault [s]
-  drive_timeout_cycles: 80     # control cycles without valid drive process data → fault [cycles] (10 ms)
+  drive_timeout_cycles: 40     # control cycles without valid drive process data → fault [cycles] (5 ms);
+                               # shorter than drives.yaml watchdog_cycles: the engine reacts first
   max_consecutive_overruns: 16 # control-cycle overruns in a row → fault [cycles] (real-time mode)
   enable_timeout: 0.5          # the drives must reach "operation enabled" within this [s]
+  operator_timeout: 0.5        # no heartbeat from the front end this long while armed, tracking
+                               # or catching → controlled stop, fault "operator heartbeat lost" [s]
+
+stop:                          # category-1 stop (IEC 60204-1): every fault, the emergency stop and
+                               # the engine's shutdown decelerate the board with the cables
+                               # tensioned, then disable the drives (their brakes hold the winches)
+  max_time: 1.0                # drives disabled at the latest this long after the stop began [s]
+  rest_speed: 0.005            # … or once the stop ramp is done and |ẋ̂| is below this [m/s]
+  rest_angular_speed: 0.05     # … and |φ̂̇| below this [rad/s]
 
 snapshot_rate: 120             # snapshots published to the front end [Hz]
 telemetry_rate: 1000           # decimated telemetry samples for the live plots [Hz]

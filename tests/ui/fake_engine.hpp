@@ -24,6 +24,7 @@ class FakeEngine : public runtime::Engine {
   runtime::Snapshot snap;
   std::vector<runtime::TelemetrySample> telemetry;
   std::vector<std::string> commands;
+  int heartbeats = 0;  ///< heartbeat() calls (the window's frame timer)
   model::TargetArea throw_hits{model::Ring::kMiss, 0};  ///< kMiss = hit the armed target
 
   runtime::EngineInfo info_{true, "fake engine (tests)", {}};
@@ -62,6 +63,7 @@ class FakeEngine : public runtime::Engine {
     if (r.ok()) snap.target_set = false;
     return r;
   }
+  void heartbeat() override { ++heartbeats; }
   runtime::CommandResult emergency_stop() override {
     commands.push_back("emergency_stop");
     snap.state = runtime::CatchState::kFault;

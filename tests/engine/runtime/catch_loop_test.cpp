@@ -17,6 +17,8 @@ namespace {
 
 const model::TargetArea kT20{model::Ring::kTriple, 20};
 
+double cfg_sample_time() { return test::shipped_config().controller.sample_time; }
+
 /// Runs `seconds` of cycles; returns the smallest plant cable force seen [N] and counts the
 /// cycles with a slack cable in `slack` (if given).
 double run_for(CatchLoop& loop, double seconds, int* slack = nullptr) {
@@ -109,31 +111,199 @@ TEST(CatchLoop, CommandsFollowTheStateMachine) {
   EXPECT_EQ(loop.world().plant().brakes(), 0x3F);  // disabled: every winch on its brake
 }
 
-TEST(CatchLoop, EmergencyStopWhileCatchingStopsTensionedAndResets) {
-  CatchLoop loop(test::shipped_config(), {});
-  loop.reset_ready(2);
+/// Arms T20, lets the player throw and runs until the board has been catching for `moving` s.
+void start_catch(CatchLoop& loop, std::uint64_t seed, double moving = 0.06) {
+  loop.reset_ready(seed);
   ASSERT_TRUE(loop.command(OperatorCommand::kArm, kT20).ok());
-  loop.world().start_throw(2, loop.time() + 0.02, kT20);
+  loop.world().start_throw(seed, loop.time() + 0.02, kT20);
   while (loop.control().supervisor().state() != CatchState::kCatching && loop.time() < 4.0) {
     (void)loop.step();
   }
   ASSERT_EQ(loop.control().supervisor().state(), CatchState::kCatching);
-  (void)run_for(loop, 0.06);  // the board is on its way
+  (void)run_for(loop, moving);  // the board is on its way
+}
+
+/// What a category-1 stop did, from its start until the drives were off.
+struct StopTrace {
+  double drives_off_after = -1.0;  ///< [s]; < 0: still on at the end
+  double distance = 0.0;           ///< the board's true travel during the stop [m]
+  double rotation = 0.0;           ///< … and its turn [rad]
+  double min_force = 1e9;          ///< smallest cable force in the plant while stopping [N]
+  double max_force = 0.0;          ///< largest [N]
+  int slack_cycles = 0;
+  bool ever_enabled_after_off = false;
+};
+
+/// Runs up to `seconds` after a stop began; records the stop (catch_supervisor.hpp).
+StopTrace trace_stop(CatchLoop& loop, double seconds) {
+  StopTrace tr;
+  const double t0 = loop.time();
+  const Pose start = loop.world().plant().pose();
+  Pose last = start;
+  while (loop.time() < t0 + seconds) {
+    const ControlRecord& rec = loop.step();
+    const CableVector f = loop.world().plant().cable_force();
+    const bool off = loop.control().supervisor().stop_phase() == StopPhase::kDrivesOff ||
+                     rec.state == CatchState::kDisabled;
+    if (tr.drives_off_after < 0.0) {
+      tr.min_force = std::min(tr.min_force, f.minCoeff());
+      tr.max_force = std::max(tr.max_force, f.maxCoeff());
+      if (f.minCoeff() <= 0.0) ++tr.slack_cycles;
+      if (off) tr.drives_off_after = loop.time() - t0;
+    } else {
+      for (const cia402::RxPdo& rx : rec.rx) {
+        if ((rx.controlword & cia402::kCwEnableOperation) != 0u) tr.ever_enabled_after_off = true;
+      }
+    }
+    last = loop.world().plant().pose();
+  }
+  tr.distance = (last.head<2>() - start.head<2>()).norm();
+  tr.rotation = std::abs(last.z() - start.z());
+  return tr;
+}
+
+TEST(CatchLoop, EmergencyStopWhileCatchingIsACategoryOneStop) {
+  const io::Config& cfg = test::shipped_config();
+  CatchLoop loop(cfg, {});
+  start_catch(loop, 2);
   EXPECT_TRUE(loop.command(OperatorCommand::kEmergencyStop).ok());
-  int slack = 0;
-  (void)run_for(loop, 0.5, &slack);
+  const StopTrace tr = trace_stop(loop, 1.5);
   EXPECT_EQ(loop.control().supervisor().state(), CatchState::kFault);
   EXPECT_EQ(loop.control().supervisor().fault(), FaultReason::kEmergencyStop);
   EXPECT_EQ(loop.control().controller().mode(), control::ControlMode::kStopped);
-  // The stop ramp (20 m/s², 80 rad/s²) out of a fast move can leave one cable at τ_min run
-  // slack for a few ms (the finding of AThrowAtTriple20EndsInAHit); once stopped all are taut.
-  EXPECT_LT(slack, 160) << "cycles with a slack cable during the controlled stop";
-  EXPECT_GT(run_for(loop, 0.2), 5.0);
+  // Decelerated with the cables tensioned, then the drives off and every winch on its brake.
+  EXPECT_GT(tr.drives_off_after, 0.0);
+  EXPECT_LE(tr.drives_off_after, cfg.runtime.stop.max_time + 1e-3);
+  EXPECT_GE(tr.min_force, cfg.controller.forces.tau_min * 0.5) << "slack " << tr.slack_cycles;
+  EXPECT_LE(tr.max_force, cfg.controller.forces.tau_max);
+  EXPECT_FALSE(tr.ever_enabled_after_off);
+  EXPECT_EQ(loop.world().plant().brakes(), 0x3F);
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    EXPECT_EQ(loop.control().drives().state(i), cia402::State::kSwitchOnDisabled) << "axis " << i;
+  }
+  std::printf("e-stop while catching: drives off after %.1f ms, travel %.1f mm / %.1f mrad, "
+              "cables %.1f…%.1f N\n",
+              tr.drives_off_after * 1e3, tr.distance * 1e3, tr.rotation * 1e3, tr.min_force,
+              tr.max_force);
+  // Reset acknowledges the stop: disabled; the operator enables again, the board goes home.
   EXPECT_EQ(loop.command(OperatorCommand::kResetFault).kind, CommandResult::Kind::kQueued);
+  (void)run_for(loop, 0.01);
+  EXPECT_EQ(loop.control().supervisor().state(), CatchState::kDisabled);
+  EXPECT_EQ(loop.world().plant().brakes(), 0x3F);
+  EXPECT_TRUE(loop.command(OperatorCommand::kEnable).ok());
   (void)run_for(loop, 1.5);
   EXPECT_EQ(loop.control().supervisor().state(), CatchState::kReady);
   EXPECT_LT((loop.record().control.pose.head<2>() - loop.control().home().head<2>()).norm(), 0.002);
 }
+
+TEST(CatchLoop, AnEmergencyStopWhileDisabledEnergisesNothing) {
+  CatchLoop loop(test::shipped_config(), {});
+  (void)run_for(loop, 0.05);
+  ASSERT_EQ(loop.control().supervisor().state(), CatchState::kDisabled);
+  EXPECT_TRUE(loop.command(OperatorCommand::kEmergencyStop).ok());
+  const StopTrace tr = trace_stop(loop, 0.5);
+  EXPECT_GE(tr.drives_off_after, 0.0);
+  EXPECT_LE(tr.drives_off_after, 2 * cfg_sample_time());  // off from the first cycle
+  EXPECT_FALSE(tr.ever_enabled_after_off);
+  EXPECT_EQ(loop.world().plant().brakes(), 0x3F);
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    EXPECT_NE(loop.control().drives().state(i), cia402::State::kOperationEnabled) << i;
+  }
+}
+
+/// The stop times and distances of docs/runtime.md's table: an emergency stop from each state.
+TEST(CatchLoop, EmergencyStopFromEachStateDisablesTheDrivesInBoundedTime) {
+  const io::Config& cfg = test::shipped_config();
+  struct Case {
+    const char* state;
+    CatchState wait_for;
+    double after;  ///< [s] in that state
+  };
+  for (const Case& c : {Case{"ready", CatchState::kReady, 0.05}, Case{"armed", CatchState::kArmed, 0.05},
+                        Case{"catching", CatchState::kCatching, 0.06},
+                        Case{"hold", CatchState::kHold, 0.05},
+                        Case{"returning", CatchState::kReturning, 0.08}}) {
+    SCOPED_TRACE(c.state);
+    CatchLoop loop(cfg, {});
+    loop.reset_ready(21);
+    if (c.wait_for != CatchState::kReady) {
+      ASSERT_TRUE(loop.command(OperatorCommand::kArm, kT20).ok());
+      if (c.wait_for != CatchState::kArmed) loop.world().start_throw(21, loop.time() + 0.02, kT20);
+    }
+    while (loop.control().supervisor().state() != c.wait_for && loop.time() < 6.0) {
+      (void)loop.step();
+    }
+    ASSERT_EQ(loop.control().supervisor().state(), c.wait_for);
+    (void)run_for(loop, c.after);
+    const Vec2 v = loop.record().control.velocity.head<2>();
+    ASSERT_TRUE(loop.command(OperatorCommand::kEmergencyStop).ok());
+    const StopTrace tr = trace_stop(loop, 1.5);
+    EXPECT_GT(tr.drives_off_after, 0.0);
+    EXPECT_LE(tr.drives_off_after, cfg.runtime.stop.max_time + 1e-3);
+    EXPECT_EQ(tr.slack_cycles, 0);
+    EXPECT_FALSE(tr.ever_enabled_after_off);
+    EXPECT_EQ(loop.world().plant().brakes(), 0x3F);
+    std::printf("| %s | %.2f m/s | %.1f ms | %.1f mm | %.1f mrad | %.1f–%.1f N |\n", c.state,
+                v.norm(), tr.drives_off_after * 1e3, tr.distance * 1e3, tr.rotation * 1e3,
+                tr.min_force, tr.max_force);
+  }
+}
+
+/// Faults in flight (issue 14 item 9): each while catching, each a category-1 stop.
+struct InFlightFault {
+  const char* name;
+  FaultReason reason;
+  void (*inject)(CatchLoop&);
+  /// Slack cycles tolerated: a drive fault cuts that winch's torque at once (CiA 402 fault
+  /// reaction) before any engine reaction — its cable may drop for a cycle until the brake holds.
+  int max_slack_cycles = 0;
+};
+
+class FaultWhileCatching : public ::testing::TestWithParam<InFlightFault> {};
+
+TEST_P(FaultWhileCatching, StopsTheBoardWithTensionedCablesAndDisablesTheDrives) {
+  const io::Config& cfg = test::shipped_config();
+  const InFlightFault& f = GetParam();
+  CatchLoop loop(cfg, {});
+  start_catch(loop, 12);
+  f.inject(loop);
+  const double t0 = loop.time();
+  while (loop.control().supervisor().state() != CatchState::kFault && loop.time() < t0 + 0.5) {
+    (void)loop.step();
+  }
+  const double reaction = loop.time() - t0;
+  EXPECT_EQ(loop.control().supervisor().state(), CatchState::kFault);
+  EXPECT_EQ(loop.control().supervisor().fault(), f.reason) << loop.control().supervisor().reason();
+  const StopTrace tr = trace_stop(loop, 1.5);
+  EXPECT_GT(tr.drives_off_after, -0.5);  // the drives went off (at once for a lost bus)
+  EXPECT_LE(tr.drives_off_after, cfg.runtime.stop.max_time + 1e-3);
+  EXPECT_LE(tr.slack_cycles, f.max_slack_cycles);
+  if (f.max_slack_cycles == 0) EXPECT_GE(tr.min_force, cfg.controller.forces.tau_min * 0.5);
+  EXPECT_FALSE(tr.ever_enabled_after_off);
+  EXPECT_EQ(loop.world().plant().brakes(), 0x3F);
+  std::printf("%s while catching: fault after %.1f ms, drives off %.1f ms later, travel %.1f mm"
+              " / %.1f mrad, cables %.1f…%.1f N, %d slack cycles\n",
+              f.name, reaction * 1e3, tr.drives_off_after * 1e3, tr.distance * 1e3,
+              tr.rotation * 1e3, tr.min_force, tr.max_force, tr.slack_cycles);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    CatchLoop, FaultWhileCatching,
+    ::testing::Values(
+        InFlightFault{"cameras silent", FaultReason::kCameraSilent,
+                      [](CatchLoop& l) { l.world().set_cameras_silent(true); }},
+        InFlightFault{"drive fault", FaultReason::kDriveFault,
+                      [](CatchLoop& l) {
+                        l.world().inject(sim::parse_fault_command("axis 3 overtorque"));
+                      },
+                      1},
+        InFlightFault{"drive bus lost", FaultReason::kDriveCommLost,
+                      [](CatchLoop& l) { l.set_drive_link_lost(true); }}),
+    [](const ::testing::TestParamInfo<InFlightFault>& i) {
+      std::string n = i.param.name;
+      for (char& c : n) c = c == ' ' ? '_' : c;
+      return n;
+    });
 
 TEST(CatchLoop, SilentCamerasWhileArmedRaiseAFault) {
   const io::Config& cfg = test::shipped_config();

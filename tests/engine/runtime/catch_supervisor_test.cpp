@@ -112,7 +112,8 @@ TEST(CatchSupervisor, TheFirstFaultReasonIsKept) {
   EXPECT_EQ(h.sup.state(), CatchState::kFault);
   h.in.drive_fault = false;
   EXPECT_TRUE(h.cycle().clear_controller_fault);
-  EXPECT_EQ(h.sup.state(), CatchState::kReturning);
+  // Disabled, not ready: a reset acknowledges the stop, the operator enables again.
+  EXPECT_EQ(h.sup.state(), CatchState::kDisabled);
   EXPECT_EQ(h.sup.fault(), FaultReason::kNone);
 }
 
@@ -127,6 +128,153 @@ TEST(CatchSupervisor, RefusedCommandsSayWhy) {
   EXPECT_EQ(h.sup.command(OperatorCommand::kEmergencyStop, kT20, &why),
             CommandResult::Kind::kAccepted);
   EXPECT_EQ(h.sup.state(), CatchState::kFault);
+}
+
+/// A harness in ready: enabled, drives on.
+Harness ready() {
+  Harness h;
+  (void)h.cmd(OperatorCommand::kEnable);
+  h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kReady);
+  return h;
+}
+
+TEST(CatchSupervisor, AnEmergencyStopFromDisabledNeverEnablesTheDrives) {
+  Harness h;
+  h.in.drives_enabled = false;
+  EXPECT_FALSE(h.cycle().drives_on);
+  EXPECT_EQ(h.cmd(OperatorCommand::kEmergencyStop), CommandResult::Kind::kAccepted);
+  for (int k = 0; k < 8000; ++k) {  // 1 s
+    const SupervisorOutput& o = h.cycle();
+    ASSERT_FALSE(o.drives_on) << "cycle " << k;
+    ASSERT_FALSE(o.request_stop) << "cycle " << k;  // nothing moves: no stop ramp either
+    ASSERT_EQ(o.stop_phase, StopPhase::kDrivesOff);
+  }
+  EXPECT_EQ(h.sup.state(), CatchState::kFault);
+  EXPECT_EQ(h.sup.fault(), FaultReason::kEmergencyStop);
+  EXPECT_EQ(h.cmd(OperatorCommand::kResetFault), CommandResult::Kind::kQueued);
+  EXPECT_FALSE(h.cycle().drives_on);
+  EXPECT_EQ(h.sup.state(), CatchState::kDisabled);
+  EXPECT_FALSE(h.cycle().drives_on);
+}
+
+TEST(CatchSupervisor, AnEmergencyStopFromEnablingTurnsTheDrivesOffAtOnce) {
+  Harness h;
+  h.in.drives_enabled = false;
+  (void)h.cmd(OperatorCommand::kEnable);
+  EXPECT_TRUE(h.cycle().drives_on);  // the enable sequence runs
+  (void)h.cmd(OperatorCommand::kEmergencyStop);
+  EXPECT_FALSE(h.cycle().drives_on);
+  EXPECT_EQ(h.sup.stop_phase(), StopPhase::kDrivesOff);
+}
+
+TEST(CatchSupervisor, AStopDeceleratesWithTheDrivesOnThenDisablesThemAtRest) {
+  Harness h = ready();
+  (void)h.cmd(OperatorCommand::kArm);
+  h.cycle();
+  (void)h.cmd(OperatorCommand::kEmergencyStop);
+  const SupervisorOutput& first = h.cycle();
+  EXPECT_TRUE(first.request_stop);
+  EXPECT_TRUE(first.drives_on);
+  EXPECT_EQ(first.stop_phase, StopPhase::kDecelerating);
+  // The controller's ramp is running, the board moves: drives stay on.
+  h.in.control_mode = control::ControlMode::kStopping;
+  h.in.velocity = Pose(0.5, 0.0, 0.0);
+  for (int k = 0; k < 800; ++k) ASSERT_TRUE(h.cycle().drives_on);
+  // Ramp done, but the board still swings faster than rest_speed: still on.
+  h.in.control_mode = control::ControlMode::kStopped;
+  h.in.velocity = Pose(0.01, 0.0, 0.0);
+  EXPECT_TRUE(h.cycle().drives_on);
+  h.in.velocity = Pose(0.0, 0.0, 0.2);  // … or turns faster than rest_angular_speed
+  EXPECT_TRUE(h.cycle().drives_on);
+  h.in.velocity = Pose(0.001, 0.0, 0.01);  // at rest
+  const SupervisorOutput& off = h.cycle();
+  EXPECT_FALSE(off.drives_on);
+  EXPECT_EQ(off.stop_phase, StopPhase::kDrivesOff);
+  EXPECT_EQ(h.sup.state(), CatchState::kFault);
+  EXPECT_FALSE(h.cycle().drives_on);  // and stays off
+}
+
+TEST(CatchSupervisor, TheStopDisablesTheDrivesAfterMaxTimeAtTheLatest) {
+  Harness h = ready();
+  const double max_time = test::shipped_config().runtime.stop.max_time;
+  (void)h.cmd(OperatorCommand::kEmergencyStop);
+  const double t0 = h.in.time;
+  h.in.control_mode = control::ControlMode::kStopping;  // never completes
+  h.in.velocity = Pose(0.3, 0.0, 0.0);
+  while (h.cycle().drives_on && h.in.time < t0 + 5.0) {
+  }
+  EXPECT_NEAR(h.in.time - t0, max_time, 2 * 125e-6);
+}
+
+TEST(CatchSupervisor, ALostDriveBusTurnsTheDrivesOffAtOnce) {
+  Harness h = ready();
+  h.in.cycles_without_drive_data = test::shipped_config().runtime.watchdog.drive_timeout_cycles;
+  const SupervisorOutput& o = h.cycle();
+  EXPECT_EQ(h.sup.fault(), FaultReason::kDriveCommLost);
+  EXPECT_FALSE(o.drives_on);  // nothing commanded arrives; when it does again: disabled
+  EXPECT_EQ(o.stop_phase, StopPhase::kDrivesOff);
+}
+
+TEST(CatchSupervisor, DisableIsRefusedDuringTheControlledStop) {
+  Harness h = ready();
+  (void)h.cmd(OperatorCommand::kEmergencyStop);
+  h.in.control_mode = control::ControlMode::kStopping;
+  h.in.velocity = Pose(0.3, 0.0, 0.0);
+  h.cycle();
+  const char* why = "";
+  EXPECT_EQ(h.sup.command(OperatorCommand::kDisable, kT20, &why), CommandResult::Kind::kRefused);
+  EXPECT_NE(std::string(why).find("stop"), std::string::npos) << why;
+  h.in.control_mode = control::ControlMode::kStopped;
+  h.in.velocity = Pose::Zero();
+  h.cycle();
+  EXPECT_EQ(h.cmd(OperatorCommand::kDisable), CommandResult::Kind::kAccepted);
+  EXPECT_EQ(h.sup.state(), CatchState::kDisabled);
+}
+
+TEST(CatchSupervisor, AMissingOperatorHeartbeatStopsAnArmedRobotOnly) {
+  Harness h = ready();
+  h.in.operator_silent = true;
+  for (int k = 0; k < 100; ++k) h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kReady);  // at rest at home: nothing to stop
+  (void)h.cmd(OperatorCommand::kArm);
+  const SupervisorOutput& o = h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kFault);
+  EXPECT_EQ(h.sup.fault(), FaultReason::kOperatorHeartbeat);
+  EXPECT_TRUE(o.request_stop);
+  EXPECT_STREQ(to_string(FaultReason::kOperatorHeartbeat), "operator heartbeat lost");
+}
+
+TEST(CatchSupervisor, ShutdownStopsAndEndsDisabledWithoutAFault) {
+  Harness h = ready();
+  (void)h.cmd(OperatorCommand::kArm);
+  h.cycle();
+  EXPECT_EQ(h.cmd(OperatorCommand::kShutdown), CommandResult::Kind::kAccepted);
+  const SupervisorOutput& o = h.cycle();
+  EXPECT_TRUE(o.request_stop);
+  EXPECT_TRUE(o.drives_on);
+  EXPECT_EQ(h.sup.fault(), FaultReason::kShutdown);
+  h.in.control_mode = control::ControlMode::kStopped;
+  h.in.velocity = Pose::Zero();
+  EXPECT_FALSE(h.cycle().drives_on);
+  EXPECT_EQ(h.sup.state(), CatchState::kDisabled);
+  EXPECT_EQ(h.sup.fault(), FaultReason::kNone);
+  // From disabled a shutdown changes nothing.
+  EXPECT_EQ(h.cmd(OperatorCommand::kShutdown), CommandResult::Kind::kAccepted);
+  EXPECT_FALSE(h.cycle().drives_on);
+  EXPECT_EQ(h.sup.state(), CatchState::kDisabled);
+}
+
+TEST(CatchSupervisor, AnEmergencyStopDuringAShutdownStaysAFault) {
+  Harness h = ready();
+  (void)h.cmd(OperatorCommand::kShutdown);
+  h.cycle();
+  (void)h.cmd(OperatorCommand::kEmergencyStop);
+  h.in.control_mode = control::ControlMode::kStopped;
+  h.in.velocity = Pose::Zero();
+  EXPECT_FALSE(h.cycle().drives_on);
+  EXPECT_EQ(h.sup.state(), CatchState::kFault);  // the operator acknowledges it
+  EXPECT_EQ(h.sup.fault(), FaultReason::kEmergencyStop);
 }
 
 }  // namespace
