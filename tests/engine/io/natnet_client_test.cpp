@@ -16,24 +16,6 @@ namespace {
 
 using std::chrono::milliseconds;
 
-/// Polls until `n` frames arrived (or 3 s passed); checks each frame as it arrives.
-template <typename Check>
-int receive_frames(NatNetClient& client, int n, Check&& check) {
-  auto f = std::make_unique<Frame>();
-  FrameTime t;
-  int got = 0;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-  while (got < n && std::chrono::steady_clock::now() < end) {
-    const PollStatus s = client.poll(milliseconds(100), *f, t);
-    EXPECT_NE(s, PollStatus::kSocketError) << client.stats().last_errno;
-    if (s == PollStatus::kFrame) {
-      check(*f, t);
-      ++got;
-    }
-  }
-  return got;
-}
-
 TEST(NatNetClient, UnicastEveryVersion) {
   for (const Version v : all_versions()) {
     SCOPED_TRACE("bitstream " + to_string(v));

@@ -1,9 +1,11 @@
 #pragma once
 // Shared helpers of the NatNet tests: files of the fuzz corpus (the real Motive captures are in
 // it), seeded random frames for every version, a frame comparison that names the first
-// difference, and the real NatNetServer on a thread that answers like Motive and streams frames.
+// difference, the real NatNetServer on a thread that answers like Motive and streams frames, a
+// hostile peer (a UDP socket on another loopback port), and a bounded frame-receiving loop.
 
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -17,14 +19,17 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <mutex>
 #include <random>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "io/natnet/client.hpp"
 #include "io/natnet/codec.hpp"
 #include "io/natnet/natnet_params.hpp"
 #include "io/natnet/protocol.hpp"
@@ -414,5 +419,72 @@ class LoopbackServer {
   Frame frame_;
   std::thread thread_;
 };
+
+/// Polls until `n` frames arrived (or 3 s passed); checks each frame as it arrives.
+template <typename Check>
+int receive_frames(NatNetClient& client, int n, Check&& check) {
+  auto f = std::make_unique<Frame>();
+  FrameTime t;
+  int got = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (got < n && std::chrono::steady_clock::now() < end) {
+    const PollStatus s = client.poll(std::chrono::milliseconds(100), *f, t);
+    EXPECT_NE(s, PollStatus::kSocketError) << client.stats().last_errno;
+    if (s == PollStatus::kFrame) {
+      check(*f, t);
+      ++got;
+    }
+  }
+  return got;
+}
+
+/// A hostile peer: a UDP socket on its own ephemeral port of `ip` (loopback only) that sends
+/// whatever a test hands it.
+class UdpPeer {
+ public:
+  explicit UdpPeer(const char* ip = "127.0.0.1") : fd_(::socket(AF_INET, SOCK_DGRAM, 0)) {
+    sockaddr_in sa{};
+    sa.sin_family = AF_INET;
+    inet_pton(AF_INET, ip, &sa.sin_addr);
+    if (fd_ < 0 || ::bind(fd_, reinterpret_cast<sockaddr*>(&sa), sizeof(sa)) != 0) {
+      throw std::runtime_error("UdpPeer: cannot bind");
+    }
+  }
+  ~UdpPeer() { ::close(fd_); }
+  UdpPeer(const UdpPeer&) = delete;
+  UdpPeer& operator=(const UdpPeer&) = delete;
+  /// Sends to 127.0.0.1:port.
+  void send_to(std::uint16_t port, std::span<const std::uint8_t> bytes) const {
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    to.sin_port = htons(port);
+    (void)::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&to),
+                   sizeof(to));
+  }
+
+ private:
+  int fd_;
+};
+
+/// The datagram of `f` in the layout of `v`.
+inline std::vector<std::uint8_t> frame_datagram(const Frame& f, Version v) {
+  std::vector<std::uint8_t> d(kMaxDatagram);
+  d.resize(encode_frame(f, v, d));
+  return d;
+}
+
+/// A NAT_SERVERINFO as the loopback server sends it, announcing `v`.
+inline std::vector<std::uint8_t> server_info_datagram(Version v,
+                                                      std::uint64_t frequency = 10'000'000) {
+  ServerInfo info;
+  std::memcpy(info.application_name.data(), "Motive", 7);
+  info.application_version = {3, 1, 0, 0};
+  info.natnet_version = v;
+  info.clock_frequency = frequency;
+  std::vector<std::uint8_t> d(512);
+  d.resize(encode_server_info(info, d));
+  return d;
+}
 
 }  // namespace dartcatch::test::natnet
