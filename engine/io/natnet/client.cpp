@@ -21,7 +21,6 @@ namespace dartcatch::io::natnet {
 namespace {
 
 constexpr std::size_t kTxSize = 512;
-constexpr std::int32_t kReorderWindow = 1000;  ///< frames back that count as stale, not restart
 constexpr std::int64_t kMaxEchoAge = 5'000'000'000;  ///< echo replies older than 5 s are bogus
 
 std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(seconds * 1e9); }
@@ -167,8 +166,11 @@ void NatNetClient::service_timers(std::int64_t now) {
     next_keepalive_ns_ = now + to_ns(params_.keepalive_interval);
   }
   if (connected_ && clock_.frequency() != 0 && now >= next_echo_ns_) {
-    if (send_command(encode_echo_request(static_cast<std::uint64_t>(now_ns()), tx))) {
+    const auto t0 = static_cast<std::uint64_t>(now_ns());
+    if (send_command(encode_echo_request(t0, tx))) {
       ++stats_.echoes_sent;
+      echo_sent_[static_cast<std::size_t>(next_echo_slot_)] = t0;
+      next_echo_slot_ = (next_echo_slot_ + 1) % kEchoSlots;
     }
     next_echo_ns_ = now + to_ns(params_.echo_interval);
   }
@@ -177,36 +179,184 @@ void NatNetClient::service_timers(std::int64_t now) {
     if (!stream_lost_) ++stats_.streams_lost;
     stream_lost_ = true;
     if (now >= next_connect_ns_) {
-      if (send_command(encode_connect("Dartcatch", params_.bitstream, tx))) ++stats_.connects_sent;
+      send_connect();
       next_connect_ns_ = now + to_ns(params_.connect_retry);
     }
   }
 }
 
-bool NatNetClient::accept_frame_number(std::int32_t n) {
-  if (!have_frame_number_) {
-    have_frame_number_ = true;
-    last_frame_number_ = n;
-    return true;
+void NatNetClient::send_connect() {
+  const std::span<std::uint8_t> tx(tx_.get(), kTxSize);
+  if (send_command(encode_connect("Dartcatch", params_.bitstream, tx))) {
+    ++stats_.connects_sent;
+    connect_outstanding_ = true;
   }
-  const std::int64_t d = static_cast<std::int64_t>(n) - last_frame_number_;
-  if (d <= 0 && d > -kReorderWindow) {
-    ++stats_.stale_frames;
+}
+
+void NatNetClient::begin_connect() {
+  connected_ = false;
+  reconnect_needed_ = false;
+  bitstream_pending_ = false;
+  request_outstanding_ = false;
+  have_session_info_ = false;
+  layout_failures_ = 0;
+  echo_sent_.fill(0);
+  sequence_.reset();
+  clock_.reset();
+  send_connect();
+}
+
+bool NatNetClient::from_server_port(const DatagramSource& source, MessageId id) const {
+  if (source.port == params_.command_port) return true;
+  if (id != MessageId::kFrameOfData) return false;  // replies come from the command port (§1)
+  // Frames: in multicast from the server's address (Motive sends from its data port, [CAP]);
+  // in unicast from the socket we talk to or the data port its NAT_SERVERINFO announced (§1,
+  // §3.2: where Motive sends unicast frames from is not documented).
+  return params_.transport == Transport::kMulticast ||
+         (server_info_.data_port != 0 && source.port == server_info_.data_port);
+}
+
+void NatNetClient::refuse_version_change() {
+  ++stats_.version_changes;
+  connected_ = false;
+  reconnect_needed_ = true;
+  connect_outstanding_ = false;
+}
+
+bool NatNetClient::handle_frame(std::span<const std::uint8_t> datagram,
+                                std::span<const std::uint8_t> payload, std::int64_t arrival_ns,
+                                Frame& frame, FrameTime& time) {
+  if (!connected_) {
+    ++stats_.not_connected;
     return false;
   }
-  if (d <= 0) {
-    ++stats_.frame_restarts;
-  } else if (d > 1) {
-    stats_.missed_frames += static_cast<std::uint64_t>(d - 1);
+  const DecodeStatus s = decode_frame(datagram, bitstream_, *scratch_);
+  stats_.decode.record(s);
+  if (s != DecodeStatus::kOk) {
+    // The frame params sit 6 bytes before the end of the payload in every layout (§6.6, PC41).
+    std::int16_t params = 0;
+    if (payload.size() >= 6) std::memcpy(&params, payload.data() + payload.size() - 6, 2);
+    ++layout_failures_;
+    if ((params & kFrameBitstreamChanged) != 0 || layout_failures_ >= kLayoutFailures) {
+      refuse_version_change();
+    }
+    return false;
   }
-  last_frame_number_ = n;
+  layout_failures_ = 0;
+  switch (sequence_.step({scratch_->frame_number, scratch_->suffix.timestamp, arrival_ns})) {
+    case SequenceVerdict::kStale:
+      ++stats_.stale_frames;
+      return false;
+    case SequenceVerdict::kInconsistent:
+      ++stats_.inconsistent_frames;
+      return false;
+    case SequenceVerdict::kResync:
+      ++stats_.frame_restarts;
+      break;
+    case SequenceVerdict::kFirst:
+    case SequenceVerdict::kNext:
+      stats_.missed_frames += static_cast<std::uint64_t>(sequence_.skipped());
+      break;
+  }
+  if (&frame != scratch_.get()) frame = *scratch_;
+  time = clock_.frame_time(frame.suffix, arrival_ns);
+  last_frame_ns_ = arrival_ns;
+  stream_lost_ = false;
+  ++stats_.frames;
   return true;
 }
 
-bool NatNetClient::handle_datagram(std::span<const std::uint8_t> datagram, std::uint32_t source,
+void NatNetClient::handle_server_info(std::span<const std::uint8_t> datagram,
+                                      std::int64_t arrival_ns) {
+  ServerInfo info;
+  const DecodeStatus s = decode_server_info(datagram, info);
+  stats_.decode.record(s);
+  if (s != DecodeStatus::kOk) return;
+  if (!is_supported(info.natnet_version)) {
+    stats_.decode.record(DecodeStatus::kUnsupportedVersion);
+    return;
+  }
+  if (!connect_outstanding_) {
+    ++stats_.unsolicited_replies;
+    return;
+  }
+  connect_outstanding_ = false;
+  ++stats_.server_infos;
+  if (have_session_info_ && !(info.natnet_version == server_info_.natnet_version)) {
+    // A reconnect after a lost stream found another version: only a fresh connect() may
+    // choose one (the frames in flight and the clock belong to the old session).
+    refuse_version_change();
+    return;
+  }
+  server_info_ = info;
+  clock_.set_frequency(info.clock_frequency);
+  if (!have_session_info_) {
+    have_session_info_ = true;
+    bitstream_ = info.natnet_version;
+    bitstream_pending_ = params_.transport == Transport::kUnicast && params_.bitstream.major != 0 &&
+                         !(Version{params_.bitstream.major, params_.bitstream.minor, 0, 0} ==
+                           Version{bitstream_.major, bitstream_.minor, 0, 0});
+  }
+  if (!connected_) {
+    connected_ = true;
+    last_frame_ns_ = arrival_ns;
+    next_keepalive_ns_ = arrival_ns;
+    next_echo_ns_ = arrival_ns;
+    stream_lost_ = false;
+  }
+}
+
+void NatNetClient::handle_echo(std::span<const std::uint8_t> datagram, std::int64_t arrival_ns) {
+  EchoResponse e;
+  const DecodeStatus s = decode_echo_response(datagram, e);
+  stats_.decode.record(s);
+  if (s != DecodeStatus::kOk) return;
+  // Only a reply that echoes the send time of one of our outstanding requests (each once).
+  std::uint64_t* slot = nullptr;
+  for (std::uint64_t& sent : echo_sent_) {
+    if (sent != 0 && sent == e.echoed) slot = &sent;
+  }
+  const auto t0 = static_cast<std::int64_t>(e.echoed);
+  if (slot == nullptr || e.echoed > static_cast<std::uint64_t>(INT64_MAX) || t0 > arrival_ns ||
+      arrival_ns - t0 > kMaxEchoAge) {
+    ++stats_.bad_echo;
+    return;
+  }
+  *slot = 0;
+  ++stats_.echoes_received;
+  clock_.add_echo(t0, arrival_ns, e.server_ticks);
+}
+
+void NatNetClient::handle_response(std::span<const std::uint8_t> datagram) {
+  Response r;
+  const DecodeStatus s = decode_response(datagram, r);
+  stats_.decode.record(s);
+  if (s != DecodeStatus::kOk) return;
+  if (!request_outstanding_) {
+    ++stats_.unsolicited_replies;
+    return;
+  }
+  request_outstanding_ = false;
+  ++stats_.responses;
+  Version v;
+  if (bitstream_pending_ && !r.is_value && parse_bitstream_reply(r.text, v) && is_supported(v)) {
+    bitstream_ = v;  // during connect() only: the session's version is chosen there
+    bitstream_pending_ = false;
+    layout_failures_ = 0;
+  }
+}
+
+bool NatNetClient::handle_datagram(std::span<const std::uint8_t> datagram, std::uint32_t source_ip,
                                    std::int64_t arrival_ns, Frame& frame, FrameTime& time) {
+  return handle_datagram(datagram, DatagramSource{source_ip, params_.command_port, true},
+                         arrival_ns, frame, time);
+}
+
+bool NatNetClient::handle_datagram(std::span<const std::uint8_t> datagram,
+                                   const DatagramSource& source, std::int64_t arrival_ns,
+                                   Frame& frame, FrameTime& time) {
   ++stats_.datagrams;
-  if (source != server_ip_) {
+  if (source.ip != server_ip_) {
     ++stats_.foreign_host;
     return false;
   }
@@ -217,82 +367,37 @@ bool NatNetClient::handle_datagram(std::span<const std::uint8_t> datagram, std::
     stats_.decode.record(hs);
     return false;
   }
+  if (!from_server_port(source, h.id)) {
+    ++stats_.foreign_port;
+    return false;
+  }
+  const bool reply = h.id == MessageId::kServerInfo || h.id == MessageId::kResponse ||
+                     h.id == MessageId::kUnrecognizedRequest || h.id == MessageId::kEchoResponse;
+  if (reply && !source.command_socket) {  // replies go to the socket the request came from
+    ++stats_.unsolicited_replies;
+    return false;
+  }
   switch (h.id) {
-    case MessageId::kFrameOfData: {
-      if (!connected_) {
-        ++stats_.not_connected;
-        return false;
-      }
-      const DecodeStatus s = decode_frame(datagram, bitstream_, *scratch_);
-      stats_.decode.record(s);
-      if (s != DecodeStatus::kOk) return false;
-      if (!accept_frame_number(scratch_->frame_number)) return false;
-      if (&frame != scratch_.get()) frame = *scratch_;
-      time = clock_.frame_time(frame.suffix, arrival_ns);
-      last_frame_ns_ = arrival_ns;
-      stream_lost_ = false;
-      ++stats_.frames;
-      return true;
-    }
-    case MessageId::kServerInfo: {
-      ServerInfo info;
-      const DecodeStatus s = decode_server_info(datagram, info);
-      stats_.decode.record(s);
-      if (s != DecodeStatus::kOk) return false;
-      if (!is_supported(info.natnet_version)) {
-        stats_.decode.record(DecodeStatus::kUnsupportedVersion);
-        return false;
-      }
-      ++stats_.server_infos;
-      const bool version_changed = !(info.natnet_version == server_info_.natnet_version);
-      server_info_ = info;
-      clock_.set_frequency(info.clock_frequency);
-      if (!connected_ || version_changed) {
-        bitstream_ = info.natnet_version;
-        bitstream_pending_ = params_.transport == Transport::kUnicast &&
-                             params_.bitstream.major != 0 &&
-                             !(Version{params_.bitstream.major, params_.bitstream.minor, 0, 0} ==
-                               Version{bitstream_.major, bitstream_.minor, 0, 0});
-      }
-      if (!connected_) {
-        connected_ = true;
-        last_frame_ns_ = arrival_ns;
-        next_keepalive_ns_ = arrival_ns;
-        next_echo_ns_ = arrival_ns;
-        stream_lost_ = false;
-      }
+    case MessageId::kFrameOfData:
+      return handle_frame(datagram, payload, arrival_ns, frame, time);
+    case MessageId::kServerInfo:
+      handle_server_info(datagram, arrival_ns);
       return false;
-    }
-    case MessageId::kEchoResponse: {
-      EchoResponse e;
-      const DecodeStatus s = decode_echo_response(datagram, e);
-      stats_.decode.record(s);
-      if (s != DecodeStatus::kOk) return false;
-      const auto t0 = static_cast<std::int64_t>(e.echoed);
-      if (e.echoed > static_cast<std::uint64_t>(INT64_MAX) || t0 > arrival_ns ||
-          arrival_ns - t0 > kMaxEchoAge) {
-        ++stats_.bad_echo;
-        return false;
-      }
-      ++stats_.echoes_received;
-      clock_.add_echo(t0, arrival_ns, e.server_ticks);
+    case MessageId::kEchoResponse:
+      handle_echo(datagram, arrival_ns);
       return false;
-    }
-    case MessageId::kResponse: {
-      Response r;
-      const DecodeStatus s = decode_response(datagram, r);
-      stats_.decode.record(s);
-      if (s != DecodeStatus::kOk) return false;
-      ++stats_.responses;
-      Version v;
-      if (!r.is_value && parse_bitstream_reply(r.text, v) && is_supported(v)) {
-        bitstream_ = v;
-        bitstream_pending_ = false;
-      }
+    case MessageId::kResponse:
+      handle_response(datagram);
       return false;
-    }
-    case MessageId::kMessageString:
     case MessageId::kUnrecognizedRequest:
+      if (!request_outstanding_) {
+        ++stats_.unsolicited_replies;
+        return false;
+      }
+      request_outstanding_ = false;
+      ++stats_.message_strings;
+      return false;
+    case MessageId::kMessageString:
     case MessageId::kModelDef:
       ++stats_.message_strings;
       return false;
@@ -319,9 +424,10 @@ int NatNetClient::receive(int fd, int budget, Frame& frame, FrameTime& time, boo
     }
     ++used;
     const std::int64_t arrival = now_ns();
+    const DatagramSource source{from.sin_addr.s_addr, ntohs(from.sin_port), fd == command_fd_};
     if (static_cast<std::size_t>(n) > kMaxDatagram) {  // MSG_TRUNC: the real length
       ++stats_.datagrams;
-      if (from.sin_addr.s_addr != server_ip_) {
+      if (source.ip != server_ip_) {
         ++stats_.foreign_host;
       } else {
         stats_.decode.record(DecodeStatus::kOversized);
@@ -330,50 +436,61 @@ int NatNetClient::receive(int fd, int budget, Frame& frame, FrameTime& time, boo
     }
     got_frame =
         handle_datagram(std::span<const std::uint8_t>(rx_.get(), static_cast<std::size_t>(n)),
-                        from.sin_addr.s_addr, arrival, frame, time);
+                        source, arrival, frame, time);
   }
   return used;
 }
 
 ConnectStatus NatNetClient::connect() {
-  connected_ = false;
   const std::int64_t start = now_ns();
   const std::int64_t deadline = start + to_ns(params_.connect_timeout);
   const std::span<std::uint8_t> tx(tx_.get(), kTxSize);
-  std::int64_t next_send = start;
+  begin_connect();
+  std::int64_t next_send = start + to_ns(params_.connect_retry);
   std::int64_t next_request = 0;
   int requests_left = 3;
+  // The version is settled when connect() returns: a late "Bitstream" reply changes nothing.
+  auto settled = [this](ConnectStatus s) {
+    bitstream_pending_ = false;
+    request_outstanding_ = false;
+    return s;
+  };
   // Bounded: one iteration per datagram or per retry period until the deadline.
   for (int iter = 0; iter < 1'000'000; ++iter) {
     const std::int64_t now = now_ns();
-    if (connected_ && !bitstream_pending_) return ConnectStatus::kConnected;
-    if (now >= deadline) return connected_ ? ConnectStatus::kConnected : ConnectStatus::kTimeout;
+    if (connected_ && !bitstream_pending_) return settled(ConnectStatus::kConnected);
+    if (now >= deadline) {
+      return settled(connected_ ? ConnectStatus::kConnected : ConnectStatus::kTimeout);
+    }
     if (!connected_ && now >= next_send) {
-      if (send_command(encode_connect("Dartcatch", params_.bitstream, tx))) ++stats_.connects_sent;
+      send_connect();
       next_send = now + to_ns(params_.connect_retry);
     }
     if (connected_ && bitstream_pending_ && now >= next_request) {
-      if (requests_left-- == 0) return ConnectStatus::kConnected;  // server keeps its version
+      // The server keeps its version.
+      if (requests_left-- == 0) return settled(ConnectStatus::kConnected);
       char text[32];
       std::snprintf(text, sizeof(text), "Bitstream,%d.%d", params_.bitstream.major,
                     params_.bitstream.minor);
-      (void)send_command(encode_string_message(MessageId::kRequest, text, tx));
+      if (send_command(encode_string_message(MessageId::kRequest, text, tx))) {
+        request_outstanding_ = true;
+      }
       next_request = now + to_ns(params_.connect_retry);
     }
     const std::int64_t wake = std::min(deadline, connected_ ? next_request : next_send);
     pollfd fds[2] = {{command_fd_, POLLIN, 0}, {data_fd_, POLLIN, 0}};
-    if (wait(fds, wake - now) < 0) return ConnectStatus::kSocketError;
+    if (wait(fds, wake - now) < 0) return settled(ConnectStatus::kSocketError);
     FrameTime ignored;
     bool got = false;
     for (const pollfd& p : fds) {
       // Frames that arrive during the handshake are decoded into the scratch frame and dropped.
       if ((p.revents & POLLIN) != 0 &&
           receive(p.fd, params_.max_datagrams_per_poll, *scratch_, ignored, got) < 0) {
-        return ConnectStatus::kSocketError;
+        return settled(ConnectStatus::kSocketError);
       }
     }
   }
-  return connected_ ? ConnectStatus::kConnected : ConnectStatus::kTimeout;
+  return settled(connected_ ? ConnectStatus::kConnected : ConnectStatus::kTimeout);
 }
 
 int NatNetClient::wait(::pollfd* fds, std::int64_t timeout_ns) {
@@ -396,7 +513,9 @@ PollStatus NatNetClient::poll(std::chrono::nanoseconds timeout, Frame& frame, Fr
   for (int pass = 0; pass < params_.max_datagrams_per_poll + 4096; ++pass) {
     const std::int64_t now = now_ns();
     service_timers(now);
-    if (now >= deadline || budget <= 0) return PollStatus::kTimeout;
+    if (now >= deadline || budget <= 0) {
+      return reconnect_needed_ ? PollStatus::kReconnectNeeded : PollStatus::kTimeout;
+    }
     std::int64_t wake = deadline;
     if (connected_) {
       wake = std::min(wake, next_echo_ns_);
@@ -405,6 +524,7 @@ PollStatus NatNetClient::poll(std::chrono::nanoseconds timeout, Frame& frame, Fr
     }
     pollfd fds[2] = {{command_fd_, POLLIN, 0}, {data_fd_, POLLIN, 0}};
     if (wait(fds, wake - now) < 0) return PollStatus::kSocketError;
+    const bool needed_before = reconnect_needed_;
     for (const pollfd& p : fds) {
       if ((p.revents & POLLIN) == 0) continue;
       bool got = false;
@@ -413,8 +533,9 @@ PollStatus NatNetClient::poll(std::chrono::nanoseconds timeout, Frame& frame, Fr
       budget -= used;
       if (got) return PollStatus::kFrame;
     }
+    if (reconnect_needed_ && !needed_before) return PollStatus::kReconnectNeeded;
   }
-  return PollStatus::kTimeout;
+  return reconnect_needed_ ? PollStatus::kReconnectNeeded : PollStatus::kTimeout;
 }
 
 }  // namespace dartcatch::io::natnet

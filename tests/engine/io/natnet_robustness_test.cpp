@@ -20,18 +20,26 @@
 namespace dartcatch::test::natnet {
 namespace {
 
-/// A client as the fuzz target holds it: connected to a 3.0 server on 127.0.0.1.
+/// A client as the fuzz target holds it: connected to a 3.0 server on 127.0.0.1 (its NAT_CONNECT
+/// goes to a port nobody listens on).
 struct FedClient {
-  NatNetClient client{test_params()};
+  NatNetClient client{test_params(free_udp_port())};
   std::unique_ptr<Frame> frame = std::make_unique<Frame>();
   std::uint32_t server = htonl(INADDR_LOOPBACK);
   FedClient() {
     FrameTime t;
+    client.begin_connect();
     EXPECT_FALSE(client.handle_datagram(capture("serverinfo_packet_v3.bin"), server, 1, *frame, t));
     EXPECT_TRUE(client.connected());
   }
   /// A rejected datagram must leave the handed-out frame alone.
   void feed(std::span<const std::uint8_t> d) {
+    if (client.reconnect_needed()) {  // a run of undecodable frames: connect afresh
+      FrameTime t;
+      client.begin_connect();
+      ASSERT_FALSE(
+          client.handle_datagram(capture("serverinfo_packet_v3.bin"), server, 1, *frame, t));
+    }
     frame->frame_number = -7;
     FrameTime t;
     if (!client.handle_datagram(d, server, 1'000'000'000, *frame, t)) {
@@ -247,13 +255,16 @@ TEST(NatNetHostile, ServerInfoAndStrings) {
 TEST(NatNetHostile, ClientStateSurvivesGarbage) {
   // Feed the client's datagram handler mutated packets from the server's address: it counts
   // them, returns only well-formed increasing frames, and its server info / clock stay intact.
-  NatNetParams p = test_params();
+  // Mutated server infos are unsolicited (no NAT_CONNECT outstanding); a run of frames that do
+  // not decode is taken for a version change, after which the test connects afresh.
+  NatNetParams p = test_params(free_udp_port());
   NatNetClient client(p);
   in_addr server{};
   inet_pton(AF_INET, "127.0.0.1", &server);
   auto f = std::make_unique<Frame>();
   FrameTime t;
   const auto info = capture("serverinfo_packet_v3.bin");
+  client.begin_connect();
   ASSERT_FALSE(client.handle_datagram(info, server.s_addr, 1000, *f, t));
   ASSERT_TRUE(client.connected());
   const auto frame = capture("mocapframe_packet_v3.bin");
@@ -274,6 +285,11 @@ TEST(NatNetHostile, ClientStateSurvivesGarbage) {
     const std::size_t at = rng() % m.size();
     m[at] = static_cast<std::uint8_t>(rng());
     if (k % 5 == 0) m.resize(rng() % m.size());
+    if (client.reconnect_needed()) {
+      client.begin_connect();
+      ASSERT_FALSE(client.handle_datagram(info, server.s_addr, 4000 + k, *f, t));
+      ASSERT_TRUE(client.connected());
+    }
     const std::int32_t before = f->frame_number;
     AllocationScope scope;
     const bool got = client.handle_datagram(m, server.s_addr, 4000 + k, *f, t);
@@ -289,7 +305,8 @@ TEST(NatNetHostile, ClientStateSurvivesGarbage) {
   }
   EXPECT_GT(rejected, 1000u);
   EXPECT_GT(client.stats().decode.failures(), 0u);
-  EXPECT_TRUE(client.connected());
+  EXPECT_GT(client.stats().unsolicited_replies, 0u);
+  EXPECT_TRUE(client.connected() || client.reconnect_needed());
   EXPECT_TRUE(is_supported(client.bitstream()));  // never switched to an unsupported version
 }
 
