@@ -1,7 +1,8 @@
 // `dartcatch-cli natnet-dump --server HOST[:PORT] [--multicast GROUP] --frames N --json -`:
 // connects to a NatNet server (Motive, or the simulator's virtual cameras) as a client and
 // prints one JSON object per decoded frame (docs/natnet.md). Exit status: 0 all frames
-// received, 2 bad arguments, 3 no server answered, 4 the stream stopped, 1 other errors.
+// received, 2 bad arguments, 3 no server answered, 4 the stream stopped, 5 the server changed
+// its bitstream version mid-stream (run again: a fresh connect), 1 other errors.
 
 #include <arpa/inet.h>
 #include <netdb.h>
@@ -136,9 +137,18 @@ void print_frame(std::ostream& out, const Frame& f, const FrameTime& t) {
 
 void print_stats(const io::natnet::ClientStats& s) {
   std::cerr << "natnet-dump: " << s.frames << " frames of " << s.datagrams << " datagrams";
-  if (s.foreign_host > 0) std::cerr << ", " << s.foreign_host << " from other hosts ignored";
-  if (s.stale_frames > 0) std::cerr << ", " << s.stale_frames << " stale";
-  if (s.missed_frames > 0) std::cerr << ", " << s.missed_frames << " frame numbers missed";
+  auto count = [](std::uint64_t n, const char* what) {
+    if (n > 0) std::cerr << ", " << n << " " << what;
+  };
+  count(s.foreign_host, "from other hosts ignored");
+  count(s.foreign_port, "from other ports of the server ignored");
+  count(s.unsolicited_replies, "unsolicited replies ignored");
+  count(s.not_connected, "frames while not connected");
+  count(s.stale_frames, "stale");
+  count(s.inconsistent_frames, "with frame number and time stamp disagreeing (dropped)");
+  count(s.frame_restarts, "restarts of the server's frame numbers");
+  count(s.missed_frames, "frame numbers missed");
+  count(s.version_changes, "bitstream version changes refused");
   for (std::size_t i = 1; i < io::natnet::kDecodeStatusCount; ++i) {
     if (s.decode.count[i] > 0) {
       std::cerr << ", " << s.decode.count[i] << " dropped ("
@@ -221,6 +231,11 @@ void run_dump(const DumpOptions& opt, const GlobalOptions& global) {
                     std::to_string(opt.frames) + " frames");
       case io::natnet::PollStatus::kSocketError:
         fail(1, std::string("socket error: ") + std::strerror(client->stats().last_errno));
+      case io::natnet::PollStatus::kReconnectNeeded:
+        print_stats(client->stats());
+        fail(5, "the server changed its bitstream version mid-stream (was " +
+                    version_text(client->bitstream()) + ") after " + std::to_string(n) +
+                    " frames; run again to connect afresh");
     }
   }
   out->flush();
