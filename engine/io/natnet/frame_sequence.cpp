@@ -11,10 +11,6 @@ void FrameSequence::reset() {
   skipped_ = 0;
 }
 
-void FrameSequence::set_reported_period(double seconds) {
-  reported_period_ = (std::isfinite(seconds) && seconds > 0) ? seconds : 0;
-}
-
 bool FrameSequence::consistent(const SequenceInput& a, const SequenceInput& b,
                                std::int64_t dn) const {
   const double t = period();
@@ -26,12 +22,13 @@ bool FrameSequence::consistent(const SequenceInput& a, const SequenceInput& b,
 
 void FrameSequence::learn_period(const SequenceInput& a, const SequenceInput& b, std::int64_t dn,
                                  bool fresh) {
-  const double dt = b.timestamp - a.timestamp;
-  if (dn < 1 || !(dt > 0) || !std::isfinite(dt)) return;
+  if (dn < 1) return;
+  const double t = (b.timestamp - a.timestamp) / static_cast<double>(dn);
+  if (!(t >= kMinPeriod && t <= kMaxPeriod)) return;  // also NaN
   if (fresh || !(period_ > 0)) {
-    period_ = dt / static_cast<double>(dn);
+    period_ = t;
   } else if (dn == 1) {
-    period_ += (dt - period_) / 8.0;
+    period_ += (t - period_) / 8.0;
   }
 }
 

@@ -11,11 +11,13 @@
 // Δn = frame number − last accepted number, Δt = FrameSuffix::timestamp difference [s] (Motive's
 // time stamp steps by exactly 1/rate per frame, shared/spec/natnet.md §6.6 [CAP]), T the frame
 // period [s]. Half a period is the largest tolerance under which Δt names exactly one Δn
-// (round(Δt/T) = Δn); it absorbs time-stamp jitter of up to T/2. T is the period reported by
-// the server (set_reported_period, e.g. Motive's "FrameRate" reply), else measured from the
-// stream: the first accepted pair with Δn ≥ 1 and Δt > 0 gives Δt/Δn, later pairs with Δn = 1
-// refine it (running mean, weight 1/8). While T is unknown (first two frames, or a server whose
-// time stamps do not advance) consistency falls back to |Δn| < kReorderWindow.
+// (round(Δt/T) = Δn); it absorbs time-stamp jitter of up to T/2. T is measured from the stream:
+// the first accepted pair with Δn ≥ 1 and Δt > 0 gives Δt/Δn, later pairs with Δn = 1 refine
+// it (running mean, weight 1/8); only values in [kMinPeriod, kMaxPeriod] count. That is the rate
+// the server streams at, stamped into every frame; natnet.yaml has no rate, and Motive's
+// "FrameRate" reply (§3.3) would be one more thing to trust and could disagree with the
+// stream. While T is unknown (the first two frames, or a server whose time stamps do not
+// advance) consistency falls back to |Δn| < kReorderWindow.
 //
 // Verdicts:
 //   consistent, Δn ≥ 1                     → kNext (accepted; Δn − 1 frames were missed)
@@ -55,16 +57,16 @@ class FrameSequence {
   static constexpr std::int64_t kReorderWindow = 1000;  ///< frames back that count as stale
   static constexpr int kResyncFrames = 2;
   static constexpr double kResyncPeriods = 2.0;
+  static constexpr double kMinPeriod = 1e-4;  ///< 10 kHz [s]
+  static constexpr double kMaxPeriod = 1.0;   ///< 1 Hz [s]
 
   /// Forgets the reference and the measured period (a fresh connect).
   void reset();
-  /// The server's frame period [s] (> 0), used instead of the measured one; 0 = not reported.
-  void set_reported_period(double seconds);
 
   [[nodiscard]] SequenceVerdict step(const SequenceInput& in);
 
   /// Frame period in use [s]; 0 = unknown.
-  [[nodiscard]] double period() const { return reported_period_ > 0 ? reported_period_ : period_; }
+  [[nodiscard]] double period() const { return period_; }
   /// Frame numbers skipped by the last kNext (Δn − 1), else 0.
   [[nodiscard]] std::int64_t skipped() const { return skipped_; }
   [[nodiscard]] std::int32_t last_frame_number() const { return ref_.frame_number; }
@@ -79,8 +81,7 @@ class FrameSequence {
   SequenceInput ref_;
   SequenceInput chain_;  ///< last frame of the current chain of inconsistent frames
   int chain_length_ = 0;
-  double period_ = 0;           ///< measured [s]
-  double reported_period_ = 0;  ///< from the server [s]
+  double period_ = 0;  ///< measured [s]
   std::int64_t skipped_ = 0;
 };
 

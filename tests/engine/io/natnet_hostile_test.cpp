@@ -375,16 +375,19 @@ TEST(NatNetFrameSequence, RateChangeResyncsAndRemeasures) {
             SequenceVerdict::kNext);
 }
 
-TEST(NatNetFrameSequence, ReportedPeriodAndUnusableTimeStamps) {
-  FrameSequence s;
-  s.set_reported_period(kT);
-  EXPECT_EQ(s.step(at(1, 0.0, 0)), SequenceVerdict::kFirst);
-  EXPECT_EQ(s.step(at(1000, kT, kTns)), SequenceVerdict::kInconsistent);  // no measuring needed
-  EXPECT_EQ(s.step(at(2, kT, kTns)), SequenceVerdict::kNext);
+TEST(NatNetFrameSequence, UnusableTimeStamps) {
+  FrameSequence s = started();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(s.step(at(3, nan, 2 * kTns)), SequenceVerdict::kInconsistent);
-  EXPECT_EQ(s.step(at(4, nan, 3 * kTns)), SequenceVerdict::kInconsistent);  // NaN never chains
-  EXPECT_EQ(s.step(at(3, 2 * kT, 3 * kTns)), SequenceVerdict::kNext);
+  EXPECT_EQ(s.step(at(102, nan, 102 * kTns)), SequenceVerdict::kInconsistent);
+  EXPECT_EQ(s.step(at(103, nan, 103 * kTns)), SequenceVerdict::kInconsistent);  // NaN: no chain
+  EXPECT_EQ(s.step(at(104, 104 * kT, 104 * kTns)), SequenceVerdict::kNext);
+  // A first pair whose time jumped absurdly far (an hour per frame) teaches no period.
+  FrameSequence far;
+  EXPECT_EQ(far.step(at(1, 0.0, 0)), SequenceVerdict::kFirst);
+  EXPECT_EQ(far.step(at(2, 3600.0, kTns)), SequenceVerdict::kNext);
+  EXPECT_EQ(far.period(), 0.0);
+  EXPECT_EQ(far.step(at(3, 3600.0 + kT, 2 * kTns)), SequenceVerdict::kNext);
+  EXPECT_NEAR(far.period(), kT, 1e-9);
   // A server whose time stamps never advance: the period stays unknown and the numbers alone
   // decide (the rule before time stamps were checked), jumps of ≥ 1000 confirmed by a second.
   FrameSequence z;
