@@ -232,6 +232,7 @@ bool NatNetClient::handle_frame(std::span<const std::uint8_t> datagram,
   }
   const DecodeStatus s = decode_frame(datagram, bitstream_, *scratch_);
   stats_.decode.record(s);
+  if (s == DecodeStatus::kTooManyItems) return false;  // well-formed, beyond our capacities
   if (s != DecodeStatus::kOk) {
     // The frame params sit 6 bytes before the end of the payload in every layout (§6.6, PC41).
     std::int16_t params = 0;

@@ -153,6 +153,7 @@ class NatNetClient {
   static constexpr int kEchoSlots = 8;  ///< echo requests remembered for matching replies
   /// Consecutive frames from the server that do not decode in the session's layout after which
   /// the version is taken to have changed (one suffices if it carries kFrameBitstreamChanged).
+  /// kTooManyItems does not count: such a frame is well-formed, only beyond our capacities.
   static constexpr int kLayoutFailures = 3;
 
   bool send_command(std::size_t size);

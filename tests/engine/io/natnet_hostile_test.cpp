@@ -279,6 +279,17 @@ TEST(NatNetHostile, FrameFlaggedBitstreamChangedThatDoesNotDecodeNeedsReconnect)
   EXPECT_EQ(h.client.stats().decode.failures(), 1u);
 }
 
+TEST(NatNetHostile, FramesBeyondTheCapacitiesAreNoVersionChange) {
+  HandFed h;
+  h.client.begin_connect();
+  EXPECT_FALSE(h.feed(server_info_datagram({3, 0, 0, 0})));
+  const auto big = hostile_frame(kMaxLabeledMarkers + 1, kMaxLabeledMarkers + 1);
+  for (int i = 0; i < 5; ++i) EXPECT_FALSE(h.feed(big));
+  EXPECT_EQ(h.client.stats().decode[DecodeStatus::kTooManyItems], 5u);
+  EXPECT_EQ(h.client.stats().version_changes, 0u);
+  EXPECT_TRUE(h.client.connected());
+}
+
 // ---- FrameSequence on its own ----------------------------------------------------------------
 
 constexpr double kT = 1.0 / 120.0;  // Motive's default rate

@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "io/natnet/byte_io.hpp"
 #include "io/natnet/client.hpp"
 #include "io/natnet/codec.hpp"
 #include "io/natnet/natnet_params.hpp"
@@ -471,6 +472,25 @@ class UdpPeer {
 inline std::vector<std::uint8_t> frame_datagram(const Frame& f, Version v) {
   std::vector<std::uint8_t> d(kMaxDatagram);
   d.resize(encode_frame(f, v, d));
+  return d;
+}
+
+/// A 3.0 frame with one labeled-marker section of `count` markers and `actual` marker records.
+inline std::vector<std::uint8_t> hostile_frame(std::int32_t count, int actual) {
+  std::vector<std::uint8_t> d(kMaxDatagram);
+  ByteWriter w(d);
+  w.write<std::uint16_t>(7);
+  w.write<std::uint16_t>(0);
+  w.write<std::int32_t>(1);                              // frame number
+  for (int s = 0; s < 4; ++s) w.write<std::int32_t>(0);  // sets, legacy, bodies, skeletons
+  w.write<std::int32_t>(count);
+  w.write_zeros(static_cast<std::size_t>(actual) * 26u);
+  w.write<std::int32_t>(0);  // force plates
+  w.write<std::int32_t>(0);  // devices
+  w.write_zeros(46);
+  d.resize(w.size());
+  const auto n = static_cast<std::uint16_t>(std::min<std::size_t>(d.size() - 4, 65535));
+  std::memcpy(d.data() + 2, &n, 2);
   return d;
 }
 
