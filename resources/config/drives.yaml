@@ -27,3 +27,5 @@ bus:
   local_port: 3403            # the engine's UDP port; 0 = ephemeral (the peer then accepts any port of local_host) [1]
   timeout_cycles: 40          # no valid feedback for this many control cycles → timeout [1] (5 ms)
   reply_wait: 0.0             # wait up to this long for the reply to this cycle's datagram [s]; 0 = never wait (real time)
+  session_timeout: 0.05       # the peer takes a new engine session once the bound one was silent this long [s] (5 drive watchdogs; >= watchdog_cycles)
+  sequence_window: 4096       # a sequence number newer than the last by more than this is not believed [1] (0.5 s at 8 kHz; >= session_timeout)

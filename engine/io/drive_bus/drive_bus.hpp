@@ -31,17 +31,27 @@ enum class BusStatus : std::uint8_t {
 [[nodiscard]] const char* to_string(BusStatus s);
 
 struct BusStats {
-  std::uint64_t cycles = 0;         ///< exchange() calls
-  std::uint64_t sent = 0;           ///< datagrams sent
-  std::uint64_t received = 0;       ///< datagrams received, all sources
-  std::uint64_t accepted = 0;       ///< valid, newer datagrams used
-  std::uint64_t missing = 0;        ///< cycles without new feedback (late or lost)
-  std::uint64_t foreign_host = 0;   ///< from another address or port than the peer
-  std::uint64_t malformed = 0;      ///< failed decode (size, magic, version, kind, values)
-  std::uint64_t old_sequence = 0;   ///< duplicate or older sequence number: dropped
-  std::uint64_t sequence_gaps = 0;  ///< sequence numbers skipped (datagrams lost)
-  std::uint64_t superseded = 0;     ///< valid but a newer one arrived in the same cycle
-  std::uint64_t timeouts = 0;       ///< entries into kTimeout
+  std::uint64_t cycles = 0;           ///< exchange() calls
+  std::uint64_t sent = 0;             ///< datagrams sent
+  std::uint64_t received = 0;         ///< datagrams received, all sources
+  std::uint64_t accepted = 0;         ///< valid, newer datagrams used
+  std::uint64_t missing = 0;          ///< cycles without new feedback (late or lost)
+  std::uint64_t foreign_host = 0;     ///< from another address or port than the peer
+  std::uint64_t malformed = 0;        ///< failed decode (size, magic, version, kind, session 0,
+                                      ///< values)
+  std::uint64_t foreign_session = 0;  ///< valid, but of another session (engine: not its own;
+                                      ///< simulator: not the bound session's id and sender
+                                      ///< while that session is live): dropped
+  std::uint64_t old_sequence = 0;     ///< duplicate or older sequence number: dropped
+  std::uint64_t sequence_jumps = 0;   ///< newer by more than sequence_window: dropped, not
+                                      ///< believed (the last accepted stays the reference)
+  std::uint64_t sequence_gaps = 0;    ///< sequence numbers skipped (datagrams lost)
+  std::uint64_t sessions = 0;         ///< engine: sessions opened (1); simulator: sessions bound
+                                      ///< (the first and each takeover after a silence)
+  std::uint64_t resyncs = 0;     ///< own-session datagrams accepted after a silence although old
+                                 ///< or beyond the window (the sequence reference re-taken)
+  std::uint64_t superseded = 0;  ///< valid but a newer one arrived in the same cycle
+  std::uint64_t timeouts = 0;    ///< entries into kTimeout
   std::uint64_t socket_errors = 0;
   int last_errno = 0;
 };

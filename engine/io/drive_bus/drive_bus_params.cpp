@@ -33,6 +33,8 @@ DriveBusParams parse_drive_bus_params(const ConfigNode& node) {
   p.local_port = static_cast<std::uint16_t>(node.integer("local_port", 0, 65535));
   p.timeout_cycles = static_cast<int>(node.integer("timeout_cycles", 1, 100000));
   p.reply_wait = node.number("reply_wait", 0.0, 1.0, "s");
+  p.session_timeout = node.number("session_timeout", 0.001, 10.0, "s");
+  p.sequence_window = static_cast<std::uint32_t>(node.integer("sequence_window", 1, 1 << 30));
   node.reject_unknown_keys();
   return p;
 }

@@ -21,6 +21,11 @@ struct DriveBusParams {
   std::uint16_t local_port = 3403;       ///< 0 = ephemeral
   int timeout_cycles = 8;                ///< no valid feedback for this many cycles → kTimeout
   double reply_wait = 0.0;               ///< [s]; 0 = exchange() never waits
+  /// [s] the simulator end accepts a new session once the bound one has sent nothing valid for
+  /// this long (docs/drive-bus.md, "Sessions"); at least the drives' watchdog time.
+  double session_timeout = 0.05;
+  /// A sequence number newer than the last accepted by more than this is not believed.
+  std::uint32_t sequence_window = 4096;
 };
 
 /// Reads the `bus` section of drives.yaml; throws ConfigError naming file, key and range.

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <ctime>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -46,6 +47,16 @@ sockaddr_in address_of(std::uint32_t ip, std::uint16_t port_host_order) {
 
 constexpr int kMaxDatagramsPerCall = 64;  // bound of one drain loop
 
+std::int64_t to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+
+/// A random session id, never 0 (64 bits from std::random_device).
+std::uint64_t random_session() {
+  std::random_device rd;
+  std::uint64_t id = 0;
+  while (id == 0) id = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  return id;
+}
+
 }  // namespace
 
 UdpSocket::UdpSocket(std::uint32_t address, std::uint16_t port, const char* what) {
@@ -78,10 +89,20 @@ UdpSocket::~UdpSocket() {
 UdpDriveBus::UdpDriveBus(const DriveBusParams& params)
     : params_(params),
       peer_ip_(parse_ipv4(params.peer_host)),
-      socket_(parse_ipv4(params.local_host), params.local_port, "drive bus") {}
+      socket_(parse_ipv4(params.local_host), params.local_port, "drive bus"),
+      session_(random_session()) {
+  stats_.sessions = 1;
+}
+
+bool UdpDriveBus::wait(double timeout_s) const {
+  return wait_readable(socket_.fd(), to_ns(timeout_s));
+}
 
 bool UdpDriveBus::drain() {
   bool got = false;
+  // After kTimeout the next feedback of this session is the new sequence reference: a peer that
+  // lost more than sequence_window datagrams while this end was silent is heard again.
+  bool rebase = !have_feedback_ || timed_out_;
   for (int i = 0; i < kMaxDatagramsPerCall; ++i) {
     sockaddr_in from{};
     socklen_t len = sizeof(from);
@@ -107,13 +128,27 @@ bool UdpDriveBus::drain() {
       ++stats_.malformed;
       continue;
     }
-    if (have_feedback_ && !sequence_newer(h.sequence, last_header_.sequence)) {
-      ++stats_.old_sequence;
+    if (h.session != session_) {  // a reply to an earlier engine, or forged
+      ++stats_.foreign_session;
       continue;
     }
-    if (have_feedback_) stats_.sequence_gaps += h.sequence - last_header_.sequence - 1u;
+    const SequenceVerdict v =
+        have_feedback_ ? judge_sequence(h.sequence, last_header_.sequence, params_.sequence_window)
+                       : SequenceVerdict::kNext;
+    if (rebase) {
+      if (v != SequenceVerdict::kNext) ++stats_.resyncs;
+    } else if (v == SequenceVerdict::kOld) {
+      ++stats_.old_sequence;
+      continue;
+    } else if (v == SequenceVerdict::kJump) {
+      ++stats_.sequence_jumps;
+      continue;
+    } else {
+      stats_.sequence_gaps += h.sequence - last_header_.sequence - 1u;
+    }
     if (got) ++stats_.superseded;
     have_feedback_ = true;
+    rebase = false;
     last_header_ = h;
     last_tx_ = tx;
     got = true;
@@ -125,8 +160,12 @@ BusStatus UdpDriveBus::exchange(const cia402::RxArray& rx, cia402::TxArray& tx) 
   ++stats_.cycles;
   ++cycle_;
   bool send_failed = false;
-  const std::size_t size = encode_command(++sequence_, have_feedback_ ? last_header_.sequence : 0u,
-                                          cycle_, rx, {tx_buf_, sizeof(tx_buf_)});
+  BusHeader h;
+  h.session = session_;
+  h.sequence = ++sequence_;
+  h.ack = have_feedback_ ? last_header_.sequence : 0u;
+  h.cycle = cycle_;
+  const std::size_t size = encode_command(h, rx, {tx_buf_, sizeof(tx_buf_)});
   const sockaddr_in to = address_of(peer_ip_, params_.peer_port);
   if (::sendto(socket_.fd(), tx_buf_, size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to),
                sizeof(to)) == static_cast<ssize_t>(size)) {
@@ -140,8 +179,7 @@ BusStatus UdpDriveBus::exchange(const cia402::RxArray& rx, cia402::TxArray& tx) 
   bool got = drain();
   if (params_.reply_wait > 0.0 && !send_failed) {
     // Optional lockstep over UDP: wait (bounded) for the reply to this very command.
-    const std::int64_t deadline =
-        now_ns() + static_cast<std::int64_t>(std::llround(params_.reply_wait * 1e9));
+    const std::int64_t deadline = now_ns() + to_ns(params_.reply_wait);
     while (!(have_feedback_ && last_header_.ack == sequence_)) {
       if (!wait_readable(socket_.fd(), deadline - now_ns())) break;
       got = drain() || got;
@@ -171,15 +209,22 @@ BusStatus UdpDriveBus::exchange(const cia402::RxArray& rx, cia402::TxArray& tx) 
 UdpDrivePeer::UdpDrivePeer(const DriveBusParams& params, int port)
     : params_(params),
       engine_ip_(parse_ipv4(params.local_host)),
+      timeout_ns_(to_ns(params.session_timeout)),
       socket_(parse_ipv4(params.peer_host),
-              port >= 0 ? static_cast<std::uint16_t>(port) : params.peer_port, "drive peer") {
-  if (params.local_port != 0) engine_port_ = htons(params.local_port);
+              port >= 0 ? static_cast<std::uint16_t>(port) : params.peer_port, "drive peer") {}
+
+std::uint16_t UdpDrivePeer::engine_port() const { return ntohs(sender_port_); }
+
+bool UdpDrivePeer::wait(double timeout_s) const {
+  return wait_readable(socket_.fd(), to_ns(timeout_s));
 }
 
 bool UdpDrivePeer::receive(cia402::RxArray& rx, double timeout_s) {
-  if (timeout_s > 0.0) {
-    (void)wait_readable(socket_.fd(), static_cast<std::int64_t>(std::llround(timeout_s * 1e9)));
-  }
+  if (timeout_s > 0.0) (void)wait(timeout_s);
+  return receive_at(rx, now_ns());
+}
+
+bool UdpDrivePeer::receive_at(cia402::RxArray& rx, std::int64_t now) {
   bool got = false;
   for (int i = 0; i < kMaxDatagramsPerCall; ++i) {
     sockaddr_in from{};
@@ -207,15 +252,41 @@ bool UdpDrivePeer::receive(cia402::RxArray& rx, double timeout_s) {
       ++stats_.malformed;
       continue;
     }
-    if (have_command_ && !sequence_newer(h.sequence, last_header_.sequence)) {
+    // The session is its id and its sender: the same id from another port is someone else.
+    const bool own = bound_ && h.session == session_ && from.sin_port == sender_port_;
+    const bool silent = bound_ && now - last_accepted_ns_ >= timeout_ns_;
+    if (!own) {
+      if (bound_ && !silent) {
+        ++stats_.foreign_session;
+        continue;
+      }
+      // The first session, or a new one after the bound one fell silent: its first valid
+      // command is the sequence reference, the feedback numbering starts again.
+      bound_ = true;
+      session_ = h.session;
+      sender_port_ = from.sin_port;
+      have_command_ = false;
+      sequence_ = 0;
+      ++stats_.sessions;
+    }
+    const SequenceVerdict v =
+        have_command_ ? judge_sequence(h.sequence, last_header_.sequence, params_.sequence_window)
+                      : SequenceVerdict::kNext;
+    if (v != SequenceVerdict::kNext && silent) {
+      ++stats_.resyncs;  // the same session back after its silence: re-take the reference
+    } else if (v == SequenceVerdict::kOld) {
       ++stats_.old_sequence;
       continue;
+    } else if (v == SequenceVerdict::kJump) {
+      ++stats_.sequence_jumps;
+      continue;
+    } else if (have_command_) {
+      stats_.sequence_gaps += h.sequence - last_header_.sequence - 1u;
     }
-    if (have_command_) stats_.sequence_gaps += h.sequence - last_header_.sequence - 1u;
     if (got) ++stats_.superseded;
     have_command_ = true;
     last_header_ = h;
-    engine_port_ = from.sin_port;
+    last_accepted_ns_ = now;
     rx = cmd;
     got = true;
   }
@@ -229,13 +300,17 @@ bool UdpDrivePeer::receive(cia402::RxArray& rx, double timeout_s) {
 }
 
 bool UdpDrivePeer::send(const cia402::TxArray& tx, std::uint64_t cycle) {
-  if (engine_port_ == 0) return false;
-  const std::size_t size = encode_feedback(++sequence_, have_command_ ? last_header_.sequence : 0u,
-                                           cycle, tx, {tx_buf_, sizeof(tx_buf_)});
+  if (!bound_) return false;
+  BusHeader h;
+  h.session = session_;
+  h.sequence = ++sequence_;
+  h.ack = have_command_ ? last_header_.sequence : 0u;
+  h.cycle = cycle;
+  const std::size_t size = encode_feedback(h, tx, {tx_buf_, sizeof(tx_buf_)});
   sockaddr_in to{};
   to.sin_family = AF_INET;
   to.sin_addr.s_addr = engine_ip_;
-  to.sin_port = engine_port_;
+  to.sin_port = sender_port_;
   if (::sendto(socket_.fd(), tx_buf_, size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to),
                sizeof(to)) != static_cast<ssize_t>(size)) {
     ++stats_.socket_errors;

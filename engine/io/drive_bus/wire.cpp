@@ -31,15 +31,15 @@ const char* to_string(WireStatus s) {
 
 namespace {
 
-void write_header(ByteWriter& w, BusKind kind, std::uint32_t sequence, std::uint32_t ack,
-                  std::uint64_t cycle) {
+void write_header(ByteWriter& w, BusKind kind, const BusHeader& h) {
   w.write<std::uint32_t>(kBusMagic);
   w.write<std::uint16_t>(kBusVersion);
   w.write<std::uint8_t>(static_cast<std::uint8_t>(kind));
   w.write<std::uint8_t>(cia402::kAxes);
-  w.write<std::uint32_t>(sequence);
-  w.write<std::uint32_t>(ack);
-  w.write<std::uint64_t>(cycle);
+  w.write<std::uint64_t>(h.session);
+  w.write<std::uint32_t>(h.sequence);
+  w.write<std::uint32_t>(h.ack);
+  w.write<std::uint64_t>(h.cycle);
 }
 
 WireStatus read_header(ByteReader& r, std::size_t size, std::size_t expected, BusKind kind,
@@ -50,6 +50,8 @@ WireStatus read_header(ByteReader& r, std::size_t size, std::size_t expected, Bu
   if (r.read<std::uint8_t>() != static_cast<std::uint8_t>(kind)) return WireStatus::kBadKind;
   if (r.read<std::uint8_t>() != cia402::kAxes) return WireStatus::kBadAxisCount;
   h.kind = kind;
+  h.session = r.read<std::uint64_t>();
+  if (h.session == 0) return WireStatus::kBadValue;  // no engine opens session 0
   h.sequence = r.read<std::uint32_t>();
   h.ack = r.read<std::uint32_t>();
   h.cycle = r.read<std::uint64_t>();
@@ -58,11 +60,11 @@ WireStatus read_header(ByteReader& r, std::size_t size, std::size_t expected, Bu
 
 }  // namespace
 
-std::size_t encode_command(std::uint32_t sequence, std::uint32_t ack, std::uint64_t cycle,
-                           const cia402::RxArray& rx, std::span<std::uint8_t> out) {
+std::size_t encode_command(const BusHeader& header, const cia402::RxArray& rx,
+                           std::span<std::uint8_t> out) {
   if (out.size() < kCommandSize) return 0;
   ByteWriter w(out);
-  write_header(w, BusKind::kCommand, sequence, ack, cycle);
+  write_header(w, BusKind::kCommand, header);
   for (const cia402::RxPdo& p : rx) {
     w.write<std::uint16_t>(p.controlword);
     w.write<std::int8_t>(p.mode);
@@ -72,11 +74,11 @@ std::size_t encode_command(std::uint32_t sequence, std::uint32_t ack, std::uint6
   return w.ok() ? w.size() : 0;
 }
 
-std::size_t encode_feedback(std::uint32_t sequence, std::uint32_t ack, std::uint64_t cycle,
-                            const cia402::TxArray& tx, std::span<std::uint8_t> out) {
+std::size_t encode_feedback(const BusHeader& header, const cia402::TxArray& tx,
+                            std::span<std::uint8_t> out) {
   if (out.size() < kFeedbackSize) return 0;
   ByteWriter w(out);
-  write_header(w, BusKind::kFeedback, sequence, ack, cycle);
+  write_header(w, BusKind::kFeedback, header);
   for (const cia402::TxPdo& p : tx) {
     w.write<std::uint16_t>(p.statusword);
     w.write<std::int8_t>(p.mode_display);
