@@ -13,6 +13,12 @@
 //
 // Faults: `--inject "T:axis N FAULT"` (repeatable) at simulated time T [s], and with `--stdin`
 // the same commands without "T:" typed on standard input, plus "quit".
+//
+// Drive-bus sessions (docs/drive-bus.md, "Sessions"): the peer serves the first engine session
+// it hears and ignores every other sender; a new session takes over only after the bound one was
+// silent for bus.session_timeout. At a takeover every drive in "ready to switch on" or beyond
+// gets the communication fault its watchdog gives a lost master (in realtime pace it already has
+// it): the new master never inherits a powered drive and must reset the fault first.
 
 #include <poll.h>
 #include <unistd.h>
@@ -120,6 +126,39 @@ bool poll_stdin(std::string& pending, std::vector<std::string>& lines) {
   return true;
 }
 
+/// The bus timing that session takeover relies on (docs/drive-bus.md, "Sessions"); throws
+/// std::invalid_argument naming the keys.
+void check_session_timing(const io::Config& config, double dt) {
+  const io::DriveBusParams& b = config.drive_bus;
+  const double watchdog = config.drives.watchdog_cycles * dt;
+  if (b.session_timeout < watchdog) {
+    throw std::invalid_argument(
+        "drives.yaml: bus.session_timeout " + std::to_string(b.session_timeout) +
+        " s is shorter than the drives' watchdog (drive.watchdog_cycles " +
+        std::to_string(config.drives.watchdog_cycles) + " = " + std::to_string(watchdog) +
+        " s): a stalled master would be replaced before its drives noticed");
+  }
+  if (static_cast<double>(b.sequence_window) * dt < b.session_timeout) {
+    throw std::invalid_argument(
+        "drives.yaml: bus.sequence_window " + std::to_string(b.sequence_window) +
+        " cycles is shorter than bus.session_timeout " + std::to_string(b.session_timeout) +
+        " s: a genuine gap within a live session would be dropped as a jump");
+  }
+}
+
+/// At a session takeover: the communication fault of every drive its watchdog watches.
+void fault_watched_drives(runtime::SimWorld& world, std::string& axes) {
+  axes.clear();
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    const cia402::State st = world.drives().drive(i).state();
+    if (st == cia402::State::kReadyToSwitchOn || st == cia402::State::kSwitchedOn ||
+        st == cia402::State::kOperationEnabled || st == cia402::State::kQuickStopActive) {
+      world.inject({i, sim::Fault::kCommunication});
+      axes += (axes.empty() ? "" : ",") + std::to_string(i + 1);
+    }
+  }
+}
+
 int run(const Options& opt) {
   const io::Config config = io::load_config(opt.config_dir);
   const sim::PlantKind plant =
@@ -132,6 +171,7 @@ int run(const Options& opt) {
             [](const TimedFault& a, const TimedFault& b) { return a.time < b.time; });
 
   runtime::SimWorld world(config, plant, opt.profile, opt.seed);
+  check_session_timing(config, world.sample_time());
   io::DriveBusParams bus = config.drive_bus;
   if (opt.engine_port >= 0) bus.local_port = static_cast<std::uint16_t>(opt.engine_port);
   io::UdpDrivePeer peer(bus, opt.drive_port);
@@ -157,10 +197,12 @@ int run(const Options& opt) {
     rq.cpu = -1;
     std::printf("dartcatch-sim: %s\n", runtime::apply_rt_request(rq).summary().c_str());
   }
-  std::printf("dartcatch-sim: drives on udp %s:%u, engine %s:%s, plant %s, pace %s\n",
-              bus.peer_host.c_str(), static_cast<unsigned>(peer.port()), bus.local_host.c_str(),
-              bus.local_port == 0 ? "any" : std::to_string(bus.local_port).c_str(),
-              opt.plant.c_str(), opt.pace.c_str());
+  std::printf(
+      "dartcatch-sim: drives on udp %s:%u, engine %s:%s (one session at a time, takeover after "
+      "%g s of silence), plant %s, pace %s\n",
+      bus.peer_host.c_str(), static_cast<unsigned>(peer.port()), bus.local_host.c_str(),
+      bus.local_port == 0 ? "any" : std::to_string(bus.local_port).c_str(), bus.session_timeout,
+      opt.plant.c_str(), opt.pace.c_str());
   std::printf(
       "dartcatch-sim: natnet on udp %s:%u (command), %s\n", natnet.address.c_str(),
       static_cast<unsigned>(server.command_port()),
@@ -183,6 +225,19 @@ int run(const Options& opt) {
   const std::int64_t start_ns = mono_ns();
   std::int64_t deadline = start_ns;
   sim::ThrowPhase last_phase = world.thrower().phase();
+  std::uint64_t sessions = 0;
+  std::string faulted_axes;
+  // A new bus session: fault the watched drives before they act on its first command.
+  const auto on_session = [&] {
+    if (peer.stats().sessions == sessions) return;
+    sessions = peer.stats().sessions;
+    fault_watched_drives(world, faulted_axes);
+    std::printf("t=%.4f s: drive bus session %llu from %s:%u%s%s\n", world.time(),
+                static_cast<unsigned long long>(sessions), bus.local_host.c_str(),
+                static_cast<unsigned>(peer.engine_port()),
+                faulted_axes.empty() ? "" : "; communication fault on axes ", faulted_axes.c_str());
+    std::fflush(stdout);
+  };
 
   while (!g_stop && (opt.duration <= 0.0 || world.time() < opt.duration - 1e-12)) {
     const double t = world.time();
@@ -219,10 +274,12 @@ int run(const Options& opt) {
     (void)server.poll_commands(sim_ns());  // connect handshake, echo, keep-alive
     if (driven) {
       if (!peer.receive(rx, 0.01)) continue;  // no command: no time passes
+      on_session();
       (void)peer.send(world.feedback(), static_cast<std::uint64_t>(world.drives().cycles()));
       world.advance(rx);
     } else {
       const bool got = peer.receive(rx, 0.0);
+      if (got) on_session();
       (void)peer.send(world.feedback(), static_cast<std::uint64_t>(world.drives().cycles()));
       if (got) {
         world.advance(rx);
@@ -265,13 +322,16 @@ int run(const Options& opt) {
   std::printf(
       "dartcatch-sim: %ld cycles, %.3f s simulated in %.3f s (%.1fx real time), %llu overruns; "
       "bus: %llu received, %llu accepted, %llu sent, %llu foreign, %llu malformed, %llu old, "
-      "%llu gaps; %llu throws\n",
+      "%llu gaps, %llu sessions, %llu foreign session, %llu jumps, %llu resyncs; %llu throws\n",
       world.drives().cycles(), world.time(), wall, wall > 0.0 ? world.time() / wall : 0.0,
       static_cast<unsigned long long>(overruns), static_cast<unsigned long long>(s.received),
       static_cast<unsigned long long>(s.accepted), static_cast<unsigned long long>(s.sent),
       static_cast<unsigned long long>(s.foreign_host), static_cast<unsigned long long>(s.malformed),
       static_cast<unsigned long long>(s.old_sequence),
-      static_cast<unsigned long long>(s.sequence_gaps), static_cast<unsigned long long>(throws));
+      static_cast<unsigned long long>(s.sequence_gaps), static_cast<unsigned long long>(s.sessions),
+      static_cast<unsigned long long>(s.foreign_session),
+      static_cast<unsigned long long>(s.sequence_jumps), static_cast<unsigned long long>(s.resyncs),
+      static_cast<unsigned long long>(throws));
   std::printf("  natnet: %llu frames published, %d clients, %llu send errors\n",
               static_cast<unsigned long long>(server.stats().frames_published),
               server.client_count(), static_cast<unsigned long long>(server.stats().send_errors));
@@ -299,7 +359,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 65535));
   app.add_option("--engine-port", opt.engine_port,
                  "accept commands only from this UDP port of the engine host (default drives.yaml "
-                 "bus.local_port; 0 = any port)")
+                 "bus.local_port; 0 = any port; either way one session at a time is answered)")
       ->check(CLI::Range(0, 65535));
   app.add_option("--natnet-port", opt.natnet_port,
                  "NatNet command port (default natnet.yaml command_port; data port per "

@@ -1,13 +1,17 @@
-// dartcatch-sim as a separate process (issue 5, "Modes and process"; issue 7, "Drive bus"):
-// the test starts it as a child, connects a UdpDriveBus over loopback, enables the six drives
-// through the CiA 402 sequence, commands a constant pretension torque, reads the positions
-// back, injects a fault on the simulator's standard input, and checks that bad command lines
-// are refused with a clear message.
+// dartcatch-sim as a separate process (issue 5, "Modes and process"; issue 7, "Drive bus";
+// issue 14, "Drive bus sessions"): the test starts it as a child, connects a UdpDriveBus over
+// loopback, enables the six drives through the CiA 402 sequence, commands a constant
+// pretension torque, reads the positions back, injects a fault on the simulator's standard
+// input, restarts the engine side against the running simulator (with a stranger in between),
+// and checks that bad command lines are refused with a clear message.
 
+#include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,6 +24,7 @@
 #include "child_process.hpp"
 #include "common/cia402.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
+#include "io/drive_bus/wire.hpp"
 #include "io/natnet/client.hpp"
 #include "support/test_config.hpp"
 
@@ -100,6 +105,133 @@ TEST(SimProcess, EnablesTheDrivesOverUdpAndHoldsAPretension) {
   EXPECT_EQ(sim.wait(SIGTERM, 10.0), 0);
   const std::string out = sim.read_until("axis 6:", 1.0);
   EXPECT_NE(out.find("axis 3: fault, fault overtorque"), std::string::npos) << out;
+}
+
+/// The simulator's drive-bus parameters for an engine side on an ephemeral port.
+io::DriveBusParams engine_side(int sim_port, double reply_wait) {
+  io::DriveBusParams p = test::shipped_config().drive_bus;
+  p.backend = io::DriveBusBackend::kUdp;
+  p.peer_port = static_cast<std::uint16_t>(sim_port);
+  p.local_port = 0;
+  p.reply_wait = reply_wait;
+  return p;
+}
+
+/// CiA 402 from "switch on disabled" (after a fault reset if `reset`) to "operation enabled"
+/// with the pretension torque, in lockstep (reply_wait > 0).
+void enable_all(io::UdpDriveBus& bus, cia402::TxArray& tx, bool reset) {
+  const io::Config& cfg = test::shipped_config();
+  const double pretension_torque = -cfg.robot.winch_ratio * cfg.controller.forces.tau_d;
+  cia402::RxArray rx{};
+  const auto all = [&](std::uint16_t cw, double torque) {
+    for (auto& r : rx) r = {cw, cia402::kModeCyclicSyncTorque, torque};
+  };
+  if (reset) {
+    all(cia402::kFaultReset, 0.0);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(bus.exchange(rx, tx), io::BusStatus::kOk);
+  }
+  all(cia402::kDisableVoltage, 0.0);
+  for (int k = 0; k < 4000 && state(tx, 5) != cia402::State::kSwitchOnDisabled; ++k) {
+    ASSERT_EQ(bus.exchange(rx, tx), io::BusStatus::kOk) << "cycle " << k;
+  }
+  for (const std::uint16_t cw : {cia402::kShutdown, cia402::kSwitchOn, cia402::kEnableOperation}) {
+    all(cw, pretension_torque);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(bus.exchange(rx, tx), io::BusStatus::kOk);
+  }
+  for (int k = 0; k < 80; ++k) ASSERT_EQ(bus.exchange(rx, tx), io::BusStatus::kOk);
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    EXPECT_EQ(state(tx, i), cia402::State::kOperationEnabled) << "axis " << i + 1;
+  }
+}
+
+TEST(SimProcess, AnEngineRestartedAgainstARunningSimulatorIsAnsweredAgain) {
+  // dartcatch-sim --engine-port 0 (any port of the engine host may open a session), driven.
+  Child sim({"--pace", "driven", "--drive-port", "0", "--engine-port", "0"});
+  ASSERT_TRUE(sim.started());
+  const std::string banner = sim.read_until("pace driven", 20.0);
+  const int port = port_from_banner(banner);
+  ASSERT_GT(port, 0) << banner;
+  const io::DriveBusParams shipped = test::shipped_config().drive_bus;
+
+  cia402::TxArray tx{};
+  auto bus = std::make_unique<io::UdpDriveBus>(engine_side(port, 1.0));
+  enable_all(*bus, tx, false);
+
+  // A stranger on another port of the same host, numbered far ahead, with its own session id:
+  // ignored while the session is live, no reply, and the session's next commands still count.
+  io::UdpSocket stranger(io::parse_ipv4("127.0.0.1"), 0, "stranger");
+  {
+    io::BusHeader h;
+    h.session = bus->session() + 1;
+    h.sequence = bus->stats().sent + 1000;
+    cia402::RxArray off{};  // "disable voltage" to all: would switch the drives off
+    std::uint8_t buf[io::kCommandSize];
+    ASSERT_EQ(io::encode_command(h, off, buf), io::kCommandSize);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    to.sin_port = htons(static_cast<std::uint16_t>(port));
+    ASSERT_EQ(::sendto(stranger.fd(), buf, sizeof(buf), 0, reinterpret_cast<const sockaddr*>(&to),
+                       sizeof(to)),
+              static_cast<ssize_t>(sizeof(buf)));
+  }
+  cia402::RxArray hold{};
+  for (auto& r : hold) r = {cia402::kEnableOperation, cia402::kModeCyclicSyncTorque, tx[0].torque};
+  for (int k = 0; k < 40; ++k) ASSERT_EQ(bus->exchange(hold, tx), io::BusStatus::kOk) << k;
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    EXPECT_EQ(state(tx, i), cia402::State::kOperationEnabled) << "axis " << i + 1;
+  }
+  EXPECT_EQ(bus->last_header().ack, bus->stats().sent) << "every command of the session answered";
+  std::uint8_t junk[512];
+  EXPECT_LT(::recv(stranger.fd(), junk, sizeof(junk), MSG_DONTWAIT), 0) << "no reply to it";
+
+  // The engine side restarts: a new bus (new port, new session, sequence from 1), at once.
+  const std::uint64_t old_session = bus->session();
+  bus.reset();
+  const auto silent_from = std::chrono::steady_clock::now();
+  bus = std::make_unique<io::UdpDriveBus>(engine_side(port, 0.005));
+  ASSERT_NE(bus->session(), old_session);
+  const auto timed_out = silent_from + std::chrono::duration<double>(shipped.session_timeout);
+  int after_timeout = 0;  // exchanges started after the old session's timeout
+  bool answered = false;
+  while (!answered && after_timeout < 50) {
+    if (std::chrono::steady_clock::now() >= timed_out) ++after_timeout;
+    answered = bus->exchange(hold, tx) == io::BusStatus::kOk;
+  }
+  ASSERT_TRUE(answered) << sim.read_until("\x01", 0.1);
+  EXPECT_LE(after_timeout, 10) << "answered within 10 cycles after the old session's timeout";
+  EXPECT_GE(after_timeout, 1) << "not before the old session's timeout";
+
+  // The new master inherits no powered drive: all six report the communication fault (0x8130)
+  // within the fault reaction time, with no torque, whatever it commands, until it resets.
+  bool all_faulted = false;
+  for (int k = 0; k < 100 && !all_faulted; ++k) {
+    ASSERT_EQ(bus->exchange(hold, tx), io::BusStatus::kOk);
+    all_faulted = true;
+    for (int i = 0; i < cia402::kAxes; ++i) {
+      all_faulted = all_faulted && state(tx, i) == cia402::State::kFault;
+    }
+  }
+  ASSERT_TRUE(all_faulted);
+  for (int k = 0; k < 40; ++k) ASSERT_EQ(bus->exchange(hold, tx), io::BusStatus::kOk);
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    const auto& t = tx[static_cast<std::size_t>(i)];
+    EXPECT_EQ(state(tx, i), cia402::State::kFault) << "axis " << i + 1;
+    EXPECT_EQ(t.error_code, 0x8130) << "axis " << i + 1;
+    EXPECT_EQ(t.torque, 0.0) << "axis " << i + 1;
+  }
+  enable_all(*bus, tx, true);  // the new master's fault reset, then the enable sequence
+
+  EXPECT_EQ(sim.wait(SIGTERM, 10.0), 0);
+  const std::string out = sim.read_until("axis 6:", 1.0);
+  const std::string takeover =
+      "drive bus session 2 from 127.0.0.1:" + std::to_string(bus->local_port()) +
+      "; communication fault on axes 1,2,3,4,5,6";
+  EXPECT_NE(out.find(takeover), std::string::npos) << out;
+  EXPECT_NE(out.find(" 2 sessions, "), std::string::npos) << out;
+  EXPECT_NE(out.find(" 0 jumps, 0 resyncs"), std::string::npos) << out;
+  EXPECT_EQ(out.find(" 0 foreign session"), std::string::npos) << "the stranger is counted\n"
+                                                               << out;
 }
 
 TEST(SimProcess, StreamsCameraFramesOverNatNet) {
