@@ -17,12 +17,16 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "child_process.hpp"
 #include "common/cia402.hpp"
+#include "io/config.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
 #include "io/drive_bus/wire.hpp"
 #include "io/natnet/client.hpp"
@@ -292,6 +296,46 @@ TEST(SimProcess, RefusesBadCommandLines) {
     EXPECT_NE(code, 0) << b.args[0] << " " << b.args[1];
     EXPECT_NE(out.find(b.expected), std::string::npos) << out;
   }
+}
+
+TEST(SimProcess, RefusesABusTimingTheSessionsCannotRelyOn) {
+  // drives.yaml with bus.session_timeout shorter than the drives' watchdog (80 cycles = 10 ms),
+  // or a sequence window shorter than the session timeout: a configuration error, exit 2.
+  namespace fs = std::filesystem;
+  const struct {
+    const char* from;
+    const char* to;
+    const char* expected;
+  } bad[] = {
+      {"session_timeout: 0.05", "session_timeout: 0.005", "bus.session_timeout 0.005"},
+      {"sequence_window: 4096", "sequence_window: 100", "bus.sequence_window 100"},
+  };
+  char tmpl[] = "/tmp/dartcatch-sim-config-XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const fs::path dir = tmpl;
+  fs::copy(io::default_config_dir(), dir, fs::copy_options::recursive);
+  std::string drives;
+  {
+    std::ifstream in(dir / "drives.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    drives = ss.str();
+  }
+  for (const auto& b : bad) {
+    std::string changed = drives;
+    const std::size_t at = changed.find(b.from);
+    ASSERT_NE(at, std::string::npos) << b.from;
+    changed.replace(at, std::strlen(b.from), b.to);
+    std::ofstream(dir / "drives.yaml") << changed;
+    Child sim({"--config", dir.string(), "--pace", "driven", "--drive-port", "0", "--natnet-port",
+               "0", "--duration", "0.01"});
+    ASSERT_TRUE(sim.started());
+    const int code = sim.wait(0, 20.0);
+    const std::string out = sim.read_until(b.expected, 1.0);
+    EXPECT_EQ(code, 2) << out;
+    EXPECT_NE(out.find(b.expected), std::string::npos) << out;
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
