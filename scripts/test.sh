@@ -3,8 +3,10 @@
 #   1. install missing Debian packages (scripts/setup.sh),
 #   2. release build of everything and all its tests (ctest, GUI tests under xvfb-run),
 #   3. ASan + UBSan build of the engine tests and their run,
-#   4. ThreadSanitizer build of test_runtime and the tests labelled runtime (a test failing on
-#      timing gets a second run there).
+#   4. ThreadSanitizer build of the threaded tests and their run: test_runtime, test_io's
+#      threaded suites (recorder, UDP drive bus, NatNet client/server) and test_process (the
+#      robot backend and dartcatch-sim, built without Qt); a test failing on timing gets a second
+#      run there, a ThreadSanitizer report fails the stage.
 # Usage: scripts/test.sh [--no-sanitizers]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,9 +23,9 @@ if [ "${1:-}" != "--no-sanitizers" ]; then
   scripts/build.sh asan
   ctest --preset asan
 
-  echo "== ThreadSanitizer build (test_runtime only) and runtime tests"
+  echo "== ThreadSanitizer build and the threaded tests"
   scripts/build.sh tsan
-  # The runtime tests run real 8 kHz threads, many times slower under TSan: a test that fails
+  # The threaded tests run real 8 kHz threads, many times slower under TSan: a test that fails
   # on timing gets a second run here (a second failure fails the stage; the first stays in the
   # log). A data race is not retried away: any ThreadSanitizer report in the log fails the stage.
   tsan_log=$(mktemp)

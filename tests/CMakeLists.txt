@@ -21,13 +21,25 @@ if(DARTCATCH_BUILD_TESTS)
                           rapidcheck rapidcheck_gtest GTest::gtest_main ${ARGN})
     target_compile_definitions(test_${layer} PRIVATE
                                DARTCATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    gtest_discover_tests(test_${layer} DISCOVERY_MODE PRE_TEST
+    # Under ThreadSanitizer only the tests that run threads are discovered (and so run):
+    # DARTCATCH_TSAN_FILTER_<layer> (a --gtest_filter), all of a layer without one.
+    set(_filter)
+    if(DARTCATCH_SANITIZE MATCHES "thread" AND DEFINED DARTCATCH_TSAN_FILTER_${layer})
+      set(_filter TEST_FILTER "${DARTCATCH_TSAN_FILTER_${layer}}")
+    endif()
+    gtest_discover_tests(test_${layer} DISCOVERY_MODE PRE_TEST ${_filter}
                          PROPERTIES LABELS "engine;${layer}" DISCOVERY_TIMEOUT 60)
   endfunction()
 
+  # The threaded tests of test_io: the recorder's logger thread, the UDP drive bus against a
+  # peer thread, the NatNet client against a server thread and the server's handshake thread.
+  # (test_runtime and test_process are threaded throughout.)
+  set(DARTCATCH_TSAN_FILTER_io "FlightRecorder.*:UdpDriveBus.*:NatNetClient.*:NatNetServer.*")
+
   # Note: gtest_discover_tests' LABELS "engine;${layer}" arrives as the single label engine
-  # (set_tests_properties takes the second word for a property name). The tsan preset selects
-  # label engine in a build that contains only test_runtime.
+  # (set_tests_properties takes the second word for a property name). The tsan preset builds
+  # test_runtime, test_io and test_process only and selects labels engine and app (the label of
+  # test_process), which leaves out the NOT_BUILT placeholders of the executables it skips.
   foreach(layer common model control motion tracking sim io runtime)
     dartcatch_layer_test(${layer})
   endforeach()
@@ -47,9 +59,19 @@ if(DARTCATCH_BUILD_TESTS)
     add_dependencies(test_app dartcatch-cli)
   endif()
 
+  # dartcatch-sim without the other applications (engine and CLI11, no Qt), for the process
+  # tests in a build with DARTCATCH_BUILD_APPS OFF (the tsan preset). The same two lines as in
+  # app/CMakeLists.txt.
+  option(DARTCATCH_BUILD_SIM "Build dartcatch-sim and test_process without the other apps" OFF)
+  if(DARTCATCH_BUILD_SIM AND NOT TARGET dartcatch-sim)
+    find_package(CLI11 REQUIRED)
+    add_executable(dartcatch-sim ${PROJECT_SOURCE_DIR}/app/sim/main.cpp)
+    target_link_libraries(dartcatch-sim PRIVATE dartcatch::engine CLI11::CLI11 dartcatch_warnings)
+  endif()
+
   # The simulator as a separate process (tests/process/*.cpp): starts dartcatch-sim as a child
   # and talks to it over loopback sockets, as the engine would.
-  if(DARTCATCH_BUILD_APPS AND TARGET dartcatch-sim)
+  if(TARGET dartcatch-sim)
     file(GLOB _process_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/process/*.cpp)
     if(_process_src)
       add_executable(test_process ${_process_src})
