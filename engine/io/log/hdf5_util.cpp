@@ -25,6 +25,11 @@ std::string error_text() {
   return s;
 }
 
+std::string error_suffix() {
+  const std::string s = error_text();
+  return s.empty() ? s : " (HDF5: " + s + ")";
+}
+
 Id memory_type(const log_schema::Column& c) {
   using T = log_schema::ColumnType;
   switch (c.type) {

@@ -54,6 +54,8 @@ class Id {
 void silence_errors();
 /// The innermost descriptions of the current thread's HDF5 error stack ("" if empty); clears it.
 [[nodiscard]] std::string error_text();
+/// " (HDF5: <error_text()>)", or "" if the stack is empty; clears it.
+[[nodiscard]] std::string error_suffix();
 
 /// Memory (native) and file (little-endian) type of a column; the caller closes strings.
 [[nodiscard]] Id memory_type(const log_schema::Column& c);

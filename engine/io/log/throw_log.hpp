@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -298,8 +299,28 @@ struct ThrowLog {
   std::vector<EventSample> events;
 };
 
-/// Reads a whole file; throws LogError for anything missing, truncated, corrupt (HDF5
-/// checksums) or of another schema version.
+// Limits of the reader: a file is untrusted input (a crafted one must give a LogError, never a
+// crash or an allocation the file's own bytes cannot back). docs/log-format.md "Untrusted files".
+/// Decoded samples of one file, all tables together [bytes] (≈ 13 min of an armed episode at
+/// 8 kHz with 360 frames/s; the reader holds a whole file in memory).
+inline constexpr std::uint64_t kMaxLogSampleBytes = std::uint64_t{4} << 30;
+/// A dataset may claim at most this many bytes per byte it stores: deflate's best ratio is
+/// 1032 : 1, shuffle and Fletcher-32 do not shrink anything.
+inline constexpr std::uint64_t kMaxLogCompressionRatio = 1100;
+/// Largest chunk (HDF5 allocates a whole chunk to read it); the writer's are ≤ 64 KiB.
+inline constexpr std::uint64_t kMaxLogChunkBytes = std::uint64_t{16} << 20;
+/// Largest string attribute and configuration text, most entries in /config.
+inline constexpr std::size_t kMaxLogAttributeText = 64 * 1024;
+inline constexpr std::size_t kMaxLogConfigText = 16 * 1024 * 1024;
+inline constexpr std::uint64_t kMaxLogConfigFiles = 256;
+
+/// Reads a whole file; throws LogError (naming the file and the attribute or dataset) for
+/// anything missing, truncated, corrupt (HDF5 checksums), of another schema version, of the
+/// wrong rank, shape or element type, or claiming more data than its storage or the limits above.
 [[nodiscard]] ThrowLog read_throw_log(const std::filesystem::path& path);
+/// The same from the bytes of a file in memory (HDF5's core driver; the fuzz target). `name`
+/// stands for the file in messages and in ThrowLog::path.
+[[nodiscard]] ThrowLog read_throw_log_image(std::span<const std::byte> bytes,
+                                            const std::string& name);
 
 }  // namespace dartcatch::io

@@ -1,8 +1,10 @@
 // read_throw_log(): the whole file into vectors, checked against the schema (offline).
 
 #include <array>
+#include <atomic>
 #include <cstring>
 #include <mutex>
+#include <span>
 
 #include "io/log/hdf5_util.hpp"
 #include "io/log/log_schema.hpp"
@@ -16,13 +18,12 @@ using log_schema::ColumnType;
 
 class Reader {
  public:
-  explicit Reader(std::filesystem::path p) : path_(std::move(p)) {}
+  /// `image`: the file's bytes in memory (read through HDF5's core driver), else read `path`.
+  Reader(std::filesystem::path p, std::span<const std::byte> image = {}, bool from_image = false)
+      : path_(std::move(p)), image_(image), from_image_(from_image) {}
 
   [[noreturn]] void fail(const std::string& what) const {
-    std::string detail = h5::error_text();
-    std::string msg = path_.string() + ": " + what;
-    if (!detail.empty()) msg += " (HDF5: " + detail + ")";
-    throw LogError(msg);
+    throw LogError(path_.string() + ": " + what + h5::error_suffix());
   }
 
   h5::Id open_attr(hid_t obj, const char* name, const char* where) const {
@@ -30,9 +31,25 @@ class Reader {
     if (!a) fail(std::string("missing attribute ") + where + name);
     return a;
   }
+  /// Elements of an attribute's dataspace (a crafted one may hold many: H5Aread would write
+  /// them all into the one value it is given).
+  void expect_points(hid_t attr, hssize_t n, const char* name, const char* where) const {
+    h5::Id s(H5Aget_space(attr), H5Sclose);
+    const hssize_t got = s ? H5Sget_simple_extent_npoints(s.get()) : -1;
+    if (got != n) {
+      fail(std::string("attribute ") + where + name + " holds " + std::to_string(got) +
+           " values, expected " + std::to_string(n));
+    }
+  }
   template <class T>
   T number(hid_t obj, const char* name, hid_t mem, const char* where = "/") const {
     h5::Id a = open_attr(obj, name, where);
+    expect_points(a.get(), 1, name, where);
+    h5::Id t(H5Aget_type(a.get()), H5Tclose);
+    const H5T_class_t cls = t ? H5Tget_class(t.get()) : H5T_NO_CLASS;
+    if (cls != H5T_INTEGER && cls != H5T_FLOAT) {
+      fail(std::string("attribute ") + where + name + " is not a number");
+    }
     T v{};
     if (H5Aread(a.get(), mem, &v) < 0) fail(std::string("cannot read attribute ") + where + name);
     return v;
@@ -51,59 +68,125 @@ class Reader {
   }
   std::string text(hid_t o, const char* n, const char* w = "/") const {
     h5::Id a = open_attr(o, n, w);
+    expect_points(a.get(), 1, n, w);
     h5::Id t(H5Aget_type(a.get()), H5Tclose);
     if (H5Tget_class(t.get()) != H5T_STRING || H5Tis_variable_str(t.get()) > 0) {
       fail(std::string("attribute ") + w + n + " is not a fixed-length string");
     }
     const std::size_t size = H5Tget_size(t.get());
+    if (size == 0 || size > kMaxLogAttributeText) {
+      fail(std::string("attribute ") + w + n + " is a string of " + std::to_string(size) +
+           " bytes (limit " + std::to_string(kMaxLogAttributeText) + ")");
+    }
     std::string s(size, '\0');
     if (H5Aread(a.get(), t.get(), s.data()) < 0) fail(std::string("cannot read ") + w + n);
     s.resize(strnlen(s.data(), s.size()));
     return s;
   }
 
-  /// Reads every column of `group` into `rows` samples; checks shapes, types and row counts.
+  /// Refuses a dataset that claims more data than its file storage can hold (each chunk is
+  /// compressed at most kMaxLogCompressionRatio : 1) or than the reader's hard limit, and chunks
+  /// larger than kMaxLogChunkBytes (HDF5 allocates a whole chunk to read it). Checked before
+  /// anything is allocated.
+  void check_storage(hid_t ds, const std::string& name, std::uint64_t logical_bytes,
+                     std::size_t element_bytes) const {
+    if (logical_bytes > kMaxLogSampleBytes) {
+      fail("dataset " + name + " claims " + std::to_string(logical_bytes) + " bytes (limit " +
+           std::to_string(kMaxLogSampleBytes) + ")");
+    }
+    const std::uint64_t stored = H5Dget_storage_size(ds);
+    if (logical_bytes > 0 && logical_bytes / kMaxLogCompressionRatio > stored) {
+      fail("dataset " + name + " claims " + std::to_string(logical_bytes) + " bytes but stores " +
+           std::to_string(stored) + " (more than " + std::to_string(kMaxLogCompressionRatio) +
+           ":1)");
+    }
+    h5::Id dcpl(H5Dget_create_plist(ds), H5Pclose);
+    if (dcpl && H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {
+      std::array<hsize_t, H5S_MAX_RANK> chunk{};
+      const int r = H5Pget_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+      std::uint64_t bytes = element_bytes;
+      for (int i = 0; i < r; ++i) {
+        if (chunk[static_cast<std::size_t>(i)] == 0 ||
+            bytes > kMaxLogChunkBytes / chunk[static_cast<std::size_t>(i)]) {
+          fail("dataset " + name + " has chunks larger than " + std::to_string(kMaxLogChunkBytes) +
+               " bytes");
+        }
+        bytes *= chunk[static_cast<std::size_t>(i)];
+      }
+      if (r < 0) fail("dataset " + name + ": cannot read its chunk layout");
+    }
+  }
+
+  /// Opens /group/c, checks rank (before reading any extent), shape, element type and storage.
+  h5::Id open_column(hid_t g, const char* group, const Column& c, hsize_t* rows) const {
+    const std::string name = std::string("/") + group + "/" + c.name;
+    h5::Id ds(H5Dopen2(g, c.name, H5P_DEFAULT), H5Dclose);
+    if (!ds) fail("missing dataset " + name);
+    h5::Id space(H5Dget_space(ds.get()), H5Sclose);
+    if (!space) fail("dataset " + name + ": cannot read its dataspace");
+    const int want_rank = (c.type == ColumnType::kChar || c.dim1 == 0) ? 1 : (c.dim2 == 0 ? 2 : 3);
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank != want_rank) {
+      fail("dataset " + name + " has rank " + std::to_string(rank) + ", expected " +
+           std::to_string(want_rank));
+    }
+    std::array<hsize_t, 3> dims{0, 0, 0};  // rank ≤ 3 checked above
+    if (H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) != rank) {
+      fail("dataset " + name + ": cannot read its extent");
+    }
+    if ((want_rank >= 2 && dims[1] != static_cast<hsize_t>(c.dim1)) ||
+        (want_rank == 3 && dims[2] != static_cast<hsize_t>(c.dim2))) {
+      fail("dataset " + name + " has the wrong shape");
+    }
+    h5::Id ftype(H5Dget_type(ds.get()), H5Tclose);
+    const H5T_class_t cls = ftype ? H5Tget_class(ftype.get()) : H5T_NO_CLASS;
+    const bool type_ok =
+        c.type == ColumnType::kChar
+            ? (cls == H5T_STRING && H5Tis_variable_str(ftype.get()) == 0 &&
+               H5Tget_size(ftype.get()) == static_cast<std::size_t>(c.dim1))
+            : ((c.type == ColumnType::kF64 ? cls == H5T_FLOAT : cls == H5T_INTEGER) &&
+               H5Tget_size(ftype.get()) == log_schema::element_size(c.type));
+    if (!type_ok) fail("dataset " + name + " has the wrong element type");
+    const std::size_t rb = log_schema::row_bytes(c);
+    if (dims[0] > kMaxLogSampleBytes / rb) {
+      fail("dataset " + name + " claims " + std::to_string(dims[0]) + " rows (limit " +
+           std::to_string(kMaxLogSampleBytes) + " bytes)");
+    }
+    const std::size_t element_bytes = rb / static_cast<std::size_t>(log_schema::elements(c));
+    check_storage(ds.get(), name, dims[0] * rb, element_bytes);
+    *rows = dims[0];
+    return ds;
+  }
+
+  /// Reads every column of `group` into `rows` samples; checks shapes, types and row counts of
+  /// all columns first, then allocates (within the budget left of kMaxLogSampleBytes).
   template <class S>
   void table(hid_t file, const char* group, std::span<const Column> cols, std::vector<S>& out) {
     h5::Id g(H5Gopen2(file, group, H5P_DEFAULT), H5Gclose);
     if (!g) fail(std::string("missing group /") + group);
-    bool first = true;
     hsize_t rows = 0;
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      hsize_t n = 0;
+      (void)open_column(g.get(), group, cols[i], &n);
+      if (i == 0) {
+        rows = n;
+      } else if (n != rows) {
+        fail("dataset /" + std::string(group) + "/" + cols[i].name + " has " + std::to_string(n) +
+             " rows, /" + group + "/" + cols[0].name + " has " + std::to_string(rows));
+      }
+    }
+    if (rows > (kMaxLogSampleBytes - budget_used_) / sizeof(S)) {
+      fail("/" + std::string(group) + ": " + std::to_string(rows) + " rows exceed the limit of " +
+           std::to_string(kMaxLogSampleBytes) + " bytes of samples per file");
+    }
+    budget_used_ += rows * sizeof(S);
+    out.assign(static_cast<std::size_t>(rows), S{});
+    if (rows == 0) return;
     std::vector<unsigned char> buf;
     for (const Column& c : cols) {
       const std::string name = std::string("/") + group + "/" + c.name;
-      h5::Id ds(H5Dopen2(g.get(), c.name, H5P_DEFAULT), H5Dclose);
-      if (!ds) fail("missing dataset " + name);
-      h5::Id space(H5Dget_space(ds.get()), H5Sclose);
-      const int want_rank =
-          (c.type == ColumnType::kChar || c.dim1 == 0) ? 1 : (c.dim2 == 0 ? 2 : 3);
-      std::array<hsize_t, 3> dims{0, 0, 0};
-      const int rank = H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
-      if (rank != want_rank) {
-        fail("dataset " + name + " has rank " + std::to_string(rank) + ", expected " +
-             std::to_string(want_rank));
-      }
-      if ((want_rank >= 2 && dims[1] != static_cast<hsize_t>(c.dim1)) ||
-          (want_rank == 3 && dims[2] != static_cast<hsize_t>(c.dim2))) {
-        fail("dataset " + name + " has the wrong shape");
-      }
-      h5::Id ftype(H5Dget_type(ds.get()), H5Tclose);
-      const H5T_class_t cls = H5Tget_class(ftype.get());
-      const bool type_ok =
-          c.type == ColumnType::kChar
-              ? (cls == H5T_STRING && H5Tget_size(ftype.get()) == static_cast<std::size_t>(c.dim1))
-              : ((c.type == ColumnType::kF64 ? cls == H5T_FLOAT : cls == H5T_INTEGER) &&
-                 H5Tget_size(ftype.get()) == log_schema::element_size(c.type));
-      if (!type_ok) fail("dataset " + name + " has the wrong element type");
-      if (first) {
-        rows = dims[0];
-        out.assign(static_cast<std::size_t>(rows), S{});
-        first = false;
-      } else if (dims[0] != rows) {
-        fail("dataset " + name + " has " + std::to_string(dims[0]) + " rows, /" + group + "/" +
-             cols[0].name + " has " + std::to_string(rows));
-      }
-      if (rows == 0) continue;
+      hsize_t n = 0;
+      h5::Id ds = open_column(g.get(), group, c, &n);
       const std::size_t rb = log_schema::row_bytes(c);
       buf.assign(rb * static_cast<std::size_t>(rows), 0);
       h5::Id mtype = h5::memory_type(c);
@@ -118,16 +201,38 @@ class Reader {
     }
   }
 
-  ThrowLog read() {
-    h5::silence_errors();
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path_, ec)) fail("no such file");
-    const htri_t is = H5Fis_hdf5(path_.c_str());
-    if (is <= 0) fail("not an HDF5 file (wrong signature or truncated)");
+  h5::Id open_file() const {
     h5::Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
-    h5::Id file(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose);
-    if (!file) fail("cannot open (truncated or corrupt)");
+    if (from_image_) {
+      // The core driver over a copy of the bytes (HDF5 owns it); nothing is written back.
+      if (H5Pset_fapl_core(fapl.get(), 1 << 16, 0) < 0 ||
+          H5Pset_file_image(fapl.get(), const_cast<std::byte*>(image_.data()), image_.size()) < 0) {
+        fail("cannot set up the in-memory file");
+      }
+    } else {
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(path_, ec)) fail("no such file");
+      const htri_t is = H5Fis_hdf5(path_.c_str());
+      if (is <= 0) fail("not an HDF5 file (wrong signature or truncated)");
+    }
+    // An image is opened under a name that cannot exist on disk (the core driver refuses an
+    // image whose name is an existing file) and is unique (HDF5 shares an open file by name).
+    static std::atomic<std::uint64_t> images{0};
+    const std::string name = from_image_ ? "/dev/null/dartcatch_log_image_" +
+                                               std::to_string(images.fetch_add(1))
+                                         : path_.string();
+    h5::Id file(H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose);
+    if (!file) {
+      fail(from_image_ ? "not an HDF5 file, or truncated or corrupt"
+                       : "cannot open (truncated or corrupt)");
+    }
+    return file;
+  }
+
+  ThrowLog read() {
+    h5::silence_errors();
+    h5::Id file = open_file();
     const hid_t f = file.get();
     ThrowLog log;
     log.path = path_;
@@ -173,9 +278,7 @@ class Reader {
       o.miss_distance = f64(g.get(), "miss_distance", w);
       {
         h5::Id a = open_attr(g.get(), "impact_board", w);
-        h5::Id s(H5Aget_space(a.get()), H5Sclose);
-        if (H5Sget_simple_extent_npoints(s.get()) != 2)
-          fail("/outcome/impact_board is not 2 values");
+        expect_points(a.get(), 2, "impact_board", w);
         if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, o.impact_board.data()) < 0) {
           fail("cannot read /outcome/impact_board");
         }
@@ -188,6 +291,10 @@ class Reader {
       if (!g) fail("missing group /config");
       H5G_info_t info{};
       if (H5Gget_info(g.get(), &info) < 0) fail("cannot list /config");
+      if (info.nlinks > kMaxLogConfigFiles) {
+        fail("/config holds " + std::to_string(info.nlinks) + " entries (limit " +
+             std::to_string(kMaxLogConfigFiles) + ")");
+      }
       for (hsize_t i = 0; i < info.nlinks; ++i) {
         char name[256];
         const ssize_t n = H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name,
@@ -203,7 +310,13 @@ class Reader {
         if (H5Tget_class(t.get()) != H5T_STRING || H5Tis_variable_str(t.get()) > 0) {
           fail(std::string("/config/") + name + " is not a fixed-length string");
         }
-        std::string s(H5Tget_size(t.get()), '\0');
+        const std::size_t size = H5Tget_size(t.get());
+        if (size == 0 || size > kMaxLogConfigText) {
+          fail(std::string("/config/") + name + " is a string of " + std::to_string(size) +
+               " bytes (limit " + std::to_string(kMaxLogConfigText) + ")");
+        }
+        check_storage(ds.get(), std::string("/config/") + name, size, size);
+        std::string s(size, '\0');
         if (H5Dread(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0) {
           fail(std::string("cannot read /config/") + name);
         }
@@ -220,10 +333,18 @@ class Reader {
 
  private:
   std::filesystem::path path_;
+  std::span<const std::byte> image_;
+  bool from_image_ = false;
+  std::uint64_t budget_used_ = 0;  ///< bytes of samples allocated so far (kMaxLogSampleBytes)
 };
 
 }  // namespace
 
 ThrowLog read_throw_log(const std::filesystem::path& path) { return Reader(path).read(); }
+
+ThrowLog read_throw_log_image(std::span<const std::byte> bytes, const std::string& name) {
+  if (bytes.empty()) throw LogError(name + ": not an HDF5 file (empty)");
+  return Reader(name, bytes, true).read();
+}
 
 }  // namespace dartcatch::io

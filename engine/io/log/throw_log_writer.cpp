@@ -128,7 +128,7 @@ struct Table {
         const int e = errno;
         *error = "write of dataset " + std::string(c.name) + " failed: " +
                  (e != 0 ? std::string(std::strerror(e)) : std::string("HDF5 error")) +
-                 " (HDF5: " + h5::error_text() + ")";
+                 h5::error_suffix();
         return false;
       }
     }
@@ -302,7 +302,7 @@ bool ThrowFileWriter::close(const ThrowOutcome* o, const ThrowDrops& d, std::str
   if (!ok || !closed) {
     *error = path_.string() + ": closing failed: " +
              (e != 0 ? std::string(std::strerror(e)) : std::string("HDF5 error")) +
-             " (HDF5: " + h5::error_text() + ")";
+             h5::error_suffix();
     return false;
   }
   return true;

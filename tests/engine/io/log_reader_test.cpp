@@ -18,11 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct LogFile {
-  test_log::TempDir dir{"reader"};
-  ThrowLog log = test_log::make_log(31, 1500);
-  fs::path path = dir.path / "throw_0001.h5";
-  LogFile() { write_throw_log(path, log, test_log::recorder_params(dir.path)); }
+struct LogFile : test_log::WrittenLog {
+  LogFile() : WrittenLog("reader", 31, 1500) {}
 };
 
 std::vector<char> bytes_of(const fs::path& p) {

@@ -14,6 +14,7 @@
 
 #include "io/config.hpp"
 #include "io/log/throw_log.hpp"
+#include "io/log/throw_log_writer.hpp"
 #include "model/dart_model.hpp"
 #include "tracking/synthetic_throw.hpp"
 #include "tracking/tracker.hpp"
@@ -168,5 +169,16 @@ inline bool record(io::FlightRecorder& rec, const io::ThrowLog& log) {
   if (log.has_outcome) accept(rec.end_throw(log.outcome));  // else the next begin closes it
   return ok;
 }
+
+/// A log of `make_log(seed, cycles)` written to `<fresh folder>/throw_0001.h5`.
+struct WrittenLog {
+  TempDir dir;
+  io::ThrowLog log;
+  fs::path path;
+  WrittenLog(const std::string& name, std::uint64_t seed, int cycles)
+      : dir(name), log(make_log(seed, cycles)), path(dir.path / "throw_0001.h5") {
+    io::write_throw_log(path, log, recorder_params(dir.path));
+  }
+};
 
 }  // namespace dartcatch::test_log
