@@ -225,12 +225,20 @@ struct RecorderHealth {
   std::uint64_t markers_dropped = 0;  ///< begin/end lost (ring full): the throw is incomplete
   std::uint64_t bytes_written = 0;    ///< sample bytes handed to HDF5
   std::filesystem::path last_file;    ///< last file written
+  /// Found at start in the folder, left by a process that died while writing: `.part` files
+  /// (kept, renamed to `*.h5.broken`, which the replay browser lists with the reader's error) and
+  /// a half-written last line of session.csv (removed). Not a failure: `state` stays kOk.
+  std::uint64_t stale_parts = 0;
+  std::string recovery;  ///< what was done ("" if the folder was clean), one clause per item
 };
 
 class FlightRecorder {
  public:
   /// Allocates the rings and starts the logger thread. Throws std::invalid_argument for bad
   /// params; an unusable folder is NOT an exception but RecorderState::kFolderUnusable.
+  /// Cleans up after a crash first (RecorderHealth::stale_parts, recovery): every `*.h5.part`
+  /// no process holds open is renamed to `*.h5.broken`, a half-written last line of
+  /// session.csv is cut off.
   FlightRecorder(const RecorderParams& params, RecorderContext context);
   /// Writes what is queued (an open throw is closed as incomplete), stops the thread.
   ~FlightRecorder();

@@ -263,24 +263,7 @@ TEST(FlightRecorder, UnusableFolderIsReportedAndNeverBlocks) {
   EXPECT_NE(h.message.find("throw_0001.h5.part"), std::string::npos) << h.message;
 }
 
-/// Runs `body` in a forked child; returns its exit status (or 128 + signal).
-template <class F>
-int in_child(F body) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    int code = 1;
-    try {
-      code = body();
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "child: %s\n", e.what());
-    }
-    std::fflush(stderr);
-    ::_exit(code);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+using test_log::in_child;
 
 TEST(FlightRecorder, FileSizeLimitIsReportedAndTheNextThrowWorksAgain) {
   test_log::TempDir dir("rec_fsize");

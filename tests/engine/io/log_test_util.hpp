@@ -3,6 +3,7 @@
 // synthetic throw (tracking::ThrowGenerator) run through tracking::Tracker gives the frames and
 // tracker outputs; the control cycles are synthetic but deterministic (every field set).
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -180,5 +181,24 @@ struct WrittenLog {
     io::write_throw_log(path, log, recorder_params(dir.path));
   }
 };
+
+/// Runs `body` in a forked child; returns its exit status (or 128 + signal).
+template <class F>
+int in_child(F body) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    int code = 1;
+    try {
+      code = body();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "child: %s\n", e.what());
+    }
+    std::fflush(stderr);
+    ::_exit(code);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
 
 }  // namespace dartcatch::test_log
