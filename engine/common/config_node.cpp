@@ -1,6 +1,7 @@
 #include "common/config_node.hpp"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace dartcatch {
@@ -19,6 +20,33 @@ std::string range_text(double lo, double hi, std::string_view unit) {
   return s;
 }
 
+/// yaml-cpp keeps every pair of a mapping, duplicates included, and `node[key]` finds the first:
+/// a key written twice (the second one silently ignored) is refused here, naming both lines.
+void check_duplicate_keys(const YAML::Node& node, const std::string& file,
+                          const std::string& path, int depth) {
+  if (depth > 64) throw ConfigError(file + ": nested deeper than 64 levels at '" + path + "'");
+  if (node.IsMap()) {
+    std::map<std::string, int> lines;  // key → first line (1-based)
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) continue;
+      const std::string& key = kv.first.Scalar();
+      const std::string full = path.empty() ? key : path + "." + key;
+      const int line = kv.first.Mark().line + 1;
+      const auto [it, inserted] = lines.emplace(key, line);
+      if (!inserted) {
+        throw ConfigError(file + ": key '" + full + "' is defined twice, at line " +
+                          std::to_string(it->second) + " and at line " + std::to_string(line) +
+                          " (remove one)");
+      }
+      check_duplicate_keys(kv.second, file, full, depth + 1);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      check_duplicate_keys(node[i], file, path + "[" + std::to_string(i) + "]", depth + 1);
+    }
+  }
+}
+
 }  // namespace
 
 ConfigNode ConfigNode::load_file(const std::string& file) {
@@ -32,6 +60,7 @@ ConfigNode ConfigNode::load_file(const std::string& file) {
                       ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(file + ": the top level must be a mapping of keys");
+  check_duplicate_keys(root, file, "", 0);
   return ConfigNode(root, file, "");
 }
 
@@ -44,6 +73,7 @@ ConfigNode ConfigNode::from_string(const std::string& yaml, const std::string& o
                       ": " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(origin + ": the top level must be a mapping of keys");
+  check_duplicate_keys(root, origin, "", 0);
   return ConfigNode(root, origin, "");
 }
 

@@ -1,6 +1,7 @@
 #include "io/config.hpp"
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace dartcatch::io {
@@ -31,7 +32,60 @@ ConfigNode open(const ConfigSource& src, const char* name) {
   return ConfigNode::from_string(text.str(), file);
 }
 
+/// How messages name a file of `src` (as ConfigNode does).
+std::string name_of(const ConfigSource& src, const char* name) {
+  if (src.texts != nullptr) return src.origin + name;
+  return (src.folder / name).string();
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
 }  // namespace
+
+double shortest_flight(const Config& c, std::string* profile) {
+  double shortest = std::numeric_limits<double>::infinity();
+  for (const sim::ThrowerProfile& p : c.thrower_sim.profiles) {
+    // |ż| ≤ |v| and drag only slows the dart: the flight lasts at least the release height
+    // above the board plane over the release speed.
+    const double t = (p.throws.release_z[0] - c.board.surface_z) / p.throws.speed[1];
+    if (t < shortest) {
+      shortest = t;
+      if (profile != nullptr) *profile = p.name;
+    }
+  }
+  return shortest;
+}
+
+void check_config_consistency(const Config& c, const std::string& runtime_file,
+                              const std::string& drives_file, const std::string& thrower_file,
+                              const std::string& board_file) {
+  const runtime::WatchdogParams& w = c.runtime.watchdog;
+  if (!(w.drive_timeout_cycles < c.drives.watchdog_cycles)) {
+    throw ConfigError(
+        runtime_file + ": key 'watchdog.drive_timeout_cycles' = " +
+        std::to_string(w.drive_timeout_cycles) + " must be shorter than " + drives_file +
+        ": key 'drive.watchdog_cycles' = " + std::to_string(c.drives.watchdog_cycles) +
+        " (the engine must notice a silent drive bus and stop the robot before the drives' own "
+        "watchdog switches the torque off)");
+  }
+  std::string profile;
+  const double flight = shortest_flight(c, &profile);
+  if (!(w.camera_timeout < flight)) {
+    const sim::ThrowerProfile* p = c.thrower_sim.find(profile);
+    throw ConfigError(
+        runtime_file + ": key 'watchdog.camera_timeout' = " + num(w.camera_timeout) +
+        " s must be shorter than the shortest flight, " + num(flight) + " s: " + thrower_file +
+        ": profile '" + profile + "' key 'release.z' min = " + num(p->throws.release_z[0]) +
+        " m, 'release.speed' max = " + num(p->throws.speed[1]) + " m/s, " + board_file +
+        ": key 'surface_z' = " + num(c.board.surface_z) +
+        " m (a camera gone silent in flight must be noticed before the dart arrives)");
+  }
+}
 
 std::filesystem::path default_config_dir() { return DARTCATCH_CONFIG_DIR; }
 
@@ -70,6 +124,8 @@ Config build_config(const ConfigSource& dir) {
   }
   c.recorder = parse_recorder_params(open(dir, "recorder.yaml"));
   c.runtime = runtime::parse_catch_params(open(dir, "runtime.yaml"));
+  check_config_consistency(c, name_of(dir, "runtime.yaml"), name_of(dir, "drives.yaml"),
+                           name_of(dir, "thrower.yaml"), name_of(dir, "board.yaml"));
   return c;
 }
 

@@ -65,6 +65,19 @@ using ConfigTexts = std::map<std::string, std::string>;
 [[nodiscard]] std::filesystem::path default_config_dir();
 
 /// Loads and validates every file of `dir`. Throws ConfigError with file, key and range.
+/// Checks between files (issue 14, item 8; docs/configuration.md "Checks between files"):
+/// runtime.yaml `watchdog.drive_timeout_cycles` < drives.yaml `drive.watchdog_cycles`, and
+/// runtime.yaml `watchdog.camera_timeout` < shortest_flight(). Throws ConfigError naming both
+/// files and keys with their values. Called by every load_config*; call it again after a live
+/// change of any of these keys.
+void check_config_consistency(const Config& c, const std::string& runtime_file = "runtime.yaml",
+                              const std::string& drives_file = "drives.yaml",
+                              const std::string& thrower_file = "thrower.yaml",
+                              const std::string& board_file = "board.yaml");
+/// A lower bound of the flight time of every thrower.yaml profile [s]: (release z min − board
+/// surface_z) / release speed max; `profile` gets the name of the fastest profile.
+[[nodiscard]] double shortest_flight(const Config& c, std::string* profile = nullptr);
+
 [[nodiscard]] Config load_config(const std::filesystem::path& dir = default_config_dir());
 
 struct LoadedConfig {

@@ -17,7 +17,7 @@ drive:
   fault_reaction_time: 1.0e-3 # "fault reaction active" (torque off) before "fault" [s]
   over_torque_time: 0.05      # target torque beyond peak_torque for longer than this → fault [s]
   max_speed: 300.0            # |motor speed| above this → over-speed fault [rad/s] (6 m/s of cable)
-  watchdog_cycles: 80         # no new process data for this many control cycles → fault [1] (10 ms; tolerates a shared VM's stalls over UDP)
+  watchdog_cycles: 100        # no new process data for this many control cycles → fault [1] (12.5 ms; tolerates a shared VM's stalls over UDP; longer than runtime.yaml's drive_timeout_cycles, checked at load)
 
 bus:
   backend: in_process         # in_process (lockstep with the simulator) | udp (dartcatch-sim, docs/drive-bus.md)

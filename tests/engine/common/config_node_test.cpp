@@ -7,19 +7,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include "config_test_util.hpp"
 #include "io/config.hpp"
 
 namespace dartcatch {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test_config::error_of;
 
 TEST(ConfigNode, NumberOutOfRangeNamesFileKeyAndRange) {
   const ConfigNode n = ConfigNode::from_string("winch: {inertia: -1}", "robot.yaml");

@@ -1,0 +1,183 @@
+// Configuration checks of issue 14, item 8: a key defined twice is an error naming the file, the
+// key and both lines (yaml-cpp alone keeps the first silently); runtime.yaml's watchdogs are
+// checked against drives.yaml's own watchdog and the shortest flight of thrower.yaml, naming both
+// files, the keys and their values; the shipped configuration passes.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <regex>
+#include <sstream>
+
+#include "common/config_node.hpp"
+#include "config_test_util.hpp"
+#include "io/config.hpp"
+
+namespace dartcatch {
+namespace {
+
+namespace fs = std::filesystem;
+
+using test_config::error_of;
+
+/// A copy of the shipped configuration folder (removed by the destructor).
+struct ConfigCopy {
+  fs::path dir;
+  explicit ConfigCopy(const std::string& name) {
+    dir = fs::temp_directory_path() / ("dartcatch_cfg_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    for (const auto& e : fs::directory_iterator(io::default_config_dir())) {
+      fs::copy_file(e.path(), dir / e.path().filename());
+    }
+  }
+  ~ConfigCopy() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  [[nodiscard]] std::vector<std::string> lines(const std::string& file) const {
+    std::ifstream in(dir / file);
+    std::vector<std::string> out;
+    for (std::string l; std::getline(in, l);) out.push_back(l);
+    return out;
+  }
+  void write(const std::string& file, const std::vector<std::string>& lines) const {
+    std::ofstream out(dir / file, std::ios::trunc);
+    for (const std::string& l : lines) out << l << "\n";
+  }
+  /// The 1-based line of the first line matching `pattern`.
+  [[nodiscard]] int line_of(const std::string& file, const std::string& pattern) const {
+    const std::vector<std::string> ls = lines(file);
+    for (std::size_t i = 0; i < ls.size(); ++i) {
+      if (std::regex_search(ls[i], std::regex(pattern))) return static_cast<int>(i) + 1;
+    }
+    ADD_FAILURE() << pattern << " not in " << file;
+    return 0;
+  }
+  /// Replaces the value of the first line `<indent>key: value` (keeps the comment out).
+  void set(const std::string& file, const std::string& key, const std::string& value) const {
+    std::vector<std::string> ls = lines(file);
+    const std::regex re("^(\\s*" + key + ":\\s*)[^#]*");
+    for (std::string& l : ls) {
+      std::smatch m;
+      if (std::regex_search(l, m, re)) {
+        l = m[1].str() + value + " " + m.suffix().str();
+        write(file, ls);
+        return;
+      }
+    }
+    ADD_FAILURE() << key << " not in " << file;
+  }
+};
+
+TEST(ConfigDuplicateKeys, ADuplicatedPeakTorqueNamesFileKeyAndBothLines) {
+  ConfigCopy c("dup");
+  const int real = c.line_of("robot.yaml", "^\\s+peak_torque:");
+  std::vector<std::string> ls = c.lines("robot.yaml");
+  const std::string indent = ls[static_cast<std::size_t>(real - 1)].substr(
+      0, ls[static_cast<std::size_t>(real - 1)].find('p'));
+  ls.insert(ls.begin() + real, indent + "peak_torque: 6000");  // right after the real one
+  c.write("robot.yaml", ls);
+  const std::string msg = error_of([&] { (void)io::load_config(c.dir); });
+  EXPECT_NE(msg.find((c.dir / "robot.yaml").string() +
+                     ": key 'winch.peak_torque' is defined "
+                     "twice, at line " +
+                     std::to_string(real) + " and at line " + std::to_string(real + 1)),
+            std::string::npos)
+      << msg;
+  // Also when the second one is far away (appended at the end of the section's file).
+  ConfigCopy d("dup_end");
+  std::vector<std::string> ld = d.lines("runtime.yaml");
+  ld.push_back("hold_time: 2.0");
+  d.write("runtime.yaml", ld);
+  const std::string m2 = error_of([&] { (void)io::load_config(d.dir); });
+  EXPECT_NE(m2.find("runtime.yaml: key 'hold_time' is defined twice, at line " +
+                    std::to_string(d.line_of("runtime.yaml", "^hold_time:")) + " and at line " +
+                    std::to_string(ld.size())),
+            std::string::npos)
+      << m2;
+}
+
+TEST(ConfigDuplicateKeys, InsideListsAndInTextsOfALog) {
+  const std::string yaml =
+      "cables:\n"
+      "  - anchor: [1, 2, 3]\n"
+      "    wrap: 1\n"
+      "  - anchor: [1, 2, 3]\n"
+      "    wrap: 1\n"
+      "    wrap: -1\n";
+  const std::string msg =
+      error_of([&] { (void)ConfigNode::from_string(yaml, "log.h5:/config/r"); });
+  EXPECT_NE(msg.find("log.h5:/config/r: key 'cables[1].wrap' is defined twice, at line 5 and at "
+                     "line 6"),
+            std::string::npos)
+      << msg;
+  // The same key in different mappings is fine.
+  EXPECT_NO_THROW((void)ConfigNode::from_string("a: {x: 1}\nb: {x: 2}\n", "f.yaml"));
+  io::ConfigTexts texts = io::load_config_with_texts().texts;
+  texts["motion.yaml"] += "\nlimits:\n  v_max: 9\n";
+  const std::string m3 =
+      error_of([&] { (void)io::load_config_from_texts(texts, "t.h5:/config/"); });
+  EXPECT_NE(m3.find("t.h5:/config/motion.yaml: key 'limits' is defined twice"), std::string::npos)
+      << m3;
+}
+
+TEST(ConfigCrossChecks, TheEnginesDriveTimeoutMustBeShorterThanTheDrivesWatchdog) {
+  // The engine counts control cycles without drive feedback (runtime.yaml) and must react —
+  // fault, controlled stop — while the drives still hold torque; their own watchdog (drives.yaml)
+  // switches the torque off when the engine's data stop coming. So engine < drive, strictly.
+  ConfigCopy c("drive_wd");
+  c.set("runtime.yaml", "drive_timeout_cycles", "80");
+  c.set("drives.yaml", "watchdog_cycles", "80");
+  const std::string msg = error_of([&] { (void)io::load_config(c.dir); });
+  EXPECT_NE(msg.find((c.dir / "runtime.yaml").string() +
+                     ": key 'watchdog.drive_timeout_cycles' = 80 must be shorter than " +
+                     (c.dir / "drives.yaml").string() + ": key 'drive.watchdog_cycles' = 80"),
+            std::string::npos)
+      << msg;
+  c.set("runtime.yaml", "drive_timeout_cycles", "120");
+  EXPECT_NE(error_of([&] { (void)io::load_config(c.dir); }).find("= 120 must be shorter than"),
+            std::string::npos);
+  c.set("runtime.yaml", "drive_timeout_cycles", "79");
+  const io::Config ok = io::load_config(c.dir);
+  EXPECT_EQ(ok.runtime.watchdog.drive_timeout_cycles, 79);
+  EXPECT_EQ(ok.drives.watchdog_cycles, 80);
+}
+
+TEST(ConfigCrossChecks, TheCameraTimeoutMustBeShorterThanTheShortestFlight) {
+  const io::Config shipped = io::load_config();
+  std::string profile;
+  const double flight = io::shortest_flight(shipped, &profile);
+  EXPECT_EQ(profile, "fast");
+  EXPECT_NEAR(flight, (1.9 - 0.0) / 8.0, 1e-12);  // thrower.yaml: release z ≥ 1.9 m, ≤ 8 m/s
+  ConfigCopy c("camera_wd");
+  c.set("runtime.yaml", "camera_timeout", "0.3");
+  const std::string msg = error_of([&] { (void)io::load_config(c.dir); });
+  EXPECT_NE(msg.find((c.dir / "runtime.yaml").string() +
+                     ": key 'watchdog.camera_timeout' = 0.3 s must be shorter than the shortest "
+                     "flight, 0.2375 s: " +
+                     (c.dir / "thrower.yaml").string() +
+                     ": profile 'fast' key 'release.z' min = 1.9 m, 'release.speed' max = 8 m/s, " +
+                     (c.dir / "board.yaml").string() + ": key 'surface_z' = 0 m"),
+            std::string::npos)
+      << msg;
+  c.set("runtime.yaml", "camera_timeout", "0.2");
+  EXPECT_EQ(io::load_config(c.dir).runtime.watchdog.camera_timeout, 0.2);
+}
+
+TEST(ConfigCrossChecks, TheShippedConfigurationPasses) {
+  const io::Config c = io::load_config();
+  EXPECT_NO_THROW(io::check_config_consistency(c));
+  std::printf(
+      "drive timeout %d cycles < drive watchdog %ld cycles; camera timeout %.3f s < "
+      "shortest flight %.4f s\n",
+      c.runtime.watchdog.drive_timeout_cycles, c.drives.watchdog_cycles,
+      c.runtime.watchdog.camera_timeout, io::shortest_flight(c));
+  EXPECT_LT(c.runtime.watchdog.drive_timeout_cycles, c.drives.watchdog_cycles);
+  EXPECT_LT(c.runtime.watchdog.camera_timeout, io::shortest_flight(c));
+}
+
+}  // namespace
+}  // namespace dartcatch
