@@ -16,6 +16,9 @@ namespace {
 using log_schema::Column;
 using log_schema::ColumnType;
 
+/// Most chunks per dataset whose stored size is checked (a 13-minute log has a few thousand).
+constexpr std::uint64_t kMaxLogChunks = std::uint64_t{1} << 20;
+
 class Reader {
  public:
   /// `image`: the file's bytes in memory (read through HDF5's core driver), else read `path`.
@@ -114,6 +117,52 @@ class Reader {
         bytes *= chunk[static_cast<std::size_t>(i)];
       }
       if (r < 0) fail("dataset " + name + ": cannot read its chunk layout");
+      check_chunks(ds, name, std::span(chunk.data(), static_cast<std::size_t>(r)), bytes);
+    }
+  }
+
+  /// The stored size of every allocated chunk: HDF5 1.10's Fletcher-32 filter reads
+  /// `size − 4` bytes of a chunk of fewer than 4 (an unsigned underflow: out-of-bounds read,
+  /// found by the fuzzer), and no chunk may be far larger than its data. At most
+  /// kMaxLogChunks chunk positions per dataset are looked up (each in O(log n)).
+  void check_chunks(hid_t ds, const std::string& name, std::span<const hsize_t> chunk,
+                    std::uint64_t chunk_bytes) const {
+    h5::Id space(H5Dget_space(ds), H5Sclose);
+    std::array<hsize_t, H5S_MAX_RANK> dims{};
+    const int rank = H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+    if (rank < 0 || static_cast<std::size_t>(rank) != chunk.size()) {
+      fail("dataset " + name + ": its chunks do not match its rank");
+    }
+    std::array<hsize_t, H5S_MAX_RANK> grid{};  // chunks along each dimension
+    std::uint64_t positions = 1;
+    for (int i = 0; i < rank; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      grid[k] = (dims[k] + chunk[k] - 1) / chunk[k];
+      if (grid[k] == 0) return;  // empty
+      if (grid[k] > kMaxLogChunks || positions > kMaxLogChunks / grid[k]) {
+        fail("dataset " + name + " has more than " + std::to_string(kMaxLogChunks) + " chunks");
+      }
+      positions *= grid[k];
+    }
+    const std::uint64_t max_stored = chunk_bytes + chunk_bytes / 64 + 1024;  // deflate's worst
+    std::array<hsize_t, H5S_MAX_RANK> index{}, offset{};
+    for (std::uint64_t n = 0; n < positions; ++n) {
+      std::uint64_t rest = n;
+      for (int i = rank - 1; i >= 0; --i) {
+        const auto k = static_cast<std::size_t>(i);
+        index[k] = rest % grid[k];
+        rest /= grid[k];
+        offset[k] = index[k] * chunk[k];
+      }
+      hsize_t stored = 0;
+      if (H5Dget_chunk_storage_size(ds, offset.data(), &stored) < 0) {
+        H5Eclear2(H5E_DEFAULT);
+        continue;  // not allocated: read as the fill value, no filter runs
+      }
+      if (stored != 0 && (stored < 4 || stored > max_stored)) {
+        fail("dataset " + name + " has a chunk of " + std::to_string(stored) +
+             " stored bytes (corrupt chunk index)");
+      }
     }
   }
 

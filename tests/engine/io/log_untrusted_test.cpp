@@ -261,6 +261,12 @@ TEST(ThrowLogCorpus, EveryFileAndMutationIsReadOrRefused) {
     const std::vector<std::byte> file = bytes_of(entry.path());
     SCOPED_TRACE(name);
     const bool ok = read_or_refuse(file, name);
+    try {
+      (void)read_throw_log_image(file, name);
+      std::printf("%s: read\n", name.c_str());
+    } catch (const LogError& e) {
+      std::printf("%s\n", e.what());
+    }
     if (name.rfind("valid_", 0) == 0) EXPECT_TRUE(ok) << "a valid seed was refused";
     if (name.rfind("crafted_", 0) == 0) EXPECT_FALSE(ok) << "a crafted seed was accepted";
     if (name.rfind("valid_", 0) == 0 || name.rfind("regression_", 0) == 0) {
