@@ -86,7 +86,8 @@ int ThrowTableModel::rescan() {
   if (folder_.isEmpty()) return 0;
   const QDir dir(folder_);
   const QFileInfoList files =
-      dir.entryInfoList({QStringLiteral("throw_*.h5")}, QDir::Files, QDir::Name);
+      dir.entryInfoList({QStringLiteral("throw_*.h5"), QStringLiteral("throw_*.broken")},
+                        QDir::Files, QDir::Name);
   QSet<QString> present;
   int listed = 0;
   for (const QFileInfo& fi : files) {

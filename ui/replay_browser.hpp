@@ -4,7 +4,11 @@
 // miss distance, the key timings (throw detected, first valid prediction, board settled, impact)
 // — sorted and filtered through a QSortFilterProxyModel (free text, target, hit/miss/unreadable).
 // A file the reader refuses is listed as unreadable with the reader's message (tool tip and
-// "result" column), never a crash. The folder is watched (QFileSystemWatcher plus a 2 s poll):
+// "result" column), never a crash; so is a `throw_*.broken` file (a `.part` the flight recorder
+// found at start, left by a process that died while writing it). Files are read by
+// io::read_throw_log on the model's own worker thread — never on the GUI thread nor on an engine
+// thread; the reader treats every file as untrusted (checked ranks, shapes, types, sizes capped
+// by the file's storage and a limit; fuzzed: docs/log-format.md "Untrusted files"). The folder is watched (QFileSystemWatcher plus a 2 s poll):
 // new throws appear as they land. A file is read once per (size, modification time), on a
 // background thread (a whole log takes ≈ 0.1 s): its row shows "reading…" until then.
 
@@ -28,7 +32,7 @@ class QTimer;
 
 namespace dartcatch::ui {
 
-/// The rows: one ThrowEntry per throw_*.h5 file of the folder.
+/// The rows: one ThrowEntry per throw_*.h5 (and throw_*.broken) file of the folder.
 class ThrowTableModel : public QAbstractTableModel {
   Q_OBJECT
 

@@ -76,6 +76,11 @@ ThrowEntry read_throw_entry(const std::filesystem::path& path) {
     e.file = QString::fromStdString(path.filename().string());
     e.readable = false;
     e.error = QString::fromUtf8(ex.what());
+    if (path.extension() == ".broken") {
+      const QString why = QStringLiteral(
+          "a throw being written when a recorder died, kept by the next recorder at start");
+      e.error = QStringLiteral("%1 (%2)").arg(e.error, why);
+    }
   }
   const QFileInfo info(QString::fromStdString(path.string()));
   e.size = info.size();

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "engine/io/log_craft.hpp"
 #include "fake_engine.hpp"
 #include "io/log/throw_log.hpp"
 #include "runtime/catch_loop.hpp"
@@ -217,6 +218,73 @@ class ReplayTest : public QObject {
     QCOMPARE(b->proxy()->rowCount(), hits);
     b->resultBox()->setCurrentIndex(b->resultBox()->findData("miss"));
     QCOMPARE(b->proxy()->rowCount(), 3 - hits);
+  }
+
+  // Issue 14, item 7: a folder of good logs next to crafted ones (a dataset of rank 8, an extent
+  // far beyond the stored bytes, a truncated and an empty file, a kept `.broken` from a crash):
+  // the browser lists every one, the bad ones as unreadable with the reader's message, the good
+  // ones readable; the reading happens on the model's worker thread (setFolder returns with the
+  // rows still "loading"); opening a bad one is refused; the process survives.
+  void browserSurvivesCraftedFilesNextToGoodOnes() {
+    QTemporaryDir dir;
+    const auto at = [&](const char* n) { return dir.filePath(n); };
+    for (const QString& f : logs().files) {
+      QVERIFY(QFile::copy(f, dir.filePath(QFileInfo(f).fileName())));
+    }
+    QVERIFY(QFile::copy(logs().files[0], at("throw_0011.h5")));
+    QVERIFY(dartcatch::test_log::replace_dataset(at("throw_0011.h5").toStdString(), "/cycles/time",
+                                                 H5T_IEEE_F64LE, {8, 1, 1, 1, 1, 1, 1, 1},
+                                                 {8, 1, 1, 1, 1, 1, 1, 1}, 8));
+    QVERIFY(QFile::copy(logs().files[1], at("throw_0012.h5")));
+    QVERIFY(dartcatch::test_log::replace_dataset(at("throw_0012.h5").toStdString(),
+                                                 "/frames/covariance", H5T_IEEE_F64LE,
+                                                 {5'000'000, 10, 10}, {16, 10, 10}, 16));
+    QFile src(logs().files[2]);
+    QVERIFY(src.open(QIODevice::ReadOnly));
+    const QByteArray full = src.readAll();
+    const auto put = [&](const char* n, const QByteArray& bytes) {
+      QFile f(at(n));
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(bytes);
+    };
+    put("throw_0013.h5", full.left(full.size() / 3));
+    put("throw_0014.h5", QByteArray());
+    put("throw_0015.h5.broken", full.left(full.size() / 2));
+    put("throw_0016.h5.part", full.left(100));  // being written: not listed
+    ui::ThrowBrowser b;
+    b.resize(1200, 500);
+    b.show();
+    b.setFolder(dir.path());
+    ui::ThrowTableModel* m = b.model();
+    QCOMPARE(m->rowCount(), 8);
+    QVERIFY2(m->loading(), "the files are read off the GUI thread, after setFolder returned");
+    wait_listed(&b);
+    for (const QString& f : logs().files) {
+      const int row = m->rowOf(QFileInfo(f).fileName());
+      QVERIFY(row >= 0);
+      QVERIFY2(m->entry(row).readable, qPrintable(m->entry(row).error));
+    }
+    const std::pair<const char*, const char*> bad[] = {
+        {"throw_0011.h5", "dataset /cycles/time has rank 8, expected 1"},
+        {"throw_0012.h5", "dataset /frames/covariance claims 4000000000 bytes but stores"},
+        {"throw_0013.h5", "throw_0013.h5: "},
+        {"throw_0014.h5", "throw_0014.h5: "},
+        {"throw_0015.h5.broken", "kept by the next recorder at start"}};
+    for (const auto& [file, what] : bad) {
+      const int row = m->rowOf(file);
+      QVERIFY2(row >= 0, file);
+      const ui::ThrowEntry& e = m->entry(row);
+      QVERIFY2(!e.readable, file);
+      QVERIFY2(e.error.contains(what), qPrintable(QString(file) + ": " + e.error));
+      const QString result = m->data(m->index(row, ui::ThrowTableModel::kResult)).toString();
+      QVERIFY2(result.endsWith("unreadable"), qPrintable(result));
+      QVERIFY(m->data(m->index(row, 0), Qt::ToolTipRole).toString().contains(e.error));
+    }
+    QCOMPARE(m->rowOf("throw_0016.h5.part"), -1);
+    ui::ReplayWindow w(dartcatch::ui_test::shipped_config());
+    QVERIFY(!w.openThrow(at("throw_0011.h5")));
+    QVERIFY2(w.errorText().contains("rank 8"), qPrintable(w.errorText()));
+    QVERIFY(w.openThrow(dir.filePath(QFileInfo(logs().files[0]).fileName())));
   }
 
   void newThrowsAppearAsTheyLand() {
