@@ -10,8 +10,15 @@
 //         -DDARTCATCH_BUILD_FUZZERS=ON -DDARTCATCH_BUILD_TESTS=OFF \
 //         -DDARTCATCH_BUILD_BENCHMARKS=OFF -DDARTCATCH_BUILD_APPS=OFF
 //   ninja -C build/fuzz throw_log_reader_fuzz
-//   build/fuzz/tests/fuzz/throw_log_reader_fuzz -max_total_time=180 -rss_limit_mb=2048 \
-//       -timeout=10 -max_len=262144 NEW_CORPUS_DIR tests/fuzz/corpus/throw_log
+//   ASAN_OPTIONS=detect_leaks=0 build/fuzz/tests/fuzz/throw_log_reader_fuzz -max_total_time=180 \
+//       -rss_limit_mb=2048 -timeout=10 -max_len=262144 NEW_CORPUS_DIR tests/fuzz/corpus/throw_log
+//
+// detect_leaks=0: libhdf5 1.10.8 leaks on some of its error paths (LeakSanitizer: direct leaks
+// from malloc inside libhdf5_serial, ~40 bytes per refused input; no handle of the reader is
+// left open). First runs (2026-12-19, 2 shared cores): a SIGSEGV in H5_checksum_fletcher32
+// within 408 executions (a chunk of 1 stored byte; fixed: the reader checks every chunk's stored
+// size, regression_fletcher32_short_chunk.h5), then 180 s / 5910 executions, 487 edges, no
+// crash.
 //
 // The seed corpus (tests/fuzz/corpus/throw_log: small valid logs and crafted ones) is replayed
 // in CI by ThrowLogCorpus.* in tests/engine/io/log_corpus_test.cpp.
