@@ -240,13 +240,16 @@ TEST(ThrowLogCorpus, Write) {
 /// Reads an image; true if accepted, false if refused with a LogError naming it. Anything else
 /// (another exception) fails the test; a crash ends it.
 bool read_or_refuse(const std::vector<std::byte>& image, const std::string& name) {
+  bool ok = false;
   try {
     (void)read_throw_log_image(image, name);
-    return true;
+    ok = true;
   } catch (const LogError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(name + ": ", 0), 0u) << e.what();
-    return false;
   }
+  // Refused or not, the reader leaves no HDF5 object open.
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
+  return ok;
 }
 
 TEST(ThrowLogCorpus, EveryFileAndMutationIsReadOrRefused) {
