@@ -3,6 +3,7 @@
 // synthetic throw (tracking::ThrowGenerator) run through tracking::Tracker gives the frames and
 // tracker outputs; the control cycles are synthetic but deterministic (every field set).
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -14,6 +15,7 @@
 
 #include "io/config.hpp"
 #include "io/log/throw_log.hpp"
+#include "io/log/throw_log_writer.hpp"
 #include "model/dart_model.hpp"
 #include "tracking/synthetic_throw.hpp"
 #include "tracking/tracker.hpp"
@@ -167,6 +169,36 @@ inline bool record(io::FlightRecorder& rec, const io::ThrowLog& log) {
   for (; e < log.events.size(); ++e) accept(rec.push(log.events[e]));
   if (log.has_outcome) accept(rec.end_throw(log.outcome));  // else the next begin closes it
   return ok;
+}
+
+/// A log of `make_log(seed, cycles)` written to `<fresh folder>/throw_0001.h5`.
+struct WrittenLog {
+  TempDir dir;
+  io::ThrowLog log;
+  fs::path path;
+  WrittenLog(const std::string& name, std::uint64_t seed, int cycles)
+      : dir(name), log(make_log(seed, cycles)), path(dir.path / "throw_0001.h5") {
+    io::write_throw_log(path, log, recorder_params(dir.path));
+  }
+};
+
+/// Runs `body` in a forked child; returns its exit status (or 128 + signal).
+template <class F>
+int in_child(F body) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    int code = 1;
+    try {
+      code = body();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "child: %s\n", e.what());
+    }
+    std::fflush(stderr);
+    ::_exit(code);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 }  // namespace dartcatch::test_log
