@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/engine_setup.hpp"
 #include "io/config.hpp"
 #include "io/log/throw_log.hpp"
 #include "runtime/engine_api.hpp"
@@ -137,12 +138,8 @@ std::optional<model::TargetArea> target_and_profile(const std::string& target,
     *error = "unknown target '" + target + "': use T1…T20, D1…D20, S1…S20, SO1…SO20, OB or BULL";
     return std::nullopt;
   }
-  if (cfg.thrower_sim.find(profile) == nullptr) {
-    std::string names;
-    for (const std::string& n : sim::SimulatedThrower::profile_names(cfg.thrower_sim)) {
-      names += (names.empty() ? "" : ", ") + n;
-    }
-    *error = "unknown profile '" + profile + "': one of " + names;
+  if (std::string e = profile_error(profile, cfg); !e.empty()) {
+    *error = std::move(e);
     return std::nullopt;
   }
   return area;
@@ -278,11 +275,9 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
   struct Options {
     double seconds = 30.0;
     std::string target = "T20";
-    std::string profile = "amateur";
     double throw_every = 3.0;
-    std::uint64_t seed = 1;
     std::string json;
-    std::string camera, multicast, drives, log;
+    EngineChoice engine;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -294,18 +289,11 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::Range(1.0, 3600.0))
       ->capture_default_str();
   cmd->add_option("--target", opt->target, "target area (T20, D5, BULL, …)")->capture_default_str();
-  cmd->add_option("--profile", opt->profile, "thrower profile")->capture_default_str();
   cmd->add_option("--throw-every", opt->throw_every, "seconds between throws")
       ->check(CLI::Range(1.0, 60.0))
       ->capture_default_str();
-  cmd->add_option("--seed", opt->seed, "seed")->capture_default_str();
   cmd->add_option("--json", opt->json, "print one JSON object to '-' (stdout)");
-  cmd->add_option("--camera", opt->camera,
-                  "robot: NatNet camera server IPv4[:PORT] (Motive, dartcatch-sim); with --camera "
-                  "or --drives the engine drives an external robot and nobody is simulated");
-  cmd->add_option("--multicast", opt->multicast, "robot: camera frames from this multicast group");
-  cmd->add_option("--drives", opt->drives, "robot: UDP drive-bus peer IPv4[:PORT]");
-  cmd->add_option("--log", opt->log, "flight recorder folder: one HDF5 file per armed throw");
+  add_engine_options(cmd, opt->engine);
   cmd->callback([opt, &global] {
     auto fail = [](const std::string& m) {
       std::cerr << "realtime: " << m << '\n';
@@ -315,32 +303,11 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
     const io::Config& cfg = loaded.config;
     std::string error;
     const std::optional<model::TargetArea> target =
-        target_and_profile(opt->target, opt->profile, cfg, &error);
+        target_and_profile(opt->target, opt->engine.profile, cfg, &error);
     if (!target) fail(error);
-    const bool robot = !opt->camera.empty() || !opt->drives.empty();
-    std::unique_ptr<runtime::Engine> engine;
-    try {
-      if (robot) {
-        runtime::RobotEngineOptions ro;
-        ro.camera_server = opt->camera;
-        ro.camera_multicast = opt->multicast;
-        ro.drive_peer = opt->drives;
-        ro.auto_enable = true;
-        ro.log_folder = opt->log;
-        ro.config_texts = loaded.texts;
-        engine = runtime::make_robot_engine(cfg, ro);
-      } else {
-        runtime::SimulatedEngineOptions eo;
-        eo.seed = opt->seed;
-        eo.profile = opt->profile;
-        eo.log_folder = opt->log;
-        eo.config_texts = loaded.texts;
-        engine = runtime::make_simulated_engine(cfg, eo);
-      }
-    } catch (const std::exception& e) {
-      fail(e.what());
-    }
-    std::cerr << "realtime: " << engine->info().description << '\n';
+    const bool robot = opt->engine.robot();
+    const std::unique_ptr<runtime::Engine> engine =
+        make_engine_or_fail("realtime", opt->engine, loaded, /*auto_enable=*/true);
     engine->start();
     auto wait_state = [&](runtime::CatchState s, double timeout) {
       const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);

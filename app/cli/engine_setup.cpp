@@ -1,0 +1,73 @@
+// The engine of `realtime` and `console` (engine_setup.hpp).
+
+#include "cli/engine_setup.hpp"
+
+#include <iostream>
+#include <stdexcept>
+
+#include "sim/thrower.hpp"
+
+namespace dartcatch::cli {
+
+void add_engine_options(CLI::App* cmd, EngineChoice& choice) {
+  cmd->add_option("--seed", choice.seed, "seed of the simulator")->capture_default_str();
+  cmd->add_option("--profile", choice.profile, "thrower profile of the simulator")
+      ->capture_default_str();
+  cmd->add_option("--camera", choice.camera,
+                  "robot: NatNet camera server IPv4[:PORT] (Motive, dartcatch-sim); with --camera "
+                  "or --drives the engine drives an external robot and nobody is simulated");
+  cmd->add_option("--multicast", choice.multicast,
+                  "robot: camera frames from this multicast group");
+  cmd->add_option("--drives", choice.drives, "robot: UDP drive-bus peer IPv4[:PORT]");
+  cmd->add_option("--log", choice.log, "flight recorder folder: one HDF5 file per armed throw");
+}
+
+std::string profile_error(const std::string& profile, const io::Config& cfg) {
+  if (cfg.thrower_sim.find(profile) != nullptr) return "";
+  std::string names;
+  for (const std::string& n : sim::SimulatedThrower::profile_names(cfg.thrower_sim)) {
+    names += (names.empty() ? "" : ", ") + n;
+  }
+  return "unknown profile '" + profile + "': one of " + names;
+}
+
+std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,
+                                             const io::LoadedConfig& loaded, bool auto_enable) {
+  if (choice.robot()) {
+    runtime::RobotEngineOptions ro;
+    ro.camera_server = choice.camera;
+    ro.camera_multicast = choice.multicast;
+    ro.drive_peer = choice.drives;
+    ro.auto_enable = auto_enable;
+    ro.log_folder = choice.log;
+    ro.config_texts = loaded.texts;
+    return runtime::make_robot_engine(loaded.config, ro);
+  }
+  if (const std::string e = profile_error(choice.profile, loaded.config); !e.empty()) {
+    throw std::runtime_error(e);
+  }
+  runtime::SimulatedEngineOptions eo;
+  eo.seed = choice.seed;
+  eo.profile = choice.profile;
+  eo.auto_enable = auto_enable;
+  eo.log_folder = choice.log;
+  eo.config_texts = loaded.texts;
+  return runtime::make_simulated_engine(loaded.config, eo);
+}
+
+std::unique_ptr<runtime::Engine> make_engine_or_fail(const char* command,
+                                                     const EngineChoice& choice,
+                                                     const io::LoadedConfig& loaded,
+                                                     bool auto_enable) {
+  std::unique_ptr<runtime::Engine> engine;
+  try {
+    engine = make_engine(choice, loaded, auto_enable);
+  } catch (const std::exception& e) {
+    std::cerr << command << ": " << e.what() << '\n';
+    throw CLI::RuntimeError(2);
+  }
+  std::cerr << command << ": " << engine->info().description << '\n';
+  return engine;
+}
+
+}  // namespace dartcatch::cli

@@ -1,0 +1,48 @@
+#pragma once
+// The engine of the clock-paced commands (`realtime`, `console`): the embedded simulator by
+// default, the robot engine with --camera / --drives. One set of options and one function that
+// builds the engine from them, so that both commands connect the same way.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "io/config.hpp"
+#include "runtime/engine_api.hpp"
+
+namespace dartcatch::cli {
+
+struct EngineChoice {
+  std::uint64_t seed = 1;             ///< simulator: seed
+  std::string profile = "amateur";    ///< simulator: thrower profile (thrower.yaml)
+  std::string camera;                 ///< robot: NatNet server IPv4[:PORT]
+  std::string multicast;              ///< robot: camera frames from this multicast group
+  std::string drives;                 ///< robot: UDP drive-bus peer IPv4[:PORT]
+  std::string log;                    ///< flight recorder folder ("" = no logs)
+  /// With --camera or --drives the engine drives an external robot; nobody is simulated.
+  [[nodiscard]] bool robot() const { return !camera.empty() || !drives.empty(); }
+};
+
+/// Adds --seed, --profile, --camera, --multicast, --drives and --log to `cmd`.
+void add_engine_options(CLI::App* cmd, EngineChoice& choice);
+
+/// "" if `profile` names a thrower profile of `cfg`, else the message naming the allowed ones.
+[[nodiscard]] std::string profile_error(const std::string& profile, const io::Config& cfg);
+
+/// The simulated or the robot engine as `choice` asks, not started. `auto_enable`: the engine
+/// enables the drives at start. Throws std::runtime_error (unknown profile, sockets, no camera
+/// server) with the reason.
+[[nodiscard]] std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,
+                                                           const io::LoadedConfig& loaded,
+                                                           bool auto_enable);
+
+/// make_engine() for command `command`: on failure prints "COMMAND: reason" to stderr and throws
+/// CLI::RuntimeError(2); else prints "COMMAND: " and the engine's description to stderr.
+[[nodiscard]] std::unique_ptr<runtime::Engine> make_engine_or_fail(const char* command,
+                                                                   const EngineChoice& choice,
+                                                                   const io::LoadedConfig& loaded,
+                                                                   bool auto_enable);
+
+}  // namespace dartcatch::cli
