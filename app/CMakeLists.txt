@@ -1,4 +1,5 @@
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)  # console: JSON lines (Debian nlohmann-json3-dev)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui)
 
 # PNG figures for the report commands (QPainter on QImage, no display needed).
@@ -10,7 +11,7 @@ target_link_libraries(dartcatch_report PUBLIC Qt6::Gui PRIVATE dartcatch_warning
 file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(dartcatch-cli ${_cli_src})
 target_link_libraries(dartcatch-cli PRIVATE dartcatch::engine dartcatch_report CLI11::CLI11
-                      dartcatch_warnings)
+                      nlohmann_json::nlohmann_json dartcatch_warnings)
 if(TARGET dartcatch_reference)
   target_link_libraries(dartcatch-cli PRIVATE dartcatch_reference)
   target_compile_definitions(dartcatch-cli PRIVATE DARTCATCH_HAVE_REFERENCE=1)

@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config clang libclang-rt-14-dev
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libcli11-dev libhdf5-dev libboost-dev
+  nlohmann-json3-dev
   coinor-libipopt-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   qt6-base-dev qt6-charts-dev libqt6opengl6-dev libgl-dev

@@ -22,5 +22,6 @@ void register_log_commands(CLI::App& app, const GlobalOptions& global);
 void register_rt_commands(CLI::App& app, const GlobalOptions& global);
 void register_simulate_commands(CLI::App& app, const GlobalOptions& global);
 void register_realtime_commands(CLI::App& app, const GlobalOptions& global);
+void register_console_commands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace dartcatch::cli

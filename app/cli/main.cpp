@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   cli::register_rt_commands(app, global);
   cli::register_simulate_commands(app, global);
   cli::register_realtime_commands(app, global);
+  cli::register_console_commands(app, global);
 
   try {
     app.parse(argc, argv);
