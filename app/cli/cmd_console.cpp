@@ -458,7 +458,9 @@ class Console {
                    line);
     }
     io::LoadedConfig tuned;
-    tuned.texts = engine_.config_texts();
+    // On top of the last tuning handed over: the engine's config_texts() lag behind a queued one,
+    // and a second queued tuning built on them would undo the first.
+    tuned.texts = tuned_texts_ ? *tuned_texts_ : engine_.config_texts();
     try {
       io::apply_override(tuned.texts, assignment);
       tuned.config = io::load_config_from_texts(tuned.texts, "tune: ");
@@ -469,6 +471,7 @@ class Console {
       return error(message, line);
     }
     runtime::CommandResult r = engine_.apply_tuning(tuned);
+    if (r.ok()) tuned_texts_ = tuned.texts;
     if (r.kind == runtime::CommandResult::Kind::kAccepted && r.message.empty()) {
       r.message = "applied";
     }
@@ -510,6 +513,7 @@ class Console {
   std::optional<View> last_;
   std::optional<Clock::time_point> wait_until_;
   std::optional<Settle> settle_;
+  std::optional<io::ConfigTexts> tuned_texts_;  ///< of the last tuning the engine took
   bool done_ = false;
   bool out_ok_ = true;
 };

@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "engine/io/log_test_util.hpp"
+#include "io/config.hpp"
+#include "io/log/throw_log.hpp"
 
 namespace dartcatch {
 namespace {
@@ -33,13 +35,14 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-/// Pipes `script` into `dartcatch-cli console`; every stdout line must parse as a JSON object.
-ConsoleRun console(const std::string& script) {
+/// Pipes `script` into `dartcatch-cli console ARGS`; every stdout line must parse as a JSON
+/// object.
+ConsoleRun console(const std::string& script, const std::string& args = "") {
   const test_log::TempDir dir("cli_console");
   const fs::path in = dir.path / "script.txt", out = dir.path / "stdout.txt",
                  err = dir.path / "stderr.txt";
   std::ofstream(in, std::ios::binary) << script;
-  const std::string cmd = "cat " + in.string() + " | " + DARTCATCH_CLI_EXE + " console > " +
+  const std::string cmd = "cat " + in.string() + " | " + DARTCATCH_CLI_EXE + " console " + args + " > " +
                           out.string() + " 2> " + err.string();
   const int rc = std::system(cmd.c_str());
   ConsoleRun r;
@@ -157,7 +160,7 @@ TEST(CliConsole, EmergencyStopFromReadyFaultsAndTheDrivesStayOff) {
   // The stop may need a few cycles from operation enabled to off; once off, they stay off.
   const auto off = std::find_if_not(after.begin(), after.end(), any_drive_enabled);
   const auto again = std::find_if(off, after.end(), any_drive_enabled);
-  EXPECT_EQ(again, after.end()) << "a drive enabled again: " << again->dump();
+  EXPECT_TRUE(again == after.end()) << "a drive enabled again: " << again->dump();
   std::size_t asked = r.lines.size();
   for (std::size_t i = estop; i < r.lines.size(); ++i) {
     if (r.lines[i].value("event", "") == "status") asked = i;
@@ -177,7 +180,7 @@ TEST(CliConsole, EmergencyStopFromDisabledNeverEnablesADrive) {
   const std::vector<Json> all = statuses(r);
   ASSERT_FALSE(all.empty()) << r.out;
   const auto enabled = std::find_if(all.begin(), all.end(), any_drive_enabled);
-  EXPECT_EQ(enabled, all.end()) << "a drive enabled: " << enabled->dump();
+  EXPECT_TRUE(enabled == all.end()) << "a drive enabled: " << enabled->dump();
   EXPECT_TRUE(std::any_of(all.begin(), all.end(),
                           [](const Json& s) { return s.at("state") == "fault"; }))
       << r.out;
@@ -242,6 +245,38 @@ TEST(CliConsole, TuneAppliesAGoodValueAndNamesKeyAndRangeOfABadOne) {
   ASSERT_LT(tune, r.lines.size()) << r.out;
   EXPECT_EQ(r.lines[tune].at("result"), "accepted") << r.lines[tune].dump();
   EXPECT_EQ(r.lines[tune].at("key"), "motion.limits.v_max") << r.lines[tune].dump();
+}
+
+// Two tunings queued while armed both come into force at the next safe state (the second is
+// built on the first, not on the texts still in force), and the next throw's log carries them.
+TEST(CliConsole, QueuedTuningsAddUpAndReachTheThrowLog) {
+  const test_log::TempDir logs("cli_console_logs");
+  const ConsoleRun r = console(
+      "enable\nwait 1\narm T20\ntune motion.limits.v_max=1.5\ntune motion.limits.a_max=20\n"
+      "disarm\nwait 0.3\nstatus\narm T20\nthrow\nwait 3\nquit\n",
+      "--log " + logs.path.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<Json> tunes;
+  for (const Json& j : r.lines) {
+    if (j.value("command", "") == "tune") tunes.push_back(j);
+  }
+  ASSERT_EQ(tunes.size(), 2u) << r.out;
+  for (const Json& t : tunes) EXPECT_EQ(t.at("result"), "queued") << t.dump();
+  const std::size_t disarm = reply_index(r, "disarm");
+  const std::vector<Json> after = statuses(r, disarm);
+  ASSERT_FALSE(after.empty()) << r.out;
+  const auto asked = std::find_if(after.begin(), after.end(),
+                                  [](const Json& s) { return s.at("event") == "status"; });
+  ASSERT_NE(asked, after.end()) << r.out;
+  EXPECT_EQ(asked->at("params_pending"), false) << asked->dump();
+  fs::path newest;
+  for (const auto& e : fs::directory_iterator(logs.path)) {
+    if (e.path().extension() == ".h5" && e.path().filename() > newest.filename()) newest = e.path();
+  }
+  ASSERT_FALSE(newest.empty()) << "no throw log in " << logs.path;
+  const io::Config logged = io::load_config_from_texts(io::read_throw_log(newest).config);
+  EXPECT_DOUBLE_EQ(logged.motion.limits.v_max, 1.5) << newest;
+  EXPECT_DOUBLE_EQ(logged.motion.limits.a_max, 20.0) << newest;
 }
 
 TEST(CliConsole, ErrorTextWithAQuoteOrBadBytesIsValidJson) {
