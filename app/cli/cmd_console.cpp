@@ -46,37 +46,6 @@
 namespace dartcatch::cli {
 namespace {
 
-// SHIM-BEGIN (until the lead's engine change lands on main)
-namespace shim {
-inline const char* short_name(cia402::State s) {
-  using S = cia402::State;
-  switch (s) {
-    case S::kNotReadyToSwitchOn: return "NRTSO";
-    case S::kSwitchOnDisabled: return "SOD";
-    case S::kReadyToSwitchOn: return "RTSO";
-    case S::kSwitchedOn: return "SO";
-    case S::kOperationEnabled: return "OE";
-    case S::kQuickStopActive: return "QS";
-    case S::kFaultReactionActive: return "FRA";
-    case S::kFault: return "FAULT";
-  }
-  return "?";
-}
-template <class E>
-void heartbeat(E& e) {
-  if constexpr (requires { e.heartbeat(); }) e.heartbeat();
-}
-template <class W>
-double operator_timeout(const W& w) {
-  if constexpr (requires { w.operator_timeout; }) {
-    return w.operator_timeout;
-  } else {
-    return 0.5;
-  }
-}
-}  // namespace shim
-// SHIM-END
-
 using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
@@ -175,7 +144,7 @@ Json status_json(const runtime::Snapshot& s, const char* event) {
   j["fault"] = fault_text(s);
   Json drives = Json::array();
   for (const std::uint16_t sw : s.statusword) {
-    drives.push_back(shim::short_name(cia402::state_of(sw)));
+    drives.push_back(cia402::short_name(cia402::state_of(sw)));
   }
   j["drives"] = std::move(drives);
   j["target"] = s.target_set ? Json(model::to_string(s.target)) : Json(nullptr);
@@ -229,7 +198,7 @@ class Heartbeat {
     std::unique_lock lock(m);
     while (!stop.stop_requested()) {
       if (stopping_.load() || now_ns() - loop_ns_.load(std::memory_order_relaxed) < limit_ns_) {
-        shim::heartbeat(engine_);
+        engine_.heartbeat();
       }
       cv.wait_for(lock, stop, period_, [] { return false; });
     }
@@ -541,7 +510,7 @@ void register_console_commands(CLI::App& app, const GlobalOptions& global) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
     engine->start();
-    Console console(*engine, shim::operator_timeout(loaded.config.runtime.watchdog));
+    Console console(*engine, loaded.config.runtime.watchdog.operator_timeout);
     console.run(STDIN_FILENO);
   });
 }
