@@ -2,6 +2,8 @@
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QCloseEvent>
+#include <QKeyEvent>
 #include <QComboBox>
 #include <QDateTime>
 #include <QDockWidget>
@@ -28,6 +30,7 @@
 #include <thread>
 
 #include "common/cia402.hpp"
+#include "ui/dialogs.hpp"
 #include "ui/board_view_2d.hpp"
 #include "ui/board_view_3d.hpp"
 #include "ui/connection_dialog.hpp"
@@ -168,10 +171,13 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 
-  // Shortcuts. Esc: one key, always, wherever the focus is.
+  // Shortcuts. Esc: one key, always, wherever the focus is — in this window by the shortcut, in
+  // any other window or dialog of the application by eventFilter() (a modal dialog shadows an
+  // application shortcut; none of ours is modal, but a style's or Qt's own may be).
   auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
   esc->setContext(Qt::ApplicationShortcut);
   connect(esc, &QShortcut::activated, this, &MainWindow::emergencyStop);
+  qApp->installEventFilter(this);
   auto* space = new QShortcut(QKeySequence(Qt::Key_Space), this);
   connect(space, &QShortcut::activated, this, &MainWindow::toggleArm);
   auto* t = new QShortcut(QKeySequence(Qt::Key_T), this);
@@ -194,8 +200,45 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
 }
 
 MainWindow::~MainWindow() {
+  qApp->removeEventFilter(this);
   timer_->stop();
   if (engine_) engine_->stop();
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
+  // Esc pressed in another window of the application (a dialog, the replay window): the
+  // emergency stop too. In this window the Esc shortcut has taken the key before any KeyPress.
+  if (event->type() == QEvent::KeyPress) {
+    auto* key = static_cast<QKeyEvent*>(event);
+    auto* w = qobject_cast<QWidget*>(watched);
+    if (key->key() == Qt::Key_Escape && !key->isAutoRepeat() && w != nullptr && w->window() != this) {
+      emergencyStop();
+      return true;  // Esc is the emergency stop here: it does not also cancel the dialog
+    }
+  }
+  return QMainWindow::eventFilter(watched, event);
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  // A closing window stops the robot (Engine::stop: the category-1 stop, drives disabled); ask
+  // first if it is armed or catching.
+  if (engine_) {
+    const runtime::CatchState s = engine_->snapshot().state;
+    if (s == CatchState::kArmed || s == CatchState::kTracking || s == CatchState::kCatching ||
+        s == CatchState::kHold) {
+      QMessageBox box(QMessageBox::Warning, tr("Close Dartcatch"),
+                      tr("The robot is %1. Closing stops it (controlled stop, drives disabled).")
+                          .arg(QString(runtime::to_string(s))),
+                      QMessageBox::Close | QMessageBox::Cancel, this);
+      box.setObjectName("close_armed");
+      box.setDefaultButton(QMessageBox::Cancel);
+      if (exec_without_blocking(box) != QMessageBox::Close) {
+        event->ignore();
+        return;
+      }
+    }
+  }
+  event->accept();
 }
 
 ReplayWindow* MainWindow::openReplay(const QString& folder) {
@@ -559,14 +602,14 @@ bool MainWindow::connectTo(const ConnectionSettings& c) {
                                         : QString()));
   box->setAttribute(Qt::WA_DeleteOnClose);
   if (!running) connect(box, &QMessageBox::finished, this, &QWidget::close);
-  box->open();  // not modal for the event loop: the engine keeps being shown
+  box->show();  // not modal: the engine keeps being shown, the E-stop button stays usable
   return false;
 }
 
 void MainWindow::openConnectionDialog() {
   if (!factory_) return;
   ConnectionDialog dialog(connection_, ConnectionSettings::defaults(config_), this);
-  if (dialog.exec() != QDialog::Accepted) return;
+  if (exec_without_blocking(dialog) != QDialog::Accepted) return;
   const std::optional<ConnectionSettings> c = dialog.settings();
   if (!c) return;  // OK is disabled while a field is invalid
   QSettings settings;

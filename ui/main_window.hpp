@@ -71,6 +71,9 @@ class MainWindow : public QMainWindow {
              const MainWindowOptions& options = {}, QWidget* parent = nullptr);
   ~MainWindow() override;
 
+  /// Esc in any other window or dialog of the application is the emergency stop too.
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
   [[nodiscard]] runtime::Engine& engine() { return *engine_; }
   [[nodiscard]] TargetPicker* picker() const { return picker_; }
   [[nodiscard]] TuningPanel* tuning() const { return tuning_; }
@@ -122,6 +125,11 @@ class MainWindow : public QMainWindow {
   /// One UI frame: snapshot → widgets, telemetry → plots, and the status bar (the 60 Hz timer
   /// calls frame(), which updates the status bar at 10 Hz only).
   void tick();
+
+ protected:
+  /// Asks first (object name "close_armed") when the robot is armed, tracking, catching or
+  /// holding; closing stops the engine (category-1 stop, drives disabled).
+  void closeEvent(QCloseEvent* event) override;
 
  private:
   QWidget* build_operation_panel();

@@ -1,4 +1,5 @@
 #include "ui/replay_window.hpp"
+#include "ui/dialogs.hpp"
 
 #include <QAction>
 #include <QDockWidget>
@@ -242,7 +243,7 @@ QWidget* ReplayWindow::build_inspector() {
     const QString stem =
         replay_ ? QFileInfo(QString::fromStdString(replay_->log.path.string())).completeBaseName()
                 : QString("replay");
-    return QFileDialog::getSaveFileName(this, title, stem + suffix, filter);
+    return save_file_name(this, title, stem + suffix, filter);
   };
   add(tr("Shown signals as CSV…   [Ctrl+E]"), [this, ask] {
     const QString p = ask(tr("Export shown signals"), "_signals.csv", tr("CSV (*.csv)"));
@@ -266,23 +267,23 @@ void ReplayWindow::build_menus() {
   QAction* open = file->addAction(tr("Open log folder…"), this, &ReplayWindow::openFolderDialog);
   open->setShortcut(QKeySequence::Open);
   file->addAction(tr("Open throw file…"), this, [this] {
-    const QString p = QFileDialog::getOpenFileName(this, tr("Open throw log"), folder(),
+    const QString p = open_file_name(this, tr("Open throw log"), folder(),
                                                    tr("Throw logs (throw_*.h5);;All files (*)"));
     if (!p.isEmpty()) openThrow(p);
   });
   file->addSeparator();
   QAction* csv = file->addAction(tr("Export shown signals as CSV…"), this, [this] {
     const QString p =
-        QFileDialog::getSaveFileName(this, tr("Export shown signals"), {}, tr("CSV (*.csv)"));
+        save_file_name(this, tr("Export shown signals"), {}, tr("CSV (*.csv)"));
     if (!p.isEmpty()) exportCsv(p);
   });
   csv->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
   file->addAction(tr("Save plot as PNG…"), this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Save plot"), {}, tr("PNG (*.png)"));
+    const QString p = save_file_name(this, tr("Save plot"), {}, tr("PNG (*.png)"));
     if (!p.isEmpty()) savePlotPng(p);
   });
   file->addAction(tr("Save view as PNG…"), this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Save view"), {}, tr("PNG (*.png)"));
+    const QString p = save_file_name(this, tr("Save view"), {}, tr("PNG (*.png)"));
     if (!p.isEmpty()) saveViewPng(p);
   });
   file->addSeparator();
@@ -339,7 +340,7 @@ void ReplayWindow::setFolder(const QString& folder) {
 QString ReplayWindow::folder() const { return browser_->folder(); }
 
 void ReplayWindow::openFolderDialog() {
-  const QString d = QFileDialog::getExistingDirectory(this, tr("Open log folder"), folder());
+  const QString d = existing_directory(this, tr("Open log folder"), folder());
   if (!d.isEmpty()) setFolder(d);
 }
 

@@ -153,8 +153,14 @@ class PacedEngine final : public Engine {
     service_stop_ = true;
     if (service_.joinable()) service_.join();
     collect_applied_tuning();
+    const bool was_running = control_thread_.running();
     control_thread_.stop();
     tracking_thread_.stop();
+    if (was_running) {  // the state it stopped in (drives off), for a front end that asks now
+      CycleTiming now;
+      now.wake_ns = monotonic_ns();
+      publish_snapshot(control_.record(), now);
+    }
     backend_->stop();
     if (recorder_ && recorder_->recording()) {
       io::ThrowOutcome o;  // closed as it stands: no outcome known

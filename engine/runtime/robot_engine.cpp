@@ -182,6 +182,13 @@ class RobotBackend final : public PacedBackend {
         slot_.capture_time_ns -= epoch_ns_;
         slot_.arrival_time_ns -= epoch_ns_;
         if (!frames_.push(slot_)) ++dropped_;
+      } else if (s == io::natnet::PollStatus::kReconnectNeeded) {
+        // The server changed its bitstream version mid-stream (docs/natnet.md): no frame is
+        // believed until a fresh handshake. The stream counts as lost meanwhile, so an armed
+        // engine stops on its camera watchdog; connect() blocks this thread only.
+        camera_ok_.store(false);
+        (void)natnet_.connect();
+        continue;
       }
       camera_ok_.store(now - last_frame_ns < stream_timeout_ns);
     }

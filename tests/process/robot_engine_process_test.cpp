@@ -8,11 +8,13 @@
 
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "child_process.hpp"
+#include "common/cia402.hpp"
 #include "runtime/engine_api.hpp"
 #include "support/test_config.hpp"
 
@@ -72,9 +74,11 @@ TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
     const Snapshot now = e->snapshot();
     if (now.state == CatchState::kFault && last != CatchState::kFault) {
       faults.push_back(now.reason.data());
-      (void)e->reset_fault();
+      (void)e->reset_fault();  // → disabled once the stop is complete
     }
+    if (now.state == CatchState::kDisabled && !faults.empty()) (void)e->enable();
     if (now.state == CatchState::kReady) (void)e->arm(t20);
+    e->heartbeat();
     last = now.state;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -97,6 +101,121 @@ TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
   const std::string out = sim.read_until("landed in T20", 5.0);
   EXPECT_NE(out.find("landed in T20"), std::string::npos) << out;
   EXPECT_EQ(sim.wait(SIGTERM, 10.0), 0) << out;
+}
+
+/// dartcatch-sim with no throws, and the robot engine on it, enabled and ready (faults of a
+/// loaded machine on the way reset as an operator would, and printed).
+struct RobotOnSim {
+  test::Child sim{{"--pace", "realtime", "--drive-port", "0", "--engine-port", "0",
+                   "--natnet-port", "0", "--throw-every", "0", "--seed", "4", "--duration", "120"}};
+  std::unique_ptr<runtime::Engine> engine;
+
+  bool start() {
+    if (!sim.started()) return false;
+    const std::string banner = sim.read_until("(command)", 20.0);
+    runtime::RobotEngineOptions o;
+    o.camera_server = "127.0.0.1:" + std::to_string(test::natnet_port_from_banner(banner));
+    o.drive_peer = "127.0.0.1:" + std::to_string(test::port_from_banner(banner));
+    o.auto_enable = true;
+    engine = runtime::make_robot_engine(test_config(), o);
+    engine->start();
+    return wait_ready(30.0);
+  }
+  bool wait_ready(double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+      engine->heartbeat();
+      const Snapshot s = engine->snapshot();
+      if (s.state == CatchState::kReady) return true;
+      if (s.state == CatchState::kFault) {
+        std::printf("fault on the way (reset): %s\n", s.reason.data());
+        (void)engine->reset_fault();
+      }
+      if (s.state == CatchState::kDisabled) (void)engine->enable();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+};
+
+// Engine stop against a running simulator: the category-1 stop, then the drives disabled by
+// command — not left enabled until the simulator's drive watchdog faults them (0x8130).
+TEST(RobotEngine, StoppingDisablesTheSimulatorsDrivesByCommand) {
+  RobotOnSim r;
+  ASSERT_TRUE(r.start()) << runtime::to_string(r.engine->snapshot().state) << ": "
+                         << r.engine->snapshot().reason.data();
+  ASSERT_TRUE(r.engine->arm({model::Ring::kTriple, 20}).ok());
+  r.engine->stop();
+  const Snapshot s = r.engine->snapshot();
+  EXPECT_EQ(s.state, CatchState::kDisabled) << s.reason.data();
+  // The simulator keeps running without an engine for a while: its drives must stay disabled.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(r.sim.wait(SIGTERM, 10.0), 0);
+  const std::string out = r.sim.read_until("\x01", 0.5);
+  for (int axis = 1; axis <= 6; ++axis) {
+    const std::string line = "axis " + std::to_string(axis) + ": switch on disabled";
+    EXPECT_NE(out.find(line), std::string::npos) << line << "\n" << out;
+  }
+  EXPECT_EQ(out.find("0x8130"), std::string::npos) << "a communication fault:\n" << out;
+}
+
+// Live tuning against a robot: 20 tunings applied in ready and 20 queued while armed. The
+// control thread never stops (its cycle counter, which a restarted thread starts at 0, never
+// goes back), no drive watchdog trips (the drives stay enabled, no fault), and the values in
+// force afterwards are the last ones. The cycle-gap bound itself is a timing property of the
+// machine: the control thread's wake-latency p99 is printed, not asserted.
+TEST(RobotEngine, TuningsNeverPauseTheControlCycle) {
+  RobotOnSim r;
+  ASSERT_TRUE(r.start()) << r.engine->snapshot().reason.data();
+  runtime::Engine& e = *r.engine;
+  std::uint64_t cycles = e.snapshot().control_cycles;
+  const auto check_running = [&] {
+    e.heartbeat();
+    const Snapshot s = e.snapshot();
+    EXPECT_GE(s.control_cycles, cycles) << "the control thread restarted";
+    cycles = s.control_cycles;
+    EXPECT_NE(s.state, CatchState::kFault) << s.reason.data();
+    for (std::uint16_t sw : s.statusword) {
+      EXPECT_EQ(cia402::state_of(sw), cia402::State::kOperationEnabled) << std::hex << sw;
+    }
+  };
+  io::LoadedConfig tuned{e.config(), {}};
+  for (int i = 0; i < 20; ++i) {
+    tuned.config.motion.limits.v_max = 1.0 + 0.05 * i;
+    const runtime::CommandResult res = e.apply_tuning(tuned);
+    EXPECT_EQ(res.kind, runtime::CommandResult::Kind::kAccepted) << res.message;
+    check_running();
+  }
+  EXPECT_DOUBLE_EQ(e.config().motion.limits.v_max, 1.95);
+  ASSERT_TRUE(e.arm({model::Ring::kTriple, 20}).ok());
+  for (int i = 0; i < 20; ++i) {
+    tuned.config.motion.limits.v_max = 2.0 - 0.03 * i;
+    EXPECT_EQ(e.apply_tuning(tuned).kind, runtime::CommandResult::Kind::kQueued);
+    check_running();
+  }
+  // Armed for a while with the tunings queued (snapshots at 120 Hz show it).
+  const auto armed_until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+  bool pending_seen = false;
+  while (std::chrono::steady_clock::now() < armed_until) {
+    check_running();
+    pending_seen = pending_seen || e.snapshot().params_pending;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(pending_seen);
+  EXPECT_DOUBLE_EQ(e.config().motion.limits.v_max, 1.95);  // queued: not yet in force
+  ASSERT_TRUE(e.disarm().ok());
+  const double last = 2.0 - 0.03 * 19;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (e.config().motion.limits.v_max != last && std::chrono::steady_clock::now() < end) {
+    check_running();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_DOUBLE_EQ(e.config().motion.limits.v_max, last);
+  check_running();
+  std::printf("control thread wake latency p99 %.0f µs, %llu cycles\n",
+              e.snapshot().wake_latency_p99 * 1e6,
+              static_cast<unsigned long long>(e.snapshot().control_cycles));
+  e.stop();
 }
 
 TEST(RobotEngine, NoCameraServerIsAClearError) {

@@ -6,6 +6,8 @@
 #include <QFile>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMessageBox>
+#include <QTimer>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTest>
@@ -14,6 +16,7 @@
 
 #include "fake_engine.hpp"
 #include "ui/board_view_3d.hpp"
+#include "ui/dialogs.hpp"
 #include "ui/main_window.hpp"
 #include "ui/plot_panel.hpp"
 #include "ui/target_picker.hpp"
@@ -145,6 +148,61 @@ class WindowTest : public QObject {
     f.engine->commands.clear();
     QTest::keyClick(f.window->picker(), Qt::Key_Escape);
     QVERIFY(f.sent("emergency_stop"));
+  }
+
+  // A dialog of the application open: Esc typed into it and the main window's E-stop button
+  // both stop (a modal dialog would shadow the shortcut and block the button).
+  void theEmergencyStopWorksWhileADialogIsOpen() {
+    Fixture f;
+    f.window->enableDrives();
+    f.window->tick();
+    auto* stop = f.window->findChild<QPushButton*>("estop");
+    QVERIFY(stop);
+    bool clicked_while_open = false, esc_while_open = false, still_open_after_esc = false;
+    QDialog dialog(f.window.get());
+    dialog.setWindowTitle("any dialog");
+    QTimer::singleShot(50, [&] {
+      QVERIFY(dialog.isVisible());
+      QTest::keyClick(&dialog, Qt::Key_Escape);
+      esc_while_open = f.sent("emergency_stop");
+      still_open_after_esc = dialog.isVisible();
+      f.engine->commands.clear();
+      QTest::mouseClick(stop, Qt::LeftButton);
+      clicked_while_open = f.sent("emergency_stop");
+      dialog.reject();
+    });
+    (void)dartcatch::ui::exec_without_blocking(dialog);
+    QVERIFY(esc_while_open);
+    QVERIFY(still_open_after_esc);  // Esc stops the robot; it does not also cancel the dialog
+    QVERIFY(clicked_while_open);
+  }
+
+  // Closing the window while armed asks first; Cancel keeps it open and the robot armed.
+  void closingWhileArmedAsksFirst() {
+    Fixture f;
+    f.window->enableDrives();
+    f.window->tick();
+    f.engine->snap.state = dartcatch::runtime::CatchState::kArmed;
+    f.window->tick();
+    bool asked = false;
+    QTimer::singleShot(50, [&] {
+      auto* box = f.window->findChild<QMessageBox*>("close_armed");
+      asked = box != nullptr && box->isVisible();
+      if (box) box->button(QMessageBox::Cancel)->click();
+    });
+    QVERIFY(!f.window->close());
+    QVERIFY(asked);
+    QVERIFY(f.window->isVisible());
+    f.engine->snap.state = dartcatch::runtime::CatchState::kReady;  // at rest: no question
+    f.window->tick();
+    QVERIFY(f.window->close());
+  }
+
+  void heartbeatsWhileTheWindowRuns() {
+    Fixture f;
+    const int before = f.engine->heartbeats;
+    QTest::qWait(200);  // the 60 Hz frame timer
+    QVERIFY2(f.engine->heartbeats > before + 3, qPrintable(QString::number(f.engine->heartbeats)));
   }
 
   void armAndThrowShowsTheHit() {

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "common/cia402.hpp"
 #include "io/log/replay.hpp"
 #include "runtime/engine_api.hpp"
 #include "support/alloc_counter.hpp"
@@ -99,6 +100,81 @@ TEST(SimulatedEngine, TuningIsValidatedAndWaitsForASafeState) {
   EXPECT_TRUE(e->emergency_stop().ok());
   EXPECT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.fault == FaultReason::kEmergencyStop; }, 2.0));
   e->stop();
+}
+
+bool any_drive_enabled(const Snapshot& s) {
+  return std::any_of(s.statusword.begin(), s.statusword.end(), [](std::uint16_t sw) {
+    return cia402::state_of(sw) == cia402::State::kOperationEnabled;
+  });
+}
+
+bool all_drives_off(const Snapshot& s) {
+  return std::all_of(s.statusword.begin(), s.statusword.end(), [](std::uint16_t sw) {
+    return cia402::state_of(sw) == cia402::State::kSwitchOnDisabled;
+  });
+}
+
+// The issue-14 repro: Disable (drives SOD), then the emergency stop showed the drives OE.
+TEST(SimulatedEngine, AnEmergencyStopAfterDisableNeverEnablesTheDrives) {
+  auto e = make_simulated_engine(test_config(), quiet_options());
+  e->start();
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  ASSERT_TRUE(e->disable().ok());
+  ASSERT_TRUE(wait_for(*e, all_drives_off, 5.0));
+  EXPECT_TRUE(e->emergency_stop().ok());
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kFault; }, 5.0));
+  // For a while after it (1 s of snapshots at ≈ 120 Hz): never a drive in operation enabled.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  while (std::chrono::steady_clock::now() < end) {
+    e->heartbeat();
+    const Snapshot s = e->snapshot();
+    ASSERT_FALSE(any_drive_enabled(s)) << "t = " << s.time;
+    ASSERT_EQ(s.state, CatchState::kFault);
+    ASSERT_EQ(s.stop_phase, StopPhase::kDrivesOff);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(e->snapshot().fault, FaultReason::kEmergencyStop);
+  e->stop();
+}
+
+// No heartbeat from the front end while armed: a category-1 stop (a hung window must not leave
+// an armed robot running); at rest in ready the engine waits for it.
+TEST(SimulatedEngine, AHungFrontEndStopsAnArmedRobot) {
+  io::Config cfg = test_config();
+  cfg.runtime.watchdog.operator_timeout = 0.3;
+  auto e = make_simulated_engine(cfg, quiet_options());
+  e->start();
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // silent, but at rest: no fault
+  EXPECT_EQ(e->snapshot().state, CatchState::kReady) << e->snapshot().reason.data();
+  e->heartbeat();
+  ASSERT_TRUE(e->arm(kT20).ok());
+  // The front end hangs: no heartbeat from here on (snapshot() is not one).
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (e->snapshot().state != CatchState::kFault && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const Snapshot s = e->snapshot();
+  EXPECT_EQ(s.state, CatchState::kFault);
+  EXPECT_EQ(s.fault, FaultReason::kOperatorHeartbeat) << s.reason.data();
+  EXPECT_NE(std::string(s.reason.data()).find("heartbeat"), std::string::npos);
+  e->stop();
+}
+
+// Engine::stop() brings an armed robot to the category-1 stop and disables the drives before the
+// threads end; the last snapshot says so.
+TEST(SimulatedEngine, StopBringsTheRobotToRestAndDisablesTheDrives) {
+  auto e = make_simulated_engine(test_config(), quiet_options());
+  e->start();
+  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  ASSERT_TRUE(e->arm(kT20).ok());
+  ASSERT_TRUE(wait_for(*e, any_drive_enabled, 5.0));
+  e->stop();
+  const Snapshot s = e->snapshot();
+  EXPECT_EQ(s.state, CatchState::kDisabled) << to_string(s.state) << " " << s.reason.data();
+  EXPECT_EQ(s.fault, FaultReason::kNone);
+  EXPECT_TRUE(all_drives_off(s));
+  e->stop();  // idempotent
 }
 
 // The real-time engine feeds the flight recorder: one file per armed episode (arm → back home)
