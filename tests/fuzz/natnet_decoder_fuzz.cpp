@@ -107,6 +107,10 @@ struct State {
 
   /// A fresh 3.0 or 4.1 session before each input, so inputs do not depend on each other.
   void connect(Version v) {
+    // The client accepts a NAT_SERVERINFO only in reply to its own NAT_CONNECT (docs/natnet.md
+    // "What is accepted"): start a session first (it sends one NAT_CONNECT to 127.0.0.1:1510,
+    // loopback, nobody listens).
+    client->begin_connect();
     ServerInfo info;
     std::memcpy(info.application_name.data(), "Motive", 7);
     info.natnet_version = v;

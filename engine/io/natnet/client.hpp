@@ -117,7 +117,7 @@ class NatNetClient {
   /// Starts a fresh session without waiting: forgets the server info, version, frame sequence
   /// and clock, and sends one NAT_CONNECT (whose NAT_SERVERINFO handle_datagram() then
   /// accepts). connect() begins with it; the tests that feed handle_datagram() by hand use it
-  /// alone (tests/fuzz/natnet_decoder_fuzz.cpp does not yet).
+  /// alone, as tests/fuzz/natnet_decoder_fuzz.cpp does before each input.
   void begin_connect();
 
   /// Waits up to `timeout` for the next frame. Never allocates or throws.
