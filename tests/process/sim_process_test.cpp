@@ -150,7 +150,8 @@ void enable_all(io::UdpDriveBus& bus, cia402::TxArray& tx, bool reset) {
 
 TEST(SimProcess, AnEngineRestartedAgainstARunningSimulatorIsAnsweredAgain) {
   // dartcatch-sim --engine-port 0 (any port of the engine host may open a session), driven.
-  Child sim({"--pace", "driven", "--drive-port", "0", "--engine-port", "0"});
+  // Ephemeral NatNet port too: ctest runs tests in parallel, and the default 1510 may be taken.
+  Child sim({"--pace", "driven", "--drive-port", "0", "--engine-port", "0", "--natnet-port", "0"});
   ASSERT_TRUE(sim.started());
   const std::string banner = sim.read_until("pace driven", 20.0);
   const int port = port_from_banner(banner);

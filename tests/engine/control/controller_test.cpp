@@ -66,13 +66,27 @@ TEST(Controller, NaNSetpointHoldsLastForcesThenStopsUnderControl) {
   EXPECT_EQ(trace[k_bad].control.reason, SafetyReason::kInputNotFinite);
   EXPECT_EQ(loop.controller().fault(), SafetyReason::kInputNotFinite);
   EXPECT_EQ(loop.controller().mode(), ControlMode::kStopped);
-  // The stop ramp starts from the last valid set-point, moving, and brakes at the configured rate.
+  // The stop ramp starts from the last valid set-point, moving, and brakes within the configured
+  // deceleration and jerk (safety.stop_deceleration, stop_jerk): no faster than v0 / a_stop, no
+  // slower than that plus the jerk's ramps (from the set-point's acceleration to −a_stop, and
+  // back to zero at rest).
+  const ControllerParams& cp = test::shipped_config().controller;
   const double v0 = trace[k_bad - 1].control.setpoint.velocity.head<2>().norm();
+  const double a0 = trace[k_bad - 1].control.setpoint.acceleration.head<2>().norm();
   EXPECT_GT(v0, 0.5);
-  const double a_stop = test::shipped_config().controller.stop_deceleration;
+  const double a_stop = cp.stop_deceleration;
   int stop_cycles = 0;
-  for (const auto& smp : trace) stop_cycles += smp.control.mode == ControlMode::kStopping;
-  EXPECT_NEAR(stop_cycles * dt, v0 / a_stop, 2 * dt);
+  Vec2 a_prev = trace[k_bad - 1].control.setpoint.acceleration.head<2>();
+  for (const auto& smp : trace) {
+    if (smp.control.mode != ControlMode::kStopping) continue;
+    ++stop_cycles;
+    const Vec2 a = smp.control.setpoint.acceleration.head<2>();
+    EXPECT_LE(a.norm(), a_stop * (1 + 1e-9));
+    EXPECT_LE((a - a_prev).norm(), cp.stop_jerk * dt * (1 + 1e-9));
+    a_prev = a;
+  }
+  EXPECT_GE(stop_cycles * dt, v0 / a_stop - 2 * dt);
+  EXPECT_LE(stop_cycles * dt, v0 / a_stop + (a0 + 2 * a_stop) / cp.stop_jerk + 2 * dt);
   // Throughout: cables taut and within limits, torques finite, the robot comes to rest.
   EXPECT_GE(s.min_cable_force, test::shipped_config().controller.forces.tau_min - 1e-9);
   EXPECT_GT(s.min_plant_force, 0.0);
