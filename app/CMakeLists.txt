@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3.2 REQUIRED)  # console: JSON lines (Debian nlohmann-json3-dev)
+find_package(nlohmann_json 3.2 REQUIRED)  # every JSON the CLI prints (Debian nlohmann-json3-dev)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui)
 
 # PNG figures for the report commands (QPainter on QImage, no display needed).

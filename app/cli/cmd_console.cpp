@@ -17,7 +17,6 @@
 #include <signal.h>
 #include <unistd.h>
 
-
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -29,7 +28,6 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <stop_token>
 #include <string>
@@ -39,6 +37,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/engine_setup.hpp"
+#include "cli/json_output.hpp"
 #include "common/cia402.hpp"
 #include "io/config.hpp"
 #include "runtime/engine_api.hpp"
@@ -46,7 +45,6 @@
 namespace dartcatch::cli {
 namespace {
 
-using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 constexpr auto kPollPeriod = std::chrono::milliseconds(5);
@@ -63,12 +61,8 @@ constexpr std::array<std::string_view, 4> kTunable = {"motion.", "shaper.", "obs
 std::atomic<bool> g_interrupted{false};  // SIGINT / SIGTERM: quit as at end of input
 extern "C" void on_signal(int) { g_interrupted.store(true); }
 
-/// One line, as the pipe's reader gets it: dumped without failing on invalid UTF-8 in an echoed
-/// input line (replaced by U+FFFD), flushed at once.
-bool emit(const Json& j) {
-  std::cout << j.dump(-1, ' ', false, Json::error_handler_t::replace) << '\n' << std::flush;
-  return static_cast<bool>(std::cout);
-}
+/// One line, as the pipe's reader gets it (invalid UTF-8 in an echoed input line replaced).
+bool emit(const Json& j) { return print_json_line(std::cout, j); }
 
 std::string_view trim(std::string_view s) {
   const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
@@ -106,7 +100,7 @@ const char* result_name(runtime::CommandResult::Kind k) {
 
 std::string fault_text(const runtime::Snapshot& s) {
   if (s.fault == runtime::FaultReason::kNone) return "none";
-  const std::string reason(s.reason.data(), strnlen(s.reason.data(), s.reason.size()));
+  const std::string reason = reason_text(s);
   return reason.empty() ? runtime::to_string(s.fault) : reason;
 }
 

@@ -2,6 +2,7 @@
 
 #include "cli/engine_setup.hpp"
 
+#include <cstring>
 #include <iostream>
 #include <stdexcept>
 
@@ -68,6 +69,10 @@ std::unique_ptr<runtime::Engine> make_engine_or_fail(const char* command,
   }
   std::cerr << command << ": " << engine->info().description << '\n';
   return engine;
+}
+
+std::string reason_text(const runtime::Snapshot& s) {
+  return {s.reason.data(), strnlen(s.reason.data(), s.reason.size())};
 }
 
 }  // namespace dartcatch::cli

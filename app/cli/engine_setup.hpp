@@ -45,4 +45,7 @@ void add_engine_options(CLI::App* cmd, EngineChoice& choice);
                                                                    const io::LoadedConfig& loaded,
                                                                    bool auto_enable);
 
+/// The snapshot's fault text ("" if none), read up to its array's end even without a NUL.
+[[nodiscard]] std::string reason_text(const runtime::Snapshot& s);
+
 }  // namespace dartcatch::cli
