@@ -8,15 +8,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <iomanip>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <thread>
 
 #include "cli/commands.hpp"
 #include "cli/engine_setup.hpp"
+#include "cli/json_output.hpp"
 #include "io/config.hpp"
 #include "io/log/throw_log.hpp"
 #include "runtime/engine_api.hpp"
@@ -26,74 +25,78 @@ namespace dartcatch::cli {
 
 namespace {
 
-/// JSON number: finite values as is, NaN/Inf as null.
-std::string num(double v, double scale = 1.0) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream s;
-  s << std::setprecision(6) << v * scale;
-  return s.str();
+/// JSON number of 6 significant digits (NaN/Inf: null), times `scale`.
+Json num(double v, double scale = 1.0) { return json_number(v * scale); }
+
+Json median_p95(double median, double p95, double scale) {
+  return {{"median", num(median, scale)}, {"p95", num(p95, scale)}};
 }
 
 void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::ThrowReport>& r,
                 const std::string& target, const std::string& profile, std::uint64_t seed,
                 bool detail, double wall) {
-  std::ostream& o = std::cout;
-  o << "{\"throws\": " << s.throws << ", \"hits\": " << s.hits
-    << ", \"hit_rate\": " << num(s.hit_rate) << ", \"target\": \"" << target
-    << "\", \"profile\": \"" << profile << "\", \"seed\": " << seed
-    << ", \"impacted\": " << s.impacted << ", \"faults\": " << s.faults
-    << ", \"miss_mm\": {\"median\": " << num(s.miss_median, 1e3)
-    << ", \"p95\": " << num(s.miss_p95, 1e3) << ", \"max\": " << num(s.miss_max, 1e3) << "}"
-    << ", \"prediction_error_mm_150ms\": {\"median\": " << num(s.prediction_150_median, 1e3)
-    << ", \"p95\": " << num(s.prediction_150_p95, 1e3) << "}"
-    << ", \"prediction_error_mm_final\": {\"median\": " << num(s.prediction_final_median, 1e3)
-    << ", \"p95\": " << num(s.prediction_final_p95, 1e3) << "}"
-    << ", \"positioning_error_mm\": {\"median\": " << num(s.positioning_median, 1e3)
-    << ", \"p95\": " << num(s.positioning_p95, 1e3) << "}"
-    << ", \"release_to_detection_ms\": {\"median\": " << num(s.detection_median, 1e3)
-    << ", \"p95\": " << num(s.detection_p95, 1e3) << "}"
-    << ", \"release_to_first_prediction_ms\": {\"median\": "
-    << num(s.first_prediction_median, 1e3) << ", \"p95\": " << num(s.first_prediction_p95, 1e3)
-    << "}"
-    << ", \"release_to_settled_ms\": {\"median\": " << num(s.settled_median, 1e3)
-    << ", \"p95\": " << num(s.settled_p95, 1e3) << "}"
-    << ", \"release_to_impact_ms\": {\"median\": " << num(s.impact_median, 1e3)
-    << ", \"p95\": " << num(s.impact_p95, 1e3) << "}"
-    << ", \"latency_us\": {\"p50\": " << num(s.latency_p50, 1e6)
-    << ", \"p99\": " << num(s.latency_p99, 1e6) << ", \"max\": " << num(s.latency_max, 1e6)
-    << "}, \"force_fallbacks\": " << s.force_fallbacks << ", \"overruns\": 0"
-    << ", \"slack_cycles\": " << s.slack_cycles
-    << ", \"settled_after_impact\": " << s.settled_after_impact
-    << ", \"ekf_updates_rejected\": " << s.updates_rejected
-    << ", \"throws_with_rejected_updates\": " << s.throws_with_rejections
-    << ", \"ekf_restarts\": " << s.filter_restarts
-    << ", \"wall_time_s\": " << num(wall);
+  Json j;
+  j["throws"] = s.throws;
+  j["hits"] = s.hits;
+  j["hit_rate"] = num(s.hit_rate);
+  j["target"] = target;
+  j["profile"] = profile;
+  j["seed"] = seed;
+  j["impacted"] = s.impacted;
+  j["faults"] = s.faults;
+  j["miss_mm"] = {{"median", num(s.miss_median, 1e3)},
+                  {"p95", num(s.miss_p95, 1e3)},
+                  {"max", num(s.miss_max, 1e3)}};
+  j["prediction_error_mm_150ms"] = median_p95(s.prediction_150_median, s.prediction_150_p95, 1e3);
+  j["prediction_error_mm_final"] =
+      median_p95(s.prediction_final_median, s.prediction_final_p95, 1e3);
+  j["positioning_error_mm"] = median_p95(s.positioning_median, s.positioning_p95, 1e3);
+  j["release_to_detection_ms"] = median_p95(s.detection_median, s.detection_p95, 1e3);
+  j["release_to_first_prediction_ms"] =
+      median_p95(s.first_prediction_median, s.first_prediction_p95, 1e3);
+  j["release_to_settled_ms"] = median_p95(s.settled_median, s.settled_p95, 1e3);
+  j["release_to_impact_ms"] = median_p95(s.impact_median, s.impact_p95, 1e3);
+  j["latency_us"] = {{"p50", num(s.latency_p50, 1e6)},
+                     {"p99", num(s.latency_p99, 1e6)},
+                     {"max", num(s.latency_max, 1e6)}};
+  j["force_fallbacks"] = s.force_fallbacks;
+  j["overruns"] = 0;
+  j["slack_cycles"] = s.slack_cycles;
+  j["settled_after_impact"] = s.settled_after_impact;
+  j["ekf_updates_rejected"] = s.updates_rejected;
+  j["throws_with_rejected_updates"] = s.throws_with_rejections;
+  j["ekf_restarts"] = s.filter_restarts;
+  j["wall_time_s"] = num(wall);
   if (detail) {
-    o << ", \"throws_detail\": [";
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      const runtime::ThrowReport& t = r[i];
-      o << (i ? ", " : "") << "{\"index\": " << t.index << ", \"seed\": " << t.seed
-        << ", \"hit\": " << (t.hit ? "true" : "false")
-        << ", \"area\": \"" << (t.impacted ? model::to_string(t.outcome.area) : "NONE")
-        << "\", \"miss_mm\": " << num(t.miss_distance, 1e3)
-        << ", \"impact_board_mm\": [" << num(t.outcome.impact_board.x(), 1e3) << ", "
-        << num(t.outcome.impact_board.y(), 1e3) << "]"
-        << ", \"prediction_error_mm_150ms\": " << num(t.prediction_error_150ms, 1e3)
-        << ", \"prediction_error_mm_final\": " << num(t.prediction_error_final, 1e3)
-        << ", \"positioning_error_mm\": " << num(t.positioning_error, 1e3)
-        << ", \"frame_displacement_mm\": " << num(t.frame_displacement, 1e3)
-        << ", \"detection_ms\": " << num(t.detection, 1e3)
-        << ", \"first_prediction_ms\": " << num(t.first_prediction, 1e3)
-        << ", \"settled_ms\": " << num(t.settled, 1e3) << ", \"impact_ms\": " << num(t.impact, 1e3)
-        << ", \"force_fallbacks\": " << t.force_fallbacks
-        << ", \"slack_cycles\": " << t.slack_cycles
-        << ", \"ekf_updates_rejected\": " << t.updates_rejected
-        << ", \"ekf_restarts\": " << t.filter_restarts << ", \"state\": \""
-        << runtime::to_string(t.final_state) << "\", \"fault\": \"" << t.fault_text << "\"}";
+    Json throws = Json::array();
+    for (const runtime::ThrowReport& t : r) {
+      Json d;
+      d["index"] = t.index;
+      d["seed"] = t.seed;
+      d["hit"] = t.hit;
+      d["area"] = t.impacted ? model::to_string(t.outcome.area) : std::string("NONE");
+      d["miss_mm"] = num(t.miss_distance, 1e3);
+      d["impact_board_mm"] = {num(t.outcome.impact_board.x(), 1e3),
+                              num(t.outcome.impact_board.y(), 1e3)};
+      d["prediction_error_mm_150ms"] = num(t.prediction_error_150ms, 1e3);
+      d["prediction_error_mm_final"] = num(t.prediction_error_final, 1e3);
+      d["positioning_error_mm"] = num(t.positioning_error, 1e3);
+      d["frame_displacement_mm"] = num(t.frame_displacement, 1e3);
+      d["detection_ms"] = num(t.detection, 1e3);
+      d["first_prediction_ms"] = num(t.first_prediction, 1e3);
+      d["settled_ms"] = num(t.settled, 1e3);
+      d["impact_ms"] = num(t.impact, 1e3);
+      d["force_fallbacks"] = t.force_fallbacks;
+      d["slack_cycles"] = t.slack_cycles;
+      d["ekf_updates_rejected"] = t.updates_rejected;
+      d["ekf_restarts"] = t.filter_restarts;
+      d["state"] = runtime::to_string(t.final_state);
+      d["fault"] = t.fault_text;
+      throws.push_back(std::move(d));
     }
-    o << "]";
+    j["throws_detail"] = std::move(throws);
   }
-  o << "}\n";
+  print_json_line(std::cout, j);
 }
 
 void print_table(const runtime::MonteCarloSummary& s, const std::string& target,
@@ -338,17 +341,23 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
     const io::RecorderHealth rh = engine->recorder_health();
     const double minutes = wall / 60.0;
     if (opt->json == "-") {
-      std::cout << "{\"seconds\": " << num(wall) << ", \"throws\": " << s.throws
-                << ", \"hits\": " << s.hits << ", \"state\": \"" << runtime::to_string(s.state)
-                << "\", \"fault\": \"" << s.reason.data() << "\", \"control_rate_hz\": "
-                << num(s.control_rate) << ", \"control_cycles\": " << s.control_cycles
-                << ", \"overruns\": " << s.overruns
-                << ", \"overruns_per_minute\": " << num(static_cast<double>(s.overruns) / minutes)
-                << ", \"latency_us\": {\"p50\": " << num(s.latency_p50, 1e6)
-                << ", \"p99\": " << num(s.latency_p99, 1e6) << ", \"max\": " << num(s.latency_max, 1e6)
-                << "}, \"wake_latency_p99_us\": " << num(s.wake_latency_p99, 1e6)
-                << ", \"camera_rate_hz\": " << num(s.camera_rate)
-                << ", \"throws_logged\": " << rh.throws_written << "}\n";
+      Json j;
+      j["seconds"] = num(wall);
+      j["throws"] = s.throws;
+      j["hits"] = s.hits;
+      j["state"] = runtime::to_string(s.state);
+      j["fault"] = reason_text(s);
+      j["control_rate_hz"] = num(s.control_rate);
+      j["control_cycles"] = s.control_cycles;
+      j["overruns"] = s.overruns;
+      j["overruns_per_minute"] = num(static_cast<double>(s.overruns) / minutes);
+      j["latency_us"] = {{"p50", num(s.latency_p50, 1e6)},
+                         {"p99", num(s.latency_p99, 1e6)},
+                         {"max", num(s.latency_max, 1e6)}};
+      j["wake_latency_p99_us"] = num(s.wake_latency_p99, 1e6);
+      j["camera_rate_hz"] = num(s.camera_rate);
+      j["throws_logged"] = rh.throws_written;
+      print_json_line(std::cout, j);
     } else {
       std::printf("%.1f s real time at %s: %d throws, %d hits; state %s %s\n", wall,
                   model::to_string(*target).c_str(), s.throws, s.hits, runtime::to_string(s.state),
