@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/json_output.hpp"
 #include "io/config.hpp"
 #include "runtime/lockstep_loop.hpp"
 
@@ -126,23 +127,26 @@ void print_table(const std::vector<MoveResult>& results) {
 }
 
 void print_json(const std::vector<MoveResult>& results) {
-  std::cout << "{\"moves\": [";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const MoveResult& r = results[i];
-    std::cout << (i ? ", " : "") << "{\"name\": \"" << r.name << "\", \"target\": ["
-              << r.target.x() << ", " << r.target.y() << ", " << r.target.z()
-              << "], \"duration_ms\": " << r.duration_s * 1e3
-              << ", \"max_position_error_mm\": " << r.max_position_error * 1e3
-              << ", \"max_angle_error_mrad\": " << r.max_angle_error * 1e3
-              << ", \"final_error_mm\": " << r.final_error * 1e3
-              << ", \"min_cable_force_n\": " << r.min_force
-              << ", \"max_cable_force_n\": " << r.max_force
-              << ", \"max_torque_nm\": " << r.max_torque << ", \"fallbacks\": " << r.fallbacks
-              << ", \"faults\": " << r.faults << ", \"slack_ms\": " << r.slack_s * 1e3
-              << ", \"residual_frame_mm\": " << r.residual_frame * 1e3 << ", \"fault\": \""
-              << r.fault << "\"}";
+  Json moves = Json::array();
+  for (const MoveResult& r : results) {
+    Json m;
+    m["name"] = r.name;
+    m["target"] = {json_number(r.target.x()), json_number(r.target.y()), json_number(r.target.z())};
+    m["duration_ms"] = json_number(r.duration_s * 1e3);
+    m["max_position_error_mm"] = json_number(r.max_position_error * 1e3);
+    m["max_angle_error_mrad"] = json_number(r.max_angle_error * 1e3);
+    m["final_error_mm"] = json_number(r.final_error * 1e3);
+    m["min_cable_force_n"] = json_number(r.min_force);
+    m["max_cable_force_n"] = json_number(r.max_force);
+    m["max_torque_nm"] = json_number(r.max_torque);
+    m["fallbacks"] = r.fallbacks;
+    m["faults"] = r.faults;
+    m["slack_ms"] = json_number(r.slack_s * 1e3);
+    m["residual_frame_mm"] = json_number(r.residual_frame * 1e3);
+    m["fault"] = r.fault;
+    moves.push_back(std::move(m));
   }
-  std::cout << "]}\n";
+  print_json_line(std::cout, Json{{"moves", std::move(moves)}});
 }
 
 }  // namespace
