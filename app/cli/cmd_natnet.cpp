@@ -8,7 +8,6 @@
 #include <netdb.h>
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -17,6 +16,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "cli/json_output.hpp"
 #include "io/config.hpp"
 #include "io/natnet/client.hpp"
 
@@ -75,8 +75,11 @@ bool is_ipv4(const std::string& s, bool multicast) {
   return !multicast || (ntohl(a.s_addr) >> 28) == 0xE;
 }
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
+/// 9 significant digits: a float's every digit, a time stamp to the nanosecond (NaN: null).
+Json num(double v) { return json_number(v, 9); }
+
+/// The same number in an error message.
+std::string num_text(double v) {
   char buf[40];
   std::snprintf(buf, sizeof(buf), "%.9g", v);
   return buf;
@@ -91,48 +94,61 @@ void print_frame(std::ostream& out, const Frame& f, const FrameTime& t) {
   char tc[32];
   std::snprintf(tc, sizeof(tc), "%02u:%02u:%02u:%02u", (x.timecode >> 24) & 0xFFu,
                 (x.timecode >> 16) & 0xFFu, (x.timecode >> 8) & 0xFFu, x.timecode & 0xFFu);
-  out << "{\"frame\":" << f.frame_number << ",\"bitstream\":\"" << version_text(f.version)
-      << "\",\"timestamp\":" << num(x.timestamp) << ",\"timecode\":\"" << tc
-      << "\",\"params\":" << x.params << ",\"ticks\":{\"mid_exposure\":" << x.mid_exposure_ticks
-      << ",\"data_received\":" << x.data_received_ticks << ",\"transmit\":" << x.transmit_ticks
-      << "}";
+  Json j;
+  j["frame"] = f.frame_number;
+  j["bitstream"] = version_text(f.version);
+  j["timestamp"] = num(x.timestamp);
+  j["timecode"] = tc;
+  j["params"] = x.params;
+  j["ticks"] = {{"mid_exposure", x.mid_exposure_ticks},
+                {"data_received", x.data_received_ticks},
+                {"transmit", x.transmit_ticks}};
   if (f.version.at_least(4, 1)) {
-    out << ",\"precision_timestamp\":{\"seconds\":" << x.precision_seconds
-        << ",\"fraction\":" << x.precision_fraction << "}";
+    j["precision_timestamp"] = {{"seconds", x.precision_seconds},
+                                {"fraction", x.precision_fraction}};
   }
   const auto& l = t.latency;
-  out << ",\"latency_ms\":{\"system\":" << (l.has_system ? num(1e3 * l.system) : "null")
-      << ",\"software\":" << num(1e3 * l.software)
-      << ",\"transit\":" << (l.has_transit ? num(1e3 * l.transit) : "null")
-      << ",\"total\":" << num(1e3 * l.total) << "}"
-      << ",\"capture_time_ns\":" << t.capture_ns << ",\"arrival_time_ns\":" << t.arrival_ns
-      << ",\"clock_synchronised\":" << (t.synchronised ? "true" : "false");
-  auto marker = [&](const io::natnet::Marker& m) {
-    out << "{\"id\":" << m.id << ",\"model\":" << m.model_id() << ",\"member\":" << m.member_id()
-        << ",\"position\":[" << num(m.position[0]) << "," << num(m.position[1]) << ","
-        << num(m.position[2]) << "],\"size\":" << num(m.size) << ",\"residual\":" << num(m.residual)
-        << ",\"params\":" << m.params << "}";
-  };
-  out << ",\"markers\":[";
+  j["latency_ms"] = {{"system", l.has_system ? num(1e3 * l.system) : Json(nullptr)},
+                     {"software", num(1e3 * l.software)},
+                     {"transit", l.has_transit ? num(1e3 * l.transit) : Json(nullptr)},
+                     {"total", num(1e3 * l.total)}};
+  j["capture_time_ns"] = t.capture_ns;
+  j["arrival_time_ns"] = t.arrival_ns;
+  j["clock_synchronised"] = t.synchronised;
+  auto xyz = [](const auto& p) { return Json{num(p[0]), num(p[1]), num(p[2])}; };
+  Json markers = Json::array();
   for (int i = 0; i < f.labeled_count; ++i) {
-    if (i > 0) out << ",";
-    marker(f.labeled_markers[static_cast<std::size_t>(i)]);
+    const io::natnet::Marker& m = f.labeled_markers[static_cast<std::size_t>(i)];
+    Json mj;
+    mj["id"] = m.id;
+    mj["model"] = m.model_id();
+    mj["member"] = m.member_id();
+    mj["position"] = xyz(m.position);
+    mj["size"] = num(m.size);
+    mj["residual"] = num(m.residual);
+    mj["params"] = m.params;
+    markers.push_back(std::move(mj));
   }
-  out << "],\"legacy_markers\":[";
+  j["markers"] = std::move(markers);
+  Json legacy = Json::array();
   for (int i = 0; i < f.legacy_count; ++i) {
-    const auto& p = f.legacy_markers[static_cast<std::size_t>(i)];
-    out << (i > 0 ? "," : "") << "[" << num(p[0]) << "," << num(p[1]) << "," << num(p[2]) << "]";
+    legacy.push_back(xyz(f.legacy_markers[static_cast<std::size_t>(i)]));
   }
-  out << "],\"rigid_bodies\":[";
+  j["legacy_markers"] = std::move(legacy);
+  Json bodies = Json::array();
   for (int i = 0; i < f.rigid_body_count; ++i) {
     const auto& b = f.rigid_bodies[static_cast<std::size_t>(i)];
-    out << (i > 0 ? "," : "") << "{\"id\":" << b.id << ",\"position\":[" << num(b.position[0])
-        << "," << num(b.position[1]) << "," << num(b.position[2]) << "],\"rotation\":["
-        << num(b.rotation[0]) << "," << num(b.rotation[1]) << "," << num(b.rotation[2]) << ","
-        << num(b.rotation[3]) << "],\"mean_error\":" << num(b.mean_error)
-        << ",\"params\":" << b.params << "}";
+    Json bj;
+    bj["id"] = b.id;
+    bj["position"] = xyz(b.position);
+    bj["rotation"] = {num(b.rotation[0]), num(b.rotation[1]), num(b.rotation[2]),
+                      num(b.rotation[3])};
+    bj["mean_error"] = num(b.mean_error);
+    bj["params"] = b.params;
+    bodies.push_back(std::move(bj));
   }
-  out << "]}\n";
+  j["rigid_bodies"] = std::move(bodies);
+  print_json_line(out, j);
 }
 
 void print_stats(const io::natnet::ClientStats& s) {
@@ -199,7 +215,7 @@ void run_dump(const DumpOptions& opt, const GlobalOptions& global) {
     case io::natnet::ConnectStatus::kConnected:
       break;
     case io::natnet::ConnectStatus::kTimeout:
-      fail(3, "no NatNet server answered at " + where + " within " + num(p.connect_timeout) +
+      fail(3, "no NatNet server answered at " + where + " within " + num_text(p.connect_timeout) +
                   " s (is Motive running with streaming enabled, is the address right, does a "
                   "firewall block UDP " +
                   std::to_string(p.command_port) + "/" + std::to_string(p.data_port) + "?)");
@@ -227,8 +243,8 @@ void run_dump(const DumpOptions& opt, const GlobalOptions& global) {
         break;
       case io::natnet::PollStatus::kTimeout:
         print_stats(client->stats());
-        fail(4, "no frame within " + num(frame_timeout) + " s after " + std::to_string(n) + " of " +
-                    std::to_string(opt.frames) + " frames");
+        fail(4, "no frame within " + num_text(frame_timeout) + " s after " + std::to_string(n) +
+                    " of " + std::to_string(opt.frames) + " frames");
       case io::natnet::PollStatus::kSocketError:
         fail(1, std::string("socket error: ") + std::strerror(client->stats().last_errno));
       case io::natnet::PollStatus::kReconnectNeeded:
