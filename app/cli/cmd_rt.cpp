@@ -13,12 +13,12 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/json_output.hpp"
 #include "io/config.hpp"
 #include "runtime/rt/executor.hpp"
 
@@ -118,55 +118,45 @@ void print_table(const std::vector<RunResult>& runs, double rate, const std::str
   }
 }
 
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-void print_histogram_json(std::ostream& o, const char* key, const runtime::HistogramSnapshot& h) {
-  o << quoted(key) << ": {\"p50\": " << us(h.p50()) << ", \"p99\": " << us(h.p99())
-    << ", \"p999\": " << us(h.p999()) << ", \"max\": " << us(h.max_ns)
-    << ", \"mean\": " << h.mean() * 1e-3 << "}";
-}
-
-void print_grant_json(std::ostream& o, const char* key, const runtime::RtGrant& g) {
-  o << quoted(key) << ": " << quoted(g.describe());
+Json histogram_json(const runtime::HistogramSnapshot& h) {
+  return {{"p50", json_number(us(h.p50()))},
+          {"p99", json_number(us(h.p99()))},
+          {"p999", json_number(us(h.p999()))},
+          {"max", json_number(us(h.max_ns))},
+          {"mean", json_number(h.mean() * 1e-3)}};
 }
 
 void print_json(std::ostream& o, const std::vector<RunResult>& runs, double rate,
                 const std::string& policy, double work_us, const std::string& load) {
-  o << std::setprecision(6);
-  o << "{\"rate_hz\": " << rate << ", \"overrun_policy\": " << quoted(policy)
-    << ", \"work_us\": " << work_us << ", \"load_average\": " << quoted(load) << ", \"runs\": [";
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const RunResult& r = runs[i];
-    o << (i ? ", " : "") << "{\"label\": " << quoted(r.label) << ", \"seconds\": " << r.seconds
-      << ", \"cycles\": " << r.stats.cycles << ", \"overruns\": " << r.stats.overruns
-      << ", \"overruns_per_minute\": " << per_minute(r)
-      << ", \"skipped_cycles\": " << r.stats.skipped_cycles
-      << ", \"max_consecutive_overruns\": " << r.stats.max_consecutive_overruns << ", ";
-    print_histogram_json(o, "wake_latency_us", r.wake);
-    o << ", ";
-    print_histogram_json(o, "cycle_time_us", r.cycle);
-    o << ", \"bootstrap\": {";
-    print_grant_json(o, "mlockall", r.report.memory_lock);
-    o << ", ";
-    print_grant_json(o, "sched_fifo", r.report.fifo);
-    o << ", \"fifo_priority\": " << r.report.fifo_priority << ", ";
-    print_grant_json(o, "affinity", r.report.affinity);
-    o << ", \"cpu\": " << r.report.cpu << ", ";
-    print_grant_json(o, "timer_slack", r.report.timer_slack);
-    o << ", ";
-    print_grant_json(o, "name", r.report.name);
-    o << ", ";
-    print_grant_json(o, "stack_prefault", r.report.stack_prefault);
-    o << "}}";
+  Json j;
+  j["rate_hz"] = json_number(rate);
+  j["overrun_policy"] = policy;
+  j["work_us"] = json_number(work_us);
+  j["load_average"] = load;
+  j["runs"] = Json::array();
+  for (const RunResult& r : runs) {
+    Json run;
+    run["label"] = r.label;
+    run["seconds"] = json_number(r.seconds);
+    run["cycles"] = r.stats.cycles;
+    run["overruns"] = r.stats.overruns;
+    run["overruns_per_minute"] = json_number(per_minute(r));
+    run["skipped_cycles"] = r.stats.skipped_cycles;
+    run["max_consecutive_overruns"] = r.stats.max_consecutive_overruns;
+    run["wake_latency_us"] = histogram_json(r.wake);
+    run["cycle_time_us"] = histogram_json(r.cycle);
+    const runtime::RtReport& b = r.report;
+    run["bootstrap"] = {{"mlockall", b.memory_lock.describe()},
+                        {"sched_fifo", b.fifo.describe()},
+                        {"fifo_priority", b.fifo_priority},
+                        {"affinity", b.affinity.describe()},
+                        {"cpu", b.cpu},
+                        {"timer_slack", b.timer_slack.describe()},
+                        {"name", b.name.describe()},
+                        {"stack_prefault", b.stack_prefault.describe()}};
+    j["runs"].push_back(std::move(run));
   }
-  o << "]}\n";
+  print_json_line(o, j);
 }
 
 void run_latency(const LatencyOptions& opt, const GlobalOptions& global) {
