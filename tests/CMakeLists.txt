@@ -51,8 +51,11 @@ if(DARTCATCH_BUILD_TESTS)
     target_link_libraries(test_app PRIVATE dartcatch_report GTest::gtest_main)
     gtest_discover_tests(test_app DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "app"
                          ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
-    # CLI tests run dartcatch-cli as a child process (tests/app/cli_*_test.cpp).
-    target_link_libraries(test_app PRIVATE dartcatch_test_support dartcatch::engine)
+    # CLI tests run dartcatch-cli as a child process (tests/app/cli_*_test.cpp) and parse its
+    # JSON with nlohmann/json.
+    find_package(nlohmann_json 3.2 REQUIRED)
+    target_link_libraries(test_app PRIVATE dartcatch_test_support dartcatch::engine
+                          nlohmann_json::nlohmann_json)
     target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(test_app PRIVATE DARTCATCH_CLI_EXE="$<TARGET_FILE:dartcatch-cli>"
                                DARTCATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,12 +2,10 @@
 // bad input refused with a message naming it and nothing overwritten.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
 
+#include "app/cli_run.hpp"
 #include "engine/io/log_test_util.hpp"
 #include "io/log/throw_log_writer.hpp"
 
@@ -16,23 +14,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::stringstream ss;
-  ss << std::ifstream(p).rdbuf();
-  return ss.str();
-}
+using test_cli::CliRun;
+using test_cli::slurp;
 
 CliRun cli(const test_log::TempDir& dir, const std::string& args) {
-  const fs::path out = dir.path / "stdout.txt", err = dir.path / "stderr.txt";
-  const std::string cmd =
-      std::string(DARTCATCH_CLI_EXE) + " " + args + " > " + out.string() + " 2> " + err.string();
-  const int rc = std::system(cmd.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+  return test_cli::cli(dir.path, args);
 }
 
 struct LogDir {
