@@ -293,7 +293,10 @@ int main(int argc, char** argv) {
       window.arm();
       wait->stop();
     });
-    wait->start(100);
+    // Not before the window runs: its first frames (shaders, textures on a software renderer)
+    // can hold the GUI thread longer than the operator heartbeat's timeout, which would stop the
+    // robot right after the arm ("the front end sent no heartbeat").
+    QTimer::singleShot(1000, wait, [wait] { wait->start(100); });
   }
   if (cli.isSet(replay)) (void)window.openReplay(cli.value(replay));
   if (cli.isSet(fps_report)) {

@@ -239,7 +239,7 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
     } else if ((s == CatchState::kArmed || s == CatchState::kTracking ||
                 s == CatchState::kCatching) &&
                in.operator_silent) {
-      raise(FaultReason::kOperatorHeartbeat, "operator heartbeat lost (front end not responding)");
+      raise(FaultReason::kOperatorHeartbeat, "the front end sent no heartbeat within the timeout");
     } else if (s == CatchState::kEnabling && t - entered_ > w.enable_timeout) {
       raise(FaultReason::kEnableTimeout, "the drives did not reach operation enabled in time");
     }

@@ -214,6 +214,7 @@ class Engine {
   /// The front end shows life: call at least every runtime.yaml `watchdog.operator_timeout` / 2
   /// (the window's frame timer, a script's own thread). While armed, tracking or catching, none
   /// for operator_timeout → controlled stop, fault kOperatorHeartbeat. Wait-free, any thread.
+  /// Every command (arm, enable, …) counts as one too.
   virtual void heartbeat() = 0;
 
   /// The latest snapshot.

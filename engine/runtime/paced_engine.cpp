@@ -308,6 +308,7 @@ class PacedEngine final : public Engine {
 
   /// Queues a command for the control thread and waits (≤ 0.2 s) for its result.
   CommandResult submit(Command c) {
+    heartbeat();  // a command is a sign of life of the front end too
     std::unique_lock lock(producer_);
     c.id = ++next_id_;
     if (!commands_.push(c)) return {CommandResult::Kind::kRefused, "command queue full"};
