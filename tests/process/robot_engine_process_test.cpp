@@ -47,6 +47,9 @@ io::Config test_config() {
 }
 
 TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
+  // A catch needs both processes in real time: under ThreadSanitizer the camera watchdog trips
+  // on every try (seen twice in a fresh-clone TSan stage); the release stage runs it.
+  if (kSanitized) GTEST_SKIP() << "needs real-time speed in both processes";
   test::Child sim({"--pace", "realtime", "--drive-port", "0", "--engine-port", "0",
                    "--natnet-port", "0", "--throw-every", "4", "--target", "T20", "--seed", "3",
                    "--duration", "120"});
