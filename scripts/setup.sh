@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build ccache pkg-config clang libclang-rt-14-dev
+  build-essential cmake ninja-build ccache pkg-config clang libclang-rt-14-dev clang-format
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libcli11-dev libhdf5-dev libboost-dev
   nlohmann-json3-dev
   coinor-libipopt-dev

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set-up + the whole test suite, as CI runs it (.ci/run):
-#   1. install missing Debian packages (scripts/setup.sh),
+#   1. install missing Debian packages (scripts/setup.sh), check the formatting
+#      (scripts/format-check.sh),
 #   2. release build of everything and all its tests (ctest, GUI tests under xvfb-run),
 #   3. ASan + UBSan build of the engine tests and their run,
 #   4. ThreadSanitizer build of the threaded tests and their run: test_runtime, test_io's
@@ -13,6 +14,9 @@ cd "$(dirname "$0")/.."
 start=$(date +%s)
 
 scripts/setup.sh
+
+echo "== formatting (clang-format --dry-run -Werror)"
+scripts/format-check.sh
 
 echo "== release build and tests"
 scripts/build.sh release

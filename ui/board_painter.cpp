@@ -98,7 +98,8 @@ void paint_board(QPainter& painter, const model::Dartboard& board, const QTransf
   const QPen wire(kWire, std::max(0.6, 0.0012 * scale));
   for (const model::TargetArea& area : model::all_target_areas()) {
     QColor fill = area_color(board, area);
-    if (options.hovered && *options.hovered == area) fill = fill.lighter(fill.value() < 60 ? 260 : 135);
+    if (options.hovered && *options.hovered == area)
+      fill = fill.lighter(fill.value() < 60 ? 260 : 135);
     painter.setPen(wire);
     painter.setBrush(fill);
     painter.drawPath(to_pixels.map(area_path(board, area)));

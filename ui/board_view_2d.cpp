@@ -143,9 +143,10 @@ void BoardView2D::paintEvent(QPaintEvent*) {
     p.drawText(QRectF(10, 0, width() - 20, 26), Qt::AlignVCenter | Qt::AlignLeft, message_);
   }
   p.setPen(style::kText);
-  p.drawText(QPointF(14, 46), tr("front view (thrower)   board  x %1 mm   y %2 mm   φ %3°")
-                                  .arg(style::fixed(x[0] * 1e3, 1, 6), style::fixed(x[1] * 1e3, 1, 6),
-                                       style::fixed(x[2] * 180.0 / std::numbers::pi, 1, 6)));
+  p.drawText(QPointF(14, 46),
+             tr("front view (thrower)   board  x %1 mm   y %2 mm   φ %3°")
+                 .arg(style::fixed(x[0] * 1e3, 1, 6), style::fixed(x[1] * 1e3, 1, 6),
+                      style::fixed(x[2] * 180.0 / std::numbers::pi, 1, 6)));
   p.setPen(style::kTextDim);
   p.drawText(QPointF(14, height() - 12),
              tr("cable tension: blue %1 N → red %2 N   ·   dashed circle: workspace")

@@ -130,7 +130,7 @@ void add_cylinder_z(GlMesh& m, float x, float y, float z0, float z1, float radiu
 void add_box(GlMesh& m, const V3& centre, const V3& half, const QColor& c) {
   static const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
                                   {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
-  static const float normals[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
+  static const float normals[6][3] = {{-1, 0, 0}, {1, 0, 0},  {0, -1, 0},
                                       {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
   V3 corner[8];
   for (int i = 0; i < 8; ++i) {
@@ -231,10 +231,11 @@ BoardViews make_board_views(QStackedWidget* stack, const model::RobotParams& rob
 }
 
 void add_view_presets(QHBoxLayout* layout, QWidget* owner, BoardView3D* view) {
-  const std::pair<ViewPreset, QString> presets[] = {{ViewPreset::kOverview, QObject::tr("Overview")},
-                                                    {ViewPreset::kThrower, QObject::tr("Thrower")},
-                                                    {ViewPreset::kSide, QObject::tr("Side")},
-                                                    {ViewPreset::kTop, QObject::tr("Top")}};
+  const std::pair<ViewPreset, QString> presets[] = {
+      {ViewPreset::kOverview, QObject::tr("Overview")},
+      {ViewPreset::kThrower, QObject::tr("Thrower")},
+      {ViewPreset::kSide, QObject::tr("Side")},
+      {ViewPreset::kTop, QObject::tr("Top")}};
   int key = 1;
   for (const auto& [preset, name] : presets) {
     auto* b = new QToolButton(layout->parentWidget());
@@ -254,8 +255,8 @@ void add_view_presets(QHBoxLayout* layout, QWidget* owner, BoardView3D* view) {
 }
 
 namespace {
-int g_samples = -1;    // set_gl_samples: -1 automatic
-QString g_renderer;    // GL_RENDERER seen by opengl_available
+int g_samples = -1;  // set_gl_samples: -1 automatic
+QString g_renderer;  // GL_RENDERER seen by opengl_available
 }  // namespace
 
 void set_default_gl_format() {
@@ -302,8 +303,8 @@ bool opengl_available(QString* why) {
   if (!surface.isValid() || !ctx.makeCurrent(&surface)) {
     return fail(QObject::tr("OpenGL context cannot be made current"));
   }
-  g_renderer = QString::fromLatin1(
-      reinterpret_cast<const char*>(ctx.functions()->glGetString(GL_RENDERER)));
+  g_renderer =
+      QString::fromLatin1(reinterpret_cast<const char*>(ctx.functions()->glGetString(GL_RENDERER)));
   ctx.doneCurrent();
   return true;
 }
@@ -348,10 +349,12 @@ BoardGlWindow::~BoardGlWindow() {
   if (!ready_) return;
   makeCurrent();
   board_texture_.reset();
-  for (auto* b : {&static_tri_vbo_, &static_line_vbo_, &dyn_tri_vbo_, &dyn_line_vbo_, &board_vbo_}) {
+  for (auto* b :
+       {&static_tri_vbo_, &static_line_vbo_, &dyn_tri_vbo_, &dyn_line_vbo_, &board_vbo_}) {
     b->destroy();
   }
-  for (auto* a : {&static_tri_vao_, &static_line_vao_, &dyn_tri_vao_, &dyn_line_vao_, &board_vao_}) {
+  for (auto* a :
+       {&static_tri_vao_, &static_line_vao_, &dyn_tri_vao_, &dyn_line_vao_, &board_vao_}) {
     a->destroy();
   }
   lit_.reset();
@@ -454,19 +457,24 @@ void BoardGlWindow::build_static_geometry() {
   const QColor grid = style::kGrid, grid_major(0x4b, 0x55, 0x63);
   for (int i = -8; i <= 8; ++i) {
     const float x = 0.25f * i;
-    add_line(static_lines_, {x, kFloorY, -1.0f}, {x, kFloorY, 3.0f}, i % 4 == 0 ? grid_major : grid);
+    add_line(static_lines_, {x, kFloorY, -1.0f}, {x, kFloorY, 3.0f},
+             i % 4 == 0 ? grid_major : grid);
   }
   for (int i = -4; i <= 12; ++i) {
     const float z = 0.25f * i;
-    add_line(static_lines_, {-2.0f, kFloorY, z}, {2.0f, kFloorY, z}, i % 4 == 0 ? grid_major : grid);
+    add_line(static_lines_, {-2.0f, kFloorY, z}, {2.0f, kFloorY, z},
+             i % 4 == 0 ? grid_major : grid);
   }
-  add_box(static_tris_, {0.0f, kFloorY + 0.01f, kOcheZ}, {0.3f, 0.01f, 0.02f}, QColor(0xd9, 0x77, 0x06));
+  add_box(static_tris_, {0.0f, kFloorY + 0.01f, kOcheZ}, {0.3f, 0.01f, 0.02f},
+          QColor(0xd9, 0x77, 0x06));
 
   // Aluminium frame: two posts, top and lower cross beams, brackets to the three stations.
   const QColor alu = style::kFrame;
   const float post_x = 1.38f, top_y = 1.38f, beam = 0.022f;
-  add_box(static_tris_, {-post_x, 0.5f * (kFloorY + top_y), zf}, {beam, 0.5f * (top_y - kFloorY), beam}, alu);
-  add_box(static_tris_, {post_x, 0.5f * (kFloorY + top_y), zf}, {beam, 0.5f * (top_y - kFloorY), beam}, alu);
+  add_box(static_tris_, {-post_x, 0.5f * (kFloorY + top_y), zf},
+          {beam, 0.5f * (top_y - kFloorY), beam}, alu);
+  add_box(static_tris_, {post_x, 0.5f * (kFloorY + top_y), zf},
+          {beam, 0.5f * (top_y - kFloorY), beam}, alu);
   add_box(static_tris_, {0.0f, top_y, zf}, {post_x + beam, beam, beam}, alu);
   add_box(static_tris_, {0.0f, -1.05f, zf}, {post_x, beam, beam}, alu);
   // Feet.
@@ -488,7 +496,8 @@ void BoardGlWindow::build_static_geometry() {
       to = {mid.x() > 0 ? post_x : -post_x, mid.y(), zf};
     }
     add_tube(static_tris_, V3(mid.x(), mid.y(), zf) + 0.06f * out, to, 0.018f, alu.darker(115), 8);
-    add_box(static_tris_, V3(mid.x(), mid.y(), zf) + 0.04f * out, {0.05f, 0.05f, 0.02f}, alu.darker(120));
+    add_box(static_tris_, V3(mid.x(), mid.y(), zf) + 0.04f * out, {0.05f, 0.05f, 0.02f},
+            alu.darker(120));
     for (const Vec3& anchor : {a, b}) {
       const V3 p = v3(anchor);
       add_box(static_tris_, p + 0.05f * out + V3(0, 0, -0.02f), {0.035f, 0.035f, 0.035f}, motor);
@@ -516,8 +525,8 @@ void BoardGlWindow::build_dynamic_geometry() {
   }
   const float drum_z0 = zp + float(kDrumDepth) + gz0 - 0.006f;
   const float drum_z1 = std::min(zp - kBoardThickness, zp + float(kDrumDepth) + gz1 + 0.006f);
-  add_cylinder_z(dyn_tris_, float(x[0]), float(x[1]), drum_z0, drum_z1,
-                 float(robot_.disk_radius), QColor(0x9c, 0xa3, 0xaf), QColor(0x6b, 0x72, 0x7b), 64);
+  add_cylinder_z(dyn_tris_, float(x[0]), float(x[1]), drum_z0, drum_z1, float(robot_.disk_radius),
+                 QColor(0x9c, 0xa3, 0xaf), QColor(0x6b, 0x72, 0x7b), 64);
 
   // Cables coloured by tension.
   for (int i = 0; i < kNumCables; ++i) {
@@ -528,8 +537,8 @@ void BoardGlWindow::build_dynamic_geometry() {
   // Shaped set-point as a ring just in front of the face.
   if (scene_.show_setpoint) {
     const Pose& s = scene_.board_setpoint;
-    add_ring_z(dyn_tris_, V3(float(s[0]), float(s[1]), zp + 0.004f),
-               r_face + 0.004f, r_face + 0.012f, style::kSetpoint, 64);
+    add_ring_z(dyn_tris_, V3(float(s[0]), float(s[1]), zp + 0.004f), r_face + 0.004f,
+               r_face + 0.012f, style::kSetpoint, 64);
   }
 
   // Camera data: raw markers, the dart, its predicted path, impact and target.
@@ -537,7 +546,8 @@ void BoardGlWindow::build_dynamic_geometry() {
     add_sphere(dyn_tris_, v3(scene_.raw[size_t(i)]), 0.006f, style::kRawMarker, 5, 8);
   }
   if (scene_.dart_tracked) {
-    add_tube(dyn_tris_, v3(scene_.dart[0]), v3(scene_.dart[2]), 0.0025f, QColor(0xe5, 0xe7, 0xeb), 6);
+    add_tube(dyn_tris_, v3(scene_.dart[0]), v3(scene_.dart[2]), 0.0025f, QColor(0xe5, 0xe7, 0xeb),
+             6);
     for (const Vec3& p : scene_.dart) add_sphere(dyn_tris_, v3(p), 0.008f, style::kDart, 6, 10);
   }
   for (int i = 1; i < std::min(scene_.path_count, kMaxPathPoints); ++i) {
@@ -567,7 +577,8 @@ void BoardGlWindow::build_dynamic_geometry() {
     add_sphere(dyn_tris_, v3(scene_.outcome) + V3(0, 0, 0.004f), 0.006f, QColor(Qt::white), 5, 10);
   }
 
-  // Board face: a textured disk at the pose (board point (bx, by) → texture (½ + bx/2R, ½ − by/2R)).
+  // Board face: a textured disk at the pose (board point (bx, by) → texture (½ + bx/2R, ½ −
+  // by/2R)).
   board_face_.clear();
   const int sides = 96;
   const Vec3 centre = board_to_world(x, Vec2::Zero(), zp);
@@ -578,14 +589,15 @@ void BoardGlWindow::build_dynamic_geometry() {
   };
   for (int k = 0; k < sides; ++k) {
     const double t0 = 2 * std::numbers::pi * k / sides, t1 = 2 * std::numbers::pi * (k + 1) / sides;
-    board_face_.push_back(TexVertex{{float(centre.x()), float(centre.y()), float(centre.z())}, {0.5f, 0.5f}});
+    board_face_.push_back(
+        TexVertex{{float(centre.x()), float(centre.y()), float(centre.z())}, {0.5f, 0.5f}});
     board_face_.push_back(vertex(face * std::cos(t0), face * std::sin(t0)));
     board_face_.push_back(vertex(face * std::cos(t1), face * std::sin(t1)));
   }
 }
 
 void BoardGlWindow::draw(QOpenGLBuffer& vbo, QOpenGLVertexArrayObject& vao, const Mesh& mesh,
-                       GLenum mode, const QMatrix4x4& mvp, const QMatrix4x4& view) {
+                         GLenum mode, const QMatrix4x4& mvp, const QMatrix4x4& view) {
   if (mesh.empty()) return;
   lit_->bind();
   lit_->setUniformValue("mvp", mvp);
@@ -689,12 +701,10 @@ void BoardGlWindow::paint_overlay(QPainter& p) {
     QColor c;
     QString text;
   };
-  const Item items[] = {{style::kDart, tr("dart markers")},
-                        {style::kPath, tr("predicted path")},
-                        {style::kImpact, tr("predicted impact")},
-                        {style::kAccent, tr("target point")},
-                        {style::kSetpoint, tr("shaped set-point")},
-                        {style::kRerun, tr("re-run impact")}};
+  const Item items[] = {
+      {style::kDart, tr("dart markers")},         {style::kPath, tr("predicted path")},
+      {style::kImpact, tr("predicted impact")},   {style::kAccent, tr("target point")},
+      {style::kSetpoint, tr("shaped set-point")}, {style::kRerun, tr("re-run impact")}};
   const int shown = int(std::size(items)) - (scene_.rerun_impact_valid ? 0 : 1);
   double y = height() - 16.0 - 16.0 * (shown - 1);
   for (int k = 0; k < shown; ++k) {
@@ -709,9 +719,10 @@ void BoardGlWindow::paint_overlay(QPainter& p) {
   // Pose read-out, top left.
   const Pose& x = scene_.board_pose;
   p.setPen(style::kText);
-  p.drawText(QPointF(16, 22), tr("board  x %1 mm   y %2 mm   φ %3°")
-                                  .arg(style::fixed(x[0] * 1e3, 1, 6), style::fixed(x[1] * 1e3, 1, 6),
-                                       style::fixed(x[2] * 180.0 / std::numbers::pi, 1, 6)));
+  p.drawText(QPointF(16, 22),
+             tr("board  x %1 mm   y %2 mm   φ %3°")
+                 .arg(style::fixed(x[0] * 1e3, 1, 6), style::fixed(x[1] * 1e3, 1, 6),
+                      style::fixed(x[2] * 180.0 / std::numbers::pi, 1, 6)));
 }
 
 void BoardGlWindow::mousePressEvent(QMouseEvent* e) { last_mouse_ = e->position().toPoint(); }

@@ -15,9 +15,9 @@
 #include <QOpenGLVertexArrayObject>
 #include <QOpenGLWindow>
 #include <QPainter>
-#include <QWidget>
 #include <QStackedWidget>
 #include <QVector3D>
+#include <QWidget>
 #include <memory>
 #include <vector>
 

@@ -22,7 +22,8 @@ ConnectionDialog::ConnectionDialog(const ConnectionSettings& initial,
   setMinimumWidth(520);
   auto* v = new QVBoxLayout(this);
 
-  simulator_ = new QRadioButton(tr("Embedded simulator (plant, drives, cameras and player in this process)"), this);
+  simulator_ = new QRadioButton(
+      tr("Embedded simulator (plant, drives, cameras and player in this process)"), this);
   robot_ = new QRadioButton(tr("Robot: external camera server and drive bus"), this);
   simulator_->setObjectName("mode_simulator");
   robot_->setObjectName("mode_robot");
@@ -47,9 +48,11 @@ ConnectionDialog::ConnectionDialog(const ConnectionSettings& initial,
     e->setToolTip(tip);
     return e;
   };
-  camera_ = field("camera", initial.camera.text(), tr("HOST[:PORT], e.g. 127.0.0.1:%1").arg(defaults.camera.port),
+  camera_ = field("camera", initial.camera.text(),
+                  tr("HOST[:PORT], e.g. 127.0.0.1:%1").arg(defaults.camera.port),
                   tr("NatNet server (Motive, or dartcatch-sim's virtual cameras): IPv4 address and "
-                     "command port (default %1)").arg(defaults.camera.port));
+                     "command port (default %1)")
+                      .arg(defaults.camera.port));
   camera_error_ = error_label("camera_error");
   transport_ = new QComboBox(robot_box_);
   transport_->setObjectName("transport");
@@ -60,9 +63,11 @@ ConnectionDialog::ConnectionDialog(const ConnectionSettings& initial,
   group_ = field("multicast_group", initial.multicast_group, tr("e.g. 239.255.42.99"),
                  tr("IPv4 multicast group (224.0.0.0/4) the server streams to"));
   group_error_ = error_label("multicast_group_error");
-  drives_ = field("drives", initial.drives.text(), tr("HOST[:PORT], e.g. 127.0.0.1:%1").arg(defaults.drives.port),
+  drives_ = field("drives", initial.drives.text(),
+                  tr("HOST[:PORT], e.g. 127.0.0.1:%1").arg(defaults.drives.port),
                   tr("UDP drive-bus peer (dartcatch-sim, a drive gateway): IPv4 address and port "
-                     "(default %1)").arg(defaults.drives.port));
+                     "(default %1)")
+                      .arg(defaults.drives.port));
   drives_error_ = error_label("drives_error");
   form->addRow(tr("Camera server"), camera_);
   form->addRow(QString(), camera_error_);
@@ -107,13 +112,16 @@ bool ConnectionDialog::validate() {
     const bool bad = robot && !message.isEmpty();
     label->setText(bad ? message : QString());
     form_->setRowVisible(label, bad);  // the whole row: no empty gap while valid
-    edit->setStyleSheet(bad ? QString("border: 1px solid %1").arg(style::css(style::kFault)) : QString());
+    edit->setStyleSheet(bad ? QString("border: 1px solid %1").arg(style::css(style::kFault))
+                            : QString());
     if (bad) all_ok = false;
   };
   QString why;
-  show(camera_, camera_error_, parse_endpoint(camera_->text(), defaults_.camera.port, &why) ? QString() : why);
+  show(camera_, camera_error_,
+       parse_endpoint(camera_->text(), defaults_.camera.port, &why) ? QString() : why);
   why.clear();
-  show(drives_, drives_error_, parse_endpoint(drives_->text(), defaults_.drives.port, &why) ? QString() : why);
+  show(drives_, drives_error_,
+       parse_endpoint(drives_->text(), defaults_.drives.port, &why) ? QString() : why);
   const QString group = group_->text().trimmed();
   show(group_, group_error_,
        !multicast || is_multicast_group(group)
@@ -125,7 +133,8 @@ bool ConnectionDialog::validate() {
 
 std::optional<ConnectionSettings> ConnectionDialog::settings() const {
   ConnectionSettings c = initial_;
-  c.mode = robot_->isChecked() ? ConnectionSettings::Mode::kRobot : ConnectionSettings::Mode::kSimulator;
+  c.mode =
+      robot_->isChecked() ? ConnectionSettings::Mode::kRobot : ConnectionSettings::Mode::kSimulator;
   const auto camera = parse_endpoint(camera_->text(), defaults_.camera.port, nullptr);
   const auto drives = parse_endpoint(drives_->text(), defaults_.drives.port, nullptr);
   const QString group = group_->text().trimmed();

@@ -26,7 +26,8 @@ bool is_ipv4(const QString& text, QString* error) {
 std::optional<Endpoint> parse_endpoint(const QString& text, int default_port, QString* error) {
   const QString t = text.trimmed();
   if (t.isEmpty()) {
-    if (error) *error = QObject::tr("empty: give HOST or HOST:PORT (e.g. 127.0.0.1:%1)").arg(default_port);
+    if (error)
+      *error = QObject::tr("empty: give HOST or HOST:PORT (e.g. 127.0.0.1:%1)").arg(default_port);
     return std::nullopt;
   }
   Endpoint e;
@@ -66,17 +67,19 @@ QString ConnectionSettings::description() const {
   if (mode == Mode::kSimulator) return QObject::tr("embedded simulator");
   return QObject::tr("robot: cameras %1 (%2), drives %3")
       .arg(camera.text(),
-           camera_multicast ? QObject::tr("multicast %1").arg(multicast_group) : QObject::tr("unicast"),
+           camera_multicast ? QObject::tr("multicast %1").arg(multicast_group)
+                            : QObject::tr("unicast"),
            drives.text());
 }
 
 ConnectionSettings load_connection_settings(QSettings& s, const ConnectionSettings& defaults) {
   ConnectionSettings c = defaults;
   s.beginGroup("connection");
-  c.mode = s.value("mode", defaults.mode == ConnectionSettings::Mode::kRobot ? "robot" : "simulator")
-                       .toString() == "robot"
-               ? ConnectionSettings::Mode::kRobot
-               : ConnectionSettings::Mode::kSimulator;
+  c.mode =
+      s.value("mode", defaults.mode == ConnectionSettings::Mode::kRobot ? "robot" : "simulator")
+                  .toString() == "robot"
+          ? ConnectionSettings::Mode::kRobot
+          : ConnectionSettings::Mode::kSimulator;
   if (const auto e = parse_endpoint(s.value("camera", defaults.camera.text()).toString(),
                                     defaults.camera.port, nullptr)) {
     c.camera = *e;

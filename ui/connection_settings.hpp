@@ -25,7 +25,8 @@ struct Endpoint {
 };
 
 /// Parses "HOST[:PORT]"; without ":PORT" the port is `default_port`. On error returns nullopt and
-/// sets `*error` to a sentence naming the problem ("'x.y' is not an IPv4 address (e.g. 127.0.0.1)").
+/// sets `*error` to a sentence naming the problem ("'x.y' is not an IPv4 address (e.g.
+/// 127.0.0.1)").
 [[nodiscard]] std::optional<Endpoint> parse_endpoint(const QString& text, int default_port,
                                                      QString* error);
 
@@ -35,10 +36,10 @@ struct Endpoint {
 struct ConnectionSettings {
   enum class Mode { kSimulator, kRobot };
   Mode mode = Mode::kSimulator;
-  Endpoint camera;               ///< NatNet server: host and command port
+  Endpoint camera;                ///< NatNet server: host and command port
   bool camera_multicast = false;  ///< frames by multicast (else unicast, as dartcatch-sim serves)
-  QString multicast_group;       ///< used when camera_multicast
-  Endpoint drives;               ///< drive-bus peer: host and UDP port
+  QString multicast_group;        ///< used when camera_multicast
+  Endpoint drives;                ///< drive-bus peer: host and UDP port
 
   /// Robot defaults from the configuration: natnet.yaml server:command_port, its transport and
   /// group; drives.yaml bus.peer_host:peer_port. Mode simulator.

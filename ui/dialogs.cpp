@@ -45,8 +45,7 @@ QString save_file_name(QWidget* parent, const QString& title, const QString& pat
 }
 
 QString existing_directory(QWidget* parent, const QString& title, const QString& dir) {
-  return run_file_dialog(parent, title, dir, {}, QFileDialog::AcceptOpen,
-                         QFileDialog::Directory);
+  return run_file_dialog(parent, title, dir, {}, QFileDialog::AcceptOpen, QFileDialog::Directory);
 }
 
 }  // namespace dartcatch::ui

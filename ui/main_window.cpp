@@ -3,7 +3,6 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QCloseEvent>
-#include <QKeyEvent>
 #include <QComboBox>
 #include <QDateTime>
 #include <QDockWidget>
@@ -12,6 +11,7 @@
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -30,10 +30,10 @@
 #include <thread>
 
 #include "common/cia402.hpp"
-#include "ui/dialogs.hpp"
 #include "ui/board_view_2d.hpp"
 #include "ui/board_view_3d.hpp"
 #include "ui/connection_dialog.hpp"
+#include "ui/dialogs.hpp"
 #include "ui/plot_panel.hpp"
 #include "ui/replay_window.hpp"
 #include "ui/scene.hpp"
@@ -48,22 +48,33 @@ using runtime::CatchState;
 
 QColor state_color(CatchState s) {
   switch (s) {
-    case CatchState::kDisabled: return QColor(0x6b, 0x72, 0x7b);
-    case CatchState::kEnabling: return style::kWarn;
-    case CatchState::kReady: return style::kOk;
-    case CatchState::kArmed: return style::kAccent;
-    case CatchState::kTracking: return style::kEstimate;
-    case CatchState::kCatching: return style::kImpact;
-    case CatchState::kHold: return QColor(0xa7, 0x8b, 0xfa);
-    case CatchState::kReturning: return QColor(0x2d, 0xd4, 0xbf);
-    case CatchState::kFault: return style::kFault;
+    case CatchState::kDisabled:
+      return QColor(0x6b, 0x72, 0x7b);
+    case CatchState::kEnabling:
+      return style::kWarn;
+    case CatchState::kReady:
+      return style::kOk;
+    case CatchState::kArmed:
+      return style::kAccent;
+    case CatchState::kTracking:
+      return style::kEstimate;
+    case CatchState::kCatching:
+      return style::kImpact;
+    case CatchState::kHold:
+      return QColor(0xa7, 0x8b, 0xfa);
+    case CatchState::kReturning:
+      return QColor(0x2d, 0xd4, 0xbf);
+    case CatchState::kFault:
+      return style::kFault;
   }
   return style::kText;
 }
 
 QString state_name(CatchState s) { return QString(runtime::to_string(s)).toUpper(); }
 
-QString area_name(const model::TargetArea& a) { return QString::fromStdString(model::to_string(a)); }
+QString area_name(const model::TargetArea& a) {
+  return QString::fromStdString(model::to_string(a));
+}
 
 // CiA 402 statusword → the short state name (one decoding: common/cia402.hpp).
 QString drive_state(std::uint16_t sw) { return cia402::short_name(cia402::state_of(sw)); }
@@ -96,7 +107,8 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   view2d_ = bv.view2d;
   view3d_ = bv.view3d;
   if (view3d_ != nullptr) {
-    connect(view3d_, &BoardView3D::glFailed, this, [this](const QString& why) { use_2d_view(why); });
+    connect(view3d_, &BoardView3D::glFailed, this,
+            [this](const QString& why) { use_2d_view(why); });
   } else {
     use_2d_view(options.force_2d ? tr("--no-gl") : bv.why_not);
   }
@@ -157,7 +169,8 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   build_status_bar();
 
   auto* file = menuBar()->addMenu(tr("&File"));
-  QAction* connection = file->addAction(tr("&Connection…"), this, &MainWindow::openConnectionDialog);
+  QAction* connection =
+      file->addAction(tr("&Connection…"), this, &MainWindow::openConnectionDialog);
   connection->setObjectName("action_connection");
   connection->setEnabled(static_cast<bool>(factory_));
   connection->setToolTip(tr("Embedded simulator or a robot (camera server, drive bus)"));
@@ -165,8 +178,8 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   QAction* replay = file->addAction(tr("&Replay and inspection…"), this, [this] { openReplay(); });
   replay->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
   replay->setToolTip(tr("Browse, play back, re-run and export the logged throws"));
-  QAction* open_logs = file->addAction(tr("&Open log folder…"), this,
-                                       [this] { openReplay()->openFolderDialog(); });
+  QAction* open_logs =
+      file->addAction(tr("&Open log folder…"), this, [this] { openReplay()->openFolderDialog(); });
   open_logs->setShortcut(QKeySequence::Open);
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
@@ -185,7 +198,7 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
 
   timer_ = new QTimer(this);
   timer_->setTimerType(Qt::PreciseTimer);
-  timer_->setInterval(int(1000 / kTargetFps));  // ≈ 60 Hz
+  timer_->setInterval(int(1000 / kTargetFps));                                     // ≈ 60 Hz
   connect(timer_, &QTimer::timeout, this, [this] { frame(++frames_ % 6 == 0); });  // status 10 Hz
   timer_->start();
   health_timer_ = new QTimer(this);
@@ -193,7 +206,8 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   connect(health_timer_, &QTimer::timeout, this, &MainWindow::poll_recorder);
   health_timer_->start();
   update_engine_info();
-  log(tr("engine started (%1); configuration loaded").arg(QString::fromStdString(info_.description)),
+  log(tr("engine started (%1); configuration loaded")
+          .arg(QString::fromStdString(info_.description)),
       style::kTextDim);
   if (!gl_message_.isEmpty()) log(gl_message_, style::kWarn);
   tick();
@@ -211,7 +225,8 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
   if (event->type() == QEvent::KeyPress) {
     auto* key = static_cast<QKeyEvent*>(event);
     auto* w = qobject_cast<QWidget*>(watched);
-    if (key->key() == Qt::Key_Escape && !key->isAutoRepeat() && w != nullptr && w->window() != this) {
+    if (key->key() == Qt::Key_Escape && !key->isAutoRepeat() && w != nullptr &&
+        w->window() != this) {
       emergencyStop();
       return true;  // Esc is the emergency stop here: it does not also cancel the dialog
     }
@@ -445,9 +460,11 @@ QString MainWindow::lastThrowText() const { return last_throw_->text(); }
 QString MainWindow::logText() const { return log_->toPlainText(); }
 
 void MainWindow::log(const QString& text, const QColor& color) {
-  const QString stamp = have_snapshot_ ? QString::asprintf("%8.3f s", snap_.time) : QString("       -  ");
-  log_->appendHtml(QString("<span style='color:%1'>%2</span>&nbsp;&nbsp;<span style='color:%3'>%4</span>")
-                       .arg(style::css(style::kTextDim), stamp, style::css(color), text.toHtmlEscaped()));
+  const QString stamp =
+      have_snapshot_ ? QString::asprintf("%8.3f s", snap_.time) : QString("       -  ");
+  log_->appendHtml(
+      QString("<span style='color:%1'>%2</span>&nbsp;&nbsp;<span style='color:%3'>%4</span>")
+          .arg(style::css(style::kTextDim), stamp, style::css(color), text.toHtmlEscaped()));
 }
 
 void MainWindow::report(const QString& what, const runtime::CommandResult& r) {
@@ -577,7 +594,8 @@ bool MainWindow::connectTo(const ConnectionSettings& c) {
     try {
       next = create_engine(in_force, config);
     } catch (const std::exception& e) {  // cannot happen with a valid configuration
-      error += tr("\nThe embedded simulator did not start either: %1").arg(QString::fromUtf8(e.what()));
+      error +=
+          tr("\nThe embedded simulator did not start either: %1").arg(QString::fromUtf8(e.what()));
     }
   }
   QApplication::restoreOverrideCursor();
@@ -598,8 +616,8 @@ bool MainWindow::connectTo(const ConnectionSettings& c) {
                               tr("Could not connect to the %1.").arg(c.description()),
                               QMessageBox::Ok, this);
   box->setObjectName("connection_error");
-  box->setInformativeText(error + (running ? tr("\n\nThe window goes on with the embedded simulator.")
-                                        : QString()));
+  box->setInformativeText(
+      error + (running ? tr("\n\nThe window goes on with the embedded simulator.") : QString()));
   box->setAttribute(Qt::WA_DeleteOnClose);
   if (!running) connect(box, &QMessageBox::finished, this, &QWidget::close);
   box->show();  // not modal: the engine keeps being shown, the E-stop button stays usable
@@ -644,12 +662,13 @@ void MainWindow::poll_recorder() {
                               h.markers_dropped + snap_.frames_unlogged;
   const bool failing = h.state != io::RecorderState::kOk;
   QString text = (h.throws_written == 1 ? tr("recorder %1 throw · drops %2")
-                                         : tr("recorder %1 throws · drops %2"))
+                                        : tr("recorder %1 throws · drops %2"))
                      .arg(h.throws_written)
                      .arg(drops);
   if (h.throws_failed > 0) text += tr(" · %1 failed").arg(h.throws_failed);
   if (failing) {
-    text = tr("recorder %1: %2 · %3").arg(io::to_string(h.state), QString::fromStdString(h.message), text);
+    text = tr("recorder %1: %2 · %3")
+               .arg(io::to_string(h.state), QString::fromStdString(h.message), text);
   }
   status_recorder_->setText(text);
   status_recorder_->setToolTip(
@@ -662,10 +681,10 @@ void MainWindow::poll_recorder() {
           .arg(h.markers_dropped)
           .arg(snap_.frames_unlogged)
           .arg(QString::fromStdString(h.last_file.string())));
-  status_recorder_->setStyleSheet(
-      failing || drops > 0 || h.throws_failed > 0
-          ? QString("color: %1; font-weight: bold").arg(style::css(failing ? style::kFault : style::kWarn))
-          : QString());
+  status_recorder_->setStyleSheet(failing || drops > 0 || h.throws_failed > 0
+                                      ? QString("color: %1; font-weight: bold")
+                                            .arg(style::css(failing ? style::kFault : style::kWarn))
+                                      : QString());
 }
 
 void MainWindow::update_controls() {
@@ -699,7 +718,8 @@ void MainWindow::frame(bool status) {
   snap_ = snap;
   have_snapshot_ = true;
   if (state_changed) {
-    log(tr("state %1 → %2").arg(state_name(before), state_name(snap.state)), state_color(snap.state));
+    log(tr("state %1 → %2").arg(state_name(before), state_name(snap.state)),
+        state_color(snap.state));
   }
 
   // State badge and reason (always visible).
@@ -719,7 +739,9 @@ void MainWindow::frame(bool status) {
     set_style(reason_, QString("color: %1").arg(style::css(style::kTextDim)));
   }
   if (snap.target_set) {
-    target_->setText(tr("engine target: %1 (%2 pts)").arg(area_name(snap.target)).arg(model::score(snap.target)));
+    target_->setText(tr("engine target: %1 (%2 pts)")
+                         .arg(area_name(snap.target))
+                         .arg(model::score(snap.target)));
     if (snap.state != CatchState::kReady && snap.state != CatchState::kDisabled) {
       picker_->setTarget(snap.target);
     }
@@ -735,22 +757,24 @@ void MainWindow::frame(bool status) {
     // A robot's result is estimated (last prediction and x̂); its timings after release are NaN
     // (unknown) and left out.
     QStringList details{tr("miss %1 mm").arg(t.miss_distance * 1e3, 0, 'f', 1)};
-    const std::pair<QString, double> timings[] = {{tr("detected"), t.release_to_detection},
-                                                  {tr("first prediction"), t.release_to_first_prediction},
-                                                  {tr("settled"), t.release_to_settled},
-                                                  {tr("impact"), t.release_to_impact}};
+    const std::pair<QString, double> timings[] = {
+        {tr("detected"), t.release_to_detection},
+        {tr("first prediction"), t.release_to_first_prediction},
+        {tr("settled"), t.release_to_settled},
+        {tr("impact"), t.release_to_impact}};
     for (const auto& [name, seconds] : timings) {
       if (std::isfinite(seconds)) details << tr("%1 %2 ms").arg(name).arg(seconds * 1e3, 0, 'f', 0);
     }
-    last_throw_->setText(tr("<span style='font-size:13pt'><b>#%1</b> &nbsp; target <b>%2</b> &nbsp; "
-                            "hit <b style='color:%3'>%4 %5</b></span>%6<br>%7")
-                             .arg(t.index)
-                             .arg(area_name(t.target))
-                             .arg(style::css(hit ? style::kOk : style::kFault))
-                             .arg(area_name(t.area))
-                             .arg(hit ? "✔" : "✘")
-                             .arg(t.truth ? QString() : tr(" &nbsp;(estimated)"))
-                             .arg(details.join(" · ")));
+    last_throw_->setText(
+        tr("<span style='font-size:13pt'><b>#%1</b> &nbsp; target <b>%2</b> &nbsp; "
+           "hit <b style='color:%3'>%4 %5</b></span>%6<br>%7")
+            .arg(t.index)
+            .arg(area_name(t.target))
+            .arg(style::css(hit ? style::kOk : style::kFault))
+            .arg(area_name(t.area))
+            .arg(hit ? "✔" : "✘")
+            .arg(t.truth ? QString() : tr(" &nbsp;(estimated)"))
+            .arg(details.join(" · ")));
     log(tr("throw #%1: target %2, hit %3, miss %4 mm")
             .arg(t.index)
             .arg(area_name(t.target), area_name(t.area))
@@ -778,28 +802,34 @@ void MainWindow::frame(bool status) {
   const auto link_style = [](bool ok) {
     return ok ? QString() : QString("color: %1; font-weight: bold").arg(style::css(style::kFault));
   };
-  status_camera_->setText(snap.camera_link_ok
-                              ? tr("camera %1 fps · latency %2 ms")
-                                    .arg(snap.camera_rate, 0, 'f', 0)
-                                    .arg(snap.camera_latency * 1e3, 0, 'f', 1)
-                              : tr("camera LINK LOST (no frames)"));
+  status_camera_->setText(snap.camera_link_ok ? tr("camera %1 fps · latency %2 ms")
+                                                    .arg(snap.camera_rate, 0, 'f', 0)
+                                                    .arg(snap.camera_latency * 1e3, 0, 'f', 1)
+                                              : tr("camera LINK LOST (no frames)"));
   set_style(status_camera_, link_style(snap.camera_link_ok));
   QStringList drives;
   for (std::uint16_t sw : snap.statusword) drives << drive_state(sw);
-  status_drives_->setText(snap.drive_link_ok ? tr("drives %1").arg(drives.join(' '))
-                                             : tr("drives LINK LOST (no feedback) %1").arg(drives.join(' ')));
+  status_drives_->setText(snap.drive_link_ok
+                              ? tr("drives %1").arg(drives.join(' '))
+                              : tr("drives LINK LOST (no feedback) %1").arg(drives.join(' ')));
   set_style(status_drives_, link_style(snap.drive_link_ok));
-  status_drives_->setToolTip(tr("CiA 402 state per axis: OE operation enabled, SO switched on, "
-                                "RTSO ready to switch on, SOD switch-on disabled, QS quick stop"));
-  status_pending_->setText(snap.params_pending ? tr("PARAMETERS PENDING") : tr("parameters in force"));
-  set_style(status_pending_, snap.params_pending ? QString("color: %1; font-weight: bold").arg(style::css(style::kWarn))
-                                                 : QString("color: %1").arg(style::css(style::kTextDim)));
+  status_drives_->setToolTip(
+      tr("CiA 402 state per axis: OE operation enabled, SO switched on, "
+         "RTSO ready to switch on, SOD switch-on disabled, QS quick stop"));
+  status_pending_->setText(snap.params_pending ? tr("PARAMETERS PENDING")
+                                               : tr("parameters in force"));
+  set_style(status_pending_,
+            snap.params_pending
+                ? QString("color: %1; font-weight: bold").arg(style::css(style::kWarn))
+                : QString("color: %1").arg(style::css(style::kTextDim)));
   // The frame rate the 3D view really presents (frameSwapped), amber when it cannot keep up.
   const double fps = using_gl() ? view3d_->frames_per_second() : 0.0;
   status_view_->setText(using_gl() ? frame_rate_text(tr("OpenGL 3D"), fps, kTargetFps)
                                    : tr("2D view (no OpenGL)"));
-  set_style(status_view_, QString("color: %1").arg(style::css(
-                              using_gl() && fps < 0.9 * kTargetFps ? style::kWarn : style::kTextDim)));
+  set_style(
+      status_view_,
+      QString("color: %1")
+          .arg(style::css(using_gl() && fps < 0.9 * kTargetFps ? style::kWarn : style::kTextDim)));
 }
 
 }  // namespace dartcatch::ui

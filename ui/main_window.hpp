@@ -192,8 +192,8 @@ class MainWindow : public QMainWindow {
   QLabel* status_view_ = nullptr;
   QTimer* timer_ = nullptr;
   static constexpr double kTargetFps = 60.0;  ///< the UI timer and the 3D view's target rate
-  unsigned frames_ = 0;                      ///< UI timer ticks (status bar every 6th)
-  QTimer* health_timer_ = nullptr;  ///< recorder health, 4 Hz
+  unsigned frames_ = 0;                       ///< UI timer ticks (status bar every 6th)
+  QTimer* health_timer_ = nullptr;            ///< recorder health, 4 Hz
   int last_throw_index_ = -1;
   std::unique_ptr<ReplayWindow> replay_;  ///< second window (replay), created on first use
 };

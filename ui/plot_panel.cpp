@@ -13,8 +13,8 @@
 #include <QScatterSeries>
 #include <QTabWidget>
 #include <QTimer>
-#include <QValueAxis>
 #include <QVBoxLayout>
+#include <QValueAxis>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -44,9 +44,10 @@ constexpr int kMaxBuckets = 700;  // min/max pairs per series and refresh: ≤ 1
 constexpr double kMm = 1e3;
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-const QColor kCable[kNumCables] = {QColor(0x60, 0xa5, 0xfa), QColor(0x34, 0xd3, 0x99),
-                                   QColor(0xfb, 0xbf, 0x24), QColor(0xf8, 0x71, 0x71),
-                                   QColor(0xc0, 0x84, 0xfc), QColor(0xe5, 0xe7, 0xeb)};  // 6: light grey (teal was τ2's twin)
+const QColor kCable[kNumCables] = {
+    QColor(0x60, 0xa5, 0xfa), QColor(0x34, 0xd3, 0x99),
+    QColor(0xfb, 0xbf, 0x24), QColor(0xf8, 0x71, 0x71),
+    QColor(0xc0, 0x84, 0xfc), QColor(0xe5, 0xe7, 0xeb)};  // 6: light grey (teal was τ2's twin)
 
 // Chart views whose rubber-band zoom marks the chart as zoomed (auto-scroll stops).
 class ZoomView : public QChartView {
@@ -109,20 +110,25 @@ PlotPanel::PlotPanel(std::size_t capacity, QWidget* parent)
   {
     Chart& c = add_chart(tr("Board position"), tr("x, y [mm]"), tr("φ [°]"));
     add_signal(c, "x_d", style::kSetpoint, [](const S& s) { return s.setpoint[0] * kMm; });
-    add_signal(c, "y_d", style::kSetpoint.darker(140), [](const S& s) { return s.setpoint[1] * kMm; });
+    add_signal(c, "y_d", style::kSetpoint.darker(140),
+               [](const S& s) { return s.setpoint[1] * kMm; });
     add_signal(c, "x_est", style::kEstimate, [](const S& s) { return s.pose[0] * kMm; });
-    add_signal(c, "y_est", style::kEstimate.darker(140), [](const S& s) { return s.pose[1] * kMm; });
-    add_signal(c, "φ_d", QColor(0xfb, 0xbf, 0x24), [](const S& s) { return s.setpoint[2] * kDeg; },
-               {}, false, true);
-    add_signal(c, "φ_est", QColor(0xf9, 0x73, 0x16), [](const S& s) { return s.pose[2] * kDeg; }, {},
-               false, true);
+    add_signal(c, "y_est", style::kEstimate.darker(140),
+               [](const S& s) { return s.pose[1] * kMm; });
+    add_signal(
+        c, "φ_d", QColor(0xfb, 0xbf, 0x24), [](const S& s) { return s.setpoint[2] * kDeg; }, {},
+        false, true);
+    add_signal(
+        c, "φ_est", QColor(0xf9, 0x73, 0x16), [](const S& s) { return s.pose[2] * kDeg; }, {},
+        false, true);
   }
   {
     Chart& c = add_chart(tr("Tracking error x_est − x_d"), tr("e_x, e_y [mm]"), tr("e_φ [mrad]"));
     add_signal(c, "e_x", QColor(0x60, 0xa5, 0xfa), [](const S& s) { return s.error[0] * kMm; });
     add_signal(c, "e_y", QColor(0x34, 0xd3, 0x99), [](const S& s) { return s.error[1] * kMm; });
-    add_signal(c, "e_φ", QColor(0xfb, 0xbf, 0x24), [](const S& s) { return s.error[2] * 1e3; }, {},
-               false, true);
+    add_signal(
+        c, "e_φ", QColor(0xfb, 0xbf, 0x24), [](const S& s) { return s.error[2] * 1e3; }, {}, false,
+        true);
   }
   {
     Chart& c = add_chart(tr("Cable forces τ*"), tr("τ [N]"));
@@ -151,15 +157,18 @@ PlotPanel::PlotPanel(std::size_t capacity, QWidget* parent)
   {
     Chart& c = add_chart(tr("Predicted impact point"), tr("x_p, y_p [mm]"));
     auto valid = [](const S& s) { return s.impact_valid; };
-    add_signal(c, "x_p", style::kImpact, [](const S& s) { return s.predicted_impact.x() * kMm; },
-               valid, true);
-    add_signal(c, "y_p", style::kPath, [](const S& s) { return s.predicted_impact.y() * kMm; },
-               valid, true);
+    add_signal(
+        c, "x_p", style::kImpact, [](const S& s) { return s.predicted_impact.x() * kMm; }, valid,
+        true);
+    add_signal(
+        c, "y_p", style::kPath, [](const S& s) { return s.predicted_impact.y() * kMm; }, valid,
+        true);
   }
   {
     // In µm: the frame moves a few µm to tenths of a mm (a mm scale shows a flat line).
     Chart& c = add_chart(tr("Frame vibration"), tr("sideways [µm]"));
-    add_signal(c, "frame", QColor(0xa3, 0xe6, 0x35), [](const S& s) { return s.frame_displacement * 1e6; });
+    add_signal(c, "frame", QColor(0xa3, 0xe6, 0x35),
+               [](const S& s) { return s.frame_displacement * 1e6; });
   }
 
   connect(opengl_, &QCheckBox::toggled, this, [this](bool on) {
@@ -252,8 +261,8 @@ PlotPanel::Chart& PlotPanel::add_chart(const QString& title, const QString& y_la
 
 void PlotPanel::add_signal(Chart& c, const QString& name, const QColor& color,
                            std::function<double(const runtime::TelemetrySample&)> value,
-                           std::function<bool(const runtime::TelemetrySample&)> valid,
-                           bool scatter, bool right_axis) {
+                           std::function<bool(const runtime::TelemetrySample&)> valid, bool scatter,
+                           bool right_axis) {
   QXYSeries* s = nullptr;
   if (scatter) {
     auto* sc = new QScatterSeries;
@@ -329,9 +338,7 @@ bool PlotPanel::eventFilter(QObject* watched, QEvent* event) {
 }
 
 void PlotPanel::showChart(int chart) { tabs_->setCurrentIndex(chart); }
-QWidget* PlotPanel::chartWidget(int chart) const {
-  return charts_.at(std::size_t(chart)).view;
-}
+QWidget* PlotPanel::chartWidget(int chart) const { return charts_.at(std::size_t(chart)).view; }
 
 void PlotPanel::refresh() {
   dirty_ = false;
@@ -347,7 +354,10 @@ void PlotPanel::refresh() {
   std::size_t lo = 0, hi = count_;
   while (lo < hi) {
     const std::size_t mid = (lo + hi) / 2;
-    if (at(mid).time < t0) lo = mid + 1; else hi = mid;
+    if (at(mid).time < t0)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   const std::size_t first = lo, n = count_ - first;
   const int current = tabs_->currentIndex();
@@ -374,8 +384,14 @@ void PlotPanel::refresh() {
             const double v = s.value(smp);
             if (!std::isfinite(v)) continue;
             any = true;
-            if (v < vmin) { vmin = v; imin = i; }
-            if (v > vmax) { vmax = v; imax = i; }
+            if (v < vmin) {
+              vmin = v;
+              imin = i;
+            }
+            if (v > vmax) {
+              vmax = v;
+              imax = i;
+            }
           }
           if (!any) continue;
           const std::size_t a = std::min(imin, imax), z = std::max(imin, imax);

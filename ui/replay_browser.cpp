@@ -38,7 +38,8 @@ std::map<QString, ThrowEntry>& cache() {
 // The cached entry of a file, or a "reading…" placeholder.
 ThrowEntry listed_entry(const QFileInfo& fi) {
   const auto it = cache().find(fi.absoluteFilePath());
-  if (it != cache().end() && it->second.size == fi.size() && it->second.modified == fi.lastModified()) {
+  if (it != cache().end() && it->second.size == fi.size() &&
+      it->second.modified == fi.lastModified()) {
     return it->second;
   }
   ThrowEntry e;
@@ -85,9 +86,8 @@ int ThrowTableModel::rowOf(const QString& file_name) const {
 int ThrowTableModel::rescan() {
   if (folder_.isEmpty()) return 0;
   const QDir dir(folder_);
-  const QFileInfoList files =
-      dir.entryInfoList({QStringLiteral("throw_*.h5"), QStringLiteral("throw_*.broken")},
-                        QDir::Files, QDir::Name);
+  const QFileInfoList files = dir.entryInfoList(
+      {QStringLiteral("throw_*.h5"), QStringLiteral("throw_*.broken")}, QDir::Files, QDir::Name);
   QSet<QString> present;
   int listed = 0;
   for (const QFileInfo& fi : files) {
@@ -136,9 +136,11 @@ void ThrowTableModel::start_reading() {
     for (const std::filesystem::path& p : todo) {
       if (stop_) break;
       ThrowEntry e = read_throw_entry(p);
-      QMetaObject::invokeMethod(this, [this, e = std::move(e)] { deliver(e); }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          this, [this, e = std::move(e)] { deliver(e); }, Qt::QueuedConnection);
     }
-    QMetaObject::invokeMethod(this, [this] { reader_done(); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this] { reader_done(); }, Qt::QueuedConnection);
   });
 }
 
@@ -201,18 +203,26 @@ QVariant ThrowTableModel::data(const QModelIndex& index, int role) const {
   if (role == Qt::TextAlignmentRole) {
     const bool numeric = col == kIndex || col == kMiss || (col >= kDetection && col <= kImpact);
     return QVariant::fromValue(Qt::Alignment(numeric ? Qt::AlignRight | Qt::AlignVCenter
-                                                      : Qt::AlignLeft | Qt::AlignVCenter));
+                                                     : Qt::AlignLeft | Qt::AlignVCenter));
   }
   if (role == kSortRole) {
     switch (col) {
-      case kIndex: return e.readable ? QVariant(e.index) : QVariant();
-      case kTime: return e.readable ? QVariant(e.wall_time) : QVariant();
-      case kMiss: return sortable(e.miss_distance);
-      case kDetection: return sortable(e.detection);
-      case kFirstPrediction: return sortable(e.first_prediction);
-      case kSettled: return sortable(e.settled);
-      case kImpact: return sortable(e.impact);
-      default: break;
+      case kIndex:
+        return e.readable ? QVariant(e.index) : QVariant();
+      case kTime:
+        return e.readable ? QVariant(e.wall_time) : QVariant();
+      case kMiss:
+        return sortable(e.miss_distance);
+      case kDetection:
+        return sortable(e.detection);
+      case kFirstPrediction:
+        return sortable(e.first_prediction);
+      case kSettled:
+        return sortable(e.settled);
+      case kImpact:
+        return sortable(e.impact);
+      default:
+        break;
     }
     role = Qt::DisplayRole;
   }
@@ -223,30 +233,42 @@ QVariant ThrowTableModel::data(const QModelIndex& index, int role) const {
     return col == kIndex ? QString() : QStringLiteral("—");
   }
   switch (col) {
-    case kIndex: return e.index;
-    case kTime: return e.wall_time.toString(QStringLiteral("HH:mm:ss"));
-    case kTarget: return e.target;
-    case kArea: return e.has_outcome ? e.area : QStringLiteral("—");
+    case kIndex:
+      return e.index;
+    case kTime:
+      return e.wall_time.toString(QStringLiteral("HH:mm:ss"));
+    case kTarget:
+      return e.target;
+    case kArea:
+      return e.has_outcome ? e.area : QStringLiteral("—");
     case kResult:
       return !e.has_outcome ? tr("no outcome") : e.hit ? tr("✔ hit") : tr("✘ miss");
     case kMiss:
       return std::isfinite(e.miss_distance) ? QString::number(e.miss_distance * 1e3, 'f', 1)
                                             : QStringLiteral("—");
-    case kDetection: return ms(e.detection);
-    case kFirstPrediction: return ms(e.first_prediction);
-    case kSettled: return ms(e.settled);
-    case kImpact: return ms(e.impact);
-    case kProfile: return e.profile.isEmpty() ? QStringLiteral("—") : e.profile;
-    case kFile: return e.file;
-    default: return {};
+    case kDetection:
+      return ms(e.detection);
+    case kFirstPrediction:
+      return ms(e.first_prediction);
+    case kSettled:
+      return ms(e.settled);
+    case kImpact:
+      return ms(e.impact);
+    case kProfile:
+      return e.profile.isEmpty() ? QStringLiteral("—") : e.profile;
+    case kFile:
+      return e.file;
+    default:
+      return {};
   }
 }
 
 QVariant ThrowTableModel::headerData(int section, Qt::Orientation o, int role) const {
   if (o != Qt::Horizontal) return {};
   static const char* const kNames[kColumnCount] = {
-      "#", "time", "target", "area", "result", "miss\n[mm]", "detect\n[ms]", "1st pred.\n[ms]",
-      "settled\n[ms]", "impact\n[ms]", "profile", "file"};
+      "#",          "time",         "target",          "area",          "result",
+      "miss\n[mm]", "detect\n[ms]", "1st pred.\n[ms]", "settled\n[ms]", "impact\n[ms]",
+      "profile",    "file"};
   static const char* const kTips[kColumnCount] = {
       "throw counter of the session",
       "wall-clock time of the throw start",
@@ -289,8 +311,8 @@ bool ThrowFilterProxy::filterAcceptsRow(int row, const QModelIndex& parent) cons
     return false;
   }
   if (text_.isEmpty()) return true;
-  for (const QString& field : {e.file, e.target, e.area, e.profile, e.error,
-                               QString::number(e.index)}) {
+  for (const QString& field :
+       {e.file, e.target, e.area, e.profile, e.error, QString::number(e.index)}) {
     if (field.contains(text_, Qt::CaseInsensitive)) return true;
   }
   return false;
@@ -299,7 +321,8 @@ bool ThrowFilterProxy::filterAcceptsRow(int row, const QModelIndex& parent) cons
 bool ThrowFilterProxy::lessThan(const QModelIndex& a, const QModelIndex& b) const {
   const QVariant va = a.data(ThrowTableModel::kSortRole), vb = b.data(ThrowTableModel::kSortRole);
   // Unknown values (no impact, unreadable) after every known one, whatever the order.
-  const bool ka = va.isValid() && !va.toString().isEmpty(), kb = vb.isValid() && !vb.toString().isEmpty();
+  const bool ka = va.isValid() && !va.toString().isEmpty(),
+             kb = vb.isValid() && !vb.toString().isEmpty();
   if (ka != kb) return (sortOrder() == Qt::AscendingOrder) ? ka : kb;
   if (!ka) return a.row() < b.row();
   return QVariant::compare(va, vb) == QPartialOrdering::Less;
@@ -354,7 +377,8 @@ ThrowBrowser::ThrowBrowser(QWidget* parent) : QWidget(parent) {
   header->setMinimumSectionSize(30);
   header->setSectionResizeMode(QHeaderView::Interactive);
   // Widths that show every column but the file name in a 640 px dock (drag to change).
-  const int widths[ThrowTableModel::kColumnCount] = {34, 66, 52, 52, 98, 54, 54, 66, 58, 58, 70, 200};
+  const int widths[ThrowTableModel::kColumnCount] = {34, 66, 52, 52, 98, 54,
+                                                     54, 66, 58, 58, 70, 200};
   for (int c = 0; c < ThrowTableModel::kColumnCount; ++c) header->resizeSection(c, widths[c]);
   v->addWidget(view_, 1);
   count_ = new QLabel(this);

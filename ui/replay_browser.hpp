@@ -8,9 +8,10 @@
 // found at start, left by a process that died while writing it). Files are read by
 // io::read_throw_log on the model's own worker thread — never on the GUI thread nor on an engine
 // thread; the reader treats every file as untrusted (checked ranks, shapes, types, sizes capped
-// by the file's storage and a limit; fuzzed: docs/log-format.md "Untrusted files"). The folder is watched (QFileSystemWatcher plus a 2 s poll):
-// new throws appear as they land. A file is read once per (size, modification time), on a
-// background thread (a whole log takes ≈ 0.1 s): its row shows "reading…" until then.
+// by the file's storage and a limit; fuzzed: docs/log-format.md "Untrusted files"). The folder is
+// watched (QFileSystemWatcher plus a 2 s poll): new throws appear as they land. A file is read once
+// per (size, modification time), on a background thread (a whole log takes ≈ 0.1 s): its row shows
+// "reading…" until then.
 
 #include <QAbstractTableModel>
 #include <QSortFilterProxyModel>
@@ -68,7 +69,9 @@ class ThrowTableModel : public QAbstractTableModel {
   [[nodiscard]] bool loading() const { return !in_flight_.empty() || worker_.joinable(); }
   void setFolder(const QString& folder);
   [[nodiscard]] const QString& folder() const { return folder_; }
-  [[nodiscard]] const ThrowEntry& entry(int row) const { return rows_[static_cast<std::size_t>(row)]; }
+  [[nodiscard]] const ThrowEntry& entry(int row) const {
+    return rows_[static_cast<std::size_t>(row)];
+  }
   [[nodiscard]] int rowOf(const QString& file_name) const;
 
   int rowCount(const QModelIndex& parent = {}) const override;

@@ -12,8 +12,8 @@
 #include <QScatterSeries>
 #include <QTabWidget>
 #include <QTableWidget>
-#include <QValueAxis>
 #include <QVBoxLayout>
+#include <QValueAxis>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -74,9 +74,7 @@ class ReplayChartView : public QChartView {
   }
   void mousePressEvent(QMouseEvent* e) override { move_cursor(e); }
   void mouseMoveEvent(QMouseEvent* e) override { move_cursor(e); }
-  void mouseDoubleClickEvent(QMouseEvent* e) override {
-    emit owner_->seekRequested(time_at(e));
-  }
+  void mouseDoubleClickEvent(QMouseEvent* e) override { emit owner_->seekRequested(time_at(e)); }
   void wheelEvent(QWheelEvent* e) override {
     const double t = chart()->mapToValue(e->position()).x();
     const double k = e->angleDelta().y() > 0 ? 0.8 : 1.25;
@@ -89,8 +87,8 @@ class ReplayChartView : public QChartView {
   double time_at(QMouseEvent* e) const { return chart()->mapToValue(e->position()).x(); }
   void move_cursor(QMouseEvent* e) {
     const Qt::MouseButtons b = e->buttons() | e->button();
-    const bool right = (b & Qt::RightButton) ||
-                       ((b & Qt::LeftButton) && (e->modifiers() & Qt::ShiftModifier));
+    const bool right =
+        (b & Qt::RightButton) || ((b & Qt::LeftButton) && (e->modifiers() & Qt::ShiftModifier));
     if (!(b & (Qt::LeftButton | Qt::RightButton))) return;
     owner_->setCursor(right ? 1 : 0, std::clamp(time_at(e), owner_->begin_, owner_->end_));
   }
@@ -111,7 +109,8 @@ ReplayPlots::ReplayPlots(QWidget* parent) : QWidget(parent) {
   auto* clear = new QPushButton(tr("Clear cursors"), this);
   clear->setFocusPolicy(Qt::NoFocus);
   bar->addWidget(readout_, 1);
-  bar->addWidget(new QLabel(tr("left: cursor A · right: B · double click: seek · wheel: zoom"), this));
+  bar->addWidget(
+      new QLabel(tr("left: cursor A · right: B · double click: seek · wheel: zoom"), this));
   bar->addWidget(clear);
   bar->addWidget(fit);
   v->addLayout(bar);
@@ -320,10 +319,10 @@ void ReplayPlots::update_readout() {
   auto t = [](const std::optional<double>& c) {
     return c ? QString("%1 s").arg(*c, 0, 'f', 4) : QStringLiteral("—");
   };
-  QString text = tr("<span style='color:%1'><b>A</b> %2</span> &nbsp; "
-                    "<span style='color:%3'><b>B</b> %4</span>")
-                     .arg(style::css(style::kAccent), t(cursor_[0]), style::css(style::kWarn),
-                          t(cursor_[1]));
+  QString text =
+      tr("<span style='color:%1'><b>A</b> %2</span> &nbsp; "
+         "<span style='color:%3'><b>B</b> %4</span>")
+          .arg(style::css(style::kAccent), t(cursor_[0]), style::css(style::kWarn), t(cursor_[1]));
   if (const auto dt = deltaT()) text += tr(" &nbsp; <b>Δt = %1 ms</b>").arg(*dt * 1e3, 0, 'f', 2);
   readout_->setText(text);
   const std::span<const ReplaySeries> s = shownSeries();

@@ -47,7 +47,9 @@ class ReplayPlots : public QWidget {
   [[nodiscard]] int chartCount() const { return static_cast<int>(charts_.size()); }
   [[nodiscard]] int currentChart() const;
   void showChart(int chart);
-  [[nodiscard]] const ReplayChart& chart(int i) const { return charts_[static_cast<std::size_t>(i)].data; }
+  [[nodiscard]] const ReplayChart& chart(int i) const {
+    return charts_[static_cast<std::size_t>(i)].data;
+  }
   /// The series of the shown chart and the shown time range [s] (CSV export).
   [[nodiscard]] std::span<const ReplaySeries> shownSeries() const;
   [[nodiscard]] std::pair<double, double> shownRange() const { return {x0_, x1_}; }

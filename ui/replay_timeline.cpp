@@ -93,7 +93,8 @@ void ReplayTimeline::paintEvent(QPaintEvent*) {
   for (double t = std::ceil(begin_ / step) * step; t <= end_ + 1e-9; t += step) {
     const double x = xForTime(t);
     p.drawLine(QPointF(x, r.bottom()), QPointF(x, r.bottom() + 4));
-    p.drawText(QRectF(x - 40, r.bottom() + 5, 80, 14), Qt::AlignHCenter, QString::number(t, 'f', 2));
+    p.drawText(QRectF(x - 40, r.bottom() + 5, 80, 14), Qt::AlignHCenter,
+               QString::number(t, 'f', 2));
   }
 
   // Event markers: a coloured tick through the track and the name above (staggered if close).

@@ -1,5 +1,4 @@
 #include "ui/replay_window.hpp"
-#include "ui/dialogs.hpp"
 
 #include <QAction>
 #include <QDockWidget>
@@ -24,6 +23,7 @@
 
 #include "ui/board_view_2d.hpp"
 #include "ui/board_view_3d.hpp"
+#include "ui/dialogs.hpp"
 #include "ui/replay_browser.hpp"
 #include "ui/replay_plots.hpp"
 #include "ui/replay_timeline.hpp"
@@ -268,13 +268,12 @@ void ReplayWindow::build_menus() {
   open->setShortcut(QKeySequence::Open);
   file->addAction(tr("Open throw file…"), this, [this] {
     const QString p = open_file_name(this, tr("Open throw log"), folder(),
-                                                   tr("Throw logs (throw_*.h5);;All files (*)"));
+                                     tr("Throw logs (throw_*.h5);;All files (*)"));
     if (!p.isEmpty()) openThrow(p);
   });
   file->addSeparator();
   QAction* csv = file->addAction(tr("Export shown signals as CSV…"), this, [this] {
-    const QString p =
-        save_file_name(this, tr("Export shown signals"), {}, tr("CSV (*.csv)"));
+    const QString p = save_file_name(this, tr("Export shown signals"), {}, tr("CSV (*.csv)"));
     if (!p.isEmpty()) exportCsv(p);
   });
   csv->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));

@@ -25,8 +25,8 @@ struct SceneFrame {
   Pose board_pose = Pose::Zero();      ///< x̂: estimated EE pose [m, m, rad]
   Pose board_setpoint = Pose::Zero();  ///< shaped set-point [m, m, rad]
   bool show_setpoint = false;
-  std::array<Vec3, kNumCables> anchor{};  ///< drawn anchor points A_i [m]
-  std::array<Vec3, kNumCables> attach{};  ///< drawn tangent points on the drum [m]
+  std::array<Vec3, kNumCables> anchor{};    ///< drawn anchor points A_i [m]
+  std::array<Vec3, kNumCables> attach{};    ///< drawn tangent points on the drum [m]
   CableVector force = CableVector::Zero();  ///< τ [N]
   double tau_min = 0.0, tau_max = 1.0;      ///< colour scale: blue at τ_min, red at τ_max [N]
   int raw_count = 0;
@@ -41,8 +41,8 @@ struct SceneFrame {
   Vec3 target = Vec3::Zero();  ///< the chosen area's target point on the moving board [m]
   std::optional<model::TargetArea> target_area;
   bool has_outcome = false;
-  Vec3 outcome = Vec3::Zero();  ///< where the last dart hit [m]
-  bool rerun_impact_valid = false;  ///< replay: a re-run's predicted impact (second marker)
+  Vec3 outcome = Vec3::Zero();       ///< where the last dart hit [m]
+  bool rerun_impact_valid = false;   ///< replay: a re-run's predicted impact (second marker)
   Vec3 rerun_impact = Vec3::Zero();  ///< [m]
   bool rerun_board_valid = false;    ///< replay: the re-run's board (a ghost outline)
   Pose rerun_board = Pose::Zero();   ///< its pose x̂ [m, m, rad]

@@ -24,7 +24,7 @@ inline const QColor kTruth{0xf4, 0xf4, 0xf5};     ///< simulated true pose (whit
 inline const QColor kPath{0xfb, 0x92, 0x3c};      ///< predicted flight path (orange)
 inline const QColor kImpact{0xe8, 0x79, 0xf9};    ///< predicted impact (magenta)
 inline const QColor kDart{0xfb, 0xbf, 0x24};      ///< dart markers (amber)
-inline const QColor kRerun{0x2d, 0xd4, 0xbf};    ///< replay: re-run overlays (teal)
+inline const QColor kRerun{0x2d, 0xd4, 0xbf};     ///< replay: re-run overlays (teal)
 inline const QColor kRawMarker{0x9c, 0xa3, 0xaf};
 inline const QColor kFrame{0x8a, 0x92, 0x9c};
 inline const QColor kOk{0x22, 0xc5, 0x5e};

@@ -27,8 +27,9 @@ TargetPicker::TargetPicker(const model::BoardParams& board, QWidget* parent)
   setMouseTracking(true);
   setFocusPolicy(Qt::StrongFocus);
   setAttribute(Qt::WA_OpaquePaintEvent, false);
-  setToolTip(tr("Click a scoring area, or type its name (T20, D5, S1, SO13, OB, BULL) and press "
-                "Enter. ←/→ step the segment, ↑/↓ the ring."));
+  setToolTip(
+      tr("Click a scoring area, or type its name (T20, D5, S1, SO13, OB, BULL) and press "
+         "Enter. ←/→ step the segment, ↑/↓ the ring."));
   setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Preferred);
 }
 
@@ -131,7 +132,8 @@ void TargetPicker::paintEvent(QPaintEvent*) {
   const QString chosen =
       selected_ ? area_name(*selected_) : (typed_.isEmpty() ? tr("no target") : QString());
   QString left = typed_.isEmpty() ? chosen : typed_ + QStringLiteral("▏");
-  if (!typed_.isEmpty()) painter.setPen(typed_invalid_ ? QColor(0xef, 0x44, 0x44) : QColor(Qt::white));
+  if (!typed_.isEmpty())
+    painter.setPen(typed_invalid_ ? QColor(0xef, 0x44, 0x44) : QColor(Qt::white));
   painter.drawText(cap.adjusted(8, 0, -8, 0), Qt::AlignLeft | Qt::AlignVCenter, left);
 
   QFont small = font();

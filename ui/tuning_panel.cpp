@@ -2,9 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <fstream>
-#include <map>
-
 #include <QComboBox>
 #include <QDir>
 #include <QFile>
@@ -43,11 +40,18 @@ const std::vector<Spec>& specs() {
       {"motion.limits.a_max", "a_max", "m/s²", "Trajectory limits (Eq. 4.2/4.3)", {}},
       {"motion.limits.omega_max", "ω_max", "rad/s", "Trajectory limits (Eq. 4.2/4.3)", {}},
       {"motion.limits.omega_dot_max", "ω_dot_max", "rad/s²", "Trajectory limits (Eq. 4.2/4.3)", {}},
-      {"motion.jerk_filter.type", "filter", "", "Jerk filter (Sect. 4.3.3)", {"none", "fir", "iir"}},
+      {"motion.jerk_filter.type",
+       "filter",
+       "",
+       "Jerk filter (Sect. 4.3.3)",
+       {"none", "fir", "iir"}},
       {"motion.jerk_filter.jerk_step", "j_step", "m/s³", "Jerk filter (Sect. 4.3.3)", {}},
       {"motion.jerk_filter.iir_order", "IIR order n", "1", "Jerk filter (Sect. 4.3.3)", {}},
       {"motion.jerk_filter.iir_pole", "IIR pole p", "1/s", "Jerk filter (Sect. 4.3.3)", {}},
-      {"shaper.type", "shaper", "", "Input shaper (ch. 5)",
+      {"shaper.type",
+       "shaper",
+       "",
+       "Input shaper (ch. 5)",
        {"none", "notch", "zv", "zvd", "ei", "robust"}},
       {"shaper.frequency", "f₀", "Hz", "Input shaper (ch. 5)", {}},
       {"shaper.damping", "ζ", "1", "Input shaper (ch. 5)", {}},
@@ -129,7 +133,8 @@ TuningPanel::TuningPanel(io::ConfigTexts texts, QWidget* parent)
       f.edit->setToolTip(f.key);
       grid->addWidget(f.edit, row, 1);
     }
-    auto* unit = new QLabel(f.unit.isEmpty() || f.unit == "1" ? QString() : "[" + f.unit + "]", box);
+    auto* unit =
+        new QLabel(f.unit.isEmpty() || f.unit == "1" ? QString() : "[" + f.unit + "]", box);
     unit->setObjectName("unit:" + f.key);
     unit->setMinimumWidth(52);
     unit->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));

@@ -57,7 +57,7 @@ class TuningPanel : public QWidget {
 
  private:
   struct Field {
-    QString key;   ///< override key: file stem + key path
+    QString key;  ///< override key: file stem + key path
     QString label;
     QString unit;
     QLineEdit* edit = nullptr;

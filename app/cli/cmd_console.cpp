@@ -91,9 +91,12 @@ std::optional<double> parse_seconds(std::string_view s) {
 
 const char* result_name(runtime::CommandResult::Kind k) {
   switch (k) {
-    case runtime::CommandResult::Kind::kAccepted: return "accepted";
-    case runtime::CommandResult::Kind::kQueued: return "queued";
-    case runtime::CommandResult::Kind::kRefused: return "refused";
+    case runtime::CommandResult::Kind::kAccepted:
+      return "accepted";
+    case runtime::CommandResult::Kind::kQueued:
+      return "queued";
+    case runtime::CommandResult::Kind::kRefused:
+      return "refused";
   }
   return "?";
 }
@@ -373,8 +376,8 @@ class Console {
   }
 
   static bool known(const std::string& cmd) {
-    for (const char* c : {"enable", "disable", "disarm", "throw", "estop", "reset", "status",
-                          "quit"}) {
+    for (const char* c :
+         {"enable", "disable", "disarm", "throw", "estop", "reset", "status", "quit"}) {
       if (cmd == c) return true;
     }
     return false;
@@ -399,8 +402,8 @@ class Console {
                        std::to_string(static_cast<int>(kMaxWait)) + "]",
                    line);
     }
-    wait_until_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                     std::chrono::duration<double>(*s));
+    wait_until_ = Clock::now() +
+                  std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*s));
     Json j;
     j["command"] = "wait";
     j["result"] = "accepted";

@@ -26,14 +26,14 @@ struct MoveTask {
 struct MoveResult {
   std::string name;
   Pose target;
-  double duration_s = 0;         ///< until the board stays within 0.1 mm / 1 mrad of where it ends
-  double max_position_error = 0; ///< ‖(e_x, e_y)‖ of the true pose relative to the frame [m]
-  double max_angle_error = 0;    ///< [rad]
-  double final_error = 0;        ///< ‖true pose − target‖ at the end [m or rad]
+  double duration_s = 0;          ///< until the board stays within 0.1 mm / 1 mrad of where it ends
+  double max_position_error = 0;  ///< ‖(e_x, e_y)‖ of the true pose relative to the frame [m]
+  double max_angle_error = 0;     ///< [rad]
+  double final_error = 0;         ///< ‖true pose − target‖ at the end [m or rad]
   double min_force = 1e9, max_force = -1e9, max_torque = 0;
   int fallbacks = 0, faults = 0;
-  double slack_s = 0;            ///< time in which some cable of the plant carried no tension [s]
-  double residual_frame = 0;     ///< largest |x_f| once the board has settled [m]
+  double slack_s = 0;         ///< time in which some cable of the plant carried no tension [s]
+  double residual_frame = 0;  ///< largest |x_f| once the board has settled [m]
   std::string fault;
 };
 
@@ -106,8 +106,8 @@ void print_table(const std::vector<MoveResult>& results) {
   std::cout << std::left << std::setw(26) << "move" << std::right << std::setw(10) << "settled"
             << std::setw(12) << "max |e_xy|" << std::setw(12) << "max |e_phi|" << std::setw(11)
             << "final" << std::setw(16) << "cable force" << std::setw(11) << "max |T|"
-            << std::setw(11) << "fallbacks" << std::setw(8) << "slack" << std::setw(9)
-            << "frame" << "  fault\n";
+            << std::setw(11) << "fallbacks" << std::setw(8) << "slack" << std::setw(9) << "frame"
+            << "  fault\n";
   std::cout << std::left << std::setw(26) << "" << std::right << std::setw(10) << "[ms]"
             << std::setw(12) << "[mm]" << std::setw(12) << "[mrad]" << std::setw(11) << "[mm]"
             << std::setw(16) << "[N]" << std::setw(11) << "[N·m]" << std::setw(11) << ""
@@ -121,8 +121,8 @@ void print_table(const std::vector<MoveResult>& results) {
               << r.max_angle_error * 1e3 << std::setw(11) << r.final_error * 1e3 << std::setw(16)
               << force.str() << std::setw(11) << std::setprecision(2) << r.max_torque
               << std::setw(11) << r.fallbacks << std::setw(8) << std::setprecision(1)
-              << r.slack_s * 1e3 << std::setw(9) << std::setprecision(3)
-              << r.residual_frame * 1e3 << "  " << r.fault << '\n';
+              << r.slack_s * 1e3 << std::setw(9) << std::setprecision(3) << r.residual_frame * 1e3
+              << "  " << r.fault << '\n';
   }
 }
 
@@ -183,9 +183,9 @@ void register_move_commands(CLI::App& app, const GlobalOptions& global) {
   cmd->callback([opt, &global] {
     io::Config cfg = io::load_config(global.config_dir);
     if (!opt->shaper.empty()) {
-      for (motion::ShaperType t : {motion::ShaperType::kNone, motion::ShaperType::kNotch,
-                                   motion::ShaperType::kZv, motion::ShaperType::kZvd,
-                                   motion::ShaperType::kEi, motion::ShaperType::kRobust}) {
+      for (motion::ShaperType t :
+           {motion::ShaperType::kNone, motion::ShaperType::kNotch, motion::ShaperType::kZv,
+            motion::ShaperType::kZvd, motion::ShaperType::kEi, motion::ShaperType::kRobust}) {
         if (motion::to_string(t) == opt->shaper) cfg.shaper.type = t;
       }
     }
@@ -197,8 +197,8 @@ void register_move_commands(CLI::App& app, const GlobalOptions& global) {
                {"Eq. 7.3 rotation", Pose(0.0, 0.0, std::numbers::pi / 2)},
                {"Eq. 7.4 0.1 m in x", Pose(0.1, 0.0, 0.0)}};
     }
-    runtime::LockstepLoop loop(cfg, opt->plant == "rigid" ? sim::PlantKind::kRigid
-                                                          : sim::PlantKind::kElastic);
+    runtime::LockstepLoop loop(
+        cfg, opt->plant == "rigid" ? sim::PlantKind::kRigid : sim::PlantKind::kElastic);
     std::ofstream csv;
     if (!opt->csv.empty()) {
       csv.open(opt->csv);

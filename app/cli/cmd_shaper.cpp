@@ -27,11 +27,11 @@ namespace {
 
 struct RobustnessOptions {
   std::string out;
-  double distance = 0.1;          ///< move length along x [m] (Eq. 7.4)
-  double true_damping = 0.037;    ///< ζ of the frame (Eq. 7.5: 0.0373)
-  double true_frequency = 6.0;    ///< f_0 of the frame [Hz] (ω₀ = 2π·6 Hz)
+  double distance = 0.1;                ///< move length along x [m] (Eq. 7.4)
+  double true_damping = 0.037;          ///< ζ of the frame (Eq. 7.5: 0.0373)
+  double true_frequency = 6.0;          ///< f_0 of the frame [Hz] (ω₀ = 2π·6 Hz)
   double unshaped_amplitude = 1.58e-3;  ///< residual of the unshaped move to calibrate m_f [m]
-  double error_range = 0.3;       ///< ± relative error of the assumed frequency
+  double error_range = 0.3;             ///< ± relative error of the assumed frequency
   int points = 121;
   double settle_tolerance = 1e-4;  ///< "within 0.1 mm" [m]
 };
@@ -82,9 +82,9 @@ void run_robustness(const RobustnessOptions& opt, const io::Config& config) {
   }
   const double otg_time = static_cast<double>(move.size()) * ts;
   // Cross-check with the analytic bang-bang + FIR reference (same signal for a straight move).
-  const auto ref = motion::straight_move(opt.distance, config.motion.limits.v_max,
-                                         config.motion.limits.a_max, motion::fir_length(config.motion),
-                                         ts, 0.0);
+  const auto ref =
+      motion::straight_move(opt.distance, config.motion.limits.v_max, config.motion.limits.a_max,
+                            motion::fir_length(config.motion), ts, 0.0);
   double ref_diff = 0.0;
   for (std::size_t k = 0; k < std::min(ref.size(), move.size()); ++k) {
     ref_diff = std::max(ref_diff, std::abs(ref[k].position.x() - move[k].position.x()));
@@ -145,7 +145,8 @@ void run_robustness(const RobustnessOptions& opt, const io::Config& config) {
   for (const auto& s : shaped) csv << ',' << motion::to_string(s.type);
   csv << '\n';
   std::vector<report::Series> ratio_series(shaped.size()), zoom_series(shaped.size());
-  std::vector<double> worst10(shaped.size(), 0), worst20(shaped.size(), 0), worst30(shaped.size(), 0);
+  std::vector<double> worst10(shaped.size(), 0), worst20(shaped.size(), 0),
+      worst30(shaped.size(), 0);
   for (int i = 0; i < opt.points; ++i) {
     const double e = -opt.error_range + 2.0 * opt.error_range * i / (opt.points - 1);
     motion::FrameMode m = mode;
@@ -171,9 +172,9 @@ void run_robustness(const RobustnessOptions& opt, const io::Config& config) {
   sum << "shaper,shaper_duration_ms,reach_1mm_ms,motion_time_ms,exact_rest_ms,overshoot_mm,"
          "residual_at_end_mm,ratio_nominal,worst_ratio_10pct,worst_ratio_20pct,"
          "worst_ratio_30pct\n";
-  std::cout << "0.1 m move (Eq. 7.4): OTG " << std::fixed << std::setprecision(1)
-            << 1000 * otg_time << " ms; |OTG - analytic bang-bang+FIR| = " << std::scientific
-            << std::setprecision(2) << ref_diff << " m\n"
+  std::cout << "0.1 m move (Eq. 7.4): OTG " << std::fixed << std::setprecision(1) << 1000 * otg_time
+            << " ms; |OTG - analytic bang-bang+FIR| = " << std::scientific << std::setprecision(2)
+            << ref_diff << " m\n"
             << std::fixed << "frame mode: f0 " << opt.true_frequency << " Hz, zeta "
             << std::setprecision(3) << opt.true_damping << ", m_EE " << m_ee
             << " kg; modal mass for " << 1000 * opt.unshaped_amplitude
@@ -199,18 +200,19 @@ void run_robustness(const RobustnessOptions& opt, const io::Config& config) {
     std::vector<double> trace;
     const double at_end = residual(s.points, mode, ts, end_of(s));
     (void)residual(s.points, mode, ts, static_cast<int>(0.8 / ts), &trace);
-    const double nominal = residual(s.points, mode, ts, eval) / residual(shaped[0].points, mode, ts, eval);
+    const double nominal =
+        residual(s.points, mode, ts, eval) / residual(shaped[0].points, mode, ts, eval);
     const std::string name(motion::to_string(s.type));
     sum << name << ',' << 1000 * s.shaper_duration << ',' << 1000 * s.reach_time << ','
-        << 1000 * s.settle_time << ',' << 1000 * s.rest_time << ',' << 1000 * s.overshoot << ',' << 1000 * at_end << ',' << nominal << ',' << worst10[j]
-        << ',' << worst20[j] << ',' << worst30[j] << '\n';
+        << 1000 * s.settle_time << ',' << 1000 * s.rest_time << ',' << 1000 * s.overshoot << ','
+        << 1000 * at_end << ',' << nominal << ',' << worst10[j] << ',' << worst20[j] << ','
+        << worst30[j] << '\n';
     std::cout << std::left << std::setw(7) << name << std::right << std::fixed
-              << std::setprecision(1) << std::setw(8) << 1000 * s.shaper_duration
-              << std::setw(11) << 1000 * s.reach_time << std::setw(14) << 1000 * s.settle_time
-              << std::setw(12) << 1000 * s.rest_time << std::setprecision(3) << std::setw(11)
-              << 1000 * s.overshoot << std::setw(10) << 1000 * at_end << std::setw(9)
-              << nominal << std::setw(7) << worst10[j] << std::setw(7) << worst20[j]
-              << std::setw(7) << worst30[j] << '\n';
+              << std::setprecision(1) << std::setw(8) << 1000 * s.shaper_duration << std::setw(11)
+              << 1000 * s.reach_time << std::setw(14) << 1000 * s.settle_time << std::setw(12)
+              << 1000 * s.rest_time << std::setprecision(3) << std::setw(11) << 1000 * s.overshoot
+              << std::setw(10) << 1000 * at_end << std::setw(9) << nominal << std::setw(7)
+              << worst10[j] << std::setw(7) << worst20[j] << std::setw(7) << worst30[j] << '\n';
     ratio_series[j].name = zoom_series[j].name = name;
     ratio_series[j].color = zoom_series[j].color = kColors[j];
     report::Series xs{name, {}, {}, kColors[j]};
@@ -228,11 +230,10 @@ void run_robustness(const RobustnessOptions& opt, const io::Config& config) {
   panels.push_back({"Residual vibration relative to no shaping (frame zeta 0.037)",
                     "error of the design frequency: f_true / 6 Hz - 1 [%]", "residual [%]",
                     ratio_series});
-  panels.push_back({"Same, clipped at 25 %", "f_true / 6 Hz - 1 [%]", "residual [%]",
-                    zoom_series});
+  panels.push_back({"Same, clipped at 25 %", "f_true / 6 Hz - 1 [%]", "residual [%]", zoom_series});
   panels.push_back({"Shaped set-point x of the 0.1 m move", "t [ms]", "x [mm]", x_series});
-  panels.push_back({"Frame x-mode displacement at f_true = 6 Hz", "t [ms]", "x_f [mm]",
-                    frame_series});
+  panels.push_back(
+      {"Frame x-mode displacement at f_true = 6 Hz", "t [ms]", "x_f [mm]", frame_series});
   report::save_plots(opt.out + "/robustness.png", panels, 2);
   std::cout << "\nwrote " << opt.out << "/robustness.csv, summary.csv, robustness.png\n";
 }
@@ -255,8 +256,9 @@ void register_shaper_commands(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--error-range", opt->error_range, "relative frequency error range +-")
       ->capture_default_str();
-  cmd->add_option("--points", opt->points, "frequency points")->capture_default_str()->check(
-      CLI::Range(3, 10001));
+  cmd->add_option("--points", opt->points, "frequency points")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 10001));
   cmd->callback([opt, &global] { run_robustness(*opt, io::load_config(global.config_dir)); });
 }
 

@@ -111,10 +111,10 @@ void print_table(const runtime::MonteCarloSummary& s, const std::string& target,
               ms(s.miss_p95), ms(s.miss_max));
   std::printf("  %-34s %9.2f %9.2f\n", "prediction error 150 ms before [mm]",
               ms(s.prediction_150_median), ms(s.prediction_150_p95));
-  std::printf("  %-34s %9.2f %9.2f\n", "prediction error, last [mm]",
-              ms(s.prediction_final_median), ms(s.prediction_final_p95));
-  std::printf("  %-34s %9.2f %9.2f\n", "positioning error at impact [mm]",
-              ms(s.positioning_median), ms(s.positioning_p95));
+  std::printf("  %-34s %9.2f %9.2f\n", "prediction error, last [mm]", ms(s.prediction_final_median),
+              ms(s.prediction_final_p95));
+  std::printf("  %-34s %9.2f %9.2f\n", "positioning error at impact [mm]", ms(s.positioning_median),
+              ms(s.positioning_p95));
   std::printf("  %-34s %9.1f %9.1f\n", "release → detection [ms]", ms(s.detection_median),
               ms(s.detection_p95));
   std::printf("  %-34s %9.1f %9.1f\n", "release → first prediction [ms]",
@@ -201,7 +201,8 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
       std::cerr << "simulate: " << m << '\n';
       throw CLI::RuntimeError(2);
     };
-    if (opt->throws <= 0) fail("--throws must be positive (got " + std::to_string(opt->throws) + ")");
+    if (opt->throws <= 0)
+      fail("--throws must be positive (got " + std::to_string(opt->throws) + ")");
     if (!opt->json.empty() && opt->json != "-") fail("--json takes '-' (stdout)");
     io::LoadedConfig loaded = io::load_config_with_texts(global.config_dir);
     io::Config& cfg = loaded.config;
@@ -210,9 +211,9 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
         target_and_profile(opt->target, opt->profile, cfg, &error);
     if (!target) fail(error);
     if (!opt->shaper.empty()) {
-      for (motion::ShaperType t : {motion::ShaperType::kNone, motion::ShaperType::kNotch,
-                                   motion::ShaperType::kZv, motion::ShaperType::kZvd,
-                                   motion::ShaperType::kEi, motion::ShaperType::kRobust}) {
+      for (motion::ShaperType t :
+           {motion::ShaperType::kNone, motion::ShaperType::kNotch, motion::ShaperType::kZv,
+            motion::ShaperType::kZvd, motion::ShaperType::kEi, motion::ShaperType::kRobust}) {
         if (motion::to_string(t) == opt->shaper) cfg.shaper.type = t;
       }
     }
@@ -241,7 +242,8 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     if (!opt->log.empty()) {
       io::RecorderParams rp = cfg.recorder;
       rp.folder = opt->log;
-      recorder = std::make_unique<io::FlightRecorder>(rp, io::RecorderContext{loaded.texts, io::software_version()});
+      recorder = std::make_unique<io::FlightRecorder>(
+          rp, io::RecorderContext{loaded.texts, io::software_version()});
       if (recorder->health().state != io::RecorderState::kOk) {
         fail("--log " + opt->log + ": " + recorder->health().message);
       }
@@ -262,7 +264,8 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     } catch (const std::invalid_argument& e) {
       fail(e.what());
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const runtime::MonteCarloSummary s = runtime::summarise(reports);
     const std::string name = model::to_string(*target);
     if (opt->json == "-") {
@@ -272,7 +275,6 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     }
   });
 }
-
 
 void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
   struct Options {
@@ -335,7 +337,8 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const runtime::Snapshot s = engine->snapshot();
     engine->stop();
     const io::RecorderHealth rh = engine->recorder_health();
@@ -362,10 +365,11 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
       std::printf("%.1f s real time at %s: %d throws, %d hits; state %s %s\n", wall,
                   model::to_string(*target).c_str(), s.throws, s.hits, runtime::to_string(s.state),
                   s.reason.data());
-      std::printf("  control %.0f Hz, %llu cycles, %llu overruns (%.0f per minute), wake p99 %.1f µs\n",
-                  s.control_rate, static_cast<unsigned long long>(s.control_cycles),
-                  static_cast<unsigned long long>(s.overruns),
-                  static_cast<double>(s.overruns) / minutes, s.wake_latency_p99 * 1e6);
+      std::printf(
+          "  control %.0f Hz, %llu cycles, %llu overruns (%.0f per minute), wake p99 %.1f µs\n",
+          s.control_rate, static_cast<unsigned long long>(s.control_cycles),
+          static_cast<unsigned long long>(s.overruns), static_cast<double>(s.overruns) / minutes,
+          s.wake_latency_p99 * 1e6);
       std::printf("  latency frame → torque [µs]: p50 %.1f  p99 %.1f  max %.1f; cameras %.0f Hz\n",
                   s.latency_p50 * 1e6, s.latency_p99 * 1e6, s.latency_max * 1e6, s.camera_rate);
     }

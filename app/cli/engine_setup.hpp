@@ -4,7 +4,6 @@
 // builds the engine from them, so that both commands connect the same way.
 
 #include <CLI/CLI.hpp>
-
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -15,12 +14,12 @@
 namespace dartcatch::cli {
 
 struct EngineChoice {
-  std::uint64_t seed = 1;             ///< simulator: seed
-  std::string profile = "amateur";    ///< simulator: thrower profile (thrower.yaml)
-  std::string camera;                 ///< robot: NatNet server IPv4[:PORT]
-  std::string multicast;              ///< robot: camera frames from this multicast group
-  std::string drives;                 ///< robot: UDP drive-bus peer IPv4[:PORT]
-  std::string log;                    ///< flight recorder folder ("" = no logs)
+  std::uint64_t seed = 1;           ///< simulator: seed
+  std::string profile = "amateur";  ///< simulator: thrower profile (thrower.yaml)
+  std::string camera;               ///< robot: NatNet server IPv4[:PORT]
+  std::string multicast;            ///< robot: camera frames from this multicast group
+  std::string drives;               ///< robot: UDP drive-bus peer IPv4[:PORT]
+  std::string log;                  ///< flight recorder folder ("" = no logs)
   /// With --camera or --drives the engine drives an external robot; nobody is simulated.
   [[nodiscard]] bool robot() const { return !camera.empty() || !drives.empty(); }
 };

@@ -25,8 +25,8 @@
 #include "ui/board_view_3d.hpp"
 #include "ui/main_window.hpp"
 #include "ui/plot_panel.hpp"
-#include "ui/target_picker.hpp"
 #include "ui/style.hpp"
+#include "ui/target_picker.hpp"
 
 namespace {
 
@@ -86,44 +86,46 @@ void start_fps_report(dartcatch::ui::MainWindow& window, double seconds) {
     counts->wall.start();
     auto* every = new QTimer(&window);
     every->setTimerType(Qt::PreciseTimer);
-    QObject::connect(every, &QTimer::timeout, &window, [&window, counts, view_frames, seconds, every] {
-      const qint64 v = view_frames(), p = window.plots()->frames_drawn();
-      counts->view.push_back(double(v - counts->view0));
-      counts->plots.push_back(double(p - counts->plots0));
-      counts->view0 = v;
-      counts->plots0 = p;
-      if (double(counts->view.size()) < seconds) return;
-      every->stop();
-      const auto line = [](const char* what, const std::vector<double>& per_s) {
-        double sum = 0, mn = per_s.front();
-        for (double x : per_s) {
-          sum += x;
-          mn = std::min(mn, x);
-        }
-        std::printf("%-8s mean %5.1f fps, min %3.0f fps (per second over %zu s)\n", what,
-                    sum / double(per_s.size()), mn, per_s.size());
-      };
-      std::printf("fps report: window %dx%d, %s, load %s at start, %s at end\n", window.width(),
-                  window.height(),
-                  window.using_gl() ? "OpenGL 3D view" : "2D view (no OpenGL)",
-                  qPrintable(counts->load0), qPrintable(load_average()));
-      line("3D view", counts->view);
-      line("plots", counts->plots);
-      const double wall = 1e-9 * double(counts->wall.nsecsElapsed());
-      const ThreadCpu cpu = thread_cpu();
-      const double gui = cpu.gui - counts->cpu0.gui, gl = cpu.llvmpipe - counts->cpu0.llvmpipe;
-      const double other = cpu.other - counts->cpu0.other;
-      double frames = 0;
-      for (double x : counts->view) frames += x;
-      std::printf("CPU      GUI thread %3.0f %%, llvmpipe %3.0f %%, engine and others %3.0f %% of "
-                  "one core\n", 100 * gui / wall, 100 * gl / wall, 100 * other / wall);
-      if (frames > 0) {
-        std::printf("per 3D frame: GUI thread %.1f ms + llvmpipe %.1f ms CPU\n", 1e3 * gui / frames,
-                    1e3 * gl / frames);
-      }
-      std::fflush(stdout);
-      QApplication::quit();
-    });
+    QObject::connect(
+        every, &QTimer::timeout, &window, [&window, counts, view_frames, seconds, every] {
+          const qint64 v = view_frames(), p = window.plots()->frames_drawn();
+          counts->view.push_back(double(v - counts->view0));
+          counts->plots.push_back(double(p - counts->plots0));
+          counts->view0 = v;
+          counts->plots0 = p;
+          if (double(counts->view.size()) < seconds) return;
+          every->stop();
+          const auto line = [](const char* what, const std::vector<double>& per_s) {
+            double sum = 0, mn = per_s.front();
+            for (double x : per_s) {
+              sum += x;
+              mn = std::min(mn, x);
+            }
+            std::printf("%-8s mean %5.1f fps, min %3.0f fps (per second over %zu s)\n", what,
+                        sum / double(per_s.size()), mn, per_s.size());
+          };
+          std::printf("fps report: window %dx%d, %s, load %s at start, %s at end\n", window.width(),
+                      window.height(), window.using_gl() ? "OpenGL 3D view" : "2D view (no OpenGL)",
+                      qPrintable(counts->load0), qPrintable(load_average()));
+          line("3D view", counts->view);
+          line("plots", counts->plots);
+          const double wall = 1e-9 * double(counts->wall.nsecsElapsed());
+          const ThreadCpu cpu = thread_cpu();
+          const double gui = cpu.gui - counts->cpu0.gui, gl = cpu.llvmpipe - counts->cpu0.llvmpipe;
+          const double other = cpu.other - counts->cpu0.other;
+          double frames = 0;
+          for (double x : counts->view) frames += x;
+          std::printf(
+              "CPU      GUI thread %3.0f %%, llvmpipe %3.0f %%, engine and others %3.0f %% of "
+              "one core\n",
+              100 * gui / wall, 100 * gl / wall, 100 * other / wall);
+          if (frames > 0) {
+            std::printf("per 3D frame: GUI thread %.1f ms + llvmpipe %.1f ms CPU\n",
+                        1e3 * gui / frames, 1e3 * gl / frames);
+          }
+          std::fflush(stdout);
+          QApplication::quit();
+        });
     every->start(1000);
   });
 }
@@ -145,7 +147,8 @@ int main(int argc, char** argv) {
   cli.addHelpOption();
   cli.addVersionOption();
   const QCommandLineOption config_opt("config", "Configuration folder (default: the shipped one).",
-                                      "DIR", QString::fromStdString(io::default_config_dir().string()));
+                                      "DIR",
+                                      QString::fromStdString(io::default_config_dir().string()));
   const QCommandLineOption no_gl("no-gl", "Never use OpenGL: the 2D QPainter view.");
   const QCommandLineOption profile("profile", "Simulated thrower profile.", "NAME", "amateur");
   const QCommandLineOption seed("seed", "Seed of the simulation.", "N", "1");
@@ -159,28 +162,32 @@ int main(int argc, char** argv) {
   const QCommandLineOption multicast(
       "multicast", "Robot: camera frames by multicast to GROUP (default with --camera: unicast).",
       "GROUP");
-  const QCommandLineOption drives("drives", "Robot: UDP drive-bus peer (dartcatch-sim), IPv4 and port.",
-                                  "HOST[:PORT]");
+  const QCommandLineOption drives(
+      "drives", "Robot: UDP drive-bus peer (dartcatch-sim), IPv4 and port.", "HOST[:PORT]");
   const QCommandLineOption enable("enable",
                                   "Robot: enable the drives at start (else press Enable).");
   const QCommandLineOption arm_at("arm", "Choose AREA (T20, D16, BULL …) and arm once ready.",
-                                   "AREA");
+                                  "AREA");
   const QCommandLineOption simulator("simulator",
                                      "The embedded simulator, whatever File > Connection saved.");
   const QCommandLineOption replay("replay", "Open the replay window on the throw logs of DIR.",
                                   "DIR");
   const QCommandLineOption size("size", "Window size in pixels (default 1600x980).", "WxH");
   const QCommandLineOption fps_report(
-      "fps-report", "Count the frames drawn by the 3D view and the plots for S seconds (after 2 s), "
-      "print mean/min fps and quit.", "S");
+      "fps-report",
+      "Count the frames drawn by the 3D view and the plots for S seconds (after 2 s), "
+      "print mean/min fps and quit.",
+      "S");
   const QCommandLineOption hide_plots("hide-plots", "Start with the live-plots dock closed.");
   const QCommandLineOption hide_3d("hide-3d", "Start with the board view hidden (measurements).");
   const QCommandLineOption samples(
-      "gl-samples", "Multisampling of the 3D view: N samples, 0 = off (default: off on a software "
-      "renderer such as Mesa llvmpipe, 4 on a GPU).", "N");
-  cli.addOptions({samples, config_opt, no_gl, profile, seed, auto_throw, log_dir, shot, quit, camera,
-                  multicast, drives, simulator, enable, arm_at, replay, size, fps_report,
-                  hide_plots, hide_3d});
+      "gl-samples",
+      "Multisampling of the 3D view: N samples, 0 = off (default: off on a software "
+      "renderer such as Mesa llvmpipe, 4 on a GPU).",
+      "N");
+  cli.addOptions({samples, config_opt, no_gl,  profile,    seed,       auto_throw, log_dir,
+                  shot,    quit,       camera, multicast,  drives,     simulator,  enable,
+                  arm_at,  replay,     size,   fps_report, hide_plots, hide_3d});
   cli.process(app);
   const auto usage_error = [](const QString& what) {
     std::fprintf(stderr, "dartcatch: %s\n", qPrintable(what));
@@ -237,7 +244,9 @@ int main(int argc, char** argv) {
   std::optional<model::TargetArea> arm_area;
   if (cli.isSet(arm_at)) {
     arm_area = model::parse_target(cli.value(arm_at).toStdString());
-    if (!arm_area) return usage_error("--arm " + cli.value(arm_at) + ": not a board area (T20, D16, SO5, BULL, OB)");
+    if (!arm_area)
+      return usage_error("--arm " + cli.value(arm_at) +
+                         ": not a board area (T20, D16, SO5, BULL, OB)");
   }
 
   runtime::SimulatedEngineOptions options;
@@ -302,7 +311,8 @@ int main(int argc, char** argv) {
   if (cli.isSet(fps_report)) {
     bool ok = false;
     const double s = cli.value(fps_report).toDouble(&ok);
-    if (!ok || s < 1 || s > 3600) return usage_error("--fps-report " + cli.value(fps_report) + ": 1–3600 s");
+    if (!ok || s < 1 || s > 3600)
+      return usage_error("--fps-report " + cli.value(fps_report) + ": 1–3600 s");
     start_fps_report(window, s);
   }
   if (cli.isSet(quit)) {

@@ -37,7 +37,7 @@ struct CategoryMap {
 /// be written.
 void save_plots(const std::string& png_path, const std::vector<LinePlot>& panels, int columns = 1,
                 int panel_width = 640, int panel_height = 440);
-void save_maps(const std::string& png_path, const std::vector<CategoryMap>& panels,
-               int columns = 1, int panel_size = 440);
+void save_maps(const std::string& png_path, const std::vector<CategoryMap>& panels, int columns = 1,
+               int panel_size = 440);
 
 }  // namespace dartcatch::report

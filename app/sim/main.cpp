@@ -192,8 +192,8 @@ int run(const Options& opt) {
   if (!driven) {
     // Paced by the clock: the engine's control-thread bootstrap (SCHED_FIFO, memory locking) but
     // not its CPU: the engine pins its control thread there, and both would share one core.
-    runtime::RtRequest rq = config.realtime.control.request(
-        "dc-sim", config.realtime.lock_memory, config.realtime.prefault_heap_bytes);
+    runtime::RtRequest rq = config.realtime.control.request("dc-sim", config.realtime.lock_memory,
+                                                            config.realtime.prefault_heap_bytes);
     rq.cpu = -1;
     std::printf("dartcatch-sim: %s\n", runtime::apply_rt_request(rq).summary().c_str());
   }

@@ -22,8 +22,8 @@ std::string range_text(double lo, double hi, std::string_view unit) {
 
 /// yaml-cpp keeps every pair of a mapping, duplicates included, and `node[key]` finds the first:
 /// a key written twice (the second one silently ignored) is refused here, naming both lines.
-void check_duplicate_keys(const YAML::Node& node, const std::string& file,
-                          const std::string& path, int depth) {
+void check_duplicate_keys(const YAML::Node& node, const std::string& file, const std::string& path,
+                          int depth) {
   if (depth > 64) throw ConfigError(file + ": nested deeper than 64 levels at '" + path + "'");
   if (node.IsMap()) {
     std::map<std::string, int> lines;  // key → first line (1-based)
@@ -101,8 +101,7 @@ YAML::Node ConfigNode::get(std::string_view key) const {
   return node_[std::string(key)];
 }
 
-double ConfigNode::number(std::string_view key, double lo, double hi,
-                          std::string_view unit) const {
+double ConfigNode::number(std::string_view key, double lo, double hi, std::string_view unit) const {
   const YAML::Node n = get(key);
   double v = 0.0;
   if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
@@ -118,8 +117,8 @@ long ConfigNode::integer(std::string_view key, long lo, long hi) const {
   const YAML::Node n = get(key);
   long v = 0;
   if (!n.IsScalar() || !YAML::convert<long>::decode(n, v)) {
-    throw error(key, "must be a whole number in [" + std::to_string(lo) + ", " +
-                         std::to_string(hi) + "]");
+    throw error(
+        key, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   if (v < lo || v > hi) {
     throw error(key, "= " + std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " +
@@ -158,20 +157,20 @@ std::vector<double> ConfigNode::numbers(std::string_view key, std::size_t min_le
                                         std::size_t max_len, double lo, double hi,
                                         std::string_view unit) const {
   const YAML::Node n = get(key);
-  const std::string len_text = min_len == max_len ? std::to_string(min_len)
-                                                  : std::to_string(min_len) + ".." +
-                                                        std::to_string(max_len);
+  const std::string len_text = min_len == max_len
+                                   ? std::to_string(min_len)
+                                   : std::to_string(min_len) + ".." + std::to_string(max_len);
   if (!n.IsSequence() || n.size() < min_len || n.size() > max_len) {
-    throw error(key, "must be a list of " + len_text + " numbers, each in " +
-                         range_text(lo, hi, unit));
+    throw error(key,
+                "must be a list of " + len_text + " numbers, each in " + range_text(lo, hi, unit));
   }
   std::vector<double> out;
   out.reserve(n.size());
   for (std::size_t i = 0; i < n.size(); ++i) {
     double v = 0.0;
     if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], v) || !std::isfinite(v)) {
-      throw error(key, "entry " + std::to_string(i) + " must be a number in " +
-                           range_text(lo, hi, unit));
+      throw error(
+          key, "entry " + std::to_string(i) + " must be a number in " + range_text(lo, hi, unit));
     }
     if (v < lo || v > hi) {
       throw error(key, "entry " + std::to_string(i) + " = " + format_number(v) +

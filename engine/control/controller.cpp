@@ -8,24 +8,36 @@ namespace dartcatch::control {
 
 const char* to_string(SafetyReason r) {
   switch (r) {
-    case SafetyReason::kNone: return "none";
-    case SafetyReason::kInputNotFinite: return "set-point or measurement is not finite";
-    case SafetyReason::kSetpointOutsideWorkspace: return "set-point outside the workspace";
-    case SafetyReason::kPoseOutsideWorkspace: return "measured pose outside the workspace";
-    case SafetyReason::kKinematicsFailed: return "forward kinematics failed";
-    case SafetyReason::kForceInfeasible: return "no feasible cable force distribution";
-    case SafetyReason::kTorqueLimit: return "motor torque beyond the peak limit";
-    case SafetyReason::kTrackingError: return "tracking error beyond its limit";
-    case SafetyReason::kStopRequested: return "stop requested";
+    case SafetyReason::kNone:
+      return "none";
+    case SafetyReason::kInputNotFinite:
+      return "set-point or measurement is not finite";
+    case SafetyReason::kSetpointOutsideWorkspace:
+      return "set-point outside the workspace";
+    case SafetyReason::kPoseOutsideWorkspace:
+      return "measured pose outside the workspace";
+    case SafetyReason::kKinematicsFailed:
+      return "forward kinematics failed";
+    case SafetyReason::kForceInfeasible:
+      return "no feasible cable force distribution";
+    case SafetyReason::kTorqueLimit:
+      return "motor torque beyond the peak limit";
+    case SafetyReason::kTrackingError:
+      return "tracking error beyond its limit";
+    case SafetyReason::kStopRequested:
+      return "stop requested";
   }
   return "unknown";
 }
 
 const char* to_string(ControlMode m) {
   switch (m) {
-    case ControlMode::kTracking: return "tracking";
-    case ControlMode::kStopping: return "stopping";
-    case ControlMode::kStopped: return "stopped";
+    case ControlMode::kTracking:
+      return "tracking";
+    case ControlMode::kStopping:
+      return "stopping";
+    case ControlMode::kStopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -103,8 +115,8 @@ bool brake_step(Eigen::Matrix<double, N, 1>& r, Eigen::Matrix<double, N, 1>& v,
     a.setZero();
     return false;
   }
-  const V a_des = speed > 0.0 ? V(-v / speed * std::min(a_max, std::sqrt(2.0 * j_max * speed)))
-                              : V::Zero();
+  const V a_des =
+      speed > 0.0 ? V(-v / speed * std::min(a_max, std::sqrt(2.0 * j_max * speed))) : V::Zero();
   V da = a_des - a;
   const double step = j_max * T;
   if (da.norm() > step) da *= step / da.norm();
@@ -132,8 +144,8 @@ void Controller::advance_stop() {
   stop_.acceleration.head<2>() = a;
   Eigen::Matrix<double, 1, 1> rp(stop_.position.z()), vp(stop_.velocity.z()),
       ap(stop_.acceleration.z());
-  const bool turning = brake_step<1>(rp, vp, ap, params_.stop_angular_deceleration,
-                                     params_.stop_angular_jerk, T);
+  const bool turning =
+      brake_step<1>(rp, vp, ap, params_.stop_angular_deceleration, params_.stop_angular_jerk, T);
   stop_.position.z() = rp(0);
   stop_.velocity.z() = vp(0);
   stop_.acceleration.z() = ap(0);
@@ -170,7 +182,8 @@ ControlStatus Controller::step(const ControllerSetpoint& setpoint,
     return ControlStatus::kFault;
   }
   Pose x = x_hat_;
-  const model::FkResult fk = model::forward_kinematics(robot_, cable_lengths(measurement.motor_angle), x);
+  const model::FkResult fk =
+      model::forward_kinematics(robot_, cable_lengths(measurement.motor_angle), x);
   out.fk_iterations = fk.iterations;
   CableVector q;
   Jacobian J;
@@ -181,7 +194,8 @@ ControlStatus Controller::step(const ControllerSetpoint& setpoint,
   }
   x_hat_ = x;
   const Matrix3 JtJ = J.transpose() * J;
-  const Pose xd_hat = JtJ.ldlt().solve(J.transpose() * (rp.winch_ratio * measurement.motor_velocity));
+  const Pose xd_hat =
+      JtJ.ldlt().solve(J.transpose() * (rp.winch_ratio * measurement.motor_velocity));
   out.pose = x;
   out.velocity = xd_hat;
   if (!robot_.within_workspace(x)) {  // realisable: its inverse kinematics just succeeded

@@ -91,8 +91,7 @@ class Controller {
 
   /// One control cycle (T_s). Real-time safe.
   [[nodiscard]] ControlStatus step(const ControllerSetpoint& setpoint,
-                                   const ControllerMeasurement& measurement,
-                                   ControllerOutput& out);
+                                   const ControllerMeasurement& measurement, ControllerOutput& out);
 
   /// Starts a controlled stop from the current set-point (operator stop, watchdog).
   void request_stop(SafetyReason reason);
@@ -123,7 +122,7 @@ class Controller {
   Pose x_hat_ = Pose::Zero();  ///< warm start of the forward kinematics
   CableVector last_tau_;       ///< last feasible cable forces
   ControllerSetpoint last_valid_setpoint_;
-  ControllerSetpoint stop_;    ///< the controlled-stop set-point
+  ControllerSetpoint stop_;  ///< the controlled-stop set-point
   ControlMode mode_ = ControlMode::kTracking;
   SafetyReason fault_ = SafetyReason::kNone;
 };

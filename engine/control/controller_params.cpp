@@ -23,7 +23,8 @@ ControllerParams parse_controller_params(const ConfigNode& node) {
     throw node.error("cable_forces.min", "must be below cable_forces.max");
   }
   if (p.forces.tau_d < p.forces.tau_min || p.forces.tau_d > p.forces.tau_max) {
-    throw node.error("cable_forces.desired", "must lie within [cable_forces.min, cable_forces.max]");
+    throw node.error("cable_forces.desired",
+                     "must lie within [cable_forces.min, cable_forces.max]");
   }
   const ConfigNode s = node.child("safety");
   p.stop_deceleration = s.number("stop_deceleration", 0.1, 1000.0, "m/s²");

@@ -14,17 +14,17 @@
 #include "io/drive_bus/drive_bus_params.hpp"
 #include "io/log/recorder_params.hpp"
 #include "io/natnet/natnet_params.hpp"
-#include "io/runtime_params.hpp"
 #include "io/natnet/server.hpp"
-#include "runtime/rt/realtime_params.hpp"
+#include "io/runtime_params.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
+#include "motion/shaper_params.hpp"
+#include "motion/trajectory.hpp"
+#include "runtime/rt/realtime_params.hpp"
 #include "sim/drive_params.hpp"
 #include "sim/sim_params.hpp"
 #include "sim/thrower_params.hpp"
-#include "motion/shaper_params.hpp"
-#include "motion/trajectory.hpp"
 #include "tracking/camera_params.hpp"
 #include "tracking/impact_predictor.hpp"
 #include "tracking/observer_params.hpp"
@@ -34,27 +34,27 @@
 namespace dartcatch::io {
 
 struct Config {
-  model::RobotParams robot;             ///< robot.yaml
-  control::ControllerParams controller;  ///< controller.yaml
-  sim::SimParams simulator;              ///< simulator.yaml
-  motion::ShaperParams shaper;           ///< shaper.yaml
-  motion::MotionParams motion;           ///< motion.yaml (OTG limits, jerk filter)
+  model::RobotParams robot;                             ///< robot.yaml
+  control::ControllerParams controller;                 ///< controller.yaml
+  sim::SimParams simulator;                             ///< simulator.yaml
+  motion::ShaperParams shaper;                          ///< shaper.yaml
+  motion::MotionParams motion;                          ///< motion.yaml (OTG limits, jerk filter)
   control::ForceDistributionParams force_distribution;  ///< force_distribution.yaml
-  model::DartParams dart;                ///< dart.yaml
-  model::BoardParams board;              ///< board.yaml
-  tracking::ObserverParams observer;     ///< observer.yaml
-  tracking::CameraParams camera;         ///< camera.yaml
-  tracking::ThrowerParams thrower;       ///< thrower.yaml, profile "amateur" (ThrowGenerator)
-  sim::ThrowerSimParams thrower_sim;     ///< thrower.yaml: profiles + true dart (simulator)
-  tracking::ImpactPredictorParams impact;  ///< prediction.yaml, impact (+ observer gates)
+  model::DartParams dart;                               ///< dart.yaml
+  model::BoardParams board;                             ///< board.yaml
+  tracking::ObserverParams observer;                    ///< observer.yaml
+  tracking::CameraParams camera;                        ///< camera.yaml
+  tracking::ThrowerParams thrower;           ///< thrower.yaml, profile "amateur" (ThrowGenerator)
+  sim::ThrowerSimParams thrower_sim;         ///< thrower.yaml: profiles + true dart (simulator)
+  tracking::ImpactPredictorParams impact;    ///< prediction.yaml, impact (+ observer gates)
   tracking::RotationPlannerParams rotation;  ///< prediction.yaml, rotation
-  io::natnet::NatNetParams natnet;          ///< natnet.yaml (NatNet client, docs/natnet.md)
-  runtime::CatchParams runtime;             ///< runtime.yaml (catch state machine, watchdogs)
+  io::natnet::NatNetParams natnet;           ///< natnet.yaml (NatNet client, docs/natnet.md)
+  runtime::CatchParams runtime;              ///< runtime.yaml (catch state machine, watchdogs)
   io::natnet::NatNetServerParams natnet_server;  ///< natnet_server.yaml (simulator's Motive)
-  runtime::RealtimeParams realtime;         ///< realtime.yaml (thread priorities, CPUs, overruns)
-  sim::DriveParams drives;                  ///< drives.yaml, drive (simulated CiA 402 drives)
-  io::DriveBusParams drive_bus;             ///< drives.yaml, bus (docs/drive-bus.md)
-  io::RecorderParams recorder;              ///< recorder.yaml (flight recorder, docs/log-format.md)
+  runtime::RealtimeParams realtime;  ///< realtime.yaml (thread priorities, CPUs, overruns)
+  sim::DriveParams drives;           ///< drives.yaml, drive (simulated CiA 402 drives)
+  io::DriveBusParams drive_bus;      ///< drives.yaml, bus (docs/drive-bus.md)
+  io::RecorderParams recorder;       ///< recorder.yaml (flight recorder, docs/log-format.md)
 };
 
 /// The YAML text of configuration files by file name ("robot.yaml" → text), as loaded (overrides

@@ -14,7 +14,8 @@ CatchParams parse_catch_params(const ConfigNode& node) {
   const ConfigNode w = node.child("watchdog");
   p.watchdog.camera_timeout = w.number("camera_timeout", 0.005, 10.0, "s");
   p.watchdog.drive_timeout_cycles = static_cast<int>(w.integer("drive_timeout_cycles", 1, 10000));
-  p.watchdog.max_consecutive_overruns = static_cast<int>(w.integer("max_consecutive_overruns", 1, 10000));
+  p.watchdog.max_consecutive_overruns =
+      static_cast<int>(w.integer("max_consecutive_overruns", 1, 10000));
   p.watchdog.enable_timeout = w.number("enable_timeout", 0.001, 10.0, "s");
   p.watchdog.operator_timeout = w.number("operator_timeout", 0.05, 10.0, "s");
   w.reject_unknown_keys();

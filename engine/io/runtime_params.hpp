@@ -29,15 +29,15 @@ struct StopParams {
 };
 
 struct CatchParams {
-  Pose home;                       ///< board home pose [m, m, rad]
-  double hold_time;                ///< board holds its pose this long after the impact [s]
-  double impact_timeout;           ///< no impact this long after the last predicted impact time:
-                                   ///< the throw is over (missed the board, lost dart) [s]
-  double lost_dart_timeout;        ///< tracking → armed when no dart is tracked this long [s]
+  Pose home;                      ///< board home pose [m, m, rad]
+  double hold_time;               ///< board holds its pose this long after the impact [s]
+  double impact_timeout;          ///< no impact this long after the last predicted impact time:
+                                  ///< the throw is over (missed the board, lost dart) [s]
+  double lost_dart_timeout;       ///< tracking → armed when no dart is tracked this long [s]
   double settle_tolerance;        ///< board at rest: shaped set-point within this of its value at
                                   ///< the impact from then on [m] (catch timing reports)
   double settle_angle_tolerance;  ///< … and within this angle [rad]
-  double home_tolerance;           ///< returning → ready once x̂ is this close to home [m]
+  double home_tolerance;          ///< returning → ready once x̂ is this close to home [m]
   WatchdogParams watchdog;
   StopParams stop;
   double snapshot_rate;   ///< snapshots published for the front end [Hz]

@@ -12,11 +12,16 @@ double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x
 
 const char* to_string(PoseStatus s) {
   switch (s) {
-    case PoseStatus::kOk: return "ok";
-    case PoseStatus::kAnchorInsideDisk: return "an anchor lies inside the end-effector disk";
-    case PoseStatus::kCableUnwound: return "a cable would unwind past its attachment point";
-    case PoseStatus::kOutsideWorkspace: return "pose outside the configured workspace";
-    case PoseStatus::kNotFinite: return "pose is not finite";
+    case PoseStatus::kOk:
+      return "ok";
+    case PoseStatus::kAnchorInsideDisk:
+      return "an anchor lies inside the end-effector disk";
+    case PoseStatus::kCableUnwound:
+      return "a cable would unwind past its attachment point";
+    case PoseStatus::kOutsideWorkspace:
+      return "pose outside the configured workspace";
+    case PoseStatus::kNotFinite:
+      return "pose is not finite";
   }
   return "unknown";
 }
@@ -66,8 +71,8 @@ PoseStatus CableRobot::inverse_kinematics(const Pose& x, CableVector& q, Jacobia
     if (J != nullptr) {
       const int s = p_.cables[static_cast<std::size_t>(i)].wrap;
       const Vec2 d_perp(g.d.y(), -g.d.x());
-      const Vec2 jc = -g.d / g.free + (s * r / g.rho2) * d_perp +
-                      (r * r / (g.rho2 * g.planar)) * g.d;
+      const Vec2 jc =
+          -g.d / g.free + (s * r / g.rho2) * d_perp + (r * r / (g.rho2 * g.planar)) * g.d;
       J_new(i, 0) = jc.x();
       J_new(i, 1) = jc.y();
       J_new(i, 2) = -s * r;  // ∂l_r/∂φ from Eq. 2.4

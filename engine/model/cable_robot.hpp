@@ -19,21 +19,21 @@ namespace dartcatch::model {
 /// Why a pose cannot be realised by the cables.
 enum class PoseStatus : std::uint8_t {
   kOk = 0,
-  kAnchorInsideDisk,   ///< an anchor lies within the EE disk: no tangent exists (Sect. 2.1.1)
-  kCableUnwound,       ///< a cable would have to unwind past its attachment point (w < 0)
-  kOutsideWorkspace,   ///< |(x_C, y_C)| or |φ| beyond the configured workspace
-  kNotFinite,          ///< NaN or Inf in the input
+  kAnchorInsideDisk,  ///< an anchor lies within the EE disk: no tangent exists (Sect. 2.1.1)
+  kCableUnwound,      ///< a cable would have to unwind past its attachment point (w < 0)
+  kOutsideWorkspace,  ///< |(x_C, y_C)| or |φ| beyond the configured workspace
+  kNotFinite,         ///< NaN or Inf in the input
 };
 
 [[nodiscard]] const char* to_string(PoseStatus s);
 
 /// Per-cable geometry at one pose, as needed by J_ik and its derivative.
 struct CableGeometry {
-  Vec2 d;          ///< A − C in the plane [m]
-  double rho2;     ///< |d|² [m²]
-  double planar;   ///< sqrt(|d|² − r²): planar free length [m]
-  double free;     ///< |r_AB| including the z offset [m]
-  double wound;    ///< w: wound angle [rad]
+  Vec2 d;         ///< A − C in the plane [m]
+  double rho2;    ///< |d|² [m²]
+  double planar;  ///< sqrt(|d|² − r²): planar free length [m]
+  double free;    ///< |r_AB| including the z offset [m]
+  double wound;   ///< w: wound angle [rad]
 };
 
 class CableRobot {

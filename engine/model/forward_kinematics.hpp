@@ -14,8 +14,8 @@ namespace dartcatch::model {
 
 enum class FkStatus : std::uint8_t {
   kConverged = 0,
-  kMaxIterations,   ///< stopped at the iteration bound; pose is the best found
-  kInfeasible,      ///< no realisable pose near the start (e.g. NaN lengths)
+  kMaxIterations,  ///< stopped at the iteration bound; pose is the best found
+  kInfeasible,     ///< no realisable pose near the start (e.g. NaN lengths)
 };
 
 struct FkResult {

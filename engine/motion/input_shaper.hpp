@@ -13,10 +13,9 @@
 //   shaper.reset(at_rest);
 //   every T_s: const TrajectoryPoint& s = shaper.step(otg_out);
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "motion/shaper_design.hpp"
 #include "motion/shaper_params.hpp"
@@ -54,10 +53,10 @@ class InputShaper {
   struct Filter {
     ShaperParams params;
     ShaperDesign design;
-    std::vector<Sample> ring;     ///< delay line, length()+1 samples (FIR)
-    std::vector<int> tap_delay;   ///< all impulses except the last (reference) one
+    std::vector<Sample> ring;    ///< delay line, length()+1 samples (FIR)
+    std::vector<int> tap_delay;  ///< all impulses except the last (reference) one
     std::vector<double> tap_amp;
-    int ref_delay = 0;            ///< delay of the last impulse
+    int ref_delay = 0;  ///< delay of the last impulse
   };
   /// Live tuning in two halves, for a real-time thread: prepare() validates, designs and
   /// allocates (throws std::invalid_argument naming the field; not real-time safe, any thread);
@@ -92,10 +91,10 @@ class InputShaper {
   Filter pending_;
   bool pending_valid_ = false;
 
-  int head_ = 0;      ///< ring index of the newest sample
-  int filled_ = 0;    ///< samples written since the last restart (saturates at ring size)
-  long steady_ = 0;   ///< consecutive steps whose input equalled the previous input
-  Sample rest_ = Sample::Zero();     ///< value of the delay line before the first write
+  int head_ = 0;     ///< ring index of the newest sample
+  int filled_ = 0;   ///< samples written since the last restart (saturates at ring size)
+  long steady_ = 0;  ///< consecutive steps whose input equalled the previous input
+  Sample rest_ = Sample::Zero();  ///< value of the delay line before the first write
   Sample last_in_ = Sample::Zero();
   // Notch state: x[k−1], x[k−2] and the band-pass output g[k−1], g[k−2] (see step()).
   Sample x1_ = Sample::Zero(), x2_ = Sample::Zero(), g1_ = Sample::Zero(), g2_ = Sample::Zero();

@@ -13,7 +13,8 @@ constexpr double kPi = std::numbers::pi;
 
 /// n_d and K of Eq. 5.7 as corrected in ERRATA.md: half a damped period, rounded to samples.
 int half_period_samples(double f, double zeta, double sample_time) {
-  return static_cast<int>(std::lround(1.0 / (2.0 * f * std::sqrt(1.0 - zeta * zeta) * sample_time)));
+  return static_cast<int>(
+      std::lround(1.0 / (2.0 * f * std::sqrt(1.0 - zeta * zeta) * sample_time)));
 }
 double zv_k(double zeta) { return std::exp(-zeta * kPi / std::sqrt(1.0 - zeta * zeta)); }
 
@@ -34,7 +35,8 @@ std::vector<Impulse> zv_impulses(double f, double zeta, double sample_time) {
 /// EI with the undamped amplitudes (1+V)/4, (1−V)/2, (1+V)/4 at 0, T_d/2, T_d, weighted by
 /// K^i as Eq. 5.8 does for ZVD (the damped generalisation), with the level parameter `v`.
 std::vector<Impulse> ei_impulses(int nd, double k, double v) {
-  return normalised({{0, (1.0 + v) / 4.0}, {nd, (1.0 - v) / 2.0 * k}, {2 * nd, (1.0 + v) / 4.0 * k * k}});
+  return normalised(
+      {{0, (1.0 + v) / 4.0}, {nd, (1.0 - v) / 2.0 * k}, {2 * nd, (1.0 + v) / 4.0 * k * k}});
 }
 
 /// Peak of V over the central hump of an EI shaper (between its two zeros).
@@ -83,8 +85,8 @@ double band_peak(const std::vector<Impulse>& imp, double sample_time, double f0,
 constexpr int kCoarseGrid = 240;
 constexpr int kFineGrid = 4800;
 
-std::vector<Impulse> robust_impulses(const ShaperParams& p, int& stages,
-                                     std::vector<double>& freqs, double& peak_out) {
+std::vector<Impulse> robust_impulses(const ShaperParams& p, int& stages, std::vector<double>& freqs,
+                                     double& peak_out) {
   for (int m = 1; m <= p.robust_max_stages; ++m) {
     double best_peak = 1e300;
     std::vector<Impulse> best;
@@ -97,8 +99,8 @@ std::vector<Impulse> robust_impulses(const ShaperParams& p, int& stages,
       for (int i = 1; i <= m; ++i) {
         f[static_cast<std::size_t>(i - 1)] =
             p.frequency * (1.0 + s * p.robust_band * std::cos((2.0 * i - 1.0) * kPi / (2.0 * m)));
-        imp = convolve(imp, zv_impulses(f[static_cast<std::size_t>(i - 1)], p.damping,
-                                        p.sample_time));
+        imp = convolve(imp,
+                       zv_impulses(f[static_cast<std::size_t>(i - 1)], p.damping, p.sample_time));
       }
       const double peak =
           band_peak(imp, p.sample_time, p.frequency, p.damping, p.robust_band, kCoarseGrid);
@@ -121,8 +123,8 @@ std::vector<Impulse> robust_impulses(const ShaperParams& p, int& stages,
   }
   std::ostringstream s;
   s << "shaper parameter 'robust_band' = " << p.robust_band << " cannot be met: with "
-    << p.robust_max_stages << " stages the residual vibration over the band stays at "
-    << peak_out << " > robust_tolerance " << p.robust_tolerance
+    << p.robust_max_stages << " stages the residual vibration over the band stays at " << peak_out
+    << " > robust_tolerance " << p.robust_tolerance
     << " (raise robust_max_stages or robust_tolerance, or narrow the band)";
   throw std::invalid_argument(s.str());
 }
@@ -145,7 +147,8 @@ std::vector<Impulse> convolve(const std::vector<Impulse>& a, const std::vector<I
   for (const Impulse& x : a) {
     for (const Impulse& y : b) out.push_back({x.delay + y.delay, x.amplitude * y.amplitude});
   }
-  std::sort(out.begin(), out.end(), [](const Impulse& l, const Impulse& r) { return l.delay < r.delay; });
+  std::sort(out.begin(), out.end(),
+            [](const Impulse& l, const Impulse& r) { return l.delay < r.delay; });
   std::vector<Impulse> merged;
   for (const Impulse& i : out) {
     if (!merged.empty() && merged.back().delay == i.delay) {
@@ -244,8 +247,8 @@ ShaperDesign design_shaper(const ShaperParams& p) {
       double hi = 4.0 * v;
       for (int it = 0; it < 60; ++it) {
         const double mid = 0.5 * (lo + hi);
-        const double peak = ei_hump(ei_impulses(nd, k, mid), p.sample_time, p.frequency,
-                                    p.damping, half_width);
+        const double peak =
+            ei_hump(ei_impulses(nd, k, mid), p.sample_time, p.frequency, p.damping, half_width);
         (peak > v ? hi : lo) = mid;
       }
       d.impulses = ei_impulses(nd, k, lo);

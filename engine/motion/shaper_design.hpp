@@ -20,8 +20,8 @@ namespace dartcatch::motion {
 
 /// One impulse of an FIR shaper: y[k] += amplitude · x[k − delay].
 struct Impulse {
-  int delay = 0;          ///< [samples] of T_s
-  double amplitude = 0.0; ///< [1]
+  int delay = 0;           ///< [samples] of T_s
+  double amplitude = 0.0;  ///< [1]
 };
 
 /// Eq. 5.2: H(z) = β (1 − 2 cos Ω_n z⁻¹ + z⁻²) / (1 − 2β cos Ω_n z⁻¹ + (2β − 1) z⁻²).
@@ -32,12 +32,12 @@ struct NotchCoefficients {
 
 struct ShaperDesign {
   ShaperType type = ShaperType::kNone;
-  double sample_time = 0.0;        ///< T_s [s]
-  std::vector<Impulse> impulses;   ///< FIR types: sorted by delay, positive, Σ = 1 (none: {0, 1})
-  NotchCoefficients notch;         ///< kNotch only
-  int half_period = 0;             ///< n_d [samples] of Eq. 5.7 (ZV/ZVD/EI), 0 otherwise
-  double k = 0.0;                  ///< K of Eq. 5.7 (ZV/ZVD/EI), 0 otherwise
-  int stages = 0;                  ///< robust: number of cascaded ZV stages
+  double sample_time = 0.0;       ///< T_s [s]
+  std::vector<Impulse> impulses;  ///< FIR types: sorted by delay, positive, Σ = 1 (none: {0, 1})
+  NotchCoefficients notch;        ///< kNotch only
+  int half_period = 0;            ///< n_d [samples] of Eq. 5.7 (ZV/ZVD/EI), 0 otherwise
+  double k = 0.0;                 ///< K of Eq. 5.7 (ZV/ZVD/EI), 0 otherwise
+  int stages = 0;                 ///< robust: number of cascaded ZV stages
   std::vector<double> stage_frequencies;  ///< robust: zero frequency of each stage [Hz]
 
   [[nodiscard]] bool is_fir() const { return type != ShaperType::kNotch; }

@@ -27,12 +27,18 @@ std::string range(double lo, double hi, const char* unit) {
 
 std::string_view to_string(ShaperType type) {
   switch (type) {
-    case ShaperType::kNone: return "none";
-    case ShaperType::kNotch: return "notch";
-    case ShaperType::kZv: return "zv";
-    case ShaperType::kZvd: return "zvd";
-    case ShaperType::kEi: return "ei";
-    case ShaperType::kRobust: return "robust";
+    case ShaperType::kNone:
+      return "none";
+    case ShaperType::kNotch:
+      return "notch";
+    case ShaperType::kZv:
+      return "zv";
+    case ShaperType::kZvd:
+      return "zvd";
+    case ShaperType::kEi:
+      return "ei";
+    case ShaperType::kRobust:
+      return "robust";
   }
   return "?";
 }

@@ -24,15 +24,15 @@ enum class ShaperType : std::uint8_t {
 
 struct ShaperParams {
   ShaperType type = ShaperType::kNone;
-  double sample_time = 0.0;  ///< T_s [s], the controller's cycle (controller.yaml `rate`)
-  double frequency = 6.0;    ///< design frequency f_0 [Hz] (Eq. 7.7); notch frequency f_n
-  double damping = 0.03;     ///< design damping ratio ζ [1] (Eq. 7.7)
-  double notch_bandwidth = 10.0;  ///< notch −3 dB bandwidth Δf [Hz] (Sect. 5.2)
-  double ei_tolerance = 0.05;     ///< EI: tolerable residual vibration V_tol [1] (fraction)
-  double robust_tolerance = 0.05; ///< robust: residual vibration bound V_tol over the band [1]
-  double robust_band = 0.30;      ///< robust: relative half-width δ of [f_0(1−δ), f_0(1+δ)] [1]
-  int robust_max_stages = 6;      ///< robust: most ZV stages tried before giving up [1]
-  double max_duration = 1.0;      ///< longest accepted shaper (FIR length / notch settling) [s]
+  double sample_time = 0.0;        ///< T_s [s], the controller's cycle (controller.yaml `rate`)
+  double frequency = 6.0;          ///< design frequency f_0 [Hz] (Eq. 7.7); notch frequency f_n
+  double damping = 0.03;           ///< design damping ratio ζ [1] (Eq. 7.7)
+  double notch_bandwidth = 10.0;   ///< notch −3 dB bandwidth Δf [Hz] (Sect. 5.2)
+  double ei_tolerance = 0.05;      ///< EI: tolerable residual vibration V_tol [1] (fraction)
+  double robust_tolerance = 0.05;  ///< robust: residual vibration bound V_tol over the band [1]
+  double robust_band = 0.30;  ///< robust: relative half-width δ of [f_0(1−δ), f_0(1+δ)] [1]
+  int robust_max_stages = 6;  ///< robust: most ZV stages tried before giving up [1]
+  double max_duration = 1.0;  ///< longest accepted shaper (FIR length / notch settling) [s]
 };
 
 /// Reads resources/config/shaper.yaml. `sample_time` [s] is the controller's cycle

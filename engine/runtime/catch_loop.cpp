@@ -186,16 +186,19 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   if (r.impacted) {
     const Vec2 tip = r.outcome.tip_world.head<2>();
     for (const Prediction& p : predictions) {
-      if (p.capture <= r.outcome.impact_time - 0.150) r.prediction_error_150ms = (p.point - tip).norm();
+      if (p.capture <= r.outcome.impact_time - 0.150)
+        r.prediction_error_150ms = (p.point - tip).norm();
       if (p.capture <= r.outcome.impact_time) r.prediction_error_final = (p.point - tip).norm();
     }
     const Vec2 b = board_.target_position(target);
     r.positioning_error =
-        (model::board_to_world(plan_at_impact, b) - model::board_to_world(true_at_impact, b)).norm();
+        (model::board_to_world(plan_at_impact, b) - model::board_to_world(true_at_impact, b))
+            .norm();
   }
   if (recorder_ != nullptr) {
     if (std::isfinite(r.settled)) {
-      (void)recorder_->push_event(release + r.settled, io::EventKind::kBoardSettled, "board at rest");
+      (void)recorder_->push_event(release + r.settled, io::EventKind::kBoardSettled,
+                                  "board at rest");
     }
     if (r.impacted) {
       (void)recorder_->push_event(r.outcome.impact_time, io::EventKind::kImpact, "impact");

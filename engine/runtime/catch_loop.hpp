@@ -32,10 +32,10 @@ struct ThrowReport {
   std::uint64_t seed = 0;
   model::TargetArea target;
   std::string profile;
-  sim::ThrowOutcome outcome;  ///< ground truth of the simulated dart
-  bool impacted = false;      ///< the dart hit the board face
-  bool hit = false;           ///< … in the chosen area
-  double miss_distance = 0.0; ///< to the target point [m]
+  sim::ThrowOutcome outcome;      ///< ground truth of the simulated dart
+  bool impacted = false;          ///< the dart hit the board face
+  bool hit = false;               ///< … in the chosen area
+  double miss_distance = 0.0;     ///< to the target point [m]
   double detection = 0.0;         ///< throw detected [s after release]
   double first_prediction = 0.0;  ///< first valid prediction
   double settled = 0.0;           ///< shaped set-point at rest for the last time before impact

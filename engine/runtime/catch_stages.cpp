@@ -6,14 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-
 #include <stdexcept>
 
 namespace dartcatch::runtime {
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 double thread_cpu_seconds() {
   timespec ts{};
@@ -21,9 +18,7 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 // ---- tracking ---------------------------------------------------------------------------------
 
@@ -66,7 +61,8 @@ const TrackingMessage& TrackingStage::process(const tracking::CameraFrame& frame
   msg_.state = out_.state;
   if (status != tracking::TrackerStatus::kNoDart) {
     const model::MarkerVector y = tracker_->model().markers(out_.state);
-    for (int m = 0; m < 3; ++m) msg_.dart_markers[static_cast<std::size_t>(m)] = y.segment<3>(3 * m);
+    for (int m = 0; m < 3; ++m)
+      msg_.dart_markers[static_cast<std::size_t>(m)] = y.segment<3>(3 * m);
   }
   return msg_;
 }
@@ -158,8 +154,8 @@ CommandResult::Kind ControlStage::command(OperatorCommand c, const model::Target
 }
 
 const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, bool fresh,
-                                        const TrackingMessage& tracking,
-                                        int consecutive_overruns, bool operator_silent) {
+                                        const TrackingMessage& tracking, int consecutive_overruns,
+                                        bool operator_silent) {
   if (fresh) {
     master_.feedback(tx);
     cycles_without_drive_data_ = 0;
@@ -176,7 +172,8 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
     last_frame_time_ = 1e-9 * static_cast<double>(tracking.arrival_ns);
     in.frame_processed = true;
     in.tracker_status = tracking.status;
-    if (tracking.throws_detected != last_detected_) in.tracker_events |= tracking::kEventThrowDetected;
+    if (tracking.throws_detected != last_detected_)
+      in.tracker_events |= tracking::kEventThrowDetected;
     if (tracking.impacts != last_impacts_) in.tracker_events |= tracking::kEventImpact;
     last_detected_ = tracking.throws_detected;
     last_impacts_ = tracking.impacts;

@@ -60,15 +60,15 @@ struct TrackingRequest {
 
 /// Tracking → control: the newest tracking result.
 struct TrackingMessage {
-  std::uint64_t frames = 0;          ///< frames processed so far (0: none yet)
-  std::int64_t arrival_ns = 0;       ///< arrival of the newest frame [ns]
-  std::int64_t capture_ns = 0;       ///< its mid-exposure [ns]
+  std::uint64_t frames = 0;     ///< frames processed so far (0: none yet)
+  std::int64_t arrival_ns = 0;  ///< arrival of the newest frame [ns]
+  std::int64_t capture_ns = 0;  ///< its mid-exposure [ns]
   tracking::TrackerStatus status = tracking::TrackerStatus::kNoDart;
-  std::uint32_t events = 0;          ///< events of the newest frame (display)
+  std::uint32_t events = 0;           ///< events of the newest frame (display)
   std::uint32_t throws_detected = 0;  ///< cumulative count of kEventThrowDetected
   std::uint32_t impacts = 0;          ///< cumulative count of kEventImpact
   bool set_point_valid = false;
-  Pose set_point = Pose::Zero();      ///< x_set (Sect. 6.6)
+  Pose set_point = Pose::Zero();  ///< x_set (Sect. 6.6)
   bool impact_valid = false;
   Vec2 predicted_impact = Vec2::Zero();  ///< [m]
   double predicted_impact_time = 0.0;    ///< absolute [s]
@@ -107,9 +107,9 @@ class TrackingStage {
 struct ControlRecord {
   double time = 0.0;  ///< [s]
   CatchState state = CatchState::kDisabled;
-  Pose target = Pose::Zero();                ///< OTG target (x_set or home)
-  motion::TrajectoryPoint otg;               ///< before shaping
-  motion::TrajectoryPoint shaped;            ///< after shaping (x_d)
+  Pose target = Pose::Zero();      ///< OTG target (x_set or home)
+  motion::TrajectoryPoint otg;     ///< before shaping
+  motion::TrajectoryPoint shaped;  ///< after shaping (x_d)
   control::ControllerOutput control;
   control::ControlStatus status = control::ControlStatus::kOk;
   bool setpoint_at_rest = true;
@@ -135,8 +135,7 @@ class ControlStage {
                             bool operator_silent = false);
 
   /// An operator command (applied at once, on the control thread). Real-time safe.
-  CommandResult::Kind command(OperatorCommand c, const model::TargetArea& target,
-                              const char** why);
+  CommandResult::Kind command(OperatorCommand c, const model::TargetArea& target, const char** why);
 
   /// What the tracking stage should do.
   [[nodiscard]] const TrackingRequest& request() const { return request_; }

@@ -7,15 +7,24 @@ namespace dartcatch::runtime {
 
 const char* to_string(CatchState s) {
   switch (s) {
-    case CatchState::kDisabled: return "disabled";
-    case CatchState::kEnabling: return "enabling";
-    case CatchState::kReady: return "ready";
-    case CatchState::kArmed: return "armed";
-    case CatchState::kTracking: return "tracking";
-    case CatchState::kCatching: return "catching";
-    case CatchState::kHold: return "hold";
-    case CatchState::kReturning: return "returning";
-    case CatchState::kFault: return "fault";
+    case CatchState::kDisabled:
+      return "disabled";
+    case CatchState::kEnabling:
+      return "enabling";
+    case CatchState::kReady:
+      return "ready";
+    case CatchState::kArmed:
+      return "armed";
+    case CatchState::kTracking:
+      return "tracking";
+    case CatchState::kCatching:
+      return "catching";
+    case CatchState::kHold:
+      return "hold";
+    case CatchState::kReturning:
+      return "returning";
+    case CatchState::kFault:
+      return "fault";
   }
   return "?";
 }
@@ -26,38 +35,58 @@ bool is_safe_state(CatchState s) {
 
 const char* to_string(FaultReason r) {
   switch (r) {
-    case FaultReason::kNone: return "none";
-    case FaultReason::kEmergencyStop: return "emergency stop";
-    case FaultReason::kController: return "controller safety reaction";
-    case FaultReason::kCameraSilent: return "camera stream silent";
-    case FaultReason::kDriveCommLost: return "drive communication lost";
-    case FaultReason::kDriveFault: return "drive fault";
-    case FaultReason::kOverruns: return "control overruns";
-    case FaultReason::kEnableTimeout: return "drives did not enable";
-    case FaultReason::kOperatorHeartbeat: return "operator heartbeat lost";
-    case FaultReason::kShutdown: return "engine shutdown";
+    case FaultReason::kNone:
+      return "none";
+    case FaultReason::kEmergencyStop:
+      return "emergency stop";
+    case FaultReason::kController:
+      return "controller safety reaction";
+    case FaultReason::kCameraSilent:
+      return "camera stream silent";
+    case FaultReason::kDriveCommLost:
+      return "drive communication lost";
+    case FaultReason::kDriveFault:
+      return "drive fault";
+    case FaultReason::kOverruns:
+      return "control overruns";
+    case FaultReason::kEnableTimeout:
+      return "drives did not enable";
+    case FaultReason::kOperatorHeartbeat:
+      return "operator heartbeat lost";
+    case FaultReason::kShutdown:
+      return "engine shutdown";
   }
   return "?";
 }
 
 const char* to_string(StopPhase p) {
   switch (p) {
-    case StopPhase::kNone: return "none";
-    case StopPhase::kDecelerating: return "decelerating";
-    case StopPhase::kDrivesOff: return "drives off";
+    case StopPhase::kNone:
+      return "none";
+    case StopPhase::kDecelerating:
+      return "decelerating";
+    case StopPhase::kDrivesOff:
+      return "drives off";
   }
   return "?";
 }
 
 const char* to_string(OperatorCommand c) {
   switch (c) {
-    case OperatorCommand::kEnable: return "enable";
-    case OperatorCommand::kDisable: return "disable";
-    case OperatorCommand::kArm: return "arm";
-    case OperatorCommand::kDisarm: return "disarm";
-    case OperatorCommand::kEmergencyStop: return "emergency stop";
-    case OperatorCommand::kResetFault: return "reset fault";
-    case OperatorCommand::kShutdown: return "shutdown";
+    case OperatorCommand::kEnable:
+      return "enable";
+    case OperatorCommand::kDisable:
+      return "disable";
+    case OperatorCommand::kArm:
+      return "arm";
+    case OperatorCommand::kDisarm:
+      return "disarm";
+    case OperatorCommand::kEmergencyStop:
+      return "emergency stop";
+    case OperatorCommand::kResetFault:
+      return "reset fault";
+    case OperatorCommand::kShutdown:
+      return "shutdown";
   }
   return "?";
 }
@@ -143,7 +172,8 @@ CommandResult::Kind CatchSupervisor::command(OperatorCommand c, const model::Tar
     case OperatorCommand::kShutdown:
       if (s == CatchState::kDisabled) return K::kAccepted;
       shutdown_ = true;
-      if (s != CatchState::kFault) raise(FaultReason::kShutdown, "engine shutdown: controlled stop");
+      if (s != CatchState::kFault)
+        raise(FaultReason::kShutdown, "engine shutdown: controlled stop");
       return K::kAccepted;
     case OperatorCommand::kEnable:
       if (s != CatchState::kDisabled) {
@@ -305,8 +335,8 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
       break;
     case CatchState::kReturning:
       out_.target = params_.home;
-      if (in.setpoint_at_rest && (in.pose.head<2>() - params_.home.head<2>()).norm() <
-                                     params_.home_tolerance) {
+      if (in.setpoint_at_rest &&
+          (in.pose.head<2>() - params_.home.head<2>()).norm() < params_.home_tolerance) {
         enter(CatchState::kReady, t);
       }
       break;
@@ -330,9 +360,15 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
   }
 
   switch (out_.state) {
-    case CatchState::kDisabled: out_.drives_on = false; break;
-    case CatchState::kFault: out_.drives_on = stop_phase_ == StopPhase::kDecelerating; break;
-    default: out_.drives_on = true; break;
+    case CatchState::kDisabled:
+      out_.drives_on = false;
+      break;
+    case CatchState::kFault:
+      out_.drives_on = stop_phase_ == StopPhase::kDecelerating;
+      break;
+    default:
+      out_.drives_on = true;
+      break;
   }
   out_.stop_phase = out_.state == CatchState::kFault ? stop_phase_ : StopPhase::kNone;
   if (pending_stop_) {

@@ -34,8 +34,8 @@
 #include <cstdint>
 
 #include "control/controller.hpp"
-#include "model/dartboard.hpp"
 #include "io/runtime_params.hpp"
+#include "model/dartboard.hpp"
 #include "runtime/engine_api.hpp"
 #include "tracking/tracker.hpp"
 
@@ -54,19 +54,19 @@ enum class OperatorCommand : std::uint8_t {
 
 /// What one control cycle observed (inputs of the state machine).
 struct SupervisorInput {
-  double time = 0.0;                ///< [s]
-  bool drives_enabled = false;      ///< all six drives in "operation enabled"
-  bool drive_fault = false;         ///< any drive in CiA 402 fault
-  int drive_fault_axis = -1;        ///< first faulted axis (0…5)
+  double time = 0.0;            ///< [s]
+  bool drives_enabled = false;  ///< all six drives in "operation enabled"
+  bool drive_fault = false;     ///< any drive in CiA 402 fault
+  int drive_fault_axis = -1;    ///< first faulted axis (0…5)
   int cycles_without_drive_data = 0;
   int consecutive_overruns = 0;
-  double last_frame_time = -1.0;    ///< arrival of the last camera frame [s], < 0: none yet
+  double last_frame_time = -1.0;  ///< arrival of the last camera frame [s], < 0: none yet
   control::ControlMode control_mode = control::ControlMode::kTracking;
   control::SafetyReason control_reason = control::SafetyReason::kNone;  ///< latched
-  bool operator_silent = false;      ///< no front-end heartbeat for watchdog.operator_timeout
-  Pose pose = Pose::Zero();          ///< x̂
-  Pose velocity = Pose::Zero();      ///< ẋ̂ (stop complete: at rest)
-  bool setpoint_at_rest = true;      ///< OTG finished and shaper at rest
+  bool operator_silent = false;  ///< no front-end heartbeat for watchdog.operator_timeout
+  Pose pose = Pose::Zero();      ///< x̂
+  Pose velocity = Pose::Zero();  ///< ẋ̂ (stop complete: at rest)
+  bool setpoint_at_rest = true;  ///< OTG finished and shaper at rest
   // The tracker's newest output this cycle (if a frame was processed).
   bool frame_processed = false;
   tracking::TrackerStatus tracker_status = tracking::TrackerStatus::kNoDart;
@@ -88,14 +88,14 @@ struct ThrowTiming {
 struct SupervisorOutput {
   CatchState state = CatchState::kDisabled;
   bool state_changed = false;
-  Pose target = Pose::Zero();          ///< where the trajectory generator goes
-  bool drives_on = false;              ///< command the CiA 402 enable sequence
+  Pose target = Pose::Zero();               ///< where the trajectory generator goes
+  bool drives_on = false;                   ///< command the CiA 402 enable sequence
   StopPhase stop_phase = StopPhase::kNone;  ///< the category-1 stop of a fault
-  bool request_stop = false;           ///< start the controller's controlled stop this cycle
+  bool request_stop = false;                ///< start the controller's controlled stop this cycle
   control::SafetyReason stop_reason = control::SafetyReason::kNone;
   bool clear_controller_fault = false;  ///< leave the controller's kStopped (reset)
-  bool reset_tracker = false;          ///< forget tracks (disarm, new throw)
-  bool throw_finished = false;         ///< hold → returning this cycle: ThrowTiming complete
+  bool reset_tracker = false;           ///< forget tracks (disarm, new throw)
+  bool throw_finished = false;          ///< hold → returning this cycle: ThrowTiming complete
 };
 
 class CatchSupervisor {
@@ -136,14 +136,14 @@ class CatchSupervisor {
   std::array<char, 160> reason_{};
   model::TargetArea target_;
   bool target_set_ = false;
-  double entered_ = 0.0;        ///< time the current state was entered [s]
+  double entered_ = 0.0;  ///< time the current state was entered [s]
   double last_dart_seen_ = -1.0;
   Pose last_set_point_ = Pose::Zero();
   bool have_set_point_ = false;
   ThrowTiming timing_;
   StopPhase stop_phase_ = StopPhase::kNone;
-  double stop_began_ = 0.0;   ///< [s]
-  bool shutdown_ = false;     ///< the stop ends in kDisabled (engine shutdown)
+  double stop_began_ = 0.0;  ///< [s]
+  bool shutdown_ = false;    ///< the stop ends in kDisabled (engine shutdown)
   // Commands latched until the next step().
   bool pending_stop_ = false;
   bool pending_clear_ = false;

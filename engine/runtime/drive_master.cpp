@@ -21,12 +21,22 @@ void DriveMaster::command(bool enable, const CableVector& torque, cia402::RxArra
       continue;
     }
     switch (s) {
-      case State::kSwitchOnDisabled: p.controlword = cia402::kShutdown; break;
-      case State::kReadyToSwitchOn: p.controlword = cia402::kSwitchOn; break;
+      case State::kSwitchOnDisabled:
+        p.controlword = cia402::kShutdown;
+        break;
+      case State::kReadyToSwitchOn:
+        p.controlword = cia402::kSwitchOn;
+        break;
       case State::kSwitchedOn:
-      case State::kOperationEnabled: p.controlword = cia402::kEnableOperation; break;
-      case State::kQuickStopActive: p.controlword = cia402::kDisableVoltage; break;
-      default: p.controlword = cia402::kDisableVoltage; break;  // not ready yet: wait
+      case State::kOperationEnabled:
+        p.controlword = cia402::kEnableOperation;
+        break;
+      case State::kQuickStopActive:
+        p.controlword = cia402::kDisableVoltage;
+        break;
+      default:
+        p.controlword = cia402::kDisableVoltage;
+        break;  // not ready yet: wait
     }
   }
 }

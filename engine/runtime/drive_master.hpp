@@ -31,7 +31,9 @@ class DriveMaster {
   [[nodiscard]] int first_fault_axis() const { return fault_axis_; }
   [[nodiscard]] const CableVector& motor_angle() const { return angle_; }
   [[nodiscard]] const CableVector& motor_velocity() const { return velocity_; }
-  [[nodiscard]] cia402::State state(int axis) const { return state_[static_cast<std::size_t>(axis)]; }
+  [[nodiscard]] cia402::State state(int axis) const {
+    return state_[static_cast<std::size_t>(axis)];
+  }
   [[nodiscard]] std::uint16_t statusword(int axis) const {
     return statusword_[static_cast<std::size_t>(axis)];
   }

@@ -6,9 +6,9 @@
 //
 // Implemented by the simulated engine (make_simulated_engine: the embedded simulator) and the
 // robot engine (make_robot_engine: NatNet cameras and the UDP drive bus), both paced by the
-// clock with control and tracking on their own threads (paced_engine.hpp). Every member function is thread safe
-// and non-blocking for the caller: commands are queued to the engine's threads; snapshot() is a
-// copy of the latest value published by the control thread.
+// clock with control and tracking on their own threads (paced_engine.hpp). Every member function is
+// thread safe and non-blocking for the caller: commands are queued to the engine's threads;
+// snapshot() is a copy of the latest value published by the control thread.
 
 #include <array>
 #include <cstdint>
@@ -58,13 +58,13 @@ enum class StopPhase : std::uint8_t {
 /// Why the system went to kFault.
 enum class FaultReason : std::uint8_t {
   kNone = 0,
-  kEmergencyStop,     ///< the operator's emergency stop
-  kController,        ///< a controller safety reaction (see Snapshot::controller_reason)
-  kCameraSilent,      ///< no camera frame for watchdog.camera_timeout while tracking/catching
-  kDriveCommLost,     ///< no valid drive process data for watchdog.drive_timeout
-  kDriveFault,        ///< a drive reported CiA 402 fault
-  kOverruns,          ///< watchdog.max_consecutive_overruns control overruns in a row
-  kEnableTimeout,     ///< the drives did not reach operation enabled in time
+  kEmergencyStop,      ///< the operator's emergency stop
+  kController,         ///< a controller safety reaction (see Snapshot::controller_reason)
+  kCameraSilent,       ///< no camera frame for watchdog.camera_timeout while tracking/catching
+  kDriveCommLost,      ///< no valid drive process data for watchdog.drive_timeout
+  kDriveFault,         ///< a drive reported CiA 402 fault
+  kOverruns,           ///< watchdog.max_consecutive_overruns control overruns in a row
+  kEnableTimeout,      ///< the drives did not reach operation enabled in time
   kOperatorHeartbeat,  ///< no Engine::heartbeat() for watchdog.operator_timeout while armed,
                        ///< tracking or catching (a hung front end)
   kShutdown,           ///< the engine is stopping: a controlled stop that ends in kDisabled
@@ -79,15 +79,15 @@ struct ThrowResult {
   bool valid = false;
   bool truth = true;  ///< area and miss are simulation truth; false: estimated from the last
                       ///< prediction and x̂ (a robot), timings after release then unknown (NaN)
-  int index = 0;                              ///< throw counter of the session
-  model::TargetArea target;                   ///< what was chosen
-  model::TargetArea area;                     ///< what was hit (kMiss / kOffBoard possible)
-  double miss_distance = 0.0;                 ///< to the target point [m]
-  Vec2 impact_board = Vec2::Zero();           ///< impact point in board coordinates [m]
-  double release_to_detection = 0.0;          ///< [s]
-  double release_to_first_prediction = 0.0;   ///< [s]
-  double release_to_settled = 0.0;            ///< board at rest [s]
-  double release_to_impact = 0.0;             ///< [s]
+  int index = 0;      ///< throw counter of the session
+  model::TargetArea target;                  ///< what was chosen
+  model::TargetArea area;                    ///< what was hit (kMiss / kOffBoard possible)
+  double miss_distance = 0.0;                ///< to the target point [m]
+  Vec2 impact_board = Vec2::Zero();          ///< impact point in board coordinates [m]
+  double release_to_detection = 0.0;         ///< [s]
+  double release_to_first_prediction = 0.0;  ///< [s]
+  double release_to_settled = 0.0;           ///< board at rest [s]
+  double release_to_impact = 0.0;            ///< [s]
 };
 
 /// Everything the front end shows, published by the control thread (≈ 60–250 Hz). Trivially
@@ -96,8 +96,8 @@ struct Snapshot {
   double time = 0.0;  ///< engine time [s]
   CatchState state = CatchState::kDisabled;
   FaultReason fault = FaultReason::kNone;
-  std::uint8_t controller_reason = 0;  ///< control::SafetyReason if fault == kController
-  std::array<char, 160> reason{};      ///< human-readable fault text ("" if none)
+  std::uint8_t controller_reason = 0;       ///< control::SafetyReason if fault == kController
+  std::array<char, 160> reason{};           ///< human-readable fault text ("" if none)
   StopPhase stop_phase = StopPhase::kNone;  ///< in kFault: decelerating or drives off
 
   bool target_set = false;
@@ -114,9 +114,9 @@ struct Snapshot {
   CableVector cable_force = CableVector::Zero();   ///< τ* commanded [N]
   CableVector plant_force = CableVector::Zero();   ///< simulation: carried by the cables [N]
   CableVector motor_torque = CableVector::Zero();  ///< T_d [N·m]
-  double force_min = 0.0;  ///< τ_min [N]
-  double force_max = 0.0;  ///< τ_max [N]
-  double frame_displacement = 0.0;  ///< simulation: frame sideways displacement [m]
+  double force_min = 0.0;                          ///< τ_min [N]
+  double force_max = 0.0;                          ///< τ_max [N]
+  double frame_displacement = 0.0;                 ///< simulation: frame sideways displacement [m]
 
   // Cameras and tracking (robot frame).
   int raw_marker_count = 0;
@@ -127,7 +127,7 @@ struct Snapshot {
   std::array<Vec3, 3> true_dart_markers{};  ///< simulation
   bool true_dart_visible = false;
   bool impact_valid = false;
-  Vec2 predicted_impact = Vec2::Zero();  ///< (x̂_p, ŷ_p) [m]
+  Vec2 predicted_impact = Vec2::Zero();   ///< (x̂_p, ŷ_p) [m]
   double predicted_time_to_impact = 0.0;  ///< [s]
   int path_count = 0;                     ///< estimated flight path ahead of the dart
   std::array<Vec3, kSnapshotPathPoints> predicted_path{};
@@ -145,11 +145,11 @@ struct Snapshot {
   /// Engine latency: a camera frame handed to the tracking thread → the first torque command
   /// that used its result, since start [s] (p50, p99, max; 0 before the first frame).
   double latency_p50 = 0.0, latency_p99 = 0.0, latency_max = 0.0;
-  double wake_latency_p99 = 0.0;  ///< control thread: actual start − deadline, p99 [s]
+  double wake_latency_p99 = 0.0;     ///< control thread: actual start − deadline, p99 [s]
   std::uint64_t control_cycles = 0;  ///< cycles run since start
   std::array<std::uint16_t, 6> statusword{};  ///< CiA 402 per axis
-  bool drive_link_ok = true;   ///< the drive bus delivers feedback (not timed out)
-  bool camera_link_ok = true;  ///< camera frames arrive (no stream timeout)
+  bool drive_link_ok = true;                  ///< the drive bus delivers feedback (not timed out)
+  bool camera_link_ok = true;                 ///< camera frames arrive (no stream timeout)
   /// Processed camera frames the control thread never received because the tracking → control
   /// ring was full (the control thread fell > 0.35 s behind): missing from the flight log.
   /// Tracking itself used them; only the log lacks them. Since start.
@@ -169,9 +169,9 @@ void fill_predicted_path(const model::DartModel& model, const model::DartState& 
 struct TelemetrySample {
   double time = 0.0;  ///< [s]
   CatchState state = CatchState::kDisabled;
-  Pose setpoint = Pose::Zero();  ///< x_d (shaped) [m, m, rad]
-  Pose pose = Pose::Zero();      ///< x̂
-  Pose error = Pose::Zero();     ///< x̂ − x_d
+  Pose setpoint = Pose::Zero();                    ///< x_d (shaped) [m, m, rad]
+  Pose pose = Pose::Zero();                        ///< x̂
+  Pose error = Pose::Zero();                       ///< x̂ − x_d
   CableVector cable_force = CableVector::Zero();   ///< [N]
   CableVector motor_torque = CableVector::Zero();  ///< [N·m]
   double frame_displacement = 0.0;                 ///< [m]
@@ -227,7 +227,7 @@ class Engine {
   virtual CommandResult enable() = 0;   ///< disabled → enabling → ready
   virtual CommandResult disable() = 0;  ///< → disabled (from ready / fault)
   virtual CommandResult arm(const model::TargetArea& target) = 0;  ///< ready → armed
-  virtual CommandResult disarm() = 0;                             ///< armed/tracking → ready
+  virtual CommandResult disarm() = 0;                              ///< armed/tracking → ready
   /// Any state → fault "emergency stop", a category-1 stop: from a state with the drives
   /// enabled the board decelerates, then the drives are disabled; from disabled nothing is
   /// enabled. Wait-free (an atomic flag the control cycle reads), never refused, any thread.
@@ -258,11 +258,11 @@ class Engine {
 struct SimulatedEngineOptions {
   std::uint64_t seed = 1;
   std::string profile = "amateur";
-  bool auto_enable = true;     ///< enable the drives and go to ready at start
-  bool auto_throw = false;     ///< a throw every auto_throw_period while armed
+  bool auto_enable = true;         ///< enable the drives and go to ready at start
+  bool auto_throw = false;         ///< a throw every auto_throw_period while armed
   double auto_throw_period = 4.0;  ///< [s]
-  std::string log_folder;      ///< flight recorder folder ("" = no logs)
-  io::ConfigTexts config_texts;  ///< the files `config` came from: written into every throw log
+  std::string log_folder;          ///< flight recorder folder ("" = no logs)
+  io::ConfigTexts config_texts;    ///< the files `config` came from: written into every throw log
 };
 
 /// The embedded simulator behind the Engine interface, real-time paced.

@@ -22,15 +22,15 @@ namespace dartcatch::runtime {
 
 /// Everything one cycle produced, for telemetry, traces and tests.
 struct CycleRecord {
-  double time = 0.0;                     ///< k·T_s [s]
-  control::ControllerOutput control;     ///< torques, forces, x̂, errors, mode, reason
+  double time = 0.0;                  ///< k·T_s [s]
+  control::ControllerOutput control;  ///< torques, forces, x̂, errors, mode, reason
   control::ControlStatus status = control::ControlStatus::kOk;
   motion::OtgStatus otg = motion::OtgStatus::kFinished;
   /// The generator finished and the shaper is at rest: the set-point no longer moves.
   bool setpoint_at_rest = true;
-  Pose true_pose = Pose::Zero();         ///< the plant's pose (ground truth) [m, m, rad]
+  Pose true_pose = Pose::Zero();                  ///< the plant's pose (ground truth) [m, m, rad]
   CableVector plant_force = CableVector::Zero();  ///< τ carried by the plant's cables [N]
-  double frame_displacement = 0.0;       ///< the frame's sideways displacement [m]
+  double frame_displacement = 0.0;                ///< the frame's sideways displacement [m]
 };
 
 class LockstepLoop {

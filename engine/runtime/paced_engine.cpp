@@ -193,9 +193,7 @@ class PacedEngine final : public Engine {
     estop_request_.store(true, std::memory_order_release);  // the control cycle's first read
     return {CommandResult::Kind::kAccepted, ""};
   }
-  void heartbeat() override {
-    heartbeat_ns_.store(monotonic_ns(), std::memory_order_relaxed);
-  }
+  void heartbeat() override { heartbeat_ns_.store(monotonic_ns(), std::memory_order_relaxed); }
   CommandResult reset_fault() override { return op(OperatorCommand::kResetFault); }
   CommandResult throw_now() override {
     if (!info_.simulated) return no_player();
@@ -465,9 +463,8 @@ class PacedEngine final : public Engine {
     const bool new_message = tracking_in_.read(latest_, seq) && seq != last_seq_;
     last_seq_ = seq;
     const PeriodicStats st = control_thread_.stats();
-    const ControlRecord& rec =
-        control_.step(t, tx, fresh, latest_.msg, static_cast<int>(st.consecutive_overruns),
-                      operator_silent);
+    const ControlRecord& rec = control_.step(
+        t, tx, fresh, latest_.msg, static_cast<int>(st.consecutive_overruns), operator_silent);
     backend_->command(rec.rx);
     if (new_message && latest_.handed_ns > 0) {
       latency_.record(monotonic_ns() - latest_.handed_ns);  // frame handed → torque sent
@@ -566,8 +563,8 @@ class PacedEngine final : public Engine {
       o.has_impact = b.impacted ? 1 : 0;
       o.area = b.impacted ? b.area : model::TargetArea{model::Ring::kOffBoard, 0};
       o.impact_board = {b.impact_board.x(), b.impact_board.y()};
-      o.miss_distance = b.impacted ? (b.impact_board - board_.target_position(episode_target_)).norm()
-                                   : 0.0;
+      o.miss_distance =
+          b.impacted ? (b.impact_board - board_.target_position(episode_target_)).norm() : 0.0;
       o.impact_time = b.impact_time;
       o.release_time = std::isfinite(b.release_time) ? b.release_time : 0.0;
     } else if (impact_seen_) {
@@ -613,7 +610,8 @@ class PacedEngine final : public Engine {
     r.target = o.target;
     r.area = o.impacted ? o.area : model::TargetArea{model::Ring::kOffBoard, 0};
     r.impact_board = o.impact_board;
-    r.miss_distance = o.impacted ? (o.impact_board - board_.target_position(o.target)).norm() : kNaN;
+    r.miss_distance =
+        o.impacted ? (o.impact_board - board_.target_position(o.target)).norm() : kNaN;
     const double release = o.release_time;
     auto rel = [release](double t) { return t < 0.0 ? kNaN : t - release; };
     const bool caught = o.armed;  // the board tried: the timings belong to this throw
@@ -806,12 +804,12 @@ class PacedEngine final : public Engine {
   std::atomic<std::uint8_t> state_{0};
 
   // Control ↔ tracking.
-  tracking::CameraFrame frame_;      ///< tracking thread
-  ProcessedFrame frame_out_;               ///< tracking thread
-  SpscRing<ProcessedFrame, 128> frames_;  ///< tracking → control (0.35 s of frames)
+  tracking::CameraFrame frame_;                   ///< tracking thread
+  ProcessedFrame frame_out_;                      ///< tracking thread
+  SpscRing<ProcessedFrame, 128> frames_;          ///< tracking → control (0.35 s of frames)
   std::atomic<std::uint64_t> frames_dropped_{0};  ///< tracking thread: ring full
-  ProcessedFrame processed_;              ///< control thread
-  std::uint32_t episode_reset_ = 0;       ///< reset count of the open episode
+  ProcessedFrame processed_;                      ///< control thread
+  std::uint32_t episode_reset_ = 0;               ///< reset count of the open episode
   Mailbox<TrackingRequest> tracking_out_;
   Mailbox<TimedMessage> tracking_in_;
   TimedMessage latest_;

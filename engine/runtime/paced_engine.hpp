@@ -34,13 +34,13 @@ namespace dartcatch::runtime {
 
 /// How a throw ended, as the backend knows it (simulation: ground truth).
 struct BackendOutcome {
-  bool known = false;     ///< false: the backend knows nothing (robot): the engine estimates
-  bool armed = false;     ///< the throw started while the board was armed (it tried to catch)
+  bool known = false;  ///< false: the backend knows nothing (robot): the engine estimates
+  bool armed = false;  ///< the throw started while the board was armed (it tried to catch)
   model::TargetArea target{model::Ring::kTriple, 20};  ///< what the player aimed at
-  bool impacted = false;  ///< the dart reached the board
+  bool impacted = false;                               ///< the dart reached the board
   model::TargetArea area{model::Ring::kMiss, 0};
-  Vec2 impact_board = Vec2::Zero();  ///< [m]
-  double impact_time = 0.0;          ///< engine time [s]
+  Vec2 impact_board = Vec2::Zero();                                ///< [m]
+  double impact_time = 0.0;                                        ///< engine time [s]
   double release_time = std::numeric_limits<double>::quiet_NaN();  ///< engine time [s]
 };
 

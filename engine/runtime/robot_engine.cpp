@@ -170,8 +170,7 @@ class RobotBackend final : public PacedBackend {
     (void)apply_rt_request(rt_);
     auto frame = std::make_unique<io::natnet::Frame>();
     io::natnet::FrameTime t;
-    const auto stream_timeout_ns =
-        static_cast<std::int64_t>(natnet_.params().stream_timeout * 1e9);
+    const auto stream_timeout_ns = static_cast<std::int64_t>(natnet_.params().stream_timeout * 1e9);
     std::int64_t last_frame_ns = io::natnet::NatNetClient::now_ns();
     while (!stop_.load()) {
       const io::natnet::PollStatus s = natnet_.poll(std::chrono::milliseconds(20), *frame, t);

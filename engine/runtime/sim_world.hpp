@@ -19,9 +19,9 @@
 #include <memory>
 #include <string_view>
 
+#include "common/cia402.hpp"
 #include "io/config.hpp"
 #include "io/log/throw_log.hpp"
-#include "common/cia402.hpp"
 #include "sim/camera_system.hpp"
 #include "sim/cia402_drive.hpp"
 #include "sim/robot_plant.hpp"

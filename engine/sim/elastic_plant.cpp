@@ -15,7 +15,8 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 ElasticPlant::ElasticPlant(const model::RobotParams& robot, const SimParams& params)
     : robot_(robot), p_(params), dt_(1.0 / params.plant_rate) {
-  if (!(p_.cables.axial_stiffness > 0)) throw std::invalid_argument("cable stiffness EA must be > 0");
+  if (!(p_.cables.axial_stiffness > 0))
+    throw std::invalid_argument("cable stiffness EA must be > 0");
   if (!(p_.frame.modal_mass > 0 && p_.frame.frequency > 0)) {
     throw std::invalid_argument("frame modal mass and frequency must be > 0");
   }
@@ -37,10 +38,10 @@ void ElasticPlant::reset(const Pose& pose) {
   // Static equilibrium −J_ikᵀ τ = g closest to the pretension (Eq. 3.6 with τ_d = pretension).
   const CableVector tau_p = CableVector::Constant(p_.initial_pretension);
   const Wrench g = robot_.gravity_wrench();
-  const CableVector tau =
-      tau_p - J * (J.transpose() * J).ldlt().solve(g + J.transpose() * tau_p);
+  const CableVector tau = tau_p - J * (J.transpose() * J).ldlt().solve(g + J.transpose() * tau_p);
   if (tau.minCoeff() <= 0.0) {
-    throw std::invalid_argument("plant reset: no taut equilibrium at this pose with this pretension");
+    throw std::invalid_argument(
+        "plant reset: no taut equilibrium at this pose with this pretension");
   }
   const double EA = p_.cables.axial_stiffness;
   for (int i = 0; i < kNumCables; ++i) {
@@ -157,15 +158,14 @@ void ElasticPlant::evaluate(const CableVector& T, Pose& xdd, CableVector& xi_dd,
   xdd = Pose(total.x() / rp.ee_mass, total.y() / rp.ee_mass, total.z() / rp.ee_inertia);
   for (int i = 0; i < kNumCables; ++i) {
     const double w = s_.winch_velocity[i];
-    const double coulomb =
-        p_.winch.coulomb * std::clamp(w / p_.winch.smoothing, -1.0, 1.0);
+    const double coulomb = p_.winch.coulomb * std::clamp(w / p_.winch.smoothing, -1.0, 1.0);
     xi_dd[i] = (T[i] + rp.winch_ratio * f_.tension[i] - p_.winch.viscous * w - coulomb) /
                rp.winch_inertia;  // Eq. 2.13 plus friction
   }
   // The frame carries the reactions of the cables (at the anchors) and of the guiding surface.
   const double reaction = -f_.cable_wrench.x() - f_.friction.x();
-  frame_dd = (reaction - frame_k_ * s_.frame_x - frame_c_ * s_.frame_velocity) /
-             p_.frame.modal_mass;
+  frame_dd =
+      (reaction - frame_k_ * s_.frame_x - frame_c_ * s_.frame_velocity) / p_.frame.modal_mass;
 }
 
 // Störmer–Verlet (kick–drift–kick), one force evaluation per step: the accelerations of the

@@ -31,15 +31,15 @@ namespace dartcatch::sim {
 
 /// Full state of the plant (SI units, robot frame at rest = inertial frame).
 struct PlantState {
-  Pose pose = Pose::Zero();             ///< EE pose x in the inertial frame [m, m, rad]
-  Pose velocity = Pose::Zero();         ///< ẋ
-  CableVector winch_angle = CableVector::Zero();     ///< ξ [rad], 0 at reset
+  Pose pose = Pose::Zero();                       ///< EE pose x in the inertial frame [m, m, rad]
+  Pose velocity = Pose::Zero();                   ///< ẋ
+  CableVector winch_angle = CableVector::Zero();  ///< ξ [rad], 0 at reset
   CableVector winch_velocity = CableVector::Zero();  ///< ξ̇ [rad/s]
-  double frame_x = 0.0;                 ///< frame displacement x_f [m]
-  double frame_velocity = 0.0;          ///< ẋ_f [m/s]
+  double frame_x = 0.0;                              ///< frame displacement x_f [m]
+  double frame_velocity = 0.0;                       ///< ẋ_f [m/s]
   // Friction memory (bristle deflection while sticking).
-  Vec2 bristle = Vec2::Zero();          ///< [m]
-  double bristle_phi = 0.0;             ///< [rad]
+  Vec2 bristle = Vec2::Zero();  ///< [m]
+  double bristle_phi = 0.0;     ///< [rad]
   bool slipping = false, slipping_phi = false;
 };
 
@@ -102,12 +102,12 @@ class ElasticPlant final : public RobotPlant {
   SimParams p_;
   double dt_;
   double frame_k_, frame_c_;
-  CableVector u0_ = CableVector::Zero();  ///< unstretched lengths at ξ = 0
-  std::uint8_t brakes_ = 0;               ///< bit i: winch i held by its brake
+  CableVector u0_ = CableVector::Zero();         ///< unstretched lengths at ξ = 0
+  std::uint8_t brakes_ = 0;                      ///< bit i: winch i held by its brake
   CableVector stiffness_ = CableVector::Zero();  ///< k_i = EA/u_i,0 [N/m]
   CableVector holding_ = CableVector::Zero();
   CableVector last_torque_ = CableVector::Zero();
-  Pose xdd_ = Pose::Zero();                  ///< accelerations at the end of the last step
+  Pose xdd_ = Pose::Zero();  ///< accelerations at the end of the last step
   CableVector xi_dd_ = CableVector::Zero();
   double frame_dd_ = 0.0;
   PlantState s_;

@@ -32,7 +32,8 @@ SimParams parse_sim_params(const ConfigNode& node, double control_rate) {
   p.friction.coulomb_torque = f.number("coulomb_torque", 0.0, 1000.0, "N·m");
   p.friction.viscous_torque = f.number("viscous_torque", 0.0, 1e3, "N·m·s/rad");
   p.friction.bristle_stiffness = f.number("bristle_stiffness", 1e3, 1e9, "N/m");
-  p.friction.bristle_torsion_stiffness = f.number("bristle_torsion_stiffness", 10.0, 1e8, "N·m/rad");
+  p.friction.bristle_torsion_stiffness =
+      f.number("bristle_torsion_stiffness", 10.0, 1e8, "N·m/rad");
   p.friction.stick_velocity = f.number("stick_velocity", 1e-7, 0.1, "m/s");
   f.reject_unknown_keys();
   if (p.friction.coulomb_force > p.friction.static_force) {

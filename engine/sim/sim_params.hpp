@@ -14,8 +14,8 @@ struct CableModel {
 };
 
 struct WinchFriction {
-  double viscous;  ///< [N·m·s/rad]
-  double coulomb;  ///< [N·m], smoothed over |ξ̇| < smoothing
+  double viscous;    ///< [N·m·s/rad]
+  double coulomb;    ///< [N·m], smoothed over |ξ̇| < smoothing
   double smoothing;  ///< [rad/s]
 };
 
@@ -24,15 +24,15 @@ struct WinchFriction {
 /// limit; sliding is Coulomb + viscous; it sticks again when the sliding speed falls below
 /// stick_velocity (or reverses).
 struct SurfaceFriction {
-  double static_force;     ///< break-away force [N]
-  double coulomb_force;    ///< sliding force [N]
-  double viscous;          ///< [N·s/m]
-  double static_torque;    ///< [N·m]
-  double coulomb_torque;   ///< [N·m]
-  double viscous_torque;   ///< [N·m·s/rad]
+  double static_force;               ///< break-away force [N]
+  double coulomb_force;              ///< sliding force [N]
+  double viscous;                    ///< [N·s/m]
+  double static_torque;              ///< [N·m]
+  double coulomb_torque;             ///< [N·m]
+  double viscous_torque;             ///< [N·m·s/rad]
   double bristle_stiffness;          ///< [N/m]
   double bristle_torsion_stiffness;  ///< [N·m/rad]
-  double stick_velocity;   ///< [m/s]; the rotation uses stick_velocity / groove radius [rad/s]
+  double stick_velocity;  ///< [m/s]; the rotation uses stick_velocity / groove radius [rad/s]
 };
 
 /// The frame's dominant sideways mode (thesis Sect. 7.3, Eq. 5.5/7.5), driven by the reaction

@@ -53,7 +53,7 @@ enum class ObserverStatus {
   kTimeReversed,    ///< t_j earlier than the last time: frame ignored, state unchanged
   kGap,             ///< t_j − t_{j−1} > max_dt: frame ignored (the caller should reset)
   kDiverged,        ///< non-finite or singular result: the filter was reset
-  kRejected,        ///< update() only: the innovation failed the ekf.max_nis gate; ẑ⁻, P⁻ kept
+  kRejected,  ///< update() only: the innovation failed the ekf.max_nis gate; ẑ⁻, P⁻ kept
 };
 
 class DartObserver {

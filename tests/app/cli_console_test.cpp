@@ -42,8 +42,8 @@ ConsoleRun console(const std::string& script, const std::string& args = "") {
   const fs::path in = dir.path / "script.txt", out = dir.path / "stdout.txt",
                  err = dir.path / "stderr.txt";
   std::ofstream(in, std::ios::binary) << script;
-  const std::string cmd = "cat " + in.string() + " | " + DARTCATCH_CLI_EXE + " console " + args + " > " +
-                          out.string() + " 2> " + err.string();
+  const std::string cmd = "cat " + in.string() + " | " + DARTCATCH_CLI_EXE + " console " + args +
+                          " > " + out.string() + " 2> " + err.string();
   const int rc = std::system(cmd.c_str());
   ConsoleRun r;
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -121,8 +121,9 @@ TEST(CliConsole, ScriptCatchesAThrowInJsonLines) {
   for (const Json& s : all) {
     if (next < expected.size() && s.at("state") == expected[next]) ++next;
   }
-  EXPECT_EQ(next, expected.size()) << "reached only up to " << (next ? expected[next - 1] : "")
-                                   << ":\n" << r.out;
+  EXPECT_EQ(next, expected.size())
+      << "reached only up to " << (next ? expected[next - 1] : "") << ":\n"
+      << r.out;
   // The second status (after the throw) has the throw's outcome.
   std::vector<Json> asked;
   for (const Json& s : all) {
@@ -151,12 +152,12 @@ TEST(CliConsole, EmergencyStopFromReadyFaultsAndTheDrivesStayOff) {
   const std::vector<Json> before = statuses(r, 0);
   const std::vector<Json> after = statuses(r, estop);
   ASSERT_FALSE(after.empty()) << r.out;
-  EXPECT_TRUE(std::any_of(before.begin(), before.end(),
-                          [](const Json& s) { return s.at("state") == "ready"; }))
-      << r.out;
-  EXPECT_TRUE(std::any_of(after.begin(), after.end(),
-                          [](const Json& s) { return s.at("state") == "fault"; }))
-      << r.out;
+  EXPECT_TRUE(std::any_of(before.begin(), before.end(), [](const Json& s) {
+    return s.at("state") == "ready";
+  })) << r.out;
+  EXPECT_TRUE(std::any_of(after.begin(), after.end(), [](const Json& s) {
+    return s.at("state") == "fault";
+  })) << r.out;
   // The stop may need a few cycles from operation enabled to off; once off, they stay off.
   const auto off = std::find_if_not(after.begin(), after.end(), any_drive_enabled);
   const auto again = std::find_if(off, after.end(), any_drive_enabled);
@@ -169,7 +170,8 @@ TEST(CliConsole, EmergencyStopFromReadyFaultsAndTheDrivesStayOff) {
   EXPECT_EQ(r.lines[asked].at("state"), "fault") << r.lines[asked].dump();
   EXPECT_NE(r.lines[asked].at("fault").get<std::string>().find("emergency stop"), std::string::npos)
       << r.lines[asked].dump();
-  EXPECT_FALSE(any_drive_enabled(r.lines[asked])) << "1 s after the stop: " << r.lines[asked].dump();
+  EXPECT_FALSE(any_drive_enabled(r.lines[asked]))
+      << "1 s after the stop: " << r.lines[asked].dump();
 }
 
 // Needs the lead's engine change (issue 14, item 1): today an emergency stop from disabled runs
@@ -181,15 +183,15 @@ TEST(CliConsole, EmergencyStopFromDisabledNeverEnablesADrive) {
   ASSERT_FALSE(all.empty()) << r.out;
   const auto enabled = std::find_if(all.begin(), all.end(), any_drive_enabled);
   EXPECT_TRUE(enabled == all.end()) << "a drive enabled: " << enabled->dump();
-  EXPECT_TRUE(std::any_of(all.begin(), all.end(),
-                          [](const Json& s) { return s.at("state") == "fault"; }))
-      << r.out;
+  EXPECT_TRUE(std::any_of(all.begin(), all.end(), [](const Json& s) {
+    return s.at("state") == "fault";
+  })) << r.out;
 }
 
 TEST(CliConsole, BadLineIsAnErrorAndChangesNothing) {
-  const std::vector<std::string> bad = {"arm T99",    "arm",        "wait abc", "wait -1",
-                                        "wait 1e9",   "frobnicate", "enable now",
-                                        "tune motion.limits.v_max=-1"};
+  const std::vector<std::string> bad = {
+      "arm T99",  "arm",        "wait abc",   "wait -1",
+      "wait 1e9", "frobnicate", "enable now", "tune motion.limits.v_max=-1"};
   std::string script = "enable\nwait 1\nstatus\n";
   for (const std::string& b : bad) script += b + "\n";
   script += "status\nquit\n";
@@ -280,8 +282,8 @@ TEST(CliConsole, QueuedTuningsAddUpAndReachTheThrowLog) {
 }
 
 TEST(CliConsole, ErrorTextWithAQuoteOrBadBytesIsValidJson) {
-  const ConsoleRun r = console("arm \"T20\nfro\"b\\ar\nwait \xff\xfe\n" +
-                               std::string(5000, 'x') + "\nquit\n");
+  const ConsoleRun r =
+      console("arm \"T20\nfro\"b\\ar\nwait \xff\xfe\n" + std::string(5000, 'x') + "\nquit\n");
   ASSERT_EQ(r.status, 0) << r.err;
   std::vector<std::string> errors;
   for (const Json& j : r.lines) {

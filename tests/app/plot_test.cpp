@@ -19,7 +19,8 @@ double fraction_of(const QImage& img, QColor c) {
     for (int x = 0; x < img.width(); ++x) {
       const QColor p = img.pixelColor(x, y);
       if (std::abs(p.red() - c.red()) + std::abs(p.green() - c.green()) +
-              std::abs(p.blue() - c.blue()) < 30) {
+              std::abs(p.blue() - c.blue()) <
+          30) {
         ++n;
       }
     }
@@ -42,7 +43,7 @@ TEST(Plot, LinePlotDrawsItsSeries) {
   EXPECT_EQ(img.width(), 800);
   EXPECT_EQ(img.height(), 300);
   EXPECT_GT(fraction_of(img, QColor("#d62728")), 0.002);  // the curve is there
-  EXPECT_GT(fraction_of(img, Qt::white), 0.5);             // and it is not a solid fill
+  EXPECT_GT(fraction_of(img, Qt::white), 0.5);            // and it is not a solid fill
 }
 
 TEST(Plot, CategoryMapFillsCells) {

@@ -65,14 +65,16 @@ void lockstep_cycle(benchmark::State& state, sim::PlantKind kind) {
     tail.add(t0);
   }
   tail.report(state);
-  state.counters["real_time_factor"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * cfg.controller.sample_time,
-      benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * cfg.controller.sample_time,
+                         benchmark::Counter::kIsRate);
 }
 void BM_lockstep_cycle_elastic(benchmark::State& state) {
   lockstep_cycle(state, sim::PlantKind::kElastic);
 }
-void BM_lockstep_cycle_rigid(benchmark::State& state) { lockstep_cycle(state, sim::PlantKind::kRigid); }
+void BM_lockstep_cycle_rigid(benchmark::State& state) {
+  lockstep_cycle(state, sim::PlantKind::kRigid);
+}
 BENCHMARK(BM_lockstep_cycle_elastic);
 BENCHMARK(BM_lockstep_cycle_rigid);
 

@@ -50,9 +50,9 @@ TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
   // A catch needs both processes in real time: under ThreadSanitizer the camera watchdog trips
   // on every try (seen twice in a fresh-clone TSan stage); the release stage runs it.
   if (kSanitized) GTEST_SKIP() << "needs real-time speed in both processes";
-  test::Child sim({"--pace", "realtime", "--drive-port", "0", "--engine-port", "0",
-                   "--natnet-port", "0", "--throw-every", "4", "--target", "T20", "--seed", "3",
-                   "--duration", "120"});
+  test::Child sim({"--pace", "realtime", "--drive-port", "0", "--engine-port", "0", "--natnet-port",
+                   "0", "--throw-every", "4", "--target", "T20", "--seed", "3", "--duration",
+                   "120"});
   ASSERT_TRUE(sim.started());
   const std::string banner = sim.read_until("(command)", 20.0);
   const int drive_port = test::port_from_banner(banner);
@@ -92,17 +92,17 @@ TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   for (const std::string& f : faults) std::printf("fault on the way (reset): %s\n", f.c_str());
-  ASSERT_GE(e->snapshot().throws, 1)
-      << runtime::to_string(e->snapshot().state) << ": " << e->snapshot().reason.data()
-      << "\nsimulator:\n" << sim.read_until("\x01", 0.1);
+  ASSERT_GE(e->snapshot().throws, 1) << runtime::to_string(e->snapshot().state) << ": "
+                                     << e->snapshot().reason.data() << "\nsimulator:\n"
+                                     << sim.read_until("\x01", 0.1);
   const Snapshot s = e->snapshot();
   EXPECT_FALSE(s.last_throw.truth);
-  EXPECT_TRUE(s.last_throw.area == t20) << model::to_string(s.last_throw.area) << ", "
-                                        << s.last_throw.miss_distance * 1e3 << " mm";
+  EXPECT_TRUE(s.last_throw.area == t20)
+      << model::to_string(s.last_throw.area) << ", " << s.last_throw.miss_distance * 1e3 << " mm";
   EXPECT_LT(s.last_throw.miss_distance, 0.004);
   EXPECT_TRUE(s.drive_link_ok);
   EXPECT_TRUE(s.camera_link_ok);
-  EXPECT_GT(s.camera_rate, 300.0);     // 360 Hz from the virtual cameras
+  EXPECT_GT(s.camera_rate, 300.0);    // 360 Hz from the virtual cameras
   EXPECT_GT(s.control_rate, 4000.0);  // 8 kHz nominal; a loaded 2-core VM skips cycles
   EXPECT_FALSE(s.has_truth);
   e->stop();
@@ -115,8 +115,8 @@ TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
 /// dartcatch-sim with no throws, and the robot engine on it, enabled and ready (faults of a
 /// loaded machine on the way reset as an operator would, and printed).
 struct RobotOnSim {
-  test::Child sim{{"--pace", "realtime", "--drive-port", "0", "--engine-port", "0",
-                   "--natnet-port", "0", "--throw-every", "0", "--seed", "4", "--duration", "120"}};
+  test::Child sim{{"--pace", "realtime", "--drive-port", "0", "--engine-port", "0", "--natnet-port",
+                   "0", "--throw-every", "0", "--seed", "4", "--duration", "120"}};
   std::unique_ptr<runtime::Engine> engine;
 
   bool start() {
@@ -185,7 +185,8 @@ TEST(RobotEngine, TuningsNeverPauseTheControlCycle) {
     EXPECT_GE(s.control_cycles, cycles) << "the control thread restarted";
     cycles = s.control_cycles;
     if (kSanitized) {  // two sanitized processes over loopback stall past 5 ms: print, not fail
-      if (s.state == CatchState::kFault) std::printf("fault (sanitizer build): %s\n", s.reason.data());
+      if (s.state == CatchState::kFault)
+        std::printf("fault (sanitizer build): %s\n", s.reason.data());
       return;
     }
     EXPECT_NE(s.state, CatchState::kFault) << s.reason.data();

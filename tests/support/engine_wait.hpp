@@ -12,10 +12,10 @@ namespace dartcatch::test {
 /// `cfg` made fit for real-thread engines on a shared, loaded 2-core test machine: no memory
 /// locking or SCHED_FIFO, the overrun watchdog effectively off — a cycle can miss its 125 µs
 /// deadline when other builds run (or under sanitizers) — an operator heartbeat timeout of 5 s,
-/// and a camera watchdog of 1 s instead of 0.1 s (the tracking thread was once starved for longer than 0.1 s while armed: "camera
-/// stream silent"). A fault from either would fail a test for a reason it does not test; the
-/// watchdogs have their own tests (CatchSupervisor.ConsecutiveOverrunsRaiseAFault,
-/// CatchLoop.SilentCamerasWhileArmedRaiseAFault).
+/// and a camera watchdog of 1 s instead of 0.1 s (the tracking thread was once starved for longer
+/// than 0.1 s while armed: "camera stream silent"). A fault from either would fail a test for a
+/// reason it does not test; the watchdogs have their own tests
+/// (CatchSupervisor.ConsecutiveOverrunsRaiseAFault, CatchLoop.SilentCamerasWhileArmedRaiseAFault).
 inline io::Config for_shared_machine(io::Config cfg) {
   cfg.realtime.lock_memory = false;
   cfg.realtime.control.fifo_priority = 0;

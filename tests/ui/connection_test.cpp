@@ -59,10 +59,12 @@ struct WindowWithFactory {
 
   WindowWithFactory() {
     dartcatch::ui::MainWindowOptions o;
-    o.engine_factory = [this](const ConnectionSettings& c, const dartcatch::io::LoadedConfig& config) {
+    o.engine_factory = [this](const ConnectionSettings& c,
+                              const dartcatch::io::LoadedConfig& config) {
       ++made;
       texts_given = config.texts;
-      if (factory_delay_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(factory_delay_ms));
+      if (factory_delay_ms > 0)
+        std::this_thread::sleep_for(std::chrono::milliseconds(factory_delay_ms));
       if (c.mode == ConnectionSettings::Mode::kRobot && robot_fails) {
         throw std::runtime_error("no NatNet server answered at " + c.camera.text().toStdString() +
                                  " within 2 s");
@@ -114,7 +116,8 @@ class ConnectionTest : public QObject {
     for (const auto& [text, reason] : bad) {
       why.clear();
       QVERIFY2(!parse_endpoint(text, 1510, &why), text);
-      QVERIFY2(why.contains(QString::fromUtf8(reason)), qPrintable(QString("%1 → %2").arg(text, why)));
+      QVERIFY2(why.contains(QString::fromUtf8(reason)),
+               qPrintable(QString("%1 → %2").arg(text, why)));
     }
     QVERIFY(dartcatch::ui::is_multicast_group("239.255.42.99"));
     QVERIFY(dartcatch::ui::is_multicast_group("224.0.0.1"));
@@ -127,17 +130,20 @@ class ConnectionTest : public QObject {
     const auto& cfg = dartcatch::ui_test::shipped_config();
     const ConnectionSettings d = shipped_defaults();
     QCOMPARE(d.mode, ConnectionSettings::Mode::kSimulator);
-    QCOMPARE(d.camera.text(), QString("%1:%2").arg(QString::fromStdString(cfg.natnet.server_address))
+    QCOMPARE(d.camera.text(), QString("%1:%2")
+                                  .arg(QString::fromStdString(cfg.natnet.server_address))
                                   .arg(cfg.natnet.command_port));
     QCOMPARE(d.drives.port, int(cfg.drive_bus.peer_port));
-    QCOMPARE(d.camera_multicast, cfg.natnet.transport == dartcatch::io::natnet::Transport::kMulticast);
+    QCOMPARE(d.camera_multicast,
+             cfg.natnet.transport == dartcatch::io::natnet::Transport::kMulticast);
     // The robot engine's options and the transport written into the configuration.
     ConnectionSettings r = robot("10.0.0.5:1600", "10.0.0.7");
     r.camera_multicast = true;
     r.multicast_group = "239.1.2.3";
     auto o = dartcatch::ui::to_robot_engine(r);
     QCOMPARE(QString::fromStdString(o.camera_server), QString("10.0.0.5:1600"));
-    QCOMPARE(QString::fromStdString(o.drive_peer), QString("10.0.0.7:%1").arg(cfg.drive_bus.peer_port));
+    QCOMPARE(QString::fromStdString(o.drive_peer),
+             QString("10.0.0.7:%1").arg(cfg.drive_bus.peer_port));
     QVERIFY(!o.auto_enable);
     QCOMPARE(QString::fromStdString(o.camera_multicast), QString("239.1.2.3"));
     r.camera_multicast = false;
@@ -178,7 +184,8 @@ class ConnectionTest : public QObject {
     auto* drives = d.findChild<QLineEdit*>("drives");
     camera->clear();
     QTest::keyClicks(camera, "motive-pc:1510");
-    QVERIFY2(d.errorText("camera").contains("not an IPv4 address"), qPrintable(d.errorText("camera")));
+    QVERIFY2(d.errorText("camera").contains("not an IPv4 address"),
+             qPrintable(d.errorText("camera")));
     QVERIFY(d.findChild<QLabel*>("camera_error")->isVisible());
     QVERIFY(!ok->isEnabled());
     QVERIFY(!d.settings().has_value());
@@ -227,10 +234,12 @@ class ConnectionTest : public QObject {
     QCOMPARE(w.made, 1);
     QVERIFY(!w.engine().info().simulated);
     QVERIFY(!w.window->simulatedPlayerGroup()->isEnabled());
-    QCOMPARE(w.window->simulatedPlayerGroup()->toolTip(), QString("no simulated player on a real robot"));
+    QCOMPARE(w.window->simulatedPlayerGroup()->toolTip(),
+             QString("no simulated player on a real robot"));
     QVERIFY2(w.window->windowTitle().contains("robot: cameras 10.0.0.5:1510"),
              qPrintable(w.window->windowTitle()));
-    QVERIFY2(w.status("status_engine").contains("drives 10.0.0.7:3402"), qPrintable(w.status("status_engine")));
+    QVERIFY2(w.status("status_engine").contains("drives 10.0.0.7:3402"),
+             qPrintable(w.status("status_engine")));
     QCOMPARE(w.window->connectionSettings().mode, ConnectionSettings::Mode::kRobot);
     // The new engine is the one commanded.
     w.window->enableDrives();
@@ -330,7 +339,8 @@ class ConnectionTest : public QObject {
     WindowWithFactory w;
     w.window->tick();
     QCOMPARE(w.status("status_recorder"), QString("recorder off"));  // no log folder
-    QVERIFY2(w.status("status_camera").startsWith("camera 360 fps"), qPrintable(w.status("status_camera")));
+    QVERIFY2(w.status("status_camera").startsWith("camera 360 fps"),
+             qPrintable(w.status("status_camera")));
     QVERIFY2(!w.status("status_drives").contains("LOST"), qPrintable(w.status("status_drives")));
 
     auto e = std::make_unique<FakeEngine>(dartcatch::ui_test::shipped_config());
@@ -344,20 +354,27 @@ class ConnectionTest : public QObject {
     engine->health.throws_written = 4;
     engine->health.frames_dropped = 2;
     engine->health.events_dropped = 1;
-    QTRY_COMPARE_WITH_TIMEOUT(w.status("status_recorder"), QString("recorder 4 throws · drops 3"), 2000);
-    QVERIFY(w.status_style("status_recorder").contains(dartcatch::ui::style::css(dartcatch::ui::style::kWarn)));
+    QTRY_COMPARE_WITH_TIMEOUT(w.status("status_recorder"), QString("recorder 4 throws · drops 3"),
+                              2000);
+    QVERIFY(w.status_style("status_recorder")
+                .contains(dartcatch::ui::style::css(dartcatch::ui::style::kWarn)));
     engine->health.state = dartcatch::io::RecorderState::kWriteFailed;
     engine->health.message = "throw_0005.h5: No space left on device";
     QTRY_VERIFY_WITH_TIMEOUT(w.status("status_recorder").contains("No space left on device"), 2000);
-    QVERIFY2(w.status("status_recorder").startsWith("recorder write failed: throw_0005.h5"), qPrintable(w.status("status_recorder")));
-    QVERIFY(w.status_style("status_recorder").contains(dartcatch::ui::style::css(dartcatch::ui::style::kFault)));
+    QVERIFY2(w.status("status_recorder").startsWith("recorder write failed: throw_0005.h5"),
+             qPrintable(w.status("status_recorder")));
+    QVERIFY(w.status_style("status_recorder")
+                .contains(dartcatch::ui::style::css(dartcatch::ui::style::kFault)));
 
     engine->snap.camera_link_ok = false;
     engine->snap.drive_link_ok = false;
     w.window->tick();
-    QVERIFY2(w.status("status_camera").contains("LINK LOST"), qPrintable(w.status("status_camera")));
-    QVERIFY2(w.status("status_drives").contains("LINK LOST"), qPrintable(w.status("status_drives")));
-    QVERIFY(w.status_style("status_drives").contains(dartcatch::ui::style::css(dartcatch::ui::style::kFault)));
+    QVERIFY2(w.status("status_camera").contains("LINK LOST"),
+             qPrintable(w.status("status_camera")));
+    QVERIFY2(w.status("status_drives").contains("LINK LOST"),
+             qPrintable(w.status("status_drives")));
+    QVERIFY(w.status_style("status_drives")
+                .contains(dartcatch::ui::style::css(dartcatch::ui::style::kFault)));
     engine->snap.camera_link_ok = true;
     w.window->tick();
     QVERIFY(!w.status("status_camera").contains("LOST"));

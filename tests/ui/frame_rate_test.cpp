@@ -2,13 +2,14 @@
 // frame() calls over real time, the label text says when the target is missed, the 3D view of a
 // running window presents frames and its label shows their rate, and the screenshot path puts
 // the 3D view's pixels into the window image (QWidget::grab() leaves the GL child blank).
+#include "ui/frame_rate.hpp"
+
 #include <QElapsedTimer>
 #include <QLabel>
 #include <QTest>
 
 #include "fake_engine.hpp"
 #include "ui/board_view_3d.hpp"
-#include "ui/frame_rate.hpp"
 #include "ui/main_window.hpp"
 #include "ui_test.hpp"
 
@@ -40,8 +41,10 @@ class FrameRateTest : public QObject {
     QCOMPARE(meter.frames(), qint64(n));
     // Sleeps only overshoot: at most 100 fps, and at least a third of it on a loaded machine.
     const double expected = double(n) / (double(clock.elapsed()) * 1e-3);
-    QVERIFY2(meter.rate() > 0.5 * expected && meter.rate() < 1.5 * expected && meter.rate() <= 101,
-             qPrintable(QString("rate %1, %2 frames in %3 ms").arg(meter.rate()).arg(n).arg(clock.elapsed())));
+    QVERIFY2(
+        meter.rate() > 0.5 * expected && meter.rate() < 1.5 * expected && meter.rate() <= 101,
+        qPrintable(
+            QString("rate %1, %2 frames in %3 ms").arg(meter.rate()).arg(n).arg(clock.elapsed())));
     QTest::qSleep(1000);  // > 4 windows without a frame: the view stopped drawing
     QCOMPARE(meter.rate(), 0.0);
   }
@@ -49,7 +52,8 @@ class FrameRateTest : public QObject {
   void theRunningWindowShowsTheFramesItsViewPresents() {
     QString why;
     if (!dartcatch::ui::opengl_available(&why)) QSKIP(qPrintable("no OpenGL 3.3 core: " + why));
-    auto texts = dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+    auto texts =
+        dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
     dartcatch::ui::MainWindow w(
         std::make_unique<dartcatch::ui_test::FakeEngine>(dartcatch::ui_test::shipped_config()),
         std::move(texts));
@@ -75,7 +79,9 @@ class FrameRateTest : public QObject {
     const double with_3d = dartcatch::ui_test::pixel_stddev(shot.copy(area));
     const double plain = dartcatch::ui_test::pixel_stddev(w.grab().toImage().copy(area));
     QVERIFY2(with_3d > 8 && with_3d > plain + 4,
-             qPrintable(QString("grey stddev of the view area: %1 composed, %2 plain").arg(with_3d).arg(plain)));
+             qPrintable(QString("grey stddev of the view area: %1 composed, %2 plain")
+                            .arg(with_3d)
+                            .arg(plain)));
   }
 };
 

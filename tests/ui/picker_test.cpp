@@ -18,8 +18,8 @@ class PickerTest : public QObject {
 
  private:
   std::unique_ptr<dartcatch::ui::TargetPicker> make() {
-    auto p = std::make_unique<dartcatch::ui::TargetPicker>(
-        dartcatch::ui_test::shipped_config().board);
+    auto p =
+        std::make_unique<dartcatch::ui::TargetPicker>(dartcatch::ui_test::shipped_config().board);
     p->resize(420, 420 + 44);
     p->show();
     [[maybe_unused]] const bool exposed = QTest::qWaitForWindowExposed(p.get());
@@ -111,8 +111,9 @@ class PickerTest : public QObject {
   void screenshot() {
     auto picker = make();
     picker->setTarget(TargetArea{Ring::kTriple, 20});
-    QTest::mouseMove(picker.get(), picker->to_widget(picker->board().target_position(
-                                       TargetArea{Ring::kDouble, 6})).toPoint());
+    QTest::mouseMove(
+        picker.get(),
+        picker->to_widget(picker->board().target_position(TargetArea{Ring::kDouble, 6})).toPoint());
     const QImage img = picker->grab().toImage();
     QVERIFY(img.save(dartcatch::ui_test::artifact_path("target_picker")));
     QVERIFY2(dartcatch::ui_test::pixel_stddev(img) > 20, "picker screenshot looks blank");

@@ -397,7 +397,8 @@ class ReplayTest : public QObject {
     QVERIFY2(s.path_count > 3, qPrintable(QString::number(s.path_count)));
     const double z0 = s.predicted_path[0].z(), z1 = s.predicted_path[s.path_count - 1].z();
     const double surface = r.config.board.surface_z;
-    QVERIFY2(z1 < surface && z1 > surface - 0.5, qPrintable(QString("path ends at z = %1").arg(z1)));
+    QVERIFY2(z1 < surface && z1 > surface - 0.5,
+             qPrintable(QString("path ends at z = %1").arg(z1)));
     QVERIFY(z0 > surface);
     // Before the throw the dart is in the hand: no path.
     const dartcatch::runtime::Snapshot before = ui::snapshot_at(r, r.begin, board);

@@ -91,7 +91,8 @@ class SimEngineTest : public QObject {
       QTest::mouseClick(throw_button, Qt::LeftButton);
       if (window.logText().count("throw refused") == refused_before) break;
       const QStringList lines = window.logText().split('\n');
-      std::printf("throw refused, clicking again: %s\n", qPrintable(lines.filter("throw refused").last()));
+      std::printf("throw refused, clicking again: %s\n",
+                  qPrintable(lines.filter("throw refused").last()));
       QVERIFY2(since_first_click.elapsed() < 10000, qPrintable(window.logText()));
       QTest::qWait(500);
     }
@@ -111,12 +112,14 @@ class SimEngineTest : public QObject {
     auto* session = window.findChild<QLabel*>("session");
     QVERIFY(session != nullptr);
     QTRY_COMPARE_WITH_TIMEOUT(session->text(), QString("session: 1 / 1 hits"), 2000);
-    QVERIFY2(window.logText().contains("throw #1: target T20, hit T20"), qPrintable(window.logText()));
+    QVERIFY2(window.logText().contains("throw #1: target T20, hit T20"),
+             qPrintable(window.logText()));
     QCOMPARE(window.stateText() == "FAULT", false);
 
     // A screenshot of the window after the hit, checked not to be blank.
     QTest::qWait(300);  // a few frames of the 3D view with the dart in the board
-    const QImage shot = dartcatch::ui::grab_with_3d_views(&window);  // a plain grab lacks the GL window
+    const QImage shot =
+        dartcatch::ui::grab_with_3d_views(&window);  // a plain grab lacks the GL window
     QVERIFY(shot.save(dartcatch::ui_test::artifact_path("main_window_sim_hit")));
     QVERIFY(dartcatch::ui_test::pixel_stddev(shot) > 10);
     QVERIFY(dartcatch::ui_test::distinct_colors(shot) > 100);
@@ -128,7 +131,8 @@ class SimEngineTest : public QObject {
     for (int chart = 0; chart < plots->chartCount(); ++chart) {
       plots->showChart(chart);
       plots->refresh();
-      QVERIFY2(plots->pointCount(chart, 0) > 0, qPrintable(QString("chart %1 is empty").arg(chart)));
+      QVERIFY2(plots->pointCount(chart, 0) > 0,
+               qPrintable(QString("chart %1 is empty").arg(chart)));
       QTest::qWait(30);  // Qt Charts lays a changed axis out on the next event loop pass
       const QImage img = plots->grab().toImage();
       QVERIFY(img.save(dartcatch::ui_test::artifact_path(QString("plots_sim_%1").arg(chart))));

@@ -1,7 +1,8 @@
 // ui/style helpers: read-outs never show "-0.0".
+#include "ui/style.hpp"
+
 #include <QTest>
 
-#include "ui/style.hpp"
 #include "ui_test.hpp"
 
 namespace {

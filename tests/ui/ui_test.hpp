@@ -19,7 +19,9 @@ std::vector<Factory>& registry();
 /// Registers a Qt Test object: `static Register<MyTest> reg;`.
 template <class T>
 struct Register {
-  Register() { registry().push_back([] { return std::make_unique<T>(); }); }
+  Register() {
+    registry().push_back([] { return std::make_unique<T>(); });
+  }
 };
 
 /// resources/config of the source tree, loaded once.

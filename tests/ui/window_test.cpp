@@ -7,10 +7,10 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMessageBox>
-#include <QTimer>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTest>
+#include <QTimer>
 #include <algorithm>
 #include <cmath>
 
@@ -37,7 +37,8 @@ struct Fixture {
   explicit Fixture(dartcatch::ui::MainWindowOptions options = {}) {
     auto e = std::make_unique<FakeEngine>(dartcatch::ui_test::shipped_config());
     engine = e.get();
-    auto texts = dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+    auto texts =
+        dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
     window = std::make_unique<MainWindow>(std::move(e), std::move(texts), options);
     window->resize(1600, 980);
     window->show();
@@ -60,8 +61,7 @@ struct Fixture {
   }
   void click_area(const TargetArea& a) const {
     auto* p = window->picker();
-    QTest::mouseClick(p, Qt::LeftButton, {},
-                      p->to_widget(p->board().target_position(a)).toPoint());
+    QTest::mouseClick(p, Qt::LeftButton, {}, p->to_widget(p->board().target_position(a)).toPoint());
   }
 };
 

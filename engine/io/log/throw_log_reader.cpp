@@ -268,9 +268,9 @@ class Reader {
     // An image is opened under a name that cannot exist on disk (the core driver refuses an
     // image whose name is an existing file) and is unique (HDF5 shares an open file by name).
     static std::atomic<std::uint64_t> images{0};
-    const std::string name = from_image_ ? "/dev/null/dartcatch_log_image_" +
-                                               std::to_string(images.fetch_add(1))
-                                         : path_.string();
+    const std::string name =
+        from_image_ ? "/dev/null/dartcatch_log_image_" + std::to_string(images.fetch_add(1))
+                    : path_.string();
     h5::Id file(H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose);
     if (!file) {
       fail(from_image_ ? "not an HDF5 file, or truncated or corrupt"

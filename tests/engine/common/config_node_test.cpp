@@ -32,7 +32,9 @@ TEST(ConfigNode, MissingKeyWrongTypeAndUnknownKey) {
             std::string::npos);
   EXPECT_NE(error_of([&] { (void)n.numbers("c", 3, 3, 0, 5, "m"); }).find("list of 3"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { (void)n.choice("b", {"fir", "iir"}); }).find("fir, iir"),
+  EXPECT_NE(error_of([&] {
+              (void)n.choice("b", {"fir", "iir"});
+            }).find("fir, iir"),
             std::string::npos);
   (void)n.number("a", 0, 2, "1");
   (void)n.text("b");

@@ -14,8 +14,8 @@ struct LoopStats {
   double max_position_error = 0.0;  ///< max over time of ‖(e_x, e_y)‖ (true pose − x_d) [m]
   double max_angle_error = 0.0;     ///< [rad]
   double min_cable_force = 1e9, max_cable_force = -1e9;  ///< commanded τ* [N]
-  double min_plant_force = 1e9;     ///< τ in the plant's cables [N]
-  double max_torque = 0.0;          ///< |T| [N·m]
+  double min_plant_force = 1e9;                          ///< τ in the plant's cables [N]
+  double max_torque = 0.0;                               ///< |T| [N·m]
   int fallbacks = 0, faults = 0;
 
   void add(const runtime::CycleRecord& r) {
@@ -47,7 +47,8 @@ class ClosedLoop {
     return s;
   }
   /// Runs `cycles` cycles towards `target` through the trajectory generator.
-  LoopStats move(int cycles, const Pose& target, std::vector<runtime::CycleRecord>* trace = nullptr) {
+  LoopStats move(int cycles, const Pose& target,
+                 std::vector<runtime::CycleRecord>* trace = nullptr) {
     LoopStats s;
     for (int k = 0; k < cycles; ++k) {
       const runtime::CycleRecord& r = loop_.step(target);

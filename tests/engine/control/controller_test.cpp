@@ -57,11 +57,14 @@ TEST(Controller, NaNSetpointHoldsLastForcesThenStopsUnderControl) {
   const Pose b(0.2, 0.0, 0.0);
   std::vector<runtime::CycleRecord> trace;
   const int k_bad = 800;  // mid-move at 0.1 s of a 0.25 s move: moving at speed
-  const test::LoopStats s = loop.run(6000, [&](int k) {
-    ControllerSetpoint sp = quintic(Pose::Zero(), b, 0.25, k * dt);
-    if (k >= k_bad) sp.position.x() = std::numeric_limits<double>::quiet_NaN();
-    return sp;
-  }, &trace);
+  const test::LoopStats s = loop.run(
+      6000,
+      [&](int k) {
+        ControllerSetpoint sp = quintic(Pose::Zero(), b, 0.25, k * dt);
+        if (k >= k_bad) sp.position.x() = std::numeric_limits<double>::quiet_NaN();
+        return sp;
+      },
+      &trace);
   EXPECT_EQ(trace[k_bad - 1].status, ControlStatus::kOk);
   EXPECT_EQ(trace[k_bad].control.reason, SafetyReason::kInputNotFinite);
   EXPECT_EQ(loop.controller().fault(), SafetyReason::kInputNotFinite);
@@ -112,11 +115,14 @@ TEST(Controller, InfeasibleWrenchHoldsLastFeasibleForces) {
   (void)loop.run(80, [](int) { return at(Pose::Zero()); });
   std::vector<runtime::CycleRecord> trace;
   // 2000 m/s² cannot be produced with 280 N per cable on 7.5 kg.
-  const test::LoopStats s = loop.run(400, [](int k) {
-    ControllerSetpoint sp = at(Pose::Zero());
-    if (k == 0) sp.acceleration = Pose(2000, 0, 0);
-    return sp;
-  }, &trace);
+  const test::LoopStats s = loop.run(
+      400,
+      [](int k) {
+        ControllerSetpoint sp = at(Pose::Zero());
+        if (k == 0) sp.acceleration = Pose(2000, 0, 0);
+        return sp;
+      },
+      &trace);
   EXPECT_EQ(trace[0].control.reason, SafetyReason::kForceInfeasible);
   EXPECT_EQ(trace[0].control.force_method, ForceMethod::kNone);
   EXPECT_EQ(loop.controller().fault(), SafetyReason::kForceInfeasible);
@@ -129,7 +135,8 @@ TEST(Controller, TorqueBeyondThePeakNeverReachesTheDrives) {
   cfg.robot.motor_peak_torque = 0.15;  // below ν_w·τ_min = 0.2 N·m: every cycle exceeds it
   ClosedLoop loop(cfg);
   std::vector<runtime::CycleRecord> trace;
-  (void)loop.run(10, [](int) { return at(Pose::Zero()); }, &trace);
+  (void)loop.run(
+      10, [](int) { return at(Pose::Zero()); }, &trace);
   EXPECT_EQ(trace[0].control.reason, SafetyReason::kTorqueLimit);
   for (const auto& smp : trace) {
     EXPECT_TRUE(smp.control.torque.allFinite());

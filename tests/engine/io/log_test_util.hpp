@@ -152,9 +152,10 @@ inline io::ThrowLog make_log(std::uint64_t seed, int cycles = 800, std::uint32_t
 /// Pushes a log through a recorder as the control thread would (returns false if any push
 /// failed).
 /// Records `log` as the control thread would: every sample is pushed and the throw is always
-/// ended (if it has an outcome), even after a drop (a full ring). True when every push was accepted. (It once stopped
-/// pushing at the first drop and so never ended the throw: wait_idle then waited for a file
-/// that was never closed — the "FileSizeLimit" test hung whenever the logger fell 4 s behind.)
+/// ended (if it has an outcome), even after a drop (a full ring). True when every push was
+/// accepted. (It once stopped pushing at the first drop and so never ended the throw: wait_idle
+/// then waited for a file that was never closed — the "FileSizeLimit" test hung whenever the logger
+/// fell 4 s behind.)
 inline bool record(io::FlightRecorder& rec, const io::ThrowLog& log) {
   bool ok = rec.begin_throw(log.header) == io::PushStatus::kOk;
   auto accept = [&ok](io::PushStatus s) { ok = (s == io::PushStatus::kOk) && ok; };

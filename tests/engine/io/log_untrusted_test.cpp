@@ -187,8 +187,8 @@ TEST(ThrowLogUntrusted, TheInMemoryPathReadsAValidFileAsTheFilePathDoes) {
 // ---------------------------------------------------------------------------------------------
 // The fuzz corpus (tests/fuzz/corpus/throw_log, tests/fuzz/throw_log_reader_fuzz.cpp): small
 // valid logs (valid_*), crafted ones (crafted_*; the other crafted cases are the tests above) and
-// inputs the fuzzer found (regression_*), replayed here with truncations and seeded byte edits. DARTCATCH_WRITE_LOG_CORPUS=<dir> ./test_io --gtest_filter=ThrowLogCorpus.Write
-// regenerates it.
+// inputs the fuzzer found (regression_*), replayed here with truncations and seeded byte edits.
+// DARTCATCH_WRITE_LOG_CORPUS=<dir> ./test_io --gtest_filter=ThrowLogCorpus.Write regenerates it.
 
 fs::path corpus_dir() { return fs::path(DARTCATCH_SOURCE_DIR) / "tests/fuzz/corpus/throw_log"; }
 
@@ -205,9 +205,9 @@ TEST(ThrowLogCorpus, Write) {
   if (out == nullptr) GTEST_SKIP() << "set DARTCATCH_WRITE_LOG_CORPUS=<dir> to write";
   const fs::path dir(out);
   fs::create_directories(dir);
-  for (const char* name : {"valid_small.h5", "valid_no_outcome_no_events.h5",
-                           "crafted_rank8_time.h5", "crafted_huge_extent.h5",
-                           "crafted_truncated.h5"}) {
+  for (const char* name :
+       {"valid_small.h5", "valid_no_outcome_no_events.h5", "crafted_rank8_time.h5",
+        "crafted_huge_extent.h5", "crafted_truncated.h5"}) {
     fs::remove(dir / name);  // the writer never overwrites
   }
   test_log::TempDir tmp("corpus");

@@ -41,10 +41,11 @@ TEST(NatNetClient, UnicastEveryVersion) {
       // The mid-exposure mapped onto the local clock precedes the arrival — up to the clock
       // estimate's own error, Cristian's bound below (on a loaded machine the round trip, and so
       // the bound, can exceed the true transit of the frame: seen 97 µs over once).
-      EXPECT_LE(static_cast<double>(t.capture_ns),
-                static_cast<double>(t.arrival_ns) +
-                    (t.synchronised ? 0.5 * static_cast<double>(client.clock().round_trip_ns()) + 200.0
-                                    : 0.0));
+      EXPECT_LE(
+          static_cast<double>(t.capture_ns),
+          static_cast<double>(t.arrival_ns) +
+              (t.synchronised ? 0.5 * static_cast<double>(client.clock().round_trip_ns()) + 200.0
+                              : 0.0));
       if (t.synchronised) {
         ++synced;
         const std::int64_t truth = server.ticks_to_local_ns(f.suffix.mid_exposure_ticks);

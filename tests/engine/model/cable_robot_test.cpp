@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <cmath>
 #include <random>
 
@@ -102,8 +101,8 @@ TEST(CableRobot, JacobianDerivativeMatchesFiniteDifferencesAlongMotion) {
     ASSERT_EQ(robot().inverse_kinematics(x + h * xd, q, &Jp), PoseStatus::kOk);
     ASSERT_EQ(robot().inverse_kinematics(x - h * xd, q, &Jm), PoseStatus::kOk);
     const Jacobian fd = (Jp - Jm) / (2 * h);
-    ASSERT_LT(relative_error(J_dot, fd), 1e-6) << "pose " << x.transpose() << " vel "
-                                               << xd.transpose();
+    ASSERT_LT(relative_error(J_dot, fd), 1e-6)
+        << "pose " << x.transpose() << " vel " << xd.transpose();
   }
 }
 

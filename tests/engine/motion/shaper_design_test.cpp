@@ -1,6 +1,8 @@
 // Input shaper design (thesis ch. 5 with ERRATA.md): the thesis's numbers, DC gain, residual
 // vibration at and around the design frequency, and the configuration checks.
 
+#include "motion/shaper_design.hpp"
+
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
@@ -9,7 +11,6 @@
 #include <string>
 
 #include "common/config_node.hpp"
-#include "motion/shaper_design.hpp"
 #include "motion/shaper_oscillator.hpp"
 #include "support/test_config.hpp"
 
@@ -43,9 +44,9 @@ double minus_3db(const ShaperDesign& d, double lo, double hi) {
 
 TEST(ShaperDesign, ZvMatchesThesisEq57) {
   const ShaperDesign d = design_shaper(thesis_params(ShaperType::kZv));
-  EXPECT_EQ(d.half_period, 667);                      // n_d = round(8000 / (2·6·√(1−0.03²)))
-  EXPECT_NEAR(d.duration(), 0.083375, 1e-12);         // 83.4 ms, the thesis's "83 ms"
-  EXPECT_NEAR(d.k, 0.910, 5e-4);                      // K = exp(−0.03π/√(1−0.03²))
+  EXPECT_EQ(d.half_period, 667);               // n_d = round(8000 / (2·6·√(1−0.03²)))
+  EXPECT_NEAR(d.duration(), 0.083375, 1e-12);  // 83.4 ms, the thesis's "83 ms"
+  EXPECT_NEAR(d.k, 0.910, 5e-4);               // K = exp(−0.03π/√(1−0.03²))
   ASSERT_EQ(d.impulses.size(), 2u);
   EXPECT_NEAR(d.impulses[0].amplitude, 1.0 / (1.0 + d.k), 1e-15);  // Eq. 5.6
   EXPECT_EQ(d.impulses[1].delay, 667);

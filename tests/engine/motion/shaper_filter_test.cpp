@@ -151,7 +151,8 @@ RC_GTEST_PROP(InputShaper, ShapedVelocityIsDerivativeOfShapedPosition, ()) {
   // Input: sum of sinusoids with analytic v and a. Claim: the central difference of the shaped
   // position matches the shaped velocity as well as it does for the input, scaled by the
   // filter's ℓ1 gain Σ|h| (= 1 for the positive FIR shapers), plus 1e-12.
-  const ShaperType t = *rc::gen::elementOf(std::vector<ShaperType>(std::begin(kAll), std::end(kAll)));
+  const ShaperType t =
+      *rc::gen::elementOf(std::vector<ShaperType>(std::begin(kAll), std::end(kAll)));
   const double f1 = *rc::gen::inRange(5, 300) / 10.0;
   const double f2 = *rc::gen::inRange(5, 300) / 10.0;
   const double a1 = *rc::gen::inRange(1, 100) / 1000.0;
@@ -184,14 +185,18 @@ RC_GTEST_PROP(InputShaper, ShapedVelocityIsDerivativeOfShapedPosition, ()) {
     const auto& i0 = in[static_cast<std::size_t>(k)];
     const auto& im = in[static_cast<std::size_t>(k - 1)];
     const auto& ip = in[static_cast<std::size_t>(k + 1)];
-    in_err_v = std::max(in_err_v, std::abs((ip.position.x() - im.position.x()) / (2 * kTs) - i0.velocity.x()));
-    in_err_a = std::max(in_err_a, std::abs((ip.velocity.x() - im.velocity.x()) / (2 * kTs) - i0.acceleration.x()));
+    in_err_v = std::max(
+        in_err_v, std::abs((ip.position.x() - im.position.x()) / (2 * kTs) - i0.velocity.x()));
+    in_err_a = std::max(
+        in_err_a, std::abs((ip.velocity.x() - im.velocity.x()) / (2 * kTs) - i0.acceleration.x()));
     if (k < skip) continue;
     const auto& o0 = out[static_cast<std::size_t>(k)];
     const auto& om = out[static_cast<std::size_t>(k - 1)];
     const auto& op = out[static_cast<std::size_t>(k + 1)];
-    out_err_v = std::max(out_err_v, std::abs((op.position.x() - om.position.x()) / (2 * kTs) - o0.velocity.x()));
-    out_err_a = std::max(out_err_a, std::abs((op.velocity.x() - om.velocity.x()) / (2 * kTs) - o0.acceleration.x()));
+    out_err_v = std::max(
+        out_err_v, std::abs((op.position.x() - om.position.x()) / (2 * kTs) - o0.velocity.x()));
+    out_err_a = std::max(
+        out_err_a, std::abs((op.velocity.x() - om.velocity.x()) / (2 * kTs) - o0.acceleration.x()));
     RC_ASSERT(o0.position.z() == o0.position.x());  // all channels see the same filter
   }
   const double slack = t == ShaperType::kNotch ? 1e-6 : 1e-12;  // notch: transient tail < 1e-6
@@ -214,8 +219,9 @@ TEST(InputShaper, ShapedMoveIsConsistentAndKeepsLimits) {
       max_a = std::max(max_a, std::abs(out[k].acceleration.x()));
       err = std::max(err, std::abs((out[k + 1].position.x() - out[k - 1].position.x()) / (2 * kTs) -
                                    out[k].velocity.x()));
-      in_err = std::max(in_err, std::abs((move[k + 1].position.x() - move[k - 1].position.x()) /
-                                             (2 * kTs) - move[k].velocity.x()));
+      in_err = std::max(in_err,
+                        std::abs((move[k + 1].position.x() - move[k - 1].position.x()) / (2 * kTs) -
+                                 move[k].velocity.x()));
     }
     EXPECT_LE(max_v, 2.5) << to_string(t);
     EXPECT_LE(max_a, 30.0 + 1e-9) << to_string(t);
@@ -289,7 +295,7 @@ TEST(InputShaper, StepAndSwapAllocateNothing) {
     std::size_t allocations = 0;
     {
       test::AllocationScope scope;
-      for (const auto& p : move) (void)s.step(p);       // swap happens in the first step
+      for (const auto& p : move) (void)s.step(p);  // swap happens in the first step
       for (const auto& p : move) (void)s.step(p);
       s.reset(move.front());
       for (const auto& p : move) (void)s.step(p);

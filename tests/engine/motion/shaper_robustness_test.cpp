@@ -8,8 +8,8 @@
 
 #include <cmath>
 #include <complex>
-#include <utility>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "motion/input_shaper.hpp"
@@ -77,7 +77,8 @@ TEST(ShaperStudy, ModalMassForThesisResidual) {
       sum += c / 80.0 * std::exp(std::complex<double>(z * w, wd) * t);
     }
   }
-  const double analytic = std::abs(sum) * std::exp(-z * w * end * kTs) / (w * w * std::sqrt(1 - z * z));
+  const double analytic =
+      std::abs(sum) * std::exp(-z * w * end * kTs) / (w * w * std::sqrt(1 - z * z));
   EXPECT_NEAR(unit, analytic, 0.005 * analytic);
   const double modal_mass = 7.5 * unit / 1.58e-3;
   std::printf("unshaped residual per m_EE/m_f: %.4f m; modal mass for 1.58 mm: %.1f kg\n", unit,
@@ -93,7 +94,8 @@ TEST(ShaperStudy, RobustShaperHoldsWithTrueDamping) {
   for (int i = 0; i <= 40; ++i) {
     const double f = 6.0 * (0.7 + 0.6 * i / 40.0);
     const std::size_t n = plain.size();
-    worst = std::max(worst, residual(robust, {f, 0.037, 1.0}, n) / residual(plain, {f, 0.037, 1.0}, n));
+    worst =
+        std::max(worst, residual(robust, {f, 0.037, 1.0}, n) / residual(plain, {f, 0.037, 1.0}, n));
   }
   std::printf("robust: worst residual over +-30 %% with zeta 0.037: %.4f\n", worst);
   EXPECT_LE(worst, 0.05);

@@ -3,11 +3,12 @@
 // and every watchdog's reaction injected into the simulator (each must end in a controlled stop
 // that never leaves a cable slack).
 
+#include "runtime/catch_loop.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "runtime/catch_loop.hpp"
 #include "runtime/monte_carlo.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_config.hpp"
@@ -181,10 +182,10 @@ TEST(CatchLoop, EmergencyStopWhileCatchingIsACategoryOneStop) {
   for (int i = 0; i < cia402::kAxes; ++i) {
     EXPECT_EQ(loop.control().drives().state(i), cia402::State::kSwitchOnDisabled) << "axis " << i;
   }
-  std::printf("e-stop while catching: drives off after %.1f ms, travel %.1f mm / %.1f mrad, "
-              "cables %.1f…%.1f N\n",
-              tr.drives_off_after * 1e3, tr.distance * 1e3, tr.rotation * 1e3, tr.min_force,
-              tr.max_force);
+  std::printf(
+      "e-stop while catching: drives off after %.1f ms, travel %.1f mm / %.1f mrad, "
+      "cables %.1f…%.1f N\n",
+      tr.drives_off_after * 1e3, tr.distance * 1e3, tr.rotation * 1e3, tr.min_force, tr.max_force);
   // Reset acknowledges the stop: disabled; the operator enables again, the board goes home.
   EXPECT_EQ(loop.command(OperatorCommand::kResetFault).kind, CommandResult::Kind::kQueued);
   (void)run_for(loop, 0.01);
@@ -219,10 +220,10 @@ TEST(CatchLoop, EmergencyStopFromEachStateDisablesTheDrivesInBoundedTime) {
     CatchState wait_for;
     double after;  ///< [s] in that state
   };
-  for (const Case& c : {Case{"ready", CatchState::kReady, 0.05}, Case{"armed", CatchState::kArmed, 0.05},
-                        Case{"catching", CatchState::kCatching, 0.06},
-                        Case{"hold", CatchState::kHold, 0.05},
-                        Case{"returning", CatchState::kReturning, 0.08}}) {
+  for (const Case& c :
+       {Case{"ready", CatchState::kReady, 0.05}, Case{"armed", CatchState::kArmed, 0.05},
+        Case{"catching", CatchState::kCatching, 0.06}, Case{"hold", CatchState::kHold, 0.05},
+        Case{"returning", CatchState::kReturning, 0.08}}) {
     SCOPED_TRACE(c.state);
     CatchLoop loop(cfg, {});
     loop.reset_ready(21);
@@ -281,24 +282,25 @@ TEST_P(FaultWhileCatching, StopsTheBoardWithTensionedCablesAndDisablesTheDrives)
   if (f.max_slack_cycles == 0) EXPECT_GE(tr.min_force, cfg.controller.forces.tau_min * 0.5);
   EXPECT_FALSE(tr.ever_enabled_after_off);
   EXPECT_EQ(loop.world().plant().brakes(), 0x3F);
-  std::printf("%s while catching: fault after %.1f ms, drives off %.1f ms later, travel %.1f mm"
-              " / %.1f mrad, cables %.1f…%.1f N, %d slack cycles\n",
-              f.name, reaction * 1e3, tr.drives_off_after * 1e3, tr.distance * 1e3,
-              tr.rotation * 1e3, tr.min_force, tr.max_force, tr.slack_cycles);
+  std::printf(
+      "%s while catching: fault after %.1f ms, drives off %.1f ms later, travel %.1f mm"
+      " / %.1f mrad, cables %.1f…%.1f N, %d slack cycles\n",
+      f.name, reaction * 1e3, tr.drives_off_after * 1e3, tr.distance * 1e3, tr.rotation * 1e3,
+      tr.min_force, tr.max_force, tr.slack_cycles);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     CatchLoop, FaultWhileCatching,
-    ::testing::Values(
-        InFlightFault{"cameras silent", FaultReason::kCameraSilent,
-                      [](CatchLoop& l) { l.world().set_cameras_silent(true); }},
-        InFlightFault{"drive fault", FaultReason::kDriveFault,
-                      [](CatchLoop& l) {
-                        l.world().inject(sim::parse_fault_command("axis 3 overtorque"));
-                      },
-                      1},
-        InFlightFault{"drive bus lost", FaultReason::kDriveCommLost,
-                      [](CatchLoop& l) { l.set_drive_link_lost(true); }}),
+    ::testing::Values(InFlightFault{"cameras silent", FaultReason::kCameraSilent,
+                                    [](CatchLoop& l) { l.world().set_cameras_silent(true); }},
+                      InFlightFault{"drive fault", FaultReason::kDriveFault,
+                                    [](CatchLoop& l) {
+                                      l.world().inject(
+                                          sim::parse_fault_command("axis 3 overtorque"));
+                                    },
+                                    1},
+                      InFlightFault{"drive bus lost", FaultReason::kDriveCommLost,
+                                    [](CatchLoop& l) { l.set_drive_link_lost(true); }}),
     [](const ::testing::TestParamInfo<InFlightFault>& i) {
       std::string n = i.param.name;
       for (char& c : n) c = c == ' ' ? '_' : c;

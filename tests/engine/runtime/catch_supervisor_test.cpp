@@ -1,9 +1,10 @@
 // The catch state machine on its own (issue 6): transitions, refused commands, watchdogs that
 // are hard to provoke in the closed loop (overruns, enable timeout).
 
+#include "runtime/catch_supervisor.hpp"
+
 #include <gtest/gtest.h>
 
-#include "runtime/catch_supervisor.hpp"
 #include "support/test_config.hpp"
 
 namespace dartcatch::runtime {
@@ -61,7 +62,8 @@ TEST(CatchSupervisor, WalksThroughACatch) {
   h.cycle();
   EXPECT_EQ(h.sup.state(), CatchState::kHold);
   bool finished = false;
-  for (int k = 0; k < 8000 && h.sup.state() == CatchState::kHold; ++k) finished |= h.cycle().throw_finished;
+  for (int k = 0; k < 8000 && h.sup.state() == CatchState::kHold; ++k)
+    finished |= h.cycle().throw_finished;
   EXPECT_TRUE(finished);
   EXPECT_EQ(h.sup.state(), CatchState::kReturning);
   h.in.setpoint_at_rest = true;

@@ -3,7 +3,6 @@
 // generous and only the outcome is checked.
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -42,21 +41,27 @@ SimulatedEngineOptions quiet_options() {
 TEST(SimulatedEngine, ArmThrowAndCatch) {
   auto e = make_simulated_engine(test_config(), quiet_options());
   e->start();
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0))
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0))
       << to_string(e->snapshot().state) << " " << e->snapshot().reason.data();
   EXPECT_FALSE(e->throw_now().kind == CommandResult::Kind::kRefused);  // ready: a throw anyway
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 1; }, 60.0));
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.throws == 1; }, 60.0));
   EXPECT_TRUE(e->arm(kT20).ok());
-  EXPECT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
+  EXPECT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
   // The dart of the first throw is pulled 1 s (simulated) after it landed; then the next throw.
   // While it was still in the board the armed tracker may have followed it (tracking) and
   // returns to armed lost_dart_timeout after it is gone: wait for that (slow under TSan).
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return !s.true_dart_visible; }, 30.0));
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 30.0))
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return !s.true_dart_visible; }, 30.0));
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 30.0))
       << to_string(e->snapshot().state);
   const CommandResult thrown = e->throw_now();
   EXPECT_TRUE(thrown.ok()) << thrown.message;
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 2; }, 60.0))
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.throws == 2; }, 60.0))
       << "state " << to_string(e->snapshot().state) << " (" << e->snapshot().reason.data()
       << "), throws " << e->snapshot().throws << ", dart visible "
       << e->snapshot().true_dart_visible;
@@ -74,7 +79,8 @@ TEST(SimulatedEngine, ArmThrowAndCatch) {
 TEST(SimulatedEngine, TuningIsValidatedAndWaitsForASafeState) {
   auto e = make_simulated_engine(test_config(), quiet_options());
   e->start();
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
   io::LoadedConfig bad{e->config(), {}};
   bad.config.motion.limits.v_max = -1.0;
   const CommandResult r = e->apply_tuning(bad);
@@ -90,15 +96,18 @@ TEST(SimulatedEngine, TuningIsValidatedAndWaitsForASafeState) {
   slower.texts["motion.yaml"] = "# v_max 1.2\n";
   EXPECT_EQ(e->apply_tuning(slower).kind, CommandResult::Kind::kQueued);
   EXPECT_EQ(e->config_texts().at("motion.yaml"), "# v_max 1.5\n");  // queued: not yet
-  EXPECT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.params_pending; }, 1.0));
+  EXPECT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.params_pending; }, 1.0));
   ASSERT_TRUE(e->disarm().ok());
-  EXPECT_TRUE(wait_for(*e, [](const Snapshot& s) { return !s.params_pending; }, 3.0));
+  EXPECT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return !s.params_pending; }, 3.0));
   EXPECT_EQ(e->config().motion.limits.v_max, 1.2);
   EXPECT_EQ(e->config_texts(), slower.texts);
   EXPECT_EQ(e->set_profile("nobody").kind, CommandResult::Kind::kRefused);
   EXPECT_TRUE(e->set_profile("fast").ok());
   EXPECT_TRUE(e->emergency_stop().ok());
-  EXPECT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.fault == FaultReason::kEmergencyStop; }, 2.0));
+  EXPECT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.fault == FaultReason::kEmergencyStop; }, 2.0));
   e->stop();
 }
 
@@ -118,11 +127,13 @@ bool all_drives_off(const Snapshot& s) {
 TEST(SimulatedEngine, AnEmergencyStopAfterDisableNeverEnablesTheDrives) {
   auto e = make_simulated_engine(test_config(), quiet_options());
   e->start();
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
   ASSERT_TRUE(e->disable().ok());
   ASSERT_TRUE(wait_for(*e, all_drives_off, 5.0));
   EXPECT_TRUE(e->emergency_stop().ok());
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kFault; }, 5.0));
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kFault; }, 5.0));
   // For a while after it (1 s of snapshots at ≈ 120 Hz): never a drive in operation enabled.
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   while (std::chrono::steady_clock::now() < end) {
@@ -144,7 +155,8 @@ TEST(SimulatedEngine, AHungFrontEndStopsAnArmedRobot) {
   cfg.runtime.watchdog.operator_timeout = 0.3;
   auto e = make_simulated_engine(cfg, quiet_options());
   e->start();
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
   std::this_thread::sleep_for(std::chrono::milliseconds(600));  // silent, but at rest: no fault
   EXPECT_EQ(e->snapshot().state, CatchState::kReady) << e->snapshot().reason.data();
   e->heartbeat();
@@ -166,7 +178,8 @@ TEST(SimulatedEngine, AHungFrontEndStopsAnArmedRobot) {
 TEST(SimulatedEngine, StopBringsTheRobotToRestAndDisablesTheDrives) {
   auto e = make_simulated_engine(test_config(), quiet_options());
   e->start();
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
   ASSERT_TRUE(e->arm(kT20).ok());
   ASSERT_TRUE(wait_for(*e, any_drive_enabled, 5.0));
   e->stop();
@@ -193,17 +206,23 @@ TEST(SimulatedEngine, RecordsTheArmedThrowAndTheLogReplaysBitExact) {
     EXPECT_EQ(e->info().log_folder, dir);
     EXPECT_TRUE(e->info().simulated);
     e->start();
-    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+    ASSERT_TRUE(wait_for(
+        *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
     // A throw while not armed first: the tracker has a history (tracks, ids) before the episode.
     ASSERT_TRUE(e->throw_now().ok());
-    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 1; }, 60.0));
-    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return !s.true_dart_visible; }, 30.0));
+    ASSERT_TRUE(wait_for(
+        *e, [](const Snapshot& s) { return s.throws == 1; }, 60.0));
+    ASSERT_TRUE(wait_for(
+        *e, [](const Snapshot& s) { return !s.true_dart_visible; }, 30.0));
     ASSERT_TRUE(e->arm(kT20).ok());
-    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
+    ASSERT_TRUE(wait_for(
+        *e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
     const CommandResult thrown = e->throw_now();
     ASSERT_TRUE(thrown.ok()) << thrown.message;
-    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.throws == 2; }, 60.0));
-    ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0))
+    ASSERT_TRUE(wait_for(
+        *e, [](const Snapshot& s) { return s.throws == 2; }, 60.0));
+    ASSERT_TRUE(wait_for(
+        *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0))
         << to_string(e->snapshot().state) << ": " << e->snapshot().reason.data();
     done = e->snapshot();
     EXPECT_EQ(e->recorder_health().state, io::RecorderState::kOk) << e->recorder_health().message;
@@ -240,9 +259,11 @@ TEST(SimulatedEngine, RecordsTheArmedThrowAndTheLogReplaysBitExact) {
 TEST(SimulatedEngine, ItsThreadsAllocateNothingDuringACatch) {
   auto e = make_simulated_engine(test_config(), quiet_options());
   e->start();
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
   ASSERT_TRUE(e->arm(kT20).ok());
-  ASSERT_TRUE(wait_for(*e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
   ASSERT_TRUE(e->throw_now().ok());
   const std::size_t process0 = test::process_allocation_count();
   const std::size_t mine0 = test::allocation_count();
@@ -250,8 +271,8 @@ TEST(SimulatedEngine, ItsThreadsAllocateNothingDuringACatch) {
   // sanitizer builds run slower than real time, hence the generous limit).
   const bool done = wait_for(
       *e, [](const Snapshot& s) { return s.throws >= 1 && s.state == CatchState::kReady; }, 60.0);
-  const std::size_t engine = (test::process_allocation_count() - process0) -
-                             (test::allocation_count() - mine0);
+  const std::size_t engine =
+      (test::process_allocation_count() - process0) - (test::allocation_count() - mine0);
   EXPECT_TRUE(done) << "the window should cover a whole throw: " << to_string(e->snapshot().state);
   EXPECT_EQ(engine, 0u);
   e->stop();

@@ -23,8 +23,8 @@ io::Config unshaped() {
 
 struct MoveOutcome {
   double residual_frame_amplitude = 0.0;  ///< first peak of |x_f| after the set-point rests [m]
-  double max_tracking_error = 0.0;        ///< ‖x_rel − x_d‖ in the plane, relative to the frame [m]
-  Pose final_error = Pose::Zero();        ///< x_true − target at the end
+  double max_tracking_error = 0.0;  ///< ‖x_rel − x_d‖ in the plane, relative to the frame [m]
+  Pose final_error = Pose::Zero();  ///< x_true − target at the end
   double min_tension = 1e9;
 };
 

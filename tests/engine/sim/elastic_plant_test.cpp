@@ -97,7 +97,8 @@ TEST(ElasticPlant, RotationalCableModeLiesNear60To70Hz) {
   CableVector l;
   Jacobian J;
   ASSERT_EQ(plant.robot().inverse_kinematics(Pose::Zero(), l, &J), model::PoseStatus::kOk);
-  const CableVector k = cfg.simulator.cables.axial_stiffness * plant.unstretched_lengths().cwiseInverse();
+  const CableVector k =
+      cfg.simulator.cables.axial_stiffness * plant.unstretched_lengths().cwiseInverse();
   const Matrix3 K = J.transpose() * k.asDiagonal() * J;
   Eigen::GeneralizedSelfAdjointEigenSolver<Matrix3> es(K, plant.robot().ee_mass_matrix());
   int best = 0;

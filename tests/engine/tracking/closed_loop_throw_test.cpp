@@ -36,7 +36,7 @@ struct RecordedFrame {
 struct RecordedThrow {
   std::vector<RecordedFrame> frames;
   double release_time = 0.0;
-  double impact_time = 0.0;  ///< NaN: the dart missed the board
+  double impact_time = 0.0;    ///< NaN: the dart missed the board
   Vec2 impact = Vec2::Zero();  ///< true tip crossing, robot frame [m]
 };
 
@@ -54,8 +54,8 @@ RecordedThrow record_throw(std::uint64_t run_seed, int index) {
   double t_armed = 0.0;
   Pose home = Pose::Zero();
   {
-    runtime::CatchLoop loop(cfg, runtime::CatchLoopOptions{sim::PlantKind::kRigid, "amateur",
-                                                           run_seed});
+    runtime::CatchLoop loop(cfg,
+                            runtime::CatchLoopOptions{sim::PlantKind::kRigid, "amateur", run_seed});
     loop.reset_ready(seed);
     EXPECT_TRUE(loop.command(runtime::OperatorCommand::kArm, kT20).ok());
     t_armed = loop.time();
@@ -86,8 +86,7 @@ RecordedThrow record_throw(std::uint64_t run_seed, int index) {
     cameras.capture(std::span<const Vec3>(markers.data(), static_cast<std::size_t>(n)), rf.frame);
     const bool flying = thrower.phase() == sim::ThrowPhase::kAirborne ||
                         thrower.phase() == sim::ThrowPhase::kHandHeld;
-    rf.true_position = flying ? Vec3(thrower.true_state().head<3>())
-                              : Vec3::Constant(std::nan(""));
+    rf.true_position = flying ? Vec3(thrower.true_state().head<3>()) : Vec3::Constant(std::nan(""));
     r.frames.push_back(rf);
     const sim::ThrowPhase phase = thrower.phase();
     const bool over = phase == sim::ThrowPhase::kStuck || phase == sim::ThrowPhase::kMissedBoard;
@@ -101,8 +100,7 @@ RecordedThrow record_throw(std::uint64_t run_seed, int index) {
 }
 
 double min_eigenvalue(const StateCovariance& P) {
-  return Eigen::SelfAdjointEigenSolver<StateCovariance>(P, Eigen::EigenvaluesOnly)
-      .eigenvalues()(0);
+  return Eigen::SelfAdjointEigenSolver<StateCovariance>(P, Eigen::EigenvaluesOnly).eigenvalues()(0);
 }
 
 // Throws 773 and 914 of `simulate --throws 1000 --target T20 --seed 1`: before the square-root
@@ -156,10 +154,11 @@ TEST_P(ClosedLoopThrow, IsTrackedToTheBoard) {
       if (t <= th.impact_time) last_prediction = out.impact.new_impact;
     }
   }
-  std::printf("throw %d: worst |r̂_D − r_D| %.2f mm at t = %.4f s; prediction 150 ms before "
-              "impact off by %.3f mm, last by %.3f mm; %d rejected updates\n",
-              index, 1e3 * worst_error, worst_error_time, 1e3 * (prediction_150ms - th.impact).norm(),
-              1e3 * (last_prediction - th.impact).norm(), rejected);
+  std::printf(
+      "throw %d: worst |r̂_D − r_D| %.2f mm at t = %.4f s; prediction 150 ms before "
+      "impact off by %.3f mm, last by %.3f mm; %d rejected updates\n",
+      index, 1e3 * worst_error, worst_error_time, 1e3 * (prediction_150ms - th.impact).norm(),
+      1e3 * (last_prediction - th.impact).norm(), rejected);
   EXPECT_EQ(indefinite, 0) << "P indefinite first at t = " << first_indefinite << " s";
   EXPECT_EQ(detected, 1);
   EXPECT_EQ(lost_after_detection, 0) << "the airborne track was dropped";

@@ -218,8 +218,8 @@ TEST(RotationPlanner, ShippedCatchLimits) {
   ASSERT_EQ(pl.plan({Vec2(0.0, 0.05), t3}, out), PlanStatus::kRotationClipped);
   EXPECT_NEAR(std::abs(out.new_set_point[2]), c.rotation.phi_max, 1e-15);
   ASSERT_EQ(pl.plan({Vec2(0.4, 0.2), {Ring::kBull, 0}}, out), PlanStatus::kTranslationClipped);
-  EXPECT_NEAR(out.new_set_point.head<2>().norm(), c.robot.workspace_radius - c.rotation.radius_margin,
-              1e-15);
+  EXPECT_NEAR(out.new_set_point.head<2>().norm(),
+              c.robot.workspace_radius - c.rotation.radius_margin, 1e-15);
 }
 
 TEST(RotationPlanner, InvalidInputLeavesTheSetPointUnchanged) {
@@ -237,11 +237,12 @@ TEST(RotationPlanner, InvalidInputLeavesTheSetPointUnchanged) {
 }
 
 TEST(RotationPlanner, ConfigRangeIsChecked) {
-  EXPECT_NO_THROW(parse_rotation_planner_params(
-      ConfigNode::from_string("{k_phi: 0.5, r_min: 0.02, phi_max: 0.5, radius_margin: 0.005}", "prediction.yaml")));
-  EXPECT_THROW(parse_rotation_planner_params(
-                   ConfigNode::from_string("{k_phi: 1.5, r_min: 0.02, phi_max: 0.5, radius_margin: 0.005}", "prediction.yaml")),
-               ConfigError);
+  EXPECT_NO_THROW(parse_rotation_planner_params(ConfigNode::from_string(
+      "{k_phi: 0.5, r_min: 0.02, phi_max: 0.5, radius_margin: 0.005}", "prediction.yaml")));
+  EXPECT_THROW(
+      parse_rotation_planner_params(ConfigNode::from_string(
+          "{k_phi: 1.5, r_min: 0.02, phi_max: 0.5, radius_margin: 0.005}", "prediction.yaml")),
+      ConfigError);
   EXPECT_THROW(parse_rotation_planner_params(
                    ConfigNode::from_string("{k_phi: 0.5, rmin: 0.02}", "prediction.yaml")),
                ConfigError);

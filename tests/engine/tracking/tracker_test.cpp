@@ -202,7 +202,6 @@ TEST(Tracker, BadFramesAreSurvived) {
   EXPECT_GT(rejected, 0);
 }
 
-
 // The defined reaction to an airborne filter that contradicts its markers (ekf.max_nis gate):
 // after tracker.restart_after_rejections rejected updates in a row it restarts from the frame's
 // triple (Eq. 6.39) instead of losing the thrown dart after T_lost. Provoked by shifting every
