@@ -21,30 +21,34 @@ dartcatch_engine_library(dartcatch_model model dartcatch_common)
 dartcatch_engine_library(dartcatch_control control dartcatch_model)
 dartcatch_engine_library(dartcatch_motion motion dartcatch_common)
 dartcatch_engine_library(dartcatch_tracking tracking dartcatch_model)
-dartcatch_engine_library(dartcatch_sim sim dartcatch_tracking)
+# Transport and file formats (engine/io/): the NatNet client and codec (io/natnet/,
+# docs/natnet.md), the drive bus (io/drive_bus/, docs/drive-bus.md), the flight recorder and throw
+# logs (io/log/, docs/log-format.md; HDF5 through its C API). Includes nothing above common/ and
+# model/ (docs/architecture.md).
+file(GLOB _io_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/natnet/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/io/drive_bus/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/log/*.cpp)
+add_library(dartcatch_io STATIC ${_io_src})
+target_include_directories(dartcatch_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dartcatch_io PUBLIC dartcatch_model PRIVATE dartcatch_warnings)
+target_compile_features(dartcatch_io PUBLIC cxx_std_20)
+add_library(dartcatch::io ALIAS dartcatch_io)
+# The simulated world (engine/sim/): plant, drives, cameras, thrower. Shares no code with
+# tracking/ (the estimator is judged on it); uses io's transports (the in-process drive bus sits
+# beside the UDP one, the simulator's NatNet server).
+dartcatch_engine_library(dartcatch_sim sim dartcatch_model dartcatch_io)
 # Real-time primitives (engine/runtime/rt/, docs/runtime.md): bootstrap, periodic clock,
-# histograms, mailbox, ring, threads. Own library below io so that io::Config can hold their
-# parameters; part of the runtime layer (namespace dartcatch::runtime).
+# histograms, mailbox, ring, threads; and the runtime layer's parameters (runtime.yaml,
+# realtime.yaml). Below config/ so that config::Config can hold their parameters; part of the
+# runtime layer (namespace dartcatch::runtime).
 file(GLOB _rt_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/rt/*.cpp)
-add_library(dartcatch_rt STATIC ${_rt_src})
+add_library(dartcatch_rt STATIC ${_rt_src} ${CMAKE_CURRENT_SOURCE_DIR}/runtime/runtime_params.cpp)
 target_include_directories(dartcatch_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dartcatch_rt PUBLIC dartcatch_common Threads::Threads
                       PRIVATE dartcatch_warnings)
 target_compile_features(dartcatch_rt PUBLIC cxx_std_20)
 add_library(dartcatch::rt ALIAS dartcatch_rt)
-dartcatch_engine_library(dartcatch_io io dartcatch_model dartcatch_control dartcatch_motion
-                         dartcatch_tracking dartcatch_sim dartcatch_rt)
-# The NatNet client and codec (engine/io/natnet/, docs/natnet.md) are part of dartcatch_io.
-file(GLOB _natnet_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/natnet/*.cpp)
-target_sources(dartcatch_io PRIVATE ${_natnet_src})
-# The drive bus (engine/io/drive_bus/, docs/drive-bus.md) too.
-file(GLOB _drive_bus_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/drive_bus/*.cpp)
-target_sources(dartcatch_io PRIVATE ${_drive_bus_src})
-# The flight recorder (engine/io/log/, docs/log-format.md): HDF5 through its C API.
 enable_language(C)  # FindHDF5 try-compiles a C file
 find_package(HDF5 REQUIRED COMPONENTS C)
-file(GLOB _log_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/log/*.cpp)
-target_sources(dartcatch_io PRIVATE ${_log_src})
 target_include_directories(dartcatch_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})  # tests tamper
 target_compile_definitions(dartcatch_io PRIVATE ${HDF5_DEFINITIONS})
 target_link_libraries(dartcatch_io PUBLIC ${HDF5_LIBRARIES} Threads::Threads)
@@ -57,14 +61,29 @@ if(GIT_FOUND)
                   OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 endif()
 target_compile_definitions(dartcatch_io PRIVATE
-  DARTCATCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/resources/config"
   DARTCATCH_VERSION="${PROJECT_VERSION}"
   DARTCATCH_GIT_DESCRIBE="${DARTCATCH_GIT_DESCRIBE}")
 
+# The composition of the configuration (engine/config/): every layer parses its own parameters;
+# config::Config gathers them from the YAML folder.
+dartcatch_engine_library(dartcatch_config config dartcatch_control dartcatch_motion
+                         dartcatch_tracking dartcatch_sim dartcatch_io dartcatch_rt)
+target_compile_definitions(dartcatch_config PRIVATE
+  DARTCATCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/resources/config")
+
 add_library(dartcatch_engine INTERFACE)
 add_library(dartcatch::engine ALIAS dartcatch_engine)
-dartcatch_engine_library(dartcatch_runtime runtime dartcatch_io)
-target_link_libraries(dartcatch_engine INTERFACE dartcatch_runtime)
+dartcatch_engine_library(dartcatch_runtime runtime dartcatch_config dartcatch_rt)
+# runtime_params.cpp is compiled into dartcatch_rt (below config/).
+get_target_property(_runtime_src dartcatch_runtime SOURCES)
+list(FILTER _runtime_src EXCLUDE REGEX "runtime_params\\.cpp$")
+set_target_properties(dartcatch_runtime PROPERTIES SOURCES "${_runtime_src}")
+# Replay of throw logs (engine/runtime/replay/): the tracking replay and the motion re-run.
+file(GLOB _replay_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/replay/*.cpp)
+add_library(dartcatch_replay STATIC ${_replay_src})
+target_link_libraries(dartcatch_replay PUBLIC dartcatch_runtime PRIVATE dartcatch_warnings)
+add_library(dartcatch::replay ALIAS dartcatch_replay)
+target_link_libraries(dartcatch_engine INTERFACE dartcatch_runtime dartcatch_replay)
 
 # Offline reference solutions (IPOPT, Debian's coinor-libipopt-dev): never linked into the
 # real-time engine, used by tests and report commands to check the real-time algorithms.

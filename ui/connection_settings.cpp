@@ -54,7 +54,7 @@ bool is_multicast_group(const QString& text) {
   return (ntohl(a.s_addr) >> 28) == 0xEu;
 }
 
-ConnectionSettings ConnectionSettings::defaults(const io::Config& config) {
+ConnectionSettings ConnectionSettings::defaults(const config::Config& config) {
   ConnectionSettings c;
   c.camera = {QString::fromStdString(config.natnet.server_address), config.natnet.command_port};
   c.camera_multicast = config.natnet.transport == io::natnet::Transport::kMulticast;

@@ -9,7 +9,7 @@
 #include <QString>
 #include <optional>
 
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "runtime/engine_api.hpp"
 
 class QSettings;
@@ -43,7 +43,7 @@ struct ConnectionSettings {
 
   /// Robot defaults from the configuration: natnet.yaml server:command_port, its transport and
   /// group; drives.yaml bus.peer_host:peer_port. Mode simulator.
-  [[nodiscard]] static ConnectionSettings defaults(const io::Config& config);
+  [[nodiscard]] static ConnectionSettings defaults(const config::Config& config);
   /// "embedded simulator" or "robot: cameras 10.0.0.5:1510 (unicast), drives 10.0.0.7:3402".
   [[nodiscard]] QString description() const;
 };

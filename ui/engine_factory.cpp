@@ -3,7 +3,7 @@
 namespace dartcatch::ui {
 
 EngineFactory make_engine_factory(const runtime::SimulatedEngineOptions& simulator) {
-  return [simulator](const ConnectionSettings& c, const io::LoadedConfig& config) {
+  return [simulator](const ConnectionSettings& c, const config::LoadedConfig& config) {
     std::unique_ptr<runtime::Engine> e;
     if (c.mode == ConnectionSettings::Mode::kRobot) {
       runtime::RobotEngineOptions robot = to_robot_engine(c);

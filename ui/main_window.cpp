@@ -148,7 +148,7 @@ MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts 
   tscroll->setMinimumWidth(330);
   tune_dock->setWidget(tscroll);
   addDockWidget(Qt::RightDockWidgetArea, tune_dock);
-  connect(tuning_, &TuningPanel::applyRequested, this, [this](const io::LoadedConfig& tuned) {
+  connect(tuning_, &TuningPanel::applyRequested, this, [this](const config::LoadedConfig& tuned) {
     if (!engine_) return;
     const runtime::CommandResult r = engine_->apply_tuning(tuned);
     report(tr("apply tuning"), r);
@@ -546,7 +546,7 @@ void MainWindow::setEngine(std::unique_ptr<runtime::Engine> engine,
 }
 
 std::unique_ptr<runtime::Engine> MainWindow::create_engine(const ConnectionSettings& c,
-                                                           const io::LoadedConfig& config) {
+                                                           const config::LoadedConfig& config) {
   std::unique_ptr<runtime::Engine> made;
   std::exception_ptr failure;
   QEventLoop loop;
@@ -568,7 +568,7 @@ bool MainWindow::connectTo(const ConnectionSettings& c) {
   if (!factory_ || connecting_) return false;
   // The old engine goes first: a robot engine holds the drive bus's UDP port. Its configuration
   // (tuning included) and the files it came from go on in the new one.
-  const io::LoadedConfig config{engine_->config(), engine_->config_texts()};
+  const config::LoadedConfig config{engine_->config(), engine_->config_texts()};
   engine_->stop();
   engine_.reset();
   // The window keeps drawing while the factory works on a worker thread; nothing can be

@@ -18,7 +18,7 @@
 #include <optional>
 #include <vector>
 
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "runtime/engine_api.hpp"
 #include "ui/connection_settings.hpp"
 
@@ -47,7 +47,7 @@ class ReplayWindow;
 /// shows. Called on a worker thread (a robot that does not answer takes the NatNet connect
 /// timeout): it must not touch widgets.
 using EngineFactory = std::function<std::unique_ptr<runtime::Engine>(const ConnectionSettings&,
-                                                                     const io::LoadedConfig&)>;
+                                                                     const config::LoadedConfig&)>;
 
 /// The application's factory: make_simulated_engine(config, simulator) for the simulator,
 /// make_robot_engine(config, to_robot_engine(c) + the simulator options' log folder) for a
@@ -66,7 +66,8 @@ class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
-  /// `texts`: the configuration files in force (io::load_config_with_texts), for the tuning panel.
+  /// `texts`: the configuration files in force (config::load_config_with_texts), for the tuning
+  /// panel.
   MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts texts,
              const MainWindowOptions& options = {}, QWidget* parent = nullptr);
   ~MainWindow() override;
@@ -144,14 +145,14 @@ class MainWindow : public QMainWindow {
 
   /// The factory on a worker thread; the event loop runs meanwhile. Throws what it throws.
   std::unique_ptr<runtime::Engine> create_engine(const ConnectionSettings& c,
-                                                 const io::LoadedConfig& config);
+                                                 const config::LoadedConfig& config);
 
   std::unique_ptr<runtime::Engine> engine_;  ///< null only while connectTo() waits
   bool connecting_ = false;
   runtime::EngineInfo info_;
   EngineFactory factory_;
   ConnectionSettings connection_;
-  io::Config config_;
+  config::Config config_;
   runtime::Snapshot snap_{};
   bool have_snapshot_ = false;
   std::vector<runtime::TelemetrySample> telemetry_;

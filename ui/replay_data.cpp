@@ -124,7 +124,7 @@ void PlaybackClock::setSpeed(double speed) {
 ReplayLog open_replay_log(const std::filesystem::path& path) {
   ReplayLog r;
   r.log = io::read_throw_log(path);
-  r.config = io::load_config_from_texts(r.log.config, path.filename().string() + ":/config/");
+  r.config = config::load_config_from_texts(r.log.config, path.filename().string() + ":/config/");
   r.cycle_times.reserve(r.log.cycles.size());
   for (const io::CycleSample& c : r.log.cycles) r.cycle_times.push_back(c.time);
   r.frame_times.reserve(r.log.frames.size());
@@ -249,8 +249,8 @@ runtime::Snapshot snapshot_at(const ReplayLog& r, double t, const model::Dartboa
   return s;
 }
 
-std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::ReplayResult* rerun,
-                                             const runtime::MotionReplayResult* motion) {
+std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const replay::ReplayResult* rerun,
+                                             const replay::MotionReplayResult* motion) {
   const io::ThrowLog& log = r.log;
   auto frame_series = [&](const QString& name, const QColor& color, bool scatter, auto valid,
                           auto value) {
@@ -271,7 +271,7 @@ std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::Repla
     s.color = color;
     s.scatter = scatter;
     s.dashed = true;
-    for (const io::ReplayFrame& f : rerun->frames) {
+    for (const replay::ReplayFrame& f : rerun->frames) {
       s.t.push_back(f.time);
       s.v.push_back(valid(f.replayed) ? value(f.replayed) : kNaN);
     }
@@ -284,7 +284,7 @@ std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::Repla
     s.dashed = true;
     s.t.reserve(motion->rerun.samples.size());
     s.v.reserve(motion->rerun.samples.size());
-    for (const runtime::MotionSample& m : motion->rerun.samples) {
+    for (const replay::MotionSample& m : motion->rerun.samples) {
       s.t.push_back(m.time);
       s.v.push_back(value(m));
     }
@@ -300,9 +300,9 @@ std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::Repla
     return s;
   };
   const auto sp_valid = [](const auto& f) { return f.set_point_valid != 0; };
-  const auto rr_sp_valid = [](const io::ReplayFrameRun& f) { return f.set_point_valid; };
+  const auto rr_sp_valid = [](const replay::ReplayFrameRun& f) { return f.set_point_valid; };
   const auto ip_valid = [](const auto& f) { return f.impact_valid != 0; };
-  const auto rr_ip_valid = [](const io::ReplayFrameRun& f) { return f.impact_valid; };
+  const auto rr_ip_valid = [](const replay::ReplayFrameRun& f) { return f.impact_valid; };
 
   std::vector<ReplayChart> charts;
   {
@@ -314,10 +314,10 @@ std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::Repla
     if (rerun != nullptr) {
       c.series.push_back(
           rerun_series("x_set re-run", kRerunX, false, rr_sp_valid,
-                       [](const io::ReplayFrameRun& f) { return f.set_point[0] * kMm; }));
+                       [](const replay::ReplayFrameRun& f) { return f.set_point[0] * kMm; }));
       c.series.push_back(
           rerun_series("y_set re-run", kRerunY, false, rr_sp_valid,
-                       [](const io::ReplayFrameRun& f) { return f.set_point[1] * kMm; }));
+                       [](const replay::ReplayFrameRun& f) { return f.set_point[1] * kMm; }));
     }
     charts.push_back(std::move(c));
   }
@@ -329,7 +329,7 @@ std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::Repla
     if (rerun != nullptr) {
       c.series.push_back(
           rerun_series("φ_set re-run", kRerunX, false, rr_sp_valid,
-                       [](const io::ReplayFrameRun& f) { return f.set_point[2] * kDeg; }));
+                       [](const replay::ReplayFrameRun& f) { return f.set_point[2] * kDeg; }));
     }
     charts.push_back(std::move(c));
   }
@@ -344,10 +344,10 @@ std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::Repla
     if (rerun != nullptr) {
       c.series.push_back(
           rerun_series("x_p re-run", kRerunX, true, rr_ip_valid,
-                       [](const io::ReplayFrameRun& f) { return f.impact.x() * kMm; }));
+                       [](const replay::ReplayFrameRun& f) { return f.impact.x() * kMm; }));
       c.series.push_back(
           rerun_series("y_p re-run", kRerunY, true, rr_ip_valid,
-                       [](const io::ReplayFrameRun& f) { return f.impact.y() * kMm; }));
+                       [](const replay::ReplayFrameRun& f) { return f.impact.y() * kMm; }));
     }
     charts.push_back(std::move(c));
   }
@@ -365,10 +365,10 @@ std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::Repla
         cycle_series("y_est", style::kEstimate.darker(140),
                      [](const io::CycleSample& s) { return s.measured_pose[1] * kMm; }));
     if (motion != nullptr) {
-      c.series.push_back(motion_series("x_est re-run", kRerunX, [](const runtime::MotionSample& m) {
+      c.series.push_back(motion_series("x_est re-run", kRerunX, [](const replay::MotionSample& m) {
         return m.estimate.x() * kMm;
       }));
-      c.series.push_back(motion_series("y_est re-run", kRerunY, [](const runtime::MotionSample& m) {
+      c.series.push_back(motion_series("y_est re-run", kRerunY, [](const replay::MotionSample& m) {
         return m.estimate.y() * kMm;
       }));
     }
@@ -382,7 +382,7 @@ std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::Repla
       return s.measured_pose[2] * kDeg;
     }));
     if (motion != nullptr) {
-      c.series.push_back(motion_series("φ_est re-run", kRerunX, [](const runtime::MotionSample& m) {
+      c.series.push_back(motion_series("φ_est re-run", kRerunX, [](const replay::MotionSample& m) {
         return m.estimate.z() * kDeg;
       }));
     }
@@ -447,13 +447,13 @@ std::size_t write_series_csv(const std::filesystem::path& file,
   return times.size();
 }
 
-io::Config rerun_config(const io::ThrowLog& log, const std::vector<std::string>& assignments) {
+config::Config rerun_config(const io::ThrowLog& log, const std::vector<std::string>& assignments) {
   io::ConfigTexts texts = log.config;
-  for (const std::string& a : assignments) io::apply_override(texts, a);
-  return io::load_config_from_texts(texts, "re-run: ");
+  for (const std::string& a : assignments) config::apply_override(texts, a);
+  return config::load_config_from_texts(texts, "re-run: ");
 }
 
-QString rerun_summary(const io::ReplayResult& r) {
+QString rerun_summary(const replay::ReplayResult& r) {
   QStringList lines;
   if (r.identical) {
     lines << QObject::tr(
@@ -492,16 +492,16 @@ QString rerun_summary(const io::ReplayResult& r) {
   return lines.join("<br>");
 }
 
-std::optional<Pose> rerun_pose_at(const runtime::MotionReplayResult& m, double t) {
-  const std::vector<runtime::MotionSample>& s = m.rerun.samples;
+std::optional<Pose> rerun_pose_at(const replay::MotionReplayResult& m, double t) {
+  const std::vector<replay::MotionSample>& s = m.rerun.samples;
   const auto it = std::upper_bound(
-      s.begin(), s.end(), t, [](double x, const runtime::MotionSample& a) { return x < a.time; });
+      s.begin(), s.end(), t, [](double x, const replay::MotionSample& a) { return x < a.time; });
   if (it == s.begin()) return std::nullopt;
   return std::prev(it)->estimate;
 }
 
-QString motion_summary(const runtime::MotionReplayResult& m) {
-  auto area = [](const runtime::MotionImpact& i) {
+QString motion_summary(const replay::MotionReplayResult& m) {
+  auto area = [](const replay::MotionImpact& i) {
     return i.valid ? QString("<b>%1</b> %2 mm")
                          .arg(QString::fromStdString(model::to_string(i.area)))
                          .arg(i.miss_distance * kMm, 0, 'f', 1)
@@ -524,7 +524,7 @@ QString motion_summary(const runtime::MotionReplayResult& m) {
   lines << QObject::tr(
                "impact point: %1; re-simulation of the recorded run within %2 mm, %3 mrad "
                "of the logged %4 pose")
-               .arg(QString::fromUtf8(runtime::to_string(m.impact_source)))
+               .arg(QString::fromUtf8(replay::to_string(m.impact_source)))
                .arg(m.original_max_position_error * kMm, 0, 'f', 3)
                .arg(m.original_max_angle_error * 1e3, 0, 'f', 3)
                .arg(m.recorded_truth ? QObject::tr("true") : QObject::tr("measured"));

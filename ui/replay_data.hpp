@@ -20,11 +20,11 @@
 #include <span>
 #include <vector>
 
-#include "io/log/replay.hpp"
 #include "io/log/throw_log.hpp"
 #include "model/dartboard.hpp"
 #include "runtime/engine_api.hpp"
-#include "runtime/motion_replay.hpp"
+#include "runtime/replay/motion_replay.hpp"
+#include "runtime/replay/tracking_replay.hpp"
 
 namespace dartcatch::ui {
 
@@ -96,7 +96,7 @@ class PlaybackClock {
 /// time order.
 struct ReplayLog {
   io::ThrowLog log;
-  io::Config config;  ///< rebuilt from the log's /config (io::load_config_from_texts)
+  config::Config config;  ///< rebuilt from the log's /config (config::load_config_from_texts)
   std::vector<double> cycle_times, frame_times;
   std::vector<io::EventSample> events;  ///< sorted by time
   double begin = 0.0, end = 0.0;        ///< first and last timestamp of any row [s]
@@ -135,8 +135,8 @@ struct ReplayChart {
 /// and with its motion re-run (`motion`) the re-simulated board pose x̂ dashed in the board pose
 /// charts.
 [[nodiscard]] std::vector<ReplayChart> build_replay_charts(
-    const ReplayLog& r, const io::ReplayResult* rerun,
-    const runtime::MotionReplayResult* motion = nullptr);
+    const ReplayLog& r, const replay::ReplayResult* rerun,
+    const replay::MotionReplayResult* motion = nullptr);
 
 /// Value of a series at t: the last sample at or before t (NaN before the first).
 [[nodiscard]] double value_at(const ReplaySeries& s, double t);
@@ -151,17 +151,17 @@ std::size_t write_series_csv(const std::filesystem::path& file,
 /// Configuration of a re-run: the log's configuration texts with `assignments`
 /// ("<file>.<key>=<value>", the tuning panel's fields) applied, rebuilt by the engine's parsers.
 /// Throws with the parser's message.
-[[nodiscard]] io::Config rerun_config(const io::ThrowLog& log,
-                                      const std::vector<std::string>& assignments);
+[[nodiscard]] config::Config rerun_config(const io::ThrowLog& log,
+                                          const std::vector<std::string>& assignments);
 
 /// The re-run summary in words ("identical to the recorded run" or what differs).
-[[nodiscard]] QString rerun_summary(const io::ReplayResult& r);
+[[nodiscard]] QString rerun_summary(const replay::ReplayResult& r);
 /// The motion re-run in words: "recorded T20 0.8 mm · re-run T20 1.4 mm, board settled 12 ms
 /// later", where the impact point came from, and how closely the re-simulation with the logged
 /// tracker outputs follows the recorded pose.
-[[nodiscard]] QString motion_summary(const runtime::MotionReplayResult& m);
+[[nodiscard]] QString motion_summary(const replay::MotionReplayResult& m);
 /// The re-run's board pose x̂ at playback time t (the last sample at or before t); nullopt
 /// before the first sample.
-[[nodiscard]] std::optional<Pose> rerun_pose_at(const runtime::MotionReplayResult& m, double t);
+[[nodiscard]] std::optional<Pose> rerun_pose_at(const replay::MotionReplayResult& m, double t);
 
 }  // namespace dartcatch::ui

@@ -39,7 +39,7 @@ QString ms_text(double seconds) {
 
 }  // namespace
 
-ReplayWindow::ReplayWindow(const io::Config& config, const ReplayWindowOptions& options,
+ReplayWindow::ReplayWindow(const config::Config& config, const ReplayWindowOptions& options,
                            QWidget* parent)
     : QMainWindow(parent), config_(config), board_(config.board) {
   setObjectName("replay_window");
@@ -493,7 +493,7 @@ void ReplayWindow::show_time() {
   snap_ = snapshot_at(*replay_, t, board_);
   SceneFrame scene = make_scene(snap_, config_.robot, config_.board);
   if (rerun_ && shown_frame_ >= 0 && std::size_t(shown_frame_) < rerun_->frames.size()) {
-    const io::ReplayFrameRun& rr = rerun_->frames[std::size_t(shown_frame_)].replayed;
+    const replay::ReplayFrameRun& rr = rerun_->frames[std::size_t(shown_frame_)].replayed;
     scene.rerun_impact_valid = rr.impact_valid;
     scene.rerun_impact = Vec3(rr.impact.x(), rr.impact.y(), config_.board.surface_z);
   }
@@ -518,8 +518,8 @@ void ReplayWindow::show_time() {
 
 struct ReplayWindow::RerunOutput {
   std::shared_ptr<const ReplayLog> log;  ///< the throw it is of
-  std::unique_ptr<io::ReplayResult> tracking;
-  std::unique_ptr<runtime::MotionReplayResult> motion;
+  std::unique_ptr<replay::ReplayResult> tracking;
+  std::unique_ptr<replay::MotionReplayResult> motion;
   std::string error;               ///< why tracking or motion failed ("" if not)
   double seconds[2] = {0.0, 0.0};  ///< wall time of tracking, motion [s]
 };
@@ -532,7 +532,7 @@ bool ReplayWindow::rerun() {
     return false;
   }
   const std::vector<std::string> assignments = tuning_ ? tuning_() : std::vector<std::string>{};
-  std::optional<io::Config> cfg;
+  std::optional<config::Config> cfg;
   try {
     cfg = rerun_config(replay_->log, assignments);
   } catch (const std::exception& e) {
@@ -560,12 +560,12 @@ bool ReplayWindow::rerun() {
     QElapsedTimer clock;
     clock.start();
     try {
-      out->tracking = std::make_unique<io::ReplayResult>(
-          io::replay_tracking(log->log, config, config.recorder.replay_lead_time));
+      out->tracking = std::make_unique<replay::ReplayResult>(
+          replay::replay_tracking(log->log, config, config.recorder.replay_lead_time));
       out->seconds[0] = double(clock.nsecsElapsed()) * 1e-9;
       clock.restart();
-      out->motion = std::make_unique<runtime::MotionReplayResult>(
-          runtime::rerun_motion(log->log, config, *out->tracking));
+      out->motion = std::make_unique<replay::MotionReplayResult>(
+          replay::rerun_motion(log->log, config, *out->tracking));
       out->seconds[1] = double(clock.nsecsElapsed()) * 1e-9;
     } catch (const std::exception& e) {
       out->error = e.what();

@@ -9,8 +9,8 @@
 // Playback follows the sample timestamps: the UI timer measures the wall time since its last
 // tick (QElapsedTimer) and calls advance(wall_seconds); the shown cycle and frame are the last
 // ones at or before the playback time (binary search), whatever the timer's rate.
-// Re-run: io::replay_tracking on the log's raw frames with the log's configuration plus the
-// tuning panel's fields (TuningSource), then runtime::rerun_motion (the control stage and the
+// Re-run: replay::replay_tracking on the log's raw frames with the log's configuration plus the
+// tuning panel's fields (TuningSource), then replay::rerun_motion (the control stage and the
 // simulated plant driven by the re-run's tracker outputs), on a worker thread (≈ 0.5 s for a
 // throw; the button shows "running…", the window stays responsive). The new set-point,
 // prediction and board pose are overlaid dashed in the plots, the re-run's impact marker and a
@@ -29,11 +29,11 @@
 #include <thread>
 #include <vector>
 
-#include "io/config.hpp"
-#include "io/log/replay.hpp"
+#include "config/config.hpp"
 #include "model/dartboard.hpp"
 #include "runtime/engine_api.hpp"
-#include "runtime/motion_replay.hpp"
+#include "runtime/replay/motion_replay.hpp"
+#include "runtime/replay/tracking_replay.hpp"
 #include "ui/replay_data.hpp"
 
 class QDoubleSpinBox;
@@ -64,7 +64,7 @@ class ReplayWindow : public QMainWindow {
   using TuningSource = std::function<std::vector<std::string>()>;
 
   /// `config`: robot and board drawn by the views (the live window's).
-  explicit ReplayWindow(const io::Config& config, const ReplayWindowOptions& options = {},
+  explicit ReplayWindow(const config::Config& config, const ReplayWindowOptions& options = {},
                         QWidget* parent = nullptr);
   ~ReplayWindow() override;
 
@@ -101,9 +101,9 @@ class ReplayWindow : public QMainWindow {
   [[nodiscard]] bool rerunRunning() const { return worker_.joinable(); }
   /// Processes events until the running re-run has finished (tests); false on timeout.
   bool waitForRerun(int timeout_ms = 60000);
-  [[nodiscard]] const io::ReplayResult* rerunResult() const { return rerun_.get(); }
+  [[nodiscard]] const replay::ReplayResult* rerunResult() const { return rerun_.get(); }
   /// The motion re-run (nullptr: none, or it failed — errorText() says why).
-  [[nodiscard]] const runtime::MotionReplayResult* motionResult() const { return motion_.get(); }
+  [[nodiscard]] const replay::MotionReplayResult* motionResult() const { return motion_.get(); }
   [[nodiscard]] QString rerunSummaryText() const;
   /// Wall time of the last re-run's tracking and motion parts [s].
   [[nodiscard]] double rerunTrackingSeconds() const { return rerun_seconds_[0]; }
@@ -142,12 +142,12 @@ class ReplayWindow : public QMainWindow {
   void use_2d_view(const QString& why);
   void message(const QString& text, bool error);
 
-  io::Config config_;
+  config::Config config_;
   model::Dartboard board_;
   TuningSource tuning_;
   std::shared_ptr<const ReplayLog> replay_;  ///< shared with a running re-run's thread
-  std::unique_ptr<io::ReplayResult> rerun_;
-  std::unique_ptr<runtime::MotionReplayResult> motion_;
+  std::unique_ptr<replay::ReplayResult> rerun_;
+  std::unique_ptr<replay::MotionReplayResult> motion_;
   std::thread worker_;  ///< the running re-run (joined when it reports, or by the destructor)
   std::size_t rerun_assignments_ = 0;
   double rerun_seconds_[2] = {0.0, 0.0};

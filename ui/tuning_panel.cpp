@@ -33,7 +33,7 @@ struct Spec {
   QStringList choices;
 };
 
-// The tuned keys (issue 8): "<file stem>.<key path>" as io::apply_override takes them.
+// The tuned keys (issue 8): "<file stem>.<key path>" as config::apply_override takes them.
 const std::vector<Spec>& specs() {
   static const std::vector<Spec> s = {
       {"motion.limits.v_max", "v_max", "m/s", "Trajectory limits (Eq. 4.2/4.3)", {}},
@@ -270,7 +270,7 @@ std::vector<std::string> TuningPanel::assignments() const {
   return out;
 }
 
-std::optional<io::LoadedConfig> TuningPanel::validate() {
+std::optional<config::LoadedConfig> TuningPanel::validate() {
   clear_errors();
   result_->clear();
   io::ConfigTexts texts = texts_;
@@ -290,15 +290,15 @@ std::optional<io::LoadedConfig> TuningPanel::validate() {
       return std::nullopt;
     }
     try {
-      io::apply_override(texts, (f.key + "=" + v).toStdString());
+      config::apply_override(texts, (f.key + "=" + v).toStdString());
     } catch (const ConfigError& e) {
       mark(f, QString::fromUtf8(e.what()));
       return std::nullopt;
     }
   }
   try {
-    io::Config config = io::load_config_from_texts(texts, "tuning: ");
-    return io::LoadedConfig{std::move(config), std::move(texts)};
+    config::Config config = config::load_config_from_texts(texts, "tuning: ");
+    return config::LoadedConfig{std::move(config), std::move(texts)};
   } catch (const std::exception& e) {
     // The parser names file and key ("tuning: motion.yaml: key 'limits.v_max' = …"): show the
     // message at the field it names.

@@ -1,10 +1,10 @@
 #pragma once
 // TuningPanel (issue 8 "Tuning panel"): OTG limits, jerk filter, input shaper, rotation weight
 // K_φ and observer noise. Every field is one `<file>.<key>` of the configuration; a value is
-// validated by the engine's own parsers (io::apply_override + io::load_config_from_texts), and the
-// parser's message is shown next to the field it names. "Apply" hands the validated io::Config to
-// Engine::apply_tuning (at once in a safe state, else queued: "pending"). Save/Load: a YAML
-// overlay of the tuned keys in the user's configuration folder (QStandardPaths
+// validated by the engine's own parsers (config::apply_override + config::load_config_from_texts),
+// and the parser's message is shown next to the field it names. "Apply" hands the validated
+// config::Config to Engine::apply_tuning (at once in a safe state, else queued: "pending").
+// Save/Load: a YAML overlay of the tuned keys in the user's configuration folder (QStandardPaths
 // AppConfigLocation/tuning.yaml).
 
 #include <QString>
@@ -12,7 +12,7 @@
 #include <optional>
 #include <vector>
 
-#include "io/config.hpp"
+#include "config/config.hpp"
 
 class QLabel;
 class QLineEdit;
@@ -26,7 +26,7 @@ class TuningPanel : public QWidget {
   Q_OBJECT
 
  public:
-  /// `texts`: the YAML texts of the configuration in force (io::load_config_with_texts).
+  /// `texts`: the YAML texts of the configuration in force (config::load_config_with_texts).
   explicit TuningPanel(io::ConfigTexts texts, QWidget* parent = nullptr);
 
   /// Sets a field by its override key ("motion.limits.v_max") as typed text; false if unknown.
@@ -35,7 +35,7 @@ class TuningPanel : public QWidget {
   /// The message shown next to a field ("" when valid).
   [[nodiscard]] QString errorText(const QString& key) const;
   /// Validates all fields now; the Config if every value is accepted.
-  std::optional<io::LoadedConfig> validate();
+  std::optional<config::LoadedConfig> validate();
   /// The overlay file of Save/Load.
   [[nodiscard]] static QString overlay_path();
   /// The tuned keys as assignments "<file>.<key>=<value>" (what Save writes, as YAML).
@@ -53,7 +53,7 @@ class TuningPanel : public QWidget {
 
  signals:
   /// "Apply" with a valid configuration.
-  void applyRequested(const dartcatch::io::LoadedConfig& tuned);
+  void applyRequested(const dartcatch::config::LoadedConfig& tuned);
 
  private:
   struct Field {

@@ -39,7 +39,7 @@
 #include "cli/engine_setup.hpp"
 #include "cli/json_output.hpp"
 #include "common/cia402.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "runtime/engine_api.hpp"
 
 namespace dartcatch::cli {
@@ -423,13 +423,13 @@ class Console {
                        "prediction.rotation.*",
                    line);
     }
-    io::LoadedConfig tuned;
+    config::LoadedConfig tuned;
     // On top of the last tuning handed over: the engine's config_texts() lag behind a queued one,
     // and a second queued tuning built on them would undo the first.
     tuned.texts = tuned_texts_ ? *tuned_texts_ : engine_.config_texts();
     try {
-      io::apply_override(tuned.texts, assignment);
-      tuned.config = io::load_config_from_texts(tuned.texts, "tune: ");
+      config::apply_override(tuned.texts, assignment);
+      tuned.config = config::load_config_from_texts(tuned.texts, "tune: ");
     } catch (const std::exception& e) {
       std::string message = e.what();
       // apply_override names the assignment as the command line's option does.
@@ -495,7 +495,7 @@ void register_console_commands(CLI::App& app, const GlobalOptions& global) {
       "one JSON object per reply, status and state change");
   add_engine_options(cmd, *opt);
   cmd->callback([opt, &global] {
-    const io::LoadedConfig loaded = io::load_config_with_texts(global.config_dir);
+    const config::LoadedConfig loaded = config::load_config_with_texts(global.config_dir);
     const std::unique_ptr<runtime::Engine> engine =
         make_engine_or_fail("console", *opt, loaded, /*auto_enable=*/false);
     // A closed stdout ends the console with a controlled stop, not by SIGPIPE; so do Ctrl-C and

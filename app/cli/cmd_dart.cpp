@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "report/plot.hpp"
@@ -31,7 +31,7 @@ struct ThrowOptions {
   std::string out;
 };
 
-void run_flight(const io::Config& cfg, const ThrowOptions& o) {
+void run_flight(const config::Config& cfg, const ThrowOptions& o) {
   const model::DartModel dart(cfg.dart);
   tracking::ImpactPredictorParams ip = cfg.impact;
   ip.gating = {1e9, 0.0};  // predict from the release state: no Sect. 7.4 gates here
@@ -117,7 +117,7 @@ void run_flight(const io::Config& cfg, const ThrowOptions& o) {
   std::printf("wrote %s and %s\n", csv_path.c_str(), png.c_str());
 }
 
-void run_targets(const io::Config& cfg) {
+void run_targets(const config::Config& cfg) {
   const model::Dartboard board(cfg.board);
   std::printf("%-5s %5s %9s %9s %9s %9s\n", "area", "score", "r_t [mm]", "phi_t[deg]", "x [mm]",
               "y [mm]");
@@ -162,11 +162,11 @@ void register_dart_commands(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str()
       ->check(CLI::Range(-100.0, 100.0));
   flight->add_option("--out", opts->out, "folder for dart_flight.csv/.png (optional)");
-  flight->callback([opts, &global] { run_flight(io::load_config(global.config_dir), *opts); });
+  flight->callback([opts, &global] { run_flight(config::load_config(global.config_dir), *opts); });
 
   CLI::App* targets =
       app.add_subcommand("board-targets", "List the 82 target areas and their target points");
-  targets->callback([&global] { run_targets(io::load_config(global.config_dir)); });
+  targets->callback([&global] { run_targets(config::load_config(global.config_dir)); });
 }
 
 }  // namespace dartcatch::cli

@@ -14,10 +14,10 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/log/csv_export.hpp"
-#include "io/log/replay.hpp"
 #include "io/log/throw_log.hpp"
+#include "runtime/replay/tracking_replay.hpp"
 
 namespace dartcatch::cli {
 namespace {
@@ -66,11 +66,12 @@ std::string point(bool has, const Vec2& p) {
 void run_replay(const ReplayOptions& o) {
   const io::ThrowLog log = io::read_throw_log(o.file);
   io::ConfigTexts texts = log.config;
-  for (const std::string& s : o.sets) io::apply_override(texts, s);
-  const io::Config config = io::load_config_from_texts(texts, o.file + ":/config/");
-  const io::ReplayResult r = io::replay_tracking(log, config, config.recorder.replay_lead_time);
+  for (const std::string& s : o.sets) config::apply_override(texts, s);
+  const config::Config config = config::load_config_from_texts(texts, o.file + ":/config/");
+  const replay::ReplayResult r =
+      replay::replay_tracking(log, config, config.recorder.replay_lead_time);
   if (!o.json.empty()) {
-    const std::string j = io::to_json(r, log) + "\n";
+    const std::string j = replay::to_json(r, log) + "\n";
     if (o.json == "-") {
       std::cout << j;
     } else {

@@ -12,7 +12,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/json_output.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "runtime/lockstep_loop.hpp"
 
 namespace dartcatch::cli {
@@ -181,7 +181,7 @@ void register_move_commands(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::IsMember({"elastic", "rigid"}))
       ->capture_default_str();
   cmd->callback([opt, &global] {
-    io::Config cfg = io::load_config(global.config_dir);
+    config::Config cfg = config::load_config(global.config_dir);
     if (!opt->shaper.empty()) {
       for (motion::ShaperType t :
            {motion::ShaperType::kNone, motion::ShaperType::kNotch, motion::ShaperType::kZv,

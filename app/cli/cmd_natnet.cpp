@@ -17,7 +17,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/json_output.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/natnet/client.hpp"
 
 namespace dartcatch::cli {
@@ -175,7 +175,7 @@ void print_stats(const io::natnet::ClientStats& s) {
 }
 
 void run_dump(const DumpOptions& opt, const GlobalOptions& global) {
-  io::natnet::NatNetParams p = io::load_config(global.config_dir).natnet;
+  io::natnet::NatNetParams p = config::load_config(global.config_dir).natnet;
   int port = p.command_port;
   parse_server(opt.server, p.server_address, port);
   p.command_port = static_cast<std::uint16_t>(port);

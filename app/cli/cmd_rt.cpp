@@ -19,7 +19,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/json_output.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "runtime/rt/executor.hpp"
 
 namespace dartcatch::cli {
@@ -160,7 +160,7 @@ void print_json(std::ostream& o, const std::vector<RunResult>& runs, double rate
 }
 
 void run_latency(const LatencyOptions& opt, const GlobalOptions& global) {
-  const io::Config config = io::load_config(global.config_dir);
+  const config::Config config = config::load_config(global.config_dir);
   const runtime::RealtimeParams& rt = config.realtime;
   const double rate = opt.rate > 0 ? opt.rate : 1.0 / config.controller.sample_time;
   if (rate > 100'000) fail("--rate " + std::to_string(rate) + " Hz: at most 100000");

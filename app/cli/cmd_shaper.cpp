@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "motion/input_shaper.hpp"
 #include "motion/shaper_oscillator.hpp"
 #include "motion/trajectory_generator.hpp"
@@ -64,7 +64,7 @@ double residual(const std::vector<motion::TrajectoryPoint>& move, const motion::
   return osc.amplitude();
 }
 
-void run_robustness(const RobustnessOptions& opt, const io::Config& config) {
+void run_robustness(const RobustnessOptions& opt, const config::Config& config) {
   const double ts = config.controller.sample_time;
   const double m_ee = config.robot.ee_mass;
   std::filesystem::create_directories(opt.out);
@@ -259,7 +259,7 @@ void register_shaper_commands(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--points", opt->points, "frequency points")
       ->capture_default_str()
       ->check(CLI::Range(3, 10001));
-  cmd->callback([opt, &global] { run_robustness(*opt, io::load_config(global.config_dir)); });
+  cmd->callback([opt, &global] { run_robustness(*opt, config::load_config(global.config_dir)); });
 }
 
 }  // namespace dartcatch::cli

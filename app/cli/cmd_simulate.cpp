@@ -16,7 +16,7 @@
 #include "cli/commands.hpp"
 #include "cli/engine_setup.hpp"
 #include "cli/json_output.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/log/throw_log.hpp"
 #include "runtime/engine_api.hpp"
 #include "runtime/monte_carlo.hpp"
@@ -135,7 +135,7 @@ void print_table(const runtime::MonteCarloSummary& s, const std::string& target,
 /// what is allowed.
 std::optional<model::TargetArea> target_and_profile(const std::string& target,
                                                     const std::string& profile,
-                                                    const io::Config& cfg, std::string* error) {
+                                                    const config::Config& cfg, std::string* error) {
   const std::optional<model::TargetArea> area = model::parse_target(target);
   if (!area) {
     *error = "unknown target '" + target + "': use T1…T20, D1…D20, S1…S20, SO1…SO20, OB or BULL";
@@ -204,8 +204,8 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     if (opt->throws <= 0)
       fail("--throws must be positive (got " + std::to_string(opt->throws) + ")");
     if (!opt->json.empty() && opt->json != "-") fail("--json takes '-' (stdout)");
-    io::LoadedConfig loaded = io::load_config_with_texts(global.config_dir);
-    io::Config& cfg = loaded.config;
+    config::LoadedConfig loaded = config::load_config_with_texts(global.config_dir);
+    config::Config& cfg = loaded.config;
     std::string error;
     const std::optional<model::TargetArea> target =
         target_and_profile(opt->target, opt->profile, cfg, &error);
@@ -304,8 +304,8 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
       std::cerr << "realtime: " << m << '\n';
       throw CLI::RuntimeError(2);
     };
-    const io::LoadedConfig loaded = io::load_config_with_texts(global.config_dir);
-    const io::Config& cfg = loaded.config;
+    const config::LoadedConfig loaded = config::load_config_with_texts(global.config_dir);
+    const config::Config& cfg = loaded.config;
     std::string error;
     const std::optional<model::TargetArea> target =
         target_and_profile(opt->target, opt->engine.profile, cfg, &error);

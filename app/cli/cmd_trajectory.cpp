@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "report/plot.hpp"
 
 #ifdef DARTCATCH_HAVE_REFERENCE
@@ -58,7 +58,7 @@ report::Series path_series(const std::vector<Vec2>& p, const std::string& name,
 const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                           "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
-void run_reference(const ReferenceOptions& opt, const io::Config& config) {
+void run_reference(const ReferenceOptions& opt, const config::Config& config) {
   std::filesystem::create_directories(opt.out);
   const double ts = config.motion.sample_time;
   const Vec2 r_set(1.0, 0.0);
@@ -163,7 +163,7 @@ void register_trajectory_commands(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::Range(20, 2000));
   cmd->callback([opt, &global] {
 #ifdef DARTCATCH_HAVE_REFERENCE
-    run_reference(*opt, io::load_config(global.config_dir));
+    run_reference(*opt, config::load_config(global.config_dir));
 #else
     (void)global;
     std::cerr << "error: built without IPOPT (engine/reference); install coinor-libipopt-dev\n";

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "config/config.hpp"
 #include "control/force_distribution.hpp"
-#include "io/config.hpp"
 #include "model/cable_robot.hpp"
 #include "model/wrench_feasibility.hpp"
 #include "report/plot.hpp"
@@ -58,7 +58,7 @@ std::string number_text(double v) {
   return s.str();
 }
 
-void run_map(const io::Config& cfg, const MapOptions& o) {
+void run_map(const config::Config& cfg, const MapOptions& o) {
   const model::CableRobot robot(cfg.robot);
   const auto& lim = cfg.controller.forces;
   std::filesystem::create_directories(o.out);
@@ -158,7 +158,7 @@ void register_workspace_commands(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--with-gravity", opt->with_gravity,
                 "add the gravity wrench g to f_d (the thesis's maps do not)");
   cmd->callback([opt, &global] {
-    const io::Config cfg = io::load_config(global.config_dir);
+    const config::Config cfg = config::load_config(global.config_dir);
     MapOptions o = *opt;
     const auto& m = cfg.force_distribution.map;
     if (o.tau_d.empty()) o.tau_d = m.desired_tensions;

@@ -23,7 +23,7 @@ void add_engine_options(CLI::App* cmd, EngineChoice& choice) {
   cmd->add_option("--log", choice.log, "flight recorder folder: one HDF5 file per armed throw");
 }
 
-std::string profile_error(const std::string& profile, const io::Config& cfg) {
+std::string profile_error(const std::string& profile, const config::Config& cfg) {
   if (cfg.thrower_sim.find(profile) != nullptr) return "";
   std::string names;
   for (const std::string& n : sim::SimulatedThrower::profile_names(cfg.thrower_sim)) {
@@ -33,7 +33,7 @@ std::string profile_error(const std::string& profile, const io::Config& cfg) {
 }
 
 std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,
-                                             const io::LoadedConfig& loaded, bool auto_enable) {
+                                             const config::LoadedConfig& loaded, bool auto_enable) {
   if (choice.robot()) {
     runtime::RobotEngineOptions ro;
     ro.camera_server = choice.camera;
@@ -58,7 +58,7 @@ std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,
 
 std::unique_ptr<runtime::Engine> make_engine_or_fail(const char* command,
                                                      const EngineChoice& choice,
-                                                     const io::LoadedConfig& loaded,
+                                                     const config::LoadedConfig& loaded,
                                                      bool auto_enable) {
   std::unique_ptr<runtime::Engine> engine;
   try {

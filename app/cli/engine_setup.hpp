@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "runtime/engine_api.hpp"
 
 namespace dartcatch::cli {
@@ -28,21 +28,20 @@ struct EngineChoice {
 void add_engine_options(CLI::App* cmd, EngineChoice& choice);
 
 /// "" if `profile` names a thrower profile of `cfg`, else the message naming the allowed ones.
-[[nodiscard]] std::string profile_error(const std::string& profile, const io::Config& cfg);
+[[nodiscard]] std::string profile_error(const std::string& profile, const config::Config& cfg);
 
 /// The simulated or the robot engine as `choice` asks, not started. `auto_enable`: the engine
 /// enables the drives at start. Throws std::runtime_error (unknown profile, sockets, no camera
 /// server) with the reason.
 [[nodiscard]] std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,
-                                                           const io::LoadedConfig& loaded,
+                                                           const config::LoadedConfig& loaded,
                                                            bool auto_enable);
 
 /// make_engine() for command `command`: on failure prints "COMMAND: reason" to stderr and throws
 /// CLI::RuntimeError(2); else prints "COMMAND: " and the engine's description to stderr.
-[[nodiscard]] std::unique_ptr<runtime::Engine> make_engine_or_fail(const char* command,
-                                                                   const EngineChoice& choice,
-                                                                   const io::LoadedConfig& loaded,
-                                                                   bool auto_enable);
+[[nodiscard]] std::unique_ptr<runtime::Engine> make_engine_or_fail(
+    const char* command, const EngineChoice& choice, const config::LoadedConfig& loaded,
+    bool auto_enable);
 
 /// The snapshot's fault text ("" if none), read up to its array's end even without a NUL.
 [[nodiscard]] std::string reason_text(const runtime::Snapshot& s);

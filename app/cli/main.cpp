@@ -4,14 +4,14 @@
 
 #include "cli/commands.hpp"
 #include "common/config_node.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 
 int main(int argc, char** argv) {
   using namespace dartcatch;
   CLI::App app{"dartcatch-cli: headless commands of the Dartcatch engine"};
   app.require_subcommand(1);
   cli::GlobalOptions global;
-  global.config_dir = io::default_config_dir().string();
+  global.config_dir = config::default_config_dir().string();
   app.add_option("--config", global.config_dir, "configuration folder")->capture_default_str();
 
   cli::register_move_commands(app, global);

@@ -20,7 +20,7 @@
 #include <optional>
 #include <vector>
 
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "runtime/engine_api.hpp"
 #include "ui/board_view_3d.hpp"
 #include "ui/main_window.hpp"
@@ -146,9 +146,9 @@ int main(int argc, char** argv) {
       "Dartcatch operator application: the embedded simulator, or a robot with --camera/--drives");
   cli.addHelpOption();
   cli.addVersionOption();
-  const QCommandLineOption config_opt("config", "Configuration folder (default: the shipped one).",
-                                      "DIR",
-                                      QString::fromStdString(io::default_config_dir().string()));
+  const QCommandLineOption config_opt(
+      "config", "Configuration folder (default: the shipped one).", "DIR",
+      QString::fromStdString(config::default_config_dir().string()));
   const QCommandLineOption no_gl("no-gl", "Never use OpenGL: the 2D QPainter view.");
   const QCommandLineOption profile("profile", "Simulated thrower profile.", "NAME", "amateur");
   const QCommandLineOption seed("seed", "Seed of the simulation.", "N", "1");
@@ -201,9 +201,9 @@ int main(int argc, char** argv) {
     ui::set_gl_samples(n);
   }
 
-  io::LoadedConfig loaded;
+  config::LoadedConfig loaded;
   try {
-    loaded = io::load_config_with_texts(cli.value(config_opt).toStdString());
+    loaded = config::load_config_with_texts(cli.value(config_opt).toStdString());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dartcatch: %s\n", e.what());
     QMessageBox::critical(nullptr, "Dartcatch", QString::fromUtf8(e.what()));

@@ -37,7 +37,7 @@
 #include <vector>
 
 #include "common/config_node.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
 #include "io/natnet/server.hpp"
 #include "model/dartboard.hpp"
@@ -53,7 +53,7 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop = true; }
 
 struct Options {
-  std::string config_dir = io::default_config_dir().string();
+  std::string config_dir = config::default_config_dir().string();
   std::string plant = "elastic";
   int drive_port = -1;   ///< −1: drives.yaml bus.peer_port
   int engine_port = -1;  ///< −1: drives.yaml bus.local_port (0 = any port of the engine host)
@@ -128,7 +128,7 @@ bool poll_stdin(std::string& pending, std::vector<std::string>& lines) {
 
 /// The bus timing that session takeover relies on (docs/drive-bus.md, "Sessions"); throws
 /// std::invalid_argument naming the keys.
-void check_session_timing(const io::Config& config, double dt) {
+void check_session_timing(const config::Config& config, double dt) {
   const io::DriveBusParams& b = config.drive_bus;
   const double watchdog = config.drives.watchdog_cycles * dt;
   if (b.session_timeout < watchdog) {
@@ -160,7 +160,7 @@ void fault_watched_drives(runtime::SimWorld& world, std::string& axes) {
 }
 
 int run(const Options& opt) {
-  const io::Config config = io::load_config(opt.config_dir);
+  const config::Config config = config::load_config(opt.config_dir);
   const sim::PlantKind plant =
       opt.plant == "rigid" ? sim::PlantKind::kRigid : sim::PlantKind::kElastic;
   const std::optional<model::TargetArea> target = model::parse_target(opt.target);
@@ -295,7 +295,7 @@ int run(const Options& opt) {
         sleep_until_ns(deadline);
       }
     }
-    while (const tracking::CameraFrame* f = world.next_arrived_frame()) {
+    while (const CameraFrame* f = world.next_arrived_frame()) {
       (void)server.publish(*f, sim_ns());
     }
     // The ground truth of each throw, for the operator and the tests (the engine never sees it).

@@ -16,7 +16,7 @@ double since_release(double t, double release) { return t < 0.0 ? kNaN : t - rel
 
 }  // namespace
 
-CatchLoop::CatchLoop(const io::Config& config, const CatchLoopOptions& options)
+CatchLoop::CatchLoop(const config::Config& config, const CatchLoopOptions& options)
     : world_(config, options.plant, options.profile, options.seed),
       tracking_(config),
       control_(config),
@@ -57,14 +57,14 @@ const ControlRecord& CatchLoop::step() {
   const double t = world_.time();
   const double t0 = thread_cpu_seconds();
   frame_this_cycle_ = false;
-  while (const tracking::CameraFrame* f = world_.next_arrived_frame()) {
+  while (const CameraFrame* f = world_.next_arrived_frame()) {
     (void)tracking_.process(*f, control_.request());
     if (tracking_.output().has(tracking::kEventUpdateRejected)) ++updates_rejected_;
     if (tracking_.output().has(tracking::kEventFilterRestarted)) ++filter_restarts_;
     frame_this_cycle_ = true;
     frame_arrival_ns_ = f->arrival_time_ns;
     if (recorder_ != nullptr && recorder_->recording()) {
-      io::fill_frame_sample(*f, tracking_.output(), frame_sample_);
+      runtime::fill_frame_sample(*f, tracking_.output(), frame_sample_);
       world_.fill_truth(frame_sample_);
       (void)recorder_->push(frame_sample_);
     }

@@ -70,7 +70,7 @@ struct CatchLoopOptions {
 class CatchLoop {
  public:
   /// Throws std::invalid_argument (unknown profile, bad configuration).
-  CatchLoop(const io::Config& config, const CatchLoopOptions& options);
+  CatchLoop(const config::Config& config, const CatchLoopOptions& options);
 
   /// World and engine at rest at home, drives powered up (disabled), state kDisabled.
   void reset(std::uint64_t seed);

@@ -22,7 +22,7 @@ namespace {}  // namespace
 
 // ---- tracking ---------------------------------------------------------------------------------
 
-TrackingStage::TrackingStage(const io::Config& c)
+TrackingStage::TrackingStage(const config::Config& c)
     : tracker_(std::make_unique<tracking::Tracker>(c.observer, c.dart, c.board, c.robot, c.impact,
                                                    c.rotation)) {}
 
@@ -32,7 +32,7 @@ void TrackingStage::reset() {
   out_ = tracking::TrackerOutput{};
 }
 
-const TrackingMessage& TrackingStage::process(const tracking::CameraFrame& frame,
+const TrackingMessage& TrackingStage::process(const CameraFrame& frame,
                                               const TrackingRequest& req) {
   if (req.reset_count != reset_seen_) {  // as freshly built: a log from here replays exactly
     reset_seen_ = req.reset_count;
@@ -67,15 +67,15 @@ const TrackingMessage& TrackingStage::process(const tracking::CameraFrame& frame
   return msg_;
 }
 
-std::unique_ptr<PreparedTuning> prepare_tuning(const io::Config& in_force,
-                                               const io::Config& tuned) {
+std::unique_ptr<PreparedTuning> prepare_tuning(const config::Config& in_force,
+                                               const config::Config& tuned) {
   auto p = std::make_unique<PreparedTuning>();
   p->config = in_force;
   p->config.motion = tuned.motion;
   p->config.shaper = tuned.shaper;
   p->config.rotation = tuned.rotation;
   p->config.observer = tuned.observer;
-  const io::Config& c = p->config;
+  const config::Config& c = p->config;
   if (c.motion.sample_time != in_force.motion.sample_time ||
       c.shaper.sample_time != in_force.shaper.sample_time) {
     throw std::invalid_argument("tuning: the sample time cannot change while the engine runs");
@@ -97,7 +97,7 @@ void TrackingStage::apply_tuning(PreparedTuning& tuning) {
 
 // ---- control ----------------------------------------------------------------------------------
 
-ControlStage::ControlStage(const io::Config& c)
+ControlStage::ControlStage(const config::Config& c)
     : otg_(c.motion),
       shaper_(c.shaper),
       controller_(c.robot, c.controller, c.force_distribution.exact),

@@ -19,13 +19,14 @@
 #include <memory>
 #include <vector>
 
+#include "config/config.hpp"
 #include "control/controller.hpp"
-#include "io/config.hpp"
 #include "io/log/throw_log.hpp"
 #include "motion/input_shaper.hpp"
 #include "motion/trajectory_generator.hpp"
 #include "runtime/catch_supervisor.hpp"
 #include "runtime/drive_master.hpp"
+#include "runtime/log_samples.hpp"
 #include "tracking/tracker.hpp"
 
 namespace dartcatch::runtime {
@@ -40,7 +41,7 @@ namespace dartcatch::runtime {
 /// TrackingStage::apply_tuning), and what they replaced comes back in it, to be freed by its
 /// owner off those threads.
 struct PreparedTuning {
-  io::Config config;  ///< the whole configuration in force afterwards
+  config::Config config;  ///< the whole configuration in force afterwards
   motion::JerkFilterCoefficients jerk;
   motion::InputShaper::Filter shaper;
   std::unique_ptr<tracking::Tracker> tracker;
@@ -49,8 +50,8 @@ struct PreparedTuning {
 /// Takes the tunable parts of `tuned` (motion limits, jerk filter, input shaper, rotation
 /// weight, observer noise) into a copy of `in_force` and prepares them. Throws
 /// std::invalid_argument (or ConfigError) naming the field and its range. Not real-time safe.
-[[nodiscard]] std::unique_ptr<PreparedTuning> prepare_tuning(const io::Config& in_force,
-                                                             const io::Config& tuned);
+[[nodiscard]] std::unique_ptr<PreparedTuning> prepare_tuning(const config::Config& in_force,
+                                                             const config::Config& tuned);
 
 /// Control → tracking: what to aim for.
 struct TrackingRequest {
@@ -81,10 +82,10 @@ struct TrackingMessage {
 
 class TrackingStage {
  public:
-  explicit TrackingStage(const io::Config& config);
+  explicit TrackingStage(const config::Config& config);
 
   /// One camera frame. Real-time safe.
-  const TrackingMessage& process(const tracking::CameraFrame& frame, const TrackingRequest& req);
+  const TrackingMessage& process(const CameraFrame& frame, const TrackingRequest& req);
 
   /// Forgets every track and the last message (a new episode). Real-time safe.
   void reset();
@@ -120,7 +121,7 @@ struct ControlRecord {
 class ControlStage {
  public:
   /// Throws std::invalid_argument if home is outside the workspace (and what the parts throw).
-  explicit ControlStage(const io::Config& config);
+  explicit ControlStage(const config::Config& config);
 
   /// Homing at `home` with the drives' feedback `tx` (encoders), everything at rest there,
   /// state `state`.

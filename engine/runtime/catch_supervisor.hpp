@@ -34,9 +34,9 @@
 #include <cstdint>
 
 #include "control/controller.hpp"
-#include "io/runtime_params.hpp"
 #include "model/dartboard.hpp"
 #include "runtime/engine_api.hpp"
+#include "runtime/runtime_params.hpp"
 #include "tracking/tracker.hpp"
 
 namespace dartcatch::runtime {

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "common/types.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/log/throw_log.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
@@ -247,9 +247,9 @@ class Engine {
   /// of `tuned.config` replace the running ones — at once in a safe state, else queued
   /// (pending). `tuned.texts`, the files it was parsed from, go into later throw logs so that
   /// a replay uses the parameters in force.
-  virtual CommandResult apply_tuning(const io::LoadedConfig& tuned) = 0;
+  virtual CommandResult apply_tuning(const config::LoadedConfig& tuned) = 0;
   /// The configuration in force (tuning included).
-  [[nodiscard]] virtual io::Config config() const = 0;
+  [[nodiscard]] virtual config::Config config() const = 0;
   /// The files the configuration in force came from (the start's, replaced by each applied
   /// tuning's): what the throw logs carry, and what an engine that replaces this one goes on with.
   [[nodiscard]] virtual io::ConfigTexts config_texts() const = 0;
@@ -266,7 +266,7 @@ struct SimulatedEngineOptions {
 };
 
 /// The embedded simulator behind the Engine interface, real-time paced.
-[[nodiscard]] std::unique_ptr<Engine> make_simulated_engine(const io::Config& config,
+[[nodiscard]] std::unique_ptr<Engine> make_simulated_engine(const config::Config& config,
                                                             const SimulatedEngineOptions& options);
 
 struct RobotEngineOptions {
@@ -287,7 +287,7 @@ struct RobotEngineOptions {
 /// simulated engine; no simulated player (throw_now etc. are refused with the reason). Throws
 /// std::runtime_error naming the server if the sockets cannot be opened or no camera server
 /// answers within natnet.yaml's connect timeout.
-[[nodiscard]] std::unique_ptr<Engine> make_robot_engine(const io::Config& config,
+[[nodiscard]] std::unique_ptr<Engine> make_robot_engine(const config::Config& config,
                                                         const RobotEngineOptions& options);
 
 }  // namespace dartcatch::runtime

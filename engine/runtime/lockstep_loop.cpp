@@ -4,7 +4,7 @@
 
 namespace dartcatch::runtime {
 
-LockstepLoop::LockstepLoop(const io::Config& config, sim::PlantKind plant)
+LockstepLoop::LockstepLoop(const config::Config& config, sim::PlantKind plant)
     : otg_(config.motion),
       shaper_(config.shaper),
       controller_(config.robot, config.controller, config.force_distribution.exact),

@@ -12,8 +12,8 @@
 // full simulator will take the plant's place behind the drive-bus interface (open issues).
 // Real-time safe after construction (no allocation in step).
 
+#include "config/config.hpp"
 #include "control/controller.hpp"
-#include "io/config.hpp"
 #include "motion/input_shaper.hpp"
 #include "motion/trajectory_generator.hpp"
 #include "sim/robot_plant.hpp"
@@ -36,7 +36,8 @@ struct CycleRecord {
 class LockstepLoop {
  public:
   /// Throws std::invalid_argument on inconsistent parameters (see the components).
-  explicit LockstepLoop(const io::Config& config, sim::PlantKind plant = sim::PlantKind::kRigid);
+  explicit LockstepLoop(const config::Config& config,
+                        sim::PlantKind plant = sim::PlantKind::kRigid);
 
   /// Everything at rest at `pose`: plant, generator, controller (homing at that pose).
   void reset(const Pose& pose = Pose::Zero());

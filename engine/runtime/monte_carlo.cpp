@@ -16,7 +16,7 @@ std::uint64_t throw_seed(std::uint64_t seed, int index) {
   return z ^ (z >> 31);
 }
 
-std::vector<ThrowReport> run_monte_carlo(const io::Config& config, const MonteCarloOptions& o,
+std::vector<ThrowReport> run_monte_carlo(const config::Config& config, const MonteCarloOptions& o,
                                          const std::function<void(int, int)>& progress) {
   if (o.throws <= 0) throw std::invalid_argument("the number of throws must be positive");
   if (!model::is_target(o.target)) throw std::invalid_argument("not one of the 82 target areas");

@@ -32,7 +32,7 @@ struct MonteCarloOptions {
 /// Runs the throws; `progress(done, total)` is called from worker threads (serialised) after
 /// each throw if given. Reports are in throw order.
 [[nodiscard]] std::vector<ThrowReport> run_monte_carlo(
-    const io::Config& config, const MonteCarloOptions& options,
+    const config::Config& config, const MonteCarloOptions& options,
     const std::function<void(int, int)>& progress = {});
 
 /// Percentile q ∈ [0, 1] of the finite values (linear interpolation); NaN if there are none.

@@ -75,7 +75,7 @@ namespace {
 
 class PacedEngine final : public Engine {
  public:
-  PacedEngine(const io::Config& config, std::unique_ptr<PacedBackend> backend,
+  PacedEngine(const config::Config& config, std::unique_ptr<PacedBackend> backend,
               const PacedEngineOptions& options)
       : config_(config),
         texts_(options.config_texts),
@@ -222,7 +222,7 @@ class PacedEngine final : public Engine {
 
   [[nodiscard]] std::vector<std::string> profiles() const override { return backend_->profiles(); }
 
-  CommandResult apply_tuning(const io::LoadedConfig& tuned) override {
+  CommandResult apply_tuning(const config::LoadedConfig& tuned) override {
     // Validated and built here, off the real-time threads (throws with the field's name and
     // range); handed over through tuning_slot_ (docs/runtime.md "Live tuning").
     std::unique_ptr<PreparedTuning> p;
@@ -262,7 +262,7 @@ class PacedEngine final : public Engine {
             "pending: applied when the system is in a safe state (ready, disabled or fault)"};
   }
 
-  [[nodiscard]] io::Config config() const override {
+  [[nodiscard]] config::Config config() const override {
     const std::lock_guard lock(pending_mutex_);
     return config_;
   }
@@ -280,7 +280,7 @@ class PacedEngine final : public Engine {
     return {CommandResult::Kind::kRefused, "no simulated player: this engine drives a robot"};
   }
 
-  static PeriodicThreadParams control_params(const io::Config& c) {
+  static PeriodicThreadParams control_params(const config::Config& c) {
     PeriodicThreadParams p;
     p.period_ns = std::llround(c.controller.sample_time * 1e9);
     p.policy = c.realtime.overrun_policy;
@@ -288,7 +288,7 @@ class PacedEngine final : public Engine {
                                       c.realtime.prefault_heap_bytes);
     return p;
   }
-  static PeriodicThreadParams tracking_params(const io::Config& c) {
+  static PeriodicThreadParams tracking_params(const config::Config& c) {
     PeriodicThreadParams p;
     p.period_ns = 250'000;  // polls the backend's frames at 4 kHz: ≤ 250 µs added latency
     p.policy = OverrunPolicy::kSkip;
@@ -759,13 +759,13 @@ class PacedEngine final : public Engine {
       out.msg = tracking_.process(frame_, req);
       out.handed_ns = handed;
       tracking_in_.commit();
-      io::fill_frame_sample(frame_, tracking_.output(), frame_out_.sample);
+      runtime::fill_frame_sample(frame_, tracking_.output(), frame_out_.sample);
       frame_out_.reset_count = req.reset_count;
       if (!frames_.push(frame_out_)) frames_dropped_.fetch_add(1, std::memory_order_relaxed);
     }
   }
 
-  io::Config config_;
+  config::Config config_;
   io::ConfigTexts texts_;
   PacedEngineOptions options_;
   std::unique_ptr<PacedBackend> backend_;
@@ -804,7 +804,7 @@ class PacedEngine final : public Engine {
   std::atomic<std::uint8_t> state_{0};
 
   // Control ↔ tracking.
-  tracking::CameraFrame frame_;                   ///< tracking thread
+  CameraFrame frame_;                             ///< tracking thread
   ProcessedFrame frame_out_;                      ///< tracking thread
   SpscRing<ProcessedFrame, 128> frames_;          ///< tracking → control (0.35 s of frames)
   std::atomic<std::uint64_t> frames_dropped_{0};  ///< tracking thread: ring full
@@ -865,7 +865,7 @@ class PacedEngine final : public Engine {
 
 }  // namespace
 
-std::unique_ptr<Engine> make_paced_engine(const io::Config& config,
+std::unique_ptr<Engine> make_paced_engine(const config::Config& config,
                                           std::unique_ptr<PacedBackend> backend,
                                           const PacedEngineOptions& options) {
   return std::make_unique<PacedEngine>(config, std::move(backend), options);

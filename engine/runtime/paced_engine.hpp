@@ -71,7 +71,7 @@ class PacedBackend {
   /// Tracking thread: the next camera frame that has arrived, on the engine clock, and the
   /// CLOCK_MONOTONIC time it reached the engine [ns] (the latency's start); false if none.
   /// Real-time safe.
-  [[nodiscard]] virtual bool poll_frame(tracking::CameraFrame& out, std::int64_t& handed_ns) = 0;
+  [[nodiscard]] virtual bool poll_frame(CameraFrame& out, std::int64_t& handed_ns) = 0;
   /// Camera frames arrive (no stream timeout). Real-time safe.
   [[nodiscard]] virtual bool camera_link_ok() const = 0;
 
@@ -109,7 +109,7 @@ struct PacedEngineOptions {
 };
 
 /// The engine: both threads, the state machine, the flight recorder. Owns the backend.
-[[nodiscard]] std::unique_ptr<Engine> make_paced_engine(const io::Config& config,
+[[nodiscard]] std::unique_ptr<Engine> make_paced_engine(const config::Config& config,
                                                         std::unique_ptr<PacedBackend> backend,
                                                         const PacedEngineOptions& options);
 

@@ -60,7 +60,7 @@ void parse_endpoint(const std::string& text, const char* what, std::string& host
 
 class RobotBackend final : public PacedBackend {
  public:
-  RobotBackend(const io::Config& config, const RobotEngineOptions& options)
+  RobotBackend(const config::Config& config, const RobotEngineOptions& options)
       : natnet_(natnet_params(config, options)),
         bus_params_(bus_params(config, options)),
         bus_(bus_params_),
@@ -109,7 +109,7 @@ class RobotBackend final : public PacedBackend {
   }
   void command(const cia402::RxArray& rx) override { status_ = bus_.exchange(rx, tx_); }
 
-  [[nodiscard]] bool poll_frame(tracking::CameraFrame& out, std::int64_t& handed_ns) override {
+  [[nodiscard]] bool poll_frame(CameraFrame& out, std::int64_t& handed_ns) override {
     if (!frames_.pop(out)) return false;
     handed_ns = out.arrival_time_ns + epoch_ns_;
     return true;
@@ -135,7 +135,8 @@ class RobotBackend final : public PacedBackend {
   [[nodiscard]] const char* profile() const override { return ""; }
 
  private:
-  static io::natnet::NatNetParams natnet_params(const io::Config& c, const RobotEngineOptions& o) {
+  static io::natnet::NatNetParams natnet_params(const config::Config& c,
+                                                const RobotEngineOptions& o) {
     io::natnet::NatNetParams p = c.natnet;
     if (!o.camera_server.empty()) {
       parse_endpoint(o.camera_server, "camera server", p.server_address, p.command_port);
@@ -156,7 +157,7 @@ class RobotBackend final : public PacedBackend {
     }
     return p;
   }
-  static io::DriveBusParams bus_params(const io::Config& c, const RobotEngineOptions& o) {
+  static io::DriveBusParams bus_params(const config::Config& c, const RobotEngineOptions& o) {
     io::DriveBusParams p = c.drive_bus;
     p.backend = io::DriveBusBackend::kUdp;
     p.reply_wait = 0.0;  // paced by the clock: never wait for the peer inside a cycle
@@ -201,9 +202,9 @@ class RobotBackend final : public PacedBackend {
   RtRequest rt_;
   cia402::TxArray tx_{};
   io::BusStatus status_ = io::BusStatus::kTimeout;
-  SpscRing<tracking::CameraFrame, 64> frames_;  ///< receiver → tracking thread
-  tracking::CameraFrame slot_;                  ///< receiver thread
-  std::uint64_t dropped_ = 0;                   ///< receiver thread: ring full
+  SpscRing<CameraFrame, 64> frames_;  ///< receiver → tracking thread
+  CameraFrame slot_;                  ///< receiver thread
+  std::uint64_t dropped_ = 0;         ///< receiver thread: ring full
   std::atomic<bool> camera_ok_{true};
   std::atomic<bool> stop_{false};
   std::thread receiver_;
@@ -211,7 +212,7 @@ class RobotBackend final : public PacedBackend {
 
 }  // namespace
 
-std::unique_ptr<Engine> make_robot_engine(const io::Config& config,
+std::unique_ptr<Engine> make_robot_engine(const config::Config& config,
                                           const RobotEngineOptions& options) {
   PacedEngineOptions o;
   o.auto_enable = options.auto_enable;

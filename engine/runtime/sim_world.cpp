@@ -9,7 +9,7 @@ namespace {
 std::int64_t to_ns(double t) { return std::llround(t * 1e9); }
 }  // namespace
 
-SimWorld::SimWorld(const io::Config& config, sim::PlantKind plant, std::string_view profile,
+SimWorld::SimWorld(const config::Config& config, sim::PlantKind plant, std::string_view profile,
                    std::uint64_t seed)
     : thrower_params_(config.thrower_sim),
       dart_(config.dart),
@@ -63,7 +63,7 @@ void SimWorld::expose_until(double t) {
       head_ = (head_ + 1) % kInFlight;
       --count_;
     }
-    tracking::CameraFrame& f = in_flight_[static_cast<std::size_t>((head_ + count_) % kInFlight)];
+    CameraFrame& f = in_flight_[static_cast<std::size_t>((head_ + count_) % kInFlight)];
     cameras_.capture(std::span<const Vec3>(markers.data(), static_cast<std::size_t>(n)), f);
     if (!cameras_silent_) ++count_;  // a silent stream: exposed, never delivered
   }
@@ -89,9 +89,9 @@ void SimWorld::advance_without_data() {
   if (dart_visible_) thrower_->advance(time_, plant_->pose());
 }
 
-const tracking::CameraFrame* SimWorld::next_arrived_frame() {
+const CameraFrame* SimWorld::next_arrived_frame() {
   if (count_ == 0) return nullptr;
-  const tracking::CameraFrame& f = in_flight_[static_cast<std::size_t>(head_)];
+  const CameraFrame& f = in_flight_[static_cast<std::size_t>(head_)];
   if (f.arrival_time_ns > to_ns(time_)) return nullptr;
   delivered_ = f;
   head_ = (head_ + 1) % kInFlight;

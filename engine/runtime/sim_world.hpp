@@ -19,21 +19,21 @@
 #include <memory>
 #include <string_view>
 
+#include "common/camera_frame.hpp"
 #include "common/cia402.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/log/throw_log.hpp"
 #include "sim/camera_system.hpp"
 #include "sim/cia402_drive.hpp"
 #include "sim/robot_plant.hpp"
 #include "sim/thrower.hpp"
-#include "tracking/camera_frame.hpp"
 
 namespace dartcatch::runtime {
 
 class SimWorld {
  public:
   /// Throws std::invalid_argument (unknown profile, unrealisable home pose, …).
-  SimWorld(const io::Config& config, sim::PlantKind plant, std::string_view profile,
+  SimWorld(const config::Config& config, sim::PlantKind plant, std::string_view profile,
            std::uint64_t seed);
 
   /// Everything at rest at `home`, time 0, no dart, cameras restarted with `seed`.
@@ -51,7 +51,7 @@ class SimWorld {
   void set_cameras_silent(bool silent) { cameras_silent_ = silent; }
 
   /// The next frame that has arrived by now (arrival ≤ time()), or nullptr. Real-time safe.
-  [[nodiscard]] const tracking::CameraFrame* next_arrived_frame();
+  [[nodiscard]] const CameraFrame* next_arrived_frame();
 
   /// A throw starts at time t0 [s] (the player picks up a dart). Real-time safe.
   void start_throw(std::uint64_t seed, double t0, const model::TargetArea& target);
@@ -89,9 +89,9 @@ class SimWorld {
   long cycle_ = 0;
   bool dart_visible_ = false;
   static constexpr int kInFlight = 16;  ///< frames in flight (5 ms at 360 Hz: ≤ 2)
-  std::array<tracking::CameraFrame, kInFlight> in_flight_{};
+  std::array<CameraFrame, kInFlight> in_flight_{};
   int head_ = 0, count_ = 0;
-  tracking::CameraFrame delivered_{};
+  CameraFrame delivered_{};
   std::uint64_t frames_dropped_ = 0;  ///< in-flight queue full (never expected)
 };
 

@@ -25,13 +25,13 @@ constexpr double kPullDelay = 1.0;
 
 /// A camera frame with the wall-clock time it was handed to the tracking thread.
 struct TimedFrame {
-  tracking::CameraFrame frame;
+  CameraFrame frame;
   std::int64_t handed_ns = 0;
 };
 
 class SimulatedBackend final : public PacedBackend {
  public:
-  SimulatedBackend(const io::Config& config, const SimulatedEngineOptions& options)
+  SimulatedBackend(const config::Config& config, const SimulatedEngineOptions& options)
       : config_(config),
         world_(config, sim::PlantKind::kElastic, options.profile, options.seed),
         seed_(options.seed),
@@ -48,14 +48,14 @@ class SimulatedBackend final : public PacedBackend {
 
   void command(const cia402::RxArray& rx) override {
     world_.advance(rx);
-    while (const tracking::CameraFrame* f = world_.next_arrived_frame()) {
+    while (const CameraFrame* f = world_.next_arrived_frame()) {
       slot_.frame = *f;
       slot_.handed_ns = monotonic_ns();
       (void)frames_.push(slot_);
     }
   }
 
-  [[nodiscard]] bool poll_frame(tracking::CameraFrame& out, std::int64_t& handed_ns) override {
+  [[nodiscard]] bool poll_frame(CameraFrame& out, std::int64_t& handed_ns) override {
     if (!frames_.pop(popped_)) return false;
     out = popped_.frame;
     handed_ns = popped_.handed_ns;
@@ -147,7 +147,7 @@ class SimulatedBackend final : public PacedBackend {
  private:
   [[nodiscard]] bool idle() const { return !in_progress_ && !world_.dart_visible(); }
 
-  io::Config config_;
+  config::Config config_;
   SimWorld world_;
   std::uint64_t seed_;
   std::uint64_t throw_seed_;
@@ -163,7 +163,7 @@ class SimulatedBackend final : public PacedBackend {
 
 }  // namespace
 
-std::unique_ptr<Engine> make_simulated_engine(const io::Config& config,
+std::unique_ptr<Engine> make_simulated_engine(const config::Config& config,
                                               const SimulatedEngineOptions& options) {
   PacedEngineOptions o;
   o.seed = options.seed;

@@ -8,7 +8,7 @@
 namespace dartcatch::sim {
 namespace {
 
-const tracking::CameraParams& checked(const tracking::CameraParams& p) {
+const sim::CameraParams& checked(const sim::CameraParams& p) {
   auto fail = [](const char* what) {
     throw std::invalid_argument(std::string("CameraSystem: ") + what);
   };
@@ -25,8 +25,8 @@ const tracking::CameraParams& checked(const tracking::CameraParams& p) {
   if (!(p.latency_min >= 0.0 && p.latency_max >= p.latency_min && p.latency_jitter >= 0.0)) {
     fail("latency needs 0 <= min <= max and jitter >= 0 [s]");
   }
-  if (p.board_marker_count < 0 || p.board_marker_count > tracking::kMaxStaticMarkers ||
-      p.frame_marker_count < 0 || p.frame_marker_count > tracking::kMaxStaticMarkers) {
+  if (p.board_marker_count < 0 || p.board_marker_count > sim::kMaxStaticMarkers ||
+      p.frame_marker_count < 0 || p.frame_marker_count > sim::kMaxStaticMarkers) {
     fail("static marker counts must lie in [0, kMaxStaticMarkers]");
   }
   return p;
@@ -34,7 +34,7 @@ const tracking::CameraParams& checked(const tracking::CameraParams& p) {
 
 }  // namespace
 
-CameraSystem::CameraSystem(const tracking::CameraParams& params, std::uint64_t seed)
+CameraSystem::CameraSystem(const sim::CameraParams& params, std::uint64_t seed)
     : params_(checked(params)), model_(params_), rng_(seed) {}
 
 void CameraSystem::reset(std::uint64_t seed) {
@@ -47,8 +47,8 @@ double CameraSystem::next_exposure_time() const {
   return static_cast<double>(frame_) / params_.rate;
 }
 
-void CameraSystem::capture(std::span<const Vec3> true_markers, tracking::CameraFrame& out) {
-  std::array<Vec3, 2 * tracking::kMaxStaticMarkers> fixed;
+void CameraSystem::capture(std::span<const Vec3> true_markers, CameraFrame& out) {
+  std::array<Vec3, 2 * sim::kMaxStaticMarkers> fixed;
   std::size_t n = 0;
   const double c = std::cos(board_pose_[2]), s = std::sin(board_pose_[2]);
   for (int i = 0; i < params_.board_marker_count; ++i) {  // r + R(φ) b

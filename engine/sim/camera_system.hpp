@@ -4,8 +4,8 @@
 // with the noise model of resources/config/camera.yaml — per-axis Gaussian noise, missing markers
 // as a two-state Markov chain per marker (bursts), 0..n ghosts, optional static markers on the
 // board and on the frame (camera.yaml static_markers, default none), shuffled order, latency
-// min..max plus jitter. The corruption itself is tracking::CameraModel, shared with the
-// synthetic throws of tracking::ThrowGenerator.
+// min..max plus jitter. The corruption itself is sim::CameraModel, shared with the
+// synthetic throws of sim::ThrowGenerator.
 //
 // Time base: simulation seconds → ns as llround(t · 1e9). Real-time: capture() and the setters do
 // not allocate, throw or lock.
@@ -13,11 +13,11 @@
 #include <cstdint>
 #include <span>
 
+#include "common/camera_frame.hpp"
 #include "common/types.hpp"
-#include "tracking/camera_frame.hpp"
-#include "tracking/camera_model.hpp"
-#include "tracking/camera_params.hpp"
-#include "tracking/throw_sampling.hpp"
+#include "sim/camera_model.hpp"
+#include "sim/camera_params.hpp"
+#include "sim/throw_sampling.hpp"
 
 namespace dartcatch::sim {
 
@@ -25,7 +25,7 @@ class CameraSystem {
  public:
   /// Throws std::invalid_argument if params are impossible (rate ≤ 0, negative σ, …) — the
   /// YAML parser already refuses them naming the key; this guards hand-built params.
-  CameraSystem(const tracking::CameraParams& params, std::uint64_t seed);
+  CameraSystem(const sim::CameraParams& params, std::uint64_t seed);
 
   /// Mid-exposure time of the next frame [s] (a 1/rate grid from t = 0).
   [[nodiscard]] double next_exposure_time() const;
@@ -34,21 +34,21 @@ class CameraSystem {
   /// missing markers (bursty Markov chain), 0..n ghosts, static markers, shuffled order,
   /// frame_number increasing, capture_time_ns = exposure time, arrival_time_ns = exposure +
   /// latency (min..max + jitter). Arrival times are non-decreasing. No allocation. Markers
-  /// beyond the frame's capacity (tracking::kMaxFrameMarkers) are dropped.
-  void capture(std::span<const Vec3> true_markers, tracking::CameraFrame& out);
+  /// beyond the frame's capacity (kMaxFrameMarkers) are dropped.
+  void capture(std::span<const Vec3> true_markers, CameraFrame& out);
 
   /// Board pose [x [m], y [m], φ [rad]] the static board markers follow (default 0).
   void set_board_pose(const Pose& pose) { board_pose_ = pose; }
   /// Starts over at t = 0, frame 0, with this seed.
   void reset(std::uint64_t seed);
 
-  [[nodiscard]] const tracking::CameraParams& params() const { return params_; }
+  [[nodiscard]] const sim::CameraParams& params() const { return params_; }
   [[nodiscard]] std::int64_t frames_captured() const { return frame_; }
 
  private:
-  tracking::CameraParams params_;
-  tracking::CameraModel model_;
-  tracking::ThrowRng rng_;
+  sim::CameraParams params_;
+  sim::CameraModel model_;
+  sim::ThrowRng rng_;
   std::int64_t frame_ = 0;
   Pose board_pose_ = Pose::Zero();
 };

@@ -124,7 +124,7 @@ class Cia402Drive {
 };
 
 /// Six drives stepping with a plant, one control cycle per advance(). Owns no clock: the
-/// caller (a lockstep loop, io::InProcessDriveBus's user, or dartcatch-sim) decides when a
+/// caller (a lockstep loop, sim::InProcessDriveBus's user, or dartcatch-sim) decides when a
 /// cycle passes. Real-time safe after construction.
 class DriveSet {
  public:

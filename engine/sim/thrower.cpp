@@ -78,19 +78,19 @@ SimulatedThrower::SimulatedThrower(const ThrowerSimParams& params, const model::
 }
 
 void SimulatedThrower::start(std::uint64_t seed, double t0, const model::TargetArea& target) {
-  const tracking::ThrowerParams& tp = profile_.throws;
+  const sim::ThrowerParams& tp = profile_.throws;
   rng_.seed(seed);
   const double z_p = board_.params().surface_z;
   double t_hold = 0.0, roll = 0.0;
   model::DartParams dp = nominal_.params();
-  tracking::ThrowSample sample;
-  tracking::Aim aim;
+  sim::ThrowSample sample;
+  sim::Aim aim;
   DartState z_r = DartState::Zero();
   // A draw the aiming cannot solve (the estimator's model does not reach the aim point at that
   // speed and height: no release direction within kMaxElevation hits it) is drawn again; after
   // kMaxDraws the last one is thrown as it is (draw().aim_error tells).
   for (int attempt = 0; attempt < kMaxDraws; ++attempt) {
-    sample = tracking::sample_release(rng_, tp);
+    sample = sim::sample_release(rng_, tp);
     sample.position.x() += profile_.release_x_offset;
     sample.omega2 += profile_.yaw_rate_mean;
     t_hold = rng_.uniform(tp.handheld_duration[0], tp.handheld_duration[1]);
@@ -110,11 +110,11 @@ void SimulatedThrower::start(std::uint64_t seed, double t0, const model::TargetA
       sample.omega2 = -sample.omega2;
       roll = -roll;
     }
-    aim = tracking::aim_release(nominal_, sample, z_p);
-    z_r = tracking::release_state(sample, aim.elevation, aim.azimuth);
+    aim = sim::aim_release(nominal_, sample, z_p);
+    z_r = sim::release_state(sample, aim.elevation, aim.azimuth);
     DartState hit;
     double t_hit = 0.0;
-    draw_.aim_error = tracking::fly_to_board(nominal_, z_r, z_p, 2e-3, 3.0, &hit, &t_hit)
+    draw_.aim_error = sim::fly_to_board(nominal_, z_r, z_p, 2e-3, 3.0, &hit, &t_hit)
                           ? (nominal_.tip(hit).head<2>() - sample.aim_point).norm()
                           : std::numeric_limits<double>::infinity();
     draw_.redraws = attempt;
@@ -196,8 +196,8 @@ bool SimulatedThrower::fly(double t, double level, double* t_cross, TrueState* s
       TrueState zs = s_;
       double h = 0.0;
       if (h0 > 0.0) {  // (always, after a step that ended above)
-        h = tracking::refine_crossing([&](double len) { return rk4(s_, len); }, height, step_, h0,
-                                      hn, &zs);
+        h = sim::refine_crossing([&](double len) { return rk4(s_, len); }, height, step_, h0, hn,
+                                 &zs);
       }
       if (t_k + h <= t) {
         *t_cross = t_k + h;

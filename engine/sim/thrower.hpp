@@ -8,7 +8,7 @@
 // ESTIMATOR's nominal model (Eq. 6.21 with dart.yaml's constants) would hit the sampled aim
 // point; the true dart then deviates: per-throw perturbed C_f, C_d, C_l, quadratic drag along
 // the dart axis and the gyroscopic pitch–yaw coupling of a spinning dart, which the thesis
-// neglects. Sampling, aiming and the hand motion are shared with tracking::ThrowGenerator
+// neglects. Sampling, aiming and the hand motion are shared with sim::ThrowGenerator
 // (tracking/throw_sampling.hpp), so a profile means the same in both.
 //
 // Frames: positions in the camera (= robot at rest, inertial) frame; the board pose [x, y, φ]
@@ -27,8 +27,8 @@
 #include "common/types.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
+#include "sim/throw_sampling.hpp"
 #include "sim/thrower_params.hpp"
-#include "tracking/throw_sampling.hpp"
 
 namespace dartcatch::sim {
 
@@ -48,7 +48,7 @@ struct ThrowOutcome {
 
 /// What the thrower drew for the current throw (ground truth for logs and tests).
 struct ThrowDraw {
-  tracking::ThrowSample sample;  ///< release sample (right-handed, before mirroring)
+  sim::ThrowSample sample;  ///< release sample (right-handed, before mirroring)
   model::DartState release_state = model::DartState::Zero();  ///< as released (mirrored)
   double elevation = 0.0;                  ///< release velocity above horizontal [rad]
   double speed = 0.0;                      ///< release speed [m/s]
@@ -109,8 +109,8 @@ class SimulatedThrower {
   model::DartModel nominal_;     ///< the estimator's model (aiming)
   model::DartModel true_model_;  ///< this throw's perturbed constants
   model::Dartboard board_;
-  tracking::ThrowRng rng_;
-  tracking::HandMotion hand_;
+  sim::ThrowRng rng_;
+  sim::HandMotion hand_;
 
   ThrowPhase phase_ = ThrowPhase::kIdle;
   model::TargetArea target_{};

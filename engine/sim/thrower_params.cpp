@@ -30,7 +30,7 @@ ThrowerSimParams parse_thrower_sim_params(const ConfigNode& node) {
     p.roll_rate_mean = s.number("roll_rate_mean", -500.0, 500.0, "rad/s");
     p.roll_rate_spread = s.number("roll_rate_spread", 0.0, 500.0, "rad/s");
     s.reject_unknown_keys();
-    p.throws = tracking::parse_thrower_params(n, after_impact);  // rejects unknown keys of n
+    p.throws = sim::parse_thrower_params(n, after_impact);  // rejects unknown keys of n
     out.profiles.push_back(std::move(p));
   }
   if (out.find("amateur") == nullptr) {

@@ -9,22 +9,22 @@
 
 #include "common/config_node.hpp"
 #include "common/types.hpp"
-#include "tracking/synthetic_throw_params.hpp"
+#include "sim/synthetic_throw_params.hpp"
 
 namespace dartcatch::sim {
 
-/// One player. The release spread is the tracking::ThrowerParams of ThrowGenerator; the extra
+/// One player. The release spread is the sim::ThrowerParams of ThrowGenerator; the extra
 /// keys give the throw a hand: a right-handed throw is sampled, then a left-handed profile
 /// mirrors it in x (x → −x, ẋ → −ẋ, ψ → −ψ, ω₂ → −ω₂, roll rate → −roll rate).
 struct ThrowerProfile {
-  std::string name;                ///< "amateur", "fast", …
-  tracking::ThrowerParams throws;  ///< release spread (handheld, release, after_impact)
-  bool left_handed = false;        ///< mirror every sampled throw in x
-  double release_x_offset = 0.0;   ///< centre of the release x of a right-hander [m]
-  double launch_x_offset = 0.0;    ///< the launch starts this far further in x [m]
-  double yaw_rate_mean = 0.0;      ///< mean ω₂ at release of a right-hander [rad/s]
-  double roll_rate_mean = 0.0;     ///< spin p about the dart axis at release [rad/s]
-  double roll_rate_spread = 0.0;   ///< … ± uniform spread [rad/s]
+  std::string name;               ///< "amateur", "fast", …
+  sim::ThrowerParams throws;      ///< release spread (handheld, release, after_impact)
+  bool left_handed = false;       ///< mirror every sampled throw in x
+  double release_x_offset = 0.0;  ///< centre of the release x of a right-hander [m]
+  double launch_x_offset = 0.0;   ///< the launch starts this far further in x [m]
+  double yaw_rate_mean = 0.0;     ///< mean ω₂ at release of a right-hander [rad/s]
+  double roll_rate_mean = 0.0;    ///< spin p about the dart axis at release [rad/s]
+  double roll_rate_spread = 0.0;  ///< … ± uniform spread [rad/s]
 };
 
 /// The true dart: what the estimator's model (Eq. 6.21) leaves out (docs/simulator.md).

@@ -21,7 +21,7 @@
 #include <array>
 #include <bitset>
 
-#include "tracking/camera_frame.hpp"
+#include "common/camera_frame.hpp"
 #include "tracking/observer_params.hpp"
 
 namespace dartcatch::tracking {

@@ -19,10 +19,10 @@
 #include <array>
 #include <cstdint>
 
+#include "common/camera_frame.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
-#include "tracking/camera_frame.hpp"
 #include "tracking/dart_observer.hpp"
 #include "tracking/impact_predictor.hpp"
 #include "tracking/marker_assignment.hpp"

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "config/config.hpp"
 #include "engine/io/log_test_util.hpp"
-#include "io/config.hpp"
 #include "io/log/throw_log.hpp"
 
 namespace dartcatch {
@@ -276,7 +276,7 @@ TEST(CliConsole, QueuedTuningsAddUpAndReachTheThrowLog) {
     if (e.path().extension() == ".h5" && e.path().filename() > newest.filename()) newest = e.path();
   }
   ASSERT_FALSE(newest.empty()) << "no throw log in " << logs.path;
-  const io::Config logged = io::load_config_from_texts(io::read_throw_log(newest).config);
+  const config::Config logged = config::load_config_from_texts(io::read_throw_log(newest).config);
   EXPECT_DOUBLE_EQ(logged.motion.limits.v_max, 1.5) << newest;
   EXPECT_DOUBLE_EQ(logged.motion.limits.a_max, 20.0) << newest;
 }

@@ -9,7 +9,7 @@
 #include <ctime>
 
 #include "bench/bench_util.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "runtime/catch_loop.hpp"
 #include "runtime/drive_master.hpp"
 
@@ -23,7 +23,7 @@ double cpu_seconds() {
 }
 
 void BM_catch_throw(benchmark::State& state) {
-  const io::Config cfg = io::load_config();
+  const config::Config cfg = config::load_config();
   const model::TargetArea t20{model::Ring::kTriple, 20};
   double simulated = 0.0, cpu = 0.0;
   std::uint64_t seed = 1;
@@ -41,7 +41,7 @@ void BM_catch_throw(benchmark::State& state) {
 BENCHMARK(BM_catch_throw)->Unit(benchmark::kMillisecond)->Iterations(20);
 
 void BM_catch_cycle(benchmark::State& state) {
-  const io::Config cfg = io::load_config();
+  const config::Config cfg = config::load_config();
   const model::TargetArea t20{model::Ring::kTriple, 20};
   runtime::CatchLoop loop(cfg, {});
   bench::TailRecorder tail;
@@ -78,7 +78,7 @@ namespace {
 /// 32 kHz, the thrower's true dart, 360 Hz cameras, for one throw of ≈ 2 s; the drives hold the
 /// plant's static torques (no engine in the loop). realtime_factor = simulated s per CPU s.
 void BM_sim_world_throw(benchmark::State& state) {
-  const io::Config cfg = io::load_config();
+  const config::Config cfg = config::load_config();
   const model::TargetArea t20{model::Ring::kTriple, 20};
   runtime::SimWorld world(cfg, sim::PlantKind::kElastic, "amateur", 1);
   runtime::DriveMaster master(cfg.drives.encoder_counts);

@@ -11,7 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_util.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
 #include "sim/cia402_drive.hpp"
 #include "sim/elastic_plant.hpp"
@@ -20,8 +20,8 @@ namespace {
 
 using namespace dartcatch;
 
-const io::Config& config() {
-  static const io::Config c = io::load_config();
+const config::Config& config() {
+  static const config::Config c = config::load_config();
   return c;
 }
 
@@ -62,7 +62,7 @@ void enable(sim::DriveSet& drives, sim::RobotPlant& plant) {
 }
 
 void run_drive_set(benchmark::State& state, sim::RobotPlant& plant) {
-  const io::Config& c = config();
+  const config::Config& c = config();
   sim::DriveSet drives(c.drives, 1.0 / c.controller.sample_time, c.simulator.plant_rate);
   drives.reset(plant);
   enable(drives, plant);

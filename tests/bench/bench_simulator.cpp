@@ -6,15 +6,15 @@
 #include <array>
 
 #include "bench/bench_util.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "sim/camera_system.hpp"
 #include "sim/thrower.hpp"
 
 namespace dartcatch {
 namespace {
 
-const io::Config& config() {
-  static const io::Config c = io::load_config();
+const config::Config& config() {
+  static const config::Config c = config::load_config();
   return c;
 }
 
@@ -22,7 +22,7 @@ const io::Config& config() {
 static void BM_camera_capture(benchmark::State& state) {
   sim::CameraSystem cams(config().camera, 1);
   const std::array<Vec3, 3> dart{Vec3(0.0, 0.1, 1.5), Vec3(0.0, 0.12, 1.55), Vec3(0.0, 0.13, 1.6)};
-  tracking::CameraFrame f;
+  CameraFrame f;
   bench::TailRecorder tail;
   for (auto _ : state) {
     const auto t0 = bench::now();
@@ -38,7 +38,7 @@ BENCHMARK(BM_camera_capture);
 /// (the internal grid is 8 kHz) plus the partial step to the call time. Throws are restarted
 /// outside the timing when the dart has hit the board.
 static void BM_thrower_advance_8khz(benchmark::State& state) {
-  const io::Config& c = config();
+  const config::Config& c = config();
   sim::SimulatedThrower th(c.thrower_sim, c.dart, c.board, "amateur");
   const model::TargetArea t20{model::Ring::kTriple, 20};
   std::uint64_t seed = 1;
@@ -68,7 +68,7 @@ BENCHMARK(BM_thrower_advance_8khz);
 /// A whole throw: start() (sampling and the aiming iteration) and the flight to the board,
 /// advanced at 360 Hz (the result does not depend on the call rate).
 static void BM_thrower_whole_throw(benchmark::State& state) {
-  const io::Config& c = config();
+  const config::Config& c = config();
   sim::SimulatedThrower th(c.thrower_sim, c.dart, c.board, "amateur");
   const model::TargetArea t20{model::Ring::kTriple, 20};
   std::uint64_t seed = 1;

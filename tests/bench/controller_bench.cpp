@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "runtime/lockstep_loop.hpp"
 
 namespace dartcatch {
@@ -15,7 +15,7 @@ namespace {
 // Records the Eq. 7.1 move in closed loop, then replays its (set-point, measurement) pairs
 // through a fresh controller: realistic warm starts and force distributions at speed.
 void BM_controller_step(benchmark::State& state) {
-  const io::Config cfg = io::load_config();
+  const config::Config cfg = config::load_config();
   runtime::LockstepLoop loop(cfg);
   std::vector<control::ControllerSetpoint> sps;
   std::vector<control::ControllerMeasurement> ms;
@@ -54,7 +54,7 @@ namespace {
 // plant_rate/rate plant steps. The simulator issue asks for ≥ 20× real time: ≤ 6.25 µs per cycle
 // for the robot's part of the budget.
 void lockstep_cycle(benchmark::State& state, sim::PlantKind kind) {
-  const io::Config cfg = io::load_config();
+  const config::Config cfg = config::load_config();
   runtime::LockstepLoop loop(cfg, kind);
   const Pose targets[2] = {Pose(0.1, 0.0, 0.0), Pose(0.0, 0.1, 0.3)};
   int k = 0;

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "model/dart_model.hpp"
 #include "tracking/impact_predictor.hpp"
 #include "tracking/rotation_planner.hpp"
@@ -20,8 +20,8 @@ namespace {
 
 using model::DartState;
 
-const io::Config& config() {
-  static const io::Config c = io::load_config();
+const config::Config& config() {
+  static const config::Config c = config::load_config();
   return c;
 }
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "model/cable_robot.hpp"
 #include "model/forward_kinematics.hpp"
 
@@ -14,7 +14,7 @@ namespace dartcatch {
 namespace {
 
 const model::CableRobot& robot() {
-  static const model::CableRobot r(io::load_config().robot);
+  static const model::CableRobot r(config::load_config().robot);
   return r;
 }
 

@@ -1,15 +1,15 @@
 // Re-run of a logged throw (issue 8 "Replay and inspection"): what the replay window's Re-run
-// costs — io::replay_tracking on the logged frames (BM_rerun_tracking) and runtime::rerun_motion,
-// two runs of the control stage and the elastic plant over the logged cycles
+// costs — replay::replay_tracking on the logged frames (BM_rerun_tracking) and
+// replay::rerun_motion, two runs of the control stage and the elastic plant over the logged cycles
 // (BM_rerun_motion). The log: one T20 throw of the lockstep catch loop (seed 7, ≈ 2.1 s,
 // 16,700 cycles, 750 frames), recorded once into a temporary folder.
 
 #include <benchmark/benchmark.h>
 
-#include "io/config.hpp"
-#include "io/log/replay.hpp"
+#include "config/config.hpp"
 #include "io/log/throw_log.hpp"
-#include "runtime/motion_replay.hpp"
+#include "runtime/replay/motion_replay.hpp"
+#include "runtime/replay/tracking_replay.hpp"
 #include "support/recorded_throw.hpp"
 
 namespace dartcatch {
@@ -22,9 +22,10 @@ const io::ThrowLog& logged_throw() {
 
 void BM_rerun_tracking(benchmark::State& state) {
   const io::ThrowLog& log = logged_throw();
-  const io::Config config = io::load_config_from_texts(log.config);
+  const config::Config config = config::load_config_from_texts(log.config);
   for (auto _ : state) {
-    const io::ReplayResult r = io::replay_tracking(log, config, config.recorder.replay_lead_time);
+    const replay::ReplayResult r =
+        replay::replay_tracking(log, config, config.recorder.replay_lead_time);
     benchmark::DoNotOptimize(r.identical);
   }
   state.counters["frames"] = static_cast<double>(log.frames.size());
@@ -33,12 +34,12 @@ BENCHMARK(BM_rerun_tracking)->Unit(benchmark::kMillisecond);
 
 void BM_rerun_motion(benchmark::State& state) {
   const io::ThrowLog& log = logged_throw();
-  const io::Config config = io::load_config_from_texts(log.config);
-  const io::ReplayResult replay =
-      io::replay_tracking(log, config, config.recorder.replay_lead_time);
+  const config::Config config = config::load_config_from_texts(log.config);
+  const replay::ReplayResult replay =
+      replay::replay_tracking(log, config, config.recorder.replay_lead_time);
   double error = 0.0;
   for (auto _ : state) {
-    const runtime::MotionReplayResult r = runtime::rerun_motion(log, config, replay);
+    const replay::MotionReplayResult r = replay::rerun_motion(log, config, replay);
     error = r.original_max_position_error;
     benchmark::DoNotOptimize(r.rerun.impact.miss_distance);
   }

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "motion/trajectory_generator.hpp"
 
 namespace dartcatch {
@@ -24,7 +24,7 @@ std::vector<Pose> targets() {
 }
 
 void run(benchmark::State& state, motion::JerkFilterType type) {
-  motion::MotionParams p = io::load_config().motion;
+  motion::MotionParams p = config::load_config().motion;
   p.filter.type = type;
   motion::TrajectoryGenerator otg(p);
   const auto t = targets();

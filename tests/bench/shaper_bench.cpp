@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "motion/input_shaper.hpp"
 #include "motion/shaper_oscillator.hpp"
 
@@ -16,7 +16,7 @@ namespace dartcatch {
 namespace {
 
 void run(benchmark::State& state, motion::ShaperType type) {
-  static const io::Config config = io::load_config();
+  static const config::Config config = config::load_config();
   motion::ShaperParams p = config.shaper;
   p.type = type;
   motion::InputShaper shaper(p);

@@ -8,19 +8,21 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
-#include "io/config.hpp"
-#include "tracking/synthetic_throw.hpp"
+#include "config/config.hpp"
+#include "sim/synthetic_throw.hpp"
 #include "tracking/tracker.hpp"
 
 namespace dartcatch {
 namespace {
 
 using namespace tracking;
+using sim::SyntheticThrow;
+using sim::ThrowGenerator;
 
 const model::TargetArea kT20{model::Ring::kTriple, 20};
 
 struct Throws {
-  io::Config c = io::load_config();
+  config::Config c = config::load_config();
   model::DartModel model{c.dart};
   std::vector<SyntheticThrow> throws;
   Throws() {

@@ -36,8 +36,8 @@ constexpr bool kSanitized = false;
 /// generous NatNet handshake. The engine keeps SCHED_FIFO where it is granted (root, as in CI):
 /// two processes exchanging data every 125 µs over loopback on a loaded 2-core VM need it, or
 /// a 10 ms stall trips the drives' watchdog — as it would on a robot.
-io::Config test_config() {
-  io::Config cfg = test::shipped_config();
+config::Config test_config() {
+  config::Config cfg = test::shipped_config();
   cfg.realtime.control.cpu = -1;
   cfg.realtime.tracking.cpu = -1;
   cfg.runtime.watchdog.max_consecutive_overruns = 100000;
@@ -194,7 +194,7 @@ TEST(RobotEngine, TuningsNeverPauseTheControlCycle) {
       EXPECT_EQ(cia402::state_of(sw), cia402::State::kOperationEnabled) << std::hex << sw;
     }
   };
-  io::LoadedConfig tuned{e.config(), {}};
+  config::LoadedConfig tuned{e.config(), {}};
   for (int i = 0; i < 20; ++i) {
     tuned.config.motion.limits.v_max = 1.0 + 0.05 * i;
     const runtime::CommandResult res = e.apply_tuning(tuned);
@@ -238,7 +238,7 @@ TEST(RobotEngine, TuningsNeverPauseTheControlCycle) {
 }
 
 TEST(RobotEngine, NoCameraServerIsAClearError) {
-  io::Config cfg = test_config();
+  config::Config cfg = test_config();
   cfg.natnet.connect_timeout = 0.3;
   runtime::RobotEngineOptions o;
   o.camera_server = "127.0.0.1:9";  // discard port: nobody answers

@@ -26,7 +26,7 @@
 
 #include "child_process.hpp"
 #include "common/cia402.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
 #include "io/drive_bus/wire.hpp"
 #include "io/natnet/client.hpp"
@@ -50,7 +50,7 @@ TEST(SimProcess, EnablesTheDrivesOverUdpAndHoldsAPretension) {
   const int port = port_from_banner(banner);
   ASSERT_GT(port, 0) << banner;
 
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   io::DriveBusParams p = cfg.drive_bus;
   p.backend = io::DriveBusBackend::kUdp;
   p.peer_port = static_cast<std::uint16_t>(port);
@@ -124,7 +124,7 @@ io::DriveBusParams engine_side(int sim_port, double reply_wait) {
 /// CiA 402 from "switch on disabled" (after a fault reset if `reset`) to "operation enabled"
 /// with the pretension torque, in lockstep (reply_wait > 0).
 void enable_all(io::UdpDriveBus& bus, cia402::TxArray& tx, bool reset) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   const double pretension_torque = -cfg.robot.winch_ratio * cfg.controller.forces.tau_d;
   cia402::RxArray rx{};
   const auto all = [&](std::uint16_t cw, double torque) {
@@ -314,7 +314,7 @@ TEST(SimProcess, RefusesABusTimingTheSessionsCannotRelyOn) {
   char tmpl[] = "/tmp/dartcatch-sim-config-XXXXXX";
   ASSERT_NE(::mkdtemp(tmpl), nullptr);
   const fs::path dir = tmpl;
-  fs::copy(io::default_config_dir(), dir, fs::copy_options::recursive);
+  fs::copy(config::default_config_dir(), dir, fs::copy_options::recursive);
   std::string drives;
   {
     std::ifstream in(dir / "drives.yaml");

@@ -16,7 +16,7 @@ namespace dartcatch::test {
 /// than 0.1 s while armed: "camera stream silent"). A fault from either would fail a test for a
 /// reason it does not test; the watchdogs have their own tests
 /// (CatchSupervisor.ConsecutiveOverrunsRaiseAFault, CatchLoop.SilentCamerasWhileArmedRaiseAFault).
-inline io::Config for_shared_machine(io::Config cfg) {
+inline config::Config for_shared_machine(config::Config cfg) {
   cfg.realtime.lock_memory = false;
   cfg.realtime.control.fifo_priority = 0;
   cfg.realtime.tracking.fifo_priority = 0;

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/log/throw_log.hpp"
 #include "runtime/catch_loop.hpp"
 
@@ -25,7 +25,7 @@ inline io::ThrowLog record_catch_loop_throw(const model::TargetArea& target, std
       ("dartcatch_recorded_throw_" + std::to_string(::getpid()) + "_" +
        std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
   fs::create_directories(dir);
-  const io::LoadedConfig loaded = io::load_config_with_texts();
+  const config::LoadedConfig loaded = config::load_config_with_texts();
   io::RecorderParams rp = loaded.config.recorder;
   rp.folder = dir.string();
   rp.fsync = false;

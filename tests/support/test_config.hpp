@@ -1,12 +1,12 @@
 #pragma once
 // The shipped configuration, loaded once per test executable.
 
-#include "io/config.hpp"
+#include "config/config.hpp"
 
 namespace dartcatch::test {
 
-inline const io::Config& shipped_config() {
-  static const io::Config c = io::load_config();
+inline const config::Config& shipped_config() {
+  static const config::Config c = config::load_config();
   return c;
 }
 

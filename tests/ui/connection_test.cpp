@@ -60,7 +60,7 @@ struct WindowWithFactory {
   WindowWithFactory() {
     dartcatch::ui::MainWindowOptions o;
     o.engine_factory = [this](const ConnectionSettings& c,
-                              const dartcatch::io::LoadedConfig& config) {
+                              const dartcatch::config::LoadedConfig& config) {
       ++made;
       texts_given = config.texts;
       if (factory_delay_ms > 0)
@@ -76,7 +76,7 @@ struct WindowWithFactory {
       return std::unique_ptr<dartcatch::runtime::Engine>(std::move(e));
     };
     auto texts =
-        dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+        dartcatch::config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
     window = std::make_unique<MainWindow>(
         std::make_unique<FakeEngine>(dartcatch::ui_test::shipped_config()), std::move(texts), o);
     window->show();
@@ -325,7 +325,7 @@ class ConnectionTest : public QObject {
   /// (the next engine's throw logs carry them, not the start's).
   void aConnectionSwitchKeepsTheTuningAndItsTexts() {
     WindowWithFactory w;
-    dartcatch::io::LoadedConfig tuned{w.engine().config(), {}};
+    dartcatch::config::LoadedConfig tuned{w.engine().config(), {}};
     tuned.config.motion.limits.v_max *= 0.5;
     tuned.texts["motion.yaml"] = "# tuned in the window\n";
     QVERIFY(w.engine().apply_tuning(tuned).ok());

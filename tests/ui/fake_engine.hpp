@@ -12,7 +12,7 @@ namespace dartcatch::ui_test {
 
 class FakeEngine : public runtime::Engine {
  public:
-  explicit FakeEngine(io::Config config) : config_(std::move(config)) {
+  explicit FakeEngine(config::Config config) : config_(std::move(config)) {
     snap.force_min = config_.controller.forces.tau_min;
     snap.force_max = config_.controller.forces.tau_max;
     snap.cable_force.setConstant(config_.controller.forces.tau_d);
@@ -110,8 +110,8 @@ class FakeEngine : public runtime::Engine {
   [[nodiscard]] std::vector<std::string> profiles() const override {
     return {"amateur", "fast", "slow", "left_handed", "wild"};
   }
-  runtime::CommandResult apply_tuning(const io::LoadedConfig& tuned) override {
-    const io::Config& c = tuned.config;
+  runtime::CommandResult apply_tuning(const config::LoadedConfig& tuned) override {
+    const config::Config& c = tuned.config;
     commands.push_back("apply_tuning");
     if (runtime::is_safe_state(snap.state)) {
       config_ = c;
@@ -122,11 +122,11 @@ class FakeEngine : public runtime::Engine {
     snap.params_pending = true;
     return {runtime::CommandResult::Kind::kQueued, "applied when the board is at rest"};
   }
-  [[nodiscard]] io::Config config() const override { return config_; }
+  [[nodiscard]] config::Config config() const override { return config_; }
   [[nodiscard]] io::ConfigTexts config_texts() const override { return texts_; }
   io::ConfigTexts texts_;
 
-  io::Config pending_;
+  config::Config pending_;
 
  private:
   runtime::CommandResult transition(const std::string& name,
@@ -142,7 +142,7 @@ class FakeEngine : public runtime::Engine {
     return {runtime::CommandResult::Kind::kRefused,
             std::string("not allowed in state ") + runtime::to_string(snap.state)};
   }
-  io::Config config_;
+  config::Config config_;
 };
 
 }  // namespace dartcatch::ui_test

@@ -53,7 +53,7 @@ class FrameRateTest : public QObject {
     QString why;
     if (!dartcatch::ui::opengl_available(&why)) QSKIP(qPrintable("no OpenGL 3.3 core: " + why));
     auto texts =
-        dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+        dartcatch::config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
     dartcatch::ui::MainWindow w(
         std::make_unique<dartcatch::ui_test::FakeEngine>(dartcatch::ui_test::shipped_config()),
         std::move(texts));

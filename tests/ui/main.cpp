@@ -18,8 +18,8 @@ std::vector<Factory>& registry() {
   return r;
 }
 
-const io::Config& shipped_config() {
-  static const io::Config c = io::load_config(DARTCATCH_SOURCE_DIR "/resources/config");
+const config::Config& shipped_config() {
+  static const config::Config c = config::load_config(DARTCATCH_SOURCE_DIR "/resources/config");
   return c;
 }
 

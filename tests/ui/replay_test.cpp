@@ -38,7 +38,9 @@
 
 namespace {
 
+namespace config = dartcatch::config;
 namespace io = dartcatch::io;
+namespace replay = dartcatch::replay;
 namespace ui = dartcatch::ui;
 using dartcatch::model::Ring;
 using dartcatch::model::TargetArea;
@@ -51,8 +53,8 @@ struct Logs {
   QString corrupt;
 
   Logs() {
-    texts = io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
-    const io::Config& cfg = dartcatch::ui_test::shipped_config();
+    texts = config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+    const config::Config& cfg = dartcatch::ui_test::shipped_config();
     io::RecorderParams rp = cfg.recorder;
     rp.folder = dir.path().toStdString();
     rp.fsync = false;
@@ -440,7 +442,7 @@ class ReplayTest : public QObject {
     w->setTuningSource([&panel] { return panel.assignments(); });
     QVERIFY2(w->rerun(), qPrintable(w->errorText()));
     QVERIFY(w->waitForRerun());
-    const io::ReplayResult& same = *w->rerunResult();
+    const replay::ReplayResult& same = *w->rerunResult();
     QVERIFY2(same.identical, same.first_difference.c_str());
     QVERIFY2(w->rerunSummaryText().contains("identical"), qPrintable(w->rerunSummaryText()));
     QCOMPARE(same.max_set_point_difference, 0.0);
@@ -472,7 +474,7 @@ class ReplayTest : public QObject {
     QVERIFY(w->rerunRunning());  // off the GUI thread: rerun() returned at once
     QCOMPARE(w->findChild<QPushButton*>("replay_rerun")->text(), QString("running…"));
     QVERIFY(w->waitForRerun());
-    const dartcatch::runtime::MotionReplayResult* same = w->motionResult();
+    const dartcatch::replay::MotionReplayResult* same = w->motionResult();
     QVERIFY2(same != nullptr, qPrintable(w->errorText()));
     qInfo("re-run: tracking %.0f ms, motion %.0f ms; recorded pose reproduced within %.3g m",
           w->rerunTrackingSeconds() * 1e3, w->rerunMotionSeconds() * 1e3,
@@ -502,7 +504,7 @@ class ReplayTest : public QObject {
     QVERIFY(panel.setValue("motion.limits.v_max", "0.35"));
     QVERIFY(w->rerun());
     QVERIFY(w->waitForRerun());
-    const dartcatch::runtime::MotionReplayResult* slow = w->motionResult();
+    const dartcatch::replay::MotionReplayResult* slow = w->motionResult();
     QVERIFY(slow != nullptr);
     QVERIFY(w->rerunResult()->identical);  // tracking does not depend on the motion limits
     QVERIFY2(slow->rerun_max_position_change > 0.005, qPrintable(w->rerunSummaryText()));

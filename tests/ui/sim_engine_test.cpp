@@ -28,7 +28,7 @@ using dartcatch::runtime::CatchState;
 namespace {
 
 /// The shipped configuration for real threads on a loaded machine (tests/support/engine_wait.hpp).
-dartcatch::io::Config loaded_machine_config() {
+dartcatch::config::Config loaded_machine_config() {
   return dartcatch::test::for_shared_machine(dartcatch::ui_test::shipped_config());
 }
 
@@ -53,7 +53,7 @@ class SimEngineTest : public QObject {
     auto engine = dartcatch::runtime::make_simulated_engine(loaded_machine_config(), options);
     engine->start();
     auto texts =
-        dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+        dartcatch::config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
     dartcatch::ui::MainWindow window(std::move(engine), std::move(texts));
     window.resize(1600, 980);
     window.show();
@@ -143,7 +143,7 @@ class SimEngineTest : public QObject {
   /// exist: after natnet.yaml's connect timeout an error dialog names the server, and the window
   /// goes on with a real simulated engine that commands reach.
   void aRobotThatDoesNotAnswerIsAnErrorDialogOverAUsableSimulator() {
-    dartcatch::io::Config cfg = loaded_machine_config();
+    dartcatch::config::Config cfg = loaded_machine_config();
     cfg.natnet.connect_timeout = 0.5;  // the test need not wait the shipped 2 s
     cfg.drive_bus.local_port = 0;      // ephemeral: another test may hold drives.yaml's 3403
     dartcatch::runtime::SimulatedEngineOptions sim;
@@ -151,7 +151,7 @@ class SimEngineTest : public QObject {
     dartcatch::ui::MainWindowOptions o;
     o.engine_factory = dartcatch::ui::make_engine_factory(sim);
     auto texts =
-        dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+        dartcatch::config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
     dartcatch::ui::ConnectionSettings start = dartcatch::ui::ConnectionSettings::defaults(cfg);
     dartcatch::ui::MainWindow window(o.engine_factory(start, {cfg, texts}), std::move(texts), o);
     window.show();

@@ -9,7 +9,7 @@
 #include <memory>
 #include <vector>
 
-#include "io/config.hpp"
+#include "config/config.hpp"
 
 namespace dartcatch::ui_test {
 
@@ -25,7 +25,7 @@ struct Register {
 };
 
 /// resources/config of the source tree, loaded once.
-const io::Config& shipped_config();
+const config::Config& shipped_config();
 
 /// ${CMAKE_BINARY_DIR}/artifacts/<name>.png; creates the folder.
 QString artifact_path(const QString& name);

@@ -38,7 +38,7 @@ struct Fixture {
     auto e = std::make_unique<FakeEngine>(dartcatch::ui_test::shipped_config());
     engine = e.get();
     auto texts =
-        dartcatch::io::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+        dartcatch::config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
     window = std::make_unique<MainWindow>(std::move(e), std::move(texts), options);
     window->resize(1600, 980);
     window->show();

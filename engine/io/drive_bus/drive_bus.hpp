@@ -15,10 +15,6 @@
 #include "common/cia402.hpp"
 #include "io/drive_bus/drive_bus_params.hpp"
 
-namespace dartcatch::sim {
-class DriveSet;
-}
-
 namespace dartcatch::io {
 
 enum class BusStatus : std::uint8_t {
@@ -64,23 +60,5 @@ class DriveBus {
   [[nodiscard]] virtual BusStatus exchange(const cia402::RxArray& rx, cia402::TxArray& tx) = 0;
   [[nodiscard]] virtual const BusStats& stats() const = 0;
 };
-
-/// Directly to simulated drives. It owns no time: the caller advances the drives and the plant
-/// (`drives.advance(plant)`) after each exchange. Always kOk.
-class InProcessDriveBus final : public DriveBus {
- public:
-  explicit InProcessDriveBus(sim::DriveSet& drives) : drives_(drives) {}
-  [[nodiscard]] BusStatus exchange(const cia402::RxArray& rx, cia402::TxArray& tx) override;
-  [[nodiscard]] const BusStats& stats() const override { return stats_; }
-
- private:
-  sim::DriveSet& drives_;
-  BusStats stats_;
-};
-
-/// The backend of `params.backend`: in-process needs `drives` (else std::invalid_argument);
-/// UDP opens its socket (std::runtime_error with the OS's reason).
-[[nodiscard]] std::unique_ptr<DriveBus> make_drive_bus(const DriveBusParams& params,
-                                                       sim::DriveSet* drives);
 
 }  // namespace dartcatch::io

@@ -14,7 +14,7 @@ using T = ColumnType;
 #define DC_COL(S, member, type, d1, d2, unit, desc) \
   Column { #member, type, offsetof(S, member), d1, d2, unit, desc }
 
-constexpr int kM = tracking::kMaxFrameMarkers;
+constexpr int kM = kMaxFrameMarkers;
 constexpr int kD = model::kDartStateDim;
 
 const std::array kCycleColumns = {
@@ -53,7 +53,7 @@ const std::array kFrameColumns = {
     DC_COL(FrameSample, marker_size, T::kF64, kM, 0, "m", "raw marker diameter"),
     DC_COL(FrameSample, marker_residual, T::kF64, kM, 0, "m", "raw marker residual"),
     DC_COL(FrameSample, marker_id, T::kI32, kM, 0, "1", "raw marker id of the source"),
-    DC_COL(FrameSample, marker_flags, T::kU32, kM, 0, "bits tracking::RawMarkerFlag",
+    DC_COL(FrameSample, marker_flags, T::kU32, kM, 0, "bits RawMarkerFlag",
            "what the source filled in"),
     DC_COL(FrameSample, events, T::kU32, 0, 0, "bits tracking::TrackerEvent", "tracker events"),
     DC_COL(FrameSample, active_tracks, T::kI32, 0, 0, "1", "tracks followed"),

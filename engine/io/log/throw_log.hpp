@@ -26,16 +26,18 @@
 #include <type_traits>
 #include <vector>
 
+#include "common/camera_frame.hpp"
 #include "common/config_node.hpp"
 #include "common/types.hpp"
-#include "io/config.hpp"
+#include "io/config_texts.hpp"
 #include "io/log/recorder_params.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
-#include "tracking/camera_frame.hpp"
-#include "tracking/tracker.hpp"
 
 namespace dartcatch::io {
+
+/// Dart markers (F, M, B) of a tracker output row (tracking::kNumDartMarkers).
+inline constexpr int kLogDartMarkers = 3;
 
 /// Version of the file layout (root attribute `schema_version`); the reader refuses others.
 inline constexpr int kLogSchemaVersion = 1;
@@ -73,29 +75,29 @@ struct CycleSample {
   std::uint8_t has_truth = 0;  ///< 1: true_pose, frame_displacement, plant_force are sim truth
 };
 
-/// One camera frame: the raw frame (tracking::CameraFrame), the tracker's output for it
+/// One camera frame: the raw frame (CameraFrame), the tracker's output for it
 /// (tracking::TrackerOutput) and, in simulation, the true dart state.
 struct FrameSample {
   double time = 0.0;  ///< capture time t_j on the engine clock [s] (same clock as cycles)
 
-  // Raw frame (tracking::CameraFrame), robot frame.
+  // Raw frame (CameraFrame), robot frame.
   std::int64_t frame_number = 0;
-  std::int64_t capture_time_ns = 0;  ///< mid-exposure [ns]
-  std::int64_t arrival_time_ns = 0;  ///< arrival at the engine [ns]
-  std::int32_t marker_count = 0;     ///< markers in use: [0, marker_count)
-  std::array<Array3, tracking::kMaxFrameMarkers> marker_position{};  ///< [m]
-  std::array<double, tracking::kMaxFrameMarkers> marker_size{};      ///< [m]
-  std::array<double, tracking::kMaxFrameMarkers> marker_residual{};  ///< [m]
-  std::array<std::int32_t, tracking::kMaxFrameMarkers> marker_id{};
-  std::array<std::uint32_t, tracking::kMaxFrameMarkers> marker_flags{};  ///< RawMarkerFlag bits
+  std::int64_t capture_time_ns = 0;                        ///< mid-exposure [ns]
+  std::int64_t arrival_time_ns = 0;                        ///< arrival at the engine [ns]
+  std::int32_t marker_count = 0;                           ///< markers in use: [0, marker_count)
+  std::array<Array3, kMaxFrameMarkers> marker_position{};  ///< [m]
+  std::array<double, kMaxFrameMarkers> marker_size{};      ///< [m]
+  std::array<double, kMaxFrameMarkers> marker_residual{};  ///< [m]
+  std::array<std::int32_t, kMaxFrameMarkers> marker_id{};
+  std::array<std::uint32_t, kMaxFrameMarkers> marker_flags{};  ///< RawMarkerFlag bits
 
   // Tracker output (tracking::TrackerOutput).
   std::uint32_t events = 0;  ///< tracking::TrackerEvent bits
   std::int32_t active_tracks = 0;
   std::int32_t track_id = -1;
-  std::array<Array3, tracking::kNumDartMarkers> assigned_position{};               ///< F, M, B [m]
-  Array3 assigned_residual{};                                                      ///< ρ_i [m]
-  std::array<std::int32_t, tracking::kNumDartMarkers> assigned_index{-1, -1, -1};  ///< in frame
+  std::array<Array3, kLogDartMarkers> assigned_position{};               ///< F, M, B [m]
+  Array3 assigned_residual{};                                            ///< ρ_i [m]
+  std::array<std::int32_t, kLogDartMarkers> assigned_index{-1, -1, -1};  ///< in frame
   double assignment_cost = 0.0;
   std::uint8_t assignment_status = 0;                      ///< tracking::AssignmentStatus
   std::uint8_t observer_status = 0;                        ///< tracking::ObserverStatus
@@ -164,9 +166,6 @@ struct ThrowOutcome {
   double release_time = 0.0;  ///< simulation: engine time of the release [s] (0: unknown)
 };
 
-/// Real-time helpers: copy the tracking types into a FrameSample (no allocation).
-void fill_frame_sample(const tracking::CameraFrame& frame, const tracking::TrackerOutput& out,
-                       FrameSample& sample);
 /// Simulation truth of a frame. Real-time safe.
 void fill_frame_truth(const model::DartState& z, std::uint8_t phase, FrameSample& sample);
 /// Event with a text (truncated). Real-time safe.
@@ -177,9 +176,9 @@ void copy_to(std::array<double, static_cast<std::size_t>(N)>& dst,
   for (int i = 0; i < N; ++i) dst[static_cast<std::size_t>(i)] = src[i];
 }
 
-/// Inverses (offline, replay): the raw frame and the tracker output stored in a sample.
-[[nodiscard]] tracking::CameraFrame raw_frame(const FrameSample& sample);
-[[nodiscard]] tracking::TrackerOutput tracker_output(const FrameSample& sample);
+/// Inverse (offline, replay): the raw frame stored in a sample (the tracker output:
+/// runtime::tracker_output, runtime/log_samples.hpp).
+[[nodiscard]] CameraFrame raw_frame(const FrameSample& sample);
 
 static_assert(std::is_trivially_copyable_v<CycleSample>);
 static_assert(std::is_trivially_copyable_v<FrameSample>);
@@ -192,7 +191,7 @@ static_assert(std::is_trivially_copyable_v<ThrowOutcome>);
 
 /// What every file of the session carries besides the samples.
 struct RecorderContext {
-  ConfigTexts config;            ///< the full parameter set (io::load_config_with_texts)
+  ConfigTexts config;            ///< the full parameter set (config::load_config_with_texts)
   std::string software_version;  ///< default: io::software_version()
 };
 

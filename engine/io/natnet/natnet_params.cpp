@@ -75,7 +75,7 @@ NatNetParams parse_natnet_params(const ConfigNode& node) {
 }
 
 int to_camera_frame(const Frame& frame, const FrameTime& time, const CoordinateMapping& mapping,
-                    tracking::CameraFrame& out) {
+                    CameraFrame& out) {
   out.clear();
   out.frame_number = frame.frame_number;
   out.capture_time_ns = time.capture_ns;
@@ -83,14 +83,14 @@ int to_camera_frame(const Frame& frame, const FrameTime& time, const CoordinateM
   int dropped = 0;
   for (int i = 0; i < frame.labeled_count; ++i) {
     const Marker& m = frame.labeled_markers[static_cast<std::size_t>(i)];
-    tracking::RawMarker r;
+    RawMarker r;
     r.position = mapping.apply(m.position);
     r.size = mapping.scale * static_cast<double>(m.size);
     r.residual = mapping.scale * static_cast<double>(m.residual);
     r.id = m.id;
-    r.flags = tracking::kMarkerHasSize | tracking::kMarkerHasResidual | tracking::kMarkerHasId;
+    r.flags = kMarkerHasSize | kMarkerHasResidual | kMarkerHasId;
     if ((m.params & (kMarkerOccluded | kMarkerModelSolved)) != 0) {
-      r.flags |= tracking::kMarkerOccluded;
+      r.flags |= dartcatch::kMarkerOccluded;
     }
     if (!out.add(r)) ++dropped;
   }

@@ -5,11 +5,11 @@
 #include <cstdint>
 #include <string>
 
+#include "common/camera_frame.hpp"
 #include "common/config_node.hpp"
 #include "common/types.hpp"
 #include "io/natnet/clock.hpp"
 #include "io/natnet/protocol.hpp"
-#include "tracking/camera_frame.hpp"
 
 namespace dartcatch::io::natnet {
 
@@ -50,10 +50,10 @@ struct NatNetParams {
 /// Reads natnet.yaml; throws ConfigError naming file, key and range.
 [[nodiscard]] NatNetParams parse_natnet_params(const ConfigNode& node);
 
-/// Fills a tracking::CameraFrame from the labeled markers of a decoded frame (§6.2; with
+/// Fills a CameraFrame from the labeled markers of a decoded frame (§6.2; with
 /// NatNet 3.0+ they include the unlabeled ones, params bit 0x10), mapped to the robot frame.
-/// Returns how many markers did not fit (tracking::kMaxFrameMarkers). Real-time safe.
+/// Returns how many markers did not fit (kMaxFrameMarkers). Real-time safe.
 int to_camera_frame(const Frame& frame, const FrameTime& time, const CoordinateMapping& mapping,
-                    tracking::CameraFrame& out);
+                    CameraFrame& out);
 
 }  // namespace dartcatch::io::natnet

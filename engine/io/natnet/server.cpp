@@ -350,7 +350,7 @@ int NatNetServer::publish(const Frame& frame) {
   return sent;
 }
 
-void NatNetServer::to_natnet_frame(const tracking::CameraFrame& in, std::int64_t transmit_ns,
+void NatNetServer::to_natnet_frame(const CameraFrame& in, std::int64_t transmit_ns,
                                    Frame& f) const {
   f.clear();
   f.frame_number = static_cast<std::int32_t>(in.frame_number);
@@ -358,17 +358,15 @@ void NatNetServer::to_natnet_frame(const tracking::CameraFrame& in, std::int64_t
   const double inv_scale = 1.0 / mapping_.scale;
   f.labeled_count = std::min(in.count, kMaxLabeledMarkers);
   for (int i = 0; i < f.labeled_count; ++i) {
-    const tracking::RawMarker& r = in.markers[static_cast<std::size_t>(i)];
+    const RawMarker& r = in.markers[static_cast<std::size_t>(i)];
     Marker& m = f.labeled_markers[static_cast<std::size_t>(i)];
     const Vec3 p = inv_scale * (Rt * (r.position - mapping_.offset));
     m.position = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
-    m.id = r.has(tracking::kMarkerHasId) ? r.id : i + 1;  // point-cloud ids (model 0)
-    m.size = static_cast<float>(inv_scale *
-                                (r.has(tracking::kMarkerHasSize) ? r.size : params_.marker_size));
-    m.residual =
-        static_cast<float>(r.has(tracking::kMarkerHasResidual) ? inv_scale * r.residual : 0.0);
+    m.id = r.has(kMarkerHasId) ? r.id : i + 1;  // point-cloud ids (model 0)
+    m.size = static_cast<float>(inv_scale * (r.has(kMarkerHasSize) ? r.size : params_.marker_size));
+    m.residual = static_cast<float>(r.has(kMarkerHasResidual) ? inv_scale * r.residual : 0.0);
     m.params = static_cast<std::int16_t>(kMarkerPointCloudSolved | kMarkerUnlabeled |
-                                         (r.has(tracking::kMarkerOccluded) ? kMarkerOccluded : 0));
+                                         (r.has(dartcatch::kMarkerOccluded) ? kMarkerOccluded : 0));
   }
   const std::int64_t capture = in.capture_time_ns;
   FrameSuffix& x = f.suffix;
@@ -385,7 +383,7 @@ void NatNetServer::to_natnet_frame(const tracking::CameraFrame& in, std::int64_t
   }
 }
 
-int NatNetServer::publish(const tracking::CameraFrame& frame, std::int64_t transmit_ns) {
+int NatNetServer::publish(const CameraFrame& frame, std::int64_t transmit_ns) {
   to_natnet_frame(frame, transmit_ns, *scratch_);
   return publish(*scratch_);
 }

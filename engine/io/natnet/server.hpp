@@ -22,10 +22,10 @@
 #include <span>
 #include <string>
 
+#include "common/camera_frame.hpp"
 #include "common/config_node.hpp"
 #include "io/natnet/natnet_params.hpp"
 #include "io/natnet/protocol.hpp"
-#include "tracking/camera_frame.hpp"
 
 namespace dartcatch::io::natnet {
 
@@ -90,9 +90,9 @@ class NatNetServer {
   /// residual, params (point-cloud solved; occluded flag), frame number, timestamp = capture
   /// time, MidExposure = capture, Transmit = transmit_ns, DataReceived = Transmit −
   /// software_latency (not before MidExposure), precision time (4.1+) = capture — and sends it.
-  int publish(const tracking::CameraFrame& frame, std::int64_t transmit_ns);
+  int publish(const CameraFrame& frame, std::int64_t transmit_ns);
   /// The NatNet frame publish(CameraFrame) sends (version-independent contents).
-  void to_natnet_frame(const tracking::CameraFrame& in, std::int64_t transmit_ns, Frame& out) const;
+  void to_natnet_frame(const CameraFrame& in, std::int64_t transmit_ns, Frame& out) const;
 
   /// Sends raw bytes to every unicast client from the command socket (tests: hostile input).
   int send_to_clients(std::span<const std::uint8_t> bytes);

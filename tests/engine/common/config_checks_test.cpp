@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "common/config_node.hpp"
+#include "config/config.hpp"
 #include "config_test_util.hpp"
-#include "io/config.hpp"
 
 namespace dartcatch {
 namespace {
@@ -29,7 +29,7 @@ struct ConfigCopy {
     dir = fs::temp_directory_path() / ("dartcatch_cfg_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
-    for (const auto& e : fs::directory_iterator(io::default_config_dir())) {
+    for (const auto& e : fs::directory_iterator(config::default_config_dir())) {
       fs::copy_file(e.path(), dir / e.path().filename());
     }
   }
@@ -80,7 +80,7 @@ TEST(ConfigDuplicateKeys, ADuplicatedPeakTorqueNamesFileKeyAndBothLines) {
       0, ls[static_cast<std::size_t>(real - 1)].find('p'));
   ls.insert(ls.begin() + real, indent + "peak_torque: 6000");  // right after the real one
   c.write("robot.yaml", ls);
-  const std::string msg = error_of([&] { (void)io::load_config(c.dir); });
+  const std::string msg = error_of([&] { (void)config::load_config(c.dir); });
   EXPECT_NE(msg.find((c.dir / "robot.yaml").string() +
                      ": key 'winch.peak_torque' is defined "
                      "twice, at line " +
@@ -92,7 +92,7 @@ TEST(ConfigDuplicateKeys, ADuplicatedPeakTorqueNamesFileKeyAndBothLines) {
   std::vector<std::string> ld = d.lines("runtime.yaml");
   ld.push_back("hold_time: 2.0");
   d.write("runtime.yaml", ld);
-  const std::string m2 = error_of([&] { (void)io::load_config(d.dir); });
+  const std::string m2 = error_of([&] { (void)config::load_config(d.dir); });
   EXPECT_NE(m2.find("runtime.yaml: key 'hold_time' is defined twice, at line " +
                     std::to_string(d.line_of("runtime.yaml", "^hold_time:")) + " and at line " +
                     std::to_string(ld.size())),
@@ -116,10 +116,10 @@ TEST(ConfigDuplicateKeys, InsideListsAndInTextsOfALog) {
       << msg;
   // The same key in different mappings is fine.
   EXPECT_NO_THROW((void)ConfigNode::from_string("a: {x: 1}\nb: {x: 2}\n", "f.yaml"));
-  io::ConfigTexts texts = io::load_config_with_texts().texts;
+  io::ConfigTexts texts = config::load_config_with_texts().texts;
   texts["motion.yaml"] += "\nlimits:\n  v_max: 9\n";
   const std::string m3 =
-      error_of([&] { (void)io::load_config_from_texts(texts, "t.h5:/config/"); });
+      error_of([&] { (void)config::load_config_from_texts(texts, "t.h5:/config/"); });
   EXPECT_NE(m3.find("t.h5:/config/motion.yaml: key 'limits' is defined twice"), std::string::npos)
       << m3;
 }
@@ -131,30 +131,30 @@ TEST(ConfigCrossChecks, TheEnginesDriveTimeoutMustBeShorterThanTheDrivesWatchdog
   ConfigCopy c("drive_wd");
   c.set("runtime.yaml", "drive_timeout_cycles", "80");
   c.set("drives.yaml", "watchdog_cycles", "80");
-  const std::string msg = error_of([&] { (void)io::load_config(c.dir); });
+  const std::string msg = error_of([&] { (void)config::load_config(c.dir); });
   EXPECT_NE(msg.find((c.dir / "runtime.yaml").string() +
                      ": key 'watchdog.drive_timeout_cycles' = 80 must be shorter than " +
                      (c.dir / "drives.yaml").string() + ": key 'drive.watchdog_cycles' = 80"),
             std::string::npos)
       << msg;
   c.set("runtime.yaml", "drive_timeout_cycles", "120");
-  EXPECT_NE(error_of([&] { (void)io::load_config(c.dir); }).find("= 120 must be shorter than"),
+  EXPECT_NE(error_of([&] { (void)config::load_config(c.dir); }).find("= 120 must be shorter than"),
             std::string::npos);
   c.set("runtime.yaml", "drive_timeout_cycles", "79");
-  const io::Config ok = io::load_config(c.dir);
+  const config::Config ok = config::load_config(c.dir);
   EXPECT_EQ(ok.runtime.watchdog.drive_timeout_cycles, 79);
   EXPECT_EQ(ok.drives.watchdog_cycles, 80);
 }
 
 TEST(ConfigCrossChecks, TheCameraTimeoutMustBeShorterThanTheShortestFlight) {
-  const io::Config shipped = io::load_config();
+  const config::Config shipped = config::load_config();
   std::string profile;
-  const double flight = io::shortest_flight(shipped, &profile);
+  const double flight = config::shortest_flight(shipped, &profile);
   EXPECT_EQ(profile, "fast");
   EXPECT_NEAR(flight, (1.9 - 0.0) / 8.0, 1e-12);  // thrower.yaml: release z ≥ 1.9 m, ≤ 8 m/s
   ConfigCopy c("camera_wd");
   c.set("runtime.yaml", "camera_timeout", "0.3");
-  const std::string msg = error_of([&] { (void)io::load_config(c.dir); });
+  const std::string msg = error_of([&] { (void)config::load_config(c.dir); });
   EXPECT_NE(msg.find((c.dir / "runtime.yaml").string() +
                      ": key 'watchdog.camera_timeout' = 0.3 s must be shorter than the shortest "
                      "flight, 0.2375 s: " +
@@ -164,19 +164,19 @@ TEST(ConfigCrossChecks, TheCameraTimeoutMustBeShorterThanTheShortestFlight) {
             std::string::npos)
       << msg;
   c.set("runtime.yaml", "camera_timeout", "0.2");
-  EXPECT_EQ(io::load_config(c.dir).runtime.watchdog.camera_timeout, 0.2);
+  EXPECT_EQ(config::load_config(c.dir).runtime.watchdog.camera_timeout, 0.2);
 }
 
 TEST(ConfigCrossChecks, TheShippedConfigurationPasses) {
-  const io::Config c = io::load_config();
-  EXPECT_NO_THROW(io::check_config_consistency(c));
+  const config::Config c = config::load_config();
+  EXPECT_NO_THROW(config::check_config_consistency(c));
   std::printf(
       "drive timeout %d cycles < drive watchdog %ld cycles; camera timeout %.3f s < "
       "shortest flight %.4f s\n",
       c.runtime.watchdog.drive_timeout_cycles, c.drives.watchdog_cycles,
-      c.runtime.watchdog.camera_timeout, io::shortest_flight(c));
+      c.runtime.watchdog.camera_timeout, config::shortest_flight(c));
   EXPECT_LT(c.runtime.watchdog.drive_timeout_cycles, c.drives.watchdog_cycles);
-  EXPECT_LT(c.runtime.watchdog.camera_timeout, io::shortest_flight(c));
+  EXPECT_LT(c.runtime.watchdog.camera_timeout, config::shortest_flight(c));
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "config/config.hpp"
 #include "config_test_util.hpp"
-#include "io/config.hpp"
 
 namespace dartcatch {
 namespace {
@@ -49,18 +49,18 @@ TEST(ConfigNode, MalformedFileNamesLine) {
   const auto dir = std::filesystem::temp_directory_path() / "dartcatch_cfg_malformed";
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "robot.yaml") << "gravity: 9.81\nwinch: [unclosed\n";
-  const std::string msg = error_of([&] { (void)io::load_config(dir); });
+  const std::string msg = error_of([&] { (void)config::load_config(dir); });
   EXPECT_NE(msg.find("robot.yaml"), std::string::npos) << msg;
   EXPECT_NE(msg.find("malformed YAML at line"), std::string::npos) << msg;
 }
 
 TEST(ConfigNode, MissingFileIsNamed) {
-  const std::string msg = error_of([&] { (void)io::load_config("/nonexistent/dir"); });
+  const std::string msg = error_of([&] { (void)config::load_config("/nonexistent/dir"); });
   EXPECT_NE(msg.find("/nonexistent/dir/robot.yaml: cannot open"), std::string::npos) << msg;
 }
 
 TEST(Config, ShippedConfigurationLoads) {
-  const io::Config c = io::load_config();
+  const config::Config c = config::load_config();
   EXPECT_DOUBLE_EQ(c.robot.ee_mass, 7.5);
   EXPECT_DOUBLE_EQ(c.controller.sample_time, 1.0 / 8000.0);
   EXPECT_DOUBLE_EQ(c.controller.forces.tau_min, 10.0);
@@ -69,7 +69,7 @@ TEST(Config, ShippedConfigurationLoads) {
 // Every shipped file with one key removed fails with that key's name: a missing key is never
 // silently defaulted.
 TEST(Config, EveryShippedKeyIsRequired) {
-  const auto src = io::default_config_dir();
+  const auto src = config::default_config_dir();
   const auto dir = std::filesystem::temp_directory_path() / "dartcatch_cfg_missing";
   for (const auto& entry : std::filesystem::directory_iterator(src)) {
     if (entry.path().extension() != ".yaml") continue;
@@ -81,7 +81,7 @@ TEST(Config, EveryShippedKeyIsRequired) {
       YAML::Node copy = YAML::Clone(root);
       copy.remove(key);
       std::ofstream(dir / entry.path().filename()) << copy;
-      const std::string msg = error_of([&] { (void)io::load_config(dir); });
+      const std::string msg = error_of([&] { (void)config::load_config(dir); });
       EXPECT_NE(msg.find(entry.path().filename().string()), std::string::npos) << msg;
       EXPECT_NE(msg.find("'" + key), std::string::npos) << key << ": " << msg;
     }

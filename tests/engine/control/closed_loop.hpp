@@ -33,7 +33,7 @@ struct LoopStats {
 
 class ClosedLoop {
  public:
-  explicit ClosedLoop(const io::Config& cfg = shipped_config()) : loop_(cfg) {}
+  explicit ClosedLoop(const config::Config& cfg = shipped_config()) : loop_(cfg) {}
 
   /// Runs `cycles` cycles with setpoint(k) as the set-point of cycle k.
   LoopStats run(int cycles, const std::function<control::ControllerSetpoint(int)>& setpoint,

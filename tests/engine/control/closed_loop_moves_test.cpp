@@ -10,8 +10,8 @@
 namespace dartcatch::control {
 namespace {
 
-io::Config thesis_config(double v_max, double a_max, double omega_max, double omega_dot_max) {
-  io::Config cfg = test::shipped_config();
+config::Config thesis_config(double v_max, double a_max, double omega_max, double omega_dot_max) {
+  config::Config cfg = test::shipped_config();
   cfg.motion.limits = {v_max, a_max, omega_max, omega_dot_max};
   cfg.motion.filter.type = motion::JerkFilterType::kFir;  // "using the FIR filter" (Sect. 7.2)
   return cfg;

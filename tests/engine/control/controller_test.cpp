@@ -131,7 +131,7 @@ TEST(Controller, InfeasibleWrenchHoldsLastFeasibleForces) {
 }
 
 TEST(Controller, TorqueBeyondThePeakNeverReachesTheDrives) {
-  io::Config cfg = test::shipped_config();
+  config::Config cfg = test::shipped_config();
   cfg.robot.motor_peak_torque = 0.15;  // below ν_w·τ_min = 0.2 N·m: every cycle exceeds it
   ClosedLoop loop(cfg);
   std::vector<runtime::CycleRecord> trace;
@@ -147,7 +147,7 @@ TEST(Controller, TorqueBeyondThePeakNeverReachesTheDrives) {
 TEST(Controller, LargeTrackingErrorStopsTheRobot) {
   // Soft gains so that a 5 cm error asks for a feasible wrench (with the shipped gains the force
   // distribution would refuse it first): the error exceeds safety.max_position_error (2 cm).
-  io::Config cfg = test::shipped_config();
+  config::Config cfg = test::shipped_config();
   cfg.controller.kp = 2000;
   cfg.controller.kd = 150;
   ClosedLoop loop(cfg);
@@ -180,7 +180,7 @@ TEST(Controller, StepAllocatesNothing) {
 }
 
 TEST(Controller, RejectsNonPositiveGains) {
-  io::Config cfg = test::shipped_config();
+  config::Config cfg = test::shipped_config();
   cfg.controller.kd = 0.0;
   EXPECT_THROW(Controller(cfg.robot, cfg.controller, cfg.force_distribution.exact),
                std::invalid_argument);

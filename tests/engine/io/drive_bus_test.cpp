@@ -25,6 +25,7 @@
 #include "io/drive_bus/wire.hpp"
 #include "sim/cia402_drive.hpp"
 #include "sim/elastic_plant.hpp"
+#include "sim/in_process_drive_bus.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_config.hpp"
 
@@ -650,7 +651,7 @@ TEST(UdpDriveBus, ExchangeAllocatesNothing) {
 /// The simulator's loop in "driven" mode: every command is answered with the feedback latched
 /// before the drives apply it, then the drives and the plant advance one cycle.
 struct PeerThread {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   sim::ElasticPlant plant{cfg.robot, cfg.simulator};
   sim::DriveSet drives{cfg.drives, 1.0 / cfg.controller.sample_time, cfg.simulator.plant_rate};
   UdpDrivePeer peer{loopback_params(0), 0};
@@ -716,15 +717,15 @@ TEST(UdpDriveBus, LockstepWithReplyWaitEnablesTheDrives) {
 }
 
 TEST(InProcessDriveBus, HandsTheCommandsToTheDrivesAndReturnsTheirFeedback) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   sim::ElasticPlant plant(cfg.robot, cfg.simulator);
   plant.reset(Pose::Zero());
   sim::DriveSet drives(cfg.drives, 1.0 / cfg.controller.sample_time, cfg.simulator.plant_rate);
   drives.reset(plant);
   DriveBusParams p = cfg.drive_bus;
   p.backend = DriveBusBackend::kInProcess;
-  std::unique_ptr<DriveBus> bus = make_drive_bus(p, &drives);
-  EXPECT_THROW((void)make_drive_bus(p, nullptr), std::invalid_argument);
+  std::unique_ptr<DriveBus> bus = sim::make_drive_bus(p, &drives);
+  EXPECT_THROW((void)sim::make_drive_bus(p, nullptr), std::invalid_argument);
   RxArray rx{};
   for (auto& r : rx) r = {cia402::kShutdown, cia402::kModeCyclicSyncTorque, 0.0};
   TxArray tx{};

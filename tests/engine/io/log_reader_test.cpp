@@ -17,6 +17,8 @@ namespace dartcatch::io {
 namespace {
 
 namespace fs = std::filesystem;
+using config::default_config_dir;
+using config::LoadedConfig;
 
 struct LogFile : test_log::WrittenLog {
   LogFile() : WrittenLog("reader", 31, 1500) {}
@@ -174,11 +176,11 @@ TEST(ThrowLogReader, RefusesOtherFiles) {
 
 TEST(ConfigOverride, ChangesOneKeyAndNothingElse) {
   ConfigTexts texts = test_log::shipped().texts;
-  const Config base = load_config_from_texts(texts);
+  const config::Config base = config::load_config_from_texts(texts);
   EXPECT_EQ(base.motion.limits.v_max, test_log::shipped().config.motion.limits.v_max);
-  apply_override(texts, "motion.limits.v_max=2.0");
-  apply_override(texts, " prediction.rotation.k_phi = 0 ");
-  const Config c = load_config_from_texts(texts);
+  config::apply_override(texts, "motion.limits.v_max=2.0");
+  config::apply_override(texts, " prediction.rotation.k_phi = 0 ");
+  const config::Config c = config::load_config_from_texts(texts);
   EXPECT_EQ(c.motion.limits.v_max, 2.0);
   EXPECT_EQ(c.rotation.k_phi, 0.0);
   EXPECT_EQ(c.motion.limits.a_max, base.motion.limits.a_max);
@@ -194,7 +196,7 @@ TEST(ConfigOverride, UnknownKeyNamesItAndListsTheValidKeys) {
   ConfigTexts texts = test_log::shipped().texts;
   const ConfigTexts before = texts;
   try {
-    apply_override(texts, "motion.limits.v_mx=2.0");
+    config::apply_override(texts, "motion.limits.v_mx=2.0");
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
     const std::string m = e.what();
@@ -202,19 +204,19 @@ TEST(ConfigOverride, UnknownKeyNamesItAndListsTheValidKeys) {
     EXPECT_NE(m.find("limits.v_max"), std::string::npos) << m;
     EXPECT_NE(m.find("jerk_filter.type"), std::string::npos) << m;
   }
-  EXPECT_THROW(apply_override(texts, "motoin.limits.v_max=2"), ConfigError);
-  EXPECT_THROW(apply_override(texts, "motion.limits=2"), ConfigError);  // a section
-  EXPECT_THROW(apply_override(texts, "motion.limits.v_max"), ConfigError);
-  EXPECT_THROW(apply_override(texts, "v_max=2"), ConfigError);
-  EXPECT_THROW(apply_override(texts, "motion.limits.v_max="), ConfigError);
+  EXPECT_THROW(config::apply_override(texts, "motoin.limits.v_max=2"), ConfigError);
+  EXPECT_THROW(config::apply_override(texts, "motion.limits=2"), ConfigError);  // a section
+  EXPECT_THROW(config::apply_override(texts, "motion.limits.v_max"), ConfigError);
+  EXPECT_THROW(config::apply_override(texts, "v_max=2"), ConfigError);
+  EXPECT_THROW(config::apply_override(texts, "motion.limits.v_max="), ConfigError);
   EXPECT_EQ(texts, before) << "a refused override changed nothing";
 }
 
 TEST(ConfigOverride, OutOfRangeIsTheParsersError) {
   ConfigTexts texts = test_log::shipped().texts;
-  apply_override(texts, "motion.limits.v_max=-3");
+  config::apply_override(texts, "motion.limits.v_max=-3");
   try {
-    (void)load_config_from_texts(texts, "throw_0001.h5:/config/");
+    (void)config::load_config_from_texts(texts, "throw_0001.h5:/config/");
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
     const std::string m = e.what();
@@ -224,16 +226,16 @@ TEST(ConfigOverride, OutOfRangeIsTheParsersError) {
   }
   ConfigTexts missing = test_log::shipped().texts;
   missing.erase("robot.yaml");
-  EXPECT_THROW((void)load_config_from_texts(missing), ConfigError);
+  EXPECT_THROW((void)config::load_config_from_texts(missing), ConfigError);
 }
 
 TEST(ConfigOverride, ListsAndSequenceIndices) {
   ConfigTexts texts = test_log::shipped().texts;
-  apply_override(texts, "natnet.coordinates.offset=[0.0, -1.5, 0.25]");
-  Config c = load_config_from_texts(texts);
+  config::apply_override(texts, "natnet.coordinates.offset=[0.0, -1.5, 0.25]");
+  config::Config c = config::load_config_from_texts(texts);
   EXPECT_EQ(c.natnet.coordinates.offset.y(), -1.5);
-  apply_override(texts, "natnet.coordinates.offset.2=0.5");
-  c = load_config_from_texts(texts);
+  config::apply_override(texts, "natnet.coordinates.offset.2=0.5");
+  c = config::load_config_from_texts(texts);
   EXPECT_EQ(c.natnet.coordinates.offset.z(), 0.5);
   EXPECT_EQ(c.natnet.coordinates.offset.y(), -1.5);
 }

@@ -8,15 +8,23 @@
 #include <sstream>
 
 #include "io/log/csv_export.hpp"
-#include "io/log/replay.hpp"
 #include "io/log/throw_log.hpp"
 #include "io/log/throw_log_writer.hpp"
 #include "log_test_util.hpp"
+#include "runtime/replay/tracking_replay.hpp"
 
 namespace dartcatch::io {
 namespace {
 
 namespace fs = std::filesystem;
+// The tracking replay is in the replay module above io (engine/runtime/replay/); its file-level
+// round trips are tested here beside the log format's.
+using config::apply_override;
+using config::Config;
+using config::load_config_from_texts;
+using replay::replay_tracking;
+using replay::ReplayResult;
+using replay::to_json;
 
 const double kLead = test_log::shipped().config.recorder.replay_lead_time;
 

@@ -1,6 +1,6 @@
 #pragma once
 // Throw logs for the flight-recorder tests, built before the catch loop exists: a seeded
-// synthetic throw (tracking::ThrowGenerator) run through tracking::Tracker gives the frames and
+// synthetic throw (sim::ThrowGenerator) run through tracking::Tracker gives the frames and
 // tracker outputs; the control cycles are synthetic but deterministic (every field set).
 
 #include <sys/wait.h>
@@ -13,11 +13,12 @@
 #include <random>
 #include <string>
 
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/log/throw_log.hpp"
 #include "io/log/throw_log_writer.hpp"
 #include "model/dart_model.hpp"
-#include "tracking/synthetic_throw.hpp"
+#include "runtime/log_samples.hpp"
+#include "sim/synthetic_throw.hpp"
 #include "tracking/tracker.hpp"
 
 namespace dartcatch::test_log {
@@ -37,12 +38,12 @@ constexpr int sweep(int release, int debug) {
 }
 
 /// The shipped configuration and the text of every file it was built from.
-inline const io::LoadedConfig& shipped() {
-  static const io::LoadedConfig c = io::load_config_with_texts();
+inline const config::LoadedConfig& shipped() {
+  static const config::LoadedConfig c = config::load_config_with_texts();
   return c;
 }
 
-inline std::unique_ptr<tracking::Tracker> make_tracker(const io::Config& c) {
+inline std::unique_ptr<tracking::Tracker> make_tracker(const config::Config& c) {
   return std::make_unique<tracking::Tracker>(c.observer, c.dart, c.board, c.robot, c.impact,
                                              c.rotation);
 }
@@ -96,10 +97,10 @@ inline io::CycleSample synthetic_cycle(long k, double dt, std::mt19937_64& rng) 
 /// One complete throw log (seeded): frames from the tracker, `cycles` synthetic control cycles,
 /// events from the tracker's events.
 inline io::ThrowLog make_log(std::uint64_t seed, int cycles = 800, std::uint32_t index = 1) {
-  const io::Config& c = shipped().config;
+  const config::Config& c = shipped().config;
   const model::DartModel model(c.dart);
-  const tracking::ThrowGenerator gen(model, c.camera, c.thrower, c.board.surface_z);
-  const tracking::SyntheticThrow th = gen.generate(seed);
+  const sim::ThrowGenerator gen(model, c.camera, c.thrower, c.board.surface_z);
+  const sim::SyntheticThrow th = gen.generate(seed);
   auto tracker = make_tracker(c);
   io::ThrowLog log;
   log.schema_version = io::kLogSchemaVersion;
@@ -114,10 +115,10 @@ inline io::ThrowLog make_log(std::uint64_t seed, int cycles = 800, std::uint32_t
   log.header.simulated = 1;
   tracking::TrackerOutput out;
   for (std::size_t i = 0; i < th.frames.size(); ++i) {
-    const tracking::CameraFrame& fr = th.frames[i];
+    const CameraFrame& fr = th.frames[i];
     (void)tracker->step(fr, log.header.target, out);
     io::FrameSample s;
-    io::fill_frame_sample(fr, out, s);
+    runtime::fill_frame_sample(fr, out, s);
     io::fill_frame_truth(th.truth[i].z, static_cast<std::uint8_t>(th.truth[i].stage), s);
     log.frames.push_back(s);
     const double t = fr.capture_time();

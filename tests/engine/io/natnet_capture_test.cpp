@@ -102,7 +102,7 @@ TEST(NatNetCapture, OccludedFrame269007) {
   EXPECT_EQ(f.rigid_bodies[0].id, 7);
   ASSERT_EQ(f.labeled_count, 4);
   EXPECT_EQ(f.labeled_markers[0].params,
-            kMarkerOccluded | kMarkerPointCloudSolved | kMarkerHasModel);  // 11
+            io::natnet::kMarkerOccluded | kMarkerPointCloudSolved | kMarkerHasModel);  // 11
   for (int i = 1; i < 4; ++i) EXPECT_EQ(f.labeled_markers[static_cast<std::size_t>(i)].params, 10);
   EXPECT_EQ(f.labeled_markers[0].model_id(), 7);
   EXPECT_NEAR(f.suffix.timestamp, 269007.0 / 30.0, 1e-6);  // 8966.9 s

@@ -118,7 +118,7 @@ TEST(NatNetMapping, YUpToRobotAndCameraFrame) {
 
   auto frame = std::make_unique<Frame>();
   frame->frame_number = 9;
-  frame->labeled_count = tracking::kMaxFrameMarkers + 3;
+  frame->labeled_count = kMaxFrameMarkers + 3;
   for (int i = 0; i < frame->labeled_count; ++i) {
     Marker& mk = frame->labeled_markers[static_cast<std::size_t>(i)];
     mk.id = i;
@@ -130,18 +130,18 @@ TEST(NatNetMapping, YUpToRobotAndCameraFrame) {
   FrameTime t;
   t.capture_ns = 111;
   t.arrival_ns = 222;
-  tracking::CameraFrame out;
+  CameraFrame out;
   EXPECT_EQ(to_camera_frame(*frame, t, m, out), 3);  // 3 markers beyond the capacity
-  EXPECT_EQ(out.count, tracking::kMaxFrameMarkers);
+  EXPECT_EQ(out.count, kMaxFrameMarkers);
   EXPECT_EQ(out.frame_number, 9);
   EXPECT_EQ(out.capture_time_ns, 111);
   EXPECT_EQ(out.arrival_time_ns, 222);
   EXPECT_NEAR(out.markers[5].position.y(), 5.0 - 1.73, 1e-6);
   EXPECT_NEAR(out.markers[5].size, 0.02, 1e-8);
   EXPECT_NEAR(out.markers[5].residual, 0.0003, 1e-9);
-  EXPECT_TRUE(out.markers[5].has(tracking::kMarkerHasId));
-  EXPECT_FALSE(out.markers[5].has(tracking::kMarkerOccluded));
-  EXPECT_TRUE(out.markers[1].has(tracking::kMarkerOccluded));
+  EXPECT_TRUE(out.markers[5].has(dartcatch::kMarkerHasId));
+  EXPECT_FALSE(out.markers[5].has(dartcatch::kMarkerOccluded));
+  EXPECT_TRUE(out.markers[1].has(dartcatch::kMarkerOccluded));
 }
 
 }  // namespace

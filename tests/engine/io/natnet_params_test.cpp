@@ -1,4 +1,4 @@
-// natnet.yaml: the shipped file loads into io::Config; bad values name file, key and range.
+// natnet.yaml: the shipped file loads into config::Config; bad values name file, key and range.
 
 #include "io/natnet/natnet_params.hpp"
 

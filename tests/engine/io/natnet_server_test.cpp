@@ -46,7 +46,7 @@ ConnectStatus connect(NatNetServer& server, NatNetClient& client) {
 }
 
 /// Publishes `in` and polls the client until it returns the frame (bounded).
-bool deliver(NatNetServer& server, NatNetClient& client, const tracking::CameraFrame& in,
+bool deliver(NatNetServer& server, NatNetClient& client, const CameraFrame& in,
              std::int64_t transmit_ns, Frame& out, FrameTime& time) {
   if (server.publish(in, transmit_ns) < 1) return false;
   for (int k = 0; k < 50; ++k) {
@@ -60,7 +60,7 @@ const std::array<Version, 4> kVersions{Version{3, 0, 0, 0}, Version{3, 1, 0, 0},
                                        Version{4, 0, 0, 0}, Version{4, 1, 0, 0}};
 
 TEST(NatNetServer, CameraFramesRoundTripForEveryVersion) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   for (const Version v : kVersions) {
     SCOPED_TRACE("bitstream " + to_string(v));
     NatNetServer server(server_params(v), cfg.natnet.coordinates);
@@ -76,7 +76,7 @@ TEST(NatNetServer, CameraFramesRoundTripForEveryVersion) {
     sim::CameraSystem cams(cfg.camera, 17);
     const std::array<Vec3, 3> dart{Vec3(0.02, 0.1, 1.6), Vec3(0.02, 0.12, 1.65),
                                    Vec3(0.02, 0.13, 1.7)};
-    tracking::CameraFrame in, back;
+    CameraFrame in, back;
     auto out = std::make_unique<Frame>();
     auto sent = std::make_unique<Frame>();
     FrameTime t;
@@ -84,10 +84,10 @@ TEST(NatNetServer, CameraFramesRoundTripForEveryVersion) {
       cams.capture(dart, in);
       in.frame_number += 1;          // NatNet frame numbers start above 0 in Motive
       if (k == 3 && in.count > 0) {  // a marker with id, size and the occluded flag
-        tracking::RawMarker& m = in.markers[0];
+        RawMarker& m = in.markers[0];
         m.id = (7 << 16) | 3;
         m.size = 0.012;
-        m.flags |= tracking::kMarkerHasId | tracking::kMarkerHasSize | tracking::kMarkerOccluded;
+        m.flags |= dartcatch::kMarkerHasId | dartcatch::kMarkerHasSize | dartcatch::kMarkerOccluded;
       }
       ASSERT_TRUE(deliver(server, client, in, in.arrival_time_ns, *out, t)) << "frame " << k;
       // Exactly what the server sent (the 4.1 precision time only exists from 4.1).
@@ -105,14 +105,15 @@ TEST(NatNetServer, CameraFramesRoundTripForEveryVersion) {
       ASSERT_EQ(back.count, in.count);
       EXPECT_EQ(back.frame_number, in.frame_number);
       for (int i = 0; i < in.count; ++i) {
-        const tracking::RawMarker& a = in.markers[static_cast<std::size_t>(i)];
-        const tracking::RawMarker& b = back.markers[static_cast<std::size_t>(i)];
+        const RawMarker& a = in.markers[static_cast<std::size_t>(i)];
+        const RawMarker& b = back.markers[static_cast<std::size_t>(i)];
         EXPECT_LT((a.position - b.position).norm(), 1e-6) << "frame " << k << " marker " << i;
         EXPECT_NEAR(a.residual, b.residual, 1e-9);
-        EXPECT_EQ(b.has(tracking::kMarkerOccluded), a.has(tracking::kMarkerOccluded));
-        EXPECT_EQ(b.id, a.has(tracking::kMarkerHasId) ? a.id : i + 1);
+        EXPECT_EQ(b.has(dartcatch::kMarkerOccluded), a.has(dartcatch::kMarkerOccluded));
+        EXPECT_EQ(b.id, a.has(dartcatch::kMarkerHasId) ? a.id : i + 1);
         EXPECT_NEAR(b.size,
-                    a.has(tracking::kMarkerHasSize) ? a.size : cfg.natnet_server.marker_size, 1e-9);
+                    a.has(dartcatch::kMarkerHasSize) ? a.size : cfg.natnet_server.marker_size,
+                    1e-9);
       }
     }
     EXPECT_EQ(client.stats().decode.failures(), 0u);
@@ -220,8 +221,8 @@ TEST(NatNetServer, PublishAndPollDoNotAllocate) {
   NatNetServer server(server_params({4, 1, 0, 0}));
   NatNetClient client(test_params(server.command_port()));
   ASSERT_EQ(connect(server, client), ConnectStatus::kConnected);
-  tracking::CameraFrame in;
-  in.add(tracking::RawMarker{});
+  CameraFrame in;
+  in.add(RawMarker{});
   test::AllocationScope scope;
   for (int k = 0; k < 100; ++k) {
     in.frame_number = k + 1;

@@ -11,8 +11,8 @@
 namespace dartcatch::motion::testing {
 
 /// The shipped motion.yaml with the controller's sample time from controller.yaml (read
-/// directly rather than through io::load_config so that these tests only depend on the two files
-/// they use).
+/// directly rather than through config::load_config so that these tests only depend on the two
+/// files they use).
 inline const MotionParams& shipped_motion() {
   static const MotionParams p = [] {
     const std::string dir = std::string(DARTCATCH_SOURCE_DIR) + "/resources/config/";

@@ -164,7 +164,7 @@ StopTrace trace_stop(CatchLoop& loop, double seconds) {
 }
 
 TEST(CatchLoop, EmergencyStopWhileCatchingIsACategoryOneStop) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   CatchLoop loop(cfg, {});
   start_catch(loop, 2);
   EXPECT_TRUE(loop.command(OperatorCommand::kEmergencyStop).ok());
@@ -214,7 +214,7 @@ TEST(CatchLoop, AnEmergencyStopWhileDisabledEnergisesNothing) {
 
 /// The stop times and distances of docs/runtime.md's table: an emergency stop from each state.
 TEST(CatchLoop, EmergencyStopFromEachStateDisablesTheDrivesInBoundedTime) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   struct Case {
     const char* state;
     CatchState wait_for;
@@ -263,7 +263,7 @@ struct InFlightFault {
 class FaultWhileCatching : public ::testing::TestWithParam<InFlightFault> {};
 
 TEST_P(FaultWhileCatching, StopsTheBoardWithTensionedCablesAndDisablesTheDrives) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   const InFlightFault& f = GetParam();
   CatchLoop loop(cfg, {});
   start_catch(loop, 12);
@@ -308,7 +308,7 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(CatchLoop, SilentCamerasWhileArmedRaiseAFault) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   CatchLoop loop(cfg, {});
   loop.reset_ready(4);
   ASSERT_TRUE(loop.command(OperatorCommand::kArm, kT20).ok());
@@ -339,7 +339,7 @@ TEST(CatchLoop, AFaultedDriveIsHeldByItsBrakeAndStopsTheRobot) {
 }
 
 TEST(CatchLoop, ALostDriveBusRaisesAFaultAndTheDrivesBrake) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   CatchLoop loop(cfg, {});
   loop.reset_ready(6);
   loop.set_drive_link_lost(true);

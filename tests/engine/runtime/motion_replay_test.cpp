@@ -1,23 +1,29 @@
 // Motion re-run of throw logs (issue 8, Re-run "overlays the new prediction and board motion"):
 // a throw of the lockstep catch loop recorded by the flight recorder, re-simulated by
-// runtime::rerun_motion. With the log's own configuration the re-simulation reproduces the
+// replay::rerun_motion. With the log's own configuration the re-simulation reproduces the
 // recorded board motion and area; a lower v_max moves the board later; a log without a valid
 // prediction gives a plain result.
 
-#include "runtime/motion_replay.hpp"
+#include "runtime/replay/motion_replay.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "io/log/replay.hpp"
 #include "io/log/throw_log.hpp"
 #include "runtime/catch_loop.hpp"
+#include "runtime/replay/tracking_replay.hpp"
 #include "support/recorded_throw.hpp"
 
 namespace dartcatch::runtime {
 namespace {
+
+using replay::ImpactSource;
+using replay::MotionReplayOptions;
+using replay::MotionReplayResult;
+using replay::MotionSample;
+using replay::rerun_motion;
 
 const model::TargetArea kT20{model::Ring::kTriple, 20};
 
@@ -26,19 +32,19 @@ const io::ThrowLog& t20_log() {
   return log;
 }
 
-io::Config config_with(const io::ThrowLog& log, const char* assignment) {
+config::Config config_with(const io::ThrowLog& log, const char* assignment) {
   io::ConfigTexts texts = log.config;
-  if (assignment != nullptr) io::apply_override(texts, assignment);
-  return io::load_config_from_texts(texts);
+  if (assignment != nullptr) config::apply_override(texts, assignment);
+  return config::load_config_from_texts(texts);
 }
 
-double lead(const io::Config& c) { return c.recorder.replay_lead_time; }
+double lead(const config::Config& c) { return c.recorder.replay_lead_time; }
 
 TEST(MotionReplay, WithTheLogsConfigurationReproducesTheRecordedMotion) {
   const io::ThrowLog& log = t20_log();
   ASSERT_TRUE(log.has_outcome && log.outcome.has_impact && log.outcome.truth);
-  const io::Config config = config_with(log, nullptr);
-  const io::ReplayResult replay = io::replay_tracking(log, config, lead(config));
+  const config::Config config = config_with(log, nullptr);
+  const replay::ReplayResult replay = replay::replay_tracking(log, config, lead(config));
   ASSERT_TRUE(replay.identical) << replay.first_difference;
   const MotionReplayResult r = rerun_motion(log, config, replay);
   std::printf("original run vs log: max %.3g m, %.3g rad; re-run vs original: %.3g m\n",
@@ -83,9 +89,9 @@ MotionReplayResult rerun_with_slower_move(double fraction) {
   }
   EXPECT_GT(v_peak, 0.2);
   const std::string assignment = "motion.limits.v_max=" + std::to_string(fraction * v_peak);
-  const io::Config slow = config_with(log, assignment.c_str());
+  const config::Config slow = config_with(log, assignment.c_str());
   EXPECT_NEAR(slow.motion.limits.v_max, fraction * v_peak, 1e-6);
-  const io::ReplayResult replay = io::replay_tracking(log, slow, lead(slow));
+  const replay::ReplayResult replay = replay::replay_tracking(log, slow, lead(slow));
   EXPECT_TRUE(replay.identical);  // tracking does not depend on the motion limits
   MotionReplayResult r = rerun_motion(log, slow, replay);
   std::printf(
@@ -136,10 +142,10 @@ TEST(MotionReplay, ALogWithoutAValidPredictionGivesAPlainResult) {
     std::erase_if(log.cycles, [&](const io::CycleSample& c) { return c.time > t_end; });
     std::erase_if(log.frames, [&](const io::FrameSample& f) { return f.time > t_end; });
   }
-  const io::Config config = config_with(log, nullptr);
-  io::ReplayResult replay = io::replay_tracking(log, config, lead(config));
-  for (io::ReplayFrame& f : replay.frames) {
-    for (io::ReplayFrameRun* run : {&f.original, &f.replayed}) {
+  const config::Config config = config_with(log, nullptr);
+  replay::ReplayResult replay = replay::replay_tracking(log, config, lead(config));
+  for (replay::ReplayFrame& f : replay.frames) {
+    for (replay::ReplayFrameRun* run : {&f.original, &f.replayed}) {
       run->impact_valid = run->set_point_valid = false;
     }
   }
@@ -162,8 +168,8 @@ TEST(MotionReplay, ALogWithoutAValidPredictionGivesAPlainResult) {
 
 TEST(MotionReplay, ReplayOfAnotherLogIsRefused) {
   const io::ThrowLog& log = t20_log();
-  const io::Config config = config_with(log, nullptr);
-  io::ReplayResult replay = io::replay_tracking(log, config, lead(config));
+  const config::Config config = config_with(log, nullptr);
+  replay::ReplayResult replay = replay::replay_tracking(log, config, lead(config));
   replay.frames.pop_back();
   EXPECT_THROW((void)rerun_motion(log, config, replay), std::invalid_argument);
 }

@@ -12,8 +12,8 @@
 #include <thread>
 
 #include "common/cia402.hpp"
-#include "io/log/replay.hpp"
 #include "runtime/engine_api.hpp"
+#include "runtime/replay/tracking_replay.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/engine_wait.hpp"
 #include "support/test_config.hpp"
@@ -30,7 +30,7 @@ using test::wait_for;
 /// itself is tested in CatchSupervisor.ConsecutiveOverrunsRaiseAFault), and a camera watchdog
 /// of 1 s instead of 0.1 s (a starved tracking thread at normal priority fell 100 ms behind
 /// once on a loaded VM; CatchLoop.SilentCamerasWhileArmedRaiseAFault tests the watchdog).
-io::Config test_config() { return test::for_shared_machine(test::shipped_config()); }
+config::Config test_config() { return test::for_shared_machine(test::shipped_config()); }
 
 SimulatedEngineOptions quiet_options() {
   SimulatedEngineOptions o;
@@ -81,12 +81,12 @@ TEST(SimulatedEngine, TuningIsValidatedAndWaitsForASafeState) {
   e->start();
   ASSERT_TRUE(wait_for(
       *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
-  io::LoadedConfig bad{e->config(), {}};
+  config::LoadedConfig bad{e->config(), {}};
   bad.config.motion.limits.v_max = -1.0;
   const CommandResult r = e->apply_tuning(bad);
   EXPECT_EQ(r.kind, CommandResult::Kind::kRefused);
   EXPECT_NE(r.message.find("v_max"), std::string::npos) << r.message;
-  io::LoadedConfig slower{e->config(), {{"motion.yaml", "# v_max 1.5\n"}}};
+  config::LoadedConfig slower{e->config(), {{"motion.yaml", "# v_max 1.5\n"}}};
   slower.config.motion.limits.v_max = 1.5;
   EXPECT_EQ(e->apply_tuning(slower).kind, CommandResult::Kind::kAccepted);
   EXPECT_EQ(e->config().motion.limits.v_max, 1.5);
@@ -151,7 +151,7 @@ TEST(SimulatedEngine, AnEmergencyStopAfterDisableNeverEnablesTheDrives) {
 // No heartbeat from the front end while armed: a category-1 stop (a hung window must not leave
 // an armed robot running); at rest in ready the engine waits for it.
 TEST(SimulatedEngine, AHungFrontEndStopsAnArmedRobot) {
-  io::Config cfg = test_config();
+  config::Config cfg = test_config();
   cfg.runtime.watchdog.operator_timeout = 0.3;
   auto e = make_simulated_engine(cfg, quiet_options());
   e->start();
@@ -199,7 +199,7 @@ TEST(SimulatedEngine, RecordsTheArmedThrowAndTheLogReplaysBitExact) {
   std::filesystem::remove_all(dir);
   SimulatedEngineOptions o = quiet_options();
   o.log_folder = dir.string();
-  o.config_texts = io::load_config_with_texts().texts;
+  o.config_texts = config::load_config_with_texts().texts;
   Snapshot done;
   {
     auto e = make_simulated_engine(test_config(), o);
@@ -247,8 +247,8 @@ TEST(SimulatedEngine, RecordsTheArmedThrowAndTheLogReplaysBitExact) {
         << "missing event " << io::to_string(k);
   }
   EXPECT_TRUE(std::isfinite(done.last_throw.release_to_settled));
-  const io::Config logged = io::load_config_from_texts(log.config, "log: ");
-  const io::ReplayResult r = io::replay_tracking(log, logged, 0.150);
+  const config::Config logged = config::load_config_from_texts(log.config, "log: ");
+  const replay::ReplayResult r = replay::replay_tracking(log, logged, 0.150);
   EXPECT_TRUE(r.identical) << r.first_difference;
   std::filesystem::remove_all(dir);
 }

@@ -15,8 +15,8 @@
 namespace dartcatch {
 namespace {
 
-io::Config unshaped() {
-  io::Config cfg = test::shipped_config();
+config::Config unshaped() {
+  config::Config cfg = test::shipped_config();
   cfg.shaper.type = motion::ShaperType::kNone;
   return cfg;
 }
@@ -28,7 +28,7 @@ struct MoveOutcome {
   double min_tension = 1e9;
 };
 
-MoveOutcome run(const io::Config& cfg, const Pose& target, double seconds) {
+MoveOutcome run(const config::Config& cfg, const Pose& target, double seconds) {
   runtime::LockstepLoop loop(cfg, sim::PlantKind::kElastic);
   MoveOutcome o;
   const int n = static_cast<int>(seconds / loop.sample_time());
@@ -58,7 +58,7 @@ TEST(Calibration, UnshapedTenCentimetreMoveLeavesAbout1_6mmFrameVibration) {
 }
 
 TEST(Calibration, ZvShapingRemovesMostOfTheFrameVibration) {
-  io::Config cfg = unshaped();
+  config::Config cfg = unshaped();
   cfg.shaper.type = motion::ShaperType::kZv;
   const MoveOutcome o = run(cfg, Pose(0.1, 0.0, 0.0), 0.8);
   RecordProperty("residual_frame_amplitude_mm", std::to_string(o.residual_frame_amplitude * 1e3));

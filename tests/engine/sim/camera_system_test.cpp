@@ -24,10 +24,10 @@ constexpr int kFrames = 20000;  // Debug / sanitizer builds
 
 const std::array<Vec3, 3> kDart{Vec3(0.0, 0.1, 1.5), Vec3(0.0, 0.12, 1.55), Vec3(0.0, 0.13, 1.6)};
 
-tracking::CameraParams shipped() { return test::shipped_config().camera; }
+sim::CameraParams shipped() { return test::shipped_config().camera; }
 
 /// Index of the frame marker within `tol` of `r`, or −1.
-int find(const tracking::CameraFrame& f, const Vec3& r, double tol) {
+int find(const CameraFrame& f, const Vec3& r, double tol) {
   for (int i = 0; i < f.count; ++i) {
     if ((f.markers[static_cast<std::size_t>(i)].position - r).norm() < tol) return i;
   }
@@ -35,10 +35,10 @@ int find(const tracking::CameraFrame& f, const Vec3& r, double tol) {
 }
 
 TEST(CameraSystem, FramesOnTheExposureGridWithIncreasingNumbers) {
-  const tracking::CameraParams p = shipped();
+  const sim::CameraParams p = shipped();
   ASSERT_EQ(p.rate, 360.0);  // PARAMETERS.md
   CameraSystem cams(p, 1);
-  tracking::CameraFrame f;
+  CameraFrame f;
   for (int k = 0; k < 1000; ++k) {
     EXPECT_DOUBLE_EQ(cams.next_exposure_time(), k / 360.0);
     cams.capture(kDart, f);
@@ -48,11 +48,11 @@ TEST(CameraSystem, FramesOnTheExposureGridWithIncreasingNumbers) {
 }
 
 TEST(CameraSystem, NoiseSigmaPerAxis) {
-  tracking::CameraParams p = shipped();
+  sim::CameraParams p = shipped();
   p.missing_probability = 0.0;
   p.ghosts_max = 0;
   CameraSystem cams(p, 2);
-  tracking::CameraFrame f;
+  CameraFrame f;
   Vec3 sum = Vec3::Zero(), sum2 = Vec3::Zero();
   const int n = kFrames / 4;
   for (int k = 0; k < n; ++k) {
@@ -61,7 +61,7 @@ TEST(CameraSystem, NoiseSigmaPerAxis) {
     const Vec3 e = f.markers[0].position - kDart[0];
     sum += e;
     sum2 += e.cwiseProduct(e);
-    ASSERT_TRUE(f.markers[0].has(tracking::kMarkerHasResidual));
+    ASSERT_TRUE(f.markers[0].has(kMarkerHasResidual));
     ASSERT_GE(f.markers[0].residual, 0.5 * p.residual_scale);
     ASSERT_LT(f.markers[0].residual, 1.5 * p.residual_scale);
   }
@@ -75,10 +75,10 @@ TEST(CameraSystem, NoiseSigmaPerAxis) {
 }
 
 TEST(CameraSystem, MissingFractionAndMeanBurstLength) {
-  tracking::CameraParams p = shipped();
+  sim::CameraParams p = shipped();
   p.ghosts_max = 0;
   CameraSystem cams(p, 3);
-  tracking::CameraFrame f;
+  CameraFrame f;
   std::array<long, 3> missing{}, bursts{};
   std::array<bool, 3> was_missing{};
   for (int k = 0; k < kFrames; ++k) {
@@ -100,11 +100,11 @@ TEST(CameraSystem, MissingFractionAndMeanBurstLength) {
 }
 
 TEST(CameraSystem, GhostCountsCoverZeroToMaxUniformlyInsideTheVolume) {
-  tracking::CameraParams p = shipped();
+  sim::CameraParams p = shipped();
   p.missing_probability = 0.0;
   ASSERT_EQ(p.ghosts_max, 3);  // PARAMETERS.md: 0–3 ghosts per frame
   CameraSystem cams(p, 4);
-  tracking::CameraFrame f;
+  CameraFrame f;
   std::array<long, 4> histogram{};
   const int n = kFrames / 4;
   for (int k = 0; k < n; ++k) {
@@ -123,9 +123,9 @@ TEST(CameraSystem, GhostCountsCoverZeroToMaxUniformlyInsideTheVolume) {
 }
 
 TEST(CameraSystem, LatencyRangeJitterAndOrder) {
-  const tracking::CameraParams p = shipped();
+  const sim::CameraParams p = shipped();
   CameraSystem cams(p, 5);
-  tracking::CameraFrame f;
+  CameraFrame f;
   double lo = 1e9, hi = -1e9, mean = 0.0;
   std::int64_t last = -1;
   const int n = kFrames / 4;
@@ -147,11 +147,11 @@ TEST(CameraSystem, LatencyRangeJitterAndOrder) {
 }
 
 TEST(CameraSystem, ShuffledOrder) {
-  tracking::CameraParams p = shipped();
+  sim::CameraParams p = shipped();
   p.missing_probability = 0.0;
   p.ghosts_max = 0;
   CameraSystem cams(p, 6);
-  tracking::CameraFrame f;
+  CameraFrame f;
   std::array<int, 3> first_is{};
   for (int k = 0; k < 3000; ++k) {
     cams.capture(kDart, f);
@@ -163,7 +163,7 @@ TEST(CameraSystem, ShuffledOrder) {
 }
 
 TEST(CameraSystem, StaticMarkersOnTheBoardFollowItsPose) {
-  tracking::CameraParams p = shipped();
+  sim::CameraParams p = shipped();
   p.missing_probability = 0.0;
   p.ghosts_max = 0;
   p.noise_sigma.setZero();
@@ -172,7 +172,7 @@ TEST(CameraSystem, StaticMarkersOnTheBoardFollowItsPose) {
   p.frame_marker_count = 1;
   p.frame_markers[0] = Vec3(-0.9, 0.9, 0.0);
   CameraSystem cams(p, 7);
-  tracking::CameraFrame f;
+  CameraFrame f;
   cams.set_board_pose(Pose(0.1, 0.05, std::acos(0.0)));  // φ = 90°: b = (0.2, 0) → (0, 0.2)
   cams.capture({}, f);
   ASSERT_EQ(f.count, 2);
@@ -183,9 +183,9 @@ TEST(CameraSystem, StaticMarkersOnTheBoardFollowItsPose) {
 }
 
 TEST(CameraSystem, DeterministicPerSeed) {
-  const tracking::CameraParams p = shipped();
+  const sim::CameraParams p = shipped();
   CameraSystem a(p, 8), b(p, 8), c(p, 9);
-  tracking::CameraFrame fa, fb, fc;
+  CameraFrame fa, fb, fc;
   bool differs = false;
   for (int k = 0; k < 500; ++k) {
     a.capture(kDart, fa);
@@ -210,15 +210,15 @@ TEST(CameraSystem, DeterministicPerSeed) {
 
 TEST(CameraSystem, ImpossibleParametersAreRefused) {
   auto refuses = [](auto change, const char* what) {
-    tracking::CameraParams p = shipped();
+    sim::CameraParams p = shipped();
     change(p);
     EXPECT_THROW(CameraSystem(p, 1), std::invalid_argument) << what;
   };
-  refuses([](tracking::CameraParams& p) { p.rate = 0.0; }, "rate 0");
-  refuses([](tracking::CameraParams& p) { p.rate = -360.0; }, "negative rate");
-  refuses([](tracking::CameraParams& p) { p.noise_sigma.y() = -1e-4; }, "negative sigma");
-  refuses([](tracking::CameraParams& p) { p.missing_mean_burst = 0.5; }, "burst < 1");
-  refuses([](tracking::CameraParams& p) { p.latency_max = 0.001; }, "max < min");
+  refuses([](sim::CameraParams& p) { p.rate = 0.0; }, "rate 0");
+  refuses([](sim::CameraParams& p) { p.rate = -360.0; }, "negative rate");
+  refuses([](sim::CameraParams& p) { p.noise_sigma.y() = -1e-4; }, "negative sigma");
+  refuses([](sim::CameraParams& p) { p.missing_mean_burst = 0.5; }, "burst < 1");
+  refuses([](sim::CameraParams& p) { p.latency_max = 0.001; }, "max < min");
   // The YAML parser names the key.
   const std::string yaml = R"(rate: 360
 noise_sigma: [0.0005, -0.0002, 0.0002]
@@ -229,20 +229,20 @@ latency: {min: 0.003, max: 0.005, jitter: 0.0002}
 static_markers: {board: [], frame: []}
 )";
   try {
-    (void)tracking::parse_camera_params(ConfigNode::from_string(yaml, "camera.yaml"));
+    (void)sim::parse_camera_params(ConfigNode::from_string(yaml, "camera.yaml"));
     FAIL() << "negative sigma accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("noise_sigma"), std::string::npos) << e.what();
   }
   std::string rate0 = yaml;
   rate0.replace(0, 9, "rate: 0");
-  EXPECT_THROW((void)tracking::parse_camera_params(ConfigNode::from_string(rate0, "c.yaml")),
+  EXPECT_THROW((void)sim::parse_camera_params(ConfigNode::from_string(rate0, "c.yaml")),
                ConfigError);
   std::string bad_static = yaml;
   bad_static.replace(bad_static.find("-0.0002"), 7, "0.0002");
   bad_static.replace(bad_static.find("board: []"), 9, "board: [0.1, 0.2]");
   try {
-    (void)tracking::parse_camera_params(ConfigNode::from_string(bad_static, "camera.yaml"));
+    (void)sim::parse_camera_params(ConfigNode::from_string(bad_static, "camera.yaml"));
     FAIL() << "two coordinates accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("static_markers.board"), std::string::npos) << e.what();
@@ -251,7 +251,7 @@ static_markers: {board: [], frame: []}
 
 TEST(CameraSystem, CaptureDoesNotAllocate) {
   CameraSystem cams(shipped(), 10);
-  tracking::CameraFrame f;
+  CameraFrame f;
   test::AllocationScope scope;
   for (int k = 0; k < 1000; ++k) cams.capture(kDart, f);
   EXPECT_EQ(scope.count(), 0u);

@@ -278,7 +278,7 @@ void enable(DriveSet& drives, RobotPlant& plant, const cia402::RxArray& torques)
 }
 
 TEST(DriveSet, StepsThePlantAtTheTorqueLoopRate) {
-  const io::Config& cfg = dartcatch::test::shipped_config();
+  const config::Config& cfg = dartcatch::test::shipped_config();
   DriveSet drives(cfg.drives, 1.0 / cfg.controller.sample_time, cfg.simulator.plant_rate);
   EXPECT_EQ(drives.ticks_per_cycle(), 4);
   EXPECT_EQ(drives.plant_steps_per_tick(), 1);
@@ -314,7 +314,7 @@ TEST(DriveSet, StepsThePlantAtTheTorqueLoopRate) {
 }
 
 TEST(DriveSet, HoldsTheElasticPlantWithItsHoldingTorquesWithoutAllocating) {
-  const io::Config& cfg = dartcatch::test::shipped_config();
+  const config::Config& cfg = dartcatch::test::shipped_config();
   ElasticPlant plant(cfg.robot, cfg.simulator);
   const Pose home(0.0, 0.0, 0.0);
   plant.reset(home);

@@ -25,7 +25,7 @@ SimParams frictionless(SimParams p) {
 }
 
 TEST(ElasticPlant, StaysAtRestWithTheEquilibriumTorques) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   ElasticPlant plant(cfg.robot, cfg.simulator);
   const Pose home(0.05, -0.02, 0.1);
   plant.reset(home);
@@ -42,7 +42,7 @@ TEST(ElasticPlant, StaysAtRestWithTheEquilibriumTorques) {
 // oscillates, it does not drift). Tolerance: 1e-3 of the energy put in by the perturbation over
 // 2 s (64,000 steps) that cross the cable modes ≈ 100 times.
 TEST(ElasticPlant, FreeUndampedMotionConservesEnergy) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   ElasticPlant plant(cfg.robot, frictionless(cfg.simulator));
   plant.reset(Pose::Zero());
   const CableVector T = plant.holding_torques();
@@ -69,7 +69,7 @@ TEST(ElasticPlant, FreeUndampedMotionConservesEnergy) {
 }
 
 TEST(ElasticPlant, ACableWithoutTorqueGoesSlackAndCarriesNothing) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   ElasticPlant plant(cfg.robot, cfg.simulator);
   plant.reset(Pose::Zero());
   CableVector T = plant.holding_torques();
@@ -91,7 +91,7 @@ TEST(ElasticPlant, ACableWithoutTorqueGoesSlackAndCarriesNothing) {
 // the winches held, K = J_ikᵀ diag(EA/u) J_ik against M_EE, linearised about home. (With the
 // winches free the same mode rises to ≈ 150 Hz.)
 TEST(ElasticPlant, RotationalCableModeLiesNear60To70Hz) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   ElasticPlant plant(cfg.robot, cfg.simulator);
   plant.reset(Pose::Zero());
   CableVector l;
@@ -112,7 +112,7 @@ TEST(ElasticPlant, RotationalCableModeLiesNear60To70Hz) {
 }
 
 TEST(ElasticPlant, StepAllocatesNothing) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   ElasticPlant plant(cfg.robot, cfg.simulator);
   plant.reset(Pose::Zero());
   const CableVector T = plant.holding_torques();
@@ -122,7 +122,7 @@ TEST(ElasticPlant, StepAllocatesNothing) {
 }
 
 TEST(ElasticPlant, RefusesNonPhysicalParameters) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   SimParams p = cfg.simulator;
   p.cables.axial_stiffness = 0.0;
   EXPECT_THROW(ElasticPlant(cfg.robot, p), std::invalid_argument);

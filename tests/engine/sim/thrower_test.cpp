@@ -46,12 +46,12 @@ void run(SimulatedThrower& th, std::uint64_t seed, const Pose& pose = Pose::Zero
 }
 
 SimulatedThrower make(std::string_view profile = "amateur") {
-  const io::Config& c = test::shipped_config();
+  const config::Config& c = test::shipped_config();
   return SimulatedThrower(c.thrower_sim, c.dart, c.board, profile);
 }
 
 TEST(Thrower, ProfilesAreListedAndUnknownOnesRefusedByName) {
-  const io::Config& c = test::shipped_config();
+  const config::Config& c = test::shipped_config();
   const std::vector<std::string> names = SimulatedThrower::profile_names(c.thrower_sim);
   ASSERT_GE(names.size(), 5u);
   EXPECT_EQ(names[0], "amateur");
@@ -69,8 +69,8 @@ TEST(Thrower, ProfilesAreListedAndUnknownOnesRefusedByName) {
 }
 
 TEST(Thrower, AmateurProfileIsThrowGeneratorsThrower) {
-  const io::Config& c = test::shipped_config();
-  const tracking::ThrowerParams& a = c.thrower_sim.find("amateur")->throws;
+  const config::Config& c = test::shipped_config();
+  const sim::ThrowerParams& a = c.thrower_sim.find("amateur")->throws;
   EXPECT_EQ(c.thrower.speed, a.speed);
   EXPECT_EQ(c.thrower.aim_sigma, a.aim_sigma);
   EXPECT_EQ(c.thrower.release_z, a.release_z);
@@ -108,7 +108,7 @@ TEST(Thrower, PhasesAndMarkersAlongOneThrow) {
   th.advance(t_r - 1e-3, Pose::Zero());
   EXPECT_EQ(th.phase(), ThrowPhase::kHandHeld);
   // Markers are h(z) of the true state (Eq. 6.10).
-  const io::Config& c = test::shipped_config();
+  const config::Config& c = test::shipped_config();
   const model::DartModel m(c.dart);
   const model::MarkerVector y = m.markers(th.true_state());
   EXPECT_EQ(th.markers()[1], Vec3(y.segment<3>(3)));
@@ -193,7 +193,7 @@ const ProfileStats& cached_stats(const std::string& profile) {
 
 /// Release statistics of a profile match its parameters; `n` throws, seeds 1000….
 void expect_matches_profile(std::string_view name, const ProfileStats& s, int n_throws) {
-  const tracking::ThrowerParams& p = test::shipped_config().thrower_sim.find(name)->throws;
+  const sim::ThrowerParams& p = test::shipped_config().thrower_sim.find(name)->throws;
   SCOPED_TRACE(std::string(name) + ": " + describe(s));
   std::printf("%s (%d throws): %s\n", std::string(name).c_str(), n_throws, describe(s).c_str());
   const double n = n_throws;
@@ -306,7 +306,7 @@ TEST(Thrower, ImpactInBoardCoordinatesFollowsTheBoardPose) {
 TEST(Thrower, BoardPlacedByTheRotationPlannerCatchesTheTrueImpact) {
   // The sign convention end to end: plan the set-point for the (true) impact point with K_φ of
   // prediction.yaml, hold the board there, and the dart lands on the target point.
-  const io::Config& c = test::shipped_config();
+  const config::Config& c = test::shipped_config();
   const model::Dartboard board(c.board);
   SimulatedThrower th = make();
   for (const model::TargetArea target : {kT20, model::TargetArea{model::Ring::kDouble, 3},
@@ -331,7 +331,7 @@ TEST(Thrower, BoardPlacedByTheRotationPlannerCatchesTheTrueImpact) {
 TEST(Thrower, AreaAndMissDistanceOfAConstructedThrow) {
   // No spread, no model mismatch: the true dart is the estimator's model and hits the aim point
   // (the bull) to the accuracy of the aiming iteration.
-  io::Config c = test::shipped_config();
+  config::Config c = test::shipped_config();
   ThrowerSimParams p = c.thrower_sim;
   ThrowerProfile& a = p.profiles[0];
   a.throws.release_x = a.throws.release_y = a.throws.aim_sigma = 0.0;
@@ -386,7 +386,7 @@ TEST(Thrower, TrueDartDeviatesFromTheEstimatorsModel) {
   // The release is aimed with the estimator's model; the true dart (perturbed constants, axial
   // drag, spin coupling) lands elsewhere by millimetres to centimetres.
   SimulatedThrower th = make();
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   double mean = 0.0, worst = 0.0;
   const int n = 40;
   for (int i = 0; i < n; ++i) {
@@ -405,7 +405,7 @@ TEST(Thrower, TrueDartDeviatesFromTheEstimatorsModel) {
 }
 
 TEST(Thrower, TrueDerivativeTermsHaveTheDocumentedForm) {
-  const io::Config& c = test::shipped_config();
+  const config::Config& c = test::shipped_config();
   ThrowerSimParams p = c.thrower_sim;
   p.true_dart.aero_perturbation = 0.0;
   SimulatedThrower th(p, c.dart, c.board, "amateur");

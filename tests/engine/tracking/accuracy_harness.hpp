@@ -10,11 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "sim/synthetic_throw.hpp"
 #include "support/test_config.hpp"
-#include "tracking/synthetic_throw.hpp"
 #include "tracking/tracker.hpp"
 
 namespace dartcatch::tracking::accuracy {
+
+using sim::SyntheticThrow;  // the world generator (engine/sim)
+using sim::ThrowGenerator;
 
 inline constexpr std::array<double, 4> kHorizons{0.200, 0.150, 0.100, 0.050};  // [s] before impact
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -30,7 +33,7 @@ struct ThrowResult {
   bool impact_event = false;
 };
 
-inline std::unique_ptr<Tracker> make_tracker(const io::Config& c) {
+inline std::unique_ptr<Tracker> make_tracker(const config::Config& c) {
   return std::make_unique<Tracker>(c.observer, c.dart, c.board, c.robot, c.impact, c.rotation);
 }
 

@@ -15,6 +15,8 @@
 namespace dartcatch::tracking {
 namespace {
 
+using sim::ThrowGenerator;  // the world generator (engine/sim)
+
 int throw_count() {
   if (const char* env = std::getenv("DARTCATCH_ACCURACY_THROWS"))
     return std::max(1, std::atoi(env));
@@ -22,7 +24,7 @@ int throw_count() {
 }
 
 TEST(FlightPredictionAccuracy, SyntheticThrowsMeetTheGoalAt150msBeforeImpact) {
-  const io::Config& c = test::shipped_config();
+  const config::Config& c = test::shipped_config();
   const model::DartModel model(c.dart);
   const ThrowGenerator gen(model, c.camera, c.thrower, c.board.surface_z);
   auto tracker = accuracy::make_tracker(c);

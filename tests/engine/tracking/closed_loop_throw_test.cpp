@@ -49,7 +49,7 @@ struct RecordedThrow {
 // expose_until does it, with the board held at home. Frames come in capture order (arrival
 // times are non-decreasing). The true r_D is taken at each exposure.
 RecordedThrow record_throw(std::uint64_t run_seed, int index) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   const std::uint64_t seed = runtime::throw_seed(run_seed, index);
   double t_armed = 0.0;
   Pose home = Pose::Zero();
@@ -109,7 +109,7 @@ double min_eigenvalue(const StateCovariance& P) {
 class ClosedLoopThrow : public ::testing::TestWithParam<int> {};
 
 TEST_P(ClosedLoopThrow, IsTrackedToTheBoard) {
-  const io::Config& cfg = test::shipped_config();
+  const config::Config& cfg = test::shipped_config();
   const int index = GetParam();
   const RecordedThrow th = record_throw(1, index);
   ASSERT_TRUE(std::isfinite(th.impact_time)) << "the dart of throw " << index << " hits the board";

@@ -12,11 +12,14 @@
 #include <numbers>
 #include <random>
 
+#include "sim/throw_sampling.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_config.hpp"
 
 namespace dartcatch::tracking {
 namespace {
+
+using sim::release_state;  // the world generator (engine/sim)
 
 using model::DartState;
 using model::FlightStage;

@@ -208,7 +208,7 @@ TEST(RotationPlanner, ClipsToTheWorkspaceAndSaysSo) {
 }
 
 TEST(RotationPlanner, ShippedCatchLimits) {
-  const io::Config& c = test::shipped_config();
+  const config::Config& c = test::shipped_config();
   ASSERT_LT(c.rotation.phi_max, c.robot.workspace_phi);
   RotationPlannerParams p = c.rotation;
   p.k_phi = 1.0;

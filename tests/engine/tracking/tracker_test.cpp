@@ -16,10 +16,13 @@
 namespace dartcatch::tracking {
 namespace {
 
+using sim::SyntheticThrow;  // the world generator (engine/sim)
+using sim::ThrowGenerator;
+
 const model::TargetArea kT20{model::Ring::kTriple, 20};
 
 struct Fixture {
-  const io::Config& c = test::shipped_config();
+  const config::Config& c = test::shipped_config();
   model::DartModel model{c.dart};
   ThrowGenerator gen{model, c.camera, c.thrower, c.board.surface_z};
   std::unique_ptr<Tracker> tracker = accuracy::make_tracker(c);
@@ -212,7 +215,7 @@ struct BumpResult {
   Vec2 last_prediction = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
-BumpResult run_bumped_throw(const io::Config& c, const SyntheticThrow& th, const Vec3& bump) {
+BumpResult run_bumped_throw(const config::Config& c, const SyntheticThrow& th, const Vec3& bump) {
   const std::unique_ptr<Tracker> tracker = accuracy::make_tracker(c);
   TrackerOutput out;
   double detected = std::numeric_limits<double>::infinity();
@@ -255,7 +258,7 @@ TEST(Tracker, AnAirborneFilterThatContradictsItsMarkersRestartsInsteadOfLosingTh
         << "seed " << seed << ": " << r.last_prediction.transpose() << " vs "
         << shifted.transpose();
     // Without the restart the gate keeps rejecting and T_lost drops the thrown dart.
-    io::Config no_restart = f.c;
+    config::Config no_restart = f.c;
     no_restart.observer.tracker.restart_after_rejections = 0;
     const BumpResult d = run_bumped_throw(no_restart, th, bump);
     EXPECT_EQ(d.restarts, 0);

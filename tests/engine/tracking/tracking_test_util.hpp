@@ -3,9 +3,9 @@
 
 #include <random>
 
+#include "common/camera_frame.hpp"
 #include "model/dart_model.hpp"
 #include "support/test_config.hpp"
-#include "tracking/camera_frame.hpp"
 #include "tracking/marker_assignment.hpp"
 
 namespace dartcatch::tracking::test_util {

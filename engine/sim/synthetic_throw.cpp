@@ -1,12 +1,12 @@
-#include "tracking/synthetic_throw.hpp"
+#include "sim/synthetic_throw.hpp"
 
 #include <array>
 #include <span>
 
-#include "tracking/camera_model.hpp"
-#include "tracking/throw_sampling.hpp"
+#include "sim/camera_model.hpp"
+#include "sim/throw_sampling.hpp"
 
-namespace dartcatch::tracking {
+namespace dartcatch::sim {
 
 using model::DartState;
 using model::FlightStage;
@@ -96,4 +96,4 @@ SyntheticThrow ThrowGenerator::generate(std::uint64_t seed, const Vec3* extra_da
   return out;
 }
 
-}  // namespace dartcatch::tracking
+}  // namespace dartcatch::sim

@@ -7,7 +7,7 @@
 #include "common/config_node.hpp"
 #include "common/types.hpp"
 
-namespace dartcatch::tracking {
+namespace dartcatch::sim {
 
 /// Most static markers per group (board, frame) in camera.yaml static_markers.
 inline constexpr int kMaxStaticMarkers = 8;
@@ -36,4 +36,4 @@ struct CameraParams {
 /// Reads resources/config/camera.yaml; throws ConfigError naming file, key and range.
 CameraParams parse_camera_params(const ConfigNode& node);
 
-}  // namespace dartcatch::tracking
+}  // namespace dartcatch::sim

@@ -1,5 +1,5 @@
 #pragma once
-// The pieces of a seeded throw shared by tracking::ThrowGenerator (offline synthetic throws from
+// The pieces of a seeded throw shared by sim::ThrowGenerator (offline synthetic throws from
 // the estimator's own model) and sim::SimulatedThrower (the simulator's thrower with the true
 // dart): the random source, the release sample (PARAMETERS.md "Throws"), the aiming of the
 // release with the dart model (Eq. 6.21, tip of Eq. 6.40 on the plane z_p of Eq. 6.41), RK4 of
@@ -15,9 +15,9 @@
 
 #include "common/types.hpp"
 #include "model/dart_model.hpp"
-#include "tracking/synthetic_throw_params.hpp"
+#include "sim/synthetic_throw_params.hpp"
 
-namespace dartcatch::tracking {
+namespace dartcatch::sim {
 
 /// mt19937_64 with one uniform and one normal distribution (the normal one keeps a cached
 /// value, so all draws of a throw must go through the same object).
@@ -129,4 +129,4 @@ class HandMotion {
   double t_hold_ = 0.0, T_l_ = 0.1;
 };
 
-}  // namespace dartcatch::tracking
+}  // namespace dartcatch::sim

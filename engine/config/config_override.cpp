@@ -1,13 +1,13 @@
-// `--set <file>.<key path>=<value>` overrides on the YAML texts (io::apply_override).
+// `--set <file>.<key path>=<value>` overrides on the YAML texts (config::apply_override).
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
 
-#include "io/config.hpp"
+#include "config/config.hpp"
 
-namespace dartcatch::io {
+namespace dartcatch::config {
 namespace {
 
 std::string trim(std::string_view s) {
@@ -152,4 +152,4 @@ void apply_override(ConfigTexts& texts, std::string_view assignment) {
   it->second = std::string(out.c_str()) + "\n";
 }
 
-}  // namespace dartcatch::io
+}  // namespace dartcatch::config

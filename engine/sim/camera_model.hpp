@@ -3,17 +3,17 @@
 // cameras", resources/config/camera.yaml): latency min..max plus jitter (never below min, never
 // overtaking the previous frame), per marker a two-state Markov chain of missing frames (bursts),
 // per-axis Gaussian noise and a reported residual, 0..ghosts_max ghosts in the ghost volume, and a
-// shuffled order. Shared by tracking::ThrowGenerator and sim::CameraSystem. No allocation.
+// shuffled order. Shared by sim::ThrowGenerator and sim::CameraSystem. No allocation.
 
 #include <array>
 #include <span>
 
+#include "common/camera_frame.hpp"
 #include "common/types.hpp"
-#include "tracking/camera_frame.hpp"
-#include "tracking/camera_params.hpp"
-#include "tracking/throw_sampling.hpp"
+#include "sim/camera_params.hpp"
+#include "sim/throw_sampling.hpp"
 
-namespace dartcatch::tracking {
+namespace dartcatch::sim {
 
 class CameraModel {
  public:
@@ -40,4 +40,4 @@ class CameraModel {
   double last_arrival_ = -1e300;
 };
 
-}  // namespace dartcatch::tracking
+}  // namespace dartcatch::sim

@@ -1,7 +1,7 @@
 #pragma once
 // Parameters of the catch state machine and its watchdogs (resources/config/runtime.yaml,
 // documented in docs/configuration.md and docs/runtime.md). They belong to the runtime layer
-// (namespace dartcatch::runtime) but live here because io::Config gathers every layer's
+// (namespace dartcatch::runtime) but live here because config::Config gathers every layer's
 // parameters and the runtime layer sits above io.
 
 #include "common/config_node.hpp"

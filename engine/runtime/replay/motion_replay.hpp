@@ -2,7 +2,7 @@
 // Motion re-run of a throw log (issue 8, "Replay and inspection": Re-run overlays the new
 // prediction AND board motion on the recorded ones). Offline: allocates, throws.
 //
-//   io::replay_tracking ──ReplayResult (per frame: events, x_set, prediction)──┐
+//   replay::replay_tracking ──ReplayResult (per frame: events, x_set, prediction)──┐
 //                                                                             ▼
 //   SimWorld (plant, CiA 402 drives; no dart) ◄──RxPDO── ControlStage (catch state machine, OTG,
 //                         └────────── TxPDO (encoders) ──►  shaper, PD+, CiA 402 master)
@@ -27,14 +27,14 @@
 #include <string>
 #include <vector>
 
-#include "io/config.hpp"
-#include "io/log/replay.hpp"
+#include "config/config.hpp"
 #include "io/log/throw_log.hpp"
 #include "model/dartboard.hpp"
 #include "runtime/engine_api.hpp"
+#include "runtime/replay/tracking_replay.hpp"
 #include "sim/robot_plant.hpp"
 
-namespace dartcatch::runtime {
+namespace dartcatch::replay {
 
 struct MotionReplayOptions {
   /// The simulated plant (the simulator's default: elastic, frame vibration and friction).
@@ -46,11 +46,11 @@ struct MotionReplayOptions {
 
 /// One output sample.
 struct MotionSample {
-  double time = 0.0;                      ///< the log's clock [s]
-  CatchState state = CatchState::kArmed;  ///< the control stage's state
-  Pose target = Pose::Zero();             ///< OTG target [m, m, rad]
-  Pose shaped = Pose::Zero();             ///< x_d after the input shaper [m, m, rad]
-  Pose pose = Pose::Zero();               ///< the plant's (true) pose [m, m, rad]
+  double time = 0.0;                                        ///< the log's clock [s]
+  runtime::CatchState state = runtime::CatchState::kArmed;  ///< the control stage's state
+  Pose target = Pose::Zero();                               ///< OTG target [m, m, rad]
+  Pose shaped = Pose::Zero();    ///< x_d after the input shaper [m, m, rad]
+  Pose pose = Pose::Zero();      ///< the plant's (true) pose [m, m, rad]
   Pose estimate = Pose::Zero();  ///< x̂ from the encoders (the log's measured_pose) [m, m, rad]
   CableVector force = CableVector::Zero();  ///< forces carried by the plant's cables [N]
 };
@@ -113,10 +113,10 @@ struct MotionReplayResult {
 
 /// Re-simulates the board motion of `log` with `config` (the re-run's configuration: motion
 /// limits, shaper, controller, plant) driven by `replay`'s tracker outputs, and once with the
-/// logged outputs. `replay` must come from io::replay_tracking on the same log. Throws
+/// logged outputs. `replay` must come from replay::replay_tracking on the same log. Throws
 /// std::invalid_argument (inconsistent config, replay of another log, a log without cycles).
-[[nodiscard]] MotionReplayResult rerun_motion(const io::ThrowLog& log, const io::Config& config,
-                                              const io::ReplayResult& replay,
+[[nodiscard]] MotionReplayResult rerun_motion(const io::ThrowLog& log, const config::Config& config,
+                                              const replay::ReplayResult& replay,
                                               const MotionReplayOptions& options = {});
 
-}  // namespace dartcatch::runtime
+}  // namespace dartcatch::replay

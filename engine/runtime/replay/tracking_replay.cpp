@@ -1,4 +1,4 @@
-#include "io/log/replay.hpp"
+#include "runtime/replay/tracking_replay.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -6,9 +6,14 @@
 #include <memory>
 
 #include "io/log/log_schema.hpp"
+#include "runtime/log_samples.hpp"
 #include "tracking/tracker.hpp"
 
-namespace dartcatch::io {
+namespace dartcatch::replay {
+
+using io::FrameSample;
+using io::ThrowLog;
+
 namespace {
 
 ReplayFrameRun run_of(const FrameSample& s) {
@@ -109,7 +114,7 @@ std::string summary_json(const ReplaySummary& s) {
 
 }  // namespace
 
-ReplayResult replay_tracking(const ThrowLog& log, const Config& config, double lead_time) {
+ReplayResult replay_tracking(const ThrowLog& log, const config::Config& config, double lead_time) {
   auto tracker = std::make_unique<tracking::Tracker>(config.observer, config.dart, config.board,
                                                      config.robot, config.impact, config.rotation);
   ReplayResult r;
@@ -118,19 +123,19 @@ ReplayResult replay_tracking(const ThrowLog& log, const Config& config, double l
   tracking::TrackerOutput out;
   for (std::size_t i = 0; i < log.frames.size(); ++i) {
     const FrameSample& logged = log.frames[i];
-    const tracking::CameraFrame frame = raw_frame(logged);
+    const CameraFrame frame = io::raw_frame(logged);
     (void)tracker->step(frame, log.header.target, out);
     FrameSample again = logged;  // truth fields kept
-    fill_frame_sample(frame, out, again);
+    runtime::fill_frame_sample(frame, out, again);
     ReplayFrame f;
     f.time = logged.time;
     f.original = run_of(logged);
     f.replayed = run_of(again);
     if (r.identical) {
-      for (const log_schema::Column& c : log_schema::frame_columns()) {
+      for (const io::log_schema::Column& c : io::log_schema::frame_columns()) {
         if (std::memcmp(reinterpret_cast<const char*>(&logged) + c.offset,
                         reinterpret_cast<const char*>(&again) + c.offset,
-                        log_schema::row_bytes(c)) != 0) {
+                        io::log_schema::row_bytes(c)) != 0) {
           r.identical = false;
           char b[64];
           std::snprintf(b, sizeof b, "frame %zu (t = %.6f s): ", i, logged.time);
@@ -210,4 +215,4 @@ std::string to_json(const ReplayResult& r, const ThrowLog& log) {
   return o + "}";
 }
 
-}  // namespace dartcatch::io
+}  // namespace dartcatch::replay

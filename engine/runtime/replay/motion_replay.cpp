@@ -1,4 +1,4 @@
-#include "runtime/motion_replay.hpp"
+#include "runtime/replay/motion_replay.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,18 @@
 #include "runtime/catch_stages.hpp"
 #include "runtime/sim_world.hpp"
 
-namespace dartcatch::runtime {
+namespace dartcatch::replay {
+
+using runtime::CatchLoopOptions;
+using runtime::CatchState;
+using runtime::CommandResult;
+using runtime::ControlRecord;
+using runtime::ControlStage;
+using runtime::OperatorCommand;
+using runtime::SettleDetector;
+using runtime::SimWorld;
+using runtime::TrackingMessage;
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -29,7 +40,7 @@ Pose logged_pose(const io::CycleSample& c) {
 /// The message the tracking stage sent after frame `i` (TrackingStage::process fills the same
 /// fields from the tracker's output; here they come from the log or the re-run). `msg` carries
 /// the previous frame's message (cumulative counters, the last valid set-point and impact).
-void next_message(const io::FrameSample& logged, const io::ReplayFrameRun& run,
+void next_message(const io::FrameSample& logged, const replay::ReplayFrameRun& run,
                   TrackingMessage& msg) {
   ++msg.frames;
   msg.arrival_ns = logged.arrival_time_ns;
@@ -56,7 +67,7 @@ void next_message(const io::FrameSample& logged, const io::ReplayFrameRun& run,
 /// World and control stage of one run, as CatchLoop composes them, without the tracker (the
 /// thrower is never started: its profile is the simulator's default).
 struct Rig {
-  Rig(const io::Config& config, const io::ThrowLog& log, sim::PlantKind plant)
+  Rig(const config::Config& config, const io::ThrowLog& log, sim::PlantKind plant)
       : world(config, plant, CatchLoopOptions{}.profile, log.header.seed), control(config) {
     world.reset(control.home(), log.header.seed);
     control.reset(world.feedback(), CatchState::kDisabled);
@@ -109,12 +120,12 @@ MotionImpact impact_at(const model::Dartboard& board, const model::TargetArea& t
 
 struct RunInputs {
   const io::ThrowLog& log;
-  const io::ReplayResult& replay;
+  const replay::ReplayResult& replay;
   bool use_rerun;
   double impact_time;  ///< NaN: none known
 };
 
-MotionRun run_once(const io::Config& config, const RunInputs& in,
+MotionRun run_once(const config::Config& config, const RunInputs& in,
                    const MotionReplayOptions& options, CycleTrace& trace) {
   const io::ThrowLog& log = in.log;
   const double dt = config.controller.sample_time;
@@ -152,7 +163,7 @@ MotionRun run_once(const io::Config& config, const RunInputs& in,
   for (long k = 0; k < n_cycles; ++k) {
     const double t = base + static_cast<double>(n_enable + k) * dt;
     while (next_frame < log.frames.size() && log.frames[next_frame].arrival_time_ns <= to_ns(t)) {
-      const io::ReplayFrame& f = in.replay.frames[next_frame];
+      const replay::ReplayFrame& f = in.replay.frames[next_frame];
       next_message(log.frames[next_frame], in.use_rerun ? f.replayed : f.original, msg);
       ++next_frame;
     }
@@ -225,8 +236,8 @@ const char* to_string(ImpactSource s) {
   return "?";
 }
 
-MotionReplayResult rerun_motion(const io::ThrowLog& log, const io::Config& config,
-                                const io::ReplayResult& replay,
+MotionReplayResult rerun_motion(const io::ThrowLog& log, const config::Config& config,
+                                const replay::ReplayResult& replay,
                                 const MotionReplayOptions& options) {
   if (log.cycles.empty()) throw std::invalid_argument("motion re-run: the log has no cycles");
   if (replay.frames.size() != log.frames.size()) {
@@ -235,8 +246,8 @@ MotionReplayResult rerun_motion(const io::ThrowLog& log, const io::Config& confi
                                 std::to_string(log.frames.size()) + ")");
   }
   // The original run uses the configuration the log was made with (its own texts).
-  const io::Config logged_config =
-      log.config.empty() ? config : io::load_config_from_texts(log.config, "log: ");
+  const config::Config logged_config =
+      log.config.empty() ? config : config::load_config_from_texts(log.config, "log: ");
   const model::Dartboard board(config.board);
   const model::TargetArea& target = log.header.target;
   const double dt = logged_config.controller.sample_time;
@@ -252,7 +263,7 @@ MotionReplayResult rerun_motion(const io::ThrowLog& log, const io::Config& confi
   } else {
     // No impact logged: the time the last valid prediction of the recorded run gave.
     for (std::size_t i = replay.frames.size(); i-- > 0;) {
-      const io::ReplayFrameRun& f = replay.frames[i].original;
+      const replay::ReplayFrameRun& f = replay.frames[i].original;
       if (f.impact_valid) {
         r.impact_time =
             1e-9 * static_cast<double>(log.frames[i].capture_time_ns) + f.time_to_impact;
@@ -328,4 +339,4 @@ MotionReplayResult rerun_motion(const io::ThrowLog& log, const io::Config& confi
   return r;
 }
 
-}  // namespace dartcatch::runtime
+}  // namespace dartcatch::replay

@@ -1,10 +1,10 @@
-#include "io/config.hpp"
+#include "config/config.hpp"
 
 #include <fstream>
 #include <limits>
 #include <sstream>
 
-namespace dartcatch::io {
+namespace dartcatch::config {
 namespace {
 
 /// Where the YAML files come from: a folder, or texts by file name (a log, `--set` overrides);
@@ -101,7 +101,7 @@ Config build_config(const ConfigSource& dir) {
   c.dart = model::parse_dart_params(open(dir, "dart.yaml"));
   c.board = model::parse_board_params(open(dir, "board.yaml"));
   c.observer = tracking::parse_observer_params(open(dir, "observer.yaml"));
-  c.camera = tracking::parse_camera_params(open(dir, "camera.yaml"));
+  c.camera = sim::parse_camera_params(open(dir, "camera.yaml"));
   c.thrower_sim = sim::parse_thrower_sim_params(open(dir, "thrower.yaml"));
   c.thrower = c.thrower_sim.find("amateur")->throws;
   {
@@ -112,17 +112,17 @@ Config build_config(const ConfigSource& dir) {
     c.rotation = tracking::parse_rotation_planner_params(prediction.child("rotation"));
     prediction.reject_unknown_keys();
   }
-  c.natnet = natnet::parse_natnet_params(open(dir, "natnet.yaml"));
-  c.natnet_server = natnet::parse_natnet_server_params(open(dir, "natnet_server.yaml"));
+  c.natnet = io::natnet::parse_natnet_params(open(dir, "natnet.yaml"));
+  c.natnet_server = io::natnet::parse_natnet_server_params(open(dir, "natnet_server.yaml"));
   c.realtime = runtime::parse_realtime_params(open(dir, "realtime.yaml"));
   {
     const ConfigNode drives = open(dir, "drives.yaml");
     c.drives = sim::parse_drive_params(drives.child("drive"), c.robot,
                                        1.0 / c.controller.sample_time, c.simulator.plant_rate);
-    c.drive_bus = parse_drive_bus_params(drives.child("bus"));
+    c.drive_bus = io::parse_drive_bus_params(drives.child("bus"));
     drives.reject_unknown_keys();
   }
-  c.recorder = parse_recorder_params(open(dir, "recorder.yaml"));
+  c.recorder = io::parse_recorder_params(open(dir, "recorder.yaml"));
   c.runtime = runtime::parse_catch_params(open(dir, "runtime.yaml"));
   check_config_consistency(c, name_of(dir, "runtime.yaml"), name_of(dir, "drives.yaml"),
                            name_of(dir, "thrower.yaml"), name_of(dir, "board.yaml"));
@@ -151,4 +151,4 @@ Config load_config_from_texts(const ConfigTexts& texts, const std::string& origi
   return build_config(src);
 }
 
-}  // namespace dartcatch::io
+}  // namespace dartcatch::config

@@ -1,11 +1,11 @@
-#include "tracking/throw_sampling.hpp"
+#include "sim/throw_sampling.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-namespace dartcatch::tracking {
+namespace dartcatch::sim {
 
 using model::DartState;
 using model::FlightStage;
@@ -205,4 +205,4 @@ DartState HandMotion::state(double t) const {
   return z;
 }
 
-}  // namespace dartcatch::tracking
+}  // namespace dartcatch::sim

@@ -9,7 +9,7 @@
 
 #include "common/types.hpp"
 
-namespace dartcatch::tracking {
+namespace dartcatch {
 
 /// Largest number of markers one frame carries; further markers are dropped by `add()`.
 inline constexpr int kMaxFrameMarkers = 32;
@@ -50,4 +50,4 @@ struct CameraFrame {
   [[nodiscard]] double capture_time() const { return 1e-9 * static_cast<double>(capture_time_ns); }
 };
 
-}  // namespace dartcatch::tracking
+}  // namespace dartcatch

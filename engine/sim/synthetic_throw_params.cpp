@@ -1,6 +1,6 @@
-#include "tracking/synthetic_throw_params.hpp"
+#include "sim/synthetic_throw_params.hpp"
 
-namespace dartcatch::tracking {
+namespace dartcatch::sim {
 namespace {
 
 Vec2 range(const ConfigNode& n, const char* key, double lo, double hi, const char* unit) {
@@ -36,4 +36,4 @@ ThrowerParams parse_thrower_params(const ConfigNode& node, double after_impact) 
   return p;
 }
 
-}  // namespace dartcatch::tracking
+}  // namespace dartcatch::sim

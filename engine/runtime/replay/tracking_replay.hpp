@@ -9,17 +9,17 @@
 // start of the throw (the catch loop does, at begin_throw). `identical` says so field by field.
 //
 // Whole-loop replay (the control stage and the simulated plant driven by the replayed tracker
-// outputs) is the runtime layer's: runtime::rerun_motion (runtime/motion_replay.hpp) takes this
+// outputs) is the runtime layer's: replay::rerun_motion (runtime/motion_replay.hpp) takes this
 // result; this file stops at the tracker.
 
 #include <string>
 #include <vector>
 
 #include "common/types.hpp"
-#include "io/config.hpp"
+#include "config/config.hpp"
 #include "io/log/throw_log.hpp"
 
-namespace dartcatch::io {
+namespace dartcatch::replay {
 
 /// What one run (the original, logged; or the replay) did in one frame.
 struct ReplayFrameRun {
@@ -70,10 +70,10 @@ struct ReplayResult {
 /// Re-runs the tracker on `log`'s raw frames with `config` (target: the log's). `lead_time`
 /// [s]: report the prediction this long before the impact (recorder.yaml
 /// replay.prediction_lead_time). Throws std::invalid_argument if `config` is inconsistent.
-[[nodiscard]] ReplayResult replay_tracking(const ThrowLog& log, const Config& config,
+[[nodiscard]] ReplayResult replay_tracking(const io::ThrowLog& log, const config::Config& config,
                                            double lead_time);
 
 /// The result as one JSON object (for `dartcatch-cli replay --json`).
-[[nodiscard]] std::string to_json(const ReplayResult& r, const ThrowLog& log);
+[[nodiscard]] std::string to_json(const ReplayResult& r, const io::ThrowLog& log);
 
-}  // namespace dartcatch::io
+}  // namespace dartcatch::replay

@@ -1,4 +1,4 @@
-#include "io/runtime_params.hpp"
+#include "runtime/runtime_params.hpp"
 
 namespace dartcatch::runtime {
 

@@ -1,10 +1,10 @@
-#include "tracking/camera_model.hpp"
+#include "sim/camera_model.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
-namespace dartcatch::tracking {
+namespace dartcatch::sim {
 
 CameraModel::CameraModel(const CameraParams& params) : params_(params) {
   const double p_miss = params_.missing_probability;
@@ -69,4 +69,4 @@ void CameraModel::corrupt(ThrowRng& rng, double t, std::span<const Vec3> true_ma
   }
 }
 
-}  // namespace dartcatch::tracking
+}  // namespace dartcatch::sim

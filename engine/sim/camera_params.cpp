@@ -1,8 +1,8 @@
-#include "tracking/camera_params.hpp"
+#include "sim/camera_params.hpp"
 
 #include <vector>
 
-namespace dartcatch::tracking {
+namespace dartcatch::sim {
 
 CameraParams parse_camera_params(const ConfigNode& node) {
   CameraParams p{};
@@ -47,4 +47,4 @@ CameraParams parse_camera_params(const ConfigNode& node) {
   return p;
 }
 
-}  // namespace dartcatch::tracking
+}  // namespace dartcatch::sim

@@ -14,12 +14,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/camera_frame.hpp"
 #include "model/dart_model.hpp"
-#include "tracking/camera_frame.hpp"
-#include "tracking/camera_params.hpp"
-#include "tracking/synthetic_throw_params.hpp"
+#include "sim/camera_params.hpp"
+#include "sim/synthetic_throw_params.hpp"
 
-namespace dartcatch::tracking {
+namespace dartcatch::sim {
 
 struct TruthSample {
   double t;                  ///< capture time [s]
@@ -63,4 +63,4 @@ class ThrowGenerator {
   double board_z_;
 };
 
-}  // namespace dartcatch::tracking
+}  // namespace dartcatch::sim

@@ -1,13 +1,13 @@
 #pragma once
 // Release spread of a (proposed) amateur thrower for synthetic throws (shared/spec/PARAMETERS.md
 // "Throws"); one profile of resources/config/thrower.yaml (the file is read by
-// sim::parse_thrower_sim_params; io::Config::thrower is its "amateur" profile), documented in
+// sim::parse_thrower_sim_params; config::Config::thrower is its "amateur" profile), documented in
 // docs/configuration.md.
 
 #include "common/config_node.hpp"
 #include "common/types.hpp"
 
-namespace dartcatch::tracking {
+namespace dartcatch::sim {
 
 struct ThrowerParams {
   Vec2 handheld_duration;    ///< [min, max] of the aiming phase [s]
@@ -32,4 +32,4 @@ struct ThrowerParams {
 /// Throws ConfigError naming file, key and range.
 ThrowerParams parse_thrower_params(const ConfigNode& node, double after_impact);
 
-}  // namespace dartcatch::tracking
+}  // namespace dartcatch::sim

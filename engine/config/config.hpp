@@ -11,27 +11,28 @@
 
 #include "control/controller_params.hpp"
 #include "control/force_distribution_params.hpp"
+#include "io/config_texts.hpp"
 #include "io/drive_bus/drive_bus_params.hpp"
 #include "io/log/recorder_params.hpp"
 #include "io/natnet/natnet_params.hpp"
 #include "io/natnet/server.hpp"
-#include "io/runtime_params.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
 #include "motion/shaper_params.hpp"
 #include "motion/trajectory.hpp"
 #include "runtime/rt/realtime_params.hpp"
+#include "runtime/runtime_params.hpp"
+#include "sim/camera_params.hpp"
 #include "sim/drive_params.hpp"
 #include "sim/sim_params.hpp"
+#include "sim/synthetic_throw_params.hpp"
 #include "sim/thrower_params.hpp"
-#include "tracking/camera_params.hpp"
 #include "tracking/impact_predictor.hpp"
 #include "tracking/observer_params.hpp"
 #include "tracking/rotation_planner.hpp"
-#include "tracking/synthetic_throw_params.hpp"
 
-namespace dartcatch::io {
+namespace dartcatch::config {
 
 struct Config {
   model::RobotParams robot;                             ///< robot.yaml
@@ -43,8 +44,8 @@ struct Config {
   model::DartParams dart;                               ///< dart.yaml
   model::BoardParams board;                             ///< board.yaml
   tracking::ObserverParams observer;                    ///< observer.yaml
-  tracking::CameraParams camera;                        ///< camera.yaml
-  tracking::ThrowerParams thrower;           ///< thrower.yaml, profile "amateur" (ThrowGenerator)
+  sim::CameraParams camera;                             ///< camera.yaml
+  sim::ThrowerParams thrower;                ///< thrower.yaml, profile "amateur" (ThrowGenerator)
   sim::ThrowerSimParams thrower_sim;         ///< thrower.yaml: profiles + true dart (simulator)
   tracking::ImpactPredictorParams impact;    ///< prediction.yaml, impact (+ observer gates)
   tracking::RotationPlannerParams rotation;  ///< prediction.yaml, rotation
@@ -57,9 +58,7 @@ struct Config {
   io::RecorderParams recorder;       ///< recorder.yaml (flight recorder, docs/log-format.md)
 };
 
-/// The YAML text of configuration files by file name ("robot.yaml" → text), as loaded (overrides
-/// applied). The flight recorder stores them in every throw file (/config).
-using ConfigTexts = std::map<std::string, std::string>;
+using io::ConfigTexts;  ///< io/config_texts.hpp
 
 /// The folder shipped with the sources (resources/config).
 [[nodiscard]] std::filesystem::path default_config_dir();
@@ -102,4 +101,4 @@ void apply_override(ConfigTexts& texts, std::string_view assignment);
 /// Every leaf key path of one YAML text ("v_max", "jerk_filter.enabled", "offset.0", …).
 [[nodiscard]] std::vector<std::string> config_keys(const std::string& yaml);
 
-}  // namespace dartcatch::io
+}  // namespace dartcatch::config
