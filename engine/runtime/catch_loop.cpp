@@ -21,7 +21,9 @@ CatchLoop::CatchLoop(const config::Config& config, const CatchLoopOptions& optio
       tracking_(config),
       control_(config),
       profile_(options.profile),
-      board_(config.board) {
+      board_(config.board),
+      board_params_(config.board),
+      episodes_(config.board, config.runtime, nullptr) {
   reset(options.seed);
 }
 
@@ -63,16 +65,17 @@ const ControlRecord& CatchLoop::step() {
     if (tracking_.output().has(tracking::kEventFilterRestarted)) ++filter_restarts_;
     frame_this_cycle_ = true;
     frame_arrival_ns_ = f->arrival_time_ns;
-    if (recorder_ != nullptr && recorder_->recording()) {
-      runtime::fill_frame_sample(*f, tracking_.output(), frame_sample_);
-      world_.fill_truth(frame_sample_);
-      (void)recorder_->push(frame_sample_);
+    if (recorder_ != nullptr && frame_rows_ < kFrameRows) {
+      // Kept for the episode recorder, after the control step (as the real-time engine drains
+      // them); the world does not move in between, so their truth is the frame's.
+      runtime::fill_frame_sample(*f, tracking_.output(), frame_row_[frame_rows_]);
+      frame_reset_[frame_rows_++] = control_.request().reset_count;
     }
   }
   const ControlRecord& rec =
       control_.step(t, world_.feedback(), !link_lost_, tracking_.message(), 0);
   last_compute_ = thread_cpu_seconds() - t0;
-  if (recorder_ != nullptr && recorder_->recording()) record_cycle(rec);
+  if (recorder_ != nullptr) record_cycle(rec);
   if (!link_lost_) {
     world_.advance(rec.rx);
   } else {
@@ -84,14 +87,24 @@ const ControlRecord& CatchLoop::step() {
 }
 
 void CatchLoop::record_cycle(const ControlRecord& rec) {
-  fill_cycle_sample(rec, control_.drives(), cycle_sample_);
-  world_.fill_truth(cycle_sample_);
-  (void)recorder_->push(cycle_sample_);
-  record_state_events(*recorder_, rec, control_.supervisor().reason(), recorded_state_);
-  if (frame_this_cycle_ && tracking_.output().has(tracking::kEventFirstValidPrediction)) {
-    (void)recorder_->push_event(rec.time, io::EventKind::kFirstValidPrediction,
-                                "first valid prediction");
+  const EpisodeSource source{episode_index_, profile_.c_str(), episode_seed_, true};
+  const bool closing = episodes_.on_cycle(rec, control_, tracking_.message(), &world_, source);
+  for (std::size_t i = 0; i < frame_rows_; ++i) {
+    episodes_.on_frame(frame_row_[i], frame_reset_[i], rec.time, &world_);
   }
+  frame_rows_ = 0;
+  if (closing) close_episode(rec);
+}
+
+void CatchLoop::close_episode(const ControlRecord& rec) {
+  const sim::ThrowOutcome& t = world_.thrower().outcome();
+  const EpisodeOutcome o{true, t.impacted, t.area, t.impact_board, t.impact_time, t.release_time};
+  episodes_.close(rec, control_, &o, &world_);
+}
+
+void CatchLoop::set_recorder(io::FlightRecorder* recorder) {
+  recorder_ = recorder;
+  episodes_ = EpisodeRecorder(board_params_, control_.supervisor().params(), recorder);
 }
 
 ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t seed, int index,
@@ -106,20 +119,8 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   if (!armed.ok()) throw std::invalid_argument(armed.message);
   const double t_start = time() + 0.02;
   world_.start_throw(seed, t_start, target);
-  if (recorder_ != nullptr) {
-    io::ThrowHeader h;
-    h.index = static_cast<std::uint32_t>(index);
-    h.start_time = time();
-    h.wall_time_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                         std::chrono::system_clock::now().time_since_epoch())
-                         .count();
-    h.target = target;
-    std::snprintf(h.thrower_profile.data(), h.thrower_profile.size(), "%s", profile_.c_str());
-    h.seed = seed;
-    h.simulated = 1;
-    recorded_state_ = control_.supervisor().state();
-    (void)recorder_->begin_throw(h);
-  }
+  episode_index_ = index;  // the throw file's header (the episode opens in the next step)
+  episode_seed_ = seed;
 
   struct Prediction {
     double capture;
@@ -195,25 +196,8 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
         (model::board_to_world(plan_at_impact, b) - model::board_to_world(true_at_impact, b))
             .norm();
   }
-  if (recorder_ != nullptr) {
-    if (std::isfinite(r.settled)) {
-      (void)recorder_->push_event(release + r.settled, io::EventKind::kBoardSettled,
-                                  "board at rest");
-    }
-    if (r.impacted) {
-      (void)recorder_->push_event(r.outcome.impact_time, io::EventKind::kImpact, "impact");
-    }
-    io::ThrowOutcome o;
-    o.end_time = time();
-    o.has_impact = r.impacted ? 1 : 0;
-    o.truth = 1;
-    o.area = r.impacted ? r.outcome.area : model::TargetArea{model::Ring::kOffBoard, 0};
-    o.miss_distance = r.impacted ? r.outcome.miss_distance : 0.0;
-    o.impact_board = {r.outcome.impact_board.x(), r.outcome.impact_board.y()};
-    o.impact_time = r.outcome.impact_time;
-    o.release_time = release;
-    (void)recorder_->end_throw(o);
-  }
+  // A throw that ended while the board still waited (missed board, timeout): its file now.
+  if (recorder_ != nullptr && episodes_.open()) close_episode(control_.record());
   r.final_state = control_.supervisor().state();
   r.fault = control_.supervisor().fault();
   r.fault_text = control_.supervisor().reason();

@@ -21,6 +21,7 @@
 
 #include "io/log/throw_log.hpp"
 #include "runtime/catch_stages.hpp"
+#include "runtime/episode_recorder.hpp"
 #include "runtime/sim_world.hpp"
 
 namespace dartcatch::runtime {
@@ -95,7 +96,7 @@ class CatchLoop {
   [[nodiscard]] double time() const { return world_.time(); }
   /// Records every throw of run_throw() into `recorder` (nullptr: none). The recorder's logger
   /// thread writes the files; step() only pushes into its rings.
-  void set_recorder(io::FlightRecorder* recorder) { recorder_ = recorder; }
+  void set_recorder(io::FlightRecorder* recorder);
   /// Simulates a drive bus that delivers no feedback (lockstep watchdog tests).
   void set_drive_link_lost(bool lost) { link_lost_ = lost; }
   /// CPU time of the last step()'s tracking and control work [s].
@@ -103,6 +104,10 @@ class CatchLoop {
 
  private:
   void record_cycle(const ControlRecord& rec);
+  void close_episode(const ControlRecord& rec);
+
+  /// Frames of one cycle kept for the episode recorder (at 8 kHz and 360 Hz: one, rarely two).
+  static constexpr std::size_t kFrameRows = 8;
 
   SimWorld world_;
   TrackingStage tracking_;
@@ -113,9 +118,13 @@ class CatchLoop {
   double last_compute_ = 0.0;
   bool frame_this_cycle_ = false;
   io::FlightRecorder* recorder_ = nullptr;
-  io::CycleSample cycle_sample_;
-  io::FrameSample frame_sample_;
-  CatchState recorded_state_ = CatchState::kDisabled;
+  model::BoardParams board_params_;
+  EpisodeRecorder episodes_;  ///< the throw files (episode_recorder.hpp), as PacedEngine's
+  std::array<io::FrameSample, kFrameRows> frame_row_{};
+  std::array<std::uint32_t, kFrameRows> frame_reset_{};
+  std::size_t frame_rows_ = 0;
+  int episode_index_ = 0;
+  std::uint64_t episode_seed_ = 0;
   std::int64_t frame_arrival_ns_ = 0;
   int updates_rejected_ = 0;  ///< frames with tracking::kEventUpdateRejected
   int filter_restarts_ = 0;   ///< frames with tracking::kEventFilterRestarted

@@ -244,13 +244,15 @@ void SettleDetector::add(double t, const Pose& x_d) {
   count_ = std::min(count_ + 1, samples_.size());
 }
 
-double SettleDetector::settled_time() const {
-  if (count_ == 0) return std::numeric_limits<double>::quiet_NaN();
+double SettleDetector::settled_time(double until) const {
   const std::size_t n = samples_.size();
   const std::size_t first = (head_ + n - count_) % n;
-  const Pose& last = samples_[(head_ + n - 1) % n].x_d;
+  std::size_t kept = 0;  // samples before `until`: the oldest `kept` of the ring
+  while (kept < count_ && samples_[(first + kept) % n].t < until) ++kept;
+  if (kept == 0) return std::numeric_limits<double>::quiet_NaN();
+  const Pose& last = samples_[(first + kept - 1) % n].x_d;
   double settled = samples_[first].t;
-  for (std::size_t k = 0; k < count_; ++k) {
+  for (std::size_t k = 0; k < kept; ++k) {
     const Sample& q = samples_[(first + k) % n];
     if ((q.x_d.head<2>() - last.head<2>()).norm() > tolerance_ ||
         std::abs(q.x_d.z() - last.z()) > angle_tolerance_) {

@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -183,8 +184,9 @@ class SettleDetector {
   SettleDetector(const CatchParams& params, std::size_t capacity);
   void clear() { count_ = head_ = 0; }
   void add(double t, const Pose& x_d);
-  /// The settle time [s]; NaN if nothing was added.
-  [[nodiscard]] double settled_time() const;
+  /// The settle time [s] over the samples before `until` (the impact) [s]; NaN if there are
+  /// none. Samples are added in time order.
+  [[nodiscard]] double settled_time(double until = std::numeric_limits<double>::infinity()) const;
 
  private:
   struct Sample {

@@ -10,8 +10,10 @@
 #include <cstdio>
 #include <ctime>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "runtime/episode_recorder.hpp"
 #include "runtime/rt/executor.hpp"
 #include "runtime/rt/latency_histogram.hpp"
 #include "runtime/rt/mailbox.hpp"
@@ -23,12 +25,6 @@ namespace dartcatch::runtime {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-/// States of an armed episode: a throw file is open while the state is one of these.
-bool in_episode(CatchState s) {
-  return s == CatchState::kArmed || s == CatchState::kTracking || s == CatchState::kCatching ||
-         s == CatchState::kHold;
-}
 
 enum class CommandKind : std::uint8_t {
   kOperator,  ///< an OperatorCommand
@@ -86,7 +82,6 @@ class PacedEngine final : public Engine {
         control_(config_),
         control_thread_(control_params(config_)),
         tracking_thread_(tracking_params(config_)),
-        settle_(config_.runtime, kSettleCapacity),
         auto_throw_(options.auto_throw),
         auto_period_(options.auto_throw_period),
         board_(config_.board),
@@ -101,6 +96,7 @@ class PacedEngine final : public Engine {
       recorder_ = std::make_unique<io::FlightRecorder>(
           rp, io::RecorderContext{texts_, io::software_version()});
     }
+    episodes_.emplace(config_.board, config_.runtime, recorder_.get());
     info_.log_folder = options.log_folder;
     backend_->reset(control_.home());
     bool fresh = false, link = false;
@@ -162,11 +158,7 @@ class PacedEngine final : public Engine {
       publish_snapshot(control_.record(), now);
     }
     backend_->stop();
-    if (recorder_ && recorder_->recording()) {
-      io::ThrowOutcome o;  // closed as it stands: no outcome known
-      o.end_time = backend_->time();
-      (void)recorder_->end_throw(o);
-    }
+    episodes_->abandon(backend_->time());
   }
 
   [[nodiscard]] Snapshot snapshot() const override {
@@ -273,9 +265,6 @@ class PacedEngine final : public Engine {
   }
 
  private:
-  /// Shaped set-points kept for "board at rest" (2 s at 8 kHz; a flight lasts < 1 s).
-  static constexpr std::size_t kSettleCapacity = 16384;
-
   static CommandResult no_player() {
     return {CommandResult::Kind::kRefused, "no simulated player: this engine drives a robot"};
   }
@@ -471,7 +460,10 @@ class PacedEngine final : public Engine {
     }
     state_.store(static_cast<std::uint8_t>(rec.state));
 
-    // Frames the tracking thread processed: the snapshot's markers and the recorder.
+    // The throw file (episode_recorder.hpp), then the frames the tracking thread processed:
+    // the snapshot's markers and the recorder.
+    const EpisodeSource source{-1, backend_->profile(), options_.seed, info_.simulated};
+    const bool closing = episodes_->on_cycle(rec, control_, latest_.msg, &truth_, source);
     while (frames_.pop(processed_)) {
       const io::FrameSample& f = processed_.sample;
       ++frames_seen_;
@@ -481,22 +473,11 @@ class PacedEngine final : public Engine {
         const auto& p = f.marker_position[static_cast<std::size_t>(i)];
         raw_markers_[static_cast<std::size_t>(i)] = Vec3(p[0], p[1], p[2]);
       }
-      // Only frames of the tracker reset at the episode's start (replay is then bit-exact).
-      if (recorder_ && recorder_->recording() && processed_.reset_count == episode_reset_) {
-        backend_->fill_truth(processed_.sample);
-        (void)recorder_->push(processed_.sample);
-        if ((f.events & tracking::kEventFirstValidPrediction) != 0) {
-          (void)recorder_->push_event(rec.time, io::EventKind::kFirstValidPrediction,
-                                      "first valid prediction");
-        }
-      }
+      episodes_->on_frame(processed_.sample, processed_.reset_count, rec.time, &truth_);
     }
-
-    track_episode(rec);
     const PlayerStatus player = backend_->after_cycle(rec);
     if (player.throw_finished) finish_simulated_throw();
-    if (episode_open_ && !in_episode(rec.state)) end_episode(rec);
-    if (!in_episode(rec.state)) last_state_ = rec.state;
+    if (closing) end_episode(rec);
     auto_throw(rec, player, t);
 
     ++cycle_;
@@ -505,97 +486,29 @@ class PacedEngine final : public Engine {
     if (cycle_ % snapshot_every_ == 0) publish_snapshot(rec, timing);
   }
 
-  /// Throw episodes: one file from arm to the return home (or fault, disarm).
-  void track_episode(const ControlRecord& rec) {
-    const CatchState s = rec.state;
-    if (!episode_open_ && s == CatchState::kArmed) begin_episode(rec);
-    if (!episode_open_) return;
-    if (s == CatchState::kCatching) settle_.add(rec.time, rec.shaped.position);
-    if (s == CatchState::kHold && last_state_ == CatchState::kCatching) {
-      board_at_impact_ = rec.control.pose;
-      impact_seen_ = true;
-      if (latest_.msg.impact_valid) last_prediction_ = latest_.msg.predicted_impact;
-    }
-    if (s == CatchState::kCatching && latest_.msg.impact_valid) {
-      last_prediction_ = latest_.msg.predicted_impact;
-    }
-    if (recorder_ && recorder_->recording()) record_cycle(rec);
-    last_state_ = s;
-  }
-
-  void begin_episode(const ControlRecord& rec) {
-    episode_open_ = true;
-    impact_seen_ = false;
-    settle_.clear();
-    episode_target_ = control_.supervisor().target();
-    // The supervisor reset the tracker at the arm (in this cycle's step): the file holds only
-    // frames processed after that reset, so that a replay reproduces it bit for bit.
-    episode_reset_ = control_.request().reset_count;
-    if (!recorder_) return;
-    io::ThrowHeader h;
-    h.index = static_cast<std::uint32_t>(++episodes_);
-    h.start_time = rec.time;
-    h.wall_time_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                         std::chrono::system_clock::now().time_since_epoch())
-                         .count();
-    h.target = episode_target_;
-    std::snprintf(h.thrower_profile.data(), h.thrower_profile.size(), "%s", backend_->profile());
-    h.seed = options_.seed;
-    h.simulated = info_.simulated ? 1 : 0;
-    recorded_state_ = CatchState::kReady;
-    (void)recorder_->begin_throw(h);
-  }
-
+  /// The episode is over: a robot's result is estimated, then the file is closed.
   void end_episode(const ControlRecord& rec) {
-    episode_open_ = false;
-    const double settled = settle_.settled_time();
     const BackendOutcome b = backend_->outcome();
-    if (!b.known && impact_seen_) estimate_result(rec);
-    if (!recorder_ || !recorder_->recording()) return;
-    record_cycle(rec);  // the state change that ended the episode
-    if (std::isfinite(settled)) {
-      (void)recorder_->push_event(settled, io::EventKind::kBoardSettled, "board at rest");
-    }
-    io::ThrowOutcome o;
-    o.end_time = rec.time;
-    if (b.known) {
-      o.truth = 1;
-      o.has_impact = b.impacted ? 1 : 0;
-      o.area = b.impacted ? b.area : model::TargetArea{model::Ring::kOffBoard, 0};
-      o.impact_board = {b.impact_board.x(), b.impact_board.y()};
-      o.miss_distance =
-          b.impacted ? (b.impact_board - board_.target_position(episode_target_)).norm() : 0.0;
-      o.impact_time = b.impact_time;
-      o.release_time = std::isfinite(b.release_time) ? b.release_time : 0.0;
-    } else if (impact_seen_) {
-      o.truth = 0;
-      o.has_impact = 1;
-      o.area = result_.area;
-      o.impact_board = {result_.impact_board.x(), result_.impact_board.y()};
-      o.miss_distance = result_.miss_distance;
-      o.impact_time = control_.supervisor().timing().impact;
-    }
-    if (o.has_impact) (void)recorder_->push_event(o.impact_time, io::EventKind::kImpact, "impact");
-    (void)recorder_->end_throw(o);
+    if (!b.known && episodes_->impact_seen()) estimate_result();
+    const EpisodeOutcome o{b.known,        b.impacted,    b.area,
+                           b.impact_board, b.impact_time, b.release_time};
+    episodes_->close(rec, control_, &o, &truth_);
   }
 
   /// A robot: the throw's result from the last prediction and the board pose at the impact.
-  void estimate_result(const ControlRecord& rec) {
-    (void)rec;
+  void estimate_result() {
     ThrowResult& r = result_;
-    const ThrowTiming& tm = control_.supervisor().timing();
     r = ThrowResult{};
     r.valid = true;
     r.truth = false;
     r.index = ++throws_;
-    r.target = episode_target_;
-    r.impact_board = model::world_to_board(board_at_impact_, last_prediction_);
+    r.target = episodes_->target();
+    r.impact_board = episodes_->estimated_impact_board();
     r.area = board_.area_at(r.impact_board);
-    r.miss_distance = (r.impact_board - board_.target_position(episode_target_)).norm();
+    r.miss_distance = (r.impact_board - board_.target_position(r.target)).norm();
     r.release_to_detection = r.release_to_first_prediction = r.release_to_impact = kNaN;
     r.release_to_settled = kNaN;  // the release time is unknown on a robot
-    (void)tm;
-    if (r.area == episode_target_) ++hits_;
+    if (r.area == r.target) ++hits_;
   }
 
   /// The simulated player's throw is over: the result from the simulator's ground truth.
@@ -617,7 +530,10 @@ class PacedEngine final : public Engine {
     const bool caught = o.armed;  // the board tried: the timings belong to this throw
     r.release_to_detection = caught ? rel(tm.detected) : kNaN;
     r.release_to_first_prediction = caught ? rel(tm.first_prediction) : kNaN;
-    const double settled = caught ? settle_.settled_time() : kNaN;
+    const double settled =
+        caught ? episodes_->settled_time(o.impacted ? o.impact_time
+                                                    : std::numeric_limits<double>::infinity())
+               : kNaN;
     r.release_to_settled = std::isfinite(settled) ? settled - release : kNaN;
     r.release_to_impact = o.impacted ? o.impact_time - release : kNaN;
     if (o.impacted && o.area == o.target) ++hits_;
@@ -637,13 +553,6 @@ class PacedEngine final : public Engine {
     if (rec.state == CatchState::kArmed && t - player_idle_since_ > auto_period_) {
       (void)backend_->throw_now(rec.state, aim(), &ignored_);
     }
-  }
-
-  void record_cycle(const ControlRecord& rec) {
-    fill_cycle_sample(rec, control_.drives(), cycle_sample_);
-    backend_->fill_truth(cycle_sample_);
-    (void)recorder_->push(cycle_sample_);
-    record_state_events(*recorder_, rec, control_.supervisor().reason(), recorded_state_);
   }
 
   void publish_telemetry(const ControlRecord& rec) {
@@ -809,7 +718,6 @@ class PacedEngine final : public Engine {
   SpscRing<ProcessedFrame, 128> frames_;          ///< tracking → control (0.35 s of frames)
   std::atomic<std::uint64_t> frames_dropped_{0};  ///< tracking thread: ring full
   ProcessedFrame processed_;                      ///< control thread
-  std::uint32_t episode_reset_ = 0;               ///< reset count of the open episode
   Mailbox<TrackingRequest> tracking_out_;
   Mailbox<TimedMessage> tracking_in_;
   TimedMessage latest_;
@@ -827,16 +735,15 @@ class PacedEngine final : public Engine {
   long snapshot_every_ = 66;
 
   // Throws and episodes.
-  SettleDetector settle_;
-  bool episode_open_ = false;
-  bool impact_seen_ = false;
-  int episodes_ = 0;
-  model::TargetArea episode_target_;
-  CatchState last_state_ = CatchState::kDisabled;
-  CatchState recorded_state_ = CatchState::kDisabled;
-  Pose board_at_impact_ = Pose::Zero();
-  Vec2 last_prediction_ = Vec2::Zero();
-  io::CycleSample cycle_sample_;
+  /// The backend's simulation truth for the throw files (nothing on a robot).
+  struct BackendTruth final : TruthSource {
+    explicit BackendTruth(const PacedBackend& b) : backend(b) {}
+    void fill_truth(io::CycleSample& c) const override { backend.fill_truth(c); }
+    void fill_truth(io::FrameSample& f) const override { backend.fill_truth(f); }
+    const PacedBackend& backend;
+  };
+  BackendTruth truth_{*backend_};
+  std::optional<EpisodeRecorder> episodes_;  ///< after recorder_ (it may hold a pointer to it)
   bool auto_throw_;
   double auto_period_;
   double player_idle_since_ = 0.0;

@@ -23,6 +23,7 @@
 #include "common/cia402.hpp"
 #include "config/config.hpp"
 #include "io/log/throw_log.hpp"
+#include "runtime/truth_source.hpp"
 #include "sim/camera_system.hpp"
 #include "sim/cia402_drive.hpp"
 #include "sim/robot_plant.hpp"
@@ -30,7 +31,7 @@
 
 namespace dartcatch::runtime {
 
-class SimWorld {
+class SimWorld final : public TruthSource {
  public:
   /// Throws std::invalid_argument (unknown profile, unrealisable home pose, …).
   SimWorld(const config::Config& config, sim::PlantKind plant, std::string_view profile,
@@ -62,8 +63,8 @@ class SimWorld {
 
   /// The simulation truth of a flight-recorder row (true pose, frame displacement, cable
   /// forces / the true dart and its phase). Real-time safe.
-  void fill_truth(io::CycleSample& c) const;
-  void fill_truth(io::FrameSample& f) const;
+  void fill_truth(io::CycleSample& c) const override;
+  void fill_truth(io::FrameSample& f) const override;
 
   [[nodiscard]] double time() const { return time_; }
   [[nodiscard]] sim::RobotPlant& plant() { return *plant_; }
