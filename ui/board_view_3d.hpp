@@ -7,7 +7,6 @@
 // Draws the latest SceneFrame given to setScene(); the owner calls it from its UI timer.
 // Drawn in a QOpenGLWindow inside a window container (see BoardGlWindow).
 
-#include <QHBoxLayout>
 #include <QOpenGLBuffer>
 #include <QOpenGLExtraFunctions>
 #include <QOpenGLShaderProgram>
@@ -15,7 +14,6 @@
 #include <QOpenGLVertexArrayObject>
 #include <QOpenGLWindow>
 #include <QPainter>
-#include <QStackedWidget>
 #include <QVector3D>
 #include <QWidget>
 #include <memory>
@@ -24,6 +22,8 @@
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
 #include "ui/frame_rate.hpp"
+#include "ui/gl_mesh.hpp"
+#include "ui/gl_support.hpp"
 #include "ui/scene.hpp"
 
 namespace dartcatch::ui {
@@ -40,47 +40,7 @@ struct OrbitCamera {
   static OrbitCamera preset(ViewPreset view);
 };
 
-/// True if a core-profile OpenGL ≥ 3.3 context can be created here; `why` says why not.
-/// DARTCATCH_NO_GL=1 in the environment forces false (tests of the fallback).
-[[nodiscard]] bool opengl_available(QString* why = nullptr);
-
-/// The default surface format of the application: core 3.3, depth buffer (no multisampling: the
-/// 3D view chooses its own sample count, see gl_samples()).
-void set_default_gl_format();
-
-/// Multisampling of the 3D view: `samples` ≥ 0 (0 = off) as chosen (`dartcatch --gl-samples N`),
-/// or -1 = automatic: off on a software rasteriser (Mesa llvmpipe/softpipe/swrast, where 4×
-/// costs most of the frame), 4 on a GPU. Call before the views are made.
-void set_gl_samples(int samples);
-/// The sample count the 3D view uses (after opengl_available() has seen the renderer).
-[[nodiscard]] int gl_samples();
-/// GL_RENDERER of the context opengl_available() made (empty before, or without OpenGL).
-[[nodiscard]] QString gl_renderer();
-/// True if gl_renderer() names a software rasteriser (llvmpipe, softpipe, swrast).
-[[nodiscard]] bool gl_software_renderer();
-
-class BoardView2D;
 class BoardView3D;
-/// The board views of a window, added to `stack`: the 2D view always, and the 3D view on top
-/// unless `force_2d` or no OpenGL 3.3 core context can be made (`why_not` then says why).
-struct BoardViews {
-  BoardView2D* view2d = nullptr;
-  BoardView3D* view3d = nullptr;
-  QString why_not;
-};
-[[nodiscard]] BoardViews make_board_views(QStackedWidget* stack, const model::RobotParams& robot,
-                                          const model::BoardParams& board, bool force_2d);
-/// The preset buttons "Overview 1" … "Top 4" into `layout` (disabled when `view` is null), keys
-/// 1–4 as shortcuts of `owner`; the buttons take no focus.
-void add_view_presets(QHBoxLayout* layout, QWidget* owner, BoardView3D* view);
-
-/// One vertex of the lit geometry; a zero normal draws the colour unlit (lines, overlays).
-struct GlVertex {
-  float p[3];
-  float n[3];
-  float c[4];
-};
-using GlMesh = std::vector<GlVertex>;
 
 /// The OpenGL window that draws the scene (inside BoardView3D's window container). A QOpenGLWindow
 /// and not a QOpenGLWidget: a QOpenGLWidget makes Qt compose the whole top-level window with
@@ -174,9 +134,5 @@ class BoardView3D : public QWidget {
  private:
   BoardGlWindow* gl_;  ///< owned by the window container
 };
-
-/// `widget` as an image with the pixels of every visible 3D view in it (QWidget::grab() leaves a
-/// native GL child window blank): --screenshot.
-[[nodiscard]] QImage grab_with_3d_views(QWidget* widget);
 
 }  // namespace dartcatch::ui

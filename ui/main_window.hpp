@@ -6,8 +6,9 @@
 // plots, tuning. Status bar: what the engine is connected to, the flight recorder, control rate
 // and overruns, camera rate, latency and link, drive states and link, pending parameters.
 // File ▸ Connection… switches between the embedded simulator and a robot (setEngine).
-// A 60 Hz timer pulls the latest snapshot and the telemetry; the window only presents them and
-// sends commands (thin window: no physics here).
+// A 60 Hz timer pulls the latest snapshot and the telemetry through the OperatorPresenter,
+// which owns the engine, sends the commands and says which are enabled; the window and its
+// parts (OperationPanel, StatusFields, BoardViewStack, PlotPanel) only present (thin window).
 // Shortcuts: Esc = emergency stop (application-wide, always), Space = arm/disarm,
 // T = throw (simulation), 1–4 = view presets, Ctrl+Return = apply tuning.
 
@@ -21,22 +22,19 @@
 #include "io/config.hpp"
 #include "runtime/engine_api.hpp"
 #include "ui/connection_settings.hpp"
+#include "ui/operator_presenter.hpp"
 
-class QLabel;
-class QPushButton;
-class QCheckBox;
-class QComboBox;
-class QDoubleSpinBox;
+class QColor;
 class QGroupBox;
-class QPlainTextEdit;
-class QStackedWidget;
+class QLabel;
 class QTimer;
 
 namespace dartcatch::ui {
 
-class BoardView2D;
-class BoardView3D;
+class BoardViewStack;
+class OperationPanel;
 class PlotPanel;
+class StatusFields;
 class TargetPicker;
 class TuningPanel;
 class ReplayWindow;
@@ -74,13 +72,14 @@ class MainWindow : public QMainWindow {
   /// Esc in any other window or dialog of the application is the emergency stop too.
   bool eventFilter(QObject* watched, QEvent* event) override;
 
-  [[nodiscard]] runtime::Engine& engine() { return *engine_; }
-  [[nodiscard]] TargetPicker* picker() const { return picker_; }
+  [[nodiscard]] runtime::Engine& engine() { return presenter_.engine(); }
+  [[nodiscard]] OperatorPresenter& presenter() { return presenter_; }
+  [[nodiscard]] TargetPicker* picker() const;
   [[nodiscard]] TuningPanel* tuning() const { return tuning_; }
   [[nodiscard]] PlotPanel* plots() const { return plots_; }
-  [[nodiscard]] bool using_gl() const { return view3d_ != nullptr && !gl_failed_; }
+  [[nodiscard]] bool using_gl() const;
   [[nodiscard]] QWidget* boardView() const;
-  [[nodiscard]] const runtime::Snapshot& lastSnapshot() const { return snap_; }
+  [[nodiscard]] const runtime::Snapshot& lastSnapshot() const { return presenter_.snapshot(); }
   /// Text of the state badge / reason / last-throw panel (tests).
   [[nodiscard]] QString stateText() const;
   [[nodiscard]] QString reasonText() const;
@@ -89,7 +88,7 @@ class MainWindow : public QMainWindow {
   /// Grabs the board view (GL framebuffer or the 2D widget).
   [[nodiscard]] QImage grabBoardView();
   /// The simulated-player group (disabled with a tooltip on a robot engine).
-  [[nodiscard]] QGroupBox* simulatedPlayerGroup() const { return sim_group_; }
+  [[nodiscard]] QGroupBox* simulatedPlayerGroup() const;
   [[nodiscard]] const ConnectionSettings& connectionSettings() const { return connection_; }
 
   /// Replaces the running engine (the old one is stopped and destroyed first); resets the
@@ -132,70 +131,51 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
 
  private:
-  QWidget* build_operation_panel();
-  void build_status_bar();
+  // The parts of the window (constructor).
+  QWidget* build_centre(bool force_2d);
+  void build_docks(io::ConfigTexts texts);
+  void build_menu();
+  void build_shortcuts();
+  void start_timers();
+  void connect_operation_panel();
+
   void use_2d_view(const QString& why);
   void report(const QString& what, const runtime::CommandResult& r);
   void log(const QString& text, const QColor& color);
   void update_controls();
-  void frame(bool status);  ///< one UI frame; `status`: the status bar too
+  /// One UI frame; `status`: the status bar too. Its phases below.
+  void frame(bool status);
+  void present_state(const OperatorPresenter::Frame& f);
+  void present_views_and_plots(const runtime::Snapshot& snap);
+  void present_status(const runtime::Snapshot& snap);
   void update_engine_info();
   void poll_recorder();
+  void on_target_chosen(const model::TargetArea& a);
+  void set_controls_enabled(bool on);  ///< while connectTo() waits: nothing to command
 
   /// The factory on a worker thread; the event loop runs meanwhile. Throws what it throws.
   std::unique_ptr<runtime::Engine> create_engine(const ConnectionSettings& c,
                                                  const io::LoadedConfig& config);
 
-  std::unique_ptr<runtime::Engine> engine_;  ///< null only while connectTo() waits
+  OperatorPresenter presenter_;  ///< owns the engine; no engine only while connectTo() waits
   bool connecting_ = false;
-  runtime::EngineInfo info_;
   EngineFactory factory_;
   ConnectionSettings connection_;
-  io::Config config_;
-  runtime::Snapshot snap_{};
-  bool have_snapshot_ = false;
   std::vector<runtime::TelemetrySample> telemetry_;
 
-  QStackedWidget* views_ = nullptr;
-  BoardView3D* view3d_ = nullptr;
-  BoardView2D* view2d_ = nullptr;
-  bool gl_failed_ = false;
-  QString gl_message_;
-  TargetPicker* picker_ = nullptr;
+  BoardViewStack* views_ = nullptr;
+  OperationPanel* panel_ = nullptr;
+  StatusFields* status_ = nullptr;
   TuningPanel* tuning_ = nullptr;
   PlotPanel* plots_ = nullptr;
-
-  QLabel* state_ = nullptr;
-  QLabel* reason_ = nullptr;
-  QLabel* target_ = nullptr;
-  QLabel* last_throw_ = nullptr;
-  QLabel* session_ = nullptr;
-  QPushButton* enable_ = nullptr;
-  QPushButton* disable_ = nullptr;
-  QPushButton* arm_ = nullptr;
-  QPushButton* disarm_ = nullptr;
-  QPushButton* reset_ = nullptr;
-  QPushButton* stop_ = nullptr;
-  QPushButton* throw_ = nullptr;
-  QCheckBox* auto_throw_ = nullptr;
-  QDoubleSpinBox* auto_period_ = nullptr;
-  QComboBox* profile_ = nullptr;
-  QGroupBox* sim_group_ = nullptr;
-  QPlainTextEdit* log_ = nullptr;
-
-  QLabel* status_engine_ = nullptr;
-  QLabel* status_recorder_ = nullptr;
-  QLabel* status_control_ = nullptr;
-  QLabel* status_camera_ = nullptr;
-  QLabel* status_drives_ = nullptr;
-  QLabel* status_pending_ = nullptr;
   QLabel* status_view_ = nullptr;
+  QString gl_message_;
+
   QTimer* timer_ = nullptr;
   static constexpr double kTargetFps = 60.0;  ///< the UI timer and the 3D view's target rate
   unsigned frames_ = 0;                       ///< UI timer ticks (status bar every 6th)
   QTimer* health_timer_ = nullptr;            ///< recorder health, 4 Hz
-  int last_throw_index_ = -1;
-  std::unique_ptr<ReplayWindow> replay_;  ///< second window (replay), created on first use
+  std::unique_ptr<ReplayWindow> replay_;      ///< second window (replay), created on first use
 };
 
 }  // namespace dartcatch::ui

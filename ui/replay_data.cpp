@@ -17,9 +17,6 @@ namespace {
 constexpr double kMm = 1e3;
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-const QColor kCable[kNumCables] = {QColor(0x60, 0xa5, 0xfa), QColor(0x34, 0xd3, 0x99),
-                                   QColor(0xfb, 0xbf, 0x24), QColor(0xf8, 0x71, 0x71),
-                                   QColor(0xc0, 0x84, 0xfc), QColor(0x2d, 0xd4, 0xbf)};
 // Re-run overlays: a second hue per coordinate, drawn dashed.
 const QColor kRerunX = style::kRerun;
 const QColor kRerunY{0xa3, 0xe6, 0x35};
@@ -249,155 +246,88 @@ runtime::Snapshot snapshot_at(const ReplayLog& r, double t, const model::Dartboa
   return s;
 }
 
-std::vector<ReplayChart> build_replay_charts(const ReplayLog& r, const io::ReplayResult* rerun,
-                                             const runtime::MotionReplayResult* motion) {
-  const io::ThrowLog& log = r.log;
-  auto frame_series = [&](const QString& name, const QColor& color, bool scatter, auto valid,
-                          auto value) {
-    ReplaySeries s;
-    s.name = name;
-    s.color = color;
-    s.scatter = scatter;
-    for (const io::FrameSample& f : log.frames) {
-      s.t.push_back(f.time);
-      s.v.push_back(valid(f) ? value(f) : kNaN);
-    }
-    return s;
-  };
-  auto rerun_series = [&](const QString& name, const QColor& color, bool scatter, auto valid,
-                          auto value) {
-    ReplaySeries s;
-    s.name = name;
-    s.color = color;
-    s.scatter = scatter;
-    s.dashed = true;
+void fill_replay_store(SignalStore& store, const ReplayLog& r, const io::ReplayResult* rerun,
+                       const runtime::MotionReplayResult* motion) {
+  store.clear();
+  append_cycles(store, r.log.cycles);
+  append_frames(store, r.log.frames);
+  if (rerun != nullptr) {
+    const int xs = store.signal("x_set re-run"), ys = store.signal("y_set re-run");
+    const int ps = store.signal("φ_set re-run");
+    const int xp = store.signal("x_p re-run"), yp = store.signal("y_p re-run");
     for (const io::ReplayFrame& f : rerun->frames) {
-      s.t.push_back(f.time);
-      s.v.push_back(valid(f.replayed) ? value(f.replayed) : kNaN);
+      const std::int64_t t = to_ns(f.time);
+      const io::ReplayFrameRun& rr = f.replayed;
+      store.push(xs, t, rr.set_point_valid ? rr.set_point[0] : kNaN);
+      store.push(ys, t, rr.set_point_valid ? rr.set_point[1] : kNaN);
+      store.push(ps, t, rr.set_point_valid ? rr.set_point[2] : kNaN);
+      store.push(xp, t, rr.impact_valid ? rr.impact.x() : kNaN);
+      store.push(yp, t, rr.impact_valid ? rr.impact.y() : kNaN);
     }
-    return s;
-  };
-  auto motion_series = [&](const QString& name, const QColor& color, auto value) {
-    ReplaySeries s;
-    s.name = name;
-    s.color = color;
-    s.dashed = true;
-    s.t.reserve(motion->rerun.samples.size());
-    s.v.reserve(motion->rerun.samples.size());
+  }
+  if (motion != nullptr) {
+    const int x = store.signal("x_est re-run"), y = store.signal("y_est re-run");
+    const int phi = store.signal("φ_est re-run");
     for (const runtime::MotionSample& m : motion->rerun.samples) {
-      s.t.push_back(m.time);
-      s.v.push_back(value(m));
+      const std::int64_t t = to_ns(m.time);
+      store.push(x, t, m.estimate.x());
+      store.push(y, t, m.estimate.y());
+      store.push(phi, t, m.estimate.z());
     }
-    return s;
-  };
-  auto cycle_series = [&](const QString& name, const QColor& color, auto value) {
-    ReplaySeries s;
-    s.name = name;
-    s.color = color;
-    s.t = r.cycle_times;
-    s.v.reserve(log.cycles.size());
-    for (const io::CycleSample& c : log.cycles) s.v.push_back(value(c));
-    return s;
-  };
-  const auto sp_valid = [](const auto& f) { return f.set_point_valid != 0; };
-  const auto rr_sp_valid = [](const io::ReplayFrameRun& f) { return f.set_point_valid; };
-  const auto ip_valid = [](const auto& f) { return f.impact_valid != 0; };
-  const auto rr_ip_valid = [](const io::ReplayFrameRun& f) { return f.impact_valid; };
+  }
+}
 
-  std::vector<ReplayChart> charts;
-  {
-    ReplayChart c{QObject::tr("Set-point x/y"), QObject::tr("x, y [mm]"), {}};
-    c.series.push_back(frame_series("x_set", style::kSetpoint, false, sp_valid,
-                                    [](const io::FrameSample& f) { return f.set_point[0] * kMm; }));
-    c.series.push_back(frame_series("y_set", style::kEstimate, false, sp_valid,
-                                    [](const io::FrameSample& f) { return f.set_point[1] * kMm; }));
-    if (rerun != nullptr) {
-      c.series.push_back(
-          rerun_series("x_set re-run", kRerunX, false, rr_sp_valid,
-                       [](const io::ReplayFrameRun& f) { return f.set_point[0] * kMm; }));
-      c.series.push_back(
-          rerun_series("y_set re-run", kRerunY, false, rr_sp_valid,
-                       [](const io::ReplayFrameRun& f) { return f.set_point[1] * kMm; }));
-    }
-    charts.push_back(std::move(c));
+std::vector<PlotChart> replay_charts(bool rerun, bool motion) {
+  // A trace whose legend is its store signal's name.
+  const auto trace = [](const char* name, double scale, const QColor& color, bool scatter = false) {
+    const bool overlay = std::string_view(name).ends_with(" re-run");
+    return PlotTrace{QString::fromUtf8(name), name, scale, color, overlay, scatter};
+  };
+  std::vector<PlotChart> charts;
+  PlotChart sp{QObject::tr("Set-point x/y"), QObject::tr("x, y [mm]"), {}, {}};
+  sp.traces = {trace("x_set", kMm, style::kSetpoint), trace("y_set", kMm, style::kEstimate)};
+  PlotChart phi{QObject::tr("Set-point φ"), QObject::tr("φ [°]"), {}, {}};
+  phi.traces = {trace("φ_set", kDeg, style::kDart)};
+  PlotChart pred{QObject::tr("Prediction"), QObject::tr("x_p, y_p [mm]"), {}, {}};
+  pred.traces = {trace("x_p", kMm, style::kImpact, true), trace("y_p", kMm, style::kPath, true)};
+  if (rerun) {
+    sp.traces.push_back(trace("x_set re-run", kMm, kRerunX));
+    sp.traces.push_back(trace("y_set re-run", kMm, kRerunY));
+    phi.traces.push_back(trace("φ_set re-run", kDeg, kRerunX));
+    pred.traces.push_back(trace("x_p re-run", kMm, kRerunX, true));
+    pred.traces.push_back(trace("y_p re-run", kMm, kRerunY, true));
   }
-  {
-    ReplayChart c{QObject::tr("Set-point φ"), QObject::tr("φ [°]"), {}};
-    c.series.push_back(
-        frame_series("φ_set", style::kDart, false, sp_valid,
-                     [](const io::FrameSample& f) { return f.set_point[2] * kDeg; }));
-    if (rerun != nullptr) {
-      c.series.push_back(
-          rerun_series("φ_set re-run", kRerunX, false, rr_sp_valid,
-                       [](const io::ReplayFrameRun& f) { return f.set_point[2] * kDeg; }));
-    }
-    charts.push_back(std::move(c));
+  PlotChart pose{QObject::tr("Board pose"), QObject::tr("x, y [mm]"), {}, {}};
+  pose.traces = {
+      trace("x_d", kMm, style::kSetpoint), trace("y_d", kMm, style::kSetpoint.darker(140)),
+      trace("x_est", kMm, style::kEstimate), trace("y_est", kMm, style::kEstimate.darker(140))};
+  PlotChart bphi{QObject::tr("Board φ"), QObject::tr("φ [°]"), {}, {}};
+  bphi.traces = {trace("φ_d", kDeg, style::kSetpoint), trace("φ_est", kDeg, style::kEstimate)};
+  if (motion) {
+    pose.traces.push_back(trace("x_est re-run", kMm, kRerunX));
+    pose.traces.push_back(trace("y_est re-run", kMm, kRerunY));
+    bphi.traces.push_back(trace("φ_est re-run", kDeg, kRerunX));
   }
-  {
-    ReplayChart c{QObject::tr("Prediction"), QObject::tr("x_p, y_p [mm]"), {}};
-    c.series.push_back(
-        frame_series("x_p", style::kImpact, true, ip_valid,
-                     [](const io::FrameSample& f) { return f.impact_point[0] * kMm; }));
-    c.series.push_back(
-        frame_series("y_p", style::kPath, true, ip_valid,
-                     [](const io::FrameSample& f) { return f.impact_point[1] * kMm; }));
-    if (rerun != nullptr) {
-      c.series.push_back(
-          rerun_series("x_p re-run", kRerunX, true, rr_ip_valid,
-                       [](const io::ReplayFrameRun& f) { return f.impact.x() * kMm; }));
-      c.series.push_back(
-          rerun_series("y_p re-run", kRerunY, true, rr_ip_valid,
-                       [](const io::ReplayFrameRun& f) { return f.impact.y() * kMm; }));
-    }
-    charts.push_back(std::move(c));
+  PlotChart forces{QObject::tr("Forces τ*"), QObject::tr("τ [N]"), {}, {}};
+  for (int i = 0; i < kNumCables; ++i) {
+    const std::string n = "τ" + std::to_string(i + 1);
+    forces.traces.push_back({QString::fromStdString(n), n, 1.0, style::kCable[std::size_t(i)]});
   }
-  {
-    ReplayChart c{QObject::tr("Board pose"), QObject::tr("x, y [mm]"), {}};
-    c.series.push_back(cycle_series(
-        "x_d", style::kSetpoint, [](const io::CycleSample& s) { return s.shaped_pose[0] * kMm; }));
-    c.series.push_back(
-        cycle_series("y_d", style::kSetpoint.darker(140),
-                     [](const io::CycleSample& s) { return s.shaped_pose[1] * kMm; }));
-    c.series.push_back(cycle_series("x_est", style::kEstimate, [](const io::CycleSample& s) {
-      return s.measured_pose[0] * kMm;
-    }));
-    c.series.push_back(
-        cycle_series("y_est", style::kEstimate.darker(140),
-                     [](const io::CycleSample& s) { return s.measured_pose[1] * kMm; }));
-    if (motion != nullptr) {
-      c.series.push_back(motion_series("x_est re-run", kRerunX, [](const runtime::MotionSample& m) {
-        return m.estimate.x() * kMm;
-      }));
-      c.series.push_back(motion_series("y_est re-run", kRerunY, [](const runtime::MotionSample& m) {
-        return m.estimate.y() * kMm;
-      }));
-    }
-    charts.push_back(std::move(c));
-  }
-  {
-    ReplayChart c{QObject::tr("Board φ"), QObject::tr("φ [°]"), {}};
-    c.series.push_back(cycle_series(
-        "φ_d", style::kSetpoint, [](const io::CycleSample& s) { return s.shaped_pose[2] * kDeg; }));
-    c.series.push_back(cycle_series("φ_est", style::kEstimate, [](const io::CycleSample& s) {
-      return s.measured_pose[2] * kDeg;
-    }));
-    if (motion != nullptr) {
-      c.series.push_back(motion_series("φ_est re-run", kRerunX, [](const runtime::MotionSample& m) {
-        return m.estimate.z() * kDeg;
-      }));
-    }
-    charts.push_back(std::move(c));
-  }
-  {
-    ReplayChart c{QObject::tr("Forces τ*"), QObject::tr("τ [N]"), {}};
-    for (int i = 0; i < kNumCables; ++i) {
-      c.series.push_back(cycle_series(
-          QString("τ%1").arg(i + 1), kCable[i],
-          [i](const io::CycleSample& s) { return s.force_setpoint[static_cast<std::size_t>(i)]; }));
-    }
-    charts.push_back(std::move(c));
-  }
+  for (PlotChart* c : {&sp, &phi, &pred, &pose, &bphi, &forces}) charts.push_back(std::move(*c));
   return charts;
+}
+
+ReplaySeries series_of(const PlotTrace& trace, const SignalStore& store) {
+  ReplaySeries s{trace.name, trace.color, trace.dashed, trace.scatter, {}, {}};
+  if (const SignalSeries* data = store.find(trace.signal)) {
+    s.t.reserve(data->size());
+    s.v.reserve(data->size());
+    for (std::size_t i = 0; i < data->size(); ++i) {
+      s.t.push_back(to_seconds(data->t[i]));
+      s.v.push_back(data->v[i] * trace.scale);
+    }
+  }
+  return s;
 }
 
 double value_at(const ReplaySeries& s, double t) {

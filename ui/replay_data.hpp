@@ -25,6 +25,8 @@
 #include "model/dartboard.hpp"
 #include "runtime/engine_api.hpp"
 #include "runtime/motion_replay.hpp"
+#include "ui/signal_plot.hpp"
+#include "ui/signal_store.hpp"
 
 namespace dartcatch::ui {
 
@@ -116,7 +118,8 @@ struct ReplayLog {
 [[nodiscard]] runtime::Snapshot snapshot_at(const ReplayLog& r, double t,
                                             const model::Dartboard& board);
 
-/// One plotted signal: samples (t [s], value [unit of the chart]); NaN values are gaps.
+/// One plotted trace as numbers: samples (t [s], value [unit of the chart]); NaN values are gaps
+/// (series_of: the store's samples of a PlotTrace).
 struct ReplaySeries {
   QString name;
   QColor color;
@@ -130,13 +133,20 @@ struct ReplayChart {
   QString y_label;
   std::vector<ReplaySeries> series;
 };
+/// The replay's signals, in the one store of the plots: the log's cycles and frames
+/// (append_cycles, append_frames, the same cycle signals as live telemetry), with a re-run its
+/// tracking outputs ("x_set re-run", "y_set re-run", "φ_set re-run", "x_p re-run", "y_p re-run")
+/// and with its motion re-run the re-simulated x̂ ("x_est re-run", "y_est re-run",
+/// "φ_est re-run"). Clears the store first.
+void fill_replay_store(SignalStore& store, const ReplayLog& r, const io::ReplayResult* rerun,
+                       const runtime::MotionReplayResult* motion = nullptr);
 /// The charts of a log: set-point x/y, φ, predicted impact, board pose x/y, board φ, cable
-/// forces; with a re-run, its set-point and prediction as dashed overlays in the first three,
-/// and with its motion re-run (`motion`) the re-simulated board pose x̂ dashed in the board pose
-/// charts.
-[[nodiscard]] std::vector<ReplayChart> build_replay_charts(
-    const ReplayLog& r, const io::ReplayResult* rerun,
-    const runtime::MotionReplayResult* motion = nullptr);
+/// forces; with a re-run (`rerun`) its set-point and prediction as dashed overlays in the first
+/// three, and with its motion re-run (`motion`) the re-simulated board pose x̂ dashed in the
+/// board pose charts.
+[[nodiscard]] std::vector<PlotChart> replay_charts(bool rerun, bool motion);
+/// A trace's samples from the store in display units, t in seconds (read-outs, CSV, tests).
+[[nodiscard]] ReplaySeries series_of(const PlotTrace& trace, const SignalStore& store);
 
 /// Value of a series at t: the last sample at or before t (NaN before the first).
 [[nodiscard]] double value_at(const ReplaySeries& s, double t);

@@ -23,6 +23,7 @@
 
 #include "ui/board_view_2d.hpp"
 #include "ui/board_view_3d.hpp"
+#include "ui/board_views.hpp"
 #include "ui/dialogs.hpp"
 #include "ui/replay_browser.hpp"
 #include "ui/replay_plots.hpp"
@@ -63,17 +64,8 @@ ReplayWindow::ReplayWindow(const io::Config& config, const ReplayWindowOptions& 
   state_->setObjectName("replay_state");
   hl->addWidget(state_);
 
-  views_ = new QStackedWidget(centre);
-  const BoardViews bv = make_board_views(views_, config_.robot, config_.board, options.force_2d);
-  view2d_ = bv.view2d;
-  view3d_ = bv.view3d;
-  if (view3d_ != nullptr) {
-    connect(view3d_, &BoardView3D::glFailed, this,
-            [this](const QString& why) { use_2d_view(why); });
-  } else {
-    use_2d_view(options.force_2d ? tr("2D requested") : bv.why_not);
-  }
-  add_view_presets(hl, this, view3d_);
+  views_ = new BoardViewStack(config_.robot, config_.board, options.force_2d, centre);
+  views_->addPresets(hl, this);
 
   plots_ = new ReplayPlots(centre);
   auto* split = new QSplitter(Qt::Vertical, centre);
@@ -316,12 +308,6 @@ void ReplayWindow::build_menus() {
   r->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
 }
 
-void ReplayWindow::use_2d_view(const QString& why) {
-  gl_failed_ = view3d_ != nullptr;
-  views_->setCurrentWidget(view2d_);
-  view2d_->setMessage(tr("OpenGL 3.3 unavailable (%1): 2D front view").arg(why));
-}
-
 void ReplayWindow::message(const QString& text, bool error) {
   if (error) error_ = text;
   statusBar()->showMessage(text, error ? 0 : 6000);
@@ -410,7 +396,8 @@ bool ReplayWindow::openThrow(const QString& path) {
 
 void ReplayWindow::set_charts() {
   if (!replay_) return;
-  plots_->setCharts(build_replay_charts(*replay_, rerun_.get(), motion_.get()), replay_->begin,
+  fill_replay_store(store_, *replay_, rerun_.get(), motion_.get());
+  plots_->setCharts(&store_, replay_charts(rerun_ != nullptr, motion_ != nullptr), replay_->begin,
                     replay_->end);
 }
 
@@ -503,8 +490,7 @@ void ReplayWindow::show_time() {
       scene.rerun_board = *g;
     }
   }
-  if (using_gl()) view3d_->setScene(scene);
-  if (!using_gl() || views_->currentWidget() == view2d_) view2d_->setScene(scene);
+  views_->setScene(scene);
   timeline_->setTime(t);
   plots_->setTime(t);
   time_label_->setText(QString("t = %1 s   (+%2 of %3 ms)")
@@ -516,125 +502,8 @@ void ReplayWindow::show_time() {
           .arg(style::css(style::kTextDim), QString(runtime::to_string(snap_.state)).toUpper()));
 }
 
-struct ReplayWindow::RerunOutput {
-  std::shared_ptr<const ReplayLog> log;  ///< the throw it is of
-  std::unique_ptr<io::ReplayResult> tracking;
-  std::unique_ptr<runtime::MotionReplayResult> motion;
-  std::string error;               ///< why tracking or motion failed ("" if not)
-  double seconds[2] = {0.0, 0.0};  ///< wall time of tracking, motion [s]
-};
-
-bool ReplayWindow::rerun() {
-  if (!replay_) return false;
-  if (rerunRunning()) {
-    error_ = tr("a re-run is still running");
-    message(error_, true);
-    return false;
-  }
-  const std::vector<std::string> assignments = tuning_ ? tuning_() : std::vector<std::string>{};
-  std::optional<io::Config> cfg;
-  try {
-    cfg = rerun_config(replay_->log, assignments);
-  } catch (const std::exception& e) {
-    rerun_.reset();
-    motion_.reset();
-    error_ = QString::fromUtf8(e.what());
-    rerun_label_->setText(QString("<span style='color:%1'>%2</span>")
-                              .arg(style::css(style::kFault), error_.toHtmlEscaped()));
-    message(tr("re-run refused: %1").arg(error_), true);
-    set_charts();
-    return false;
-  }
-  error_.clear();
-  rerun_assignments_ = assignments.size();
-  rerun_button_->setEnabled(false);
-  rerun_button_->setText(tr("running…"));
-  rerun_label_->setText(
-      QString("<span style='color:%1'>%2</span>")
-          .arg(style::css(style::kTextDim), tr("re-running tracking, then the board motion…")));
-  // Tracking (~0.05 s) and motion (~0.5 s: two runs of the logged cycles at 8 kHz) off the GUI
-  // thread; the result comes back as a queued call (dropped if the window is gone by then).
-  worker_ = std::thread([this, log = replay_, config = std::move(*cfg)] {
-    auto out = std::make_shared<RerunOutput>();
-    out->log = log;
-    QElapsedTimer clock;
-    clock.start();
-    try {
-      out->tracking = std::make_unique<io::ReplayResult>(
-          io::replay_tracking(log->log, config, config.recorder.replay_lead_time));
-      out->seconds[0] = double(clock.nsecsElapsed()) * 1e-9;
-      clock.restart();
-      out->motion = std::make_unique<runtime::MotionReplayResult>(
-          runtime::rerun_motion(log->log, config, *out->tracking));
-      out->seconds[1] = double(clock.nsecsElapsed()) * 1e-9;
-    } catch (const std::exception& e) {
-      out->error = e.what();
-    }
-    QMetaObject::invokeMethod(
-        this, [this, out] { rerun_done(out); }, Qt::QueuedConnection);
-  });
-  return true;
-}
-
-void ReplayWindow::rerun_done(std::shared_ptr<RerunOutput> out) {
-  if (worker_.joinable()) worker_.join();
-  rerun_button_->setText(tr("Re-run with tuning   [Ctrl+R]"));
-  rerun_button_->setEnabled(replay_ != nullptr);
-  if (out->log != replay_) {  // another throw was opened meanwhile
-    emit rerunFinished(false);
-    return;
-  }
-  rerun_ = std::move(out->tracking);
-  motion_ = std::move(out->motion);
-  rerun_seconds_[0] = out->seconds[0];
-  rerun_seconds_[1] = out->seconds[1];
-  if (!rerun_) {
-    error_ = QString::fromStdString(out->error);
-    rerun_label_->setText(QString("<span style='color:%1'>%2</span>")
-                              .arg(style::css(style::kFault), error_.toHtmlEscaped()));
-    message(tr("re-run failed: %1").arg(error_), true);
-    set_charts();
-    show_time();
-    emit rerunFinished(false);
-    return;
-  }
-  QString text = rerun_summary(*rerun_);
-  if (motion_) {
-    text += "<br>" + motion_summary(*motion_);
-  } else {
-    error_ = QString::fromStdString(out->error);
-    text += QString("<br><span style='color:%1'>%2</span>")
-                .arg(style::css(style::kFault),
-                     tr("board motion not re-run: %1").arg(error_).toHtmlEscaped());
-  }
-  text += tr("<br><span style='color:%1'>%2 tuned keys applied · tracking %3 ms, motion %4 ms"
-             "</span>")
-              .arg(style::css(style::kTextDim))
-              .arg(rerun_assignments_)
-              .arg(rerun_seconds_[0] * 1e3, 0, 'f', 0)
-              .arg(rerun_seconds_[1] * 1e3, 0, 'f', 0);
-  rerun_label_->setText(text);
-  set_charts();
-  show_time();
-  message(rerun_->identical ? tr("re-run: identical to the recorded run")
-                            : tr("re-run: differs from the recorded run"),
-          false);
-  emit rerunFinished(motion_ != nullptr);
-}
-
-bool ReplayWindow::waitForRerun(int timeout_ms) {
-  if (!rerunRunning()) return true;
-  QEventLoop loop;
-  connect(this, &ReplayWindow::rerunFinished, &loop, &QEventLoop::quit);
-  QTimer::singleShot(timeout_ms, &loop, &QEventLoop::quit);
-  loop.exec();
-  return !rerunRunning();
-}
-
-QString ReplayWindow::rerunSummaryText() const { return rerun_label_->text(); }
-
 long ReplayWindow::exportCsv(const QString& path) {
-  const std::span<const ReplaySeries> s = plots_->shownSeries();
+  const std::vector<ReplaySeries> s = plots_->shownSeries();
   if (s.empty()) {
     message(tr("nothing to export: open a throw first"), true);
     return -1;
@@ -657,10 +526,8 @@ bool ReplayWindow::savePlotPng(const QString& path) {
   return ok;
 }
 
-QImage ReplayWindow::grabView() {
-  if (using_gl() && views_->currentWidget() == view3d_) return view3d_->grabFramebuffer();
-  return view2d_->grab().toImage();
-}
+QImage ReplayWindow::grabView() { return views_->grabView(); }
+bool ReplayWindow::using_gl() const { return views_->usingGl(); }
 
 bool ReplayWindow::saveViewPng(const QString& path) {
   const bool ok = grabView().save(path);

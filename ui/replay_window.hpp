@@ -46,8 +46,7 @@ class QVBoxLayout;
 
 namespace dartcatch::ui {
 
-class BoardView2D;
-class BoardView3D;
+class BoardViewStack;
 class ReplayPlots;
 class ReplayTimeline;
 class ThrowBrowser;
@@ -119,7 +118,7 @@ class ReplayWindow : public QMainWindow {
   [[nodiscard]] ThrowBrowser* browser() const { return browser_; }
   [[nodiscard]] ReplayTimeline* timeline() const { return timeline_; }
   [[nodiscard]] ReplayPlots* plots() const { return plots_; }
-  [[nodiscard]] bool using_gl() const { return view3d_ != nullptr && !gl_failed_; }
+  [[nodiscard]] bool using_gl() const;
 
  public slots:
   void togglePlay();
@@ -139,7 +138,6 @@ class ReplayWindow : public QMainWindow {
   void show_time();
   void set_charts();
   void tick();
-  void use_2d_view(const QString& why);
   void message(const QString& text, bool error);
 
   io::Config config_;
@@ -152,15 +150,13 @@ class ReplayWindow : public QMainWindow {
   std::size_t rerun_assignments_ = 0;
   double rerun_seconds_[2] = {0.0, 0.0};
   PlaybackClock clock_;
+  SignalStore store_;  ///< the plotted signals of the open throw (and its re-run)
   runtime::Snapshot snap_{};
   std::ptrdiff_t shown_cycle_ = -1, shown_frame_ = -1;
   QString error_;
 
   ThrowBrowser* browser_ = nullptr;
-  QStackedWidget* views_ = nullptr;
-  BoardView3D* view3d_ = nullptr;
-  BoardView2D* view2d_ = nullptr;
-  bool gl_failed_ = false;
+  BoardViewStack* views_ = nullptr;
   ReplayPlots* plots_ = nullptr;
   ReplayTimeline* timeline_ = nullptr;
   QToolButton* play_ = nullptr;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/cable_robot.hpp"
+
 namespace dartcatch::ui {
 
 Vec3 board_to_world(const Pose& x, const Vec2& p, double surface_z) {
@@ -12,20 +14,18 @@ Vec3 board_to_world(const Pose& x, const Vec2& p, double surface_z) {
 
 void set_cable_geometry(SceneFrame& scene, const model::RobotParams& robot, double surface_z,
                         const Pose& x) {
-  const Vec2 centre(x[0], x[1]);
+  const model::CableRobot kinematics(robot);
   const double r = robot.disk_radius;
   for (int i = 0; i < kNumCables; ++i) {
     const auto& cable = robot.cables[static_cast<std::size_t>(i)];
-    const Vec2 d = cable.anchor - centre;
-    const double rho = d.norm();
-    Vec2 tangent = centre;
-    if (rho > r) {
-      // Tangent point of the line from A to the drum circle: at angle ±acos(r/ρ) from the
-      // direction C→A; the side follows the winding sense s (Eq. 2.4).
-      const double alpha = std::acos(r / rho) * (cable.wrap > 0 ? -1.0 : 1.0);
-      const double c = std::cos(alpha), s = std::sin(alpha);
-      const Vec2 u = d / rho;
-      tangent = centre + r * Vec2(c * u.x() - s * u.y(), s * u.x() + c * u.y());
+    // The tangent point B on the drum from the kinematics' own cable geometry (d = A − C, the
+    // planar free length |A − B|): B − C is the radius perpendicular to the free cable, on the
+    // side of the winding sense s, B − C = (r/|d|²)·(r·d − s·|A − B|·d⊥).
+    const model::CableGeometry g = kinematics.cable_geometry(i, x);
+    Vec2 tangent = x.head<2>();
+    if (g.planar > 0.0) {
+      const Vec2 d_perp(-g.d.y(), g.d.x());
+      tangent += (r / g.rho2) * (r * g.d - cable.wrap * g.planar * d_perp);
     }
     scene.anchor[static_cast<std::size_t>(i)] =
         Vec3(cable.anchor.x(), cable.anchor.y(), surface_z + kDrumDepth + cable.anchor_z);

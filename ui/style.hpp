@@ -5,6 +5,8 @@
 
 #include <QColor>
 #include <QString>
+#include <QWidget>
+#include <array>
 
 class QApplication;
 
@@ -46,6 +48,15 @@ void apply(QApplication& app);
 void value_axis(QValueAxis* axis, const QString& title);
 
 /// A colour as "#rrggbb" for style sheets.
+/// Cable i's colour in the plots (the sixth light grey: teal was τ2's twin).
+inline const std::array<QColor, 6> kCable{QColor(0x60, 0xa5, 0xfa), QColor(0x34, 0xd3, 0x99),
+                                          QColor(0xfb, 0xbf, 0x24), QColor(0xf8, 0x71, 0x71),
+                                          QColor(0xc0, 0x84, 0xfc), QColor(0xe5, 0xe7, 0xeb)};
 [[nodiscard]] inline QString css(const QColor& c) { return c.name(QColor::HexRgb); }
+/// Sets a style sheet only when it changes: one set again, even the same, re-polishes the widget
+/// and lays it out again (the windows present at 60 Hz).
+inline void set_style_sheet(QWidget* w, const QString& sheet) {
+  if (w->styleSheet() != sheet) w->setStyleSheet(sheet);
+}
 
 }  // namespace dartcatch::ui::style

@@ -23,8 +23,10 @@
 #include "io/config.hpp"
 #include "runtime/engine_api.hpp"
 #include "ui/board_view_3d.hpp"
+#include "ui/board_views.hpp"
 #include "ui/main_window.hpp"
 #include "ui/plot_panel.hpp"
+#include "ui/replay_window.hpp"
 #include "ui/style.hpp"
 #include "ui/target_picker.hpp"
 
@@ -154,7 +156,9 @@ int main(int argc, char** argv) {
   const QCommandLineOption seed("seed", "Seed of the simulation.", "N", "1");
   const QCommandLineOption auto_throw("auto-throw", "Start with a throw every few seconds.");
   const QCommandLineOption log_dir("log", "Flight recorder folder (throw logs).", "DIR");
-  const QCommandLineOption shot("screenshot", "Save the window as PNG before quitting.", "FILE");
+  const QCommandLineOption shot(
+      "screenshot", "Save the window (with --replay: the replay window) as PNG before quitting.",
+      "FILE");
   const QCommandLineOption quit("quit-after", "Quit after S seconds (with --screenshot).", "S");
   const QCommandLineOption camera(
       "camera", "Robot: NatNet camera server (Motive, dartcatch-sim), IPv4 and command port.",
@@ -317,7 +321,11 @@ int main(int argc, char** argv) {
   }
   if (cli.isSet(quit)) {
     QTimer::singleShot(int(cli.value(quit).toDouble() * 1000), &window, [&] {
-      if (cli.isSet(shot)) ui::grab_with_3d_views(&window).save(cli.value(shot));
+      // With --replay the replay window is the one in front: it is the screenshot.
+      QWidget* shown = window.replayWindow() != nullptr
+                           ? static_cast<QWidget*>(window.replayWindow())
+                           : static_cast<QWidget*>(&window);
+      if (cli.isSet(shot)) ui::grab_with_3d_views(shown).save(cli.value(shot));
       QApplication::quit();
     });
   }

@@ -10,6 +10,7 @@
 
 #include "fake_engine.hpp"
 #include "ui/board_view_3d.hpp"
+#include "ui/board_views.hpp"
 #include "ui/main_window.hpp"
 #include "ui_test.hpp"
 

@@ -27,6 +27,7 @@
 #include "io/log/throw_log.hpp"
 #include "runtime/catch_loop.hpp"
 #include "ui/board_view_3d.hpp"
+#include "ui/board_views.hpp"
 #include "ui/main_window.hpp"
 #include "ui/replay_browser.hpp"
 #include "ui/replay_data.hpp"

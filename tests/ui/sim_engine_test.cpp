@@ -16,6 +16,7 @@
 #include "runtime/engine_api.hpp"
 #include "support/engine_wait.hpp"
 #include "ui/board_view_3d.hpp"
+#include "ui/board_views.hpp"
 #include "ui/main_window.hpp"
 #include "ui/plot_panel.hpp"
 #include "ui/target_picker.hpp"
