@@ -32,9 +32,14 @@ double nice_step(double raw) {
   return 10.0 * p;
 }
 
-// A changed tick interval or range lays the axis out again: only when it changes.
-void set_tick_interval(QValueAxis* axis, double step) {
-  if (axis->tickInterval() != step) axis->setTickInterval(step);
+// A changed tick interval or range lays the axis out again: only when it changes. The order
+// keeps the tick count small in between (a wide range at a fine old step makes thousands of
+// tick items): a coarser step before the range, a finer one after it.
+void set_axis(QValueAxis* axis, double lo, double hi, double step) {
+  const bool coarser = step > axis->tickInterval();
+  if (coarser) axis->setTickInterval(step);
+  if (axis->min() != lo || axis->max() != hi) axis->setRange(lo, hi);
+  if (!coarser && axis->tickInterval() != step) axis->setTickInterval(step);
 }
 
 // Round ends and ticks on a 1-2-5 step, at least one unit (mm, °, N, N·m) tall: a signal at
@@ -43,7 +48,7 @@ void set_tick_interval(QValueAxis* axis, double step) {
 void fit_axis(QValueAxis* axis, double mn, double mx) {
   if (axis == nullptr) return;
   if (!std::isfinite(mn) || !std::isfinite(mx)) {
-    if (axis->min() != -1 || axis->max() != 1) axis->setRange(-1, 1);
+    set_axis(axis, -1, 1, 0.5);
     return;
   }
   const double mid = 0.5 * (mn + mx), half = std::max(0.5 * (mx - mn), 0.5);
@@ -51,9 +56,7 @@ void fit_axis(QValueAxis* axis, double mn, double mx) {
   const double lo = mn >= 0.0 ? std::max(0.0, mid - half - pad) : mid - half - pad;
   const double hi = mid + half + pad;
   const double step = nice_step((hi - lo) / 4.0);
-  const double a = std::floor(lo / step) * step, b = std::ceil(hi / step) * step;
-  if (axis->min() != a || axis->max() != b) axis->setRange(a, b);
-  set_tick_interval(axis, step);
+  set_axis(axis, std::floor(lo / step) * step, std::ceil(hi / step) * step, step);
 }
 
 QValueAxis* make_axis(const QString& label) {
@@ -335,9 +338,8 @@ void SignalPlot::update_chart(Chart& c) {
     ymin = std::min(ymin, v);
     ymax = std::max(ymax, v);
   }
-  if (c.zoomed) return;  // the rubber band's axes stay
-  if (c.x->min() != t0_ || c.x->max() != t1_) c.x->setRange(t0_, t1_);
-  set_tick_interval(c.x, nice_step((t1_ - t0_) / 5.0));  // about five round time ticks
+  if (c.zoomed) return;                                   // the rubber band's axes stay
+  set_axis(c.x, t0_, t1_, nice_step((t1_ - t0_) / 5.0));  // about five round time ticks
   fit_axis(c.y, ymin, ymax);
   fit_axis(c.y2, y2min, y2max);
 }
