@@ -48,8 +48,7 @@ QString area_name(const model::TargetArea& a) {
   return QString::fromStdString(model::to_string(a));
 }
 
-OperationPanel::OperationPanel(const model::BoardParams& board, QWidget* parent)
-    : QWidget(parent) {
+OperationPanel::OperationPanel(const model::BoardParams& board, QWidget* parent) : QWidget(parent) {
   auto* v = new QVBoxLayout(this);
   v->setContentsMargins(8, 8, 8, 8);
   v->setSpacing(8);
@@ -189,9 +188,10 @@ QWidget* OperationPanel::build_event_log() {
 
 void OperationPanel::showSnapshot(const runtime::Snapshot& snap) {
   state_->setText(state_name(snap.state));
-  style::set_style_sheet(state_, QString("background: %1; color: #111418; font-size: 15pt; font-weight: bold;"
-                            " border-radius: 4px; padding: 4px;")
-                        .arg(style::css(state_color(snap.state))));
+  style::set_style_sheet(
+      state_, QString("background: %1; color: #111418; font-size: 15pt; font-weight: bold;"
+                      " border-radius: 4px; padding: 4px;")
+                  .arg(style::css(state_color(snap.state))));
   const QString reason = QString::fromUtf8(snap.reason.data());
   if (snap.state == CatchState::kFault || !reason.isEmpty()) {
     reason_->setText(tr("<b>%1</b>%2")

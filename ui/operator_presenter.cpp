@@ -11,9 +11,7 @@ using runtime::StopPhase;
 
 namespace {
 
-CommandResult no_engine() {
-  return {CommandResult::Kind::kRefused, "no engine (connecting)"};
-}
+CommandResult no_engine() { return {CommandResult::Kind::kRefused, "no engine (connecting)"}; }
 
 }  // namespace
 

@@ -113,7 +113,9 @@ std::int64_t SignalStore::end_ns() const {
   return e == std::numeric_limits<std::int64_t>::min() ? 0 : e;
 }
 
-void push_cycle(SignalStore& store, const CycleSignals& c) { push_cycle(store, CycleIds(store), c); }
+void push_cycle(SignalStore& store, const CycleSignals& c) {
+  push_cycle(store, CycleIds(store), c);
+}
 
 void append_telemetry(SignalStore& store, std::span<const runtime::TelemetrySample> samples) {
   if (samples.empty()) return;

@@ -55,8 +55,8 @@ void StatusFields::showRecorder(const runtime::EngineInfo& info, const io::Recor
     return;
   }
   // The engine's own tracking → control ring loses frames for the log too (Snapshot).
-  const std::uint64_t drops = h.cycles_dropped + h.frames_dropped + h.events_dropped +
-                              h.markers_dropped + frames_unlogged;
+  const std::uint64_t drops =
+      h.cycles_dropped + h.frames_dropped + h.events_dropped + h.markers_dropped + frames_unlogged;
   const bool failing = h.state != io::RecorderState::kOk;
   QString text = (h.throws_written == 1 ? tr("recorder %1 throw · drops %2")
                                         : tr("recorder %1 throws · drops %2"))
@@ -101,9 +101,10 @@ void StatusFields::showHealth(const runtime::Snapshot& snap,
                        : tr("drives LINK LOST (no feedback) %1").arg(names.join(' ')));
   style::set_style_sheet(drives_, link_style(snap.drive_link_ok));
   pending_->setText(snap.params_pending ? tr("PARAMETERS PENDING") : tr("parameters in force"));
-  style::set_style_sheet(pending_, snap.params_pending
-                          ? QString("color: %1; font-weight: bold").arg(style::css(style::kWarn))
-                          : QString("color: %1").arg(style::css(style::kTextDim)));
+  style::set_style_sheet(pending_,
+                         snap.params_pending
+                             ? QString("color: %1; font-weight: bold").arg(style::css(style::kWarn))
+                             : QString("color: %1").arg(style::css(style::kTextDim)));
 }
 
 }  // namespace dartcatch::ui

@@ -170,8 +170,8 @@ class StoreTest : public QObject {
     engine->snap.stop_phase = StopPhase::kDrivesOff;
     w.tick();
     QVERIFY(button("Disable")->isEnabled());
-    QCOMPARE(w.presenter().commands(false), ui::command_states(w.presenter().config().runtime,
-                                                               engine->snap, true, false));
+    QCOMPARE(w.presenter().commands(false),
+             ui::command_states(w.presenter().config().runtime, engine->snap, true, false));
   }
 
   void driveStatesAreDecodedByCia402() {
@@ -229,8 +229,8 @@ class StoreTest : public QObject {
         const dartcatch::Vec2 a = cfg.robot.cables[std::size_t(i)].anchor - x.head<2>();
         const dartcatch::model::CableGeometry g = robot.cable_geometry(i, x);
         QVERIFY(std::abs(b.norm() - cfg.robot.disk_radius) < 1e-12);  // on the drum
-        QVERIFY(std::abs((a - b).dot(b)) < 1e-12);                     // the cable is tangent
-        QVERIFY(std::abs((a - b).norm() - g.planar) < 1e-12);          // its free length
+        QVERIFY(std::abs((a - b).dot(b)) < 1e-12);                    // the cable is tangent
+        QVERIFY(std::abs((a - b).norm() - g.planar) < 1e-12);         // its free length
         // On the side of the winding sense s (Eq. 2.4): sign(B − C × A − C) = s.
         const double side = b.x() * a.y() - b.y() * a.x();
         QVERIFY(side * cfg.robot.cables[std::size_t(i)].wrap > 0);
