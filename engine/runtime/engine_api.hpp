@@ -239,7 +239,7 @@ class Engine {
   virtual CommandResult throw_now() = 0;
   /// Simulation: a throw every `period` seconds while armed.
   virtual CommandResult set_auto_throw(bool on, double period) = 0;
-  /// Simulation: thrower profile by name (amateur, fast, slow, left_handed, wild).
+  /// Simulation: thrower profile by name (amateur, fast, pro, slow, left_handed, wild).
   virtual CommandResult set_profile(const std::string& profile) = 0;
   [[nodiscard]] virtual std::vector<std::string> profiles() const = 0;
 

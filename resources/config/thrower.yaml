@@ -61,6 +61,31 @@ profiles:
     spin:
       roll_rate_mean: 25.0         # [rad/s]
       roll_rate_spread: 15.0       # [rad/s]
+  - name: pro                  # a good player (PARAMETERS.md "Additions"): 8–9.5 m/s, launched
+    handheld:                  # 5–15° up (the aim sets it), flight ≈ 0.22–0.26 s
+      duration: [0.5, 1.5]         # as the amateur's [s]
+      sway: 0.01                   # [m]
+      sway_angle: 0.03             # [rad]
+      sway_frequency: [0.3, 1.5]   # [Hz]
+      launch_duration: 0.07        # [s]
+    release:
+      z: [1.9, 2.1]                # as the amateur's [m]
+      x: 0.05                      # [m]
+      y: 0.1                       # [m]
+      speed: [8.0, 9.5]            # [m/s]
+      aim_sigma: 0.03              # [m]
+      angle_of_attack: 0.0873      # ±5° [rad]
+      pitch_rate_mean: -4.0        # [rad/s]
+      pitch_rate_spread: 4.0       # [rad/s]
+      yaw_rate_spread: 2.0         # [rad/s]
+    hand:
+      left_handed: false           # [1]
+      release_x_offset: 0.0        # [m]
+      launch_x_offset: 0.02        # [m]
+      yaw_rate_mean: 0.5           # [rad/s]
+    spin:
+      roll_rate_mean: 25.0         # [rad/s]
+      roll_rate_spread: 15.0       # [rad/s]
   - name: slow                 # a soft lob: 4.5–5.5 m/s, higher arc
     handheld:
       duration: [0.8, 2.0]         # [s]

@@ -55,15 +55,15 @@ TEST(Thrower, ProfilesAreListedAndUnknownOnesRefusedByName) {
   const std::vector<std::string> names = SimulatedThrower::profile_names(c.thrower_sim);
   ASSERT_GE(names.size(), 5u);
   EXPECT_EQ(names[0], "amateur");
-  for (const char* n : {"amateur", "fast", "slow", "left_handed", "wild"}) {
+  for (const char* n : {"amateur", "fast", "pro", "slow", "left_handed", "wild"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
   try {
-    (void)make("pro");
-    FAIL() << "profile 'pro' accepted";
+    (void)make("champion");
+    FAIL() << "profile 'champion' accepted";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("'pro'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'champion'"), std::string::npos) << what;
     EXPECT_NE(what.find("left_handed"), std::string::npos) << what;
   }
 }
@@ -244,6 +244,34 @@ TEST(Thrower, FastIsFlatterAndSlowIsHigherThanAmateur) {
   EXPECT_LT(f.flight_mean, a.flight_mean - 0.05);
   EXPECT_GT(s.elev_mean, a.elev_mean + 3.0 * kDeg);
   EXPECT_GT(s.flight_mean, a.flight_mean + 0.03);
+}
+
+TEST(Thrower, ProIsFastFlatAndTight) {
+  // PARAMETERS.md "Additions": release 8.0–9.5 m/s, launched 5–15° above horizontal, aim
+  // σ ≈ 30 mm, release heights and hand-held phase as the amateur's, launch ≈ 0.07 s, flight
+  // ≈ 0.22–0.26 s.
+  const ProfileStats &a = cached_stats("amateur"), &p = cached_stats("pro"),
+                     &f = cached_stats("fast");
+  expect_matches_profile("pro", p, kProfileThrows);
+  SCOPED_TRACE("amateur " + describe(a) + "\nfast " + describe(f) + "\npro " + describe(p));
+  const ThrowerProfile& prof = *test::shipped_config().thrower_sim.find("pro");
+  const ThrowerProfile& am = *test::shipped_config().thrower_sim.find("amateur");
+  EXPECT_EQ(prof.throws.speed, Vec2(8.0, 9.5));
+  EXPECT_DOUBLE_EQ(prof.throws.aim_sigma, 0.03);
+  EXPECT_EQ(prof.throws.release_z, am.throws.release_z);
+  EXPECT_EQ(prof.throws.handheld_duration, am.throws.handheld_duration);
+  EXPECT_DOUBLE_EQ(prof.throws.launch_duration, 0.07);
+  // The elevation is not drawn: the aim solves it. Mean inside 5–15°; a high release aimed low
+  // needs less (seeds 1000…1299: 2.4–12.9°, mean 7.6°).
+  EXPECT_GT(p.elev_min, 0.0);
+  EXPECT_LT(p.elev_max, 15.0 * kDeg);
+  EXPECT_GT(p.elev_mean, 5.0 * kDeg);
+  EXPECT_LT(p.elev_mean, 15.0 * kDeg);
+  EXPECT_GT(p.flight_min, 0.20);
+  EXPECT_LT(p.flight_max, 0.28);
+  EXPECT_NEAR(p.flight_mean, 0.24, 0.02);
+  EXPECT_LT(p.flight_mean, f.flight_mean - 0.02);
+  EXPECT_GE(p.impacted, kProfileThrows * 98 / 100);
 }
 
 TEST(Thrower, WildHasTheLargeSpreads) {
