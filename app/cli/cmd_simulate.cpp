@@ -62,6 +62,8 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
   j["force_fallbacks"] = s.force_fallbacks;
   j["overruns"] = 0;
   j["slack_cycles"] = s.slack_cycles;
+  j["min_planned_force_n"] = s.min_planned_force;
+  j["min_plant_force_n"] = s.min_plant_force;
   j["settled_after_impact"] = s.settled_after_impact;
   j["ekf_updates_rejected"] = s.updates_rejected;
   j["throws_with_rejected_updates"] = s.throws_with_rejections;
@@ -88,6 +90,8 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
       d["impact_ms"] = num(t.impact, 1e3);
       d["force_fallbacks"] = t.force_fallbacks;
       d["slack_cycles"] = t.slack_cycles;
+      d["min_planned_force_n"] = t.min_planned_force;
+      d["min_plant_force_n"] = t.min_plant_force;
       d["ekf_updates_rejected"] = t.updates_rejected;
       d["ekf_restarts"] = t.filter_restarts;
       d["state"] = runtime::to_string(t.final_state);
@@ -127,6 +131,8 @@ void print_table(const runtime::MonteCarloSummary& s, const std::string& target,
               s.latency_p50 * 1e6, s.latency_p99 * 1e6, s.latency_max * 1e6);
   std::printf("  force fallbacks %ld, slack-cable cycles %ld, board moving at impact %d\n",
               s.force_fallbacks, s.slack_cycles, s.settled_after_impact);
+  std::printf("  smallest cable force: planned %.1f N, carried by the plant %.1f N\n",
+              s.min_planned_force, s.min_plant_force);
   std::printf("  EKF updates rejected %ld (in %d throws), airborne filter restarts %ld\n",
               s.updates_rejected, s.throws_with_rejections, s.filter_restarts);
 }
@@ -176,7 +182,7 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--seed", opt->seed, "seed of the run")->capture_default_str();
   cmd->add_option("--profile", opt->profile,
-                  "thrower profile (thrower.yaml: amateur, fast, slow, left_handed, wild)")
+                  "thrower profile (thrower.yaml: amateur, fast, pro, slow, left_handed, wild)")
       ->capture_default_str();
   cmd->add_option("--plant", opt->plant, "simulated robot: elastic or rigid")
       ->check(CLI::IsMember({"elastic", "rigid"}))

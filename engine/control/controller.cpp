@@ -51,7 +51,11 @@ Controller::Controller(const model::RobotParams& robot, const ControllerParams& 
       kd_(params.kd_matrix()),
       m_ee_(robot_.ee_mass_matrix()),
       gravity_(robot_.gravity_wrench()),
-      last_tau_(CableVector::Constant(params.forces.tau_d)) {
+      last_tau_(CableVector::Constant(params.forces.tau_d)),
+      winch_mass_(robot.winch_inertia / (robot.winch_ratio * robot.winch_ratio)),
+      approach_factor_(params.forces.approach_time > 0.0
+                           ? std::exp(-params.sample_time / params.forces.approach_time)
+                           : 0.0) {
   if (!(params.kp > 0 && params.kd > 0 && params.kp_phi > 0 && params.kd_phi > 0)) {
     throw std::invalid_argument("controller gains K_P, K_D, K_P,phi, K_D,phi must be positive");
   }
@@ -222,22 +226,54 @@ ControlStatus Controller::step(const ControllerSetpoint& setpoint,
   const Pose e_dot = xd_hat - sp.velocity;
   out.wrench = m_ee_ * sp.acceleration + gravity_ - kp_ * out.error - kd_ * e_dot;
 
+  // Winch inertia compensation, Eq. 3.14: the desired cable accelerations q̈_d = J̇ ẋ_d + J ẍ_d.
+  Jacobian J_dot;
+  if (!robot_.jacobian_derivative(x, sp.velocity, J_dot)) {
+    hold_last_forces(out, SafetyReason::kKinematicsFailed);
+    return ControlStatus::kFault;
+  }
+  const CableVector qdd_d = J_dot * sp.velocity + J * sp.acceleration;
+  const CableVector T_w = (rp.winch_inertia / rp.winch_ratio) * qdd_d;
+
+  // Force distribution with a margin (docs/control.md "Slack cables"): the motor pulls cable i
+  // with −T_i/ν = τ_i − m_w q̈_d,i (m_w = I_w/ν², Eq. 3.15). Where a cable is to pay out faster
+  // (q̈_d,i > 0) the feedforward spends m_w q̈_d,i of its tension on the drum, and when the
+  // commanded force falls fast the tension undershoots the pull (the drum–cable mode): at
+  // τ_i = τ_min both left cables slack (issue 16). So τ_i ≥ τ_min + Δ + r·m_w·max(q̈_d,i, 0).
+  // Should the raised bounds leave no solution, the plain limits are tried (the margin is a
+  // margin, not a safety limit).
   CableVector tau;
-  const ForceResult fr = distributor_.solve(J, out.wrench, tau);
+  ForceResult fr;
+  if (params_.forces.margin > 0.0 || params_.forces.winch_inertia_reserve > 0.0) {
+    CableForceBounds b = distributor_.bounds();
+    const CableVector floor =
+        (b.tau_min.array() + params_.forces.margin +
+         (params_.forces.winch_inertia_reserve * winch_mass_) * qdd_d.cwiseMax(0.0).array())
+            .matrix();
+    // … approached from last cycle's force no faster than exp(−T_s/λ) per cycle.
+    // The motor's peak torque bounds the cable force too: |T_i| = |−ν τ_i + T_w,i| ≤ T_peak
+    // gives τ_i ≤ (T_peak + T_w,i)/ν (issue 16: unshaped fast moves tripped the torque check at
+    // τ_max plus the feedforward).
+    // (Never below τ_min: the bounds stay valid, and a cycle the peak cannot serve is the
+    // torque check's.)
+    b.tau_max =
+        b.tau_max.cwiseMin(((0.995 * rp.motor_peak_torque + T_w.array()) / rp.winch_ratio).matrix())
+            .cwiseMax(b.tau_min);
+    b.tau_min = (floor + approach_factor_ * (last_tau_ - floor).cwiseMax(0.0)).cwiseMin(b.tau_max);
+    fr = distributor_.solve(J, out.wrench, b, tau);
+    out.reserve_dropped = fr.status != ForceStatus::kOk;
+    if (out.reserve_dropped) fr = distributor_.solve(J, out.wrench, tau);
+  } else {
+    out.reserve_dropped = false;
+    fr = distributor_.solve(J, out.wrench, tau);
+  }
   if (fr.status != ForceStatus::kOk) {
     hold_last_forces(out, fr.status == ForceStatus::kInfeasible ? SafetyReason::kForceInfeasible
                                                                 : SafetyReason::kInputNotFinite);
     return ControlStatus::kFault;
   }
 
-  // Winch inertia compensation, Eq. 3.14, and the control law, Eq. 3.15.
-  Jacobian J_dot;
-  if (!robot_.jacobian_derivative(x, sp.velocity, J_dot)) {
-    hold_last_forces(out, SafetyReason::kKinematicsFailed);
-    return ControlStatus::kFault;
-  }
-  const CableVector T_w =
-      (rp.winch_inertia / rp.winch_ratio) * (J_dot * sp.velocity + J * sp.acceleration);
+  // The control law, Eq. 3.15.
   const CableVector T = -rp.winch_ratio * tau + T_w;
   if (!T.allFinite() || T.cwiseAbs().maxCoeff() > rp.motor_peak_torque) {
     hold_last_forces(out, SafetyReason::kTorqueLimit);

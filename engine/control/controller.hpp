@@ -73,6 +73,9 @@ struct ControllerOutput {
   ForceMethod force_method = ForceMethod::kNone;  ///< closed form, exact fallback, or held
   SafetyReason reason = SafetyReason::kNone;      ///< reason raised in this cycle, if any
   int fk_iterations = 0;
+  /// The winch-inertia reserve (controller.yaml cable_forces.winch_inertia_reserve) left no
+  /// feasible distribution this cycle: τ* was found within the plain limits instead.
+  bool reserve_dropped = false;
 };
 
 /// What happened in one cycle: kOk, kFallback (the exact force solver was needed), or kFault
@@ -121,6 +124,8 @@ class Controller {
   CableVector q_offset_ = CableVector::Zero();
   Pose x_hat_ = Pose::Zero();  ///< warm start of the forward kinematics
   CableVector last_tau_;       ///< last feasible cable forces
+  double winch_mass_;          ///< m_w = I_w / ν_w² [kg]: a winch's inertia seen on its cable
+  double approach_factor_;     ///< exp(−T_s/λ) of cable_forces.approach_time (0: off)
   ControllerSetpoint last_valid_setpoint_;
   ControllerSetpoint stop_;  ///< the controlled-stop set-point
   ControlMode mode_ = ControlMode::kTracking;

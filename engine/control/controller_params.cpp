@@ -18,9 +18,16 @@ ControllerParams parse_controller_params(const ConfigNode& node) {
   p.forces.tau_min = f.number("min", 0.0, 10000.0, "N");
   p.forces.tau_max = f.number("max", 0.0, 10000.0, "N");
   p.forces.tau_d = f.number("desired", 0.0, 10000.0, "N");
+  p.forces.margin = f.number("margin", 0.0, 10000.0, "N");
+  p.forces.winch_inertia_reserve = f.number("winch_inertia_reserve", 0.0, 10.0, "1");
+  p.forces.approach_time = f.number("approach_time", 0.0, 1.0, "s");
   f.reject_unknown_keys();
   if (p.forces.tau_min >= p.forces.tau_max) {
     throw node.error("cable_forces.min", "must be below cable_forces.max");
+  }
+  if (p.forces.tau_min + p.forces.margin >= p.forces.tau_max) {
+    throw node.error("cable_forces.margin",
+                     "cable_forces.min + margin must be below cable_forces.max");
   }
   if (p.forces.tau_d < p.forces.tau_min || p.forces.tau_d > p.forces.tau_max) {
     throw node.error("cable_forces.desired",

@@ -11,6 +11,17 @@ struct ForceLimits {
   double tau_min;  ///< [N] lower cable force limit (Eq. 3.11, ERRATA: 10 N)
   double tau_max;  ///< [N] upper cable force limit (Eq. 3.11: 280 N)
   double tau_d;    ///< [N] desired pretension τ_d (Sect. 3.1.3: 50 N)
+  /// Planning margin Δ [N] and winch-inertia reserve r [1] (issue 16): the controller's
+  /// distribution keeps τ_i ≥ τ_min + Δ + r·m_w·max(q̈_d,i, 0) while that is feasible (else the
+  /// plain limits). Δ covers the undershoot of a cable's tension below the motor's pull when the
+  /// commanded force falls fast (the drum–cable mode), r the share of the winch-inertia
+  /// feedforward that a paying-out cable does not get; 0 and 0: the thesis's plain τ_min.
+  double margin = 0.0;
+  double winch_inertia_reserve = 0.0;
+  /// λ [s]: a cable's planned force approaches that raised bound no faster than exp(−t/λ) — the
+  /// tension lags a falling pull by about the drum–cable mode's 2ζ/ω (≈ 1 ms), so a force that
+  /// falls with headroom h in λ undershoots by ≈ h·(1 ms)/λ < h. 0: no limit.
+  double approach_time = 0.0;
 };
 
 struct ControllerParams {

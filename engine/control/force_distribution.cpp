@@ -447,14 +447,20 @@ ForceResult ForceDistributor::exact(const Jacobian& J, const Wrench& f_d, CableV
 }
 
 ForceResult ForceDistributor::solve(const Jacobian& J, const Wrench& f_d, CableVector& tau) const {
+  return solve(J, f_d, bounds_, tau);
+}
+
+ForceResult ForceDistributor::solve(const Jacobian& J, const Wrench& f_d,
+                                    const CableForceBounds& bounds, CableVector& tau) const {
   CableVector t;
-  const ForceResult cf = closed_form(J, f_d, t);
+  const double tol = exact_.params().tolerance;
+  const ForceResult cf = closed_form_distribution(J, f_d, bounds, tol, t);
   if (cf.status == ForceStatus::kInvalidInput) return cf;
   if (cf.status == ForceStatus::kOk && cf.optimal) {
     tau = t;
     return cf;
   }
-  ForceResult ex = exact(J, f_d, tau);
+  ForceResult ex = exact_.solve(J, f_d, bounds, tau);
   ex.iterations += cf.iterations;
   return ex;
 }

@@ -104,6 +104,10 @@ class ForceDistributor {
   /// f_d: desired total wrench [N, N, N·m] (Eq. 3.2); J: J_ik (6×3). On kOk writes τ [N]; on
   /// kInfeasible / kInvalidInput leaves τ untouched (the caller holds its last feasible forces).
   [[nodiscard]] ForceResult solve(const Jacobian& J, const Wrench& f_d, CableVector& tau) const;
+  /// The same with this cycle's `bounds` instead of the constructor's (the controller raises
+  /// τ_min per cable by the winch-inertia reserve). `bounds` must be valid(). Real-time safe.
+  [[nodiscard]] ForceResult solve(const Jacobian& J, const Wrench& f_d,
+                                  const CableForceBounds& bounds, CableVector& tau) const;
   /// The two methods alone (tests, maps, benchmarks).
   [[nodiscard]] ForceResult closed_form(const Jacobian& J, const Wrench& f_d,
                                         CableVector& tau) const;

@@ -1,5 +1,6 @@
 // Parsing and validation of MotionParams (resources/config/motion.yaml).
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -73,6 +74,26 @@ int compute_fir_length(double a_max, double jerk_step, double sample_time) {
     throw std::invalid_argument(os.str());
   }
   return static_cast<int>(n_up);
+}
+
+namespace {
+/// Rest-to-rest time of distance d at |v| ≤ v_max, |a| ≤ a_max [s].
+double profile_time(double d, double v_max, double a_max) {
+  if (d <= 0.0) return 0.0;
+  if (d <= v_max * v_max / a_max) return 2.0 * std::sqrt(d / a_max);
+  return d / v_max + v_max / a_max;
+}
+}  // namespace
+
+double rest_to_rest_time(const MotionParams& p, const Pose& from, const Pose& to) {
+  const double tr =
+      profile_time((to.head<2>() - from.head<2>()).norm(), p.limits.v_max, p.limits.a_max);
+  const double rot =
+      profile_time(std::abs(to.z() - from.z()), p.limits.omega_max, p.limits.omega_dot_max);
+  double filter = 0.0;
+  if (p.filter.type == JerkFilterType::kFir) filter = fir_length(p) * p.sample_time;
+  if (p.filter.type == JerkFilterType::kIir) filter = p.filter.iir_order / -p.filter.iir_pole;
+  return std::max(tr, rot) + filter;
 }
 
 int fir_length(const MotionParams& params) {

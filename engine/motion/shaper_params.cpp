@@ -59,6 +59,8 @@ void validate_shaper_params(const ShaperParams& p) {
   require(p.robust_max_stages >= 1 && p.robust_max_stages <= 6, "robust_max_stages",
           p.robust_max_stages, "allowed range [1, 6] (2^stages impulses)");
   require(in(p.max_duration, 0.01, 5.0), "max_duration", p.max_duration, range(0.01, 5.0, "s"));
+  require(in(p.deadline_margin, -1.0, 1.0), "deadline_margin", p.deadline_margin,
+          range(-1.0, 1.0, "s"));
 }
 
 ShaperParams parse_shaper_params(const ConfigNode& node, double sample_time) {
@@ -75,6 +77,7 @@ ShaperParams parse_shaper_params(const ConfigNode& node, double sample_time) {
   p.frequency = node.number("frequency", 0.5, 0.25 * nyquist, "Hz");
   p.damping = node.number("damping", 0.0, 0.5, "1");
   p.max_duration = node.number("max_duration", 0.01, 5.0, "s");
+  p.deadline_margin = node.number("deadline_margin", -1.0, 1.0, "s");
   const ConfigNode n = node.child("notch");
   p.notch_bandwidth = n.number("bandwidth", 0.1, 0.25 * nyquist, "Hz");
   n.reject_unknown_keys();

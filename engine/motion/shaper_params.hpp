@@ -33,6 +33,10 @@ struct ShaperParams {
   double robust_band = 0.30;  ///< robust: relative half-width δ of [f_0(1−δ), f_0(1+δ)] [1]
   int robust_max_stages = 6;  ///< robust: most ZV stages tried before giving up [1]
   double max_duration = 1.0;  ///< longest accepted shaper (FIR length / notch settling) [s]
+  /// Deadline (issue 16): a catch whose shaped move would end later than this before the
+  /// predicted impact is not shaped (the residual frame vibration of an unshaped move instead of
+  /// a board that arrives too late) [s]; < 0: every move is shaped.
+  double deadline_margin = -1.0;
 };
 
 /// Reads resources/config/shaper.yaml. `sample_time` [s] is the controller's cycle

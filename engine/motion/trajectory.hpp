@@ -62,4 +62,11 @@ void validate_motion_params(const MotionParams& params);
 /// FIR length N of Eq. 4.36 for `params` (≥ 1).
 [[nodiscard]] int fir_length(const MotionParams& params);
 
+/// Shortest time [s] from rest at `from` to rest at `to` within the limits: per part (the
+/// translation's 2-norm, the rotation) the time-optimal bang-bang or trapezoid profile, the
+/// larger of the two, plus the jerk filter's delay (FIR: N·T_s; IIR: n/|p|). A lower bound of
+/// what the generator takes (it is near time-optimal, trajectory-reference). Real-time safe.
+[[nodiscard]] double rest_to_rest_time(const MotionParams& params, const Pose& from,
+                                       const Pose& to);
+
 }  // namespace dartcatch::motion

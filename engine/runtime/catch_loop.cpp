@@ -134,6 +134,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   updates_rejected_ = filter_restarts_ = 0;
   Pose true_at_impact = Pose::Zero(), plan_at_impact = Pose::Zero();
   CatchState previous = control_.supervisor().state();
+  double min_planned = std::numeric_limits<double>::infinity(), min_plant = min_planned;
   while (time() < t_start + timeout) {
     const ControlRecord& rec = step();
     const CatchState s = rec.state;
@@ -148,6 +149,8 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
     if (s == CatchState::kCatching && !stuck) settle.add(rec.time, rec.shaped.position);
     if (rec.status == control::ControlStatus::kFallback) ++r.force_fallbacks;
     if ((world_.plant().cable_force().array() <= 0.0).any()) ++r.slack_cycles;
+    min_planned = std::min(min_planned, rec.control.cable_force.minCoeff());
+    min_plant = std::min(min_plant, world_.plant().cable_force().minCoeff());
     if (!stuck && world_.thrower().phase() == sim::ThrowPhase::kStuck) {
       stuck = true;
       true_at_impact = world_.plant().pose();
@@ -169,6 +172,8 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
     r.updates_rejected = updates_rejected_;
     r.filter_restarts = filter_restarts_;
   }
+  r.min_planned_force = min_planned;
+  r.min_plant_force = min_plant;
   r.outcome = world_.thrower().outcome();
   r.impacted = r.outcome.impacted;
   r.hit = r.impacted && r.outcome.area == target;

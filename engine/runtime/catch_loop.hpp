@@ -55,6 +55,10 @@ struct ThrowReport {
   FaultReason fault = FaultReason::kNone;
   std::string fault_text;
   int slack_cycles = 0;  ///< cycles with a slack cable (elastic plant)
+  /// Smallest cable force over the throw [N]: planned (τ* of the controller) and carried by the
+  /// plant's cables (the simulated truth).
+  double min_planned_force = 0.0;
+  double min_plant_force = 0.0;
   /// Frames whose EKF update the observer.yaml ekf.max_nis gate rejected, and restarts of the
   /// airborne filter (tracker.restart_after_rejections), processed before the dart's impact.
   int updates_rejected = 0;

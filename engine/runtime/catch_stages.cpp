@@ -104,7 +104,8 @@ ControlStage::ControlStage(const io::Config& c)
       supervisor_(c.runtime),
       master_(c.drives.encoder_counts),
       master_counts_(c.drives.encoder_counts),
-      home_(c.runtime.home) {
+      home_(c.runtime.home),
+      motion_params_(c.motion) {
   if (!controller_.robot().within_workspace(home_)) {
     throw std::invalid_argument("runtime.yaml: home lies outside robot.yaml's workspace");
   }
@@ -115,6 +116,23 @@ void ControlStage::rest_at(const Pose& pose) {
   rest.position = pose;
   otg_.reset(rest);
   shaper_.reset(rest);
+  unshaped_ = false;
+  shaping_chosen_ = false;
+}
+
+void ControlStage::choose_shaping(CatchState s, const SupervisorOutput& so,
+                                  const TrackingMessage& tracking, double t) {
+  const double margin = shaper_.params().deadline_margin;
+  (void)so;
+  if (s != CatchState::kCatching) {
+    if (!unshaped_) shaping_chosen_ = false;
+    return;
+  }
+  if (shaping_chosen_ || margin < 0.0 || !rec_.new_tracking || !tracking.set_point_valid) return;
+  shaping_chosen_ = true;
+  if (!shaper_.at_rest()) return;
+  const double move = motion::rest_to_rest_time(motion_params_, otg_.output().position, so.target);
+  unshaped_ = t + move + shaper_.duration() + margin > tracking.predicted_impact_time;
 }
 
 void ControlStage::reset(const cia402::TxArray& tx, CatchState state) {
@@ -216,10 +234,23 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
     rec_.shaped = rec_.otg;
     rec_.setpoint_at_rest = true;
   } else {
+    choose_shaping(s, so, tracking, t);
     const motion::OtgStatus os = otg_.step(so.target, rec_.otg);
-    rec_.shaped = shaper_.step(rec_.otg);
-    rec_.setpoint_at_rest = os == motion::OtgStatus::kFinished && shaper_.at_rest();
+    if (unshaped_ && s != CatchState::kCatching && os == motion::OtgStatus::kFinished) {
+      // After the catch: shape again once the generator is at rest (the shaper restarts at rest
+      // there, so its output continues without a step).
+      shaper_.reset(rec_.otg);
+      unshaped_ = false;
+    }
+    if (unshaped_) {
+      rec_.shaped = rec_.otg;
+      rec_.setpoint_at_rest = os == motion::OtgStatus::kFinished;
+    } else {
+      rec_.shaped = shaper_.step(rec_.otg);
+      rec_.setpoint_at_rest = os == motion::OtgStatus::kFinished && shaper_.at_rest();
+    }
   }
+  rec_.unshaped = unshaped_;
   const control::ControllerMeasurement m{master_.motor_angle(), master_.motor_velocity()};
   rec_.status = controller_.step(
       {rec_.shaped.position, rec_.shaped.velocity, rec_.shaped.acceleration}, m, rec_.control);
@@ -230,6 +261,7 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
 void ControlStage::apply_tuning(PreparedTuning& tuning) {
   // Both return false only for a changed sample time, which prepare_tuning never makes.
   (void)otg_.stage(tuning.config.motion, tuning.jerk);
+  motion_params_ = tuning.config.motion;
   (void)shaper_.stage(tuning.shaper);
 }
 

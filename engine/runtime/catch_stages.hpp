@@ -114,6 +114,7 @@ struct ControlRecord {
   control::ControlStatus status = control::ControlStatus::kOk;
   bool setpoint_at_rest = true;
   bool new_tracking = false;  ///< a tracking message newer than the last cycle's was used
+  bool unshaped = false;      ///< this catch's move bypasses the input shaper (its deadline)
   cia402::RxArray rx{};
 };
 
@@ -154,6 +155,11 @@ class ControlStage {
 
  private:
   void rest_at(const Pose& pose);
+  /// The deadline of a catch (shaper.yaml deadline_margin): at the first set-point of a catch,
+  /// whether the shaped move can end deadline_margin before the predicted impact; if not, this
+  /// catch's move is not shaped. Back to shaping once the generator is at rest after it.
+  void choose_shaping(CatchState s, const SupervisorOutput& so, const TrackingMessage& tracking,
+                      double t);
 
   motion::TrajectoryGenerator otg_;
   motion::InputShaper shaper_;
@@ -170,6 +176,9 @@ class ControlStage {
   double last_frame_time_ = -1.0;
   int cycles_without_drive_data_ = 0;
   CatchState last_state_ = CatchState::kDisabled;
+  motion::MotionParams motion_params_;
+  bool shaping_chosen_ = false;  ///< this catch's choice is made
+  bool unshaped_ = false;        ///< the move runs without the shaper
 };
 
 /// "Board at rest" of a throw (the Sect. 7.4 timeline): the last moment the shaped set-point

@@ -75,6 +75,8 @@ double percentile(std::vector<double> v, double q) {
 MonteCarloSummary summarise(const std::vector<ThrowReport>& reports) {
   MonteCarloSummary s;
   s.throws = static_cast<int>(reports.size());
+  s.min_planned_force = s.min_plant_force =
+      reports.empty() ? 0.0 : std::numeric_limits<double>::infinity();
   std::vector<double> miss, p150, pfin, pos, det, first, settled, impact, latency;
   for (const ThrowReport& r : reports) {
     s.hits += r.hit ? 1 : 0;
@@ -94,6 +96,8 @@ MonteCarloSummary summarise(const std::vector<ThrowReport>& reports) {
     latency.insert(latency.end(), r.latency.begin(), r.latency.end());
     s.force_fallbacks += r.force_fallbacks;
     s.slack_cycles += r.slack_cycles;
+    s.min_planned_force = std::min(s.min_planned_force, r.min_planned_force);
+    s.min_plant_force = std::min(s.min_plant_force, r.min_plant_force);
     s.updates_rejected += r.updates_rejected;
     s.throws_with_rejections += r.updates_rejected > 0 ? 1 : 0;
     s.filter_restarts += r.filter_restarts;

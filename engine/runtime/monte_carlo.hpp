@@ -55,6 +55,8 @@ struct MonteCarloSummary {
   double latency_p50 = 0.0, latency_p99 = 0.0, latency_max = 0.0;    ///< [s]
   long force_fallbacks = 0;
   long slack_cycles = 0;
+  double min_planned_force = 0.0;  ///< smallest planned cable force of all throws [N]
+  double min_plant_force = 0.0;    ///< smallest force the plant's cables carried [N]
   int settled_after_impact = 0;    ///< throws whose board was still moving at the impact
   long updates_rejected = 0;       ///< EKF updates rejected by ekf.max_nis, all throws
   int throws_with_rejections = 0;  ///< throws with at least one

@@ -15,6 +15,10 @@ cable_forces:            # Eq. 3.10/3.11 with ERRATA (τ_min = 10 N)
   min: 10                # τ_min [N]
   max: 280               # τ_max [N]
   desired: 50            # τ_d [N], the continuous pretension (Sect. 3.1.3)
+  margin: 10             # Δ [N] and r [1]: the controller plans τ_i ≥ min + Δ + r·(I_w/ν²)·max(q̈_d,i, 0)
+  winch_inertia_reserve: 1.0  # (the plain limits if that is infeasible), approached no faster than
+  approach_time: 0.005  # exp(−t/λ), λ [s]. At plain τ_min cables ran slack in fast moves
+                         # (issue 16; docs/control.md "Slack cables")
 
 safety:
   stop_deceleration: 20          # set-point deceleration of a controlled stop [m/s²]

@@ -7,6 +7,8 @@ type: zv                 # none | notch | zv | zvd | ei | robust (the thesis's r
 frequency: 6.0           # design frequency f_0 [Hz] of the frame's x-mode (Eq. 7.7); notch f_n
 damping: 0.03            # design damping ratio ζ [1] (Eq. 7.7, conservative; measured 0.037)
 max_duration: 1.0        # longest accepted shaper [s] (FIR length / notch 2 % settling)
+deadline_margin: 0.03    # a catch whose shaped move cannot end this long before the predicted
+                         # impact runs unshaped [s] (issue 16: fast throws); −1 = always shaped
 
 notch:
   bandwidth: 10.0        # −3 dB bandwidth Δf [Hz] (Sect. 5.2); β = 1/(1 + tan(πΔf/f_s))

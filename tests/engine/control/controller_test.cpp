@@ -65,7 +65,7 @@ TEST(Controller, NaNSetpointHoldsLastForcesThenStopsUnderControl) {
         return sp;
       },
       &trace);
-  EXPECT_EQ(trace[k_bad - 1].status, ControlStatus::kOk);
+  EXPECT_NE(trace[k_bad - 1].status, ControlStatus::kFault);  // kOk or kFallback (exact solver)
   EXPECT_EQ(trace[k_bad].control.reason, SafetyReason::kInputNotFinite);
   EXPECT_EQ(loop.controller().fault(), SafetyReason::kInputNotFinite);
   EXPECT_EQ(loop.controller().mode(), ControlMode::kStopped);

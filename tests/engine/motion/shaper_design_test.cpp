@@ -254,6 +254,7 @@ type: zv
 frequency: 6.0
 damping: 0.03
 max_duration: 1.0
+deadline_margin: 0.03
 notch: {bandwidth: 10.0}
 ei: {tolerance: 0.05}
 robust: {tolerance: 0.05, band: 0.3, max_stages: 6}

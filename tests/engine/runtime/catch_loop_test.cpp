@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "runtime/monte_carlo.hpp"
 #include "support/alloc_counter.hpp"
@@ -42,9 +43,10 @@ TEST(CatchLoop, AThrowAtTriple20EndsInAHit) {
                      << r.miss_distance * 1e3 << " mm";
   EXPECT_LT(r.miss_distance, 0.004);  // the triple ring is 8 mm wide
   EXPECT_EQ(r.fault, FaultReason::kNone) << r.fault_text;
-  // Finding (docs/runtime.md): a cable commanded at τ_min = 10 N can run slack for a few ms
-  // during the fastest rotations (elastic cable + winch inertia feedforward on x_d); bounded.
-  EXPECT_LT(r.slack_cycles, 80);
+  // Issue 16 (docs/control.md "Slack cables"): no cable slack, planned forces above τ_min.
+  EXPECT_EQ(r.slack_cycles, 0);
+  EXPECT_GT(r.min_plant_force, 0.0);
+  EXPECT_GE(r.min_planned_force, test::shipped_config().controller.forces.tau_min - 1e-9);
   // The time line of Sect. 7.4: detection, then a valid prediction, then the board at rest,
   // then the impact ≈ 0.4 s after the release.
   EXPECT_GT(r.detection, 0.0);
@@ -54,6 +56,30 @@ TEST(CatchLoop, AThrowAtTriple20EndsInAHit) {
   EXPECT_LT(r.impact, 0.5);
   EXPECT_FALSE(r.latency.empty());
   EXPECT_EQ(r.final_state, CatchState::kReturning);
+}
+
+TEST(CatchLoop, FastAndProThrowsAreCaughtWithoutSlackCables) {
+  // Issue 16: flights of 0.22–0.30 s. The shaped move would end too late (≈ 85 ms of ZV), so the
+  // deadline (shaper.yaml deadline_margin) runs these catches unshaped; the cable bounds
+  // (controller.yaml cable_forces) keep every cable tensioned and the motors within their peak.
+  const io::Config& c = test::shipped_config();
+  for (const char* profile : {"fast", "pro"}) {
+    CatchLoopOptions o;
+    o.profile = profile;
+    CatchLoop loop(c, o);
+    for (std::uint64_t seed : {3u, 4u, 5u}) {
+      const ThrowReport r = loop.run_throw(kT20, seed);
+      SCOPED_TRACE(std::string(profile) + " seed " + std::to_string(seed));
+      EXPECT_EQ(r.fault, FaultReason::kNone) << r.fault_text;
+      EXPECT_TRUE(r.hit) << model::to_string(r.outcome.area) << " " << r.miss_distance * 1e3
+                         << " mm";
+      EXPECT_LT(r.impact, 0.31);
+      EXPECT_LT(r.settled, r.impact);
+      EXPECT_EQ(r.slack_cycles, 0);
+      EXPECT_GT(r.min_plant_force, 0.0);
+      EXPECT_GE(r.min_planned_force, c.controller.forces.tau_min - 1e-9);
+    }
+  }
 }
 
 TEST(CatchLoop, IsDeterministicForASeed) {
