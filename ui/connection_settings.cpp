@@ -6,8 +6,6 @@
 #include <QSettings>
 #include <stdexcept>
 
-#include "io/drive_bus/drive_bus_params.hpp"
-
 namespace dartcatch::ui {
 namespace {
 

@@ -9,7 +9,6 @@
 #include <QString>
 #include <optional>
 
-#include "config/config.hpp"
 #include "runtime/engine_api.hpp"
 
 class QSettings;

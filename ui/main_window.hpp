@@ -19,7 +19,6 @@
 #include <optional>
 #include <vector>
 
-#include "config/config.hpp"
 #include "runtime/engine_api.hpp"
 #include "ui/connection_settings.hpp"
 #include "ui/operator_presenter.hpp"

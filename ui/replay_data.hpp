@@ -20,7 +20,6 @@
 #include <span>
 #include <vector>
 
-#include "io/log/throw_log.hpp"
 #include "model/dartboard.hpp"
 #include "runtime/engine_api.hpp"
 #include "runtime/replay/motion_replay.hpp"

@@ -29,7 +29,6 @@
 #include <thread>
 #include <vector>
 
-#include "config/config.hpp"
 #include "model/dartboard.hpp"
 #include "runtime/engine_api.hpp"
 #include "runtime/replay/motion_replay.hpp"

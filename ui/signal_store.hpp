@@ -26,7 +26,6 @@
 #include <vector>
 
 #include "common/types.hpp"
-#include "io/log/throw_log.hpp"
 #include "runtime/engine_api.hpp"
 
 namespace dartcatch::ui {

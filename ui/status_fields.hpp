@@ -8,7 +8,6 @@
 #include <QObject>
 #include <array>
 
-#include "io/log/throw_log.hpp"
 #include "runtime/engine_api.hpp"
 
 class QLabel;

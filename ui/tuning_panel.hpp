@@ -12,7 +12,7 @@
 #include <optional>
 #include <vector>
 
-#include "config/config.hpp"
+#include "runtime/engine_api.hpp"
 
 class QLabel;
 class QLineEdit;

@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/json_output.hpp"
 #include "config/config.hpp"
 #include "io/log/csv_export.hpp"
 #include "io/log/throw_log.hpp"
@@ -63,6 +64,66 @@ std::string point(bool has, const Vec2& p) {
   return b;
 }
 
+/// A number of the replay's JSON: every digit (a bit-exact replay prints 0 differences).
+Json exact(double v) { return json_number(v, 17); }
+
+Json summary_json(const replay::ReplaySummary& s) {
+  auto opt = [](bool has, Json v) { return has ? std::move(v) : Json(nullptr); };
+  auto vec = [](std::initializer_list<double> v) {
+    Json a = Json::array();
+    for (const double x : v) a.push_back(exact(x));
+    return a;
+  };
+  Json j;
+  j["detection_time"] = opt(s.detected, exact(s.detection_time));
+  j["first_valid_prediction_time"] = opt(s.first_valid, exact(s.first_valid_time));
+  j["impact_event_time"] = opt(s.impact_event, exact(s.impact_event_time));
+  j["lead_prediction_time"] = opt(s.has_lead_prediction, exact(s.lead_prediction_time));
+  j["lead_prediction"] =
+      opt(s.has_lead_prediction, vec({s.lead_prediction.x(), s.lead_prediction.y()}));
+  j["final_prediction"] =
+      opt(s.has_final_prediction, vec({s.final_prediction.x(), s.final_prediction.y()}));
+  j["final_set_point"] =
+      opt(s.has_final_set_point,
+          vec({s.final_set_point.x(), s.final_set_point.y(), s.final_set_point.z()}));
+  return j;
+}
+
+/// `replay --json`: the two runs' summaries and their differences.
+Json replay_json(const replay::ReplayResult& r, const io::ThrowLog& log) {
+  const replay::ReplaySummary& a = r.original;
+  const replay::ReplaySummary& b = r.replayed;
+  auto diff = [](bool x, bool y, Json v) { return x && y ? std::move(v) : Json(nullptr); };
+  Json d;
+  d["detection_time"] = diff(a.detected, b.detected, exact(b.detection_time - a.detection_time));
+  d["first_valid_prediction_time"] =
+      diff(a.first_valid, b.first_valid, exact(b.first_valid_time - a.first_valid_time));
+  d["lead_prediction"] = diff(a.has_lead_prediction, b.has_lead_prediction,
+                              exact((b.lead_prediction - a.lead_prediction).norm()));
+  d["final_prediction"] = diff(a.has_final_prediction, b.has_final_prediction,
+                               exact((b.final_prediction - a.final_prediction).norm()));
+  const bool sp = a.has_final_set_point && b.has_final_set_point;
+  d["final_set_point"] =
+      diff(sp, true, exact((b.final_set_point - a.final_set_point).head<2>().norm()));
+  d["final_set_point_angle"] = diff(sp, true, exact(b.final_set_point.z() - a.final_set_point.z()));
+  d["max_set_point"] = exact(r.max_set_point_difference);
+  d["max_set_point_angle"] = exact(r.max_set_point_angle_difference);
+  d["validity_differences"] = r.validity_differences;
+  Json j;
+  j["file"] = log.path.string();
+  j["throw_index"] = log.header.index;
+  j["target"] = log.target_name;
+  j["frames"] = r.frames.size();
+  j["impact_reference_time"] = exact(r.impact_reference_time);
+  j["lead_time"] = exact(r.lead_time);
+  j["original"] = summary_json(a);
+  j["replayed"] = summary_json(b);
+  j["difference"] = std::move(d);
+  j["identical"] = r.identical;
+  j["first_difference"] = r.first_difference;
+  return j;
+}
+
 void run_replay(const ReplayOptions& o) {
   const io::ThrowLog log = io::read_throw_log(o.file);
   io::ConfigTexts texts = log.config;
@@ -71,15 +132,16 @@ void run_replay(const ReplayOptions& o) {
   const replay::ReplayResult r =
       replay::replay_tracking(log, config, config.recorder.replay_lead_time);
   if (!o.json.empty()) {
-    const std::string j = replay::to_json(r, log) + "\n";
+    const Json j = replay_json(r, log);
     if (o.json == "-") {
-      std::cout << j;
+      (void)print_json_line(std::cout, j);
     } else {
       if (fs::exists(o.json) && !o.force) {
         std::cerr << "replay: " << o.json << " exists (use --force to overwrite)\n";
         throw CLI::RuntimeError(1);
       }
-      std::ofstream(o.json) << j;
+      std::ofstream file(o.json);
+      (void)print_json_line(file, j);
     }
     return;
   }

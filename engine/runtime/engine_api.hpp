@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "common/types.hpp"
+// The configuration and the log rows are part of the front end's API: ui/ includes only
+// runtime/, model/ and common/ headers (docs/architecture.md).
 #include "config/config.hpp"
 #include "io/log/throw_log.hpp"
 #include "model/dart_model.hpp"

@@ -107,7 +107,7 @@ void EpisodeRecorder::close(const ControlRecord& rec, const ControlStage& contro
   record_cycle(rec, control, truth);  // the state change that ended the episode
   // Up to the impact: the simulation's truth, else the impact the engine detected.
   const bool true_impact = outcome != nullptr && outcome->known && outcome->impacted;
-  const double impact = true_impact ? outcome->impact_time
+  const double impact = true_impact    ? outcome->impact_time
                         : impact_seen_ ? control.supervisor().timing().impact
                                        : std::numeric_limits<double>::infinity();
   const double settled = settle_.settled_time(impact);

@@ -60,8 +60,8 @@ class EpisodeRecorder {
   /// used. True: the state left the episode — drain the cycle's frames, then close(). Real-time
   /// safe.
   [[nodiscard]] bool on_cycle(const ControlRecord& rec, const ControlStage& control,
-                const TrackingMessage& latest, const TruthSource* truth,
-                const EpisodeSource& source);
+                              const TrackingMessage& latest, const TruthSource* truth,
+                              const EpisodeSource& source);
   /// A processed frame's row, processed under tracker reset `reset_count`, drained in the cycle
   /// at `cycle_time`. Real-time safe.
   void on_frame(io::FrameSample& row, std::uint32_t reset_count, double cycle_time,

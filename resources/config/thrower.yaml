@@ -1,7 +1,7 @@
 # Throwers: named player profiles for the simulator's stochastic thrower (sim::SimulatedThrower)
 # and the "true" dart it throws (shared/spec/PARAMETERS.md "Throws"; docs/simulator.md "The
-# thrower"). The "amateur" profile is also what tracking::ThrowGenerator uses for the seeded
-# synthetic throws of the tests and the accuracy table (io::Config::thrower).
+# thrower"). The "amateur" profile is also what sim::ThrowGenerator uses for the seeded
+# synthetic throws of the tests and the accuracy table (config::Config::thrower).
 # Robot frame: x right, y up (0 = bull height), z towards the thrower; the board plane is
 # board.yaml's surface_z. Units: SI. Documented in docs/configuration.md ("thrower.yaml").
 

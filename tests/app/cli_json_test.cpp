@@ -83,6 +83,8 @@ void expect_simulate_summary(const Json& j) {
                               "force_fallbacks",
                               "overruns",
                               "slack_cycles",
+                              "min_planned_force_n",
+                              "min_plant_force_n",
                               "settled_after_impact",
                               "ekf_updates_rejected",
                               "throws_with_rejected_updates",
@@ -94,7 +96,8 @@ void expect_simulate_summary(const Json& j) {
                         "throws_with_rejected_updates", "ekf_restarts"}) {
     EXPECT_TRUE(j[k].is_number_integer()) << k;
   }
-  expect_numbers(j, {"hit_rate", "wall_time_s"}, "simulate");
+  expect_numbers(j, {"hit_rate", "wall_time_s", "min_planned_force_n", "min_plant_force_n"},
+                 "simulate");
   EXPECT_EQ(keys_of(j["miss_mm"]), (Keys{"median", "p95", "max"}));
   expect_numbers(j["miss_mm"], {"median", "p95", "max"}, "miss_mm");
   for (const char* k :
@@ -138,6 +141,8 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
                                 "impact_ms",
                                 "force_fallbacks",
                                 "slack_cycles",
+                                "min_planned_force_n",
+                                "min_plant_force_n",
                                 "ekf_updates_rejected",
                                 "ekf_restarts",
                                 "state",

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "app/cli_run.hpp"
 #include "engine/io/log_test_util.hpp"
@@ -54,8 +55,10 @@ TEST(CliLog, ReplayWithoutOverridesIsIdentical) {
   LogDir d;
   CliRun r = cli(d.dir, "replay " + d.file.string() + " --json -");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("\"identical\": true"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("\"max_set_point\": 0,"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);  // one object on one line
+  EXPECT_TRUE(j.at("identical").get<bool>()) << r.out;
+  EXPECT_EQ(j.at("difference").at("max_set_point").get<double>(), 0.0) << r.out;
+  EXPECT_TRUE(j.at("difference").at("final_prediction").is_number()) << r.out;
   r = cli(d.dir, "replay " + d.file.string() + " --set prediction.rotation.k_phi=0");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("differs from frame"), std::string::npos) << r.out;
@@ -94,9 +97,9 @@ TEST(CliLog, SimulateAndRealtimeNameABadTargetOrProfile) {
     CliRun r = cli(d.dir, std::string(command) + " --target T21");
     EXPECT_EQ(r.status, 2) << command;
     EXPECT_NE(r.err.find("unknown target 'T21': use T1…T20"), std::string::npos) << r.err;
-    r = cli(d.dir, std::string(command) + " --profile pro");
+    r = cli(d.dir, std::string(command) + " --profile champion");
     EXPECT_EQ(r.status, 2) << command;
-    EXPECT_NE(r.err.find("unknown profile 'pro': one of amateur"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("unknown profile 'champion': one of amateur"), std::string::npos) << r.err;
   }
 }
 

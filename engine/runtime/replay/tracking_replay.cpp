@@ -60,58 +60,6 @@ void summarise(const std::vector<ReplayFrame>& frames, bool replayed, double t_i
   }
 }
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
-}
-
-std::string summary_json(const ReplaySummary& s) {
-  auto opt = [](bool has, const std::string& v) { return has ? v : std::string("null"); };
-  auto vec2 = [](const Vec2& v) {
-    std::string o = "[";
-    o += num(v.x());
-    o += ", ";
-    o += num(v.y());
-    o += ']';
-    return o;
-  };
-  std::string o = "{";
-  o += "\"detection_time\": " + opt(s.detected, num(s.detection_time));
-  o += ", \"first_valid_prediction_time\": " + opt(s.first_valid, num(s.first_valid_time));
-  o += ", \"impact_event_time\": " + opt(s.impact_event, num(s.impact_event_time));
-  o += ", \"lead_prediction_time\": " + opt(s.has_lead_prediction, num(s.lead_prediction_time));
-  o += ", \"lead_prediction\": " + opt(s.has_lead_prediction, vec2(s.lead_prediction));
-  o += ", \"final_prediction\": " + opt(s.has_final_prediction, vec2(s.final_prediction));
-  std::string sp = "[";
-  sp += num(s.final_set_point.x());
-  sp += ", ";
-  sp += num(s.final_set_point.y());
-  sp += ", ";
-  sp += num(s.final_set_point.z());
-  sp += ']';
-  o += ", \"final_set_point\": " + opt(s.has_final_set_point, sp);
-  return o + "}";
-}
-
 }  // namespace
 
 ReplayResult replay_tracking(const ThrowLog& log, const config::Config& config, double lead_time) {
@@ -170,49 +118,6 @@ ReplayResult replay_tracking(const ThrowLog& log, const config::Config& config, 
   summarise(r.frames, false, t_impact, lead_time, r.original);
   summarise(r.frames, true, t_impact, lead_time, r.replayed);
   return r;
-}
-
-std::string to_json(const ReplayResult& r, const ThrowLog& log) {
-  std::string o = "{";
-  o += "\"file\": " + json_string(log.path.string());
-  o += ", \"throw_index\": " + std::to_string(log.header.index);
-  o += ", \"target\": " + json_string(log.target_name);
-  o += ", \"frames\": " + std::to_string(r.frames.size());
-  o += ", \"impact_reference_time\": " + num(r.impact_reference_time);
-  o += ", \"lead_time\": " + num(r.lead_time);
-  o += ", \"original\": " + summary_json(r.original);
-  o += ", \"replayed\": " + summary_json(r.replayed);
-  auto diff = [](bool a, bool b, double x, double y) {
-    return a && b ? num(y - x) : std::string("null");
-  };
-  o += ", \"difference\": {";
-  o += "\"detection_time\": " + diff(r.original.detected, r.replayed.detected,
-                                     r.original.detection_time, r.replayed.detection_time);
-  o += ", \"first_valid_prediction_time\": " + diff(r.original.first_valid, r.replayed.first_valid,
-                                                    r.original.first_valid_time,
-                                                    r.replayed.first_valid_time);
-  const bool lead = r.original.has_lead_prediction && r.replayed.has_lead_prediction;
-  o += ", \"lead_prediction\": " +
-       (lead ? num((r.replayed.lead_prediction - r.original.lead_prediction).norm())
-             : std::string("null"));
-  const bool fin = r.original.has_final_prediction && r.replayed.has_final_prediction;
-  o += ", \"final_prediction\": " +
-       (fin ? num((r.replayed.final_prediction - r.original.final_prediction).norm())
-            : std::string("null"));
-  const bool sp = r.original.has_final_set_point && r.replayed.has_final_set_point;
-  o += ", \"final_set_point\": " +
-       (sp ? num((r.replayed.final_set_point - r.original.final_set_point).head<2>().norm())
-           : std::string("null"));
-  o += ", \"final_set_point_angle\": " +
-       (sp ? num(r.replayed.final_set_point.z() - r.original.final_set_point.z())
-           : std::string("null"));
-  o += ", \"max_set_point\": " + num(r.max_set_point_difference);
-  o += ", \"max_set_point_angle\": " + num(r.max_set_point_angle_difference);
-  o += ", \"validity_differences\": " + std::to_string(r.validity_differences);
-  o += "}";
-  o += ", \"identical\": " + std::string(r.identical ? "true" : "false");
-  o += ", \"first_difference\": " + json_string(r.first_difference);
-  return o + "}";
 }
 
 }  // namespace dartcatch::replay

@@ -9,8 +9,8 @@
 // start of the throw (the catch loop does, at begin_throw). `identical` says so field by field.
 //
 // Whole-loop replay (the control stage and the simulated plant driven by the replayed tracker
-// outputs) is the runtime layer's: replay::rerun_motion (runtime/motion_replay.hpp) takes this
-// result; this file stops at the tracker.
+// outputs) is the runtime layer's: replay::rerun_motion (runtime/replay/motion_replay.hpp) takes
+// this result; this file stops at the tracker.
 
 #include <string>
 #include <vector>
@@ -72,8 +72,5 @@ struct ReplayResult {
 /// replay.prediction_lead_time). Throws std::invalid_argument if `config` is inconsistent.
 [[nodiscard]] ReplayResult replay_tracking(const io::ThrowLog& log, const config::Config& config,
                                            double lead_time);
-
-/// The result as one JSON object (for `dartcatch-cli replay --json`).
-[[nodiscard]] std::string to_json(const ReplayResult& r, const io::ThrowLog& log);
 
 }  // namespace dartcatch::replay

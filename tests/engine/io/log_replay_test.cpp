@@ -24,7 +24,6 @@ using config::Config;
 using config::load_config_from_texts;
 using replay::replay_tracking;
 using replay::ReplayResult;
-using replay::to_json;
 
 const double kLead = test_log::shipped().config.recorder.replay_lead_time;
 
@@ -51,9 +50,8 @@ TEST(Replay, WithTheLoggedConfigurationIsBitExact) {
     // The lead prediction is the last valid one at least `lead` before the (true) impact.
     EXPECT_LE(r.original.lead_prediction_time, log.outcome.impact_time - kLead);
     EXPECT_GT(r.original.lead_prediction_time, log.outcome.impact_time - kLead - 0.02);
-    const std::string json = to_json(r, log);
-    EXPECT_NE(json.find("\"identical\": true"), std::string::npos) << json;
-    EXPECT_NE(json.find("\"max_set_point\": 0,"), std::string::npos) << json;
+    EXPECT_TRUE(r.identical) << r.first_difference;
+    EXPECT_EQ(r.max_set_point_difference, 0.0);
   }
 }
 

@@ -62,7 +62,7 @@ TEST(CatchLoop, FastAndProThrowsAreCaughtWithoutSlackCables) {
   // Issue 16: flights of 0.22–0.30 s. The shaped move would end too late (≈ 85 ms of ZV), so the
   // deadline (shaper.yaml deadline_margin) runs these catches unshaped; the cable bounds
   // (controller.yaml cable_forces) keep every cable tensioned and the motors within their peak.
-  const io::Config& c = test::shipped_config();
+  const config::Config& c = test::shipped_config();
   for (const char* profile : {"fast", "pro"}) {
     CatchLoopOptions o;
     o.profile = profile;
