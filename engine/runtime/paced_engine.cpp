@@ -102,6 +102,7 @@ class PacedEngine final : public Engine {
           rp, io::RecorderContext{texts_, io::software_version()});
     }
     info_.log_folder = options.log_folder;
+    backend_->set_frame_wake(&tracking_thread_);
     backend_->reset(control_.home());
     bool fresh = false, link = false;
     control_.reset(backend_->feedback(fresh, link), CatchState::kDisabled);
@@ -288,17 +289,18 @@ class PacedEngine final : public Engine {
                                       c.realtime.prefault_heap_bytes);
     return p;
   }
-  static PeriodicThreadParams tracking_params(const config::Config& c) {
-    PeriodicThreadParams p;
-    p.period_ns = 250'000;  // polls the backend's frames at 4 kHz: ≤ 250 µs added latency
-    p.policy = OverrunPolicy::kSkip;
+  static EventThreadParams tracking_params(const config::Config& c) {
+    EventThreadParams p;
+    // Woken by every frame the backend hands over; the timeout only bounds how long a tuning
+    // handover (tracker_slot_) waits when no frames come.
+    p.timeout_ns = 5'000'000;
     p.rt = c.realtime.tracking.request("dc-tracking", false, 0);
     return p;
   }
 
   void start_threads() {
     backend_->start();
-    tracking_thread_.start([this](const CycleTiming&) { tracking_cycle(); });
+    tracking_thread_.start([this](const EventWake&) { tracking_cycle(); });
     control_thread_.start([this](const CycleTiming& t) { control_cycle(t); });
   }
 
@@ -337,7 +339,7 @@ class PacedEngine final : public Engine {
     tracking_thread_.stop();
     f();
     if (was_running) {
-      tracking_thread_.start([this](const CycleTiming&) { tracking_cycle(); });
+      tracking_thread_.start([this](const EventWake&) { tracking_cycle(); });
       control_thread_.start([this](const CycleTiming& t) { control_cycle(t); });
     }
     return {CommandResult::Kind::kAccepted, ""};
@@ -773,7 +775,7 @@ class PacedEngine final : public Engine {
   TrackingStage tracking_;
   ControlStage control_;
   PeriodicThread control_thread_;
-  PeriodicThread tracking_thread_;
+  EventThread tracking_thread_;  ///< woken by the backend's frames (set_frame_wake)
   std::unique_ptr<io::FlightRecorder> recorder_;
 
   // Front end → control.

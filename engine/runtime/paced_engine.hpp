@@ -7,8 +7,10 @@
 //     operator commands (SPSC ring) → state machine; backend.feedback() → control stage (newest
 //     tracking message from the mailbox) → backend.command(rx); tracked frames (SPSC ring from
 //     the tracking thread) → flight recorder; snapshots (mailbox) and telemetry (SPSC ring) out.
-//   tracking thread (PeriodicThread polling backend.poll_frame() every 250 µs, realtime.yaml
-//     `tracking`): tracking stage per frame → tracking message (mailbox) + frame record (ring).
+//   tracking thread (EventThread, realtime.yaml `tracking`): woken by the backend the moment it
+//     hands a camera frame over (set_frame_wake; wait-free futex wake, no polling hop), drains
+//     backend.poll_frame(): tracking stage per frame → tracking message (mailbox) + frame record
+//     (ring).
 //
 // Nothing in the control cycle allocates, locks or blocks: commands arrive through a ring whose
 // producer side (the front end) is serialised by a mutex, their results go back through
@@ -29,6 +31,7 @@
 #include "io/log/throw_log.hpp"
 #include "runtime/catch_stages.hpp"
 #include "runtime/engine_api.hpp"
+#include "runtime/rt/executor.hpp"
 
 namespace dartcatch::runtime {
 
@@ -72,6 +75,8 @@ class PacedBackend {
   /// CLOCK_MONOTONIC time it reached the engine [ns] (the latency's start); false if none.
   /// Real-time safe.
   [[nodiscard]] virtual bool poll_frame(CameraFrame& out, std::int64_t& handed_ns) = 0;
+  /// The engine, before start(): the tracking thread, woken by frame_handed().
+  void set_frame_wake(EventThread* wake) { frame_wake_ = wake; }
   /// Camera frames arrive (no stream timeout). Real-time safe.
   [[nodiscard]] virtual bool camera_link_ok() const = 0;
 
@@ -97,6 +102,16 @@ class PacedBackend {
   virtual void reset(const Pose& home) = 0;
   /// The thrower profile of the throws (log header); "" on a robot. Real-time safe.
   [[nodiscard]] virtual const char* profile() const = 0;
+
+ protected:
+  /// After a frame was queued for poll_frame() (any thread): wakes the tracking thread at once.
+  /// Real-time safe (EventThread::notify).
+  void frame_handed() const noexcept {
+    if (frame_wake_ != nullptr) frame_wake_->notify();
+  }
+
+ private:
+  EventThread* frame_wake_ = nullptr;
 };
 
 struct PacedEngineOptions {

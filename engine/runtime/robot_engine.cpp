@@ -6,8 +6,9 @@
 // maps every frame's mid-exposure onto the same clock (echo-synchronised, io/natnet/clock.hpp),
 // and the frames are shifted by the same epoch, so set-points and predictions share one time.
 // The client waits for datagrams on its own receiver thread (woken by the socket, not polled);
-// the frames reach the tracking thread through an SPSC ring. The drive bus is exchanged once per
-// control cycle on the control thread: one non-blocking sendto and recvfrom.
+// the frames reach the tracking thread through an SPSC ring and wake it (frame_handed). The drive
+// bus is exchanged once per control cycle on the control thread: one non-blocking sendto and
+// recvfrom.
 
 #include <arpa/inet.h>
 
@@ -181,7 +182,11 @@ class RobotBackend final : public PacedBackend {
         (void)io::natnet::to_camera_frame(*frame, t, natnet_.params().coordinates, slot_);
         slot_.capture_time_ns -= epoch_ns_;
         slot_.arrival_time_ns -= epoch_ns_;
-        if (!frames_.push(slot_)) ++dropped_;
+        if (frames_.push(slot_)) {
+          frame_handed();  // the tracking thread runs now, not at its next poll
+        } else {
+          ++dropped_;
+        }
       } else if (s == io::natnet::PollStatus::kReconnectNeeded) {
         // The server changed its bitstream version mid-stream (docs/natnet.md): no frame is
         // believed until a fresh handshake. The stream counts as lost meanwhile, so an armed

@@ -2,7 +2,8 @@
 // drives, thrower, cameras), advanced one control cycle per call of command() on the control
 // thread — simulated time is the control thread's cycle count, so pausing the thread pauses
 // the world. Camera frames that arrived in a cycle go to the tracking thread through an SPSC
-// ring, stamped with the wall-clock time they were handed over (the engine's latency).
+// ring, stamped with the wall-clock time they were handed over (the engine's latency), and wake
+// it at once (frame_handed: wait-free).
 
 #include <ctime>
 
@@ -48,11 +49,13 @@ class SimulatedBackend final : public PacedBackend {
 
   void command(const cia402::RxArray& rx) override {
     world_.advance(rx);
+    bool handed = false;
     while (const CameraFrame* f = world_.next_arrived_frame()) {
       slot_.frame = *f;
       slot_.handed_ns = monotonic_ns();
-      (void)frames_.push(slot_);
+      handed = frames_.push(slot_) || handed;
     }
+    if (handed) frame_handed();
   }
 
   [[nodiscard]] bool poll_frame(CameraFrame& out, std::int64_t& handed_ns) override {

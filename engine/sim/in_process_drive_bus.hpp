@@ -25,6 +25,6 @@ class InProcessDriveBus final : public io::DriveBus {
 /// The backend of `params.backend`: in-process needs `drives` (else std::invalid_argument);
 /// UDP opens its socket (std::runtime_error with the OS's reason).
 [[nodiscard]] std::unique_ptr<io::DriveBus> make_drive_bus(const io::DriveBusParams& params,
-                                                       DriveSet* drives);
+                                                           DriveSet* drives);
 
 }  // namespace dartcatch::sim

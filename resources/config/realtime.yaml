@@ -12,6 +12,6 @@ control:                   # the 8 kHz control thread ("dc-control")
   timer_slack: 1           # PR_SET_TIMERSLACK [ns] (Linux default 50000 without SCHED_FIFO; 0 = default)
 tracking:                  # the frame-driven tracking thread ("dc-tracking")
   fifo_priority: 70        # SCHED_FIFO priority [1..99] (0 = normal scheduling)
-  cpu: 0                   # pinned to this CPU [index] (-1 = any)
+  cpu: 1                   # pinned to this CPU [index] (-1 = any): control's, see docs/runtime.md
   prefault_stack: 262144   # stack touched at start [bytes]
   timer_slack: 1           # PR_SET_TIMERSLACK [ns] (0 = kernel default)

@@ -1,11 +1,50 @@
 #include "runtime/rt/executor.hpp"
 
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <ctime>
 #include <future>
 #include <memory>
 #include <stdexcept>
 
 namespace dartcatch::runtime {
+
+namespace {
+
+static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t) &&
+                  std::atomic<std::uint32_t>::is_always_lock_free,
+              "the futex word must be a plain 32-bit integer");
+
+std::uint32_t* futex_word(std::atomic<std::uint32_t>& a) {
+  return reinterpret_cast<std::uint32_t*>(&a);
+}
+
+/// Wakes one thread sleeping on `word`. Non-blocking system call; real-time safe.
+void futex_wake(std::atomic<std::uint32_t>& word) noexcept {
+  (void)::syscall(SYS_futex, futex_word(word), FUTEX_WAKE_PRIVATE, 1, nullptr, nullptr, 0);
+}
+
+/// Sleeps while `word` == `expected`, at most `timeout_ns` (≤ 0: no limit). false = timed out;
+/// true = woken, the word had changed already, or a signal (the caller re-checks the word).
+bool futex_wait(std::atomic<std::uint32_t>& word, std::uint32_t expected,
+                std::int64_t timeout_ns) noexcept {
+  timespec ts{};
+  timespec* limit = nullptr;
+  if (timeout_ns > 0) {
+    ts.tv_sec = static_cast<time_t>(timeout_ns / 1'000'000'000);
+    ts.tv_nsec = static_cast<long>(timeout_ns % 1'000'000'000);
+    limit = &ts;
+  }
+  const long r =
+      ::syscall(SYS_futex, futex_word(word), FUTEX_WAIT_PRIVATE, expected, limit, nullptr, 0);
+  return !(r == -1 && errno == ETIMEDOUT);
+}
+
+}  // namespace
 
 // ---- PeriodicThread ---------------------------------------------------------------------------
 
@@ -102,42 +141,36 @@ void EventThread::start(Handler handler) {
   if (thread_.joinable()) throw std::logic_error("EventThread::start: already running");
   if (!handler) throw std::invalid_argument("EventThread::start: empty handler");
   handler_ = std::move(handler);
-  {
-    const std::lock_guard lock(mutex_);
-    pending_ = 0;
-    stop_ = false;
-  }
+  stop_.store(false, std::memory_order_relaxed);
   notifications_.store(0, std::memory_order_relaxed);
   wakes_.store(0, std::memory_order_relaxed);
   timeouts_.store(0, std::memory_order_relaxed);
   handler_time_.reset();
   running_.store(true, std::memory_order_release);
 
+  // Notifications before start() are not replayed: a handler that drains a queue on every call
+  // (the tracking thread) finds what arrived meanwhile at the next notification or timeout.
+  const std::uint32_t seen = sequence_.load(std::memory_order_acquire);
   auto bootstrapped = std::make_shared<std::promise<void>>();
   std::future<void> done = bootstrapped->get_future();
-  thread_ = std::thread([this, bootstrapped] {
+  thread_ = std::thread([this, bootstrapped, seen] {
     report_ = apply_rt_request(params_.rt);
     bootstrapped->set_value();
-    run();
+    run(seen);
   });
   done.wait();
 }
 
-void EventThread::notify() {
-  {
-    const std::lock_guard lock(mutex_);
-    ++pending_;
-  }
+void EventThread::notify() noexcept {
   notifications_.fetch_add(1, std::memory_order_relaxed);
-  cv_.notify_one();
+  sequence_.fetch_add(1, std::memory_order_release);
+  futex_wake(sequence_);
 }
 
-void EventThread::request_stop() {
-  {
-    const std::lock_guard lock(mutex_);
-    stop_ = true;
-  }
-  cv_.notify_one();
+void EventThread::request_stop() noexcept {
+  stop_.store(true, std::memory_order_release);
+  sequence_.fetch_add(1, std::memory_order_release);
+  futex_wake(sequence_);
 }
 
 void EventThread::stop() {
@@ -145,22 +178,23 @@ void EventThread::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
-void EventThread::run() {
-  const auto timeout = std::chrono::nanoseconds(params_.timeout_ns);
-  std::unique_lock lock(mutex_);
+void EventThread::run(std::uint32_t seen) {
   for (;;) {
-    const auto woken = [this] { return pending_ > 0 || stop_; };
-    if (params_.timeout_ns > 0) {
-      cv_.wait_for(lock, timeout, woken);
-    } else {
-      cv_.wait(lock, woken);
+    std::uint32_t now_seq = sequence_.load(std::memory_order_acquire);
+    bool timed_out = false;
+    if (now_seq == seen) {
+      // Sleeps only while the word still equals `seen` (checked by the kernel), so a notify()
+      // between the load and the wait is never lost.
+      timed_out = !futex_wait(sequence_, seen, params_.timeout_ns);
+      now_seq = sequence_.load(std::memory_order_acquire);
+      if (now_seq != seen) timed_out = false;
+      if (!timed_out && now_seq == seen) continue;  // spurious wake
     }
-    if (stop_) break;
+    if (stop_.load(std::memory_order_acquire)) break;
     EventWake wake;
-    wake.events = pending_;
-    wake.timed_out = pending_ == 0;
-    pending_ = 0;
-    lock.unlock();
+    wake.events = now_seq - seen;
+    wake.timed_out = timed_out;
+    seen = now_seq;
 
     wake.wake_ns = monotonic_ns();
     handler_(wake);
@@ -170,7 +204,6 @@ void EventThread::run() {
     } else {
       wakes_.fetch_add(1, std::memory_order_relaxed);
     }
-    lock.lock();
   }
   running_.store(false, std::memory_order_release);
 }

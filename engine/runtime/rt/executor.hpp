@@ -5,7 +5,9 @@
 //                   (RtRequest), absolute deadlines (PeriodicClock, explicit OverrunPolicy),
 //                   wake-latency and cycle-time histograms, counters. The control cycle.
 //   EventThread     runs `handler(const EventWake&)` each time notify() is called (camera frames)
-//                   or when no notification came for a timeout. The tracking thread.
+//                   or when no notification came for a timeout. The tracking thread: notify()
+//                   is wait-free (an atomic increment and a FUTEX_WAKE), so the control thread
+//                   and the NatNet receiver thread can hand a frame and wake it at once.
 //
 // The callable is stored once at start() (std::function: may allocate there, never per cycle);
 // calling it each cycle allocates nothing. What the callable does per cycle must itself be
@@ -17,10 +19,8 @@
 // from inside the callable; request_stop() is the callable's way out).
 
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <functional>
-#include <mutex>
 #include <string>
 #include <thread>
 
@@ -127,10 +127,11 @@ class EventThread {
   /// already running.
   void start(Handler handler);
   /// Wakes the thread; notifications that arrive while the handler runs are coalesced into the
-  /// next call (EventWake::events). Any thread except the control thread: it takes a mutex
-  /// briefly (never held while the handler runs).
-  void notify();
-  void request_stop();
+  /// next call (EventWake::events). Any thread, any number of them. Real-time safe: no lock, no
+  /// allocation — one atomic increment and one non-blocking futex(FUTEX_WAKE) system call.
+  void notify() noexcept;
+  /// Any thread, also the handler. Non-blocking.
+  void request_stop() noexcept;
   /// request_stop() and join (the handler call in progress finishes first). Idempotent.
   void stop();
   [[nodiscard]] bool running() const noexcept { return running_.load(std::memory_order_acquire); }
@@ -141,16 +142,16 @@ class EventThread {
   [[nodiscard]] const LatencyHistogram& handler_time() const noexcept { return handler_time_; }
 
  private:
-  void run();
+  void run(std::uint32_t seen);
 
   EventThreadParams params_;
   Handler handler_;
   RtReport report_;
   std::thread thread_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::uint64_t pending_ = 0;  ///< guarded by mutex_
-  bool stop_ = false;          ///< guarded by mutex_
+  /// The futex word: notify() calls (and stop requests) so far, modulo 2³². The thread sleeps
+  /// in FUTEX_WAIT while it equals the count it has handled (bounded by timeout_ns).
+  std::atomic<std::uint32_t> sequence_{0};
+  std::atomic<bool> stop_{false};
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> notifications_{0};
   std::atomic<std::uint64_t> wakes_{0};

@@ -258,5 +258,41 @@ TEST(RtEventThread, TimeoutWakesTheHandlerWhenSilent) {
   EXPECT_FALSE(t.running());
 }
 
+// The control thread hands camera frames to the tracking thread: notify() from a real-time
+// cycle allocates nothing and takes no lock, and every notification reaches the handler.
+TEST(RtEventThread, NotifyFromAPeriodicCycleAllocatesNothing) {
+  EventThreadParams ep;
+  ep.timeout_ns = 0;  // no timeout: stop() must still end the wait
+  EventThread events(ep);
+  std::atomic<std::uint64_t> handled{0};
+  events.start([&](const EventWake& w) { handled.fetch_add(w.events, std::memory_order_relaxed); });
+  const std::int64_t n = static_cast<std::int64_t>(test::iterations(2'000));
+  PeriodicThread t(params(100'000));  // 10 kHz
+  std::optional<test::AllocationScope> scope;
+  std::size_t allocations = 9999;
+  std::atomic<std::uint64_t> sent{0};  // cycles skipped after an overrun notify nothing
+  t.start([&](const CycleTiming& c) {
+    if (c.index >= 10 && !scope) scope.emplace();
+    if (c.index >= 10) {
+      events.notify();
+      sent.fetch_add(1, std::memory_order_relaxed);
+    }
+    if (scope && c.index >= 10 + n) {
+      allocations = scope->count();
+      t.request_stop();
+    }
+  });
+  while (t.running()) std::this_thread::sleep_for(1ms);
+  t.stop();
+  const std::uint64_t expected = sent.load();
+  EXPECT_GT(expected, 0u);
+  for (int i = 0; i < 2'000 && handled.load() < expected; ++i) std::this_thread::sleep_for(1ms);
+  events.stop();
+  EXPECT_EQ(allocations, 0u) << "over " << n << " cycles";
+  EXPECT_EQ(handled.load(), expected);
+  EXPECT_EQ(events.stats().notifications, expected);
+  EXPECT_FALSE(events.running());
+}
+
 }  // namespace
 }  // namespace dartcatch::runtime
