@@ -310,9 +310,9 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
     const std::optional<model::TargetArea> target =
         target_and_profile(opt->target, opt->engine.profile, cfg, &error);
     if (!target) fail(error);
-    const bool robot = opt->engine.robot();
     const std::unique_ptr<runtime::Engine> engine =
         make_engine_or_fail("realtime", opt->engine, loaded, /*auto_enable=*/true);
+    const bool robot = !engine->info().simulated;
     engine->start();
     auto wait_state = [&](runtime::CatchState s, double timeout) {
       const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);

@@ -34,26 +34,29 @@ std::string profile_error(const std::string& profile, const config::Config& cfg)
 
 std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,
                                              const config::LoadedConfig& loaded, bool auto_enable) {
+  // The configuration picks the hardware (drives.yaml bus.backend, runtime.yaml camera.source);
+  // --camera / --drives name a robot's endpoints and so pick the robot's parts.
+  config::Config cfg = loaded.config;
   if (choice.robot()) {
-    runtime::RobotEngineOptions ro;
-    ro.camera_server = choice.camera;
-    ro.camera_multicast = choice.multicast;
-    ro.drive_peer = choice.drives;
-    ro.auto_enable = auto_enable;
-    ro.log_folder = choice.log;
-    ro.config_texts = loaded.texts;
-    return runtime::make_robot_engine(loaded.config, ro);
+    cfg.drive_bus.backend = io::DriveBusBackend::kUdp;
+    cfg.runtime.camera_source = runtime::CameraSourceKind::kNatNet;
   }
-  if (const std::string e = profile_error(choice.profile, loaded.config); !e.empty()) {
-    throw std::runtime_error(e);
+  const bool simulated = cfg.runtime.camera_source == runtime::CameraSourceKind::kSimulated;
+  if (simulated) {
+    if (const std::string e = profile_error(choice.profile, cfg); !e.empty()) {
+      throw std::runtime_error(e);
+    }
   }
-  runtime::SimulatedEngineOptions eo;
-  eo.seed = choice.seed;
-  eo.profile = choice.profile;
-  eo.auto_enable = auto_enable;
-  eo.log_folder = choice.log;
-  eo.config_texts = loaded.texts;
-  return runtime::make_simulated_engine(loaded.config, eo);
+  runtime::EngineOptions o;
+  o.seed = choice.seed;
+  o.profile = choice.profile;
+  o.camera_server = choice.camera;
+  o.camera_multicast = choice.multicast;
+  o.drive_peer = choice.drives;
+  o.auto_enable = auto_enable;
+  o.log_folder = choice.log;
+  o.config_texts = loaded.texts;
+  return runtime::make_engine(cfg, o);
 }
 
 std::unique_ptr<runtime::Engine> make_engine_or_fail(const char* command,

@@ -1,6 +1,7 @@
 #pragma once
-// The engine of the clock-paced commands (`realtime`, `console`): the embedded simulator by
-// default, the robot engine with --camera / --drives. One set of options and one function that
+// The engine of the clock-paced commands (`realtime`, `console`): the one the configuration
+// names (drives.yaml bus.backend, runtime.yaml camera.source; the embedded simulator as
+// shipped), the robot's parts with --camera / --drives. One set of options and one function that
 // builds the engine from them, so that both commands connect the same way.
 
 #include <CLI/CLI.hpp>
@@ -30,7 +31,8 @@ void add_engine_options(CLI::App* cmd, EngineChoice& choice);
 /// "" if `profile` names a thrower profile of `cfg`, else the message naming the allowed ones.
 [[nodiscard]] std::string profile_error(const std::string& profile, const config::Config& cfg);
 
-/// The simulated or the robot engine as `choice` asks, not started. `auto_enable`: the engine
+/// The engine the configuration names, or the robot's if `choice` names its endpoints; not
+/// started. `auto_enable`: the engine
 /// enables the drives at start. Throws std::runtime_error (unknown profile, sockets, no camera
 /// server) with the reason.
 [[nodiscard]] std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,

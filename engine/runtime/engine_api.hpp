@@ -265,7 +265,8 @@ struct SimulatedEngineOptions {
   io::ConfigTexts config_texts;    ///< the files `config` came from: written into every throw log
 };
 
-/// The embedded simulator behind the Engine interface, real-time paced.
+/// The embedded simulator behind the Engine interface, real-time paced: make_engine with
+/// bus.backend in_process and camera.source simulated, whatever `config` says.
 [[nodiscard]] std::unique_ptr<Engine> make_simulated_engine(const config::Config& config,
                                                             const SimulatedEngineOptions& options);
 
@@ -286,8 +287,36 @@ struct RobotEngineOptions {
 /// the UDP drive bus, paced by the clock. The same state machine, stages and threads as the
 /// simulated engine; no simulated player (throw_now etc. are refused with the reason). Throws
 /// std::runtime_error naming the server if the sockets cannot be opened or no camera server
-/// answers within natnet.yaml's connect timeout.
+/// answers within natnet.yaml's connect timeout. make_engine with bus.backend udp and
+/// camera.source natnet, whatever `config` says.
 [[nodiscard]] std::unique_ptr<Engine> make_robot_engine(const config::Config& config,
                                                         const RobotEngineOptions& options);
+
+/// Everything an engine may be given besides the configuration; make_engine uses the part that
+/// fits the hardware the configuration names.
+struct EngineOptions {
+  bool auto_enable = true;       ///< enable the drives at start
+  std::string log_folder;        ///< flight recorder folder ("" = no logs)
+  io::ConfigTexts config_texts;  ///< the files `config` came from: written into every throw log
+  // The simulated player (camera.source: simulated).
+  std::uint64_t seed = 1;
+  std::string profile = "amateur";
+  bool auto_throw = false;         ///< a throw every auto_throw_period while armed
+  double auto_throw_period = 4.0;  ///< [s]
+  // Endpoints instead of natnet.yaml's and drives.yaml's (camera.source: natnet, bus.backend:
+  // udp), as RobotEngineOptions.
+  std::string camera_server;
+  std::string camera_multicast;
+  std::string drive_peer;
+};
+
+/// The engine the configuration describes (docs/runtime.md "Hardware"): drives.yaml
+/// `bus.backend` picks the drives (in_process: the simulated drives; udp: the UDP drive bus) and
+/// runtime.yaml `camera.source` the cameras (simulated | natnet). The simulated drives and
+/// cameras share one simulated world on simulated time: in_process goes with simulated, udp with
+/// natnet; a mix throws std::invalid_argument naming both keys. Also throws what the parts
+/// throw (an unknown profile, a bad endpoint, a socket, no camera server answering).
+[[nodiscard]] std::unique_ptr<Engine> make_engine(const config::Config& config,
+                                                  const EngineOptions& options);
 
 }  // namespace dartcatch::runtime

@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <ctime>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "runtime/rt/executor.hpp"
@@ -867,10 +869,50 @@ class PacedEngine final : public Engine {
 
 }  // namespace
 
-std::unique_ptr<Engine> make_paced_engine(const config::Config& config,
-                                          std::unique_ptr<PacedBackend> backend,
+PacedBackend::PacedBackend(EngineHardware parts) : hw_(std::move(parts)) {
+  if (!hw_.clock || !hw_.drives || !hw_.cameras) {
+    throw std::invalid_argument("engine hardware: a clock, drives and cameras are required");
+  }
+  info_.simulated = hw_.simulated;
+  info_.description = hw_.simulated
+                          ? std::string("embedded simulator")
+                          : "robot: " + hw_.cameras->describe() + ", " + hw_.drives->describe();
+}
+
+void PacedBackend::start() {
+  if (active_) return;
+  hw_.drives->activate();
+  hw_.cameras->activate();
+  active_ = true;
+}
+
+void PacedBackend::stop() {
+  if (!active_) return;
+  hw_.cameras->deactivate();
+  hw_.drives->deactivate();
+  active_ = false;
+}
+
+CommandResult::Kind PacedBackend::throw_now(CatchState state, const model::TargetArea& aim,
+                                            const char** why) {
+  if (!hw_.player) {
+    *why = "no simulated player: this engine drives a robot (a person throws)";
+    return CommandResult::Kind::kRefused;
+  }
+  return hw_.player->throw_now(state, aim, why);
+}
+
+CommandResult PacedBackend::set_profile(const std::string& profile) {
+  if (!hw_.player) {
+    return {CommandResult::Kind::kRefused, "no simulated player: this engine drives a robot"};
+  }
+  return hw_.player->set_profile(profile);
+}
+
+std::unique_ptr<Engine> make_paced_engine(const config::Config& config, EngineHardware hardware,
                                           const PacedEngineOptions& options) {
-  return std::make_unique<PacedEngine>(config, std::move(backend), options);
+  return std::make_unique<PacedEngine>(config, std::make_unique<PacedBackend>(std::move(hardware)),
+                                       options);
 }
 
 }  // namespace dartcatch::runtime

@@ -1,7 +1,7 @@
 #pragma once
 // The clock-paced engine behind engine_api.hpp, shared by the embedded simulator and the robot
 // engine: what differs between them — where drive feedback and camera frames come from, and
-// what is known as ground truth — sits behind PacedBackend.
+// what is known as ground truth — sits in the parts of EngineHardware (hardware.hpp).
 //
 //   control thread (PeriodicThread, 8 kHz, realtime.yaml `control`):
 //     operator commands (SPSC ring) → state machine; backend.feedback() → control stage (newest
@@ -23,7 +23,6 @@
 // replay` reproduces the file bit for bit) to the return home, a fault, or a disarm.
 
 #include <cstdint>
-#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,87 +30,72 @@
 #include "io/log/throw_log.hpp"
 #include "runtime/catch_stages.hpp"
 #include "runtime/engine_api.hpp"
+#include "runtime/hardware.hpp"
 #include "runtime/rt/executor.hpp"
 
 namespace dartcatch::runtime {
 
-/// How a throw ended, as the backend knows it (simulation: ground truth).
-struct BackendOutcome {
-  bool known = false;  ///< false: the backend knows nothing (robot): the engine estimates
-  bool armed = false;  ///< the throw started while the board was armed (it tried to catch)
-  model::TargetArea target{model::Ring::kTriple, 20};  ///< what the player aimed at
-  bool impacted = false;                               ///< the dart reached the board
-  model::TargetArea area{model::Ring::kMiss, 0};
-  Vec2 impact_board = Vec2::Zero();                                ///< [m]
-  double impact_time = 0.0;                                        ///< engine time [s]
-  double release_time = std::numeric_limits<double>::quiet_NaN();  ///< engine time [s]
-};
-
-/// The simulated player after a control cycle.
-struct PlayerStatus {
-  bool idle = true;             ///< no dart in the player's hand, in flight or in the board
-  bool throw_finished = false;  ///< a throw ended in this cycle: outcome() has its result
-};
-
-/// What a PacedEngine runs against. Every function is called on the control thread unless its
-/// comment says otherwise, and those marked real-time safe must not allocate, lock or block.
+/// The engine's view of its hardware (hardware.hpp): the parts of EngineHardware behind the
+/// calls the engine makes. Where a robot has no part (player, truth), the call does what a
+/// robot does: nothing, no truth, a refusal with the reason. Threads and real-time safety as
+/// documented on the parts.
 class PacedBackend {
  public:
-  virtual ~PacedBackend() = default;
+  explicit PacedBackend(EngineHardware parts);
+  ~PacedBackend() { stop(); }
+  PacedBackend(const PacedBackend&) = delete;
+  PacedBackend& operator=(const PacedBackend&) = delete;
 
-  [[nodiscard]] virtual EngineInfo info() const = 0;  ///< any thread (immutable)
-  /// Not real-time: called before the engine's threads start / after they stopped (the robot
-  /// starts and stops its camera receiver thread here).
-  virtual void start() {}
-  virtual void stop() {}
-  /// Engine time of the cycle about to run [s]. Real-time safe.
-  [[nodiscard]] virtual double time() const = 0;
-  /// The drives' newest feedback; `fresh` = new data arrived since the last cycle, `link_ok` =
-  /// the bus has not timed out. Real-time safe.
-  [[nodiscard]] virtual const cia402::TxArray& feedback(bool& fresh, bool& link_ok) = 0;
-  /// This cycle's process data for the drives; the cycle ends here. Real-time safe.
-  virtual void command(const cia402::RxArray& rx) = 0;
-  /// Tracking thread: the next camera frame that has arrived, on the engine clock, and the
-  /// CLOCK_MONOTONIC time it reached the engine [ns] (the latency's start); false if none.
-  /// Real-time safe.
-  [[nodiscard]] virtual bool poll_frame(CameraFrame& out, std::int64_t& handed_ns) = 0;
-  /// The engine, before start(): the tracking thread, woken by frame_handed().
-  void set_frame_wake(EventThread* wake) { frame_wake_ = wake; }
-  /// Camera frames arrive (no stream timeout). Real-time safe.
-  [[nodiscard]] virtual bool camera_link_ok() const = 0;
+  [[nodiscard]] EngineInfo info() const { return info_; }  ///< any thread (immutable)
+  /// The tracking thread the cameras wake (before start()).
+  void set_frame_wake(EventThread* wake) { hw_.cameras->set_frame_wake(wake); }
+  /// activate(): before the engine's threads start; deactivate(): after they stopped.
+  void start();
+  void stop();
 
-  /// Ground truth for snapshots and logs (simulation); nothing on a robot. Real-time safe.
-  virtual void fill_truth(Snapshot& s) const = 0;
-  virtual void fill_truth(io::CycleSample& c) const = 0;
-  virtual void fill_truth(io::FrameSample& f) const = 0;
-  [[nodiscard]] virtual double frame_displacement() const = 0;
+  [[nodiscard]] double time() const { return hw_.clock->time(); }
+  [[nodiscard]] const cia402::TxArray& feedback(bool& fresh, bool& link_ok) {
+    return hw_.drives->read(fresh, link_ok);
+  }
+  void command(const cia402::RxArray& rx) { hw_.drives->write(rx); }
+  [[nodiscard]] bool poll_frame(CameraFrame& out, std::int64_t& handed_ns) {
+    return hw_.cameras->poll_frame(out, handed_ns);
+  }
+  [[nodiscard]] bool camera_link_ok() const { return hw_.cameras->link_ok(); }
 
-  /// The simulated player throws at `aim` (refused with the reason on a robot). `state`: the
-  /// catch state. Real-time safe; `why` points to a static text.
-  virtual CommandResult::Kind throw_now(CatchState state, const model::TargetArea& aim,
-                                        const char** why) = 0;
-  /// Once per cycle after the controller ran: the simulated player's bookkeeping (pulls the
-  /// dart out of the board …). Real-time safe.
-  virtual PlayerStatus after_cycle(const ControlRecord& rec) = 0;
-  /// How the current throw ended, if the backend knows (simulation). Real-time safe.
-  [[nodiscard]] virtual BackendOutcome outcome() const = 0;
-  /// Not real-time: the thrower profile (refused on a robot); only while the threads are paused.
-  virtual CommandResult set_profile(const std::string& profile) = 0;
-  [[nodiscard]] virtual std::vector<std::string> profiles() const = 0;  ///< any thread
-  /// Not real-time: resets the world to rest at `home` (the engine's construction).
-  virtual void reset(const Pose& home) = 0;
-  /// The thrower profile of the throws (log header); "" on a robot. Real-time safe.
-  [[nodiscard]] virtual const char* profile() const = 0;
-
- protected:
-  /// After a frame was queued for poll_frame() (any thread): wakes the tracking thread at once.
-  /// Real-time safe (EventThread::notify).
-  void frame_handed() const noexcept {
-    if (frame_wake_ != nullptr) frame_wake_->notify();
+  void fill_truth(Snapshot& s) const {
+    if (hw_.truth) hw_.truth->fill_truth(s);
+  }
+  void fill_truth(io::CycleSample& c) const {
+    if (hw_.truth) hw_.truth->fill_truth(c);
+  }
+  void fill_truth(io::FrameSample& f) const {
+    if (hw_.truth) hw_.truth->fill_truth(f);
+  }
+  [[nodiscard]] double frame_displacement() const {
+    return hw_.truth ? hw_.truth->frame_displacement() : 0.0;
+  }
+  void reset(const Pose& home) {
+    if (hw_.truth) hw_.truth->reset(home);
   }
 
+  CommandResult::Kind throw_now(CatchState state, const model::TargetArea& aim, const char** why);
+  PlayerStatus after_cycle(const ControlRecord& rec) {
+    return hw_.player ? hw_.player->after_cycle(rec) : PlayerStatus{};
+  }
+  [[nodiscard]] BackendOutcome outcome() const {
+    return hw_.player ? hw_.player->outcome() : BackendOutcome{};
+  }
+  CommandResult set_profile(const std::string& profile);
+  [[nodiscard]] std::vector<std::string> profiles() const {
+    return hw_.player ? hw_.player->profiles() : std::vector<std::string>{};
+  }
+  [[nodiscard]] const char* profile() const { return hw_.player ? hw_.player->profile() : ""; }
+
  private:
-  EventThread* frame_wake_ = nullptr;
+  EngineHardware hw_;
+  EngineInfo info_;
+  bool active_ = false;
 };
 
 struct PacedEngineOptions {
@@ -123,9 +107,10 @@ struct PacedEngineOptions {
   io::ConfigTexts config_texts;    ///< written into every throw file (log_folder set)
 };
 
-/// The engine: both threads, the state machine, the flight recorder. Owns the backend.
+/// The engine: both threads, the state machine, the flight recorder, over `hardware` (its
+/// parts configured already: make_engine). Owns the parts.
 [[nodiscard]] std::unique_ptr<Engine> make_paced_engine(const config::Config& config,
-                                                        std::unique_ptr<PacedBackend> backend,
+                                                        EngineHardware hardware,
                                                         const PacedEngineOptions& options);
 
 }  // namespace dartcatch::runtime

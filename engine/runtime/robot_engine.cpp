@@ -1,6 +1,7 @@
-// The engine for an external robot (engine_api.hpp, make_robot_engine): a PacedBackend whose
-// drive feedback comes over the UDP drive bus (docs/drive-bus.md) and whose camera frames come
-// from a NatNet client (docs/natnet.md) — dartcatch-sim, or Motive and a drive gateway.
+// A robot's parts (hardware.hpp, make_robot_hardware): the drives over the UDP drive bus
+// (drives.yaml bus.backend: udp, docs/drive-bus.md) and the cameras from a NatNet client
+// (runtime.yaml camera.source: natnet, docs/natnet.md) — dartcatch-sim, or Motive and a drive
+// gateway. No simulated player, no simulation truth.
 //
 // Clocks: the engine's time is CLOCK_MONOTONIC since the engine was built; the NatNet client
 // maps every frame's mid-exposure onto the same clock (echo-synchronised, io/natnet/clock.hpp),
@@ -59,22 +60,59 @@ void parse_endpoint(const std::string& text, const char* what, std::string& host
   host = h;
 }
 
-class RobotBackend final : public PacedBackend {
+/// CLOCK_MONOTONIC since the engine was built.
+class MonotonicClock final : public EngineClock {
  public:
-  RobotBackend(const config::Config& config, const RobotEngineOptions& options)
-      : natnet_(natnet_params(config, options)),
-        bus_params_(bus_params(config, options)),
-        bus_(bus_params_),
-        epoch_ns_(io::natnet::NatNetClient::now_ns()),
-        rt_(config.realtime.tracking.request("dc-cameras", false, 0)) {
-    info_.simulated = false;
-    info_.description = "robot: cameras " + natnet_.params().server_address + ":" +
-                        std::to_string(natnet_.params().command_port) + " (" +
-                        (natnet_.params().transport == io::natnet::Transport::kMulticast
-                             ? "multicast " + natnet_.params().multicast_group
-                             : std::string("unicast")) +
-                        "), drives " + bus_params_.peer_host + ":" +
-                        std::to_string(bus_params_.peer_port);
+  MonotonicClock() : epoch_ns_(io::natnet::NatNetClient::now_ns()) {}
+  [[nodiscard]] double time() const override {
+    return 1e-9 * static_cast<double>(io::natnet::NatNetClient::now_ns() - epoch_ns_);
+  }
+  [[nodiscard]] std::int64_t epoch_ns() const { return epoch_ns_; }
+
+ private:
+  std::int64_t epoch_ns_;
+};
+
+/// drives.yaml bus.backend: udp — one non-blocking exchange per control cycle, at its end; the
+/// next cycle reads what it brought.
+class UdpDrives final : public DriveInterface {
+ public:
+  explicit UdpDrives(const io::DriveBusParams& params) : params_(params), bus_(params_) {}
+  [[nodiscard]] std::string describe() const override {
+    return "drives " + params_.peer_host + ":" + std::to_string(params_.peer_port);
+  }
+  [[nodiscard]] const cia402::TxArray& read(bool& fresh, bool& link_ok) override {
+    fresh = status_ == io::BusStatus::kOk;
+    link_ok = status_ != io::BusStatus::kTimeout;
+    return tx_;
+  }
+  void write(const cia402::RxArray& rx) override { status_ = bus_.exchange(rx, tx_); }
+
+ private:
+  io::DriveBusParams params_;
+  io::UdpDriveBus bus_;
+  cia402::TxArray tx_{};
+  io::BusStatus status_ = io::BusStatus::kTimeout;
+};
+
+/// camera.source: natnet — a NatNet client (Motive, dartcatch-sim). configure() does the
+/// handshake; activate() starts the receiver thread, which converts each frame to the robot
+/// frame and the engine clock, queues it and wakes the tracking thread.
+class NatNetCameras final : public CameraSource {
+ public:
+  NatNetCameras(const io::natnet::NatNetParams& params, const RtRequest& rt, std::int64_t epoch_ns)
+      : natnet_(params), epoch_ns_(epoch_ns), rt_(rt) {}
+  ~NatNetCameras() override { deactivate(); }
+
+  [[nodiscard]] std::string describe() const override {
+    const io::natnet::NatNetParams& p = natnet_.params();
+    return "cameras " + p.server_address + ":" + std::to_string(p.command_port) + " (" +
+           (p.transport == io::natnet::Transport::kMulticast ? "multicast " + p.multicast_group
+                                                             : std::string("unicast")) +
+           ")";
+  }
+
+  void configure() override {
     if (natnet_.connect() != io::natnet::ConnectStatus::kConnected) {
       char text[200];
       std::snprintf(text, sizeof text,
@@ -86,86 +124,24 @@ class RobotBackend final : public PacedBackend {
       throw std::runtime_error(text);
     }
   }
-  ~RobotBackend() override { stop(); }
-
-  [[nodiscard]] EngineInfo info() const override { return info_; }
-  [[nodiscard]] double time() const override {
-    return 1e-9 * static_cast<double>(io::natnet::NatNetClient::now_ns() - epoch_ns_);
-  }
-
-  void start() override {
+  void activate() override {
     if (receiver_.joinable()) return;
     stop_ = false;
     receiver_ = std::thread([this] { receive_loop(); });
   }
-  void stop() override {
+  void deactivate() override {
     stop_ = true;
     if (receiver_.joinable()) receiver_.join();
   }
-
-  [[nodiscard]] const cia402::TxArray& feedback(bool& fresh, bool& link_ok) override {
-    fresh = status_ == io::BusStatus::kOk;
-    link_ok = status_ != io::BusStatus::kTimeout;
-    return tx_;
-  }
-  void command(const cia402::RxArray& rx) override { status_ = bus_.exchange(rx, tx_); }
 
   [[nodiscard]] bool poll_frame(CameraFrame& out, std::int64_t& handed_ns) override {
     if (!frames_.pop(out)) return false;
     handed_ns = out.arrival_time_ns + epoch_ns_;
     return true;
   }
-  [[nodiscard]] bool camera_link_ok() const override { return camera_ok_.load(); }
-
-  void fill_truth(Snapshot&) const override {}
-  void fill_truth(io::CycleSample&) const override {}
-  void fill_truth(io::FrameSample&) const override {}
-  [[nodiscard]] double frame_displacement() const override { return 0.0; }
-
-  CommandResult::Kind throw_now(CatchState, const model::TargetArea&, const char** why) override {
-    *why = "no simulated player: this engine drives a robot (a person throws)";
-    return CommandResult::Kind::kRefused;
-  }
-  PlayerStatus after_cycle(const ControlRecord&) override { return {}; }
-  [[nodiscard]] BackendOutcome outcome() const override { return {}; }
-  CommandResult set_profile(const std::string&) override {
-    return {CommandResult::Kind::kRefused, "no simulated player: this engine drives a robot"};
-  }
-  [[nodiscard]] std::vector<std::string> profiles() const override { return {}; }
-  void reset(const Pose&) override {}
-  [[nodiscard]] const char* profile() const override { return ""; }
+  [[nodiscard]] bool link_ok() const override { return camera_ok_.load(); }
 
  private:
-  static io::natnet::NatNetParams natnet_params(const config::Config& c,
-                                                const RobotEngineOptions& o) {
-    io::natnet::NatNetParams p = c.natnet;
-    if (!o.camera_server.empty()) {
-      parse_endpoint(o.camera_server, "camera server", p.server_address, p.command_port);
-      p.transport = io::natnet::Transport::kUnicast;
-      if (!o.camera_multicast.empty()) {
-        try {
-          const std::uint32_t g = io::parse_ipv4(o.camera_multicast);
-          if ((ntohl(g) >> 28) != 0xE) throw std::invalid_argument("");
-        } catch (const std::invalid_argument&) {
-          throw std::invalid_argument("camera multicast group '" + o.camera_multicast +
-                                      "' is not an IPv4 multicast address (224.0.0.0/4)");
-        }
-        p.transport = io::natnet::Transport::kMulticast;
-        p.multicast_group = o.camera_multicast;
-      } else {
-        p.data_port = 0;  // unicast: the frames come back to the command socket's peer
-      }
-    }
-    return p;
-  }
-  static io::DriveBusParams bus_params(const config::Config& c, const RobotEngineOptions& o) {
-    io::DriveBusParams p = c.drive_bus;
-    p.backend = io::DriveBusBackend::kUdp;
-    p.reply_wait = 0.0;  // paced by the clock: never wait for the peer inside a cycle
-    if (!o.drive_peer.empty()) parse_endpoint(o.drive_peer, "drive peer", p.peer_host, p.peer_port);
-    return p;
-  }
-
   /// The receiver thread: blocks in the client's poll (≤ 20 ms, then the keep-alive and echo
   /// timers and the stop flag), converts each frame to the robot frame and the engine clock.
   void receive_loop() {
@@ -199,14 +175,9 @@ class RobotBackend final : public PacedBackend {
     }
   }
 
-  EngineInfo info_;
   io::natnet::NatNetClient natnet_;
-  io::DriveBusParams bus_params_;
-  io::UdpDriveBus bus_;
   std::int64_t epoch_ns_;
   RtRequest rt_;
-  cia402::TxArray tx_{};
-  io::BusStatus status_ = io::BusStatus::kTimeout;
   SpscRing<CameraFrame, 64> frames_;  ///< receiver → tracking thread
   CameraFrame slot_;                  ///< receiver thread
   std::uint64_t dropped_ = 0;         ///< receiver thread: ring full
@@ -215,15 +186,53 @@ class RobotBackend final : public PacedBackend {
   std::thread receiver_;
 };
 
+io::natnet::NatNetParams natnet_params(const config::Config& c, const RobotEngineOptions& o) {
+  io::natnet::NatNetParams p = c.natnet;
+  if (!o.camera_server.empty()) {
+    parse_endpoint(o.camera_server, "camera server", p.server_address, p.command_port);
+    p.transport = io::natnet::Transport::kUnicast;
+    if (!o.camera_multicast.empty()) {
+      try {
+        const std::uint32_t g = io::parse_ipv4(o.camera_multicast);
+        if ((ntohl(g) >> 28) != 0xE) throw std::invalid_argument("");
+      } catch (const std::invalid_argument&) {
+        throw std::invalid_argument("camera multicast group '" + o.camera_multicast +
+                                    "' is not an IPv4 multicast address (224.0.0.0/4)");
+      }
+      p.transport = io::natnet::Transport::kMulticast;
+      p.multicast_group = o.camera_multicast;
+    } else {
+      p.data_port = 0;  // unicast: the frames come back to the command socket's peer
+    }
+  }
+  return p;
+}
+
+io::DriveBusParams udp_bus_params(const config::Config& c, const RobotEngineOptions& o) {
+  io::DriveBusParams p = c.drive_bus;
+  p.backend = io::DriveBusBackend::kUdp;
+  p.reply_wait = 0.0;  // paced by the clock: never wait for the peer inside a cycle
+  if (!o.drive_peer.empty()) parse_endpoint(o.drive_peer, "drive peer", p.peer_host, p.peer_port);
+  return p;
+}
+
 }  // namespace
 
-std::unique_ptr<Engine> make_robot_engine(const config::Config& config,
-                                          const RobotEngineOptions& options) {
-  PacedEngineOptions o;
-  o.auto_enable = options.auto_enable;
-  o.log_folder = options.log_folder;
-  o.config_texts = options.config_texts;
-  return make_paced_engine(config, std::make_unique<RobotBackend>(config, options), o);
+EngineHardware make_robot_hardware(const config::Config& config,
+                                   const RobotEngineOptions& options) {
+  // Parameters first (std::invalid_argument names a bad endpoint before a socket is opened).
+  const io::natnet::NatNetParams np = natnet_params(config, options);
+  const io::DriveBusParams bp = udp_bus_params(config, options);
+  auto clock = std::make_unique<MonotonicClock>();
+  EngineHardware hw;
+  hw.simulated = false;
+  hw.cameras = std::make_unique<NatNetCameras>(
+      np, config.realtime.tracking.request("dc-cameras", false, 0), clock->epoch_ns());
+  hw.drives = std::make_unique<UdpDrives>(bp);
+  hw.clock = std::move(clock);
+  hw.drives->configure();
+  hw.cameras->configure();
+  return hw;
 }
 
 }  // namespace dartcatch::runtime

@@ -2,6 +2,10 @@
 
 namespace dartcatch::runtime {
 
+const char* to_string(CameraSourceKind k) {
+  return k == CameraSourceKind::kNatNet ? "natnet" : "simulated";
+}
+
 CatchParams parse_catch_params(const ConfigNode& node) {
   CatchParams p{};
   p.home = node.vector<3>("home", -0.6, 0.6, "m, m, rad");
@@ -26,6 +30,11 @@ CatchParams parse_catch_params(const ConfigNode& node) {
   st.reject_unknown_keys();
   p.snapshot_rate = node.number("snapshot_rate", 1.0, 1000.0, "Hz");
   p.telemetry_rate = node.number("telemetry_rate", 1.0, 8000.0, "Hz");
+  const ConfigNode cam = node.child("camera");
+  p.camera_source = cam.choice("source", {"simulated", "natnet"}) == "natnet"
+                        ? CameraSourceKind::kNatNet
+                        : CameraSourceKind::kSimulated;
+  cam.reject_unknown_keys();
   node.reject_unknown_keys();
   return p;
 }

@@ -4,6 +4,8 @@
 // (namespace dartcatch::runtime) but live here because config::Config gathers every layer's
 // parameters and the runtime layer sits above io.
 
+#include <cstdint>
+
 #include "common/config_node.hpp"
 #include "common/types.hpp"
 
@@ -28,6 +30,14 @@ struct StopParams {
   double rest_angular_speed;  ///< … and |φ̂̇| below this [rad/s]
 };
 
+/// Where the real-time engine's camera frames come from (runtime.yaml `camera.source`).
+enum class CameraSourceKind : std::uint8_t {
+  kSimulated,  ///< the embedded simulator's cameras (with drives.yaml bus.backend: in_process)
+  kNatNet,     ///< a NatNet server (natnet.yaml: Motive, dartcatch-sim; with bus.backend: udp)
+};
+
+[[nodiscard]] const char* to_string(CameraSourceKind k);
+
 struct CatchParams {
   Pose home;                      ///< board home pose [m, m, rad]
   double hold_time;               ///< board holds its pose this long after the impact [s]
@@ -40,8 +50,9 @@ struct CatchParams {
   double home_tolerance;          ///< returning → ready once x̂ is this close to home [m]
   WatchdogParams watchdog;
   StopParams stop;
-  double snapshot_rate;   ///< snapshots published for the front end [Hz]
-  double telemetry_rate;  ///< decimated telemetry samples [Hz]
+  double snapshot_rate;            ///< snapshots published for the front end [Hz]
+  double telemetry_rate;           ///< decimated telemetry samples [Hz]
+  CameraSourceKind camera_source;  ///< `camera.source`
 };
 
 /// Reads resources/config/runtime.yaml; throws ConfigError naming file, key and range.

@@ -70,6 +70,9 @@ class SimWorld {
   [[nodiscard]] const sim::RobotPlant& plant() const { return *plant_; }
   [[nodiscard]] const sim::SimulatedThrower& thrower() const { return *thrower_; }
   [[nodiscard]] const sim::DriveSet& drives() const { return drives_; }
+  /// The drives themselves, for a drive bus that writes to them (sim::InProcessDriveBus) and
+  /// then advance_without_data().
+  [[nodiscard]] sim::DriveSet& drive_set() { return drives_; }
   [[nodiscard]] bool dart_visible() const { return dart_visible_; }
   [[nodiscard]] double sample_time() const { return dt_; }
 

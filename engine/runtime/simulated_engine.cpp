@@ -1,15 +1,20 @@
-// The embedded simulator behind the Engine interface: a PacedBackend over SimWorld (plant,
-// drives, thrower, cameras), advanced one control cycle per call of command() on the control
-// thread — simulated time is the control thread's cycle count, so pausing the thread pauses
-// the world. Camera frames that arrived in a cycle go to the tracking thread through an SPSC
-// ring, stamped with the wall-clock time they were handed over (the engine's latency), and wake
-// it at once (frame_handed: wait-free).
+// The embedded simulator's parts (hardware.hpp) over one SimWorld (plant, drives, thrower,
+// cameras): the drives (drives.yaml bus.backend: in_process) through sim::InProcessDriveBus,
+// the world advanced one control cycle per write on the control thread — simulated time is the
+// control thread's cycle count, so pausing the thread pauses the world; the cameras
+// (camera.source: simulated), whose frames that arrived in a cycle go to the tracking thread
+// through an SPSC ring, stamped with the wall-clock time they were handed over (the engine's
+// latency), and wake it at once (frame_handed: wait-free); the simulated player; the truth.
 
 #include <ctime>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "runtime/paced_engine.hpp"
 #include "runtime/rt/spsc_ring.hpp"
 #include "runtime/sim_world.hpp"
+#include "sim/in_process_drive_bus.hpp"
 
 namespace dartcatch::runtime {
 
@@ -30,27 +35,25 @@ struct TimedFrame {
   std::int64_t handed_ns = 0;
 };
 
-class SimulatedBackend final : public PacedBackend {
+/// The simulated world the parts share: time, drives, plant, cameras, the thrower.
+struct World {
+  World(const config::Config& config, const std::string& profile, std::uint64_t seed)
+      : sim(config, sim::PlantKind::kElastic, profile, seed) {}
+  SimWorld sim;
+};
+
+/// camera.source: simulated — the world's cameras. Frames that arrived in a control cycle are
+/// collected on the control thread (SimulatedDrives::write advances the world) and handed to
+/// the tracking thread through an SPSC ring, which it wakes.
+class SimulatedCameras final : public CameraSource {
  public:
-  SimulatedBackend(const config::Config& config, const SimulatedEngineOptions& options)
-      : config_(config),
-        world_(config, sim::PlantKind::kElastic, options.profile, options.seed),
-        seed_(options.seed),
-        throw_seed_(options.seed),
-        profile_(options.profile) {}
+  explicit SimulatedCameras(std::shared_ptr<World> world) : world_(std::move(world)) {}
+  [[nodiscard]] std::string describe() const override { return "simulated cameras"; }
 
-  [[nodiscard]] EngineInfo info() const override { return {true, "embedded simulator", {}}; }
-  [[nodiscard]] double time() const override { return world_.time(); }
-
-  [[nodiscard]] const cia402::TxArray& feedback(bool& fresh, bool& link_ok) override {
-    fresh = link_ok = true;
-    return world_.feedback();
-  }
-
-  void command(const cia402::RxArray& rx) override {
-    world_.advance(rx);
+  /// Control thread, after the world advanced a cycle. Real-time safe.
+  void collect() {
     bool handed = false;
-    while (const CameraFrame* f = world_.next_arrived_frame()) {
+    while (const CameraFrame* f = world_->sim.next_arrived_frame()) {
       slot_.frame = *f;
       slot_.handed_ns = monotonic_ns();
       handed = frames_.push(slot_) || handed;
@@ -64,22 +67,83 @@ class SimulatedBackend final : public PacedBackend {
     handed_ns = popped_.handed_ns;
     return true;
   }
-  [[nodiscard]] bool camera_link_ok() const override { return true; }
+  [[nodiscard]] bool link_ok() const override { return true; }
 
+ private:
+  std::shared_ptr<World> world_;
+  SpscRing<TimedFrame, 32> frames_;  ///< control → tracking
+  TimedFrame slot_;                  ///< control thread
+  TimedFrame popped_;                ///< tracking thread
+};
+
+/// drives.yaml bus.backend: in_process — the world's CiA 402 drives through
+/// sim::InProcessDriveBus; each write is one control cycle of the world (simulated time is the
+/// control thread's cycle count: pausing the thread pauses the world).
+class SimulatedDrives final : public DriveInterface {
+ public:
+  SimulatedDrives(std::shared_ptr<World> world, SimulatedCameras& cameras)
+      : world_(std::move(world)), cameras_(cameras), bus_(world_->sim.drive_set()) {}
+  [[nodiscard]] std::string describe() const override { return "simulated drives (in process)"; }
+
+  [[nodiscard]] const cia402::TxArray& read(bool& fresh, bool& link_ok) override {
+    fresh = link_ok = true;
+    return world_->sim.feedback();
+  }
+  void write(const cia402::RxArray& rx) override {
+    (void)bus_.exchange(rx, sent_);  // the commands reach the drives (always kOk)
+    world_->sim.advance_without_data();
+    cameras_.collect();
+  }
+
+ private:
+  std::shared_ptr<World> world_;
+  SimulatedCameras& cameras_;
+  sim::InProcessDriveBus bus_;
+  cia402::TxArray sent_{};  ///< the exchange's feedback (read() gives the advanced world's)
+};
+
+class SimulatedClock final : public EngineClock {
+ public:
+  explicit SimulatedClock(std::shared_ptr<World> world) : world_(std::move(world)) {}
+  [[nodiscard]] double time() const override { return world_->sim.time(); }
+
+ private:
+  std::shared_ptr<World> world_;
+};
+
+class WorldTruth final : public SimulationTruth {
+ public:
+  WorldTruth(std::shared_ptr<World> world, std::uint64_t seed)
+      : world_(std::move(world)), seed_(seed) {}
   void fill_truth(Snapshot& s) const override {
-    s.board_true = world_.plant().pose();
+    const SimWorld& w = world_->sim;
+    s.board_true = w.plant().pose();
     s.has_truth = true;
-    s.plant_force = world_.plant().cable_force();
-    s.frame_displacement = world_.plant().frame_displacement();
-    s.true_dart_visible =
-        world_.dart_visible() && world_.thrower().phase() != sim::ThrowPhase::kIdle;
-    if (s.true_dart_visible) s.true_dart_markers = world_.thrower().markers();
+    s.plant_force = w.plant().cable_force();
+    s.frame_displacement = w.plant().frame_displacement();
+    s.true_dart_visible = w.dart_visible() && w.thrower().phase() != sim::ThrowPhase::kIdle;
+    if (s.true_dart_visible) s.true_dart_markers = w.thrower().markers();
   }
-  void fill_truth(io::CycleSample& c) const override { world_.fill_truth(c); }
-  void fill_truth(io::FrameSample& f) const override { world_.fill_truth(f); }
+  void fill_truth(io::CycleSample& c) const override { world_->sim.fill_truth(c); }
+  void fill_truth(io::FrameSample& f) const override { world_->sim.fill_truth(f); }
   [[nodiscard]] double frame_displacement() const override {
-    return world_.plant().frame_displacement();
+    return world_->sim.plant().frame_displacement();
   }
+  void reset(const Pose& home) override { world_->sim.reset(home, seed_); }
+
+ private:
+  std::shared_ptr<World> world_;
+  std::uint64_t seed_;
+};
+
+class Player final : public SimulatedPlayer {
+ public:
+  Player(std::shared_ptr<World> world, const config::Config& config,
+         const SimulatedEngineOptions& options)
+      : world_(std::move(world)),
+        profile_names_(sim::SimulatedThrower::profile_names(config.thrower_sim)),
+        throw_seed_(options.seed),
+        profile_(options.profile) {}
 
   CommandResult::Kind throw_now(CatchState state, const model::TargetArea& aim,
                                 const char** why) override {
@@ -91,35 +155,35 @@ class SimulatedBackend final : public PacedBackend {
       *why = "throw: only when ready or armed";
       return CommandResult::Kind::kRefused;
     }
+    SimWorld& w = world_->sim;
     armed_throw_ = state == CatchState::kArmed;
     target_ = aim;
-    world_.start_throw(++throw_seed_, world_.time() + 0.02, target_);
+    w.start_throw(++throw_seed_, w.time() + 0.02, target_);
     in_progress_ = true;
     *why = "";
     return CommandResult::Kind::kAccepted;
   }
 
   PlayerStatus after_cycle(const ControlRecord& rec) override {
+    SimWorld& w = world_->sim;
     PlayerStatus p;
-    const double t = world_.time();
-    const sim::ThrowPhase phase = world_.thrower().phase();
+    const double t = w.time();
+    const sim::ThrowPhase phase = w.thrower().phase();
     const bool landed = phase == sim::ThrowPhase::kStuck || phase == sim::ThrowPhase::kMissedBoard;
     // Over once the dart has landed and the board no longer follows it.
-    if (in_progress_ && world_.dart_visible() && landed && rec.state != CatchState::kCatching &&
+    if (in_progress_ && w.dart_visible() && landed && rec.state != CatchState::kCatching &&
         rec.state != CatchState::kHold) {
       in_progress_ = false;
       landed_at_ = t;
       p.throw_finished = true;
     }
-    if (!in_progress_ && world_.dart_visible() && t - landed_at_ > kPullDelay) {
-      world_.remove_dart();
-    }
+    if (!in_progress_ && w.dart_visible() && t - landed_at_ > kPullDelay) w.remove_dart();
     p.idle = idle();
     return p;
   }
 
   [[nodiscard]] BackendOutcome outcome() const override {
-    const sim::ThrowOutcome& o = world_.thrower().outcome();
+    const sim::ThrowOutcome& o = world_->sim.thrower().outcome();
     BackendOutcome b;
     b.known = true;
     b.armed = armed_throw_;
@@ -134,30 +198,23 @@ class SimulatedBackend final : public PacedBackend {
 
   CommandResult set_profile(const std::string& profile) override {
     try {
-      world_.set_profile(profile);
+      world_->sim.set_profile(profile);
     } catch (const std::invalid_argument& e) {
       return {CommandResult::Kind::kRefused, e.what()};
     }
     profile_ = profile;
     return {};
   }
-  [[nodiscard]] std::vector<std::string> profiles() const override {
-    return sim::SimulatedThrower::profile_names(config_.thrower_sim);
-  }
-  void reset(const Pose& home) override { world_.reset(home, seed_); }
+  [[nodiscard]] std::vector<std::string> profiles() const override { return profile_names_; }
   [[nodiscard]] const char* profile() const override { return profile_.c_str(); }
 
  private:
-  [[nodiscard]] bool idle() const { return !in_progress_ && !world_.dart_visible(); }
+  [[nodiscard]] bool idle() const { return !in_progress_ && !world_->sim.dart_visible(); }
 
-  config::Config config_;
-  SimWorld world_;
-  std::uint64_t seed_;
+  std::shared_ptr<World> world_;
+  std::vector<std::string> profile_names_;
   std::uint64_t throw_seed_;
   std::string profile_;
-  SpscRing<TimedFrame, 32> frames_;  ///< control → tracking
-  TimedFrame slot_;                  ///< control thread
-  TimedFrame popped_;                ///< tracking thread
   bool in_progress_ = false;
   bool armed_throw_ = false;
   double landed_at_ = 0.0;
@@ -166,16 +223,18 @@ class SimulatedBackend final : public PacedBackend {
 
 }  // namespace
 
-std::unique_ptr<Engine> make_simulated_engine(const config::Config& config,
-                                              const SimulatedEngineOptions& options) {
-  PacedEngineOptions o;
-  o.seed = options.seed;
-  o.auto_enable = options.auto_enable;
-  o.auto_throw = options.auto_throw;
-  o.auto_throw_period = options.auto_throw_period;
-  o.log_folder = options.log_folder;
-  o.config_texts = options.config_texts;
-  return make_paced_engine(config, std::make_unique<SimulatedBackend>(config, options), o);
+EngineHardware make_simulated_hardware(const config::Config& config,
+                                       const SimulatedEngineOptions& options) {
+  auto world = std::make_shared<World>(config, options.profile, options.seed);
+  auto cameras = std::make_unique<SimulatedCameras>(world);
+  EngineHardware hw;
+  hw.simulated = true;
+  hw.drives = std::make_unique<SimulatedDrives>(world, *cameras);
+  hw.cameras = std::move(cameras);
+  hw.clock = std::make_unique<SimulatedClock>(world);
+  hw.truth = std::make_unique<WorldTruth>(world, options.seed);
+  hw.player = std::make_unique<Player>(world, config, options);
+  return hw;
 }
 
 }  // namespace dartcatch::runtime

@@ -20,7 +20,7 @@ drive:
   watchdog_cycles: 80         # no new process data for this many control cycles → fault [1] (10 ms; tolerates a shared VM's stalls over UDP; longer than runtime.yaml's drive_timeout_cycles, checked at load)
 
 bus:
-  backend: in_process         # in_process (lockstep with the simulator) | udp (dartcatch-sim, docs/drive-bus.md)
+  backend: in_process         # in_process (the simulated drives: lockstep, the embedded simulator; needs runtime.yaml camera.source: simulated) | udp (dartcatch-sim or a drive gateway, docs/drive-bus.md; needs camera.source: natnet)
   peer_host: 127.0.0.1        # IPv4 of the drive peer (dartcatch-sim); datagrams from other hosts are dropped
   peer_port: 3402             # the peer's UDP port (dartcatch-sim --drive-port) [1]
   local_host: 127.0.0.1       # IPv4 the engine's socket binds to (loopback by default)

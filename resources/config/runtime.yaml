@@ -27,3 +27,8 @@ stop:                          # category-1 stop (IEC 60204-1): every fault, the
 
 snapshot_rate: 120             # snapshots published to the front end [Hz]
 telemetry_rate: 1000           # decimated telemetry samples for the live plots [Hz]
+
+camera:                        # the real-time engine's hardware (docs/runtime.md "Hardware")
+  source: simulated            # camera frames: simulated (the embedded simulator's cameras; needs
+                               # drives.yaml bus.backend: in_process) | natnet (natnet.yaml: Motive
+                               # or dartcatch-sim; needs bus.backend: udp)

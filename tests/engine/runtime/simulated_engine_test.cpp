@@ -278,5 +278,46 @@ TEST(SimulatedEngine, ItsThreadsAllocateNothingDuringACatch) {
   e->stop();
 }
 
+// The configuration picks the hardware (drives.yaml bus.backend, runtime.yaml camera.source),
+// not the factory: as shipped the embedded simulator; udp + natnet a robot (here: no camera
+// server answers, so building it fails with the reason); a mix is refused naming both keys.
+TEST(EngineComposition, TheConfigurationPicksTheHardware) {
+  EngineOptions o;
+  o.seed = 5;
+  {
+    auto e = make_engine(test_config(), o);
+    EXPECT_TRUE(e->info().simulated);
+    EXPECT_EQ(e->info().description, "embedded simulator");
+    EXPECT_FALSE(e->profiles().empty());
+  }
+  config::Config mixed = test_config();
+  mixed.drive_bus.backend = io::DriveBusBackend::kUdp;
+  try {
+    (void)make_engine(mixed, o);
+    ADD_FAILURE() << "udp drives with simulated cameras were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bus.backend: udp"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("camera.source: simulated"), std::string::npos)
+        << e.what();
+  }
+  mixed = test_config();
+  mixed.runtime.camera_source = CameraSourceKind::kNatNet;
+  EXPECT_THROW((void)make_engine(mixed, o), std::invalid_argument);
+
+  config::Config robot = test_config();
+  robot.drive_bus.backend = io::DriveBusBackend::kUdp;
+  robot.drive_bus.local_port = 0;  // ephemeral: nothing else on this machine is disturbed
+  robot.runtime.camera_source = CameraSourceKind::kNatNet;
+  robot.natnet.connect_timeout = 0.2;
+  o.camera_server = "127.0.0.1:1";  // nobody answers
+  try {
+    (void)make_engine(robot, o);
+    ADD_FAILURE() << "a robot engine was built without a camera server";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no NatNet camera server answered"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace dartcatch::runtime
