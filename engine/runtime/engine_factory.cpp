@@ -25,6 +25,24 @@ PacedEngineOptions paced_options(const EngineOptions& o) {
   return p;
 }
 
+/// The options both factories have.
+template <class Options>
+EngineOptions common_options(const Options& options) {
+  EngineOptions o;
+  o.auto_enable = options.auto_enable;
+  o.log_folder = options.log_folder;
+  o.config_texts = options.config_texts;
+  return o;
+}
+
+/// `config` with the two keys that pick the hardware set.
+config::Config with_hardware(config::Config config, io::DriveBusBackend drives,
+                             CameraSourceKind cameras) {
+  config.drive_bus.backend = drives;
+  config.runtime.camera_source = cameras;
+  return config;
+}
+
 }  // namespace
 
 std::unique_ptr<Engine> make_engine(const config::Config& config, const EngineOptions& options) {
@@ -55,33 +73,23 @@ std::unique_ptr<Engine> make_engine(const config::Config& config, const EngineOp
 
 std::unique_ptr<Engine> make_simulated_engine(const config::Config& config,
                                               const SimulatedEngineOptions& options) {
-  config::Config c = config;
-  c.drive_bus.backend = io::DriveBusBackend::kInProcess;
-  c.runtime.camera_source = CameraSourceKind::kSimulated;
-  EngineOptions o;
+  EngineOptions o = common_options(options);
   o.seed = options.seed;
   o.profile = options.profile;
-  o.auto_enable = options.auto_enable;
   o.auto_throw = options.auto_throw;
   o.auto_throw_period = options.auto_throw_period;
-  o.log_folder = options.log_folder;
-  o.config_texts = options.config_texts;
-  return make_engine(c, o);
+  return make_engine(
+      with_hardware(config, io::DriveBusBackend::kInProcess, CameraSourceKind::kSimulated), o);
 }
 
 std::unique_ptr<Engine> make_robot_engine(const config::Config& config,
                                           const RobotEngineOptions& options) {
-  config::Config c = config;
-  c.drive_bus.backend = io::DriveBusBackend::kUdp;
-  c.runtime.camera_source = CameraSourceKind::kNatNet;
-  EngineOptions o;
-  o.auto_enable = options.auto_enable;
-  o.log_folder = options.log_folder;
-  o.config_texts = options.config_texts;
+  EngineOptions o = common_options(options);
   o.camera_server = options.camera_server;
   o.camera_multicast = options.camera_multicast;
   o.drive_peer = options.drive_peer;
-  return make_engine(c, o);
+  return make_engine(with_hardware(config, io::DriveBusBackend::kUdp, CameraSourceKind::kNatNet),
+                     o);
 }
 
 }  // namespace dartcatch::runtime
