@@ -11,6 +11,8 @@
 #include <ctime>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "runtime/episode_recorder.hpp"
@@ -98,6 +100,7 @@ class PacedEngine final : public Engine {
     }
     episodes_.emplace(config_.board, config_.runtime, recorder_.get());
     info_.log_folder = options.log_folder;
+    backend_->set_frame_wake(&tracking_thread_);
     backend_->reset(control_.home());
     bool fresh = false, link = false;
     control_.reset(backend_->feedback(fresh, link), CatchState::kDisabled);
@@ -277,17 +280,18 @@ class PacedEngine final : public Engine {
                                       c.realtime.prefault_heap_bytes);
     return p;
   }
-  static PeriodicThreadParams tracking_params(const config::Config& c) {
-    PeriodicThreadParams p;
-    p.period_ns = 250'000;  // polls the backend's frames at 4 kHz: ≤ 250 µs added latency
-    p.policy = OverrunPolicy::kSkip;
+  static EventThreadParams tracking_params(const config::Config& c) {
+    EventThreadParams p;
+    // Woken by every frame the backend hands over; the timeout only bounds how long a tuning
+    // handover (tracker_slot_) waits when no frames come.
+    p.timeout_ns = 5'000'000;
     p.rt = c.realtime.tracking.request("dc-tracking", false, 0);
     return p;
   }
 
   void start_threads() {
     backend_->start();
-    tracking_thread_.start([this](const CycleTiming&) { tracking_cycle(); });
+    tracking_thread_.start([this](const EventWake&) { tracking_cycle(); });
     control_thread_.start([this](const CycleTiming& t) { control_cycle(t); });
   }
 
@@ -326,7 +330,7 @@ class PacedEngine final : public Engine {
     tracking_thread_.stop();
     f();
     if (was_running) {
-      tracking_thread_.start([this](const CycleTiming&) { tracking_cycle(); });
+      tracking_thread_.start([this](const EventWake&) { tracking_cycle(); });
       control_thread_.start([this](const CycleTiming& t) { control_cycle(t); });
     }
     return {CommandResult::Kind::kAccepted, ""};
@@ -682,7 +686,7 @@ class PacedEngine final : public Engine {
   TrackingStage tracking_;
   ControlStage control_;
   PeriodicThread control_thread_;
-  PeriodicThread tracking_thread_;
+  EventThread tracking_thread_;  ///< woken by the backend's frames (set_frame_wake)
   std::unique_ptr<io::FlightRecorder> recorder_;
 
   // Front end → control.
@@ -772,10 +776,50 @@ class PacedEngine final : public Engine {
 
 }  // namespace
 
-std::unique_ptr<Engine> make_paced_engine(const config::Config& config,
-                                          std::unique_ptr<PacedBackend> backend,
+PacedBackend::PacedBackend(EngineHardware parts) : hw_(std::move(parts)) {
+  if (!hw_.clock || !hw_.drives || !hw_.cameras) {
+    throw std::invalid_argument("engine hardware: a clock, drives and cameras are required");
+  }
+  info_.simulated = hw_.simulated;
+  info_.description = hw_.simulated
+                          ? std::string("embedded simulator")
+                          : "robot: " + hw_.cameras->describe() + ", " + hw_.drives->describe();
+}
+
+void PacedBackend::start() {
+  if (active_) return;
+  hw_.drives->activate();
+  hw_.cameras->activate();
+  active_ = true;
+}
+
+void PacedBackend::stop() {
+  if (!active_) return;
+  hw_.cameras->deactivate();
+  hw_.drives->deactivate();
+  active_ = false;
+}
+
+CommandResult::Kind PacedBackend::throw_now(CatchState state, const model::TargetArea& aim,
+                                            const char** why) {
+  if (!hw_.player) {
+    *why = "no simulated player: this engine drives a robot (a person throws)";
+    return CommandResult::Kind::kRefused;
+  }
+  return hw_.player->throw_now(state, aim, why);
+}
+
+CommandResult PacedBackend::set_profile(const std::string& profile) {
+  if (!hw_.player) {
+    return {CommandResult::Kind::kRefused, "no simulated player: this engine drives a robot"};
+  }
+  return hw_.player->set_profile(profile);
+}
+
+std::unique_ptr<Engine> make_paced_engine(const config::Config& config, EngineHardware hardware,
                                           const PacedEngineOptions& options) {
-  return std::make_unique<PacedEngine>(config, std::move(backend), options);
+  return std::make_unique<PacedEngine>(config, std::make_unique<PacedBackend>(std::move(hardware)),
+                                       options);
 }
 
 }  // namespace dartcatch::runtime
