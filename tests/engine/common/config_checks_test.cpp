@@ -150,21 +150,25 @@ TEST(ConfigCrossChecks, TheCameraTimeoutMustBeShorterThanTheShortestFlight) {
   const config::Config shipped = config::load_config();
   std::string profile;
   const double flight = config::shortest_flight(shipped, &profile);
-  EXPECT_EQ(profile, "fast");
-  EXPECT_NEAR(flight, (1.9 - 0.0) / 8.0, 1e-12);  // thrower.yaml: release z ≥ 1.9 m, ≤ 8 m/s
+  EXPECT_EQ(profile, "pro");
+  EXPECT_NEAR(flight, (1.9 - 0.0) / 9.5, 1e-12);  // thrower.yaml: release z ≥ 1.9 m, ≤ 9.5 m/s
   ConfigCopy c("camera_wd");
   c.set("runtime.yaml", "camera_timeout", "0.3");
   const std::string msg = error_of([&] { (void)config::load_config(c.dir); });
-  EXPECT_NE(msg.find((c.dir / "runtime.yaml").string() +
-                     ": key 'watchdog.camera_timeout' = 0.3 s must be shorter than the shortest "
-                     "flight, 0.2375 s: " +
-                     (c.dir / "thrower.yaml").string() +
-                     ": profile 'fast' key 'release.z' min = 1.9 m, 'release.speed' max = 8 m/s, " +
-                     (c.dir / "board.yaml").string() + ": key 'surface_z' = 0 m"),
-            std::string::npos)
+  EXPECT_NE(
+      msg.find((c.dir / "runtime.yaml").string() +
+               ": key 'watchdog.camera_timeout' = 0.3 s must be shorter than the shortest "
+               "flight, 0.2 s: " +
+               (c.dir / "thrower.yaml").string() +
+               ": profile 'pro' key 'release.z' min = 1.9 m, 'release.speed' max = 9.5 m/s, " +
+               (c.dir / "board.yaml").string() + ": key 'surface_z' = 0 m"),
+      std::string::npos)
       << msg;
-  c.set("runtime.yaml", "camera_timeout", "0.2");
-  EXPECT_EQ(config::load_config(c.dir).runtime.watchdog.camera_timeout, 0.2);
+  c.set("runtime.yaml", "camera_timeout", "0.2");  // equal is not shorter
+  EXPECT_NE(error_of([&] { (void)config::load_config(c.dir); }).find("= 0.2 s must be shorter"),
+            std::string::npos);
+  c.set("runtime.yaml", "camera_timeout", "0.19");
+  EXPECT_EQ(config::load_config(c.dir).runtime.watchdog.camera_timeout, 0.19);
 }
 
 TEST(ConfigCrossChecks, TheShippedConfigurationPasses) {

@@ -89,7 +89,12 @@ MotionReplayResult rerun_with_slower_move(double fraction) {
   }
   EXPECT_GT(v_peak, 0.2);
   const std::string assignment = "motion.limits.v_max=" + std::to_string(fraction * v_peak);
-  const config::Config slow = config_with(log, assignment.c_str());
+  io::ConfigTexts texts = log.config;
+  config::apply_override(texts, assignment);
+  // The slower move alone: the deadline rule (shaper.yaml deadline_margin, issue 16) would run
+  // the now late catch unshaped — and so settle it earlier, not later.
+  config::apply_override(texts, "shaper.deadline_margin=-1");
+  const config::Config slow = config::load_config_from_texts(texts);
   EXPECT_NEAR(slow.motion.limits.v_max, fraction * v_peak, 1e-6);
   const replay::ReplayResult replay = replay::replay_tracking(log, slow, lead(slow));
   EXPECT_TRUE(replay.identical);  // tracking does not depend on the motion limits
