@@ -147,6 +147,7 @@ class ControlStage {
   [[nodiscard]] const DriveMaster& drives() const { return master_; }
   [[nodiscard]] const ControlRecord& record() const { return rec_; }
   [[nodiscard]] control::Controller& controller() { return controller_; }
+  [[nodiscard]] const control::Controller& controller() const { return controller_; }
   [[nodiscard]] motion::TrajectoryGenerator& generator() { return otg_; }
   [[nodiscard]] motion::InputShaper& shaper() { return shaper_; }
   [[nodiscard]] const Pose& home() const { return home_; }

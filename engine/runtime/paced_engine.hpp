@@ -12,11 +12,17 @@
 //     backend.poll_frame(): tracking stage per frame → tracking message (mailbox) + frame record
 //     (ring).
 //
-// Nothing in the control cycle allocates, locks or blocks: commands arrive through a ring whose
-// producer side (the front end) is serialised by a mutex, their results go back through
-// atomics, and the flight recorder's rings have one producer — the control thread (frames reach
-// it from the tracking thread through a ring of their own). Changes that must allocate (tuning,
-// thrower profile) are applied in a safe state by pausing both threads (docs/runtime.md).
+// Nothing in the control cycle allocates, locks or blocks. Its parts, each in its own file:
+//   - commands (command_channel.hpp): a ring whose producer side is serialised by a mutex; the
+//     front end sleeps on a futex until the control thread has answered;
+//   - live tuning (tuning_handover.hpp): prepared off the real-time threads, handed over
+//     through atomic slots in a safe state; only the simulated thrower profile pauses both
+//     threads (docs/runtime.md);
+//   - throw files (episode_recorder.hpp, the lockstep loop's too): the flight recorder's rings
+//     have one producer, the control thread (frames reach it from the tracking thread through
+//     a ring of their own);
+//   - the front end's view: snapshot_fill.hpp (catch core), throw_score.hpp (results),
+//     engine_health.hpp (rates, latencies); paced_backend.hpp: the hardware parts.
 //
 // A throw file spans one armed episode: from the arm command (the state machine resets the
 // tracker there; only frames processed after that reset are written, so that `dartcatch-cli
@@ -27,76 +33,11 @@
 #include <string>
 #include <vector>
 
-#include "io/log/throw_log.hpp"
-#include "runtime/catch_stages.hpp"
+#include "io/config_texts.hpp"
 #include "runtime/engine_api.hpp"
 #include "runtime/hardware.hpp"
-#include "runtime/rt/executor.hpp"
 
 namespace dartcatch::runtime {
-
-/// The engine's view of its hardware (hardware.hpp): the parts of EngineHardware behind the
-/// calls the engine makes. Where a robot has no part (player, truth), the call does what a
-/// robot does: nothing, no truth, a refusal with the reason. Threads and real-time safety as
-/// documented on the parts.
-class PacedBackend {
- public:
-  explicit PacedBackend(EngineHardware parts);
-  ~PacedBackend() { stop(); }
-  PacedBackend(const PacedBackend&) = delete;
-  PacedBackend& operator=(const PacedBackend&) = delete;
-
-  [[nodiscard]] EngineInfo info() const { return info_; }  ///< any thread (immutable)
-  /// The tracking thread the cameras wake (before start()).
-  void set_frame_wake(EventThread* wake) { hw_.cameras->set_frame_wake(wake); }
-  /// activate(): before the engine's threads start; deactivate(): after they stopped.
-  void start();
-  void stop();
-
-  [[nodiscard]] double time() const { return hw_.clock->time(); }
-  [[nodiscard]] const cia402::TxArray& feedback(bool& fresh, bool& link_ok) {
-    return hw_.drives->read(fresh, link_ok);
-  }
-  void command(const cia402::RxArray& rx) { hw_.drives->write(rx); }
-  [[nodiscard]] bool poll_frame(CameraFrame& out, std::int64_t& handed_ns) {
-    return hw_.cameras->poll_frame(out, handed_ns);
-  }
-  [[nodiscard]] bool camera_link_ok() const { return hw_.cameras->link_ok(); }
-
-  void fill_truth(Snapshot& s) const {
-    if (hw_.truth) hw_.truth->fill_truth(s);
-  }
-  void fill_truth(io::CycleSample& c) const {
-    if (hw_.truth) hw_.truth->fill_truth(c);
-  }
-  void fill_truth(io::FrameSample& f) const {
-    if (hw_.truth) hw_.truth->fill_truth(f);
-  }
-  [[nodiscard]] double frame_displacement() const {
-    return hw_.truth ? hw_.truth->frame_displacement() : 0.0;
-  }
-  void reset(const Pose& home) {
-    if (hw_.truth) hw_.truth->reset(home);
-  }
-
-  CommandResult::Kind throw_now(CatchState state, const model::TargetArea& aim, const char** why);
-  PlayerStatus after_cycle(const ControlRecord& rec) {
-    return hw_.player ? hw_.player->after_cycle(rec) : PlayerStatus{};
-  }
-  [[nodiscard]] BackendOutcome outcome() const {
-    return hw_.player ? hw_.player->outcome() : BackendOutcome{};
-  }
-  CommandResult set_profile(const std::string& profile);
-  [[nodiscard]] std::vector<std::string> profiles() const {
-    return hw_.player ? hw_.player->profiles() : std::vector<std::string>{};
-  }
-  [[nodiscard]] const char* profile() const { return hw_.player ? hw_.player->profile() : ""; }
-
- private:
-  EngineHardware hw_;
-  EngineInfo info_;
-  bool active_ = false;
-};
 
 struct PacedEngineOptions {
   std::uint64_t seed = 1;          ///< throw seeds (simulation)

@@ -1,50 +1,13 @@
 #include "runtime/rt/executor.hpp"
 
-#include <linux/futex.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <chrono>
-#include <ctime>
 #include <future>
 #include <memory>
 #include <stdexcept>
 
+#include "runtime/rt/futex.hpp"
+
 namespace dartcatch::runtime {
-
-namespace {
-
-static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t) &&
-                  std::atomic<std::uint32_t>::is_always_lock_free,
-              "the futex word must be a plain 32-bit integer");
-
-std::uint32_t* futex_word(std::atomic<std::uint32_t>& a) {
-  return reinterpret_cast<std::uint32_t*>(&a);
-}
-
-/// Wakes one thread sleeping on `word`. Non-blocking system call; real-time safe.
-void futex_wake(std::atomic<std::uint32_t>& word) noexcept {
-  (void)::syscall(SYS_futex, futex_word(word), FUTEX_WAKE_PRIVATE, 1, nullptr, nullptr, 0);
-}
-
-/// Sleeps while `word` == `expected`, at most `timeout_ns` (≤ 0: no limit). false = timed out;
-/// true = woken, the word had changed already, or a signal (the caller re-checks the word).
-bool futex_wait(std::atomic<std::uint32_t>& word, std::uint32_t expected,
-                std::int64_t timeout_ns) noexcept {
-  timespec ts{};
-  timespec* limit = nullptr;
-  if (timeout_ns > 0) {
-    ts.tv_sec = static_cast<time_t>(timeout_ns / 1'000'000'000);
-    ts.tv_nsec = static_cast<long>(timeout_ns % 1'000'000'000);
-    limit = &ts;
-  }
-  const long r =
-      ::syscall(SYS_futex, futex_word(word), FUTEX_WAIT_PRIVATE, expected, limit, nullptr, 0);
-  return !(r == -1 && errno == ETIMEDOUT);
-}
-
-}  // namespace
 
 // ---- PeriodicThread ---------------------------------------------------------------------------
 
