@@ -16,16 +16,19 @@ function(dartcatch_engine_library name folder)
   add_library(dartcatch::${folder} ALIAS ${name})
 endfunction()
 
-dartcatch_engine_library(dartcatch_common common Eigen3::Eigen yaml-cpp)
+# spdlog (Debian libspdlog-dev): the session log of the non-real-time threads
+# (common/session_log.hpp).
+find_package(spdlog REQUIRED)
+dartcatch_engine_library(dartcatch_common common Eigen3::Eigen yaml-cpp spdlog::spdlog)
 dartcatch_engine_library(dartcatch_model model dartcatch_common)
 dartcatch_engine_library(dartcatch_control control dartcatch_model)
 dartcatch_engine_library(dartcatch_motion motion dartcatch_common)
 dartcatch_engine_library(dartcatch_tracking tracking dartcatch_model)
-# Transport and file formats (engine/io/): the NatNet client and codec (io/natnet/,
+# Transport and file formats (engine/io/): IPv4 endpoints (io/endpoint.hpp), the NatNet client and codec (io/natnet/,
 # docs/natnet.md), the drive bus (io/drive_bus/, docs/drive-bus.md), the flight recorder and throw
 # logs (io/log/, docs/log-format.md; HDF5 through its C API). Includes nothing above common/ and
 # model/ (docs/architecture.md).
-file(GLOB _io_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/natnet/*.cpp
+file(GLOB _io_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/natnet/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/io/drive_bus/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/log/*.cpp)
 add_library(dartcatch_io STATIC ${_io_src})
 target_include_directories(dartcatch_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,56 +1,23 @@
 #include "ui/connection_settings.hpp"
 
-#include <arpa/inet.h>
-
 #include <QObject>
 #include <QSettings>
 #include <stdexcept>
 
 namespace dartcatch::ui {
-namespace {
-
-bool is_ipv4(const QString& text, QString* error) {
-  try {
-    (void)io::parse_ipv4(text.toStdString());
-    return true;
-  } catch (const std::invalid_argument& e) {
-    if (error) *error = QString::fromStdString(e.what());
-    return false;
-  }
-}
-
-}  // namespace
 
 std::optional<Endpoint> parse_endpoint(const QString& text, int default_port, QString* error) {
-  const QString t = text.trimmed();
-  if (t.isEmpty()) {
-    if (error)
-      *error = QObject::tr("empty: give HOST or HOST:PORT (e.g. 127.0.0.1:%1)").arg(default_port);
+  try {
+    const io::Endpoint e =
+        io::parse_endpoint(text.toStdString(), static_cast<std::uint16_t>(default_port));
+    return Endpoint{QString::fromStdString(e.host), e.port};
+  } catch (const std::invalid_argument& e) {
+    if (error) *error = QString::fromStdString(e.what());
     return std::nullopt;
   }
-  Endpoint e;
-  e.port = default_port;
-  e.host = t;
-  const int colon = t.lastIndexOf(':');
-  if (colon >= 0) {
-    e.host = t.left(colon);
-    bool ok = false;
-    const int port = t.mid(colon + 1).toInt(&ok);
-    if (!ok || port < 1 || port > 65535) {
-      if (error) *error = QObject::tr("port '%1' is not in 1–65535").arg(t.mid(colon + 1));
-      return std::nullopt;
-    }
-    e.port = port;
-  }
-  if (!is_ipv4(e.host, error)) return std::nullopt;
-  return e;
 }
 
-bool is_multicast_group(const QString& text) {
-  in_addr a{};
-  if (inet_pton(AF_INET, text.toStdString().c_str(), &a) != 1) return false;
-  return (ntohl(a.s_addr) >> 28) == 0xEu;
-}
+bool is_multicast_group(const QString& text) { return io::is_ipv4_multicast(text.toStdString()); }
 
 ConnectionSettings ConnectionSettings::defaults(const config::Config& config) {
   ConnectionSettings c;

@@ -16,16 +16,15 @@ class QSettings;
 namespace dartcatch::ui {
 
 /// "HOST[:PORT]" with HOST an IPv4 dotted quad (natnet.yaml and drives.yaml take IPv4 only: the
-/// client drops datagrams from any other address) and PORT in 1–65535.
+/// client drops datagrams from any other address) and PORT in 1–65535 (io/endpoint.hpp).
 struct Endpoint {
   QString host;
   int port = 0;
   [[nodiscard]] QString text() const { return QString("%1:%2").arg(host).arg(port); }
 };
 
-/// Parses "HOST[:PORT]"; without ":PORT" the port is `default_port`. On error returns nullopt and
-/// sets `*error` to a sentence naming the problem ("'x.y' is not an IPv4 address (e.g.
-/// 127.0.0.1)").
+/// io::parse_endpoint for the widgets: "HOST[:PORT]"; without ":PORT" the port is `default_port`.
+/// On error returns nullopt and sets `*error` to io's sentence naming the problem.
 [[nodiscard]] std::optional<Endpoint> parse_endpoint(const QString& text, int default_port,
                                                      QString* error);
 

@@ -1,3 +1,4 @@
+#include "common/session_log.hpp"
 #include "ui/main_window.hpp"
 
 namespace dartcatch::ui {
@@ -16,6 +17,7 @@ EngineFactory make_engine_factory(const runtime::SimulatedEngineOptions& simulat
       e = runtime::make_simulated_engine(config.config, sim);
     }
     e->start();
+    spdlog::info("engine started: {}", e->info().description);
     return e;
   };
 }

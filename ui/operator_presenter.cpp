@@ -1,6 +1,7 @@
 #include "ui/operator_presenter.hpp"
 
 #include "common/cia402.hpp"
+#include "common/session_log.hpp"
 
 namespace dartcatch::ui {
 
@@ -62,12 +63,19 @@ OperatorPresenter::OperatorPresenter(std::unique_ptr<runtime::Engine> engine) {
   set_engine(std::move(engine));
 }
 
+namespace {
+void stop_engine(runtime::Engine& engine) {
+  engine.stop();
+  spdlog::info("engine stopped: {}", engine.info().description);
+}
+}  // namespace
+
 OperatorPresenter::~OperatorPresenter() {
-  if (engine_) engine_->stop();
+  if (engine_) stop_engine(*engine_);
 }
 
 void OperatorPresenter::set_engine(std::unique_ptr<runtime::Engine> engine) {
-  if (engine_) engine_->stop();
+  if (engine_) stop_engine(*engine_);
   engine_ = std::move(engine);
   frame_ = {};
   have_snapshot_ = false;

@@ -39,6 +39,8 @@
 #include "cli/engine_setup.hpp"
 #include "cli/json_output.hpp"
 #include "common/cia402.hpp"
+#include "common/clock.hpp"
+#include "common/session_log.hpp"
 #include "config/config.hpp"
 #include "runtime/engine_api.hpp"
 
@@ -181,20 +183,17 @@ class Heartbeat {
     thread_ = std::jthread([this](const std::stop_token& stop) { run(stop); });
   }
   /// The console's loop came round.
-  void alive() { loop_ns_.store(now_ns(), std::memory_order_relaxed); }
+  void alive() { loop_ns_.store(monotonic_ns(), std::memory_order_relaxed); }
   void stopping() { stopping_.store(true); }
 
  private:
-  static std::int64_t now_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
-        .count();
-  }
   void run(const std::stop_token& stop) {
     std::mutex m;
     std::condition_variable_any cv;
     std::unique_lock lock(m);
     while (!stop.stop_requested()) {
-      if (stopping_.load() || now_ns() - loop_ns_.load(std::memory_order_relaxed) < limit_ns_) {
+      if (stopping_.load() ||
+          monotonic_ns() - loop_ns_.load(std::memory_order_relaxed) < limit_ns_) {
         engine_.heartbeat();
       }
       cv.wait_for(lock, stop, period_, [] { return false; });
@@ -497,7 +496,7 @@ void register_console_commands(CLI::App& app, const GlobalOptions& global) {
   cmd->callback([opt, &global] {
     const config::LoadedConfig loaded = config::load_config_with_texts(global.config_dir);
     const std::unique_ptr<runtime::Engine> engine =
-        make_engine_or_fail("console", *opt, loaded, /*auto_enable=*/false);
+        make_engine_or_fail("console", *opt, loaded, /*auto_enable=*/false, global.log_level);
     // A closed stdout ends the console with a controlled stop, not by SIGPIPE; so do Ctrl-C and
     // SIGTERM (no SA_RESTART: poll() returns at once).
     std::signal(SIGPIPE, SIG_IGN);
@@ -507,8 +506,10 @@ void register_console_commands(CLI::App& app, const GlobalOptions& global) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
     engine->start();
+    spdlog::info("engine started; commands from stdin");
     Console console(*engine, loaded.config.runtime.watchdog.operator_timeout);
     console.run(STDIN_FILENO);
+    spdlog::info("console ended; engine state {}", runtime::to_string(engine->snapshot().state));
   });
 }
 

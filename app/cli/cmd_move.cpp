@@ -29,7 +29,8 @@ struct MoveResult {
   double duration_s = 0;          ///< until the board stays within 0.1 mm / 1 mrad of where it ends
   double max_position_error = 0;  ///< ‖(e_x, e_y)‖ of the true pose relative to the frame [m]
   double max_angle_error = 0;     ///< [rad]
-  double final_error = 0;         ///< ‖true pose − target‖ at the end [m or rad]
+  double final_position_error = 0;  ///< ‖(x, y) of the true pose − target‖ at the end [m]
+  double final_angle_error = 0;     ///< |φ of the true pose − target| at the end [rad]
   double min_force = 1e9, max_force = -1e9, max_torque = 0;
   int fallbacks = 0, faults = 0;
   double slack_s = 0;         ///< time in which some cable of the plant carried no tension [s]
@@ -87,7 +88,9 @@ MoveResult run_task(runtime::LockstepLoop& loop, const MoveTask& task, double ma
   for (std::size_t k = settled; k < frame.size(); ++k) {
     r.residual_frame = std::max(r.residual_frame, std::abs(frame[k]));
   }
-  r.final_error = (loop.plant().pose() - task.target).norm();
+  const Pose final_offset = loop.plant().pose() - task.target;
+  r.final_position_error = final_offset.head<2>().norm();
+  r.final_angle_error = std::abs(final_offset.z());
   r.fault = control::to_string(loop.controller().fault());
   return r;
 }
@@ -105,24 +108,26 @@ Pose parse_pose(const std::string& text) {
 void print_table(const std::vector<MoveResult>& results) {
   std::cout << std::left << std::setw(26) << "move" << std::right << std::setw(10) << "settled"
             << std::setw(12) << "max |e_xy|" << std::setw(12) << "max |e_phi|" << std::setw(11)
-            << "final" << std::setw(16) << "cable force" << std::setw(11) << "max |T|"
-            << std::setw(11) << "fallbacks" << std::setw(8) << "slack" << std::setw(9) << "frame"
+            << "final xy" << std::setw(11) << "final phi" << std::setw(16) << "cable force"
+            << std::setw(11) << "max |T|" << std::setw(11) << "fallbacks" << std::setw(8) << "slack"
+            << std::setw(9) << "frame"
             << "  fault\n";
   std::cout << std::left << std::setw(26) << "" << std::right << std::setw(10) << "[ms]"
             << std::setw(12) << "[mm]" << std::setw(12) << "[mrad]" << std::setw(11) << "[mm]"
-            << std::setw(16) << "[N]" << std::setw(11) << "[N·m]" << std::setw(11) << ""
-            << std::setw(8) << "[ms]" << std::setw(9) << "[mm]" << '\n';
+            << std::setw(11) << "[mrad]" << std::setw(16) << "[N]" << std::setw(11) << "[N·m]"
+            << std::setw(11) << "" << std::setw(8) << "[ms]" << std::setw(9) << "[mm]" << '\n';
   for (const MoveResult& r : results) {
     std::ostringstream force;
     force << std::fixed << std::setprecision(0) << r.min_force << ".." << r.max_force;
     std::cout << std::left << std::setw(26) << r.name << std::right << std::fixed
               << std::setprecision(1) << std::setw(10) << r.duration_s * 1e3 << std::setw(12)
               << std::setprecision(3) << r.max_position_error * 1e3 << std::setw(12)
-              << r.max_angle_error * 1e3 << std::setw(11) << r.final_error * 1e3 << std::setw(16)
-              << force.str() << std::setw(11) << std::setprecision(2) << r.max_torque
-              << std::setw(11) << r.fallbacks << std::setw(8) << std::setprecision(1)
-              << r.slack_s * 1e3 << std::setw(9) << std::setprecision(3) << r.residual_frame * 1e3
-              << "  " << r.fault << '\n';
+              << r.max_angle_error * 1e3 << std::setw(11) << r.final_position_error * 1e3
+              << std::setw(11) << r.final_angle_error * 1e3 << std::setw(16) << force.str()
+              << std::setw(11) << std::setprecision(2) << r.max_torque << std::setw(11)
+              << r.fallbacks << std::setw(8) << std::setprecision(1) << r.slack_s * 1e3
+              << std::setw(9) << std::setprecision(3) << r.residual_frame * 1e3 << "  " << r.fault
+              << '\n';
   }
 }
 
@@ -135,7 +140,8 @@ void print_json(const std::vector<MoveResult>& results) {
     m["duration_ms"] = json_number(r.duration_s * 1e3);
     m["max_position_error_mm"] = json_number(r.max_position_error * 1e3);
     m["max_angle_error_mrad"] = json_number(r.max_angle_error * 1e3);
-    m["final_error_mm"] = json_number(r.final_error * 1e3);
+    m["final_position_error_mm"] = json_number(r.final_position_error * 1e3);
+    m["final_angle_error_mrad"] = json_number(r.final_angle_error * 1e3);
     m["min_cable_force_n"] = json_number(r.min_force);
     m["max_cable_force_n"] = json_number(r.max_force);
     m["max_torque_nm"] = json_number(r.max_torque);

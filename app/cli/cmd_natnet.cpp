@@ -13,11 +13,13 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "cli/commands.hpp"
 #include "cli/json_output.hpp"
 #include "config/config.hpp"
+#include "io/endpoint.hpp"
 #include "io/natnet/client.hpp"
 
 namespace dartcatch::cli {
@@ -42,37 +44,25 @@ struct DumpOptions {
 }
 
 /// HOST[:PORT] → IPv4 text and port; HOST may be a name (resolved to IPv4 here).
-void parse_server(const std::string& text, std::string& ip, int& port) {
-  std::string host = text;
-  const auto colon = text.rfind(':');
-  if (colon != std::string::npos) {
-    host = text.substr(0, colon);
-    const std::string p = text.substr(colon + 1);
-    char* end = nullptr;
-    const long v = std::strtol(p.c_str(), &end, 10);
-    if (p.empty() || *end != '\0' || v < 1 || v > 65535) {
-      fail(2, "--server '" + text + "': the port must be a number in 1..65535");
-    }
-    port = static_cast<int>(v);
+void parse_server(const std::string& text, std::string& ip, std::uint16_t& port) {
+  io::Endpoint e;
+  try {
+    e = io::split_host_port(text, port);
+  } catch (const std::invalid_argument& x) {
+    fail(2, std::string("--server: ") + x.what());
   }
-  if (host.empty()) fail(2, "--server '" + text + "': missing host");
+  port = e.port;
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_DGRAM;
   addrinfo* res = nullptr;
-  if (getaddrinfo(host.c_str(), nullptr, &hints, &res) != 0 || res == nullptr) {
-    fail(2, "--server '" + text + "': '" + host + "' is not an IPv4 address or known host name");
+  if (getaddrinfo(e.host.c_str(), nullptr, &hints, &res) != 0 || res == nullptr) {
+    fail(2, "--server '" + text + "': '" + e.host + "' is not an IPv4 address or known host name");
   }
   char buf[INET_ADDRSTRLEN] = {};
   inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(res->ai_addr)->sin_addr, buf, sizeof(buf));
   freeaddrinfo(res);
   ip = buf;
-}
-
-bool is_ipv4(const std::string& s, bool multicast) {
-  in_addr a{};
-  if (inet_pton(AF_INET, s.c_str(), &a) != 1) return false;
-  return !multicast || (ntohl(a.s_addr) >> 28) == 0xE;
 }
 
 /// 9 significant digits: a float's every digit, a time stamp to the nanosecond (NaN: null).
@@ -176,11 +166,9 @@ void print_stats(const io::natnet::ClientStats& s) {
 
 void run_dump(const DumpOptions& opt, const GlobalOptions& global) {
   io::natnet::NatNetParams p = config::load_config(global.config_dir).natnet;
-  int port = p.command_port;
-  parse_server(opt.server, p.server_address, port);
-  p.command_port = static_cast<std::uint16_t>(port);
+  parse_server(opt.server, p.server_address, p.command_port);
   if (!opt.multicast.empty()) {
-    if (!is_ipv4(opt.multicast, true)) {
+    if (!io::is_ipv4_multicast(opt.multicast)) {
       fail(2, "--multicast '" + opt.multicast + "' is not an IPv4 multicast group (224.0.0.0/4)");
     }
     p.transport = io::natnet::Transport::kMulticast;
@@ -189,7 +177,11 @@ void run_dump(const DumpOptions& opt, const GlobalOptions& global) {
     p.transport = io::natnet::Transport::kUnicast;
   }
   if (!opt.local.empty()) {
-    if (!is_ipv4(opt.local, false)) fail(2, "--local '" + opt.local + "' is not an IPv4 address");
+    try {
+      (void)io::parse_ipv4(opt.local);
+    } catch (const std::invalid_argument& x) {
+      fail(2, std::string("--local: ") + x.what());
+    }
     p.local_address = opt.local;
   }
   if (opt.data_port > 0) p.data_port = static_cast<std::uint16_t>(opt.data_port);

@@ -19,6 +19,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/json_output.hpp"
+#include "common/clock.hpp"
 #include "config/config.hpp"
 #include "runtime/rt/executor.hpp"
 
@@ -65,15 +66,15 @@ RunResult run_once(const std::string& label, const runtime::PeriodicThreadParams
   thread->start([work_ns](const runtime::CycleTiming& t) {
     // The synthetic cycle: busy until wake + work (a control cycle computes, it does not sleep).
     const std::int64_t until = t.wake_ns + work_ns;
-    while (runtime::monotonic_ns() < until) {
+    while (monotonic_ns() < until) {
     }
   });
-  const std::int64_t t0 = runtime::monotonic_ns();
+  const std::int64_t t0 = monotonic_ns();
   std::this_thread::sleep_for(std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9)));
   thread->stop();
   RunResult r;
   r.label = label;
-  r.seconds = static_cast<double>(runtime::monotonic_ns() - t0) * 1e-9;
+  r.seconds = static_cast<double>(monotonic_ns() - t0) * 1e-9;
   r.report = thread->rt_report();
   r.stats = thread->stats();
   thread->wake_latency().snapshot(r.wake);

@@ -16,6 +16,7 @@
 #include "cli/commands.hpp"
 #include "cli/engine_setup.hpp"
 #include "cli/json_output.hpp"
+#include "common/session_log.hpp"
 #include "config/config.hpp"
 #include "io/log/throw_log.hpp"
 #include "runtime/engine_api.hpp"
@@ -316,10 +317,12 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
     const std::optional<model::TargetArea> target =
         target_and_profile(opt->target, opt->engine.profile, cfg, &error);
     if (!target) fail(error);
-    const std::unique_ptr<runtime::Engine> engine =
-        make_engine_or_fail("realtime", opt->engine, loaded, /*auto_enable=*/true);
+    const std::unique_ptr<runtime::Engine> engine = make_engine_or_fail(
+        "realtime", opt->engine, loaded, /*auto_enable=*/true, global.log_level);
     const bool robot = !engine->info().simulated;
     engine->start();
+    spdlog::info("engine started: {:g} s at {}{}", opt->seconds, opt->target,
+                 robot ? "" : fmt::format(", a simulated throw every {:g} s", opt->throw_every));
     auto wait_state = [&](runtime::CatchState s, double timeout) {
       const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
       while (engine->snapshot().state != s && std::chrono::steady_clock::now() < end) {
@@ -347,6 +350,8 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const runtime::Snapshot s = engine->snapshot();
     engine->stop();
+    spdlog::info("engine stopped after {:.1f} s: {} throws, {} hits, state {}", wall, s.throws,
+                 s.hits, runtime::to_string(s.state));
     const io::RecorderHealth rh = engine->recorder_health();
     const double minutes = wall / 60.0;
     if (opt->json == "-") {

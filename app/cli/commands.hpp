@@ -10,6 +10,9 @@ namespace dartcatch::cli {
 /// Common options of every command.
 struct GlobalOptions {
   std::string config_dir;  ///< --config DIR, default: the shipped resources/config
+  /// --log-level: the console level of the session log (common/session_log.hpp) of `realtime`
+  /// and `console`; their DIR/session.log beside the throw logs (--log DIR) takes debug and up.
+  std::string log_level = "info";
 };
 
 void register_move_commands(CLI::App& app, const GlobalOptions& global);

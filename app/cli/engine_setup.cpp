@@ -6,6 +6,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "common/session_log.hpp"
 #include "sim/thrower.hpp"
 
 namespace dartcatch::cli {
@@ -62,15 +63,19 @@ std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,
 std::unique_ptr<runtime::Engine> make_engine_or_fail(const char* command,
                                                      const EngineChoice& choice,
                                                      const config::LoadedConfig& loaded,
-                                                     bool auto_enable) {
+                                                     bool auto_enable,
+                                                     const std::string& log_level) {
   std::unique_ptr<runtime::Engine> engine;
   try {
+    const std::filesystem::path file =
+        start_session_log(command, choice.log, parse_log_level(log_level));
+    if (!file.empty()) spdlog::debug("session log {}", file.string());
     engine = make_engine(choice, loaded, auto_enable);
   } catch (const std::exception& e) {
-    std::cerr << command << ": " << e.what() << '\n';
+    spdlog::error("{}", e.what());
     throw CLI::RuntimeError(2);
   }
-  std::cerr << command << ": " << engine->info().description << '\n';
+  spdlog::info("{}", engine->info().description);
   return engine;
 }
 

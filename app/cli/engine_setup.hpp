@@ -39,11 +39,12 @@ void add_engine_options(CLI::App* cmd, EngineChoice& choice);
                                                            const config::LoadedConfig& loaded,
                                                            bool auto_enable);
 
-/// make_engine() for command `command`: on failure prints "COMMAND: reason" to stderr and throws
-/// CLI::RuntimeError(2); else prints "COMMAND: " and the engine's description to stderr.
+/// make_engine() for command `command`, which starts its session log first (console at
+/// `log_level`, --log DIR/session.log): on failure logs the error ("COMMAND: reason" on stderr)
+/// and throws CLI::RuntimeError(2); else logs the engine's description ("COMMAND: …").
 [[nodiscard]] std::unique_ptr<runtime::Engine> make_engine_or_fail(
     const char* command, const EngineChoice& choice, const config::LoadedConfig& loaded,
-    bool auto_enable);
+    bool auto_enable, const std::string& log_level);
 
 /// The snapshot's fault text ("" if none), read up to its array's end even without a NUL.
 [[nodiscard]] std::string reason_text(const runtime::Snapshot& s);

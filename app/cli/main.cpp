@@ -4,6 +4,7 @@
 
 #include "cli/commands.hpp"
 #include "common/config_node.hpp"
+#include "common/session_log.hpp"
 #include "config/config.hpp"
 
 int main(int argc, char** argv) {
@@ -13,6 +14,14 @@ int main(int argc, char** argv) {
   cli::GlobalOptions global;
   global.config_dir = config::default_config_dir().string();
   app.add_option("--config", global.config_dir, "configuration folder")->capture_default_str();
+  app.add_option("--log-level", global.log_level,
+                 "console level of the session log (realtime, console): trace, debug, info, "
+                 "warn, error; --log DIR/session.log takes debug and up")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
+      ->capture_default_str();
+  // Until a session starts its log, what the libraries log goes to stderr: stdout is the
+  // commands' tables and JSON.
+  (void)start_session_log("dartcatch-cli", {}, spdlog::level::info);
 
   cli::register_move_commands(app, global);
   cli::register_shaper_commands(app, global);

@@ -20,6 +20,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/session_log.hpp"
 #include "config/config.hpp"
 #include "runtime/engine_api.hpp"
 #include "ui/board_view_3d.hpp"
@@ -258,6 +259,12 @@ int main(int argc, char** argv) {
   options.profile = cli.value(profile).toStdString();
   options.auto_throw = cli.isSet(auto_throw);
   options.log_folder = cli.value(log_dir).toStdString();
+  try {  // the window's session log: DIR/session.log beside its throw logs, stderr at info
+    (void)start_session_log("dartcatch", options.log_folder, spdlog::level::info);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dartcatch: %s\n", e.what());
+    return 2;
+  }
   const ui::EngineFactory factory = ui::make_engine_factory(options);
   // The window always starts on the simulator; a robot is connected next, so that a robot that
   // does not answer is an error dialog over a usable window (MainWindow::connectTo).
@@ -267,7 +274,7 @@ int main(int argc, char** argv) {
   try {
     engine = factory(start, loaded);  // its texts go into every throw log
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "dartcatch: cannot start the engine: %s\n", e.what());
+    spdlog::error("cannot start the engine: {}", e.what());
     QMessageBox::critical(nullptr, "Dartcatch", QString::fromUtf8(e.what()));
     return 2;
   }
@@ -292,8 +299,8 @@ int main(int argc, char** argv) {
   window.show();
   if (connection.mode == ui::ConnectionSettings::Mode::kRobot) {
     if (!window.connectTo(connection)) {
-      std::fprintf(stderr, "dartcatch: %s: not connected, running the embedded simulator\n",
-                   qPrintable(connection.description()));
+      spdlog::warn("{}: not connected, running the embedded simulator",
+                   connection.description().toStdString());
     } else if (cli.isSet(enable)) {
       window.enableDrives();
     }

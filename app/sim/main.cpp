@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "common/clock.hpp"
 #include "common/config_node.hpp"
 #include "config/config.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
@@ -95,18 +96,6 @@ TimedFault parse_timed_fault(const std::string& s) {
                                 "' is not a number of seconds >= 0");
   }
   return {time, sim::parse_fault_command(s.substr(colon + 1)), s.substr(colon + 1)};
-}
-
-std::int64_t mono_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
-}
-
-void sleep_until_ns(std::int64_t ns) {
-  timespec t{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, nullptr) == EINTR && !g_stop) {
-  }
 }
 
 /// Reads the complete lines waiting on stdin (non-blocking); false at end of input.
@@ -222,7 +211,7 @@ int run(const Options& opt) {
   std::vector<std::string> lines;
   bool stdin_open = opt.read_stdin;
   std::int64_t next_stdin_ns = 0;
-  const std::int64_t start_ns = mono_ns();
+  const std::int64_t start_ns = monotonic_ns();
   std::int64_t deadline = start_ns;
   sim::ThrowPhase last_phase = world.thrower().phase();
   std::uint64_t sessions = 0;
@@ -246,8 +235,8 @@ int run(const Options& opt) {
       std::printf("t=%.4f s: injected '%s'\n", t, faults[next_fault].text.c_str());
       ++next_fault;
     }
-    if (stdin_open && mono_ns() >= next_stdin_ns) {
-      next_stdin_ns = mono_ns() + 10000000;  // every 10 ms
+    if (stdin_open && monotonic_ns() >= next_stdin_ns) {
+      next_stdin_ns = monotonic_ns() + 10000000;  // every 10 ms
       lines.clear();
       stdin_open = poll_stdin(stdin_pending, lines);
       for (const std::string& line : lines) {
@@ -287,7 +276,7 @@ int run(const Options& opt) {
         world.advance_without_data();
       }
       deadline += period_ns;
-      const std::int64_t now = mono_ns();
+      const std::int64_t now = monotonic_ns();
       if (now > deadline) {
         ++overruns;
         if (now - deadline > 100 * period_ns) deadline = now;  // far behind: do not catch up
@@ -317,7 +306,7 @@ int run(const Options& opt) {
     last_phase = phase;
   }
 
-  const double wall = static_cast<double>(mono_ns() - start_ns) * 1e-9;
+  const double wall = static_cast<double>(monotonic_ns() - start_ns) * 1e-9;
   const io::BusStats& s = peer.stats();
   std::printf(
       "dartcatch-sim: %ld cycles, %.3f s simulated in %.3f s (%.1fx real time), %llu overruns; "
@@ -332,9 +321,12 @@ int run(const Options& opt) {
       static_cast<unsigned long long>(s.foreign_session),
       static_cast<unsigned long long>(s.sequence_jumps), static_cast<unsigned long long>(s.resyncs),
       static_cast<unsigned long long>(throws));
-  std::printf("  natnet: %llu frames published, %d clients, %llu send errors\n",
-              static_cast<unsigned long long>(server.stats().frames_published),
-              server.client_count(), static_cast<unsigned long long>(server.stats().send_errors));
+  std::printf(
+      "  natnet: %llu frames published, %d clients, %llu send errors; %llu frames dropped in "
+      "flight (camera latency beyond the simulator's queue)\n",
+      static_cast<unsigned long long>(server.stats().frames_published), server.client_count(),
+      static_cast<unsigned long long>(server.stats().send_errors),
+      static_cast<unsigned long long>(world.frames_dropped()));
   for (int i = 0; i < cia402::kAxes; ++i) {
     const sim::Cia402Drive& d = world.drives().drive(i);
     std::printf("  axis %d: %s, fault %s, torque %.3f N·m\n", i + 1, cia402::to_string(d.state()),

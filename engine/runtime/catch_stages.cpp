@@ -1,7 +1,5 @@
 #include "runtime/catch_stages.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,16 +7,6 @@
 #include <stdexcept>
 
 namespace dartcatch::runtime {
-
-namespace {}  // namespace
-
-double thread_cpu_seconds() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-namespace {}  // namespace
 
 // ---- tracking ---------------------------------------------------------------------------------
 
@@ -231,11 +219,13 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   if (s == CatchState::kDisabled) {
     rest_at(rec_.control.pose);
     rec_.otg = otg_.output();
+    rec_.otg_status = motion::OtgStatus::kFinished;
     rec_.shaped = rec_.otg;
     rec_.setpoint_at_rest = true;
   } else {
     choose_shaping(s, so, tracking, t);
     const motion::OtgStatus os = otg_.step(so.target, rec_.otg);
+    rec_.otg_status = os;
     if (unshaped_ && s != CatchState::kCatching && os == motion::OtgStatus::kFinished) {
       // After the catch: shape again once the generator is at rest (the shaper restarts at rest
       // there, so its output continues without a step).
@@ -312,7 +302,7 @@ void fill_cycle_sample(const ControlRecord& rec, const DriveMaster& drives, io::
   c.control_mode = static_cast<std::uint8_t>(rec.control.mode);
   c.control_status = static_cast<std::uint8_t>(rec.status);
   c.safety_reason = static_cast<std::uint8_t>(rec.control.reason);
-  c.otg_status = 0;
+  c.otg_status = static_cast<std::uint8_t>(rec.otg_status);
   c.catch_state = static_cast<std::uint8_t>(rec.state);
   c.has_truth = 0;
 }

@@ -20,6 +20,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/clock.hpp"  // thread_cpu_seconds
 #include "config/config.hpp"
 #include "control/controller.hpp"
 #include "io/log/throw_log.hpp"
@@ -31,9 +32,6 @@
 #include "tracking/tracker.hpp"
 
 namespace dartcatch::runtime {
-
-/// CPU time of the calling thread [s] (CLOCK_THREAD_CPUTIME_ID: not inflated by preemption).
-[[nodiscard]] double thread_cpu_seconds();
 
 /// A tuning change made ready for the real-time threads (docs/runtime.md "Live tuning"):
 /// prepare_tuning() validates and builds everything that allocates — the new tracker, the
@@ -109,8 +107,10 @@ class TrackingStage {
 struct ControlRecord {
   double time = 0.0;  ///< [s]
   CatchState state = CatchState::kDisabled;
-  Pose target = Pose::Zero();      ///< OTG target (x_set or home)
-  motion::TrajectoryPoint otg;     ///< before shaping
+  Pose target = Pose::Zero();   ///< OTG target (x_set or home)
+  motion::TrajectoryPoint otg;  ///< before shaping
+  /// The generator's status of this cycle (kFinished while disabled: it rests at the pose).
+  motion::OtgStatus otg_status = motion::OtgStatus::kFinished;
   motion::TrajectoryPoint shaped;  ///< after shaping (x_d)
   control::ControllerOutput control;
   control::ControlStatus status = control::ControlStatus::kOk;

@@ -22,6 +22,7 @@
 // The configuration and the log rows are part of the front end's API: ui/ includes only
 // runtime/, model/ and common/ headers (docs/architecture.md).
 #include "config/config.hpp"
+#include "io/endpoint.hpp"  // RobotEngineOptions' endpoints; ui/ parses with it
 #include "io/log/throw_log.hpp"
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
@@ -273,7 +274,8 @@ struct SimulatedEngineOptions {
                                                             const SimulatedEngineOptions& options);
 
 struct RobotEngineOptions {
-  /// NatNet server (Motive, or dartcatch-sim's virtual cameras) "IPv4[:COMMAND_PORT]"; "" =
+  /// NatNet server (Motive, or dartcatch-sim's virtual cameras) "IPv4[:COMMAND_PORT]"
+  /// (io::parse_endpoint); "" =
   /// natnet.yaml as it stands (address, ports and transport). Given: unicast unless
   /// camera_multicast names a group.
   std::string camera_server;

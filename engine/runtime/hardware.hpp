@@ -79,6 +79,10 @@ class CameraSource : public HardwareComponent {
   [[nodiscard]] virtual bool poll_frame(CameraFrame& out, std::int64_t& handed_ns) = 0;
   /// Camera frames arrive (no stream timeout). Any thread; real-time safe.
   [[nodiscard]] virtual bool link_ok() const = 0;
+  /// Frames that reached the source but never the tracking thread, since activate(): its
+  /// hand-over ring was full (the NatNet receiver's, the simulated cameras'), or, simulated,
+  /// lost in flight (SimWorld::frames_dropped). For the snapshot. Any thread; real-time safe.
+  [[nodiscard]] virtual std::uint64_t frames_dropped() const = 0;
   /// The engine, before activate(): the tracking thread, woken by frame_handed().
   void set_frame_wake(EventThread* wake) { frame_wake_ = wake; }
 

@@ -11,8 +11,6 @@
 // bus is exchanged once per control cycle on the control thread: one non-blocking sendto and
 // recvfrom.
 
-#include <arpa/inet.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -20,7 +18,10 @@
 #include <string>
 #include <thread>
 
+#include "common/clock.hpp"
+#include "common/session_log.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
+#include "io/endpoint.hpp"
 #include "io/natnet/client.hpp"
 #include "runtime/paced_engine.hpp"
 #include "runtime/rt/bootstrap.hpp"
@@ -33,39 +34,21 @@ namespace {
 /// "IPv4[:PORT]" → address and port (kept if absent); throws std::invalid_argument naming `what`.
 void parse_endpoint(const std::string& text, const char* what, std::string& host,
                     std::uint16_t& port) {
-  std::string h = text;
-  const std::size_t colon = text.rfind(':');
-  if (colon != std::string::npos) {
-    h = text.substr(0, colon);
-    const std::string p = text.substr(colon + 1);
-    std::size_t used = 0;
-    long v = -1;
-    try {
-      v = std::stol(p, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (p.empty() || used != p.size() || v < 1 || v > 65535) {
-      throw std::invalid_argument(std::string(what) + " '" + text +
-                                  "': the port must be a number in 1..65535");
-    }
-    port = static_cast<std::uint16_t>(v);
-  }
   try {
-    (void)io::parse_ipv4(h);
-  } catch (const std::invalid_argument&) {
-    throw std::invalid_argument(std::string(what) + " '" + text + "': '" + h +
-                                "' is not an IPv4 address");
+    io::Endpoint e = io::parse_endpoint(text, port);
+    host = std::move(e.host);
+    port = e.port;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(what) + ": " + e.what());
   }
-  host = h;
 }
 
 /// CLOCK_MONOTONIC since the engine was built.
 class MonotonicClock final : public EngineClock {
  public:
-  MonotonicClock() : epoch_ns_(io::natnet::NatNetClient::now_ns()) {}
+  MonotonicClock() : epoch_ns_(monotonic_ns()) {}
   [[nodiscard]] double time() const override {
-    return 1e-9 * static_cast<double>(io::natnet::NatNetClient::now_ns() - epoch_ns_);
+    return 1e-9 * static_cast<double>(monotonic_ns() - epoch_ns_);
   }
   [[nodiscard]] std::int64_t epoch_ns() const { return epoch_ns_; }
 
@@ -140,19 +123,27 @@ class NatNetCameras final : public CameraSource {
     return true;
   }
   [[nodiscard]] bool link_ok() const override { return camera_ok_.load(); }
+  [[nodiscard]] std::uint64_t frames_dropped() const override {
+    return dropped_.load(std::memory_order_relaxed);
+  }
 
  private:
   /// The receiver thread: blocks in the client's poll (≤ 20 ms, then the keep-alive and echo
   /// timers and the stop flag), converts each frame to the robot frame and the engine clock.
   void receive_loop() {
-    (void)apply_rt_request(rt_);
+    const RtReport rt = apply_rt_request(rt_);
+    if (rt.all_granted()) {
+      spdlog::debug("NatNet receiver thread: {}", rt.summary());
+    } else {
+      spdlog::warn("NatNet receiver thread: not every real-time grant: {}", rt.summary());
+    }
     auto frame = std::make_unique<io::natnet::Frame>();
     io::natnet::FrameTime t;
     const auto stream_timeout_ns = static_cast<std::int64_t>(natnet_.params().stream_timeout * 1e9);
-    std::int64_t last_frame_ns = io::natnet::NatNetClient::now_ns();
+    std::int64_t last_frame_ns = monotonic_ns();
     while (!stop_.load()) {
       const io::natnet::PollStatus s = natnet_.poll(std::chrono::milliseconds(20), *frame, t);
-      const std::int64_t now = io::natnet::NatNetClient::now_ns();
+      const std::int64_t now = monotonic_ns();
       if (s == io::natnet::PollStatus::kFrame) {
         last_frame_ns = now;
         (void)io::natnet::to_camera_frame(*frame, t, natnet_.params().coordinates, slot_);
@@ -161,14 +152,15 @@ class NatNetCameras final : public CameraSource {
         if (frames_.push(slot_)) {
           frame_handed();  // the tracking thread runs now, not at its next poll
         } else {
-          ++dropped_;
+          dropped_.fetch_add(1, std::memory_order_relaxed);
         }
       } else if (s == io::natnet::PollStatus::kReconnectNeeded) {
         // The server changed its bitstream version mid-stream (docs/natnet.md): no frame is
         // believed until a fresh handshake. The stream counts as lost meanwhile, so an armed
         // engine stops on its camera watchdog; connect() blocks this thread only.
         camera_ok_.store(false);
-        (void)natnet_.connect();
+        spdlog::warn("NatNet: the server changed its bitstream version mid-stream; reconnecting");
+        (void)natnet_.connect();  // logs the outcome
         continue;
       }
       camera_ok_.store(now - last_frame_ns < stream_timeout_ns);
@@ -178,9 +170,9 @@ class NatNetCameras final : public CameraSource {
   io::natnet::NatNetClient natnet_;
   std::int64_t epoch_ns_;
   RtRequest rt_;
-  SpscRing<CameraFrame, 64> frames_;  ///< receiver → tracking thread
-  CameraFrame slot_;                  ///< receiver thread
-  std::uint64_t dropped_ = 0;         ///< receiver thread: ring full
+  SpscRing<CameraFrame, 64> frames_;       ///< receiver → tracking thread
+  CameraFrame slot_;                       ///< receiver thread
+  std::atomic<std::uint64_t> dropped_{0};  ///< receiver thread: ring full
   std::atomic<bool> camera_ok_{true};
   std::atomic<bool> stop_{false};
   std::thread receiver_;
@@ -193,11 +185,9 @@ io::natnet::NatNetParams natnet_params(const config::Config& c, const RobotEngin
     p.transport = io::natnet::Transport::kUnicast;
     if (!o.camera_multicast.empty()) {
       try {
-        const std::uint32_t g = io::parse_ipv4(o.camera_multicast);
-        if ((ntohl(g) >> 28) != 0xE) throw std::invalid_argument("");
-      } catch (const std::invalid_argument&) {
-        throw std::invalid_argument("camera multicast group '" + o.camera_multicast +
-                                    "' is not an IPv4 multicast address (224.0.0.0/4)");
+        (void)io::parse_ipv4_multicast(o.camera_multicast);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("camera multicast group: ") + e.what());
       }
       p.transport = io::natnet::Transport::kMulticast;
       p.multicast_group = o.camera_multicast;

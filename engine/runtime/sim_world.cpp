@@ -37,6 +37,7 @@ void SimWorld::reset(const Pose& home, std::uint64_t seed) {
   cycle_ = 0;
   dart_visible_ = false;
   head_ = count_ = 0;
+  frames_dropped_ = 0;
 }
 
 void SimWorld::start_throw(std::uint64_t seed, double t0, const model::TargetArea& target) {

@@ -53,6 +53,9 @@ class SimWorld final : public TruthSource {
 
   /// The next frame that has arrived by now (arrival ≤ time()), or nullptr. Real-time safe.
   [[nodiscard]] const CameraFrame* next_arrived_frame();
+  /// Exposed frames lost because more than kInFlight were on their way (a camera.yaml latency
+  /// beyond kInFlight frame periods, ≈ 44 ms at 360 Hz): the oldest is dropped. Since reset().
+  [[nodiscard]] std::uint64_t frames_dropped() const { return frames_dropped_; }
 
   /// A throw starts at time t0 [s] (the player picks up a dart). Real-time safe.
   void start_throw(std::uint64_t seed, double t0, const model::TargetArea& target);
@@ -96,7 +99,7 @@ class SimWorld final : public TruthSource {
   std::array<CameraFrame, kInFlight> in_flight_{};
   int head_ = 0, count_ = 0;
   CameraFrame delivered_{};
-  std::uint64_t frames_dropped_ = 0;  ///< in-flight queue full (never expected)
+  std::uint64_t frames_dropped_ = 0;  ///< in-flight queue full (camera.yaml latency > 44 ms)
 };
 
 }  // namespace dartcatch::runtime

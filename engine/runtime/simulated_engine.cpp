@@ -6,11 +6,12 @@
 // through an SPSC ring, stamped with the wall-clock time they were handed over (the engine's
 // latency), and wake it at once (frame_handed: wait-free); the simulated player; the truth.
 
-#include <ctime>
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "common/clock.hpp"
 #include "runtime/paced_engine.hpp"
 #include "runtime/rt/spsc_ring.hpp"
 #include "runtime/sim_world.hpp"
@@ -19,12 +20,6 @@
 namespace dartcatch::runtime {
 
 namespace {
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 /// The simulated player pulls the dart out of the board this long after it landed [s].
 constexpr double kPullDelay = 1.0;
@@ -56,8 +51,14 @@ class SimulatedCameras final : public CameraSource {
     while (const CameraFrame* f = world_->sim.next_arrived_frame()) {
       slot_.frame = *f;
       slot_.handed_ns = monotonic_ns();
-      handed = frames_.push(slot_) || handed;
+      if (frames_.push(slot_)) {
+        handed = true;
+      } else {
+        ring_dropped_.store(ring_dropped_.load(std::memory_order_relaxed) + 1,
+                            std::memory_order_relaxed);  // one writer: the control thread
+      }
     }
+    in_flight_dropped_.store(world_->sim.frames_dropped(), std::memory_order_relaxed);
     if (handed) frame_handed();
   }
 
@@ -68,12 +69,18 @@ class SimulatedCameras final : public CameraSource {
     return true;
   }
   [[nodiscard]] bool link_ok() const override { return true; }
+  [[nodiscard]] std::uint64_t frames_dropped() const override {
+    return ring_dropped_.load(std::memory_order_relaxed) +
+           in_flight_dropped_.load(std::memory_order_relaxed);
+  }
 
  private:
   std::shared_ptr<World> world_;
-  SpscRing<TimedFrame, 32> frames_;  ///< control → tracking
-  TimedFrame slot_;                  ///< control thread
-  TimedFrame popped_;                ///< tracking thread
+  SpscRing<TimedFrame, 32> frames_;                  ///< control → tracking
+  TimedFrame slot_;                                  ///< control thread
+  TimedFrame popped_;                                ///< tracking thread
+  std::atomic<std::uint64_t> ring_dropped_{0};       ///< control thread: ring full
+  std::atomic<std::uint64_t> in_flight_dropped_{0};  ///< control thread: the world's count
 };
 
 /// drives.yaml bus.backend: in_process — the world's CiA 402 drives through

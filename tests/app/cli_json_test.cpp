@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -214,18 +215,26 @@ TEST(CliJson, MoveHasEveryKey) {
   const Json& m = j["moves"][0];
   EXPECT_EQ(keys_of(m),
             (Keys{"name", "target", "duration_ms", "max_position_error_mm", "max_angle_error_mrad",
-                  "final_error_mm", "min_cable_force_n", "max_cable_force_n", "max_torque_nm",
-                  "fallbacks", "faults", "slack_ms", "residual_frame_mm", "fault"}));
+                  "final_position_error_mm", "final_angle_error_mrad", "min_cable_force_n",
+                  "max_cable_force_n", "max_torque_nm", "fallbacks", "faults", "slack_ms",
+                  "residual_frame_mm", "fault"}));
   EXPECT_EQ(m["name"], "to 0.1,0.05,0.2");
   EXPECT_EQ(m["target"], Json({0.1, 0.05, 0.2}));
   EXPECT_TRUE(m["fault"].is_string());
   EXPECT_TRUE(m["fallbacks"].is_number_integer());
   EXPECT_TRUE(m["faults"].is_number_integer());
-  expect_numbers(
-      m,
-      {"duration_ms", "max_position_error_mm", "max_angle_error_mrad", "final_error_mm",
-       "min_cable_force_n", "max_cable_force_n", "max_torque_nm", "slack_ms", "residual_frame_mm"},
-      "moves[0]");
+  expect_numbers(m,
+                 {"duration_ms", "max_position_error_mm", "max_angle_error_mrad",
+                  "final_position_error_mm", "final_angle_error_mrad", "min_cable_force_n",
+                  "max_cable_force_n", "max_torque_nm", "slack_ms", "residual_frame_mm"},
+                 "moves[0]");
+  // Translation [mm] and rotation [mrad] apart (they were once summed as one "mm"): 50 ms into
+  // the move from home to (0.1 m, 0.05 m, 0.2 rad) the board is still short of both.
+  const double xy = m["final_position_error_mm"], phi = m["final_angle_error_mrad"];
+  EXPECT_GT(xy, 90.0);
+  EXPECT_LE(xy, std::hypot(100.0, 50.0) + 0.1);
+  EXPECT_GT(phi, 100.0);
+  EXPECT_LE(phi, 200.1);
 }
 
 TEST(CliJson, RtLatencyHasEveryKey) {

@@ -1,5 +1,6 @@
 // dartcatch-cli export / replay as a user runs them (child process): results, exit status, and
-// bad input refused with a message naming it and nothing overwritten.
+// bad input refused with a message naming it and nothing overwritten; the session log of a
+// realtime run.
 
 #include <gtest/gtest.h>
 
@@ -101,6 +102,37 @@ TEST(CliLog, SimulateAndRealtimeNameABadTargetOrProfile) {
     EXPECT_EQ(r.status, 2) << command;
     EXPECT_NE(r.err.find("unknown profile 'champion': one of amateur"), std::string::npos) << r.err;
   }
+}
+
+// A realtime session writes its session log beside its throw logs (--log DIR): time-stamped
+// lines with levels, from the engine's set-up to its stop; the console shows info and up as
+// "realtime: …" (--log-level warn hides them there, never in the file).
+TEST(CliLog, RealtimeWritesItsSessionLogBesideTheThrowLogs) {
+  const test_log::TempDir dir("cli_session_log");
+  const fs::path logs = dir.path / "logs";
+  CliRun r = cli(dir, "realtime --seconds 1 --log " + logs.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = slurp(logs / "session.log");
+  for (const char* line : {"] [debug] session log ", "] [info] embedded simulator",
+                           "] [info] engine started: 1 s at T20, a simulated throw every 3 s",
+                           "] [info] engine stopped after "}) {
+    EXPECT_NE(text.find(line), std::string::npos) << "missing '" << line << "' in\n" << text;
+  }
+  EXPECT_EQ(text.front(), '[') << "each line starts with its time stamp";
+  EXPECT_NE(r.err.find("realtime: engine started"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("session log "), std::string::npos) << "debug is not on the console";
+
+  // A second session appends; the console at warn shows none of the info lines.
+  r = cli(dir, "--log-level warn realtime --seconds 1 --log " + logs.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("engine started"), std::string::npos) << r.err;
+  const std::string twice = slurp(logs / "session.log");
+  EXPECT_GT(twice.size(), text.size());
+  EXPECT_NE(twice.find("engine started", text.size()), std::string::npos);
+  // A bad level is refused by name.
+  r = cli(dir, "--log-level loud realtime --seconds 1");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--log-level"), std::string::npos) << r.err;
 }
 
 }  // namespace

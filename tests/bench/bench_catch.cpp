@@ -6,21 +6,14 @@
 
 #include <benchmark/benchmark.h>
 
-#include <ctime>
-
 #include "bench/bench_util.hpp"
+#include "common/clock.hpp"
 #include "config/config.hpp"
 #include "runtime/catch_loop.hpp"
 #include "runtime/drive_master.hpp"
 
 namespace dartcatch {
 namespace {
-
-double cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 void BM_catch_throw(benchmark::State& state) {
   const config::Config cfg = config::load_config();
@@ -29,9 +22,9 @@ void BM_catch_throw(benchmark::State& state) {
   std::uint64_t seed = 1;
   for (auto _ : state) {
     runtime::CatchLoop loop(cfg, {});
-    const double c0 = cpu_seconds();
+    const double c0 = thread_cpu_seconds();
     const runtime::ThrowReport r = loop.run_throw(t20, seed++);
-    cpu += cpu_seconds() - c0;
+    cpu += thread_cpu_seconds() - c0;
     simulated += loop.time();
     benchmark::DoNotOptimize(r.hit);
   }
@@ -89,7 +82,7 @@ void BM_sim_world_throw(benchmark::State& state) {
     world.reset(cfg.runtime.home, seed);
     const CableVector holding = -cfg.robot.winch_ratio * world.plant().cable_force();
     world.start_throw(seed++, 0.05, t20);
-    const double c0 = cpu_seconds();
+    const double c0 = thread_cpu_seconds();
     int frames = 0;
     while (world.time() < 2.0) {
       master.feedback(world.feedback());
@@ -97,7 +90,7 @@ void BM_sim_world_throw(benchmark::State& state) {
       world.advance(rx);
       while (world.next_arrived_frame() != nullptr) ++frames;
     }
-    cpu += cpu_seconds() - c0;
+    cpu += thread_cpu_seconds() - c0;
     simulated += world.time();
     benchmark::DoNotOptimize(frames);
   }

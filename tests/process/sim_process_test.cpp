@@ -29,6 +29,7 @@
 #include "config/config.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
 #include "io/drive_bus/wire.hpp"
+#include "io/endpoint.hpp"
 #include "io/natnet/client.hpp"
 #include "support/test_config.hpp"
 

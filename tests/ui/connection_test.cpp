@@ -112,6 +112,7 @@ class ConnectionTest : public QObject {
         {"10.0.0.5:65536", "not in 1–65535"},
         {"10.0.0.5:abc", "port 'abc'"},
         {"10.0.0.5:", "port ''"},
+        {"localhost:1510", "host names are not resolved"},
     };
     for (const auto& [text, reason] : bad) {
       why.clear();

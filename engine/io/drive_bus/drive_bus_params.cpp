@@ -1,18 +1,10 @@
 #include "io/drive_bus/drive_bus_params.hpp"
 
-#include <arpa/inet.h>
-
 #include <stdexcept>
 
-namespace dartcatch::io {
+#include "io/endpoint.hpp"
 
-std::uint32_t parse_ipv4(const std::string& text) {
-  in_addr a{};
-  if (inet_pton(AF_INET, text.c_str(), &a) != 1) {
-    throw std::invalid_argument("'" + text + "' is not an IPv4 address (e.g. 127.0.0.1)");
-  }
-  return a.s_addr;
-}
+namespace dartcatch::io {
 
 DriveBusParams parse_drive_bus_params(const ConfigNode& node) {
   DriveBusParams p;

@@ -31,7 +31,4 @@ struct DriveBusParams {
 /// Reads the `bus` section of drives.yaml; throws ConfigError naming file, key and range.
 [[nodiscard]] DriveBusParams parse_drive_bus_params(const ConfigNode& node);
 
-/// An IPv4 dotted quad → address in network byte order; throws std::invalid_argument.
-[[nodiscard]] std::uint32_t parse_ipv4(const std::string& text);
-
 }  // namespace dartcatch::io

@@ -14,6 +14,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/clock.hpp"
+#include "io/endpoint.hpp"
+
 namespace dartcatch::io {
 namespace {
 
@@ -21,12 +24,6 @@ std::string ip_text(std::uint32_t address) {
   char ip[INET_ADDRSTRLEN] = {};
   inet_ntop(AF_INET, &address, ip, sizeof(ip));
   return ip;
-}
-
-std::int64_t now_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
 }
 
 /// Waits up to `ns` for the socket to become readable (ppoll; no allocation).
@@ -179,9 +176,9 @@ BusStatus UdpDriveBus::exchange(const cia402::RxArray& rx, cia402::TxArray& tx) 
   bool got = drain();
   if (params_.reply_wait > 0.0 && !send_failed) {
     // Optional lockstep over UDP: wait (bounded) for the reply to this very command.
-    const std::int64_t deadline = now_ns() + to_ns(params_.reply_wait);
+    const std::int64_t deadline = monotonic_ns() + to_ns(params_.reply_wait);
     while (!(have_feedback_ && last_header_.ack == sequence_)) {
-      if (!wait_readable(socket_.fd(), deadline - now_ns())) break;
+      if (!wait_readable(socket_.fd(), deadline - monotonic_ns())) break;
       got = drain() || got;
     }
   }
@@ -221,7 +218,7 @@ bool UdpDrivePeer::wait(double timeout_s) const {
 
 bool UdpDrivePeer::receive(cia402::RxArray& rx, double timeout_s) {
   if (timeout_s > 0.0) (void)wait(timeout_s);
-  return receive_at(rx, now_ns());
+  return receive_at(rx, monotonic_ns());
 }
 
 bool UdpDrivePeer::receive_at(cia402::RxArray& rx, std::int64_t now) {

@@ -15,6 +15,9 @@
 #include <string>
 #include <string_view>
 
+#include "common/clock.hpp"
+#include "common/session_log.hpp"
+#include "io/endpoint.hpp"
 #include "io/natnet/codec.hpp"
 
 namespace dartcatch::io::natnet {
@@ -24,14 +27,6 @@ constexpr std::size_t kTxSize = 512;
 constexpr std::int64_t kMaxEchoAge = 5'000'000'000;  ///< echo replies older than 5 s are bogus
 
 std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(seconds * 1e9); }
-
-std::uint32_t parse_ipv4(const std::string& s) {
-  in_addr a{};
-  if (inet_pton(AF_INET, s.c_str(), &a) != 1) {
-    throw std::runtime_error("natnet: '" + s + "' is not an IPv4 address");
-  }
-  return a.s_addr;
-}
 
 [[noreturn]] void throw_errno(const std::string& what) {
   throw std::runtime_error("natnet: " + what + ": " + std::strerror(errno));
@@ -94,11 +89,6 @@ bool parse_bitstream_reply(std::string_view text, Version& v) {
 }
 
 }  // namespace
-
-std::int64_t NatNetClient::now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
-      .count();
-}
 
 NatNetClient::NatNetClient(const NatNetParams& params)
     : params_(params),
@@ -166,7 +156,7 @@ void NatNetClient::service_timers(std::int64_t now) {
     next_keepalive_ns_ = now + to_ns(params_.keepalive_interval);
   }
   if (connected_ && clock_.frequency() != 0 && now >= next_echo_ns_) {
-    const auto t0 = static_cast<std::uint64_t>(now_ns());
+    const auto t0 = static_cast<std::uint64_t>(monotonic_ns());
     if (send_command(encode_echo_request(t0, tx))) {
       ++stats_.echoes_sent;
       echo_sent_[static_cast<std::size_t>(next_echo_slot_)] = t0;
@@ -424,7 +414,7 @@ int NatNetClient::receive(int fd, int budget, Frame& frame, FrameTime& time, boo
       return -1;
     }
     ++used;
-    const std::int64_t arrival = now_ns();
+    const std::int64_t arrival = monotonic_ns();
     const DatagramSource source{from.sin_addr.s_addr, ntohs(from.sin_port), fd == command_fd_};
     if (static_cast<std::size_t>(n) > kMaxDatagram) {  // MSG_TRUNC: the real length
       ++stats_.datagrams;
@@ -443,7 +433,7 @@ int NatNetClient::receive(int fd, int budget, Frame& frame, FrameTime& time, boo
 }
 
 ConnectStatus NatNetClient::connect() {
-  const std::int64_t start = now_ns();
+  const std::int64_t start = monotonic_ns();
   const std::int64_t deadline = start + to_ns(params_.connect_timeout);
   const std::span<std::uint8_t> tx(tx_.get(), kTxSize);
   begin_connect();
@@ -451,14 +441,29 @@ ConnectStatus NatNetClient::connect() {
   std::int64_t next_request = 0;
   int requests_left = 3;
   // The version is settled when connect() returns: a late "Bitstream" reply changes nothing.
+  // The session log hears of it (connect() runs on the receiver thread, never per frame).
   auto settled = [this](ConnectStatus s) {
     bitstream_pending_ = false;
     request_outstanding_ = false;
+    const std::string server = params_.server_address + ":" + std::to_string(params_.command_port);
+    if (s == ConnectStatus::kConnected) {
+      spdlog::info("NatNet: connected to {} ({} {}.{}), bitstream {}.{}, {}", server,
+                   server_info_.name(), server_info_.application_version.major,
+                   server_info_.application_version.minor, bitstream_.major, bitstream_.minor,
+                   params_.transport == Transport::kMulticast
+                       ? "multicast " + params_.multicast_group
+                       : std::string("unicast"));
+    } else if (s == ConnectStatus::kTimeout) {
+      spdlog::warn("NatNet: no server answered at {} within {} s", server, params_.connect_timeout);
+    } else {
+      spdlog::warn("NatNet: socket error while connecting to {}: {}", server,
+                   std::strerror(stats_.last_errno));
+    }
     return s;
   };
   // Bounded: one iteration per datagram or per retry period until the deadline.
   for (int iter = 0; iter < 1'000'000; ++iter) {
-    const std::int64_t now = now_ns();
+    const std::int64_t now = monotonic_ns();
     if (connected_ && !bitstream_pending_) return settled(ConnectStatus::kConnected);
     if (now >= deadline) {
       return settled(connected_ ? ConnectStatus::kConnected : ConnectStatus::kTimeout);
@@ -507,12 +512,12 @@ int NatNetClient::wait(::pollfd* fds, std::int64_t timeout_ns) {
 }
 
 PollStatus NatNetClient::poll(std::chrono::nanoseconds timeout, Frame& frame, FrameTime& time) {
-  const std::int64_t deadline = now_ns() + timeout.count();
+  const std::int64_t deadline = monotonic_ns() + timeout.count();
   int budget = params_.max_datagrams_per_poll;
   // Bounded: every pass either receives ≥ 1 datagram (budget), or waits until the next timer
   // or the deadline; the timers are ≥ 10 ms apart (natnet.yaml ranges).
   for (int pass = 0; pass < params_.max_datagrams_per_poll + 4096; ++pass) {
-    const std::int64_t now = now_ns();
+    const std::int64_t now = monotonic_ns();
     service_timers(now);
     if (now >= deadline || budget <= 0) {
       return reconnect_needed_ ? PollStatus::kReconnectNeeded : PollStatus::kTimeout;

@@ -101,8 +101,6 @@ struct ClientStats {
 
 class NatNetClient {
  public:
-  using Clock = std::chrono::steady_clock;
-
   explicit NatNetClient(const NatNetParams& params);
   ~NatNetClient();
   NatNetClient(const NatNetClient&) = delete;
@@ -123,7 +121,7 @@ class NatNetClient {
   /// Waits up to `timeout` for the next frame. Never allocates or throws.
   [[nodiscard]] PollStatus poll(std::chrono::nanoseconds timeout, Frame& frame, FrameTime& time);
 
-  /// Handles one received datagram from `source` that arrived at `arrival_ns` (steady_clock).
+  /// Handles one received datagram from `source` that arrived at `arrival_ns` (monotonic_ns()).
   /// Returns true if it was a new frame, then in `frame`/`time`. Public for the tests and the
   /// fuzz target; poll() calls it.
   bool handle_datagram(std::span<const std::uint8_t> datagram, const DatagramSource& source,
@@ -147,8 +145,6 @@ class NatNetClient {
   /// Local ports actually bound (the command socket's is ephemeral).
   [[nodiscard]] std::uint16_t local_command_port() const { return local_command_port_; }
   [[nodiscard]] std::uint16_t local_data_port() const { return local_data_port_; }
-
-  [[nodiscard]] static std::int64_t now_ns();
 
  private:
   static constexpr int kEchoSlots = 8;  ///< echo requests remembered for matching replies

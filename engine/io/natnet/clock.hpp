@@ -1,6 +1,6 @@
 #pragma once
 // Conversion of the NatNet server's tick stamps to the engine's one monotonic clock
-// (std::chrono::steady_clock, int64 nanoseconds). Model and error budget: docs/natnet.md
+// (common/clock.hpp monotonic_ns(), int64 nanoseconds). Model and error budget: docs/natnet.md
 // "Clock conversion".
 //
 // Two estimates of a frame's mid-exposure time t_j on the local clock:

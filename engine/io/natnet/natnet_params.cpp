@@ -1,22 +1,20 @@
 #include "io/natnet/natnet_params.hpp"
 
-#include <arpa/inet.h>
-
 #include <Eigen/LU>
+#include <stdexcept>
 #include <string_view>
+
+#include "io/endpoint.hpp"
 
 namespace dartcatch::io::natnet {
 namespace {
 
 std::string ipv4(const ConfigNode& node, std::string_view key, bool multicast) {
-  const std::string s = node.text(key);
-  in_addr a{};
-  if (inet_pton(AF_INET, s.c_str(), &a) != 1) {
-    throw node.error(key, "'" + s + "' is not an IPv4 address (a.b.c.d)");
-  }
-  const std::uint32_t host = ntohl(a.s_addr);
-  if (multicast && (host >> 28) != 0xE) {
-    throw node.error(key, "'" + s + "' is not a multicast address (224.0.0.0 … 239.255.255.255)");
+  std::string s = node.text(key);
+  try {
+    (void)(multicast ? parse_ipv4_multicast(s) : parse_ipv4(s));
+  } catch (const std::invalid_argument& e) {
+    throw node.error(key, e.what());
   }
   return s;
 }

@@ -1,24 +1,6 @@
 #include "runtime/rt/periodic_clock.hpp"
 
-#include <cerrno>
-#include <ctime>
-
 namespace dartcatch::runtime {
-
-std::int64_t monotonic_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-void sleep_until_ns(std::int64_t deadline_ns) noexcept {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(deadline_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(deadline_ns % 1'000'000'000);
-  // TIMER_ABSTIME: a signal that interrupts the sleep does not stretch it; just sleep again.
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
 
 std::string_view to_string(OverrunPolicy policy) noexcept {
   switch (policy) {

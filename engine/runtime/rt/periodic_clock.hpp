@@ -28,13 +28,9 @@
 #include <cstdint>
 #include <string_view>
 
-namespace dartcatch::runtime {
+#include "common/clock.hpp"  // monotonic_ns, sleep_until_ns: the one clock
 
-/// CLOCK_MONOTONIC now [ns]. Real-time safe (vDSO, no system call on x86-64 Linux).
-[[nodiscard]] std::int64_t monotonic_ns() noexcept;
-/// Sleeps until CLOCK_MONOTONIC reaches `deadline_ns` (returns at once if it already has).
-/// Real-time safe (a blocking system call, but no allocation and no lock).
-void sleep_until_ns(std::int64_t deadline_ns) noexcept;
+namespace dartcatch::runtime {
 
 enum class OverrunPolicy {
   kSkip,     ///< re-align to the grid, count skipped grid points (the real-time control cycle)

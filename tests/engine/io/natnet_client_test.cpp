@@ -170,7 +170,7 @@ TEST(NatNetClient, LostStreamIsCountedAndReconnects) {
 TEST(NatNetClient, BadAddressesThrowAtConstruction) {
   NatNetParams p = test_params();
   p.server_address = "not-an-ip";
-  EXPECT_THROW(NatNetClient c(p), std::runtime_error);
+  EXPECT_THROW(NatNetClient c(p), std::invalid_argument);
   p = test_params();
   p.local_address = "10.255.255.1";  // not an address of this host: bind fails
   EXPECT_THROW(NatNetClient c(p), std::runtime_error);

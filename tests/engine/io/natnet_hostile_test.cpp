@@ -224,7 +224,7 @@ struct HandFed {
   std::uint32_t server = htonl(INADDR_LOOPBACK);
   std::unique_ptr<Frame> frame = std::make_unique<Frame>();
   FrameTime time;
-  bool feed(std::span<const std::uint8_t> d, std::int64_t arrival_ns = NatNetClient::now_ns()) {
+  bool feed(std::span<const std::uint8_t> d, std::int64_t arrival_ns = monotonic_ns()) {
     return client.handle_datagram(d, server, arrival_ns, *frame, time);
   }
 };

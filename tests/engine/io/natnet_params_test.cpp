@@ -68,8 +68,9 @@ TEST(NatNetParams, ErrorsNameKeyAndReason) {
   const std::string y = valid_yaml();
   EXPECT_NE(error_of(replaced(y, "192.168.0.106", "motive.local")).find("'server'"),
             std::string::npos);
-  EXPECT_NE(error_of(replaced(y, "239.255.42.99", "192.168.0.1")).find("not a multicast"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(replaced(y, "239.255.42.99", "192.168.0.1")).find("not an IPv4 multicast group"),
+      std::string::npos);
   EXPECT_NE(error_of(replaced(y, "data_port: 1511", "data_port: 70000")).find("data_port"),
             std::string::npos);
   EXPECT_NE(error_of(replaced(y, "transport: multicast", "transport: tcp")).find("transport"),

@@ -35,7 +35,7 @@ ConnectStatus connect(NatNetServer& server, NatNetClient& client) {
   std::atomic<bool> done{false};
   std::thread t([&] {
     while (!done) {
-      (void)server.poll_commands(NatNetClient::now_ns());
+      (void)server.poll_commands(monotonic_ns());
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
   });
@@ -50,7 +50,7 @@ bool deliver(NatNetServer& server, NatNetClient& client, const CameraFrame& in,
              std::int64_t transmit_ns, Frame& out, FrameTime& time) {
   if (server.publish(in, transmit_ns) < 1) return false;
   for (int k = 0; k < 50; ++k) {
-    (void)server.poll_commands(NatNetClient::now_ns());
+    (void)server.poll_commands(monotonic_ns());
     if (client.poll(milliseconds(20), out, time) == PollStatus::kFrame) return true;
   }
   return false;
@@ -170,7 +170,7 @@ TEST(NatNetServer, ClientsAreForgottenOnDisconnectAndAfterSilence) {
     EXPECT_EQ(server.client_count(), 1);
   }
   // No NAT_DISCONNECT from this client: it is dropped after client_timeout.
-  const std::int64_t now = NatNetClient::now_ns();
+  const std::int64_t now = monotonic_ns();
   (void)server.poll_commands(now + 100'000'000);
   EXPECT_EQ(server.client_count(), 1);
   (void)server.poll_commands(now + 300'000'000);
@@ -191,7 +191,7 @@ TEST(NatNetServer, ClientsAreForgottenOnDisconnectAndAfterSilence) {
   (void)::sendto(fd, buf.data(), n, 0, reinterpret_cast<sockaddr*>(&to), sizeof(to));
   ::close(fd);
   std::this_thread::sleep_for(milliseconds(20));
-  (void)server.poll_commands(NatNetClient::now_ns());
+  (void)server.poll_commands(monotonic_ns());
   EXPECT_EQ(server.client_count(), 1);
   EXPECT_EQ(server.stats().disconnects, 1u);
 }

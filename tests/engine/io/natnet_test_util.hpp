@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/clock.hpp"
 #include "io/natnet/byte_io.hpp"
 #include "io/natnet/client.hpp"
 #include "io/natnet/codec.hpp"
@@ -366,11 +367,6 @@ class LoopbackServer {
     p.client_timeout = 1000.0;
     return p;
   }
-  static std::int64_t now_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::steady_clock::now().time_since_epoch())
-        .count();
-  }
   void send_frame(int index) {
     Frame& f = frame_;
     f.clear();
@@ -384,7 +380,7 @@ class LoopbackServer {
       m.params = kMarkerPointCloudSolved | kMarkerHasModel;
       m.residual = 0.0002f;
     }
-    const std::int64_t now = now_ns();
+    const std::int64_t now = monotonic_ns();
     f.suffix.timestamp = index / opt_.rate_hz;
     f.suffix.transmit_ticks = server_.ticks_at(now);
     f.suffix.data_received_ticks =
@@ -394,16 +390,16 @@ class LoopbackServer {
     if (server_.publish(f) > 0) ++frames_sent;
   }
   void run() {
-    const std::int64_t start = now_ns();
+    const std::int64_t start = monotonic_ns();
     const auto period = static_cast<std::int64_t>(1e9 / opt_.rate_hz);
     std::int64_t next_frame = 0;
     int index = 0;
-    while (!stop_ && now_ns() - start < static_cast<std::int64_t>(opt_.max_run_time * 1e9)) {
+    while (!stop_ && monotonic_ns() - start < static_cast<std::int64_t>(opt_.max_run_time * 1e9)) {
       std::this_thread::sleep_for(std::chrono::microseconds(100));
       std::lock_guard<std::mutex> lock(mutex_);
-      while (server_.poll_commands(now_ns(), 1) > 0) {
+      while (server_.poll_commands(monotonic_ns(), 1) > 0) {
       }  // one datagram per call: echo replies carry the server clock at their handling
-      const std::int64_t now = now_ns();
+      const std::int64_t now = monotonic_ns();
       if (server_.client_count() > 0 && !paused_ && now >= next_frame) {
         send_frame(index++);
         next_frame = (next_frame == 0 ? now : next_frame) + period;

@@ -10,8 +10,10 @@
 #include <cmath>
 #include <string>
 
+#include "motion/trajectory_generator.hpp"
 #include "runtime/monte_carlo.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/recorded_throw.hpp"
 #include "support/test_config.hpp"
 
 namespace dartcatch::runtime {
@@ -20,6 +22,33 @@ namespace {
 const model::TargetArea kT20{model::Ring::kTriple, 20};
 
 double cfg_sample_time() { return test::shipped_config().controller.sample_time; }
+
+// The log's otg_status is the generator's real status (it was once always written 0): a caught
+// throw's log is finished at rest before the catch, working while the board moves there, and
+// finished again once the generator has reached the set-point — and working exactly in the rows
+// where the generator's output moves.
+TEST(CatchLoop, LogHasTheGeneratorsStatusPerCycle) {
+  const io::ThrowLog log = test::record_catch_loop_throw(kT20, 3);
+  ASSERT_FALSE(log.cycles.empty());
+  const auto working = static_cast<std::uint8_t>(motion::OtgStatus::kWorking);
+  const auto finished = static_cast<std::uint8_t>(motion::OtgStatus::kFinished);
+  std::size_t n_working = 0, n_finished = 0, changes = 0, moving_while_finished = 0;
+  for (std::size_t k = 0; k < log.cycles.size(); ++k) {
+    const io::CycleSample& c = log.cycles[k];
+    ASSERT_TRUE(c.otg_status == working || c.otg_status == finished)
+        << "row " << k << ": otg_status " << int{c.otg_status};
+    n_working += c.otg_status == working;
+    n_finished += c.otg_status == finished;
+    if (k > 0) changes += c.otg_status != log.cycles[k - 1].otg_status;
+    const double speed = std::abs(c.otg_vel[0]) + std::abs(c.otg_vel[1]) + std::abs(c.otg_vel[2]);
+    if (c.otg_status == finished && speed != 0.0) ++moving_while_finished;
+  }
+  EXPECT_EQ(log.cycles.front().otg_status, finished) << "armed at rest";
+  EXPECT_GT(n_working, 400u) << "a catch move lasts ≥ 50 ms at 8 kHz";
+  EXPECT_GT(n_finished, 0u);
+  EXPECT_GE(changes, 2u) << "rest → move → rest";
+  EXPECT_EQ(moving_while_finished, 0u) << "finished means the output is (x_set, 0, 0)";
+}
 
 /// Runs `seconds` of cycles; returns the smallest plant cable force seen [N] and counts the
 /// cycles with a slack cable in `slack` (if given).
