@@ -39,6 +39,9 @@ add_library(dartcatch::io ALIAS dartcatch_io)
 # tracking/ (the estimator is judged on it); uses io's transports (the in-process drive bus sits
 # beside the UDP one, the simulator's NatNet server).
 dartcatch_engine_library(dartcatch_sim sim dartcatch_model dartcatch_io)
+# The shipped simulated worlds (sim/world.hpp, docs/simulator.md "Worlds").
+target_compile_definitions(dartcatch_sim PRIVATE
+  DARTCATCH_WORLDS_DIR="${PROJECT_SOURCE_DIR}/resources/worlds")
 # Real-time primitives (engine/runtime/rt/, docs/runtime.md): bootstrap, periodic clock,
 # histograms, mailbox, ring, threads; and the runtime layer's parameters (runtime.yaml,
 # realtime.yaml). Below config/ so that config::Config can hold their parameters; part of the

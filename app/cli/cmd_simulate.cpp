@@ -21,6 +21,7 @@
 #include "io/log/throw_log.hpp"
 #include "runtime/engine_api.hpp"
 #include "runtime/monte_carlo.hpp"
+#include "sim/world.hpp"
 
 namespace dartcatch::cli {
 
@@ -34,14 +35,15 @@ Json median_p95(double median, double p95, double scale) {
 }
 
 void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::ThrowReport>& r,
-                const std::string& target, const std::string& profile, std::uint64_t seed,
-                bool detail, double wall) {
+                const std::string& target, const std::string& profile, const std::string& world,
+                std::uint64_t seed, bool detail, double wall) {
   Json j;
   j["throws"] = s.throws;
   j["hits"] = s.hits;
   j["hit_rate"] = num(s.hit_rate);
   j["target"] = target;
   j["profile"] = profile;
+  j["world"] = world;
   j["seed"] = seed;
   j["impacted"] = s.impacted;
   j["faults"] = s.faults;
@@ -105,10 +107,10 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
 }
 
 void print_table(const runtime::MonteCarloSummary& s, const std::string& target,
-                 const std::string& profile, double wall) {
+                 const std::string& profile, const std::string& world, double wall) {
   auto ms = [](double v) { return std::isfinite(v) ? v * 1e3 : NAN; };
-  std::printf("%d throws at %s, profile %s (%.1f s wall)\n", s.throws, target.c_str(),
-              profile.c_str(), wall);
+  std::printf("%d throws at %s, profile %s, world %s (%.1f s wall)\n", s.throws, target.c_str(),
+              profile.c_str(), world.c_str(), wall);
   std::printf("  hits                      %d (%.1f %%), on the board %d, faults %d\n", s.hits,
               100.0 * s.hit_rate, s.impacted, s.faults);
   std::printf("  %-34s %9s %9s\n", "", "median", "p95");
@@ -164,6 +166,7 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     std::uint64_t seed = 1;
     std::string profile = "amateur";
     std::string plant = "elastic";
+    std::string world = "nominal";
     std::string shaper;
     std::string json;
     std::string log;
@@ -188,6 +191,7 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--plant", opt->plant, "simulated robot: elastic or rigid")
       ->check(CLI::IsMember({"elastic", "rigid"}))
       ->capture_default_str();
+  add_world_option(cmd, opt->world);
   cmd->add_option("--shaper", opt->shaper,
                   "input shaper instead of shaper.yaml's: none, notch, zv, zvd, ei, robust")
       ->check(CLI::IsMember({"none", "notch", "zv", "zvd", "ei", "robust"}));
@@ -244,6 +248,11 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     mo.seed = opt->seed;
     mo.profile = opt->profile;
     mo.plant = opt->plant == "rigid" ? sim::PlantKind::kRigid : sim::PlantKind::kElastic;
+    try {
+      mo.world = sim::load_world(opt->world);
+    } catch (const ConfigError& e) {
+      fail(std::string("--world: ") + e.what());
+    }
     mo.threads = opt->threads;
     std::unique_ptr<io::FlightRecorder> recorder;
     if (!opt->log.empty()) {
@@ -276,9 +285,9 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     const runtime::MonteCarloSummary s = runtime::summarise(reports);
     const std::string name = model::to_string(*target);
     if (opt->json == "-") {
-      print_json(s, reports, name, opt->profile, opt->seed, opt->detail, wall);
+      print_json(s, reports, name, opt->profile, opt->world, opt->seed, opt->detail, wall);
     } else {
-      print_table(s, name, opt->profile, wall);
+      print_table(s, name, opt->profile, opt->world, wall);
     }
   });
 }

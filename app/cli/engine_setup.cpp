@@ -11,10 +11,18 @@
 
 namespace dartcatch::cli {
 
+void add_world_option(CLI::App* cmd, std::string& world) {
+  cmd->add_option("--world", world,
+                  "simulated world: nominal, typical_lab, rough_lab (resources/worlds) or a world "
+                  "file; the engine keeps its configuration (docs/simulator.md \"Worlds\")")
+      ->capture_default_str();
+}
+
 void add_engine_options(CLI::App* cmd, EngineChoice& choice) {
   cmd->add_option("--seed", choice.seed, "seed of the simulator")->capture_default_str();
   cmd->add_option("--profile", choice.profile, "thrower profile of the simulator")
       ->capture_default_str();
+  add_world_option(cmd, choice.world);
   cmd->add_option("--camera", choice.camera,
                   "robot: NatNet camera server IPv4[:PORT] (Motive, dartcatch-sim); with --camera "
                   "or --drives the engine drives an external robot and nobody is simulated");
@@ -43,6 +51,10 @@ std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,
     cfg.runtime.camera_source = runtime::CameraSourceKind::kNatNet;
   }
   const bool simulated = cfg.runtime.camera_source == runtime::CameraSourceKind::kSimulated;
+  if (!simulated && choice.world != "nominal") {
+    throw std::runtime_error("--world " + choice.world +
+                             ": a simulated world needs the embedded simulator, not a robot");
+  }
   if (simulated) {
     if (const std::string e = profile_error(choice.profile, cfg); !e.empty()) {
       throw std::runtime_error(e);
@@ -51,6 +63,7 @@ std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,
   runtime::EngineOptions o;
   o.seed = choice.seed;
   o.profile = choice.profile;
+  o.world = choice.world;
   o.camera_server = choice.camera;
   o.camera_multicast = choice.multicast;
   o.drive_peer = choice.drives;

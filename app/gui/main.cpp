@@ -1,6 +1,7 @@
 // dartcatch: the operator application (docs/operator-app.md), on the embedded simulator or a
 // robot (an external NatNet camera server and UDP drive bus, e.g. dartcatch-sim).
-//   dartcatch [--config DIR] [--no-gl] [--profile NAME] [--seed N] [--auto-throw]
+//   dartcatch [--config DIR] [--no-gl] [--profile NAME] [--seed N] [--world NAME|FILE]
+//             [--auto-throw]
 //             [--enable] [--arm AREA] [--log DIR] [--screenshot FILE --quit-after S]
 //             [--camera HOST[:PORT] [--multicast GROUP]] [--drives HOST[:PORT]] [--simulator]
 //             [--replay DIR] [--size WxH] [--fps-report S [--hide-plots | --hide-3d]]
@@ -155,6 +156,11 @@ int main(int argc, char** argv) {
   const QCommandLineOption no_gl("no-gl", "Never use OpenGL: the 2D QPainter view.");
   const QCommandLineOption profile("profile", "Simulated thrower profile.", "NAME", "amateur");
   const QCommandLineOption seed("seed", "Seed of the simulation.", "N", "1");
+  const QCommandLineOption world(
+      "world",
+      "Simulated world: nominal, typical_lab, rough_lab (resources/worlds) or a world file; the "
+      "engine keeps its configuration (docs/simulator.md \"Worlds\").",
+      "NAME|FILE", "nominal");
   const QCommandLineOption auto_throw("auto-throw", "Start with a throw every few seconds.");
   const QCommandLineOption log_dir("log", "Flight recorder folder (throw logs).", "DIR");
   const QCommandLineOption shot(
@@ -190,9 +196,9 @@ int main(int argc, char** argv) {
       "Multisampling of the 3D view: N samples, 0 = off (default: off on a software "
       "renderer such as Mesa llvmpipe, 4 on a GPU).",
       "N");
-  cli.addOptions({samples, config_opt, no_gl,  profile,    seed,       auto_throw, log_dir,
-                  shot,    quit,       camera, multicast,  drives,     simulator,  enable,
-                  arm_at,  replay,     size,   fps_report, hide_plots, hide_3d});
+  cli.addOptions({samples, config_opt, no_gl,  profile, seed,       world,      auto_throw,
+                  log_dir, shot,       quit,   camera,  multicast,  drives,     simulator,
+                  enable,  arm_at,     replay, size,    fps_report, hide_plots, hide_3d});
   cli.process(app);
   const auto usage_error = [](const QString& what) {
     std::fprintf(stderr, "dartcatch: %s\n", qPrintable(what));
@@ -257,6 +263,7 @@ int main(int argc, char** argv) {
   runtime::SimulatedEngineOptions options;
   options.seed = cli.value(seed).toULongLong();
   options.profile = cli.value(profile).toStdString();
+  options.world = cli.value(world).toStdString();
   options.auto_throw = cli.isSet(auto_throw);
   options.log_folder = cli.value(log_dir).toStdString();
   try {  // the window's session log: DIR/session.log beside its throw logs, stderr at info

@@ -45,6 +45,7 @@
 #include "runtime/rt/bootstrap.hpp"
 #include "runtime/sim_world.hpp"
 #include "sim/cia402_drive.hpp"
+#include "sim/world.hpp"
 
 namespace {
 
@@ -61,6 +62,7 @@ struct Options {
   int natnet_port = -1;  ///< −1: natnet.yaml command_port
   std::string multicast;
   std::string profile = "amateur";
+  std::string world = "nominal";
   std::uint64_t seed = 1;
   double throw_every = 0.0;
   std::string target = "T20";
@@ -159,7 +161,7 @@ int run(const Options& opt) {
   std::sort(faults.begin(), faults.end(),
             [](const TimedFault& a, const TimedFault& b) { return a.time < b.time; });
 
-  runtime::SimWorld world(config, plant, opt.profile, opt.seed);
+  runtime::SimWorld world(config, plant, opt.profile, opt.seed, sim::load_world(opt.world));
   check_session_timing(config, world.sample_time());
   io::DriveBusParams bus = config.drive_bus;
   if (opt.engine_port >= 0) bus.local_port = static_cast<std::uint16_t>(opt.engine_port);
@@ -188,10 +190,10 @@ int run(const Options& opt) {
   }
   std::printf(
       "dartcatch-sim: drives on udp %s:%u, engine %s:%s (one session at a time, takeover after "
-      "%g s of silence), plant %s, pace %s\n",
+      "%g s of silence), plant %s, world %s, pace %s\n",
       bus.peer_host.c_str(), static_cast<unsigned>(peer.port()), bus.local_host.c_str(),
       bus.local_port == 0 ? "any" : std::to_string(bus.local_port).c_str(), bus.session_timeout,
-      opt.plant.c_str(), opt.pace.c_str());
+      opt.plant.c_str(), world.world_name().c_str(), opt.pace.c_str());
   std::printf(
       "dartcatch-sim: natnet on udp %s:%u (command), %s\n", natnet.address.c_str(),
       static_cast<unsigned>(server.command_port()),
@@ -361,6 +363,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ValidIPV4);
   app.add_option("--profile", opt.profile, "thrower profile (thrower.yaml)")->capture_default_str();
   app.add_option("--seed", opt.seed, "random seed (cameras, throws)")->capture_default_str();
+  app.add_option("--world", opt.world,
+                 "simulated world: nominal, typical_lab, rough_lab (resources/worlds) or a world "
+                 "file (docs/simulator.md \"Worlds\")")
+      ->capture_default_str();
   app.add_option("--throw-every", opt.throw_every,
                  "start a throw every this many seconds (0 = never)")
       ->check(CLI::Range(0.0, 3600.0))

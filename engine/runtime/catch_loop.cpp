@@ -17,7 +17,7 @@ double since_release(double t, double release) { return t < 0.0 ? kNaN : t - rel
 }  // namespace
 
 CatchLoop::CatchLoop(const config::Config& config, const CatchLoopOptions& options)
-    : world_(config, options.plant, options.profile, options.seed),
+    : world_(config, options.plant, options.profile, options.seed, options.world),
       tracking_(config),
       control_(config),
       profile_(options.profile),
@@ -154,7 +154,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
     min_plant = std::min(min_plant, world_.plant().cable_force().minCoeff());
     if (!stuck && world_.thrower().phase() == sim::ThrowPhase::kStuck) {
       stuck = true;
-      true_at_impact = world_.plant().pose();
+      true_at_impact = world_.board_pose();
       plan_at_impact = rec.target;
       r.frame_displacement = world_.plant().frame_displacement();
       r.updates_rejected = updates_rejected_;  // the flight's, not the stopped dart's

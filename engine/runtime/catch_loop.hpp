@@ -47,7 +47,8 @@ struct ThrowReport {
   /// … of the last valid prediction before the impact [m].
   double prediction_error_final = 0.0;
   /// |planned − true position of the target point| at the impact [m]: where the board's target
-  /// point was meant to be (x_set) against where it was (true pose, frame vibration included).
+  /// point was meant to be (x_set) against where it was (true board pose: frame vibration and a
+  /// world's board mounting included).
   double positioning_error = 0.0;
   double frame_displacement = 0.0;  ///< at the impact [m]
   int force_fallbacks = 0;          ///< cycles that needed the exact force solver
@@ -70,6 +71,7 @@ struct CatchLoopOptions {
   sim::PlantKind plant = sim::PlantKind::kElastic;
   std::string profile = "amateur";
   std::uint64_t seed = 1;
+  sim::World world;  ///< the simulated world's deviations from the configuration (nominal: none)
 };
 
 class CatchLoop {

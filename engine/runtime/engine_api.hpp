@@ -194,7 +194,9 @@ struct EngineInfo {
   /// True for the embedded simulator: a simulated player exists (throw_now, set_auto_throw,
   /// set_profile work) and snapshots carry the simulation's ground truth.
   bool simulated = true;
-  std::string description;  ///< "embedded simulator" / "robot: cameras HOST:PORT, drives HOST:PORT"
+  /// "embedded simulator (simulated cameras, world nominal)" / "robot: cameras HOST:PORT, drives
+  /// HOST:PORT"
+  std::string description;
   std::filesystem::path log_folder;  ///< flight recorder folder ("" = not recording)
 };
 
@@ -261,6 +263,8 @@ class Engine {
 struct SimulatedEngineOptions {
   std::uint64_t seed = 1;
   std::string profile = "amateur";
+  /// The simulated world: a name of resources/worlds or a world file (sim::load_world).
+  std::string world = "nominal";
   bool auto_enable = true;         ///< enable the drives and go to ready at start
   bool auto_throw = false;         ///< a throw every auto_throw_period while armed
   double auto_throw_period = 4.0;  ///< [s]
@@ -305,6 +309,7 @@ struct EngineOptions {
   // The simulated player (camera.source: simulated).
   std::uint64_t seed = 1;
   std::string profile = "amateur";
+  std::string world = "nominal";   ///< the simulated world (SimulatedEngineOptions::world)
   bool auto_throw = false;         ///< a throw every auto_throw_period while armed
   double auto_throw_period = 4.0;  ///< [s]
   // Endpoints instead of natnet.yaml's and drives.yaml's (camera.source: natnet, bus.backend:

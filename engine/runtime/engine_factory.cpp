@@ -60,6 +60,7 @@ std::unique_ptr<Engine> make_engine(const config::Config& config, const EngineOp
     SimulatedEngineOptions so;
     so.seed = options.seed;
     so.profile = options.profile;
+    so.world = options.world;
     hw = make_simulated_hardware(config, so);
   } else {
     RobotEngineOptions ro;
@@ -76,6 +77,7 @@ std::unique_ptr<Engine> make_simulated_engine(const config::Config& config,
   EngineOptions o = common_options(options);
   o.seed = options.seed;
   o.profile = options.profile;
+  o.world = options.world;
   o.auto_throw = options.auto_throw;
   o.auto_throw_period = options.auto_throw_period;
   return make_engine(

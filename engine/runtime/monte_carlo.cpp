@@ -25,7 +25,7 @@ std::vector<ThrowReport> run_monte_carlo(const config::Config& config, const Mon
   // Every throw runs on a freshly built loop (≈ 1 ms): warm-started solvers and filters then
   // carry nothing from one throw to the next, so throw i is the same whatever thread ran it.
   // One loop is built here first so that bad options (an unknown profile) fail on this thread.
-  const CatchLoopOptions lo{o.plant, o.profile, o.seed};
+  const CatchLoopOptions lo{o.plant, o.profile, o.seed, o.world};
   (void)CatchLoop(config, lo);
 
   std::vector<ThrowReport> reports(static_cast<std::size_t>(o.throws));

@@ -20,7 +20,8 @@ struct MonteCarloOptions {
   std::uint64_t seed = 1;
   std::string profile = "amateur";
   sim::PlantKind plant = sim::PlantKind::kElastic;
-  int threads = 0;  ///< 0: one per hardware thread
+  sim::World world;  ///< the simulated world (sim/world.hpp; nominal: the configuration)
+  int threads = 0;   ///< 0: one per hardware thread
   /// Records every throw (throw_<i>.h5 + session.csv); the run is then single-threaded, since a
   /// recorder's rings have one producer. nullptr: no logs.
   io::FlightRecorder* recorder = nullptr;

@@ -10,7 +10,7 @@ PacedBackend::PacedBackend(EngineHardware parts) : hw_(std::move(parts)) {
   }
   info_.simulated = hw_.simulated;
   info_.description = hw_.simulated
-                          ? std::string("embedded simulator")
+                          ? "embedded simulator (" + hw_.cameras->describe() + ")"
                           : "robot: " + hw_.cameras->describe() + ", " + hw_.drives->describe();
 }
 

@@ -9,21 +9,27 @@ namespace {
 std::int64_t to_ns(double t) { return std::llround(t * 1e9); }
 }  // namespace
 
+sim::Truth make_truth(const config::Config& c, const sim::World& world) {
+  return sim::make_truth({c.robot, c.simulator, c.drives, c.camera, c.dart, c.board}, world);
+}
+
 SimWorld::SimWorld(const config::Config& config, sim::PlantKind plant, std::string_view profile,
-                   std::uint64_t seed)
-    : thrower_params_(config.thrower_sim),
-      dart_(config.dart),
-      board_(config.board),
-      plant_(sim::make_plant(plant, config.robot, config.simulator)),
-      thrower_(std::make_unique<sim::SimulatedThrower>(thrower_params_, dart_, board_, profile)),
-      cameras_(config.camera, seed),
-      drives_(config.drives, 1.0 / config.controller.sample_time, config.simulator.plant_rate),
+                   std::uint64_t seed, const sim::World& world)
+    : truth_(make_truth(config, world)),
+      world_name_(world.name),
+      thrower_params_(config.thrower_sim),
+      plant_(sim::make_plant(plant, truth_.robot, truth_.simulator)),
+      thrower_(std::make_unique<sim::SimulatedThrower>(thrower_params_, truth_.dart, truth_.board,
+                                                       profile)),
+      cameras_(truth_.camera, seed),
+      drives_(truth_.drives, 1.0 / config.controller.sample_time, truth_.simulator.plant_rate),
       dt_(config.controller.sample_time) {
   reset(config.runtime.home, seed);
 }
 
 void SimWorld::set_profile(std::string_view profile) {
-  thrower_ = std::make_unique<sim::SimulatedThrower>(thrower_params_, dart_, board_, profile);
+  thrower_ =
+      std::make_unique<sim::SimulatedThrower>(thrower_params_, truth_.dart, truth_.board, profile);
   dart_visible_ = false;
 }
 
@@ -48,7 +54,7 @@ void SimWorld::start_throw(std::uint64_t seed, double t0, const model::TargetAre
 void SimWorld::expose_until(double t) {
   while (cameras_.next_exposure_time() <= t + 1e-12) {
     const double te = cameras_.next_exposure_time();
-    const Pose board = plant_->pose();
+    const Pose board = board_pose();
     std::array<Vec3, 3> markers{};
     int n = 0;
     if (dart_visible_) {
@@ -59,6 +65,7 @@ void SimWorld::expose_until(double t) {
       }
     }
     cameras_.set_board_pose(board);
+    cameras_.set_hand(n > 0, thrower_->hand_position());
     if (count_ == kInFlight) {  // cannot happen with latencies ≤ kInFlight frame periods
       ++frames_dropped_;
       head_ = (head_ + 1) % kInFlight;
@@ -87,7 +94,7 @@ void SimWorld::advance_without_data() {
   ++cycle_;
   time_ = static_cast<double>(cycle_) * dt_;
   expose_until(time_);
-  if (dart_visible_) thrower_->advance(time_, plant_->pose());
+  if (dart_visible_) thrower_->advance(time_, board_pose());
 }
 
 const CameraFrame* SimWorld::next_arrived_frame() {

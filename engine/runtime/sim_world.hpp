@@ -12,11 +12,18 @@
 // A drive that is not in "operation enabled" holds its winch with the brake (CiA 402 brake
 // control), so a disabled or faulted axis keeps its cable length and tension.
 //
+// The world runs on the truth of a sim::World (sim/world.hpp, issue 17): the configuration
+// plus the world's deviations — plant masses, stiffness, frame mode, torque constant, the
+// cameras' frame, clock, noise, reflections and occlusion, the board's mounting and face plane,
+// the dart. The engine beside it keeps the configuration. The default world, nominal, is the
+// configuration itself.
+//
 // Real-time safe after construction (no allocation in advance()).
 
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <string_view>
 
 #include "common/camera_frame.hpp"
@@ -28,14 +35,18 @@
 #include "sim/cia402_drive.hpp"
 #include "sim/robot_plant.hpp"
 #include "sim/thrower.hpp"
+#include "sim/world.hpp"
 
 namespace dartcatch::runtime {
+
+/// The truth of `world` on the configuration `config` (sim::make_truth of its parts).
+[[nodiscard]] sim::Truth make_truth(const config::Config& config, const sim::World& world);
 
 class SimWorld final : public TruthSource {
  public:
   /// Throws std::invalid_argument (unknown profile, unrealisable home pose, …).
   SimWorld(const config::Config& config, sim::PlantKind plant, std::string_view profile,
-           std::uint64_t seed);
+           std::uint64_t seed, const sim::World& world = {});
 
   /// Everything at rest at `home`, time 0, no dart, cameras restarted with `seed`.
   void reset(const Pose& home, std::uint64_t seed);
@@ -70,6 +81,12 @@ class SimWorld final : public TruthSource {
   void fill_truth(io::FrameSample& f) const override;
 
   [[nodiscard]] double time() const { return time_; }
+  /// The true board pose [x, y, φ]: the plant's end-effector pose with the world's board
+  /// mounting (sim::BoardMount; the end-effector pose itself in a nominal world).
+  [[nodiscard]] Pose board_pose() const { return truth_.mount.board_pose(plant_->pose()); }
+  /// The parameters this world runs on (configuration + world).
+  [[nodiscard]] const sim::Truth& truth() const { return truth_; }
+  [[nodiscard]] const std::string& world_name() const { return world_name_; }
   [[nodiscard]] sim::RobotPlant& plant() { return *plant_; }
   [[nodiscard]] const sim::RobotPlant& plant() const { return *plant_; }
   [[nodiscard]] const sim::SimulatedThrower& thrower() const { return *thrower_; }
@@ -83,9 +100,9 @@ class SimWorld final : public TruthSource {
  private:
   void expose_until(double t);
 
+  sim::Truth truth_;
+  std::string world_name_;
   sim::ThrowerSimParams thrower_params_;
-  model::DartParams dart_;
-  model::BoardParams board_;
   std::unique_ptr<sim::RobotPlant> plant_;
   std::unique_ptr<sim::SimulatedThrower> thrower_;
   sim::CameraSystem cameras_;

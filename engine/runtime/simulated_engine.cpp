@@ -32,8 +32,9 @@ struct TimedFrame {
 
 /// The simulated world the parts share: time, drives, plant, cameras, the thrower.
 struct World {
-  World(const config::Config& config, const std::string& profile, std::uint64_t seed)
-      : sim(config, sim::PlantKind::kElastic, profile, seed) {}
+  World(const config::Config& config, const std::string& profile, std::uint64_t seed,
+        const sim::World& world)
+      : sim(config, sim::PlantKind::kElastic, profile, seed, world) {}
   SimWorld sim;
 };
 
@@ -43,7 +44,9 @@ struct World {
 class SimulatedCameras final : public CameraSource {
  public:
   explicit SimulatedCameras(std::shared_ptr<World> world) : world_(std::move(world)) {}
-  [[nodiscard]] std::string describe() const override { return "simulated cameras"; }
+  [[nodiscard]] std::string describe() const override {
+    return "simulated cameras, world " + world_->sim.world_name();
+  }
 
   /// Control thread, after the world advanced a cycle. Real-time safe.
   void collect() {
@@ -232,7 +235,9 @@ class Player final : public SimulatedPlayer {
 
 EngineHardware make_simulated_hardware(const config::Config& config,
                                        const SimulatedEngineOptions& options) {
-  auto world = std::make_shared<World>(config, options.profile, options.seed);
+  // An unknown world or a bad world file: ConfigError naming it (before anything starts).
+  auto world = std::make_shared<World>(config, options.profile, options.seed,
+                                       sim::load_world(options.world));
   auto cameras = std::make_unique<SimulatedCameras>(world);
   EngineHardware hw;
   hw.simulated = true;

@@ -32,7 +32,8 @@ void CameraModel::add(ThrowRng& rng, const Vec3& r, CameraFrame& out) const {
 }
 
 void CameraModel::corrupt(ThrowRng& rng, double t, std::span<const Vec3> true_markers,
-                          std::span<const Vec3> static_markers, CameraFrame& out) {
+                          std::span<const Vec3> static_markers, CameraFrame& out,
+                          std::uint32_t occluded, std::span<const Vec3> reflections) {
   out.clear();
   out.capture_time_ns = static_cast<std::int64_t>(std::llround(t * 1e9));
   const double latency = rng.uniform(params_.latency_min, params_.latency_max);
@@ -44,9 +45,10 @@ void CameraModel::corrupt(ThrowRng& rng, double t, std::span<const Vec3> true_ma
   std::size_t chain = 0;
   auto visible = [&](const Vec3& r) {
     if (chain >= missing_.size()) return;
+    const bool hidden = chain < 32 && ((occluded >> chain) & 1u) != 0;
     bool& miss = missing_[chain++];
     miss = miss ? (rng.uniform() >= p_leave_) : (rng.uniform() < p_enter_);
-    if (!miss) add(rng, r, out);
+    if (!miss && !hidden) add(rng, r, out);
   };
   for (const Vec3& r : true_markers) visible(r);
   for (const Vec3& r : static_markers) visible(r);
@@ -62,6 +64,7 @@ void CameraModel::corrupt(ThrowRng& rng, double t, std::span<const Vec3> true_ma
     m.flags = kMarkerHasResidual;
     out.add(m);
   }
+  for (const Vec3& r : reflections) add(rng, r, out);
   for (int i = out.count - 1; i > 0; --i) {  // the source's order means nothing
     const int j = static_cast<int>(std::floor(rng.uniform() * (i + 1)));
     std::swap(out.markers[static_cast<std::size_t>(i)],

@@ -6,6 +6,7 @@
 // shuffled order. Shared by sim::ThrowGenerator and sim::CameraSystem. No allocation.
 
 #include <array>
+#include <cstdint>
 #include <span>
 
 #include "common/camera_frame.hpp"
@@ -24,9 +25,12 @@ class CameraModel {
   /// Fills out.markers (cleared first), capture_time_ns and arrival_time_ns for a frame exposed
   /// at t [s] showing `true_markers` (missing chain per index; markers beyond kMaxFrameMarkers
   /// are ignored) and then `static_markers` (the same chains continue with their indices).
-  /// frame_number is the caller's.
+  /// frame_number is the caller's. A simulated world (sim::World) adds: `occluded` (bit i: true
+  /// marker i is hidden in this frame; its chain still advances) and `reflections` (spurious
+  /// markers with the markers' noise, after the ghosts).
   void corrupt(ThrowRng& rng, double t, std::span<const Vec3> true_markers,
-               std::span<const Vec3> static_markers, CameraFrame& out);
+               std::span<const Vec3> static_markers, CameraFrame& out, std::uint32_t occluded = 0,
+               std::span<const Vec3> reflections = {});
 
   /// P(missing → visible) per frame = 1 / mean_burst, P(visible → missing) = p q / (1 − p).
   [[nodiscard]] double leave_probability() const { return p_leave_; }

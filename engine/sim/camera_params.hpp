@@ -3,6 +3,7 @@
 // cameras"). Consumed by the synthetic throws of the tests and by the simulator's cameras.
 
 #include <array>
+#include <cstdint>
 
 #include "common/config_node.hpp"
 #include "common/types.hpp"
@@ -11,6 +12,40 @@ namespace dartcatch::sim {
 
 /// Most static markers per group (board, frame) in camera.yaml static_markers.
 inline constexpr int kMaxStaticMarkers = 8;
+/// Most reflection spots per site of a simulated world (sim::World, world.hpp).
+inline constexpr int kMaxReflectionSpots = 8;
+/// Board reflections sit this far in front of the face, on the wires [m].
+inline constexpr double kWireHeight = 0.003;
+
+/// What a simulated world (sim::World, world.hpp: make_truth) changes in the cameras beyond
+/// camera.yaml. camera.yaml sets none of it: the defaults are the configured cameras, whose
+/// frame is the robot frame.
+struct CameraWorldEffects {
+  /// Markers are reported in the cameras' frame, p_c = robot_to_camera·(r − camera_origin).
+  bool extrinsic = false;
+  Matrix3 robot_to_camera = Matrix3::Identity();
+  Vec3 camera_origin = Vec3::Zero();  ///< [m], robot frame
+  std::int64_t clock_offset_ns = 0;   ///< added to every reported capture time [ns]
+  /// Reflection spots: on the board, x, y in board coordinates and z in the robot frame (as the
+  /// static board markers); at the hand, offsets from the hand [m]. Each is seen in a frame with
+  /// `probability`.
+  struct Spots {
+    int count = 0;
+    double probability = 0.0;
+    std::array<Vec3, kMaxReflectionSpots> points{};
+  };
+  Spots board_spots;
+  Spots hand_spots;
+  /// A dart marker within `distance` [m] of the board's face disc / of the hand is missing in a
+  /// frame with `probability` [1] (on top of the missing chain).
+  double board_occlusion_distance = 0.0, board_occlusion_probability = 0.0;
+  double hand_occlusion_distance = 0.0, hand_occlusion_probability = 0.0;
+  double board_surface_z = 0.0;    ///< the true face plane [m]
+  double board_face_radius = 0.0;  ///< [m]
+  [[nodiscard]] bool occludes() const {
+    return board_occlusion_probability > 0.0 || hand_occlusion_probability > 0.0;
+  }
+};
 
 struct CameraParams {
   double rate;                 ///< frame rate [Hz]
@@ -31,6 +66,8 @@ struct CameraParams {
   std::array<Vec3, kMaxStaticMarkers> board_markers{};
   int frame_marker_count = 0;
   std::array<Vec3, kMaxStaticMarkers> frame_markers{};
+  /// A simulated world's changes (make_truth); default: none.
+  CameraWorldEffects world{};
 };
 
 /// Reads resources/config/camera.yaml; throws ConfigError naming file, key and range.

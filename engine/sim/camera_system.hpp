@@ -10,6 +10,7 @@
 // Time base: simulation seconds → ns as llround(t · 1e9). Real-time: capture() and the setters do
 // not allocate, throw or lock.
 
+#include <array>
 #include <cstdint>
 #include <span>
 
@@ -30,7 +31,8 @@ class CameraSystem {
   /// Mid-exposure time of the next frame [s] (a 1/rate grid from t = 0).
   [[nodiscard]] double next_exposure_time() const;
   /// Builds the frame exposed at next_exposure_time() from the true marker positions then
-  /// (camera frame = robot frame at rest), advances to the next exposure: noise per axis,
+  /// (robot frame; reported in the cameras' frame, which is the robot frame unless a simulated
+  /// world says otherwise: params().world), advances to the next exposure: noise per axis,
   /// missing markers (bursty Markov chain), 0..n ghosts, static markers, shuffled order,
   /// frame_number increasing, capture_time_ns = exposure time, arrival_time_ns = exposure +
   /// latency (min..max + jitter). Arrival times are non-decreasing. No allocation. Markers
@@ -39,6 +41,12 @@ class CameraSystem {
 
   /// Board pose [x [m], y [m], φ [rad]] the static board markers follow (default 0).
   void set_board_pose(const Pose& pose) { board_pose_ = pose; }
+  /// Where the thrower's hand is (robot frame [m]), for a world's reflections and occlusion
+  /// near the hand (params().world); `in_view` false: no hand.
+  void set_hand(bool in_view, const Vec3& position) {
+    hand_in_view_ = in_view;
+    hand_ = position;
+  }
   /// Starts over at t = 0, frame 0, with this seed.
   void reset(std::uint64_t seed);
 
@@ -48,9 +56,17 @@ class CameraSystem {
  private:
   sim::CameraParams params_;
   sim::CameraModel model_;
+  /// A world's occlusion bits of the true markers (robot frame) for this frame.
+  [[nodiscard]] std::uint32_t occlusion(std::span<const Vec3> true_markers);
+  /// A world's reflections seen in this frame (robot frame) into `out`; returns how many.
+  std::size_t reflections(std::array<Vec3, 2 * kMaxReflectionSpots>& out);
+
   sim::ThrowRng rng_;
+  sim::ThrowRng world_rng_;  ///< a world's occlusion and reflections (own stream)
   std::int64_t frame_ = 0;
   Pose board_pose_ = Pose::Zero();
+  bool hand_in_view_ = false;
+  Vec3 hand_ = Vec3::Zero();
 };
 
 }  // namespace dartcatch::sim

@@ -322,7 +322,8 @@ DriveSet::DriveSet(const DriveParams& p, double control_rate, double plant_rate)
           whole_ratio(p.torque_loop_rate, control_rate,
                       "torque_loop_rate must be a whole multiple of the control rate")),
       steps_per_tick_(whole_ratio(plant_rate, p.torque_loop_rate,
-                                  "the plant rate must be a whole multiple of torque_loop_rate")) {
+                                  "the plant rate must be a whole multiple of torque_loop_rate")),
+      torque_gain_(p.torque_gain) {
   for (int i = 0; i < cia402::kAxes; ++i) tx_[static_cast<std::size_t>(i)] = drives_[i].feedback();
 }
 
@@ -349,7 +350,7 @@ void DriveSet::advance(RobotPlant& plant) {
   fresh_ = false;
   for (int t = 0; t < ticks_per_cycle_; ++t) {
     for (int i = 0; i < cia402::kAxes; ++i)
-      torque_[i] = drives_[static_cast<std::size_t>(i)].tick();
+      torque_[i] = torque_gain_ * drives_[static_cast<std::size_t>(i)].tick();
     plant.advance(torque_, steps_per_tick_);
     const CableVector xi = plant.motor_angle();
     for (int i = 0; i < cia402::kAxes; ++i) drives_[static_cast<std::size_t>(i)].sample(xi[i]);

@@ -144,7 +144,7 @@ class DriveSet {
 
   void inject(const FaultCommand& c);
   [[nodiscard]] const Cia402Drive& drive(int axis) const;
-  /// Actual torques of the last tick [N·m].
+  /// Torques the motors produced in the last tick [N·m] (torque_gain × the drives' torque).
   [[nodiscard]] const CableVector& torque() const { return torque_; }
   [[nodiscard]] long cycles() const { return cycles_; }
   [[nodiscard]] int ticks_per_cycle() const { return ticks_per_cycle_; }
@@ -154,6 +154,7 @@ class DriveSet {
   std::array<Cia402Drive, cia402::kAxes> drives_;
   int ticks_per_cycle_;
   int steps_per_tick_;
+  double torque_gain_;  ///< DriveParams::torque_gain (a world's torque-constant deviation)
   cia402::RxArray rx_{};
   cia402::TxArray tx_{};
   bool fresh_ = false;

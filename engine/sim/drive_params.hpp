@@ -25,6 +25,9 @@ struct DriveParams {
   double over_torque_time;       ///< command beyond peak_torque for longer than this → fault [s]
   double max_speed;              ///< |motor speed| above this → over-speed fault [rad/s]
   long watchdog_cycles;          ///< no new process data for more control cycles → fault
+  /// Truth only (a simulated world's torque-constant deviation, sim::make_truth; drives.yaml
+  /// has no such key): the motor produces torque_gain × the drive's torque [1].
+  double torque_gain = 1.0;
 
   /// The effective torque limit min(peak, k_t·I_max) [N·m].
   [[nodiscard]] double torque_limit() const;

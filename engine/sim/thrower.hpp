@@ -86,6 +86,13 @@ class SimulatedThrower {
   /// The true state at the last advance() time, in the estimator's layout (Eq. 6.8).
   [[nodiscard]] model::DartState true_state() const;
   [[nodiscard]] const ThrowOutcome& outcome() const { return outcome_; }
+  /// Where the player's hand is [m]: at the dart's centre of mass while it is held, at the
+  /// release point afterwards (the hand stays in view; a world's reflections and occlusion near
+  /// the hand, sim::World). Meaningless while kIdle.
+  [[nodiscard]] Vec3 hand_position() const {
+    return phase_ == ThrowPhase::kHandHeld ? Vec3(z_now_.head<3>())
+                                           : Vec3(draw_.release_state.head<3>());
+  }
   [[nodiscard]] double release_time() const { return release_time_; }
 
   [[nodiscard]] const ThrowerProfile& profile() const { return profile_; }

@@ -69,6 +69,7 @@ void expect_simulate_summary(const Json& j) {
                               "hit_rate",
                               "target",
                               "profile",
+                              "world",
                               "seed",
                               "impacted",
                               "faults",

@@ -287,7 +287,7 @@ TEST(EngineComposition, TheConfigurationPicksTheHardware) {
   {
     auto e = make_engine(test_config(), o);
     EXPECT_TRUE(e->info().simulated);
-    EXPECT_EQ(e->info().description, "embedded simulator");
+    EXPECT_EQ(e->info().description, "embedded simulator (simulated cameras, world nominal)");
     EXPECT_FALSE(e->profiles().empty());
   }
   config::Config mixed = test_config();
