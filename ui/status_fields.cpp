@@ -89,10 +89,14 @@ void StatusFields::showHealth(const runtime::Snapshot& snap,
   control_->setText(tr("control %1 kHz · overruns %2")
                         .arg(snap.control_rate * 1e-3, 0, 'f', 2)
                         .arg(snap.overruns));
-  camera_->setText(snap.camera_link_ok ? tr("camera %1 fps · latency %2 ms")
+  QString camera = snap.camera_link_ok ? tr("camera %1 fps · latency %2 ms")
                                              .arg(snap.camera_rate, 0, 'f', 0)
                                              .arg(snap.camera_latency * 1e3, 0, 'f', 1)
-                                       : tr("camera LINK LOST (no frames)"));
+                                       : tr("camera LINK LOST (no frames)");
+  if (snap.camera_frames_dropped > 0) camera += tr(" · %1 dropped").arg(snap.camera_frames_dropped);
+  camera_->setText(camera);
+  camera_->setToolTip(tr("camera frames lost before the tracker (a queue full): %1")
+                          .arg(snap.camera_frames_dropped));
   style::set_style_sheet(camera_, link_style(snap.camera_link_ok));
   QStringList names;
   for (const char* d : drives) names << QString::fromLatin1(d);

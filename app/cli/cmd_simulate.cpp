@@ -370,6 +370,7 @@ void register_realtime_commands(CLI::App& app, const GlobalOptions& global) {
                          {"max", num(s.latency_max, 1e6)}};
       j["wake_latency_p99_us"] = num(s.wake_latency_p99, 1e6);
       j["camera_rate_hz"] = num(s.camera_rate);
+      j["camera_frames_dropped"] = s.camera_frames_dropped;
       j["throws_logged"] = rh.throws_written;
       print_json_line(std::cout, j);
     } else {

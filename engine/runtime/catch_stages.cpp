@@ -30,29 +30,35 @@ const TrackingMessage& TrackingStage::process(const CameraFrame& frame,
   const double t0 = thread_cpu_seconds();
   const tracking::TrackerStatus status = tracker_->step(frame, req.target, out_);
   msg_.compute_seconds = thread_cpu_seconds() - t0;
-  ++msg_.frames;
-  msg_.arrival_ns = frame.arrival_time_ns;
-  msg_.capture_ns = frame.capture_time_ns;
-  msg_.status = status;
-  msg_.events = out_.events;
-  if (out_.has(tracking::kEventThrowDetected)) ++msg_.throws_detected;
-  if (out_.has(tracking::kEventImpact)) ++msg_.impacts;
-  msg_.set_point_valid = out_.set_point_valid;
-  if (out_.set_point_valid) msg_.set_point = out_.plan.new_set_point;
-  msg_.impact_valid = out_.impact_valid;
-  if (out_.impact_valid) {
-    msg_.predicted_impact = out_.impact.new_impact;
-    msg_.time_to_impact = out_.impact.new_time_to_impact;
-    msg_.predicted_impact_time = frame.capture_time() + out_.impact.new_time_to_impact;
-  }
-  msg_.dart_airborne = status == tracking::TrackerStatus::kAirborne;
-  msg_.state = out_.state;
+  msg_.take(status, out_);
   if (status != tracking::TrackerStatus::kNoDart) {
     const model::MarkerVector y = tracker_->model().markers(out_.state);
     for (int m = 0; m < 3; ++m)
       msg_.dart_markers[static_cast<std::size_t>(m)] = y.segment<3>(3 * m);
   }
   return msg_;
+}
+
+void TrackingMessage::take(tracking::TrackerStatus tracker_status,
+                           const tracking::TrackerOutput& out) {
+  ++frames;
+  arrival_ns = out.arrival_time_ns;
+  capture_ns = out.capture_time_ns;
+  status = tracker_status;
+  events = out.events;
+  if (out.has(tracking::kEventThrowDetected)) ++throws_detected;
+  if (out.has(tracking::kEventImpact)) ++impacts;
+  set_point_valid = out.set_point_valid;
+  if (out.set_point_valid) set_point = out.plan.new_set_point;
+  impact_valid = out.impact_valid;
+  if (out.impact_valid) {
+    predicted_impact = out.impact.new_impact;
+    time_to_impact = out.impact.new_time_to_impact;
+    predicted_impact_time =
+        1e-9 * static_cast<double>(out.capture_time_ns) + out.impact.new_time_to_impact;
+  }
+  dart_airborne = tracker_status == tracking::TrackerStatus::kAirborne;
+  state = out.state;
 }
 
 std::unique_ptr<PreparedTuning> prepare_tuning(const config::Config& in_force,

@@ -77,6 +77,12 @@ struct TrackingMessage {
   bool dart_airborne = false;
   model::DartState state = model::DartState::Zero();
   double compute_seconds = 0.0;  ///< CPU time of the newest tracker step [s]
+
+  /// The message after the tracker's output `out` for a frame — the one definition, for the
+  /// tracking stage and for the motion re-run of a log's rows (replay/motion_replay.hpp). Keeps
+  /// the cumulative counters and the last valid set-point and impact; `dart_markers` and
+  /// `compute_seconds` are the tracking stage's. Real-time safe.
+  void take(tracking::TrackerStatus tracker_status, const tracking::TrackerOutput& out);
 };
 
 class TrackingStage {

@@ -83,6 +83,7 @@ struct ThrowResult {
   bool truth = true;  ///< area and miss are simulation truth; false: estimated from the last
                       ///< prediction and x̂ (a robot), timings after release then unknown (NaN)
   int index = 0;      ///< throw counter of the session
+  bool armed = true;  ///< the board was armed at the release (false: nobody tried to catch it)
   model::TargetArea target;                  ///< what was chosen
   model::TargetArea area;                    ///< what was hit (kMiss / kOffBoard possible)
   double miss_distance = 0.0;                ///< to the target point [m]
@@ -153,6 +154,7 @@ struct Snapshot {
   std::array<std::uint16_t, 6> statusword{};  ///< CiA 402 per axis
   bool drive_link_ok = true;                  ///< the drive bus delivers feedback (not timed out)
   bool camera_link_ok = true;                 ///< camera frames arrive (no stream timeout)
+  std::uint64_t camera_frames_dropped = 0;    ///< frames lost before the tracker (CameraSource)
   /// Processed camera frames the control thread never received because the tracking → control
   /// ring was full (the control thread fell > 0.35 s behind): missing from the flight log.
   /// Tracking itself used them; only the log lacks them. Since start.

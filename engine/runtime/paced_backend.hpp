@@ -40,6 +40,9 @@ class PacedBackend {
     return hw_.cameras->poll_frame(out, handed_ns);
   }
   [[nodiscard]] bool camera_link_ok() const { return hw_.cameras->link_ok(); }
+  [[nodiscard]] std::uint64_t camera_frames_dropped() const {
+    return hw_.cameras->frames_dropped();
+  }
 
   void fill_truth(Snapshot& s) const {
     if (hw_.truth) hw_.truth->fill_truth(s);

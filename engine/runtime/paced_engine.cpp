@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "common/session_log.hpp"
 #include "runtime/command_channel.hpp"
 #include "runtime/engine_health.hpp"
 #include "runtime/episode_recorder.hpp"
@@ -242,10 +243,18 @@ class PacedEngine final : public Engine {
     return p;
   }
 
+  /// Starts (or, after a pause, restarts) both threads and logs their real-time grants.
   void start_threads() {
     backend_->start();
     tracking_thread_.start([this](const EventWake&) { tracking_cycle(); });
     control_thread_.start([this](const CycleTiming& t) { control_cycle(t); });
+    for (const RtReport* r : {&control_thread_.rt_report(), &tracking_thread_.rt_report()}) {
+      if (r->all_granted()) {
+        spdlog::debug("{}", r->summary());
+      } else {
+        spdlog::warn("not every real-time grant: {}", r->summary());
+      }
+    }
   }
 
   CommandResult op(OperatorCommand c) {
@@ -271,10 +280,7 @@ class PacedEngine final : public Engine {
     control_thread_.stop();
     tracking_thread_.stop();
     f();
-    if (was_running) {
-      tracking_thread_.start([this](const EventWake&) { tracking_cycle(); });
-      control_thread_.start([this](const CycleTiming& t) { control_cycle(t); });
-    }
+    if (was_running) start_threads();  // the backend is active already: start() is a no-op
     return {CommandResult::Kind::kAccepted, ""};
   }
 
@@ -462,6 +468,7 @@ class PacedEngine final : public Engine {
     health_.fill(s, now_ns, control_thread_, cycle_ % (snapshot_every_ * 30) == 0);  // ≈ 4 Hz
     s.drive_link_ok = drive_link_ok_;
     s.camera_link_ok = backend_->camera_link_ok();
+    s.camera_frames_dropped = backend_->camera_frames_dropped();
     s.frames_unlogged = frames_dropped_.load(std::memory_order_relaxed);
     s.params_pending = tuning_.pending();
     s.auto_throw = auto_throw_;

@@ -82,6 +82,17 @@ struct TrackerOutput {
   [[nodiscard]] bool has(TrackerEvent e) const { return (events & e) != 0u; }
 };
 
+/// The status Tracker::step returned for `out`, from the output alone (a log's frame row has
+/// it; tracking_test.cpp checks both agree frame by frame): no reported track — no dart; the
+/// reported track's filter runs the airborne model — the thrown dart, because only the primary
+/// track is switched to it at the detection (Eq. 6.39) and every other track is dropped then;
+/// else a dart in the hand. Real-time safe.
+[[nodiscard]] inline TrackerStatus status_of(const TrackerOutput& out) {
+  if (out.track_id < 0) return TrackerStatus::kNoDart;
+  return out.stage == model::FlightStage::kAirborne ? TrackerStatus::kAirborne
+                                                    : TrackerStatus::kHandHeld;
+}
+
 class Tracker {
  public:
   /// Throws std::invalid_argument / ConfigError for inconsistent parameters.

@@ -191,8 +191,10 @@ TEST(CliJson, RealtimeHasEveryKey) {
   ASSERT_TRUE(j.is_object());
   EXPECT_EQ(keys_of(j), (Keys{"seconds", "throws", "hits", "state", "fault", "control_rate_hz",
                               "control_cycles", "overruns", "overruns_per_minute", "latency_us",
-                              "wake_latency_p99_us", "camera_rate_hz", "throws_logged"}));
-  for (const char* k : {"throws", "hits", "control_cycles", "overruns", "throws_logged"}) {
+                              "wake_latency_p99_us", "camera_rate_hz", "camera_frames_dropped",
+                              "throws_logged"}));
+  for (const char* k :
+       {"throws", "hits", "control_cycles", "overruns", "camera_frames_dropped", "throws_logged"}) {
     EXPECT_TRUE(j[k].is_number_integer()) << k;
   }
   EXPECT_TRUE(j["state"].is_string());

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -26,6 +27,9 @@ std::string csv_field(std::string s) {
   }
   return s;
 }
+
+/// A `.part` file written to this recently may be another recorder's (keep_stale_parts).
+constexpr std::chrono::seconds kLivePartAge{10};
 
 /// True if some process holds `p` open for writing: HDF5 (1.10+, file locking on) keeps an
 /// flock on every file it has open, exclusive for writers, for as long as it is open.
@@ -72,8 +76,21 @@ std::uint64_t keep_stale_parts(const fs::path& folder, std::string& notes) {
     }
   }
   std::sort(parts.begin(), parts.end());
+  const auto now = fs::file_time_type::clock::now();
   for (const fs::path& part : parts) {
     if (held_open(part)) continue;  // another recorder is writing it right now
+    // HDF5 takes its lock a moment after it created the file: a .part written to in the last
+    // kLivePartAge may be another recorder's new file. It is left as it is (no recorder ever
+    // writes to an existing .part name), and a later start renames it if it was a crash's.
+    const auto modified = fs::last_write_time(part, ec);
+    if (!ec && now - modified < kLivePartAge) {
+      notes +=
+          (notes.empty() ? "" : "; ") + part.filename().string() +
+          " left alone (written to in the last " +
+          std::to_string(std::chrono::duration_cast<std::chrono::seconds>(kLivePartAge).count()) +
+          " s: another recorder may be writing it)";
+      continue;
+    }
     const std::string name = part.filename().string();
     const std::string stem = name.substr(0, name.size() - 5);  // throw_0004.h5
     fs::path broken = folder / (stem + ".broken");

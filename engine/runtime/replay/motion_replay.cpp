@@ -10,6 +10,7 @@
 
 #include "runtime/catch_loop.hpp"
 #include "runtime/catch_stages.hpp"
+#include "runtime/log_samples.hpp"
 #include "runtime/sim_world.hpp"
 
 namespace dartcatch::replay {
@@ -35,33 +36,6 @@ Pose pose_of(const io::Array3& a) { return Pose(a[0], a[1], a[2]); }
 /// The logged board pose of a cycle: the simulator's truth if the log has it, else x̂.
 Pose logged_pose(const io::CycleSample& c) {
   return pose_of(c.has_truth != 0 ? c.true_pose : c.measured_pose);
-}
-
-/// The message the tracking stage sent after frame `i` (TrackingStage::process fills the same
-/// fields from the tracker's output; here they come from the log or the re-run). `msg` carries
-/// the previous frame's message (cumulative counters, the last valid set-point and impact).
-void next_message(const io::FrameSample& logged, const replay::ReplayFrameRun& run,
-                  TrackingMessage& msg) {
-  ++msg.frames;
-  msg.arrival_ns = logged.arrival_time_ns;
-  msg.capture_ns = logged.capture_time_ns;
-  // The control stage asks only "a dart or none" (the supervisor: kNoDart or not).
-  msg.status = run.track_id < 0   ? tracking::TrackerStatus::kNoDart
-               : run.impact_valid ? tracking::TrackerStatus::kAirborne
-                                  : tracking::TrackerStatus::kHandHeld;
-  msg.events = run.events;
-  if ((run.events & tracking::kEventThrowDetected) != 0u) ++msg.throws_detected;
-  if ((run.events & tracking::kEventImpact) != 0u) ++msg.impacts;
-  msg.set_point_valid = run.set_point_valid;
-  if (run.set_point_valid) msg.set_point = run.set_point;
-  msg.impact_valid = run.impact_valid;
-  if (run.impact_valid) {
-    msg.predicted_impact = run.impact;
-    msg.time_to_impact = run.time_to_impact;
-    msg.predicted_impact_time =
-        1e-9 * static_cast<double>(logged.capture_time_ns) + run.time_to_impact;
-  }
-  msg.dart_airborne = msg.status == tracking::TrackerStatus::kAirborne;
 }
 
 /// World and control stage of one run, as CatchLoop composes them, without the tracker (the
@@ -163,8 +137,12 @@ MotionRun run_once(const config::Config& config, const RunInputs& in,
   for (long k = 0; k < n_cycles; ++k) {
     const double t = base + static_cast<double>(n_enable + k) * dt;
     while (next_frame < log.frames.size() && log.frames[next_frame].arrival_time_ns <= to_ns(t)) {
-      const replay::ReplayFrame& f = in.replay.frames[next_frame];
-      next_message(log.frames[next_frame], in.use_rerun ? f.replayed : f.original, msg);
+      // The message the tracking stage sent after this frame: the same TrackingMessage::take,
+      // from the logged row (the original run) or the re-run tracker's row.
+      const io::FrameSample& row =
+          in.use_rerun ? in.replay.replayed_rows[next_frame] : log.frames[next_frame];
+      const tracking::TrackerOutput out = runtime::tracker_output(row);
+      msg.take(tracking::status_of(out), out);
       ++next_frame;
     }
     const Pose pose = rig.world.plant().pose();

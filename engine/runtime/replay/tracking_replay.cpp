@@ -68,6 +68,7 @@ ReplayResult replay_tracking(const ThrowLog& log, const config::Config& config, 
   ReplayResult r;
   r.lead_time = lead_time;
   r.frames.reserve(log.frames.size());
+  r.replayed_rows.reserve(log.frames.size());
   tracking::TrackerOutput out;
   for (std::size_t i = 0; i < log.frames.size(); ++i) {
     const FrameSample& logged = log.frames[i];
@@ -79,6 +80,7 @@ ReplayResult replay_tracking(const ThrowLog& log, const config::Config& config, 
     f.time = logged.time;
     f.original = run_of(logged);
     f.replayed = run_of(again);
+    r.replayed_rows.push_back(again);
     if (r.identical) {
       for (const io::log_schema::Column& c : io::log_schema::frame_columns()) {
         if (std::memcmp(reinterpret_cast<const char*>(&logged) + c.offset,

@@ -56,6 +56,9 @@ struct ReplaySummary {
 
 struct ReplayResult {
   std::vector<ReplayFrame> frames;
+  /// The re-run's frame rows as the flight recorder would have written them (the logged rows
+  /// with the re-run tracker's output; the motion re-run feeds them to the control stage).
+  std::vector<io::FrameSample> replayed_rows;
   ReplaySummary original, replayed;
   double impact_reference_time = 0.0;  ///< t_impact the lead time counts back from [s]
   double lead_time = 0.0;              ///< [s]

@@ -69,6 +69,10 @@ TEST(FlightRecorderRecovery, StalePartsAreKeptAsBrokenAndAHalfLineIsCut) {
   std::ofstream(dir.path / "throw_0002.h5.part", std::ios::binary) << half;
   std::ofstream(dir.path / "throw_0003.h5.part", std::ios::binary) << "x";
   std::ofstream(dir.path / "throw_0003.h5.broken", std::ios::binary) << "earlier";
+  // Left by a crash a while ago (a .part written to in the last 10 s may be a live recorder's).
+  for (const char* f : {"throw_0002.h5.part", "throw_0003.h5.part"}) {
+    fs::last_write_time(dir.path / f, fs::file_time_type::clock::now() - std::chrono::minutes(5));
+  }
   const std::vector<std::string> before = lines_of(dir.path / "session.csv");
   ASSERT_EQ(before.size(), 2u);
   { std::ofstream(dir.path / "session.csv", std::ios::app) << "2,throw_0002.h5,17000"; }
@@ -120,6 +124,18 @@ TEST(FlightRecorderRecovery, StalePartsAreKeptAsBrokenAndAHalfLineIsCut) {
   }
   EXPECT_EQ(lines_of(other.path / "session.csv").size(), 2u);
   EXPECT_EQ(index_problem(other.path / "session.csv"), "");
+}
+
+TEST(FlightRecorderRecovery, AJustCreatedPartIsLeftForItsWriter) {
+  // Another recorder's file in the moment between its creation and HDF5's lock on it: not yet
+  // held, but written to just now. Renaming it would break that recorder's throw.
+  test_log::TempDir dir("rec_recover_fresh");
+  std::ofstream(dir.path / "throw_0005.h5.part", std::ios::binary) << "x";
+  FlightRecorder rec(test_log::recorder_params(dir.path), context());
+  EXPECT_EQ(rec.health().stale_parts, 0u);
+  EXPECT_TRUE(fs::exists(dir.path / "throw_0005.h5.part"));
+  EXPECT_NE(rec.health().recovery.find("throw_0005.h5.part left alone"), std::string::npos)
+      << rec.health().recovery;
 }
 
 TEST(FlightRecorderRecovery, APartAnotherRecorderWritesIsLeftAlone) {

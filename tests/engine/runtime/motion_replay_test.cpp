@@ -154,6 +154,10 @@ TEST(MotionReplay, ALogWithoutAValidPredictionGivesAPlainResult) {
       run->impact_valid = run->set_point_valid = false;
     }
   }
+  // The control stage is fed from the rows (TrackingMessage::take): the logged and the re-run's.
+  for (std::vector<io::FrameSample>* rows : {&log.frames, &replay.replayed_rows}) {
+    for (io::FrameSample& row : *rows) row.impact_valid = row.set_point_valid = 0;
+  }
   replay.original.has_final_prediction = replay.replayed.has_final_prediction = false;
   replay.original.impact_event = false;
   const MotionReplayResult r = rerun_motion(log, config, replay);

@@ -39,7 +39,9 @@ TEST(Tracker, EventsOfOneThrowComeOnceAndInOrder) {
     int started = 0;
     double t_detect = 0.0, t_first = 0.0;
     for (const CameraFrame& fr : th.frames) {
-      (void)f.tracker->step(fr, kT20, out);
+      // The status is a function of the output (status_of: what a log's row can tell).
+      const TrackerStatus status = f.tracker->step(fr, kT20, out);
+      ASSERT_EQ(status, status_of(out)) << "seed " << seed;
       for (std::uint32_t e : {kEventThrowDetected, kEventFirstValidPrediction, kEventImpact}) {
         if ((out.events & e) != 0u) order.push_back(e);
       }
@@ -103,7 +105,8 @@ TEST(Tracker, PicksTheThrownDartWhenASecondDartIsInView) {
     int max_tracks = 0;
     Vec2 last_valid = Vec2::Constant(1e9);
     for (const CameraFrame& fr : th.frames) {
-      (void)f.tracker->step(fr, kT20, out);
+      const TrackerStatus status = f.tracker->step(fr, kT20, out);
+      ASSERT_EQ(status, status_of(out)) << "seed " << seed;
       max_tracks = std::max(max_tracks, out.active_tracks);
       if (out.has(kEventThrowDetected)) {
         detected = true;
