@@ -149,8 +149,22 @@ BoardGlWindow::~BoardGlWindow() {
 }
 
 void BoardGlWindow::setScene(const SceneFrame& scene) {
+  // The trail: the tracked dart's tip, kept after the flight until the next dart is tracked.
+  if (scene.dart_tracked) {
+    if (!scene_.dart_tracked) trail_.clear();
+    if (trail_.empty() || (trail_.back() - scene.dart[0]).norm() > 0.005) {
+      if (trail_.size() == kTrailPoints) trail_.erase(trail_.begin());
+      trail_.push_back(scene.dart[0]);
+    }
+  }
   scene_ = scene;
   update();
+}
+
+float BoardGlWindow::screen_radius(const Vec3& p, float pixels) const {
+  constexpr float kHalfFov = 20.0f * kPi / 180.0f;  // proj.perspective(40°) in paintGL
+  const float distance = (v3(p) - camera_.eye()).length();
+  return pixels * 2.0f * distance * std::tan(kHalfFov) / float(std::max(1, height()));
 }
 
 void BoardGlWindow::setView(ViewPreset view) {
@@ -331,10 +345,18 @@ void BoardGlWindow::build_dynamic_geometry() {
   for (int i = 0; i < std::min(scene_.raw_count, kMaxRawMarkers); ++i) {
     add_sphere(dyn_tris_, v3(scene_.raw[size_t(i)]), 0.006f, style::kRawMarker, 5, 8);
   }
+  // The dart at least a few pixels wide whatever the view (a real one is 7 mm thick), and its
+  // trail.
+  for (std::size_t i = 1; i < trail_.size(); ++i) {
+    add_tube(dyn_tris_, v3(trail_[i - 1]), v3(trail_[i]),
+             std::max(0.0015f, screen_radius(trail_[i], 1.2f)), style::kDart, 6);
+  }
   if (scene_.dart_tracked) {
-    add_tube(dyn_tris_, v3(scene_.dart[0]), v3(scene_.dart[2]), 0.0025f, QColor(0xe5, 0xe7, 0xeb),
-             6);
-    for (const Vec3& p : scene_.dart) add_sphere(dyn_tris_, v3(p), 0.008f, style::kDart, 6, 10);
+    add_tube(dyn_tris_, v3(scene_.dart[0]), v3(scene_.dart[2]),
+             std::max(0.0025f, screen_radius(scene_.dart[1], 2.0f)), QColor(0xe5, 0xe7, 0xeb), 6);
+    for (const Vec3& p : scene_.dart) {
+      add_sphere(dyn_tris_, v3(p), std::max(0.008f, screen_radius(p, 3.5f)), style::kDart, 6, 10);
+    }
   }
   for (int i = 1; i < std::min(scene_.path_count, kMaxPathPoints); ++i) {
     add_tube(dyn_tris_, v3(scene_.path[size_t(i - 1)]), v3(scene_.path[size_t(i)]), 0.002f,

@@ -57,6 +57,12 @@ class BoardGlWindow : public QOpenGLWindow, protected QOpenGLExtraFunctions {
   void setView(ViewPreset view);
   [[nodiscard]] const OrbitCamera& camera() const { return camera_; }
   [[nodiscard]] bool ready() const { return ready_; }
+  /// The world radius [m] that `pixels` on the screen span at `p` from the current camera
+  /// (the flying dart is drawn at least this size in every view: issue 19).
+  [[nodiscard]] float screen_radius(const Vec3& p, float pixels) const;
+  /// The tracked dart's tip positions of the current (or last) flight, oldest first.
+  [[nodiscard]] const std::vector<Vec3>& dart_trail() const { return trail_; }
+  static constexpr std::size_t kTrailPoints = 90;  ///< ≈ 0.25 s at 360 Hz
   [[nodiscard]] const FrameRateMeter& meter() const { return meter_; }
   /// Renders the current scene into an offscreen framebuffer and returns it (empty while the
   /// window is not exposed). QOpenGLWindow::grabFramebuffer() would return the last frame shown.
@@ -88,6 +94,7 @@ class BoardGlWindow : public QOpenGLWindow, protected QOpenGLExtraFunctions {
   model::RobotParams robot_;
   model::Dartboard board_;
   SceneFrame scene_;
+  std::vector<Vec3> trail_;  ///< dart_trail()
   OrbitCamera camera_;
   bool ready_ = false;
 
@@ -124,6 +131,7 @@ class BoardView3D : public QWidget {
   [[nodiscard]] qint64 frames_drawn() const { return gl_->meter().frames(); }
   /// The view as an image (renders a frame; empty while the view is not shown).
   [[nodiscard]] QImage grabFramebuffer() { return gl_->render_image(); }
+  [[nodiscard]] const std::vector<Vec3>& dart_trail() const { return gl_->dart_trail(); }
 
   QSize sizeHint() const override { return {900, 640}; }
 

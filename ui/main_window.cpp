@@ -1,5 +1,7 @@
 #include "ui/main_window.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDockWidget>
@@ -480,11 +482,18 @@ void MainWindow::present_state(const OperatorPresenter::Frame& f) {
   panel_->showSnapshot(snap);
   const runtime::ThrowResult& t = snap.last_throw;
   if (panel_->showLastThrow(t)) {
-    log(tr("throw #%1: target %2, hit %3, miss %4 mm")
-            .arg(t.index)
-            .arg(area_name(t.target), area_name(t.area))
-            .arg(t.miss_distance * 1e3, 0, 'f', 1),
-        t.area == t.target ? style::kOk : style::kFault);
+    if (!t.armed) {  // nobody tried to catch it: say so, here and in the session log
+      log(tr("throw #%1 while not armed: uncaught, it hit %2").arg(t.index).arg(area_name(t.area)),
+          style::kWarn);
+      spdlog::warn("throw #{} while not armed: uncaught, it hit {}", t.index,
+                   area_name(t.area).toStdString());
+    } else {
+      log(tr("throw #%1: target %2, hit %3, miss %4 mm")
+              .arg(t.index)
+              .arg(area_name(t.target), area_name(t.area))
+              .arg(t.miss_distance * 1e3, 0, 'f', 1),
+          t.area == t.target ? style::kOk : style::kFault);
+    }
   }
   panel_->showSession(snap.hits, snap.throws);
 }

@@ -233,6 +233,15 @@ bool OperationPanel::showLastThrow(const runtime::ThrowResult& t) {
   for (const auto& [name, seconds] : timings) {
     if (std::isfinite(seconds)) details << tr("%1 %2 ms").arg(name).arg(seconds * 1e3, 0, 'f', 0);
   }
+  if (!t.armed) {  // the player threw while the board was not armed: nobody tried to catch it
+    last_throw_->setText(tr("<span style='font-size:13pt'><b>#%1</b> &nbsp; <b style='color:%2'>"
+                            "NOT ARMED</b> — uncaught, it hit %3</span><br>arm (Space) before "
+                            "the next throw")
+                             .arg(t.index)
+                             .arg(style::css(style::kWarn))
+                             .arg(area_name(t.area)));
+    return true;
+  }
   last_throw_->setText(tr("<span style='font-size:13pt'><b>#%1</b> &nbsp; target <b>%2</b> &nbsp; "
                           "hit <b style='color:%3'>%4 %5</b></span>%6<br>%7")
                            .arg(t.index)

@@ -54,7 +54,7 @@ ThrowEntry listed_entry(const QFileInfo& fi) {
 QString result_of(const ThrowEntry& e) {
   if (e.loading) return QStringLiteral("loading");
   if (!e.readable) return QStringLiteral("unreadable");
-  if (!e.has_outcome) return QStringLiteral("none");
+  if (!e.has_outcome || !e.thrown) return QStringLiteral("none");
   return e.hit ? QStringLiteral("hit") : QStringLiteral("miss");
 }
 
@@ -196,7 +196,7 @@ QVariant ThrowTableModel::data(const QModelIndex& index, int role) const {
   if (role == Qt::ForegroundRole) {
     if (!e.readable) return style::kFault;
     if (col == kResult || col == kArea) {
-      return !e.has_outcome ? style::kTextDim : e.hit ? style::kOk : style::kFault;
+      return !e.has_outcome || !e.thrown ? style::kTextDim : e.hit ? style::kOk : style::kFault;
     }
     return {};
   }
@@ -240,9 +240,11 @@ QVariant ThrowTableModel::data(const QModelIndex& index, int role) const {
     case kTarget:
       return e.target;
     case kArea:
-      return e.has_outcome ? e.area : QStringLiteral("—");
+      return e.has_outcome && e.thrown ? e.area : QStringLiteral("—");
     case kResult:
-      return !e.has_outcome ? tr("no outcome") : e.hit ? tr("✔ hit") : tr("✘ miss");
+      if (!e.has_outcome) return tr("no outcome");
+      if (!e.thrown) return tr("no throw");
+      return e.hit ? tr("✔ hit") : tr("✘ miss");
     case kMiss:
       return std::isfinite(e.miss_distance) ? QString::number(e.miss_distance * 1e3, 'f', 1)
                                             : QStringLiteral("—");

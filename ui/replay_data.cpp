@@ -58,6 +58,9 @@ ThrowEntry summarize_throw(const io::ThrowLog& log) {
   e.first_prediction = first_event(log, io::EventKind::kFirstValidPrediction, e.reference_time);
   e.settled = first_event(log, io::EventKind::kBoardSettled, e.reference_time);
   e.impact = first_event(log, io::EventKind::kImpact, e.reference_time);
+  e.thrown = e.has_impact || std::isfinite(e.detection) ||
+             (log.has_outcome && log.outcome.release_time > 0.0 &&
+              log.outcome.release_time >= log.header.start_time);
   e.cycles = static_cast<int>(log.cycles.size());
   e.frames = static_cast<int>(log.frames.size());
   return e;

@@ -48,6 +48,9 @@ struct ThrowEntry {
   QString profile;          ///< simulated thrower profile
   bool has_outcome = false;
   bool has_impact = false;
+  /// A dart was thrown in the episode: an impact, the tracker's throw detection or the
+  /// simulation's release in it (false: armed and stopped or disarmed without a throw).
+  bool thrown = false;
   bool hit = false;             ///< area == target
   double miss_distance = kNaN;  ///< [m]
   /// Key timings relative to `reference_time` [s] (NaN: no such event in the log).

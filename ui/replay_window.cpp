@@ -6,11 +6,13 @@
 #include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFontMetrics>
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenuBar>
 #include <QPushButton>
+#include <QScreen>
 #include <QScrollArea>
 #include <QShortcut>
 #include <QSplitter>
@@ -45,7 +47,9 @@ ReplayWindow::ReplayWindow(const config::Config& config, const ReplayWindowOptio
     : QMainWindow(parent), config_(config), board_(config.board) {
   setObjectName("replay_window");
   setWindowTitle(tr("Dartcatch — replay and inspection"));
-  resize(1680, 1000);
+  // 1680 × 1000, or what the screen has room for (it must fit a 1600 × 1000 screen: issue 19).
+  const QSize room = screen() != nullptr ? screen()->availableGeometry().size() : QSize(1680, 1000);
+  resize(QSize(1680, 1000).boundedTo(room));
 
   // Centre: title bar, view | plots splitter, transport.
   auto* centre = new QWidget(this);
@@ -59,6 +63,9 @@ ReplayWindow::ReplayWindow(const config::Config& config, const ReplayWindowOptio
   title_ = new QLabel(tr("no throw open — double-click one in the list"), head);
   title_->setObjectName("replay_title");
   title_->setTextFormat(Qt::RichText);
+  // The title may be long (file, target, area, profile): it is cut rather than widen the window
+  // past a 1600-pixel screen; the whole text is in the tooltip.
+  title_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   hl->addWidget(title_, 1);
   state_ = new QLabel(head);
   state_->setObjectName("replay_state");
@@ -85,7 +92,7 @@ ReplayWindow::ReplayWindow(const config::Config& config, const ReplayWindowOptio
   bdock->setObjectName("replay_throws");
   bdock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   bdock->setWidget(browser_);
-  browser_->setMinimumWidth(640);
+  browser_->setMinimumWidth(480);  // the window fits a 1600-pixel screen (issue 19)
   addDockWidget(Qt::LeftDockWidgetArea, bdock);
   connect(browser_, &ThrowBrowser::throwActivated, this,
           [this](const QString& p) { openThrow(p); });
@@ -175,6 +182,8 @@ void ReplayWindow::build_transport(QWidget* parent, QVBoxLayout* layout) {
   QFont mono("DejaVu Sans Mono");
   mono.setPointSizeF(9.5);
   time_label_->setFont(mono);
+  time_label_->setMinimumWidth(QFontMetrics(mono).horizontalAdvance("t = 12.3456 s   (+1234"));
+  time_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   h->addSpacing(10);
   h->addWidget(time_label_);
   h->addStretch(1);
@@ -349,14 +358,16 @@ bool ReplayWindow::openThrow(const QString& path) {
   const ThrowEntry e = summarize_throw(replay_->log);
   const io::ThrowLog& log = replay_->log;
   const QString result = !e.has_outcome ? tr("no outcome")
+                         : !e.thrown    ? tr("no throw")
                                         : QString("<b style='color:%1'>%2 %3</b>")
-                                              .arg(style::css(e.hit ? style::kOk : style::kFault),
-                                                   e.area, e.hit ? "✔" : "✘");
+                                           .arg(style::css(e.hit ? style::kOk : style::kFault),
+                                                e.area, e.hit ? "✔" : "✘");
   title_->setText(tr("<b>#%1</b> &nbsp; %2 &nbsp; target <b>%3</b> &nbsp; hit %4 &nbsp; "
                      "<span style='color:%5'>%6</span>")
                       .arg(e.index)
                       .arg(e.wall_time.toString("yyyy-MM-dd HH:mm:ss"), e.target, result,
                            style::css(style::kTextDim), e.file));
+  title_->setToolTip(title_->text());
   info_->setText(
       tr("target <b>%1</b>, hit %2<br>miss distance <b>%3</b><br>profile %4, seed %5%6<br>"
          "<br><u>after the %7</u><br>throw detected: %8<br>first valid prediction: %9<br>"

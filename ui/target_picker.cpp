@@ -1,5 +1,6 @@
 #include "ui/target_picker.hpp"
 
+#include <QFocusEvent>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
@@ -29,7 +30,9 @@ TargetPicker::TargetPicker(const model::BoardParams& board, QWidget* parent)
   setAttribute(Qt::WA_OpaquePaintEvent, false);
   setToolTip(
       tr("Click a scoring area, or type its name (T20, D5, S1, SO13, OB, BULL) and press "
-         "Enter. ←/→ step the segment, ↑/↓ the ring."));
+         "Enter. After a click on the board T throws and 1–4 switch views: click the caption "
+         "below the board (or Tab here) to type a name starting with T or a digit. ←/→ step the "
+         "segment, ↑/↓ the ring."));
   setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Preferred);
 }
 
@@ -68,6 +71,7 @@ void TargetPicker::choose(const model::TargetArea& area) {
   selected_ = area;
   typed_.clear();
   typed_invalid_ = false;
+  typing_ = false;  // chosen: T throws again
   update();
   emit targetChosen(area);
 }
@@ -95,15 +99,17 @@ void TargetPicker::step(int segment_delta, int ring_delta) {
 }
 
 bool TargetPicker::event(QEvent* e) {
-  // Keys of the keyboard entry go to the picker while it has the focus, not to the window's
-  // single-key shortcuts (T = throw, 1–4 = views). Space and Esc stay shortcuts (arm, stop).
+  // While the entry is started, letters and digits go to the picker, not to the window's
+  // single-key shortcuts (T = throw, 1–4 = views); before, a shortcut wins and any other letter
+  // or digit reaches keyPressEvent, which starts the entry. Editing keys are always the
+  // picker's; Space and Esc stay shortcuts (arm, stop).
   if (e->type() == QEvent::ShortcutOverride) {
     auto* k = static_cast<QKeyEvent*>(e);
-    const bool entry = (k->text().size() == 1 && k->text()[0].isLetterOrNumber()) ||
-                       k->key() == Qt::Key_Backspace || k->key() == Qt::Key_Return ||
-                       k->key() == Qt::Key_Enter || k->key() == Qt::Key_Left ||
-                       k->key() == Qt::Key_Right || k->key() == Qt::Key_Up ||
-                       k->key() == Qt::Key_Down;
+    const bool text = k->text().size() == 1 && k->text()[0].isLetterOrNumber();
+    const bool entry = (typing_ && text) || k->key() == Qt::Key_Backspace ||
+                       k->key() == Qt::Key_Return || k->key() == Qt::Key_Enter ||
+                       k->key() == Qt::Key_Left || k->key() == Qt::Key_Right ||
+                       k->key() == Qt::Key_Up || k->key() == Qt::Key_Down;
     if (entry && k->modifiers() == Qt::NoModifier) {
       e->accept();
       return true;
@@ -131,7 +137,8 @@ void TargetPicker::paintEvent(QPaintEvent*) {
   painter.setPen(selected_ ? QColor(0x22, 0xd3, 0xee) : palette().color(QPalette::PlaceholderText));
   const QString chosen =
       selected_ ? area_name(*selected_) : (typed_.isEmpty() ? tr("no target") : QString());
-  QString left = typed_.isEmpty() ? chosen : typed_ + QStringLiteral("▏");
+  QString left = typed_ + QStringLiteral("▏");
+  if (typed_.isEmpty()) left = typing_ ? tr("type a name") + QStringLiteral("▏") : chosen;
   if (!typed_.isEmpty())
     painter.setPen(typed_invalid_ ? QColor(0xef, 0x44, 0x44) : QColor(Qt::white));
   painter.drawText(cap.adjusted(8, 0, -8, 0), Qt::AlignLeft | Qt::AlignVCenter, left);
@@ -166,6 +173,11 @@ void TargetPicker::mouseMoveEvent(QMouseEvent* e) {
 void TargetPicker::mousePressEvent(QMouseEvent* e) {
   if (e->button() != Qt::LeftButton) return;
   setFocus(Qt::MouseFocusReason);
+  if (e->position().y() >= height() - kCaptionHeight) {  // the caption: the typed entry
+    typing_ = true;
+    update();
+    return;
+  }
   if (const auto a = area_under(e->position())) choose(*a);
 }
 
@@ -207,12 +219,26 @@ void TargetPicker::keyPressEvent(QKeyEvent* e) {
   }
   const QString t = e->text();
   if (t.size() == 1 && t[0].isLetterOrNumber() && typed_.size() < 6) {
+    typing_ = true;  // no shortcut took it: the entry starts
     typed_ += t.toUpper();
     typed_invalid_ = false;
     update();
     return;
   }
   QWidget::keyPressEvent(e);
+}
+
+void TargetPicker::focusInEvent(QFocusEvent* e) {
+  // By the keyboard (Tab, a shortcut): the operator means to type.
+  if (e->reason() != Qt::MouseFocusReason) typing_ = true;
+  QWidget::focusInEvent(e);
+  update();
+}
+
+void TargetPicker::focusOutEvent(QFocusEvent* e) {
+  typing_ = false;
+  QWidget::focusOutEvent(e);
+  update();
 }
 
 }  // namespace dartcatch::ui

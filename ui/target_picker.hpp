@@ -2,7 +2,13 @@
 // TargetPicker: a 2D regulation dartboard on which the operator chooses one of the 82 scoring
 // areas (issue 8 "Target picker"). Mouse: hover highlights, click chooses; keyboard: type a name
 // ("T20", "d5", "bull") + Enter, arrows step the segment (←/→) or the ring (↑/↓). The chosen area
-// stays marked and its name is shown. Hit test: Dartboard::area_at on the inverse-transformed
+// stays marked and its name is shown.
+//
+// Typed entry and the window's single-key shortcuts (T = throw, 1–4 = views) share the
+// keyboard (issue 19, "click → Space → T"): a click on the board chooses and leaves the keys to
+// the shortcuts; a letter or digit that is no shortcut starts the entry, and so do Tab into the
+// picker and a click on its caption — from then on every letter and digit is typed, until Enter
+// chooses (or the focus leaves). Hit test: Dartboard::area_at on the inverse-transformed
 // mouse point, so the picker agrees with the engine's own geometry.
 
 #include <QString>
@@ -28,6 +34,8 @@ class TargetPicker : public QWidget {
   [[nodiscard]] Vec2 to_board(const QPointF& pixel) const;
   /// The text typed so far (keyboard entry).
   [[nodiscard]] QString typed() const { return typed_; }
+  /// Letters and digits go to the typed entry, not to the window's shortcuts.
+  [[nodiscard]] bool typing() const { return typing_; }
 
   QSize sizeHint() const override { return {340, 380}; }
   QSize minimumSizeHint() const override { return {220, 250}; }
@@ -49,6 +57,8 @@ class TargetPicker : public QWidget {
   void mousePressEvent(QMouseEvent*) override;
   void leaveEvent(QEvent*) override;
   void keyPressEvent(QKeyEvent*) override;
+  void focusInEvent(QFocusEvent*) override;
+  void focusOutEvent(QFocusEvent*) override;
 
  private:
   static constexpr int kCaptionHeight = 44;
@@ -62,6 +72,7 @@ class TargetPicker : public QWidget {
   std::optional<model::TargetArea> hovered_;
   QString typed_;
   bool typed_invalid_ = false;
+  bool typing_ = false;  ///< the entry has been started (see the header comment)
 };
 
 }  // namespace dartcatch::ui

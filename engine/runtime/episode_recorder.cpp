@@ -63,6 +63,7 @@ void EpisodeRecorder::on_frame(io::FrameSample& row, std::uint32_t reset_count, 
 void EpisodeRecorder::begin(const ControlRecord& rec, const ControlStage& control,
                             const EpisodeSource& source) {
   open_ = true;
+  start_time_ = rec.time;
   impact_seen_ = false;
   settle_.clear();
   target_ = control.supervisor().target();
@@ -105,6 +106,13 @@ void EpisodeRecorder::close(const ControlRecord& rec, const ControlStage& contro
   last_state_ = rec.state;
   if (recorder_ == nullptr || !recorder_->recording()) return;
   record_cycle(rec, control, truth);  // the state change that ended the episode
+  // The simulated player's outcome is this episode's only if its dart was released or hit the
+  // board during it: an episode that a stop ended before any throw must not carry the outcome
+  // of the player's previous throw ("no throw" in the replay browser, not "OFF ✘ miss").
+  const bool known = outcome != nullptr && outcome->known &&
+                     (outcome->release_time >= start_time_ ||
+                      (outcome->impacted && outcome->impact_time >= start_time_));
+  if (outcome != nullptr && outcome->known && !known) outcome = nullptr;
   // Up to the impact: the simulation's truth, else the impact the engine detected.
   const bool true_impact = outcome != nullptr && outcome->known && outcome->impacted;
   const double impact = true_impact    ? outcome->impact_time

@@ -103,6 +103,7 @@ class EpisodeRecorder {
   model::TargetArea target_;
   CatchState last_state_ = CatchState::kDisabled;
   CatchState recorded_state_ = CatchState::kDisabled;
+  double start_time_ = 0.0;  ///< engine time the open episode began [s]
   Pose board_at_impact_ = Pose::Zero();
   Vec2 last_prediction_ = Vec2::Zero();
   io::CycleSample cycle_row_;

@@ -15,6 +15,7 @@ void ThrowScore::score_truth(const BackendOutcome& o, const ThrowTiming& timing,
   r.valid = true;
   r.truth = true;
   r.index = ++throws_;
+  r.armed = o.armed;
   r.target = o.target;
   r.area = o.impacted ? o.area : model::TargetArea{model::Ring::kOffBoard, 0};
   r.impact_board = o.impact_board;

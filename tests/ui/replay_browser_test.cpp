@@ -21,6 +21,7 @@
 #include "engine/io/log_craft.hpp"
 #include "io/log/throw_log.hpp"
 #include "replay_logs.hpp"
+#include "ui/replay_data.hpp"
 #include "ui/replay_window.hpp"
 #include "ui_test.hpp"
 
@@ -28,6 +29,7 @@ namespace {
 
 namespace io = dartcatch::io;
 namespace ui = dartcatch::ui;
+using dartcatch::model::Ring;
 using dartcatch::ui_test::logs;
 using dartcatch::ui_test::make_window;
 using dartcatch::ui_test::shown_files;
@@ -87,6 +89,27 @@ class ReplayBrowserTest : public QObject {
     // Opening it is refused with the reader's message, not a crash.
     QVERIFY(!w->openThrow(logs().corrupt));
     QVERIFY2(w->errorText().contains(reader_message), qPrintable(w->errorText()));
+  }
+
+  void anEpisodeWithoutAThrowIsListedAsSuch() {
+    // Issue 19: an armed episode a stop (or a disarm) ended before any throw was listed as
+    // "OFF ✘ miss". As the engine closes it: an outcome without an impact, release unknown.
+    io::ThrowLog log;
+    log.header.start_time = 12.0;
+    log.header.target = {Ring::kTriple, 20};
+    log.has_outcome = true;
+    log.outcome.end_time = 13.0;
+    log.area_name = "MISS";
+    QVERIFY(!ui::summarize_throw(log).thrown);
+    log.outcome.truth = 1;  // a release before the episode is not its throw either
+    log.outcome.release_time = 5.0;
+    QVERIFY(!ui::summarize_throw(log).thrown);
+    log.outcome.release_time = 12.5;  // released in the episode: a dart that missed the board
+    log.area_name = "OFF";
+    QVERIFY(ui::summarize_throw(log).thrown);
+    log.outcome.release_time = 0.0;  // a robot: the tracker saw the throw
+    log.events.push_back(io::make_event(12.4, io::EventKind::kThrowDetected, "throw detected"));
+    QVERIFY(ui::summarize_throw(log).thrown);
   }
 
   void browserSortsAndFilters() {

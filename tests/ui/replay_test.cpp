@@ -3,13 +3,16 @@
 // marker shows that event's sample; two cursors read Δt and values; Re-run is identical with
 // the log's configuration and differs with another observer noise; CSV and PNG exports; a
 // screenshot of the window goes to the artefact folder. The browser: replay_browser_test.cpp.
+#include <QAbstractButton>
 #include <QAbstractScrollArea>
 #include <QComboBox>
 #include <QDir>
+#include <QDockWidget>
 #include <QFile>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QScrollBar>
 #include <QSignalSpy>
 #include <QTableView>
 #include <QTemporaryDir>
@@ -373,6 +376,38 @@ class ReplayTest : public QObject {
     QVERIFY(w->rerun());
     QVERIFY(w->waitForRerun());
     QVERIFY(!w->rerunResult()->identical);
+  }
+
+  void theWindowFitsA1600x1000Screen() {
+    // Issue 19: the Inspect panel was cut off at the right edge of a 1600×1000 screen.
+    ui::ReplayWindow w(dartcatch::ui_test::shipped_config());
+    w.resize(1600, 1000);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openThrow(logs().files[0]));
+    QTest::qWait(50);
+    auto* browser = w.findChild<QDockWidget*>("replay_throws");
+    auto* inspect = w.findChild<QDockWidget*>("replay_inspect");
+    QVERIFY(browser != nullptr && inspect != nullptr);
+    QVERIFY2(w.width() <= 1600 && w.height() <= 1000,
+             qPrintable(QString("%1 × %2; minimum widths: throws %3, centre %4, inspect %5")
+                            .arg(w.width())
+                            .arg(w.height())
+                            .arg(browser->minimumSizeHint().width())
+                            .arg(w.centralWidget()->minimumSizeHint().width())
+                            .arg(inspect->minimumSizeHint().width())));
+    QVERIFY(inspect->isVisible());
+    QVERIFY(inspect->geometry().right() < w.width());
+    // Everything in it within the window and not behind a horizontal scroll bar.
+    for (QWidget* c : inspect->findChildren<QAbstractButton*>()) {
+      if (!c->isVisible()) continue;
+      const QPoint right = c->mapTo(&w, QPoint(c->width(), 0));
+      QVERIFY2(right.x() <= inspect->geometry().right() + 1,
+               qPrintable(c->objectName() + " " + QString::number(right.x())));
+    }
+    for (QScrollBar* bar : inspect->findChildren<QScrollBar*>()) {
+      if (bar->orientation() == Qt::Horizontal) QVERIFY(!bar->isVisible());
+    }
   }
 
   void theTwoDFallbackPlaysToo() {

@@ -1,18 +1,21 @@
 // The window against the real embedded simulator (issue 8 "Tests": "arming and throwing in the
-// simulator ends in a hit shown in the window"): runtime::make_simulated_engine with its clock-
-// paced control and tracking threads, not the scripted FakeEngine. The test clicks T20 in the
-// picker, presses Arm and Throw like an operator and waits for the window to show the result,
-// then saves a screenshot of the window after the hit. Waits are generous (the machine is shared);
-// only the outcome is checked, never a timing.
+// simulator ends in a hit shown in the window"; issue 19 "click T20, Space, T catches and logs
+// the dart"): runtime::make_simulated_engine with its clock-paced control and tracking threads,
+// not the scripted FakeEngine. The test clicks T20 in the picker, presses Space (arm) and T
+// (throw) with the keyboard focus left on the picker, as an operator does, waits for the window
+// to show the result and for its throw file, then saves a screenshot of the window after the hit.
+// Waits are generous (the machine is shared); only the outcome is checked, never a timing.
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QGroupBox>
 #include <QLabel>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QTemporaryDir>
 #include <QTest>
 #include <cstdio>
 
+#include "io/log/throw_log.hpp"
 #include "runtime/engine_api.hpp"
 #include "support/engine_wait.hpp"
 #include "ui/board_view_3d.hpp"
@@ -49,8 +52,12 @@ class SimEngineTest : public QObject {
 
  private slots:
   void armingAndThrowingInTheSimulatorEndsInAHitShownInTheWindow() {
+    QTemporaryDir logs;
     dartcatch::runtime::SimulatedEngineOptions options;
     options.seed = kSeed;
+    options.log_folder = logs.path().toStdString();
+    options.config_texts =
+        dartcatch::config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
     auto engine = dartcatch::runtime::make_simulated_engine(loaded_machine_config(), options);
     engine->start();
     auto texts =
@@ -59,6 +66,8 @@ class SimEngineTest : public QObject {
     window.resize(1600, 980);
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
+    window.activateWindow();  // the keyboard focus: the operator's window is the active one
+    QVERIFY(QTest::qWaitForWindowActive(&window));
     QVERIFY(window.engine().info().simulated);
 
     // The simulated engine enables its drives at start: READY within a few seconds.
@@ -76,20 +85,22 @@ class SimEngineTest : public QObject {
                       picker->to_widget(picker->board().target_position(t20)).toPoint());
     QVERIFY(picker->target() == t20);
     QTRY_VERIFY_WITH_TIMEOUT(arm->isEnabled(), 2000);
-    QTest::mouseClick(arm, Qt::LeftButton);
+    QVERIFY(picker->hasFocus());  // the click left the keyboard focus on the picker
+    QTest::keyClick(picker, Qt::Key_Space);
     QTRY_VERIFY2_WITH_TIMEOUT(window.stateText() == "ARMED",
                               qPrintable(window.stateText() + ": " + window.reasonText()), 5000);
     QVERIFY(window.lastSnapshot().target_set && window.lastSnapshot().target == t20);
 
     QVERIFY(throw_button->isEnabled());
-    // Throw. Should the engine refuse (seen once in about a dozen runs of the whole suite on a
-    // loaded machine, probably the camera watchdog's fault above; the reason is printed now),
-    // the operator clicks again — for at most 10 s.
+    // Throw: T. Should the engine refuse (seen once in about a dozen runs of the whole suite on
+    // a loaded machine, probably the camera watchdog's fault above; the reason is printed now),
+    // the operator presses T again — for at most 10 s.
     QElapsedTimer since_first_click;
     since_first_click.start();
     while (true) {
       const int refused_before = window.logText().count("throw refused");
-      QTest::mouseClick(throw_button, Qt::LeftButton);
+      QTest::keyClick(picker, Qt::Key_T);
+      QVERIFY2(picker->typed().isEmpty(), qPrintable(picker->typed()));  // not typed: thrown
       if (window.logText().count("throw refused") == refused_before) break;
       const QStringList lines = window.logText().split('\n');
       std::printf("throw refused, clicking again: %s\n",
@@ -116,6 +127,14 @@ class SimEngineTest : public QObject {
     QVERIFY2(window.logText().contains("throw #1: target T20, hit T20"),
              qPrintable(window.logText()));
     QCOMPARE(window.stateText() == "FAULT", false);
+    // … and logged: the episode's throw file, with the simulation's outcome.
+    const std::filesystem::path file = logs.filePath("throw_0001.h5").toStdString();
+    QTRY_VERIFY_WITH_TIMEOUT(
+        std::filesystem::exists(file) && window.engine().recorder_health().throws_written >= 1,
+        20000);
+    const dartcatch::io::ThrowLog log = dartcatch::io::read_throw_log(file);
+    QVERIFY(log.has_outcome && log.outcome.truth == 1 && log.outcome.has_impact == 1);
+    QVERIFY(log.header.target == t20 && log.outcome.area == t20);
 
     // A screenshot of the window after the hit, checked not to be blank.
     QTest::qWait(300);  // a few frames of the 3D view with the dart in the board

@@ -2,6 +2,7 @@
 // screenshots of both are saved to the artefact folder and are not blank.
 #include <QTest>
 #include <cmath>
+#include <memory>
 
 #include "ui/board_view_2d.hpp"
 #include "ui/board_view_3d.hpp"
@@ -47,19 +48,28 @@ dartcatch::ui::SceneFrame flight_scene() {
   return s;
 }
 
+// The 3D view shown at 1100 × 760; null, with the reason in `why`, without OpenGL 3.3 core.
+std::unique_ptr<dartcatch::ui::BoardView3D> shown_3d_view(QString* why) {
+  if (!dartcatch::ui::opengl_available(why)) {
+    *why = "no OpenGL 3.3 core here: " + *why;
+    return nullptr;
+  }
+  const auto& cfg = dartcatch::ui_test::shipped_config();
+  auto view = std::make_unique<dartcatch::ui::BoardView3D>(cfg.robot, cfg.board);
+  view->resize(1100, 760);
+  view->show();
+  return view;
+}
+
 class ViewTest : public QObject {
   Q_OBJECT
 
  private slots:
   void view3dRendersAndIsNotBlank() {
-    const auto& cfg = dartcatch::ui_test::shipped_config();
     QString why;
-    if (!dartcatch::ui::opengl_available(&why)) {
-      QSKIP(qPrintable("no OpenGL 3.3 core here: " + why));
-    }
-    dartcatch::ui::BoardView3D view(cfg.robot, cfg.board);
-    view.resize(1100, 760);
-    view.show();
+    const auto shown = shown_3d_view(&why);
+    if (!shown) QSKIP(qPrintable(why));
+    dartcatch::ui::BoardView3D& view = *shown;
     QVERIFY(QTest::qWaitForWindowExposed(&view));
     view.setScene(flight_scene());
     const std::pair<dartcatch::ui::ViewPreset, const char*> presets[] = {
@@ -76,6 +86,62 @@ class ViewTest : public QObject {
       QVERIFY2(sd > 8, qPrintable(QString("%1: grey stddev %2").arg(name).arg(sd)));
       QVERIFY2(dartcatch::ui_test::distinct_colors(img) > 50, name);
     }
+  }
+
+  void flyingDartIsSeenInEveryPreset() {
+    // Issue 19: in the default overview the dart was a few pixels. Rendered with and without
+    // the dart (no markers, path or impact), the pixels it changes must make a visible blob.
+    QString why;
+    const auto shown = shown_3d_view(&why);
+    if (!shown) QSKIP(qPrintable(why));
+    dartcatch::ui::BoardView3D& view = *shown;
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    dartcatch::ui::SceneFrame with = flight_scene();
+    with.raw_count = 0;
+    with.path_count = 0;
+    with.impact_valid = false;
+    dartcatch::ui::SceneFrame without = with;
+    without.dart_tracked = false;
+    for (auto preset : {dartcatch::ui::ViewPreset::kOverview, dartcatch::ui::ViewPreset::kThrower,
+                        dartcatch::ui::ViewPreset::kSide, dartcatch::ui::ViewPreset::kTop}) {
+      view.setView(preset);
+      view.setScene(without);
+      const QImage a = view.grabFramebuffer();
+      view.setScene(with);
+      const QImage b = view.grabFramebuffer();
+      QCOMPARE(a.size(), b.size());
+      int changed = 0;
+      for (int y = 0; y < a.height(); ++y) {
+        for (int x = 0; x < a.width(); ++x) changed += a.pixel(x, y) != b.pixel(x, y) ? 1 : 0;
+      }
+      qInfo("preset %d: the dart changes %d pixels", static_cast<int>(preset), changed);
+      // ≥ 60: the thrower's view sees the dart end-on (its three markers overlap).
+      QVERIFY2(
+          changed >= 60,
+          qPrintable(QString("preset %1: %2 pixels").arg(static_cast<int>(preset)).arg(changed)));
+    }
+  }
+
+  void theDartLeavesATrailUntilTheNextDart() {
+    const auto& cfg = dartcatch::ui_test::shipped_config();
+    dartcatch::ui::BoardView3D view(cfg.robot, cfg.board);
+    dartcatch::ui::SceneFrame s = flight_scene();
+    for (int i = 0; i < 50; ++i) {  // 50 frames, 1 cm apart
+      for (Vec3& p : s.dart) p += Vec3(0.0, 0.0, -0.01);
+      view.setScene(s);
+    }
+    QCOMPARE(view.dart_trail().size(), std::size_t{50});
+    s.dart_tracked = false;  // the dart is in the board: the trail stays
+    view.setScene(s);
+    QCOMPARE(view.dart_trail().size(), std::size_t{50});
+    s.dart_tracked = true;  // the next dart: a new trail
+    view.setScene(s);
+    QCOMPARE(view.dart_trail().size(), std::size_t{1});
+    for (int i = 0; i < 200; ++i) {
+      for (Vec3& p : s.dart) p += Vec3(0.0, 0.0, -0.01);
+      view.setScene(s);
+    }
+    QCOMPARE(view.dart_trail().size(), dartcatch::ui::BoardGlWindow::kTrailPoints);
   }
 
   void view2dRendersAndIsNotBlank() {

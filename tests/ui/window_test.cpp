@@ -228,6 +228,52 @@ class WindowTest : public QObject {
              qPrintable(f.window->lastThrowText()));
   }
 
+  void clickSpaceTThrowsWithThePickerFocused() {
+    // Issue 19: the operator's flow — a click on T20, Space arms, T throws — with the keyboard
+    // focus left on the picker by the click.
+    Fixture f;
+    f.window->enableDrives();
+    f.window->tick();
+    f.click_area(TargetArea{Ring::kTriple, 20});
+    auto* picker = f.window->picker();
+    QVERIFY(picker->hasFocus());
+    QVERIFY(!picker->typing());
+    QTest::keyClick(picker, Qt::Key_Space);
+    f.window->tick();
+    QVERIFY(f.sent("arm T20"));
+    QTest::keyClick(picker, Qt::Key_T);
+    QVERIFY(f.sent("throw_now"));
+    QVERIFY2(picker->typed().isEmpty(), qPrintable(picker->typed()));
+    // A letter that is no shortcut starts the entry; from then on T and digits are typed too.
+    const auto throws =
+        std::count(f.engine->commands.begin(), f.engine->commands.end(), std::string("throw_now"));
+    QTest::keyClicks(picker, "dt");
+    QVERIFY(picker->typing());
+    QCOMPARE(picker->typed(), QString("DT"));
+    QCOMPARE(
+        std::count(f.engine->commands.begin(), f.engine->commands.end(), std::string("throw_now")),
+        throws);
+    QTest::keyClick(picker, Qt::Key_Backspace);
+    QTest::keyClicks(picker, "1");
+    QTest::keyClick(picker, Qt::Key_Return);
+    QVERIFY(picker->target() == (TargetArea{Ring::kDouble, 1}));
+    QVERIFY(!picker->typing());  // chosen: T throws again
+    QTest::keyClick(picker, Qt::Key_T);
+    QCOMPARE(
+        std::count(f.engine->commands.begin(), f.engine->commands.end(), std::string("throw_now")),
+        throws + 1);
+    // A click on the caption starts the entry with T.
+    QTest::mouseClick(picker, Qt::LeftButton, {},
+                      QPoint(picker->width() / 2, picker->height() - 5));
+    QVERIFY(picker->typing());
+    QTest::keyClicks(picker, "T19");
+    QTest::keyClick(picker, Qt::Key_Return);
+    QVERIFY(picker->target() == (TargetArea{Ring::kTriple, 19}));
+    QCOMPARE(
+        std::count(f.engine->commands.begin(), f.engine->commands.end(), std::string("throw_now")),
+        throws + 1);
+  }
+
   void typingInThePickerDoesNotTriggerShortcuts() {
     Fixture f;
     f.window->enableDrives();

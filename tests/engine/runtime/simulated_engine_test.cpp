@@ -212,6 +212,7 @@ TEST(SimulatedEngine, RecordsTheArmedThrowAndTheLogReplaysBitExact) {
     ASSERT_TRUE(e->throw_now().ok());
     ASSERT_TRUE(wait_for(
         *e, [](const Snapshot& s) { return s.throws == 1; }, 60.0));
+    EXPECT_FALSE(e->snapshot().last_throw.armed);  // the window says "not armed, uncaught"
     ASSERT_TRUE(wait_for(
         *e, [](const Snapshot& s) { return !s.true_dart_visible; }, 30.0));
     ASSERT_TRUE(e->arm(kT20).ok());
@@ -225,8 +226,21 @@ TEST(SimulatedEngine, RecordsTheArmedThrowAndTheLogReplaysBitExact) {
         *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0))
         << to_string(e->snapshot().state) << ": " << e->snapshot().reason.data();
     done = e->snapshot();
+    EXPECT_TRUE(done.last_throw.armed);
+    // Armed and disarmed without a throw: that file must not carry the last throw's outcome.
+    ASSERT_TRUE(e->arm(kT20).ok());
+    ASSERT_TRUE(wait_for(
+        *e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
+    ASSERT_TRUE(e->disarm().ok());
+    ASSERT_TRUE(wait_for(
+        *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
     EXPECT_EQ(e->recorder_health().state, io::RecorderState::kOk) << e->recorder_health().message;
   }  // the engine's destructor flushes the recorder
+
+  const io::ThrowLog empty = io::read_throw_log(dir / "throw_0002.h5");
+  ASSERT_TRUE(empty.has_outcome);
+  EXPECT_EQ(empty.outcome.has_impact, 0);
+  EXPECT_EQ(empty.outcome.release_time, 0.0) << "the previous throw's outcome";
 
   const io::ThrowLog log = io::read_throw_log(dir / "throw_0001.h5");
   EXPECT_EQ(log.header.target, kT20);
@@ -244,7 +258,10 @@ TEST(SimulatedEngine, RecordsTheArmedThrowAndTheLogReplaysBitExact) {
                           io::EventKind::kBoardSettled, io::EventKind::kImpact}) {
     EXPECT_TRUE(std::any_of(log.events.begin(), log.events.end(),
                             [k](const io::EventSample& ev) { return ev.kind == std::uint8_t(k); }))
-        << "missing event " << io::to_string(k);
+        << "missing event " << io::to_string(k)
+        << " (camera frames lost before the tracker: " << done.camera_frames_dropped
+        << ", control overruns: " << done.overruns
+        << "; a starved machine loses the flight's frames)";
   }
   EXPECT_TRUE(std::isfinite(done.last_throw.release_to_settled));
   const config::Config logged = config::load_config_from_texts(log.config, "log: ");
