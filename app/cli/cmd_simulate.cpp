@@ -3,13 +3,13 @@
 // `--json -` one JSON object (keys in docs/benchmarks.md "Closed loop"); `--detail` adds every
 // throw under `throws_detail`.
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <thread>
 
@@ -30,6 +30,13 @@ Json num(double v, double scale = 1.0) { return json_number(v * scale); }
 
 Json median_p95(double median, double p95, double scale) {
   return {{"median", num(median, scale)}, {"p95", num(p95, scale)}};
+}
+
+/// A board pose [x, y, φ] as {"x_mm", "y_mm", "phi_deg"}.
+Json pose_json(const Pose& p) {
+  return {{"x_mm", num(p.x(), 1e3)},
+          {"y_mm", num(p.y(), 1e3)},
+          {"phi_deg", num(p.z(), 180.0 / std::numbers::pi)}};
 }
 
 void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::ThrowReport>& r,
@@ -88,6 +95,9 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
       d["first_prediction_ms"] = num(t.first_prediction, 1e3);
       d["settled_ms"] = num(t.settled, 1e3);
       d["impact_ms"] = num(t.impact, 1e3);
+      d["move_start_ms"] = num(t.move_start, 1e3);
+      d["move_from"] = pose_json(t.move_from);
+      d["move_to"] = pose_json(t.move_to);
       d["force_fallbacks"] = t.force_fallbacks;
       d["slack_cycles"] = t.slack_cycles;
       d["min_planned_force_n"] = t.min_planned_force;
@@ -135,23 +145,6 @@ void print_table(const runtime::MonteCarloSummary& s, const std::string& target,
               s.min_planned_force, s.min_plant_force);
   std::printf("  EKF updates rejected %ld (in %d throws), airborne filter restarts %ld\n",
               s.updates_rejected, s.throws_with_rejections, s.filter_restarts);
-}
-
-/// The --target and --profile of simulate and realtime: the area, or the error message naming
-/// what is allowed.
-std::optional<model::TargetArea> target_and_profile(const std::string& target,
-                                                    const std::string& profile,
-                                                    const config::Config& cfg, std::string* error) {
-  const std::optional<model::TargetArea> area = model::parse_target(target);
-  if (!area) {
-    *error = "unknown target '" + target + "': use T1…T20, D1…D20, S1…S20, SO1…SO20, OB or BULL";
-    return std::nullopt;
-  }
-  if (std::string e = profile_error(profile, cfg); !e.empty()) {
-    *error = std::move(e);
-    return std::nullopt;
-  }
-  return area;
 }
 
 }  // namespace
@@ -255,14 +248,7 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
       }
       mo.recorder = recorder.get();
     }
-    const bool bar = ::isatty(STDERR_FILENO) != 0;
-    auto progress = [bar](int done, int total) {
-      if (!bar) return;
-      const int width = 40, filled = done * width / total;
-      std::fprintf(stderr, "\r[%.*s%*s] %d/%d", filled, "########################################",
-                   width - filled, "", done, total);
-      if (done == total) std::fprintf(stderr, "\n");
-    };
+    const std::function<void(int, int)> progress = terminal_progress();
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<runtime::ThrowReport> reports;
     try {

@@ -145,6 +145,49 @@ void run_reference(const ReferenceOptions& opt, const config::Config& config) {
     throw CLI::RuntimeError(1);
   }
 }
+
+/// Rest-to-rest time-optimal time of one axis under |q̇| ≤ v_max, |q̈| ≤ a_max (bang-bang, with
+/// a cruise phase once the distance exceeds v_max²/a_max) [s].
+double rest_to_rest_time(double distance, double v_max, double a_max) {
+  distance = std::abs(distance);
+  if (distance <= v_max * v_max / a_max) return 2.0 * std::sqrt(distance / a_max);
+  return distance / v_max + v_max / a_max;
+}
+
+/// `move-optimum`: a catch's move from rest to rest against Eq. 4.39 with motion.yaml's limits:
+/// the translation by IPOPT (started from the OTG's path), the rotation (its own limits ω_max,
+/// ω̇_max, Eq. 4.3) in closed form; the move's optimum is the longer of the two.
+void run_move_optimum(const std::vector<double>& from, const std::vector<double>& to, int intervals,
+                      const config::Config& config) {
+  const motion::MotionLimits& lim = config.motion.limits;
+  reference::TimeOptimalProblem problem;
+  problem.r0 = Vec2(from[0], from[1]);
+  problem.r_set = Vec2(to[0], to[1]);
+  problem.v_max = lim.v_max;
+  problem.a_max = lim.a_max;
+  problem.intervals = intervals;
+  double t_otg = 0.0;
+  const reference::TimeOptimalGuess guess =
+      reference::otg_guess(problem, config.motion.sample_time, &t_otg);
+  const reference::TimeOptimalSolution opt = reference::solve_time_optimal(problem, guess);
+  const double t_rot = rest_to_rest_time(to[2] - from[2], lim.omega_max, lim.omega_dot_max);
+  std::cout << std::setprecision(4) << std::fixed
+            << "move |dr| = " << (problem.r_set - problem.r0).norm()
+            << " m, dphi = " << to[2] - from[2] << " rad; v_max " << lim.v_max << " m/s, a_max "
+            << lim.a_max << " m/s^2, omega_max " << lim.omega_max << " rad/s, omega_dot_max "
+            << lim.omega_dot_max << " rad/s^2\n"
+            << "  translation: OTG (no jerk filter) " << t_otg
+            << " s, time-optimal (IPOPT, N = " << intervals << ") " << opt.duration << " s"
+            << (opt.solved ? "" : " (IPOPT failed)") << "\n  rotation: time-optimal (bang-bang) "
+            << t_rot << " s\n"
+            << "  move time-optimal: " << std::max(opt.duration, t_rot) << " s\n";
+  if (!opt.solved) throw CLI::RuntimeError(1);
+}
+#else
+[[noreturn]] void no_reference() {
+  std::cerr << "error: built without IPOPT (engine/reference); install coinor-libipopt-dev\n";
+  throw CLI::RuntimeError(1);
+}
 #endif
 
 }  // namespace
@@ -166,8 +209,36 @@ void register_trajectory_commands(CLI::App& app, const GlobalOptions& global) {
     run_reference(*opt, config::load_config(global.config_dir));
 #else
     (void)global;
-    std::cerr << "error: built without IPOPT (engine/reference); install coinor-libipopt-dev\n";
-    throw CLI::RuntimeError(1);
+    no_reference();
+#endif
+  });
+
+  struct MoveOptions {
+    std::vector<double> from, to;
+    int intervals = 300;
+  };
+  auto mo = std::make_shared<MoveOptions>();
+  CLI::App* move = app.add_subcommand(
+      "move-optimum",
+      "A rest-to-rest move of the board against the time-optimal one (Eq. 4.39, IPOPT) under "
+      "motion.yaml's limits: translation and rotation");
+  move->add_option("--from", mo->from, "start pose x,y,phi [m, m, rad]")
+      ->delimiter(',')
+      ->expected(3)
+      ->required();
+  move->add_option("--to", mo->to, "end pose x,y,phi [m, m, rad]")
+      ->delimiter(',')
+      ->expected(3)
+      ->required();
+  move->add_option("--intervals", mo->intervals, "intervals N of the transcription")
+      ->capture_default_str()
+      ->check(CLI::Range(20, 2000));
+  move->callback([mo, &global] {
+#ifdef DARTCATCH_HAVE_REFERENCE
+    run_move_optimum(mo->from, mo->to, mo->intervals, config::load_config(global.config_dir));
+#else
+    (void)global;
+    no_reference();
 #endif
   });
 }

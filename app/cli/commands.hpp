@@ -21,6 +21,7 @@ void register_trajectory_commands(CLI::App& app, const GlobalOptions& global);
 void register_log_commands(CLI::App& app, const GlobalOptions& global);
 void register_rt_commands(CLI::App& app, const GlobalOptions& global);
 void register_simulate_commands(CLI::App& app, const GlobalOptions& global);
+void register_envelope_commands(CLI::App& app, const GlobalOptions& global);
 void register_realtime_commands(CLI::App& app, const GlobalOptions& global);
 void register_console_commands(CLI::App& app, const GlobalOptions& global);
 

@@ -2,6 +2,9 @@
 
 #include "cli/engine_setup.hpp"
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <stdexcept>
@@ -30,6 +33,31 @@ std::string profile_error(const std::string& profile, const config::Config& cfg)
     names += (names.empty() ? "" : ", ") + n;
   }
   return "unknown profile '" + profile + "': one of " + names;
+}
+
+std::optional<model::TargetArea> target_and_profile(const std::string& target,
+                                                    const std::string& profile,
+                                                    const config::Config& cfg, std::string* error) {
+  const std::optional<model::TargetArea> area = model::parse_target(target);
+  if (!area) {
+    *error = "unknown target '" + target + "': use T1…T20, D1…D20, S1…S20, SO1…SO20, OB or BULL";
+    return std::nullopt;
+  }
+  if (std::string e = profile_error(profile, cfg); !e.empty()) {
+    *error = std::move(e);
+    return std::nullopt;
+  }
+  return area;
+}
+
+std::function<void(int, int)> terminal_progress() {
+  if (::isatty(STDERR_FILENO) == 0) return {};
+  return [](int done, int total) {
+    const int width = 40, filled = done * width / total;
+    std::fprintf(stderr, "\r[%.*s%*s] %d/%d", filled, "########################################",
+                 width - filled, "", done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  };
 }
 
 std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,

@@ -6,10 +6,13 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "config/config.hpp"
+#include "model/dartboard.hpp"
 #include "runtime/engine_api.hpp"
 
 namespace dartcatch::cli {
@@ -30,6 +33,17 @@ void add_engine_options(CLI::App* cmd, EngineChoice& choice);
 
 /// "" if `profile` names a thrower profile of `cfg`, else the message naming the allowed ones.
 [[nodiscard]] std::string profile_error(const std::string& profile, const config::Config& cfg);
+
+/// The --target and --profile of the simulated throws (simulate, realtime, envelope): the area,
+/// or nullopt with *error naming what is allowed.
+[[nodiscard]] std::optional<model::TargetArea> target_and_profile(const std::string& target,
+                                                                  const std::string& profile,
+                                                                  const config::Config& cfg,
+                                                                  std::string* error);
+
+/// The progress of a lockstep run for runtime::run_monte_carlo: a bar on stderr if stderr is a
+/// terminal, else nothing.
+[[nodiscard]] std::function<void(int, int)> terminal_progress();
 
 /// The engine the configuration names, or the robot's if `choice` names its endpoints; not
 /// started. `auto_enable`: the engine

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   cli::register_log_commands(app, global);
   cli::register_rt_commands(app, global);
   cli::register_simulate_commands(app, global);
+  cli::register_envelope_commands(app, global);
   cli::register_realtime_commands(app, global);
   cli::register_console_commands(app, global);
 

@@ -133,7 +133,9 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   r.latency.reserve(256);
   bool stuck = false;
   updates_rejected_ = filter_restarts_ = 0;
-  Pose true_at_impact = Pose::Zero(), plan_at_impact = Pose::Zero();
+  Pose true_at_impact = Pose::Zero(), plan_at_impact = Pose::Constant(kNaN);
+  double move_start = kNaN;
+  Pose move_from = Pose::Constant(kNaN);
   CatchState previous = control_.supervisor().state();
   double min_planned = std::numeric_limits<double>::infinity(), min_plant = min_planned;
   while (time() < t_start + timeout) {
@@ -148,6 +150,10 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
       }
     }
     if (s == CatchState::kCatching && !stuck) settle.add(rec.time, rec.shaped.position);
+    if (s == CatchState::kCatching && std::isnan(move_start)) {
+      move_start = rec.time;
+      move_from = rec.shaped.position;
+    }
     if (rec.status == control::ControlStatus::kFallback) ++r.force_fallbacks;
     if ((world_.plant().cable_force().array() <= 0.0).any()) ++r.slack_cycles;
     min_planned = std::min(min_planned, rec.control.cable_force.minCoeff());
@@ -187,6 +193,9 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   // tolerances of its value at the impact.
   r.settled = settle.settled_time() - release;
   r.impact = r.impacted ? r.outcome.impact_time - release : kNaN;
+  r.move_start = move_start - release;
+  r.move_from = move_from;
+  r.move_to = plan_at_impact;
   r.prediction_error_150ms = r.prediction_error_final = kNaN;
   r.positioning_error = kNaN;
   if (r.impacted) {

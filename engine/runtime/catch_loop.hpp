@@ -41,6 +41,11 @@ struct ThrowReport {
   double first_prediction = 0.0;  ///< first valid prediction
   double settled = 0.0;           ///< shaped set-point at rest for the last time before impact
   double impact = 0.0;            ///< the tip met the board (truth)
+  double move_start = 0.0;        ///< first cycle catching [s after release]; NaN if none
+  /// The move of the catch: the shaped set-point on its first catching cycle, and the set-point
+  /// x_set the generator went to at the impact (NaN if none) [m, m, rad].
+  Pose move_from = Pose::Zero();
+  Pose move_to = Pose::Zero();
   /// |predicted − true impact point| of the newest valid prediction made ≥ 150 ms before the
   /// impact (from frames captured by then) [m]; NaN if there was none.
   double prediction_error_150ms = 0.0;

@@ -29,9 +29,9 @@ SyntheticThrow ThrowGenerator::generate(std::uint64_t seed, const Vec3* extra_da
 
   // --- release state, aimed at a point around the bull ----------------------------------------
   SyntheticThrow out;
-  const ThrowSample sample = sample_release(rng, tp);
+  ThrowSample sample = sample_release(rng, tp);
   out.aim_point = sample.aim_point;
-  const Aim aim = aim_release(model_, sample, board_z_);
+  const Aim aim = aim_sample(model_, tp, &sample, board_z_);
   out.elevation = aim.elevation;
   const DartState z_r = release_state(sample, aim.elevation, aim.azimuth);
   out.release_state = z_r;

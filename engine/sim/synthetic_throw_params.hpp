@@ -25,6 +25,11 @@ struct ThrowerParams {
   double pitch_rate_spread;  ///< … ± uniform spread [rad/s]
   double yaw_rate_spread;    ///< ω₂ at release uniform in ± this [rad/s]
   double after_impact;       ///< frames are generated this long after impact [s]
+  /// > 0: every throw flies this long in the estimator's model — the release speed is solved for
+  /// it (sim::speed_for_flight) instead of drawn from `speed`, the rest of the spread unchanged.
+  /// Not a thrower.yaml key: the fixed-flight variant of a profile that `dartcatch-cli
+  /// envelope` sweeps (sim::with_flight_time). 0: the speed is drawn [s].
+  double flight_time = 0.0;
 };
 
 /// Reads the `handheld` and `release` sections of one profile of thrower.yaml (and rejects any

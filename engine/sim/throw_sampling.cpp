@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace dartcatch::sim {
@@ -124,6 +125,61 @@ Aim aim_release(const model::DartModel& model, const ThrowSample& s, double z_p)
     aim.azimuth -= std::clamp(step[1], -0.2, 0.2);
   }
   return aim;
+}
+
+double speed_for_flight(const model::DartModel& model, ThrowSample s, double z_p,
+                        double flight_time) {
+  constexpr double kAimDt = 2e-3, kMaxSpeed = 30.0, kTol = 1e-6;
+  const double dist = s.position.z() - z_p;
+  if (!(flight_time > 0.0) || !(dist > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  // ln t of the aimed flight at speed v; false unless the aiming hits the aim point (0.1 mm)
+  // with a release below 60° elevation (the thrower's own acceptance of a draw).
+  constexpr double kAimTolerance = 1e-4, kMaxElevation = std::numbers::pi / 3.0;
+  auto log_flight = [&](double v, double* lt) {
+    s.speed = v;
+    const Aim a = aim_release(model, s, z_p);
+    DartState hit;
+    double t = 0.0;
+    if (!fly_to_board(model, release_state(s, a.elevation, a.azimuth), z_p, kAimDt, 3.0, &hit,
+                      &t) ||
+        !((model.tip(hit).head<2>() - s.aim_point).norm() < kAimTolerance) ||
+        !(std::abs(a.elevation) < kMaxElevation)) {
+      return false;
+    }
+    *lt = std::log(t);
+    return true;
+  };
+  const double goal = std::log(flight_time);
+  // Start above the chord speed (the chord speed itself may not carry the distance); the flight
+  // at a speed that does not reach the aim point is not defined: such a step is halved back
+  // towards the last speed that did.
+  double x0 = std::log(1.5 * dist / flight_time), f0 = 0.0;
+  if (!log_flight(std::exp(x0), &f0)) return std::numeric_limits<double>::quiet_NaN();
+  f0 -= goal;
+  double x1 = x0 - f0, f1 = 0.0;  // first step: t ∝ 1/v
+  for (int it = 0; it < 24; ++it) {
+    if (!(std::exp(x1) <= kMaxSpeed)) break;
+    if (!log_flight(std::exp(x1), &f1)) {
+      x1 = 0.5 * (x0 + x1);
+      continue;
+    }
+    f1 -= goal;
+    if (std::abs(std::expm1(f1)) * flight_time < kTol) return std::exp(x1);
+    const double slope = (f1 - f0) / (x1 - x0);
+    if (!(slope < 0.0)) break;  // the flight must shorten with speed
+    x0 = x1;
+    f0 = f1;
+    x1 -= std::clamp(f1 / slope, -0.5, 0.5);
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+Aim aim_sample(const model::DartModel& model, const ThrowerParams& tp, ThrowSample* s, double z_p) {
+  if (tp.flight_time > 0.0) {
+    const double v = speed_for_flight(model, *s, z_p, tp.flight_time);
+    if (std::isfinite(v)) s->speed = v;
+  }
+  return aim_release(model, *s, z_p);
 }
 
 namespace {

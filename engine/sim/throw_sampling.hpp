@@ -66,6 +66,24 @@ struct Aim {
 };
 [[nodiscard]] Aim aim_release(const model::DartModel& model, const ThrowSample& s, double z_p);
 
+/// The release speed [m/s] at which `model`, released from s.position and aimed at s.aim_point
+/// (aim_release), reaches z_p after `flight_time` [s]: secant iteration on ln v for
+/// ln t(v) = ln T (t ≈ distance / v; gravity makes it steeper at low speed), from 1.5 × the
+/// chord speed (s.position.z − z_p) / T, a step to a speed that cannot be aimed halved back,
+/// ≤ 24 iterations, to |t − T| < 1 µs; at most 25 · 15 flights of ≤ 3 s of RK4. NaN if at some
+/// iterate the aiming misses the aim point by 0.1 mm or more or needs 60° of elevation or more
+/// (SimulatedThrower's acceptance of a draw), or the iteration does not converge: a flight the
+/// thrower cannot produce from this release (too slow to carry the distance on the low arc, or
+/// faster than 30 m/s).
+[[nodiscard]] double speed_for_flight(const model::DartModel& model, ThrowSample s, double z_p,
+                                      double flight_time);
+
+/// aim_release() for a sample of `tp`: with tp.flight_time > 0, s->speed is first replaced by
+/// speed_for_flight() (if that fails the drawn speed stays, and the aiming of the thrower tells
+/// through its aim error). What sim::ThrowGenerator and sim::SimulatedThrower both aim with.
+[[nodiscard]] Aim aim_sample(const model::DartModel& model, const ThrowerParams& tp, ThrowSample* s,
+                             double z_p);
+
 /// One RK4 step of the airborne model (Eq. 6.21).
 [[nodiscard]] model::DartState rk4_airborne(const model::DartModel& m, const model::DartState& z,
                                             double h);

@@ -110,7 +110,7 @@ void SimulatedThrower::start(std::uint64_t seed, double t0, const model::TargetA
       sample.omega2 = -sample.omega2;
       roll = -roll;
     }
-    aim = sim::aim_release(nominal_, sample, z_p);
+    aim = sim::aim_sample(nominal_, tp, &sample, z_p);
     z_r = sim::release_state(sample, aim.elevation, aim.azimuth);
     DartState hit;
     double t_hit = 0.0;

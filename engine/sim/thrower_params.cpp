@@ -1,6 +1,8 @@
 #include "sim/thrower_params.hpp"
 
+#include <cmath>
 #include <set>
+#include <stdexcept>
 
 namespace dartcatch::sim {
 
@@ -9,6 +11,16 @@ const ThrowerProfile* ThrowerSimParams::find(std::string_view name) const {
     if (p.name == name) return &p;
   }
   return nullptr;
+}
+
+ThrowerProfile with_flight_time(const ThrowerProfile& p, double flight_time) {
+  if (!(flight_time > 0.0) || !std::isfinite(flight_time)) {
+    throw std::invalid_argument("thrower: a fixed flight time must be > 0 s");
+  }
+  ThrowerProfile v = p;
+  v.throws.flight_time = flight_time;
+  v.name = p.name + "@" + std::to_string(std::lround(flight_time * 1e3)) + "ms";
+  return v;
 }
 
 ThrowerSimParams parse_thrower_sim_params(const ConfigNode& node) {

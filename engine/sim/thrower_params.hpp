@@ -43,6 +43,12 @@ struct ThrowerSimParams {
   [[nodiscard]] const ThrowerProfile* find(std::string_view name) const;
 };
 
+/// `p` as a fixed-flight thrower (the catch envelope): every throw is released at the speed that
+/// makes the estimator's model fly `flight_time` [s] to the board, the rest of p's spread (aim,
+/// release height, spin) unchanged; named "<p.name>@<flight_time in ms>ms". Throws
+/// std::invalid_argument unless flight_time > 0.
+[[nodiscard]] ThrowerProfile with_flight_time(const ThrowerProfile& p, double flight_time);
+
 /// Reads resources/config/thrower.yaml; throws ConfigError naming file, key and range. The
 /// profile list must contain "amateur" (the values ThrowGenerator uses) and unique names.
 [[nodiscard]] ThrowerSimParams parse_thrower_sim_params(const ConfigNode& node);

@@ -139,6 +139,9 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
                                 "first_prediction_ms",
                                 "settled_ms",
                                 "impact_ms",
+                                "move_start_ms",
+                                "move_from",
+                                "move_to",
                                 "force_fallbacks",
                                 "slack_cycles",
                                 "min_planned_force_n",
@@ -151,6 +154,10 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
     EXPECT_TRUE(t["area"].is_string());
     EXPECT_TRUE(t["state"].is_string());
     EXPECT_TRUE(t["fault"].is_string());
+    for (const char* k : {"move_from", "move_to"}) {
+      EXPECT_EQ(keys_of(t[k]), (Keys{"x_mm", "y_mm", "phi_deg"})) << k;
+      expect_numbers(t[k], {"x_mm", "y_mm", "phi_deg"}, k);
+    }
     ASSERT_TRUE(t["impact_board_mm"].is_array());
     EXPECT_EQ(t["impact_board_mm"].size(), 2u);
     expect_numbers(t,

@@ -274,6 +274,54 @@ TEST(Thrower, ProIsFastFlatAndTight) {
   EXPECT_GE(p.impacted, kProfileThrows * 98 / 100);
 }
 
+// The envelope's fixed-flight variant (sim::with_flight_time): every throw is released at the
+// speed for which the estimator's model flies the requested time; the true dart (±15 % C_f, C_d,
+// C_l, axial drag, coupling) lands close to it. Aim, height and spin spread stay the profile's:
+// a throw draws the same release point as the profile's throw of that seed.
+TEST(Thrower, FixedFlightVariantFliesItsTimeWithTheProfilesSpread) {
+  const config::Config& c = test::shipped_config();
+  const ThrowerProfile& pro = *c.thrower_sim.find("pro");
+  EXPECT_THROW((void)with_flight_time(pro, 0.0), std::invalid_argument);
+  for (double flight : {0.18, 0.30, 0.45}) {
+    ThrowerSimParams params = c.thrower_sim;
+    params.profiles.push_back(with_flight_time(pro, flight));
+    EXPECT_EQ(params.profiles.back().name,
+              "pro@" + std::to_string(std::lround(flight * 1e3)) + "ms");
+    SimulatedThrower fixed(params, c.dart, c.board, params.profiles.back().name);
+    SimulatedThrower shipped(params, c.dart, c.board, "pro");
+    const model::DartModel nominal(c.dart);
+    double t_min = 1e9, t_max = 0.0;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      run(fixed, seed);
+      run(shipped, seed);
+      SCOPED_TRACE("flight " + std::to_string(flight) + " s, seed " + std::to_string(seed));
+      ASSERT_TRUE(fixed.outcome().impacted);
+      EXPECT_EQ(fixed.draw().sample.position, shipped.draw().sample.position);
+      EXPECT_EQ(fixed.draw().aim_point, shipped.draw().aim_point);
+      // The estimator's model from this release: the requested flight (1 µs), aimed (0.1 mm).
+      model::DartState hit;
+      double t = 0.0;
+      ASSERT_TRUE(fly_to_board(nominal, fixed.draw().release_state, c.board.surface_z, 2e-3, 3.0,
+                               &hit, &t));
+      EXPECT_NEAR(t, flight, 2e-6);
+      EXPECT_LT(fixed.draw().aim_error, 1e-4);
+      const double true_flight = fixed.outcome().impact_time - fixed.release_time();
+      t_min = std::min(t_min, true_flight);
+      t_max = std::max(t_max, true_flight);
+    }
+    EXPECT_GT(t_min, 0.93 * flight) << flight;
+    EXPECT_LT(t_max, 1.07 * flight) << flight;
+  }
+  // Shorter flights need faster releases, and a flight no release can produce is NaN.
+  ThrowSample s;
+  s.position = {0.0, 0.0, 2.0};
+  const model::DartModel nominal(c.dart);
+  const double z_p = c.board.surface_z;
+  EXPECT_GT(speed_for_flight(nominal, s, z_p, 0.2), speed_for_flight(nominal, s, z_p, 0.3));
+  EXPECT_TRUE(std::isnan(speed_for_flight(nominal, s, z_p, 1.5)));
+  EXPECT_TRUE(std::isnan(speed_for_flight(nominal, s, z_p, 0.0)));
+}
+
 TEST(Thrower, WildHasTheLargeSpreads) {
   const ProfileStats& w = cached_stats("wild");
   expect_matches_profile("wild", w, kProfileThrows);
