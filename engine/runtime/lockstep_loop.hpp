@@ -8,8 +8,9 @@
 // The plant is the rigid model of Eq. 2.17 or the full-fidelity elastic plant (sim::PlantKind).
 // One `step()` is one control cycle T_s; the plant advances plant_rate/control_rate substeps
 // with the torques held. As fast as the CPU allows; the same for a given configuration every
-// time. Used by closed-loop tests and by `dartcatch-cli move`. The real-time executor and the
-// full simulator will take the plant's place behind the drive-bus interface (open issues).
+// time. Used by closed-loop tests and by `dartcatch-cli move`: the motion and control chain alone,
+// without drives, state machine or tracking — a catch runs through the catch core instead
+// (catch_stages.hpp: CatchLoop in lockstep, PacedEngine in real time).
 // Real-time safe after construction (no allocation in step).
 
 #include "config/config.hpp"
