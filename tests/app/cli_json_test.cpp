@@ -141,6 +141,9 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
                                 "first_prediction_ms",
                                 "settled_ms",
                                 "impact_ms",
+                                "move_start_ms",
+                                "move_from",
+                                "move_to",
                                 "force_fallbacks",
                                 "slack_cycles",
                                 "min_planned_force_n",
@@ -153,6 +156,10 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
     EXPECT_TRUE(t["area"].is_string());
     EXPECT_TRUE(t["state"].is_string());
     EXPECT_TRUE(t["fault"].is_string());
+    for (const char* k : {"move_from", "move_to"}) {
+      EXPECT_EQ(keys_of(t[k]), (Keys{"x_mm", "y_mm", "phi_deg"})) << k;
+      expect_numbers(t[k], {"x_mm", "y_mm", "phi_deg"}, k);
+    }
     ASSERT_TRUE(t["impact_board_mm"].is_array());
     EXPECT_EQ(t["impact_board_mm"].size(), 2u);
     expect_numbers(t,
@@ -192,8 +199,10 @@ TEST(CliJson, RealtimeHasEveryKey) {
   ASSERT_TRUE(j.is_object());
   EXPECT_EQ(keys_of(j), (Keys{"seconds", "throws", "hits", "state", "fault", "control_rate_hz",
                               "control_cycles", "overruns", "overruns_per_minute", "latency_us",
-                              "wake_latency_p99_us", "camera_rate_hz", "throws_logged"}));
-  for (const char* k : {"throws", "hits", "control_cycles", "overruns", "throws_logged"}) {
+                              "wake_latency_p99_us", "camera_rate_hz", "camera_frames_dropped",
+                              "throws_logged"}));
+  for (const char* k :
+       {"throws", "hits", "control_cycles", "overruns", "camera_frames_dropped", "throws_logged"}) {
     EXPECT_TRUE(j[k].is_number_integer()) << k;
   }
   EXPECT_TRUE(j["state"].is_string());
