@@ -86,6 +86,18 @@ const ControlRecord& CatchLoop::step() {
   return rec;
 }
 
+const ControlRecord& CatchLoop::step_with(double t, const TrackingMessage& tracking) {
+  while (world_.next_arrived_frame() != nullptr) {
+  }
+  const ControlRecord& rec = control_.step(t, world_.feedback(), !link_lost_, tracking, 0);
+  if (!link_lost_) {
+    world_.advance(rec.rx);
+  } else {
+    world_.advance_without_data();
+  }
+  return rec;
+}
+
 void CatchLoop::record_cycle(const ControlRecord& rec) {
   const EpisodeSource source{episode_index_, profile_.c_str(), episode_seed_, true};
   const bool closing = episodes_.on_cycle(rec, control_, tracking_.message(), &world_, source);

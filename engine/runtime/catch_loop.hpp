@@ -90,6 +90,11 @@ class CatchLoop {
 
   /// One control cycle. Real-time safe.
   const ControlRecord& step();
+  /// One control cycle at time `t` on a tracking message given from outside instead of the
+  /// tracking stage's (the motion re-run of a log's messages, replay/motion_replay.hpp): the
+  /// cameras' frames of the cycle are drawn and dropped, the world advances as in step(), no
+  /// episode is recorded. Real-time safe.
+  const ControlRecord& step_with(double t, const TrackingMessage& tracking);
 
   CommandResult command(OperatorCommand c, const model::TargetArea& target = {});
 

@@ -92,47 +92,44 @@ void TrackingStage::apply_tuning(PreparedTuning& tuning) {
 // ---- control ----------------------------------------------------------------------------------
 
 ControlStage::ControlStage(const config::Config& c)
-    : otg_(c.motion),
-      shaper_(c.shaper),
-      controller_(c.robot, c.controller, c.force_distribution.exact),
+    : chain_(c),
       supervisor_(c.runtime),
       master_(c.drives.encoder_counts),
       master_counts_(c.drives.encoder_counts),
       home_(c.runtime.home),
       motion_params_(c.motion) {
-  if (!controller_.robot().within_workspace(home_)) {
+  if (!chain_.controller().robot().within_workspace(home_)) {
     throw std::invalid_argument("runtime.yaml: home lies outside robot.yaml's workspace");
   }
 }
 
 void ControlStage::rest_at(const Pose& pose) {
-  motion::TrajectoryPoint rest;
-  rest.position = pose;
-  otg_.reset(rest);
-  shaper_.reset(rest);
-  unshaped_ = false;
+  chain_.rest_at(pose);
   shaping_chosen_ = false;
 }
 
 void ControlStage::choose_shaping(CatchState s, const SupervisorOutput& so,
                                   const TrackingMessage& tracking, double t) {
-  const double margin = shaper_.params().deadline_margin;
-  (void)so;
+  const motion::InputShaper& shaper = chain_.shaper();
+  const double margin = shaper.params().deadline_margin;
   if (s != CatchState::kCatching) {
-    if (!unshaped_) shaping_chosen_ = false;
+    if (!chain_.shaper_bypassed()) shaping_chosen_ = false;
     return;
   }
   if (shaping_chosen_ || margin < 0.0 || !rec_.new_tracking || !tracking.set_point_valid) return;
   shaping_chosen_ = true;
-  if (!shaper_.at_rest()) return;
-  const double move = motion::rest_to_rest_time(motion_params_, otg_.output().position, so.target);
-  unshaped_ = t + move + shaper_.duration() + margin > tracking.predicted_impact_time;
+  if (!shaper.at_rest()) return;
+  const double move =
+      motion::rest_to_rest_time(motion_params_, chain_.generator().output().position, so.target);
+  if (t + move + shaper.duration() + margin > tracking.predicted_impact_time) {
+    chain_.bypass_shaper();
+  }
 }
 
 void ControlStage::reset(const cia402::TxArray& tx, CatchState state) {
   master_ = DriveMaster(master_counts_);
   master_.feedback(tx);
-  controller_.calibrate(home_, master_.motor_angle());
+  chain_.controller().calibrate(home_, master_.motor_angle());
   rest_at(home_);
   supervisor_.force_state(state);
   ++request_.reset_count;
@@ -200,17 +197,18 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   in.cycles_without_drive_data = cycles_without_drive_data_;
   in.consecutive_overruns = consecutive_overruns;
   in.operator_silent = operator_silent;
-  in.control_mode = controller_.mode();
-  in.control_reason = controller_.fault();
+  control::Controller& controller = chain_.controller();
+  in.control_mode = controller.mode();
+  in.control_reason = controller.fault();
   in.pose = rec_.control.pose;
   in.velocity = rec_.control.velocity;
   in.setpoint_at_rest = rec_.setpoint_at_rest;
 
   const SupervisorOutput& so = supervisor_.step(in);
   if (so.reset_tracker) ++request_.reset_count;
-  if (so.request_stop) controller_.request_stop(so.stop_reason);
-  if (so.clear_controller_fault && controller_.clear_fault()) {
-    rest_at(controller_.stop_setpoint().position);
+  if (so.request_stop) controller.request_stop(so.stop_reason);
+  if (so.clear_controller_fault && controller.clear_fault()) {
+    rest_at(controller.stop_setpoint().position);
   }
   const CatchState s = so.state;
   if (s == CatchState::kEnabling && last_state_ == CatchState::kDisabled) {
@@ -224,41 +222,27 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   rec_.target = so.target;
   if (s == CatchState::kDisabled) {
     rest_at(rec_.control.pose);
-    rec_.otg = otg_.output();
-    rec_.otg_status = motion::OtgStatus::kFinished;
-    rec_.shaped = rec_.otg;
-    rec_.setpoint_at_rest = true;
   } else {
     choose_shaping(s, so, tracking, t);
-    const motion::OtgStatus os = otg_.step(so.target, rec_.otg);
-    rec_.otg_status = os;
-    if (unshaped_ && s != CatchState::kCatching && os == motion::OtgStatus::kFinished) {
-      // After the catch: shape again once the generator is at rest (the shaper restarts at rest
-      // there, so its output continues without a step).
-      shaper_.reset(rec_.otg);
-      unshaped_ = false;
-    }
-    if (unshaped_) {
-      rec_.shaped = rec_.otg;
-      rec_.setpoint_at_rest = os == motion::OtgStatus::kFinished;
-    } else {
-      rec_.shaped = shaper_.step(rec_.otg);
-      rec_.setpoint_at_rest = os == motion::OtgStatus::kFinished && shaper_.at_rest();
-    }
+    (void)chain_.plan(so.target, s != CatchState::kCatching);
   }
-  rec_.unshaped = unshaped_;
+  const MotionStep& ms = chain_.step();
+  rec_.otg = ms.otg;
+  rec_.otg_status = ms.otg_status;
+  rec_.shaped = ms.shaped;
+  rec_.setpoint_at_rest = ms.at_rest;
+  rec_.unshaped = chain_.shaper_bypassed();
   const control::ControllerMeasurement m{master_.motor_angle(), master_.motor_velocity()};
-  rec_.status = controller_.step(
-      {rec_.shaped.position, rec_.shaped.velocity, rec_.shaped.acceleration}, m, rec_.control);
+  rec_.status = chain_.control(m, rec_.control);
   master_.command(so.drives_on, rec_.control.torque, rec_.rx);
   return rec_;
 }
 
 void ControlStage::apply_tuning(PreparedTuning& tuning) {
   // Both return false only for a changed sample time, which prepare_tuning never makes.
-  (void)otg_.stage(tuning.config.motion, tuning.jerk);
+  (void)chain_.generator().stage(tuning.config.motion, tuning.jerk);
   motion_params_ = tuning.config.motion;
-  (void)shaper_.stage(tuning.shaper);
+  (void)chain_.shaper().stage(tuning.shaper);
 }
 
 SettleDetector::SettleDetector(const CatchParams& params, std::size_t capacity)

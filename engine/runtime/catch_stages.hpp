@@ -29,6 +29,7 @@
 #include "runtime/catch_supervisor.hpp"
 #include "runtime/drive_master.hpp"
 #include "runtime/log_samples.hpp"
+#include "runtime/motion_chain.hpp"
 #include "tracking/tracker.hpp"
 
 namespace dartcatch::runtime {
@@ -152,10 +153,10 @@ class ControlStage {
   [[nodiscard]] CatchSupervisor& supervisor() { return supervisor_; }
   [[nodiscard]] const DriveMaster& drives() const { return master_; }
   [[nodiscard]] const ControlRecord& record() const { return rec_; }
-  [[nodiscard]] control::Controller& controller() { return controller_; }
-  [[nodiscard]] const control::Controller& controller() const { return controller_; }
-  [[nodiscard]] motion::TrajectoryGenerator& generator() { return otg_; }
-  [[nodiscard]] motion::InputShaper& shaper() { return shaper_; }
+  [[nodiscard]] control::Controller& controller() { return chain_.controller(); }
+  [[nodiscard]] const control::Controller& controller() const { return chain_.controller(); }
+  [[nodiscard]] motion::TrajectoryGenerator& generator() { return chain_.generator(); }
+  [[nodiscard]] motion::InputShaper& shaper() { return chain_.shaper(); }
   [[nodiscard]] const Pose& home() const { return home_; }
   /// Stages the prepared motion limits, jerk filter and shaper: each takes them over at its
   /// next rest (TrajectoryGenerator::stage, InputShaper::stage); the shaper filter staged before
@@ -170,9 +171,7 @@ class ControlStage {
   void choose_shaping(CatchState s, const SupervisorOutput& so, const TrackingMessage& tracking,
                       double t);
 
-  motion::TrajectoryGenerator otg_;
-  motion::InputShaper shaper_;
-  control::Controller controller_;
+  MotionChain chain_;  ///< OTG → input shaper → PD+ (motion_chain.hpp)
   CatchSupervisor supervisor_;
   DriveMaster master_;
   long master_counts_;
@@ -187,7 +186,6 @@ class ControlStage {
   CatchState last_state_ = CatchState::kDisabled;
   motion::MotionParams motion_params_;
   bool shaping_chosen_ = false;  ///< this catch's choice is made
-  bool unshaped_ = false;        ///< the move runs without the shaper
 };
 
 /// "Board at rest" of a throw (the Sect. 7.4 timeline): the last moment the shaped set-point

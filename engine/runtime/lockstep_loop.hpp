@@ -1,22 +1,21 @@
 #pragma once
-// Deterministic lockstep run of the motion and control pipeline against a simulated plant:
+// Deterministic lockstep run of the motion and control chain (motion_chain.hpp, the one the
+// catch core runs) against a simulated plant:
 //
-//   target ──► OTG (+ jerk filter) ──► input shaper ──► PD+ controller ──► plant
+//   target ──► MotionChain: OTG (+ jerk filter) → input shaper → PD+ controller ──► plant
 //                                                             ▲  motor angles ξ, ξ̇  │
 //                                                             └────────────────────┘
 //
 // The plant is the rigid model of Eq. 2.17 or the full-fidelity elastic plant (sim::PlantKind).
 // One `step()` is one control cycle T_s; the plant advances plant_rate/control_rate substeps
 // with the torques held. As fast as the CPU allows; the same for a given configuration every
-// time. Used by closed-loop tests and by `dartcatch-cli move`: the motion and control chain alone,
-// without drives, state machine or tracking — a catch runs through the catch core instead
-// (catch_stages.hpp: CatchLoop in lockstep, PacedEngine in real time).
+// time. Used by closed-loop tests and by `dartcatch-cli move`: the motion and control chain without
+// drives, state machine or tracking — a catch runs the same chain inside the catch core
+// (catch_stages.hpp ControlStage: CatchLoop in lockstep, PacedEngine in real time).
 // Real-time safe after construction (no allocation in step).
 
 #include "config/config.hpp"
-#include "control/controller.hpp"
-#include "motion/input_shaper.hpp"
-#include "motion/trajectory_generator.hpp"
+#include "runtime/motion_chain.hpp"
 #include "sim/robot_plant.hpp"
 
 namespace dartcatch::runtime {
@@ -48,16 +47,14 @@ class LockstepLoop {
   /// One cycle with an explicit set-point (bypasses the generator; tests, replays).
   [[nodiscard]] const CycleRecord& step_setpoint(const control::ControllerSetpoint& setpoint);
 
-  [[nodiscard]] motion::TrajectoryGenerator& generator() { return otg_; }
-  [[nodiscard]] motion::InputShaper& shaper() { return shaper_; }
-  [[nodiscard]] control::Controller& controller() { return controller_; }
+  [[nodiscard]] motion::TrajectoryGenerator& generator() { return chain_.generator(); }
+  [[nodiscard]] motion::InputShaper& shaper() { return chain_.shaper(); }
+  [[nodiscard]] control::Controller& controller() { return chain_.controller(); }
   [[nodiscard]] sim::RobotPlant& plant() { return *plant_; }
   [[nodiscard]] double sample_time() const { return dt_; }
 
  private:
-  motion::TrajectoryGenerator otg_;
-  motion::InputShaper shaper_;
-  control::Controller controller_;
+  MotionChain chain_;
   std::unique_ptr<sim::RobotPlant> plant_;
   double dt_;
   int substeps_;

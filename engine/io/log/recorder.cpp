@@ -356,6 +356,19 @@ FlightRecorder::~FlightRecorder() {
   if (impl_->thread.joinable()) impl_->thread.join();
 }
 
+namespace {
+/// A begin or end marker into the logger's queue (`Impl` deduced: FlightRecorder's own).
+template <class Impl>
+PushStatus push_marker(Impl& impl, const Marker& m) {
+  if (!impl.markers.push(m)) {
+    impl.markers_dropped.fetch_add(1, std::memory_order_relaxed);
+    return PushStatus::kDropped;
+  }
+  impl.pushed.fetch_add(1, std::memory_order_release);
+  return PushStatus::kOk;
+}
+}  // namespace
+
 PushStatus FlightRecorder::begin_throw(const ThrowHeader& header) {
   if (open_) (void)end_throw_incomplete();
   Marker m;
@@ -363,12 +376,8 @@ PushStatus FlightRecorder::begin_throw(const ThrowHeader& header) {
   m.seq = seq_ + 1;
   m.header = header;
   impl_->throws_begun.fetch_add(1, std::memory_order_relaxed);
-  if (!impl_->markers.push(m)) {
-    impl_->markers_dropped.fetch_add(1, std::memory_order_relaxed);
-    return PushStatus::kDropped;
-  }
+  if (push_marker(*impl_, m) != PushStatus::kOk) return PushStatus::kDropped;
   ++seq_;
-  impl_->pushed.fetch_add(1, std::memory_order_release);
   impl_->throw_drops = {};
   open_ = true;
   return PushStatus::kOk;
@@ -382,12 +391,7 @@ PushStatus FlightRecorder::end_throw_incomplete() {
   m.has_outcome = false;
   m.drops = impl_->throw_drops;
   // If this marker is lost, the logger closes the file (without outcome) at the next begin.
-  if (!impl_->markers.push(m)) {
-    impl_->markers_dropped.fetch_add(1, std::memory_order_relaxed);
-    return PushStatus::kDropped;
-  }
-  impl_->pushed.fetch_add(1, std::memory_order_release);
-  return PushStatus::kOk;
+  return push_marker(*impl_, m);
 }
 
 namespace {
@@ -436,12 +440,7 @@ PushStatus FlightRecorder::end_throw(const ThrowOutcome& outcome) {
   m.has_outcome = true;
   m.outcome = outcome;
   m.drops = impl_->throw_drops;
-  if (!impl_->markers.push(m)) {
-    impl_->markers_dropped.fetch_add(1, std::memory_order_relaxed);
-    return PushStatus::kDropped;
-  }
-  impl_->pushed.fetch_add(1, std::memory_order_release);
-  return PushStatus::kOk;
+  return push_marker(*impl_, m);
 }
 
 RecorderHealth FlightRecorder::health() const {

@@ -19,10 +19,8 @@ using runtime::CatchLoopOptions;
 using runtime::CatchState;
 using runtime::CommandResult;
 using runtime::ControlRecord;
-using runtime::ControlStage;
 using runtime::OperatorCommand;
 using runtime::SettleDetector;
-using runtime::SimWorld;
 using runtime::TrackingMessage;
 
 namespace {
@@ -38,41 +36,32 @@ Pose logged_pose(const io::CycleSample& c) {
   return pose_of(c.has_truth != 0 ? c.true_pose : c.measured_pose);
 }
 
-/// World and control stage of one run, as CatchLoop composes them, without the tracker (the
-/// thrower is never started: its profile is the simulator's default).
+/// The lockstep catch core of one run (CatchLoop) driven by the log's tracking messages instead
+/// of its tracker (the thrower is never started: its profile is the simulator's default).
 struct Rig {
   Rig(const config::Config& config, const io::ThrowLog& log, sim::PlantKind plant)
-      : world(config, plant, CatchLoopOptions{}.profile, log.header.seed), control(config) {
-    world.reset(control.home(), log.header.seed);
-    control.reset(world.feedback(), CatchState::kDisabled);
-  }
-  /// One cycle at time t with the newest message (CatchLoop::step without the tracker).
-  const ControlRecord& step(double t, const TrackingMessage& msg) {
-    while (world.next_arrived_frame() != nullptr) {
-    }  // the cameras see no dart: their frames are not used
-    const ControlRecord& rec = control.step(t, world.feedback(), true, msg, 0);
-    world.advance(rec.rx);
-    return rec;
-  }
+      : loop(config, CatchLoopOptions{plant, CatchLoopOptions{}.profile, log.header.seed}) {}
+  /// One cycle at time t with the newest message.
+  const ControlRecord& step(double t, const TrackingMessage& msg) { return loop.step_with(t, msg); }
   /// Enables the drives as CatchLoop::reset_ready does; cycle k at base + k·T_s. Returns the
   /// number of cycles until kReady.
   long enable(double base, long limit) {
-    const char* why = "";
-    (void)control.command(OperatorCommand::kEnable, {}, &why);
+    (void)loop.command(OperatorCommand::kEnable);
     const TrackingMessage none;
-    const double dt = world.sample_time();
+    const double dt = loop.world().sample_time();
     for (long k = 0; k < limit; ++k) {
       (void)step(base + static_cast<double>(k) * dt, none);
-      if (control.supervisor().state() == CatchState::kReady) return k + 1;
-      if (control.supervisor().state() == CatchState::kFault) break;
+      if (supervisor().state() == CatchState::kReady) return k + 1;
+      if (supervisor().state() == CatchState::kFault) break;
     }
     throw std::invalid_argument(
         std::string("motion re-run: the simulated drives did not enable: ") +
-        control.supervisor().reason());
+        supervisor().reason());
   }
+  [[nodiscard]] const runtime::CatchSupervisor& supervisor() { return loop.control().supervisor(); }
+  [[nodiscard]] sim::RobotPlant& plant() { return loop.world().plant(); }
 
-  SimWorld world;
-  ControlStage control;
+  runtime::CatchLoop loop;
 };
 
 struct CycleTrace {
@@ -118,10 +107,9 @@ MotionRun run_once(const config::Config& config, const RunInputs& in,
   Rig rig(config, log, options.plant);
   const double base = t0 - static_cast<double>(n_enable) * dt;
   (void)rig.enable(base, n_enable + 1);
-  const char* why = "";
-  if (rig.control.command(OperatorCommand::kArm, log.header.target, &why) ==
-      CommandResult::Kind::kRefused) {
-    throw std::invalid_argument(std::string("motion re-run: arm refused: ") + why);
+  const CommandResult armed = rig.loop.command(OperatorCommand::kArm, log.header.target);
+  if (!armed.ok()) {
+    throw std::invalid_argument(std::string("motion re-run: arm refused: ") + armed.message);
   }
 
   const int decimation = std::max(
@@ -145,8 +133,8 @@ MotionRun run_once(const config::Config& config, const RunInputs& in,
       msg.take(tracking::status_of(out), out);
       ++next_frame;
     }
-    const Pose pose = rig.world.plant().pose();
-    const CableVector force = rig.world.plant().cable_force();
+    const Pose pose = rig.plant().pose();
+    const CableVector force = rig.plant().cable_force();
     const ControlRecord& rec = rig.step(t, msg);
     trace.time[static_cast<std::size_t>(k)] = t;
     trace.pose[static_cast<std::size_t>(k)] = pose;
@@ -165,7 +153,7 @@ MotionRun run_once(const config::Config& config, const RunInputs& in,
     }
     if (rec.state == CatchState::kFault && !run.faulted) {
       run.faulted = true;
-      run.fault = rig.control.supervisor().reason();
+      run.fault = rig.supervisor().reason();
     }
     if (k % decimation == 0 || k + 1 == n_cycles) {
       MotionSample s;
