@@ -52,17 +52,20 @@ struct EnvelopePoint {
   std::array<int, 4> misses{};                  ///< by MissCause
 };
 
-/// The first stage that did not make it before the impact (`cycle` [s]: a move ending less
-/// than one control cycle before the impact was still moving then).
+/// The stage that made the miss: no detection or no valid prediction before the impact; else
+/// the largest of the miss's three parts at the impact (CatchLoop's ThrowReport) — the last
+/// prediction's error (the move went to the wrong place), the set-point's lag behind x_set (the
+/// move still under way: motion) and the board's distance from the set-point (settling:
+/// vibration, tracking lag). A dart that missed the board face has no parts: motion if the
+/// set-point was still moving less than one control cycle `cycle` [s] before the impact.
 MissCause miss_cause(const runtime::ThrowReport& t, double cycle) {
   const double impact = std::isfinite(t.impact) ? t.impact : t.outcome.impact_time;
   if (!(t.detection < impact)) return MissCause::kDetection;
   if (!(t.first_prediction < impact)) return MissCause::kPrediction;
-  if (!(impact - t.settled >= cycle)) return MissCause::kMotion;
-  // The move ended in time: it went to the wrong place (prediction) or the board was not where
-  // the set-point was (settling: vibration, tracking error).
-  return t.prediction_error_final >= t.positioning_error ? MissCause::kPrediction
-                                                         : MissCause::kSettling;
+  if (!t.impacted) return impact - t.settled < cycle ? MissCause::kMotion : MissCause::kSettling;
+  const double prediction = std::isfinite(t.prediction_error_final) ? t.prediction_error_final : 0;
+  if (prediction >= t.setpoint_lag && prediction >= t.tracking_error) return MissCause::kPrediction;
+  return t.setpoint_lag >= t.tracking_error ? MissCause::kMotion : MissCause::kSettling;
 }
 
 EnvelopePoint summarise_point(const std::string& target, double flight, double speed,

@@ -91,6 +91,8 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
       d["prediction_error_mm_150ms"] = num(t.prediction_error_150ms, 1e3);
       d["prediction_error_mm_final"] = num(t.prediction_error_final, 1e3);
       d["positioning_error_mm"] = num(t.positioning_error, 1e3);
+      d["setpoint_lag_mm"] = num(t.setpoint_lag, 1e3);
+      d["tracking_error_mm"] = num(t.tracking_error, 1e3);
       d["frame_displacement_mm"] = num(t.frame_displacement, 1e3);
       d["detection_ms"] = num(t.detection, 1e3);
       d["first_prediction_ms"] = num(t.first_prediction, 1e3);

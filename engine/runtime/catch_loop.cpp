@@ -146,6 +146,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   bool stuck = false;
   updates_rejected_ = filter_restarts_ = 0;
   Pose true_at_impact = Pose::Zero(), plan_at_impact = Pose::Constant(kNaN);
+  Pose shaped_at_impact = Pose::Constant(kNaN);
   double move_start = kNaN;
   Pose move_from = Pose::Constant(kNaN);
   CatchState previous = control_.supervisor().state();
@@ -174,6 +175,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
       stuck = true;
       true_at_impact = world_.plant().pose();
       plan_at_impact = rec.target;
+      shaped_at_impact = rec.shaped.position;
       r.frame_displacement = world_.plant().frame_displacement();
       r.updates_rejected = updates_rejected_;  // the flight's, not the stopped dart's
       r.filter_restarts = filter_restarts_;
@@ -209,7 +211,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   r.move_from = move_from;
   r.move_to = plan_at_impact;
   r.prediction_error_150ms = r.prediction_error_final = kNaN;
-  r.positioning_error = kNaN;
+  r.positioning_error = r.setpoint_lag = r.tracking_error = kNaN;
   if (r.impacted) {
     const Vec2 tip = r.outcome.tip_world.head<2>();
     for (const Prediction& p : predictions) {
@@ -218,9 +220,12 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
       if (p.capture <= r.outcome.impact_time) r.prediction_error_final = (p.point - tip).norm();
     }
     const Vec2 b = board_.target_position(target);
-    r.positioning_error =
-        (model::board_to_world(plan_at_impact, b) - model::board_to_world(true_at_impact, b))
-            .norm();
+    const Vec2 planned = model::board_to_world(plan_at_impact, b);
+    const Vec2 shaped = model::board_to_world(shaped_at_impact, b);
+    const Vec2 board = model::board_to_world(true_at_impact, b);
+    r.positioning_error = (planned - board).norm();
+    r.setpoint_lag = (planned - shaped).norm();
+    r.tracking_error = (shaped - board).norm();
   }
   // A throw that ended while the board still waited (missed board, timeout): its file now.
   if (recorder_ != nullptr && episodes_.open()) close_episode(control_.record());

@@ -54,6 +54,11 @@ struct ThrowReport {
   /// |planned − true position of the target point| at the impact [m]: where the board's target
   /// point was meant to be (x_set) against where it was (true pose, frame vibration included).
   double positioning_error = 0.0;
+  /// Its two parts at the impact (target point, in the board plane) [m]: how far the shaped
+  /// set-point x_d still was from x_set (the move still under way), and how far the board was
+  /// from x_d (vibration, tracking lag).
+  double setpoint_lag = 0.0;
+  double tracking_error = 0.0;
   double frame_displacement = 0.0;  ///< at the impact [m]
   int force_fallbacks = 0;          ///< cycles that needed the exact force solver
   std::vector<double> latency;      ///< frame arrival → torque command [s], catching frames

@@ -37,8 +37,7 @@ const MotionStep& MotionChain::plan(const Pose& target, bool may_resume_shaping)
 
 control::ControlStatus MotionChain::control(const control::ControllerMeasurement& m,
                                             control::ControllerOutput& out) {
-  return control({step_.shaped.position, step_.shaped.velocity, step_.shaped.acceleration}, m,
-                 out);
+  return control({step_.shaped.position, step_.shaped.velocity, step_.shaped.acceleration}, m, out);
 }
 
 control::ControlStatus MotionChain::control(const control::ControllerSetpoint& setpoint,

@@ -12,6 +12,7 @@
 
 #include "motion/trajectory_generator.hpp"
 #include "runtime/monte_carlo.hpp"
+#include "sim/thrower_params.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/recorded_throw.hpp"
 #include "support/test_config.hpp"
@@ -109,6 +110,33 @@ TEST(CatchLoop, FastAndProThrowsAreCaughtWithoutSlackCables) {
       EXPECT_GE(r.min_planned_force, c.controller.forces.tau_min - 1e-9);
     }
   }
+}
+
+// The miss of a throw too fast for the robot, in its parts at the impact (ThrowReport): the
+// set-point's lag behind x_set and the board's distance from the set-point add up (in the board
+// plane) to the positioning error, and where the move could not end in time (pro at a 0.17 s
+// flight to D20, the envelope's shortest point: ≈ half of them missed) the lag is the miss.
+TEST(CatchLoop, AMissIsSplitIntoTheSetPointsLagAndTheBoardsError) {
+  config::Config c = test::shipped_config();
+  const sim::ThrowerProfile fast = sim::with_flight_time(*c.thrower_sim.find("pro"), 0.17);
+  c.thrower_sim.profiles.push_back(fast);
+  CatchLoopOptions o;
+  o.profile = fast.name;
+  CatchLoop loop(c, o);
+  const model::TargetArea d20{model::Ring::kDouble, 20};
+  int misses = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const ThrowReport r = loop.run_throw(d20, seed);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ASSERT_TRUE(r.impacted);
+    EXPECT_LE(r.positioning_error, r.setpoint_lag + r.tracking_error + 1e-12);
+    EXPECT_GE(r.positioning_error, std::abs(r.setpoint_lag - r.tracking_error) - 1e-12);
+    if (r.hit) continue;
+    ++misses;
+    EXPECT_GT(r.setpoint_lag, r.tracking_error)
+        << "lag " << r.setpoint_lag * 1e3 << " mm, board " << r.tracking_error * 1e3 << " mm";
+  }
+  EXPECT_GT(misses, 0);  // the point of the test: this flight is too short for the robot
 }
 
 TEST(CatchLoop, IsDeterministicForASeed) {
