@@ -38,6 +38,7 @@
 
 #include "common/clock.hpp"
 #include "common/config_node.hpp"
+#include "common/session_log.hpp"
 #include "config/config.hpp"
 #include "io/drive_bus/udp_drive_bus.hpp"
 #include "io/natnet/server.hpp"
@@ -70,6 +71,8 @@ struct Options {
   std::string pace = "realtime";
   std::vector<std::string> inject;
   bool read_stdin = false;
+  std::string log_level = "info";
+  std::string log_dir;  ///< "": no session.log file
 };
 
 struct TimedFault {
@@ -186,21 +189,18 @@ int run(const Options& opt) {
     runtime::RtRequest rq = config.realtime.control.request("dc-sim", config.realtime.lock_memory,
                                                             config.realtime.prefault_heap_bytes);
     rq.cpu = -1;
-    std::printf("dartcatch-sim: %s\n", runtime::apply_rt_request(rq).summary().c_str());
+    spdlog::info("{}", runtime::apply_rt_request(rq).summary());
   }
-  std::printf(
-      "dartcatch-sim: drives on udp %s:%u, engine %s:%s (one session at a time, takeover after "
-      "%g s of silence), plant %s, world %s, pace %s\n",
-      bus.peer_host.c_str(), static_cast<unsigned>(peer.port()), bus.local_host.c_str(),
-      bus.local_port == 0 ? "any" : std::to_string(bus.local_port).c_str(), bus.session_timeout,
-      opt.plant.c_str(), world.world_name().c_str(), opt.pace.c_str());
-  std::printf(
-      "dartcatch-sim: natnet on udp %s:%u (command), %s\n", natnet.address.c_str(),
-      static_cast<unsigned>(server.command_port()),
-      natnet.transport == io::natnet::Transport::kMulticast
-          ? ("multicast " + natnet.multicast_group + ":" + std::to_string(natnet.data_port)).c_str()
-          : "unicast to connected clients");
-  std::fflush(stdout);
+  spdlog::info(
+      "drives on udp {}:{}, engine {}:{} (one session at a time, takeover after {:g} s of "
+      "silence), plant {}, world {}, pace {}",
+      bus.peer_host, peer.port(), bus.local_host,
+      bus.local_port == 0 ? std::string("any") : std::to_string(bus.local_port),
+      bus.session_timeout, opt.plant, world.world_name(), opt.pace);
+  spdlog::info("natnet on udp {}:{} (command), {}", natnet.address, server.command_port(),
+               natnet.transport == io::natnet::Transport::kMulticast
+                   ? "multicast " + natnet.multicast_group + ":" + std::to_string(natnet.data_port)
+                   : std::string("unicast to connected clients"));
 
   const double dt = world.sample_time();
   const auto period_ns = static_cast<std::int64_t>(std::llround(dt * 1e9));
@@ -223,18 +223,16 @@ int run(const Options& opt) {
     if (peer.stats().sessions == sessions) return;
     sessions = peer.stats().sessions;
     fault_watched_drives(world, faulted_axes);
-    std::printf("t=%.4f s: drive bus session %llu from %s:%u%s%s\n", world.time(),
-                static_cast<unsigned long long>(sessions), bus.local_host.c_str(),
-                static_cast<unsigned>(peer.engine_port()),
-                faulted_axes.empty() ? "" : "; communication fault on axes ", faulted_axes.c_str());
-    std::fflush(stdout);
+    spdlog::info("t={:.4f} s: drive bus session {} from {}:{}{}{}", world.time(), sessions,
+                 bus.local_host, peer.engine_port(),
+                 faulted_axes.empty() ? "" : "; communication fault on axes ", faulted_axes);
   };
 
   while (!g_stop && (opt.duration <= 0.0 || world.time() < opt.duration - 1e-12)) {
     const double t = world.time();
     while (next_fault < faults.size() && faults[next_fault].time <= t + 1e-12) {
       world.inject(faults[next_fault].command);
-      std::printf("t=%.4f s: injected '%s'\n", t, faults[next_fault].text.c_str());
+      spdlog::info("t={:.4f} s: injected '{}'", t, faults[next_fault].text);
       ++next_fault;
     }
     if (stdin_open && monotonic_ns() >= next_stdin_ns) {
@@ -249,12 +247,11 @@ int run(const Options& opt) {
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
         try {
           world.inject(sim::parse_fault_command(line));
-          std::printf("t=%.4f s: injected '%s'\n", t, line.c_str());
+          spdlog::info("t={:.4f} s: injected '{}'", t, line);
         } catch (const std::invalid_argument& e) {
-          std::fprintf(stderr, "dartcatch-sim: %s\n", e.what());
+          spdlog::error("{}", e.what());
         }
       }
-      std::fflush(stdout);
     }
     if (next_throw >= 0.0 && t >= next_throw) {
       world.remove_dart();
@@ -295,44 +292,34 @@ int run(const Options& opt) {
         (phase == sim::ThrowPhase::kStuck || phase == sim::ThrowPhase::kMissedBoard)) {
       const sim::ThrowOutcome& o = world.thrower().outcome();
       if (o.impacted) {
-        std::printf("t=%.4f s: throw %llu landed in %s, %.2f mm from the %s target point\n",
-                    world.time(), static_cast<unsigned long long>(throws),
-                    model::to_string(o.area).c_str(), o.miss_distance * 1e3,
-                    model::to_string(*target).c_str());
+        spdlog::info("t={:.4f} s: throw {} landed in {}, {:.2f} mm from the {} target point",
+                     world.time(), throws, model::to_string(o.area), o.miss_distance * 1e3,
+                     model::to_string(*target));
       } else {
-        std::printf("t=%.4f s: throw %llu missed the board\n", world.time(),
-                    static_cast<unsigned long long>(throws));
+        spdlog::info("t={:.4f} s: throw {} missed the board", world.time(), throws);
       }
-      std::fflush(stdout);
     }
     last_phase = phase;
   }
 
   const double wall = static_cast<double>(monotonic_ns() - start_ns) * 1e-9;
   const io::BusStats& s = peer.stats();
-  std::printf(
-      "dartcatch-sim: %ld cycles, %.3f s simulated in %.3f s (%.1fx real time), %llu overruns; "
-      "bus: %llu received, %llu accepted, %llu sent, %llu foreign, %llu malformed, %llu old, "
-      "%llu gaps, %llu sessions, %llu foreign session, %llu jumps, %llu resyncs; %llu throws\n",
-      world.drives().cycles(), world.time(), wall, wall > 0.0 ? world.time() / wall : 0.0,
-      static_cast<unsigned long long>(overruns), static_cast<unsigned long long>(s.received),
-      static_cast<unsigned long long>(s.accepted), static_cast<unsigned long long>(s.sent),
-      static_cast<unsigned long long>(s.foreign_host), static_cast<unsigned long long>(s.malformed),
-      static_cast<unsigned long long>(s.old_sequence),
-      static_cast<unsigned long long>(s.sequence_gaps), static_cast<unsigned long long>(s.sessions),
-      static_cast<unsigned long long>(s.foreign_session),
-      static_cast<unsigned long long>(s.sequence_jumps), static_cast<unsigned long long>(s.resyncs),
-      static_cast<unsigned long long>(throws));
-  std::printf(
-      "  natnet: %llu frames published, %d clients, %llu send errors; %llu frames dropped in "
-      "flight (camera latency beyond the simulator's queue)\n",
-      static_cast<unsigned long long>(server.stats().frames_published), server.client_count(),
-      static_cast<unsigned long long>(server.stats().send_errors),
-      static_cast<unsigned long long>(world.frames_dropped()));
+  spdlog::info(
+      "{} cycles, {:.3f} s simulated in {:.3f} s ({:.1f}x real time), {} overruns; bus: {} "
+      "received, {} accepted, {} sent, {} foreign, {} malformed, {} old, {} gaps, {} sessions, {} "
+      "foreign session, {} jumps, {} resyncs; {} throws",
+      world.drives().cycles(), world.time(), wall, wall > 0.0 ? world.time() / wall : 0.0, overruns,
+      s.received, s.accepted, s.sent, s.foreign_host, s.malformed, s.old_sequence, s.sequence_gaps,
+      s.sessions, s.foreign_session, s.sequence_jumps, s.resyncs, throws);
+  spdlog::info(
+      "natnet: {} frames published, {} clients, {} send errors; {} frames dropped in flight "
+      "(camera latency beyond the simulator's queue)",
+      server.stats().frames_published, server.client_count(), server.stats().send_errors,
+      world.frames_dropped());
   for (int i = 0; i < cia402::kAxes; ++i) {
     const sim::Cia402Drive& d = world.drives().drive(i);
-    std::printf("  axis %d: %s, fault %s, torque %.3f N·m\n", i + 1, cia402::to_string(d.state()),
-                sim::to_string(d.fault()), d.torque());
+    spdlog::info("axis {}: {}, fault {}, torque {:.3f} N·m", i + 1, cia402::to_string(d.state()),
+                 sim::to_string(d.fault()), d.torque());
   }
   return 0;
 }
@@ -384,21 +371,26 @@ int main(int argc, char** argv) {
                  "overtorque, overspeed, communication); repeatable");
   app.add_flag("--stdin", opt.read_stdin,
                "read fault commands 'axis N FAULT' (and 'quit') from standard input");
+  app.add_option("--log-level", opt.log_level, "console level of the log (stderr)")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  app.add_option("--log", opt.log_dir, "also write the log to DIR/session.log (debug and up)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   try {
+    (void)start_session_log("dartcatch-sim", opt.log_dir, parse_log_level(opt.log_level));
     return run(opt);
   } catch (const ConfigError& e) {
-    std::cerr << "dartcatch-sim: configuration error: " << e.what() << "\n";
+    spdlog::error("configuration error: {}", e.what());
     return 2;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "dartcatch-sim: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "dartcatch-sim: error: " << e.what() << "\n";
+    spdlog::error("error: {}", e.what());
     return 1;
   }
 }

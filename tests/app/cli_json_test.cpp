@@ -136,6 +136,8 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
                                 "prediction_error_mm_150ms",
                                 "prediction_error_mm_final",
                                 "positioning_error_mm",
+                                "setpoint_lag_mm",
+                                "tracking_error_mm",
                                 "frame_displacement_mm",
                                 "detection_ms",
                                 "first_prediction_ms",
@@ -162,11 +164,12 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
     }
     ASSERT_TRUE(t["impact_board_mm"].is_array());
     EXPECT_EQ(t["impact_board_mm"].size(), 2u);
-    expect_numbers(t,
-                   {"miss_mm", "prediction_error_mm_150ms", "prediction_error_mm_final",
-                    "positioning_error_mm", "frame_displacement_mm", "detection_ms",
-                    "first_prediction_ms", "settled_ms", "impact_ms"},
-                   "throws_detail");
+    expect_numbers(
+        t,
+        {"miss_mm", "prediction_error_mm_150ms", "prediction_error_mm_final",
+         "positioning_error_mm", "setpoint_lag_mm", "tracking_error_mm", "frame_displacement_mm",
+         "detection_ms", "first_prediction_ms", "settled_ms", "impact_ms"},
+        "throws_detail");
   }
 }
 
