@@ -11,6 +11,24 @@
 namespace dartcatch::reference {
 namespace {
 
+/// IPOPT's sparse triplets: the structure pass (val == nullptr) writes (row, col), the value pass
+/// the values, both in the same order; put(r, c, v) appends one entry.
+struct Triplets {
+  Ipopt::Index* row;
+  Ipopt::Index* col;
+  Ipopt::Number* val;
+  Ipopt::Index k = 0;
+  void operator()(Ipopt::Index r, Ipopt::Index c, double v) {
+    if (val == nullptr) {
+      row[k] = r;
+      col[k] = c;
+    } else {
+      val[k] = v;
+    }
+    ++k;
+  }
+};
+
 using Ipopt::Index;
 using Ipopt::Number;
 
@@ -137,16 +155,7 @@ class TimeOptimalNlp : public Ipopt::TNLP {
 
   bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* row, Index* col,
                   Number* val) override {
-    Index k = 0;
-    auto put = [&](Index r, Index c, double v) {
-      if (val == nullptr) {
-        row[k] = r;
-        col[k] = c;
-      } else {
-        val[k] = v;
-      }
-      ++k;
-    };
+    Triplets put{row, col, val};
     const double h = x != nullptr ? x[iT()] / n_ : 0.0;
     for (int i = 0; i < n_; ++i) {
       for (int c = 0; c < 2; ++c) {
@@ -179,16 +188,7 @@ class TimeOptimalNlp : public Ipopt::TNLP {
   bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool,
               Index, Index* row, Index* col, Number* val) override {
     (void)obj_factor;  // the objective T is linear
-    Index k = 0;
-    auto put = [&](Index r, Index c, double v) {
-      if (val == nullptr) {
-        row[k] = r;
-        col[k] = c;
-      } else {
-        val[k] = v;
-      }
-      ++k;
-    };
+    Triplets put{row, col, val};
     const bool values = val != nullptr;
     const double h = values ? x[iT()] / n_ : 0.0;
     // (T, T): Σ λ_r,i,c · (−a_i,c / N²)

@@ -19,23 +19,14 @@
 #include "model/dart_model.hpp"
 #include "runtime/log_samples.hpp"
 #include "sim/synthetic_throw.hpp"
+#include "support/sweep.hpp"
 #include "tracking/tracker.hpp"
 
 namespace dartcatch::test_log {
 
 namespace fs = std::filesystem;
 
-/// A sweep size: `release` in optimised builds, `debug` in Debug/sanitizer builds (synthetic
-/// throws cost ~30× more there).
-constexpr int sweep(int release, int debug) {
-#ifdef NDEBUG
-  (void)debug;
-  return release;
-#else
-  (void)release;
-  return debug;
-#endif
-}
+using test::sweep;
 
 /// The shipped configuration and the text of every file it was built from.
 inline const config::LoadedConfig& shipped() {

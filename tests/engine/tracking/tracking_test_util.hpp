@@ -5,22 +5,13 @@
 
 #include "common/camera_frame.hpp"
 #include "model/dart_model.hpp"
+#include "support/sweep.hpp"
 #include "support/test_config.hpp"
 #include "tracking/marker_assignment.hpp"
 
 namespace dartcatch::tracking::test_util {
 
-/// A sweep size: `release` in optimised builds, `debug` in Debug/sanitizer builds, where each
-/// synthetic throw costs ~30× more (CI runs both).
-constexpr int sweep(int release, int debug) {
-#ifdef NDEBUG
-  (void)debug;
-  return release;
-#else
-  (void)release;
-  return debug;
-#endif
-}
+using test::sweep;
 
 inline const model::DartModel& dart_model() {
   static const model::DartModel m(test::shipped_config().dart);
