@@ -6,8 +6,9 @@
 // stdout, DIR/envelope.csv and DIR/envelope.png. Per target it names the shortest flight caught
 // at ≥ 99 % and the limit that binds there, from the time budget of the throws: detection
 // (release → first detection), prediction (→ first valid prediction, and its error), motion
-// (the shaped set-point's move end against the impact) and settling (the board's residual at
-// the impact). Columns and the classification of a miss in docs/benchmarks.md "Catch envelope".
+// (the shaped set-point still short of x_set at the impact) and settling (the board away from
+// its set-point at the impact). Columns and the classification of a miss in docs/benchmarks.md
+// "Catch envelope".
 
 #include <algorithm>
 #include <array>
