@@ -3,7 +3,9 @@
 # (controller.yaml `rate`). Units: SI. Documented in docs/configuration.md and
 # docs/input-shaping.md; the robustness study: dartcatch-cli shaper-robustness --out DIR.
 
-type: zv                 # none | notch | zv | zvd | ei | robust (the thesis's robot used zv)
+type: zv                 # none | notch | zv | zvd | ei | robust (zv: the thesis's Sect. 7.3
+                         # vibration experiment; its catches, Table A.3, ran unshaped —
+                         # docs/simulator.md "Fidelity against the thesis")
 frequency: 6.0           # design frequency f_0 [Hz] of the frame's x-mode (Eq. 7.7); notch f_n
 damping: 0.03            # design damping ratio ζ [1] (Eq. 7.7, conservative; measured 0.037)
 max_duration: 1.0        # longest accepted shaper [s] (FIR length / notch 2 % settling)
