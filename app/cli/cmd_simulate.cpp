@@ -43,7 +43,7 @@ Json pose_json(const Pose& p) {
 
 void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::ThrowReport>& r,
                 const std::string& target, const std::string& profile, const std::string& world,
-                std::uint64_t seed, bool detail, double wall) {
+                bool outer_loop, std::uint64_t seed, bool detail, double wall) {
   Json j;
   j["throws"] = s.throws;
   j["hits"] = s.hits;
@@ -51,6 +51,7 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
   j["target"] = target;
   j["profile"] = profile;
   j["world"] = world;
+  j["outer_loop"] = outer_loop;
   j["seed"] = seed;
   j["impacted"] = s.impacted;
   j["faults"] = s.faults;
@@ -60,7 +61,11 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
   j["prediction_error_mm_150ms"] = median_p95(s.prediction_150_median, s.prediction_150_p95, 1e3);
   j["prediction_error_mm_final"] =
       median_p95(s.prediction_final_median, s.prediction_final_p95, 1e3);
+  j["prediction_error_mm_final_robot"] =
+      median_p95(s.prediction_final_robot_median, s.prediction_final_robot_p95, 1e3);
   j["positioning_error_mm"] = median_p95(s.positioning_median, s.positioning_p95, 1e3);
+  j["positioning_error_robot_mm"] =
+      median_p95(s.positioning_robot_median, s.positioning_robot_p95, 1e3);
   j["release_to_detection_ms"] = median_p95(s.detection_median, s.detection_p95, 1e3);
   j["release_to_first_prediction_ms"] =
       median_p95(s.first_prediction_median, s.first_prediction_p95, 1e3);
@@ -92,7 +97,10 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
                               num(t.outcome.impact_board.y(), 1e3)};
       d["prediction_error_mm_150ms"] = num(t.prediction_error_150ms, 1e3);
       d["prediction_error_mm_final"] = num(t.prediction_error_final, 1e3);
+      d["prediction_error_mm_final_robot"] = num(t.prediction_error_final_robot, 1e3);
       d["positioning_error_mm"] = num(t.positioning_error, 1e3);
+      d["positioning_error_robot_mm"] = num(t.positioning_error_robot, 1e3);
+      d["outer_loop_offset"] = pose_json(t.outer_loop_offset);
       d["setpoint_lag_mm"] = num(t.setpoint_lag, 1e3);
       d["tracking_error_mm"] = num(t.tracking_error, 1e3);
       d["frame_displacement_mm"] = num(t.frame_displacement, 1e3);
@@ -163,6 +171,7 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     std::string plant = "elastic";
     std::string world = "nominal";
     std::string shaper;
+    std::string outer_loop;
     std::string json;
     std::string log;
     bool detail = false;
@@ -187,6 +196,10 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::IsMember({"elastic", "rigid"}))
       ->capture_default_str();
   add_world_option(cmd, opt->world);
+  cmd->add_option("--outer-loop", opt->outer_loop,
+                  "the board seen by the cameras moves the set-point: on or off (default: "
+                  "runtime.yaml outer_loop.enabled)")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--shaper", opt->shaper,
                   "input shaper instead of shaper.yaml's: none, notch, zv, zvd, ei, robust")
       ->check(CLI::IsMember({"none", "notch", "zv", "zvd", "ei", "robust"}));
@@ -211,6 +224,12 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
       fail("--throws must be positive (got " + std::to_string(opt->throws) + ")");
     if (!opt->json.empty() && opt->json != "-") fail("--json takes '-' (stdout)");
     config::LoadedConfig loaded = config::load_config_with_texts(global.config_dir);
+    if (!opt->outer_loop.empty()) {  // on the texts, so that a --log records it
+      config::apply_override(
+          loaded.texts,
+          "runtime.outer_loop.enabled=" + std::string(opt->outer_loop == "on" ? "true" : "false"));
+      loaded.config = config::load_config_from_texts(loaded.texts);
+    }
     config::Config& cfg = loaded.config;
     std::string error;
     const std::optional<model::TargetArea> target =
@@ -273,9 +292,13 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     const runtime::MonteCarloSummary s = runtime::summarise(reports);
     const std::string name = model::to_string(*target);
     if (opt->json == "-") {
-      print_json(s, reports, name, opt->profile, opt->world, opt->seed, opt->detail, wall);
+      print_json(s, reports, name, opt->profile, opt->world, cfg.runtime.outer_loop.enabled,
+                 opt->seed, opt->detail, wall);
     } else {
-      print_table(s, name, opt->profile, opt->world, wall);
+      print_table(
+          s, name, opt->profile,
+          opt->world + (cfg.runtime.outer_loop.enabled ? ", outer loop on" : ", outer loop off"),
+          wall);
     }
   });
 }

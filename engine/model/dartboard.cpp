@@ -57,6 +57,26 @@ BoardParams parse_board_params(const ConfigNode& node) {
     p.segments[i] = n;
   }
   p.surface_z = node.number("surface_z", -1.0, 1.0, "m");
+  {
+    const std::vector<ConfigNode> markers = node.list("markers", 0, kMaxBoardMarkers);
+    if (markers.size() == 1 || markers.size() == 2) {
+      throw node.error("markers", "needs none or at least 3 markers (a pose needs 3 points)");
+    }
+    for (std::size_t i = 0; i < markers.size(); ++i) {
+      const Vec2 b(markers[i].number("x", -1.0, 1.0, "m"), markers[i].number("y", -1.0, 1.0, "m"));
+      markers[i].reject_unknown_keys();
+      if (b.norm() < p.double_outer_radius) {
+        throw markers[i].error("x", "a board marker must sit outside the scoring area");
+      }
+      for (std::size_t j = 0; j < i; ++j) {
+        if ((p.markers[j] - b).norm() < 0.02) {
+          throw markers[i].error("x", "board markers must be at least 20 mm apart");
+        }
+      }
+      p.markers[i] = b;
+    }
+    p.marker_count = static_cast<int>(markers.size());
+  }
   node.reject_unknown_keys();
   return p;
 }

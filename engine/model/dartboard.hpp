@@ -25,6 +25,8 @@ namespace dartcatch::model {
 
 inline constexpr int kNumSegments = 20;
 inline constexpr int kNumTargetAreas = 82;  ///< 4 × 20 numbered areas + outer bull + bull
+/// Most markers on the board's surround (board.yaml `markers`).
+inline constexpr int kMaxBoardMarkers = 8;
 
 enum class Ring : std::uint8_t {
   kBull = 0,     ///< "BULL", inner bull (50)
@@ -61,6 +63,11 @@ struct BoardParams {
   /// Segment numbers clockwise from 12 o'clock (20, 1, 18, …).
   std::array<int, kNumSegments> segments;
   double surface_z;  ///< z_p [m]: the board surface plane z = z_p in the robot frame (Sect. 6.5)
+  /// Markers on the board's surround, in the face plane, for the board seen by the cameras
+  /// (thesis Ch. 8 outlook; PARAMETERS.md "Board markers"): board coordinates [m]. None, or 3 to
+  /// kMaxBoardMarkers of them.
+  int marker_count = 0;
+  std::array<Vec2, kMaxBoardMarkers> markers{};
 };
 
 /// Reads resources/config/board.yaml; throws ConfigError naming file, key and range (radii must

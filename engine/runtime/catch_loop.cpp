@@ -23,7 +23,8 @@ CatchLoop::CatchLoop(const config::Config& config, const CatchLoopOptions& optio
       profile_(options.profile),
       board_(config.board),
       board_params_(config.board),
-      episodes_(config.board, config.runtime, nullptr) {
+      episodes_(config.board, config.runtime, nullptr),
+      rerun_board_estimator_(config.observer.board, config.board) {
   reset(options.seed);
 }
 
@@ -32,6 +33,8 @@ void CatchLoop::reset(std::uint64_t seed) {
   tracking_.reset();
   control_.reset(world_.feedback(), CatchState::kDisabled);
   link_lost_ = false;
+  rerun_board_estimator_.reset();
+  rerun_board_ = SeenBoard{};
 }
 
 void CatchLoop::reset_ready(std::uint64_t seed) {
@@ -87,9 +90,13 @@ const ControlRecord& CatchLoop::step() {
 }
 
 const ControlRecord& CatchLoop::step_with(double t, const TrackingMessage& tracking) {
-  while (world_.next_arrived_frame() != nullptr) {
+  // The board the re-run's cameras see (the log's frames show the original run's board).
+  while (const CameraFrame* f = world_.next_arrived_frame()) {
+    rerun_board_.take(rerun_board_estimator_.step(*f, control_.request().board_prior));
   }
-  const ControlRecord& rec = control_.step(t, world_.feedback(), !link_lost_, tracking, 0);
+  rerun_message_ = tracking;
+  rerun_message_.board = rerun_board_;
+  const ControlRecord& rec = control_.step(t, world_.feedback(), !link_lost_, rerun_message_, 0);
   if (!link_lost_) {
     world_.advance(rec.rx);
   } else {
@@ -147,6 +154,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   updates_rejected_ = filter_restarts_ = 0;
   Pose true_at_impact = Pose::Zero(), plan_at_impact = Pose::Constant(kNaN);
   Pose shaped_at_impact = Pose::Constant(kNaN);
+  Pose offset_at_impact = Pose::Zero();
   double move_start = kNaN;
   Pose move_from = Pose::Constant(kNaN);
   CatchState previous = control_.supervisor().state();
@@ -176,6 +184,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
       true_at_impact = world_.board_pose();
       plan_at_impact = rec.target;
       shaped_at_impact = rec.shaped.position;
+      offset_at_impact = rec.outer_offset;
       r.frame_displacement = world_.plant().frame_displacement();
       r.updates_rejected = updates_rejected_;  // the flight's, not the stopped dart's
       r.filter_restarts = filter_restarts_;
@@ -210,20 +219,34 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   r.move_start = move_start - release;
   r.move_from = move_from;
   r.move_to = plan_at_impact;
-  r.prediction_error_150ms = r.prediction_error_final = kNaN;
+  r.prediction_error_150ms = r.prediction_error_final = r.prediction_error_final_robot = kNaN;
   r.positioning_error = r.setpoint_lag = r.tracking_error = kNaN;
+  r.outer_loop_offset = offset_at_impact;
+  r.positioning_error_robot = kNaN;
   if (r.impacted) {
-    const Vec2 tip = r.outcome.tip_world.head<2>();
+    // The cameras' frame, in which the engine predicts and plans (the robot frame unless the
+    // world has an extrinsic offset).
+    const sim::CameraWorldEffects& fx = world_.truth().camera.world;
+    auto seen = [&fx](const Vec3& p) -> Vec2 {
+      if (!fx.extrinsic) return p.head<2>();
+      return (fx.robot_to_camera * (p - fx.camera_origin)).head<2>();
+    };
+    const Vec2 tip = seen(r.outcome.tip_world);
     for (const Prediction& p : predictions) {
       if (p.capture <= r.outcome.impact_time - 0.150)
         r.prediction_error_150ms = (p.point - tip).norm();
-      if (p.capture <= r.outcome.impact_time) r.prediction_error_final = (p.point - tip).norm();
+      if (p.capture <= r.outcome.impact_time) {
+        r.prediction_error_final = (p.point - tip).norm();
+        r.prediction_error_final_robot = (p.point - r.outcome.tip_world.head<2>()).norm();
+      }
     }
     const Vec2 b = board_.target_position(target);
     const Vec2 planned = model::board_to_world(plan_at_impact, b);
     const Vec2 shaped = model::board_to_world(shaped_at_impact, b);
-    const Vec2 board = model::board_to_world(true_at_impact, b);
+    const Vec2 board_robot = model::board_to_world(true_at_impact, b);
+    const Vec2 board = seen(Vec3(board_robot.x(), board_robot.y(), world_.truth().board.surface_z));
     r.positioning_error = (planned - board).norm();
+    r.positioning_error_robot = (planned - board_robot).norm();
     r.setpoint_lag = (planned - shaped).norm();
     r.tracking_error = (shaped - board).norm();
   }

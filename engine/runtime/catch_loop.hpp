@@ -51,10 +51,20 @@ struct ThrowReport {
   double prediction_error_150ms = 0.0;
   /// … of the last valid prediction before the impact [m].
   double prediction_error_final = 0.0;
+  /// … against the true impact point in the robot frame [m] (with a world's extrinsic offset, the
+  /// offset itself; the other prediction and positioning errors are in the cameras' frame).
+  double prediction_error_final_robot = 0.0;
   /// |planned − true position of the target point| at the impact [m]: where the board's target
   /// point was meant to be (x_set) against where it was (true board pose: frame vibration and a
-  /// world's board mounting included).
+  /// world's board mounting included), both in the cameras' frame, where the engine plans (the
+  /// robot frame in a world without an extrinsic offset). The prediction errors above are in
+  /// the cameras' frame too.
   double positioning_error = 0.0;
+  /// … with the true target point in the robot frame: what a catch that relies on the cameras'
+  /// frame being the robot frame misses by [m].
+  double positioning_error_robot = 0.0;
+  /// The outer loop's offset Δ at the impact (board_loop.hpp) [m, m, rad].
+  Pose outer_loop_offset = Pose::Zero();
   /// Its two parts at the impact (target point, in the board plane) [m]: how far the shaped
   /// set-point x_d still was from x_set (the move still under way), and how far the board was
   /// from x_d (vibration, tracking lag).
@@ -99,8 +109,9 @@ class CatchLoop {
   const ControlRecord& step();
   /// One control cycle at time `t` on a tracking message given from outside instead of the
   /// tracking stage's (the motion re-run of a log's messages, replay/motion_replay.hpp): the
-  /// cameras' frames of the cycle are drawn and dropped, the world advances as in step(), no
-  /// episode is recorded. Real-time safe.
+  /// cameras' frames of the cycle are drawn and give only the board they see (the message's
+  /// board — the log's, the original run's board — is replaced by it: the outer loop follows the
+  /// re-run's board), the world advances as in step(), no episode is recorded. Real-time safe.
   const ControlRecord& step_with(double t, const TrackingMessage& tracking);
 
   CommandResult command(OperatorCommand c, const model::TargetArea& target = {});
@@ -149,6 +160,10 @@ class CatchLoop {
   std::int64_t frame_arrival_ns_ = 0;
   int updates_rejected_ = 0;  ///< frames with tracking::kEventUpdateRejected
   int filter_restarts_ = 0;   ///< frames with tracking::kEventFilterRestarted
+  // step_with(): the board the re-run's own cameras see, and the message it is put into.
+  tracking::BoardPoseEstimator rerun_board_estimator_;
+  SeenBoard rerun_board_;
+  TrackingMessage rerun_message_;
 };
 
 }  // namespace dartcatch::runtime

@@ -10,9 +10,15 @@ namespace dartcatch::runtime {
 
 // ---- tracking ---------------------------------------------------------------------------------
 
-TrackingStage::TrackingStage(const config::Config& c)
-    : tracker_(std::make_unique<tracking::Tracker>(c.observer, c.dart, c.board, c.robot, c.impact,
-                                                   c.rotation)) {}
+std::unique_ptr<tracking::Tracker> make_tracker(const config::Config& c) {
+  auto t = std::make_unique<tracking::Tracker>(c.observer, c.dart, c.board, c.robot, c.impact,
+                                               c.rotation);
+  t->use_seen_face(c.runtime.outer_loop.enabled);
+  t->set_board_prior(c.runtime.home);
+  return t;
+}
+
+TrackingStage::TrackingStage(const config::Config& c) : tracker_(make_tracker(c)) {}
 
 void TrackingStage::reset() {
   tracker_->reset();
@@ -28,6 +34,7 @@ const TrackingMessage& TrackingStage::process(const CameraFrame& frame,
     out_ = tracking::TrackerOutput{};
   }
   const double t0 = thread_cpu_seconds();
+  tracker_->set_board_prior(req.board_prior);
   const tracking::TrackerStatus status = tracker_->step(frame, req.target, out_);
   msg_.compute_seconds = thread_cpu_seconds() - t0;
   msg_.take(status, out_);
@@ -59,6 +66,17 @@ void TrackingMessage::take(tracking::TrackerStatus tracker_status,
   }
   dart_airborne = tracker_status == tracking::TrackerStatus::kAirborne;
   state = out.state;
+  board.take(out.board);
+}
+
+void SeenBoard::take(const tracking::BoardPose& b) {
+  if (!b.valid()) return;
+  ++fits;
+  capture_ns = b.capture_time_ns;
+  pose = b.planar;
+  face_z = b.face_z;
+  markers = b.markers;
+  rms = b.rms;
 }
 
 std::unique_ptr<PreparedTuning> prepare_tuning(const config::Config& in_force,
@@ -78,8 +96,7 @@ std::unique_ptr<PreparedTuning> prepare_tuning(const config::Config& in_force,
   p->jerk = motion::make_jerk_filter_coefficients(c.motion);
   p->shaper = motion::InputShaper::prepare(c.shaper);
   // A Tracker is not assignable (its tracks hold references to its model): a new one.
-  p->tracker = std::make_unique<tracking::Tracker>(c.observer, c.dart, c.board, c.robot, c.impact,
-                                                   c.rotation);
+  p->tracker = make_tracker(c);
   return p;
 }
 
@@ -93,6 +110,7 @@ void TrackingStage::apply_tuning(PreparedTuning& tuning) {
 
 ControlStage::ControlStage(const config::Config& c)
     : chain_(c),
+      outer_(c.runtime.outer_loop),
       supervisor_(c.runtime),
       master_(c.drives.encoder_counts),
       master_counts_(c.drives.encoder_counts),
@@ -134,6 +152,8 @@ void ControlStage::reset(const cia402::TxArray& tx, CatchState state) {
   supervisor_.force_state(state);
   ++request_.reset_count;
   last_frames_ = 0;
+  last_board_fits_ = 0;
+  outer_.reset();
   last_detected_ = last_impacts_ = 0;
   last_frame_time_ = -1.0;
   cycles_without_drive_data_ = 0;
@@ -200,7 +220,9 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   control::Controller& controller = chain_.controller();
   in.control_mode = controller.mode();
   in.control_reason = controller.fault();
-  in.pose = rec_.control.pose;
+  // The supervisor works in the planner's frame, the board's as the cameras see it: the
+  // measured pose without the outer loop's offset.
+  in.pose = rec_.control.pose - outer_.offset();
   in.velocity = rec_.control.velocity;
   in.setpoint_at_rest = rec_.setpoint_at_rest;
 
@@ -208,11 +230,13 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   if (so.reset_tracker) ++request_.reset_count;
   if (so.request_stop) controller.request_stop(so.stop_reason);
   if (so.clear_controller_fault && controller.clear_fault()) {
-    rest_at(controller.stop_setpoint().position);
+    rest_at(controller.stop_setpoint().position - outer_.offset());
   }
   const CatchState s = so.state;
   if (s == CatchState::kEnabling && last_state_ == CatchState::kDisabled) {
-    rest_at(rec_.control.pose);  // the brakes held the board where it is: start from there
+    // The brakes held the board where it is: start from there (the set-point plus Δ is where
+    // the robot stands, so nothing steps).
+    rest_at(rec_.control.pose - outer_.offset());
   }
   last_state_ = s;
 
@@ -221,7 +245,7 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   rec_.state = s;
   rec_.target = so.target;
   if (s == CatchState::kDisabled) {
-    rest_at(rec_.control.pose);
+    rest_at(rec_.control.pose - outer_.offset());
   } else {
     choose_shaping(s, so, tracking, t);
     (void)chain_.plan(so.target, s != CatchState::kCatching);
@@ -232,9 +256,23 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   rec_.shaped = ms.shaped;
   rec_.setpoint_at_rest = ms.at_rest;
   rec_.unshaped = chain_.shaper_bypassed();
+  // The outer loop (board_loop.hpp): a new board fit while the controller follows set-points.
+  BoardSighting seen;
+  const bool new_fit = tracking.board.fits != last_board_fits_;
+  last_board_fits_ = tracking.board.fits;
+  seen.pose = tracking.board.pose;
+  seen.capture_time = 1e-9 * static_cast<double>(tracking.board.capture_ns);
+  const bool following =
+      so.drives_on && !so.request_stop && controller.mode() == control::ControlMode::kTracking;
+  rec_.outer_offset =
+      outer_.step(t, ms.shaped.position, so.target, rec_.control.pose, new_fit ? &seen : nullptr,
+                  following && s != CatchState::kDisabled);
+  const control::ControllerSetpoint setpoint{ms.shaped.position + rec_.outer_offset,
+                                             ms.shaped.velocity, ms.shaped.acceleration};
   const control::ControllerMeasurement m{master_.motor_angle(), master_.motor_velocity()};
-  rec_.status = chain_.control(m, rec_.control);
+  rec_.status = chain_.control(setpoint, m, rec_.control);
   master_.command(so.drives_on, rec_.control.torque, rec_.rx);
+  request_.board_prior = ms.shaped.position;
   return rec_;
 }
 

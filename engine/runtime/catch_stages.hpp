@@ -26,6 +26,7 @@
 #include "io/log/throw_log.hpp"
 #include "motion/input_shaper.hpp"
 #include "motion/trajectory_generator.hpp"
+#include "runtime/board_loop.hpp"
 #include "runtime/catch_supervisor.hpp"
 #include "runtime/drive_master.hpp"
 #include "runtime/log_samples.hpp"
@@ -53,10 +54,31 @@ struct PreparedTuning {
 [[nodiscard]] std::unique_ptr<PreparedTuning> prepare_tuning(const config::Config& in_force,
                                                              const config::Config& tuned);
 
+/// The tracker of configuration `c`, set up as the tracking stage runs it (the seen face plane
+/// with runtime.yaml outer_loop.enabled; the board's prior at home) — for the stage, a tuning
+/// and the tracking replay of a log. Not real-time safe.
+[[nodiscard]] std::unique_ptr<tracking::Tracker> make_tracker(const config::Config& c);
+
 /// Control → tracking: what to aim for.
 struct TrackingRequest {
   model::TargetArea target{model::Ring::kTriple, 20};
   std::uint32_t reset_count = 0;  ///< forget every track when this changes
+  /// Where the board is commanded to be (the shaped set-point x_d, in the planner's frame): where
+  /// the tracker looks for the board's markers when no recent fit says where they are.
+  Pose board_prior = Pose::Zero();
+};
+
+/// The board seen by the cameras (tracking::BoardPose), as the control stage's outer loop takes
+/// it: the newest valid fit.
+struct SeenBoard {
+  std::uint64_t fits = 0;       ///< valid fits so far (a new one: this changed)
+  std::int64_t capture_ns = 0;  ///< its mid-exposure [ns]
+  Pose pose = Pose::Zero();     ///< planar [x, y, φ] in the cameras' frame
+  double face_z = 0.0;          ///< the face plane at the bull [m]
+  int markers = 0;              ///< markers it used
+  double rms = 0.0;             ///< its residual RMS [m]
+  /// Counts and keeps `b` if it is a valid fit. Real-time safe.
+  void take(const tracking::BoardPose& b);
 };
 
 /// Tracking → control: the newest tracking result.
@@ -78,6 +100,7 @@ struct TrackingMessage {
   bool dart_airborne = false;
   model::DartState state = model::DartState::Zero();
   double compute_seconds = 0.0;  ///< CPU time of the newest tracker step [s]
+  SeenBoard board;               ///< the board seen by the cameras
 
   /// The message after the tracker's output `out` for a frame — the one definition, for the
   /// tracking stage and for the motion re-run of a log's rows (replay/motion_replay.hpp). Keeps
@@ -124,6 +147,8 @@ struct ControlRecord {
   bool setpoint_at_rest = true;
   bool new_tracking = false;  ///< a tracking message newer than the last cycle's was used
   bool unshaped = false;      ///< this catch's move bypasses the input shaper (its deadline)
+  /// The outer loop's offset Δ (board_loop.hpp): the controller's set-point is shaped + Δ.
+  Pose outer_offset = Pose::Zero();
   cia402::RxArray rx{};
 };
 
@@ -158,6 +183,7 @@ class ControlStage {
   [[nodiscard]] motion::TrajectoryGenerator& generator() { return chain_.generator(); }
   [[nodiscard]] motion::InputShaper& shaper() { return chain_.shaper(); }
   [[nodiscard]] const Pose& home() const { return home_; }
+  [[nodiscard]] const BoardOuterLoop& outer_loop() const { return outer_; }
   /// Stages the prepared motion limits, jerk filter and shaper: each takes them over at its
   /// next rest (TrajectoryGenerator::stage, InputShaper::stage); the shaper filter staged before
   /// goes back into `tuning`. Real-time safe; call in a safe state (no motion planned).
@@ -171,7 +197,9 @@ class ControlStage {
   void choose_shaping(CatchState s, const SupervisorOutput& so, const TrackingMessage& tracking,
                       double t);
 
-  MotionChain chain_;  ///< OTG → input shaper → PD+ (motion_chain.hpp)
+  MotionChain chain_;     ///< OTG → input shaper → PD+ (motion_chain.hpp)
+  BoardOuterLoop outer_;  ///< the board seen by the cameras (board_loop.hpp)
+  std::uint64_t last_board_fits_ = 0;
   CatchSupervisor supervisor_;
   DriveMaster master_;
   long master_counts_;

@@ -54,6 +54,12 @@ void fill_frame_sample(const CameraFrame& frame, const tracking::TrackerOutput& 
   s.set_point_valid = out.set_point_valid ? 1 : 0;
   io::copy_to<3>(s.set_point, out.plan.new_set_point);
   s.phi_p = out.plan.phi_p;
+  s.board_status = static_cast<std::uint8_t>(out.board.status);
+  s.board_markers = out.board.markers;
+  io::copy_to<3>(s.board_pose, out.board.planar);
+  s.board_face_z = out.board.face_z;
+  io::copy_to<3>(s.board_normal, Vec3(out.board.rotation.col(2)));
+  s.board_rms = out.board.rms;
 }
 
 tracking::TrackerOutput tracker_output(const io::FrameSample& s) {
@@ -94,6 +100,13 @@ tracking::TrackerOutput tracker_output(const io::FrameSample& s) {
   o.plan.new_set_point = Pose(s.set_point[0], s.set_point[1], s.set_point[2]);
   o.plan.phi_p = s.phi_p;
   o.set_point_valid = s.set_point_valid != 0;
+  o.board.status = static_cast<tracking::BoardPoseStatus>(s.board_status);
+  o.board.capture_time_ns = s.capture_time_ns;
+  o.board.markers = s.board_markers;
+  o.board.planar = Pose(s.board_pose[0], s.board_pose[1], s.board_pose[2]);
+  o.board.face_z = s.board_face_z;
+  o.board.translation = Vec3(s.board_pose[0], s.board_pose[1], s.board_face_z);
+  o.board.rms = s.board_rms;
   return o;
 }
 

@@ -77,7 +77,8 @@ MonteCarloSummary summarise(const std::vector<ThrowReport>& reports) {
   s.throws = static_cast<int>(reports.size());
   s.min_planned_force = s.min_plant_force =
       reports.empty() ? 0.0 : std::numeric_limits<double>::infinity();
-  std::vector<double> miss, p150, pfin, pos, det, first, settled, impact, latency;
+  std::vector<double> miss, p150, pfin, pfin_robot, pos, pos_robot, det, first, settled, impact,
+      latency;
   for (const ThrowReport& r : reports) {
     s.hits += r.hit ? 1 : 0;
     s.impacted += r.impacted ? 1 : 0;
@@ -85,7 +86,9 @@ MonteCarloSummary summarise(const std::vector<ThrowReport>& reports) {
     miss.push_back(r.miss_distance);
     p150.push_back(r.prediction_error_150ms);
     pfin.push_back(r.prediction_error_final);
+    pfin_robot.push_back(r.prediction_error_final_robot);
     pos.push_back(r.positioning_error);
+    pos_robot.push_back(r.positioning_error_robot);
     det.push_back(r.detection);
     first.push_back(r.first_prediction);
     settled.push_back(r.settled);
@@ -110,8 +113,12 @@ MonteCarloSummary summarise(const std::vector<ThrowReport>& reports) {
   s.prediction_150_p95 = percentile(p150, 0.95);
   s.prediction_final_median = percentile(pfin, 0.5);
   s.prediction_final_p95 = percentile(pfin, 0.95);
+  s.prediction_final_robot_median = percentile(pfin_robot, 0.5);
+  s.prediction_final_robot_p95 = percentile(pfin_robot, 0.95);
   s.positioning_median = percentile(pos, 0.5);
   s.positioning_p95 = percentile(pos, 0.95);
+  s.positioning_robot_median = percentile(pos_robot, 0.5);
+  s.positioning_robot_p95 = percentile(pos_robot, 0.95);
   s.detection_median = percentile(det, 0.5);
   s.detection_p95 = percentile(det, 0.95);
   s.first_prediction_median = percentile(first, 0.5);

@@ -45,15 +45,17 @@ struct MonteCarloSummary {
   int impacted = 0;
   int faults = 0;
   double hit_rate = 0.0;
-  double miss_median = 0.0, miss_p95 = 0.0, miss_max = 0.0;          ///< [m]
-  double prediction_150_median = 0.0, prediction_150_p95 = 0.0;      ///< [m]
-  double prediction_final_median = 0.0, prediction_final_p95 = 0.0;  ///< [m]
-  double positioning_median = 0.0, positioning_p95 = 0.0;            ///< [m]
-  double detection_median = 0.0, detection_p95 = 0.0;                ///< [s]
-  double first_prediction_median = 0.0, first_prediction_p95 = 0.0;  ///< [s]
-  double settled_median = 0.0, settled_p95 = 0.0;                    ///< [s]
-  double impact_median = 0.0, impact_p95 = 0.0;                      ///< [s]
-  double latency_p50 = 0.0, latency_p99 = 0.0, latency_max = 0.0;    ///< [s]
+  double miss_median = 0.0, miss_p95 = 0.0, miss_max = 0.0;                      ///< [m]
+  double prediction_150_median = 0.0, prediction_150_p95 = 0.0;                  ///< [m]
+  double prediction_final_median = 0.0, prediction_final_p95 = 0.0;              ///< [m]
+  double prediction_final_robot_median = 0.0, prediction_final_robot_p95 = 0.0;  ///< [m]
+  double positioning_median = 0.0, positioning_p95 = 0.0;                        ///< [m]
+  double positioning_robot_median = 0.0, positioning_robot_p95 = 0.0;            ///< [m]
+  double detection_median = 0.0, detection_p95 = 0.0;                            ///< [s]
+  double first_prediction_median = 0.0, first_prediction_p95 = 0.0;              ///< [s]
+  double settled_median = 0.0, settled_p95 = 0.0;                                ///< [s]
+  double impact_median = 0.0, impact_p95 = 0.0;                                  ///< [s]
+  double latency_p50 = 0.0, latency_p99 = 0.0, latency_max = 0.0;                ///< [s]
   long force_fallbacks = 0;
   long slack_cycles = 0;
   double min_planned_force = 0.0;  ///< smallest planned cable force of all throws [N]

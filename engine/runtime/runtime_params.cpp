@@ -35,6 +35,20 @@ CatchParams parse_catch_params(const ConfigNode& node) {
                         ? CameraSourceKind::kNatNet
                         : CameraSourceKind::kSimulated;
   cam.reject_unknown_keys();
+  const ConfigNode ol = node.child("outer_loop");
+  p.outer_loop.enabled = ol.boolean("enabled");
+  p.outer_loop.gain = ol.number("gain", 0.0, 1.0, "1");
+  p.outer_loop.still_time = ol.number("still_time", 0.0, 1.0, "s");
+  p.outer_loop.rest_distance = ol.number("rest_distance", 0.0, 0.1, "m");
+  p.outer_loop.rest_angle = ol.number("rest_angle", 0.0, 0.5, "rad");
+  p.outer_loop.max_rate = ol.number("max_rate", 1e-4, 1.0, "m/s");
+  p.outer_loop.max_angular_rate = ol.number("max_angular_rate", 1e-4, 10.0, "rad/s");
+  p.outer_loop.max_offset = ol.number("max_offset", 1e-4, 0.05, "m");
+  p.outer_loop.max_angle = ol.number("max_angle", 1e-4, 0.2, "rad");
+  p.outer_loop.standstill_time_constant = ol.number("standstill_time_constant", 0.0, 1.0, "s");
+  p.outer_loop.standstill_max = ol.number("standstill_max", 0.0, 0.01, "m");
+  p.outer_loop.standstill_max_angle = ol.number("standstill_max_angle", 0.0, 0.1, "rad");
+  ol.reject_unknown_keys();
   node.reject_unknown_keys();
   return p;
 }

@@ -38,6 +38,22 @@ enum class CameraSourceKind : std::uint8_t {
 
 [[nodiscard]] const char* to_string(CameraSourceKind k);
 
+/// The board seen by the cameras closes an outer loop around the controller (board_loop.hpp).
+struct OuterLoopParams {
+  bool enabled;             ///< off: the set-points go to the controller as planned
+  double gain;              ///< share of the seen error taken into the offset per board fit [1]
+  double still_time;        ///< the set-point at rest this long before a fit counts [s]
+  double rest_distance;     ///< "at rest": x_d within this of the generator's target [m]
+  double rest_angle;        ///< … and within this angle [rad]
+  double max_rate;          ///< the offset (x, y) the controller sees moves at most this fast [m/s]
+  double max_angular_rate;  ///< … (φ) [rad/s]
+  double max_offset;        ///< |offset| (x, y) beyond this: clamped, and counted [m]
+  double max_angle;         ///< |offset φ| beyond this: clamped [rad]
+  double standstill_time_constant;  ///< τ of the standstill integrator [s]; 0: off
+  double standstill_max;            ///< |I x, y| clamped here [m]
+  double standstill_max_angle;      ///< |I φ| clamped here [rad]
+};
+
 struct CatchParams {
   Pose home;                      ///< board home pose [m, m, rad]
   double hold_time;               ///< board holds its pose this long after the impact [s]
@@ -53,6 +69,7 @@ struct CatchParams {
   double snapshot_rate;            ///< snapshots published for the front end [Hz]
   double telemetry_rate;           ///< decimated telemetry samples [Hz]
   CameraSourceKind camera_source;  ///< `camera.source`
+  OuterLoopParams outer_loop;      ///< `outer_loop`
 };
 
 /// Reads resources/config/runtime.yaml; throws ConfigError naming file, key and range.

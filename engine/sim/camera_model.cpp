@@ -20,7 +20,7 @@ void CameraModel::reset() {
   last_arrival_ = -1e300;
 }
 
-void CameraModel::add(ThrowRng& rng, const Vec3& r, CameraFrame& out) const {
+bool CameraModel::add(ThrowRng& rng, const Vec3& r, CameraFrame& out) const {
   RawMarker m;
   const Vec3& s = params_.noise_sigma;
   // The z, y, x draw order keeps the seeds of the synthetic throws of earlier sessions.
@@ -28,7 +28,23 @@ void CameraModel::add(ThrowRng& rng, const Vec3& r, CameraFrame& out) const {
   m.position = r + Vec3(s.x() * nx, s.y() * ny, s.z() * nz);
   m.residual = params_.residual_scale * (0.5 + rng.uniform());
   m.flags = kMarkerHasResidual;
-  out.add(m);
+  return out.add(m);
+}
+
+bool CameraModel::missing(ThrowRng& rng, std::size_t i) {
+  bool& miss = missing_[i];
+  miss = miss ? (rng.uniform() >= p_leave_) : (rng.uniform() < p_enter_);
+  return miss;
+}
+
+void CameraModel::insert(ThrowRng& rng, std::span<const Vec3> markers, CameraFrame& out) {
+  for (std::size_t i = 0; i < markers.size() && i < missing_.size(); ++i) {
+    if (missing(rng, i) || !add(rng, markers[i], out)) continue;
+    const int last = out.count - 1;
+    const int j = std::min(last, static_cast<int>(std::floor(rng.uniform() * (last + 1))));
+    std::swap(out.markers[static_cast<std::size_t>(last)],
+              out.markers[static_cast<std::size_t>(j)]);
+  }
 }
 
 void CameraModel::corrupt(ThrowRng& rng, double t, std::span<const Vec3> true_markers,
@@ -46,9 +62,7 @@ void CameraModel::corrupt(ThrowRng& rng, double t, std::span<const Vec3> true_ma
   auto visible = [&](const Vec3& r) {
     if (chain >= missing_.size()) return;
     const bool hidden = chain < 32 && ((occluded >> chain) & 1u) != 0;
-    bool& miss = missing_[chain++];
-    miss = miss ? (rng.uniform() >= p_leave_) : (rng.uniform() < p_enter_);
-    if (!miss && !hidden) add(rng, r, out);
+    if (!missing(rng, chain++) && !hidden) add(rng, r, out);
   };
   for (const Vec3& r : true_markers) visible(r);
   for (const Vec3& r : static_markers) visible(r);

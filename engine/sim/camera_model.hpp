@@ -32,12 +32,20 @@ class CameraModel {
                std::span<const Vec3> static_markers, CameraFrame& out, std::uint32_t occluded = 0,
                std::span<const Vec3> reflections = {});
 
+  /// Adds `markers` to a frame corrupt() filled: each with its own missing chain (indices from 0,
+  /// this model's chains), the markers' noise, at a random place in the frame. For a second
+  /// group of markers drawn from a stream of its own (the board's markers, CameraSystem).
+  void insert(ThrowRng& rng, std::span<const Vec3> markers, CameraFrame& out);
+
   /// P(missing → visible) per frame = 1 / mean_burst, P(visible → missing) = p q / (1 − p).
   [[nodiscard]] double leave_probability() const { return p_leave_; }
   [[nodiscard]] double enter_probability() const { return p_enter_; }
 
  private:
-  void add(ThrowRng& rng, const Vec3& r, CameraFrame& out) const;
+  /// Appends r with the markers' noise; false if the frame is full.
+  bool add(ThrowRng& rng, const Vec3& r, CameraFrame& out) const;
+  /// Advances missing chain `i` by one frame; true: the marker is missing in this frame.
+  bool missing(ThrowRng& rng, std::size_t i);
   CameraParams params_;
   double p_leave_ = 1.0, p_enter_ = 0.0;
   std::array<bool, kMaxFrameMarkers> missing_{};

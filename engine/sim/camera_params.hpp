@@ -7,6 +7,7 @@
 
 #include "common/config_node.hpp"
 #include "common/types.hpp"
+#include "model/dartboard.hpp"
 
 namespace dartcatch::sim {
 
@@ -66,6 +67,14 @@ struct CameraParams {
   std::array<Vec3, kMaxStaticMarkers> board_markers{};
   int frame_marker_count = 0;
   std::array<Vec3, kMaxStaticMarkers> frame_markers{};
+  /// The board's own markers (board.yaml `markers`; sim::make_truth copies them from the true
+  /// board): board coordinates [m], in the true face plane z = face_marker_z (robot frame) [m].
+  /// They move with the board pose, and their missing chains, noise and place in the frame are
+  /// drawn from a stream of their own, so that the dart's markers, ghosts and reflections of a
+  /// seed are the same with and without them.
+  int face_marker_count = 0;
+  std::array<Vec2, model::kMaxBoardMarkers> face_markers{};
+  double face_marker_z = 0.0;
   /// A simulated world's changes (make_truth); default: none.
   CameraWorldEffects world{};
 };

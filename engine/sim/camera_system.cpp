@@ -32,6 +32,9 @@ const sim::CameraParams& checked(const sim::CameraParams& p) {
       p.frame_marker_count < 0 || p.frame_marker_count > sim::kMaxStaticMarkers) {
     fail("static marker counts must lie in [0, kMaxStaticMarkers]");
   }
+  if (p.face_marker_count < 0 || p.face_marker_count > model::kMaxBoardMarkers) {
+    fail("face marker count must lie in [0, kMaxBoardMarkers]");
+  }
   const CameraWorldEffects& fx = p.world;
   if (fx.board_spots.count < 0 || fx.board_spots.count > sim::kMaxReflectionSpots ||
       fx.hand_spots.count < 0 || fx.hand_spots.count > sim::kMaxReflectionSpots) {
@@ -49,17 +52,25 @@ Vec3 on_board(const Pose& x, const Vec3& b) {
   const Vec2 w = model::board_to_world(x, b.head<2>());
   return {w.x(), w.y(), b.z()};
 }
-/// The world's stream: another seed from the same one.
+/// The world's and the board markers' streams: other seeds from the same one.
 constexpr std::uint64_t kWorldStream = 0x9E3779B97F4A7C15ULL;
+constexpr std::uint64_t kBoardStream = 0xD1B54A32D192ED03ULL;
 }  // namespace
 
 CameraSystem::CameraSystem(const sim::CameraParams& params, std::uint64_t seed)
-    : params_(checked(params)), model_(params_), rng_(seed), world_rng_(seed ^ kWorldStream) {}
+    : params_(checked(params)),
+      model_(params_),
+      board_model_(params_),
+      rng_(seed),
+      world_rng_(seed ^ kWorldStream),
+      board_rng_(seed ^ kBoardStream) {}
 
 void CameraSystem::reset(std::uint64_t seed) {
   rng_.seed(seed);
   world_rng_.seed(seed ^ kWorldStream);
+  board_rng_.seed(seed ^ kBoardStream);
   model_.reset();
+  board_model_.reset();
   frame_ = 0;
 }
 
@@ -116,10 +127,17 @@ void CameraSystem::capture(std::span<const Vec3> true_markers, CameraFrame& out)
   const std::size_t m = reflections(spots);
   std::span<const Vec3> markers = true_markers;
   std::array<Vec3, kMaxFrameMarkers> seen;
+  std::array<Vec3, model::kMaxBoardMarkers> face;
+  const std::size_t nf = static_cast<std::size_t>(params_.face_marker_count);
+  for (std::size_t i = 0; i < nf; ++i) {
+    const Vec2& b = params_.face_markers[i];
+    face[i] = on_board(board_pose_, Vec3(b.x(), b.y(), params_.face_marker_z));
+  }
   if (fx.extrinsic) {  // reported in the cameras' frame: p_c = R_cr (r − t)
     auto to_camera = [&fx](const Vec3& r) -> Vec3 {
       return fx.robot_to_camera * (r - fx.camera_origin);
     };
+    for (std::size_t i = 0; i < nf; ++i) face[i] = to_camera(face[i]);
     const std::size_t k = std::min(true_markers.size(), seen.size());
     for (std::size_t i = 0; i < k; ++i) seen[i] = to_camera(true_markers[i]);
     markers = std::span<const Vec3>(seen.data(), k);
@@ -128,6 +146,7 @@ void CameraSystem::capture(std::span<const Vec3> true_markers, CameraFrame& out)
   }
   model_.corrupt(rng_, next_exposure_time(), markers, std::span<const Vec3>(fixed.data(), n), out,
                  occluded, std::span<const Vec3>(spots.data(), m));
+  board_model_.insert(board_rng_, std::span<const Vec3>(face.data(), nf), out);
   out.capture_time_ns += fx.clock_offset_ns;
   out.frame_number = frame_;
   ++frame_;

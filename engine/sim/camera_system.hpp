@@ -3,7 +3,8 @@
 // "Tracking cameras"): frames at `rate` on a 1/rate grid from t = 0, timestamped at mid-exposure,
 // with the noise model of resources/config/camera.yaml — per-axis Gaussian noise, missing markers
 // as a two-state Markov chain per marker (bursts), 0..n ghosts, optional static markers on the
-// board and on the frame (camera.yaml static_markers, default none), shuffled order, latency
+// board and on the frame (camera.yaml static_markers, default none), the board's own markers
+// (board.yaml `markers`, on a random stream of their own), shuffled order, latency
 // min..max plus jitter. The corruption itself is sim::CameraModel, shared with the
 // synthetic throws of sim::ThrowGenerator.
 //
@@ -56,6 +57,7 @@ class CameraSystem {
  private:
   sim::CameraParams params_;
   sim::CameraModel model_;
+  sim::CameraModel board_model_;  ///< the board's markers (params().face_markers)
   /// A world's occlusion bits of the true markers (robot frame) for this frame.
   [[nodiscard]] std::uint32_t occlusion(std::span<const Vec3> true_markers);
   /// A world's reflections seen in this frame (robot frame) into `out`; returns how many.
@@ -63,6 +65,7 @@ class CameraSystem {
 
   sim::ThrowRng rng_;
   sim::ThrowRng world_rng_;  ///< a world's occlusion and reflections (own stream)
+  sim::ThrowRng board_rng_;  ///< the board's markers (own stream)
   std::int64_t frame_ = 0;
   Pose board_pose_ = Pose::Zero();
   bool hand_in_view_ = false;

@@ -224,6 +224,10 @@ Truth make_truth(const Configured& c, const World& w) {
   fx.hand_occlusion_probability = cd.hand_occlusion.probability;
   fx.board_surface_z = t.board.surface_z;
   fx.board_face_radius = t.board.face_radius;
+  // The board's markers sit on the true board: its mounting (the board pose) and face plane.
+  cam.face_marker_count = t.board.marker_count;
+  cam.face_markers = t.board.markers;
+  cam.face_marker_z = t.board.surface_z;
   return t;
 }
 

@@ -88,6 +88,8 @@ class ImpactPredictor {
   [[nodiscard]] const model::DartModel& model() const { return model_; }
   [[nodiscard]] const ImpactPredictorParams& params() const { return params_; }
   [[nodiscard]] double surface_z() const { return surface_z_; }
+  /// Moves the board plane z = z_p [m] (the face as the cameras see it). Real-time safe.
+  void set_surface_z(double z) { surface_z_ = z; }
 
  private:
   model::DartModel model_;

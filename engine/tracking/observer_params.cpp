@@ -49,6 +49,7 @@ ObserverParams parse_observer_params(const ConfigNode& node) {
   p.tracker.restart_after_rejections =
       static_cast<int>(k.integer("restart_after_rejections", 0, 1000));
   k.reject_unknown_keys();
+  p.board = parse_board_pose_params(node.child("board"));
   node.reject_unknown_keys();
   return p;
 }

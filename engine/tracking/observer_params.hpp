@@ -5,6 +5,7 @@
 
 #include "common/config_node.hpp"
 #include "common/types.hpp"
+#include "tracking/board_pose.hpp"
 
 namespace dartcatch::tracking {
 
@@ -65,6 +66,7 @@ struct ObserverParams {
   EkfParams ekf;
   ThrowDetectorParams throw_detection;
   TrackerParams tracker;
+  BoardPoseParams board;  ///< the board seen by the cameras (board_pose.hpp)
 };
 
 /// Reads resources/config/observer.yaml; throws ConfigError naming file, key and range.

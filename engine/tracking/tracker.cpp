@@ -12,6 +12,8 @@ Tracker::Tracker(const ObserverParams& observer, const model::DartParams& dart,
       assignment_(observer.assignment, MarkerGeometry{dart.l_B, dart.l_S}),
       predictor_(dart, board, impact),
       planner_(rotation, board, robot),
+      board_(observer.board, board),
+      configured_face_z_(board.surface_z),
       tracks_{Track(observer.ekf, model_, observer.throw_detection),
               Track(observer.ekf, model_, observer.throw_detection),
               Track(observer.ekf, model_, observer.throw_detection),
@@ -30,6 +32,9 @@ void Tracker::reset() {
   primary_ = -1;
   next_id_ = 0;  // as freshly built: a log that starts here replays bit for bit
   planner_.reset();
+  board_.reset();
+  predictor_.set_surface_z(configured_face_z_);
+  last_impact_ = Vec2::Zero();
 }
 
 void Tracker::drop(Track& t, TrackerOutput& out) {
@@ -53,7 +58,18 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
   const int max_tracks = params_.tracker.max_tracks;
 
   // --- existing tracks: predict, assign with prior, update, detect (primary first) ---------
-  MarkerMask claimed;
+  // --- the board first: its markers are no dart's --------------------------------------------
+  out.board = board_.step(frame, board_prior_);
+  MarkerMask claimed = out.board.claimed;
+  if (seen_face_ && out.board.valid()) {
+    // The seen face plane n·(p − t) = 0 at the last predicted impact point (x, y).
+    const Vec3 n = out.board.rotation.col(2);
+    const Vec2 d = last_impact_ - out.board.translation.head<2>();
+    if (std::abs(n.z()) > 0.5) {
+      predictor_.set_surface_z(out.board.face_z - (n.x() * d.x() + n.y() * d.y()) / n.z());
+    }
+  }
+
   for (int k = -1; k < max_tracks; ++k) {
     const int i = k < 0 ? primary_ : k;
     if (i < 0 || (k >= 0 && i == primary_)) continue;
@@ -214,6 +230,7 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
   out.impact_status = predictor_.predict(in, out.impact);
   out.impact_valid = out.impact_status == ImpactStatus::kOk;
   if (out.impact_valid) {
+    last_impact_ = out.impact.new_impact;
     if (!tr.had_valid_prediction) out.events |= kEventFirstValidPrediction;
     tr.had_valid_prediction = true;
     PlanInput pin;

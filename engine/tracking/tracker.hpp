@@ -23,6 +23,7 @@
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
+#include "tracking/board_pose.hpp"
 #include "tracking/dart_observer.hpp"
 #include "tracking/impact_predictor.hpp"
 #include "tracking/marker_assignment.hpp"
@@ -79,6 +80,10 @@ struct TrackerOutput {
   PlanOutput plan;
   bool set_point_valid = false;  ///< a plan from a valid prediction (may be clipped)
 
+  /// The board seen by the cameras in this frame (board.yaml markers; fitted before the darts'
+  /// markers are assigned, board_pose.hpp).
+  BoardPose board;
+
   [[nodiscard]] bool has(TrackerEvent e) const { return (events & e) != 0u; }
 };
 
@@ -103,8 +108,17 @@ class Tracker {
   Tracker(const Tracker&) = delete;  // tracks keep references to model_
   Tracker& operator=(const Tracker&) = delete;
 
-  /// One camera frame; `target` is the area the board should put under the dart. Real-time safe.
+  /// One camera frame; `target` is the area the board should put under the dart. The board's
+  /// markers are fitted first (board_pose.hpp) and are no dart's. Real-time safe.
   TrackerStatus step(const CameraFrame& frame, const model::TargetArea& target, TrackerOutput& out);
+
+  /// Where the engine believes the board is when no recent fit says it (the planar pose the
+  /// board is commanded to, in the frame the planner works in). Real-time safe.
+  void set_board_prior(const Pose& pose) { board_prior_ = pose; }
+  /// true: the impact is predicted on the face plane as the cameras see it, at the last predicted
+  /// impact point (the board's fit; board.yaml surface_z while there is none); false: on
+  /// board.yaml surface_z (the outer loop off, runtime.yaml outer_loop.enabled). Real-time safe.
+  void use_seen_face(bool on) { seen_face_ = on; }
 
   /// Forgets every track (e.g. when the operator disarms). Real-time safe.
   void reset();
@@ -112,6 +126,7 @@ class Tracker {
   [[nodiscard]] const model::DartModel& model() const { return model_; }
   [[nodiscard]] const MarkerAssignment& assignment() const { return assignment_; }
   [[nodiscard]] const ImpactPredictor& predictor() const { return predictor_; }
+  [[nodiscard]] const BoardPoseEstimator& board() const { return board_; }
 
  private:
   struct Track {
@@ -136,6 +151,11 @@ class Tracker {
   MarkerAssignment assignment_;
   ImpactPredictor predictor_;
   RotationPlanner planner_;
+  BoardPoseEstimator board_;
+  Pose board_prior_ = Pose::Zero();
+  bool seen_face_ = false;
+  double configured_face_z_;
+  Vec2 last_impact_ = Vec2::Zero();
   std::array<Track, kMaxTracks> tracks_;
   int primary_ = -1;  ///< index of the airborne track, −1 before a throw
   int next_id_ = 0;

@@ -18,3 +18,15 @@ radii:                  # measured from the centre to the wire [m]; must increas
 
 # Segment numbers clockwise from 12 o'clock, 18° each, the first centred on 12 o'clock [1].
 segments: [20, 1, 18, 4, 13, 6, 10, 15, 2, 17, 3, 19, 7, 16, 8, 11, 14, 9, 12, 5]
+
+# Markers on the board's surround, in the face plane, seen by the cameras (board coordinates [m];
+# none, or 3 to 8, outside the scoring area, ≥ 20 mm apart). The engine fits the board's pose in
+# the cameras' frame to them at the camera rate (docs/flight-prediction.md "The board seen by the
+# cameras"). Proposed (PARAMETERS.md "Board markers"): five 9.5 mm markers at radius 0.215 m,
+# at 45°, 135°, 225°, 315° and 80° clockwise from 12 o'clock — the fifth makes the pose unique.
+markers:
+  - {x: 0.1520, y: 0.1520}   # 45°
+  - {x: 0.1520, y: -0.1520}   # 135°
+  - {x: -0.1520, y: -0.1520}   # 225°
+  - {x: -0.1520, y: 0.1520}   # 315°
+  - {x: 0.2117, y: 0.0373}   # 80°

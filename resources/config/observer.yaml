@@ -39,3 +39,9 @@ throw_detection:               # Sect. 6.4 state machine, thresholds of Sect. 7.
 tracker:
   max_tracks: 3                # darts followed at once before a throw (1..4)
   restart_after_rejections: 3  # the airborne EKF restarts from the frame's triple after this many consecutive rejected updates (0: never) [1]
+
+board:                         # the board seen by the cameras: its markers (board.yaml markers) fitted at the camera rate
+  gate: 0.015                  # a seen marker this close to where a board marker is expected is the board's [m]
+  outlier: 0.003               # a matched marker farther than this from the fit is dropped and the fit repeated [m]
+  min_markers: 3               # fewer matched markers: no board pose in that frame [1]
+  coast: 0.05                  # a fit older than this no longer predicts where the markers are [s]

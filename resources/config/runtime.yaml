@@ -32,3 +32,20 @@ camera:                        # the real-time engine's hardware (docs/runtime.m
   source: simulated            # camera frames: simulated (the embedded simulator's cameras; needs
                                # drives.yaml bus.backend: in_process) | natnet (natnet.yaml: Motive
                                # or dartcatch-sim; needs bus.backend: udp)
+
+outer_loop:                    # the board seen by the cameras moves the set-point (docs/runtime.md "The board seen by the cameras")
+  enabled: true                # false: the set-points go to the controller as planned (the catch then relies on the
+                               # camera↔robot registration, the board's mounting and the controller's standstill)
+  gain: 0.3                    # per board fit while x_d rests, Δ moves this share of the way to the fit's estimate (Δ then + planned − seen) [1]
+  still_time: 0.01             # a fit counts once the shaped set-point has been at rest this long (≥ the cameras' latency) [s]
+  rest_distance: 0.001         # the shaped set-point x_d "rests" while within this of the generator's target: a catch's
+                               # target creeps with each new prediction after its move [m]
+  rest_angle: 0.005            # … and within this angle [rad]
+  max_rate: 0.2                # the offset (x, y) the controller sees changes at most this fast [m/s]
+  max_angular_rate: 2.0        # … (φ) [rad/s]
+  max_offset: 0.015            # |offset x, y| is clamped here: more is no registration error but a fault to find [m]
+  max_angle: 0.05              # |offset φ| is clamped here [rad]
+  standstill_time_constant: 0.03   # τ of the integrator on the encoders that removes the controller's standstill error
+                               # while x_d rests (restarted at each move) [s]; 0: off
+  standstill_max: 0.002        # |I x, y| is clamped here [m]
+  standstill_max_angle: 0.02   # |I φ| is clamped here [rad]

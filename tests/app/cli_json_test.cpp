@@ -70,13 +70,16 @@ void expect_simulate_summary(const Json& j) {
                               "target",
                               "profile",
                               "world",
+                              "outer_loop",
                               "seed",
                               "impacted",
                               "faults",
                               "miss_mm",
                               "prediction_error_mm_150ms",
                               "prediction_error_mm_final",
+                              "prediction_error_mm_final_robot",
                               "positioning_error_mm",
+                              "positioning_error_robot_mm",
                               "release_to_detection_ms",
                               "release_to_first_prediction_ms",
                               "release_to_settled_ms",
@@ -100,12 +103,13 @@ void expect_simulate_summary(const Json& j) {
   }
   expect_numbers(j, {"hit_rate", "wall_time_s", "min_planned_force_n", "min_plant_force_n"},
                  "simulate");
+  EXPECT_TRUE(j["outer_loop"].is_boolean());
   EXPECT_EQ(keys_of(j["miss_mm"]), (Keys{"median", "p95", "max"}));
   expect_numbers(j["miss_mm"], {"median", "p95", "max"}, "miss_mm");
   for (const char* k :
-       {"prediction_error_mm_150ms", "prediction_error_mm_final", "positioning_error_mm",
-        "release_to_detection_ms", "release_to_first_prediction_ms", "release_to_settled_ms",
-        "release_to_impact_ms"}) {
+       {"prediction_error_mm_150ms", "prediction_error_mm_final", "prediction_error_mm_final_robot",
+        "positioning_error_mm", "positioning_error_robot_mm", "release_to_detection_ms",
+        "release_to_first_prediction_ms", "release_to_settled_ms", "release_to_impact_ms"}) {
     EXPECT_EQ(keys_of(j[k]), kMedianP95) << k;
     expect_numbers(j[k], kMedianP95, k);
   }
@@ -135,7 +139,10 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
                                 "impact_board_mm",
                                 "prediction_error_mm_150ms",
                                 "prediction_error_mm_final",
+                                "prediction_error_mm_final_robot",
                                 "positioning_error_mm",
+                                "positioning_error_robot_mm",
+                                "outer_loop_offset",
                                 "setpoint_lag_mm",
                                 "tracking_error_mm",
                                 "frame_displacement_mm",
@@ -158,7 +165,7 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
     EXPECT_TRUE(t["area"].is_string());
     EXPECT_TRUE(t["state"].is_string());
     EXPECT_TRUE(t["fault"].is_string());
-    for (const char* k : {"move_from", "move_to"}) {
+    for (const char* k : {"move_from", "move_to", "outer_loop_offset"}) {
       EXPECT_EQ(keys_of(t[k]), (Keys{"x_mm", "y_mm", "phi_deg"})) << k;
       expect_numbers(t[k], {"x_mm", "y_mm", "phi_deg"}, k);
     }
@@ -167,8 +174,9 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
     expect_numbers(
         t,
         {"miss_mm", "prediction_error_mm_150ms", "prediction_error_mm_final",
-         "positioning_error_mm", "setpoint_lag_mm", "tracking_error_mm", "frame_displacement_mm",
-         "detection_ms", "first_prediction_ms", "settled_ms", "impact_ms"},
+         "prediction_error_mm_final_robot", "positioning_error_mm", "positioning_error_robot_mm",
+         "setpoint_lag_mm", "tracking_error_mm", "frame_displacement_mm", "detection_ms",
+         "first_prediction_ms", "settled_ms", "impact_ms"},
         "throws_detail");
   }
 }

@@ -10,6 +10,7 @@
 #include "bench/bench_util.hpp"
 #include "config/config.hpp"
 #include "sim/synthetic_throw.hpp"
+#include "tracking/board_pose.hpp"
 #include "tracking/tracker.hpp"
 
 namespace dartcatch {
@@ -102,6 +103,31 @@ void BM_tracking_frame_handheld(benchmark::State& state) {
   tail.report(state);
 }
 BENCHMARK(BM_tracking_frame_handheld);
+
+/// The board seen by the cameras (board_pose.hpp): matching the five board.yaml markers in a
+/// frame with the board's markers (0.2–0.5 mm noise), a dart's three and three ghosts, then the
+/// Kabsch fit and the outlier check — the part of every Tracker::step that comes first.
+void BM_board_pose_fit(benchmark::State& state) {
+  const Throws& d = data();
+  BoardPoseEstimator est(d.c.observer.board, d.c.board);
+  CameraFrame f = d.throws[0].frames[200];
+  for (int i = 0; i < d.c.board.marker_count; ++i) {
+    const Vec2& b = d.c.board.markers[static_cast<std::size_t>(i)];
+    RawMarker m;
+    m.position = Vec3(b.x() + 2e-4 * (i % 3 - 1), b.y() - 3e-4 * (i % 2), d.c.board.surface_z);
+    f.add(m);
+  }
+  const Pose prior = Pose::Zero();
+  bench::TailRecorder tail;
+  for (auto _ : state) {
+    f.capture_time_ns += 2777778;
+    const auto t0 = bench::now();
+    benchmark::DoNotOptimize(est.step(f, prior).planar);
+    tail.add(t0);
+  }
+  tail.report(state);
+}
+BENCHMARK(BM_board_pose_fit);
 
 }  // namespace
 }  // namespace dartcatch

@@ -40,7 +40,7 @@ namespace dartcatch::io {
 inline constexpr int kLogDartMarkers = 3;
 
 /// Version of the file layout (root attribute `schema_version`); the reader refuses others.
-inline constexpr int kLogSchemaVersion = 1;
+inline constexpr int kLogSchemaVersion = 2;  ///< 2: the board seen by the cameras (frames)
 
 using Array3 = std::array<double, 3>;
 using Array6 = std::array<double, kNumCables>;
@@ -117,6 +117,13 @@ struct FrameSample {
   std::uint8_t set_point_valid = 0;
   Array3 set_point{};  ///< x_set (Eq. 6.49–6.50) [m, m, rad]
   double phi_p = 0.0;  ///< accepted polar angle of the impact [rad]
+  // The board seen by the cameras (tracking::BoardPose), cameras' frame.
+  std::uint8_t board_status = 0;   ///< tracking::BoardPoseStatus
+  std::int32_t board_markers = 0;  ///< markers of the fit
+  Array3 board_pose{};             ///< planar [x, y, φ] [m, m, rad]
+  double board_face_z = 0.0;       ///< face plane at the bull [m]
+  Array3 board_normal{};           ///< face normal R e_z [1]
+  double board_rms = 0.0;          ///< residual RMS [m]
 
   // Simulation truth.
   std::uint8_t has_truth = 0;

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "io/log/log_schema.hpp"
+#include "runtime/catch_stages.hpp"
 #include "runtime/log_samples.hpp"
 #include "tracking/tracker.hpp"
 
@@ -63,8 +64,9 @@ void summarise(const std::vector<ReplayFrame>& frames, bool replayed, double t_i
 }  // namespace
 
 ReplayResult replay_tracking(const ThrowLog& log, const config::Config& config, double lead_time) {
-  auto tracker = std::make_unique<tracking::Tracker>(config.observer, config.dart, config.board,
-                                                     config.robot, config.impact, config.rotation);
+  // As the tracking stage ran it; its board prior (the set-point, when no fit is recent) is the
+  // home pose an episode starts at.
+  const std::unique_ptr<tracking::Tracker> tracker = runtime::make_tracker(config);
   ReplayResult r;
   r.lead_time = lead_time;
   r.frames.reserve(log.frames.size());

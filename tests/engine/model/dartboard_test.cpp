@@ -190,7 +190,8 @@ TEST(Dartboard, ConfigRejectsBadGeometry) {
   const std::string good =
       "surface_z: 0.0\nradii: {inner_bull: 0.00635, outer_bull: 0.0159, triple_inner: 0.099, "
       "triple_outer: 0.107, double_inner: 0.162, double_outer: 0.170, face: 0.2255}\n"
-      "segments: [20, 1, 18, 4, 13, 6, 10, 15, 2, 17, 3, 19, 7, 16, 8, 11, 14, 9, 12, 5]\n";
+      "segments: [20, 1, 18, 4, 13, 6, 10, 15, 2, 17, 3, 19, 7, 16, 8, 11, 14, 9, 12, 5]\n"
+      "markers: []\n";
   EXPECT_NO_THROW(parse_board_params(ConfigNode::from_string(good, "board.yaml")));
   std::string s = good;
   s.replace(s.find("triple_outer: 0.107"), 19, "triple_outer: 0.098");

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -169,10 +170,13 @@ TEST(MotionReplay, ALogWithoutAValidPredictionGivesAPlainResult) {
   EXPECT_NE(r.note.find("no valid set-point"), std::string::npos) << r.note;
   EXPECT_FALSE(r.rerun.faulted) << r.rerun.fault;
   const Pose home = config.runtime.home;
+  double farthest = 0.0;
   for (const MotionSample& s : r.rerun.samples) {
     ASSERT_LT((s.target - home).norm(), 1e-12) << "t = " << s.time;
-    ASSERT_LT((s.pose - home).head<2>().norm(), 2e-3) << "t = " << s.time;
+    farthest = std::max(farthest, (s.pose - home).head<2>().norm());
   }
+  std::printf("board from home at most %.3f mm\n", farthest * 1e3);
+  EXPECT_LT(farthest, 2e-3);
 }
 
 TEST(MotionReplay, ReplayOfAnotherLogIsRefused) {

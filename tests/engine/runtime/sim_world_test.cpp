@@ -28,6 +28,7 @@ config::Config clean_cameras() {
   c.camera.noise_sigma.setZero();
   c.camera.missing_probability = 0.0;
   c.camera.ghosts_max = 0;
+  c.board.marker_count = 0;  // the tests count a frame's markers (the board's: camera_system_test)
   return c;
 }
 

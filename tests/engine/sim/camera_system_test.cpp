@@ -257,5 +257,51 @@ TEST(CameraSystem, CaptureDoesNotAllocate) {
   EXPECT_EQ(scope.count(), 0u);
 }
 
+TEST(CameraSystem, TheBoardsMarkersMoveWithTheBoardAndLeaveTheDartsFramesAsTheyWere) {
+  const model::BoardParams& board = test::shipped_config().board;
+  sim::CameraParams with = shipped();
+  with.face_marker_count = board.marker_count;
+  with.face_markers = board.markers;
+  with.face_marker_z = board.surface_z;
+  CameraSystem a(shipped(), 11), b(with, 11);
+  const Pose pose(0.05, -0.02, 0.2);
+  b.set_board_pose(pose);
+  a.set_board_pose(pose);
+  CameraFrame fa, fb;
+  int seen = 0;
+  for (int k = 0; k < 2000; ++k) {
+    a.capture(kDart, fa);
+    b.capture(kDart, fb);
+    ASSERT_EQ(fa.capture_time_ns, fb.capture_time_ns);
+    ASSERT_EQ(fa.arrival_time_ns, fb.arrival_time_ns);
+    // Every marker of the frame without the board's is in the frame with them, bit for bit;
+    // the others are the board's, where the board pose puts them.
+    ASSERT_EQ(fb.count - fa.count, [&] {
+      int extra = 0;
+      for (int i = 0; i < fb.count; ++i) {
+        const Vec3& r = fb.markers[static_cast<std::size_t>(i)].position;
+        bool in_a = false;
+        for (int j = 0; j < fa.count; ++j) {
+          in_a = in_a || fa.markers[static_cast<std::size_t>(j)].position == r;
+        }
+        if (in_a) continue;
+        ++extra;
+        bool on_board = false;
+        for (int m = 0; m < board.marker_count; ++m) {
+          const Vec2 w = model::board_to_world(pose, board.markers[static_cast<std::size_t>(m)]);
+          on_board = on_board || (r - Vec3(w.x(), w.y(), board.surface_z)).norm() < 0.005;
+        }
+        EXPECT_TRUE(on_board) << "frame " << k << ": a marker that is neither the dart's frame's "
+                              << "nor the board's";
+      }
+      return extra;
+    }());
+    seen += fb.count - fa.count;
+  }
+  // Each board marker is missing in about camera.yaml's fraction of frames.
+  const double visible = seen / (2000.0 * board.marker_count);
+  EXPECT_NEAR(visible, 1.0 - shipped().missing_probability, 0.03);
+}
+
 }  // namespace
 }  // namespace dartcatch::sim

@@ -32,9 +32,20 @@ std::string error_of(const std::string& yaml) {
   return "";
 }
 
+/// The shipped board without its markers: the tests below count the markers of a frame (the
+/// board's own markers are camera_system_test.cpp's).
+const model::BoardParams& board_without_markers() {
+  static const model::BoardParams b = [] {
+    model::BoardParams p = test::shipped_config().board;
+    p.marker_count = 0;
+    return p;
+  }();
+  return b;
+}
+
 Configured configured() {
   const config::Config& c = test::shipped_config();
-  return {c.robot, c.simulator, c.drives, c.camera, c.dart, c.board};
+  return {c.robot, c.simulator, c.drives, c.camera, c.dart, board_without_markers()};
 }
 
 /// Cameras that show exactly what they are given (no noise, missing markers or ghosts).
@@ -208,7 +219,8 @@ TEST(WorldCameras, ExtrinsicOffsetMovesTheReportedMarkers) {
   World w;
   w.cameras.translation = Vec3(0.003, -0.002, 0.001);
   w.cameras.rotation = Vec3(0.0, 0.0, 0.003);
-  const Truth t = make_truth({c.robot, c.simulator, c.drives, clean, c.dart, c.board}, w);
+  const Truth t =
+      make_truth({c.robot, c.simulator, c.drives, clean, c.dart, board_without_markers()}, w);
   CameraSystem cams(t.camera, 3);
   const std::array<Vec3, 1> dart{Vec3(0.1, 0.2, 1.5)};
   CameraFrame f;
@@ -242,7 +254,8 @@ TEST(WorldCameras, ReflectionsAppearNearTheBoardAndTheHand) {
   w.seed = 5;
   w.cameras.board_reflections = {4, 0.2, 1.0};
   w.cameras.hand_reflections = {2, 0.08, 1.0};
-  const Truth t = make_truth({c.robot, c.simulator, c.drives, clean_cameras(), c.dart, c.board}, w);
+  const Truth t = make_truth(
+      {c.robot, c.simulator, c.drives, clean_cameras(), c.dart, board_without_markers()}, w);
   CameraSystem cams(t.camera, 6);
   const Pose board(0.05, -0.03, 0.2);
   const Vec3 hand(0.1, 1.9, 2.2);
@@ -272,7 +285,8 @@ TEST(WorldCameras, MarkersNearTheBoardAndTheHandAreOccluded) {
   World w;
   w.cameras.board_occlusion = {0.05, 0.5};
   w.cameras.hand_occlusion = {0.06, 1.0};
-  const Truth t = make_truth({c.robot, c.simulator, c.drives, clean_cameras(), c.dart, c.board}, w);
+  const Truth t = make_truth(
+      {c.robot, c.simulator, c.drives, clean_cameras(), c.dart, board_without_markers()}, w);
   CameraSystem cams(t.camera, 7);
   const Vec3 hand(0.0, 1.9, 2.1);
   cams.set_hand(true, hand);
