@@ -50,8 +50,8 @@ namespace dartcatch::runtime {
 
 /// One board fit (tracking::BoardPose) as the control stage receives it.
 struct BoardSighting {
-  Pose pose = Pose::Zero();     ///< seen planar board pose [x, y, φ] (cameras' frame)
-  double capture_time = 0.0;    ///< its mid-exposure [s]
+  Pose pose = Pose::Zero();   ///< seen planar board pose [x, y, φ] (cameras' frame)
+  double capture_time = 0.0;  ///< its mid-exposure [s]
 };
 
 class BoardOuterLoop {

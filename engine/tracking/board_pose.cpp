@@ -181,7 +181,8 @@ const BoardPose& BoardPoseEstimator::step(const CameraFrame& frame, const Pose& 
 
   if (have_last_ && dt > 0.0 && dt <= params_.coast) {
     velocity_ = (out_.planar - last_fit_.planar) / dt;
-    velocity_[2] = std::remainder(out_.planar[2] - last_fit_.planar[2], 2.0 * std::numbers::pi) / dt;
+    velocity_[2] =
+        std::remainder(out_.planar[2] - last_fit_.planar[2], 2.0 * std::numbers::pi) / dt;
     have_velocity_ = true;
   } else {
     have_velocity_ = false;

@@ -43,9 +43,9 @@ BoardPoseParams parse_board_pose_params(const ConfigNode& node);
 
 enum class BoardPoseStatus : std::uint8_t {
   kOk = 0,
-  kNoLayout,     ///< board.yaml has no markers
-  kTooFew,       ///< fewer than min_markers markers matched
-  kDegenerate,   ///< the matched markers are (nearly) collinear
+  kNoLayout,    ///< board.yaml has no markers
+  kTooFew,      ///< fewer than min_markers markers matched
+  kDegenerate,  ///< the matched markers are (nearly) collinear
 };
 
 [[nodiscard]] const char* to_string(BoardPoseStatus s);
