@@ -89,7 +89,12 @@ file(GLOB _replay_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/repl
 add_library(dartcatch_replay STATIC ${_replay_src})
 target_link_libraries(dartcatch_replay PUBLIC dartcatch_runtime PRIVATE dartcatch_warnings)
 add_library(dartcatch::replay ALIAS dartcatch_replay)
-target_link_libraries(dartcatch_engine INTERFACE dartcatch_runtime dartcatch_replay)
+# Commissioning (engine/calibration/, docs/commissioning.md): the fits that identify what the
+# configuration lacks (dart constants, frame mode) from camera data; offline, never in the
+# real-time path.
+dartcatch_engine_library(dartcatch_calibration calibration dartcatch_runtime)
+target_link_libraries(dartcatch_engine INTERFACE dartcatch_runtime dartcatch_replay
+                      dartcatch_calibration)
 
 # Offline reference solutions (IPOPT, Debian's coinor-libipopt-dev): never linked into the
 # real-time engine, used by tests and report commands to check the real-time algorithms.

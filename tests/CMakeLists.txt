@@ -40,7 +40,7 @@ if(DARTCATCH_BUILD_TESTS)
   # (set_tests_properties takes the second word for a property name). The tsan preset builds
   # test_runtime, test_io and test_process only and selects labels engine and app (the label of
   # test_process), which leaves out the NOT_BUILT placeholders of the executables it skips.
-  foreach(layer common model control motion tracking sim io runtime)
+  foreach(layer common model control motion tracking sim io runtime calibration)
     dartcatch_layer_test(${layer})
   endforeach()
 
