@@ -1,0 +1,365 @@
+#include "calibration/dart_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "calibration/least_squares.hpp"
+
+namespace dartcatch::calibration {
+namespace {
+
+constexpr double kZ95 = 1.959964;  ///< two-sided 95 % quantile of the normal distribution
+constexpr int kStates = model::kDartStateDim;
+using Mat10 = Eigen::Matrix<double, kStates, kStates>;
+using Mat10x3 = Eigen::Matrix<double, kStates, 3>;
+using Vec10 = model::DartState;
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+const char* const kNames[3] = {"C_f (lift)", "C_d (damping)", "C_l (lever)"};
+
+/// Central-difference steps of z (Eq. 6.8): positions [m], velocities [m/s], angles [rad],
+/// rates [rad/s].
+const Vec10& state_steps() {
+  static const Vec10 h =
+      (Vec10() << 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-7, 1e-7, 1e-5, 1e-5).finished();
+  return h;
+}
+constexpr double kMultiplierStep = 1e-5;
+
+/// The data and the current solution of one flight.
+struct FlightBlock {
+  const Flight* flight = nullptr;
+  /// (frame, slot) of every marker used, and the residual rows 3k … 3k+2 it owns.
+  std::vector<std::pair<int, int>> used;
+  Vec10 z = Vec10::Zero();
+  Eigen::VectorXd r;  ///< measured − model, 3 per used marker
+  Eigen::Matrix<double, Eigen::Dynamic, kStates> Jz;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> Jc;
+};
+
+model::DartParams with_multipliers(model::DartParams p, const Vec3& scale, const Vec3& k) {
+  p.C_f = scale[0] * k[0];
+  p.C_d = scale[1] * k[1];
+  p.C_l = scale[2] * k[2];
+  return p;
+}
+
+/// r = y_measured − h(z(t)) for the used markers; false if the flight could not be integrated.
+bool residuals(const model::DartModel& m, const FlightBlock& b, const Vec10& z, double step,
+               std::vector<model::MarkerVector>& scratch, Eigen::VectorXd& r) {
+  if (!predict_markers(m, z, b.flight->frames, step, scratch)) return false;
+  r.resize(static_cast<Eigen::Index>(3 * b.used.size()));
+  for (std::size_t k = 0; k < b.used.size(); ++k) {
+    const auto [f, s] = b.used[k];
+    const MarkerFrame& fr = b.flight->frames[static_cast<std::size_t>(f)];
+    r.segment<3>(static_cast<Eigen::Index>(3 * k)) =
+        fr.position[static_cast<std::size_t>(s)] -
+        scratch[static_cast<std::size_t>(f)].segment<3>(3 * s);
+  }
+  return r.allFinite();
+}
+
+/// Jz, Jc of the residuals by central differences.
+bool jacobians(const model::DartParams& base, const Vec3& scale, const Vec3& k, FlightBlock& b,
+               double step, std::vector<model::MarkerVector>& scratch) {
+  const Eigen::Index rows = b.r.size();
+  b.Jz.resize(rows, kStates);
+  b.Jc.resize(rows, 3);
+  Eigen::VectorXd rp, rm;
+  const model::DartModel m(with_multipliers(base, scale, k));
+  for (int i = 0; i < kStates; ++i) {
+    Vec10 zp = b.z, zm = b.z;
+    zp[i] += state_steps()[i];
+    zm[i] -= state_steps()[i];
+    if (!residuals(m, b, zp, step, scratch, rp) || !residuals(m, b, zm, step, scratch, rm)) {
+      return false;
+    }
+    b.Jz.col(i) = (rp - rm) / (2.0 * state_steps()[i]);
+  }
+  for (int j = 0; j < 3; ++j) {
+    Vec3 kp = k, km = k;
+    kp[j] += kMultiplierStep;
+    km[j] -= kMultiplierStep;
+    if (!residuals(model::DartModel(with_multipliers(base, scale, kp)), b, b.z, step, scratch,
+                   rp) ||
+        !residuals(model::DartModel(with_multipliers(base, scale, km)), b, b.z, step, scratch,
+                   rm)) {
+      return false;
+    }
+    b.Jc.col(j) = (rp - rm) / (2.0 * kMultiplierStep);
+  }
+  return true;
+}
+
+DartFitResult refuse(DartFitResult r, DartFitStatus s, std::string why) {
+  r.status = s;
+  r.message = std::move(why);
+  return r;
+}
+
+/// The normal equations of the block-arrow problem at the current solution.
+struct Normal {
+  std::vector<Mat10> V;
+  std::vector<Mat10x3> W;
+  std::vector<Vec10> gz;
+  Eigen::Matrix3d U = Eigen::Matrix3d::Zero();
+  Vec3 gc = Vec3::Zero();
+};
+
+Normal normal_equations(const std::vector<FlightBlock>& blocks) {
+  Normal n;
+  for (const FlightBlock& b : blocks) {
+    n.V.push_back(b.Jz.transpose() * b.Jz);
+    n.W.push_back(b.Jz.transpose() * b.Jc);
+    n.gz.push_back(b.Jz.transpose() * b.r);
+    n.U += b.Jc.transpose() * b.Jc;
+    n.gc += b.Jc.transpose() * b.r;
+  }
+  return n;
+}
+
+/// Solves (JᵀJ + λ diag(JᵀJ)) δ = −Jᵀr through the Schur complement on the constants.
+bool damped_step(const Normal& n, double lambda, std::vector<Vec10>& dz, Vec3& dc) {
+  Eigen::Matrix3d S = n.U;
+  S.diagonal() += lambda * n.U.diagonal();
+  Vec3 rhs = -n.gc;
+  std::vector<Eigen::LDLT<Mat10>> solvers;
+  solvers.reserve(n.V.size());
+  for (std::size_t i = 0; i < n.V.size(); ++i) {
+    Mat10 Vd = n.V[i];
+    Vd.diagonal() += lambda * n.V[i].diagonal().cwiseMax(1e-12);
+    solvers.emplace_back(Vd);
+    if (solvers.back().info() != Eigen::Success) return false;
+    S -= n.W[i].transpose() * solvers.back().solve(n.W[i]);
+    rhs += n.W[i].transpose() * solvers.back().solve(n.gz[i]);
+  }
+  const Eigen::LDLT<Eigen::Matrix3d> s(S);
+  if (s.info() != Eigen::Success) return false;
+  dc = s.solve(rhs);
+  dz.resize(n.V.size());
+  for (std::size_t i = 0; i < n.V.size(); ++i) dz[i] = solvers[i].solve(-n.gz[i] - n.W[i] * dc);
+  return dc.allFinite();
+}
+
+double total_cost(const std::vector<FlightBlock>& blocks) {
+  double c = 0.0;
+  for (const FlightBlock& b : blocks) c += 0.5 * b.r.squaredNorm();
+  return c;
+}
+
+std::size_t total_rows(const std::vector<FlightBlock>& blocks) {
+  std::size_t m = 0;
+  for (const FlightBlock& b : blocks) m += static_cast<std::size_t>(b.r.size());
+  return m;
+}
+
+}  // namespace
+
+int valid_frames(const Flight& flight) {
+  return static_cast<int>(std::count_if(flight.frames.begin(), flight.frames.end(),
+                                        [](const MarkerFrame& f) { return f.count() >= 2; }));
+}
+
+bool predict_markers(const model::DartModel& model, const model::DartState& z0,
+                     const std::vector<MarkerFrame>& frames, double step,
+                     std::vector<model::MarkerVector>& out) {
+  out.resize(frames.size());
+  const auto f = [&](const Vec10& z) { return model.derivative(z, model::FlightStage::kAirborne); };
+  Vec10 z = z0;
+  double t = frames.empty() ? 0.0 : frames.front().time;
+  for (std::size_t j = 0; j < frames.size(); ++j) {
+    const double span = frames[j].time - t;
+    const int n = span > 0.0 ? static_cast<int>(std::ceil(span / step - 1e-9)) : 0;
+    const double h = n > 0 ? span / n : 0.0;
+    for (int s = 0; s < n; ++s) {  // RK4 of Eq. 6.21
+      const Vec10 k1 = f(z), k2 = f(z + 0.5 * h * k1), k3 = f(z + 0.5 * h * k2), k4 = f(z + h * k3);
+      z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    t = frames[j].time;
+    if (!z.allFinite()) return false;
+    out[j] = model.markers(z);  // Eq. 6.10
+  }
+  return true;
+}
+
+DartFitResult fit_dart_aerodynamics(const model::DartParams& start,
+                                    const std::vector<Flight>& flights, const DartFitOptions& o) {
+  DartFitResult res;
+  const int n_flights = static_cast<int>(flights.size());
+  if (n_flights < o.min_flights) {
+    return refuse(res, DartFitStatus::kTooFewFlights,
+                  "too few flights: " + std::to_string(n_flights) + " given, at least " +
+                      std::to_string(o.min_flights) + " needed");
+  }
+  for (int i = 0; i < n_flights; ++i) {
+    const int v = valid_frames(flights[static_cast<std::size_t>(i)]);
+    if (v < o.min_frames) {
+      return refuse(res, DartFitStatus::kFlightTooShort,
+                    "flight " + std::to_string(i) + " is too short: " + std::to_string(v) +
+                        " valid frames (two or more markers), at least " +
+                        std::to_string(o.min_frames) + " needed");
+    }
+  }
+  // The constants as multipliers k of `scale` (the start; Table A.1 where the start is 0).
+  const Vec3 scale(start.C_f > 0.0 ? start.C_f : 0.065, start.C_d > 0.0 ? start.C_d : 0.008,
+                   start.C_l > 0.0 ? start.C_l : 115.0);
+  Vec3 k(start.C_f / scale[0], start.C_d / scale[1], start.C_l / scale[2]);
+  std::vector<FlightBlock> blocks(flights.size());
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    blocks[i].flight = &flights[i];
+    blocks[i].z = flights[i].initial_state;
+    for (int f = 0; f < static_cast<int>(flights[i].frames.size()); ++f) {
+      for (int s = 0; s < 3; ++s) {
+        if (flights[i].frames[static_cast<std::size_t>(f)].present[static_cast<std::size_t>(s)])
+          blocks[i].used.emplace_back(f, s);
+      }
+    }
+  }
+  std::vector<model::MarkerVector> scratch;
+  const auto evaluate = [&](const Vec3& kk, std::vector<FlightBlock>& bs) {
+    const model::DartModel m(with_multipliers(start, scale, kk));
+    for (FlightBlock& b : bs) {
+      if (!residuals(m, b, b.z, o.integration_step, scratch, b.r)) return false;
+    }
+    return true;
+  };
+  const auto linearise = [&](std::vector<FlightBlock>& bs) {
+    for (FlightBlock& b : bs) {
+      if (!jacobians(start, scale, k, b, o.integration_step, scratch)) return false;
+    }
+    return true;
+  };
+  if (!evaluate(k, blocks)) {
+    return refuse(res, DartFitStatus::kNotConverged,
+                  "the flights cannot be integrated from their initial states");
+  }
+  res.initial_residual_rms = std::sqrt(2.0 * total_cost(blocks) / total_rows(blocks));
+
+  bool converged = false;
+  for (int pass = 0; pass <= o.max_outlier_passes; ++pass) {
+    if (!linearise(blocks)) break;
+    double cost = total_cost(blocks);
+    Normal n = normal_equations(blocks);
+    DampingState damping{1e-3};
+    converged = false;
+    for (int it = 0; it < o.max_iterations; ++it, ++res.iterations) {
+      std::vector<Vec10> dz;
+      Vec3 dc;
+      if (!damped_step(n, damping.lambda, dz, dc)) {
+        damping.reject();
+        continue;
+      }
+      // Predicted decrease of the linearised cost: −(gᵀδ + ½‖Jδ‖²).
+      double predicted = -n.gc.dot(dc);
+      for (std::size_t i = 0; i < blocks.size(); ++i) {
+        predicted -=
+            n.gz[i].dot(dz[i]) + 0.5 * (blocks[i].Jz * dz[i] + blocks[i].Jc * dc).squaredNorm();
+      }
+      std::vector<FlightBlock> trial = blocks;
+      for (std::size_t i = 0; i < trial.size(); ++i) trial[i].z += dz[i];
+      const Vec3 k_trial = k + dc;
+      const bool ok = (k_trial.array() > 0.0).all() && evaluate(k_trial, trial);
+      const double cost_trial = ok ? total_cost(trial) : cost;
+      const double rho = ok && predicted > 0.0 ? (cost - cost_trial) / predicted : -1.0;
+      if (rho <= 0.0) {
+        damping.reject();
+        if (damping.lambda > 1e12) break;
+        continue;
+      }
+      const double decrease = (cost - cost_trial) / cost;
+      blocks = std::move(trial);
+      k = k_trial;
+      cost = cost_trial;
+      damping.accept(rho);
+      if (!linearise(blocks)) break;
+      n = normal_equations(blocks);
+      if (decrease < 1e-9 || dc.lpNorm<Eigen::Infinity>() < 1e-9) {
+        converged = true;
+        ++res.iterations;
+        break;
+      }
+    }
+    if (!converged) break;
+    // Outliers: markers farther than outlier_sigma σ̂ (per coordinate) from the model.
+    const std::size_t m = total_rows(blocks);
+    const double dof = static_cast<double>(m) - static_cast<double>(kStates * blocks.size() + 3);
+    const double sigma = std::sqrt(2.0 * cost / std::max(dof, 1.0));
+    int dropped = 0;
+    for (FlightBlock& b : blocks) {
+      std::vector<std::pair<int, int>> keep;
+      for (std::size_t q = 0; q < b.used.size(); ++q) {
+        if (b.r.segment<3>(static_cast<Eigen::Index>(3 * q)).norm() > o.outlier_sigma * sigma) {
+          ++dropped;
+        } else {
+          keep.push_back(b.used[q]);
+        }
+      }
+      b.used = std::move(keep);
+    }
+    res.markers_rejected += dropped;
+    if (dropped == 0 || pass == o.max_outlier_passes) break;
+    if (!evaluate(k, blocks)) break;
+  }
+  if (!converged) {
+    return refuse(res, DartFitStatus::kNotConverged,
+                  "the aerodynamic fit did not converge in " + std::to_string(res.iterations) +
+                      " iterations");
+  }
+  // Re-evaluate on the final marker set (the last pass may have dropped markers).
+  if (!evaluate(k, blocks) || !linearise(blocks)) {
+    return refuse(res, DartFitStatus::kNotConverged, "the final flights cannot be integrated");
+  }
+  const Normal n = normal_equations(blocks);
+  const std::size_t m = total_rows(blocks);
+  const double dof = static_cast<double>(m) - static_cast<double>(kStates * blocks.size() + 3);
+  const double sigma2 = 2.0 * total_cost(blocks) / std::max(dof, 1.0);
+  Eigen::Matrix3d S = n.U;
+  std::vector<Vec3> scores;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const Eigen::LDLT<Mat10> V(n.V[i]);
+    S -= n.W[i].transpose() * V.solve(n.W[i]);
+    scores.push_back(blocks[i].Jc.transpose() * blocks[i].r -
+                     n.W[i].transpose() * V.solve(n.gz[i]));
+  }
+  const Eigen::Matrix3d S_inv = S.inverse();
+  Eigen::Matrix3d meat = Eigen::Matrix3d::Zero();
+  for (const Vec3& g : scores) meat += g * g.transpose();
+  const double nf = static_cast<double>(blocks.size());
+  const Eigen::Matrix3d cov_flights = S_inv * meat * S_inv * (nf / (nf - 1.0));
+  const Eigen::Matrix3d cov_noise = sigma2 * S_inv;
+
+  res.value = scale.cwiseProduct(k);
+  for (int j = 0; j < 3; ++j) {
+    res.ci95_noise[j] = kZ95 * scale[j] * std::sqrt(std::max(cov_noise(j, j), 0.0));
+    res.ci95_flights[j] = kZ95 * scale[j] * std::sqrt(std::max(cov_flights(j, j), 0.0));
+    res.ci95[j] = std::max(res.ci95_noise[j], res.ci95_flights[j]);
+  }
+  res.residual_rms = std::sqrt(sigma2 * dof / static_cast<double>(m));
+  res.markers_used = static_cast<int>(m / 3);
+  for (const FlightBlock& b : blocks) {
+    res.flight_rms.push_back(std::sqrt(b.r.squaredNorm() / std::max<Eigen::Index>(b.r.size(), 1)));
+    res.states.push_back(b.z);
+  }
+  if (!S_inv.allFinite()) {
+    return refuse(res, DartFitStatus::kNotConverged, "the constants are not identifiable");
+  }
+  for (int j = 0; j < 3; ++j) {
+    if (!(res.ci95[j] < res.value[j])) {
+      return refuse(res, DartFitStatus::kIntervalTooWide,
+                    std::string("the flights cannot resolve ") + kNames[j] + ": " +
+                        fmt(res.value[j]) + " ± " + fmt(res.ci95[j]) +
+                        " (95 %), an interval wider than the value");
+    }
+  }
+  res.status = DartFitStatus::kOk;
+  return res;
+}
+
+}  // namespace dartcatch::calibration
