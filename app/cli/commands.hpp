@@ -27,5 +27,6 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global);
 void register_envelope_commands(CLI::App& app, const GlobalOptions& global);
 void register_realtime_commands(CLI::App& app, const GlobalOptions& global);
 void register_console_commands(CLI::App& app, const GlobalOptions& global);
+void register_calibrate_commands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace dartcatch::cli

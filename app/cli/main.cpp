@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   cli::register_envelope_commands(app, global);
   cli::register_realtime_commands(app, global);
   cli::register_console_commands(app, global);
+  cli::register_calibrate_commands(app, global);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,235 @@
+// `dartcatch-cli calibrate STEP`: the commissioning procedures of issue 18 (docs/commissioning.md).
+// Each step identifies keys the configuration lacks from what the engine receives (camera
+// frames through its own tracking chain), writes a complete configuration folder with them into
+// --out DIR (validated by reading it back through the engine's loader), DIR/overlay.yaml with
+// the identified keys alone, and DIR/report.json (fit, residuals, confidence intervals, before
+// and after; in simulation the world's truth beside them — used for the report only).
+//
+// Steps: dart (C_f, C_d, C_l of dart.yaml, thesis Eq. 6.20, from simulated flights).
+// Exit status: 0 identified and written; 2 bad input; 3 the data cannot support the fit (the
+// refusal's reason on stderr and in DIR/report.json; no configuration written).
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "calibration/config_overlay.hpp"
+#include "calibration/dart_fit.hpp"
+#include "calibration/dart_flights.hpp"
+#include "cli/commands.hpp"
+#include "cli/engine_setup.hpp"
+#include "cli/json_output.hpp"
+#include "config/config.hpp"
+#include "runtime/sim_world.hpp"
+#include "sim/world.hpp"
+
+namespace dartcatch::cli {
+namespace {
+
+/// Options every step shares.
+struct StepOptions {
+  std::string world = "nominal";
+  std::optional<std::uint64_t> world_seed;
+  std::uint64_t seed = 1;
+  std::string out;
+};
+
+void add_step_options(CLI::App* cmd, StepOptions& o) {
+  add_world_option(cmd, o.world);
+  cmd->add_option("--world-seed", o.world_seed,
+                  "replace the world file's seed (it places the reflection spots)");
+  cmd->add_option("--seed", o.seed, "seed of the simulation (throws, noise)")
+      ->capture_default_str();
+  cmd->add_option("--out", o.out, "folder for the configuration, overlay.yaml and report.json")
+      ->required();
+}
+
+[[noreturn]] void fail(const char* step, const std::string& m, int code = 2) {
+  std::cerr << "calibrate " << step << ": " << m << '\n';
+  throw CLI::RuntimeError(code);
+}
+
+void write_report(const std::filesystem::path& dir, const Json& report) {
+  std::filesystem::create_directories(dir);
+  std::ofstream out(dir / "report.json", std::ios::trunc);
+  out << report.dump(2) << '\n';
+  if (!out) throw std::runtime_error((dir / "report.json").string() + ": cannot write the file");
+}
+
+sim::World load_world_or_fail(const char* step, const StepOptions& o) {
+  try {
+    sim::World w = sim::load_world(o.world);
+    if (o.world_seed) w.seed = *o.world_seed;
+    return w;
+  } catch (const ConfigError& e) {
+    fail(step, std::string("--world: ") + e.what());
+  }
+}
+
+Json num(double v) { return json_number(v); }
+
+// ---------------------------------------------------------------------------------------------
+// dart
+
+struct DartOptions {
+  StepOptions common;
+  int throws = 40;
+  std::string profile = "amateur";
+  calibration::DartFitOptions fit;
+};
+
+/// Documented tolerance of the dart step (docs/commissioning.md "dart"): |identified − true| of
+/// the world's dart, relative to the true value [1].
+constexpr double kDartTolerance[3] = {0.10, 0.15, 0.10};
+
+void run_dart(const GlobalOptions& global, const DartOptions& o) {
+  const char* step = "dart";
+  if (o.throws <= 0) fail(step, "--throws must be positive (got " + std::to_string(o.throws) + ")");
+  const config::LoadedConfig loaded = config::load_config_with_texts(global.config_dir);
+  const config::Config& cfg = loaded.config;
+  std::string error = profile_error(o.profile, cfg);
+  if (!error.empty()) fail(step, error);
+  const sim::World world = load_world_or_fail(step, o.common);
+  const auto t0 = std::chrono::steady_clock::now();
+
+  calibration::FlightRecordingOptions ro;
+  ro.throws = o.throws;
+  ro.seed = o.common.seed;
+  ro.profile = o.profile;
+  ro.world = world;
+  const calibration::RecordedFlights recorded = calibration::record_simulated_flights(cfg, ro);
+  // Flights too short for the fit (the tracker lost the dart, a throw that missed the board's
+  // cameras) are left out and named; the fit refuses if too few remain.
+  std::vector<calibration::Flight> flights;
+  std::vector<std::size_t> used;
+  Json excluded = Json::array();
+  for (std::size_t i = 0; i < recorded.flights.size(); ++i) {
+    const int v = calibration::valid_frames(recorded.flights[i]);
+    if (v >= o.fit.min_frames) {
+      flights.push_back(recorded.flights[i]);
+      used.push_back(i);
+    } else {
+      excluded.push_back(
+          {{"throw", i},
+           {"valid_frames", v},
+           {"reason", "too short: " + std::to_string(v) + " valid frames, at least " +
+                          std::to_string(o.fit.min_frames) + " needed"}});
+    }
+  }
+  const calibration::DartFitResult fit =
+      calibration::fit_dart_aerodynamics(cfg.dart, flights, o.fit);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const char* keys[3] = {"dart.aerodynamics.lift", "dart.aerodynamics.damping",
+                         "dart.aerodynamics.lever"};
+  const double before[3] = {cfg.dart.C_f, cfg.dart.C_d, cfg.dart.C_l};
+  const model::DartParams true_dart = runtime::make_truth(cfg, world).dart;
+  const double truth[3] = {true_dart.C_f, true_dart.C_d, true_dart.C_l};
+  double drawn[3] = {0.0, 0.0, 0.0};  // mean of the constants drawn for the flights used
+  for (std::size_t i : used) {
+    drawn[0] += recorded.truth[i].C_f / static_cast<double>(used.size());
+    drawn[1] += recorded.truth[i].C_d / static_cast<double>(used.size());
+    drawn[2] += recorded.truth[i].C_l / static_cast<double>(used.size());
+  }
+
+  Json report;
+  report["step"] = step;
+  report["status"] = fit.status == calibration::DartFitStatus::kOk ? "identified" : "refused";
+  if (fit.status != calibration::DartFitStatus::kOk) report["refusal"] = fit.message;
+  report["source"] = {{"kind", "simulation"},           {"world", o.common.world},
+                      {"world_seed", world.seed},       {"seed", o.common.seed},
+                      {"profile", o.profile},           {"throws", o.throws},
+                      {"flights_used", flights.size()}, {"flights_excluded", excluded}};
+  report["fit"] = {{"method", "Levenberg-Marquardt, block-arrow (Schur complement), Eq. 6.21"},
+                   {"iterations", fit.iterations},
+                   {"markers_used", fit.markers_used},
+                   {"markers_rejected", fit.markers_rejected},
+                   {"residual_rms_mm_before", num(1e3 * fit.initial_residual_rms)},
+                   {"residual_rms_mm_after", num(1e3 * fit.residual_rms)}};
+  Json params = Json::array();
+  for (int j = 0; j < 3; ++j) {
+    const double err = (fit.value[j] - truth[j]) / truth[j];
+    params.push_back({{"key", keys[j]},
+                      {"before", num(before[j])},
+                      {"after", num(fit.value[j])},
+                      {"ci95", num(fit.ci95[j])},
+                      {"ci95_noise", num(fit.ci95_noise[j])},
+                      {"ci95_flights", num(fit.ci95_flights[j])},
+                      {"truth",
+                       {{"world", num(truth[j])},
+                        {"mean_of_flights", num(drawn[j])},
+                        {"error_relative", num(err)},
+                        {"tolerance_relative", kDartTolerance[j]},
+                        {"within_tolerance", std::abs(err) <= kDartTolerance[j]}}}});
+  }
+  report["parameters"] = params;
+  report["wall_seconds"] = num(wall);
+
+  const std::filesystem::path dir = o.common.out;
+  if (fit.status != calibration::DartFitStatus::kOk) {
+    write_report(dir, report);
+    fail(step, fit.message + " (report: " + (dir / "report.json").string() + ")", 3);
+  }
+  const std::vector<calibration::Assignment> assignments = {
+      {keys[0], fit.value[0]}, {keys[1], fit.value[1]}, {keys[2], fit.value[2]}};
+  const config::Config written =
+      calibration::write_calibrated_config(loaded.texts, assignments, dir);
+  const double read_back[3] = {written.dart.C_f, written.dart.C_d, written.dart.C_l};
+  for (int j = 0; j < 3; ++j) {
+    if (std::abs(read_back[j] - fit.value[j]) > 1e-6 * std::abs(fit.value[j])) {
+      fail(step, std::string("the written configuration reads ") + keys[j] + " = " +
+                     calibration::yaml_number(read_back[j]) + ", not " +
+                     calibration::yaml_number(fit.value[j]));
+    }
+  }
+  report["written"] = {{"config_dir", dir.string()}, {"overlay", (dir / "overlay.yaml").string()}};
+  write_report(dir, report);
+
+  std::printf("calibrate dart: %zu flights of %d throws, world %s (%.1f s wall)\n", flights.size(),
+              o.throws, o.common.world.c_str(), wall);
+  std::printf("  residual RMS %.3f mm -> %.3f mm, %d markers (%d rejected), %d iterations\n",
+              1e3 * fit.initial_residual_rms, 1e3 * fit.residual_rms, fit.markers_used,
+              fit.markers_rejected, fit.iterations);
+  std::printf("  %-27s %10s %10s %10s %10s %8s\n", "key", "before", "after", "ci95", "truth",
+              "error");
+  for (int j = 0; j < 3; ++j) {
+    std::printf("  %-27s %10.5g %10.5g %10.3g %10.5g %+7.1f%%\n", keys[j], before[j], fit.value[j],
+                fit.ci95[j], truth[j], 100.0 * (fit.value[j] - truth[j]) / truth[j]);
+  }
+  std::printf("  written: %s (use --config %s)\n", dir.string().c_str(), dir.string().c_str());
+}
+
+}  // namespace
+
+void register_calibrate_commands(CLI::App& app, const GlobalOptions& global) {
+  CLI::App* group = app.add_subcommand(
+      "calibrate",
+      "Commissioning (docs/commissioning.md): identify what the configuration lacks from camera "
+      "data and write a validated configuration folder, overlay.yaml and report.json into "
+      "--out DIR. Steps: dart (C_f, C_d, C_l of dart.yaml from N flights)");
+  group->require_subcommand(1);
+
+  auto dart = std::make_shared<DartOptions>();
+  CLI::App* cmd = group->add_subcommand(
+      "dart",
+      "Fit the dart's aerodynamic constants C_f, C_d, C_l (dart.yaml aerodynamics, thesis Eq. "
+      "6.20) to N simulated flights as the tracker saw them, with 95 % confidence intervals");
+  add_step_options(cmd, dart->common);
+  cmd->add_option("--throws", dart->throws, "flights to record (> 0)")->capture_default_str();
+  cmd->add_option("--profile", dart->profile, "thrower profile (thrower.yaml)")
+      ->capture_default_str();
+  cmd->add_option("--min-flights", dart->fit.min_flights, "fewer usable flights: refused")
+      ->capture_default_str();
+  cmd->add_option("--min-frames", dart->fit.min_frames,
+                  "valid frames (two or more markers) a flight needs to be used")
+      ->capture_default_str();
+  cmd->callback([dart, &global] { run_dart(global, *dart); });
+}
+
+}  // namespace dartcatch::cli
