@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "calibration/least_squares.hpp"
@@ -189,67 +190,57 @@ bool predict_markers(const model::DartModel& model, const model::DartState& z0,
   return true;
 }
 
-DartFitResult fit_dart_aerodynamics(const model::DartParams& start,
-                                    const std::vector<Flight>& flights, const DartFitOptions& o) {
-  DartFitResult res;
-  const int n_flights = static_cast<int>(flights.size());
-  if (n_flights < o.min_flights) {
-    return refuse(res, DartFitStatus::kTooFewFlights,
-                  "too few flights: " + std::to_string(n_flights) + " given, at least " +
-                      std::to_string(o.min_flights) + " needed");
-  }
-  for (int i = 0; i < n_flights; ++i) {
-    const int v = valid_frames(flights[static_cast<std::size_t>(i)]);
-    if (v < o.min_frames) {
-      return refuse(res, DartFitStatus::kFlightTooShort,
-                    "flight " + std::to_string(i) + " is too short: " + std::to_string(v) +
-                        " valid frames (two or more markers), at least " +
-                        std::to_string(o.min_frames) + " needed");
-    }
-  }
-  // The constants as multipliers k of `scale` (the start; Table A.1 where the start is 0).
-  const Vec3 scale(start.C_f > 0.0 ? start.C_f : 0.065, start.C_d > 0.0 ? start.C_d : 0.008,
-                   start.C_l > 0.0 ? start.C_l : 115.0);
-  Vec3 k(start.C_f / scale[0], start.C_d / scale[1], start.C_l / scale[2]);
-  std::vector<FlightBlock> blocks(flights.size());
-  for (std::size_t i = 0; i < flights.size(); ++i) {
-    blocks[i].flight = &flights[i];
-    blocks[i].z = flights[i].initial_state;
-    for (int f = 0; f < static_cast<int>(flights[i].frames.size()); ++f) {
-      for (int s = 0; s < 3; ++s) {
-        if (flights[i].frames[static_cast<std::size_t>(f)].present[static_cast<std::size_t>(s)])
-          blocks[i].used.emplace_back(f, s);
+namespace {
+
+/// The whole problem: the flights' blocks, the multipliers k of the constants and their scale.
+class BundleProblem {
+ public:
+  BundleProblem(const model::DartParams& start, const std::vector<Flight>& flights,
+                const DartFitOptions& o)
+      : start_(start),
+        // The constants as multipliers k of `scale` (the start; Table A.1 where it is 0).
+        scale_(start.C_f > 0.0 ? start.C_f : 0.065, start.C_d > 0.0 ? start.C_d : 0.008,
+               start.C_l > 0.0 ? start.C_l : 115.0),
+        k_(start.C_f / scale_[0], start.C_d / scale_[1], start.C_l / scale_[2]),
+        o_(o),
+        blocks_(flights.size()) {
+    for (std::size_t i = 0; i < flights.size(); ++i) {
+      FlightBlock& b = blocks_[i];
+      b.flight = &flights[i];
+      b.z = flights[i].initial_state;
+      for (int f = 0; f < static_cast<int>(flights[i].frames.size()); ++f) {
+        for (int s = 0; s < 3; ++s) {
+          if (flights[i].frames[static_cast<std::size_t>(f)].present[static_cast<std::size_t>(s)])
+            b.used.emplace_back(f, s);
+        }
       }
     }
   }
-  std::vector<model::MarkerVector> scratch;
-  const auto evaluate = [&](const Vec3& kk, std::vector<FlightBlock>& bs) {
-    const model::DartModel m(with_multipliers(start, scale, kk));
-    for (FlightBlock& b : bs) {
-      if (!residuals(m, b, b.z, o.integration_step, scratch, b.r)) return false;
-    }
-    return true;
-  };
-  const auto linearise = [&](std::vector<FlightBlock>& bs) {
-    for (FlightBlock& b : bs) {
-      if (!jacobians(start, scale, k, b, o.integration_step, scratch)) return false;
-    }
-    return true;
-  };
-  if (!evaluate(k, blocks)) {
-    return refuse(res, DartFitStatus::kNotConverged,
-                  "the flights cannot be integrated from their initial states");
-  }
-  res.initial_residual_rms = std::sqrt(2.0 * total_cost(blocks) / total_rows(blocks));
 
-  bool converged = false;
-  for (int pass = 0; pass <= o.max_outlier_passes; ++pass) {
-    if (!linearise(blocks)) break;
-    double cost = total_cost(blocks);
-    Normal n = normal_equations(blocks);
+  /// Residuals of `blocks` with multipliers `k`; false if a flight cannot be integrated.
+  bool evaluate(const Vec3& k, std::vector<FlightBlock>& blocks) {
+    const model::DartModel m(with_multipliers(start_, scale_, k));
+    for (FlightBlock& b : blocks) {
+      if (!residuals(m, b, b.z, o_.integration_step, scratch_, b.r)) return false;
+    }
+    return true;
+  }
+  bool evaluate() { return evaluate(k_, blocks_); }
+  bool linearise() {
+    for (FlightBlock& b : blocks_) {
+      if (!jacobians(start_, scale_, k_, b, o_.integration_step, scratch_)) return false;
+    }
+    return true;
+  }
+
+  /// One Levenberg–Marquardt run from the current solution (residuals evaluated); true when
+  /// converged. Counts its iterations into `iterations`.
+  bool minimise(int& iterations) {
+    if (!linearise()) return false;
+    double cost = total_cost(blocks_);
+    Normal n = normal_equations(blocks_);
     DampingState damping{1e-3};
-    converged = false;
-    for (int it = 0; it < o.max_iterations; ++it, ++res.iterations) {
+    for (int it = 0; it < o_.max_iterations; ++it, ++iterations) {
       std::vector<Vec10> dz;
       Vec3 dc;
       if (!damped_step(n, damping.lambda, dz, dc)) {
@@ -258,44 +249,51 @@ DartFitResult fit_dart_aerodynamics(const model::DartParams& start,
       }
       // Predicted decrease of the linearised cost: −(gᵀδ + ½‖Jδ‖²).
       double predicted = -n.gc.dot(dc);
-      for (std::size_t i = 0; i < blocks.size(); ++i) {
+      for (std::size_t i = 0; i < blocks_.size(); ++i) {
         predicted -=
-            n.gz[i].dot(dz[i]) + 0.5 * (blocks[i].Jz * dz[i] + blocks[i].Jc * dc).squaredNorm();
+            n.gz[i].dot(dz[i]) + 0.5 * (blocks_[i].Jz * dz[i] + blocks_[i].Jc * dc).squaredNorm();
       }
-      std::vector<FlightBlock> trial = blocks;
+      std::vector<FlightBlock> trial = blocks_;
       for (std::size_t i = 0; i < trial.size(); ++i) trial[i].z += dz[i];
-      const Vec3 k_trial = k + dc;
+      const Vec3 k_trial = k_ + dc;
       const bool ok = (k_trial.array() > 0.0).all() && evaluate(k_trial, trial);
       const double cost_trial = ok ? total_cost(trial) : cost;
       const double rho = ok && predicted > 0.0 ? (cost - cost_trial) / predicted : -1.0;
       if (rho <= 0.0) {
         damping.reject();
-        if (damping.lambda > 1e12) break;
+        if (damping.lambda > 1e12) return false;
         continue;
       }
       const double decrease = (cost - cost_trial) / cost;
-      blocks = std::move(trial);
-      k = k_trial;
+      blocks_ = std::move(trial);
+      k_ = k_trial;
       cost = cost_trial;
       damping.accept(rho);
-      if (!linearise(blocks)) break;
-      n = normal_equations(blocks);
+      if (!linearise()) return false;
+      n = normal_equations(blocks_);
       if (decrease < 1e-9 || dc.lpNorm<Eigen::Infinity>() < 1e-9) {
-        converged = true;
-        ++res.iterations;
-        break;
+        ++iterations;
+        return true;
       }
     }
-    if (!converged) break;
-    // Outliers: markers farther than outlier_sigma σ̂ (per coordinate) from the model.
-    const std::size_t m = total_rows(blocks);
-    const double dof = static_cast<double>(m) - static_cast<double>(kStates * blocks.size() + 3);
-    const double sigma = std::sqrt(2.0 * cost / std::max(dof, 1.0));
+    return false;
+  }
+
+  /// σ̂ of one coordinate: ‖r‖² over the degrees of freedom [m].
+  [[nodiscard]] double sigma() const {
+    const double dof = static_cast<double>(total_rows(blocks_)) -
+                       static_cast<double>(kStates * blocks_.size() + 3);
+    return std::sqrt(2.0 * total_cost(blocks_) / std::max(dof, 1.0));
+  }
+
+  /// Drops the markers farther than outlier_sigma σ̂ from the model; returns how many.
+  int reject_outliers() {
+    const double limit = o_.outlier_sigma * sigma();
     int dropped = 0;
-    for (FlightBlock& b : blocks) {
+    for (FlightBlock& b : blocks_) {
       std::vector<std::pair<int, int>> keep;
       for (std::size_t q = 0; q < b.used.size(); ++q) {
-        if (b.r.segment<3>(static_cast<Eigen::Index>(3 * q)).norm() > o.outlier_sigma * sigma) {
+        if (b.r.segment<3>(static_cast<Eigen::Index>(3 * q)).norm() > limit) {
           ++dropped;
         } else {
           keep.push_back(b.used[q]);
@@ -303,53 +301,108 @@ DartFitResult fit_dart_aerodynamics(const model::DartParams& start,
       }
       b.used = std::move(keep);
     }
-    res.markers_rejected += dropped;
-    if (dropped == 0 || pass == o.max_outlier_passes) break;
-    if (!evaluate(k, blocks)) break;
+    return dropped;
   }
-  if (!converged) {
-    return refuse(res, DartFitStatus::kNotConverged,
-                  "the aerodynamic fit did not converge in " + std::to_string(res.iterations) +
-                      " iterations");
-  }
-  // Re-evaluate on the final marker set (the last pass may have dropped markers).
-  if (!evaluate(k, blocks) || !linearise(blocks)) {
-    return refuse(res, DartFitStatus::kNotConverged, "the final flights cannot be integrated");
-  }
-  const Normal n = normal_equations(blocks);
-  const std::size_t m = total_rows(blocks);
-  const double dof = static_cast<double>(m) - static_cast<double>(kStates * blocks.size() + 3);
-  const double sigma2 = 2.0 * total_cost(blocks) / std::max(dof, 1.0);
-  Eigen::Matrix3d S = n.U;
-  std::vector<Vec3> scores;
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
-    const Eigen::LDLT<Mat10> V(n.V[i]);
-    S -= n.W[i].transpose() * V.solve(n.W[i]);
-    scores.push_back(blocks[i].Jc.transpose() * blocks[i].r -
-                     n.W[i].transpose() * V.solve(n.gz[i]));
-  }
-  const Eigen::Matrix3d S_inv = S.inverse();
-  Eigen::Matrix3d meat = Eigen::Matrix3d::Zero();
-  for (const Vec3& g : scores) meat += g * g.transpose();
-  const double nf = static_cast<double>(blocks.size());
-  const Eigen::Matrix3d cov_flights = S_inv * meat * S_inv * (nf / (nf - 1.0));
-  const Eigen::Matrix3d cov_noise = sigma2 * S_inv;
 
-  res.value = scale.cwiseProduct(k);
-  for (int j = 0; j < 3; ++j) {
-    res.ci95_noise[j] = kZ95 * scale[j] * std::sqrt(std::max(cov_noise(j, j), 0.0));
-    res.ci95_flights[j] = kZ95 * scale[j] * std::sqrt(std::max(cov_flights(j, j), 0.0));
-    res.ci95[j] = std::max(res.ci95_noise[j], res.ci95_flights[j]);
+  /// Values, intervals and residuals into `res` (residuals and Jacobians current).
+  void report(DartFitResult& res) const {
+    const Normal n = normal_equations(blocks_);
+    Eigen::Matrix3d S = n.U;  // Schur complement of JᵀJ on the constants
+    std::vector<Vec3> scores;
+    for (std::size_t i = 0; i < blocks_.size(); ++i) {
+      const Eigen::LDLT<Mat10> V(n.V[i]);
+      S -= n.W[i].transpose() * V.solve(n.W[i]);
+      scores.push_back(blocks_[i].Jc.transpose() * blocks_[i].r -
+                       n.W[i].transpose() * V.solve(n.gz[i]));
+    }
+    const Eigen::Matrix3d S_inv = S.inverse();
+    Eigen::Matrix3d meat = Eigen::Matrix3d::Zero();
+    for (const Vec3& g : scores) meat += g * g.transpose();
+    const double nf = static_cast<double>(blocks_.size());
+    const Eigen::Matrix3d cov_flights = S_inv * meat * S_inv * (nf / (nf - 1.0));
+    const double s = sigma();
+    const Eigen::Matrix3d cov_noise = s * s * S_inv;
+    res.value = scale_.cwiseProduct(k_);
+    for (int j = 0; j < 3; ++j) {
+      res.ci95_noise[j] = kZ95 * scale_[j] * std::sqrt(std::max(cov_noise(j, j), 0.0));
+      res.ci95_flights[j] = kZ95 * scale_[j] * std::sqrt(std::max(cov_flights(j, j), 0.0));
+      res.ci95[j] = std::max(res.ci95_noise[j], res.ci95_flights[j]);
+    }
+    if (!S_inv.allFinite()) res.ci95.setConstant(std::numeric_limits<double>::infinity());
+    const std::size_t m = total_rows(blocks_);
+    res.residual_rms = std::sqrt(2.0 * total_cost(blocks_) / static_cast<double>(m));
+    res.markers_used = static_cast<int>(m / 3);
+    for (const FlightBlock& b : blocks_) {
+      res.flight_rms.push_back(std::sqrt(
+          b.r.squaredNorm() / static_cast<double>(std::max<Eigen::Index>(b.r.size(), 1))));
+      res.states.push_back(b.z);
+    }
   }
-  res.residual_rms = std::sqrt(sigma2 * dof / static_cast<double>(m));
-  res.markers_used = static_cast<int>(m / 3);
-  for (const FlightBlock& b : blocks) {
-    res.flight_rms.push_back(std::sqrt(b.r.squaredNorm() / std::max<Eigen::Index>(b.r.size(), 1)));
-    res.states.push_back(b.z);
+
+  [[nodiscard]] double residual_rms() const {
+    return std::sqrt(2.0 * total_cost(blocks_) / static_cast<double>(total_rows(blocks_)));
   }
-  if (!S_inv.allFinite()) {
-    return refuse(res, DartFitStatus::kNotConverged, "the constants are not identifiable");
+
+ private:
+  model::DartParams start_;
+  Vec3 scale_, k_;
+  DartFitOptions o_;
+  std::vector<FlightBlock> blocks_;
+  std::vector<model::MarkerVector> scratch_;
+};
+
+/// The refusal of data that cannot support the fit, or an empty string.
+std::string check_data(const std::vector<Flight>& flights, const DartFitOptions& o,
+                       DartFitStatus* status) {
+  const int n = static_cast<int>(flights.size());
+  if (n < o.min_flights) {
+    *status = DartFitStatus::kTooFewFlights;
+    return "too few flights: " + std::to_string(n) + " given, at least " +
+           std::to_string(o.min_flights) + " needed";
   }
+  for (int i = 0; i < n; ++i) {
+    const int v = valid_frames(flights[static_cast<std::size_t>(i)]);
+    if (v < o.min_frames) {
+      *status = DartFitStatus::kFlightTooShort;
+      return "flight " + std::to_string(i) + " is too short: " + std::to_string(v) +
+             " valid frames (two or more markers), at least " + std::to_string(o.min_frames) +
+             " needed";
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+DartFitResult fit_dart_aerodynamics(const model::DartParams& start,
+                                    const std::vector<Flight>& flights, const DartFitOptions& o) {
+  DartFitResult res;
+  DartFitStatus status = DartFitStatus::kOk;
+  if (std::string why = check_data(flights, o, &status); !why.empty()) {
+    return refuse(res, status, std::move(why));
+  }
+  BundleProblem problem(start, flights, o);
+  if (!problem.evaluate()) {
+    return refuse(res, DartFitStatus::kNotConverged,
+                  "the flights cannot be integrated from their initial states");
+  }
+  res.initial_residual_rms = problem.residual_rms();
+  // Fit, drop the outliers, fit again on the rest (at most max_outlier_passes times).
+  for (int pass = 0;; ++pass) {
+    if (!problem.minimise(res.iterations)) {
+      return refuse(res, DartFitStatus::kNotConverged,
+                    "the aerodynamic fit did not converge in " + std::to_string(res.iterations) +
+                        " iterations");
+    }
+    if (pass == o.max_outlier_passes) break;
+    const int dropped = problem.reject_outliers();
+    res.markers_rejected += dropped;
+    if (dropped == 0) break;
+    if (!problem.evaluate()) {
+      return refuse(res, DartFitStatus::kNotConverged, "the flights cannot be integrated");
+    }
+  }
+  problem.report(res);
   for (int j = 0; j < 3; ++j) {
     if (!(res.ci95[j] < res.value[j])) {
       return refuse(res, DartFitStatus::kIntervalTooWide,
