@@ -5,7 +5,8 @@
 // the identified keys alone, and DIR/report.json (fit, residuals, confidence intervals, before
 // and after; in simulation the world's truth beside them — used for the report only).
 //
-// Steps: dart (C_f, C_d, C_l of dart.yaml, thesis Eq. 6.20, from simulated flights).
+// Steps: dart (C_f, C_d, C_l of dart.yaml, thesis Eq. 6.20, and the marker spacing l_B, l_S,
+// Eq. 6.10, from simulated flights).
 // Exit status: 0 identified and written; 2 bad input; 3 the data cannot support the fit (the
 // refusal's reason on stderr and in DIR/report.json; no configuration written).
 
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -84,9 +86,37 @@ struct DartOptions {
   calibration::DartFitOptions fit;
 };
 
-/// Documented tolerance of the dart step (docs/commissioning.md "dart"): |identified − true| of
-/// the world's dart, relative to the true value [1].
+/// Documented tolerances of the dart step (docs/commissioning.md "calibrate dart"):
+/// |identified − true| of the world's dart relative to the true value [1]; the constants'
+/// (lift, damping, lever) and the marker spacing's.
 constexpr double kDartTolerance[3] = {0.10, 0.15, 0.10};
+constexpr double kSpacingTolerance = 0.005;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// One identified key of the dart step and what the report says about it.
+struct DartRow {
+  std::string key;
+  double before, after, ci95, ci95_noise, ci95_flights;  ///< [unit of the key]
+  double truth;            ///< the world's dart (simulation: the report only)
+  double mean_of_flights;  ///< mean of the flights' drawn values (NaN: not drawn per flight)
+  double tolerance;        ///< relative [1]
+};
+
+Json row_json(const DartRow& r) {
+  const double err = (r.after - r.truth) / r.truth;
+  return {{"key", r.key},
+          {"before", num(r.before)},
+          {"after", num(r.after)},
+          {"ci95", num(r.ci95)},
+          {"ci95_noise", num(r.ci95_noise)},
+          {"ci95_flights", num(r.ci95_flights)},
+          {"truth",
+           {{"world", num(r.truth)},
+            {"mean_of_flights", num(r.mean_of_flights)},
+            {"error_relative", num(err)},
+            {"tolerance_relative", r.tolerance},
+            {"within_tolerance", std::abs(err) <= r.tolerance}}}};
+}
 
 void run_dart(const GlobalOptions& global, const DartOptions& o) {
   const char* step = "dart";
@@ -122,21 +152,34 @@ void run_dart(const GlobalOptions& global, const DartOptions& o) {
                           std::to_string(o.fit.min_frames) + " needed"}});
     }
   }
-  const calibration::DartFitResult fit =
-      calibration::fit_dart_aerodynamics(cfg.dart, flights, o.fit);
+  // The marker spacing is measured directly (Eq. 6.10); the fit's model uses it, since a
+  // millimetre of spacing error biases the constants by several per cent.
+  const calibration::MarkerSpacing spacing = calibration::measure_marker_spacing(flights);
+  model::DartParams start = cfg.dart;
+  if (spacing.pairs_fm > 0) start.l_B = spacing.l_B;
+  if (spacing.pairs_mb > 0) start.l_S = spacing.l_S;
+  const calibration::DartFitResult fit = calibration::fit_dart_aerodynamics(start, flights, o.fit);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const char* keys[3] = {"dart.aerodynamics.lift", "dart.aerodynamics.damping",
-                         "dart.aerodynamics.lever"};
-  const double before[3] = {cfg.dart.C_f, cfg.dart.C_d, cfg.dart.C_l};
   const model::DartParams true_dart = runtime::make_truth(cfg, world).dart;
-  const double truth[3] = {true_dart.C_f, true_dart.C_d, true_dart.C_l};
-  double drawn[3] = {0.0, 0.0, 0.0};  // mean of the constants drawn for the flights used
+  // Mean of the constants drawn for the flights used (what the fit estimates; the report only).
+  Vec3 drawn = Vec3::Zero();
   for (std::size_t i : used) {
-    drawn[0] += recorded.truth[i].C_f / static_cast<double>(used.size());
-    drawn[1] += recorded.truth[i].C_d / static_cast<double>(used.size());
-    drawn[2] += recorded.truth[i].C_l / static_cast<double>(used.size());
+    const calibration::FlightTruth& t = recorded.truth[i];
+    drawn += Vec3(t.C_f, t.C_d, t.C_l) / static_cast<double>(used.size());
   }
+  const std::vector<DartRow> rows = {
+      {"dart.aerodynamics.lift", cfg.dart.C_f, fit.value[0], fit.ci95[0], fit.ci95_noise[0],
+       fit.ci95_flights[0], true_dart.C_f, drawn[0], kDartTolerance[0]},
+      {"dart.aerodynamics.damping", cfg.dart.C_d, fit.value[1], fit.ci95[1], fit.ci95_noise[1],
+       fit.ci95_flights[1], true_dart.C_d, drawn[1], kDartTolerance[1]},
+      {"dart.aerodynamics.lever", cfg.dart.C_l, fit.value[2], fit.ci95[2], fit.ci95_noise[2],
+       fit.ci95_flights[2], true_dart.C_l, drawn[2], kDartTolerance[2]},
+      {"dart.geometry.marker_fm_distance", cfg.dart.l_B, spacing.l_B, spacing.l_B_ci95,
+       spacing.l_B_ci95, kNaN, true_dart.l_B, kNaN, kSpacingTolerance},
+      {"dart.geometry.marker_mb_distance", cfg.dart.l_S, spacing.l_S, spacing.l_S_ci95,
+       spacing.l_S_ci95, kNaN, true_dart.l_S, kNaN, kSpacingTolerance},
+  };
 
   Json report;
   report["step"] = step;
@@ -150,24 +193,11 @@ void run_dart(const GlobalOptions& global, const DartOptions& o) {
                    {"iterations", fit.iterations},
                    {"markers_used", fit.markers_used},
                    {"markers_rejected", fit.markers_rejected},
+                   {"marker_pairs_measured", spacing.pairs_fm + spacing.pairs_mb},
                    {"residual_rms_mm_before", num(1e3 * fit.initial_residual_rms)},
                    {"residual_rms_mm_after", num(1e3 * fit.residual_rms)}};
   Json params = Json::array();
-  for (int j = 0; j < 3; ++j) {
-    const double err = (fit.value[j] - truth[j]) / truth[j];
-    params.push_back({{"key", keys[j]},
-                      {"before", num(before[j])},
-                      {"after", num(fit.value[j])},
-                      {"ci95", num(fit.ci95[j])},
-                      {"ci95_noise", num(fit.ci95_noise[j])},
-                      {"ci95_flights", num(fit.ci95_flights[j])},
-                      {"truth",
-                       {{"world", num(truth[j])},
-                        {"mean_of_flights", num(drawn[j])},
-                        {"error_relative", num(err)},
-                        {"tolerance_relative", kDartTolerance[j]},
-                        {"within_tolerance", std::abs(err) <= kDartTolerance[j]}}}});
-  }
+  for (const DartRow& r : rows) params.push_back(row_json(r));
   report["parameters"] = params;
   report["wall_seconds"] = num(wall);
 
@@ -176,16 +206,17 @@ void run_dart(const GlobalOptions& global, const DartOptions& o) {
     write_report(dir, report);
     fail(step, fit.message + " (report: " + (dir / "report.json").string() + ")", 3);
   }
-  const std::vector<calibration::Assignment> assignments = {
-      {keys[0], fit.value[0]}, {keys[1], fit.value[1]}, {keys[2], fit.value[2]}};
+  std::vector<calibration::Assignment> assignments;
+  for (const DartRow& r : rows) assignments.push_back({r.key, r.after});
   const config::Config written =
       calibration::write_calibrated_config(loaded.texts, assignments, dir);
-  const double read_back[3] = {written.dart.C_f, written.dart.C_d, written.dart.C_l};
-  for (int j = 0; j < 3; ++j) {
-    if (std::abs(read_back[j] - fit.value[j]) > 1e-6 * std::abs(fit.value[j])) {
-      fail(step, std::string("the written configuration reads ") + keys[j] + " = " +
+  const double read_back[5] = {written.dart.C_f, written.dart.C_d, written.dart.C_l,
+                               written.dart.l_B, written.dart.l_S};
+  for (std::size_t j = 0; j < rows.size(); ++j) {
+    if (std::abs(read_back[j] - rows[j].after) > 1e-6 * std::abs(rows[j].after)) {
+      fail(step, "the written configuration reads " + rows[j].key + " = " +
                      calibration::yaml_number(read_back[j]) + ", not " +
-                     calibration::yaml_number(fit.value[j]));
+                     calibration::yaml_number(rows[j].after));
     }
   }
   report["written"] = {{"config_dir", dir.string()}, {"overlay", (dir / "overlay.yaml").string()}};
@@ -196,11 +227,11 @@ void run_dart(const GlobalOptions& global, const DartOptions& o) {
   std::printf("  residual RMS %.3f mm -> %.3f mm, %d markers (%d rejected), %d iterations\n",
               1e3 * fit.initial_residual_rms, 1e3 * fit.residual_rms, fit.markers_used,
               fit.markers_rejected, fit.iterations);
-  std::printf("  %-27s %10s %10s %10s %10s %8s\n", "key", "before", "after", "ci95", "truth",
+  std::printf("  %-33s %10s %10s %10s %10s %8s\n", "key", "before", "after", "ci95", "truth",
               "error");
-  for (int j = 0; j < 3; ++j) {
-    std::printf("  %-27s %10.5g %10.5g %10.3g %10.5g %+7.1f%%\n", keys[j], before[j], fit.value[j],
-                fit.ci95[j], truth[j], 100.0 * (fit.value[j] - truth[j]) / truth[j]);
+  for (const DartRow& r : rows) {
+    std::printf("  %-33s %10.5g %10.5g %10.3g %10.5g %+7.1f%%\n", r.key.c_str(), r.before, r.after,
+                r.ci95, r.truth, 100.0 * (r.after - r.truth) / r.truth);
   }
   std::printf("  written: %s (use --config %s)\n", dir.string().c_str(), dir.string().c_str());
 }

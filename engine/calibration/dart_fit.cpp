@@ -168,6 +168,32 @@ int valid_frames(const Flight& flight) {
                                         [](const MarkerFrame& f) { return f.count() >= 2; }));
 }
 
+MarkerSpacing measure_marker_spacing(const std::vector<Flight>& flights) {
+  const auto mean_ci = [](const std::vector<double>& d, double& mean, double& ci) {
+    if (d.empty()) return;
+    double sum = 0.0, sq = 0.0;
+    for (double v : d) sum += v;
+    mean = sum / static_cast<double>(d.size());
+    for (double v : d) sq += (v - mean) * (v - mean);
+    if (d.size() > 1) {
+      ci = kZ95 * std::sqrt(sq / static_cast<double>(d.size() - 1) / static_cast<double>(d.size()));
+    }
+  };
+  std::vector<double> fm, mb;
+  for (const Flight& f : flights) {
+    for (const MarkerFrame& fr : f.frames) {
+      if (fr.present[0] && fr.present[1]) fm.push_back((fr.position[0] - fr.position[1]).norm());
+      if (fr.present[1] && fr.present[2]) mb.push_back((fr.position[1] - fr.position[2]).norm());
+    }
+  }
+  MarkerSpacing m;
+  mean_ci(fm, m.l_B, m.l_B_ci95);
+  mean_ci(mb, m.l_S, m.l_S_ci95);
+  m.pairs_fm = static_cast<int>(fm.size());
+  m.pairs_mb = static_cast<int>(mb.size());
+  return m;
+}
+
 bool predict_markers(const model::DartModel& model, const model::DartState& z0,
                      const std::vector<MarkerFrame>& frames, double step,
                      std::vector<model::MarkerVector>& out) {

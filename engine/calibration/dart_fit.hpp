@@ -54,6 +54,17 @@ struct Flight {
 /// Frames with at least two markers (the dart's axis is seen) [1].
 [[nodiscard]] int valid_frames(const Flight& flight);
 
+/// The dart's marker spacing measured on its flights (Eq. 6.10): l_B = ‖r_F − r_M‖ and
+/// l_S = ‖r_M − r_B‖, the mean over every frame where both markers of a pair were assigned, with
+/// the 95 % half-width of the mean (1.96 s/√n). Marker noise biases a distance up by about
+/// 2σ²/l (0.03–0.04 mm for σ = 0.6–0.8 mm, l = 30 mm), more than that half-width; not corrected.
+struct MarkerSpacing {
+  double l_B = 0.0, l_B_ci95 = 0.0;  ///< [m]
+  double l_S = 0.0, l_S_ci95 = 0.0;  ///< [m]
+  int pairs_fm = 0, pairs_mb = 0;    ///< pairs measured [1]
+};
+[[nodiscard]] MarkerSpacing measure_marker_spacing(const std::vector<Flight>& flights);
+
 struct DartFitOptions {
   int min_flights = 10;            ///< fewer: kTooFewFlights [1]
   int min_frames = 40;             ///< valid frames per flight, fewer: kFlightTooShort [1]

@@ -1,7 +1,7 @@
 // `dartcatch-cli calibrate` (issue 18) as a user runs it: the dart step on typical_lab writes a
-// configuration folder the engine loads, with the identified constants, an overlay and a report
-// that holds the world's truth beside them; too few flights are refused with exit status 3 and
-// no configuration; a missing --out and an unknown step are usage errors.
+// configuration folder the engine loads, with the identified constants and marker spacing, an
+// overlay and a report that holds the world's truth beside them; too few flights are refused with
+// exit status 3 and no configuration; a missing --out and an unknown step are usage errors.
 
 #include <gtest/gtest.h>
 
@@ -29,7 +29,7 @@ TEST(CliCalibrate, DartWritesAConfigurationTheEngineLoads) {
   const Json report = Json::parse(test_cli::slurp(out / "report.json"));
   EXPECT_EQ(report["status"], "identified");
   EXPECT_EQ(report["source"]["world"], "typical_lab");
-  ASSERT_EQ(report["parameters"].size(), 3u);
+  ASSERT_EQ(report["parameters"].size(), 5u);
   const double written[3] = {c.dart.C_f, c.dart.C_d, c.dart.C_l};
   const double shipped[3] = {0.065, 0.008, 115.0};
   for (int j = 0; j < 3; ++j) {
@@ -41,6 +41,10 @@ TEST(CliCalibrate, DartWritesAConfigurationTheEngineLoads) {
   }
   // typical_lab's dart: lift +10 %, damping −10 %, lever +10 % of dart.yaml.
   EXPECT_DOUBLE_EQ(report["parameters"][0]["truth"]["world"].get<double>(), 0.0715);
+  // The marker spacing, measured: typical_lab's dart has l_B −0.5 mm, l_S +0.5 mm.
+  EXPECT_EQ(report["parameters"][3]["key"], "dart.geometry.marker_fm_distance");
+  EXPECT_NEAR(c.dart.l_B, 0.0551, 1e-4);
+  EXPECT_NEAR(c.dart.l_S, 0.0304, 1e-4);
   EXPECT_TRUE(std::filesystem::exists(out / "overlay.yaml"));
   EXPECT_LT(report["fit"]["residual_rms_mm_after"].get<double>(),
             report["fit"]["residual_rms_mm_before"].get<double>());

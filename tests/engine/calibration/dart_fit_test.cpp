@@ -1,7 +1,7 @@
 // The dart step's fit (calibration/dart_fit.hpp, thesis Eq. 6.20/6.21): on flights drawn from the
 // model itself with known constants, marker noise, dropouts and ghosts, it recovers C_f, C_d, C_l
 // within its intervals; it refuses too few flights, a flight too short and data whose intervals
-// are wider than the values.
+// are wider than the values. The marker spacing is the mean distance of the assigned pairs.
 
 #include "calibration/dart_fit.hpp"
 
@@ -128,6 +128,18 @@ TEST(DartFit, RefusesIntervalsWiderThanTheValues) {
   EXPECT_NE(r.status, DartFitStatus::kOk);
   EXPECT_EQ(r.status, DartFitStatus::kIntervalTooWide) << r.message;
   EXPECT_NE(r.message.find("wider than the value"), std::string::npos) << r.message;
+}
+
+TEST(MarkerSpacing, IsTheMeanDistanceOfTheAssignedPairs) {
+  const Synthetic s = make_flights(10, 0.3, 3e-4, 7);
+  const MarkerSpacing m = measure_marker_spacing(s.flights);
+  EXPECT_GT(m.pairs_fm, 900);
+  EXPECT_GT(m.pairs_mb, 900);
+  // 0.3 mm noise: the mean within 0.03 mm (its noise bias 2σ²/l is ≤ 0.006 mm here).
+  EXPECT_NEAR(m.l_B, s.truth.l_B, 3e-5);
+  EXPECT_NEAR(m.l_S, s.truth.l_S, 3e-5);
+  EXPECT_GT(m.l_B_ci95, 0.0);
+  EXPECT_LT(m.l_B_ci95, 3e-5);
 }
 
 TEST(DartFit, PredictionMatchesAFineIntegration) {
