@@ -83,6 +83,7 @@ struct DartOptions {
   StepOptions common;
   int throws = 40;
   std::string profile = "amateur";
+  std::string logs;  ///< a folder of throw logs instead of the simulation
   calibration::DartFitOptions fit;
 };
 
@@ -92,6 +93,8 @@ struct DartOptions {
 constexpr double kDartTolerance[3] = {0.10, 0.15, 0.10};
 constexpr double kSpacingTolerance = 0.005;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// A flight ends this close to board.yaml's plane (calibration::FlightCollector) [m].
+constexpr double kBoardMargin = 0.02;
 
 /// One identified key of the dart step and what the report says about it.
 struct DartRow {
@@ -102,20 +105,22 @@ struct DartRow {
   double tolerance;        ///< relative [1]
 };
 
+/// A row of report.json; `truth` only in simulation (NaN truth: from logs).
 Json row_json(const DartRow& r) {
+  Json j = {{"key", r.key},
+            {"before", num(r.before)},
+            {"after", num(r.after)},
+            {"ci95", num(r.ci95)},
+            {"ci95_noise", num(r.ci95_noise)},
+            {"ci95_flights", num(r.ci95_flights)}};
+  if (std::isnan(r.truth)) return j;
   const double err = (r.after - r.truth) / r.truth;
-  return {{"key", r.key},
-          {"before", num(r.before)},
-          {"after", num(r.after)},
-          {"ci95", num(r.ci95)},
-          {"ci95_noise", num(r.ci95_noise)},
-          {"ci95_flights", num(r.ci95_flights)},
-          {"truth",
-           {{"world", num(r.truth)},
-            {"mean_of_flights", num(r.mean_of_flights)},
-            {"error_relative", num(err)},
-            {"tolerance_relative", r.tolerance},
-            {"within_tolerance", std::abs(err) <= r.tolerance}}}};
+  j["truth"] = {{"world", num(r.truth)},
+                {"mean_of_flights", num(r.mean_of_flights)},
+                {"error_relative", num(err)},
+                {"tolerance_relative", r.tolerance},
+                {"within_tolerance", std::abs(err) <= r.tolerance}};
+  return j;
 }
 
 void run_dart(const GlobalOptions& global, const DartOptions& o) {
@@ -125,15 +130,31 @@ void run_dart(const GlobalOptions& global, const DartOptions& o) {
   const config::Config& cfg = loaded.config;
   std::string error = profile_error(o.profile, cfg);
   if (!error.empty()) fail(step, error);
-  const sim::World world = load_world_or_fail(step, o.common);
+  const bool from_logs = !o.logs.empty();
+  const sim::World world = from_logs ? sim::World{} : load_world_or_fail(step, o.common);
   const auto t0 = std::chrono::steady_clock::now();
 
-  calibration::FlightRecordingOptions ro;
-  ro.throws = o.throws;
-  ro.seed = o.common.seed;
-  ro.profile = o.profile;
-  ro.world = world;
-  const calibration::RecordedFlights recorded = calibration::record_simulated_flights(cfg, ro);
+  // The flights: a lab's throw logs, or recorded in the simulated world (with its truth).
+  calibration::RecordedFlights recorded;
+  std::vector<std::string> names;
+  if (from_logs) {
+    try {
+      recorded.flights =
+          calibration::flights_from_logs(o.logs, cfg.board.surface_z, kBoardMargin, &names);
+    } catch (const std::exception& e) {
+      fail(step, std::string("--logs: ") + e.what());
+    }
+  } else {
+    calibration::FlightRecordingOptions ro;
+    ro.throws = o.throws;
+    ro.seed = o.common.seed;
+    ro.profile = o.profile;
+    ro.world = world;
+    ro.board_margin = kBoardMargin;
+    recorded = calibration::record_simulated_flights(cfg, ro);
+    for (std::size_t i = 0; i < recorded.flights.size(); ++i)
+      names.push_back("throw " + std::to_string(i));
+  }
   // Flights too short for the fit (the tracker lost the dart, a throw that missed the board's
   // cameras) are left out and named; the fit refuses if too few remain.
   std::vector<calibration::Flight> flights;
@@ -146,7 +167,7 @@ void run_dart(const GlobalOptions& global, const DartOptions& o) {
       used.push_back(i);
     } else {
       excluded.push_back(
-          {{"throw", i},
+          {{"flight", names[i]},
            {"valid_frames", v},
            {"reason", "too short: " + std::to_string(v) + " valid frames, at least " +
                           std::to_string(o.fit.min_frames) + " needed"}});
@@ -161,12 +182,19 @@ void run_dart(const GlobalOptions& global, const DartOptions& o) {
   const calibration::DartFitResult fit = calibration::fit_dart_aerodynamics(start, flights, o.fit);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const model::DartParams true_dart = runtime::make_truth(cfg, world).dart;
-  // Mean of the constants drawn for the flights used (what the fit estimates; the report only).
-  Vec3 drawn = Vec3::Zero();
-  for (std::size_t i : used) {
-    const calibration::FlightTruth& t = recorded.truth[i];
-    drawn += Vec3(t.C_f, t.C_d, t.C_l) / static_cast<double>(used.size());
+  // In simulation the world's dart and the mean of the constants drawn for the flights used
+  // (what the fit estimates), for the report only; NaN from logs.
+  model::DartParams true_dart = cfg.dart;
+  Vec3 drawn = Vec3::Constant(kNaN);
+  if (from_logs) {
+    true_dart.C_f = true_dart.C_d = true_dart.C_l = true_dart.l_B = true_dart.l_S = kNaN;
+  } else {
+    true_dart = runtime::make_truth(cfg, world).dart;
+    drawn.setZero();
+    for (std::size_t i : used) {
+      const calibration::FlightTruth& t = recorded.truth[i];
+      drawn += Vec3(t.C_f, t.C_d, t.C_l) / static_cast<double>(used.size());
+    }
   }
   const std::vector<DartRow> rows = {
       {"dart.aerodynamics.lift", cfg.dart.C_f, fit.value[0], fit.ci95[0], fit.ci95_noise[0],
@@ -185,10 +213,18 @@ void run_dart(const GlobalOptions& global, const DartOptions& o) {
   report["step"] = step;
   report["status"] = fit.status == calibration::DartFitStatus::kOk ? "identified" : "refused";
   if (fit.status != calibration::DartFitStatus::kOk) report["refusal"] = fit.message;
-  report["source"] = {{"kind", "simulation"},           {"world", o.common.world},
-                      {"world_seed", world.seed},       {"seed", o.common.seed},
-                      {"profile", o.profile},           {"throws", o.throws},
-                      {"flights_used", flights.size()}, {"flights_excluded", excluded}};
+  if (from_logs) {
+    report["source"] = {{"kind", "logs"},
+                        {"folder", o.logs},
+                        {"files", names.size()},
+                        {"flights_used", flights.size()},
+                        {"flights_excluded", excluded}};
+  } else {
+    report["source"] = {{"kind", "simulation"},           {"world", o.common.world},
+                        {"world_seed", world.seed},       {"seed", o.common.seed},
+                        {"profile", o.profile},           {"throws", o.throws},
+                        {"flights_used", flights.size()}, {"flights_excluded", excluded}};
+  }
   report["fit"] = {{"method", "Levenberg-Marquardt, block-arrow (Schur complement), Eq. 6.21"},
                    {"iterations", fit.iterations},
                    {"markers_used", fit.markers_used},
@@ -222,16 +258,24 @@ void run_dart(const GlobalOptions& global, const DartOptions& o) {
   report["written"] = {{"config_dir", dir.string()}, {"overlay", (dir / "overlay.yaml").string()}};
   write_report(dir, report);
 
-  std::printf("calibrate dart: %zu flights of %d throws, world %s (%.1f s wall)\n", flights.size(),
-              o.throws, o.common.world.c_str(), wall);
+  const std::string source = from_logs
+                                 ? std::to_string(names.size()) + " throw logs in " + o.logs
+                                 : std::to_string(o.throws) + " throws, world " + o.common.world;
+  std::printf("calibrate dart: %zu flights of %s (%.1f s wall)\n", flights.size(), source.c_str(),
+              wall);
   std::printf("  residual RMS %.3f mm -> %.3f mm, %d markers (%d rejected), %d iterations\n",
               1e3 * fit.initial_residual_rms, 1e3 * fit.residual_rms, fit.markers_used,
               fit.markers_rejected, fit.iterations);
-  std::printf("  %-33s %10s %10s %10s %10s %8s\n", "key", "before", "after", "ci95", "truth",
-              "error");
+  // The truth columns only in simulation (a lab's logs have none).
+  std::printf("  %-33s %10s %10s %10s", "key", "before", "after", "ci95");
+  std::printf(from_logs ? "\n" : " %10s %8s\n", "truth", "error");
   for (const DartRow& r : rows) {
-    std::printf("  %-33s %10.5g %10.5g %10.3g %10.5g %+7.1f%%\n", r.key.c_str(), r.before, r.after,
-                r.ci95, r.truth, 100.0 * (r.after - r.truth) / r.truth);
+    std::printf("  %-33s %10.5g %10.5g %10.3g", r.key.c_str(), r.before, r.after, r.ci95);
+    if (from_logs) {
+      std::printf("\n");
+    } else {
+      std::printf(" %10.5g %+7.1f%%\n", r.truth, 100.0 * (r.after - r.truth) / r.truth);
+    }
   }
   std::printf("  written: %s (use --config %s)\n", dir.string().c_str(), dir.string().c_str());
 }
@@ -250,9 +294,13 @@ void register_calibrate_commands(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = group->add_subcommand(
       "dart",
       "Fit the dart's aerodynamic constants C_f, C_d, C_l (dart.yaml aerodynamics, thesis Eq. "
-      "6.20) to N simulated flights as the tracker saw them, with 95 % confidence intervals");
+      "6.20) and measure the marker spacing (Eq. 6.10) on N flights as the tracker saw them "
+      "(simulated, or from throw logs with --logs), with 95 % confidence intervals");
   add_step_options(cmd, dart->common);
   cmd->add_option("--throws", dart->throws, "flights to record (> 0)")->capture_default_str();
+  cmd->add_option("--logs", dart->logs,
+                  "fit the flights of these throw logs (throw_*.h5, e.g. from the robot or "
+                  "'simulate --log') instead of simulating; the report then has no truth");
   cmd->add_option("--profile", dart->profile, "thrower profile (thrower.yaml)")
       ->capture_default_str();
   cmd->add_option("--min-flights", dart->fit.min_flights, "fewer usable flights: refused")

@@ -1,6 +1,11 @@
 #include "calibration/dart_flights.hpp"
 
+#include <algorithm>
+#include <stdexcept>
+
+#include "io/log/throw_log.hpp"
 #include "runtime/catch_stages.hpp"
+#include "runtime/log_samples.hpp"
 #include "runtime/monte_carlo.hpp"
 #include "runtime/sim_world.hpp"
 
@@ -36,6 +41,31 @@ void FlightCollector::add(const tracking::TrackerOutput& out) {
     return;
   }
   if (f.count() > 0) flight_.frames.push_back(f);
+}
+
+std::vector<Flight> flights_from_logs(const std::filesystem::path& folder, double surface_z,
+                                      double board_margin, std::vector<std::string>* files) {
+  std::vector<std::filesystem::path> paths;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("throw_", 0) == 0 && e.path().extension() == ".h5") paths.push_back(e.path());
+  }
+  if (ec) throw std::runtime_error(folder.string() + ": " + ec.message());
+  if (paths.empty()) throw std::runtime_error(folder.string() + ": no throw logs (throw_*.h5)");
+  std::sort(paths.begin(), paths.end());
+  std::vector<Flight> flights;
+  for (const std::filesystem::path& p : paths) {
+    const io::ThrowLog log = io::read_throw_log(p);
+    FlightCollector collector(surface_z, board_margin);
+    for (const io::FrameSample& f : log.frames) {
+      collector.add(runtime::tracker_output(f));
+      if (collector.done()) break;
+    }
+    flights.push_back(collector.flight());
+    if (files != nullptr) files->push_back(p.filename().string());
+  }
+  return flights;
 }
 
 RecordedFlights record_simulated_flights(const config::Config& config,

@@ -9,7 +9,8 @@
 // markers there). Only the markers the tracker assigned are kept; the EKF's state at the first
 // frame is the fit's start.
 //
-// In simulation (`record_simulated_flights`) the darts are thrown at the board standing at home
+// From a lab's throw logs (`flights_from_logs`) the frames are the logged tracker outputs; in
+// simulation (`record_simulated_flights`) the darts are thrown at the board standing at home
 // with its drives disabled and braked — what a lab does to record flights — by the world's
 // player (runtime::SimWorld: the world's cameras, noise, ghosts and true dart). What the world
 // knows (each throw's drawn constants) is returned separately, for the report only.
@@ -17,6 +18,7 @@
 // Offline: allocates, not real-time safe.
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -67,6 +69,15 @@ struct RecordedFlights {
   std::vector<Flight> flights;     ///< one per throw, in throw order (may be short or empty)
   std::vector<FlightTruth> truth;  ///< the same order
 };
+
+/// The flights of the throw logs in `folder` (throw_*.h5, docs/log-format.md, in name order):
+/// each file's frame rows as the tracker saw them when the throw was recorded (its assigned
+/// markers and states, runtime::tracker_output), cut as FlightCollector cuts them. What a lab
+/// has after a session of catches. `files` gets the file names. Throws io::LogError naming a
+/// file that is not a throw log, std::runtime_error if `folder` holds none.
+[[nodiscard]] std::vector<Flight> flights_from_logs(const std::filesystem::path& folder,
+                                                    double surface_z, double board_margin,
+                                                    std::vector<std::string>* files = nullptr);
 
 /// Throws `options.throws` darts in the simulated world and records what the tracker saw.
 /// Throws std::invalid_argument (unknown profile, …).

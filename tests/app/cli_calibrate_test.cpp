@@ -50,6 +50,29 @@ TEST(CliCalibrate, DartWritesAConfigurationTheEngineLoads) {
             report["fit"]["residual_rms_mm_before"].get<double>());
 }
 
+TEST(CliCalibrate, DartFromThrowLogs) {
+  // What a lab has: the throw logs of a session (here simulate --log); no truth in the report.
+  const test_log::TempDir dir("cli_calibrate");
+  const std::filesystem::path logs = dir.path / "logs", out = dir.path / "calibrated";
+  const test_cli::CliRun sim =
+      test_cli::cli(dir.path, "simulate --world typical_lab --throws 10 --log " + logs.string());
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const test_cli::CliRun r =
+      test_cli::cli(dir.path, "calibrate dart --logs " + logs.string() + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const Json report = Json::parse(test_cli::slurp(out / "report.json"));
+  EXPECT_EQ(report["source"]["kind"], "logs");
+  EXPECT_EQ(report["source"]["files"], 10);
+  EXPECT_FALSE(report["parameters"][0].contains("truth"));
+  const config::Config c = config::load_config(out);
+  EXPECT_NEAR(c.dart.C_f, report["parameters"][0]["after"].get<double>(), 1e-6);
+  // A folder without logs is refused naming it.
+  const test_cli::CliRun none =
+      test_cli::cli(dir.path, "calibrate dart --logs " + out.string() + " --out " + out.string());
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("no throw logs"), std::string::npos) << none.err;
+}
+
 TEST(CliCalibrate, TooFewFlightsAreRefused) {
   const test_log::TempDir dir("cli_calibrate");
   const std::filesystem::path out = dir.path / "calibrated";
