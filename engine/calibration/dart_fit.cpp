@@ -200,7 +200,7 @@ bool predict_markers(const model::DartModel& model, const model::DartState& z0,
   out.resize(frames.size());
   const auto f = [&](const Vec10& z) { return model.derivative(z, model::FlightStage::kAirborne); };
   Vec10 z = z0;
-  double t = frames.empty() ? 0.0 : frames.front().time;
+  double t = 0.0;  // z0 is the state at t = 0
   for (std::size_t j = 0; j < frames.size(); ++j) {
     const double span = frames[j].time - t;
     const int n = span > 0.0 ? static_cast<int>(std::ceil(span / step - 1e-9)) : 0;

@@ -3,7 +3,7 @@
 // Table A.1; dart.yaml aerodynamics.lift / damping / lever) from camera-seen flights.
 //
 // The model is the estimator's own (model::DartModel, Eq. 6.21 with the readings of ERRATA.md):
-// each flight i has its own initial state z_i (Eq. 6.8, dim 10) at its first frame; the three
+// each flight i has its own initial state z_i (Eq. 6.8, dim 10) at its time 0; the three
 // constants are shared by all flights. The residuals are the measured marker positions minus
 // h(z(t_j)) (Eq. 6.10) for every marker the tracker assigned (Sect. 6.3), the trajectory
 // integrated with RK4 on a fixed grid between the frames. The fit is a bundle-adjustment-shaped
@@ -39,7 +39,7 @@ namespace dartcatch::calibration {
 
 /// One camera frame of a flight: the markers F, M, B the tracker assigned (missing ones absent).
 struct MarkerFrame {
-  double time = 0.0;  ///< capture time, relative to the flight's first frame [s]
+  double time = 0.0;  ///< capture time, relative to the flight's initial_state [s]
   std::array<Vec3, 3> position{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};  ///< F, M, B [m]
   std::array<bool, 3> present{false, false, false};
   [[nodiscard]] int count() const { return int{present[0]} + present[1] + present[2]; }
@@ -47,8 +47,8 @@ struct MarkerFrame {
 
 /// One free flight as the engine saw it.
 struct Flight {
-  std::vector<MarkerFrame> frames;                            ///< in time order, frames[0].time = 0
-  model::DartState initial_state = model::DartState::Zero();  ///< a start for z at frames[0]
+  std::vector<MarkerFrame> frames;                            ///< in time order, times ≥ 0
+  model::DartState initial_state = model::DartState::Zero();  ///< a start for z at t = 0
 };
 
 /// Frames with at least two markers (the dart's axis is seen) [1].
@@ -94,7 +94,7 @@ struct DartFitResult {
   int iterations = 0;                 ///< LM iterations, all passes
   int markers_used = 0, markers_rejected = 0;
   std::vector<double> flight_rms;        ///< per flight [m]
-  std::vector<model::DartState> states;  ///< fitted z_i at each flight's first frame
+  std::vector<model::DartState> states;  ///< fitted z_i at each flight's t = 0
 };
 
 /// Fits C_f, C_d, C_l to `flights`, starting from `start` (its geometry and gravity are used

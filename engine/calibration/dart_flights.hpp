@@ -38,7 +38,7 @@ class FlightCollector {
   void add(const tracking::TrackerOutput& out);
   /// True once the flight has ended (impact event, the board margin, or the track was lost).
   [[nodiscard]] bool done() const { return done_; }
-  /// The flight so far (frames relative to its first frame).
+  /// The flight so far (times relative to its first airborne frame, where initial_state is).
   [[nodiscard]] const Flight& flight() const { return flight_; }
 
  private:

@@ -37,7 +37,7 @@ LmResult levenberg_marquardt(const ResidualFunction& f, const Eigen::VectorXd& x
   const Eigen::Index n = x0.size(), m = res.residual.size();
   Eigen::MatrixXd A = res.jacobian.transpose() * res.jacobian;
   Eigen::VectorXd g = res.jacobian.transpose() * res.residual;
-  DampingState damping{o.initial_damping * std::max(A.diagonal().maxCoeff(), 1e-300)};
+  DampingState damping{o.initial_damping};
   Eigen::VectorXd r_new;
   Eigen::MatrixXd J_new;
   res.status = LmStatus::kMaxIterations;

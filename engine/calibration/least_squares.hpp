@@ -23,7 +23,7 @@ using ResidualFunction =
 
 struct LmOptions {
   int max_iterations = 200;
-  double initial_damping = 1e-3;      ///< λ₀ relative to max diag(JᵀJ) [1]
+  double initial_damping = 1e-3;      ///< λ₀ of the scaled damping λ diag(JᵀJ) [1]
   double gradient_tolerance = 1e-10;  ///< stop when ‖Jᵀr‖∞ ≤ this · (1 + cost) [1]
   double step_tolerance = 1e-10;      ///< stop when ‖δ‖ ≤ this · (‖x‖ + this) [1]
   double cost_tolerance = 1e-14;      ///< stop when the relative cost decrease is below [1]
