@@ -298,9 +298,10 @@ void register_calibrate_commands(CLI::App& app, const GlobalOptions& global) {
       "(simulated, or from throw logs with --logs), with 95 % confidence intervals");
   add_step_options(cmd, dart->common);
   cmd->add_option("--throws", dart->throws, "flights to record (> 0)")->capture_default_str();
-  cmd->add_option("--logs", dart->logs,
-                  "fit the flights of these throw logs (throw_*.h5, e.g. from the robot or "
-                  "'simulate --log') instead of simulating; the report then has no truth");
+  CLI::Option* logs =
+      cmd->add_option("--logs", dart->logs,
+                      "fit the flights of these throw logs (throw_*.h5, e.g. from the robot or "
+                      "'simulate --log') instead of simulating; the report then has no truth");
   cmd->add_option("--profile", dart->profile, "thrower profile (thrower.yaml)")
       ->capture_default_str();
   cmd->add_option("--min-flights", dart->fit.min_flights, "fewer usable flights: refused")
@@ -308,6 +309,8 @@ void register_calibrate_commands(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--min-frames", dart->fit.min_frames,
                   "valid frames (two or more markers) a flight needs to be used")
       ->capture_default_str();
+  for (const char* simulation_only : {"--world", "--world-seed", "--seed", "--throws", "--profile"})
+    logs->excludes(cmd->get_option(simulation_only));
   cmd->callback([dart, &global] { run_dart(global, *dart); });
 }
 

@@ -87,6 +87,11 @@ TEST(CliCalibrate, TooFewFlightsAreRefused) {
 TEST(CliCalibrate, UsageErrors) {
   const test_log::TempDir dir("cli_calibrate");
   EXPECT_NE(test_cli::cli(dir.path, "calibrate dart --throws 3").status, 0);
+  // The throw logs of a lab and a simulated world are two sources, not one.
+  const test_cli::CliRun both = test_cli::cli(
+      dir.path, "calibrate dart --logs " + dir.path.string() + " --world typical_lab --out x");
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
   const test_cli::CliRun unknown = test_cli::cli(dir.path, "calibrate gyro --out x");
   EXPECT_NE(unknown.status, 0);
   const test_cli::CliRun world =
