@@ -119,6 +119,15 @@ TEST(DartFit, RefusesAFlightTooShort) {
   EXPECT_NE(r.message.find("flight 7 is too short"), std::string::npos) << r.message;
 }
 
+TEST(DartFit, RefusesAFitThatDidNotConverge) {
+  const Synthetic s = make_flights(10, 0.3, 3e-4, 8);
+  DartFitOptions o;
+  o.max_iterations = 1;  // one step from disturbed starts cannot meet the tolerances
+  const DartFitResult r = fit_dart_aerodynamics(configured(), s.flights, o);
+  EXPECT_EQ(r.status, DartFitStatus::kNotConverged);
+  EXPECT_NE(r.message.find("did not converge in 1 iterations"), std::string::npos) << r.message;
+}
+
 TEST(DartFit, RefusesIntervalsWiderThanTheValues) {
   // 60 ms of each flight with 5 mm of noise cannot resolve the constants.
   const Synthetic s = make_flights(10, 0.06, 5e-3, 5);

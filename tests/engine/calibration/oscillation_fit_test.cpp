@@ -95,6 +95,15 @@ TEST(OscillationFit, RefusesAMoveThatDidNotExciteTheMode) {
   }
 }
 
+TEST(OscillationFit, RefusesAFitThatDidNotConverge) {
+  OscillationFitOptions o;
+  o.lm.max_iterations = 1;
+  const OscillationFit fit =
+      fit_damped_oscillation(signal(6.0, 0.037, 0.002, 1.5e-4, 3.0, 2), kRate, o);
+  EXPECT_EQ(fit.status, OscillationStatus::kNotConverged);
+  EXPECT_NE(fit.message.find("did not converge"), std::string::npos) << fit.message;
+}
+
 TEST(LevenbergMarquardt, FitsAnExponentialAndItsCovariance) {
   // y = a e^{b t} with known a, b: the fit and σ̂²(JᵀJ)⁻¹ of a linear-in-noise problem.
   std::mt19937 rng(3);
