@@ -66,6 +66,12 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
   j["positioning_error_mm"] = median_p95(s.positioning_median, s.positioning_p95, 1e3);
   j["positioning_error_robot_mm"] =
       median_p95(s.positioning_robot_median, s.positioning_robot_p95, 1e3);
+  j["seen_impact_error_mm"] = median_p95(s.seen_error_median, s.seen_error_p95, 1e3);
+  j["session_offset_mm"] = {{"x", num(s.session_offset.x(), 1e3)},
+                            {"y", num(s.session_offset.y(), 1e3)},
+                            {"x_standard_error", num(s.session_offset_se.x(), 1e3)},
+                            {"y_standard_error", num(s.session_offset_se.y(), 1e3)},
+                            {"throws", s.session_offset_throws}};
   j["release_to_detection_ms"] = median_p95(s.detection_median, s.detection_p95, 1e3);
   j["release_to_first_prediction_ms"] =
       median_p95(s.first_prediction_median, s.first_prediction_p95, 1e3);
@@ -101,6 +107,11 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
       d["positioning_error_mm"] = num(t.positioning_error, 1e3);
       d["positioning_error_robot_mm"] = num(t.positioning_error_robot, 1e3);
       d["outer_loop_offset"] = pose_json(t.outer_loop_offset);
+      d["seen_impact_board_mm"] = {num(t.seen_impact_board.x(), 1e3),
+                                   num(t.seen_impact_board.y(), 1e3)};
+      d["seen_impact_error_mm"] = num(t.seen_impact_error, 1e3);
+      d["seen_minus_predicted_mm"] = {num(t.seen_minus_predicted.x(), 1e3),
+                                      num(t.seen_minus_predicted.y(), 1e3)};
       d["setpoint_lag_mm"] = num(t.setpoint_lag, 1e3);
       d["tracking_error_mm"] = num(t.tracking_error, 1e3);
       d["frame_displacement_mm"] = num(t.frame_displacement, 1e3);

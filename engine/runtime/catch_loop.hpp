@@ -65,6 +65,17 @@ struct ThrowReport {
   double positioning_error_robot = 0.0;
   /// The outer loop's offset Δ at the impact (board_loop.hpp) [m, m, rad].
   Pose outer_loop_offset = Pose::Zero();
+  /// What the cameras see after the impact (issue 17 item 3): the stuck dart's tip (its static
+  /// track's estimate) in the seen board's coordinates, averaged over the hold's frames [m];
+  /// `seen_frames` = 0 (and NaN) if no frame showed both the dart and the board.
+  Vec2 seen_impact_board = Vec2::Zero();
+  int seen_frames = 0;
+  /// |seen − true impact point| on the board [m] (the simulation's truth, outcome.impact_board).
+  double seen_impact_error = 0.0;
+  /// The last valid prediction in the same board coordinates (the seen board at its frame) [m],
+  /// and seen − predicted: one sample of the systematic offset a session estimates [m].
+  Vec2 predicted_impact_board = Vec2::Zero();
+  Vec2 seen_minus_predicted = Vec2::Zero();
   /// Its two parts at the impact (target point, in the board plane) [m]: how far the shaped
   /// set-point x_d still was from x_set (the move still under way), and how far the board was
   /// from x_d (vibration, tracking lag).

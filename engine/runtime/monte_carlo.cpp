@@ -119,6 +119,26 @@ MonteCarloSummary summarise(const std::vector<ThrowReport>& reports) {
   s.positioning_p95 = percentile(pos, 0.95);
   s.positioning_robot_median = percentile(pos_robot, 0.5);
   s.positioning_robot_p95 = percentile(pos_robot, 0.95);
+  std::vector<double> seen;
+  Vec2 sum = Vec2::Zero(), sq = Vec2::Zero();
+  for (const ThrowReport& r : reports) {
+    seen.push_back(r.seen_impact_error);
+    if (!r.seen_minus_predicted.allFinite()) continue;
+    sum += r.seen_minus_predicted;
+    sq += r.seen_minus_predicted.cwiseProduct(r.seen_minus_predicted);
+    ++s.session_offset_throws;
+  }
+  s.seen_error_median = percentile(seen, 0.5);
+  s.seen_error_p95 = percentile(seen, 0.95);
+  const int n = s.session_offset_throws;
+  s.session_offset =
+      n > 0 ? Vec2(sum / n) : Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  if (n > 1) {
+    const Vec2 var = (sq - n * s.session_offset.cwiseProduct(s.session_offset)) / (n - 1);
+    s.session_offset_se = (var.cwiseMax(0.0) / n).cwiseSqrt();
+  } else {
+    s.session_offset_se = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
   s.detection_median = percentile(det, 0.5);
   s.detection_p95 = percentile(det, 0.95);
   s.first_prediction_median = percentile(first, 0.5);

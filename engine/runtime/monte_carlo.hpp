@@ -51,11 +51,17 @@ struct MonteCarloSummary {
   double prediction_final_robot_median = 0.0, prediction_final_robot_p95 = 0.0;  ///< [m]
   double positioning_median = 0.0, positioning_p95 = 0.0;                        ///< [m]
   double positioning_robot_median = 0.0, positioning_robot_p95 = 0.0;            ///< [m]
-  double detection_median = 0.0, detection_p95 = 0.0;                            ///< [s]
-  double first_prediction_median = 0.0, first_prediction_p95 = 0.0;              ///< [s]
-  double settled_median = 0.0, settled_p95 = 0.0;                                ///< [s]
-  double impact_median = 0.0, impact_p95 = 0.0;                                  ///< [s]
-  double latency_p50 = 0.0, latency_p99 = 0.0, latency_max = 0.0;                ///< [s]
+  /// What the cameras saw after the impact (ThrowReport::seen_impact_board): its error against
+  /// the truth [m], and the session's systematic offset — the mean of seen − predicted over the
+  /// throws that have both, with its standard error [m].
+  double seen_error_median = 0.0, seen_error_p95 = 0.0;
+  Vec2 session_offset = Vec2::Zero(), session_offset_se = Vec2::Zero();
+  int session_offset_throws = 0;
+  double detection_median = 0.0, detection_p95 = 0.0;                ///< [s]
+  double first_prediction_median = 0.0, first_prediction_p95 = 0.0;  ///< [s]
+  double settled_median = 0.0, settled_p95 = 0.0;                    ///< [s]
+  double impact_median = 0.0, impact_p95 = 0.0;                      ///< [s]
+  double latency_p50 = 0.0, latency_p99 = 0.0, latency_max = 0.0;    ///< [s]
   long force_fallbacks = 0;
   long slack_cycles = 0;
   double min_planned_force = 0.0;  ///< smallest planned cable force of all throws [N]

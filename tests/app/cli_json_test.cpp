@@ -80,6 +80,8 @@ void expect_simulate_summary(const Json& j) {
                               "prediction_error_mm_final_robot",
                               "positioning_error_mm",
                               "positioning_error_robot_mm",
+                              "seen_impact_error_mm",
+                              "session_offset_mm",
                               "release_to_detection_ms",
                               "release_to_first_prediction_ms",
                               "release_to_settled_ms",
@@ -104,6 +106,9 @@ void expect_simulate_summary(const Json& j) {
   expect_numbers(j, {"hit_rate", "wall_time_s", "min_planned_force_n", "min_plant_force_n"},
                  "simulate");
   EXPECT_TRUE(j["outer_loop"].is_boolean());
+  EXPECT_EQ(keys_of(j["session_offset_mm"]),
+            (Keys{"x", "y", "x_standard_error", "y_standard_error", "throws"}));
+  EXPECT_EQ(keys_of(j["seen_impact_error_mm"]), kMedianP95);
   EXPECT_EQ(keys_of(j["miss_mm"]), (Keys{"median", "p95", "max"}));
   expect_numbers(j["miss_mm"], {"median", "p95", "max"}, "miss_mm");
   for (const char* k :
@@ -143,6 +148,9 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
                                 "positioning_error_mm",
                                 "positioning_error_robot_mm",
                                 "outer_loop_offset",
+                                "seen_impact_board_mm",
+                                "seen_impact_error_mm",
+                                "seen_minus_predicted_mm",
                                 "setpoint_lag_mm",
                                 "tracking_error_mm",
                                 "frame_displacement_mm",

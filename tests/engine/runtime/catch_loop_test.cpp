@@ -13,6 +13,7 @@
 #include "motion/trajectory_generator.hpp"
 #include "runtime/monte_carlo.hpp"
 #include "sim/thrower_params.hpp"
+#include "sim/world.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/recorded_throw.hpp"
 #include "support/test_config.hpp"
@@ -86,6 +87,26 @@ TEST(CatchLoop, AThrowAtTriple20EndsInAHit) {
   EXPECT_LT(r.impact, 0.5);
   EXPECT_FALSE(r.latency.empty());
   EXPECT_EQ(r.final_state, CatchState::kReturning);
+}
+
+TEST(CatchLoop, TheStuckDartIsSeenWhereItHitTheBoard) {
+  // Issue 17 item 3: after the impact the cameras see the dart in the board; its tip, in the
+  // seen board's coordinates, is where it hit (the truth), and seen − predicted is the miss's
+  // prediction part. In typical_lab the board's mounting and the cameras' frame are off: the
+  // seen impact still holds, because the board's markers sit on the true board.
+  for (const char* name : {"nominal", "typical_lab"}) {
+    CatchLoopOptions o;
+    o.world = sim::load_world(name);
+    CatchLoop loop(test::shipped_config(), o);
+    for (std::uint64_t seed : {7u, 8u, 9u}) {
+      const ThrowReport r = loop.run_throw(kT20, seed);
+      ASSERT_TRUE(r.impacted) << name << " seed " << seed;
+      EXPECT_GT(r.seen_frames, 50) << name << " seed " << seed << ": the 0.3 s hold at 360 Hz";
+      EXPECT_LT(r.seen_impact_error, 0.0015) << name << " seed " << seed;
+      ASSERT_TRUE(r.seen_minus_predicted.allFinite()) << name << " seed " << seed;
+      EXPECT_LT(r.seen_minus_predicted.norm(), 0.003) << name << " seed " << seed;
+    }
+  }
 }
 
 TEST(CatchLoop, FastAndProThrowsAreCaughtWithoutSlackCables) {
