@@ -78,7 +78,7 @@ class BoardOuterLoop {
 
  private:
   OuterLoopParams params_;
-  double dt_ = 0.0, last_t_ = 0.0;
+  double last_t_ = 0.0;
   bool have_t_ = false;
   double rest_since_ = 0.0;  ///< x_d at rest since [s]
   bool resting_ = false;

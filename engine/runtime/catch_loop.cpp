@@ -170,8 +170,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
     const CatchState s = rec.state;
     const TrackingMessage& msg = tracking_.message();
     const tracking::TrackerOutput& out = tracking_.output();
-    if (frame_this_cycle_ && s == CatchState::kCatching && msg.impact_valid && out.impact_valid &&
-        out.board.valid()) {
+    if (frame_this_cycle_ && s == CatchState::kCatching && out.impact_valid && out.board.valid()) {
       const double z = tracking_.tracker().predictor().surface_z();
       predicted_board =
           on_seen_board(out.board, Vec3(out.impact.new_impact.x(), out.impact.new_impact.y(), z));

@@ -57,7 +57,6 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
   const double t = frame.capture_time();
   const int max_tracks = params_.tracker.max_tracks;
 
-  // --- existing tracks: predict, assign with prior, update, detect (primary first) ---------
   // --- the board first: its markers are no dart's --------------------------------------------
   out.board = board_.step(frame, board_prior_);
   MarkerMask claimed = out.board.claimed;
@@ -70,6 +69,7 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
     }
   }
 
+  // --- existing tracks: predict, assign with prior, update, detect (primary first) ---------
   for (int k = -1; k < max_tracks; ++k) {
     const int i = k < 0 ? primary_ : k;
     if (i < 0 || (k >= 0 && i == primary_)) continue;
