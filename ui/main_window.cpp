@@ -11,6 +11,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QRegularExpression>
 #include <QScrollArea>
 #include <QSettings>
 #include <QShortcut>
@@ -28,12 +29,16 @@
 #include "ui/plot_panel.hpp"
 #include "ui/replay_window.hpp"
 #include "ui/scene.hpp"
+#include "ui/seen_impact_panel.hpp"
 #include "ui/status_fields.hpp"
 #include "ui/style.hpp"
 #include "ui/target_picker.hpp"
 #include "ui/tuning_panel.hpp"
+#include "ui/turn_panel.hpp"
 
 namespace dartcatch::ui {
+
+using runtime::CatchState;
 
 MainWindow::MainWindow(std::unique_ptr<runtime::Engine> engine, io::ConfigTexts texts,
                        const MainWindowOptions& options, QWidget* parent)
@@ -116,14 +121,40 @@ void MainWindow::build_docks(io::ConfigTexts texts) {
   tscroll->setMinimumWidth(330);
   tune_dock->setWidget(tscroll);
   addDockWidget(Qt::RightDockWidgetArea, tune_dock);
-  connect(tuning_, &TuningPanel::applyRequested, this, [this](const config::LoadedConfig& tuned) {
-    const runtime::CommandResult r = presenter_.apply_tuning(tuned);
-    report(tr("apply tuning"), r);
-    const QString msg = r.kind == runtime::CommandResult::Kind::kAccepted ? tr("applied")
-                        : r.kind == runtime::CommandResult::Kind::kQueued
-                            ? tr("queued: applied at the next safe state")
-                            : tr("refused: %1").arg(QString::fromStdString(r.message));
-    tuning_->setApplyResult(msg, r.ok());
+  connect(tuning_, &TuningPanel::applyRequested, this,
+          [this](const config::LoadedConfig& tuned) { apply_tuning(tuned, tr("apply tuning")); });
+
+  // Below the tuning, one tab each: the turn of three darts, and what the cameras saw after
+  // each impact (its Apply feeds the tuning's rotation.aim_offset). The turn in front.
+  turn_ = new TurnPanel(this);
+  auto* turn_dock = new QDockWidget(tr("Turn"), this);
+  turn_dock->setObjectName("turn");
+  turn_dock->setWidget(turn_);
+  addDockWidget(Qt::RightDockWidgetArea, turn_dock);
+  splitDockWidget(tune_dock, turn_dock, Qt::Vertical);
+  seen_ = new SeenImpactPanel(this);
+  auto* seen_dock = new QDockWidget(tr("Seen impact"), this);
+  seen_dock->setObjectName("seen_impact");
+  seen_dock->setWidget(seen_);
+  tabifyDockWidget(turn_dock, seen_dock);
+  turn_dock->raise();
+  connect_turn();
+  connect(seen_, &SeenImpactPanel::applyRequested, this, [this](const Vec2& aim) {
+    const QString key = "prediction.rotation.aim_offset";
+    const QString value = QString("[%1, %2]").arg(aim.x(), 0, 'g', 6).arg(aim.y(), 0, 'g', 6);
+    const QString before = tuning_->value(key);
+    std::optional<config::LoadedConfig> tuned;
+    if (tuning_->setValue(key, value)) tuned = tuning_->validate();
+    if (!tuned) {
+      QString why = tuning_->errorText(key);
+      if (before.isEmpty())
+        why = tr("the configuration in force has no prediction.yaml rotation.aim_offset");
+      log(tr("aim offset %1 refused: %2").arg(value, why.isEmpty() ? tr("invalid") : why),
+          style::kFault);
+      if (!before.isEmpty()) (void)tuning_->setValue(key, before);  // the field as it was
+      return;
+    }
+    apply_tuning(*tuned, tr("aim offset %1 m").arg(value));
   });
 
   plots_ = new PlotPanel(30000, this);
@@ -132,6 +163,38 @@ void MainWindow::build_docks(io::ConfigTexts texts) {
   plot_dock->setWidget(plots_);
   addDockWidget(Qt::BottomDockWidgetArea, plot_dock);
   resizeDocks({plot_dock}, {300}, Qt::Vertical);
+}
+
+void MainWindow::apply_tuning(const config::LoadedConfig& tuned, const QString& what) {
+  const runtime::CommandResult r = presenter_.apply_tuning(tuned);
+  report(what, r);
+  const QString msg = r.kind == runtime::CommandResult::Kind::kAccepted ? tr("applied")
+                      : r.kind == runtime::CommandResult::Kind::kQueued
+                          ? tr("queued: applied at the next safe state")
+                          : tr("refused: %1").arg(QString::fromStdString(r.message));
+  tuning_->setApplyResult(msg, r.ok());
+}
+
+void MainWindow::connect_turn() {
+  TurnPanel* turn = turn_;
+  connect(turn, &TurnPanel::turnStarted, this, [this, turn] {
+    log(tr("turn started: %1").arg(turn->proposalText().remove(QRegularExpression("<[^>]*>"))),
+        style::kAccent);
+    turn_arm_time_ = turn_command_time_ = -1.0;
+    present_turn(presenter_.snapshot());  // stay armed and the first dart's target at once
+  });
+  connect(turn, &TurnPanel::turnEnded, this, [this, turn] {
+    QString last = turn->resultText().split("<br>").last();
+    log(last.remove(QRegularExpression("<[^>]*>")), style::kAccent);
+    if (!presenter_.has_engine()) return;
+    report(tr("stay armed off"), presenter_.set_stay_armed(false));
+    const CatchState s = presenter_.snapshot().state;
+    // The engine may have re-armed for a dart the turn no longer has; a dart in the air or in
+    // the board's hold is left to finish.
+    if (s == CatchState::kArmed || s == CatchState::kTracking || s == CatchState::kReturning) {
+      (void)presenter_.disarm();
+    }
+  });
 }
 
 void MainWindow::connect_operation_panel() {
@@ -308,6 +371,7 @@ void MainWindow::arm() {
 }
 void MainWindow::disarm() {
   if (presenter_.has_engine()) report(tr("disarm"), presenter_.disarm());
+  turn_->endTurn(tr("disarmed"));
 }
 void MainWindow::toggleArm() {
   const auto c = presenter_.arm_toggle();
@@ -488,14 +552,53 @@ void MainWindow::present_state(const OperatorPresenter::Frame& f) {
       spdlog::warn("throw #{} while not armed: uncaught, it hit {}", t.index,
                    area_name(t.area).toStdString());
     } else {
-      log(tr("throw #%1: target %2, hit %3, miss %4 mm")
+      QString seen;
+      if (t.seen_minus_predicted.allFinite()) {
+        seen = tr(", seen − predicted (%1, %2) mm")
+                   .arg(t.seen_minus_predicted.x() * 1e3, 0, 'f', 2)
+                   .arg(t.seen_minus_predicted.y() * 1e3, 0, 'f', 2);
+      }
+      log(tr("throw #%1: target %2, hit %3, miss %4 mm%5")
               .arg(t.index)
               .arg(area_name(t.target), area_name(t.area))
-              .arg(t.miss_distance * 1e3, 0, 'f', 1),
+              .arg(t.miss_distance * 1e3, 0, 'f', 1)
+              .arg(seen),
           t.area == t.target ? style::kOk : style::kFault);
     }
   }
   panel_->showSession(snap.hits, snap.throws);
+  seen_->showSnapshot(snap);
+  seen_->setApplyAllowed(presenter_.has_engine());
+  present_turn(snap);
+}
+
+// The turn (turn_panel.hpp): the panel keeps the score, the window arms each dart's target.
+void MainWindow::present_turn(const runtime::Snapshot& snap) {
+  TurnPanel* turn = turn_;
+  turn->setPickerTarget(picker()->target());
+  turn->showSnapshot(snap);
+  const bool can_arm = snap.state == CatchState::kReady || snap.state == CatchState::kArmed;
+  turn->setPlayAllowed(presenter_.has_engine() && can_arm);
+  if (turn->active() && snap.state == CatchState::kFault) {
+    turn->endTurn(tr("fault: %1").arg(QString::fromUtf8(snap.reason.data())));
+  }
+  if (!turn->active() || !presenter_.has_engine()) return;
+  const std::optional<model::TargetArea> next = turn->nextTarget();
+  if (!next) return;
+  if (!snap.stay_armed && snap.time - turn_command_time_ > 0.5) {
+    turn_command_time_ = snap.time;
+    report(tr("stay armed"), presenter_.set_stay_armed(true));
+  }
+  // Ready (the first dart, or a dart thrown while not armed), or armed — or returning to be
+  // armed again at home — on another target: the next dart's target. At most twice a second.
+  const bool other = !snap.target_set || snap.target != *next;
+  const bool wrong = snap.state == CatchState::kReady ||
+                     (snap.state == CatchState::kArmed && other) ||
+                     (snap.state == CatchState::kReturning && snap.stay_armed && other);
+  if (wrong && snap.time - turn_arm_time_ > 0.5) {
+    turn_arm_time_ = snap.time;
+    report(tr("turn: arm %1").arg(area_name(*next)), presenter_.arm(*next));
+  }
 }
 
 void MainWindow::present_views_and_plots(const runtime::Snapshot& snap) {

@@ -37,6 +37,8 @@ class StatusFields;
 class TargetPicker;
 class TuningPanel;
 class ReplayWindow;
+class SeenImpactPanel;
+class TurnPanel;
 
 /// Creates and starts an engine for a connection with a configuration (the one in force, tuning
 /// included, and the files it came from, for the throw logs; the application calls
@@ -76,6 +78,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] OperatorPresenter& presenter() { return presenter_; }
   [[nodiscard]] TargetPicker* picker() const;
   [[nodiscard]] TuningPanel* tuning() const { return tuning_; }
+  [[nodiscard]] SeenImpactPanel* seenImpact() const { return seen_; }
+  [[nodiscard]] TurnPanel* turn() const { return turn_; }
   [[nodiscard]] PlotPanel* plots() const { return plots_; }
   [[nodiscard]] bool using_gl() const;
   [[nodiscard]] QWidget* boardView() const;
@@ -138,6 +142,8 @@ class MainWindow : public QMainWindow {
   void build_shortcuts();
   void start_timers();
   void connect_operation_panel();
+  /// A validated tuning to the engine (the tuning panel's Apply, the seen impact's Apply).
+  void apply_tuning(const config::LoadedConfig& tuned, const QString& what);
 
   void use_2d_view(const QString& why);
   void report(const QString& what, const runtime::CommandResult& r);
@@ -148,6 +154,8 @@ class MainWindow : public QMainWindow {
   void present_state(const OperatorPresenter::Frame& f);
   void present_views_and_plots(const runtime::Snapshot& snap);
   void present_status(const runtime::Snapshot& snap);
+  void present_turn(const runtime::Snapshot& snap);
+  void connect_turn();
   void update_engine_info();
   void poll_recorder();
   void on_target_chosen(const model::TargetArea& a);
@@ -167,9 +175,14 @@ class MainWindow : public QMainWindow {
   OperationPanel* panel_ = nullptr;
   StatusFields* status_ = nullptr;
   TuningPanel* tuning_ = nullptr;
+  SeenImpactPanel* seen_ = nullptr;
+  TurnPanel* turn_ = nullptr;
   PlotPanel* plots_ = nullptr;
   QLabel* status_view_ = nullptr;
   QString gl_message_;
+
+  double turn_arm_time_ = -1.0;      ///< engine time of the turn's last arm [s]
+  double turn_command_time_ = -1.0;  ///< … of its last stay-armed command [s]
 
   QTimer* timer_ = nullptr;
   static constexpr double kTargetFps = 60.0;  ///< the UI timer and the 3D view's target rate

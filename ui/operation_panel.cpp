@@ -233,6 +233,11 @@ bool OperationPanel::showLastThrow(const runtime::ThrowResult& t) {
   for (const auto& [name, seconds] : timings) {
     if (std::isfinite(seconds)) details << tr("%1 %2 ms").arg(name).arg(seconds * 1e3, 0, 'f', 0);
   }
+  if (t.seen_minus_predicted.allFinite()) {  // the cameras saw the stuck dart (Seen impact)
+    details << tr("seen − predicted (%1, %2) mm")
+                   .arg(t.seen_minus_predicted.x() * 1e3, 0, 'f', 2)
+                   .arg(t.seen_minus_predicted.y() * 1e3, 0, 'f', 2);
+  }
   if (!t.armed) {  // the player threw while the board was not armed: nobody tried to catch it
     last_throw_->setText(tr("<span style='font-size:13pt'><b>#%1</b> &nbsp; <b style='color:%2'>"
                             "NOT ARMED</b> — uncaught, it hit %3</span><br>arm (Space) before "

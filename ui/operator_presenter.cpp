@@ -136,6 +136,9 @@ CommandResult OperatorPresenter::throw_now() {
 CommandResult OperatorPresenter::set_auto_throw(bool on, double period) {
   return engine_ ? engine_->set_auto_throw(on, period) : no_engine();
 }
+CommandResult OperatorPresenter::set_stay_armed(bool on) {
+  return engine_ ? engine_->set_stay_armed(on) : no_engine();
+}
 CommandResult OperatorPresenter::set_profile(const std::string& profile) {
   return engine_ ? engine_->set_profile(profile) : no_engine();
 }

@@ -93,6 +93,7 @@ class OperatorPresenter {
   runtime::CommandResult reset_fault();
   runtime::CommandResult throw_now();
   runtime::CommandResult set_auto_throw(bool on, double period);
+  runtime::CommandResult set_stay_armed(bool on);
   runtime::CommandResult set_profile(const std::string& profile);
   runtime::CommandResult apply_tuning(const config::LoadedConfig& tuned);
 

@@ -31,6 +31,8 @@ struct Spec {
   const char* unit;
   const char* group;
   QStringList choices;
+  /// The key may be missing from a configuration (one from before it existed): no field then.
+  bool optional = false;
 };
 
 // The tuned keys (issue 8): "<file stem>.<key path>" as config::apply_override takes them.
@@ -60,6 +62,12 @@ const std::vector<Spec>& specs() {
       {"shaper.robust.band", "band δ", "1", "Input shaper (ch. 5)", {}},
       {"shaper.robust.tolerance", "V_tol (band)", "1", "Input shaper (ch. 5)", {}},
       {"prediction.rotation.k_phi", "K_φ", "1", "Rotation && observer", {}},
+      {"prediction.rotation.aim_offset",
+       "aim offset [x, y]",
+       "m",
+       "Rotation && observer",
+       {},
+       true},
       {"observer.ekf.r_mk", "R_mk (noise)", "m", "Rotation && observer", {}},
   };
   return s;
@@ -83,7 +91,14 @@ QString read_value(const io::ConfigTexts& texts, const QString& key) {
       if (!n.IsMap()) return {};
       n.reset(n[part]);  // reset, not operator= (which would assign into the tree)
     }
-    return n.IsScalar() ? QString::fromStdString(n.as<std::string>()) : QString();
+    if (n.IsScalar()) return QString::fromStdString(n.as<std::string>());
+    if (!n.IsSequence()) return {};
+    QStringList items;  // a list of numbers, as "[a, b]" (rotation.aim_offset)
+    for (const auto& e : n) {
+      if (!e.IsScalar()) return {};
+      items << QString::fromStdString(e.as<std::string>());
+    }
+    return "[" + items.join(", ") + "]";
   } catch (const YAML::Exception&) {
     return {};
   }
@@ -115,6 +130,7 @@ TuningPanel::TuningPanel(io::ConfigTexts texts, QWidget* parent)
     f.label = s.label;
     f.unit = s.unit;
     f.initial = read_value(texts_, f.key);
+    if (s.optional && f.initial.isEmpty()) continue;
     const int row = grid->rowCount();
     auto* label = new QLabel(f.label, box);
     label->setToolTip(f.key);

@@ -135,6 +135,12 @@ View view_of(const runtime::Snapshot& s) {
   return v;
 }
 
+/// {"x": …, "y": …} in mm, or null when not finite.
+Json mm_or_null(const Vec2& v) {
+  if (!v.allFinite()) return nullptr;
+  return {{"x", v.x() * 1e3}, {"y", v.y() * 1e3}};
+}
+
 Json status_json(const runtime::Snapshot& s, const char* event) {
   Json j;
   j["event"] = event;
@@ -154,12 +160,22 @@ Json status_json(const runtime::Snapshot& s, const char* event) {
                        {"area", model::to_string(r.area)},
                        {"hit", r.area == r.target},
                        {"miss_mm", r.miss_distance * 1e3},
-                       {"truth", r.truth}};
+                       {"truth", r.truth},
+                       {"seen_minus_predicted_mm", mm_or_null(r.seen_minus_predicted)},
+                       {"seen_minus_target_mm", mm_or_null(r.seen_minus_target)}};
   } else {
     j["last_throw"] = nullptr;
   }
   j["throws"] = s.throws;
   j["hits"] = s.hits;
+  // The session's seen − predicted impact (runtime/seen_impact.hpp) and the aim offset in force.
+  const runtime::SessionOffset& o = s.session_offset;
+  j["session_offset"] = {{"throws", o.throws},
+                         {"landing_mm", mm_or_null(o.landing)},
+                         {"landing_standard_error_mm", mm_or_null(o.landing_se)},
+                         {"prediction_mm", mm_or_null(o.prediction)},
+                         {"prediction_standard_error_mm", mm_or_null(o.prediction_se)},
+                         {"aim_offset_mm", mm_or_null(o.aim_offset)}};
   j["params_pending"] = s.params_pending;
   j["drive_link"] = s.drive_link_ok;
   j["camera_link"] = s.camera_link_ok;

@@ -67,11 +67,16 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
   j["positioning_error_robot_mm"] =
       median_p95(s.positioning_robot_median, s.positioning_robot_p95, 1e3);
   j["seen_impact_error_mm"] = median_p95(s.seen_error_median, s.seen_error_p95, 1e3);
-  j["session_offset_mm"] = {{"x", num(s.session_offset.x(), 1e3)},
-                            {"y", num(s.session_offset.y(), 1e3)},
-                            {"x_standard_error", num(s.session_offset_se.x(), 1e3)},
-                            {"y_standard_error", num(s.session_offset_se.y(), 1e3)},
-                            {"throws", s.session_offset_throws}};
+  // The session's offsets from the seen impacts (engine_api.hpp SessionOffset), mean ± SE.
+  auto offset = [&s](const Vec2& mean, const Vec2& se) {
+    return Json{{"x", num(mean.x(), 1e3)},
+                {"y", num(mean.y(), 1e3)},
+                {"x_standard_error", num(se.x(), 1e3)},
+                {"y_standard_error", num(se.y(), 1e3)},
+                {"throws", s.seen_throws}};
+  };
+  j["landing_offset_mm"] = offset(s.landing_offset, s.landing_offset_se);
+  j["prediction_offset_mm"] = offset(s.prediction_offset, s.prediction_offset_se);
   j["release_to_detection_ms"] = median_p95(s.detection_median, s.detection_p95, 1e3);
   j["release_to_first_prediction_ms"] =
       median_p95(s.first_prediction_median, s.first_prediction_p95, 1e3);
@@ -112,6 +117,8 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
       d["seen_impact_error_mm"] = num(t.seen_impact_error, 1e3);
       d["seen_minus_predicted_mm"] = {num(t.seen_minus_predicted.x(), 1e3),
                                       num(t.seen_minus_predicted.y(), 1e3)};
+      d["seen_minus_target_mm"] = {num(t.seen_minus_target.x(), 1e3),
+                                   num(t.seen_minus_target.y(), 1e3)};
       d["setpoint_lag_mm"] = num(t.setpoint_lag, 1e3);
       d["tracking_error_mm"] = num(t.tracking_error, 1e3);
       d["frame_displacement_mm"] = num(t.frame_displacement, 1e3);

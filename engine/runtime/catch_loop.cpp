@@ -23,6 +23,7 @@ CatchLoop::CatchLoop(const config::Config& config, const CatchLoopOptions& optio
       profile_(options.profile),
       board_(config.board),
       board_params_(config.board),
+      aim_offset_(config.rotation.aim_offset),
       episodes_(config.board, config.runtime, nullptr),
       rerun_board_estimator_(config.observer.board, config.board) {
   reset(options.seed);
@@ -155,12 +156,6 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   Pose true_at_impact = Pose::Zero(), plan_at_impact = Pose::Constant(kNaN);
   Pose shaped_at_impact = Pose::Constant(kNaN);
   Pose offset_at_impact = Pose::Zero();
-  // Board coordinates of a point the cameras see at p_c on the seen board b: R^T (p_c − t).
-  auto on_seen_board = [](const tracking::BoardPose& b, const Vec3& p) -> Vec2 {
-    return (b.rotation.transpose() * (p - b.translation)).head<2>();
-  };
-  Vec2 seen_sum = Vec2::Zero(), predicted_board = Vec2::Constant(kNaN);
-  int seen_frames = 0;
   double move_start = kNaN;
   Pose move_from = Pose::Constant(kNaN);
   CatchState previous = control_.supervisor().state();
@@ -169,19 +164,6 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
     const ControlRecord& rec = step();
     const CatchState s = rec.state;
     const TrackingMessage& msg = tracking_.message();
-    const tracking::TrackerOutput& out = tracking_.output();
-    if (frame_this_cycle_ && s == CatchState::kCatching && out.impact_valid && out.board.valid()) {
-      const double z = tracking_.tracker().predictor().surface_z();
-      predicted_board =
-          on_seen_board(out.board, Vec3(out.impact.new_impact.x(), out.impact.new_impact.y(), z));
-    }
-    // After the impact, while the board holds: the stuck dart's static track and the board.
-    if (frame_this_cycle_ && stuck && s == CatchState::kHold && out.board.valid() &&
-        tracking::status_of(out) == tracking::TrackerStatus::kHandHeld &&
-        out.observer == tracking::ObserverStatus::kOk) {
-      seen_sum += on_seen_board(out.board, tracking_.tracker().model().tip(out.state));
-      ++seen_frames;
-    }
     if (frame_this_cycle_ && s == CatchState::kCatching && msg.impact_valid) {
       predictions.push_back({1e-9 * static_cast<double>(msg.capture_ns), msg.predicted_impact});
       if (msg.set_point_valid) {
@@ -241,12 +223,17 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
   r.prediction_error_150ms = r.prediction_error_final = r.prediction_error_final_robot = kNaN;
   r.positioning_error = r.setpoint_lag = r.tracking_error = kNaN;
   r.outer_loop_offset = offset_at_impact;
-  r.seen_frames = seen_frames;
-  r.seen_impact_board = seen_frames > 0 ? Vec2(seen_sum / seen_frames) : Vec2::Constant(kNaN);
-  r.predicted_impact_board = predicted_board;
-  r.seen_minus_predicted = r.seen_impact_board - predicted_board;
-  r.seen_impact_error =
-      r.impacted && seen_frames > 0 ? (r.seen_impact_board - r.outcome.impact_board).norm() : kNaN;
+  // What the cameras saw after the impact (seen_impact.hpp), the control stage's bookkeeping.
+  const SeenImpact& seen_impact = control_.seen_impact();
+  r.seen_frames = seen_impact.seen_frames();
+  r.seen_impact_board = seen_impact.seen();
+  r.predicted_impact_board = seen_impact.predicted();
+  r.seen_minus_predicted = r.seen_impact_board - r.predicted_impact_board;
+  r.seen_minus_target = r.seen_impact_board - board_.target_position(target);
+  r.aim_offset = aim_offset_;
+  r.seen_impact_error = r.impacted && r.seen_frames > 0
+                            ? (r.seen_impact_board - r.outcome.impact_board).norm()
+                            : kNaN;
   r.positioning_error_robot = kNaN;
   if (r.impacted) {
     // The cameras' frame, in which the engine predicts and plans (the robot frame unless the

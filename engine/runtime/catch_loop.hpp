@@ -76,6 +76,10 @@ struct ThrowReport {
   /// and seen − predicted: one sample of the systematic offset a session estimates [m].
   Vec2 predicted_impact_board = Vec2::Zero();
   Vec2 seen_minus_predicted = Vec2::Zero();
+  /// seen − the target point [m], and the aim offset in force (prediction.yaml
+  /// rotation.aim_offset) [m]: the session's landing offset is the mean of their difference.
+  Vec2 seen_minus_target = Vec2::Zero();
+  Vec2 aim_offset = Vec2::Zero();
   /// Its two parts at the impact (target point, in the board plane) [m]: how far the shaped
   /// set-point x_d still was from x_set (the move still under way), and how far the board was
   /// from x_d (vibration, tracking lag).
@@ -162,6 +166,7 @@ class CatchLoop {
   bool frame_this_cycle_ = false;
   io::FlightRecorder* recorder_ = nullptr;
   model::BoardParams board_params_;
+  Vec2 aim_offset_;           ///< prediction.yaml rotation.aim_offset
   EpisodeRecorder episodes_;  ///< the throw files (episode_recorder.hpp), as PacedEngine's
   std::array<io::FrameSample, kFrameRows> frame_row_{};
   std::array<std::uint32_t, kFrameRows> frame_reset_{};

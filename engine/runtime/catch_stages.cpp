@@ -43,6 +43,20 @@ const TrackingMessage& TrackingStage::process(const CameraFrame& frame,
     for (int m = 0; m < 3; ++m)
       msg_.dart_markers[static_cast<std::size_t>(m)] = y.segment<3>(3 * m);
   }
+  // On the seen board (seen_impact.hpp): R^T (p − t) of a point p the cameras see.
+  const tracking::BoardPose& b = out_.board;
+  auto on_board = [&b](const Vec3& p) -> Vec2 {
+    return (b.rotation.transpose() * (p - b.translation)).head<2>();
+  };
+  msg_.impact_on_board_valid = b.valid() && out_.impact_valid;
+  if (msg_.impact_on_board_valid) {
+    const double z = tracker_->predictor().surface_z();
+    msg_.impact_on_board =
+        on_board(Vec3(out_.impact.new_impact.x(), out_.impact.new_impact.y(), z));
+  }
+  msg_.tip_on_board_valid = b.valid() && status == tracking::TrackerStatus::kHandHeld &&
+                            out_.observer == tracking::ObserverStatus::kOk;
+  if (msg_.tip_on_board_valid) msg_.tip_on_board = on_board(tracker_->model().tip(out_.state));
   return msg_;
 }
 
@@ -273,6 +287,7 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   rec_.status = chain_.control(setpoint, m, rec_.control);
   master_.command(so.drives_on, rec_.control.torque, rec_.rx);
   request_.board_prior = ms.shaped.position;
+  seen_impact_.on_cycle(s, tracking, rec_.new_tracking);
   return rec_;
 }
 

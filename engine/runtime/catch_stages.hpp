@@ -31,6 +31,7 @@
 #include "runtime/drive_master.hpp"
 #include "runtime/log_samples.hpp"
 #include "runtime/motion_chain.hpp"
+#include "runtime/seen_impact.hpp"
 #include "tracking/tracker.hpp"
 
 namespace dartcatch::runtime {
@@ -101,6 +102,13 @@ struct TrackingMessage {
   model::DartState state = model::DartState::Zero();
   double compute_seconds = 0.0;  ///< CPU time of the newest tracker step [s]
   SeenBoard board;               ///< the board seen by the cameras
+  /// In the coordinates of this frame's board fit (board.yaml's; seen_impact.hpp) [m]: the
+  /// frame's valid impact prediction on the face plane, and the tip of a dart at rest (a
+  /// static track: in the hand, or stuck in the board). Each false without a board fit.
+  bool impact_on_board_valid = false;
+  Vec2 impact_on_board = Vec2::Zero();
+  bool tip_on_board_valid = false;
+  Vec2 tip_on_board = Vec2::Zero();
 
   /// The message after the tracker's output `out` for a frame — the one definition, for the
   /// tracking stage and for the motion re-run of a log's rows (replay/motion_replay.hpp). Keeps
@@ -184,6 +192,8 @@ class ControlStage {
   [[nodiscard]] motion::InputShaper& shaper() { return chain_.shaper(); }
   [[nodiscard]] const Pose& home() const { return home_; }
   [[nodiscard]] const BoardOuterLoop& outer_loop() const { return outer_; }
+  /// The episode's predicted and seen impact on the seen board (seen_impact.hpp).
+  [[nodiscard]] const SeenImpact& seen_impact() const { return seen_impact_; }
   /// Stages the prepared motion limits, jerk filter and shaper: each takes them over at its
   /// next rest (TrajectoryGenerator::stage, InputShaper::stage); the shaper filter staged before
   /// goes back into `tuning`. Real-time safe; call in a safe state (no motion planned).
@@ -199,6 +209,7 @@ class ControlStage {
 
   MotionChain chain_;     ///< OTG → input shaper → PD+ (motion_chain.hpp)
   BoardOuterLoop outer_;  ///< the board seen by the cameras (board_loop.hpp)
+  SeenImpact seen_impact_;
   std::uint64_t last_board_fits_ = 0;
   CatchSupervisor supervisor_;
   DriveMaster master_;

@@ -124,6 +124,7 @@ void CatchSupervisor::set_reason(FaultReason f, const char* text, int axis) {
 
 void CatchSupervisor::raise(FaultReason f, const char* text, int axis) {
   if (out_.state == CatchState::kFault) return;  // the first reason is kept
+  rearm_ = false;
   set_reason(f, text, axis);
   begin_stop();
   enter(CatchState::kFault, now_);
@@ -199,7 +200,9 @@ CommandResult::Kind CatchSupervisor::command(OperatorCommand c, const model::Tar
         *why = "arm: not one of the 82 target areas";
         return K::kRefused;
       }
-      if (s == CatchState::kArmed || s == CatchState::kTracking) {  // change the target
+      // Change the target: while armed, or for the re-arm at home of a stay-armed turn.
+      if (s == CatchState::kArmed || s == CatchState::kTracking ||
+          (s == CatchState::kReturning && rearm_ && stay_armed_)) {
         target_ = target;
         target_set_ = true;
         return K::kAccepted;
@@ -221,7 +224,12 @@ CommandResult::Kind CatchSupervisor::command(OperatorCommand c, const model::Tar
       }
       if (s == CatchState::kCatching || s == CatchState::kHold) {
         pending_tracker_reset_ = true;
+        rearm_ = false;
         enter(CatchState::kReturning, now_);
+        return K::kAccepted;
+      }
+      if (s == CatchState::kReturning && rearm_) {  // stay armed: not again at home
+        rearm_ = false;
         return K::kAccepted;
       }
       *why = "disarm: not armed";
@@ -330,6 +338,7 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
       if (t - entered_ >= params_.hold_time) {
         out_.throw_finished = true;
         pending_tracker_reset_ = true;
+        rearm_ = true;
         enter(CatchState::kReturning, t);
       }
       break;
@@ -337,7 +346,11 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
       out_.target = params_.home;
       if (in.setpoint_at_rest &&
           (in.pose.head<2>() - params_.home.head<2>()).norm() < params_.home_tolerance) {
-        enter(CatchState::kReady, t);
+        // Stay armed: the next dart of the turn, at the same target unless re-armed meanwhile.
+        const bool again = rearm_ && stay_armed_ && target_set_;
+        rearm_ = false;
+        if (again) pending_tracker_reset_ = true;
+        enter(again ? CatchState::kArmed : CatchState::kReady, t);
       }
       break;
     case CatchState::kFault:

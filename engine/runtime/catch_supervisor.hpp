@@ -121,6 +121,13 @@ class CatchSupervisor {
   [[nodiscard]] const CatchParams& params() const { return params_; }
   /// Forces a state (tests and Monte-Carlo episodes that start at ready with drives on).
   void force_state(CatchState s);
+  /// Stay armed (issue 19 item 4, a turn of three darts): a throw that ends normally (hold →
+  /// returning) arms the same target again once the board is home, instead of waiting in
+  /// ready; an arm while armed, or while returning to be armed again, changes the target. A
+  /// disarm, a fault or turning it off ends it.
+  /// Real-time safe.
+  void set_stay_armed(bool on) { stay_armed_ = on; }
+  [[nodiscard]] bool stay_armed() const { return stay_armed_; }
 
  private:
   void enter(CatchState s, double t);
@@ -144,6 +151,8 @@ class CatchSupervisor {
   StopPhase stop_phase_ = StopPhase::kNone;
   double stop_began_ = 0.0;  ///< [s]
   bool shutdown_ = false;    ///< the stop ends in kDisabled (engine shutdown)
+  bool stay_armed_ = false;
+  bool rearm_ = false;  ///< returning after a throw that ended normally (not a disarm)
   // Commands latched until the next step().
   bool pending_stop_ = false;
   bool pending_clear_ = false;

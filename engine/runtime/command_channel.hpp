@@ -20,6 +20,7 @@ struct EngineCommand {
     kOperator,   ///< `op` (with `target` for an arm) to the state machine
     kThrowNow,   ///< the simulated player throws
     kAutoThrow,  ///< the simulated player's automatic throws on (`flag`) every `value` s, or off
+    kStayArmed,  ///< CatchSupervisor::set_stay_armed(`flag`)
   };
   std::uint64_t id = 0;  ///< set by CommandChannel::submit
   Kind kind = Kind::kOperator;

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -92,6 +93,32 @@ struct ThrowResult {
   double release_to_first_prediction = 0.0;  ///< [s]
   double release_to_settled = 0.0;           ///< board at rest [s]
   double release_to_impact = 0.0;            ///< [s]
+  /// What the cameras saw (seen_impact.hpp), on the seen board [m]: the last valid prediction
+  /// and the stuck dart's tip over the hold (`seen_frames` frames; NaN when none); seen −
+  /// predicted (the prediction's error; NaN unless both exist) and seen − the target point
+  /// (where the dart landed against the target), with the aim offset in force at the throw.
+  Vec2 predicted_impact_board = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec2 seen_impact_board = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  int seen_frames = 0;
+  Vec2 seen_minus_predicted = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec2 seen_minus_target = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec2 aim_offset = Vec2::Zero();
+};
+
+/// The session's systematic offsets from the seen impacts (seen_impact.hpp), board coordinates
+/// [m], each a mean over the throws with its standard error (NaN without throws; the error
+/// below two):
+///   - `landing`: seen − target point − the aim offset in force at each throw — where the darts
+///     land against the target without an aim offset: *Apply* sets rotation.aim_offset to
+///     −landing, and the darts then land about landing + aim_offset from the target;
+///   - `prediction`: seen − predicted, the prediction's own bias (a diagnostic).
+struct SessionOffset {
+  int throws = 0;  ///< throws with a seen impact (and a prediction, for `prediction`)
+  Vec2 landing = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec2 landing_se = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec2 prediction = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec2 prediction_se = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec2 aim_offset = Vec2::Zero();  ///< prediction.yaml rotation.aim_offset in force
 };
 
 /// Everything the front end shows, published by the control thread (≈ 60–250 Hz). Trivially
@@ -140,6 +167,7 @@ struct Snapshot {
   ThrowResult last_throw;
   int throws = 0;  ///< throws completed in this session
   int hits = 0;    ///< … that hit the chosen area
+  SessionOffset session_offset;
 
   // Health.
   double control_rate = 0.0;    ///< measured [Hz]
@@ -161,6 +189,7 @@ struct Snapshot {
   std::uint64_t frames_unlogged = 0;
   bool params_pending = false;  ///< a tuning change waits for a safe state
   bool auto_throw = false;
+  bool stay_armed = false;  ///< Engine::set_stay_armed
 };
 
 /// Snapshot::predicted_path: the flight path ahead of an airborne dart from the estimate ẑ, the
@@ -235,6 +264,10 @@ class Engine {
   virtual CommandResult disable() = 0;  ///< → disabled (from ready / fault)
   virtual CommandResult arm(const model::TargetArea& target) = 0;  ///< ready → armed
   virtual CommandResult disarm() = 0;                              ///< armed/tracking → ready
+  /// A turn of darts (issue 19): after a throw that ended normally the board is armed again at
+  /// home, same target (arm() while armed changes it); a disarm or a fault ends it
+  /// (CatchSupervisor::set_stay_armed). Never refused.
+  virtual CommandResult set_stay_armed(bool on) = 0;
   /// Any state → fault "emergency stop", a category-1 stop: from a state with the drives
   /// enabled the board decelerates, then the drives are disabled; from disabled nothing is
   /// enabled. Wait-free (an atomic flag the control cycle reads), never refused, any thread.

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "runtime/seen_impact.hpp"
+
 namespace dartcatch::runtime {
 
 std::uint64_t throw_seed(std::uint64_t seed, int index) {
@@ -120,25 +122,19 @@ MonteCarloSummary summarise(const std::vector<ThrowReport>& reports) {
   s.positioning_robot_median = percentile(pos_robot, 0.5);
   s.positioning_robot_p95 = percentile(pos_robot, 0.95);
   std::vector<double> seen;
-  Vec2 sum = Vec2::Zero(), sq = Vec2::Zero();
+  OffsetEstimate landing, prediction;
   for (const ThrowReport& r : reports) {
     seen.push_back(r.seen_impact_error);
-    if (!r.seen_minus_predicted.allFinite()) continue;
-    sum += r.seen_minus_predicted;
-    sq += r.seen_minus_predicted.cwiseProduct(r.seen_minus_predicted);
-    ++s.session_offset_throws;
+    landing.add(r.seen_minus_target - r.aim_offset);
+    prediction.add(r.seen_minus_predicted);
   }
   s.seen_error_median = percentile(seen, 0.5);
   s.seen_error_p95 = percentile(seen, 0.95);
-  const int n = s.session_offset_throws;
-  s.session_offset =
-      n > 0 ? Vec2(sum / n) : Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
-  if (n > 1) {
-    const Vec2 var = (sq - n * s.session_offset.cwiseProduct(s.session_offset)) / (n - 1);
-    s.session_offset_se = (var.cwiseMax(0.0) / n).cwiseSqrt();
-  } else {
-    s.session_offset_se = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
-  }
+  s.seen_throws = landing.count();
+  s.landing_offset = landing.mean();
+  s.landing_offset_se = landing.standard_error();
+  s.prediction_offset = prediction.mean();
+  s.prediction_offset_se = prediction.standard_error();
   s.detection_median = percentile(det, 0.5);
   s.detection_p95 = percentile(det, 0.95);
   s.first_prediction_median = percentile(first, 0.5);

@@ -52,11 +52,13 @@ struct MonteCarloSummary {
   double positioning_median = 0.0, positioning_p95 = 0.0;                        ///< [m]
   double positioning_robot_median = 0.0, positioning_robot_p95 = 0.0;            ///< [m]
   /// What the cameras saw after the impact (ThrowReport::seen_impact_board): its error against
-  /// the truth [m], and the session's systematic offset — the mean of seen − predicted over the
-  /// throws that have both, with its standard error [m].
+  /// the truth [m], and the session's systematic offsets with their standard errors [m]
+  /// (engine_api.hpp SessionOffset): landing = seen − target − aim offset, prediction = seen −
+  /// predicted; the throws with a seen impact.
   double seen_error_median = 0.0, seen_error_p95 = 0.0;
-  Vec2 session_offset = Vec2::Zero(), session_offset_se = Vec2::Zero();
-  int session_offset_throws = 0;
+  Vec2 landing_offset = Vec2::Zero(), landing_offset_se = Vec2::Zero();
+  Vec2 prediction_offset = Vec2::Zero(), prediction_offset_se = Vec2::Zero();
+  int seen_throws = 0;
   double detection_median = 0.0, detection_p95 = 0.0;                ///< [s]
   double first_prediction_median = 0.0, first_prediction_p95 = 0.0;  ///< [s]
   double settled_median = 0.0, settled_p95 = 0.0;                    ///< [s]

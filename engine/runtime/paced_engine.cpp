@@ -62,6 +62,7 @@ class PacedEngine final : public Engine {
         board_(config_.board),
         path_model_(config_.dart),
         operator_timeout_ns_(std::llround(config_.runtime.watchdog.operator_timeout * 1e9)) {
+    score_.set_aim_offset(config_.rotation.aim_offset);
     const double rate = 1.0 / config_.controller.sample_time;
     telemetry_every_ = std::max(1L, std::lround(rate / config_.runtime.telemetry_rate));
     snapshot_every_ = std::max(1L, std::lround(rate / config_.runtime.snapshot_rate));
@@ -157,6 +158,9 @@ class PacedEngine final : public Engine {
   }
   void heartbeat() override { heartbeat_ns_.store(monotonic_ns(), std::memory_order_relaxed); }
   CommandResult reset_fault() override { return op(OperatorCommand::kResetFault); }
+  CommandResult set_stay_armed(bool on) override {
+    return submit({.kind = EngineCommand::Kind::kStayArmed, .flag = on});
+  }
   CommandResult throw_now() override {
     if (!info_.simulated) return no_player();
     return submit({.kind = EngineCommand::Kind::kThrowNow});
@@ -298,6 +302,7 @@ class PacedEngine final : public Engine {
     const bool allowed = !has_deferred_ && is_safe_state(control_.supervisor().state());
     if (PreparedTuning* p = tuning_.take(allowed)) {
       control_.apply_tuning(*p);
+      score_.set_aim_offset(p->config.rotation.aim_offset);
       tuning_.to_tracker(p);
     }
   }
@@ -322,6 +327,10 @@ class PacedEngine final : public Engine {
         commands_.answer(c.id, k, why);
         return;
       }
+      case EngineCommand::Kind::kStayArmed:
+        control_.supervisor().set_stay_armed(c.flag);
+        commands_.answer(c.id, CommandResult::Kind::kAccepted, "");
+        return;
       case EngineCommand::Kind::kAutoThrow:
         auto_throw_ = c.flag;
         if (c.flag) auto_period_ = c.value;
@@ -407,7 +416,8 @@ class PacedEngine final : public Engine {
   void end_episode(const ControlRecord& rec) {
     const BackendOutcome b = backend_->outcome();
     if (!b.known && episodes_->impact_seen()) {
-      score_.score_estimate(episodes_->target(), episodes_->estimated_impact_board());
+      score_.score_estimate(episodes_->target(), episodes_->estimated_impact_board(),
+                            control_.seen_impact());
     }
     const EpisodeOutcome o{b.known,        b.impacted,    b.area,
                            b.impact_board, b.impact_time, b.release_time};
@@ -419,7 +429,7 @@ class PacedEngine final : public Engine {
     const BackendOutcome o = backend_->outcome();
     const double settled = episodes_->settled_time(
         o.impacted ? o.impact_time : std::numeric_limits<double>::infinity());
-    score_.score_truth(o, control_.supervisor().timing(), settled);
+    score_.score_truth(o, control_.supervisor().timing(), settled, control_.seen_impact());
   }
 
   void auto_throw(const ControlRecord& rec, const PlayerStatus& player, double t) {
@@ -465,6 +475,7 @@ class PacedEngine final : public Engine {
     s.last_throw = score_.last();
     s.throws = score_.throws();
     s.hits = score_.hits();
+    s.session_offset = score_.session_offset();
     health_.fill(s, now_ns, control_thread_, cycle_ % (snapshot_every_ * 30) == 0);  // ≈ 4 Hz
     s.drive_link_ok = drive_link_ok_;
     s.camera_link_ok = backend_->camera_link_ok();
@@ -472,6 +483,7 @@ class PacedEngine final : public Engine {
     s.frames_unlogged = frames_dropped_.load(std::memory_order_relaxed);
     s.params_pending = tuning_.pending();
     s.auto_throw = auto_throw_;
+    s.stay_armed = control_.supervisor().stay_armed();
     snapshots_.commit();
   }
 

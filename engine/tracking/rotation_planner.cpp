@@ -18,6 +18,9 @@ RotationPlannerParams parse_rotation_planner_params(const ConfigNode& node) {
   p.r_min = node.number("r_min", 0.0, 0.5, "m");
   p.phi_max = node.number("phi_max", 0.0, 3.2, "rad");
   p.radius_margin = node.number("radius_margin", 0.0, 0.1, "m");
+  // Optional: configurations (and throw logs) from before the seen impact have none.
+  p.aim_offset =
+      node.has("aim_offset") ? Vec2(node.vector<2>("aim_offset", -0.01, 0.01, "m")) : Vec2::Zero();
   node.reject_unknown_keys();
   return p;
 }
@@ -50,7 +53,12 @@ PlanStatus RotationPlanner::plan(const PlanInput& in, PlanOutput& out) {
   // Eq. 6.49b: the polar angle of the impact, held while the impact is near the origin.
   if (rp.squaredNorm() > params_.r_min * params_.r_min) phi_p_ = std::atan2(-rp.x(), rp.y());
 
-  const model::TargetPoint t = board_.target_point(in.target);
+  model::TargetPoint t = board_.target_point(in.target);
+  if (!params_.aim_offset.isZero()) {
+    const Vec2 b = t.r * direction(t.phi) + params_.aim_offset;
+    t.r = b.norm();
+    t.phi = std::atan2(-b.x(), b.y());
+  }
   const bool centre =
       in.target.ring == model::Ring::kBull || in.target.ring == model::Ring::kOuterBull;
   // Eq. 6.49a (difference wrapped, see header); bulls: pure translation.

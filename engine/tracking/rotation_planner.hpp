@@ -14,6 +14,9 @@
 // Deviation from the printed Eq. 6.49a: φ_p − φ_t is wrapped to (−π, π], so the board never turns
 // the long way round (e.g. φ_p = 170°, φ_t = −170° asks for 20°, not 340°).
 //
+// Aim offset (rotation.aim_offset, board coordinates): the board point b put onto the impact
+// is the target point plus the offset, (r_t, φ_t) its polar form; zero leaves the target point.
+//
 // Workspace: x_set is never sent out of range. If |φ_set| > phi_max (rotation.phi_max, at most
 // robot.yaml's workspace.phi_max) it is clipped and r_set is
 // recomputed with the clipped angle (Eq. 6.50), so the target still lands on the impact point if
@@ -43,6 +46,10 @@ struct RotationPlannerParams {
   /// generator's overshoot after a large jump (≤ 2.4 mm, docs/trajectory-generator.md) never
   /// carries the set-point out of the workspace (the controller would stop the robot).
   double radius_margin;
+  /// [m] board coordinates (x right, y up from the bull): the point aimed at is the target
+  /// point plus this — the operator's correction of a systematic offset between the predicted
+  /// and the seen impact (runtime/seen_impact.hpp). Optional in the file, default [0, 0].
+  Vec2 aim_offset = Vec2::Zero();
 };
 
 /// Reads the `rotation` section of resources/config/prediction.yaml.

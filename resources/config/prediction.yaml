@@ -16,3 +16,5 @@ rotation:
                             # verified wrench-feasible range |φ| ≤ 30°; beyond it cables go slack
   radius_margin: 0.005      # set-points stay this far inside robot.yaml's workspace radius [m], so
                             # the OTG's overshoot (≤ 2.4 mm) never leaves the workspace
+  aim_offset: [0.0, 0.0]    # added to the target point, board coordinates [m] (|·| ≤ 0.01; optional):
+                            # the window's "Apply" of the session's seen − predicted offset

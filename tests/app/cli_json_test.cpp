@@ -81,7 +81,8 @@ void expect_simulate_summary(const Json& j) {
                               "positioning_error_mm",
                               "positioning_error_robot_mm",
                               "seen_impact_error_mm",
-                              "session_offset_mm",
+                              "landing_offset_mm",
+                              "prediction_offset_mm",
                               "release_to_detection_ms",
                               "release_to_first_prediction_ms",
                               "release_to_settled_ms",
@@ -106,8 +107,10 @@ void expect_simulate_summary(const Json& j) {
   expect_numbers(j, {"hit_rate", "wall_time_s", "min_planned_force_n", "min_plant_force_n"},
                  "simulate");
   EXPECT_TRUE(j["outer_loop"].is_boolean());
-  EXPECT_EQ(keys_of(j["session_offset_mm"]),
-            (Keys{"x", "y", "x_standard_error", "y_standard_error", "throws"}));
+  for (const char* k : {"landing_offset_mm", "prediction_offset_mm"}) {
+    EXPECT_EQ(keys_of(j[k]), (Keys{"x", "y", "x_standard_error", "y_standard_error", "throws"}))
+        << k;
+  }
   EXPECT_EQ(keys_of(j["seen_impact_error_mm"]), kMedianP95);
   EXPECT_EQ(keys_of(j["miss_mm"]), (Keys{"median", "p95", "max"}));
   expect_numbers(j["miss_mm"], {"median", "p95", "max"}, "miss_mm");
@@ -151,6 +154,7 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
                                 "seen_impact_board_mm",
                                 "seen_impact_error_mm",
                                 "seen_minus_predicted_mm",
+                                "seen_minus_target_mm",
                                 "setpoint_lag_mm",
                                 "tracking_error_mm",
                                 "frame_displacement_mm",

@@ -49,8 +49,12 @@ class FakeEngine : public runtime::Engine {
                       runtime::CatchState::kDisabled);
   }
   runtime::CommandResult arm(const model::TargetArea& t) override {
-    auto r = transition("arm " + model::to_string(t), {runtime::CatchState::kReady},
-                        runtime::CatchState::kArmed);
+    // As the state machine: from ready, or while armed or tracking a change of target.
+    auto r = transition(
+        "arm " + model::to_string(t),
+        {runtime::CatchState::kReady, runtime::CatchState::kArmed, runtime::CatchState::kTracking},
+        snap.state == runtime::CatchState::kTracking ? runtime::CatchState::kTracking
+                                                     : runtime::CatchState::kArmed);
     if (r.ok()) {
       snap.target_set = true;
       snap.target = t;
@@ -62,6 +66,11 @@ class FakeEngine : public runtime::Engine {
                         runtime::CatchState::kReady);
     if (r.ok()) snap.target_set = false;
     return r;
+  }
+  runtime::CommandResult set_stay_armed(bool on) override {
+    commands.push_back(std::string("stay_armed ") + (on ? "on" : "off"));
+    snap.stay_armed = on;
+    return {};
   }
   void heartbeat() override { ++heartbeats; }
   runtime::CommandResult emergency_stop() override {

@@ -22,7 +22,9 @@
 #include "ui/board_views.hpp"
 #include "ui/main_window.hpp"
 #include "ui/plot_panel.hpp"
+#include "ui/seen_impact_panel.hpp"
 #include "ui/target_picker.hpp"
+#include "ui/turn_panel.hpp"
 #include "ui_test.hpp"
 
 using dartcatch::model::Ring;
@@ -47,27 +49,34 @@ QPushButton* button(const QWidget* w, const QString& text) {
   return nullptr;
 }
 
+/// The window on a started simulated engine of seed kSeed (throw logs into `log_folder` unless
+/// empty), 1600 × 980, shown and activated.
+std::unique_ptr<dartcatch::ui::MainWindow> sim_window(const std::string& log_folder) {
+  dartcatch::runtime::SimulatedEngineOptions options;
+  options.seed = kSeed;
+  options.log_folder = log_folder;
+  options.config_texts =
+      dartcatch::config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+  auto engine = dartcatch::runtime::make_simulated_engine(loaded_machine_config(), options);
+  engine->start();
+  auto window =
+      std::make_unique<dartcatch::ui::MainWindow>(std::move(engine), options.config_texts);
+  window->resize(1600, 980);
+  window->show();
+  window->activateWindow();
+  return window;
+}
+
 class SimEngineTest : public QObject {
   Q_OBJECT
 
  private slots:
   void armingAndThrowingInTheSimulatorEndsInAHitShownInTheWindow() {
     QTemporaryDir logs;
-    dartcatch::runtime::SimulatedEngineOptions options;
-    options.seed = kSeed;
-    options.log_folder = logs.path().toStdString();
-    options.config_texts =
-        dartcatch::config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
-    auto engine = dartcatch::runtime::make_simulated_engine(loaded_machine_config(), options);
-    engine->start();
-    auto texts =
-        dartcatch::config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
-    dartcatch::ui::MainWindow window(std::move(engine), std::move(texts));
-    window.resize(1600, 980);
-    window.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&window));
-    window.activateWindow();  // the keyboard focus: the operator's window is the active one
-    QVERIFY(QTest::qWaitForWindowActive(&window));
+    const auto w = sim_window(logs.path().toStdString());
+    dartcatch::ui::MainWindow& window = *w;
+    // The keyboard focus: the operator's window is the active one.
+    QVERIFY(QTest::qWaitForWindowExposed(&window) && QTest::qWaitForWindowActive(&window));
     QVERIFY(window.engine().info().simulated);
 
     // The simulated engine enables its drives at start: READY within a few seconds.
@@ -127,6 +136,21 @@ class SimEngineTest : public QObject {
     QVERIFY2(window.logText().contains("throw #1: target T20, hit T20"),
              qPrintable(window.logText()));
     QCOMPARE(window.stateText() == "FAULT", false);
+    // What the cameras saw of the stuck dart (issue 17 item 3): the real engine's seen impact,
+    // on the board, next to its prediction, and the session offset from this one throw.
+    QVERIFY2(result.seen_frames > 0 && result.seen_minus_predicted.allFinite(),
+             qPrintable(QString("seen frames %1").arg(result.seen_frames)));
+    QVERIFY2(result.seen_minus_predicted.norm() < 0.002,  // the engine sees its own catch
+             qPrintable(
+                 QString("seen − predicted %1 mm").arg(result.seen_minus_predicted.norm() * 1e3)));
+    auto* seen = window.seenImpact();
+    QTRY_VERIFY_WITH_TIMEOUT(seen->lastText().contains("#1") && seen->lastText().contains("seen"),
+                             2000);
+    QVERIFY2(seen->sessionText().contains("over 1 throw"), qPrintable(seen->sessionText()));
+    QCOMPARE(seen->scatter()->pointCount(), std::size_t(1));
+    QVERIFY(!seen->applyButton()->isEnabled());  // one throw is not a session offset
+    std::printf("seen impact: %s | %s\n", qPrintable(seen->lastText()),
+                qPrintable(seen->sessionText()));
     // … and logged: the episode's throw file, with the simulation's outcome.
     const std::filesystem::path file = logs.filePath("throw_0001.h5").toStdString();
     QTRY_VERIFY_WITH_TIMEOUT(
@@ -157,6 +181,69 @@ class SimEngineTest : public QObject {
       const QImage img = plots->grab().toImage();
       QVERIFY(img.save(dartcatch::ui_test::artifact_path(QString("plots_sim_%1").arg(chart))));
     }
+  }
+
+  /// Issue 19: "a checkout turn runs in the window end to end". 170 on the turn panel, Play,
+  /// then T for each dart, as the operator does: the window arms each dart's target with the
+  /// engine's stay-armed on, the simulated player throws at it, the panel keeps the score. Each
+  /// throw is checked against the target the panel had planned for it when it was thrown (a
+  /// dart the catch misses re-plans the rest of the turn: then a 170 is not checked out, and
+  /// the test says so instead of failing).
+  void aCheckoutTurnRunsInTheWindowEndToEnd() {
+    const auto w = sim_window({});
+    dartcatch::ui::MainWindow& window = *w;
+    QVERIFY(QTest::qWaitForWindowExposed(&window) && QTest::qWaitForWindowActive(&window));
+    QTRY_VERIFY2_WITH_TIMEOUT(window.stateText() == "READY",
+                              qPrintable(window.stateText() + ": " + window.reasonText()), 20000);
+    auto* turn = window.findChild<dartcatch::ui::TurnPanel*>();
+    QVERIFY(turn);
+    turn->setRemaining(170);
+    QVERIFY2(turn->proposalText().contains("T20 T20 BULL"), qPrintable(turn->proposalText()));
+    QTRY_VERIFY_WITH_TIMEOUT(turn->playButton()->isEnabled(), 2000);
+    QTest::mouseClick(turn->playButton(), Qt::LeftButton);
+    QVERIFY(turn->active());
+    int hits = 0;
+    for (int dart = 1; turn->active(); ++dart) {
+      QVERIFY(dart <= 3);
+      const TargetArea planned = *turn->nextTarget();
+      // Armed on this dart's target (the engine re-arms at home, the window retargets).
+      QTRY_VERIFY2_WITH_TIMEOUT(
+          window.lastSnapshot().state == CatchState::kArmed &&
+              window.lastSnapshot().target == planned && window.lastSnapshot().stay_armed,
+          qPrintable(window.stateText() + " " + window.logText().right(400)), 20000);
+      const int before = window.lastSnapshot().throws;
+      // T, again while the player still pulls the last dart out of the board (refused: "still
+      // in the board"), for at most 10 s.
+      QElapsedTimer since;
+      since.start();
+      while (true) {
+        const int refused_before = window.logText().count("throw refused");
+        QTest::keyClick(&window, Qt::Key_T);
+        if (window.logText().count("throw refused") == refused_before) break;
+        QVERIFY2(since.elapsed() < 10000, qPrintable(window.logText().right(600)));
+        QTest::qWait(300);
+      }
+      QTRY_VERIFY_WITH_TIMEOUT(window.lastSnapshot().throws > before, 20000);
+      const auto& r = window.lastSnapshot().last_throw;
+      QVERIFY(r.armed);
+      QVERIFY2(r.target == planned, dartcatch::model::to_string(r.target).c_str());
+      hits += r.area == planned ? 1 : 0;
+      std::printf("turn dart %d: planned %s, hit %s\n", dart,
+                  dartcatch::model::to_string(planned).c_str(),
+                  dartcatch::model::to_string(r.area).c_str());
+      QTRY_VERIFY_WITH_TIMEOUT(turn->resultText().contains(QString("dart %1:").arg(dart)), 2000);
+    }
+    std::printf("turn: %s\n", qPrintable(turn->resultText()));
+    if (hits == 3) {
+      QVERIFY2(turn->resultText().contains("CHECKED OUT 170"), qPrintable(turn->resultText()));
+    } else {
+      std::printf("a dart missed its area (%d of 3 hit): the turn was re-planned\n", hits);
+    }
+    // The turn is over: stay armed off, the board not armed for a fourth dart.
+    QTRY_VERIFY_WITH_TIMEOUT(!window.lastSnapshot().stay_armed, 5000);
+    QTRY_VERIFY_WITH_TIMEOUT(window.lastSnapshot().state == CatchState::kReady, 20000);
+    QVERIFY(dartcatch::ui::grab_with_3d_views(&window).save(
+        dartcatch::ui_test::artifact_path("main_window_sim_turn")));
   }
 
   /// The application's own factory (make_robot_engine) against a camera server that does not

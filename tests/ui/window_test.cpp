@@ -15,12 +15,15 @@
 #include <cmath>
 
 #include "fake_engine.hpp"
+#include "model/checkout.hpp"
 #include "ui/board_view_3d.hpp"
 #include "ui/dialogs.hpp"
 #include "ui/main_window.hpp"
 #include "ui/plot_panel.hpp"
+#include "ui/seen_impact_panel.hpp"
 #include "ui/target_picker.hpp"
 #include "ui/tuning_panel.hpp"
+#include "ui/turn_panel.hpp"
 #include "ui_test.hpp"
 
 using dartcatch::model::Ring;
@@ -330,6 +333,145 @@ class WindowTest : public QObject {
     auto* pending = f.window->findChild<QLabel*>("status_pending");
     QVERIFY(pending && pending->text().contains("PENDING"));
     QVERIFY(f.engine->pending_.shaper.type == dartcatch::motion::ShaperType::kZvd);
+  }
+
+  void seenImpactIsShownPerThrowAndItsSessionOffsetApplied() {
+    // Issue 17 item 3: each throw's predicted and seen impact, the session offset with its
+    // standard error, and Apply: the aim offset −mean through the live tuning.
+    Fixture f;
+    auto* seen = f.window->seenImpact();
+    QVERIFY(seen);
+    QVERIFY(seen->sessionText().contains("no throw with a seen impact"));
+    QVERIFY(!seen->lastText().contains("#"));
+    QPushButton* apply = seen->applyButton();
+    QVERIFY(!apply->isEnabled());
+    dartcatch::runtime::Snapshot& snap = f.engine->snap;
+    const dartcatch::Vec2 d[3] = {{0.0003, -0.0001}, {0.0001, -0.0001}, {0.0002, -0.0004}};
+    for (int i = 0; i < 3; ++i) {
+      snap.throws = snap.hits = i + 1;
+      auto& t = snap.last_throw;
+      t.valid = true;
+      t.index = i + 1;
+      t.target = t.area = TargetArea{Ring::kTriple, 20};
+      t.predicted_impact_board = dartcatch::Vec2(0.0, 0.103);
+      t.seen_impact_board = t.predicted_impact_board + d[i];
+      t.seen_minus_predicted = d[i];
+      t.seen_minus_target = d[i];
+      t.seen_frames = 120;
+      snap.session_offset.throws = i + 1;
+      snap.session_offset.landing = dartcatch::Vec2(0.0002, -0.0002);  // what the engine says
+      snap.session_offset.landing_se = dartcatch::Vec2(0.0000577, 0.0001);
+      snap.session_offset.prediction = dartcatch::Vec2(0.0001, 0.0);
+      snap.session_offset.prediction_se = dartcatch::Vec2(0.00005, 0.00005);
+      f.window->tick();
+      QVERIFY2(seen->lastText().contains(QString("#%1").arg(i + 1)), qPrintable(seen->lastText()));
+      QCOMPARE(apply->isEnabled(), i + 1 >= dartcatch::ui::SeenImpactPanel::kMinThrows);
+    }
+    QCOMPARE(seen->scatter()->pointCount(), std::size_t(3));
+    QVERIFY2(seen->lastText().contains("seen (0.20, 102.60)"), qPrintable(seen->lastText()));
+    QVERIFY2(seen->lastText().contains("(0.20, -0.40)"), qPrintable(seen->lastText()));
+    QVERIFY2(seen->sessionText().contains("landing offset <b>(0.20, -0.20)</b>") &&
+                 seen->sessionText().contains("over 3 throws") &&
+                 seen->sessionText().contains("(seen − predicted) <b>(0.10, 0.00)</b>"),
+             qPrintable(seen->sessionText()));
+    QVERIFY(f.window->lastThrowText().contains("seen − predicted (0.20, -0.40) mm"));
+    QVERIFY(f.window->logText().contains("seen − predicted (0.20, -0.40) mm"));
+    // Apply: the tuning the engine receives aims at −mean, the rest of it unchanged.
+    const double k_phi = f.engine->config().rotation.k_phi;
+    QTest::mouseClick(apply, Qt::LeftButton);
+    QVERIFY(f.sent("apply_tuning"));
+    QVERIFY(f.engine->config().rotation.aim_offset.isApprox(dartcatch::Vec2(-0.0002, 0.0002)));
+    QCOMPARE(f.engine->config().rotation.k_phi, k_phi);
+    QCOMPARE(f.window->tuning()->value("prediction.rotation.aim_offset"),
+             QString("[-0.0002, 0.0002]"));
+    QVERIFY2(f.window->logText().contains("aim offset [-0.0002, 0.0002] m"),
+             qPrintable(f.window->logText()));
+    // The engine reports the aim in force; the panel says where the darts now land.
+    snap.session_offset.aim_offset = dartcatch::Vec2(-0.0002, 0.0002);
+    f.window->tick();
+    QVERIFY2(seen->sessionText().contains("aim offset in force (-0.20, 0.20)") &&
+                 seen->sessionText().contains("land ≈ (0.00, 0.00) mm"),
+             qPrintable(seen->sessionText()));
+    // An offset beyond the key's range is refused with the parser's message; nothing is sent.
+    f.engine->commands.clear();
+    snap.session_offset.landing = dartcatch::Vec2(0.05, 0.0);
+    f.window->tick();
+    QTest::mouseClick(apply, Qt::LeftButton);
+    QVERIFY(!f.sent("apply_tuning"));
+    QVERIFY2(f.window->logText().contains("refused"), qPrintable(f.window->logText()));
+  }
+
+  void checkoutTurnsArmEachDartAndKeepTheScore() {
+    // Issue 19 item 4: 170 → T20 T20 BULL, 121 and 40, each dart armed by the window with the
+    // engine's stay-armed on; the fake engine's throws hit the armed target.
+    Fixture f;
+    auto* turn = f.window->findChild<dartcatch::ui::TurnPanel*>();
+    QVERIFY(turn);
+    f.window->enableDrives();
+    f.window->tick();
+    QVERIFY(turn->playButton()->isEnabled());
+    auto play = [&](int remaining, const QString& proposal, int darts) {
+      turn->setRemaining(remaining);
+      QVERIFY2(turn->proposalText().contains(proposal), qPrintable(turn->proposalText()));
+      QTest::mouseClick(turn->playButton(), Qt::LeftButton);
+      QVERIFY(turn->active());
+      const QStringList planned = proposal.split(' ');
+      for (int d = 0; d < darts; ++d) {
+        f.engine->snap.time += 1.0;  // the window arms at most twice a second
+        f.window->tick();
+        QVERIFY(f.sent("stay_armed on"));
+        QCOMPARE(f.engine->snap.state, dartcatch::runtime::CatchState::kArmed);
+        QCOMPARE(QString::fromStdString(dartcatch::model::to_string(f.engine->snap.target)),
+                 planned[d]);
+        QVERIFY(f.engine->throw_now().ok());
+        f.window->tick();
+      }
+      QVERIFY2(!turn->active(), qPrintable(turn->resultText()));
+      QVERIFY(f.sent("stay_armed off"));
+    };
+    play(170, "T20 T20 BULL", 3);
+    QVERIFY2(turn->resultText().contains("CHECKED OUT 170"), qPrintable(turn->resultText()));
+    QCOMPARE(turn->remaining(), 501);  // game shot: a new game
+    f.engine->commands.clear();
+    f.engine->snap.state = dartcatch::runtime::CatchState::kReady;
+    f.engine->snap.stay_armed = false;
+    const QString t121 = QString::fromStdString([] {
+      std::string s;
+      for (const TargetArea& a : dartcatch::model::plan_turn(121))
+        s += (s.empty() ? "" : " ") + dartcatch::model::to_string(a);
+      return s;
+    }());
+    play(121, t121, 3);
+    QVERIFY2(turn->resultText().contains("CHECKED OUT 121"), qPrintable(turn->resultText()));
+    f.engine->commands.clear();
+    f.engine->snap.state = dartcatch::runtime::CatchState::kReady;
+    f.engine->snap.stay_armed = false;
+    play(40, "D20", 1);
+    QVERIFY2(turn->resultText().contains("CHECKED OUT 40"), qPrintable(turn->resultText()));
+    QVERIFY2(f.window->logText().contains("CHECKED OUT 40"), qPrintable(f.window->logText()));
+
+    // A miss re-plans the rest: 40, the first dart in S20 → D10 next; then a bust.
+    f.engine->snap.state = dartcatch::runtime::CatchState::kReady;
+    f.engine->snap.stay_armed = false;
+    turn->setRemaining(40);
+    QTest::mouseClick(turn->playButton(), Qt::LeftButton);
+    f.engine->snap.time += 1.0;
+    f.window->tick();
+    f.engine->throw_hits = TargetArea{Ring::kInnerSingle, 20};
+    QVERIFY(f.engine->throw_now().ok());
+    f.window->tick();
+    QVERIFY(turn->nextTarget() == (TargetArea{Ring::kDouble, 10}));
+    f.engine->snap.time += 1.0;
+    f.window->tick();
+    QVERIFY(f.engine->snap.target == (TargetArea{Ring::kDouble, 10}));
+    f.engine->throw_hits = TargetArea{Ring::kTriple, 20};  // 60 > 20: bust
+    QVERIFY(f.engine->throw_now().ok());
+    f.window->tick();
+    QVERIFY(!turn->active());
+    QVERIFY2(turn->resultText().contains("BUST"), qPrintable(turn->resultText()));
+    QCOMPARE(turn->remaining(), 40);  // back to the turn's start
+    QVERIFY(QTest::qWaitForWindowExposed(f.window.get()));
+    QVERIFY(f.window->grab().save(dartcatch::ui_test::artifact_path("turn_bust")));
   }
 
   void tuningSavesAndLoadsTheUserOverlay() {

@@ -72,6 +72,75 @@ TEST(CatchSupervisor, WalksThroughACatch) {
   EXPECT_EQ(h.sup.state(), CatchState::kReady);
 }
 
+/// Armed → tracking (a dart in the hand) → catching (the throw detected).
+void throw_dart(Harness& h) {
+  h.in.frame_processed = true;
+  h.in.tracker_status = tracking::TrackerStatus::kHandHeld;
+  h.cycle();
+  h.in.frame_processed = true;
+  h.in.tracker_events = tracking::kEventThrowDetected;
+  h.cycle();
+}
+
+/// … → hold → returning → home, as WalksThroughACatch; `next`: the target armed while the
+/// board returns. Returns whether the cycle at home reset the tracker.
+bool throw_and_return(Harness& h, bool disarm_while_returning = false,
+                      const model::TargetArea* next = nullptr) {
+  throw_dart(h);
+  h.in.frame_processed = true;
+  h.in.tracker_events = tracking::kEventImpact;
+  h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kHold);
+  for (int k = 0; k < 8000 && h.sup.state() == CatchState::kHold; ++k) h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kReturning);
+  if (disarm_while_returning) {
+    EXPECT_EQ(h.cmd(OperatorCommand::kDisarm), CommandResult::Kind::kAccepted);
+  }
+  if (next != nullptr) {
+    EXPECT_EQ(h.cmd(OperatorCommand::kArm, *next), CommandResult::Kind::kAccepted);
+  }
+  h.in.setpoint_at_rest = true;
+  h.in.pose = test::shipped_config().runtime.home;
+  return h.cycle().reset_tracker;
+}
+
+TEST(CatchSupervisor, StayArmedArmsTheNextDartOfTheTurnAtHome) {
+  Harness h;
+  h.sup.set_stay_armed(true);
+  (void)h.cmd(OperatorCommand::kEnable);
+  h.cycle();
+  ASSERT_EQ(h.cmd(OperatorCommand::kArm), CommandResult::Kind::kAccepted);
+  h.cycle();
+  EXPECT_TRUE(throw_and_return(h));              // a fresh tracker for the next dart, as an arm
+  EXPECT_EQ(h.sup.state(), CatchState::kArmed);  // armed again, same target
+  EXPECT_EQ(h.sup.target(), kT20);
+  // The next dart's target, while armed.
+  const model::TargetArea bull{model::Ring::kBull, 0};
+  EXPECT_EQ(h.cmd(OperatorCommand::kArm, bull), CommandResult::Kind::kAccepted);
+  EXPECT_EQ(h.sup.target(), bull);
+  // The next dart's target while the board returns: armed on it at home.
+  const model::TargetArea d20{model::Ring::kDouble, 20};
+  (void)throw_and_return(h, false, &d20);
+  EXPECT_EQ(h.sup.state(), CatchState::kArmed);
+  EXPECT_EQ(h.sup.target(), d20);
+  // A disarm while the board returns: home in ready, not armed again.
+  (void)throw_and_return(h, true);
+  EXPECT_EQ(h.sup.state(), CatchState::kReady);
+  // Off: ready after the throw, as without it.
+  ASSERT_EQ(h.cmd(OperatorCommand::kArm), CommandResult::Kind::kAccepted);
+  h.cycle();
+  h.sup.set_stay_armed(false);
+  (void)throw_and_return(h);
+  EXPECT_EQ(h.sup.state(), CatchState::kReady);
+  // Without it a disarm in returning is refused, as before.
+  ASSERT_EQ(h.cmd(OperatorCommand::kArm), CommandResult::Kind::kAccepted);
+  h.cycle();
+  throw_dart(h);
+  EXPECT_EQ(h.cmd(OperatorCommand::kDisarm), CommandResult::Kind::kAccepted);  // catching
+  EXPECT_EQ(h.sup.state(), CatchState::kReturning);
+  EXPECT_EQ(h.cmd(OperatorCommand::kDisarm), CommandResult::Kind::kRefused);
+}
+
 TEST(CatchSupervisor, ConsecutiveOverrunsRaiseAFault) {
   Harness h;
   (void)h.cmd(OperatorCommand::kEnable);

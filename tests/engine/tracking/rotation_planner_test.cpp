@@ -248,6 +248,41 @@ TEST(RotationPlanner, ConfigRangeIsChecked) {
                ConfigError);
 }
 
+TEST(RotationPlanner, AimOffsetMovesThePointPutOntoTheImpact) {
+  // rotation.aim_offset (board coordinates): the board point target + offset lands on the
+  // impact, for a sector area (with rotation) and for the bull (pure translation).
+  RotationPlannerParams p = test::shipped_config().rotation;
+  p.aim_offset = Vec2(0.0012, -0.0007);
+  RotationPlanner pl(p, test::shipped_config().board, test::shipped_config().robot);
+  for (const TargetArea area :
+       {TargetArea{Ring::kTriple, 20}, TargetArea{Ring::kDouble, 11}, TargetArea{Ring::kBull, 0}}) {
+    PlanOutput out;
+    const Vec2 impact(0.03, 0.08);
+    const PlanStatus st = pl.plan({impact, area}, out);
+    ASSERT_TRUE(st == PlanStatus::kOk || st == PlanStatus::kRotationClipped)  // both exact
+        << model::to_string(area);
+    const Vec2 aimed = pl.board().target_position(area) + p.aim_offset;
+    EXPECT_LT((board_to_world(out.new_set_point, aimed) - impact).norm(), 1e-12)
+        << model::to_string(area);
+    // The target point itself lands off the impact by the offset (rotated with the board).
+    EXPECT_NEAR(
+        (world_to_board(out.new_set_point, impact) - pl.board().target_position(area)).norm(),
+        p.aim_offset.norm(), 1e-12);
+  }
+  // Read from the file, optional, range checked.
+  EXPECT_EQ(parse_rotation_planner_params(
+                ConfigNode::from_string("{k_phi: 0.5, r_min: 0.02, phi_max: 0.5, "
+                                        "radius_margin: 0.005, aim_offset: [0.001, -0.002]}",
+                                        "prediction.yaml"))
+                .aim_offset,
+            Vec2(0.001, -0.002));
+  EXPECT_THROW(parse_rotation_planner_params(
+                   ConfigNode::from_string("{k_phi: 0.5, r_min: 0.02, phi_max: 0.5, "
+                                           "radius_margin: 0.005, aim_offset: [0.02, 0]}",
+                                           "prediction.yaml")),
+               ConfigError);
+}
+
 TEST(RotationPlanner, PlanningDoesNotAllocate) {
   RotationPlanner pl = planner(0.5);
   PlanOutput out;
