@@ -68,6 +68,14 @@ struct BoardParams {
   /// kMaxBoardMarkers of them.
   int marker_count = 0;
   std::array<Vec2, kMaxBoardMarkers> markers{};
+  /// Where the board sits on the end effector (board.yaml `mount`, identified by `calibrate
+  /// board`; nominal: zero): its centre in end-effector coordinates [m] and its rotation on the
+  /// end effector [rad], board pose = (x + R(φ) offset, φ + angle). Commissioning uses it
+  /// where it commands end-effector poses and looks for the board; a catch does not need it (the
+  /// outer loop, docs/runtime.md, moves the set-point until the board is seen where it is
+  /// planned). The simulator's true mounting is the world's.
+  Vec2 mount_offset = Vec2::Zero();
+  double mount_angle = 0.0;
 };
 
 /// Reads resources/config/board.yaml; throws ConfigError naming file, key and range (radii must
@@ -116,6 +124,13 @@ class Dartboard {
 [[nodiscard]] inline Vec2 board_to_world(const Pose& x, const Vec2& b) {
   const double c = std::cos(x[2]), s = std::sin(x[2]);
   return {x[0] + c * b.x() - s * b.y(), x[1] + s * b.x() + c * b.y()};
+}
+
+/// The board pose of the end-effector pose `ee` with the board mounted at `offset` (its centre in
+/// end-effector coordinates [m]) and `angle` [rad]: (r + R(φ) offset, φ + angle). Real-time safe.
+[[nodiscard]] inline Pose mounted_board_pose(const Pose& ee, const Vec2& offset, double angle) {
+  const Vec2 r = board_to_world(ee, offset);
+  return {r.x(), r.y(), ee[2] + angle};
 }
 /// The inverse: the board point under robot-frame point `w`, R(φ)ᵀ (w − r). Real-time safe.
 [[nodiscard]] inline Vec2 world_to_board(const Pose& x, const Vec2& w) {

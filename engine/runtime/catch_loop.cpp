@@ -249,12 +249,16 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
       r.impacted && seen_frames > 0 ? (r.seen_impact_board - r.outcome.impact_board).norm() : kNaN;
   r.positioning_error_robot = kNaN;
   if (r.impacted) {
-    // The cameras' frame, in which the engine predicts and plans (the robot frame unless the
-    // world has an extrinsic offset).
+    // The frame in which the engine predicts and plans: the cameras' (the robot frame unless
+    // the world has an extrinsic offset), taken through camera.yaml's extrinsic (identity
+    // unless calibrated) as TrackingStage takes every frame.
     const sim::CameraWorldEffects& fx = world_.truth().camera.world;
-    auto seen = [&fx](const Vec3& p) -> Vec2 {
-      if (!fx.extrinsic) return p.head<2>();
-      return (fx.robot_to_camera * (p - fx.camera_origin)).head<2>();
+    const CameraRegistration& reg = tracking_.registration();
+    auto seen = [&fx, &reg](const Vec3& p) -> Vec2 {
+      Vec3 c = p;
+      if (fx.extrinsic) c = fx.robot_to_camera * (p - fx.camera_origin);
+      if (!reg.identity()) c = rotation_from_vector(reg.rotation) * c + reg.translation;
+      return c.head<2>();
     };
     const Vec2 tip = seen(r.outcome.tip_world);
     for (const Prediction& p : predictions) {

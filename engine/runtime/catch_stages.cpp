@@ -18,7 +18,8 @@ std::unique_ptr<tracking::Tracker> make_tracker(const config::Config& c) {
   return t;
 }
 
-TrackingStage::TrackingStage(const config::Config& c) : tracker_(make_tracker(c)) {}
+TrackingStage::TrackingStage(const config::Config& c)
+    : tracker_(make_tracker(c)), registration_(c.camera.registration) {}
 
 void TrackingStage::reset() {
   tracker_->reset();
@@ -34,8 +35,11 @@ const TrackingMessage& TrackingStage::process(const CameraFrame& frame,
     out_ = tracking::TrackerOutput{};
   }
   const double t0 = thread_cpu_seconds();
+  // Into the robot frame and onto the engine's clock (camera.yaml extrinsic, clock_offset).
+  frame_ = frame;
+  registration_.to_robot(frame_);
   tracker_->set_board_prior(req.board_prior);
-  const tracking::TrackerStatus status = tracker_->step(frame, req.target, out_);
+  const tracking::TrackerStatus status = tracker_->step(frame_, req.target, out_);
   msg_.compute_seconds = thread_cpu_seconds() - t0;
   msg_.take(status, out_);
   if (status != tracking::TrackerStatus::kNoDart) {

@@ -20,6 +20,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/camera_registration.hpp"
 #include "common/clock.hpp"  // thread_cpu_seconds
 #include "config/config.hpp"
 #include "control/controller.hpp"
@@ -113,7 +114,8 @@ class TrackingStage {
  public:
   explicit TrackingStage(const config::Config& config);
 
-  /// One camera frame. Real-time safe.
+  /// One camera frame (as the cameras report it: taken into the robot frame and onto the
+  /// engine's clock with camera.yaml's extrinsic and clock_offset first). Real-time safe.
   const TrackingMessage& process(const CameraFrame& frame, const TrackingRequest& req);
 
   /// Forgets every track and the last message (a new episode). Real-time safe.
@@ -122,12 +124,16 @@ class TrackingStage {
   [[nodiscard]] const TrackingMessage& message() const { return msg_; }
   [[nodiscard]] const tracking::TrackerOutput& output() const { return out_; }
   [[nodiscard]] tracking::Tracker& tracker() { return *tracker_; }
+  /// camera.yaml's extrinsic and clock offset, applied to every frame.
+  [[nodiscard]] const CameraRegistration& registration() const { return registration_; }
   /// Takes over the prepared tracker (observer noise, rotation weight); the one it replaces goes
   /// back into `tuning`. Forgets every track. Real-time safe; call only between throws.
   void apply_tuning(PreparedTuning& tuning);
 
  private:
   std::unique_ptr<tracking::Tracker> tracker_;  ///< replaced by apply_tuning()
+  CameraRegistration registration_;             ///< camera.yaml extrinsic, clock_offset
+  CameraFrame frame_;                           ///< the frame in the robot frame
   tracking::TrackerOutput out_;
   TrackingMessage msg_;
   std::uint32_t reset_seen_ = 0;

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 
+#include "common/camera_registration.hpp"
 #include "common/config_node.hpp"
 #include "common/types.hpp"
 #include "model/dartboard.hpp"
@@ -77,6 +78,11 @@ struct CameraParams {
   double face_marker_z = 0.0;
   /// A simulated world's changes (make_truth); default: none.
   CameraWorldEffects world{};
+  /// The engine's belief where the cameras' frame and clock sit (camera.yaml `extrinsic`,
+  /// `clock_offset`; common/camera_registration.hpp), applied by the engine to every frame before
+  /// its tracking. The simulator's cameras ignore it: where they really are is the world's
+  /// (CameraWorldEffects).
+  CameraRegistration registration{};
 };
 
 /// Reads resources/config/camera.yaml; throws ConfigError naming file, key and range.

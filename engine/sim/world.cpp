@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include "common/camera_registration.hpp"
 #include "sim/throw_sampling.hpp"
 
 namespace dartcatch::sim {
@@ -69,13 +70,6 @@ std::string shipped_worlds(const std::filesystem::path& dir) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
   return out;
-}
-
-/// R(rotation vector) [1].
-Matrix3 rotation_matrix(const Vec3& w) {
-  const double angle = w.norm();
-  if (angle == 0.0) return Matrix3::Identity();
-  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
 
 void place_reflections(ThrowRng& rng, const ReflectionSite& site, bool on_board, double board_z,
@@ -175,8 +169,7 @@ World load_world(std::string_view name_or_path, const std::filesystem::path& dir
 
 Pose BoardMount::board_pose(const Pose& ee) const {
   if (offset.isZero() && angle == 0.0) return ee;
-  const Vec2 r = model::board_to_world(ee, offset);
-  return {r.x(), r.y(), ee[2] + angle};
+  return model::mounted_board_pose(ee, offset, angle);
 }
 
 Truth make_truth(const Configured& c, const World& w) {
@@ -211,7 +204,7 @@ Truth make_truth(const Configured& c, const World& w) {
   CameraWorldEffects& fx = cam.world;
   if (!cd.translation.isZero() || !cd.rotation.isZero()) {
     fx.extrinsic = true;
-    fx.robot_to_camera = rotation_matrix(cd.rotation).transpose();
+    fx.robot_to_camera = rotation_from_vector(cd.rotation).transpose();
     fx.camera_origin = cd.translation;
   }
   fx.clock_offset_ns = std::llround(cd.clock_offset * 1e9);

@@ -8,7 +8,9 @@
 //
 // Frames: the truth lives in the robot frame (= inertial frame at rest, the frame of the plant
 // and the thrower). The cameras report markers in their own frame; the engine takes that frame
-// for the robot frame, so an extrinsic offset reaches the engine as a marker offset.
+// for the robot frame through camera.yaml's registration (identity unless calibrated), so an
+// extrinsic offset reaches the engine as a marker offset. The extrinsic here is absolute (where
+// the cameras are), not relative to camera.yaml's.
 //
 // Relative deviations are named *_relative (true = configured · (1 + value)), additive ones
 // *_offset or by their quantity (units in the key's comment and in docs/simulator.md). Random

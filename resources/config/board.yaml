@@ -30,3 +30,9 @@ markers:
   - {x: -0.1520, y: -0.1520}   # 225°
   - {x: -0.1520, y: 0.1520}   # 315°
   - {x: 0.2117, y: 0.0373}   # 80°
+
+# Where the board sits on the end effector (identified by `dartcatch-cli calibrate board`,
+# docs/commissioning.md): board pose = (x + R(φ) offset, φ + angle) of the end-effector pose.
+mount:
+  offset: [0.0, 0.0]   # the board's centre in end-effector coordinates [m] (each in ±0.05)
+  angle: 0.0           # the board's rotation on the end effector [rad] (±0.1)

@@ -20,3 +20,11 @@ latency:
 static_markers:                # markers the simulator's cameras always see (default none)
   board: []                    # on the board: x, y in board coordinates, z in the robot frame, per marker [m]
   frame: []                    # on the frame: x, y, z in the robot frame, per marker [m]
+# Where the cameras' frame meets the robot frame (engine side; identified by `dartcatch-cli
+# calibrate cameras` and `calibrate latency`, docs/commissioning.md). A marker reported at p_c is
+# at r = R(rotation) p_c + translation in the robot frame; a frame stamped t_c was exposed at
+# t_c − clock_offset. The engine applies both to every frame before tracking.
+extrinsic:
+  translation: [0.0, 0.0, 0.0]  # the cameras' origin in the robot frame [m] (each in ±0.5)
+  rotation: [0.0, 0.0, 0.0]     # rotation vector of the cameras' frame [rad] (each in ±0.5)
+clock_offset: 0.0              # reported capture time − true mid-exposure [s] (±0.1)

@@ -192,15 +192,34 @@ TEST(Dartboard, ConfigRejectsBadGeometry) {
       "triple_outer: 0.107, double_inner: 0.162, double_outer: 0.170, face: 0.2255}\n"
       "segments: [20, 1, 18, 4, 13, 6, 10, 15, 2, 17, 3, 19, 7, 16, 8, 11, 14, 9, 12, 5]\n"
       "markers: []\n";
-  EXPECT_NO_THROW(parse_board_params(ConfigNode::from_string(good, "board.yaml")));
-  std::string s = good;
+  const std::string mount = "mount: {offset: [0.0, 0.0], angle: 0.0}\n";
+  EXPECT_NO_THROW(parse_board_params(ConfigNode::from_string(good + mount, "board.yaml")));
+  std::string s = good + mount;
   s.replace(s.find("triple_outer: 0.107"), 19, "triple_outer: 0.098");
   EXPECT_THROW(parse_board_params(ConfigNode::from_string(s, "board.yaml")), ConfigError);
-  s = good;
+  s = good + mount;
   s.replace(s.find("[20, 1,"), 7, "[20, 20,");
   EXPECT_THROW(parse_board_params(ConfigNode::from_string(s, "board.yaml")), ConfigError);
-  EXPECT_THROW(parse_board_params(ConfigNode::from_string(good + "colour: red\n", "board.yaml")),
-               ConfigError);
+  EXPECT_THROW(
+      parse_board_params(ConfigNode::from_string(good + mount + "colour: red\n", "board.yaml")),
+      ConfigError);
+  // The mounting (calibrate board): required, read, range-checked, no unknown keys.
+  EXPECT_THROW(parse_board_params(ConfigNode::from_string(good, "board.yaml")), ConfigError);
+  const BoardParams m = parse_board_params(ConfigNode::from_string(
+      good + "mount: {offset: [0.0012, -0.0009], angle: 0.01}\n", "board.yaml"));
+  EXPECT_EQ(m.mount_offset, Vec2(0.0012, -0.0009));
+  EXPECT_EQ(m.mount_angle, 0.01);
+  for (const char* bad :
+       {"mount: {offset: [0.06, 0.0], angle: 0.0}\n", "mount: {offset: [0.0, 0.0], angle: 0.2}\n",
+        "mount: {offset: [0.0, 0.0], angle: 0.0, tilt: 0.0}\n", "mount: {angle: 0.0}\n"}) {
+    EXPECT_THROW(parse_board_params(ConfigNode::from_string(good + bad, "board.yaml")), ConfigError)
+        << bad;
+  }
+  // Where the board sits on the end effector: (x + R(φ) d, φ + α).
+  const Pose b = mounted_board_pose(Pose(0.1, 0.0, std::numbers::pi / 2), Vec2(0.01, 0.0), 0.02);
+  EXPECT_NEAR(b.x(), 0.1, 1e-12);
+  EXPECT_NEAR(b.y(), 0.01, 1e-12);
+  EXPECT_NEAR(b.z(), std::numbers::pi / 2 + 0.02, 1e-12);
 }
 
 TEST(Dartboard, LookupsDoNotAllocate) {

@@ -228,6 +228,8 @@ ghosts: {max_per_frame: 3, volume_min: [-1, -1, 0], volume_max: [1, 1, 3]}
 latency: {min: 0.003, max: 0.005, jitter: 0.0002}
 static_markers: {board: [], frame: []}
 )";
+  const std::string registration =
+      "extrinsic: {translation: [0, 0, 0], rotation: [0, 0, 0]}\nclock_offset: 0.0\n";
   try {
     (void)sim::parse_camera_params(ConfigNode::from_string(yaml, "camera.yaml"));
     FAIL() << "negative sigma accepted";
@@ -247,6 +249,46 @@ static_markers: {board: [], frame: []}
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("static_markers.board"), std::string::npos) << e.what();
   }
+  // The engine's registration (calibrate cameras, latency): required, read, range-checked.
+  std::string good = yaml;
+  good.replace(good.find("-0.0002"), 7, "0.0002");
+  EXPECT_THROW((void)sim::parse_camera_params(ConfigNode::from_string(good, "camera.yaml")),
+               ConfigError);
+  EXPECT_TRUE(sim::parse_camera_params(ConfigNode::from_string(good + registration, "camera.yaml"))
+                  .registration.identity());
+  const sim::CameraParams reg = sim::parse_camera_params(ConfigNode::from_string(
+      good + "extrinsic: {translation: [0.002, -0.002, 0.0], rotation: [0.0, 0.0, 0.001]}\n"
+             "clock_offset: 0.001\n",
+      "camera.yaml"));
+  EXPECT_EQ(reg.registration.translation, Vec3(0.002, -0.002, 0.0));
+  EXPECT_EQ(reg.registration.rotation, Vec3(0.0, 0.0, 0.001));
+  EXPECT_EQ(reg.registration.clock_offset, 0.001);
+  for (const char* bad :
+       {"extrinsic: {translation: [0, 0, 0], rotation: [0, 0, 0]}\nclock_offset: 0.2\n",
+        "extrinsic: {translation: [0.6, 0, 0], rotation: [0, 0, 0]}\nclock_offset: 0.0\n",
+        "extrinsic: {translation: [0, 0, 0]}\nclock_offset: 0.0\n",
+        "extrinsic: {translation: [0, 0, 0], rotation: [0, 0, 0], scale: 1}\nclock_offset: "
+        "0.0\n"}) {
+    EXPECT_THROW((void)sim::parse_camera_params(ConfigNode::from_string(good + bad, "camera.yaml")),
+                 ConfigError)
+        << bad;
+  }
+}
+
+TEST(CameraRegistrationKeys, TakeAFrameIntoTheRobotFrameAndOntoTheEnginesClock) {
+  // The inverse of a world's extrinsic (sim/world.hpp: p_c = R(ω)ᵀ (r − t)) and clock offset.
+  CameraRegistration reg;
+  reg.translation = Vec3(0.003, -0.001, 0.002);
+  reg.rotation = Vec3(0.01, -0.02, 0.3);
+  reg.clock_offset = 0.001;
+  const Vec3 r(0.2, -0.1, 1.5);
+  CameraFrame f;
+  f.capture_time_ns = 5'000'000;
+  f.add({rotation_from_vector(reg.rotation).transpose() * (r - reg.translation)});
+  reg.to_robot(f);
+  EXPECT_LT((f.markers[0].position - r).norm(), 1e-15);
+  EXPECT_EQ(f.capture_time_ns, 4'000'000);
+  EXPECT_LT((rotation_vector(rotation_from_vector(reg.rotation)) - reg.rotation).norm(), 1e-15);
 }
 
 TEST(CameraSystem, CaptureDoesNotAllocate) {

@@ -145,7 +145,8 @@ TEST(BoardPose, ConfigRefusesTooFewMarkersAndMarkersOnTheScoringArea) {
   const std::string base =
       "surface_z: 0.0\nradii: {inner_bull: 0.00635, outer_bull: 0.0159, triple_inner: 0.099, "
       "triple_outer: 0.107, double_inner: 0.162, double_outer: 0.170, face: 0.2255}\n"
-      "segments: [20, 1, 18, 4, 13, 6, 10, 15, 2, 17, 3, 19, 7, 16, 8, 11, 14, 9, 12, 5]\n";
+      "segments: [20, 1, 18, 4, 13, 6, 10, 15, 2, 17, 3, 19, 7, 16, 8, 11, 14, 9, 12, 5]\n"
+      "mount: {offset: [0.0, 0.0], angle: 0.0}\n";
   EXPECT_THROW(parse(base.c_str()), ConfigError) << "markers is required (none: [])";
   EXPECT_EQ(parse((base + "markers: []\n").c_str()).marker_count, 0);
   EXPECT_THROW(parse((base + "markers: [{x: 0.2, y: 0.0}, {x: 0.0, y: 0.2}]\n").c_str()),
