@@ -5,8 +5,11 @@
 // the identified keys alone, and DIR/report.json (fit, residuals, confidence intervals, before
 // and after; in simulation the world's truth beside them — used for the report only).
 //
-// Steps: dart (C_f, C_d, C_l of dart.yaml, thesis Eq. 6.20, and the marker spacing l_B, l_S,
-// Eq. 6.10, from simulated flights).
+// Steps: cameras (camera.yaml extrinsic: the camera↔robot registration over N standstills),
+// board (board.yaml mount and surface_z), frame (shaper.yaml frequency, damping: thesis
+// Sect. 7.3), latency (camera.yaml clock_offset), dart (C_f, C_d, C_l of dart.yaml, thesis
+// Eq. 6.20, and the marker spacing l_B, l_S, Eq. 6.10, from simulated flights or throw logs), and
+// all (the five in that order, each on the configuration the steps before it identified).
 // Exit status: 0 identified and written; 2 bad input; 3 the data cannot support the fit (the
 // refusal's reason on stderr and in DIR/report.json; no configuration written).
 
@@ -15,18 +18,23 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "calibration/clock_offset.hpp"
 #include "calibration/config_overlay.hpp"
 #include "calibration/dart_fit.hpp"
 #include "calibration/dart_flights.hpp"
+#include "calibration/frame_mode.hpp"
+#include "calibration/registration.hpp"
 #include "cli/commands.hpp"
 #include "cli/engine_setup.hpp"
 #include "cli/json_output.hpp"
+#include "common/camera_registration.hpp"
 #include "config/config.hpp"
 #include "runtime/sim_world.hpp"
 #include "sim/world.hpp"
@@ -76,6 +84,363 @@ sim::World load_world_or_fail(const char* step, const StepOptions& o) {
 
 Json num(double v) { return json_number(v); }
 
+/// What a step found: the report section, and the keys it identified.
+struct StepResult {
+  bool ok = false;
+  std::string refusal;  ///< why not, if !ok
+  Json report;          ///< step, status, source, fit, parameters, …
+  std::vector<calibration::Assignment> assignments;
+};
+
+/// The value of an identified key in a configuration the engine loaded (the read-back check).
+/// `index` selects a list key's element.
+double read_back(const config::Config& c, const std::string& key, std::size_t index) {
+  const CameraRegistration& reg = c.camera.registration;
+  if (key == "shaper.frequency") return c.shaper.frequency;
+  if (key == "shaper.damping") return c.shaper.damping;
+  if (key == "camera.extrinsic.translation")
+    return reg.translation[static_cast<Eigen::Index>(index)];
+  if (key == "camera.extrinsic.rotation") return reg.rotation[static_cast<Eigen::Index>(index)];
+  if (key == "camera.clock_offset") return reg.clock_offset;
+  if (key == "board.mount.offset") return c.board.mount_offset[static_cast<Eigen::Index>(index)];
+  if (key == "board.mount.angle") return c.board.mount_angle;
+  if (key == "board.surface_z") return c.board.surface_z;
+  if (key == "dart.aerodynamics.lift") return c.dart.C_f;
+  if (key == "dart.aerodynamics.damping") return c.dart.C_d;
+  if (key == "dart.aerodynamics.lever") return c.dart.C_l;
+  if (key == "dart.geometry.marker_fm_distance") return c.dart.l_B;
+  if (key == "dart.geometry.marker_mb_distance") return c.dart.l_S;
+  throw std::logic_error("calibrate: no read-back for " + key);
+}
+
+/// Fails unless `written` reads every assignment back.
+void check_read_back(const char* step, const config::Config& written,
+                     const std::vector<calibration::Assignment>& assignments) {
+  for (const calibration::Assignment& a : assignments) {
+    const std::vector<double> want = a.values.empty() ? std::vector<double>{a.value} : a.values;
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      const double got = read_back(written, a.key, i);
+      if (std::abs(got - want[i]) > 1e-6 * std::abs(want[i]) + 1e-12) {
+        fail(step, "the written configuration reads " + a.key + " = " +
+                       calibration::yaml_number(got) + ", not " +
+                       calibration::yaml_number(want[i]));
+      }
+    }
+  }
+}
+
+/// A step run on its own: refused → report.json only, exit 3; identified → the folder, the
+/// overlay and report.json.
+void write_step(const char* step, const config::LoadedConfig& loaded, StepResult r,
+                const std::filesystem::path& dir) {
+  if (!r.ok) {
+    write_report(dir, r.report);
+    fail(step, r.refusal + " (report: " + (dir / "report.json").string() + ")", 3);
+  }
+  const config::Config written =
+      calibration::write_calibrated_config(loaded.texts, r.assignments, dir);
+  check_read_back(step, written, r.assignments);
+  r.report["written"] = {{"config_dir", dir.string()},
+                         {"overlay", (dir / "overlay.yaml").string()}};
+  write_report(dir, r.report);
+  std::printf("  written: %s (use --config %s)\n", dir.string().c_str(), dir.string().c_str());
+}
+
+/// One identified number of the robot steps and what the report says about it.
+struct Row {
+  std::string key;  ///< the configuration key (a list's element: key[i])
+  double before = 0.0, after = 0.0, ci95 = 0.0;
+  double truth = 0.0;      ///< the world's value (simulation; the report only)
+  double tolerance = 0.0;  ///< |after − truth| allowed, in the key's unit
+  std::string unit;
+};
+
+Json rows_json(const std::vector<Row>& rows) {
+  Json params = Json::array();
+  for (const Row& r : rows) {
+    const double err = r.after - r.truth;
+    params.push_back({{"key", r.key},
+                      {"unit", r.unit},
+                      {"before", num(r.before)},
+                      {"after", num(r.after)},
+                      {"ci95", num(r.ci95)},
+                      {"truth",
+                       {{"world", num(r.truth)},
+                        {"error", num(err)},
+                        {"tolerance", num(r.tolerance)},
+                        {"within_tolerance", std::abs(err) <= r.tolerance}}}});
+  }
+  return params;
+}
+
+void print_rows(const std::vector<Row>& rows) {
+  std::printf("  %-34s %11s %11s %10s %11s %10s %10s\n", "key", "before", "after", "ci95", "truth",
+              "error", "tolerance");
+  for (const Row& r : rows) {
+    std::printf("  %-34s %11.5g %11.5g %10.3g %11.5g %+10.3g %10.3g%s\n", r.key.c_str(), r.before,
+                r.after, r.ci95, r.truth, r.after - r.truth, r.tolerance,
+                std::abs(r.after - r.truth) <= r.tolerance ? "" : "  (outside)");
+  }
+}
+
+Json source_json(const StepOptions& o, const sim::World& world) {
+  return {{"kind", "simulation"}, {"world", o.world}, {"world_seed", world.seed}, {"seed", o.seed}};
+}
+
+/// The report of a robot step; `rows` empty when refused.
+StepResult robot_result(const char* step, bool ok, const std::string& refusal, Json source,
+                        Json fit, const std::vector<Row>& rows, double wall) {
+  StepResult r;
+  r.ok = ok;
+  r.refusal = refusal;
+  r.report["step"] = step;
+  r.report["status"] = ok ? "identified" : "refused";
+  if (!ok) r.report["refusal"] = refusal;
+  r.report["source"] = std::move(source);
+  r.report["fit"] = std::move(fit);
+  r.report["parameters"] = rows_json(rows);
+  r.report["wall_seconds"] = num(wall);
+  return r;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+const char* kAxis[3] = {"[0]", "[1]", "[2]"};
+
+/// The fit section of the cameras and board steps.
+Json registration_fit_json(const char* method, const calibration::CameraCalibration& c) {
+  return {{"method", method},
+          {"poses", c.poses},
+          {"markers_used", c.fit.used},
+          {"markers_rejected", c.fit.rejected},
+          {"iterations", c.iterations},
+          {"residual_rms_mm_before", num(1e3 * c.rms_before)},
+          {"residual_rms_mm_after", num(1e3 * c.fit.rms)}};
+}
+
+// ---------------------------------------------------------------------------------------------
+// cameras: camera.yaml extrinsic
+
+/// Documented tolerances (docs/commissioning.md "calibrate cameras"): per axis.
+constexpr double kExtrinsicTranslationTolerance = 3e-4;  ///< [m]
+constexpr double kExtrinsicRotationTolerance = 5e-4;     ///< [rad]
+
+struct CamerasOptions {
+  StepOptions common;
+  int poses = 12;
+  double radius = 0.15;  ///< [m]
+  double phi = 0.5;      ///< [rad]
+  double hold = 0.5;     ///< [s]
+  double window = 0.3;   ///< [s]
+  calibration::RegistrationOptions fit;
+};
+
+StepResult cameras_step(const config::Config& cfg, const sim::World& world,
+                        const CamerasOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (o.poses <= 0)
+    fail("cameras", "--poses must be positive (got " + std::to_string(o.poses) + ")");
+  // The frames as the cameras report them: the registration is what this step identifies.
+  const std::vector<calibration::Standstill> stills = calibration::record_standstills(
+      cfg, world, o.common.seed,
+      calibration::registration_poses(cfg.runtime.home, o.poses, o.radius, o.phi), o.hold, o.window,
+      CameraRegistration{});
+  const CameraRegistration& before = cfg.camera.registration;
+  const calibration::CameraCalibration c =
+      calibration::identify_cameras(cfg, stills, before, o.fit);
+  std::vector<Row> rows;
+  if (c.ok) {
+    for (int i = 0; i < 2; ++i) {
+      rows.push_back({std::string("camera.extrinsic.translation") + kAxis[i], before.translation[i],
+                      c.registration.translation[i], c.translation_ci95[i],
+                      world.cameras.translation[i], kExtrinsicTranslationTolerance, "m"});
+    }
+    for (int i = 0; i < 3; ++i) {
+      rows.push_back({std::string("camera.extrinsic.rotation") + kAxis[i], before.rotation[i],
+                      c.registration.rotation[i], c.rotation_ci95[i], world.cameras.rotation[i],
+                      kExtrinsicRotationTolerance, "rad"});
+    }
+  }
+  Json fit = registration_fit_json(
+      "Kabsch (JacobiSVD) start, then Levenberg-Marquardt of the rotation, t_x, t_y, the "
+      "mounting and the face plane, robust outlier rejection",
+      c);
+  fit.update(
+      Json{{"translation_z", "not observable from a planar motion: kept as configured (" +
+                                 calibration::yaml_number(before.translation.z()) + " m)"},
+           {"mount_offset_mm", {num(1e3 * c.mount_offset.x()), num(1e3 * c.mount_offset.y())}},
+           {"mount_angle_mrad", num(1e3 * c.mount_angle)},
+           {"face_z_mm", num(1e3 * c.face_z)}});
+  StepResult r = robot_result("cameras", c.ok, c.message, source_json(o.common, world), fit, rows,
+                              seconds_since(t0));
+  r.report["source"]["poses"] = o.poses;
+  if (!c.ok) return r;
+  const Vec3 t(c.registration.translation.x(), c.registration.translation.y(),
+               before.translation.z());
+  r.assignments.push_back({"camera.extrinsic.translation", 0.0, {t.x(), t.y(), t.z()}});
+  r.assignments.push_back(
+      {"camera.extrinsic.rotation",
+       0.0,
+       {c.registration.rotation.x(), c.registration.rotation.y(), c.registration.rotation.z()}});
+  std::printf(
+      "calibrate cameras: %d poses, residual RMS %.3f mm -> %.3f mm (%d markers, %d "
+      "rejected); t_z kept (not observable)\n",
+      c.poses, 1e3 * c.rms_before, 1e3 * c.fit.rms, c.fit.used, c.fit.rejected);
+  print_rows(rows);
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// board: board.yaml mount, surface_z
+
+constexpr double kMountOffsetTolerance = 3e-4;  ///< [m] per axis
+constexpr double kMountAngleTolerance = 1e-3;   ///< [rad]
+constexpr double kFaceTolerance = 3e-4;         ///< [m]
+
+StepResult board_step(const config::Config& cfg, const sim::World& world, const CamerasOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (o.poses <= 0) fail("board", "--poses must be positive (got " + std::to_string(o.poses) + ")");
+  // The frames through camera.yaml's registration, as the engine takes them.
+  const std::vector<calibration::Standstill> stills = calibration::record_standstills(
+      cfg, world, o.common.seed + 1,
+      calibration::registration_poses(cfg.runtime.home, o.poses, o.radius, o.phi), o.hold, o.window,
+      cfg.camera.registration);
+  calibration::RegistrationOptions fo = o.fit;
+  fo.board_only = true;
+  const calibration::CameraCalibration c =
+      calibration::identify_cameras(cfg, stills, CameraRegistration{}, fo);
+  // The truth in the engine's frame: the world's mounting; its face plane seen through the
+  // cameras' true height and the configured one (only their difference shows: t_z).
+  const double true_face = cfg.board.surface_z + world.board.face_offset -
+                           world.cameras.translation.z() + cfg.camera.registration.translation.z();
+  std::vector<Row> rows;
+  if (c.ok) {
+    for (int i = 0; i < 2; ++i) {
+      rows.push_back({std::string("board.mount.offset") + kAxis[i], cfg.board.mount_offset[i],
+                      c.mount_offset[i], c.mount_offset_ci95[i], world.board.mount_offset[i],
+                      kMountOffsetTolerance, "m"});
+    }
+    rows.push_back({"board.mount.angle", cfg.board.mount_angle, c.mount_angle, c.mount_angle_ci95,
+                    world.board.mount_angle, kMountAngleTolerance, "rad"});
+    rows.push_back({"board.surface_z", cfg.board.surface_z, c.face_z, c.face_z_ci95, true_face,
+                    kFaceTolerance, "m"});
+  }
+  Json fit = registration_fit_json(
+      "Levenberg-Marquardt of the mounting and the face plane, the registration as configured, "
+      "robust outlier rejection",
+      c);
+  fit["surface_z_truth"] =
+      "the world's face plane in the robot frame the cameras' configured t_z defines: "
+      "surface_z + face_offset - true t_z + configured t_z";
+  StepResult r = robot_result("board", c.ok, c.message, source_json(o.common, world), fit, rows,
+                              seconds_since(t0));
+  r.report["source"]["poses"] = o.poses;
+  if (!c.ok) return r;
+  r.assignments.push_back({"board.mount.offset", 0.0, {c.mount_offset.x(), c.mount_offset.y()}});
+  r.assignments.push_back({"board.mount.angle", c.mount_angle});
+  r.assignments.push_back({"board.surface_z", c.face_z});
+  std::printf(
+      "calibrate board: %d poses, residual RMS %.3f mm -> %.3f mm (%d markers, %d "
+      "rejected)\n",
+      c.poses, 1e3 * c.rms_before, 1e3 * c.fit.rms, c.fit.used, c.fit.rejected);
+  print_rows(rows);
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// frame: shaper.yaml frequency, damping (Sect. 7.3)
+
+/// Relative tolerances (docs/commissioning.md "calibrate frame").
+constexpr double kFrequencyTolerance = 0.03;
+constexpr double kDampingTolerance = 0.25;
+
+struct FrameOptions {
+  StepOptions common;
+  calibration::FrameModeOptions mode;
+};
+
+StepResult frame_step(const config::Config& cfg, const sim::World& world, const FrameOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  double rest = 0.0;
+  const calibration::Recording rec =
+      calibration::record_frame_test_move(cfg, world, o.common.seed, o.mode, rest);
+  const calibration::FrameModeResult m = calibration::identify_frame_mode(cfg, rec, rest, o.mode);
+  const sim::Truth truth = runtime::make_truth(cfg, world);
+  const double f0 = truth.simulator.frame.frequency, zeta = truth.simulator.frame.damping;
+  std::vector<Row> rows;
+  if (m.ok) {
+    rows.push_back({"shaper.frequency", cfg.shaper.frequency, m.fit.frequency, m.fit.frequency_ci95,
+                    f0, kFrequencyTolerance * f0, "Hz"});
+    rows.push_back({"shaper.damping", cfg.shaper.damping, m.fit.damping, m.fit.damping_ci95, zeta,
+                    kDampingTolerance * zeta, "1"});
+  }
+  Json fit = {
+      {"method",
+       "DFT (Fig. 7.10) then Levenberg-Marquardt of Eq. 5.5 on the seen board "
+       "minus the forward kinematics after an unshaped test move (Eq. 7.4)"},
+      {"move", {num(o.mode.excursion.x()), num(o.mode.excursion.y()), num(o.mode.excursion.z())}},
+      {"record_seconds", num(static_cast<double>(m.deviation.size()) / m.rate)},
+      {"frames", m.frames},
+      {"board_fits", m.board_fits},
+      {"dft_peak_hz", num(m.fit.spectrum.peak_frequency)},
+      {"amplitude_mm", num(1e3 * m.fit.amplitude)},
+      {"residual_rms_mm", num(1e3 * m.fit.residual_rms)},
+      {"iterations", m.fit.iterations}};
+  StepResult r = robot_result("frame", m.ok, m.message, source_json(o.common, world), fit, rows,
+                              seconds_since(t0));
+  if (!m.ok) return r;
+  r.assignments.push_back({"shaper.frequency", m.fit.frequency});
+  r.assignments.push_back({"shaper.damping", m.fit.damping});
+  std::printf(
+      "calibrate frame: 0.1 m unshaped test move, %.2f s of free oscillation, DFT peak "
+      "%.3f Hz, amplitude %.2f mm, residual RMS %.3f mm\n",
+      static_cast<double>(m.deviation.size()) / m.rate, m.fit.spectrum.peak_frequency,
+      1e3 * m.fit.amplitude, 1e3 * m.fit.residual_rms);
+  print_rows(rows);
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// latency: camera.yaml clock_offset
+
+constexpr double kClockTolerance = 2e-4;  ///< [s]
+
+struct LatencyOptions {
+  StepOptions common;
+  calibration::ClockOffsetOptions clock;
+};
+
+StepResult latency_step(const config::Config& cfg, const sim::World& world,
+                        const LatencyOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const calibration::Recording rec =
+      calibration::record_clock_test_moves(cfg, world, o.common.seed, o.clock);
+  const calibration::ClockOffsetResult c = calibration::identify_clock_offset(cfg, rec, o.clock);
+  const double before = cfg.camera.registration.clock_offset;
+  std::vector<Row> rows;
+  if (c.ok) {
+    rows.push_back({"camera.clock_offset", before, before + c.offset, c.offset_ci95,
+                    world.cameras.clock_offset, kClockTolerance, "s"});
+  }
+  Json fit = {{"method",
+               "least squares of the seen board's y against the forward kinematics "
+               "shifted by tau (scan, parabola), shaped moves in y"},
+              {"frames", c.frames},
+              {"speed_rms", num(c.speed_rms)},
+              {"residual_rms_mm_before", num(1e3 * c.rms_at_zero)},
+              {"residual_rms_mm_after", num(1e3 * c.rms)}};
+  StepResult r = robot_result("latency", c.ok, c.message, source_json(o.common, world), fit, rows,
+                              seconds_since(t0));
+  if (!c.ok) return r;
+  r.assignments.push_back({"camera.clock_offset", before + c.offset});
+  std::printf("calibrate latency: %d frames of moves in y, residual RMS %.3f mm -> %.3f mm\n",
+              c.frames, 1e3 * c.rms_at_zero, 1e3 * c.rms);
+  print_rows(rows);
+  return r;
+}
+
 // ---------------------------------------------------------------------------------------------
 // dart
 
@@ -123,11 +488,9 @@ Json row_json(const DartRow& r) {
   return j;
 }
 
-void run_dart(const GlobalOptions& global, const DartOptions& o) {
+StepResult dart_step(const config::Config& cfg, const DartOptions& o) {
   const char* step = "dart";
   if (o.throws <= 0) fail(step, "--throws must be positive (got " + std::to_string(o.throws) + ")");
-  const config::LoadedConfig loaded = config::load_config_with_texts(global.config_dir);
-  const config::Config& cfg = loaded.config;
   std::string error = profile_error(o.profile, cfg);
   if (!error.empty()) fail(step, error);
   const bool from_logs = !o.logs.empty();
@@ -237,26 +600,12 @@ void run_dart(const GlobalOptions& global, const DartOptions& o) {
   report["parameters"] = params;
   report["wall_seconds"] = num(wall);
 
-  const std::filesystem::path dir = o.common.out;
-  if (fit.status != calibration::DartFitStatus::kOk) {
-    write_report(dir, report);
-    fail(step, fit.message + " (report: " + (dir / "report.json").string() + ")", 3);
-  }
-  std::vector<calibration::Assignment> assignments;
-  for (const DartRow& r : rows) assignments.push_back({r.key, r.after});
-  const config::Config written =
-      calibration::write_calibrated_config(loaded.texts, assignments, dir);
-  const double read_back[5] = {written.dart.C_f, written.dart.C_d, written.dart.C_l,
-                               written.dart.l_B, written.dart.l_S};
-  for (std::size_t j = 0; j < rows.size(); ++j) {
-    if (std::abs(read_back[j] - rows[j].after) > 1e-6 * std::abs(rows[j].after)) {
-      fail(step, "the written configuration reads " + rows[j].key + " = " +
-                     calibration::yaml_number(read_back[j]) + ", not " +
-                     calibration::yaml_number(rows[j].after));
-    }
-  }
-  report["written"] = {{"config_dir", dir.string()}, {"overlay", (dir / "overlay.yaml").string()}};
-  write_report(dir, report);
+  StepResult result;
+  result.ok = fit.status == calibration::DartFitStatus::kOk;
+  result.refusal = fit.message;
+  result.report = report;
+  for (const DartRow& r : rows) result.assignments.push_back({r.key, r.after});
+  if (!result.ok) return result;
 
   const std::string source = from_logs
                                  ? std::to_string(names.size()) + " throw logs in " + o.logs
@@ -277,7 +626,106 @@ void run_dart(const GlobalOptions& global, const DartOptions& o) {
       std::printf(" %10.5g %+7.1f%%\n", r.truth, 100.0 * (r.after - r.truth) / r.truth);
     }
   }
-  std::printf("  written: %s (use --config %s)\n", dir.string().c_str(), dir.string().c_str());
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The commands
+
+/// The configuration of --config with its texts (for the folder a step writes).
+config::LoadedConfig load_or_fail(const GlobalOptions& global) {
+  return config::load_config_with_texts(global.config_dir);
+}
+
+void run_dart(const GlobalOptions& global, const DartOptions& o) {
+  const config::LoadedConfig loaded = load_or_fail(global);
+  write_step("dart", loaded, dart_step(loaded.config, o), o.common.out);
+}
+
+template <typename Options, typename Step>
+void run_robot_step(const char* step, const GlobalOptions& global, const Options& o, Step f) {
+  const config::LoadedConfig loaded = load_or_fail(global);
+  const sim::World world = load_world_or_fail(step, o.common);
+  write_step(step, loaded, f(loaded.config, world, o), o.common.out);
+}
+
+struct AllOptions {
+  StepOptions common;
+  CamerasOptions cameras;
+  LatencyOptions latency;
+  FrameOptions frame;
+  DartOptions dart;
+};
+
+/// Every step in order, each on the configuration the steps before it identified; one folder.
+void run_all(const GlobalOptions& global, AllOptions o) {
+  const char* step = "all";
+  const config::LoadedConfig loaded = load_or_fail(global);
+  const sim::World world = load_world_or_fail(step, o.common);
+  o.cameras.common = o.latency.common = o.frame.common = o.dart.common = o.common;
+  const auto t0 = std::chrono::steady_clock::now();
+  config::ConfigTexts texts = loaded.texts;
+  config::Config cfg = loaded.config;
+  std::vector<calibration::Assignment> all;
+  Json report;
+  report["step"] = step;
+  report["source"] = source_json(o.common, world);
+  report["steps"] = Json::array();
+  const std::filesystem::path dir = o.common.out;
+  const std::vector<std::pair<const char*, std::function<StepResult(const config::Config&)>>>
+      steps = {
+          {"cameras", [&](const config::Config& c) { return cameras_step(c, world, o.cameras); }},
+          {"board", [&](const config::Config& c) { return board_step(c, world, o.cameras); }},
+          {"frame", [&](const config::Config& c) { return frame_step(c, world, o.frame); }},
+          {"latency", [&](const config::Config& c) { return latency_step(c, world, o.latency); }},
+          {"dart", [&](const config::Config& c) { return dart_step(c, o.dart); }},
+      };
+  for (const auto& [name, run] : steps) {
+    StepResult r = run(cfg);
+    report[name] = r.report;
+    report["steps"].push_back(name);
+    if (!r.ok) {
+      report["status"] = "refused";
+      report["refusal"] = std::string(name) + ": " + r.refusal;
+      write_report(dir, report);
+      fail(step,
+           report["refusal"].get<std::string>() + " (report: " + (dir / "report.json").string() +
+               ")",
+           3);
+    }
+    // The next step runs on what this one identified.
+    for (const calibration::Assignment& a : r.assignments) {
+      config::apply_override(texts, a.key + "=" + calibration::yaml_value(a));
+      all.push_back(a);
+    }
+    cfg = config::load_config_from_texts(texts, std::string("calibrate all, after ") + name);
+  }
+  const config::Config written = calibration::write_calibrated_config(loaded.texts, all, dir);
+  check_read_back(step, written, all);
+  report["status"] = "identified";
+  report["wall_seconds"] = num(seconds_since(t0));
+  report["written"] = {{"config_dir", dir.string()}, {"overlay", (dir / "overlay.yaml").string()}};
+  write_report(dir, report);
+  std::printf(
+      "calibrate all: cameras, board, frame, latency, dart identified (%.1f s wall)\n"
+      "  written: %s (use --config %s)\n",
+      seconds_since(t0), dir.string().c_str(), dir.string().c_str());
+}
+
+/// A robot step's subcommand: the shared options, its callback.
+template <typename Options, typename Step>
+CLI::App* add_robot_step(CLI::App* group, const GlobalOptions& global, const char* name,
+                         const char* help, std::shared_ptr<Options> o, Step step) {
+  CLI::App* cmd = group->add_subcommand(name, help);
+  add_step_options(cmd, o->common);
+  cmd->callback([o, &global, name, step] { run_robot_step(name, global, *o, step); });
+  return cmd;
+}
+
+void add_pose_options(CLI::App* cmd, CamerasOptions& o) {
+  cmd->add_option("--poses", o.poses, "standstills over the workspace (> 0)")
+      ->capture_default_str();
+  cmd->add_option("--min-poses", o.fit.min_poses, "fewer poses: refused")->capture_default_str();
 }
 
 }  // namespace
@@ -287,8 +735,62 @@ void register_calibrate_commands(CLI::App& app, const GlobalOptions& global) {
       "calibrate",
       "Commissioning (docs/commissioning.md): identify what the configuration lacks from camera "
       "data and write a validated configuration folder, overlay.yaml and report.json into "
-      "--out DIR. Steps: dart (C_f, C_d, C_l of dart.yaml from N flights)");
+      "--out DIR. Steps: cameras (camera.yaml extrinsic), board (board.yaml mount, surface_z), "
+      "frame (shaper.yaml frequency, damping), latency (camera.yaml clock_offset), dart (C_f, "
+      "C_d, C_l of dart.yaml from N flights), all (every step in order, one folder)");
   group->require_subcommand(1);
+
+  auto cameras = std::make_shared<CamerasOptions>();
+  add_pose_options(
+      add_robot_step(
+          group, global, "cameras",
+          "Register the cameras to the robot (camera.yaml extrinsic): the robot commanded "
+          "through N poses, at each standstill the board markers seen against the forward "
+          "kinematics; a rigid-transform fit (Kabsch, then Levenberg-Marquardt with the board's "
+          "mounting; outliers rejected); residual RMS and 95 % intervals",
+          cameras, cameras_step),
+      *cameras);
+  auto board = std::make_shared<CamerasOptions>();
+  add_pose_options(
+      add_robot_step(group, global, "board",
+                     "Measure the board's mounting on the end effector (board.yaml mount.offset, "
+                     "mount.angle) and its face plane (surface_z) from the board markers over N "
+                     "standstills, the frames through camera.yaml's registration",
+                     board, board_step),
+      *board);
+  auto frame = std::make_shared<FrameOptions>();
+  CLI::App* fc = add_robot_step(
+      group, global, "frame",
+      "Identify the frame mode (shaper.yaml frequency, damping; thesis Sect. 7.3): an unshaped "
+      "0.1 m test move (Eq. 7.4), the seen board minus the forward kinematics, DFT and the "
+      "Levenberg-Marquardt fit of Eq. 5.5, with 95 % intervals",
+      frame, frame_step);
+  fc->add_option("--move", frame->mode.excursion[0], "the test move in x [m]")
+      ->capture_default_str();
+  fc->add_option("--record", frame->mode.duration, "seconds of free oscillation fitted")
+      ->capture_default_str();
+  auto latency = std::make_shared<LatencyOptions>();
+  add_robot_step(group, global, "latency",
+                 "Measure the cameras' clock offset (camera.yaml clock_offset): shaped moves in "
+                 "y, the seen board against the forward kinematics shifted in time",
+                 latency, latency_step)
+      ->add_option("--distance", latency->clock.distance, "the moves: home +- this in y [m]")
+      ->capture_default_str();
+
+  auto all = std::make_shared<AllOptions>();
+  CLI::App* ac = group->add_subcommand(
+      "all",
+      "Every step in order (cameras, board, frame, latency, dart), each on the configuration "
+      "the steps before it identified; one configuration folder, overlay.yaml and a report.json "
+      "with a section per step");
+  add_step_options(ac, all->common);
+  ac->add_option("--poses", all->cameras.poses, "standstills of cameras and board (> 0)")
+      ->capture_default_str();
+  ac->add_option("--throws", all->dart.throws, "flights of the dart step (> 0)")
+      ->capture_default_str();
+  ac->add_option("--profile", all->dart.profile, "thrower profile of the dart step")
+      ->capture_default_str();
+  ac->callback([all, &global] { run_all(global, *all); });
 
   auto dart = std::make_shared<DartOptions>();
   CLI::App* cmd = group->add_subcommand(

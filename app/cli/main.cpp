@@ -11,6 +11,10 @@ int main(int argc, char** argv) {
   using namespace dartcatch;
   CLI::App app{"dartcatch-cli: headless commands of the Dartcatch engine"};
   app.require_subcommand(1);
+  // The global options may also follow the subcommand (`simulate --config DIR`): a subcommand
+  // hands what it does not know to its parent. Set before the subcommands are made, which
+  // inherit it. Callbacks run after the whole command line is parsed, so they see the value.
+  app.fallthrough();
   cli::GlobalOptions global;
   global.config_dir = config::default_config_dir().string();
   app.add_option("--config", global.config_dir, "configuration folder")->capture_default_str();

@@ -24,13 +24,21 @@ std::string yaml_number(double value) {
   return buf;
 }
 
+std::string yaml_value(const Assignment& a) {
+  if (a.values.empty()) return yaml_number(a.value);
+  std::string out = "[";
+  for (std::size_t i = 0; i < a.values.size(); ++i)
+    out += (i > 0 ? ", " : "") + yaml_number(a.values[i]);
+  return out + "]";
+}
+
 config::Config write_calibrated_config(const config::ConfigTexts& base,
                                        const std::vector<Assignment>& assignments,
                                        const std::filesystem::path& dir) {
   config::ConfigTexts texts = base;
   YAML::Node overlay(YAML::NodeType::Map);
   for (const Assignment& a : assignments) {
-    config::apply_override(texts, a.key + "=" + yaml_number(a.value));
+    config::apply_override(texts, a.key + "=" + yaml_value(a));
     // "dart.aerodynamics.lift" → overlay["dart"]["aerodynamics"]["lift"]
     YAML::Node node;
     node.reset(overlay);
@@ -40,7 +48,7 @@ config::Config write_calibrated_config(const config::ConfigTexts& base,
       YAML::Node child = node[a.key.substr(start, dot - start)];
       node.reset(child);
     }
-    node[a.key.substr(start)] = YAML::Load(yaml_number(a.value));
+    node[a.key.substr(start)] = YAML::Load(yaml_value(a));
   }
   std::filesystem::create_directories(dir);
   for (const auto& [name, text] : texts) write_file(dir / name, text);

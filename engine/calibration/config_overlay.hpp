@@ -24,10 +24,14 @@ namespace dartcatch::calibration {
 struct Assignment {
   std::string key;
   double value = 0.0;
+  /// A list key (camera.extrinsic.translation): its numbers, written as [a, b, …]; `value` unused.
+  std::vector<double> values{};
 };
 
 /// `value` as written into the YAML (8 significant digits).
 [[nodiscard]] std::string yaml_number(double value);
+/// The assignment's value as written into the YAML: a number, or a flow list of them.
+[[nodiscard]] std::string yaml_value(const Assignment& a);
 
 /// Writes `base` with `assignments` into `dir` (created if needed), reads it back with
 /// config::load_config and returns what the engine will run on. Throws ConfigError if an

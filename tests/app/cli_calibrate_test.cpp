@@ -94,10 +94,114 @@ TEST(CliCalibrate, UsageErrors) {
   EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
   const test_cli::CliRun unknown = test_cli::cli(dir.path, "calibrate gyro --out x");
   EXPECT_NE(unknown.status, 0);
+  const test_cli::CliRun no_poses =
+      test_cli::cli(dir.path, "calibrate cameras --poses 0 --out " + dir.path.string());
+  EXPECT_EQ(no_poses.status, 2);
+  EXPECT_NE(no_poses.err.find("--poses must be positive"), std::string::npos) << no_poses.err;
+  EXPECT_NE(unknown.status, 0);
   const test_cli::CliRun world =
       test_cli::cli(dir.path, "calibrate dart --world no_such_lab --out " + dir.path.string());
   EXPECT_EQ(world.status, 2);
   EXPECT_NE(world.err.find("unknown world 'no_such_lab'"), std::string::npos) << world.err;
+}
+
+/// `written` reads as report.json's `after` (which holds 6 significant digits).
+void expect_json_eq(double written, const Json& after) {
+  EXPECT_NEAR(written, after.get<double>(), 1e-5 * std::abs(written)) << after;
+}
+
+/// The report's row of `key`.
+Json row(const Json& section, const std::string& key) {
+  for (const Json& p : section["parameters"]) {
+    if (p["key"] == key) return p;
+  }
+  ADD_FAILURE() << "no row " << key << " in " << section.dump();
+  return Json::object();
+}
+
+TEST(CliCalibrate, FrameWritesTheShaperDesign) {
+  const test_log::TempDir dir("cli_calibrate");
+  const std::filesystem::path out = dir.path / "frame";
+  const test_cli::CliRun r =
+      test_cli::cli(dir.path, "calibrate frame --world typical_lab --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const config::Config c = config::load_config(out);
+  const Json report = Json::parse(test_cli::slurp(out / "report.json"));
+  EXPECT_EQ(report["status"], "identified");
+  const Json f = row(report, "shaper.frequency");
+  EXPECT_DOUBLE_EQ(f["before"].get<double>(), 6.0);
+  expect_json_eq(c.shaper.frequency, f["after"]);
+  // typical_lab: simulator.yaml's 5.873 Hz −6 %, ζ 0.0373 −20 %.
+  EXPECT_NEAR(f["truth"]["world"].get<double>(), 5.873 * 0.94, 1e-9);
+  EXPECT_TRUE(f["truth"]["within_tolerance"].get<bool>()) << f.dump();
+  EXPECT_TRUE(row(report, "shaper.damping")["truth"]["within_tolerance"].get<bool>());
+  expect_json_eq(c.shaper.damping, row(report, "shaper.damping")["after"]);
+}
+
+TEST(CliCalibrate, AMoveThatDoesNotExciteTheFrameIsRefused) {
+  const test_log::TempDir dir("cli_calibrate");
+  const std::filesystem::path out = dir.path / "frame";
+  const test_cli::CliRun r = test_cli::cli(
+      dir.path, "calibrate frame --world typical_lab --move 0.0005 --out " + out.string());
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("did not excite the mode"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "shaper.yaml"));
+  EXPECT_EQ(Json::parse(test_cli::slurp(out / "report.json"))["status"], "refused");
+}
+
+TEST(CliCalibrate, TooFewPosesAndNoMoveAreRefused) {
+  const test_log::TempDir dir("cli_calibrate");
+  const test_cli::CliRun cams =
+      test_cli::cli(dir.path, "calibrate cameras --world typical_lab --poses 3 --out " +
+                                  dir.path.string() + "/c");
+  EXPECT_EQ(cams.status, 3) << cams.err;
+  EXPECT_NE(cams.err.find("too few poses: 3 given, at least 6 needed"), std::string::npos)
+      << cams.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "c" / "camera.yaml"));
+  const test_cli::CliRun lat =
+      test_cli::cli(dir.path, "calibrate latency --world typical_lab --distance 0 --out " +
+                                  dir.path.string() + "/l");
+  EXPECT_EQ(lat.status, 3) << lat.err;
+  EXPECT_NE(lat.err.find("did not move the board"), std::string::npos) << lat.err;
+}
+
+TEST(CliCalibrate, AllWritesOneFolderThatSimulateTakesAfterTheSubcommand) {
+  const test_log::TempDir dir("cli_calibrate");
+  const std::filesystem::path out = dir.path / "all";
+  const test_cli::CliRun r = test_cli::cli(
+      dir.path, "calibrate all --world typical_lab --throws 12 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const Json report = Json::parse(test_cli::slurp(out / "report.json"));
+  EXPECT_EQ(report["status"], "identified");
+  EXPECT_EQ(report["steps"], Json({"cameras", "board", "frame", "latency", "dart"}));
+  const config::Config c = config::load_config(out);
+  // Every step's keys are in the one folder, as its section of the report has them.
+  const Json& cams = report["cameras"];
+  expect_json_eq(c.camera.registration.translation.x(),
+                 row(cams, "camera.extrinsic.translation[0]")["after"]);
+  expect_json_eq(c.camera.registration.rotation.z(),
+                 row(cams, "camera.extrinsic.rotation[2]")["after"]);
+  expect_json_eq(c.board.mount_angle, row(report["board"], "board.mount.angle")["after"]);
+  expect_json_eq(c.board.surface_z, row(report["board"], "board.surface_z")["after"]);
+  expect_json_eq(c.shaper.frequency, row(report["frame"], "shaper.frequency")["after"]);
+  expect_json_eq(c.camera.registration.clock_offset,
+                 row(report["latency"], "camera.clock_offset")["after"]);
+  expect_json_eq(c.dart.C_f, report["dart"]["parameters"][0]["after"]);
+  for (const char* step : {"cameras", "board", "frame", "latency"}) {
+    for (const Json& p : report[step]["parameters"])
+      EXPECT_TRUE(p["truth"]["within_tolerance"].get<bool>()) << step << ": " << p.dump();
+  }
+  // The board step ran on the cameras step's registration: its residual is the noise's.
+  EXPECT_LT(report["board"]["fit"]["residual_rms_mm_after"].get<double>(), 0.3);
+  // `--config DIR` after the subcommand, as before it.
+  const test_cli::CliRun sim = test_cli::cli(
+      dir.path, "simulate --world typical_lab --throws 2 --json - --config " + out.string());
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  EXPECT_EQ(Json::parse(sim.out)["throws"], 2) << sim.out;
+  const test_cli::CliRun missing =
+      test_cli::cli(dir.path, "simulate --throws 1 --config " + (dir.path / "none").string());
+  EXPECT_NE(missing.status, 0);
+  EXPECT_NE(missing.err.find("none"), std::string::npos) << missing.err;
 }
 
 }  // namespace
