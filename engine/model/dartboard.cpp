@@ -77,11 +77,14 @@ BoardParams parse_board_params(const ConfigNode& node) {
     }
     p.marker_count = static_cast<int>(markers.size());
   }
-  // Where the board sits on the end effector (written by `calibrate board`).
-  const ConfigNode m = node.child("mount");
-  p.mount_offset = m.vector<2>("offset", -0.05, 0.05, "m");
-  p.mount_angle = m.number("angle", -0.1, 0.1, "rad");
-  m.reject_unknown_keys();
+  // Where the board sits on the end effector (written by `calibrate board`). Optional, on the
+  // centre without: configurations and throw logs from before commissioning have none.
+  if (node.has("mount")) {
+    const ConfigNode m = node.child("mount");
+    p.mount_offset = m.vector<2>("offset", -0.05, 0.05, "m");
+    p.mount_angle = m.number("angle", -0.1, 0.1, "rad");
+    m.reject_unknown_keys();
+  }
   node.reject_unknown_keys();
   return p;
 }

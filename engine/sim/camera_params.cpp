@@ -43,12 +43,17 @@ CameraParams parse_camera_params(const ConfigNode& node) {
   p.board_marker_count = points("board", p.board_markers);
   p.frame_marker_count = points("frame", p.frame_markers);
   s.reject_unknown_keys();
-  // The engine's side (written by `calibrate cameras` and `calibrate latency`).
-  const ConfigNode e = node.child("extrinsic");
-  p.registration.translation = e.vector<3>("translation", -0.5, 0.5, "m");
-  p.registration.rotation = e.vector<3>("rotation", -0.5, 0.5, "rad");
-  e.reject_unknown_keys();
-  p.registration.clock_offset = node.number("clock_offset", -0.1, 0.1, "s");
+  // The engine's side (written by `calibrate cameras` and `calibrate latency`). Optional, the
+  // identity without: configurations and throw logs from before commissioning have neither.
+  if (node.has("extrinsic")) {
+    const ConfigNode e = node.child("extrinsic");
+    p.registration.translation = e.vector<3>("translation", -0.5, 0.5, "m");
+    p.registration.rotation = e.vector<3>("rotation", -0.5, 0.5, "rad");
+    e.reject_unknown_keys();
+  }
+  if (node.has("clock_offset")) {
+    p.registration.clock_offset = node.number("clock_offset", -0.1, 0.1, "s");
+  }
   node.reject_unknown_keys();
   return p;
 }

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "config/config.hpp"
 #include "io/log/throw_log.hpp"
@@ -16,16 +17,20 @@
 
 namespace dartcatch::test {
 
-/// Records throw #1 at `target` with `seed` under the shipped configuration. Throws
-/// std::runtime_error if the recorder does not finish.
-inline io::ThrowLog record_catch_loop_throw(const model::TargetArea& target, std::uint64_t seed) {
+/// Records throw #1 at `target` with `seed` under the shipped configuration with `overrides`
+/// (`<file>.<key>=<value>`, config::apply_override). Throws std::runtime_error if the recorder
+/// does not finish.
+inline io::ThrowLog record_catch_loop_throw(const model::TargetArea& target, std::uint64_t seed,
+                                            const std::vector<std::string>& overrides = {}) {
   namespace fs = std::filesystem;
   const fs::path dir =
       fs::temp_directory_path() /
       ("dartcatch_recorded_throw_" + std::to_string(::getpid()) + "_" +
        std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
   fs::create_directories(dir);
-  const config::LoadedConfig loaded = config::load_config_with_texts();
+  config::LoadedConfig loaded = config::load_config_with_texts();
+  for (const std::string& o : overrides) config::apply_override(loaded.texts, o);
+  loaded.config = config::load_config_from_texts(loaded.texts);
   io::RecorderParams rp = loaded.config.recorder;
   rp.folder = dir.string();
   rp.fsync = false;

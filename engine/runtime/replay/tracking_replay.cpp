@@ -74,10 +74,14 @@ ReplayResult replay_tracking(const ThrowLog& log, const config::Config& config, 
   tracking::TrackerOutput out;
   for (std::size_t i = 0; i < log.frames.size(); ++i) {
     const FrameSample& logged = log.frames[i];
-    const CameraFrame frame = io::raw_frame(logged);
+    // The log keeps the frames as the cameras reported them; the tracker takes them in the
+    // robot frame, on the engine's clock, as TrackingStage::process does.
+    const CameraFrame raw = io::raw_frame(logged);
+    CameraFrame frame = raw;
+    config.camera.registration.to_robot(frame);
     (void)tracker->step(frame, log.header.target, out);
     FrameSample again = logged;  // truth fields kept
-    runtime::fill_frame_sample(frame, out, again);
+    runtime::fill_frame_sample(raw, out, again);
     ReplayFrame f;
     f.time = logged.time;
     f.original = run_of(logged);

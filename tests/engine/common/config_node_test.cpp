@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "config/config.hpp"
 #include "config_test_util.hpp"
@@ -67,8 +68,11 @@ TEST(Config, ShippedConfigurationLoads) {
 }
 
 // Every shipped file with one key removed fails with that key's name: a missing key is never
-// silently defaulted.
+// silently defaulted — except the commissioning's results, which configurations and throw logs
+// from before commissioning (issue 18) lack and whose absence is the identity; those load.
 TEST(Config, EveryShippedKeyIsRequired) {
+  const std::set<std::string> optional{"camera.yaml:extrinsic", "camera.yaml:clock_offset",
+                                       "board.yaml:mount"};
   const auto src = config::default_config_dir();
   const auto dir = std::filesystem::temp_directory_path() / "dartcatch_cfg_missing";
   for (const auto& entry : std::filesystem::directory_iterator(src)) {
@@ -81,6 +85,10 @@ TEST(Config, EveryShippedKeyIsRequired) {
       YAML::Node copy = YAML::Clone(root);
       copy.remove(key);
       std::ofstream(dir / entry.path().filename()) << copy;
+      if (optional.contains(entry.path().filename().string() + ":" + key)) {
+        EXPECT_NO_THROW((void)config::load_config(dir)) << key;
+        continue;
+      }
       const std::string msg = error_of([&] { (void)config::load_config(dir); });
       EXPECT_NE(msg.find(entry.path().filename().string()), std::string::npos) << msg;
       EXPECT_NE(msg.find("'" + key), std::string::npos) << key << ": " << msg;

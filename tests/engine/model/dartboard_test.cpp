@@ -203,8 +203,11 @@ TEST(Dartboard, ConfigRejectsBadGeometry) {
   EXPECT_THROW(
       parse_board_params(ConfigNode::from_string(good + mount + "colour: red\n", "board.yaml")),
       ConfigError);
-  // The mounting (calibrate board): required, read, range-checked, no unknown keys.
-  EXPECT_THROW(parse_board_params(ConfigNode::from_string(good, "board.yaml")), ConfigError);
+  // The mounting (calibrate board): optional (absent: on the centre — a configuration from
+  // before commissioning), read, range-checked, no unknown keys.
+  const BoardParams none = parse_board_params(ConfigNode::from_string(good, "board.yaml"));
+  EXPECT_EQ(none.mount_offset, Vec2::Zero());
+  EXPECT_EQ(none.mount_angle, 0.0);
   const BoardParams m = parse_board_params(ConfigNode::from_string(
       good + "mount: {offset: [0.0012, -0.0009], angle: 0.01}\n", "board.yaml"));
   EXPECT_EQ(m.mount_offset, Vec2(0.0012, -0.0009));

@@ -223,7 +223,7 @@ SeenImpact seen_throw(const Vec2& predicted, const Vec2& tip) {
   return s;
 }
 
-TEST(ThrowScore, SessionOffsetIsTheMeanSeenMinusPredictedWithItsStandardError) {
+TEST(ThrowScore, SessionOffsetsAreMeansOfTheSeenImpactsWithTheirStandardErrors) {
   const config::Config c = config::load_config();
   ThrowScore score(c.board);
   const model::Dartboard board(c.board);

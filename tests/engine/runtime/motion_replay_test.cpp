@@ -41,6 +41,19 @@ config::Config config_with(const io::ThrowLog& log, const char* assignment) {
 
 double lead(const config::Config& c) { return c.recorder.replay_lead_time; }
 
+TEST(TrackingReplay, ALogOfARegisteredCameraReplaysBitExact) {
+  // camera.yaml's extrinsic and clock offset: the log keeps the frames as the cameras reported
+  // them, and the replay takes them into the robot frame as the tracking stage did.
+  const io::ThrowLog log = test::record_catch_loop_throw(
+      kT20, 7,
+      {"camera.extrinsic.translation=[0.001, -0.002, 0.0005]",
+       "camera.extrinsic.rotation=[0.001, 0.0, -0.002]", "camera.clock_offset=0.001"});
+  const config::Config config = config_with(log, nullptr);
+  ASSERT_FALSE(config.camera.registration.identity());
+  const replay::ReplayResult replay = replay::replay_tracking(log, config, lead(config));
+  EXPECT_TRUE(replay.identical) << replay.first_difference;
+}
+
 TEST(MotionReplay, WithTheLogsConfigurationReproducesTheRecordedMotion) {
   const io::ThrowLog& log = t20_log();
   ASSERT_TRUE(log.has_outcome && log.outcome.has_impact && log.outcome.truth);

@@ -249,11 +249,12 @@ static_markers: {board: [], frame: []}
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("static_markers.board"), std::string::npos) << e.what();
   }
-  // The engine's registration (calibrate cameras, latency): required, read, range-checked.
+  // The engine's registration (calibrate cameras, latency): optional (absent: the identity — a
+  // configuration from before commissioning), read, range-checked.
   std::string good = yaml;
   good.replace(good.find("-0.0002"), 7, "0.0002");
-  EXPECT_THROW((void)sim::parse_camera_params(ConfigNode::from_string(good, "camera.yaml")),
-               ConfigError);
+  EXPECT_TRUE(sim::parse_camera_params(ConfigNode::from_string(good, "camera.yaml"))
+                  .registration.identity());
   EXPECT_TRUE(sim::parse_camera_params(ConfigNode::from_string(good + registration, "camera.yaml"))
                   .registration.identity());
   const sim::CameraParams reg = sim::parse_camera_params(ConfigNode::from_string(
