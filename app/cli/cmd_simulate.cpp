@@ -89,6 +89,15 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
   j["ekf_updates_rejected"] = s.updates_rejected;
   j["throws_with_rejected_updates"] = s.throws_with_rejections;
   j["ekf_restarts"] = s.filter_restarts;
+  j["darts_per_turn"] = s.darts_per_turn;
+  j["turns"] = s.turns;
+  Json by_dart = Json::array();
+  for (const double h : s.hit_rate_by_dart) by_dart.push_back(num(h));
+  j["hit_rate_by_dart"] = std::move(by_dart);
+  j["throws_by_dart"] = s.throws_by_dart;
+  j["dart_collisions"] = s.dart_collisions;
+  j["blocked_before_throw"] = s.blocked_before_throw;
+  j["plan_blocked"] = s.plan_blocked;
   j["wall_time_s"] = num(wall);
   if (detail) {
     Json throws = Json::array();
@@ -128,6 +137,16 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
       d["min_plant_force_n"] = t.min_plant_force;
       d["ekf_updates_rejected"] = t.updates_rejected;
       d["ekf_restarts"] = t.filter_restarts;
+      d["dart_in_turn"] = t.dart_in_turn;
+      d["stuck_darts"] = t.stuck_darts;
+      d["stuck_darts_seen"] = t.stuck_darts_seen;
+      d["collided"] = t.collided;
+      d["impact_angle_deg"] = num(t.impact_angle, 180.0 / std::numbers::pi);
+      d["blocked_before_throw"] = t.blocked_before_throw;
+      d["plan_blocked"] = t.plan_blocked;
+      d["plan_gap_mm"] = num(t.plan_gap, 1e3);
+      d["target_point_mm"] = {num(t.planned_target_point.x(), 1e3),
+                              num(t.planned_target_point.y(), 1e3)};
       d["state"] = runtime::to_string(t.final_state);
       d["fault"] = t.fault_text;
       throws.push_back(std::move(d));
@@ -169,6 +188,14 @@ void print_table(const runtime::MonteCarloSummary& s, const std::string& target,
               s.min_planned_force, s.min_plant_force);
   std::printf("  EKF updates rejected %ld (in %d throws), airborne filter restarts %ld\n",
               s.updates_rejected, s.throws_with_rejections, s.filter_restarts);
+  if (s.darts_per_turn > 1) {
+    std::printf("  %d turns of %d darts: hits by dart", s.turns, s.darts_per_turn);
+    for (std::size_t k = 0; k < s.hit_rate_by_dart.size(); ++k) {
+      std::printf(" %.1f %% (%d)", 100.0 * s.hit_rate_by_dart[k], s.throws_by_dart[k]);
+    }
+    std::printf("; collisions %d; no free point: before the throw %d, in the plan %d\n",
+                s.dart_collisions, s.blocked_before_throw, s.plan_blocked);
+  }
 }
 
 }  // namespace
@@ -187,6 +214,7 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     std::string log;
     bool detail = false;
     int threads = 0;
+    int darts_per_turn = 1;
     double v_max = 0.0, a_max = 0.0, omega_max = 0.0, omega_dot_max = 0.0, k_phi = -1.0;
   };
   auto opt = std::make_shared<Options>();
@@ -221,6 +249,10 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--k-phi", opt->k_phi, "rotation weight K_φ ∈ [0, 1] (Eq. 6.49a)");
   cmd->add_option("--threads", opt->threads, "worker threads (0: one per core)")
       ->capture_default_str();
+  cmd->add_option("--darts-per-turn", opt->darts_per_turn,
+                  "darts per turn (1…3): the darts stay in the board until the turn is over; "
+                  "--throws counts darts")
+      ->capture_default_str();
   cmd->add_option("--json", opt->json, "print one JSON object to '-' (stdout)");
   cmd->add_flag("--detail", opt->detail, "with --json: every throw under throws_detail");
   cmd->add_option("--log", opt->log,
@@ -234,6 +266,9 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     if (opt->throws <= 0)
       fail("--throws must be positive (got " + std::to_string(opt->throws) + ")");
     if (!opt->json.empty() && opt->json != "-") fail("--json takes '-' (stdout)");
+    if (opt->darts_per_turn < 1 || opt->darts_per_turn > 3) {
+      fail("--darts-per-turn must lie in 1…3 (got " + std::to_string(opt->darts_per_turn) + ")");
+    }
     config::LoadedConfig loaded = config::load_config_with_texts(global.config_dir);
     if (!opt->outer_loop.empty()) {  // on the texts, so that a --log records it
       config::apply_override(
@@ -279,6 +314,7 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
       fail(std::string("--world: ") + e.what());
     }
     mo.threads = opt->threads;
+    mo.darts_per_turn = opt->darts_per_turn;
     std::unique_ptr<io::FlightRecorder> recorder;
     if (!opt->log.empty()) {
       io::RecorderParams rp = cfg.recorder;
@@ -300,7 +336,7 @@ void register_simulate_commands(CLI::App& app, const GlobalOptions& global) {
     }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const runtime::MonteCarloSummary s = runtime::summarise(reports);
+    const runtime::MonteCarloSummary s = runtime::summarise(reports, opt->darts_per_turn);
     const std::string name = model::to_string(*target);
     if (opt->json == "-") {
       print_json(s, reports, name, opt->profile, opt->world, cfg.runtime.outer_loop.enabled,

@@ -86,6 +86,12 @@ DartParams parse_dart_params(const ConfigNode& node) {
   p.C_l = a.number("lever", 0.0, 10000.0, "1/m");
   a.reject_unknown_keys();
   p.gravity = node.number("gravity", 0.0, 20.0, "m/s²");
+  const ConfigNode b = node.child("body");
+  p.body.length = b.number("length", 0.01, 0.5, "m");
+  p.body.barrel_radius = 0.5 * b.number("barrel_diameter", 0.0, 0.05, "m");
+  p.body.flight_radius = 0.5 * b.number("flight_span", 0.0, 0.1, "m");
+  p.body.flight_length = b.number("flight_length", 0.0, p.body.length, "m");
+  b.reject_unknown_keys();
   node.reject_unknown_keys();
   return p;
 }

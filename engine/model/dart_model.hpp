@@ -22,6 +22,7 @@
 
 #include "common/config_node.hpp"
 #include "common/types.hpp"
+#include "model/dart_body.hpp"
 
 namespace dartcatch::model {
 
@@ -54,14 +55,15 @@ inline constexpr double kMinSpeed = 1e-9;     ///< [m/s] below: no atan2 / ‖v�
 
 /// Table A.1 with ERRATA's units.
 struct DartParams {
-  double l_T;      ///< [m] centre of mass D → tip T (Eq. 6.40)
-  double l_S;      ///< [m] marker M → marker B (Eq. 6.10)
-  double l_B;      ///< [m] marker F → marker M (Eq. 6.10)
-  double l_D;      ///< [m] centre of mass D → front marker F (Eq. 6.10)
-  double C_f;      ///< [1/m] lift constant C_0f/m_D (Eq. 6.20)
-  double C_d;      ///< [m] damping constant C_0d/m_D (Eq. 6.20)
-  double C_l;      ///< [1/m] lever constant l_ac m_D / I_D⊥ (Eq. 6.20)
-  double gravity;  ///< g [m/s²]
+  double l_T;       ///< [m] centre of mass D → tip T (Eq. 6.40)
+  double l_S;       ///< [m] marker M → marker B (Eq. 6.10)
+  double l_B;       ///< [m] marker F → marker M (Eq. 6.10)
+  double l_D;       ///< [m] centre of mass D → front marker F (Eq. 6.10)
+  double C_f;       ///< [1/m] lift constant C_0f/m_D (Eq. 6.20)
+  double C_d;       ///< [m] damping constant C_0d/m_D (Eq. 6.20)
+  double C_l;       ///< [1/m] lever constant l_ac m_D / I_D⊥ (Eq. 6.20)
+  double gravity;   ///< g [m/s²]
+  DartBody body{};  ///< its body for collisions (dart.yaml `body`, dart_body.hpp)
 };
 
 /// Reads resources/config/dart.yaml; throws ConfigError naming file, key and range.

@@ -1,9 +1,11 @@
 #include "runtime/catch_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 namespace dartcatch::runtime {
@@ -22,6 +24,7 @@ CatchLoop::CatchLoop(const config::Config& config, const CatchLoopOptions& optio
       control_(config),
       profile_(options.profile),
       board_(config.board),
+      turn_(config.thrower_sim.turn),
       board_params_(config.board),
       episodes_(config.board, config.runtime, nullptr),
       rerun_board_estimator_(config.observer.board, config.board) {
@@ -128,15 +131,61 @@ void CatchLoop::set_recorder(io::FlightRecorder* recorder) {
 
 ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t seed, int index,
                                  double timeout) {
+  reset_ready(seed);
+  return throw_dart(target, seed, index, 0.0, timeout);
+}
+
+std::vector<ThrowReport> CatchLoop::run_turn(const model::TargetArea& target,
+                                             const std::vector<std::uint64_t>& seeds,
+                                             int first_index, double timeout) {
+  std::vector<ThrowReport> reports;
+  if (seeds.empty()) return reports;
+  reset_ready(seeds.front());
+  tracking_.tracker().set_turn(seeds.size() > 1);
+  std::mt19937_64 rhythm(seeds.front() ^ 0x7475726e73ull);  // the player's rhythm: its own stream
+  std::uniform_real_distribution<double> interval(turn_.interval_min, turn_.interval_max);
+  double start = 0.0;
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    if (k > 0) {
+      // The board returns home; the operator arms again once it is ready.
+      const double limit = std::max(start, time()) + timeout;
+      while (control_.supervisor().state() != CatchState::kReady && time() < limit &&
+             control_.supervisor().state() != CatchState::kFault) {
+        (void)step();
+      }
+      if (control_.supervisor().state() != CatchState::kReady) {
+        reset_ready(seeds[k]);
+        tracking_.tracker().set_turn(true);
+      }
+      while (time() + 0.02 < start) (void)step();
+    }
+    const int stuck =
+        world_.stuck_darts() +
+        (world_.thrower().phase() == sim::ThrowPhase::kStuck && world_.dart_visible() ? 1 : 0);
+    reports.push_back(
+        throw_dart(target, seeds[k], first_index + static_cast<int>(k), start, timeout));
+    ThrowReport& r = reports.back();
+    r.dart_in_turn = static_cast<int>(k);
+    r.stuck_darts = k > 0 ? stuck : 0;
+    start = r.start_time + interval(rhythm);
+  }
+  world_.pull_darts();
+  tracking_.tracker().set_turn(false);
+  return reports;
+}
+
+ThrowReport CatchLoop::throw_dart(const model::TargetArea& target, std::uint64_t seed, int index,
+                                  double start, double timeout) {
   ThrowReport r;
   r.index = index;
   r.seed = seed;
   r.target = target;
   r.profile = profile_;
-  reset_ready(seed);
   const CommandResult armed = command(OperatorCommand::kArm, target);
   if (!armed.ok()) throw std::invalid_argument(armed.message);
-  const double t_start = time() + 0.02;
+  const double t_start = std::max(time() + 0.02, start);
+  r.start_time = t_start;
+  const std::uint32_t detected_before = tracking_.message().throws_detected;
   world_.start_throw(seed, t_start, target);
   episode_index_ = index;  // the throw file's header (the episode opens in the next step)
   episode_seed_ = seed;
@@ -198,6 +247,17 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
     if ((world_.plant().cable_force().array() <= 0.0).any()) ++r.slack_cycles;
     min_planned = std::min(min_planned, rec.control.cable_force.minCoeff());
     min_plant = std::min(min_plant, world_.plant().cable_force().minCoeff());
+    if (msg.throws_detected == detected_before && frame_this_cycle_) {
+      r.blocked_before_throw = out.target_blocked;
+    }
+    if (frame_this_cycle_ && out.has(tracking::kEventThrowDetected)) {
+      r.stuck_darts_seen = out.stuck_darts;
+    }
+    if (frame_this_cycle_ && s == CatchState::kCatching && out.set_point_valid) {
+      r.planned_target_point = out.plan.target_point;
+      r.plan_blocked = out.plan.blocked;
+      r.plan_gap = out.plan.gap;
+    }
     if (!stuck && world_.thrower().phase() == sim::ThrowPhase::kStuck) {
       stuck = true;
       true_at_impact = world_.board_pose();
@@ -205,6 +265,8 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
       shaped_at_impact = rec.shaped.position;
       offset_at_impact = rec.outer_offset;
       r.frame_displacement = world_.plant().frame_displacement();
+      r.impact_angle = std::asin(
+          std::clamp(model::DartModel::axis(world_.thrower().true_state()).y(), -1.0, 1.0));
       r.updates_rejected = updates_rejected_;  // the flight's, not the stopped dart's
       r.filter_restarts = filter_restarts_;
     }
@@ -221,6 +283,7 @@ ThrowReport CatchLoop::run_throw(const model::TargetArea& target, std::uint64_t 
     r.updates_rejected = updates_rejected_;
     r.filter_restarts = filter_restarts_;
   }
+  r.collided = world_.collided();
   r.min_planned_force = min_planned;
   r.min_plant_force = min_plant;
   r.outcome = world_.thrower().outcome();

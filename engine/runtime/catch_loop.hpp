@@ -96,6 +96,25 @@ struct ThrowReport {
   /// airborne filter (tracker.restart_after_rejections), processed before the dart's impact.
   int updates_rejected = 0;
   int filter_restarts = 0;
+  /// A turn (run_turn): this dart's place in it (0, 1, 2), the darts the previous ones left in
+  /// the board when it started (the simulation's truth) and those the engine tracked as stuck
+  /// darts at its detection.
+  int dart_in_turn = 0;
+  double start_time = 0.0;  ///< the player picked the dart up then (simulation time) [s]
+  int stuck_darts = 0;
+  int stuck_darts_seen = 0;
+  /// The engine said before the throw (armed, the last frame before its detection) that the
+  /// area has no point clear of the darts in the board (TrackerOutput::target_blocked).
+  bool blocked_before_throw = false;
+  /// The last plan's: the board point put on the impact (the area's target point, or the one
+  /// chosen around stuck darts) [m], and whether no point of the area was free.
+  Vec2 planned_target_point = Vec2::Zero();
+  bool plan_blocked = false;
+  double plan_gap = 0.0;  ///< the last plan's smallest gap to a stuck dart [m] (+inf: none)
+  /// How far nose-down the dart stuck in the board (its axis above the face plane's normal) [rad].
+  double impact_angle = 0.0;
+  /// The flying dart's body met a stuck dart's (and was deflected).
+  bool collided = false;
 };
 
 struct CatchLoopOptions {
@@ -131,6 +150,15 @@ class CatchLoop {
   /// the impact is over (or a fault, or `timeout` seconds). Allocates (the report).
   ThrowReport run_throw(const model::TargetArea& target, std::uint64_t seed, int index = 0,
                         double timeout = 6.0);
+  /// A player's turn (issue 19): reset_ready, then one dart per seed at `target`, each started
+  /// thrower.yaml turn.interval_min … interval_max after the one before (drawn from the first
+  /// seed) and once the engine is ready again, armed before it; the darts stay in the board
+  /// until the turn is over, then the player pulls them. Report i is dart i's, index
+  /// first_index + i. A fault ends the turn's catches: the next dart starts after reset_ready,
+  /// without the darts in the board. Allocates.
+  std::vector<ThrowReport> run_turn(const model::TargetArea& target,
+                                    const std::vector<std::uint64_t>& seeds, int first_index = 0,
+                                    double timeout = 6.0);
 
   [[nodiscard]] SimWorld& world() { return world_; }
   [[nodiscard]] TrackingStage& tracking() { return tracking_; }
@@ -147,6 +175,10 @@ class CatchLoop {
 
  private:
   void record_cycle(const ControlRecord& rec);
+  /// Arms `target`, starts the throw at `start` (at the earliest 20 ms from now) and runs it to
+  /// the end of the hold (or a fault, or `timeout`).
+  ThrowReport throw_dart(const model::TargetArea& target, std::uint64_t seed, int index,
+                         double start, double timeout);
   void close_episode(const ControlRecord& rec);
 
   /// Frames of one cycle kept for the episode recorder (at 8 kHz and 360 Hz: one, rarely two).
@@ -157,6 +189,7 @@ class CatchLoop {
   ControlStage control_;
   std::string profile_;
   model::Dartboard board_;
+  sim::TurnParams turn_;
   bool link_lost_ = false;
   double last_compute_ = 0.0;
   bool frame_this_cycle_ = false;

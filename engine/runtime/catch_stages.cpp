@@ -22,6 +22,7 @@ TrackingStage::TrackingStage(const config::Config& c) : tracker_(make_tracker(c)
 
 void TrackingStage::reset() {
   tracker_->reset();
+  tracker_->forget_stuck_darts();
   msg_ = TrackingMessage{};
   out_ = tracking::TrackerOutput{};
 }

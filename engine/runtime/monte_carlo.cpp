@@ -20,8 +20,13 @@ std::vector<ThrowReport> run_monte_carlo(const config::Config& config, const Mon
                                          const std::function<void(int, int)>& progress) {
   if (o.throws <= 0) throw std::invalid_argument("the number of throws must be positive");
   if (!model::is_target(o.target)) throw std::invalid_argument("not one of the 82 target areas");
+  if (o.darts_per_turn < 1 || o.darts_per_turn > 3) {
+    throw std::invalid_argument("darts per turn must lie in 1…3");
+  }
+  const int per_turn = o.darts_per_turn;
+  const int jobs = (o.throws + per_turn - 1) / per_turn;  // turns (single throws for 1)
   int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = o.recorder != nullptr ? 1 : std::clamp(threads, 1, o.throws);
+  threads = o.recorder != nullptr ? 1 : std::clamp(threads, 1, jobs);
   // Every throw runs on a freshly built loop (≈ 1 ms): warm-started solvers and filters then
   // carry nothing from one throw to the next, so throw i is the same whatever thread ran it.
   // One loop is built here first so that bad options (an unknown profile) fail on this thread.
@@ -36,22 +41,34 @@ std::vector<ThrowReport> run_monte_carlo(const config::Config& config, const Mon
   std::mutex error_mutex;
   auto work = [&] {
     try {
-      for (int i = next++; i < o.throws; i = next++) {
+      for (int i = next++; i < jobs; i = next++) {
         CatchLoop loop(config, lo);
         loop.set_recorder(o.recorder);
-        reports[static_cast<std::size_t>(i)] = loop.run_throw(o.target, throw_seed(o.seed, i), i);
+        if (per_turn == 1) {
+          reports[static_cast<std::size_t>(i)] = loop.run_throw(o.target, throw_seed(o.seed, i), i);
+        } else {
+          const int first = i * per_turn;
+          std::vector<std::uint64_t> seeds;
+          for (int k = first; k < std::min(o.throws, first + per_turn); ++k) {
+            seeds.push_back(throw_seed(o.seed, k));
+          }
+          std::vector<ThrowReport> turn = loop.run_turn(o.target, seeds, first);
+          for (std::size_t k = 0; k < turn.size(); ++k) {
+            reports[static_cast<std::size_t>(first) + k] = std::move(turn[k]);
+          }
+        }
         // Lockstep runs ≈ 40× faster than real time: let the logger catch up between throws.
         if (o.recorder != nullptr) (void)o.recorder->wait_idle(30.0);
         const int d = ++done;
         if (progress) {
           const std::lock_guard lock(progress_mutex);
-          progress(d, o.throws);
+          progress(std::min(o.throws, d * per_turn), o.throws);
         }
       }
     } catch (...) {
       const std::lock_guard lock(error_mutex);
       if (!error) error = std::current_exception();
-      next = o.throws;
+      next = jobs;
     }
   };
   std::vector<std::thread> pool;
@@ -72,8 +89,25 @@ double percentile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-MonteCarloSummary summarise(const std::vector<ThrowReport>& reports) {
+MonteCarloSummary summarise(const std::vector<ThrowReport>& reports, int darts_per_turn) {
   MonteCarloSummary s;
+  s.darts_per_turn = std::max(1, darts_per_turn);
+  s.hit_rate_by_dart.assign(static_cast<std::size_t>(s.darts_per_turn), 0.0);
+  s.throws_by_dart.assign(static_cast<std::size_t>(s.darts_per_turn), 0);
+  std::vector<int> hits_by_dart(static_cast<std::size_t>(s.darts_per_turn), 0);
+  for (const ThrowReport& r : reports) {
+    const auto k = static_cast<std::size_t>(std::clamp(r.dart_in_turn, 0, s.darts_per_turn - 1));
+    ++s.throws_by_dart[k];
+    hits_by_dart[k] += r.hit ? 1 : 0;
+    s.turns += r.dart_in_turn == 0 ? 1 : 0;
+    s.dart_collisions += r.collided ? 1 : 0;
+    s.blocked_before_throw += r.blocked_before_throw ? 1 : 0;
+    s.plan_blocked += r.plan_blocked ? 1 : 0;
+  }
+  for (std::size_t k = 0; k < hits_by_dart.size(); ++k) {
+    s.hit_rate_by_dart[k] =
+        s.throws_by_dart[k] > 0 ? static_cast<double>(hits_by_dart[k]) / s.throws_by_dart[k] : 0.0;
+  }
   s.throws = static_cast<int>(reports.size());
   s.min_planned_force = s.min_plant_force =
       reports.empty() ? 0.0 : std::numeric_limits<double>::infinity();

@@ -22,6 +22,10 @@ struct MonteCarloOptions {
   sim::PlantKind plant = sim::PlantKind::kElastic;
   sim::World world;  ///< the simulated world (sim/world.hpp; nominal: the configuration)
   int threads = 0;   ///< 0: one per hardware thread
+  /// Darts per turn (1…3): `throws` darts in turns of this many (CatchLoop::run_turn; the last
+  /// turn may be shorter); dart i of the run is dart i mod n of turn i / n and gets
+  /// throw_seed(seed, i). 1: every throw on its own (run_throw), as before turns existed.
+  int darts_per_turn = 1;
   /// Records every throw (throw_<i>.h5 + session.csv); the run is then single-threaded, since a
   /// recorder's rings have one producer. nullptr: no logs.
   io::FlightRecorder* recorder = nullptr;
@@ -70,8 +74,19 @@ struct MonteCarloSummary {
   long updates_rejected = 0;       ///< EKF updates rejected by ekf.max_nis, all throws
   int throws_with_rejections = 0;  ///< throws with at least one
   long filter_restarts = 0;        ///< airborne filter restarts, all throws
+  /// Turns (MonteCarloOptions::darts_per_turn): how many, the hit rate of the first, second, …
+  /// dart of a turn, and the darts whose body met a stuck dart's.
+  int darts_per_turn = 1;
+  int turns = 0;
+  std::vector<double> hit_rate_by_dart;
+  std::vector<int> throws_by_dart;
+  int dart_collisions = 0;
+  int blocked_before_throw = 0;  ///< darts the engine said before the throw it could not clear
+  int plan_blocked = 0;          ///< darts whose last plan found no free point in the area
 };
 
-[[nodiscard]] MonteCarloSummary summarise(const std::vector<ThrowReport>& reports);
+/// `darts_per_turn`: as the run's options (for the per-dart rates and the turn count).
+[[nodiscard]] MonteCarloSummary summarise(const std::vector<ThrowReport>& reports,
+                                          int darts_per_turn = 1);
 
 }  // namespace dartcatch::runtime

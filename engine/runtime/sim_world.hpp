@@ -18,6 +18,14 @@
 // the dart. The engine beside it keeps the configuration. The default world, nominal, is the
 // configuration itself.
 //
+// Darts in the board (issue 19): a dart that stuck stays in the board when the player starts the
+// next one (start_throw), up to kMaxStuckDarts, until pull_darts(). Each keeps its true pose on
+// the board, moves with it, shows its three markers to the cameras and hides the markers behind
+// it (seen along the cameras' view, −z: within its barrel or flights' radius and nearer the
+// board). The flying dart's body is checked against theirs at every advance; where they meet
+// (dart_body.hpp) the flying dart is deflected (SimulatedThrower::deflect) and the collision
+// counted.
+//
 // Real-time safe after construction (no allocation in advance()).
 
 #include <array>
@@ -72,6 +80,19 @@ class SimWorld final : public TruthSource {
   void start_throw(std::uint64_t seed, double t0, const model::TargetArea& target);
   /// The player pulls the dart out of the board: no dart in view until the next throw.
   void remove_dart() { dart_visible_ = false; }
+  /// The player pulls every dart out of the board (the stuck ones and the last one).
+  void pull_darts() {
+    stuck_count_ = 0;
+    dart_visible_ = false;
+  }
+  /// Darts left in the board by earlier throws (not counting the current dart).
+  [[nodiscard]] int stuck_darts() const { return stuck_count_; }
+  /// The flying dart's body met a stuck dart's since this throw started, and all such meetings
+  /// since reset().
+  [[nodiscard]] bool collided() const { return collided_; }
+  [[nodiscard]] int collisions() const { return collisions_; }
+  /// The stuck darts' bodies now (robot frame), for tests and views.
+  [[nodiscard]] model::DartPose stuck_pose(int i) const;
   /// Replaces the thrower's profile (throws std::invalid_argument if unknown; not real-time).
   void set_profile(std::string_view profile);
 
@@ -96,9 +117,16 @@ class SimWorld final : public TruthSource {
   [[nodiscard]] sim::DriveSet& drive_set() { return drives_; }
   [[nodiscard]] bool dart_visible() const { return dart_visible_; }
   [[nodiscard]] double sample_time() const { return dt_; }
+  static constexpr int max_stuck_darts() { return kMaxStuckDarts; }
 
  private:
   void expose_until(double t);
+  /// The true markers of the flying dart (if any) and of the stuck darts, and which of them a
+  /// stuck dart hides; returns their count.
+  int visible_markers(std::array<Vec3, 3 * (1 + 3)>& out, std::uint32_t* hidden) const;
+  /// A stuck dart's point in board coordinates and back (planar board pose, z kept).
+  [[nodiscard]] Vec3 on_board(const Vec3& b) const;
+  void check_collision();
 
   sim::Truth truth_;
   std::string world_name_;
@@ -116,6 +144,16 @@ class SimWorld final : public TruthSource {
   std::array<CameraFrame, kInFlight> in_flight_{};
   int head_ = 0, count_ = 0;
   CameraFrame delivered_{};
+  static constexpr int kMaxStuckDarts = 3;
+  struct StuckDart {
+    std::array<Vec3, 3> markers{};  ///< in board coordinates (planar pose; z of the robot frame)
+    model::DartPose pose;           ///< the same
+  };
+  std::array<StuckDart, kMaxStuckDarts> stuck_{};
+  int stuck_count_ = 0;
+  bool collided_ = false;
+  int collisions_ = 0;
+  model::DartModel dart_model_;       ///< the true dart's geometry (tip, axis)
   std::uint64_t frames_dropped_ = 0;  ///< in-flight queue full (camera.yaml latency > 44 ms)
 };
 

@@ -112,7 +112,8 @@ double CameraSystem::next_exposure_time() const {
   return static_cast<double>(frame_) / params_.rate;
 }
 
-void CameraSystem::capture(std::span<const Vec3> true_markers, CameraFrame& out) {
+void CameraSystem::capture(std::span<const Vec3> true_markers, CameraFrame& out,
+                           std::uint32_t hidden) {
   std::array<Vec3, 2 * sim::kMaxStaticMarkers> fixed;
   std::size_t n = 0;
   for (int i = 0; i < params_.board_marker_count; ++i) {
@@ -122,7 +123,7 @@ void CameraSystem::capture(std::span<const Vec3> true_markers, CameraFrame& out)
     fixed[n++] = params_.frame_markers[static_cast<std::size_t>(i)];
   }
   const CameraWorldEffects& fx = params_.world;
-  const std::uint32_t occluded = fx.occludes() ? occlusion(true_markers) : 0u;
+  const std::uint32_t occluded = (fx.occludes() ? occlusion(true_markers) : 0u) | hidden;
   std::array<Vec3, 2 * kMaxReflectionSpots> spots;
   const std::size_t m = reflections(spots);
   std::span<const Vec3> markers = true_markers;

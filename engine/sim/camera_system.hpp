@@ -38,7 +38,9 @@ class CameraSystem {
   /// frame_number increasing, capture_time_ns = exposure time, arrival_time_ns = exposure +
   /// latency (min..max + jitter). Arrival times are non-decreasing. No allocation. Markers
   /// beyond the frame's capacity (kMaxFrameMarkers) are dropped.
-  void capture(std::span<const Vec3> true_markers, CameraFrame& out);
+  /// `hidden`: bits of true markers (index < 32) that something in view hides in this frame
+  /// (darts in the board, sim_world.hpp), on top of a world's occlusion.
+  void capture(std::span<const Vec3> true_markers, CameraFrame& out, std::uint32_t hidden = 0u);
 
   /// Board pose [x [m], y [m], φ [rad]] the static board markers follow (default 0).
   void set_board_pose(const Pose& pose) { board_pose_ = pose; }

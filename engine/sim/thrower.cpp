@@ -283,6 +283,22 @@ void SimulatedThrower::advance(double t, const Pose& board_pose) {
   pose_now_ = board_pose;
 }
 
+void SimulatedThrower::deflect(const Vec3& normal) {
+  if (phase_ != ThrowPhase::kAirborne) return;
+  Vec3 v = z_now_.segment<3>(model::kVelX);
+  const double vn = v.dot(normal);
+  if (!(vn < 0.0)) return;  // separating already
+  v -= (1.0 + true_.collision_restitution) * vn * normal;
+  z_now_.segment<3>(model::kVelX) = v;
+  // The flight restarts from now: a new RK4 grid from t_now_ (as after the face crossing).
+  const double spin = s_[model::kDartStateDim];
+  s_.head<model::kDartStateDim>() = z_now_;
+  s_[model::kDartStateDim] = spin;
+  grid_t0_ = t_now_;
+  k_ = 0;
+  next_valid_ = false;
+}
+
 DartState SimulatedThrower::stuck_state(const Pose& pose) const {
   // The stuck dart moves with the board: rotated by Δφ about z and carried along.
   const Matrix3 R = rot_z(pose[2] - impact_pose_[2]);

@@ -80,6 +80,12 @@ class SimulatedThrower {
   /// (flies on to the wall, surface_z − wall_depth, and stays there). No allocation.
   void advance(double t, const Pose& board_pose);
 
+  /// The flying dart met a stuck dart (sim_world.hpp): its velocity's component against the unit
+  /// `normal` (from the stuck dart towards it) is reversed and scaled by true_dart
+  /// collision_restitution; nothing happens unless it is airborne and approaching. The flight
+  /// then goes on from the state at the last advance(). No allocation.
+  void deflect(const Vec3& normal);
+
   [[nodiscard]] ThrowPhase phase() const { return phase_; }
   /// True marker positions F, M, B in the camera frame [m] (valid unless kIdle).
   [[nodiscard]] std::array<Vec3, 3> markers() const;

@@ -55,7 +55,12 @@ ThrowerSimParams parse_thrower_sim_params(const ConfigNode& node) {
   d.inertia_ratio = t.number("inertia_ratio", 0.0, 1.0, "1");
   d.integration_rate = t.number("integration_rate", 100.0, 1e6, "Hz");
   d.wall_depth = t.number("wall_depth", 0.0, 1.0, "m");
+  d.collision_restitution = t.number("collision_restitution", 0.0, 1.0, "1");
   t.reject_unknown_keys();
+  const ConfigNode u = node.child("turn");
+  out.turn.interval_min = u.number("interval_min", 0.5, 60.0, "s");
+  out.turn.interval_max = u.number("interval_max", out.turn.interval_min, 60.0, "s");
+  u.reject_unknown_keys();
   node.reject_unknown_keys();
   return out;
 }

@@ -34,11 +34,21 @@ struct TrueDartParams {
   double inertia_ratio;      ///< κ = I_axial / I_⊥ of the gyroscopic pitch–yaw coupling [1]
   double integration_rate;   ///< fixed RK4 rate of the true flight [Hz]
   double wall_depth;         ///< a dart missing the face stops this far behind z_p [m]
+  /// A dart whose body meets a stuck dart's keeps this share of its approach speed along the
+  /// contact normal, reversed (docs/simulator.md "Turns") [1].
+  double collision_restitution = 0.3;
+};
+
+/// thrower.yaml `turn`: a player's turn of darts (PARAMETERS.md: 2–4 s between darts).
+struct TurnParams {
+  double interval_min = 2.0;  ///< [s] between two darts' starts, drawn uniformly …
+  double interval_max = 4.0;  ///< … up to this
 };
 
 struct ThrowerSimParams {
   std::vector<ThrowerProfile> profiles;  ///< in file order; profiles[0] is the default
   TrueDartParams true_dart;
+  TurnParams turn;
   /// The profile of this name, or nullptr.
   [[nodiscard]] const ThrowerProfile* find(std::string_view name) const;
 };

@@ -50,6 +50,7 @@ ObserverParams parse_observer_params(const ConfigNode& node) {
       static_cast<int>(k.integer("restart_after_rejections", 0, 1000));
   k.reject_unknown_keys();
   p.board = parse_board_pose_params(node.child("board"));
+  p.stuck = parse_stuck_dart_params(node.child("stuck"));
   node.reject_unknown_keys();
   return p;
 }

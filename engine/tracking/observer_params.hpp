@@ -6,6 +6,7 @@
 #include "common/config_node.hpp"
 #include "common/types.hpp"
 #include "tracking/board_pose.hpp"
+#include "tracking/stuck_darts.hpp"
 
 namespace dartcatch::tracking {
 
@@ -67,6 +68,7 @@ struct ObserverParams {
   ThrowDetectorParams throw_detection;
   TrackerParams tracker;
   BoardPoseParams board;  ///< the board seen by the cameras (board_pose.hpp)
+  StuckDartParams stuck;  ///< the darts in the board (stuck_darts.hpp)
 };
 
 /// Reads resources/config/observer.yaml; throws ConfigError naming file, key and range.

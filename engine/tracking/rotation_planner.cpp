@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace dartcatch::tracking {
@@ -9,6 +10,48 @@ namespace {
 
 /// Unit vector of polar angle φ (counter-clockwise from 12 o'clock): [−sin φ, cos φ].
 Vec2 direction(double phi) { return Vec2(-std::sin(phi), std::cos(phi)); }
+
+constexpr int kMaxPoints = 64;
+constexpr int kRotations = 9;  ///< rotations tried across [−phi_max, phi_max], Eq. 6.49a's added
+constexpr double kSpreadCap = 0.05;  ///< in a turn, gaps beyond this count no more [m]
+using Points = std::array<Vec2, kMaxPoints>;
+
+/// A grid of points inside `area`, `margin` inside its edges (board coordinates).
+int area_points(const model::Dartboard& board, const model::TargetArea& area, double margin,
+                Points& out) {
+  const auto [r1, r2] = board.ring_radii(area.ring);
+  int n = 0;
+  if (area.ring == model::Ring::kBull) {
+    const double r = std::max(0.0, r2 - margin);
+    out[static_cast<std::size_t>(n++)] = Vec2::Zero();
+    for (const double f : {0.5, 1.0}) {
+      for (int k = 0; k < 8; ++k) {
+        out[static_cast<std::size_t>(n++)] = f * r * direction(k * std::numbers::pi / 4.0);
+      }
+    }
+    return n;
+  }
+  const double lo = r1 + margin, hi = std::max(lo, r2 - margin);
+  if (area.ring == model::Ring::kOuterBull) {
+    for (const double f : {0.0, 1.0}) {
+      for (int k = 0; k < 16; ++k) {
+        out[static_cast<std::size_t>(n++)] =
+            (lo + f * (hi - lo)) * direction(k * std::numbers::pi / 8.0);
+      }
+    }
+    return n;
+  }
+  const int radial = hi - lo > 0.02 ? 5 : 3;
+  const double centre = board.segment_angle(area.number);
+  for (int i = 0; i < radial; ++i) {
+    const double r = lo + (hi - lo) * i / (radial - 1);
+    const double half = std::max(0.0, std::numbers::pi / model::kNumSegments - margin / r);
+    for (int k = 0; k < 7; ++k) {
+      out[static_cast<std::size_t>(n++)] = r * direction(centre + half * (k - 3) / 3.0);
+    }
+  }
+  return n;
+}
 
 }  // namespace
 
@@ -18,6 +61,12 @@ RotationPlannerParams parse_rotation_planner_params(const ConfigNode& node) {
   p.r_min = node.number("r_min", 0.0, 0.5, "m");
   p.phi_max = node.number("phi_max", 0.0, 3.2, "rad");
   p.radius_margin = node.number("radius_margin", 0.0, 0.1, "m");
+  const ConfigNode c = node.child("clearance");
+  p.clearance.margin = c.number("margin", 0.0, 0.05, "m");
+  p.clearance.edge_margin = c.number("edge_margin", 0.0, 0.01, "m");
+  p.clearance.arrival_pitch = c.number("arrival_pitch", 0.0, 1.2, "rad");
+  p.clearance.rotation_cost = c.number("rotation_cost", 0.0, 10.0, "m/rad");
+  c.reject_unknown_keys();
   node.reject_unknown_keys();
   return p;
 }
@@ -37,11 +86,104 @@ const char* to_string(PlanStatus s) {
 }
 
 RotationPlanner::RotationPlanner(const RotationPlannerParams& params,
-                                 const model::BoardParams& board, const model::RobotParams& robot)
+                                 const model::BoardParams& board, const model::RobotParams& robot,
+                                 const model::DartBody& body)
     : params_(params),
       board_(board),
       workspace_radius_(std::max(0.0, robot.workspace_radius - params.radius_margin)),
-      workspace_phi_(std::min(robot.workspace_phi, params.phi_max)) {}
+      workspace_phi_(std::min(robot.workspace_phi, params.phi_max)),
+      body_(body) {}
+
+double RotationPlanner::gap_at(const PlanInput& in, const Vec3& axis, const Vec3& velocity,
+                               const Vec2& b, double phi) const {
+  // The incoming dart in board coordinates: its tip on b in the face, its axis turned by −φ.
+  const double c = std::cos(phi), s = std::sin(phi);
+  model::DartPose incoming;
+  incoming.tip = Vec3(b.x(), b.y(), 0.0);
+  incoming.axis = Vec3(c * axis.x() + s * axis.y(), -s * axis.x() + c * axis.y(), axis.z());
+  const double speed = velocity.norm();
+  const Vec3 back = speed > 1e-9 ? Vec3(-velocity / speed) : incoming.axis;
+  const Vec3 back_b(c * back.x() + s * back.y(), -s * back.x() + c * back.y(), back.z());
+  double gap = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < in.stuck_count; ++i) {
+    gap = std::min(gap, model::clearance(incoming, in.stuck[static_cast<std::size_t>(i)], body_,
+                                         body_.length, back_b)
+                            .gap);
+  }
+  return gap;
+}
+
+RotationPlanner::Choice RotationPlanner::choose(const PlanInput& in, const Vec3& axis,
+                                                const Vec3& velocity, double phi_nominal,
+                                                bool use_last) const {
+  const ClearanceParams& cp = params_.clearance;
+  const Vec2 target = board_.target_position(in.target);
+  const Vec2& rp = in.predicted_impact;
+  std::array<double, kRotations + 1> rotations{};
+  for (int k = 0; k < kRotations; ++k) {
+    rotations[static_cast<std::size_t>(k)] =
+        -workspace_phi_ + 2.0 * workspace_phi_ * k / (kRotations - 1);
+  }
+  rotations[kRotations] = phi_nominal;
+  // In a turn the widest gap wins (room for the darts that follow), else the nearest plan.
+  const double spread = turn_ ? 1.0 : 0.0;
+  auto cost = [&](const Vec2& b, double phi, bool inside, double gap) {
+    return (inside ? 0.0 : 1.0) + (b - target).norm() +
+           cp.rotation_cost * std::abs(phi - phi_nominal) - spread * std::min(gap, kSpreadCap);
+  };
+  Choice best, widest;
+  double best_cost = std::numeric_limits<double>::infinity();
+  widest.gap = -std::numeric_limits<double>::infinity();
+  auto consider = [&](const Vec2& b, double phi, bool inside) {
+    const Vec2 r_set = rp - model::board_to_world(Pose(0.0, 0.0, phi), b);
+    if (r_set.norm() > workspace_radius_) return;
+    const double gap = gap_at(in, axis, velocity, b, phi);
+    if (inside && gap > widest.gap) widest = {b, phi, r_set, gap, true, true};
+    if (gap < cp.margin) return;
+    const double c = cost(b, phi, inside, gap);
+    if (c < best_cost) {
+      best_cost = c;
+      best = {b, phi, r_set, gap, inside, true};
+    }
+  };
+  Points points;
+  const int n = area_points(board_, in.target, cp.edge_margin, points);
+  for (int i = 0; i < n; ++i) {
+    for (const double phi : rotations) consider(points[static_cast<std::size_t>(i)], phi, true);
+  }
+  if (!best.found) {  // no free point in the area: the free points around it
+    const double face = board_.params().face_radius;
+    for (int ring = 1; ring <= 5; ++ring) {
+      for (int k = 0; k < 12; ++k) {
+        const Vec2 b = target + 0.008 * ring * direction(k * std::numbers::pi / 6.0);
+        if (b.norm() > face || board_.area_at(b) == in.target) continue;
+        for (const double phi : rotations) consider(b, phi, false);
+      }
+    }
+  }
+  if (use_last && have_choice_ && best.found) {
+    const bool inside = board_.area_at(last_point_) == in.target;
+    const Vec2 r_set = rp - model::board_to_world(Pose(0.0, 0.0, last_phi_), last_point_);
+    const double gap = gap_at(in, axis, velocity, last_point_, last_phi_);
+    // Kept while it stays free: a catch's move is not sent elsewhere by a small change in the
+    // prediction.
+    if (inside >= best.inside && gap >= cp.margin && r_set.norm() <= workspace_radius_) {
+      best = {last_point_, last_phi_, r_set, gap, inside, true};
+    }
+  }
+  return best.found ? best : widest;
+}
+
+bool RotationPlanner::area_free(const PlanInput& in) const {
+  if (!model::is_target(in.target)) return false;
+  if (in.stuck_count <= 0) return true;
+  PlanInput home = in;
+  home.predicted_impact = board_.target_position(in.target);
+  const double pitch = params_.clearance.arrival_pitch;
+  const Vec3 axis(0.0, std::sin(pitch), std::cos(pitch));  // nose-down: the flights above the tip
+  const Choice c = choose(home, axis, -axis, 0.0, false);
+  return c.found && c.inside && c.gap >= params_.clearance.margin;
+}
 
 PlanStatus RotationPlanner::plan(const PlanInput& in, PlanOutput& out) {
   const Vec2& rp = in.predicted_impact;
@@ -67,6 +209,43 @@ PlanStatus RotationPlanner::plan(const PlanInput& in, PlanOutput& out) {
   if (norm > workspace_radius_) {
     r_set *= workspace_radius_ / norm;
     status = PlanStatus::kTranslationClipped;
+  }
+  out.target_point = board_.target_position(in.target);
+  out.blocked = false;
+  out.gap = std::numeric_limits<double>::infinity();
+  if (turn_ && in.stuck_count == 0) {
+    // The first dart of a turn: the board turned as far as it may (Eq. 6.49a's sense), the
+    // point at the area's edge its flights lean towards — the rest of the area stays free.
+    const double phi = phi_set >= 0.0 ? workspace_phi_ : -workspace_phi_;
+    const Vec2 lean(std::sin(phi), std::cos(phi));  // the world's "up" in board coordinates
+    Points points;
+    const int n = area_points(board_, in.target, params_.clearance.edge_margin, points);
+    Vec2 best = out.target_point;
+    for (int i = 0; i < n; ++i) {
+      const Vec2& b = points[static_cast<std::size_t>(i)];
+      if ((b - out.target_point).dot(lean) > (best - out.target_point).dot(lean) + 1e-9) best = b;
+    }
+    const Vec2 r = rp - model::board_to_world(Pose(0.0, 0.0, phi), best);
+    if (r.norm() <= workspace_radius_) {
+      phi_set = phi;
+      r_set = r;
+      out.target_point = best;
+      status = PlanStatus::kRotationClipped;
+    }
+  }
+  if (in.stuck_count > 0 && in.incoming_axis.allFinite()) {
+    const Choice c = choose(in, in.incoming_axis, in.incoming_velocity, phi_set, true);
+    if (c.found) {
+      phi_set = c.phi;
+      r_set = c.r_set;
+      out.target_point = c.point;
+      out.gap = c.gap;
+      out.blocked = !(c.inside && c.gap >= params_.clearance.margin);
+      status = std::abs(phi_set) >= workspace_phi_ ? PlanStatus::kRotationClipped : PlanStatus::kOk;
+      have_choice_ = true;
+      last_point_ = c.point;
+      last_phi_ = c.phi;
+    }
   }
   out.new_set_point = Pose(r_set.x(), r_set.y(), phi_set);
   out.phi_p = phi_p_;

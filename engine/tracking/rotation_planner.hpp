@@ -20,17 +20,42 @@
 // that translation is reachable (status kRotationClipped). If ‖r_set‖ > radius, r_set is scaled
 // back onto the workspace circle and the target will miss (status kTranslationClipped).
 //
-// plan() is real-time safe (no allocation, no exceptions). The planner keeps one value of state,
-// the last accepted φ_p; reset() restores φ_p[0] = 0 for the next throw.
+// Darts in the board (issue 19): with stuck darts given (PlanInput::stuck, board coordinates,
+// stuck_darts.hpp) the target point is no longer the area's centroid. The planner searches a grid
+// of points inside the area (`clearance.edge_margin` inside its edges) and a set of board
+// rotations in [−phi_max, phi_max] (Eq. 6.49a's φ_set among them) for the pair whose incoming
+// dart — its tip on the point, its axis the predicted one turned into the board's coordinates,
+// its body (dart_body.hpp) swept back against its predicted velocity by its own length — keeps
+// `clearance.margin` from every stuck dart's body, and takes the nearest to Eq. 6.49–6.50's plan
+// (cost |b − b_t| + rotation_cost·|φ − φ_set|; the last choice is kept while it stays free, so
+// that the catch's move is not sent elsewhere by small changes of the prediction). When no point of
+// the area is free (`blocked`), it takes the free point around the area nearest to its target point
+// (up to 40 mm away), or, if none is free either, the area's point with the largest gap. Without
+// stuck darts: Eq. 6.49–6.50 exactly as above.
+//
+// plan() is real-time safe (no allocation, no exceptions). The planner keeps the last accepted
+// φ_p and its last choice around stuck darts; reset() restores φ_p[0] = 0 for the next throw.
 
+#include <array>
 #include <cstdint>
 
 #include "common/config_node.hpp"
 #include "common/types.hpp"
+#include "model/dart_body.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
 
 namespace dartcatch::tracking {
+
+/// prediction.yaml `rotation.clearance`: the target point around darts in the board.
+struct ClearanceParams {
+  double margin = 0.004;       ///< the incoming dart's path keeps this gap from stuck darts [m]
+  double edge_margin = 0.002;  ///< candidate points stay this far inside the area's edges [m]
+  double arrival_pitch =
+      0.35;  ///< before the throw: the dart is taken to arrive this far nose-down [rad]
+  double rotation_cost =
+      0.1;  ///< a rotation away from Eq. 6.49a's counts like this distance [m/rad]
+};
 
 struct RotationPlannerParams {
   double k_phi;  ///< K_φ ∈ [0, 1] (Eq. 6.49a): 0.5
@@ -43,6 +68,7 @@ struct RotationPlannerParams {
   /// generator's overshoot after a large jump (≤ 2.4 mm, docs/trajectory-generator.md) never
   /// carries the set-point out of the workspace (the controller would stop the robot).
   double radius_margin;
+  ClearanceParams clearance{};  ///< around darts in the board
 };
 
 /// Reads the `rotation` section of resources/config/prediction.yaml.
@@ -57,27 +83,61 @@ enum class PlanStatus : std::uint8_t {
 
 [[nodiscard]] const char* to_string(PlanStatus s);
 
+inline constexpr int kMaxPlanStuckDarts = 3;  ///< tracking::kMaxStuckDarts
+
 struct PlanInput {
   Vec2 predicted_impact = Vec2::Zero();  ///< r̂_p = (x̂_p, ŷ_p) [m], robot frame
   model::TargetArea target{model::Ring::kBull, 0};
+  /// Darts in the board, in board coordinates (face z = 0): tip and axis (stuck_darts.hpp).
+  std::array<model::DartPose, kMaxPlanStuckDarts> stuck{};
+  int stuck_count = 0;
+  /// The incoming dart's axis at the impact (tip → flights, planner frame; the predicted state's
+  /// e_zD). Only used with stuck darts.
+  Vec3 incoming_axis = Vec3::UnitZ();
+  /// Its velocity at the impact [m/s] (planner frame): its path past the stuck darts is swept
+  /// back against it.
+  Vec3 incoming_velocity = -Vec3::UnitZ();
 };
 
 struct PlanOutput {
   Pose new_set_point = Pose::Zero();  ///< x_set = [x [m], y [m], φ [rad]]
   double phi_p = 0.0;                 ///< accepted polar angle of the impact [rad]
   bool clipped = false;               ///< any clipping (status ≠ kOk)
+  /// The board point put on the impact [m]: the area's target point, or the point chosen around
+  /// stuck darts.
+  Vec2 target_point = Vec2::Zero();
+  /// Stuck darts given and no point of the area keeps clearance.margin from them: the point is
+  /// the nearest free one around the area (or the least blocked one inside it).
+  bool blocked = false;
+  /// The smallest gap of the incoming dart's path to a stuck dart's body [m]; +inf without them.
+  double gap = 0.0;
 };
 
 class RotationPlanner {
  public:
   /// Copies the board geometry (target points) and the robot's workspace limits.
+  /// `body`: the dart's (dart.yaml `body`) for the clearance around stuck darts.
   RotationPlanner(const RotationPlannerParams& params, const model::BoardParams& board,
-                  const model::RobotParams& robot);
+                  const model::RobotParams& robot, const model::DartBody& body = {});
 
   /// Eq. 6.49–6.50 with workspace clipping. Real-time safe.
   [[nodiscard]] PlanStatus plan(const PlanInput& in, PlanOutput& out);
+  /// Whether `target` has a point that a dart arriving at the target point with the board at
+  /// home, clearance.arrival_pitch nose-down, can reach clear of the stuck darts (`in`'s target
+  /// and stuck darts; its impact and axis are not used): the check before the throw. Leaves the
+  /// planner's state alone. Real-time safe.
+  [[nodiscard]] bool area_free(const PlanInput& in) const;
+  /// A turn of several darts is under way (CatchLoop::run_turn): a dart with no stuck dart in
+  /// the board is caught with the board turned to ±phi_max (Eq. 6.49a's sign) on the point of the
+  /// area (edge_margin inside) its flights lean towards, so the rest of the area stays free; with
+  /// stuck darts the free choice with the widest gap (up to 50 mm) wins over the nearest, leaving
+  /// room for the next. Off (default): as above. Real-time safe.
+  void set_turn(bool on) { turn_ = on; }
   /// φ_p[0] = 0 (Eq. 6.49b) for a new throw.
-  void reset() { phi_p_ = 0.0; }
+  void reset() {
+    phi_p_ = 0.0;
+    have_choice_ = false;
+  }
 
   [[nodiscard]] const RotationPlannerParams& params() const { return params_; }
   [[nodiscard]] const model::Dartboard& board() const { return board_; }
@@ -87,7 +147,26 @@ class RotationPlanner {
   model::Dartboard board_;
   double workspace_radius_;
   double workspace_phi_;
+  model::DartBody body_;
   double phi_p_ = 0.0;
+  bool turn_ = false;
+  bool have_choice_ = false;  ///< last_point_ / last_phi_ hold the last choice around stuck darts
+  Vec2 last_point_ = Vec2::Zero();
+  double last_phi_ = 0.0;
+
+  struct Choice {
+    Vec2 point = Vec2::Zero();
+    double phi = 0.0;
+    Vec2 r_set = Vec2::Zero();
+    double gap = 0.0;
+    bool inside = false;  ///< a point of the area
+    bool found = false;
+  };
+  /// The search around stuck darts (header comment); `phi_nominal` is Eq. 6.49a's φ_set.
+  [[nodiscard]] Choice choose(const PlanInput& in, const Vec3& axis, const Vec3& velocity,
+                              double phi_nominal, bool use_last) const;
+  [[nodiscard]] double gap_at(const PlanInput& in, const Vec3& axis, const Vec3& velocity,
+                              const Vec2& b, double phi) const;
 };
 
 }  // namespace dartcatch::tracking

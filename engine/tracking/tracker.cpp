@@ -11,8 +11,9 @@ Tracker::Tracker(const ObserverParams& observer, const model::DartParams& dart,
       model_(dart),
       assignment_(observer.assignment, MarkerGeometry{dart.l_B, dart.l_S}),
       predictor_(dart, board, impact),
-      planner_(rotation, board, robot),
+      planner_(rotation, board, robot, dart.body),
       board_(observer.board, board),
+      stuck_(observer.stuck, dart),
       configured_face_z_(board.surface_z),
       tracks_{Track(observer.ekf, model_, observer.throw_detection),
               Track(observer.ekf, model_, observer.throw_detection),
@@ -44,6 +45,38 @@ void Tracker::drop(Track& t, TrackerOutput& out) {
   out.events |= kEventTrackLost;
 }
 
+BoardFrame Tracker::board_frame_now(const BoardPose& seen) const {
+  if (seen.valid()) return BoardFrame{seen.rotation, seen.translation};
+  return board_frame(board_prior_, predictor_.surface_z());
+}
+
+void Tracker::settle_stuck_darts(const BoardFrame& board, double t, bool now) {
+  const double face_radius = planner_.board().params().face_radius;
+  for (int i = 0; i < params_.tracker.max_tracks; ++i) {
+    Track& tr = tracks_[static_cast<std::size_t>(i)];
+    if (!tr.active || i == primary_) continue;
+    if (!stuck_.in_board(tr.observer.state(), board, face_radius)) {
+      tr.in_board_since = -1.0;
+      continue;
+    }
+    if (tr.in_board_since < 0.0) tr.in_board_since = t;
+    if (now || t - tr.in_board_since >= stuck_.params().settle_time) {
+      if (!stuck_.add(tr.observer.state(), board, t)) continue;
+      tr.active = false;  // its markers are the stuck dart's from now on
+      tr.observer.reset();
+      tr.detector.reset();
+    }
+  }
+}
+
+void Tracker::report_stuck_darts(TrackerOutput& out, PlanInput& plan) const {
+  out.stuck_darts = plan.stuck_count = stuck_.count();
+  for (int i = 0; i < stuck_.count(); ++i) {
+    out.stuck[static_cast<std::size_t>(i)] = plan.stuck[static_cast<std::size_t>(i)] =
+        stuck_.dart(i).pose;
+  }
+}
+
 TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& target,
                             TrackerOutput& out) {
   out.frame_number = frame.frame_number;
@@ -54,6 +87,7 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
   out.set_point_valid = false;
   out.impact_status = ImpactStatus::kNotAirborne;
   out.plan_status = PlanStatus::kInvalidInput;
+  out.target_blocked = false;
   const double t = frame.capture_time();
   const int max_tracks = params_.tracker.max_tracks;
 
@@ -68,6 +102,9 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
       predictor_.set_surface_z(out.board.face_z - (n.x() * d.x() + n.y() * d.y()) / n.z());
     }
   }
+  // --- then the darts in the board: their markers are not the flying dart's ----------------
+  const BoardFrame seen_board = board_frame_now(out.board);
+  if (stuck_.count() > 0) stuck_.claim(frame, seen_board, t, claimed);
 
   // --- existing tracks: predict, assign with prior, update, detect (primary first) ---------
   for (int k = -1; k < max_tracks; ++k) {
@@ -127,6 +164,7 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
     if (ev == ThrowEvent::kThrowDetected && primary_ < 0) {
       tr.observer.switch_to_airborne();  // Eq. 6.39
       primary_ = i;
+      settle_stuck_darts(seen_board, t, true);  // the darts resting in the board stay claimed
       tr.had_valid_prediction = false;
       planner_.reset();
       out.events |= kEventThrowDetected;
@@ -139,6 +177,8 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
       out.events |= kEventImpact;
     }
   }
+
+  if (primary_ < 0) settle_stuck_darts(seen_board, t, false);
 
   // --- acquisition (Sect. 6.3 without prior) of darts nobody tracks, before a throw ---------
   if (primary_ < 0) {
@@ -165,6 +205,7 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
       tr.last_seen = t;
       tr.had_valid_prediction = false;
       tr.rejections = 0;
+      tr.in_board_since = -1.0;
       tr.markers = found[static_cast<std::size_t>(d)];
       tr.assignment = AssignmentStatus::kComplete;
       tr.detector.reset();
@@ -195,6 +236,10 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
       }
     }
   }
+  PlanInput pin;
+  pin.target = target;
+  report_stuck_darts(out, pin);
+  if (primary_ < 0 && pin.stuck_count > 0) out.target_blocked = !planner_.area_free(pin);
   out.active_tracks = 0;
   for (int i = 0; i < max_tracks; ++i)
     out.active_tracks += tracks_[static_cast<std::size_t>(i)].active ? 1 : 0;
@@ -233,11 +278,12 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
     last_impact_ = out.impact.new_impact;
     if (!tr.had_valid_prediction) out.events |= kEventFirstValidPrediction;
     tr.had_valid_prediction = true;
-    PlanInput pin;
     pin.predicted_impact = out.impact.new_impact;
-    pin.target = target;
+    pin.incoming_axis = model::DartModel::axis(out.impact.new_impact_state);
+    pin.incoming_velocity = out.impact.new_impact_state.segment<3>(model::kVelX);
     out.plan_status = planner_.plan(pin, out.plan);
     out.set_point_valid = out.plan_status != PlanStatus::kInvalidInput;
+    out.target_blocked = out.plan.blocked;
   }
   if (out.has(kEventImpact)) {  // release the track: the dart in the board is re-acquired later
     tr.active = false;

@@ -13,6 +13,12 @@
 // track is the fastest one. After the impact event the track is released; the dart in the board
 // is then re-acquired as a static track that can never arm again.
 //
+// Darts in the board (issue 19, stuck_darts.hpp): a static track resting in the board for
+// observer.yaml stuck.settle_time — or at the next throw's detection — becomes a stuck dart of
+// the board, whose markers are claimed in every frame right after the board's, so the flying
+// dart never takes one of them. Their poses go to the rotation planner, which keeps the incoming
+// dart's path clear of them, and out with each frame (TrackerOutput::stuck).
+//
 // step() is real-time safe after construction: no allocation, no exceptions, no I/O, bounded
 // loops (tested with test::AllocationScope).
 
@@ -29,6 +35,7 @@
 #include "tracking/marker_assignment.hpp"
 #include "tracking/observer_params.hpp"
 #include "tracking/rotation_planner.hpp"
+#include "tracking/stuck_darts.hpp"
 #include "tracking/throw_detector.hpp"
 
 namespace dartcatch::tracking {
@@ -84,6 +91,14 @@ struct TrackerOutput {
   /// markers are assigned, board_pose.hpp).
   BoardPose board;
 
+  /// The darts in the board (stuck_darts.hpp): tip and axis in the seen board's coordinates.
+  int stuck_darts = 0;
+  std::array<model::DartPose, kMaxStuckDarts> stuck{};
+  /// With darts in the board: before the throw, the target area has no point a dart arriving
+  /// as expected could reach clear of them (RotationPlanner::area_free); during the throw, the
+  /// plan's `blocked`.
+  bool target_blocked = false;
+
   [[nodiscard]] bool has(TrackerEvent e) const { return (events & e) != 0u; }
 };
 
@@ -120,13 +135,19 @@ class Tracker {
   /// board.yaml surface_z (the outer loop off, runtime.yaml outer_loop.enabled). Real-time safe.
   void use_seen_face(bool on) { seen_face_ = on; }
 
-  /// Forgets every track (e.g. when the operator disarms). Real-time safe.
+  /// A turn of several darts is under way (RotationPlanner::set_turn). Real-time safe.
+  void set_turn(bool on) { planner_.set_turn(on); }
+  /// Forgets every track (e.g. when the operator arms or disarms) — not the darts in the board,
+  /// which stay there. Real-time safe.
   void reset();
+  /// Forgets the darts in the board too (a new session). Real-time safe.
+  void forget_stuck_darts() { stuck_.reset(); }
 
   [[nodiscard]] const model::DartModel& model() const { return model_; }
   [[nodiscard]] const MarkerAssignment& assignment() const { return assignment_; }
   [[nodiscard]] const ImpactPredictor& predictor() const { return predictor_; }
   [[nodiscard]] const BoardPoseEstimator& board() const { return board_; }
+  [[nodiscard]] const StuckDarts& stuck_darts() const { return stuck_; }
 
  private:
   struct Track {
@@ -136,7 +157,8 @@ class Tracker {
     int id = -1;
     double last_seen = 0.0;
     bool had_valid_prediction = false;
-    int rejections = 0;  ///< consecutive updates rejected by the ekf.max_nis gate
+    int rejections = 0;            ///< consecutive updates rejected by the ekf.max_nis gate
+    double in_board_since = -1.0;  ///< [s] resting in the board since then; < 0: not
     DartObserver observer;
     ThrowDetector detector;
     AssignedMarkers markers;
@@ -145,6 +167,13 @@ class Tracker {
   };
 
   void drop(Track& t, TrackerOutput& out);
+  /// The board in this frame: the fit, else the prior on the predictor's face plane.
+  [[nodiscard]] BoardFrame board_frame_now(const BoardPose& seen) const;
+  /// Static tracks that rested in the board for stuck.settle_time (`now`: every one that rests
+  /// there at all) become stuck darts.
+  void settle_stuck_darts(const BoardFrame& board, double t, bool now);
+  /// The stuck darts into `out` and into the planner's input.
+  void report_stuck_darts(TrackerOutput& out, PlanInput& plan) const;
 
   ObserverParams params_;
   model::DartModel model_;
@@ -152,6 +181,7 @@ class Tracker {
   ImpactPredictor predictor_;
   RotationPlanner planner_;
   BoardPoseEstimator board_;
+  StuckDarts stuck_;
   Pose board_prior_ = Pose::Zero();
   bool seen_face_ = false;
   double configured_face_z_;

@@ -14,3 +14,9 @@ aerodynamics:                 # lumped constants of Eq. 6.20
   lift: 0.065                 # C_f = C_0f / m_D [1/m]   (flight lift, Eq. 6.13)
   damping: 0.008              # C_d = C_0d / m_D [m]     (rotational damping, Eq. 6.15)
   lever: 115                  # C_l = l_ac m_D / I_D⊥ [1/m] (Eq. 6.19)
+
+body:                         # for collisions with darts in the board (PARAMETERS.md "Additions", docs/flight-prediction.md)
+  length: 0.143               # tip → end of the flights [m] (tip 30 + shaft 29.9 + barrel 55.6 + flight 27 mm)
+  barrel_diameter: 0.007      # [m]; the thinner tip and shaft are counted as barrel
+  flight_span: 0.035          # a standard flight's span [m]: a cross of two fins, counted as its disc
+  flight_length: 0.027        # the flights' extent along the axis [m]

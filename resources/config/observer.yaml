@@ -45,3 +45,10 @@ board:                         # the board seen by the cameras: its markers (boa
   outlier: 0.003               # a matched marker farther than this from the fit is dropped and the fit repeated [m]
   min_markers: 3               # fewer matched markers: no board pose in that frame [1]
   coast: 0.05                  # a fit older than this no longer predicts where the markers are [s]
+
+stuck:                         # the darts in the board (issue 19, docs/flight-prediction.md "Darts in the board")
+  gate: 0.005                  # a seen marker this close to where a stuck dart's marker is expected is that dart's [m]
+  face_distance: 0.03          # a dart tracked at rest with its tip this close to the face … [m]
+  max_speed: 0.5               # … slower than this (the hand-held EKF's velocity of a dart at rest scatters by ~0.1 m/s) … [m/s]
+  settle_time: 0.5             # … for this long (or at the next throw's detection) is a dart in the board [s]
+  lost_time: 0.3               # none of a stuck dart's markers seen this long: it was pulled [s]

@@ -16,3 +16,8 @@ rotation:
                             # verified wrench-feasible range |φ| ≤ 30°; beyond it cables go slack
   radius_margin: 0.005      # set-points stay this far inside robot.yaml's workspace radius [m], so
                             # the OTG's overshoot (≤ 2.4 mm) never leaves the workspace
+  clearance:                # darts in the board (issue 19, docs/flight-prediction.md "Darts in the board")
+    margin: 0.004           # the incoming dart's path keeps this gap from every stuck dart's body [m]
+    edge_margin: 0.002      # target points stay this far inside the area's edges [m]
+    arrival_pitch: 0.35     # before the throw the dart is taken to arrive this far nose-down [rad] (≈ 20°, PARAMETERS.md)
+    rotation_cost: 0.1      # a board rotation away from Eq. 6.49a's counts like this distance of the point [m/rad]

@@ -169,3 +169,9 @@ true_dart:
   inertia_ratio: 0.02          # κ = I_∥ / I_⊥ of the gyroscopic pitch–yaw coupling [1]
   integration_rate: 8000       # fixed RK4 rate of the true flight [Hz]
   wall_depth: 0.05             # a dart missing the face stops this far behind the surface [m]
+  collision_restitution: 0.3   # a dart meeting a stuck dart keeps this share of its speed along the contact normal, reversed [1]
+
+# A turn (PARAMETERS.md "Additions": a good player's rhythm is 2–4 s between darts).
+turn:
+  interval_min: 2.0            # the next dart starts U(interval_min, interval_max) after the previous one [s]
+  interval_max: 4.0

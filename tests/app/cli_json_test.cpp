@@ -96,6 +96,13 @@ void expect_simulate_summary(const Json& j) {
                               "ekf_updates_rejected",
                               "throws_with_rejected_updates",
                               "ekf_restarts",
+                              "darts_per_turn",
+                              "turns",
+                              "hit_rate_by_dart",
+                              "throws_by_dart",
+                              "dart_collisions",
+                              "blocked_before_throw",
+                              "plan_blocked",
                               "wall_time_s",
                               "throws_detail"}));
   for (const char* k : {"throws", "hits", "seed", "impacted", "faults", "force_fallbacks",
@@ -167,6 +174,15 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
                                 "min_plant_force_n",
                                 "ekf_updates_rejected",
                                 "ekf_restarts",
+                                "dart_in_turn",
+                                "stuck_darts",
+                                "stuck_darts_seen",
+                                "collided",
+                                "impact_angle_deg",
+                                "blocked_before_throw",
+                                "plan_blocked",
+                                "plan_gap_mm",
+                                "target_point_mm",
                                 "state",
                                 "fault"}));
     EXPECT_TRUE(t["hit"].is_boolean());
@@ -186,6 +202,44 @@ TEST(CliJson, SimulateDetailHasEveryKey) {
          "setpoint_lag_mm", "tracking_error_mm", "frame_displacement_mm", "detection_ms",
          "first_prediction_ms", "settled_ms", "impact_ms"},
         "throws_detail");
+  }
+}
+
+// A turn (issue 19): three darts that stay in the board; the rates per dart of the turn and the
+// collisions come with the summary, and each dart says where it was in its turn.
+TEST(CliJson, SimulateTurnsReportRatesPerDartAndCollisions) {
+  const test_log::TempDir dir("cli_json");
+  const Json j = parse_one(test_cli::cli(
+      dir.path, "simulate --darts-per-turn 3 --throws 3 --threads 1 --seed 2 --detail --json -"));
+  ASSERT_TRUE(j.is_object());
+  expect_simulate_summary(j);
+  EXPECT_EQ(j["darts_per_turn"], 3);
+  EXPECT_EQ(j["turns"], 1);
+  ASSERT_TRUE(j["hit_rate_by_dart"].is_array());
+  ASSERT_EQ(j["hit_rate_by_dart"].size(), 3u);
+  int hits = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    ASSERT_TRUE(j["hit_rate_by_dart"][k].is_number()) << k;
+    EXPECT_EQ(j["throws_by_dart"][k], 1) << k;
+    hits += j["hit_rate_by_dart"][k].get<double>() > 0.5 ? 1 : 0;
+  }
+  EXPECT_EQ(j["hits"], hits);  // hit_rate is over every dart
+  EXPECT_TRUE(j["dart_collisions"].is_number_integer());
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Json& t = j["throws_detail"][k];
+    EXPECT_EQ(t["dart_in_turn"], static_cast<int>(k));
+    EXPECT_EQ(t["stuck_darts"], static_cast<int>(k)) << "the darts before it stay in the board";
+    EXPECT_TRUE(t["collided"].is_boolean());
+  }
+  // One dart per turn is what simulate always did; a turn has 1…3 darts.
+  const Json one = parse_one(test_cli::cli(dir.path, "simulate --throws 1 --threads 1 --json -"));
+  EXPECT_EQ(one["darts_per_turn"], 1);
+  EXPECT_EQ(one["turns"], 1);
+  for (const char* bad : {"0", "4", "-1"}) {
+    const test_cli::CliRun r =
+        test_cli::cli(dir.path, std::string("simulate --throws 3 --darts-per-turn ") + bad);
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.err.find("--darts-per-turn must lie in 1"), std::string::npos) << r.err;
   }
 }
 

@@ -238,7 +238,9 @@ TEST(RotationPlanner, InvalidInputLeavesTheSetPointUnchanged) {
 
 TEST(RotationPlanner, ConfigRangeIsChecked) {
   EXPECT_NO_THROW(parse_rotation_planner_params(ConfigNode::from_string(
-      "{k_phi: 0.5, r_min: 0.02, phi_max: 0.5, radius_margin: 0.005}", "prediction.yaml")));
+      "{k_phi: 0.5, r_min: 0.02, phi_max: 0.5, radius_margin: 0.005, clearance: {margin: 0.004, "
+      "edge_margin: 0.002, arrival_pitch: 0.35, rotation_cost: 0.1}}",
+      "prediction.yaml")));
   EXPECT_THROW(
       parse_rotation_planner_params(ConfigNode::from_string(
           "{k_phi: 1.5, r_min: 0.02, phi_max: 0.5, radius_margin: 0.005}", "prediction.yaml")),
@@ -256,6 +258,123 @@ TEST(RotationPlanner, PlanningDoesNotAllocate) {
   for (int i = 0; i < 1000; ++i) st = pl.plan({Vec2(0.0001 * i, 0.05), {Ring::kDouble, 7}}, out);
   EXPECT_EQ(scope.count(), 0u);
   EXPECT_EQ(st, PlanStatus::kOk);
+}
+
+}  // namespace
+}  // namespace dartcatch::tracking
+
+namespace dartcatch::tracking {
+namespace {
+
+/// The shipped planner with the dart's body.
+RotationPlanner shipped_planner() {
+  const config::Config& c = test::shipped_config();
+  return RotationPlanner(c.rotation, c.board, c.robot, c.dart.body);
+}
+
+/// A dart `down` [rad] nose-down, its tip on board point b.
+model::DartPose dart_at(const Vec2& b, double down) {
+  return {Vec3(b.x(), b.y(), 0.0), Vec3(0.0, std::sin(down), std::cos(down))};
+}
+
+/// The incoming dart's gap to the stuck ones as the board places it (independent of the planner:
+/// its tip on out.target_point, its axis turned by −φ_set into board coordinates).
+double gap_of(const PlanInput& in, const PlanOutput& out, const model::DartBody& body) {
+  const double phi = out.new_set_point.z();
+  const Eigen::Matrix3d to_board = Eigen::AngleAxisd(-phi, Eigen::Vector3d::UnitZ()).matrix();
+  const model::DartPose incoming{Vec3(out.target_point.x(), out.target_point.y(), 0.0),
+                                 to_board * in.incoming_axis};
+  double gap = 1e9;
+  for (int i = 0; i < in.stuck_count; ++i) {
+    gap =
+        std::min(gap, model::clearance(incoming, in.stuck[static_cast<std::size_t>(i)], body).gap);
+  }
+  return gap;
+}
+
+// A dart in T20 where a turn's first dart goes (RotationPlanner::set_turn: the area's right-hand
+// edge, the board turned by +phi_max, so its flights lean to the right): aimed there as always,
+// the incoming dart would meet it. The planner picks another point of T20 and a board rotation
+// whose path clears it by the margin, and the board still puts that point on the impact.
+TEST(RotationPlannerClearance, ThePathClearsAStuckDartWithTheMargin) {
+  const config::Config& c = test::shipped_config();
+  const model::Dartboard board(c.board);
+  const TargetArea t20{Ring::kTriple, 20};
+  std::mt19937 rng(19);
+  for (int trial = 0; trial < 40; ++trial) {
+    RotationPlanner pl = shipped_planner();
+    const double down = (15.0 + 10.0 * std::uniform_real_distribution<double>(0, 1)(rng)) * kDeg;
+    PlanInput in{random_impact(rng, 0.1), t20};
+    const double lean = c.rotation.phi_max;
+    model::DartPose first = dart_at(Vec2(0.0144, 0.104), 20.0 * kDeg);
+    first.axis = Eigen::AngleAxisd(-lean, Eigen::Vector3d::UnitZ()).matrix() * first.axis;
+    in.stuck[0] = first;
+    in.stuck_count = 1;
+    PlanInput at_first = in;
+    in.incoming_axis = Vec3(0.0, std::sin(down), std::cos(down));
+    in.incoming_velocity = -5.5 * in.incoming_axis;
+    // Aimed where the stuck dart is, the board turned as it was: the bodies meet.
+    PlanOutput plain;
+    plain.target_point = first.tip.head<2>();
+    plain.new_set_point = Pose(0.0, 0.0, lean);
+    at_first.incoming_axis = Vec3(0.0, std::sin(20.0 * kDeg), std::cos(20.0 * kDeg));
+    ASSERT_LT(gap_of(at_first, plain, c.dart.body), 0.0) << "trial " << trial;
+
+    PlanOutput out;
+    (void)pl.plan(in, out);
+    EXPECT_FALSE(out.blocked) << "trial " << trial;
+    EXPECT_EQ(board.area_at(out.target_point), t20) << "trial " << trial;
+    EXPECT_GE(gap_of(in, out, c.dart.body), c.rotation.clearance.margin - 1e-9)
+        << "trial " << trial;
+    EXPECT_GE(out.gap, c.rotation.clearance.margin) << "trial " << trial;
+    // The chosen point lands on the predicted impact.
+    EXPECT_LT((board_to_world(out.new_set_point, out.target_point) - in.predicted_impact).norm(),
+              1e-9);
+    EXPECT_LE(std::abs(out.new_set_point.z()), c.rotation.phi_max + 1e-12);
+    EXPECT_TRUE(pl.area_free(in)) << "trial " << trial;
+  }
+}
+
+// A dart in the bull's centre leaves no room for a second barrel in the bull (12.7 mm across):
+// the planner says so before the throw (area_free) and in the plan (blocked), and puts the
+// nearest free point beside the bull on the impact.
+TEST(RotationPlannerClearance, NoFreePointInTheAreaIsSaidAndTheNearestFreePointTaken) {
+  const config::Config& c = test::shipped_config();
+  const model::Dartboard board(c.board);
+  const TargetArea bull{Ring::kBull, 0};
+  RotationPlanner pl = shipped_planner();
+  PlanInput in{Vec2(0.03, -0.02), bull};
+  in.stuck[0] = dart_at(Vec2::Zero(), 20.0 * kDeg);
+  in.stuck_count = 1;
+  in.incoming_axis = Vec3(0.0, std::sin(20.0 * kDeg), std::cos(20.0 * kDeg));
+  in.incoming_velocity = -5.5 * in.incoming_axis;
+  EXPECT_FALSE(pl.area_free(in));
+  PlanOutput out;
+  (void)pl.plan(in, out);
+  EXPECT_TRUE(out.blocked);
+  EXPECT_NE(board.area_at(out.target_point), bull);
+  EXPECT_GE(gap_of(in, out, c.dart.body), c.rotation.clearance.margin - 1e-9);
+  EXPECT_LT(out.target_point.norm(), 0.045) << "the nearest free point, not anywhere";
+  EXPECT_LT((board_to_world(out.new_set_point, out.target_point) - in.predicted_impact).norm(),
+            1e-9);
+  // The same stuck dart leaves T20 free.
+  in.target = TargetArea{Ring::kTriple, 20};
+  EXPECT_TRUE(pl.area_free(in));
+}
+
+TEST(RotationPlannerClearance, PlanningAroundStuckDartsDoesNotAllocate) {
+  RotationPlanner pl = shipped_planner();
+  const model::Dartboard board(test::shipped_config().board);
+  PlanInput in{Vec2(0.05, 0.02), TargetArea{Ring::kTriple, 20}};
+  in.stuck[0] = dart_at(board.target_position(in.target), 0.3);
+  in.stuck[1] = dart_at(Vec2(0.01, 0.1), 0.2);
+  in.stuck_count = 2;
+  in.incoming_axis = Vec3(0.0, 0.3, 0.95).normalized();
+  PlanOutput out;
+  test::AllocationScope scope;
+  for (int i = 0; i < 20; ++i) (void)pl.plan(in, out);
+  (void)pl.area_free(in);
+  EXPECT_EQ(scope.count(), 0u);
 }
 
 }  // namespace

@@ -100,14 +100,16 @@ TEST(Tracker, PicksTheThrownDartWhenASecondDartIsInView) {
     const Vec3& other = second[seed % 3];
     const SyntheticThrow th = f.gen.generate(seed, &other);
     f.tracker->reset();
+    f.tracker->forget_stuck_darts();  // a new session: the last seed's dart is not in this board
     TrackerOutput out;
     bool detected = false;
-    int max_tracks = 0;
+    int max_tracks = 0, max_stuck = 0;
     Vec2 last_valid = Vec2::Constant(1e9);
     for (const CameraFrame& fr : th.frames) {
       const TrackerStatus status = f.tracker->step(fr, kT20, out);
       ASSERT_EQ(status, status_of(out)) << "seed " << seed;
       max_tracks = std::max(max_tracks, out.active_tracks);
+      max_stuck = std::max(max_stuck, out.stuck_darts);
       if (out.has(kEventThrowDetected)) {
         detected = true;
         // The detected track is the thrown dart: it is where the true dart is.
@@ -121,6 +123,9 @@ TEST(Tracker, PicksTheThrownDartWhenASecondDartIsInView) {
     }
     EXPECT_TRUE(detected) << "seed " << seed;
     EXPECT_EQ(max_tracks, 2) << "seed " << seed << ": both darts should have been followed";
+    // A dart in the board becomes a stuck dart of the board (stuck_darts.hpp); one held still
+    // never does.
+    EXPECT_EQ(max_stuck, seed % 3 == 2 ? 0 : 1) << "seed " << seed;
     EXPECT_LT((last_valid - th.impact_point).norm(), 3e-3) << "seed " << seed;
   }
 }
@@ -135,7 +140,9 @@ TEST(Tracker, BeforeAThrowTheFastestTrackIsReported) {
     (void)f.tracker->step(th.frames[k], kT20, out);
     const double t = th.frames[k].capture_time();
     // During the launch (last 60 ms before release) the hand-held dart is the fast one.
-    if (t > th.release_time - 0.06 && t < th.release_time && out.active_tracks == 2) {
+    // (the dart in the board is a track, then a stuck dart of the board: stuck_darts.hpp)
+    if (t > th.release_time - 0.06 && t < th.release_time &&
+        out.active_tracks + out.stuck_darts == 2) {
       ++launch_frames;
       if ((out.state.head<3>() - th.truth[k].z.head<3>()).norm() < 0.01) ++reported_thrown;
     }
@@ -267,6 +274,66 @@ TEST(Tracker, AnAirborneFilterThatContradictsItsMarkersRestartsInsteadOfLosingTh
     EXPECT_EQ(d.restarts, 0);
     EXPECT_GE(d.lost, 1) << "seed " << seed;
   }
+}
+
+}  // namespace
+}  // namespace dartcatch::tracking
+
+namespace dartcatch::tracking {
+namespace {
+
+// Issue 19: a dart stuck in the board 12 mm beside where the thrown dart lands. Its markers sit
+// where the thrown dart's markers arrive; the tracker makes it a stuck dart of the board (its
+// tip and axis estimated from its markers) and never assigns one of its markers to the thrown
+// dart — every marker assigned to the airborne track is nearer the thrown dart's true markers
+// than the stuck dart's.
+TEST(Tracker, AStuckDartsMarkerIsNeverTakenForTheFlyingDart) {
+  Fixture f;
+  const double l_t = f.c.dart.l_T;
+  int checked = 0, near = 0;
+  for (std::uint64_t seed = 300; seed < 300u + static_cast<std::uint64_t>(test_util::sweep(24, 6));
+       ++seed) {
+    const Vec2 impact = f.gen.generate(seed).impact_point;
+    const Vec3 stuck_com(impact.x() + 0.012, impact.y(), f.c.board.surface_z + l_t);
+    const SyntheticThrow th = f.gen.generate(seed, &stuck_com);
+    const model::MarkerVector y_stuck =
+        f.model.markers(test_util::dart_state(stuck_com));  // ϑ = ψ = 0: pointing at the board
+    f.tracker->reset();
+    f.tracker->forget_stuck_darts();
+    TrackerOutput out;
+    bool detected = false;
+    for (std::size_t k = 0; k < th.frames.size(); ++k) {
+      const CameraFrame& fr = th.frames[k];
+      (void)f.tracker->step(fr, kT20, out);
+      detected = detected || out.has(kEventThrowDetected);
+      if (!detected || out.stage != model::FlightStage::kAirborne || out.track_id < 0) continue;
+      ASSERT_EQ(out.stuck_darts, 1) << "seed " << seed << ": the dart in the board";
+      const model::MarkerVector y_true = f.model.markers(th.truth[k].z);
+      for (int s = 0; s < kNumDartMarkers; ++s) {
+        if (!out.markers.present(s)) continue;
+        const Vec3& p =
+            fr.markers[static_cast<std::size_t>(out.markers.index[static_cast<std::size_t>(s)])]
+                .position;
+        double to_flying = 1e9, to_stuck = 1e9;
+        for (int m = 0; m < 3; ++m) {
+          to_flying = std::min(to_flying, (p - y_true.segment<3>(3 * m)).norm());
+          to_stuck = std::min(to_stuck, (p - y_stuck.segment<3>(3 * m)).norm());
+        }
+        ++checked;
+        near += to_stuck < 0.02 ? 1 : 0;
+        ASSERT_LT(to_flying, to_stuck) << "seed " << seed << " frame " << k << " marker " << s;
+      }
+    }
+    ASSERT_TRUE(detected) << "seed " << seed;
+    // Its pose from its markers: the tip on the face where it is, the axis along +z.
+    ASSERT_EQ(f.tracker->stuck_darts().count(), 1) << "seed " << seed;
+    const model::DartPose& pose = f.tracker->stuck_darts().dart(0).pose;
+    EXPECT_LT((pose.tip.head<2>() - stuck_com.head<2>()).norm(), 1e-3) << "seed " << seed;
+    EXPECT_LT(std::abs(pose.tip.z()), 1e-3) << "seed " << seed;
+    EXPECT_GT(pose.axis.z(), std::cos(0.02)) << "seed " << seed;
+  }
+  EXPECT_GT(near, 0) << "the stuck dart's markers came near the assigned ones: the test can fail";
+  EXPECT_GT(checked, 100);
 }
 
 }  // namespace
