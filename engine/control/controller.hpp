@@ -109,6 +109,14 @@ class Controller {
   [[nodiscard]] CableVector cable_lengths(const CableVector& motor_angle) const;
   [[nodiscard]] const model::CableRobot& robot() const { return robot_; }
   [[nodiscard]] const ControllerParams& params() const { return params_; }
+  /// Mass on the board besides m_EE (darts stuck in it, issue 19) [kg]: the PD+ feedforward's
+  /// M_EE and g (Eq. 3.13) carry it. Real-time safe.
+  void set_payload(double mass) {
+    robot_.set_payload(mass);
+    m_ee_ = robot_.ee_mass_matrix();
+    gravity_ = robot_.gravity_wrench();
+  }
+  [[nodiscard]] double payload() const { return robot_.payload(); }
 
  private:
   void begin_stop(SafetyReason reason);

@@ -124,10 +124,10 @@ PoseStatus CableRobot::check_pose(const Pose& x) const {
 }
 
 Matrix3 CableRobot::ee_mass_matrix() const {
-  return Eigen::Vector3d(p_.ee_mass, p_.ee_mass, p_.ee_inertia).asDiagonal();
+  return Eigen::Vector3d(ee_mass(), ee_mass(), p_.ee_inertia).asDiagonal();
 }
 
-Wrench CableRobot::gravity_wrench() const { return Wrench(0.0, p_.ee_mass * p_.gravity, 0.0); }
+Wrench CableRobot::gravity_wrench() const { return Wrench(0.0, ee_mass() * p_.gravity, 0.0); }
 
 Matrix3 CableRobot::mass_matrix(const Jacobian& J) const {
   const double k = p_.winch_inertia / (p_.winch_ratio * p_.winch_ratio);

@@ -63,6 +63,13 @@ class CableRobot {
   [[nodiscard]] Matrix3 coriolis_matrix(const Jacobian& J, const Jacobian& J_dot) const;
   /// EE mass matrix M_EE (Eq. 2.15).
   [[nodiscard]] Matrix3 ee_mass_matrix() const;
+  /// Mass carried on the board besides m_EE, e.g. darts stuck in it (issue 19) [kg]: added to the
+  /// translational mass and the weight, not to I_EE (a 20 g dart 0.1 m out adds 2·10⁻⁴ kg·m²).
+  /// Real-time safe.
+  void set_payload(double mass) { payload_ = mass; }
+  [[nodiscard]] double payload() const { return payload_; }
+  /// m_EE + payload [kg].
+  [[nodiscard]] double ee_mass() const { return p_.ee_mass + payload_; }
   /// Gravity vector g (Eq. 2.16).
   [[nodiscard]] Wrench gravity_wrench() const;
 
@@ -76,6 +83,7 @@ class CableRobot {
 
  private:
   RobotParams p_;
+  double payload_ = 0.0;
   std::array<double, kNumCables> attach_angle_{};  ///< attachment angle on the disk at φ = 0
   std::array<double, kNumCables> dz2_{};           ///< (z_A − z_groove)² [m²]
   std::array<Vec2, kNumCables> home_dir_{};        ///< unit direction C→A at the home pose

@@ -20,6 +20,7 @@ struct DartBody {
   double barrel_radius = 0.0;  ///< [m] (3.5 mm)
   double flight_radius = 0.0;  ///< half the flights' span [m] (17.5 mm)
   double flight_length = 0.0;  ///< the flights' extent along the axis [m] (27 mm)
+  double mass = 0.0;           ///< [kg] (20 g): a dart in the board adds it to the board's mass
 };
 
 /// A dart's pose for collisions: its tip and its unit axis from the tip to the flights.

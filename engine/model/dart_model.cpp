@@ -91,6 +91,7 @@ DartParams parse_dart_params(const ConfigNode& node) {
   p.body.barrel_radius = 0.5 * b.number("barrel_diameter", 0.0, 0.05, "m");
   p.body.flight_radius = 0.5 * b.number("flight_span", 0.0, 0.1, "m");
   p.body.flight_length = b.number("flight_length", 0.0, p.body.length, "m");
+  p.body.mass = b.number("mass", 0.0, 0.2, "kg");
   b.reject_unknown_keys();
   node.reject_unknown_keys();
   return p;

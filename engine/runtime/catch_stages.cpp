@@ -68,6 +68,7 @@ void TrackingMessage::take(tracking::TrackerStatus tracker_status,
   dart_airborne = tracker_status == tracking::TrackerStatus::kAirborne;
   state = out.state;
   board.take(out.board);
+  stuck_darts = out.stuck_darts;
 }
 
 void SeenBoard::take(const tracking::BoardPose& b) {
@@ -116,7 +117,8 @@ ControlStage::ControlStage(const config::Config& c)
       master_(c.drives.encoder_counts),
       master_counts_(c.drives.encoder_counts),
       home_(c.runtime.home),
-      motion_params_(c.motion) {
+      motion_params_(c.motion),
+      dart_mass_(c.dart.body.mass) {
   if (!chain_.controller().robot().within_workspace(home_)) {
     throw std::invalid_argument("runtime.yaml: home lies outside robot.yaml's workspace");
   }
@@ -158,6 +160,8 @@ void ControlStage::reset(const cia402::TxArray& tx, CatchState state) {
   last_detected_ = last_impacts_ = 0;
   last_frame_time_ = -1.0;
   cycles_without_drive_data_ = 0;
+  payload_darts_ = 0;
+  chain_.controller().set_payload(0.0);
   last_state_ = state;
   rec_ = ControlRecord{};
   rec_.state = state;
@@ -209,6 +213,10 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
     last_impacts_ = tracking.impacts;
     in.set_point_valid = tracking.set_point_valid;
     in.set_point = tracking.set_point;
+    if (tracking.stuck_darts != payload_darts_) {  // the darts in the board weigh on it
+      payload_darts_ = tracking.stuck_darts;
+      chain_.controller().set_payload(payload_darts_ * dart_mass_);
+    }
     in.predicted_impact_time = tracking.predicted_impact_time;
   }
   in.last_frame_time = last_frame_time_;

@@ -101,6 +101,7 @@ struct TrackingMessage {
   model::DartState state = model::DartState::Zero();
   double compute_seconds = 0.0;  ///< CPU time of the newest tracker step [s]
   SeenBoard board;               ///< the board seen by the cameras
+  int stuck_darts = 0;           ///< darts the tracker holds in the board (stuck_darts.hpp)
 
   /// The message after the tracker's output `out` for a frame — the one definition, for the
   /// tracking stage and for the motion re-run of a log's rows (replay/motion_replay.hpp). Keeps
@@ -214,6 +215,8 @@ class ControlStage {
   CatchState last_state_ = CatchState::kDisabled;
   motion::MotionParams motion_params_;
   bool shaping_chosen_ = false;  ///< this catch's choice is made
+  double dart_mass_;             ///< dart.yaml body.mass [kg]
+  int payload_darts_ = 0;        ///< stuck darts the controller's mass carries
 };
 
 /// "Board at rest" of a throw (the Sect. 7.4 timeline): the last moment the shaped set-point

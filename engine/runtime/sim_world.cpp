@@ -47,6 +47,7 @@ void SimWorld::reset(const Pose& home, std::uint64_t seed) {
   head_ = count_ = 0;
   frames_dropped_ = 0;
   stuck_count_ = 0;
+  plant_->set_payload(0.0);
   collided_ = false;
   collisions_ = 0;
 }
@@ -141,6 +142,7 @@ void SimWorld::start_throw(std::uint64_t seed, double t0, const model::TargetAre
     d.pose.tip = to_board(dart_model_.tip(z));
     d.pose.axis = Vec3(c * e.x() + s * e.y(), -s * e.x() + c * e.y(), e.z());
   }
+  plant_->set_payload(stuck_count_ * truth_.dart.body.mass);
   collided_ = false;
   thrower_->start(seed, t0, target);
   dart_visible_ = true;

@@ -83,6 +83,7 @@ class SimWorld final : public TruthSource {
   /// The player pulls every dart out of the board (the stuck ones and the last one).
   void pull_darts() {
     stuck_count_ = 0;
+    plant_->set_payload(0.0);
     dart_visible_ = false;
   }
   /// Darts left in the board by earlier throws (not counting the current dart).

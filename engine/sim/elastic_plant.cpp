@@ -155,7 +155,7 @@ void ElasticPlant::evaluate(const CableVector& T, Pose& xdd, CableVector& xi_dd,
   f_.friction.z() = surface_torque(v_rel.z(), applied.z());
 
   const Wrench total = applied + f_.friction;
-  xdd = Pose(total.x() / rp.ee_mass, total.y() / rp.ee_mass, total.z() / rp.ee_inertia);
+  xdd = Pose(total.x() / robot_.ee_mass(), total.y() / robot_.ee_mass(), total.z() / rp.ee_inertia);
   for (int i = 0; i < kNumCables; ++i) {
     const double w = s_.winch_velocity[i];
     const double coulomb = p_.winch.coulomb * std::clamp(w / p_.winch.smoothing, -1.0, 1.0);
@@ -196,12 +196,12 @@ void ElasticPlant::hold_braked_winches() {
 
 double ElasticPlant::energy(const CableVector& T) const {
   const model::RobotParams& rp = robot_.params();
-  double e = 0.5 * rp.ee_mass * s_.velocity.head<2>().squaredNorm() +
+  double e = 0.5 * robot_.ee_mass() * s_.velocity.head<2>().squaredNorm() +
              0.5 * rp.ee_inertia * s_.velocity.z() * s_.velocity.z() +
              0.5 * rp.winch_inertia * s_.winch_velocity.squaredNorm() +
              0.5 * p_.frame.modal_mass * s_.frame_velocity * s_.frame_velocity +
-             0.5 * frame_k_ * s_.frame_x * s_.frame_x + rp.ee_mass * rp.gravity * s_.pose.y() -
-             T.dot(s_.winch_angle);
+             0.5 * frame_k_ * s_.frame_x * s_.frame_x +
+             robot_.ee_mass() * rp.gravity * s_.pose.y() - T.dot(s_.winch_angle);
   CableVector l;
   if (robot_.inverse_kinematics(relative_pose(), l) == model::PoseStatus::kOk) {
     const CableVector u = unstretched_lengths();

@@ -87,6 +87,7 @@ class ElasticPlant final : public RobotPlant {
   [[nodiscard]] double energy(const CableVector& T) const;
   [[nodiscard]] double dt() const { return dt_; }
   [[nodiscard]] const model::CableRobot& robot() const { return robot_; }
+  void set_payload(double mass) override { robot_.set_payload(mass); }
   [[nodiscard]] const SimParams& params() const { return p_; }
   /// Unstretched cable lengths u [m] for the current winch angles.
   [[nodiscard]] CableVector unstretched_lengths() const;

@@ -35,6 +35,7 @@ class RigidPlant final : public RobotPlant {
   [[nodiscard]] CableVector cable_force() const override { return tau_; }
   [[nodiscard]] double frame_displacement() const override { return 0.0; }
   [[nodiscard]] const model::CableRobot& robot() const { return robot_; }
+  void set_payload(double mass) override { robot_.set_payload(mass); }
 
  private:
   model::CableRobot robot_;

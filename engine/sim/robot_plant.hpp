@@ -27,6 +27,9 @@ class RobotPlant {
   /// Holding brakes of the winches (bit i: winch i held at its angle, its motor torque has no
   /// effect). A CiA 402 drive engages its brake whenever it is not in "operation enabled", so a
   /// disabled or faulted axis keeps its cable length instead of letting the cable run slack.
+  /// Mass carried on the board besides the end effector's, e.g. darts stuck in it [kg]
+  /// (model::CableRobot::set_payload). A plant without one ignores it.
+  virtual void set_payload(double /*mass*/) {}
   virtual void set_brakes(std::uint8_t mask) = 0;
   [[nodiscard]] virtual std::uint8_t brakes() const = 0;
 

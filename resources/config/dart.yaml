@@ -20,3 +20,4 @@ body:                         # for collisions with darts in the board (PARAMETE
   barrel_diameter: 0.007      # [m]; the thinner tip and shaft are counted as barrel
   flight_span: 0.035          # a standard flight's span [m]: a cross of two fins, counted as its disc
   flight_length: 0.027        # the flights' extent along the axis [m]
+  mass: 0.020                 # [kg] (20 g): each dart left in the board adds it to the board's mass (plant and controller)

@@ -68,7 +68,7 @@ TEST(DartModel, RejectsUnknownKeyAndOutOfRange) {
       "gravity: 9.81\ngeometry: {tip_length: 0.03, marker_f_offset: 0.027, marker_fm_distance: "
       "0.0556, marker_mb_distance: 0.0299}\naerodynamics: {lift: 0.065, damping: 0.008, lever: "
       "115}\nbody: {length: 0.143, barrel_diameter: 0.007, flight_span: 0.035, flight_length: "
-      "0.027}\n";
+      "0.027, mass: 0.02}\n";
   EXPECT_NO_THROW(parse_dart_params(ConfigNode::from_string(good, "dart.yaml")));
   EXPECT_THROW(parse_dart_params(ConfigNode::from_string(good + "typo: 1\n", "dart.yaml")),
                ConfigError);

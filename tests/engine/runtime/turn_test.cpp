@@ -9,6 +9,7 @@
 
 #include "runtime/catch_loop.hpp"
 #include "runtime/sim_world.hpp"
+#include "sim/rigid_plant.hpp"
 #include "support/test_config.hpp"
 
 namespace dartcatch::runtime {
@@ -41,6 +42,10 @@ TEST(SimWorldTurn, ADartThatMeetsAStuckDartIsDeflectedAndCounted) {
 
   const sim::ThrowOutcome second = throw_at_rest(w, 41);  // the first stays in the board
   EXPECT_EQ(w.stuck_darts(), 1);
+  // … and weighs on it.
+  const auto& plant = dynamic_cast<const sim::RigidPlant&>(w.plant());
+  EXPECT_DOUBLE_EQ(plant.robot().payload(), c.dart.body.mass);
+  EXPECT_GT(c.dart.body.mass, 0.0);
   EXPECT_TRUE(w.collided());
   EXPECT_EQ(w.collisions(), 1);
   EXPECT_GT((second.tip_world - first.tip_world).norm(), 0.005)
@@ -51,6 +56,7 @@ TEST(SimWorldTurn, ADartThatMeetsAStuckDartIsDeflectedAndCounted) {
 
   w.pull_darts();
   EXPECT_EQ(w.stuck_darts(), 0);
+  EXPECT_EQ(plant.robot().payload(), 0.0);
   const sim::ThrowOutcome third = throw_at_rest(w, 41);
   EXPECT_FALSE(w.collided());
   EXPECT_EQ(w.collisions(), 1);
@@ -100,6 +106,10 @@ TEST(CatchLoopTurn, ThreeDartsStayInTheBoardUntilTheTurnIsOver) {
   }
   EXPECT_EQ(loop.world().stuck_darts(), 0);
   EXPECT_FALSE(loop.world().dart_visible());
+  // The controller's mass carries the darts its tracker holds in the board: the first two (the
+  // third is still a static track when its hold ends, stuck_darts.settle_time).
+  EXPECT_NEAR(loop.control().controller().payload(), 2 * test::shipped_config().dart.body.mass,
+              1e-12);
 }
 
 }  // namespace
