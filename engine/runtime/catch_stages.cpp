@@ -36,11 +36,16 @@ const TrackingMessage& TrackingStage::process(const CameraFrame& frame,
     out_ = tracking::TrackerOutput{};
   }
   const double t0 = thread_cpu_seconds();
-  // Into the robot frame and onto the engine's clock (camera.yaml extrinsic, clock_offset).
-  frame_ = frame;
-  registration_.to_robot(frame_);
+  // Into the robot frame and onto the engine's clock (camera.yaml extrinsic, clock_offset); the
+  // frame as it came while that is the identity (no copy per frame).
+  const CameraFrame* registered = &frame;
+  if (!registration_.identity()) {
+    frame_ = frame;
+    registration_.to_robot(frame_);
+    registered = &frame_;
+  }
   tracker_->set_board_prior(req.board_prior);
-  const tracking::TrackerStatus status = tracker_->step(frame_, req.target, out_);
+  const tracking::TrackerStatus status = tracker_->step(*registered, req.target, out_);
   msg_.compute_seconds = thread_cpu_seconds() - t0;
   msg_.take(status, out_);
   if (status != tracking::TrackerStatus::kNoDart) {

@@ -142,7 +142,7 @@ class TrackingStage {
  private:
   std::unique_ptr<tracking::Tracker> tracker_;  ///< replaced by apply_tuning()
   CameraRegistration registration_;             ///< camera.yaml extrinsic, clock_offset
-  CameraFrame frame_;                           ///< the frame in the robot frame
+  CameraFrame frame_;                           ///< the frame in the robot frame (registered)
   tracking::TrackerOutput out_;
   TrackingMessage msg_;
   std::uint32_t reset_seen_ = 0;
