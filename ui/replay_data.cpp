@@ -124,7 +124,12 @@ void PlaybackClock::setSpeed(double speed) {
 ReplayLog open_replay_log(const std::filesystem::path& path) {
   ReplayLog r;
   r.log = io::read_throw_log(path);
-  r.config = config::load_config_from_texts(r.log.config, path.filename().string() + ":/config/");
+  // A log older than a configuration key is completed from the shipped files and says so.
+  config::LoggedConfig logged =
+      config::load_logged_config(r.log.config, path.filename().string() + ":/config/");
+  r.config = std::move(logged.config);
+  r.log.config = std::move(logged.texts);  // what a re-run starts from
+  r.config_note = logged.note();
   r.cycle_times.reserve(r.log.cycles.size());
   for (const io::CycleSample& c : r.log.cycles) r.cycle_times.push_back(c.time);
   r.frame_times.reserve(r.log.frames.size());

@@ -100,7 +100,9 @@ class PlaybackClock {
 /// time order.
 struct ReplayLog {
   io::ThrowLog log;
-  config::Config config;  ///< rebuilt from the log's /config (config::load_config_from_texts)
+  config::Config config;  ///< rebuilt from the log's /config (config::load_logged_config)
+  /// "" if the log's /config was complete, else which keys took the shipped defaults.
+  std::string config_note;
   std::vector<double> cycle_times, frame_times;
   std::vector<io::EventSample> events;  ///< sorted by time
   double begin = 0.0, end = 0.0;        ///< first and last timestamp of any row [s]

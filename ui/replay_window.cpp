@@ -388,6 +388,11 @@ bool ReplayWindow::openThrow(const QString& path) {
           .arg(log.cycles_dropped)
           .arg(log.frames_dropped)
           .arg(QString::fromStdString(log.software_version).toHtmlEscaped()));
+  if (!replay_->config_note.empty()) {  // an older log: keys it predates take the defaults
+    info_->setText(info_->text() + "<br><br><span style='color:" + style::css(style::kWarn) + "'>" +
+                   QString::fromStdString(replay_->config_note).toHtmlEscaped() + "</span>");
+    message(QString::fromStdString(replay_->config_note), false);
+  }
   std::vector<TimelineMarker> markers;
   for (const io::EventSample& ev : replay_->events) {
     if (!is_marker_event(ev.kind)) continue;
@@ -489,7 +494,7 @@ void ReplayWindow::show_time() {
   shown_frame_ = index_at(replay_->frame_times, t);
   if (shown_frame_ >= 0 && replay_->frame_times[std::size_t(shown_frame_)] > t) shown_frame_ = -1;
   snap_ = snapshot_at(*replay_, t, board_);
-  SceneFrame scene = make_scene(snap_, config_.robot, config_.board);
+  SceneFrame scene = make_scene(snap_, config_.robot, config_.board, config_.dart);
   if (rerun_ && shown_frame_ >= 0 && std::size_t(shown_frame_) < rerun_->frames.size()) {
     const replay::ReplayFrameRun& rr = rerun_->frames[std::size_t(shown_frame_)].replayed;
     scene.rerun_impact_valid = rr.impact_valid;

@@ -128,7 +128,9 @@ void run_replay(const ReplayOptions& o) {
   const io::ThrowLog log = io::read_throw_log(o.file);
   io::ConfigTexts texts = log.config;
   for (const std::string& s : o.sets) config::apply_override(texts, s);
-  const config::Config config = config::load_config_from_texts(texts, o.file + ":/config/");
+  const config::LoggedConfig logged = config::load_logged_config(texts, o.file + ":/config/");
+  if (!logged.completed.empty()) std::cerr << "replay: " << o.file << ": " << logged.note() << '\n';
+  const config::Config& config = logged.config;
   const replay::ReplayResult r =
       replay::replay_tracking(log, config, config.recorder.replay_lead_time);
   if (!o.json.empty()) {

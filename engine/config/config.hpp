@@ -92,6 +92,29 @@ struct LoadedConfig {
 [[nodiscard]] Config load_config_from_texts(const ConfigTexts& texts,
                                             const std::string& origin = "");
 
+/// Adds to `logged` what `defaults` has and it lacks: a whole file, or a map key (recursively
+/// into the maps both have); keeps every value `logged` has (sequences whole). Returns what it
+/// added ("dart.yaml", "thrower.yaml turn", "dart.yaml body"). config_override.cpp.
+std::vector<std::string> complete_config_texts(ConfigTexts& logged, const ConfigTexts& defaults);
+
+/// A throw log's configuration (its /config texts), as load_logged_config rebuilt it.
+struct LoggedConfig {
+  Config config;
+  ConfigTexts texts;                   ///< the texts `config` was parsed from
+  std::vector<std::string> completed;  ///< keys taken from the shipped defaults (none: as logged)
+  /// "" when complete as logged, else a sentence naming the completed keys (for the operator).
+  [[nodiscard]] std::string note() const;
+};
+
+/// The configuration a throw log was made with: its texts as logged when they parse; a log
+/// written before keys were added (a new required section) fails that, and is then completed
+/// from the shipped files of `defaults_dir` (complete_config_texts) and parsed again — its own
+/// values kept, the keys it predates named in `completed`. Throws ConfigError with the logged
+/// texts' error when completing adds nothing or does not help. config_override.cpp.
+[[nodiscard]] LoggedConfig load_logged_config(
+    const ConfigTexts& logged, const std::string& origin,
+    const std::filesystem::path& defaults_dir = default_config_dir());
+
 /// Applies one override `<file>.<key path>=<value>` to the texts before parsing, e.g.
 /// "motion.v_max=2.0", "prediction.rotation.k_phi=0", "camera.noise.0=1e-4" (sequence index).
 /// The value is YAML ("2.0", "[0, 1, 2]", "true", "name"). Throws ConfigError for a malformed

@@ -78,7 +78,79 @@ bool parse_index(const std::string& s, std::size_t* out) {
   return true;
 }
 
+/// Adds to `logged` every map key of `defaults` it lacks (recursively into maps both have);
+/// appends the paths added to `added`.
+void complete_map(YAML::Node logged, const YAML::Node& defaults, const std::string& prefix,
+                  std::vector<std::string>& added) {
+  for (const auto& kv : defaults) {
+    const std::string key = kv.first.as<std::string>();
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    if (!logged[key]) {
+      logged[key] = YAML::Clone(kv.second);
+      added.push_back(path);
+    } else if (kv.second.IsMap() && logged[key].IsMap()) {
+      complete_map(logged[key], kv.second, path, added);
+    }
+  }
+}
+
 }  // namespace
+
+std::vector<std::string> complete_config_texts(ConfigTexts& logged, const ConfigTexts& defaults) {
+  std::vector<std::string> added;
+  for (const auto& [file, text] : defaults) {
+    const auto it = logged.find(file);
+    if (it == logged.end()) {
+      logged[file] = text;
+      added.push_back(file);
+      continue;
+    }
+    YAML::Node root = parse(it->second, file);
+    const YAML::Node shipped = parse(text, file);
+    if (!root.IsMap() || !shipped.IsMap()) continue;
+    std::vector<std::string> keys;
+    complete_map(root, shipped, "", keys);
+    if (keys.empty()) continue;
+    YAML::Emitter out;
+    out.SetDoublePrecision(17);
+    out << root;
+    it->second = std::string(out.c_str()) + "\n";
+    for (const std::string& k : keys) added.push_back(file + " " + k);
+  }
+  return added;
+}
+
+LoggedConfig load_logged_config(const ConfigTexts& logged, const std::string& origin,
+                                const std::filesystem::path& defaults_dir) {
+  LoggedConfig r;
+  r.texts = logged;
+  try {
+    r.config = load_config_from_texts(r.texts, origin);
+    return r;  // complete as logged: exactly the parameters in force then
+  } catch (const ConfigError& as_logged) {
+    LoadedConfig shipped;
+    try {
+      shipped = load_config_with_texts(defaults_dir);
+    } catch (const ConfigError&) {
+      throw as_logged;
+    }
+    r.completed = complete_config_texts(r.texts, shipped.texts);
+    if (r.completed.empty()) throw;  // nothing missing: the log's own error
+    try {
+      r.config = load_config_from_texts(r.texts, origin);
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string(as_logged.what()) + " (completed with the defaults of " +
+                        defaults_dir.string() + ": " + e.what() + ")");
+    }
+  }
+  return r;
+}
+
+std::string LoggedConfig::note() const {
+  if (completed.empty()) return "";
+  return "the log predates " + std::to_string(completed.size()) +
+         " configuration key(s); they take the shipped defaults: " + join(completed);
+}
 
 std::vector<std::string> config_keys(const std::string& yaml) {
   std::vector<std::string> out;

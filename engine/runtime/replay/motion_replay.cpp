@@ -213,7 +213,7 @@ MotionReplayResult rerun_motion(const io::ThrowLog& log, const config::Config& c
   }
   // The original run uses the configuration the log was made with (its own texts).
   const config::Config logged_config =
-      log.config.empty() ? config : config::load_config_from_texts(log.config, "log: ");
+      log.config.empty() ? config : config::load_logged_config(log.config, "log: ").config;
   const model::Dartboard board(config.board);
   const model::TargetArea& target = log.header.target;
   const double dt = logged_config.controller.sample_time;
