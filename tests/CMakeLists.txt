@@ -99,7 +99,9 @@ if(DARTCATCH_BUILD_TESTS)
     target_link_libraries(test_ui PRIVATE dartcatch_ui Qt6::Test)
     target_include_directories(test_ui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/*.hpp
     target_compile_definitions(test_ui PRIVATE DARTCATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                               DARTCATCH_ARTIFACT_DIR="${CMAKE_BINARY_DIR}/artifacts")
+                               DARTCATCH_ARTIFACT_DIR="${CMAKE_BINARY_DIR}/artifacts"
+                               DARTCATCH_CLI_EXE="$<TARGET_FILE:dartcatch-cli>")
+    add_dependencies(test_ui dartcatch-cli)  # the calibration wizard's steps
     find_program(DARTCATCH_XVFB_RUN xvfb-run)
     if(DARTCATCH_XVFB_RUN)
       add_test(NAME test_ui COMMAND ${DARTCATCH_XVFB_RUN} -a -s "-screen 0 1920x1200x24"

@@ -209,7 +209,7 @@ void SignalPlot::setCharts(std::vector<PlotChart> charts) {
     c.chart->setAnimationOptions(QChart::NoAnimation);
     c.chart->legend()->setAlignment(legend_);
     c.chart->legend()->setLabelColor(style::kText);
-    c.x = make_axis(tr("engine time [s]"));
+    c.x = make_axis(c.spec.x_label.isEmpty() ? tr("engine time [s]") : c.spec.x_label);
     c.y = make_axis(c.spec.y_label);
     c.chart->addAxis(c.x, Qt::AlignBottom);
     c.chart->addAxis(c.y, Qt::AlignLeft);

@@ -46,6 +46,7 @@ struct PlotChart {
   QString y_label;
   QString y2_label;  ///< "" = no second axis
   std::vector<PlotTrace> traces;
+  QString x_label{};  ///< "" = engine time [s] (the store's time is the x axis, in its unit)
 };
 
 class SignalPlot : public QWidget {

@@ -13,6 +13,7 @@
 // Exit status: 0 identified and written; 2 bad input; 3 the data cannot support the fit (the
 // refusal's reason on stderr and in DIR/report.json; no configuration written).
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,12 +25,14 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "calibration/clock_offset.hpp"
 #include "calibration/config_overlay.hpp"
 #include "calibration/dart_fit.hpp"
 #include "calibration/dart_flights.hpp"
 #include "calibration/frame_mode.hpp"
+#include "calibration/oscillation_fit.hpp"
 #include "calibration/registration.hpp"
 #include "cli/commands.hpp"
 #include "cli/engine_setup.hpp"
@@ -144,6 +147,50 @@ void write_step(const char* step, const config::LoadedConfig& loaded, StepResult
                          {"overlay", (dir / "overlay.yaml").string()}};
   write_report(dir, r.report);
   std::printf("  written: %s (use --config %s)\n", dir.string().c_str(), dir.string().c_str());
+}
+
+/// report.json "plot": the fit as the window's calibration wizard draws it — series of (x, y)
+/// in the units the labels name; `points`: markers, not a line.
+struct PlotSeries {
+  std::string name;
+  std::vector<double> x, y;
+  bool points = false;
+};
+
+Json plot_json(const std::string& title, const std::string& x_label, const std::string& y_label,
+               const std::vector<PlotSeries>& series) {
+  Json out = Json::array();
+  for (const PlotSeries& s : series) {
+    Json x = Json::array(), y = Json::array();
+    for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
+      x.push_back(num(s.x[i]));
+      y.push_back(num(s.y[i]));
+    }
+    out.push_back({{"name", s.name}, {"x", x}, {"y", y}, {"points", s.points}});
+  }
+  return {{"title", title}, {"x_label", x_label}, {"y_label", y_label}, {"series", out}};
+}
+
+/// Values × 1e3 (m → mm).
+std::vector<double> mm(const std::vector<double>& v) {
+  std::vector<double> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = 1e3 * v[i];
+  return out;
+}
+
+/// 1, 2, …, n.
+std::vector<double> ordinals(std::size_t n) {
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<double>(i + 1);
+  return out;
+}
+
+/// The registration steps' plot: each pose's residual RMS before and after the fit.
+Json pose_residual_plot(const calibration::CameraCalibration& c) {
+  return plot_json("board markers against the forward kinematics, per pose", "pose",
+                   "residual RMS [mm]",
+                   {{"configured", ordinals(c.pose_rms_before.size()), mm(c.pose_rms_before), true},
+                    {"identified", ordinals(c.pose_rms_after.size()), mm(c.pose_rms_after), true}});
 }
 
 /// One identified number of the robot steps and what the report says about it.
@@ -276,6 +323,7 @@ StepResult cameras_step(const config::Config& cfg, const sim::World& world,
   StepResult r = robot_result("cameras", c.ok, c.message, source_json(o.common, world), fit, rows,
                               seconds_since(t0));
   r.report["source"]["poses"] = o.poses;
+  r.report["plot"] = pose_residual_plot(c);
   if (!c.ok) return r;
   const Vec3 t(c.registration.translation.x(), c.registration.translation.y(),
                before.translation.z());
@@ -337,6 +385,7 @@ StepResult board_step(const config::Config& cfg, const sim::World& world, const 
   StepResult r = robot_result("board", c.ok, c.message, source_json(o.common, world), fit, rows,
                               seconds_since(t0));
   r.report["source"]["poses"] = o.poses;
+  r.report["plot"] = pose_residual_plot(c);
   if (!c.ok) return r;
   r.assignments.push_back({"board.mount.offset", 0.0, {c.mount_offset.x(), c.mount_offset.y()}});
   r.assignments.push_back({"board.mount.angle", c.mount_angle});
@@ -390,6 +439,21 @@ StepResult frame_step(const config::Config& cfg, const sim::World& world, const 
       {"iterations", m.fit.iterations}};
   StepResult r = robot_result("frame", m.ok, m.message, source_json(o.common, world), fit, rows,
                               seconds_since(t0));
+  {  // the free oscillation and Eq. 5.5 with the fitted parameters
+    PlotSeries seen{"seen - forward kinematics, x", {}, mm(m.deviation)};
+    PlotSeries model{"Eq. 5.5 fit", {}, {}};
+    for (std::size_t k = 0; k < m.deviation.size(); ++k) {
+      const double t = static_cast<double>(k) / m.rate;
+      seen.x.push_back(t);
+      if (!m.ok) continue;
+      model.x.push_back(t);
+      model.y.push_back(1e3 * calibration::damped_oscillation(t, m.fit.amplitude, m.fit.damping,
+                                                              m.fit.frequency, m.fit.phase,
+                                                              m.fit.offset));
+    }
+    r.report["plot"] = plot_json("the frame's free oscillation after the test move",
+                                 "time after the move [s]", "deviation [mm]", {seen, model});
+  }
   if (!m.ok) return r;
   r.assignments.push_back({"shaper.frequency", m.fit.frequency});
   r.assignments.push_back({"shaper.damping", m.fit.damping});
@@ -433,6 +497,14 @@ StepResult latency_step(const config::Config& cfg, const sim::World& world,
               {"residual_rms_mm_after", num(1e3 * c.rms)}};
   StepResult r = robot_result("latency", c.ok, c.message, source_json(o.common, world), fit, rows,
                               seconds_since(t0));
+  {
+    std::vector<double> tau_ms(c.scan_offset.size());
+    for (std::size_t i = 0; i < tau_ms.size(); ++i) tau_ms[i] = 1e3 * c.scan_offset[i];
+    r.report["plot"] = plot_json("seen board y against the shifted forward kinematics",
+                                 "clock offset tau [ms]", "residual RMS [mm]",
+                                 {{"residual", tau_ms, mm(c.scan_rms)},
+                                  {"identified", {1e3 * c.offset}, {1e3 * c.rms}, true}});
+  }
   if (!c.ok) return r;
   r.assignments.push_back({"camera.clock_offset", before + c.offset});
   std::printf("calibrate latency: %d frames of moves in y, residual RMS %.3f mm -> %.3f mm\n",
@@ -595,9 +667,14 @@ StepResult dart_step(const config::Config& cfg, const DartOptions& o) {
                    {"marker_pairs_measured", spacing.pairs_fm + spacing.pairs_mb},
                    {"residual_rms_mm_before", num(1e3 * fit.initial_residual_rms)},
                    {"residual_rms_mm_after", num(1e3 * fit.residual_rms)}};
-  Json params = Json::array();
-  for (const DartRow& r : rows) params.push_back(row_json(r));
+  Json params = Json::array();  // a refused fit identified nothing (as the robot steps)
+  if (fit.status == calibration::DartFitStatus::kOk) {
+    for (const DartRow& r : rows) params.push_back(row_json(r));
+  }
   report["parameters"] = params;
+  report["plot"] = plot_json(
+      "each flight's markers against Eq. 6.21 with the fitted constants", "flight",
+      "residual RMS [mm]", {{"flight", ordinals(fit.flight_rms.size()), mm(fit.flight_rms), true}});
   report["wall_seconds"] = num(wall);
 
   StepResult result;

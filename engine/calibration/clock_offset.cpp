@@ -83,8 +83,12 @@ ClockOffsetResult identify_clock_offset(const config::Config& config, const Reco
   const int n = static_cast<int>(std::lround(o.max_offset / step));
   int best = -n;
   double best_cost = std::numeric_limits<double>::infinity();
+  r.scan_offset.reserve(static_cast<std::size_t>(2 * n + 1));
+  r.scan_rms.reserve(static_cast<std::size_t>(2 * n + 1));
   for (int k = -n; k <= n; ++k) {
     const double c = cost(k * step, nullptr);
+    r.scan_offset.push_back(k * step);
+    r.scan_rms.push_back(std::sqrt(c));
     if (c < best_cost) {
       best_cost = c;
       best = k;

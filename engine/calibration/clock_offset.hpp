@@ -40,6 +40,8 @@ struct ClockOffsetResult {
   double rms_at_zero = 0.0;  ///< … at τ = 0 [m]
   double speed_rms = 0.0;    ///< RMS of ŷ' at the frames [m/s]
   int frames = 0;
+  /// The scan (the fit shown as a plot): residual RMS [m] at each offset τ [s] searched.
+  std::vector<double> scan_offset, scan_rms;
 };
 
 /// Records the test moves (home, enable, the moves in y, back home).

@@ -186,9 +186,18 @@ CameraCalibration identify_cameras(const config::Config& config,
   {
     const Matrix3 r0 = rotation_from_vector(configured.rotation);
     double sq = 0.0;
-    for (std::size_t k = 0; k < p.size(); ++k)
-      sq += (r0 * p[k] + configured.translation - r[k]).squaredNorm();
+    std::vector<double> pose_sq(stills.size(), 0.0);
+    std::vector<int> pose_n(stills.size(), 0);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const double e2 = (r0 * p[k] + configured.translation - r[k]).squaredNorm();
+      sq += e2;
+      pose_sq[index[k].first] += e2;
+      ++pose_n[index[k].first];
+    }
     c.rms_before = std::sqrt(sq / static_cast<double>(p.size()));
+    for (std::size_t j = 0; j < stills.size(); ++j) {
+      c.pose_rms_before.push_back(pose_n[j] > 0 ? std::sqrt(pose_sq[j] / pose_n[j]) : 0.0);
+    }
   }
   // Start: Kabsch with the configured mounting (and its outliers).
   RigidFit start = fit_rigid(p, r);
@@ -280,14 +289,22 @@ CameraCalibration identify_cameras(const config::Config& config,
   const Vec3 t(th[3], th[4], tz);
   double sq = 0.0;
   c.fit = RigidFit{};
+  std::vector<double> pose_sq(stills.size(), 0.0);
+  std::vector<int> pose_n(stills.size(), 0);
   for (std::size_t k = 0; k < p.size(); ++k) {
     const Vec3 q = rot * p[k] + t;
     if (!use[k]) {
       ++c.fit.rejected;
       continue;
     }
-    sq += (q - predicted(k, Vec2(th[5], th[6]), th[7], th[8])).squaredNorm();
+    const double e2 = (q - predicted(k, Vec2(th[5], th[6]), th[7], th[8])).squaredNorm();
+    sq += e2;
+    pose_sq[index[k].first] += e2;
+    ++pose_n[index[k].first];
     ++c.fit.used;
+  }
+  for (std::size_t j = 0; j < stills.size(); ++j) {
+    c.pose_rms_after.push_back(pose_n[j] > 0 ? std::sqrt(pose_sq[j] / pose_n[j]) : 0.0);
   }
   c.fit.ok = c.fit.used >= 3;
   c.fit.rotation = rot;

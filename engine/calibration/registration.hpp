@@ -90,6 +90,9 @@ struct CameraCalibration {
   double face_z = 0.0, face_z_ci95 = 0.0;
   double rms_before = 0.0;  ///< residual RMS with the configured registration [m]
   RigidFit fit;             ///< the last Kabsch fit
+  /// Per standstill: the residual RMS of its markers with the configured registration and
+  /// mounting, and with the identified ones (outliers left out) [m] — the fit shown as a plot.
+  std::vector<double> pose_rms_before, pose_rms_after;
   int poses = 0;
   int iterations = 0;  ///< Levenberg–Marquardt iterations, over the outlier rounds
 };

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -81,7 +82,9 @@ TEST(CliCalibrate, TooFewFlightsAreRefused) {
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_NE(r.err.find("too few flights"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out / "dart.yaml"));
-  EXPECT_EQ(Json::parse(test_cli::slurp(out / "report.json"))["status"], "refused");
+  const Json report = Json::parse(test_cli::slurp(out / "report.json"));
+  EXPECT_EQ(report["status"], "refused");
+  EXPECT_TRUE(report["parameters"].empty()) << report["parameters"];  // nothing identified
 }
 
 TEST(CliCalibrate, UsageErrors) {
@@ -191,6 +194,38 @@ TEST(CliCalibrate, AllWritesOneFolderThatSimulateTakesAfterTheSubcommand) {
     for (const Json& p : report[step]["parameters"])
       EXPECT_TRUE(p["truth"]["within_tolerance"].get<bool>()) << step << ": " << p.dump();
   }
+  // Each step's fit as the wizard plots it: the registration's residual per pose falls, the
+  // frame's Eq. 5.5 follows the oscillation, the latency scan has its minimum at the offset.
+  for (const char* step : {"cameras", "board", "frame", "latency", "dart"}) {
+    const Json& plot = report[step]["plot"];
+    ASSERT_TRUE(plot.is_object()) << step;
+    EXPECT_FALSE(plot["x_label"].get<std::string>().empty()) << step;
+    ASSERT_FALSE(plot["series"].empty()) << step;
+    for (const Json& series : plot["series"]) {
+      EXPECT_FALSE(series["x"].empty()) << step << " " << series["name"];
+      EXPECT_EQ(series["x"].size(), series["y"].size()) << step << " " << series["name"];
+    }
+  }
+  const Json& poses = report["cameras"]["plot"]["series"];
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_EQ(poses[0]["x"].size(), 12u);  // --poses 12
+  for (std::size_t j = 0; j < poses[1]["y"].size(); ++j)
+    EXPECT_LT(poses[1]["y"][j].get<double>(), poses[0]["y"][j].get<double>()) << "pose " << j;
+  const Json& frame = report["frame"]["plot"]["series"];
+  ASSERT_EQ(frame.size(), 2u);
+  EXPECT_EQ(frame[0]["y"].size(), frame[1]["y"].size());
+  double seen2 = 0.0, res2 = 0.0;
+  for (std::size_t k = 0; k < frame[0]["y"].size(); ++k) {
+    const double a = frame[0]["y"][k].get<double>(), b = frame[1]["y"][k].get<double>();
+    seen2 += a * a;
+    res2 += (a - b) * (a - b);
+  }
+  EXPECT_LT(res2, 0.1 * seen2);  // the fit explains > 90 % of the oscillation's power
+  const Json& scan = report["latency"]["plot"]["series"];
+  ASSERT_EQ(scan.size(), 2u);
+  double lowest = 1e9;
+  for (const Json& y : scan[0]["y"]) lowest = std::min(lowest, y.get<double>());
+  EXPECT_NEAR(scan[1]["y"][0].get<double>(), lowest, 0.05 * lowest);
   // The board step ran on the cameras step's registration: its residual is the noise's.
   EXPECT_LT(report["board"]["fit"]["residual_rms_mm_after"].get<double>(), 0.3);
   // `--config DIR` after the subcommand, as before it.
