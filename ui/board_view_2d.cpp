@@ -107,6 +107,16 @@ void BoardView2D::paintEvent(QPaintEvent*) {
     p.setBrush(Qt::NoBrush);
     p.drawPath(path);
   }
+  // The darts in the board, seen from the front: tip, and the flights' projection.
+  for (std::size_t i = 0; i < std::size_t(std::min(scene_.stuck_count, 3)); ++i) {
+    p.setPen(QPen(QColor(0xd1, 0xd5, 0xdb), 2));
+    p.drawLine(px(scene_.stuck_tip[i]), px(scene_.stuck_back[i]));
+    p.setPen(Qt::NoPen);
+    p.setBrush(style::kDart);
+    p.drawEllipse(px(scene_.stuck_back[i]), 3, 3);
+    p.setBrush(QColor(0xd1, 0xd5, 0xdb));
+    p.drawEllipse(px(scene_.stuck_tip[i]), 2.5, 2.5);
+  }
   if (scene_.dart_tracked) {
     p.setPen(QPen(QColor(0xe5, 0xe7, 0xeb), 1.5));
     p.drawLine(px(scene_.dart[0]), px(scene_.dart[2]));

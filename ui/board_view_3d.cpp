@@ -358,6 +358,14 @@ void BoardGlWindow::build_dynamic_geometry() {
       add_sphere(dyn_tris_, v3(p), std::max(0.008f, screen_radius(p, 3.5f)), style::kDart, 6, 10);
     }
   }
+  // The darts in the board: barrel and shaft, and the flights as a short wide tube.
+  for (std::size_t i = 0; i < std::size_t(std::min(scene_.stuck_count, 3)); ++i) {
+    add_tube(dyn_tris_, v3(scene_.stuck_tip[i]), v3(scene_.stuck_flights[i]),
+             std::max(0.0035f, screen_radius(scene_.stuck_tip[i], 1.5f)), QColor(0xd1, 0xd5, 0xdb),
+             6);
+    add_tube(dyn_tris_, v3(scene_.stuck_flights[i]), v3(scene_.stuck_back[i]),
+             std::max(0.004f, float(scene_.flight_radius)), style::kDart, 8);
+  }
   for (int i = 1; i < std::min(scene_.path_count, kMaxPathPoints); ++i) {
     add_tube(dyn_tris_, v3(scene_.path[size_t(i - 1)]), v3(scene_.path[size_t(i)]), 0.002f,
              style::kPath, 6);

@@ -4,6 +4,8 @@
 
 #include <QApplication>
 #include <QCloseEvent>
+#include <QCoreApplication>
+#include <QDir>
 #include <QDockWidget>
 #include <QEventLoop>
 #include <QHBoxLayout>
@@ -22,6 +24,7 @@
 #include <thread>
 
 #include "ui/board_views.hpp"
+#include "ui/calibration_wizard.hpp"
 #include "ui/connection_dialog.hpp"
 #include "ui/dialogs.hpp"
 #include "ui/frame_rate.hpp"
@@ -181,13 +184,22 @@ void MainWindow::connect_turn() {
     log(tr("turn started: %1").arg(turn->proposalText().remove(QRegularExpression("<[^>]*>"))),
         style::kAccent);
     turn_arm_time_ = turn_command_time_ = -1.0;
+    // The turn's darts stay in the board until its end (the simulated player's; a robot's
+    // player does so anyway).
+    if (presenter_.info().simulated) {
+      report(tr("darts stay in the board"), presenter_.set_darts_per_turn(model::kDartsPerTurn));
+    }
     present_turn(presenter_.snapshot());  // stay armed and the first dart's target at once
+  });
+  connect(turn, &TurnPanel::pullClicked, this, [this] {
+    if (presenter_.has_engine()) report(tr("pull darts"), presenter_.pull_darts());
   });
   connect(turn, &TurnPanel::turnEnded, this, [this, turn] {
     QString last = turn->resultText().split("<br>").last();
     log(last.remove(QRegularExpression("<[^>]*>")), style::kAccent);
     if (!presenter_.has_engine()) return;
     report(tr("stay armed off"), presenter_.set_stay_armed(false));
+    if (presenter_.info().simulated) (void)presenter_.set_darts_per_turn(1);  // pulled after it
     const CatchState s = presenter_.snapshot().state;
     // The engine may have re-armed for a dart the turn no longer has; a dart in the air or in
     // the board's hold is left to finish.
@@ -230,6 +242,13 @@ void MainWindow::build_menu() {
   QAction* open_logs =
       file->addAction(tr("&Open log folder…"), this, [this] { openReplay()->openFolderDialog(); });
   open_logs->setShortcut(QKeySequence::Open);
+  file->addSeparator();
+  QAction* commissioning =
+      file->addAction(tr("Co&mmissioning…"), this, [this] { (void)openCommissioning(); });
+  commissioning->setObjectName("action_commissioning");
+  commissioning->setToolTip(
+      tr("Calibration wizard: cameras, board, frame mode, latency, dart (dartcatch-cli "
+         "calibrate), in a simulated world"));
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 }
@@ -292,6 +311,29 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     }
   }
   event->accept();
+}
+
+CalibrationWizard* MainWindow::openCommissioning() {
+  if (!commissioning_) {
+    if (!presenter_.has_engine()) {
+      log(tr("commissioning: wait until the engine is connected"), style::kWarn);
+      return nullptr;
+    }
+    CalibrationWizardOptions o;
+    o.cli = QDir(QCoreApplication::applicationDirPath()).filePath("dartcatch-cli");
+    o.texts = presenter_.engine().config_texts();  // the configuration in force, tuning included
+    commissioning_ = std::make_unique<CalibrationWizard>(std::move(o));
+    connect(
+        commissioning_.get(), &CalibrationWizard::configurationWritten, this,
+        [this](const QString& folder) {
+          log(tr("commissioning: configuration written to %1 (start with --config %1)").arg(folder),
+              style::kAccent);
+        });
+  }
+  commissioning_->show();
+  commissioning_->raise();
+  commissioning_->activateWindow();
+  return commissioning_.get();
 }
 
 ReplayWindow* MainWindow::openReplay(const QString& folder) {
@@ -603,7 +645,10 @@ void MainWindow::present_turn(const runtime::Snapshot& snap) {
 
 void MainWindow::present_views_and_plots(const runtime::Snapshot& snap) {
   const config::Config& config = presenter_.config();
-  views_->setScene(make_scene(snap, config.robot, config.board));
+  views_->setScene(make_scene(snap, config.robot, config.board, config.dart));
+  picker()->setDartsInBoard(
+      std::span(snap.stuck.data(), std::size_t(std::clamp(snap.stuck_darts, 0, 3))),
+      config.dart.body);
   const std::size_t n = presenter_.engine().drain_telemetry(telemetry_);
   plots_->append(std::span<const runtime::TelemetrySample>(telemetry_.data(), n));
   plots_->setForceLimits(snap.force_min, snap.force_max);

@@ -31,6 +31,7 @@ class QTimer;
 namespace dartcatch::ui {
 
 class BoardViewStack;
+class CalibrationWizard;
 class OperationPanel;
 class PlotPanel;
 class StatusFields;
@@ -113,6 +114,9 @@ class MainWindow : public QMainWindow {
   /// File ▸ Replay…, File ▸ Open log folder…, `dartcatch --replay DIR`.
   ReplayWindow* openReplay(const QString& folder = {});
   [[nodiscard]] ReplayWindow* replayWindow() const { return replay_.get(); }
+  /// File ▸ Commissioning…: the calibration wizard (calibration_wizard.hpp) on the
+  /// configuration in force, its steps run by the dartcatch-cli beside this executable.
+  CalibrationWizard* openCommissioning();
 
  public slots:
   void enableDrives();
@@ -188,7 +192,8 @@ class MainWindow : public QMainWindow {
   static constexpr double kTargetFps = 60.0;  ///< the UI timer and the 3D view's target rate
   unsigned frames_ = 0;                       ///< UI timer ticks (status bar every 6th)
   QTimer* health_timer_ = nullptr;            ///< recorder health, 4 Hz
-  std::unique_ptr<ReplayWindow> replay_;      ///< second window (replay), created on first use
+  std::unique_ptr<CalibrationWizard> commissioning_;  ///< created on first use
+  std::unique_ptr<ReplayWindow> replay_;  ///< second window (replay), created on first use
 };
 
 }  // namespace dartcatch::ui

@@ -204,10 +204,19 @@ void OperationPanel::showSnapshot(const runtime::Snapshot& snap) {
   }
   if (!snap.target_set) {
     target_->setText(tr("engine target: none — click an area, then Arm"));
+    style::set_style_sheet(target_, QString("color: %1").arg(style::css(style::kTextDim)));
     return;
   }
-  target_->setText(
-      tr("engine target: %1 (%2 pts)").arg(area_name(snap.target)).arg(model::score(snap.target)));
+  // Darts in the board may leave the area no point a dart could reach clear of them.
+  const QString blocked =
+      snap.target_blocked ? tr(" — no point clear of the darts in the board") : QString();
+  target_->setText(tr("engine target: %1 (%2 pts)%3")
+                       .arg(area_name(snap.target))
+                       .arg(model::score(snap.target))
+                       .arg(blocked));
+  style::set_style_sheet(
+      target_,
+      QString("color: %1").arg(style::css(snap.target_blocked ? style::kWarn : style::kTextDim)));
   if (snap.state != CatchState::kReady && snap.state != CatchState::kDisabled) {
     picker_->setTarget(snap.target);
   }

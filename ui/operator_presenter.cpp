@@ -139,6 +139,12 @@ CommandResult OperatorPresenter::set_auto_throw(bool on, double period) {
 CommandResult OperatorPresenter::set_stay_armed(bool on) {
   return engine_ ? engine_->set_stay_armed(on) : no_engine();
 }
+CommandResult OperatorPresenter::set_darts_per_turn(int n) {
+  return engine_ ? engine_->set_darts_per_turn(n) : no_engine();
+}
+CommandResult OperatorPresenter::pull_darts() {
+  return engine_ ? engine_->pull_darts() : no_engine();
+}
 CommandResult OperatorPresenter::set_profile(const std::string& profile) {
   return engine_ ? engine_->set_profile(profile) : no_engine();
 }

@@ -94,6 +94,8 @@ class OperatorPresenter {
   runtime::CommandResult throw_now();
   runtime::CommandResult set_auto_throw(bool on, double period);
   runtime::CommandResult set_stay_armed(bool on);
+  runtime::CommandResult set_darts_per_turn(int n);
+  runtime::CommandResult pull_darts();
   runtime::CommandResult set_profile(const std::string& profile);
   runtime::CommandResult apply_tuning(const config::LoadedConfig& tuned);
 

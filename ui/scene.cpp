@@ -35,7 +35,7 @@ void set_cable_geometry(SceneFrame& scene, const model::RobotParams& robot, doub
 }
 
 SceneFrame make_scene(const runtime::Snapshot& snap, const model::RobotParams& robot,
-                      const model::BoardParams& board) {
+                      const model::BoardParams& board, const model::DartParams& dart) {
   SceneFrame s;
   const double zp = board.surface_z;
   s.board_pose = snap.board_pose;
@@ -58,6 +58,18 @@ SceneFrame make_scene(const runtime::Snapshot& snap, const model::RobotParams& r
   if (snap.target_set) s.target_area = snap.target;
   s.has_outcome = snap.last_throw.valid;
   s.outcome = board_to_world(snap.board_pose, snap.last_throw.impact_board, zp);
+  // The darts in the board: board coordinates (face z = 0) → robot frame on x̂.
+  const double c = std::cos(snap.board_pose.z()), sn = std::sin(snap.board_pose.z());
+  s.stuck_count = std::clamp(snap.stuck_darts, 0, int(s.stuck_tip.size()));
+  for (std::size_t i = 0; i < std::size_t(s.stuck_count); ++i) {
+    const model::DartPose& d = snap.stuck[i];
+    const Vec3 tip = board_to_world(snap.board_pose, d.tip.head<2>(), zp + d.tip.z());
+    const Vec3 axis(c * d.axis.x() - sn * d.axis.y(), sn * d.axis.x() + c * d.axis.y(), d.axis.z());
+    s.stuck_tip[i] = tip;
+    s.stuck_flights[i] = tip + (dart.body.length - dart.body.flight_length) * axis;
+    s.stuck_back[i] = tip + dart.body.length * axis;
+  }
+  s.flight_radius = dart.body.flight_radius;
   return s;
 }
 

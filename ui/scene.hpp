@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "common/types.hpp"
+#include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 #include "model/robot_params.hpp"
 #include "runtime/engine_api.hpp"
@@ -41,7 +42,14 @@ struct SceneFrame {
   Vec3 target = Vec3::Zero();  ///< the chosen area's target point on the moving board [m]
   std::optional<model::TargetArea> target_area;
   bool has_outcome = false;
-  Vec3 outcome = Vec3::Zero();       ///< where the last dart hit [m]
+  Vec3 outcome = Vec3::Zero();  ///< where the last dart hit [m]
+  /// The darts the tracker holds in the board (issue 19), on the estimated board: each its
+  /// tip, where its flights begin and where they end [m], and the flights' radius.
+  int stuck_count = 0;
+  std::array<Vec3, 3> stuck_tip{};
+  std::array<Vec3, 3> stuck_flights{};
+  std::array<Vec3, 3> stuck_back{};
+  double flight_radius = 0.0;
   bool rerun_impact_valid = false;   ///< replay: a re-run's predicted impact (second marker)
   Vec3 rerun_impact = Vec3::Zero();  ///< [m]
   bool rerun_board_valid = false;    ///< replay: the re-run's board (a ghost outline)
@@ -56,9 +64,10 @@ void set_cable_geometry(SceneFrame& scene, const model::RobotParams& robot, doub
                         const Pose& x);
 
 /// The scene of one engine snapshot: x̂, x_d, τ*, camera markers, the estimated dart, its
-/// predicted path and impact, the target point and the last throw's impact.
+/// predicted path and impact, the target point, the last throw's impact and the darts in the
+/// board (`dart`: their length, dart.yaml `body`).
 [[nodiscard]] SceneFrame make_scene(const runtime::Snapshot& snapshot,
                                     const model::RobotParams& robot,
-                                    const model::BoardParams& board);
+                                    const model::BoardParams& board, const model::DartParams& dart);
 
 }  // namespace dartcatch::ui

@@ -67,6 +67,21 @@ void TargetPicker::setTarget(std::optional<model::TargetArea> area) {
   update();
 }
 
+void TargetPicker::setDartsInBoard(std::span<const model::DartPose> darts,
+                                   const model::DartBody& body) {
+  const int n = std::min(int(darts.size()), int(darts_.size()));
+  bool same = n == dart_count_;
+  for (std::size_t i = 0; same && i < std::size_t(n); ++i) {
+    same = (darts[i].tip - darts_[i].tip).norm() < 1e-4 &&
+           (darts[i].axis - darts_[i].axis).norm() < 1e-3;
+  }
+  if (same) return;
+  std::copy_n(darts.begin(), n, darts_.begin());
+  dart_count_ = n;
+  body_ = body;
+  update();
+}
+
 void TargetPicker::choose(const model::TargetArea& area) {
   selected_ = area;
   typed_.clear();
@@ -127,6 +142,22 @@ void TargetPicker::paintEvent(QPaintEvent*) {
   opt.hovered = hovered_;
   opt.selected = selected_;
   paint_board(painter, board_, board_to_pixels(r.center(), scale), opt);
+
+  // The darts in the board: the flights' disc (their end, seen along the board's normal) joined
+  // to the tip.
+  for (std::size_t i = 0; i < std::size_t(dart_count_); ++i) {
+    const model::DartPose& d = darts_[i];
+    const Vec3 back = d.tip + (body_.length - 0.5 * body_.flight_length) * d.axis;
+    const QPointF tip = to_widget(d.tip.head<2>()), flights = to_widget(back.head<2>());
+    painter.setPen(QPen(QColor(0xf9, 0xfa, 0xfb), 2));
+    painter.drawLine(tip, flights);
+    painter.setPen(QPen(QColor(0x11, 0x18, 0x27), 1));
+    painter.setBrush(QColor(0xfb, 0xbf, 0x24, 150));
+    const double radius = std::max(3.0, body_.flight_radius * scale);
+    painter.drawEllipse(flights, radius, radius);
+    painter.setBrush(QColor(0xf9, 0xfa, 0xfb));
+    painter.drawEllipse(tip, 3.0, 3.0);
+  }
 
   // Caption: chosen area, score, hover and typed text.
   const QRectF cap(0, height() - kCaptionHeight, width(), kCaptionHeight);

@@ -13,8 +13,11 @@
 
 #include <QString>
 #include <QWidget>
+#include <array>
 #include <optional>
+#include <span>
 
+#include "model/dart_body.hpp"
 #include "model/dartboard.hpp"
 
 namespace dartcatch::ui {
@@ -36,6 +39,10 @@ class TargetPicker : public QWidget {
   [[nodiscard]] QString typed() const { return typed_; }
   /// Letters and digits go to the typed entry, not to the window's shortcuts.
   [[nodiscard]] bool typing() const { return typing_; }
+  /// The darts in the board (issue 19; Snapshot::stuck, board coordinates) drawn on the board:
+  /// the tip, and the flights' disc as seen from the front (the incoming dart must clear them).
+  void setDartsInBoard(std::span<const model::DartPose> darts, const model::DartBody& body);
+  [[nodiscard]] int dartsInBoard() const { return dart_count_; }
 
   QSize sizeHint() const override { return {340, 380}; }
   QSize minimumSizeHint() const override { return {220, 250}; }
@@ -73,6 +80,9 @@ class TargetPicker : public QWidget {
   QString typed_;
   bool typed_invalid_ = false;
   bool typing_ = false;  ///< the entry has been started (see the header comment)
+  std::array<model::DartPose, 3> darts_{};
+  int dart_count_ = 0;
+  model::DartBody body_;
 };
 
 }  // namespace dartcatch::ui

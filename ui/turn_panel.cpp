@@ -49,9 +49,15 @@ TurnPanel::TurnPanel(QWidget* parent) : QWidget(parent) {
          "the next dart's target is armed"));
   end_ = new QPushButton(tr("End turn"), this);
   end_->setObjectName("turn_end");
+  pull_ = new QPushButton(tr("Pull darts"), this);
+  pull_->setObjectName("turn_pull");
+  pull_->setToolTip(
+      tr("The player pulls the darts out of the board now (the simulated player does it by "
+         "itself one second after a turn's last dart)"));
   auto* buttons = new QHBoxLayout;
   buttons->addWidget(play_);
   buttons->addWidget(end_);
+  buttons->addWidget(pull_);
   g->addLayout(buttons, 2, 0, 1, 3);
   result_ = new QLabel(tr("no turn yet"), this);
   result_->setObjectName("turn_result");
@@ -64,6 +70,7 @@ TurnPanel::TurnPanel(QWidget* parent) : QWidget(parent) {
   connect(remaining_, &QSpinBox::valueChanged, this, [this] { refresh(); });
   connect(play_, &QPushButton::clicked, this, [this] { start(); });
   connect(end_, &QPushButton::clicked, this, [this] { endTurn(tr("ended by the operator")); });
+  connect(pull_, &QPushButton::clicked, this, &TurnPanel::pullClicked);
   refresh();
 }
 

@@ -8,6 +8,10 @@
 // dart's target, which the window arms while the engine re-arms at home. The panel shows each
 // dart, the turn's score and its end: checked out, bust, or three darts thrown.
 //
+// The darts stay in the board during the turn (the window sets the simulated player's darts per
+// turn to three while it lasts, Engine::set_darts_per_turn, and back to one after it); Pull
+// darts has the player pull them at once.
+//
 // The panel holds the turn's bookkeeping only; it never talks to the engine: the window reads
 // nextTarget() and active() each frame and sends the commands.
 
@@ -51,6 +55,7 @@ class TurnPanel : public QWidget {
   [[nodiscard]] std::optional<model::TargetArea> nextTarget() const;
   [[nodiscard]] QPushButton* playButton() const { return play_; }
   [[nodiscard]] QPushButton* endButton() const { return end_; }
+  [[nodiscard]] QPushButton* pullButton() const { return pull_; }
 
   /// A throw result of the snapshot, taken once per index: the turn's next dart if one is active.
   void showSnapshot(const runtime::Snapshot& snap);
@@ -62,6 +67,8 @@ class TurnPanel : public QWidget {
   void turnStarted();
   /// The turn is over (checked out, bust, three darts) or the operator ended it.
   void turnEnded();
+  /// Pull darts clicked: the player pulls the darts out of the board (Engine::pull_darts).
+  void pullClicked();
 
  private:
   void start();
@@ -74,6 +81,7 @@ class TurnPanel : public QWidget {
   QLabel* result_ = nullptr;
   QPushButton* play_ = nullptr;
   QPushButton* end_ = nullptr;
+  QPushButton* pull_ = nullptr;
   std::optional<model::TargetArea> picker_target_;
   std::optional<model::Turn> turn_;
   std::optional<model::TargetArea> same_target_;  ///< same-target mode: the turn's target

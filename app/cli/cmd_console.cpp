@@ -3,8 +3,8 @@
 // the embedded simulator, or the robot with --camera / --drives), started with the drives off.
 //
 // Commands, one per line (blanks around them and `#` comments ignored): enable, disable,
-// arm AREA, disarm, throw, estop, reset, tune FILE.KEY=VALUE, wait SECONDS, status, quit. Every
-// line printed on stdout is one JSON object (built with nlohmann/json): a command's reply
+// arm AREA, disarm, throw, pull, estop, reset, tune FILE.KEY=VALUE, wait SECONDS, status, quit.
+// Every line printed on stdout is one JSON object (built with nlohmann/json): a command's reply
 // {"command", "result": accepted|queued|refused, "message"}, a status {"event": "status" |
 // "change" | "final", "t", "state", "fault", "drives", "target", "last_throw", …}, or
 // {"error", "line"} for a line that changes nothing. End of input is `quit`.
@@ -17,6 +17,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -176,6 +177,14 @@ Json status_json(const runtime::Snapshot& s, const char* event) {
                          {"prediction_mm", mm_or_null(o.prediction)},
                          {"prediction_standard_error_mm", mm_or_null(o.prediction_se)},
                          {"aim_offset_mm", mm_or_null(o.aim_offset)}};
+  // The darts the tracker holds in the board: their tips on the seen board [mm].
+  Json darts = Json::array();
+  for (int i = 0; i < std::min(s.stuck_darts, int(s.stuck.size())); ++i) {
+    const Vec3& tip = s.stuck[std::size_t(i)].tip;
+    darts.push_back({{"x", tip.x() * 1e3}, {"y", tip.y() * 1e3}});
+  }
+  j["darts_in_board"] = std::move(darts);
+  j["target_blocked"] = s.target_blocked;
   j["params_pending"] = s.params_pending;
   j["drive_link"] = s.drive_link_ok;
   j["camera_link"] = s.camera_link_ok;
@@ -377,6 +386,7 @@ class Console {
     if (cmd == "disable") return reply("disable", engine_.disable());
     if (cmd == "disarm") return reply("disarm", engine_.disarm());
     if (cmd == "throw") return reply("throw", engine_.throw_now());
+    if (cmd == "pull") return reply("pull", engine_.pull_darts());
     if (cmd == "estop") return reply("estop", engine_.emergency_stop());
     if (cmd == "reset") return reply("reset", engine_.reset_fault());
     if (cmd == "status") return print(status_json(engine_.snapshot(), "status"));
@@ -384,15 +394,16 @@ class Console {
       done_ = true;
       return;
     }
-    error("unknown command '" + cmd +
-              "': enable, disable, arm AREA, disarm, throw, estop, reset, tune FILE.KEY=VALUE, "
-              "wait SECONDS, status, quit",
-          line);
+    error(
+        "unknown command '" + cmd +
+            "': enable, disable, arm AREA, disarm, throw, pull, estop, reset, tune FILE.KEY=VALUE, "
+            "wait SECONDS, status, quit",
+        line);
   }
 
   static bool known(const std::string& cmd) {
     for (const char* c :
-         {"enable", "disable", "disarm", "throw", "estop", "reset", "status", "quit"}) {
+         {"enable", "disable", "disarm", "throw", "pull", "estop", "reset", "status", "quit"}) {
       if (cmd == c) return true;
     }
     return false;
@@ -506,7 +517,7 @@ void register_console_commands(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand(
       "console",
       "The engine without the window, driven by lines on stdin (enable, disable, arm AREA, "
-      "disarm, throw, estop, reset, tune FILE.KEY=VALUE, wait SECONDS, status, quit); prints "
+      "disarm, throw, pull, estop, reset, tune FILE.KEY=VALUE, wait SECONDS, status, quit); prints "
       "one JSON object per reply, status and state change");
   add_engine_options(cmd, *opt);
   cmd->callback([opt, &global] {

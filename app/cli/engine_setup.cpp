@@ -26,6 +26,11 @@ void add_engine_options(CLI::App* cmd, EngineChoice& choice) {
   cmd->add_option("--profile", choice.profile, "thrower profile of the simulator")
       ->capture_default_str();
   add_world_option(cmd, choice.world);
+  cmd->add_option("--darts-per-turn", choice.darts_per_turn,
+                  "simulator: the player throws this many darts (1-3) before pulling them out of "
+                  "the board (the console's `pull` pulls them at once)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3));
   cmd->add_option("--camera", choice.camera,
                   "robot: NatNet camera server IPv4[:PORT] (Motive, dartcatch-sim); with --camera "
                   "or --drives the engine drives an external robot and nobody is simulated");
@@ -79,6 +84,10 @@ std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,
     cfg.runtime.camera_source = runtime::CameraSourceKind::kNatNet;
   }
   const bool simulated = cfg.runtime.camera_source == runtime::CameraSourceKind::kSimulated;
+  if (!simulated && choice.darts_per_turn != 1) {
+    throw std::runtime_error(
+        "--darts-per-turn: the simulated player's; on a robot a person throws");
+  }
   if (!simulated && choice.world != "nominal") {
     throw std::runtime_error("--world " + choice.world +
                              ": a simulated world needs the embedded simulator, not a robot");
@@ -92,6 +101,7 @@ std::unique_ptr<runtime::Engine> make_engine(const EngineChoice& choice,
   o.seed = choice.seed;
   o.profile = choice.profile;
   o.world = choice.world;
+  o.darts_per_turn = choice.darts_per_turn;
   o.camera_server = choice.camera;
   o.camera_multicast = choice.multicast;
   o.drive_peer = choice.drives;

@@ -21,6 +21,7 @@ struct EngineChoice {
   std::uint64_t seed = 1;           ///< simulator: seed
   std::string profile = "amateur";  ///< simulator: thrower profile (thrower.yaml)
   std::string world = "nominal";    ///< simulator: world, a name of resources/worlds or a file
+  int darts_per_turn = 1;           ///< simulator: darts the player leaves in the board (1–3)
   std::string camera;               ///< robot: NatNet server IPv4[:PORT]
   std::string multicast;            ///< robot: camera frames from this multicast group
   std::string drives;               ///< robot: UDP drive-bus peer IPv4[:PORT]
@@ -29,7 +30,8 @@ struct EngineChoice {
   [[nodiscard]] bool robot() const { return !camera.empty() || !drives.empty(); }
 };
 
-/// Adds --seed, --profile, --world, --camera, --multicast, --drives and --log to `cmd`.
+/// Adds --seed, --profile, --world, --darts-per-turn, --camera, --multicast, --drives and --log
+/// to `cmd`.
 void add_engine_options(CLI::App* cmd, EngineChoice& choice);
 /// Adds --world NAME|FILE (the simulated world, sim::load_world; default nominal) to `cmd`.
 void add_world_option(CLI::App* cmd, std::string& world);

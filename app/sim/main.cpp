@@ -12,7 +12,11 @@
 // In both modes a command is answered with the feedback latched before the drives apply it.
 //
 // Faults: `--inject "T:axis N FAULT"` (repeatable) at simulated time T [s], and with `--stdin`
-// the same commands without "T:" typed on standard input, plus "quit".
+// the same commands without "T:" typed on standard input, plus "pull" (the player pulls the
+// darts out of the board) and "quit".
+//
+// Darts in the board (issue 19): `--darts-per-turn N` (1–3, default 1) — the player's darts stay
+// in the board for N throws; before the next turn's first throw he pulls them.
 //
 // Drive-bus sessions (docs/drive-bus.md, "Sessions"): the peer serves the first engine session
 // it hears and ignores every other sender; a new session takes over only after the bound one was
@@ -66,6 +70,7 @@ struct Options {
   std::string world = "nominal";
   std::uint64_t seed = 1;
   double throw_every = 0.0;
+  int darts_per_turn = 1;
   std::string target = "T20";
   double duration = 0.0;
   std::string pace = "realtime";
@@ -207,6 +212,7 @@ int run(const Options& opt) {
   cia402::RxArray rx{};
   std::size_t next_fault = 0;
   double next_throw = opt.throw_every > 0.0 ? opt.throw_every : -1.0;
+  int thrown_in_turn = 0;  ///< darts thrown in this turn (--darts-per-turn)
   std::uint64_t throws = 0;
   std::uint64_t overruns = 0;
   std::string stdin_pending;
@@ -245,6 +251,18 @@ int run(const Options& opt) {
           break;
         }
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        if (line == "pull") {
+          const sim::ThrowPhase p = world.thrower().phase();
+          if (world.dart_visible() &&
+              (p == sim::ThrowPhase::kHandHeld || p == sim::ThrowPhase::kAirborne)) {
+            spdlog::error("pull: a dart is in the player's hand or in the air");
+            continue;
+          }
+          world.pull_darts();
+          thrown_in_turn = 0;
+          spdlog::info("t={:.4f} s: the player pulled the darts", t);
+          continue;
+        }
         try {
           world.inject(sim::parse_fault_command(line));
           spdlog::info("t={:.4f} s: injected '{}'", t, line);
@@ -254,7 +272,15 @@ int run(const Options& opt) {
       }
     }
     if (next_throw >= 0.0 && t >= next_throw) {
-      world.remove_dart();
+      // A dart of this turn that stuck stays in the board (SimWorld::start_throw); a new turn
+      // begins with an empty board.
+      if (thrown_in_turn == opt.darts_per_turn) {
+        world.pull_darts();
+        thrown_in_turn = 0;
+      } else if (world.thrower().phase() != sim::ThrowPhase::kStuck) {
+        world.remove_dart();
+      }
+      ++thrown_in_turn;
       world.start_throw(opt.seed + (++throws), t, *target);
       next_throw += opt.throw_every;
     }
@@ -357,6 +383,11 @@ int main(int argc, char** argv) {
   app.add_option("--throw-every", opt.throw_every,
                  "start a throw every this many seconds (0 = never)")
       ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--darts-per-turn", opt.darts_per_turn,
+                 "the darts stay in the board for this many throws (1-3), then the player pulls "
+                 "them before the next throw")
+      ->check(CLI::Range(1, 3))
       ->capture_default_str();
   app.add_option("--target", opt.target, "board area the thrower aims at (e.g. T20, D16, BULL)")
       ->capture_default_str();

@@ -92,6 +92,8 @@ void TrackingMessage::take(tracking::TrackerStatus tracker_status,
   state = out.state;
   board.take(out.board);
   stuck_darts = out.stuck_darts;
+  stuck = out.stuck;
+  target_blocked = out.target_blocked;
 }
 
 void SeenBoard::take(const tracking::BoardPose& b) {

@@ -111,6 +111,10 @@ struct TrackingMessage {
   bool tip_on_board_valid = false;
   Vec2 tip_on_board = Vec2::Zero();
   int stuck_darts = 0;  ///< darts the tracker holds in the board (stuck_darts.hpp)
+  /// Their tips and axes in the seen board's coordinates (face z = 0; TrackerOutput::stuck).
+  std::array<model::DartPose, tracking::kMaxStuckDarts> stuck{};
+  /// The target area has no point clear of them (TrackerOutput::target_blocked).
+  bool target_blocked = false;
 
   /// The message after the tracker's output `out` for a frame — the one definition, for the
   /// tracking stage and for the motion re-run of a log's rows (replay/motion_replay.hpp). Keeps

@@ -17,10 +17,12 @@ namespace dartcatch::runtime {
 /// One command for the control thread. Trivially copyable.
 struct EngineCommand {
   enum class Kind : std::uint8_t {
-    kOperator,   ///< `op` (with `target` for an arm) to the state machine
-    kThrowNow,   ///< the simulated player throws
-    kAutoThrow,  ///< the simulated player's automatic throws on (`flag`) every `value` s, or off
-    kStayArmed,  ///< CatchSupervisor::set_stay_armed(`flag`)
+    kOperator,      ///< `op` (with `target` for an arm) to the state machine
+    kThrowNow,      ///< the simulated player throws
+    kAutoThrow,     ///< the simulated player's automatic throws on (`flag`) every `value` s, or off
+    kStayArmed,     ///< CatchSupervisor::set_stay_armed(`flag`)
+    kDartsPerTurn,  ///< the simulated player leaves `value` darts in the board, then pulls them
+    kPullDarts,     ///< the simulated player pulls the darts out of the board
   };
   std::uint64_t id = 0;  ///< set by CommandChannel::submit
   Kind kind = Kind::kOperator;

@@ -25,6 +25,7 @@
 #include "config/config.hpp"
 #include "io/endpoint.hpp"  // RobotEngineOptions' endpoints; ui/ parses with it
 #include "io/log/throw_log.hpp"
+#include "model/dart_body.hpp"  // DartPose
 #include "model/dart_model.hpp"
 #include "model/dartboard.hpp"
 
@@ -163,6 +164,12 @@ struct Snapshot {
   int path_count = 0;                     ///< estimated flight path ahead of the dart
   std::array<Vec3, kSnapshotPathPoints> predicted_path{};
   Vec3 target_world = Vec3::Zero();  ///< the target point on the board at its current pose
+  /// The darts the tracker holds in the board (issue 19): their tips and axes in the seen
+  /// board's coordinates (face z = 0, x right, y up [m]), and whether the chosen area has no
+  /// point left that a dart arriving as expected could reach clear of them.
+  int stuck_darts = 0;
+  std::array<model::DartPose, 3> stuck{};
+  bool target_blocked = false;
 
   ThrowResult last_throw;
   int throws = 0;  ///< throws completed in this session
@@ -190,6 +197,7 @@ struct Snapshot {
   bool params_pending = false;  ///< a tuning change waits for a safe state
   bool auto_throw = false;
   bool stay_armed = false;  ///< Engine::set_stay_armed
+  int darts_per_turn = 1;   ///< simulation: Engine::set_darts_per_turn
 };
 
 /// Snapshot::predicted_path: the flight path ahead of an airborne dart from the estimate ẑ, the
@@ -279,6 +287,15 @@ class Engine {
   virtual CommandResult throw_now() = 0;
   /// Simulation: a throw every `period` seconds while armed.
   virtual CommandResult set_auto_throw(bool on, double period) = 0;
+  /// Simulation: the darts stay in the board (issue 19): the player throws `n` darts (1–3)
+  /// before pulling them, kPullDelay (1 s) after the last one landed; 1 (the default) pulls
+  /// each dart. Refused outside 1–3 and on a robot (a person throws).
+  virtual CommandResult set_darts_per_turn(int n) = 0;
+  /// Simulation: the player pulls the darts out of the board now (console `pull`, the Turn
+  /// dock's Pull darts). Refused while a dart is in the hand or in the air, and on a robot,
+  /// where the player pulls them by hand and the tracker sees them go (observer.yaml
+  /// stuck.lost_time).
+  virtual CommandResult pull_darts() = 0;
   /// Simulation: thrower profile by name (amateur, fast, pro, slow, left_handed, wild).
   virtual CommandResult set_profile(const std::string& profile) = 0;
   [[nodiscard]] virtual std::vector<std::string> profiles() const = 0;
@@ -303,6 +320,7 @@ struct SimulatedEngineOptions {
   bool auto_enable = true;         ///< enable the drives and go to ready at start
   bool auto_throw = false;         ///< a throw every auto_throw_period while armed
   double auto_throw_period = 4.0;  ///< [s]
+  int darts_per_turn = 1;          ///< Engine::set_darts_per_turn at start (1–3)
   std::string log_folder;          ///< flight recorder folder ("" = no logs)
   io::ConfigTexts config_texts;    ///< the files `config` came from: written into every throw log
 };
@@ -345,6 +363,7 @@ struct EngineOptions {
   std::uint64_t seed = 1;
   std::string profile = "amateur";
   std::string world = "nominal";   ///< the simulated world (SimulatedEngineOptions::world)
+  int darts_per_turn = 1;          ///< SimulatedEngineOptions::darts_per_turn
   bool auto_throw = false;         ///< a throw every auto_throw_period while armed
   double auto_throw_period = 4.0;  ///< [s]
   // Endpoints instead of natnet.yaml's and drives.yaml's (camera.source: natnet, bus.backend:

@@ -61,6 +61,7 @@ std::unique_ptr<Engine> make_engine(const config::Config& config, const EngineOp
     so.seed = options.seed;
     so.profile = options.profile;
     so.world = options.world;
+    so.darts_per_turn = options.darts_per_turn;
     hw = make_simulated_hardware(config, so);
   } else {
     RobotEngineOptions ro;
@@ -78,6 +79,7 @@ std::unique_ptr<Engine> make_simulated_engine(const config::Config& config,
   o.seed = options.seed;
   o.profile = options.profile;
   o.world = options.world;
+  o.darts_per_turn = options.darts_per_turn;
   o.auto_throw = options.auto_throw;
   o.auto_throw_period = options.auto_throw_period;
   return make_engine(

@@ -127,6 +127,13 @@ class SimulatedPlayer {
   virtual PlayerStatus after_cycle(const ControlRecord& rec) = 0;
   /// How the current throw ended. Real-time safe.
   [[nodiscard]] virtual BackendOutcome outcome() const = 0;
+  /// The darts stay in the board for `n` throws (1–3), then the player pulls them
+  /// (Engine::set_darts_per_turn). Real-time safe.
+  virtual void set_darts_per_turn(int n) = 0;
+  [[nodiscard]] virtual int darts_per_turn() const = 0;
+  /// Pulls the darts out of the board now; refused (`why`, a static text) while a dart is in
+  /// the hand or in the air. Real-time safe.
+  virtual CommandResult::Kind pull_darts(const char** why) = 0;
   /// Not real-time: the thrower profile; only while the engine's threads are paused.
   virtual CommandResult set_profile(const std::string& profile) = 0;
   [[nodiscard]] virtual std::vector<std::string> profiles() const = 0;  ///< any thread

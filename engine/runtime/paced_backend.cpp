@@ -37,6 +37,14 @@ CommandResult::Kind PacedBackend::throw_now(CatchState state, const model::Targe
   return hw_.player->throw_now(state, aim, why);
 }
 
+CommandResult::Kind PacedBackend::pull_darts(const char** why) {
+  if (!hw_.player) {
+    *why = "pull: on a robot the player pulls the darts by hand (the cameras see them go)";
+    return CommandResult::Kind::kRefused;
+  }
+  return hw_.player->pull_darts(why);
+}
+
 CommandResult PacedBackend::set_profile(const std::string& profile) {
   if (!hw_.player) {
     return {CommandResult::Kind::kRefused, "no simulated player: this engine drives a robot"};

@@ -67,6 +67,11 @@ class PacedBackend {
   [[nodiscard]] BackendOutcome outcome() const {
     return hw_.player ? hw_.player->outcome() : BackendOutcome{};
   }
+  void set_darts_per_turn(int n) {
+    if (hw_.player) hw_.player->set_darts_per_turn(n);
+  }
+  [[nodiscard]] int darts_per_turn() const { return hw_.player ? hw_.player->darts_per_turn() : 1; }
+  CommandResult::Kind pull_darts(const char** why);
   CommandResult set_profile(const std::string& profile);
   [[nodiscard]] std::vector<std::string> profiles() const {
     return hw_.player ? hw_.player->profiles() : std::vector<std::string>{};

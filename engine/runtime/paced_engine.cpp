@@ -165,6 +165,15 @@ class PacedEngine final : public Engine {
     if (!info_.simulated) return no_player();
     return submit({.kind = EngineCommand::Kind::kThrowNow});
   }
+  CommandResult set_darts_per_turn(int n) override {
+    if (!info_.simulated) return no_player();
+    if (n < 1 || n > 3) {
+      return {CommandResult::Kind::kRefused,
+              "darts per turn: 1, 2 or 3 (got " + std::to_string(n) + ")"};
+    }
+    return submit({.kind = EngineCommand::Kind::kDartsPerTurn, .value = double(n)});
+  }
+  CommandResult pull_darts() override { return submit({.kind = EngineCommand::Kind::kPullDarts}); }
   CommandResult set_auto_throw(bool on, double period) override {
     if (!info_.simulated) return no_player();
     if (on && !(period >= 1.0 && period <= 60.0)) {
@@ -331,6 +340,16 @@ class PacedEngine final : public Engine {
         control_.supervisor().set_stay_armed(c.flag);
         commands_.answer(c.id, CommandResult::Kind::kAccepted, "");
         return;
+      case EngineCommand::Kind::kDartsPerTurn:
+        backend_->set_darts_per_turn(static_cast<int>(c.value));
+        commands_.answer(c.id, CommandResult::Kind::kAccepted, "");
+        return;
+      case EngineCommand::Kind::kPullDarts: {
+        const char* why = "";
+        const CommandResult::Kind k = backend_->pull_darts(&why);  // sets why: before answer()
+        commands_.answer(c.id, k, why);
+        return;
+      }
       case EngineCommand::Kind::kAutoThrow:
         auto_throw_ = c.flag;
         if (c.flag) auto_period_ = c.value;
@@ -484,6 +503,7 @@ class PacedEngine final : public Engine {
     s.params_pending = tuning_.pending();
     s.auto_throw = auto_throw_;
     s.stay_armed = control_.supervisor().stay_armed();
+    s.darts_per_turn = backend_->darts_per_turn();
     snapshots_.commit();
   }
 

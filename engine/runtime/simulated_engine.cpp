@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,8 @@ namespace dartcatch::runtime {
 
 namespace {
 
-/// The simulated player pulls the dart out of the board this long after it landed [s].
+/// The simulated player pulls the darts out of the board this long after the turn's last one
+/// landed [s].
 constexpr double kPullDelay = 1.0;
 
 /// A camera frame with the wall-clock time it was handed to the tracking thread.
@@ -153,12 +155,22 @@ class Player final : public SimulatedPlayer {
       : world_(std::move(world)),
         profile_names_(sim::SimulatedThrower::profile_names(config.thrower_sim)),
         throw_seed_(options.seed),
-        profile_(options.profile) {}
+        profile_(options.profile) {
+    if (options.darts_per_turn < 1 || options.darts_per_turn > SimWorld::max_stuck_darts()) {
+      throw std::invalid_argument("darts per turn: 1, 2 or 3 (got " +
+                                  std::to_string(options.darts_per_turn) + ")");
+    }
+    darts_per_turn_ = options.darts_per_turn;
+  }
 
   CommandResult::Kind throw_now(CatchState state, const model::TargetArea& aim,
                                 const char** why) override {
+    if (in_progress_) {
+      *why = "throw: the player is already throwing";
+      return CommandResult::Kind::kRefused;
+    }
     if (!idle()) {
-      *why = "throw: the player is already throwing (or the dart is still in the board)";
+      *why = "throw: the turn's darts are still in the board (the player pulls them)";
       return CommandResult::Kind::kRefused;
     }
     if (state != CatchState::kArmed && state != CatchState::kReady) {
@@ -168,8 +180,11 @@ class Player final : public SimulatedPlayer {
     SimWorld& w = world_->sim;
     armed_throw_ = state == CatchState::kArmed;
     target_ = aim;
+    // A dart of this turn still in the board stays there (SimWorld::start_throw).
+    if (w.dart_visible() && w.thrower().phase() != sim::ThrowPhase::kStuck) w.remove_dart();
     w.start_throw(++throw_seed_, w.time() + 0.02, target_);
     in_progress_ = true;
+    ++thrown_;
     *why = "";
     return CommandResult::Kind::kAccepted;
   }
@@ -187,9 +202,32 @@ class Player final : public SimulatedPlayer {
       landed_at_ = t;
       p.throw_finished = true;
     }
-    if (!in_progress_ && w.dart_visible() && t - landed_at_ > kPullDelay) w.remove_dart();
+    // The turn's last dart landed: the player pulls them all; a dart that fell off the board
+    // is picked up.
+    if (!in_progress_ && t - landed_at_ > kPullDelay) {
+      if (thrown_ >= darts_per_turn_) {
+        if (w.dart_visible() || w.stuck_darts() > 0) w.pull_darts();
+        thrown_ = 0;
+      } else if (w.dart_visible() && phase != sim::ThrowPhase::kStuck) {
+        w.remove_dart();
+      }
+    }
     p.idle = idle();
     return p;
+  }
+
+  void set_darts_per_turn(int n) override { darts_per_turn_ = n; }
+  [[nodiscard]] int darts_per_turn() const override { return darts_per_turn_; }
+
+  CommandResult::Kind pull_darts(const char** why) override {
+    if (in_progress_) {
+      *why = "pull: a throw is under way (a dart in the hand, in the air or just landed)";
+      return CommandResult::Kind::kRefused;
+    }
+    world_->sim.pull_darts();
+    thrown_ = 0;
+    *why = "";
+    return CommandResult::Kind::kAccepted;
   }
 
   [[nodiscard]] BackendOutcome outcome() const override {
@@ -219,7 +257,8 @@ class Player final : public SimulatedPlayer {
   [[nodiscard]] const char* profile() const override { return profile_.c_str(); }
 
  private:
-  [[nodiscard]] bool idle() const { return !in_progress_ && !world_->sim.dart_visible(); }
+  /// Ready for the next dart: none in the hand or the air, and the turn not yet thrown.
+  [[nodiscard]] bool idle() const { return !in_progress_ && thrown_ < darts_per_turn_; }
 
   std::shared_ptr<World> world_;
   std::vector<std::string> profile_names_;
@@ -228,6 +267,8 @@ class Player final : public SimulatedPlayer {
   bool in_progress_ = false;
   bool armed_throw_ = false;
   double landed_at_ = 0.0;
+  int darts_per_turn_ = 1;  ///< the darts of a turn (Engine::set_darts_per_turn)
+  int thrown_ = 0;          ///< darts thrown in this turn (in the board or fallen)
   model::TargetArea target_{model::Ring::kTriple, 20};
 };
 

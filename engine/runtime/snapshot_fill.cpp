@@ -42,6 +42,9 @@ void fill_tracking(const TrackingMessage& m, const model::DartModel& model, doub
   s.impact_valid = m.impact_valid && m.dart_airborne;
   s.predicted_impact = m.predicted_impact;
   s.predicted_time_to_impact = m.time_to_impact;
+  s.stuck_darts = m.stuck_darts;
+  s.stuck = m.stuck;
+  s.target_blocked = m.target_blocked;
   s.path_count = 0;
   if (s.dart_tracked && m.dart_airborne) fill_predicted_path(model, m.state, surface_z, s);
 }

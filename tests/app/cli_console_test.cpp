@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -324,6 +325,40 @@ TEST(CliConsole, ArmedEngineStaysArmedThroughAWait) {
   EXPECT_EQ(r.lines[asked].at("state"), "armed") << r.lines[asked].dump();
   EXPECT_EQ(r.lines[asked].at("fault"), "none") << r.lines[asked].dump();
   EXPECT_EQ(r.lines[asked].at("target"), "T20") << r.lines[asked].dump();
+}
+
+// Issue 19: with --darts-per-turn the dart stays in the board (the status lists it where the
+// tracker holds it) until `pull`.
+TEST(CliConsole, PullTakesTheDartsOutOfTheBoard) {
+  const ConsoleRun r = console(
+      "enable\nwait 1\narm T20\nthrow\nwait 3\nstatus\npull now\npull\nwait 1\nstatus\nquit\n",
+      "--darts-per-turn 3");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<Json> asked;
+  for (const Json& s : statuses(r)) {
+    if (s.at("event") == "status") asked.push_back(s);
+  }
+  ASSERT_EQ(asked.size(), 2u) << r.out;
+  ASSERT_TRUE(asked[0].at("darts_in_board").is_array()) << asked[0].dump();
+  ASSERT_EQ(asked[0].at("darts_in_board").size(), 1u) << asked[0].dump();
+  const Json& tip = asked[0].at("darts_in_board")[0];
+  EXPECT_LT(std::hypot(tip.at("x").get<double>(), tip.at("y").get<double>()), 170.0) << tip;
+  EXPECT_TRUE(asked[0].at("target_blocked").is_boolean()) << asked[0].dump();
+  const std::size_t pull = reply_index(r, "pull");
+  ASSERT_LT(pull, r.lines.size()) << r.out;
+  EXPECT_EQ(r.lines[pull].at("result"), "accepted") << r.lines[pull].dump();
+  bool argument_error = false;
+  for (const Json& j : r.lines) {
+    argument_error |= j.value("error", "").find("pull takes no argument") != std::string::npos;
+  }
+  EXPECT_TRUE(argument_error) << r.out;
+  EXPECT_TRUE(asked[1].at("darts_in_board").empty()) << asked[1].dump();
+}
+
+TEST(CliConsole, DartsPerTurnOutsideOneToThreeIsRefused) {
+  const ConsoleRun r = console("quit\n", "--darts-per-turn 4");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--darts-per-turn"), std::string::npos) << r.err;
 }
 
 }  // namespace

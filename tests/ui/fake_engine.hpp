@@ -107,6 +107,16 @@ class FakeEngine : public runtime::Engine {
     if (snap.last_throw.area == snap.target) ++snap.hits;
     return {};
   }
+  runtime::CommandResult set_darts_per_turn(int n) override {
+    commands.push_back("darts_per_turn " + std::to_string(n));
+    snap.darts_per_turn = n;
+    return {};
+  }
+  runtime::CommandResult pull_darts() override {
+    commands.push_back("pull_darts");
+    snap.stuck_darts = 0;
+    return {};
+  }
   runtime::CommandResult set_auto_throw(bool on, double period) override {
     commands.push_back("auto_throw " + std::to_string(on) + " " + std::to_string(period));
     snap.auto_throw = on;

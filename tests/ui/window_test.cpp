@@ -431,6 +431,9 @@ class WindowTest : public QObject {
     };
     play(170, "T20 T20 BULL", 3);
     QVERIFY2(turn->resultText().contains("CHECKED OUT 170"), qPrintable(turn->resultText()));
+    // The turn's darts stayed in the board while it lasted; after it each dart is pulled again.
+    QVERIFY(f.sent("darts_per_turn 3"));
+    QVERIFY(f.sent("darts_per_turn 1"));
     QCOMPARE(turn->remaining(), 501);  // game shot: a new game
     f.engine->commands.clear();
     f.engine->snap.state = dartcatch::runtime::CatchState::kReady;
@@ -472,6 +475,38 @@ class WindowTest : public QObject {
     QCOMPARE(turn->remaining(), 40);  // back to the turn's start
     QVERIFY(QTest::qWaitForWindowExposed(f.window.get()));
     QVERIFY(f.window->grab().save(dartcatch::ui_test::artifact_path("turn_bust")));
+  }
+
+  void dartsInTheBoardAreDrawnAndPulled() {
+    // Issue 19 item 4: the darts the tracker holds in the board on the picker and in the view,
+    // the chosen area marked when no point of it is left clear of them, and Pull darts.
+    Fixture f;
+    f.window->enableDrives();
+    f.window->tick();
+    f.click_area(TargetArea{Ring::kTriple, 20});
+    f.window->tick();
+    QTest::mouseClick(f.button("Arm"), Qt::LeftButton);
+    f.window->tick();
+    QVERIFY(f.engine->snap.target_set);
+    auto& snap = f.engine->snap;
+    snap.stuck_darts = 2;
+    snap.stuck[0] = {dartcatch::Vec3(-0.008, 0.103, 0.0), dartcatch::Vec3(0.0, 0.23, 0.97)};
+    snap.stuck[1] = {dartcatch::Vec3(0.009, 0.101, 0.0), dartcatch::Vec3(0.05, 0.22, 0.97)};
+    snap.target_blocked = true;
+    f.window->tick();
+    QCOMPARE(f.window->picker()->dartsInBoard(), 2);
+    auto* target = f.window->findChild<QLabel*>("target");
+    QVERIFY(target);
+    QVERIFY2(target->text().contains("no point clear of the darts"), qPrintable(target->text()));
+    QVERIFY(f.window->grab().save(dartcatch::ui_test::artifact_path("darts_in_board")));
+    auto* turn = f.window->findChild<dartcatch::ui::TurnPanel*>();
+    QVERIFY(turn);
+    QTest::mouseClick(turn->pullButton(), Qt::LeftButton);
+    QVERIFY(f.sent("pull_darts"));
+    snap.target_blocked = false;
+    f.window->tick();
+    QCOMPARE(f.window->picker()->dartsInBoard(), 0);
+    QVERIFY2(!target->text().contains("no point clear"), qPrintable(target->text()));
   }
 
   void tuningSavesAndLoadsTheUserOverlay() {

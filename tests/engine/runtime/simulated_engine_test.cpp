@@ -76,6 +76,63 @@ TEST(SimulatedEngine, ArmThrowAndCatch) {
   e->stop();
 }
 
+// Issue 19 item 3: the darts of a turn stay in the board — the tracker holds them, the player
+// pulls them 1 s after the turn's last dart, or at once on pull_darts().
+TEST(SimulatedEngine, TheDartsOfATurnStayInTheBoardUntilThePlayerPullsThem) {
+  SimulatedEngineOptions o = quiet_options();
+  o.darts_per_turn = 2;
+  auto e = make_simulated_engine(test_config(), o);
+  e->start();
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  EXPECT_EQ(e->snapshot().darts_per_turn, 2);
+  EXPECT_FALSE(e->set_darts_per_turn(0).ok());
+  EXPECT_FALSE(e->set_darts_per_turn(4).ok());
+  ASSERT_TRUE(e->set_stay_armed(true).ok());
+  ASSERT_TRUE(e->arm(kT20).ok());
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kArmed; }, 3.0));
+
+  ASSERT_TRUE(e->throw_now().ok());
+  const CommandResult early = e->pull_darts();  // the dart is in the player's hand
+  EXPECT_EQ(early.kind, CommandResult::Kind::kRefused);
+  EXPECT_NE(early.message.find("under way"), std::string::npos) << early.message;
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.throws == 1 && s.stuck_darts == 1; }, 60.0))
+      << "throws " << e->snapshot().throws << ", stuck " << e->snapshot().stuck_darts;
+  // The first dart of a turn of two is not pulled after 1 s: 1.5 s later it is still there.
+  const double landed = e->snapshot().time;
+  ASSERT_TRUE(wait_for(
+      *e, [landed](const Snapshot& s) { return s.time > landed + 1.5; }, 30.0));
+  Snapshot s = e->snapshot();
+  EXPECT_TRUE(s.true_dart_visible);
+  EXPECT_EQ(s.stuck_darts, 1);
+  EXPECT_LT(s.stuck[0].tip.head<2>().norm(), 0.17);  // on the board face (board coordinates)
+
+  // The turn's second dart, armed again by stay-armed; then the player pulls both.
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& x) { return x.state == CatchState::kArmed; }, 30.0));
+  ASSERT_TRUE(e->throw_now().ok());
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& x) { return x.throws == 2; }, 60.0));
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& x) { return !x.true_dart_visible && x.stuck_darts == 0; }, 30.0))
+      << "stuck " << e->snapshot().stuck_darts;
+
+  // A turn of three, cut short by the operator's pull.
+  ASSERT_TRUE(e->set_darts_per_turn(3).ok());
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& x) { return x.state == CatchState::kArmed; }, 30.0));
+  ASSERT_TRUE(e->throw_now().ok());
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& x) { return x.throws == 3 && x.stuck_darts == 1; }, 60.0));
+  const CommandResult pulled = e->pull_darts();
+  EXPECT_TRUE(pulled.ok()) << pulled.message;
+  EXPECT_TRUE(wait_for(
+      *e, [](const Snapshot& x) { return !x.true_dart_visible && x.stuck_darts == 0; }, 30.0));
+  e->stop();
+}
+
 TEST(SimulatedEngine, TuningIsValidatedAndWaitsForASafeState) {
   auto e = make_simulated_engine(test_config(), quiet_options());
   e->start();
