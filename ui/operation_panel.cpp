@@ -122,6 +122,7 @@ QWidget* OperationPanel::build_target(const model::BoardParams& board) {
   tl->addWidget(picker_);
   target_ = new QLabel(tgt);
   target_->setObjectName("target");
+  target_->setWordWrap(true);  // "… — no point clear of the darts in the board" fits the column
   target_->setStyleSheet(QString("color: %1").arg(style::css(style::kTextDim)));
   tl->addWidget(target_);
   return tgt;

@@ -499,6 +499,8 @@ class WindowTest : public QObject {
     QVERIFY(target);
     QVERIFY2(target->text().contains("no point clear of the darts"), qPrintable(target->text()));
     QVERIFY(f.window->grab().save(dartcatch::ui_test::artifact_path("darts_in_board")));
+    QVERIFY(
+        f.window->grabBoardView().save(dartcatch::ui_test::artifact_path("darts_in_board_view")));
     auto* turn = f.window->findChild<dartcatch::ui::TurnPanel*>();
     QVERIFY(turn);
     QTest::mouseClick(turn->pullButton(), Qt::LeftButton);
