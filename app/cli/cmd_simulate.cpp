@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -165,7 +166,9 @@ void print_json(const runtime::MonteCarloSummary& s, const std::vector<runtime::
 
 void print_table(const runtime::MonteCarloSummary& s, const std::string& target,
                  const std::string& profile, const std::string& world, double wall) {
-  auto ms = [](double v) { return std::isfinite(v) ? v * 1e3 : NAN; };
+  auto ms = [](double v) {
+    return std::isfinite(v) ? v * 1e3 : std::numeric_limits<double>::quiet_NaN();
+  };
   std::printf("%d throws at %s, profile %s, world %s (%.1f s wall)\n", s.throws, target.c_str(),
               profile.c_str(), world.c_str(), wall);
   std::printf("  hits                      %d (%.1f %%), on the board %d, faults %d\n", s.hits,

@@ -13,7 +13,7 @@ namespace dartcatch::report {
 struct Series {
   std::string name;          ///< legend entry; empty = not in the legend
   std::vector<double> x, y;  ///< same length
-  std::string color;         ///< "#rrggbb"; empty = next colour of the palette
+  std::string color{};       ///< "#rrggbb"; empty = next colour of the palette
   bool points = false;       ///< draw markers instead of a line
   bool dashed = false;
 };

@@ -142,7 +142,7 @@ std::vector<ThrowReport> CatchLoop::run_turn(const model::TargetArea& target,
   std::vector<ThrowReport> reports;
   if (seeds.empty()) return reports;
   reset_ready(seeds.front());
-  tracking_.tracker().set_turn(seeds.size() > 1);
+  control_.set_turn(seeds.size() > 1);
   std::mt19937_64 rhythm(seeds.front() ^ 0x7475726e73ull);  // the player's rhythm: its own stream
   std::uniform_real_distribution<double> interval(turn_.interval_min, turn_.interval_max);
   double start = 0.0;
@@ -156,7 +156,7 @@ std::vector<ThrowReport> CatchLoop::run_turn(const model::TargetArea& target,
       }
       if (control_.supervisor().state() != CatchState::kReady) {
         reset_ready(seeds[k]);
-        tracking_.tracker().set_turn(true);
+        control_.set_turn(true);
       }
       while (time() + 0.02 < start) (void)step();
     }
@@ -171,7 +171,7 @@ std::vector<ThrowReport> CatchLoop::run_turn(const model::TargetArea& target,
     start = r.start_time + interval(rhythm);
   }
   world_.pull_darts();
-  tracking_.tracker().set_turn(false);
+  control_.set_turn(false);
   return reports;
 }
 

@@ -45,6 +45,7 @@ const TrackingMessage& TrackingStage::process(const CameraFrame& frame,
     registered = &frame_;
   }
   tracker_->set_board_prior(req.board_prior);
+  tracker_->set_turn(req.turn);
   const tracking::TrackerStatus status = tracker_->step(*registered, req.target, out_);
   msg_.compute_seconds = thread_cpu_seconds() - t0;
   msg_.take(status, out_);

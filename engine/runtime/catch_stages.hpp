@@ -68,6 +68,9 @@ struct TrackingRequest {
   /// Where the board is commanded to be (the shaped set-point x_d, in the planner's frame): where
   /// the tracker looks for the board's markers when no recent fit says where they are.
   Pose board_prior = Pose::Zero();
+  /// A turn of several darts is under way (RotationPlanner::set_turn: the first dart to an edge
+  /// of the area, the darts after it clear of those in the board).
+  bool turn = false;
 };
 
 /// The board seen by the cameras (tracking::BoardPose), as the control stage's outer loop takes
@@ -193,6 +196,8 @@ class ControlStage {
 
   /// What the tracking stage should do.
   [[nodiscard]] const TrackingRequest& request() const { return request_; }
+  /// A turn of several darts is under way (TrackingRequest::turn); kept over reset().
+  void set_turn(bool on) { request_.turn = on; }
   [[nodiscard]] const CatchSupervisor& supervisor() const { return supervisor_; }
   [[nodiscard]] CatchSupervisor& supervisor() { return supervisor_; }
   [[nodiscard]] const DriveMaster& drives() const { return master_; }

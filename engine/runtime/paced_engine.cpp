@@ -78,6 +78,7 @@ class PacedEngine final : public Engine {
     backend_->reset(control_.home());
     bool fresh = false, link = false;
     control_.reset(backend_->feedback(fresh, link), CatchState::kDisabled);
+    control_.set_turn(backend_->darts_per_turn() > 1);  // --darts-per-turn: the planner's turn
   }
 
   ~PacedEngine() override { stop(); }
@@ -342,6 +343,7 @@ class PacedEngine final : public Engine {
         return;
       case EngineCommand::Kind::kDartsPerTurn:
         backend_->set_darts_per_turn(static_cast<int>(c.value));
+        control_.set_turn(c.value > 1.0);  // the planner plans the turn (TrackingRequest::turn)
         commands_.answer(c.id, CommandResult::Kind::kAccepted, "");
         return;
       case EngineCommand::Kind::kPullDarts: {

@@ -140,6 +140,7 @@ class RotationPlanner {
   /// stuck darts the free choice with the widest gap (up to 50 mm) wins over the nearest, leaving
   /// room for the next. Off (default): as above. Real-time safe.
   void set_turn(bool on) { turn_ = on; }
+  [[nodiscard]] bool turn() const { return turn_; }
   /// φ_p[0] = 0 (Eq. 6.49b) for a new throw.
   void reset() {
     phi_p_ = 0.0;

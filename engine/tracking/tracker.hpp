@@ -137,6 +137,7 @@ class Tracker {
 
   /// A turn of several darts is under way (RotationPlanner::set_turn). Real-time safe.
   void set_turn(bool on) { planner_.set_turn(on); }
+  [[nodiscard]] bool turn() const { return planner_.turn(); }
   /// Forgets every track (e.g. when the operator arms or disarms) — not the darts in the board,
   /// which stay there. Real-time safe.
   void reset();

@@ -40,7 +40,7 @@ Pose logged_pose(const io::CycleSample& c) {
 /// of its tracker (the thrower is never started: its profile is the simulator's default).
 struct Rig {
   Rig(const config::Config& config, const io::ThrowLog& log, sim::PlantKind plant)
-      : loop(config, CatchLoopOptions{plant, CatchLoopOptions{}.profile, log.header.seed}) {}
+      : loop(config, CatchLoopOptions{plant, CatchLoopOptions{}.profile, log.header.seed, {}}) {}
   /// One cycle at time t with the newest message.
   const ControlRecord& step(double t, const TrackingMessage& msg) { return loop.step_with(t, msg); }
   /// Enables the drives as CatchLoop::reset_ready does; cycle k at base + k·T_s. Returns the

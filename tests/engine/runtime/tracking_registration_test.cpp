@@ -45,5 +45,25 @@ TEST(TrackingRegistration, TheBoardIsSeenThroughCameraYamlsExtrinsic) {
   EXPECT_EQ(b.board.capture_ns, 8'000'000);  // 2 ms earlier on the engine's clock
 }
 
+// A turn of several darts reaches the planner through the request, the real-time engine's and the
+// lockstep loop's one way (ControlStage::set_turn → TrackingRequest::turn), every frame.
+TEST(TrackingRequest, ATurnReachesThePlannerWithTheNextFrame) {
+  const config::Config c = config::load_config();
+  const CameraFrame f = board_frame(c, c.runtime.home, 10'000'000);
+  TrackingStage stage(c);
+  TrackingRequest req;
+  (void)stage.process(f, req);
+  EXPECT_FALSE(stage.tracker().turn());
+  req.turn = true;
+  (void)stage.process(f, req);
+  EXPECT_TRUE(stage.tracker().turn());
+  ++req.reset_count;  // a reset (arming) keeps the turn: the request still asks for it
+  (void)stage.process(f, req);
+  EXPECT_TRUE(stage.tracker().turn());
+  req.turn = false;
+  (void)stage.process(f, req);
+  EXPECT_FALSE(stage.tracker().turn());
+}
+
 }  // namespace
 }  // namespace dartcatch::runtime
