@@ -174,11 +174,20 @@ void CalibrationStepPage::initializePage() {
   const QString ran = input_->property("ran_on").toString();
   input_->setText(tr("runs on the configuration in %1").arg(in));
   if (outcome_ != Outcome::kNotRun && ran != in) {
+    // Its result is of another input: not accepted any more (the steps after it must not use it).
     set_status(tr("the configuration before this step changed since it ran: run it again"), true);
-    accept_->setChecked(false);
+    outcome_ = Outcome::kNotRun;
+    clear_choice();
     accept_->setEnabled(false);
   }
   emit completeChanged();
+}
+
+void CalibrationStepPage::clear_choice() {
+  choice_->setExclusive(false);  // an exclusive group cannot uncheck its checked button
+  accept_->setChecked(false);
+  reject_->setChecked(false);
+  choice_->setExclusive(true);
 }
 
 void CalibrationStepPage::set_status(const QString& text, bool error) {
@@ -189,7 +198,7 @@ void CalibrationStepPage::set_status(const QString& text, bool error) {
 
 void CalibrationStepPage::run() {
   if (outcome_ == Outcome::kRunning) return;
-  const QString in = wizard_->inputFolder(index_);
+  const QString in = wizard_->prepareInput(index_);
   const QString out = folder();
   QDir(out).removeRecursively();
   QStringList args = {"--config",  in,
@@ -204,12 +213,8 @@ void CalibrationStepPage::run() {
   plot_->setCharts({});
   log_->clear();
   log_->appendPlainText(QString("dartcatch-cli %1").arg(args.join(' ')));
-  accept_->setChecked(false);
+  clear_choice();  // no choice until this run has ended
   accept_->setEnabled(false);
-  choice_->setExclusive(false);  // no choice until this run has ended
-  accept_->setChecked(false);
-  reject_->setChecked(false);
-  choice_->setExclusive(true);
   outcome_ = Outcome::kRunning;
   run_->setEnabled(false);
   progress_->setRange(0, 0);  // busy
@@ -424,9 +429,14 @@ QString CalibrationWizard::inputFolder(int index) const {
   for (int j = index - 1; j >= 0; --j) {
     if (pages_[std::size_t(j)]->accepted()) return pages_[std::size_t(j)]->folder();
   }
-  // The configuration in force, as files (written once per output folder).
+  return QDir(outFolder()).filePath("0_start");
+}
+
+QString CalibrationWizard::prepareInput(int index) {
+  const QString in = inputFolder(index);
   const QString start = QDir(outFolder()).filePath("0_start");
-  if (!QFileInfo::exists(QDir(start).filePath("robot.yaml"))) {
+  // The configuration in force, as files (written once per output folder).
+  if (in == start && !QFileInfo::exists(QDir(start).filePath("robot.yaml"))) {
     QDir().mkpath(start);
     for (const auto& [name, text] : options_.texts) {
       std::ofstream(QDir(start).filePath(QString::fromStdString(name)).toStdString(),
@@ -434,7 +444,7 @@ QString CalibrationWizard::inputFolder(int index) const {
           << text;
     }
   }
-  return start;
+  return in;
 }
 
 QString CalibrationWizard::writeResult() {

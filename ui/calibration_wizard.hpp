@@ -91,6 +91,7 @@ class CalibrationStepPage : public QWizardPage {
   void on_finished(int exit_code);
   void show_report(const QString& report_path);
   void set_status(const QString& text, bool error);
+  void clear_choice();
 
   CalibrationWizard* wizard_;
   int index_;
@@ -128,8 +129,11 @@ class CalibrationWizard : public QWizard {
   [[nodiscard]] QString world() const;
   [[nodiscard]] int seed() const;
   /// The configuration step `index` runs on: the last accepted step's folder before it, else
-  /// OUT/0_start (written on first use from the configuration in force).
+  /// OUT/0_start.
   [[nodiscard]] QString inputFolder(int index) const;
+  /// inputFolder(index), with OUT/0_start written from the configuration in force if that is it
+  /// and it is not there yet (a step's run).
+  QString prepareInput(int index);
   /// What the summary wrote ("" before it).
   [[nodiscard]] QString overlayPath() const { return overlay_path_; }
   [[nodiscard]] QString finalFolder() const { return final_folder_; }

@@ -139,6 +139,36 @@ class CalibrationWizardTest : public QObject {
     QVERIFY(w.grab().save(dartcatch::ui_test::artifact_path("calibration_summary")));
   }
 
+  void aStepWhoseInputChangedIsNoLongerAccepted() {
+    // Accept cameras and board, go back and reject cameras: the board's result was identified on
+    // the cameras' folder, so it is dropped — the steps after it run on 0_start, not on it.
+    QTemporaryDir tmp;
+    CalibrationWizardOptions o;
+    o.cli = DARTCATCH_CLI_EXE;
+    o.texts =
+        dartcatch::config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+    o.out = tmp.filePath("c");
+    CalibrationWizard w(o);
+    w.show();
+    w.next();
+    CalibrationStepPage* cameras = w.stepPage(0);
+    QVERIFY(run_step(w, cameras));
+    cameras->acceptButton()->click();
+    w.next();
+    CalibrationStepPage* board = w.stepPage(1);
+    QVERIFY(run_step(w, board));
+    board->acceptButton()->click();
+    QCOMPARE(w.inputFolder(2), board->folder());
+    w.back();
+    cameras->rejectButton()->click();
+    w.next();
+    QVERIFY(!board->accepted());
+    QVERIFY(!board->acceptButton()->isChecked());
+    QVERIFY(!w.button(QWizard::NextButton)->isEnabled());  // run it again, or reject it
+    QVERIFY2(board->statusText().contains("run it again"), qPrintable(board->statusText()));
+    QCOMPARE(w.inputFolder(2), QDir(o.out).filePath("0_start"));
+  }
+
   void aCliThatDoesNotRunFailsTheStepWithTheReason() {
     QTemporaryDir tmp;
     CalibrationWizardOptions o;
