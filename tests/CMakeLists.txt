@@ -82,8 +82,22 @@ if(DARTCATCH_BUILD_TESTS)
                             GTest::gtest_main)
       target_compile_definitions(test_process PRIVATE
                                  DARTCATCH_SIM_EXE="$<TARGET_FILE:dartcatch-sim>")
+      target_include_directories(test_process PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
       add_dependencies(test_process dartcatch-sim)
-      gtest_discover_tests(test_process DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "app;process")
+      # The commissioning steps of dartcatch-cli against dartcatch-sim (calibrate_robot_*): only
+      # where the CLI is built (not in the tsan preset's engine-only build).
+      if(TARGET dartcatch-cli)
+        find_package(nlohmann_json 3.2 REQUIRED)
+        target_link_libraries(test_process PRIVATE nlohmann_json::nlohmann_json)
+        target_compile_definitions(test_process PRIVATE
+                                   DARTCATCH_CLI_EXE="$<TARGET_FILE:dartcatch-cli>")
+        add_dependencies(test_process dartcatch-cli)
+      endif()
+      # Two processes exchanging data every 125 µs in real time: one such test at a time (with
+      # the GUI tests' own run against dartcatch-sim), or on a 2-core machine they starve each
+      # other — a simulator that falls behind real time slips its camera clock.
+      gtest_discover_tests(test_process DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "app;process"
+                           RESOURCE_LOCK realtime_peers)
     endif()
   endif()
 
@@ -100,8 +114,10 @@ if(DARTCATCH_BUILD_TESTS)
     target_include_directories(test_ui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/*.hpp
     target_compile_definitions(test_ui PRIVATE DARTCATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                DARTCATCH_ARTIFACT_DIR="${CMAKE_BINARY_DIR}/artifacts"
-                               DARTCATCH_CLI_EXE="$<TARGET_FILE:dartcatch-cli>")
-    add_dependencies(test_ui dartcatch-cli)  # the calibration wizard's steps
+                               DARTCATCH_CLI_EXE="$<TARGET_FILE:dartcatch-cli>"
+                               DARTCATCH_SIM_EXE="$<TARGET_FILE:dartcatch-sim>")
+    # the calibration wizard's steps, on the simulation and on dartcatch-sim over its sockets
+    add_dependencies(test_ui dartcatch-cli dartcatch-sim)
     find_program(DARTCATCH_XVFB_RUN xvfb-run)
     if(DARTCATCH_XVFB_RUN)
       add_test(NAME test_ui COMMAND ${DARTCATCH_XVFB_RUN} -a -s "-screen 0 1920x1200x24"
@@ -111,6 +127,8 @@ if(DARTCATCH_BUILD_TESTS)
       set_tests_properties(test_ui PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;DARTCATCH_NO_GL=1")
     endif()
     set_tests_properties(test_ui PROPERTIES LABELS "ui" TIMEOUT 300)  # 30–60 s here; CI may be slower
+    # Its calibration wizard moves dartcatch-sim in real time: not beside test_process's peers.
+    set_tests_properties(test_ui PROPERTIES RESOURCE_LOCK realtime_peers)
   endif()
 
   # Tests against the offline IPOPT reference solutions (engine/reference/).

@@ -201,12 +201,20 @@ void CalibrationStepPage::run() {
   const QString in = wizard_->prepareInput(index_);
   const QString out = folder();
   QDir(out).removeRecursively();
-  QStringList args = {"--config",  in,
-                      "calibrate", step_,
-                      "--world",   wizard_->world(),
-                      "--seed",    QString::number(wizard_->seed()),
-                      "--out",     out};
-  if (step_ == "dart") args << "--throws" << QString::number(wizard_->options().dart_throws);
+  QString why;
+  const QStringList args = wizard_->stepArguments(step_, in, out, &why);
+  if (args.isEmpty()) {
+    outcome_ = Outcome::kFailed;
+    set_status(tr("%1: %2").arg(step_, why), true);
+    clear_choice();
+    reject_->setChecked(true);
+    emit completeChanged();
+    emit finished();
+    return;
+  }
+  if (wizard_->onRobot() && step_ != "dart" && wizard_->options().release_robot) {
+    wizard_->options().release_robot();  // one master at a time
+  }
   input_->setProperty("ran_on", in);
   table_->setRowCount(0);
   store_.clear();
@@ -252,10 +260,15 @@ void CalibrationStepPage::on_finished(int exit_code) {
     reject_->setChecked(true);
   } else {
     outcome_ = Outcome::kFailed;
+    // The CLI's reason is its last line ("calibrate STEP: …").
+    const QStringList lines = log_->toPlainText().split('\n', Qt::SkipEmptyParts);
+    const QString last = lines.isEmpty() ? QString() : lines.back().trimmed();
     const QString why =
         exit_code < 0
             ? tr("%1 did not run (%2)").arg(wizard_->options().cli, process_->errorString())
-            : tr("failed with exit status %1").arg(exit_code);
+        : exit_code == 4
+            ? tr("the robot did not answer or stopped the step (exit status 4): %1").arg(last)
+            : tr("failed with exit status %1: %2").arg(exit_code).arg(last);
     set_status(tr("%1: %2").arg(step_, why), true);
     reject_->setChecked(true);
   }
@@ -384,9 +397,24 @@ CalibrationWizard::CalibrationWizard(CalibrationWizardOptions options, QWidget* 
   seed_->setRange(1, 1000000);
   seed_->setValue(options_.seed);
   form->addRow(tr("Seed"), seed_);
+  camera_ = new QLineEdit(options_.robot_camera, intro);
+  camera_->setObjectName("calibration_camera");
+  camera_->setPlaceholderText(tr("simulated (e.g. 127.0.0.1:1510 for a robot)"));
+  form->addRow(tr("Robot: camera server"), camera_);
+  drives_ = new QLineEdit(options_.robot_drives, intro);
+  drives_->setObjectName("calibration_drives");
+  drives_->setPlaceholderText(tr("simulated (e.g. 127.0.0.1:3402 for a robot)"));
+  form->addRow(tr("Robot: drive peer"), drives_);
+  logs_ = new QLineEdit(options_.dart_logs, intro);
+  logs_->setObjectName("calibration_logs");
+  logs_->setPlaceholderText(tr("simulated flights (a robot: the folder of its throw logs)"));
+  form->addRow(tr("Dart: throw logs"), logs_);
   auto* note = new QLabel(
-      tr("The procedures run in simulation, in the world named here, as `calibrate STEP --world "
-         "W` runs them; a robot needs the engine's commissioning moves, which do not exist yet."),
+      tr("Without a robot the procedures run in simulation, in the world named here (`calibrate "
+         "STEP --world W`); with a robot's camera server or drive peer they move that robot "
+         "(`calibrate STEP --camera C --drives D`: dartcatch-sim, or Motive and a drive "
+         "gateway; the window's engine lets go of it first). The dart step fits the flights of "
+         "a folder of throw logs if one is named — on a robot it needs them."),
       intro);
   note->setWordWrap(true);
   form->addRow(note);
@@ -423,6 +451,37 @@ CalibrationWizard::CalibrationWizard(CalibrationWizardOptions options, QWidget* 
 QString CalibrationWizard::outFolder() const { return out_->text(); }
 QString CalibrationWizard::world() const { return world_->currentText(); }
 int CalibrationWizard::seed() const { return seed_->value(); }
+QString CalibrationWizard::robotCamera() const { return camera_->text().trimmed(); }
+QString CalibrationWizard::robotDrives() const { return drives_->text().trimmed(); }
+bool CalibrationWizard::onRobot() const {
+  return !robotCamera().isEmpty() || !robotDrives().isEmpty();
+}
+QString CalibrationWizard::dartLogs() const { return logs_->text().trimmed(); }
+
+QStringList CalibrationWizard::stepArguments(const QString& step, const QString& in,
+                                             const QString& out, QString* why) const {
+  QStringList args = {"--config", in, "calibrate", step};
+  if (step == "dart") {
+    if (!dartLogs().isEmpty()) {
+      args << "--logs" << dartLogs();
+    } else if (onRobot()) {
+      *why =
+          tr("on a robot the dart step fits the robot's own flights: name the folder of its "
+             "throw logs on the first page");
+      return {};
+    } else {
+      args << "--world" << world() << "--seed" << QString::number(seed()) << "--throws"
+           << QString::number(options_.dart_throws);
+    }
+  } else if (onRobot()) {
+    if (!robotCamera().isEmpty()) args << "--camera" << robotCamera();
+    if (!options_.robot_multicast.isEmpty()) args << "--multicast" << options_.robot_multicast;
+    if (!robotDrives().isEmpty()) args << "--drives" << robotDrives();
+  } else {
+    args << "--world" << world() << "--seed" << QString::number(seed());
+  }
+  return args << "--out" << out;
+}
 QString CalibrationWizard::summaryText() const { return summary_->text(); }
 
 QString CalibrationWizard::inputFolder(int index) const {
@@ -472,10 +531,13 @@ QString CalibrationWizard::writeResult() {
   YAML::Emitter yaml;
   yaml.SetDoublePrecision(17);
   yaml << merged;
-  const QString header = tr("# Commissioning (dartcatch window, world %1, seed %2): %3\n")
-                             .arg(world())
-                             .arg(seed())
-                             .arg(accepted.join(", "));
+  const QString where = onRobot()
+                            ? tr("robot: cameras %1, drives %2")
+                                  .arg(robotCamera().isEmpty() ? tr("natnet.yaml") : robotCamera(),
+                                       robotDrives().isEmpty() ? tr("drives.yaml") : robotDrives())
+                            : tr("world %1, seed %2").arg(world()).arg(seed());
+  const QString header =
+      tr("# Commissioning (dartcatch window, %1): %2\n").arg(where, accepted.join(", "));
   const QString text = header + QString::fromUtf8(yaml.c_str()) + "\n";
   const QDir out(outFolder());
   const QString final_dir = out.filePath("final");

@@ -5,23 +5,27 @@
 //
 // A step runs as the command line runs it, in a child process (QProcess: the window stays live,
 // Cancel ends it): `dartcatch-cli --config IN calibrate STEP --world W --seed S --out
-// OUT/N_STEP`, where IN is the configuration the steps before identified and the operator
-// accepted — the first step's the configuration in force, written to OUT/0_start. The page shows
-// the step's progress (its output lines), the identified keys of its report.json (before, after,
-// 95 % interval; in simulation the world's truth, the error and whether it lies within the
-// documented tolerance), the fit as a plot (report.json `plot`, on the application's one plot
-// widget) and a refusal's reason. **Accept** takes the step's configuration for the steps after
-// it; **Reject** (or a refusal) runs them on the one before. The summary merges the accepted
+// OUT/N_STEP` in simulation, `… calibrate STEP --camera C --drives D --out …` on a robot (the
+// first page names its endpoints: dartcatch-sim, or Motive and a drive gateway; the window's
+// engine lets go of the robot first), where IN is the configuration the steps before identified and
+// the operator accepted — the first step's the configuration in force, written to OUT/0_start. The
+// page shows the step's progress (its output lines), the identified keys of its report.json
+// (before, after, 95 % interval; in simulation the world's truth, the error and whether it lies
+// within the documented tolerance), the fit as a plot (report.json `plot`, on the application's one
+// plot widget) and a refusal's reason. **Accept** takes the step's configuration for the steps
+// after it; **Reject** (or a refusal) runs them on the one before. The summary merges the accepted
 // steps' overlay.yaml into OUT/overlay.yaml and copies the last accepted step's complete folder
 // to OUT/final, the folder to start with (`dartcatch --config OUT/final`).
 //
-// The procedures run in simulation (the world the first page names); on a robot they need the
-// engine's commands for commissioning moves, which do not exist yet (docs/commissioning.md).
+// Where the steps run: the simulated world the first page names, or the robot whose endpoints it
+// names. The dart step fits simulated flights, or the throw logs of a folder (a robot's: needed
+// there).
 
 #include <QString>
 #include <QStringList>
 #include <QWizard>
 #include <QWizardPage>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -51,6 +55,13 @@ struct CalibrationWizardOptions {
   QString world = "typical_lab";
   int seed = 1;
   int dart_throws = 40;  ///< simulated flights of the dart step
+  /// A robot's endpoints "IPv4[:PORT]" (`calibrate … --camera C --drives D`); both empty: the
+  /// simulated world.
+  QString robot_camera, robot_multicast, robot_drives;
+  QString dart_logs;  ///< the dart step's flights: a folder of throw logs ("" = simulated)
+  /// Called before a step moves the robot: whoever holds its drives (the window's engine) lets
+  /// go, since the robot serves one master at a time.
+  std::function<void()> release_robot;
 };
 
 class CalibrationWizard;
@@ -128,6 +139,15 @@ class CalibrationWizard : public QWizard {
   [[nodiscard]] QString outFolder() const;
   [[nodiscard]] QString world() const;
   [[nodiscard]] int seed() const;
+  /// The robot's endpoints as the first page has them; onRobot(): either is given.
+  [[nodiscard]] QString robotCamera() const;
+  [[nodiscard]] QString robotDrives() const;
+  [[nodiscard]] bool onRobot() const;
+  [[nodiscard]] QString dartLogs() const;
+  /// The command line of `step` (the arguments after the executable) on `in` into `out`; empty
+  /// with `*why` set if the step cannot run so (the dart step on a robot without throw logs).
+  [[nodiscard]] QStringList stepArguments(const QString& step, const QString& in,
+                                          const QString& out, QString* why) const;
   /// The configuration step `index` runs on: the last accepted step's folder before it, else
   /// OUT/0_start.
   [[nodiscard]] QString inputFolder(int index) const;
@@ -153,6 +173,9 @@ class CalibrationWizard : public QWizard {
   QLineEdit* out_ = nullptr;
   QComboBox* world_ = nullptr;
   QSpinBox* seed_ = nullptr;
+  QLineEdit* camera_ = nullptr;
+  QLineEdit* drives_ = nullptr;
+  QLineEdit* logs_ = nullptr;
   QLabel* summary_ = nullptr;
   QString overlay_path_, final_folder_;
 };

@@ -322,6 +322,22 @@ CalibrationWizard* MainWindow::openCommissioning() {
     CalibrationWizardOptions o;
     o.cli = QDir(QCoreApplication::applicationDirPath()).filePath("dartcatch-cli");
     o.texts = presenter_.engine().config_texts();  // the configuration in force, tuning included
+    if (connection_.mode == ConnectionSettings::Mode::kRobot) {  // commission that robot
+      o.robot_camera = connection_.camera.text();
+      if (connection_.camera_multicast) o.robot_multicast = connection_.multicast_group;
+      o.robot_drives = connection_.drives.text();
+    }
+    // The robot serves one master: a step that moves it takes it from this window's engine,
+    // which goes on with the embedded simulator until File ▸ Connection… connects it again.
+    o.release_robot = [this] {
+      if (connection_.mode != ConnectionSettings::Mode::kRobot) return;
+      ConnectionSettings simulator = connection_;
+      simulator.mode = ConnectionSettings::Mode::kSimulator;
+      log(tr("commissioning: the robot is handed to the calibration wizard; the window runs the "
+             "embedded simulator (File ▸ Connection… connects the robot again)"),
+          style::kWarn);
+      (void)connectTo(simulator);
+    };
     commissioning_ = std::make_unique<CalibrationWizard>(std::move(o));
     connect(
         commissioning_.get(), &CalibrationWizard::configurationWritten, this,

@@ -10,8 +10,15 @@
 // Sect. 7.3), latency (camera.yaml clock_offset), dart (C_f, C_d, C_l of dart.yaml, thesis
 // Eq. 6.20, and the marker spacing l_B, l_S, Eq. 6.10, from simulated flights or throw logs), and
 // all (the five in that order, each on the configuration the steps before it identified).
+// Where the cameras, board, frame and latency steps run: the simulated world (--world), or a
+// robot over its sockets — --camera (NatNet server) and --drives (UDP drive-bus peer) as
+// `realtime` takes them, or a configuration whose drives.yaml bus.backend is udp and whose
+// runtime.yaml camera.source is natnet: dartcatch-sim, or Motive and a drive gateway
+// (calibration::make_robot_link). On a robot the report has no truth; the dart step's flights are
+// then the robot's throw logs (--logs).
 // Exit status: 0 identified and written; 2 bad input; 3 the data cannot support the fit (the
-// refusal's reason on stderr and in DIR/report.json; no configuration written).
+// refusal's reason on stderr and in DIR/report.json; no configuration written); 4 the robot did
+// not answer or stopped the step (a fault; the reason on stderr).
 
 #include <algorithm>
 #include <chrono>
@@ -28,6 +35,7 @@
 #include <vector>
 
 #include "calibration/clock_offset.hpp"
+#include "calibration/commissioning_rig.hpp"
 #include "calibration/config_overlay.hpp"
 #include "calibration/dart_fit.hpp"
 #include "calibration/dart_flights.hpp"
@@ -51,16 +59,41 @@ struct StepOptions {
   std::optional<std::uint64_t> world_seed;
   std::uint64_t seed = 1;
   std::string out;
+  std::string camera;     ///< a robot: NatNet server IPv4[:PORT]
+  std::string multicast;  ///< a robot: camera frames from this multicast group
+  std::string drives;     ///< a robot: UDP drive-bus peer IPv4[:PORT]
 };
 
-void add_step_options(CLI::App* cmd, StepOptions& o) {
+/// The steps run on a robot: its endpoints are given, or the configuration names one.
+bool on_robot(const StepOptions& o, const config::Config& c) {
+  return !o.camera.empty() || !o.drives.empty() ||
+         (c.drive_bus.backend == io::DriveBusBackend::kUdp &&
+          c.runtime.camera_source == runtime::CameraSourceKind::kNatNet);
+}
+
+/// `robot`: the step moves the robot (cameras, board, frame, latency, all), so it takes a
+/// robot's endpoints instead of a simulated world.
+void add_step_options(CLI::App* cmd, StepOptions& o, bool robot = true) {
   add_world_option(cmd, o.world);
-  cmd->add_option("--world-seed", o.world_seed,
-                  "replace the world file's seed (it places the reflection spots)");
-  cmd->add_option("--seed", o.seed, "seed of the simulation (throws, noise)")
-      ->capture_default_str();
+  CLI::Option* world_seed =
+      cmd->add_option("--world-seed", o.world_seed,
+                      "replace the world file's seed (it places the reflection spots)");
+  CLI::Option* seed = cmd->add_option("--seed", o.seed, "seed of the simulation (throws, noise)")
+                          ->capture_default_str();
   cmd->add_option("--out", o.out, "folder for the configuration, overlay.yaml and report.json")
       ->required();
+  if (!robot) return;
+  CLI::Option* camera = cmd->add_option(
+      "--camera", o.camera,
+      "a robot: NatNet camera server IPv4[:PORT] (Motive, dartcatch-sim); with --camera or "
+      "--drives the step moves that robot and nothing is simulated");
+  cmd->add_option("--multicast", o.multicast, "a robot: camera frames from this multicast group");
+  CLI::Option* drives =
+      cmd->add_option("--drives", o.drives, "a robot: UDP drive-bus peer IPv4[:PORT]");
+  for (CLI::Option* robot_option : {camera, drives}) {
+    for (CLI::Option* sim_option : {cmd->get_option("--world"), world_seed, seed})
+      robot_option->excludes(sim_option);
+  }
 }
 
 [[noreturn]] void fail(const char* step, const std::string& m, int code = 2) {
@@ -86,6 +119,8 @@ sim::World load_world_or_fail(const char* step, const StepOptions& o) {
 }
 
 Json num(double v) { return json_number(v); }
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// What a step found: the report section, and the keys it identified.
 struct StepResult {
@@ -113,6 +148,11 @@ double read_back(const config::Config& c, const std::string& key, std::size_t in
   if (key == "dart.aerodynamics.lever") return c.dart.C_l;
   if (key == "dart.geometry.marker_fm_distance") return c.dart.l_B;
   if (key == "dart.geometry.marker_mb_distance") return c.dart.l_S;
+  if (key == "runtime.homing.motor_angles") {
+    return c.runtime.homing_motor_angles
+               ? (*c.runtime.homing_motor_angles)[static_cast<Eigen::Index>(index)]
+               : kNaN;
+  }
   throw std::logic_error("calibrate: no read-back for " + key);
 }
 
@@ -202,36 +242,121 @@ struct Row {
   std::string unit;
 };
 
+/// The rows of report.json; a row's truth only in simulation (a robot's truth is NaN).
 Json rows_json(const std::vector<Row>& rows) {
   Json params = Json::array();
   for (const Row& r : rows) {
-    const double err = r.after - r.truth;
-    params.push_back({{"key", r.key},
-                      {"unit", r.unit},
-                      {"before", num(r.before)},
-                      {"after", num(r.after)},
-                      {"ci95", num(r.ci95)},
-                      {"truth",
-                       {{"world", num(r.truth)},
-                        {"error", num(err)},
-                        {"tolerance", num(r.tolerance)},
-                        {"within_tolerance", std::abs(err) <= r.tolerance}}}});
+    Json j = {{"key", r.key},
+              {"unit", r.unit},
+              {"before", num(r.before)},
+              {"after", num(r.after)},
+              {"ci95", num(r.ci95)}};
+    if (!std::isnan(r.truth)) {
+      const double err = r.after - r.truth;
+      j["truth"] = {{"world", num(r.truth)},
+                    {"error", num(err)},
+                    {"tolerance", num(r.tolerance)},
+                    {"within_tolerance", std::abs(err) <= r.tolerance}};
+    }
+    params.push_back(std::move(j));
   }
   return params;
 }
 
 void print_rows(const std::vector<Row>& rows) {
-  std::printf("  %-34s %11s %11s %10s %11s %10s %10s\n", "key", "before", "after", "ci95", "truth",
-              "error", "tolerance");
+  const bool truth = !rows.empty() && !std::isnan(rows.front().truth);
+  std::printf("  %-34s %11s %11s %10s", "key", "before", "after", "ci95");
+  std::printf(truth ? " %11s %10s %10s\n" : "\n", "truth", "error", "tolerance");
   for (const Row& r : rows) {
-    std::printf("  %-34s %11.5g %11.5g %10.3g %11.5g %+10.3g %10.3g%s\n", r.key.c_str(), r.before,
-                r.after, r.ci95, r.truth, r.after - r.truth, r.tolerance,
+    std::printf("  %-34s %11.5g %11.5g %10.3g", r.key.c_str(), r.before, r.after, r.ci95);
+    if (!truth) {
+      std::printf("\n");
+      continue;
+    }
+    std::printf(" %11.5g %+10.3g %10.3g%s\n", r.truth, r.after - r.truth, r.tolerance,
                 std::abs(r.after - r.truth) <= r.tolerance ? "" : "  (outside)");
   }
 }
 
-Json source_json(const StepOptions& o, const sim::World& world) {
+/// What a robot step's rig ran on, for its report.
+struct RigRun {
+  bool robot = false;
+  std::string link;    ///< calibration::RigLink::describe()
+  int recoveries = 0;  ///< drive-bus stalls the rig recovered from (a robot)
+  /// A robot homed at home without runtime.yaml homing.motor_angles: what its encoders read
+  /// there, which the step writes so that the next master homes the same way.
+  std::optional<CableVector> home_reference;
+  calibration::RigTiming timing;  ///< a robot's control cycles
+  /// The world's value in simulation; NaN on a robot (nobody knows its truth).
+  [[nodiscard]] double truth(double world_value) const { return robot ? kNaN : world_value; }
+};
+
+Json source_json(const StepOptions& o, const sim::World& world, const RigRun* run = nullptr) {
+  if (run != nullptr && run->robot) {
+    const calibration::RigTiming& t = run->timing;
+    return {{"kind", "robot"},
+            {"link", run->link},
+            {"drive_fault_recoveries", run->recoveries},
+            {"control_cycles",
+             {{"cycles", t.cycles},
+              {"overruns", t.overruns},
+              {"skipped", t.skipped},
+              {"longest_gap_ms", num(1e3 * t.longest_gap)}}}};
+  }
   return {{"kind", "simulation"}, {"world", o.world}, {"world_seed", world.seed}, {"seed", o.seed}};
+}
+
+/// A robot step that homed at home records the encoders' reading there (runtime.yaml
+/// homing.motor_angles) with what it identified: a master that starts later — the next step, the
+/// engine — homes where this one did, wherever the board then stands (a robot's standstill is
+/// never exactly home: homing at home again at every start would add up its errors).
+void record_homing(StepResult& r, const RigRun& run) {
+  if (!r.ok || !run.home_reference) return;
+  const CableVector& xi = *run.home_reference;
+  r.assignments.push_back({"runtime.homing.motor_angles", 0.0, {xi.begin(), xi.end()}});
+  Json angles = Json::array();
+  for (double v : xi) angles.push_back(num(v));
+  r.report["homing"] = {
+      {"key", "runtime.homing.motor_angles"},
+      {"motor_angles", angles},
+      {"why", "the encoders' reading with the board at home, where this step homed"}};
+  std::printf(
+      "  runtime.homing.motor_angles recorded: the encoders at home, for every later start\n");
+}
+
+/// Runs `record` (CommissioningRig& → the recording) on this step's rig: the simulated world with
+/// `seed`, or the robot (on_robot). The rig is gone (a robot's drives disabled) when it returns.
+/// A robot that cannot be reached or a fault that stops the step: exit 4 with the reason.
+template <typename Record>
+auto on_rig(const char* step, const config::Config& cfg, const sim::World& world,
+            const StepOptions& o, std::uint64_t seed, RigRun& run, Record record) {
+  run.robot = on_robot(o, cfg);
+  try {
+    std::unique_ptr<calibration::RigLink> link;
+    if (run.robot) {
+      runtime::RobotEngineOptions ro;
+      ro.camera_server = o.camera;
+      ro.camera_multicast = o.multicast;
+      ro.drive_peer = o.drives;
+      link = calibration::make_robot_link(cfg, ro);
+    } else {
+      link = calibration::make_simulated_link(cfg, world, seed);
+    }
+    calibration::CommissioningRig rig(cfg, std::move(link));
+    run.link = rig.link().describe();
+    if (run.robot) std::printf("calibrate %s: on the robot (%s)\n", step, run.link.c_str());
+    auto recorded = record(rig);
+    run.recoveries = rig.recoveries();
+    run.timing = rig.link().timing();
+    if (run.robot && !cfg.runtime.homing_motor_angles) run.home_reference = rig.home_reference();
+    return recorded;
+  } catch (const CLI::Error&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    fail(step, e.what());
+  } catch (const std::runtime_error& e) {
+    fail(step, std::string(run.robot ? "the robot: " : "") + e.what(), 4);
+  }
 }
 
 /// The report of a robot step; `rows` empty when refused.
@@ -290,10 +415,13 @@ StepResult cameras_step(const config::Config& cfg, const sim::World& world,
   if (o.poses <= 0)
     fail("cameras", "--poses must be positive (got " + std::to_string(o.poses) + ")");
   // The frames as the cameras report them: the registration is what this step identifies.
-  const std::vector<calibration::Standstill> stills = calibration::record_standstills(
-      cfg, world, o.common.seed,
-      calibration::registration_poses(cfg.runtime.home, o.poses, o.radius, o.phi), o.hold, o.window,
-      CameraRegistration{});
+  RigRun run;
+  const std::vector<calibration::Standstill> stills =
+      on_rig("cameras", cfg, world, o.common, o.common.seed, run, [&](auto& rig) {
+        return calibration::record_standstills(
+            rig, cfg, calibration::registration_poses(cfg.runtime.home, o.poses, o.radius, o.phi),
+            o.hold, o.window, CameraRegistration{});
+      });
   const CameraRegistration& before = cfg.camera.registration;
   const calibration::CameraCalibration c =
       calibration::identify_cameras(cfg, stills, before, o.fit);
@@ -302,12 +430,13 @@ StepResult cameras_step(const config::Config& cfg, const sim::World& world,
     for (int i = 0; i < 2; ++i) {
       rows.push_back({std::string("camera.extrinsic.translation") + kAxis[i], before.translation[i],
                       c.registration.translation[i], c.translation_ci95[i],
-                      world.cameras.translation[i], kExtrinsicTranslationTolerance, "m"});
+                      run.truth(world.cameras.translation[i]), kExtrinsicTranslationTolerance,
+                      "m"});
     }
     for (int i = 0; i < 3; ++i) {
       rows.push_back({std::string("camera.extrinsic.rotation") + kAxis[i], before.rotation[i],
-                      c.registration.rotation[i], c.rotation_ci95[i], world.cameras.rotation[i],
-                      kExtrinsicRotationTolerance, "rad"});
+                      c.registration.rotation[i], c.rotation_ci95[i],
+                      run.truth(world.cameras.rotation[i]), kExtrinsicRotationTolerance, "rad"});
     }
   }
   Json fit = registration_fit_json(
@@ -320,8 +449,9 @@ StepResult cameras_step(const config::Config& cfg, const sim::World& world,
            {"mount_offset_mm", {num(1e3 * c.mount_offset.x()), num(1e3 * c.mount_offset.y())}},
            {"mount_angle_mrad", num(1e3 * c.mount_angle)},
            {"face_z_mm", num(1e3 * c.face_z)}});
-  StepResult r = robot_result("cameras", c.ok, c.message, source_json(o.common, world), fit, rows,
-                              seconds_since(t0));
+  StepResult r = robot_result("cameras", c.ok, c.message, source_json(o.common, world, &run), fit,
+                              rows, seconds_since(t0));
+  record_homing(r, run);
   r.report["source"]["poses"] = o.poses;
   r.report["plot"] = pose_residual_plot(c);
   if (!c.ok) return r;
@@ -351,10 +481,13 @@ StepResult board_step(const config::Config& cfg, const sim::World& world, const 
   const auto t0 = std::chrono::steady_clock::now();
   if (o.poses <= 0) fail("board", "--poses must be positive (got " + std::to_string(o.poses) + ")");
   // The frames through camera.yaml's registration, as the engine takes them.
-  const std::vector<calibration::Standstill> stills = calibration::record_standstills(
-      cfg, world, o.common.seed + 1,
-      calibration::registration_poses(cfg.runtime.home, o.poses, o.radius, o.phi), o.hold, o.window,
-      cfg.camera.registration);
+  RigRun run;
+  const std::vector<calibration::Standstill> stills =
+      on_rig("board", cfg, world, o.common, o.common.seed + 1, run, [&](auto& rig) {
+        return calibration::record_standstills(
+            rig, cfg, calibration::registration_poses(cfg.runtime.home, o.poses, o.radius, o.phi),
+            o.hold, o.window, cfg.camera.registration);
+      });
   calibration::RegistrationOptions fo = o.fit;
   fo.board_only = true;
   const calibration::CameraCalibration c =
@@ -367,13 +500,13 @@ StepResult board_step(const config::Config& cfg, const sim::World& world, const 
   if (c.ok) {
     for (int i = 0; i < 2; ++i) {
       rows.push_back({std::string("board.mount.offset") + kAxis[i], cfg.board.mount_offset[i],
-                      c.mount_offset[i], c.mount_offset_ci95[i], world.board.mount_offset[i],
-                      kMountOffsetTolerance, "m"});
+                      c.mount_offset[i], c.mount_offset_ci95[i],
+                      run.truth(world.board.mount_offset[i]), kMountOffsetTolerance, "m"});
     }
     rows.push_back({"board.mount.angle", cfg.board.mount_angle, c.mount_angle, c.mount_angle_ci95,
-                    world.board.mount_angle, kMountAngleTolerance, "rad"});
-    rows.push_back({"board.surface_z", cfg.board.surface_z, c.face_z, c.face_z_ci95, true_face,
-                    kFaceTolerance, "m"});
+                    run.truth(world.board.mount_angle), kMountAngleTolerance, "rad"});
+    rows.push_back({"board.surface_z", cfg.board.surface_z, c.face_z, c.face_z_ci95,
+                    run.truth(true_face), kFaceTolerance, "m"});
   }
   Json fit = registration_fit_json(
       "Levenberg-Marquardt of the mounting and the face plane, the registration as configured, "
@@ -382,8 +515,9 @@ StepResult board_step(const config::Config& cfg, const sim::World& world, const 
   fit["surface_z_truth"] =
       "the world's face plane in the robot frame the cameras' configured t_z defines: "
       "surface_z + face_offset - true t_z + configured t_z";
-  StepResult r = robot_result("board", c.ok, c.message, source_json(o.common, world), fit, rows,
-                              seconds_since(t0));
+  StepResult r = robot_result("board", c.ok, c.message, source_json(o.common, world, &run), fit,
+                              rows, seconds_since(t0));
+  record_homing(r, run);
   r.report["source"]["poses"] = o.poses;
   r.report["plot"] = pose_residual_plot(c);
   if (!c.ok) return r;
@@ -413,17 +547,19 @@ struct FrameOptions {
 StepResult frame_step(const config::Config& cfg, const sim::World& world, const FrameOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   double rest = 0.0;
-  const calibration::Recording rec =
-      calibration::record_frame_test_move(cfg, world, o.common.seed, o.mode, rest);
+  RigRun run;
+  const calibration::Recording rec = on_rig(
+      "frame", cfg, world, o.common, o.common.seed, run,
+      [&](auto& rig) { return calibration::record_frame_test_move(rig, cfg, o.mode, rest); });
   const calibration::FrameModeResult m = calibration::identify_frame_mode(cfg, rec, rest, o.mode);
   const sim::Truth truth = runtime::make_truth(cfg, world);
   const double f0 = truth.simulator.frame.frequency, zeta = truth.simulator.frame.damping;
   std::vector<Row> rows;
   if (m.ok) {
     rows.push_back({"shaper.frequency", cfg.shaper.frequency, m.fit.frequency, m.fit.frequency_ci95,
-                    f0, kFrequencyTolerance * f0, "Hz"});
-    rows.push_back({"shaper.damping", cfg.shaper.damping, m.fit.damping, m.fit.damping_ci95, zeta,
-                    kDampingTolerance * zeta, "1"});
+                    run.truth(f0), kFrequencyTolerance * f0, "Hz"});
+    rows.push_back({"shaper.damping", cfg.shaper.damping, m.fit.damping, m.fit.damping_ci95,
+                    run.truth(zeta), kDampingTolerance * zeta, "1"});
   }
   Json fit = {
       {"method",
@@ -437,8 +573,9 @@ StepResult frame_step(const config::Config& cfg, const sim::World& world, const 
       {"amplitude_mm", num(1e3 * m.fit.amplitude)},
       {"residual_rms_mm", num(1e3 * m.fit.residual_rms)},
       {"iterations", m.fit.iterations}};
-  StepResult r = robot_result("frame", m.ok, m.message, source_json(o.common, world), fit, rows,
-                              seconds_since(t0));
+  StepResult r = robot_result("frame", m.ok, m.message, source_json(o.common, world, &run), fit,
+                              rows, seconds_since(t0));
+  record_homing(r, run);
   {  // the free oscillation and Eq. 5.5 with the fitted parameters
     PlotSeries seen{"seen - forward kinematics, x", {}, mm(m.deviation)};
     PlotSeries model{"Eq. 5.5 fit", {}, {}};
@@ -479,14 +616,16 @@ struct LatencyOptions {
 StepResult latency_step(const config::Config& cfg, const sim::World& world,
                         const LatencyOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
+  RigRun run;
   const calibration::Recording rec =
-      calibration::record_clock_test_moves(cfg, world, o.common.seed, o.clock);
+      on_rig("latency", cfg, world, o.common, o.common.seed, run,
+             [&](auto& rig) { return calibration::record_clock_test_moves(rig, cfg, o.clock); });
   const calibration::ClockOffsetResult c = calibration::identify_clock_offset(cfg, rec, o.clock);
   const double before = cfg.camera.registration.clock_offset;
   std::vector<Row> rows;
   if (c.ok) {
     rows.push_back({"camera.clock_offset", before, before + c.offset, c.offset_ci95,
-                    world.cameras.clock_offset, kClockTolerance, "s"});
+                    run.truth(world.cameras.clock_offset), kClockTolerance, "s"});
   }
   Json fit = {{"method",
                "least squares of the seen board's y against the forward kinematics "
@@ -495,8 +634,9 @@ StepResult latency_step(const config::Config& cfg, const sim::World& world,
               {"speed_rms", num(c.speed_rms)},
               {"residual_rms_mm_before", num(1e3 * c.rms_at_zero)},
               {"residual_rms_mm_after", num(1e3 * c.rms)}};
-  StepResult r = robot_result("latency", c.ok, c.message, source_json(o.common, world), fit, rows,
-                              seconds_since(t0));
+  StepResult r = robot_result("latency", c.ok, c.message, source_json(o.common, world, &run), fit,
+                              rows, seconds_since(t0));
+  record_homing(r, run);
   {
     std::vector<double> tau_ms(c.scan_offset.size());
     for (std::size_t i = 0; i < tau_ms.size(); ++i) tau_ms[i] = 1e3 * c.scan_offset[i];
@@ -529,7 +669,6 @@ struct DartOptions {
 /// (lift, damping, lever) and the marker spacing's.
 constexpr double kDartTolerance[3] = {0.10, 0.15, 0.10};
 constexpr double kSpacingTolerance = 0.005;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// A flight ends this close to board.yaml's plane (calibration::FlightCollector) [m].
 constexpr double kBoardMargin = 0.02;
 
@@ -740,13 +879,20 @@ void run_all(const GlobalOptions& global, AllOptions o) {
   const config::LoadedConfig loaded = load_or_fail(global);
   const sim::World world = load_world_or_fail(step, o.common);
   o.cameras.common = o.latency.common = o.frame.common = o.dart.common = o.common;
+  RigRun lab;
+  lab.robot = on_robot(o.common, loaded.config);
+  if (lab.robot && o.dart.logs.empty()) {
+    fail(step,
+         "on a robot the dart step fits the robot's own flights: give its throw logs with --logs "
+         "DIR (or run the other steps one by one)");
+  }
   const auto t0 = std::chrono::steady_clock::now();
   config::ConfigTexts texts = loaded.texts;
   config::Config cfg = loaded.config;
   std::vector<calibration::Assignment> all;
   Json report;
   report["step"] = step;
-  report["source"] = source_json(o.common, world);
+  report["source"] = source_json(o.common, world, &lab);
   report["steps"] = Json::array();
   const std::filesystem::path dir = o.common.out;
   const std::vector<std::pair<const char*, std::function<StepResult(const config::Config&)>>>
@@ -863,10 +1009,17 @@ void register_calibrate_commands(CLI::App& app, const GlobalOptions& global) {
   add_step_options(ac, all->common);
   ac->add_option("--poses", all->cameras.poses, "standstills of cameras and board (> 0)")
       ->capture_default_str();
-  ac->add_option("--throws", all->dart.throws, "flights of the dart step (> 0)")
-      ->capture_default_str();
-  ac->add_option("--profile", all->dart.profile, "thrower profile of the dart step")
-      ->capture_default_str();
+  CLI::Option* all_throws =
+      ac->add_option("--throws", all->dart.throws, "flights of the dart step (> 0)")
+          ->capture_default_str();
+  CLI::Option* all_profile =
+      ac->add_option("--profile", all->dart.profile, "thrower profile of the dart step")
+          ->capture_default_str();
+  ac->add_option("--logs", all->dart.logs,
+                 "the dart step fits the flights of these throw logs (throw_*.h5; needed on a "
+                 "robot)")
+      ->excludes(all_throws)
+      ->excludes(all_profile);
   ac->callback([all, &global] { run_all(global, *all); });
 
   auto dart = std::make_shared<DartOptions>();
@@ -875,7 +1028,7 @@ void register_calibrate_commands(CLI::App& app, const GlobalOptions& global) {
       "Fit the dart's aerodynamic constants C_f, C_d, C_l (dart.yaml aerodynamics, thesis Eq. "
       "6.20) and measure the marker spacing (Eq. 6.10) on N flights as the tracker saw them "
       "(simulated, or from throw logs with --logs), with 95 % confidence intervals");
-  add_step_options(cmd, dart->common);
+  add_step_options(cmd, dart->common, false);
   cmd->add_option("--throws", dart->throws, "flights to record (> 0)")->capture_default_str();
   CLI::Option* logs =
       cmd->add_option("--logs", dart->logs,

@@ -1,5 +1,6 @@
 #include "calibration/clock_offset.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -9,14 +10,16 @@
 namespace dartcatch::calibration {
 namespace {
 
-/// ŷ and ŷ' at t from the cycle samples (uniform, ascending); false outside.
+/// ŷ and ŷ' at t from the cycle samples (ascending); false outside.
 bool fk_at(const std::vector<PoseSample>& fk, double t, double& y, double& dy) {
   if (fk.size() < 2 || t < fk.front().time || t >= fk.back().time) return false;
-  const double dt = fk[1].time - fk[0].time;
-  const std::size_t k = static_cast<std::size_t>((t - fk.front().time) / dt);
-  if (k + 1 >= fk.size()) return false;
-  const PoseSample& a = fk[k];
-  const PoseSample& b = fk[k + 1];
+  // The samples of the last cycle at or before t and the next: a robot's cycles are not evenly
+  // spaced (late and skipped ones), so the index is searched, not computed from one period.
+  const auto next = std::upper_bound(fk.begin(), fk.end(), t,
+                                     [](double v, const PoseSample& s) { return v < s.time; });
+  if (next == fk.begin() || next == fk.end()) return false;
+  const PoseSample& a = *(next - 1);
+  const PoseSample& b = *next;
   const double w = (t - a.time) / (b.time - a.time);
   y = a.pose.y() + w * (b.pose.y() - a.pose.y());
   dy = (b.pose.y() - a.pose.y()) / (b.time - a.time);
@@ -25,9 +28,8 @@ bool fk_at(const std::vector<PoseSample>& fk, double t, double& y, double& dy) {
 
 }  // namespace
 
-Recording record_clock_test_moves(const config::Config& config, const sim::World& world,
-                                  std::uint64_t seed, const ClockOffsetOptions& o) {
-  CommissioningRig rig(config, world, seed);
+Recording record_clock_test_moves(CommissioningRig& rig, const config::Config& config,
+                                  const ClockOffsetOptions& o) {
   rig.enable();
   rig.clear_recording();
   const Pose home = config.runtime.home;
@@ -36,6 +38,7 @@ Recording record_clock_test_moves(const config::Config& config, const sim::World
     (void)rig.move_to(home - Pose(0.0, o.distance, 0.0), true, 0.1);
   }
   (void)rig.move_to(home, true, 0.2);
+  rig.finish();
   return rig.recording();
 }
 

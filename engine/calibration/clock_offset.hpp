@@ -8,8 +8,9 @@
 //
 // c the constant offset of registration and mounting. τ minimises the sum of squares (ŷ linearly
 // interpolated between control cycles; c the mean for each τ): a scan over ±max_offset in
-// 0.1 ms steps, refined by a parabola through the best three. Its 95 % interval is 1.96 σ̂ /
-// √(Σ ŷ'(t_j − τ)²), the Gauss–Newton linearisation.
+// 0.1 ms steps, refined by a parabola through the best three. ŷ at a time is searched among the
+// cycles' samples (a robot's cycles are not evenly spaced: late and skipped ones). Its 95 %
+// interval is 1.96 σ̂ / √(Σ ŷ'(t_j − τ)²), the Gauss–Newton linearisation.
 //
 // Offline: allocates, not real-time safe.
 
@@ -44,9 +45,8 @@ struct ClockOffsetResult {
   std::vector<double> scan_offset, scan_rms;
 };
 
-/// Records the test moves (home, enable, the moves in y, back home).
-[[nodiscard]] Recording record_clock_test_moves(const config::Config& config,
-                                                const sim::World& world, std::uint64_t seed,
+/// Records the test moves (enable, the moves in y about home, back home).
+[[nodiscard]] Recording record_clock_test_moves(CommissioningRig& rig, const config::Config& config,
                                                 const ClockOffsetOptions& options);
 
 /// τ from a recording (frames through camera.yaml's registration, its clock_offset included: τ

@@ -5,11 +5,11 @@
 
 namespace dartcatch::calibration {
 
-Recording record_frame_test_move(const config::Config& config, const sim::World& world,
-                                 std::uint64_t seed, const FrameModeOptions& o, double& rest_time) {
-  CommissioningRig rig(config, world, seed);
+Recording record_frame_test_move(CommissioningRig& rig, const config::Config& config,
+                                 const FrameModeOptions& o, double& rest_time) {
   rig.enable();
   rest_time = rig.move_to(config.runtime.home + o.excursion, false, o.settle + o.duration + 0.1);
+  rig.finish();
   return rig.recording();
 }
 

@@ -39,10 +39,9 @@ struct FrameModeResult {
   int board_fits = 0;             ///< … with a valid board fit
 };
 
-/// Records the test move on the robot (the rig: home, enable, the unshaped move, the hold);
+/// Records the test move on the robot (the rig: enable, the unshaped move from home, the hold);
 /// `rest_time` gets the time the set-point came to rest [s].
-[[nodiscard]] Recording record_frame_test_move(const config::Config& config,
-                                               const sim::World& world, std::uint64_t seed,
+[[nodiscard]] Recording record_frame_test_move(CommissioningRig& rig, const config::Config& config,
                                                const FrameModeOptions& options, double& rest_time);
 
 /// f₀, ζ from a recording of the test move (the set-point at rest at `rest_time` [s]). Refuses

@@ -330,17 +330,16 @@ CameraCalibration identify_cameras(const config::Config& config,
   return c;
 }
 
-std::vector<Standstill> record_standstills(const config::Config& config, const sim::World& world,
-                                           std::uint64_t seed, const std::vector<Pose>& poses,
-                                           double hold, double window,
-                                           const CameraRegistration& registration) {
-  CommissioningRig rig(config, world, seed);
+std::vector<Standstill> record_standstills(CommissioningRig& rig, const config::Config& config,
+                                           const std::vector<Pose>& poses, double hold,
+                                           double window, const CameraRegistration& registration) {
   rig.enable();
   std::vector<double> ends;
   for (const Pose& x : poses) {
     (void)rig.move_to(x, true, hold);
     ends.push_back(rig.time());
   }
+  rig.finish();
   std::vector<Standstill> out;
   for (double end : ends)
     out.push_back(standstill(config, rig.recording(), end - window, end, registration));

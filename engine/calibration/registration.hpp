@@ -105,11 +105,10 @@ struct CameraCalibration {
                                                  const CameraRegistration& configured,
                                                  const RegistrationOptions& options);
 
-/// Records the registration on the robot: home, enable, then each pose (shaped moves) with a
+/// Records the registration on the robot: enable, then each pose (shaped moves) with a
 /// standstill of `hold` seconds; the last `window` seconds of each are the standstill.
-[[nodiscard]] std::vector<Standstill> record_standstills(const config::Config& config,
-                                                         const sim::World& world,
-                                                         std::uint64_t seed,
+[[nodiscard]] std::vector<Standstill> record_standstills(CommissioningRig& rig,
+                                                         const config::Config& config,
                                                          const std::vector<Pose>& poses,
                                                          double hold, double window,
                                                          const CameraRegistration& registration);

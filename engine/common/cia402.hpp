@@ -145,6 +145,13 @@ struct RxPdo {
   double target_torque = 0.0;  ///< [N·m] at the motor shaft (an EtherCAT drive: ‰ of rated)
 };
 
+/// Error codes 0x603F (CiA 402 / EN 50325-4 classes) the drives report with a fault.
+inline constexpr std::uint16_t kErrorExcessTorque = 0x8311;
+inline constexpr std::uint16_t kErrorVelocity = 0x8400;  ///< speed controller
+/// Life guard / heartbeat: the drive's watchdog saw no process data (its master went silent).
+inline constexpr std::uint16_t kErrorCommunication = 0x8130;
+inline constexpr std::uint16_t kErrorGeneric = 0x1000;
+
 /// Drive → master (TxPDO: 0x6041, 0x6061, 0x6064, 0x606C, 0x6077, 0x603F).
 struct TxPdo {
   std::uint16_t statusword = 0;

@@ -143,6 +143,7 @@ ControlStage::ControlStage(const config::Config& c)
       master_(c.drives.encoder_counts),
       master_counts_(c.drives.encoder_counts),
       home_(c.runtime.home),
+      homing_(c.runtime.homing_motor_angles),
       motion_params_(c.motion),
       dart_mass_(c.dart.body.mass) {
   if (!chain_.controller().robot().within_workspace(home_)) {
@@ -173,11 +174,13 @@ void ControlStage::choose_shaping(CatchState s, const SupervisorOutput& so,
   }
 }
 
-void ControlStage::reset(const cia402::TxArray& tx, CatchState state) {
+void ControlStage::reset(const cia402::TxArray& tx, CatchState state, bool fresh) {
   master_ = DriveMaster(master_counts_);
   master_.feedback(tx);
-  chain_.controller().calibrate(home_, master_.motor_angle());
-  rest_at(home_);
+  // Homing: at home, or where the encoders' reference at home puts the board (runtime.yaml).
+  const Pose at = chain_.home(home_, homing_, master_.motor_angle());
+  homed_ = fresh;
+  rest_at(at);
   supervisor_.force_state(state);
   ++request_.reset_count;
   last_frames_ = 0;
@@ -191,8 +194,8 @@ void ControlStage::reset(const cia402::TxArray& tx, CatchState state) {
   last_state_ = state;
   rec_ = ControlRecord{};
   rec_.state = state;
-  rec_.control.pose = home_;
-  rec_.otg.position = rec_.shaped.position = home_;
+  rec_.control.pose = at;
+  rec_.otg.position = rec_.shaped.position = at;
 }
 
 CommandResult::Kind ControlStage::command(OperatorCommand c, const model::TargetArea& target,
@@ -219,6 +222,13 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   if (fresh) {
     master_.feedback(tx);
     cycles_without_drive_data_ = 0;
+    if (!homed_) {  // the drives' first answer: the homing reads their encoders now
+      homed_ = true;
+      const Pose at = chain_.home(home_, homing_, master_.motor_angle());
+      rest_at(at);
+      rec_.control.pose = at;
+      rec_.otg.position = rec_.shaped.position = at;
+    }
   } else {
     ++cycles_without_drive_data_;
   }

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "common/camera_registration.hpp"
@@ -179,9 +180,11 @@ class ControlStage {
   /// Throws std::invalid_argument if home is outside the workspace (and what the parts throw).
   explicit ControlStage(const config::Config& config);
 
-  /// Homing at `home` with the drives' feedback `tx` (encoders), everything at rest there,
-  /// state `state`.
-  void reset(const cia402::TxArray& tx, CatchState state);
+  /// Homing with the drives' feedback `tx` (encoders; MotionChain::home: at home, or with
+  /// runtime.yaml homing.motor_angles where the encoders put the board), everything at rest
+  /// there, state `state`. `fresh` = `tx` came from the drives; if not (a robot's bus before its
+  /// first answer), the homing waits for the first cycle with fresh feedback.
+  void reset(const cia402::TxArray& tx, CatchState state, bool fresh = true);
 
   /// One control cycle at time t: reads the drive feedback `tx` of the last cycle and the newest
   /// tracking message, runs the state machine, the OTG, the shaper and the controller, and fills
@@ -231,6 +234,8 @@ class ControlStage {
   DriveMaster master_;
   long master_counts_;
   Pose home_;
+  std::optional<CableVector> homing_;  ///< runtime.yaml homing.motor_angles
+  bool homed_ = false;                 ///< the encoders were read for the homing
   TrackingRequest request_;
   ControlRecord rec_;
   std::uint64_t last_frames_ = 0;

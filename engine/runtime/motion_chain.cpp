@@ -1,11 +1,30 @@
 #include "runtime/motion_chain.hpp"
 
+#include "model/forward_kinematics.hpp"
+
 namespace dartcatch::runtime {
 
 MotionChain::MotionChain(const config::Config& c)
     : otg_(c.motion),
       shaper_(c.shaper),
       controller_(c.robot, c.controller, c.force_distribution.exact) {}
+
+Pose MotionChain::home(const Pose& home, const std::optional<CableVector>& reference,
+                       const CableVector& motor_angle) {
+  Pose at = home;
+  if (reference) {
+    controller_.calibrate(home, *reference);
+    Pose x = home;
+    const CableVector q = controller_.cable_lengths(motor_angle);
+    if (model::forward_kinematics(controller_.robot(), q, x).status == model::FkStatus::kConverged)
+      at = x;
+  }
+  // The same offsets as the reference's (x is its pose of these angles); resets the controller
+  // to hold there.
+  controller_.calibrate(at, motor_angle);
+  rest_at(at);
+  return at;
+}
 
 void MotionChain::rest_at(const Pose& pose) {
   motion::TrajectoryPoint rest;

@@ -11,6 +11,8 @@
 // shaped move cannot end before its deadline bypasses the shaper for that move
 // (bypass_shaper(); ControlStage decides). Real-time safe after construction.
 
+#include <optional>
+
 #include "config/config.hpp"
 #include "control/controller.hpp"
 #include "motion/input_shaper.hpp"
@@ -34,6 +36,13 @@ class MotionChain {
 
   /// Generator and shaper at rest at `pose`, shaping on.
   void rest_at(const Pose& pose);
+
+  /// Homing (runtime.yaml home, homing): relates the motors' angles `motor_angle` to the cable
+  /// lengths and rests where the board stands, which it returns — `home` itself without a
+  /// `reference`; with the encoders' reading at home (`reference`), the forward kinematics of
+  /// `motor_angle` (home if it does not converge). Real-time safe (fixed sizes, bounded FK).
+  Pose home(const Pose& home, const std::optional<CableVector>& reference,
+            const CableVector& motor_angle);
 
   /// The set-point of this cycle towards `target`. While the shaper is bypassed and
   /// `may_resume_shaping`, shaping resumes once the generator is at rest (the shaper restarts at

@@ -77,7 +77,10 @@ class PacedEngine final : public Engine {
     backend_->set_frame_wake(&tracking_thread_);
     backend_->reset(control_.home());
     bool fresh = false, link = false;
-    control_.reset(backend_->feedback(fresh, link), CatchState::kDisabled);
+    // A robot's drives have not answered yet (fresh false): the homing waits for their first
+    // feedback (ControlStage::step); the embedded simulator's is there at once.
+    const cia402::TxArray& tx = backend_->feedback(fresh, link);
+    control_.reset(tx, CatchState::kDisabled, fresh);
     control_.set_turn(backend_->darts_per_turn() > 1);  // --darts-per-turn: the planner's turn
   }
 

@@ -9,6 +9,18 @@ const char* to_string(CameraSourceKind k) {
 CatchParams parse_catch_params(const ConfigNode& node) {
   CatchParams p{};
   p.home = node.vector<3>("home", -0.6, 0.6, "m, m, rad");
+  if (node.has("homing")) {  // optional: logs written before it have none
+    const ConfigNode h = node.child("homing");
+    const std::vector<double> xi = h.numbers("motor_angles", 0, 6, -1e7, 1e7, "rad");
+    if (xi.size() == 6) {
+      p.homing_motor_angles = CableVector(Eigen::Map<const CableVector>(xi.data()));
+    } else if (!xi.empty()) {
+      throw h.error("motor_angles",
+                    "needs all six motor angles [rad], or none ([]: the board stands at home when "
+                    "a master starts)");
+    }
+    h.reject_unknown_keys();
+  }
   p.hold_time = node.number("hold_time", 0.0, 10.0, "s");
   p.impact_timeout = node.number("impact_timeout", 0.01, 5.0, "s");
   p.lost_dart_timeout = node.number("lost_dart_timeout", 0.01, 10.0, "s");

@@ -5,6 +5,7 @@
 // parameters and the runtime layer sits above io.
 
 #include <cstdint>
+#include <optional>
 
 #include "common/config_node.hpp"
 #include "common/types.hpp"
@@ -55,7 +56,11 @@ struct OuterLoopParams {
 };
 
 struct CatchParams {
-  Pose home;                      ///< board home pose [m, m, rad]
+  Pose home;  ///< board home pose [m, m, rad]
+  /// `homing.motor_angles`: what the encoders read with the board at home [rad] (a robot's
+  /// absolute encoders, recorded by `calibrate`); nullopt ([]): the board stands at home when a
+  /// master starts, and the encoders are read there.
+  std::optional<CableVector> homing_motor_angles;
   double hold_time;               ///< board holds its pose this long after the impact [s]
   double impact_timeout;          ///< no impact this long after the last predicted impact time:
                                   ///< the throw is over (missed the board, lost dart) [s]

@@ -16,13 +16,13 @@ std::uint16_t error_code(Fault f) {
     case Fault::kNone:
       return 0x0000;
     case Fault::kOverTorque:
-      return 0x8311;  // excess torque
+      return cia402::kErrorExcessTorque;
     case Fault::kOverSpeed:
-      return 0x8400;  // velocity (speed controller)
+      return cia402::kErrorVelocity;
     case Fault::kCommunication:
-      return 0x8130;  // life guard / heartbeat (process data lost)
+      return cia402::kErrorCommunication;
   }
-  return 0x1000;  // generic error
+  return cia402::kErrorGeneric;
 }
 
 const char* to_string(Fault f) {

@@ -8,6 +8,10 @@ settle_tolerance: 0.001        # "board at rest" (timing reports): the shaped se
                                # this of its value at the impact from then on [m]
 settle_angle_tolerance: 0.005  # … and within this angle [rad]
 home_tolerance: 0.002          # returning → ready once x̂ is within this of home [m]
+homing:                        # how the encoders are related to the cable lengths when a master starts
+  motor_angles: []             # [] = the board stands at `home` then, and the encoders are read there;
+                               # six angles [rad] = what the encoders read with the board at home (absolute
+                               # encoders: the board may stand anywhere; `calibrate` on a robot records them)
 
 watchdog:
   camera_timeout: 0.1          # no camera frame this long while armed, tracking or catching → fault [s]

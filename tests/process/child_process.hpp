@@ -105,4 +105,19 @@ inline int natnet_port_from_banner(const std::string& out) {
   return std::stoi(out.substr(at + key.size()));
 }
 
+/// dartcatch-sim's ports from its banner (read until "(command)"; −1 where absent).
+struct SimPorts {
+  std::string banner;
+  int drives = -1;
+  int natnet = -1;
+  [[nodiscard]] bool ok() const { return drives > 0 && natnet > 0; }
+};
+inline SimPorts read_ports(Child& sim, double timeout_s = 20.0) {
+  SimPorts p;
+  p.banner = sim.read_until("(command)", timeout_s);
+  p.drives = port_from_banner(p.banner);
+  p.natnet = natnet_port_from_banner(p.banner);
+  return p;
+}
+
 }  // namespace dartcatch::test

@@ -54,11 +54,10 @@ TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
                    "0", "--throw-every", "4", "--target", "T20", "--seed", "3", "--duration",
                    "120"});
   ASSERT_TRUE(sim.started());
-  const std::string banner = sim.read_until("(command)", 20.0);
-  const int drive_port = test::port_from_banner(banner);
-  const int natnet_port = test::natnet_port_from_banner(banner);
-  ASSERT_GT(drive_port, 0) << banner;
-  ASSERT_GT(natnet_port, 0) << banner;
+  const test::SimPorts ports = test::read_ports(sim);
+  ASSERT_TRUE(ports.ok()) << ports.banner;
+  const int drive_port = ports.drives;
+  const int natnet_port = ports.natnet;
 
   runtime::RobotEngineOptions o;
   o.camera_server = "127.0.0.1:" + std::to_string(natnet_port);

@@ -1,20 +1,24 @@
 // The calibration wizard (issue 18): its steps run by the real dartcatch-cli in the typical_lab
 // world, the progress, the identified keys, the fit plot, Accept / Reject / a refusal, and the
 // overlay and folder the summary writes — which the engine's loader then reads with the accepted
-// steps' values.
+// steps' values; and the same steps on dartcatch-sim over its real sockets, as on a robot.
 
 #include "ui/calibration_wizard.hpp"
 
 #include <QDir>
 #include <QFile>
+#include <QLineEdit>
+#include <QProcess>
 #include <QPushButton>
 #include <QRadioButton>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
 
 #include "config/config.hpp"
+#include "sim/world.hpp"
 #include "ui/signal_plot.hpp"
 #include "ui_test.hpp"
 
@@ -167,6 +171,97 @@ class CalibrationWizardTest : public QObject {
     QVERIFY(!w.button(QWizard::NextButton)->isEnabled());  // run it again, or reject it
     QVERIFY2(board->statusText().contains("run it again"), qPrintable(board->statusText()));
     QCOMPARE(w.inputFolder(2), QDir(o.out).filePath("0_start"));
+  }
+
+  void robotStepsRunOnDartcatchSimOverItsSockets() {
+    // dartcatch-sim in typical_lab, paced in real time, on ephemeral ports (its banner names
+    // them): the wizard's steps move it over the UDP drive bus and see it over NatNet.
+    QProcess sim;
+    sim.setProcessChannelMode(QProcess::MergedChannels);
+    sim.start(DARTCATCH_SIM_EXE, {"--pace", "realtime", "--drive-port", "0", "--engine-port", "0",
+                                  "--natnet-port", "0", "--throw-every", "0", "--world",
+                                  "typical_lab", "--seed", "4", "--duration", "300"});
+    QVERIFY(sim.waitForStarted(10000));
+    QString banner;
+    while (!banner.contains("(command)") && sim.waitForReadyRead(10000))
+      banner += QString::fromUtf8(sim.readAll());
+    const QRegularExpression drives_re("drives on udp (127\\.0\\.0\\.1:\\d+)");
+    const QRegularExpression natnet_re("natnet on udp (127\\.0\\.0\\.1:\\d+)");
+    const QString drives = drives_re.match(banner).captured(1);
+    const QString camera = natnet_re.match(banner).captured(1);
+    QVERIFY2(!drives.isEmpty() && !camera.isEmpty(), qPrintable(banner));
+
+    QTemporaryDir tmp;
+    CalibrationWizardOptions o;
+    o.cli = DARTCATCH_CLI_EXE;
+    o.texts =
+        dartcatch::config::load_config_with_texts(DARTCATCH_SOURCE_DIR "/resources/config").texts;
+    // An ephemeral local drive-bus port: the tests beside this one may hold the shipped 3403.
+    dartcatch::config::apply_override(o.texts, "drives.bus.local_port=0");
+    o.out = tmp.filePath("robot");
+    o.robot_camera = camera;
+    o.robot_drives = drives;
+    int released = 0;
+    o.release_robot = [&released] { ++released; };
+    CalibrationWizard w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.onRobot());
+    QCOMPARE(w.findChild<QLineEdit*>("calibration_drives")->text(), drives);
+    w.next();
+
+    // cameras on the robot: the keys identified, no truth beside them (nobody knows a robot's).
+    const dartcatch::sim::World world = dartcatch::sim::load_world("typical_lab");
+    CalibrationStepPage* cameras = w.stepPage(0);
+    QVERIFY(run_step(w, cameras));
+    QVERIFY2(cameras->outcome() == CalibrationStepPage::Outcome::kIdentified,
+             qPrintable(cameras->statusText() + "\n" + cameras->logText()));
+    QVERIFY(released >= 1);
+    QVERIFY2(cameras->logText().contains("--drives " + drives) &&
+                 cameras->logText().contains("on the robot"),
+             qPrintable(cameras->logText()));
+    QCOMPARE(cameras->table()->rowCount(), 5);
+    QCOMPARE(cameras->table()->item(0, 4)->text(), QString("—"));  // truth: none
+    QVERIFY(std::abs(after(cameras, "camera.extrinsic.rotation[2]") - world.cameras.rotation.z()) <
+            5e-4);
+    QCOMPARE(cameras->plot()->pointCount(0, 0), 12);
+    QVERIFY(w.grab().save(dartcatch::ui_test::artifact_path("calibration_robot_cameras")));
+    cameras->acceptButton()->click();
+    w.next();
+
+    // board on the robot, on the cameras' folder (which holds the encoders' reading at home).
+    CalibrationStepPage* board = w.stepPage(1);
+    QVERIFY(run_step(w, board));
+    QVERIFY2(board->outcome() == CalibrationStepPage::Outcome::kIdentified,
+             qPrintable(board->statusText() + "\n" + board->logText()));
+    QVERIFY(std::abs(after(board, "board.mount.angle") - world.board.mount_angle) < 1e-3);
+    board->acceptButton()->click();
+    w.next();
+    w.stepPage(2)->rejectButton()->click();
+    w.next();
+    w.stepPage(3)->rejectButton()->click();
+    w.next();
+
+    // dart on a robot without throw logs: not run, the reason shown.
+    CalibrationStepPage* dart = w.stepPage(4);
+    QSignalSpy done(dart, &CalibrationStepPage::finished);
+    QTest::mouseClick(dart->runButton(), Qt::LeftButton);
+    QCOMPARE(done.count(), 1);
+    QCOMPARE(dart->outcome(), CalibrationStepPage::Outcome::kFailed);
+    QVERIFY2(dart->statusText().contains("throw logs"), qPrintable(dart->statusText()));
+
+    w.next();
+    QFile overlay(w.overlayPath());
+    QVERIFY(overlay.open(QIODevice::ReadOnly));
+    const QString text = QString::fromUtf8(overlay.readAll());
+    QVERIFY2(text.contains("extrinsic") && text.contains("mount") && text.contains("motor_angles"),
+             qPrintable(text));
+    QVERIFY2(text.contains("robot: cameras " + camera), qPrintable(text));
+    const dartcatch::config::Config c =
+        dartcatch::config::load_config(w.finalFolder().toStdString());
+    QVERIFY(c.runtime.homing_motor_angles.has_value());
+    sim.terminate();
+    QVERIFY(sim.waitForFinished(10000));
   }
 
   void aCliThatDoesNotRunFailsTheStepWithTheReason() {

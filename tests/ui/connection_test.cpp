@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "fake_engine.hpp"
+#include "ui/calibration_wizard.hpp"
 #include "ui/connection_dialog.hpp"
 #include "ui/connection_settings.hpp"
 #include "ui/main_window.hpp"
@@ -266,6 +267,34 @@ class ConnectionTest : public QObject {
     QVERIFY(w.window->simulatedPlayerGroup()->isEnabled());
     QVERIFY(w.window->simulatedPlayerGroup()->toolTip().isEmpty());
     QVERIFY(w.window->windowTitle().contains("embedded simulator"));
+  }
+
+  void commissioningARobotTakesItFromTheWindowsEngine() {
+    // File ▸ Commissioning… on a robot: the wizard names that robot's endpoints; a step that
+    // moves it first takes it from the window's engine (the robot serves one master), and the
+    // window goes on with the embedded simulator.
+    WindowWithFactory w;
+    QVERIFY(w.window->connectTo(robot("10.0.0.5", "10.0.0.7")));
+    dartcatch::ui::CalibrationWizard* wizard = w.window->openCommissioning();
+    QVERIFY(wizard != nullptr);
+    QVERIFY(wizard->onRobot());
+    QCOMPARE(wizard->robotCamera(), QString("10.0.0.5:1510"));
+    QCOMPARE(wizard->robotDrives(), QString("10.0.0.7:3402"));
+    QString why;
+    const QStringList args = wizard->stepArguments("cameras", "IN", "OUT", &why);
+    const QString line = args.join(' ');
+    QVERIFY2(line.startsWith("--config IN calibrate cameras --camera 10.0.0.5:1510 ") &&
+                 line.endsWith("--drives 10.0.0.7:3402 --out OUT") && !line.contains("--world"),
+             qPrintable(line));
+    const ConnectionSettings& c = robot("10.0.0.5", "10.0.0.7");
+    QCOMPARE(line.contains("--multicast " + c.multicast_group), c.camera_multicast);
+    QVERIFY(wizard->stepArguments("dart", "IN", "OUT", &why).isEmpty());  // no throw logs
+    QVERIFY2(why.contains("throw logs"), qPrintable(why));
+    QVERIFY(wizard->options().release_robot);
+    wizard->options().release_robot();
+    QCOMPARE(w.window->connectionSettings().mode, ConnectionSettings::Mode::kSimulator);
+    QVERIFY(w.engine().info().simulated);
+    wizard->close();
   }
 
   void aRobotThatDoesNotAnswerIsAnErrorAndTheSimulatorGoesOn() {

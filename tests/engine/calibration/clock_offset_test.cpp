@@ -17,7 +17,8 @@ TEST(ClockOffset, RecoversTypicalLabsOffset) {
   const config::Config c = config::load_config();
   const sim::World w = sim::load_world("typical_lab");
   const ClockOffsetOptions o;
-  const Recording rec = record_clock_test_moves(c, w, 1, o);
+  CommissioningRig rig(c, w, 1);
+  const Recording rec = record_clock_test_moves(rig, c, o);
   const ClockOffsetResult r = identify_clock_offset(c, rec, o);
   ASSERT_TRUE(r.ok) << r.message;
   std::printf("tau %.4f ms +- %.4f (truth %.4f) rms %.3g -> %.3g speed %.3g\n", 1e3 * r.offset,
@@ -32,11 +33,34 @@ TEST(ClockOffset, RecoversTypicalLabsOffset) {
   EXPECT_NEAR(again.offset, 0.0, 1e-4);
 }
 
+TEST(ClockOffset, UnevenlySpacedCyclesOfARobotGiveTheSameOffset) {
+  // A robot's control cycles run late and skip grid points (runtime::PeriodicClock, kSkip): the
+  // encoders' record is not evenly spaced. Dropping cycles — the second one, and every 37th —
+  // must not move the identified offset (it did when the sample at a time was computed from the
+  // first period: 18 ms off on dartcatch-sim's sockets).
+  const config::Config c = config::load_config();
+  const ClockOffsetOptions o;
+  CommissioningRig rig(c, sim::load_world("typical_lab"), 1);
+  const Recording rec = record_clock_test_moves(rig, c, o);
+  Recording uneven = rec;
+  uneven.fk.clear();
+  for (std::size_t k = 0; k < rec.fk.size(); ++k) {
+    if (k == 1 || k % 37 == 5) continue;
+    uneven.fk.push_back(rec.fk[k]);
+  }
+  const ClockOffsetResult even = identify_clock_offset(c, rec, o);
+  const ClockOffsetResult r = identify_clock_offset(c, uneven, o);
+  ASSERT_TRUE(even.ok && r.ok) << even.message << r.message;
+  EXPECT_NEAR(r.offset, even.offset, 2e-6);
+  EXPECT_NEAR(r.rms, even.rms, 1e-5);
+}
+
 TEST(ClockOffset, ARobotThatDoesNotMoveIsRefused) {
   const config::Config c = config::load_config();
   ClockOffsetOptions o;
   o.distance = 0.0;
-  const Recording rec = record_clock_test_moves(c, sim::load_world("typical_lab"), 1, o);
+  CommissioningRig rig(c, sim::load_world("typical_lab"), 1);
+  const Recording rec = record_clock_test_moves(rig, c, o);
   const ClockOffsetResult r = identify_clock_offset(c, rec, o);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.message.find("did not move the board"), std::string::npos) << r.message;

@@ -25,8 +25,9 @@ struct Recorded {
 const Recorded& typical_lab_move() {
   static const Recorded r = [] {
     Recorded out;
-    out.rec = record_frame_test_move(config::load_config(), sim::load_world("typical_lab"), 1,
-                                     FrameModeOptions{}, out.rest);
+    const config::Config c = config::load_config();
+    CommissioningRig rig(c, sim::load_world("typical_lab"), 1);
+    out.rec = record_frame_test_move(rig, c, FrameModeOptions{}, out.rest);
     return out;
   }();
   return r;
@@ -79,7 +80,8 @@ TEST(FrameMode, AMoveThatDoesNotExciteTheModeIsRefused) {
   FrameModeOptions o;
   o.excursion = Pose(0.0005, 0.0, 0.0);  // half a millimetre: below the cameras' noise
   double rest = 0.0;
-  const Recording rec = record_frame_test_move(c, sim::load_world("typical_lab"), 1, o, rest);
+  CommissioningRig rig(c, sim::load_world("typical_lab"), 1);
+  const Recording rec = record_frame_test_move(rig, c, o, rest);
   const FrameModeResult r = identify_frame_mode(c, rec, rest, o);
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.fit.status, OscillationStatus::kNotExcited) << r.message;

@@ -53,9 +53,9 @@ const Recorded& typical_lab_stills() {
   static const Recorded r = [] {
     const config::Config c = config::load_config();
     Recorded out;
-    out.stills = record_standstills(c, sim::load_world("typical_lab"), 1,
-                                    registration_poses(c.runtime.home, 12, 0.15, 0.5), 0.5, 0.3,
-                                    CameraRegistration{});
+    CommissioningRig rig(c, sim::load_world("typical_lab"), 1);
+    out.stills = record_standstills(rig, c, registration_poses(c.runtime.home, 12, 0.15, 0.5), 0.5,
+                                    0.3, CameraRegistration{});
     return out;
   }();
   return r;
@@ -91,8 +91,9 @@ TEST(CameraRegistration, TheBoardStepFitsTheMountingThroughTheRegistration) {
   const sim::World w = sim::load_world("typical_lab");
   const CameraCalibration cams = typical_lab_cameras();
   ASSERT_TRUE(cams.ok) << cams.message;
+  CommissioningRig rig(c, w, 2);
   const std::vector<Standstill> stills = record_standstills(
-      c, w, 2, registration_poses(c.runtime.home, 8, 0.15, 0.5), 0.5, 0.3, cams.registration);
+      rig, c, registration_poses(c.runtime.home, 8, 0.15, 0.5), 0.5, 0.3, cams.registration);
   RegistrationOptions o;
   o.board_only = true;
   const CameraCalibration b = identify_cameras(c, stills, CameraRegistration{}, o);

@@ -183,5 +183,18 @@ TEST(ConfigCrossChecks, TheShippedConfigurationPasses) {
   EXPECT_LT(c.runtime.watchdog.camera_timeout, config::shortest_flight(c));
 }
 
+TEST(ConfigChecks, TheHomingReferenceHasAllSixMotorAnglesOrNone) {
+  config::ConfigTexts texts = config::load_config_with_texts(config::default_config_dir()).texts;
+  EXPECT_FALSE(config::load_config_from_texts(texts, "shipped").runtime.homing_motor_angles);
+  config::apply_override(texts, "runtime.homing.motor_angles=[0.5, -1, 2, 0, 0, 3.25]");
+  const config::Config c = config::load_config_from_texts(texts, "six");
+  ASSERT_TRUE(c.runtime.homing_motor_angles.has_value());
+  EXPECT_DOUBLE_EQ((*c.runtime.homing_motor_angles)[5], 3.25);
+  config::apply_override(texts, "runtime.homing.motor_angles=[0.5, -1, 2]");
+  const std::string msg = error_of([&] { (void)config::load_config_from_texts(texts, "three"); });
+  EXPECT_NE(msg.find("motor_angles"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("all six"), std::string::npos) << msg;
+}
+
 }  // namespace
 }  // namespace dartcatch

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "runtime/catch_stages.hpp"
 #include "runtime/lockstep_loop.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_config.hpp"
@@ -80,6 +83,65 @@ TEST(MotionChain, PlanAndControlAllocateNothing) {
     (void)chain.control(m, out);
   }
   EXPECT_EQ(scope.count(), 0u);
+}
+
+/// The simulated robot powered up at home (its encoders read zero there), moved to `pose` and
+/// at rest: the motors' angles and its true pose.
+struct Stand {
+  CableVector motor_angle;
+  Pose pose;
+};
+Stand stand_at(const Pose& pose) {
+  LockstepLoop loop(test::shipped_config());
+  loop.reset(test::shipped_config().runtime.home);
+  for (int k = 0; k < 24000; ++k) (void)loop.step(pose);  // 3 s: there and at rest
+  return {loop.plant().motor_angle(), loop.plant().pose()};
+}
+
+TEST(MotionChain, HomingWithTheEncodersReferenceFindsTheBoardWhereItStands) {
+  // runtime.yaml homing.motor_angles: what the encoders read at home. A master that starts with
+  // the board elsewhere (a step that ended away from home, the brakes holding it) finds it there
+  // by the forward kinematics, instead of taking its pose for home.
+  const Pose home = test::shipped_config().runtime.home;
+  const CableVector at_home = CableVector::Zero();  // powered up at home
+  const Stand elsewhere = stand_at(Pose(0.04, -0.03, 0.15));
+  MotionChain chain(test::shipped_config());
+  const Pose found = chain.home(home, at_home, elsewhere.motor_angle);
+  EXPECT_LT((found - elsewhere.pose).head<2>().norm(), 1e-5) << found.transpose();
+  EXPECT_NEAR(found.z(), elsewhere.pose.z(), 1e-4);
+  EXPECT_GT((found - home).head<2>().norm(), 0.04);
+  EXPECT_TRUE(chain.step().shaped.position.isApprox(found, 1e-12));  // resting there
+  // Without the reference the board is taken to stand at home, wherever it is.
+  const Pose assumed = chain.home(home, std::nullopt, elsewhere.motor_angle);
+  EXPECT_TRUE(assumed.isApprox(home, 1e-12));
+  // The reference at home itself gives home back.
+  EXPECT_LT((chain.home(home, at_home, at_home) - home).norm(), 1e-9);
+}
+
+TEST(ControlStage, TheHomingReadsTheEncodersOfTheDrivesFirstAnswer) {
+  // A robot's bus has not answered when the engine is built: its feedback is all zeros then.
+  // Homed on those zeros, a robot whose encoders read anything else (a real drive's counts, a
+  // simulator that moved since it powered up) would be taken for standing far from home. The
+  // homing waits for the first fresh feedback instead.
+  const config::Config c = test::shipped_config();
+  ControlStage stage(c);
+  stage.reset(cia402::TxArray{}, CatchState::kDisabled, false);
+  // The encoders of a robot powered up at home and moved since (or a drive's arbitrary counts).
+  const Stand moved = stand_at(Pose(0.04, -0.03, 0.15));
+  cia402::TxArray tx{};
+  for (int i = 0; i < cia402::kAxes; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    tx[k].statusword = 0x0040;  // switch on disabled
+    tx[k].position = static_cast<std::int32_t>(std::llround(
+        moved.motor_angle[i] * static_cast<double>(c.drives.encoder_counts) / (2.0 * M_PI)));
+  }
+  const ControlRecord& r = stage.step(0.0, tx, true, TrackingMessage{}, 0, false);
+  EXPECT_LT((r.control.pose - c.runtime.home).norm(), 1e-6) << r.control.pose.transpose();
+  // The same feedback after a homing on fresh zeros: the counts are taken for a move.
+  ControlStage eager(c);
+  eager.reset(cia402::TxArray{}, CatchState::kDisabled, true);
+  const ControlRecord& e = eager.step(0.0, tx, true, TrackingMessage{}, 0, false);
+  EXPECT_GT((e.control.pose - c.runtime.home).head<2>().norm(), 0.01) << e.control.pose.transpose();
 }
 
 }  // namespace
