@@ -23,8 +23,11 @@ struct CycleIds {
       error[k] = s.signal(std::string("e_") + axes[k]);
     }
     for (std::size_t i = 0; i < kNumCables; ++i) {
-      force[i] = s.signal("τ" + std::to_string(i + 1));
-      torque[i] = s.signal("T" + std::to_string(i + 1));
+      // Appended, not "τ" + to_string(…): GCC 12 warns -Wrestrict on that (a false positive,
+      // GCC bug 105329).
+      const std::string n = std::to_string(i + 1);
+      force[i] = s.signal(std::string("τ").append(n));
+      torque[i] = s.signal(std::string("T").append(n));
     }
     frame = s.signal("frame");
   }
