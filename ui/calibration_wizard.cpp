@@ -409,6 +409,14 @@ CalibrationWizard::CalibrationWizard(CalibrationWizardOptions options, QWidget* 
   logs_->setObjectName("calibration_logs");
   logs_->setPlaceholderText(tr("simulated flights (a robot: the folder of its throw logs)"));
   form->addRow(tr("Dart: throw logs"), logs_);
+  // A robot's endpoints make the world and the seed meaningless: shown, but not editable.
+  const auto where = [this] {
+    world_->setEnabled(!onRobot());
+    seed_->setEnabled(!onRobot());
+  };
+  connect(camera_, &QLineEdit::textChanged, this, where);
+  connect(drives_, &QLineEdit::textChanged, this, where);
+  where();
   auto* note = new QLabel(
       tr("Without a robot the procedures run in simulation, in the world named here (`calibrate "
          "STEP --world W`); with a robot's camera server or drive peer they move that robot "

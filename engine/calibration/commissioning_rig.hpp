@@ -11,13 +11,14 @@
 //     (runtime::make_robot_hardware: dartcatch-sim, or Motive and a drive gateway), the cycle
 //     paced by CLOCK_MONOTONIC at controller.yaml's rate (make_robot_link).
 //
-// A robot's drive bus can stall past the drives' watchdog (a loaded machine): the drives fault
-// with a communication error and hold on their brakes. The rig then does what an operator
-// would — resets the fault, enables again from where the board stands, goes back to the start of
-// the interrupted move and runs it again — at most `kMaxRecoveries` times per rig, each printed
-// on stderr and counted (recoveries()). A drive fault of any other kind (excess torque,
-// over-speed: error code 0x603F), a controller fault, or any fault of the simulated robot ends
-// the step with the reason.
+// A robot's drive bus can stall (a loaded machine). Shorter than the drives' watchdog it is
+// ridden out (the drives keep their last command for that long); past it the drives fault with a
+// communication error and hold on their brakes (a bus silent for twice the watchdog counts so). The
+// rig then does what an operator would — resets the fault, enables again from where the board
+// stands, goes back to the start of the interrupted move and runs it again — at most
+// `kMaxRecoveries` times per rig, each printed on stderr and counted (recoveries()). A drive fault
+// of any other kind (excess torque, over-speed: error code 0x603F), a controller fault, or any
+// fault of the simulated robot ends the step with the reason.
 //
 // The robot's cycles run only inside the rig's calls: between two calls on an enabled robot the
 // caller must not spend longer than a few cycles — fits and the like wait until finish().
@@ -156,6 +157,8 @@ class CommissioningRig {
   CableVector home_reference_ = CableVector::Zero();
   double camera_rate_;
   double dt_;
+  double link_grace_;          ///< the bus silent this long is a lost link [s]
+  double last_link_ok_ = 0.0;  ///< the last cycle the bus answered in time [s]
   bool link_ok_ = true;
   std::uint16_t error_code_ = 0;  ///< 0x603F of the first faulted drive
   int recoveries_ = 0;

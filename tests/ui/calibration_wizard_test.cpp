@@ -64,6 +64,8 @@ class CalibrationWizardTest : public QObject {
     CalibrationWizard w(o);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(!w.onRobot());
+    QVERIFY(w.findChild<QWidget*>("calibration_world")->isEnabled());
     w.next();  // → cameras
 
     // cameras: identified, the table and the plot filled, accepted.
@@ -208,6 +210,7 @@ class CalibrationWizardTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(w.onRobot());
     QCOMPARE(w.findChild<QLineEdit*>("calibration_drives")->text(), drives);
+    QVERIFY(!w.findChild<QWidget*>("calibration_world")->isEnabled());  // no world on a robot
     w.next();
 
     // cameras on the robot: the keys identified, no truth beside them (nobody knows a robot's).
