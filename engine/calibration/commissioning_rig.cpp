@@ -316,11 +316,18 @@ void CommissioningRig::enable(double settle) {
 }
 
 void CommissioningRig::disable() {
+  // Until no drive reports "operation enabled" — at most 0.5 s: a robot whose bus went silent
+  // keeps reporting its last state (its drives stop on their own watchdog).
   const double limit = time() + 0.5;
+  const auto any_enabled = [this] {
+    for (int i = 0; i < cia402::kAxes; ++i) {
+      if (master_.state(i) == cia402::State::kOperationEnabled) return true;
+    }
+    return false;
+  };
   do {
     (void)cycle(target_, true, false);
-  } while (master_.all_enabled() ||
-           (master_.state(0) == cia402::State::kOperationEnabled && time() < limit));
+  } while (any_enabled() && time() < limit);
 }
 
 void CommissioningRig::finish() {
