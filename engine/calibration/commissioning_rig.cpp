@@ -130,8 +130,7 @@ CommissioningRig::CommissioningRig(const config::Config& config, std::unique_ptr
       home_(config.runtime.home),
       target_(config.runtime.home),
       camera_rate_(config.camera.rate),
-      dt_(config.controller.sample_time),
-      link_grace_(2.0 * config.drives.watchdog_cycles * config.controller.sample_time) {
+      dt_(config.controller.sample_time) {
   if (link_->robot()) {
     // The drives' first answers (drives disabled, nothing energised), and a few of the cameras'
     // clock synchronisations: NatNet echoes every natnet.yaml echo_interval and the client maps
@@ -155,10 +154,13 @@ CommissioningRig::CommissioningRig(const config::Config& config, std::unique_ptr
                                  ") did not answer within 2 s");
       }
     }
+    // Touched now, while the drives are off: a page first touched in a cycle can stall it for
+    // 100 ms (seen on this VM: memory compaction), past the drives' watchdog.
     const auto cycles = static_cast<std::size_t>(60.0 / dt_);
-    rec_.fk.reserve(cycles);
-    rec_.setpoint.reserve(cycles);
-    rec_.frames.reserve(static_cast<std::size_t>(60.0 * camera_rate_));
+    rec_.fk.resize(cycles);
+    rec_.setpoint.resize(cycles);
+    rec_.frames.resize(static_cast<std::size_t>(60.0 * camera_rate_));
+    clear_recording();  // the memory is kept
   } else {
     bool ok = false;
     master_.feedback(link_->begin_cycle(ok));
@@ -167,7 +169,6 @@ CommissioningRig::CommissioningRig(const config::Config& config, std::unique_ptr
   home_reference_ = config.runtime.homing_motor_angles.value_or(master_.motor_angle());
   target_ = chain_.home(home_, config.runtime.homing_motor_angles, master_.motor_angle());
   out_.pose = target_;
-  last_link_ok_ = time();
 }
 
 CommissioningRig::~CommissioningRig() {
@@ -186,12 +187,7 @@ void CommissioningRig::clear_recording() {
 }
 
 std::string CommissioningRig::fault_text() const {
-  if (!link_ok_) {
-    char text[64];
-    std::snprintf(text, sizeof text, "the drives stopped answering for %.0f ms (",
-                  1e3 * link_grace_);
-    return text + link_->describe() + ")";
-  }
+  if (!link_ok_) return "the drives stopped answering (" + link_->describe() + ")";
   const int axis = master_.first_fault_axis();
   char text[128];
   std::snprintf(text, sizeof text, "drive %d faulted (statusword 0x%04x, error code 0x%04x)",
@@ -206,12 +202,9 @@ CommissioningRig::Trouble CommissioningRig::cycle(const Pose& target, bool shape
   const cia402::TxArray& tx = link_->begin_cycle(link_ok);
   master_.feedback(tx);
   link_ok_ = link_ok;
-  // The bus may miss its timeout (a few ms) and recover; the drives keep their last command
-  // until their own watchdog. Only a link silent for twice that watchdog counts as lost (then the
-  // drives have faulted too, and say so once they answer).
-  if (link_ok) last_link_ok_ = t;
-  const bool link_lost = !link_ok && t - last_link_ok_ > link_grace_;
-  const bool drive_fault = master_.any_fault() || link_lost;
+  // A bus past its timeout is a stall: the controller must not go on with stale encoders (the
+  // set-point moves on, the error and the wrench grow until no force distribution is left).
+  const bool drive_fault = master_.any_fault() || !link_ok;
   if (master_.any_fault()) {
     error_code_ = tx[static_cast<std::size_t>(master_.first_fault_axis())].error_code;
   }

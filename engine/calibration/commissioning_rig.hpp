@@ -11,9 +11,9 @@
 //     (runtime::make_robot_hardware: dartcatch-sim, or Motive and a drive gateway), the cycle
 //     paced by CLOCK_MONOTONIC at controller.yaml's rate (make_robot_link).
 //
-// A robot's drive bus can stall (a loaded machine). Shorter than the drives' watchdog it is
-// ridden out (the drives keep their last command for that long); past it the drives fault with a
-// communication error and hold on their brakes (a bus silent for twice the watchdog counts so). The
+// A robot's drive bus can stall (a loaded machine): past the bus timeout (drives.yaml
+// timeout_cycles) the controller would go on with stale encoders, past the drives' watchdog they
+// fault with a communication error and hold on their brakes. The
 // rig then does what an operator would — resets the fault, enables again from where the board
 // stands, goes back to the start of the interrupted move and runs it again — at most
 // `kMaxRecoveries` times per rig, each printed on stderr and counted (recoveries()). A drive fault
@@ -25,7 +25,7 @@
 //
 // Offline: allocates (the recording), not real-time safe. A robot's control cycle runs on the
 // calling thread with the control thread's real-time request (realtime.yaml control); the
-// recording grows by amortised doubling from a reservation of a minute.
+// recording grows by amortised doubling from a minute's worth, touched before the drives are on.
 
 #include <cstdint>
 #include <memory>
@@ -94,7 +94,7 @@ class RigLink {
 class CommissioningRig {
  public:
   /// Robot faults of a communication stall the rig recovers from (see the header comment).
-  static constexpr int kMaxRecoveries = 3;
+  static constexpr int kMaxRecoveries = 10;
 
   /// The robot at rest, drives disabled (brakes on), homed as the engine homes: at runtime.yaml's
   /// home (the encoders read there), or with runtime.yaml homing.motor_angles wherever the
@@ -157,8 +157,6 @@ class CommissioningRig {
   CableVector home_reference_ = CableVector::Zero();
   double camera_rate_;
   double dt_;
-  double link_grace_;          ///< the bus silent this long is a lost link [s]
-  double last_link_ok_ = 0.0;  ///< the last cycle the bus answered in time [s]
   bool link_ok_ = true;
   std::uint16_t error_code_ = 0;  ///< 0x603F of the first faulted drive
   int recoveries_ = 0;
