@@ -409,6 +409,14 @@ CalibrationWizard::CalibrationWizard(CalibrationWizardOptions options, QWidget* 
   logs_->setObjectName("calibration_logs");
   logs_->setPlaceholderText(tr("simulated flights (a robot: the folder of its throw logs)"));
   form->addRow(tr("Dart: throw logs"), logs_);
+  centre_of_gravity_ = new QLineEdit(options_.dart_centre_of_gravity_mm, intro);
+  centre_of_gravity_->setObjectName("calibration_centre_of_gravity");
+  centre_of_gravity_->setPlaceholderText(tr("dart.yaml's (the balance point behind marker F)"));
+  centre_of_gravity_->setToolTip(
+      tr("l_D: from the front marker F back to the point where the dart balances on a knife "
+         "edge. The cameras cannot see it, and 1 mm of it moves the lift constant by about "
+         "10 %."));
+  form->addRow(tr("Dart: centre of gravity [mm]"), centre_of_gravity_);
   // A robot's endpoints make the world and the seed meaningless: shown, but not editable.
   const auto where = [this] {
     world_->setEnabled(!onRobot());
@@ -465,11 +473,24 @@ bool CalibrationWizard::onRobot() const {
   return !robotCamera().isEmpty() || !robotDrives().isEmpty();
 }
 QString CalibrationWizard::dartLogs() const { return logs_->text().trimmed(); }
+QString CalibrationWizard::dartCentreOfGravity() const {
+  return centre_of_gravity_->text().trimmed();
+}
 
 QStringList CalibrationWizard::stepArguments(const QString& step, const QString& in,
                                              const QString& out, QString* why) const {
   QStringList args = {"--config", in, "calibrate", step};
   if (step == "dart") {
+    if (!dartCentreOfGravity().isEmpty()) {
+      bool ok = false;
+      const double mm = dartCentreOfGravity().toDouble(&ok);
+      if (!ok) {
+        *why =
+            tr("the centre of gravity is a distance in mm (got \"%1\")").arg(dartCentreOfGravity());
+        return {};
+      }
+      args << "--centre-of-gravity" << QString::number(mm / 1000.0, 'g', 12);
+    }
     if (!dartLogs().isEmpty()) {
       args << "--logs" << dartLogs();
     } else if (onRobot()) {

@@ -59,6 +59,8 @@ struct CalibrationWizardOptions {
   /// simulated world.
   QString robot_camera, robot_multicast, robot_drives;
   QString dart_logs;  ///< the dart step's flights: a folder of throw logs ("" = simulated)
+  /// l_D as the lab balanced the dart, in mm ("" = dart.yaml's; `--centre-of-gravity`).
+  QString dart_centre_of_gravity_mm;
   /// Called before a step moves the robot: whoever holds its drives (the window's engine) lets
   /// go, since the robot serves one master at a time.
   std::function<void()> release_robot;
@@ -144,6 +146,8 @@ class CalibrationWizard : public QWizard {
   [[nodiscard]] QString robotDrives() const;
   [[nodiscard]] bool onRobot() const;
   [[nodiscard]] QString dartLogs() const;
+  /// The first page's centre of gravity [mm] as typed ("" = dart.yaml's).
+  [[nodiscard]] QString dartCentreOfGravity() const;
   /// The command line of `step` (the arguments after the executable) on `in` into `out`; empty
   /// with `*why` set if the step cannot run so (the dart step on a robot without throw logs).
   [[nodiscard]] QStringList stepArguments(const QString& step, const QString& in,
@@ -176,6 +180,7 @@ class CalibrationWizard : public QWizard {
   QLineEdit* camera_ = nullptr;
   QLineEdit* drives_ = nullptr;
   QLineEdit* logs_ = nullptr;
+  QLineEdit* centre_of_gravity_ = nullptr;
   QLabel* summary_ = nullptr;
   QString overlay_path_, final_folder_;
 };

@@ -148,6 +148,7 @@ double read_back(const config::Config& c, const std::string& key, std::size_t in
   if (key == "dart.aerodynamics.lever") return c.dart.C_l;
   if (key == "dart.geometry.marker_fm_distance") return c.dart.l_B;
   if (key == "dart.geometry.marker_mb_distance") return c.dart.l_S;
+  if (key == "dart.geometry.marker_f_offset") return c.dart.l_D;
   if (key == "runtime.homing.motor_angles") {
     return c.runtime.homing_motor_angles
                ? (*c.runtime.homing_motor_angles)[static_cast<Eigen::Index>(index)]
@@ -661,6 +662,8 @@ struct DartOptions {
   int throws = 40;
   std::string profile = "amateur";
   std::string logs;  ///< a folder of throw logs instead of the simulation
+  /// l_D as the lab measured it, the dart balanced on a knife edge [m]; NaN: dart.yaml's.
+  double centre_of_gravity = std::numeric_limits<double>::quiet_NaN();
   calibration::DartFitOptions fit;
 };
 
@@ -669,6 +672,9 @@ struct DartOptions {
 /// (lift, damping, lever) and the marker spacing's.
 constexpr double kDartTolerance[3] = {0.10, 0.15, 0.10};
 constexpr double kSpacingTolerance = 0.005;
+/// … and of a measured centre of gravity (--centre-of-gravity): what a knife-edge balance
+/// reads, ±0.5 mm on l_D's 27 mm [1].
+constexpr double kBalanceTolerance = 0.02;
 /// A flight ends this close to board.yaml's plane (calibration::FlightCollector) [m].
 constexpr double kBoardMargin = 0.02;
 
@@ -705,6 +711,15 @@ StepResult dart_step(const config::Config& cfg, const DartOptions& o) {
   std::string error = profile_error(o.profile, cfg);
   if (!error.empty()) fail(step, error);
   const bool from_logs = !o.logs.empty();
+  const bool balanced = !std::isnan(o.centre_of_gravity);
+  // The centre of gravity lies on the dart between its front and back markers (Eq. 6.10).
+  const double span = cfg.dart.l_B + cfg.dart.l_S;
+  if (balanced && !(o.centre_of_gravity > 0.0 && o.centre_of_gravity < span)) {
+    fail(step, "--centre-of-gravity " + std::to_string(o.centre_of_gravity) +
+                   ": l_D is the distance from the front marker F back to the balance point, "
+                   "which lies between markers F and B (0 … " +
+                   std::to_string(span) + " m by dart.yaml)");
+  }
   const sim::World world = from_logs ? sim::World{} : load_world_or_fail(step, o.common);
   const auto t0 = std::chrono::steady_clock::now();
 
@@ -753,6 +768,9 @@ StepResult dart_step(const config::Config& cfg, const DartOptions& o) {
   model::DartParams start = cfg.dart;
   if (spacing.pairs_fm > 0) start.l_B = spacing.l_B;
   if (spacing.pairs_mb > 0) start.l_S = spacing.l_S;
+  // l_D, which the cameras cannot see, enters the fit as measured on the dart itself (1 mm of
+  // it moves the lift constant by about 10 %: docs/commissioning.md "calibrate dart").
+  if (balanced) start.l_D = o.centre_of_gravity;
   const calibration::DartFitResult fit = calibration::fit_dart_aerodynamics(start, flights, o.fit);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -761,7 +779,8 @@ StepResult dart_step(const config::Config& cfg, const DartOptions& o) {
   model::DartParams true_dart = cfg.dart;
   Vec3 drawn = Vec3::Constant(kNaN);
   if (from_logs) {
-    true_dart.C_f = true_dart.C_d = true_dart.C_l = true_dart.l_B = true_dart.l_S = kNaN;
+    true_dart.C_f = true_dart.C_d = true_dart.C_l = true_dart.l_B = true_dart.l_S = true_dart.l_D =
+        kNaN;
   } else {
     true_dart = runtime::make_truth(cfg, world).dart;
     drawn.setZero();
@@ -770,7 +789,7 @@ StepResult dart_step(const config::Config& cfg, const DartOptions& o) {
       drawn += Vec3(t.C_f, t.C_d, t.C_l) / static_cast<double>(used.size());
     }
   }
-  const std::vector<DartRow> rows = {
+  std::vector<DartRow> rows = {
       {"dart.aerodynamics.lift", cfg.dart.C_f, fit.value[0], fit.ci95[0], fit.ci95_noise[0],
        fit.ci95_flights[0], true_dart.C_f, drawn[0], kDartTolerance[0]},
       {"dart.aerodynamics.damping", cfg.dart.C_d, fit.value[1], fit.ci95[1], fit.ci95_noise[1],
@@ -782,6 +801,10 @@ StepResult dart_step(const config::Config& cfg, const DartOptions& o) {
       {"dart.geometry.marker_mb_distance", cfg.dart.l_S, spacing.l_S, spacing.l_S_ci95,
        spacing.l_S_ci95, kNaN, true_dart.l_S, kNaN, kSpacingTolerance},
   };
+  if (balanced) {  // measured, not identified: no interval of the step's own
+    rows.push_back({"dart.geometry.marker_f_offset", cfg.dart.l_D, o.centre_of_gravity, kNaN, kNaN,
+                    kNaN, true_dart.l_D, kNaN, kBalanceTolerance});
+  }
 
   Json report;
   report["step"] = step;
@@ -799,13 +822,17 @@ StepResult dart_step(const config::Config& cfg, const DartOptions& o) {
                         {"profile", o.profile},           {"throws", o.throws},
                         {"flights_used", flights.size()}, {"flights_excluded", excluded}};
   }
-  report["fit"] = {{"method", "Levenberg-Marquardt, block-arrow (Schur complement), Eq. 6.21"},
-                   {"iterations", fit.iterations},
-                   {"markers_used", fit.markers_used},
-                   {"markers_rejected", fit.markers_rejected},
-                   {"marker_pairs_measured", spacing.pairs_fm + spacing.pairs_mb},
-                   {"residual_rms_mm_before", num(1e3 * fit.initial_residual_rms)},
-                   {"residual_rms_mm_after", num(1e3 * fit.residual_rms)}};
+  report["fit"] = {
+      {"method", "Levenberg-Marquardt, block-arrow (Schur complement), Eq. 6.21"},
+      {"iterations", fit.iterations},
+      {"markers_used", fit.markers_used},
+      {"markers_rejected", fit.markers_rejected},
+      {"marker_pairs_measured", spacing.pairs_fm + spacing.pairs_mb},
+      {"centre_of_gravity",
+       {{"l_D", num(start.l_D)},
+        {"source", balanced ? "measured (--centre-of-gravity)" : "dart.yaml (not measured)"}}},
+      {"residual_rms_mm_before", num(1e3 * fit.initial_residual_rms)},
+      {"residual_rms_mm_after", num(1e3 * fit.residual_rms)}};
   Json params = Json::array();  // a refused fit identified nothing (as the robot steps)
   if (fit.status == calibration::DartFitStatus::kOk) {
     for (const DartRow& r : rows) params.push_back(row_json(r));
@@ -831,11 +858,22 @@ StepResult dart_step(const config::Config& cfg, const DartOptions& o) {
   std::printf("  residual RMS %.3f mm -> %.3f mm, %d markers (%d rejected), %d iterations\n",
               1e3 * fit.initial_residual_rms, 1e3 * fit.residual_rms, fit.markers_used,
               fit.markers_rejected, fit.iterations);
+  if (!balanced) {
+    std::printf(
+        "  l_D %.1f mm as in dart.yaml (not measured: balance the dart and give "
+        "--centre-of-gravity; 1 mm of it moves the lift constant by about 10 %%)\n",
+        1e3 * start.l_D);
+  }
   // The truth columns only in simulation (a lab's logs have none).
   std::printf("  %-33s %10s %10s %10s", "key", "before", "after", "ci95");
   std::printf(from_logs ? "\n" : " %10s %8s\n", "truth", "error");
   for (const DartRow& r : rows) {
-    std::printf("  %-33s %10.5g %10.5g %10.3g", r.key.c_str(), r.before, r.after, r.ci95);
+    std::printf("  %-33s %10.5g %10.5g", r.key.c_str(), r.before, r.after);
+    if (std::isnan(r.ci95)) {
+      std::printf(" %10s", "measured");
+    } else {
+      std::printf(" %10.3g", r.ci95);
+    }
     if (from_logs) {
       std::printf("\n");
     } else {
@@ -953,6 +991,14 @@ void add_pose_options(CLI::App* cmd, CamerasOptions& o) {
 
 }  // namespace
 
+/// l_D is not seen by the cameras: the lab balances the dart (docs/commissioning.md).
+void add_centre_of_gravity_option(CLI::App* cmd, DartOptions& o) {
+  cmd->add_option("--centre-of-gravity", o.centre_of_gravity,
+                  "l_D of the dart step [m]: from the front marker F back to the dart's balance "
+                  "point, measured on a knife edge (dart.yaml geometry.marker_f_offset; default: "
+                  "dart.yaml's, not measured)");
+}
+
 void register_calibrate_commands(CLI::App& app, const GlobalOptions& global) {
   CLI::App* group = app.add_subcommand(
       "calibrate",
@@ -1020,6 +1066,7 @@ void register_calibrate_commands(CLI::App& app, const GlobalOptions& global) {
                  "robot)")
       ->excludes(all_throws)
       ->excludes(all_profile);
+  add_centre_of_gravity_option(ac, all->dart);
   ac->callback([all, &global] { run_all(global, *all); });
 
   auto dart = std::make_shared<DartOptions>();
@@ -1036,6 +1083,7 @@ void register_calibrate_commands(CLI::App& app, const GlobalOptions& global) {
                       "'simulate --log') instead of simulating; the report then has no truth");
   cmd->add_option("--profile", dart->profile, "thrower profile (thrower.yaml)")
       ->capture_default_str();
+  add_centre_of_gravity_option(cmd, *dart);
   cmd->add_option("--min-flights", dart->fit.min_flights, "fewer usable flights: refused")
       ->capture_default_str();
   cmd->add_option("--min-frames", dart->fit.min_frames,

@@ -51,6 +51,42 @@ TEST(CliCalibrate, DartWritesAConfigurationTheEngineLoads) {
             report["fit"]["residual_rms_mm_before"].get<double>());
 }
 
+TEST(CliCalibrate, AMeasuredCentreOfGravityEntersTheFitAndTheFolder) {
+  // l_D, which the cameras cannot see, as the lab balanced the dart: the same flights (same
+  // seed) fitted with the balance point 1 mm further back give a lift constant about 10 % larger
+  // (docs/commissioning.md "calibrate dart"), and the folder carries the measured value.
+  const test_log::TempDir dir("cli_calibrate");
+  const auto run = [&](const std::string& cg, const std::string& name) {
+    const std::filesystem::path out = dir.path / name;
+    const test_cli::CliRun r = test_cli::cli(dir.path,
+                                             "calibrate dart --world typical_lab --throws 12 "
+                                             "--centre-of-gravity " +
+                                                 cg + " --out " + out.string());
+    EXPECT_EQ(r.status, 0) << r.err << r.out;
+    return out;
+  };
+  const std::filesystem::path front = run("0.0275", "front"), back = run("0.0285", "back");
+  const Json report = Json::parse(test_cli::slurp(front / "report.json"));
+  EXPECT_EQ(report["fit"]["centre_of_gravity"]["source"], "measured (--centre-of-gravity)");
+  ASSERT_EQ(report["parameters"].size(), 6u);
+  const Json& l_D = report["parameters"][5];
+  EXPECT_EQ(l_D["key"], "dart.geometry.marker_f_offset");
+  EXPECT_DOUBLE_EQ(l_D["before"].get<double>(), 0.027);  // dart.yaml
+  EXPECT_DOUBLE_EQ(l_D["after"].get<double>(), 0.0275);
+  EXPECT_NEAR(l_D["truth"]["world"].get<double>(), 0.0275, 1e-12);  // typical_lab: +0.5 mm
+  EXPECT_TRUE(l_D["truth"]["within_tolerance"].get<bool>());
+  const config::Config c_front = config::load_config(front), c_back = config::load_config(back);
+  EXPECT_DOUBLE_EQ(c_front.dart.l_D, 0.0275);
+  EXPECT_DOUBLE_EQ(c_back.dart.l_D, 0.0285);
+  EXPECT_GT(c_back.dart.C_f, 1.05 * c_front.dart.C_f) << c_front.dart.C_f << " " << c_back.dart.C_f;
+
+  // A balance point off the dart is refused before anything runs.
+  const test_cli::CliRun off = test_cli::cli(
+      dir.path, "calibrate dart --centre-of-gravity 0.2 --out " + (dir.path / "off").string());
+  EXPECT_EQ(off.status, 2);
+  EXPECT_NE(off.err.find("between markers F and B"), std::string::npos) << off.err;
+}
+
 TEST(CliCalibrate, DartFromThrowLogs) {
   // What a lab has: the throw logs of a session (here simulate --log); no truth in the report.
   const test_log::TempDir dir("cli_calibrate");

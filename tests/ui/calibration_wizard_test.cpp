@@ -66,6 +66,10 @@ class CalibrationWizardTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(!w.onRobot());
     QVERIFY(w.findChild<QWidget*>("calibration_world")->isEnabled());
+    // The dart's balance point as the lab measured it, in mm (the CLI takes metres).
+    auto* centre_of_gravity = w.findChild<QLineEdit*>("calibration_centre_of_gravity");
+    QVERIFY(centre_of_gravity);
+    QTest::keyClicks(centre_of_gravity, "27.5");
     w.next();  // → cameras
 
     // cameras: identified, the table and the plot filled, accepted.
@@ -124,6 +128,7 @@ class CalibrationWizardTest : public QObject {
     QVERIFY(!dart->acceptButton()->isEnabled());
     QVERIFY(dart->rejectButton()->isChecked());
     QCOMPARE(dart->table()->rowCount(), 0);  // a refusal identifies nothing
+    QVERIFY2(dart->logText().contains("--centre-of-gravity 0.0275"), qPrintable(dart->logText()));
     QVERIFY(w.button(QWizard::NextButton)->isEnabled());
     QVERIFY(w.grab().save(dartcatch::ui_test::artifact_path("calibration_dart_refused")));
 
@@ -143,6 +148,12 @@ class CalibrationWizardTest : public QObject {
     QVERIFY(std::abs(c.camera.registration.translation.x() - tx) <= 1e-5 * std::abs(tx) + 1e-9);
     QVERIFY(std::abs(c.shaper.frequency - f0) <= 1e-5 * f0);
     QVERIFY(w.grab().save(dartcatch::ui_test::artifact_path("calibration_summary")));
+
+    // A centre of gravity that is not a number stops the dart step with the reason.
+    centre_of_gravity->setText("27,5 mm");
+    QString why;
+    QVERIFY(w.stepArguments("dart", "IN", "OUT", &why).isEmpty());
+    QVERIFY2(why.contains("distance in mm"), qPrintable(why));
   }
 
   void aStepWhoseInputChangedIsNoLongerAccepted() {

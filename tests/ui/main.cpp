@@ -66,9 +66,13 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   app.setApplicationName("dartcatch-test");
   dartcatch::ui::style::apply(app);
+  // DARTCATCH_UI_TEST=CLASS runs that test object alone (its functions may then be named as
+  // Qt Test's arguments, which every object is given).
+  const QString only = qEnvironmentVariable("DARTCATCH_UI_TEST");
   int failures = 0;
   for (const auto& make : dartcatch::ui_test::registry()) {
     const std::unique_ptr<QObject> test = make();
+    if (!only.isEmpty() && only != test->metaObject()->className()) continue;
     failures += QTest::qExec(test.get(), argc, argv);
   }
   return failures == 0 ? 0 : 1;
