@@ -114,6 +114,10 @@ Json replay_json(const replay::ReplayResult& r, const io::ThrowLog& log) {
   j["throw_index"] = log.header.index;
   j["target"] = log.target_name;
   j["frames"] = r.frames.size();
+  // What the tracker started from (a turn's later darts: the darts already in the board).
+  j["start"] = log.has_start
+                   ? Json{{"turn", log.start.turn != 0}, {"stuck_darts", log.start.stuck_darts}}
+                   : Json(nullptr);
   j["impact_reference_time"] = exact(r.impact_reference_time);
   j["lead_time"] = exact(r.lead_time);
   j["original"] = summary_json(a);
@@ -151,6 +155,10 @@ void run_replay(const ReplayOptions& o) {
   std::printf("%s: throw %u, target %s, %zu frames, %zu override(s); times from the throw start\n",
               o.file.c_str(), log.header.index, log.target_name.c_str(), r.frames.size(),
               o.sets.size());
+  if (log.has_start && (log.start.turn != 0 || log.start.stuck_darts > 0)) {
+    std::printf("started %s, %d dart(s) in the board\n",
+                log.start.turn != 0 ? "in a turn" : "outside a turn", log.start.stuck_darts);
+  }
   std::printf("%-34s %-26s %-26s\n", "", "original", "replayed");
   auto row = [](const char* what, const std::string& a, const std::string& b) {
     std::printf("%-34s %-26s %-26s\n", what, a.c_str(), b.c_str());

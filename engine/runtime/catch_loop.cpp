@@ -76,6 +76,11 @@ const ControlRecord& CatchLoop::step() {
       // Kept for the episode recorder, after the control step (as the real-time engine drains
       // them); the world does not move in between, so their truth is the frame's.
       runtime::fill_frame_sample(*f, tracking_.output(), frame_row_[frame_rows_]);
+      if (tracking_.reset_applied()) {
+        const TrackingStage::Start& st = tracking_.start();
+        runtime::fill_throw_start(st.turn, st.stuck, st.stuck_darts, frame_start_);
+        frame_start_row_ = frame_rows_;
+      }
       frame_reset_[frame_rows_++] = control_.request().reset_count;
     }
   }
@@ -113,9 +118,11 @@ void CatchLoop::record_cycle(const ControlRecord& rec) {
   const EpisodeSource source{episode_index_, profile_.c_str(), episode_seed_, true};
   const bool closing = episodes_.on_cycle(rec, control_, tracking_.message(), &world_, source);
   for (std::size_t i = 0; i < frame_rows_; ++i) {
-    episodes_.on_frame(frame_row_[i], frame_reset_[i], rec.time, &world_);
+    episodes_.on_frame(frame_row_[i], frame_reset_[i], rec.time, &world_,
+                       i == frame_start_row_ ? &frame_start_ : nullptr);
   }
   frame_rows_ = 0;
+  frame_start_row_ = kFrameRows;
   if (closing) close_episode(rec);
 }
 

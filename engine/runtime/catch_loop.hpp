@@ -203,6 +203,8 @@ class CatchLoop {
   EpisodeRecorder episodes_;  ///< the throw files (episode_recorder.hpp), as PacedEngine's
   std::array<io::FrameSample, kFrameRows> frame_row_{};
   std::array<std::uint32_t, kFrameRows> frame_reset_{};
+  std::size_t frame_start_row_ = kFrameRows;  ///< the row whose frame applied a reset (none)
+  io::ThrowStart frame_start_;                ///< the tracker's start it found
   std::size_t frame_rows_ = 0;
   int episode_index_ = 0;
   std::uint64_t episode_seed_ = 0;

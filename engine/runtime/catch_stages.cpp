@@ -30,10 +30,18 @@ void TrackingStage::reset() {
 
 const TrackingMessage& TrackingStage::process(const CameraFrame& frame,
                                               const TrackingRequest& req) {
-  if (req.reset_count != reset_seen_) {  // as freshly built: a log from here replays exactly
+  // As freshly built but for the darts in the board, which the start holds: a log from here
+  // replays exactly (replay::replay_tracking restores them).
+  reset_applied_ = req.reset_count != reset_seen_;
+  if (reset_applied_) {
     reset_seen_ = req.reset_count;
     tracker_->reset();
     out_ = tracking::TrackerOutput{};
+    const tracking::StuckDarts& stuck = tracker_->stuck_darts();
+    start_.turn = req.turn;
+    start_.stuck_darts = stuck.count();
+    for (int i = 0; i < stuck.count(); ++i)
+      start_.stuck[static_cast<std::size_t>(i)] = stuck.dart(i);
   }
   const double t0 = thread_cpu_seconds();
   // Into the robot frame and onto the engine's clock (camera.yaml extrinsic, clock_offset); the

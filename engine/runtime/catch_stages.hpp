@@ -143,6 +143,15 @@ class TrackingStage {
   [[nodiscard]] tracking::Tracker& tracker() { return *tracker_; }
   /// camera.yaml's extrinsic and clock offset, applied to every frame.
   [[nodiscard]] const CameraRegistration& registration() const { return registration_; }
+  /// The tracker as the last process() call found it after applying a new request's reset, before
+  /// its frame (a throw log's start, io::ThrowStart); `reset_applied()`: that call did.
+  struct Start {
+    bool turn = false;
+    int stuck_darts = 0;
+    std::array<tracking::StuckDart, tracking::kMaxStuckDarts> stuck{};
+  };
+  [[nodiscard]] bool reset_applied() const { return reset_applied_; }
+  [[nodiscard]] const Start& start() const { return start_; }
   /// Takes over the prepared tracker (observer noise, rotation weight); the one it replaces goes
   /// back into `tuning`. Forgets every track. Real-time safe; call only between throws.
   void apply_tuning(PreparedTuning& tuning);
@@ -154,6 +163,8 @@ class TrackingStage {
   tracking::TrackerOutput out_;
   TrackingMessage msg_;
   std::uint32_t reset_seen_ = 0;
+  bool reset_applied_ = false;
+  Start start_;
 };
 
 /// What one control cycle did (telemetry, logs, tests).

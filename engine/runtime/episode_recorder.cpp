@@ -48,10 +48,11 @@ bool EpisodeRecorder::on_cycle(const ControlRecord& rec, const ControlStage& con
 }
 
 void EpisodeRecorder::on_frame(io::FrameSample& row, std::uint32_t reset_count, double cycle_time,
-                               const TruthSource* truth) {
+                               const TruthSource* truth, const io::ThrowStart* start) {
   if (!open_ || recorder_ == nullptr || !recorder_->recording() || reset_count != reset_count_) {
     return;
   }
+  if (start != nullptr) (void)recorder_->set_throw_start(*start);
   if (truth != nullptr) truth->fill_truth(row);
   (void)recorder_->push(row);
   if ((row.events & tracking::kEventFirstValidPrediction) != 0) {

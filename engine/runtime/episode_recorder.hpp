@@ -63,9 +63,10 @@ class EpisodeRecorder {
                               const TrackingMessage& latest, const TruthSource* truth,
                               const EpisodeSource& source);
   /// A processed frame's row, processed under tracker reset `reset_count`, drained in the cycle
-  /// at `cycle_time`. Real-time safe.
+  /// at `cycle_time`; `start`: the tracker's start, given with the frame that applied the reset
+  /// (TrackingStage::reset_applied), else null. Real-time safe.
   void on_frame(io::FrameSample& row, std::uint32_t reset_count, double cycle_time,
-                const TruthSource* truth);
+                const TruthSource* truth, const io::ThrowStart* start = nullptr);
   /// Closes the open episode at `rec` (nothing if none is open). `outcome` null or not known:
   /// the estimate from the last prediction if an impact was seen. Real-time safe.
   void close(const ControlRecord& rec, const ControlStage& control, const EpisodeOutcome* outcome,

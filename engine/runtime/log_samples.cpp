@@ -7,6 +7,39 @@
 namespace dartcatch::runtime {
 
 static_assert(io::kLogDartMarkers == tracking::kNumDartMarkers);
+static_assert(io::kLogMaxStuckDarts == tracking::kMaxStuckDarts);
+
+void fill_throw_start(bool turn,
+                      const std::array<tracking::StuckDart, tracking::kMaxStuckDarts>& stuck,
+                      int stuck_darts, io::ThrowStart& start) {
+  start.turn = turn ? 1 : 0;
+  start.stuck_darts = static_cast<std::uint8_t>(std::clamp(stuck_darts, 0, io::kLogMaxStuckDarts));
+  for (std::size_t i = 0; i < start.stuck_darts; ++i) {
+    io::LoggedStuckDart& d = start.stuck[i];
+    for (std::size_t m = 0; m < 3; ++m) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        d.markers[3 * m + k] = stuck[i].markers[m][static_cast<Eigen::Index>(k)];
+      }
+    }
+    d.last_seen = stuck[i].last_seen;
+    d.sightings = stuck[i].sightings;
+  }
+}
+
+void restore_throw_start(const io::ThrowStart& start, tracking::Tracker& tracker) {
+  tracker.set_turn(start.turn != 0);
+  std::array<tracking::StuckDart, tracking::kMaxStuckDarts> stuck{};
+  const int n = std::min<int>(start.stuck_darts, tracking::kMaxStuckDarts);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+    const io::LoggedStuckDart& d = start.stuck[i];
+    for (std::size_t m = 0; m < 3; ++m) {
+      stuck[i].markers[m] = Vec3(d.markers[3 * m], d.markers[3 * m + 1], d.markers[3 * m + 2]);
+    }
+    stuck[i].last_seen = d.last_seen;
+    stuck[i].sightings = d.sightings;
+  }
+  tracker.restore_stuck_darts(stuck, n);
+}
 
 void fill_frame_sample(const CameraFrame& frame, const tracking::TrackerOutput& out,
                        io::FrameSample& s) {

@@ -35,6 +35,8 @@ namespace {
 struct ProcessedFrame {
   io::FrameSample sample;
   std::uint32_t reset_count = 0;  ///< TrackingRequest::reset_count it was processed under
+  bool reset_applied = false;     ///< its processing applied that reset: `start` holds the …
+  io::ThrowStart start;           ///< … tracker's start (the throw log's /start)
 };
 
 /// A tracking result with the wall-clock time its frame reached the engine.
@@ -423,7 +425,8 @@ class PacedEngine final : public Engine {
     const bool closing = episodes_->on_cycle(rec, control_, latest_.msg, &truth_, source);
     while (frames_.pop(processed_)) {
       health_.on_frame(processed_.sample);
-      episodes_->on_frame(processed_.sample, processed_.reset_count, rec.time, &truth_);
+      episodes_->on_frame(processed_.sample, processed_.reset_count, rec.time, &truth_,
+                          processed_.reset_applied ? &processed_.start : nullptr);
     }
     const PlayerStatus player = backend_->after_cycle(rec);
     if (player.throw_finished) finish_simulated_throw();
@@ -530,6 +533,11 @@ class PacedEngine final : public Engine {
       tracking_in_.commit();
       runtime::fill_frame_sample(frame_, tracking_.output(), frame_out_.sample);
       frame_out_.reset_count = req.reset_count;
+      frame_out_.reset_applied = tracking_.reset_applied();
+      if (frame_out_.reset_applied) {
+        const TrackingStage::Start& st = tracking_.start();
+        runtime::fill_throw_start(st.turn, st.stuck, st.stuck_darts, frame_out_.start);
+      }
       if (!frames_.push(frame_out_)) frames_dropped_.fetch_add(1, std::memory_order_relaxed);
     }
   }

@@ -1,5 +1,6 @@
 #include "tracking/stuck_darts.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -80,6 +81,15 @@ void StuckDarts::claim(const CameraFrame& frame, const BoardFrame& board, double
     if (t - d.last_seen <= params_.lost_time) darts_[static_cast<std::size_t>(kept++)] = d;
   }
   count_ = kept;
+}
+
+void StuckDarts::restore(const std::array<StuckDart, kMaxStuckDarts>& darts, int count) {
+  count_ = std::clamp(count, 0, kMaxStuckDarts);
+  for (int i = 0; i < count_; ++i) {
+    StuckDart& d = darts_[static_cast<std::size_t>(i)];
+    d = darts[static_cast<std::size_t>(i)];
+    update_pose(d);
+  }
 }
 
 bool StuckDarts::add(const model::DartState& z, const BoardFrame& board, double t) {

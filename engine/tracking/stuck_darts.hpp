@@ -69,6 +69,9 @@ class StuckDarts {
   StuckDarts(const StuckDartParams& params, const model::DartParams& dart);
 
   void reset() { count_ = 0; }
+  /// Replaces the darts by `count` of `darts` (markers, last_seen, sightings; their poses follow
+  /// from the markers): the state a throw log's replay starts from (io::ThrowStart).
+  void restore(const std::array<StuckDart, kMaxStuckDarts>& darts, int count);
 
   /// Claims the stuck darts' markers in `frame` (board seen as `board`, capture time t [s]) into
   /// `claimed`, refines their positions, forgets the darts that were pulled. Real-time safe.

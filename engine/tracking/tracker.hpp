@@ -143,6 +143,10 @@ class Tracker {
   void reset();
   /// Forgets the darts in the board too (a new session). Real-time safe.
   void forget_stuck_darts() { stuck_.reset(); }
+  /// The darts in the board as a throw log's start gives them (StuckDarts::restore).
+  void restore_stuck_darts(const std::array<StuckDart, kMaxStuckDarts>& darts, int count) {
+    stuck_.restore(darts, count);
+  }
 
   [[nodiscard]] const model::DartModel& model() const { return model_; }
   [[nodiscard]] const MarkerAssignment& assignment() const { return assignment_; }

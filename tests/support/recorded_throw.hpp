@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -17,11 +18,12 @@
 
 namespace dartcatch::test {
 
-/// Records throw #1 at `target` with `seed` under the shipped configuration with `overrides`
-/// (`<file>.<key>=<value>`, config::apply_override). Throws std::runtime_error if the recorder
-/// does not finish.
-inline io::ThrowLog record_catch_loop_throw(const model::TargetArea& target, std::uint64_t seed,
-                                            const std::vector<std::string>& overrides = {}) {
+/// Runs `run(loop)` on a fresh loop under the shipped configuration with `overrides`
+/// (`<file>.<key>=<value>`, config::apply_override), recorded, and reads back the logs of
+/// throws #1 … #`throws`. Throws std::runtime_error if the recorder does not finish.
+template <class Run>
+std::vector<io::ThrowLog> record_catch_loop(int throws, const std::vector<std::string>& overrides,
+                                            Run run) {
   namespace fs = std::filesystem;
   const fs::path dir =
       fs::temp_directory_path() /
@@ -38,12 +40,33 @@ inline io::ThrowLog record_catch_loop_throw(const model::TargetArea& target, std
     io::FlightRecorder recorder(rp, {loaded.texts, ""});
     runtime::CatchLoop loop(loaded.config, {});
     loop.set_recorder(&recorder);
-    (void)loop.run_throw(target, seed, 1);
+    run(loop);
     if (!recorder.wait_idle(60.0)) throw std::runtime_error("the flight recorder did not finish");
   }
-  io::ThrowLog log = io::read_throw_log(dir / "throw_0001.h5");
+  std::vector<io::ThrowLog> logs;
+  for (int i = 1; i <= throws; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "throw_%04d.h5", i);
+    logs.push_back(io::read_throw_log(dir / name));
+  }
   fs::remove_all(dir);
-  return log;
+  return logs;
+}
+
+/// Throw #1 at `target` with `seed`.
+inline io::ThrowLog record_catch_loop_throw(const model::TargetArea& target, std::uint64_t seed,
+                                            const std::vector<std::string>& overrides = {}) {
+  return record_catch_loop(1, overrides,
+                           [&](runtime::CatchLoop& loop) { (void)loop.run_throw(target, seed, 1); })
+      .front();
+}
+
+/// A turn of one dart per seed (CatchLoop::run_turn), throws #1 ….
+inline std::vector<io::ThrowLog> record_catch_loop_turn(const model::TargetArea& target,
+                                                        const std::vector<std::uint64_t>& seeds) {
+  return record_catch_loop(static_cast<int>(seeds.size()), {}, [&](runtime::CatchLoop& loop) {
+    (void)loop.run_turn(target, seeds, 1);
+  });
 }
 
 }  // namespace dartcatch::test

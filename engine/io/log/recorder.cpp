@@ -34,11 +34,12 @@ struct Tagged {
 };
 
 struct Marker {
-  enum class Kind : std::uint8_t { kBegin, kEnd };
+  enum class Kind : std::uint8_t { kBegin, kStart, kEnd };
   Kind kind = Kind::kBegin;
   std::uint32_t seq = 0;
   bool has_outcome = false;
   ThrowHeader header;
+  ThrowStart start;
   ThrowOutcome outcome;
   ThrowDrops drops;
 };
@@ -81,6 +82,7 @@ struct FlightRecorder::Impl {
   struct Open {
     std::uint32_t seq = 0;
     ThrowHeader header;
+    std::optional<ThrowStart> start;        // set_throw_start's, written at the close
     std::unique_ptr<ThrowFileWriter> file;  // null: not writable (discard the samples)
     fs::path final_path;
     std::vector<CycleSample> cycle_batch;
@@ -201,6 +203,8 @@ void FlightRecorder::Impl::handle(const Marker& m) {
   if (m.kind == Marker::Kind::kBegin) {
     if (cur) finish(nullptr);  // the previous throw never ended
     open_throw(m);
+  } else if (m.kind == Marker::Kind::kStart) {
+    if (cur && m.seq == cur->seq) cur->start = m.start;
   } else if (cur && m.seq == cur->seq) {
     drain();  // everything pushed before the end marker is visible now
     finish(&m);
@@ -271,7 +275,8 @@ void FlightRecorder::Impl::finish(const Marker* end) {
                                cur->file->event_rows()};
       const fs::path part = cur->file->path();
       const ThrowOutcome* outcome = end != nullptr && end->has_outcome ? &end->outcome : nullptr;
-      if (!cur->file->close(outcome, drops, &error)) {
+      const ThrowStart* start = cur->start ? &*cur->start : nullptr;
+      if (!cur->file->close(outcome, start, drops, &error)) {
         cur->file.reset();
         std::error_code ec;
         fs::remove(part, ec);
@@ -429,6 +434,15 @@ PushStatus FlightRecorder::push(const EventSample& s) {
 
 PushStatus FlightRecorder::push_event(double time, EventKind kind, const char* text) {
   return push(make_event(time, kind, text));
+}
+
+PushStatus FlightRecorder::set_throw_start(const ThrowStart& start) {
+  if (!open_) return PushStatus::kNotRecording;
+  Marker m;
+  m.kind = Marker::Kind::kStart;
+  m.seq = seq_;
+  m.start = start;
+  return push_marker(*impl_, m);
 }
 
 PushStatus FlightRecorder::end_throw(const ThrowOutcome& outcome) {

@@ -161,6 +161,24 @@ struct ThrowHeader {
   std::uint8_t simulated = 0;              ///< 1: simulation (truth fields valid)
 };
 
+/// Darts the tracker held in the board (tracking::StuckDart) [board coordinates, s].
+inline constexpr int kLogMaxStuckDarts = 3;
+struct LoggedStuckDart {
+  std::array<double, 9> markers{};  ///< F, M, B in the seen board's coordinates [m]
+  double last_seen = 0.0;           ///< [s]
+  std::int32_t sightings = 0;       ///< marker sightings averaged so far
+};
+
+/// The tracker as the episode's first frame found it, after the arm's reset (which keeps the
+/// darts in the board): what a replay must start from to run as the engine did (issue 19: a
+/// turn's darts). Written by set_throw_start() (group `/start`; a log without it starts from a
+/// tracker as built, outside a turn).
+struct ThrowStart {
+  std::uint8_t turn = 0;         ///< a turn of several darts was under way (the planner's)
+  std::uint8_t stuck_darts = 0;  ///< ≤ kLogMaxStuckDarts
+  std::array<LoggedStuckDart, kLogMaxStuckDarts> stuck{};
+};
+
 /// Written at end_throw().
 struct ThrowOutcome {
   double end_time = 0.0;        ///< engine time of end_throw [s]
@@ -192,6 +210,7 @@ static_assert(std::is_trivially_copyable_v<FrameSample>);
 static_assert(std::is_trivially_copyable_v<EventSample>);
 static_assert(std::is_trivially_copyable_v<ThrowHeader>);
 static_assert(std::is_trivially_copyable_v<ThrowOutcome>);
+static_assert(std::is_trivially_copyable_v<ThrowStart>);
 
 // ---------------------------------------------------------------------------------------------
 // Recorder
@@ -259,6 +278,9 @@ class FlightRecorder {
   PushStatus push(const FrameSample& s);
   PushStatus push(const EventSample& s);
   PushStatus push_event(double time, EventKind kind, const char* text);
+  /// The tracker's state at the open throw's first frame (ThrowStart); the last one given
+  /// before end_throw is written.
+  PushStatus set_throw_start(const ThrowStart& start);
   PushStatus end_throw(const ThrowOutcome& outcome);
   [[nodiscard]] bool recording() const { return open_; }
 
@@ -303,6 +325,8 @@ struct ThrowLog {
   std::string thrower_profile;  ///< header.thrower_profile as text
   bool has_outcome = false;     ///< false: the throw was closed without end_throw (shutdown)
   ThrowOutcome outcome;
+  bool has_start = false;  ///< false: a log without `/start` (written before it existed)
+  ThrowStart start;
   std::string area_name;  ///< model::to_string(outcome.area)
   ConfigTexts config;
   std::uint64_t cycles_dropped = 0;  ///< during this throw (ring full)

@@ -1,7 +1,9 @@
 // read_throw_log(): the whole file into vectors, checked against the schema (offline).
 
+#include <algorithm>
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 #include <span>
@@ -279,6 +281,49 @@ class Reader {
     return file;
   }
 
+  /// `/start` (ThrowStart): the counts in range, every value finite.
+  void read_start(hid_t f, ThrowLog& log) const {
+    h5::Id g(H5Gopen2(f, "start", H5P_DEFAULT), H5Gclose);
+    if (!g) fail("/start is not a group");
+    const char* w = "/start/";
+    ThrowStart& s = log.start;
+    const std::int32_t turn = i32(g.get(), "turn", w);
+    const std::int32_t n = i32(g.get(), "stuck_darts", w);
+    if ((turn != 0 && turn != 1) || n < 0 || n > kLogMaxStuckDarts) {
+      fail("/start: turn " + std::to_string(turn) + ", stuck_darts " + std::to_string(n) +
+           " (0 or 1, and 0 … " + std::to_string(kLogMaxStuckDarts) + ")");
+    }
+    s.turn = static_cast<std::uint8_t>(turn);
+    s.stuck_darts = static_cast<std::uint8_t>(n);
+    if (n > 0) {
+      std::array<double, 9 * kLogMaxStuckDarts> markers{};
+      std::array<double, kLogMaxStuckDarts> seen{};
+      std::array<std::int32_t, kLogMaxStuckDarts> sightings{};
+      const auto read = [&](const char* name, hssize_t count, hid_t mem, void* into) {
+        h5::Id a = open_attr(g.get(), name, w);
+        expect_points(a.get(), count, name, w);
+        if (H5Aread(a.get(), mem, into) < 0) fail(std::string("cannot read ") + w + name);
+      };
+      read("stuck_markers", 9 * n, H5T_NATIVE_DOUBLE, markers.data());
+      read("stuck_last_seen", n, H5T_NATIVE_DOUBLE, seen.data());
+      read("stuck_sightings", n, H5T_NATIVE_INT32, sightings.data());
+      for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+        LoggedStuckDart& d = s.stuck[i];
+        std::copy_n(markers.begin() + static_cast<std::ptrdiff_t>(9 * i), 9, d.markers.begin());
+        d.last_seen = seen[i];
+        d.sightings = sightings[i];
+        const bool finite =
+            std::isfinite(d.last_seen) && std::all_of(d.markers.begin(), d.markers.end(),
+                                                      [](double v) { return std::isfinite(v); });
+        if (!finite || d.sightings < 1) {
+          fail("/start: stuck dart " + std::to_string(i) +
+               " has a value that is not finite or no sighting");
+        }
+      }
+    }
+    log.has_start = true;
+  }
+
   ThrowLog read() {
     h5::silence_errors();
     h5::Id file = open_file();
@@ -335,6 +380,8 @@ class Reader {
       o.impact_time = f64(g.get(), "impact_time", w);
       o.release_time = f64(g.get(), "release_time", w);
     }
+    // The tracker's start (optional: logs written before it existed have none).
+    if (H5Lexists(f, "start", H5P_DEFAULT) > 0) read_start(f, log);
     {
       h5::Id g(H5Gopen2(f, "config", H5P_DEFAULT), H5Gclose);
       if (!g) fail("missing group /config");

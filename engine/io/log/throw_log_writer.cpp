@@ -1,5 +1,6 @@
 #include "io/log/throw_log_writer.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
@@ -269,7 +270,8 @@ std::uint64_t ThrowFileWriter::cycle_rows() const { return impl_->cycles.rows; }
 std::uint64_t ThrowFileWriter::frame_rows() const { return impl_->frames.rows; }
 std::uint64_t ThrowFileWriter::event_rows() const { return impl_->events.rows; }
 
-bool ThrowFileWriter::close(const ThrowOutcome* o, const ThrowDrops& d, std::string* error) {
+bool ThrowFileWriter::close(const ThrowOutcome* o, const ThrowStart* start, const ThrowDrops& d,
+                            std::string* error) {
   const hid_t f = impl_->file.get();
   bool ok = attr_u64(f, "cycles_dropped", d.cycles) && attr_u64(f, "frames_dropped", d.frames) &&
             attr_u64(f, "events_dropped", d.events) &&
@@ -286,6 +288,27 @@ bool ThrowFileWriter::close(const ThrowOutcome* o, const ThrowDrops& d, std::str
               2) &&
          attr_f64(g.get(), "impact_time", o->impact_time) &&
          attr_f64(g.get(), "release_time", o->release_time);
+  }
+  if (ok && start != nullptr) {
+    const hsize_t n = std::min<hsize_t>(start->stuck_darts, kLogMaxStuckDarts);
+    h5::Id g(H5Gcreate2(f, "start", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    ok = g && attr_i32(g.get(), "turn", start->turn) &&
+         attr_i32(g.get(), "stuck_darts", static_cast<std::int32_t>(n));
+    if (ok && n > 0) {
+      std::array<double, 9 * kLogMaxStuckDarts> markers{};
+      std::array<double, kLogMaxStuckDarts> seen{};
+      std::array<std::int32_t, kLogMaxStuckDarts> sightings{};
+      for (std::size_t i = 0; i < n; ++i) {
+        std::copy(start->stuck[i].markers.begin(), start->stuck[i].markers.end(),
+                  markers.begin() + static_cast<std::ptrdiff_t>(9 * i));
+        seen[i] = start->stuck[i].last_seen;
+        sightings[i] = start->stuck[i].sightings;
+      }
+      ok = attr(g.get(), "stuck_markers", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, markers.data(),
+                9 * n) &&
+           attr(g.get(), "stuck_last_seen", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, seen.data(), n) &&
+           attr(g.get(), "stuck_sightings", H5T_NATIVE_INT32, H5T_STD_I32LE, sightings.data(), n);
+    }
   }
   if (ok) {
     const std::int32_t one = 1;
@@ -326,7 +349,8 @@ void write_throw_log(const std::filesystem::path& path, const ThrowLog& log,
   const ThrowDrops drops{log.cycles_dropped, log.frames_dropped, log.events_dropped};
   if (!w.open(path, params, log.header, ctx, &error) || !w.append_cycles(log.cycles, &error) ||
       !w.append_frames(log.frames, &error) || !w.append_events(log.events, &error) ||
-      !w.close(log.has_outcome ? &log.outcome : nullptr, drops, &error)) {
+      !w.close(log.has_outcome ? &log.outcome : nullptr, log.has_start ? &log.start : nullptr,
+               drops, &error)) {
     throw LogError(error);
   }
 }

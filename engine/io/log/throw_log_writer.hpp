@@ -44,8 +44,10 @@ class ThrowFileWriter {
   bool append_cycles(std::span<const CycleSample> rows, std::string* error);
   bool append_frames(std::span<const FrameSample> rows, std::string* error);
   bool append_events(std::span<const EventSample> rows, std::string* error);
-  /// Writes the outcome (if any), the drop counters and `complete = 1`, then closes the file.
-  bool close(const ThrowOutcome* outcome, const ThrowDrops& drops, std::string* error);
+  /// Writes the outcome and the tracker's start (each if any), the drop counters and
+  /// `complete = 1`, then closes the file.
+  bool close(const ThrowOutcome* outcome, const ThrowStart* start, const ThrowDrops& drops,
+             std::string* error);
   /// Closes without marking the file complete, ignoring errors.
   void abandon();
 

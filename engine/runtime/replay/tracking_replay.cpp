@@ -67,6 +67,8 @@ ReplayResult replay_tracking(const ThrowLog& log, const config::Config& config, 
   // As the tracking stage ran it; its board prior (the set-point, when no fit is recent) is the
   // home pose an episode starts at.
   const std::unique_ptr<tracking::Tracker> tracker = runtime::make_tracker(config);
+  // A turn's dart: the planner's turn and the darts in the board as the episode found them.
+  if (log.has_start) runtime::restore_throw_start(log.start, *tracker);
   ReplayResult r;
   r.lead_time = lead_time;
   r.frames.reserve(log.frames.size());

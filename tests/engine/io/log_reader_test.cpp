@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <cmath>
 #include <fstream>
 #include <random>
 
@@ -118,6 +119,52 @@ struct Tamper {
   }
   ~Tamper() { H5Fclose(file); }
 };
+
+// A turn's tracker start (/start, issue 19): read as written; a log without it has none; a count
+// beyond three darts or a value that is not finite is refused naming it.
+TEST(ThrowLogReader, TheTrackersStartRoundTripsAndIsChecked) {
+  test_log::TempDir dir("reader_start");
+  ThrowLog log = test_log::make_log(33, 200);
+  EXPECT_FALSE(log.has_start);
+  const fs::path none = dir.path / "throw_0001.h5", two = dir.path / "throw_0002.h5";
+  write_throw_log(none, log, test_log::recorder_params(dir.path));
+  EXPECT_FALSE(read_throw_log(none).has_start);  // written before /start existed: none
+  log.has_start = true;
+  log.start.turn = 1;
+  log.start.stuck_darts = 2;
+  for (std::size_t i = 0; i < 2; ++i) {
+    for (std::size_t m = 0; m < 9; ++m) log.start.stuck[i].markers[m] = 0.01 * double(i * 9 + m);
+    log.start.stuck[i].last_seen = 2.5 + double(i);
+    log.start.stuck[i].sightings = 40 + int(i);
+  }
+  write_throw_log(two, log, test_log::recorder_params(dir.path));
+  const ThrowLog back = read_throw_log(two);
+  ASSERT_TRUE(back.has_start);
+  EXPECT_EQ(back.start.turn, 1);
+  ASSERT_EQ(back.start.stuck_darts, 2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(back.start.stuck[i].markers, log.start.stuck[i].markers) << i;
+    EXPECT_EQ(back.start.stuck[i].last_seen, log.start.stuck[i].last_seen) << i;
+    EXPECT_EQ(back.start.stuck[i].sightings, log.start.stuck[i].sightings) << i;
+  }
+  {
+    Tamper t(two);
+    const hid_t g = H5Gopen2(t.file, "start", H5P_DEFAULT);
+    const hid_t a = H5Aopen(g, "stuck_darts", H5P_DEFAULT);
+    const std::int32_t five = 5;
+    ASSERT_GE(H5Awrite(a, H5T_NATIVE_INT32, &five), 0);
+    H5Aclose(a);
+    H5Gclose(g);
+  }
+  std::string msg = refusal(two);
+  EXPECT_NE(msg.find("throw_0002.h5: /start: turn 1, stuck_darts 5"), std::string::npos) << msg;
+  log.start.stuck[1].markers[4] = std::nan("");
+  fs::remove(two);
+  write_throw_log(two, log, test_log::recorder_params(dir.path));
+  msg = refusal(two);
+  EXPECT_NE(msg.find("/start: stuck dart 1 has a value that is not finite"), std::string::npos)
+      << msg;
+}
 
 TEST(ThrowLogReader, RefusesAnotherSchemaVersion) {
   LogFile f;

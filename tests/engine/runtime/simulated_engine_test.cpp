@@ -79,8 +79,13 @@ TEST(SimulatedEngine, ArmThrowAndCatch) {
 // Issue 19 item 3: the darts of a turn stay in the board — the tracker holds them, the player
 // pulls them 1 s after the turn's last dart, or at once on pull_darts().
 TEST(SimulatedEngine, TheDartsOfATurnStayInTheBoardUntilThePlayerPullsThem) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("dartcatch_engine_turn_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
   SimulatedEngineOptions o = quiet_options();
   o.darts_per_turn = 2;
+  o.log_folder = dir.string();
+  o.config_texts = config::load_config_with_texts().texts;
   auto e = make_simulated_engine(test_config(), o);
   e->start();
   ASSERT_TRUE(wait_for(
@@ -131,6 +136,23 @@ TEST(SimulatedEngine, TheDartsOfATurnStayInTheBoardUntilThePlayerPullsThem) {
   EXPECT_TRUE(wait_for(
       *e, [](const Snapshot& x) { return !x.true_dart_visible && x.stuck_darts == 0; }, 30.0));
   e->stop();
+  e.reset();  // flushes the recorder
+
+  // Each armed episode's log starts where the tracking thread's tracker did — in a turn, the
+  // darts before it in the board — and replays bit for bit.
+  int with_a_dart_in_the_board = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".h5") continue;
+    const io::ThrowLog log = io::read_throw_log(entry.path());
+    ASSERT_TRUE(log.has_start) << entry.path();
+    EXPECT_EQ(log.start.turn, 1) << entry.path();
+    if (log.start.stuck_darts > 0) ++with_a_dart_in_the_board;
+    const config::Config logged = config::load_config_from_texts(log.config, "log: ");
+    const replay::ReplayResult r = replay::replay_tracking(log, logged, 0.150);
+    EXPECT_TRUE(r.identical) << entry.path() << ": " << r.first_difference;
+  }
+  EXPECT_GE(with_a_dart_in_the_board, 1) << "the second dart's episode";
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SimulatedEngine, TuningIsValidatedAndWaitsForASafeState) {

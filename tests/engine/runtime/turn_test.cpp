@@ -7,9 +7,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "config/config.hpp"
 #include "runtime/catch_loop.hpp"
+#include "runtime/replay/tracking_replay.hpp"
 #include "runtime/sim_world.hpp"
 #include "sim/rigid_plant.hpp"
+#include "support/recorded_throw.hpp"
 #include "support/test_config.hpp"
 
 namespace dartcatch::runtime {
@@ -110,6 +113,28 @@ TEST(CatchLoopTurn, ThreeDartsStayInTheBoardUntilTheTurnIsOver) {
   // third is still a static track when its hold ends, stuck_darts.settle_time).
   EXPECT_NEAR(loop.control().controller().payload(), 2 * test::shipped_config().dart.body.mass,
               1e-12);
+}
+
+// A turn's throw logs start where the engine's tracker started (the planner's turn, the darts
+// already in the board: /start), so each dart's log replays bit for bit — without them the
+// first dart's set-points differed by 14 mm (the turn's edge) and the later darts' from their
+// first frame (a stuck dart's markers taken for no dart's).
+TEST(CatchLoopTurn, EachDartsLogReplaysBitForBit) {
+  const std::vector<io::ThrowLog> logs = test::record_catch_loop_turn(kT20, {101, 102, 103});
+  ASSERT_EQ(logs.size(), 3u);
+  for (std::size_t k = 0; k < logs.size(); ++k) {
+    const io::ThrowLog& log = logs[k];
+    ASSERT_TRUE(log.has_start) << k;
+    EXPECT_EQ(log.start.turn, 1) << k;
+    // The darts before it that the tracker held as darts in the board at the arm (the last
+    // one may still be a static track then: it becomes a stuck dart at this throw's detection).
+    EXPECT_LE(log.start.stuck_darts, k) << k;
+    EXPECT_GE(log.start.stuck_darts, k == 0 ? 0 : 1) << k;
+    const config::Config c = config::load_config_from_texts(log.config);
+    const replay::ReplayResult r = replay::replay_tracking(log, c, c.recorder.replay_lead_time);
+    EXPECT_TRUE(r.identical) << "dart " << k << ": " << r.first_difference;
+    EXPECT_EQ(r.max_set_point_difference, 0.0) << k;
+  }
 }
 
 }  // namespace
