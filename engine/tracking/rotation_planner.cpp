@@ -60,6 +60,12 @@ RotationPlannerParams parse_rotation_planner_params(const ConfigNode& node) {
   p.k_phi = node.number("k_phi", 0.0, 1.0, "1");
   p.r_min = node.number("r_min", 0.0, 0.5, "m");
   p.phi_max = node.number("phi_max", 0.0, 3.2, "rad");
+  p.phi_reach = node.has("phi_reach") ? node.number("phi_reach", 0.0, 3.2, "rad") : p.phi_max;
+  if (p.phi_reach < p.phi_max) {
+    throw node.error("phi_reach", std::to_string(p.phi_reach) + " rad is below phi_max (" +
+                                      std::to_string(p.phi_max) +
+                                      " rad): the reach extends the rotation, it cannot narrow it");
+  }
   p.radius_margin = node.number("radius_margin", 0.0, 0.1, "m");
   // Optional: configurations (and throw logs) from before the seen impact have none.
   p.aim_offset =
@@ -84,6 +90,8 @@ const char* to_string(PlanStatus s) {
       return "translation clipped (target missed)";
     case PlanStatus::kInvalidInput:
       return "invalid input";
+    case PlanStatus::kRotationExtended:
+      return "rotation beyond phi_max to reach (target still hit)";
   }
   return "?";
 }
@@ -95,7 +103,29 @@ RotationPlanner::RotationPlanner(const RotationPlannerParams& params,
       board_(board),
       workspace_radius_(std::max(0.0, robot.workspace_radius - params.radius_margin)),
       workspace_phi_(std::min(robot.workspace_phi, params.phi_max)),
+      reach_phi_(std::max(workspace_phi_, std::min(robot.workspace_phi, params.phi_reach))),
       body_(body) {}
+
+void RotationPlanner::reach(const Vec2& rp, const model::TargetPoint& t, double& phi_set,
+                            Vec2& r_set, PlanStatus& status) const {
+  // ‖r_set(φ)‖² = ‖r̂_p‖² + r_t² − 2 ‖r̂_p‖ r_t cos(φ + φ_t − φ_i) (Eq. 6.50), φ_i the impact's
+  // polar angle: shortest at φ* = φ_i − φ_t, within the radius R for |φ − φ*| ≤ Δ,
+  // cos Δ = (‖r̂_p‖² + r_t² − R²) / (2 ‖r̂_p‖ r_t). Of that interval, the φ nearest φ_set
+  // (a hair inside R), limited to ±reach_phi_.
+  const double d = rp.norm();
+  if (d <= 0.0) return;
+  const double R = workspace_radius_ * (1.0 - 1e-9);
+  const double star = std::remainder(std::atan2(-rp.x(), rp.y()) - t.phi, 2.0 * std::numbers::pi);
+  const double c = (d * d + t.r * t.r - R * R) / (2.0 * d * t.r);
+  const double half = c >= 1.0 ? 0.0 : std::acos(std::max(-1.0, c));
+  const double off = std::remainder(phi_set - star, 2.0 * std::numbers::pi);
+  const double phi = std::clamp(star + std::clamp(off, -half, half), -reach_phi_, reach_phi_);
+  const Vec2 r = rp - t.r * direction(phi + t.phi);
+  if (r.norm() >= r_set.norm()) return;  // no nearer than the plan within phi_max
+  phi_set = phi;
+  r_set = r;
+  status = PlanStatus::kRotationExtended;
+}
 
 double RotationPlanner::gap_at(const PlanInput& in, const Vec3& axis, const Vec3& velocity,
                                const Vec2& b, double phi) const {
@@ -213,6 +243,9 @@ PlanStatus RotationPlanner::plan(const PlanInput& in, PlanOutput& out) {
   }
   // Eq. 6.50
   Vec2 r_set = rp - t.r * direction(phi_set + t.phi);
+  if (r_set.norm() > workspace_radius_ && reach_phi_ > workspace_phi_ && t.r > 0.0) {
+    reach(rp, t, phi_set, r_set, status);
+  }
   const double norm = r_set.norm();
   if (norm > workspace_radius_) {
     r_set *= workspace_radius_ / norm;

@@ -20,8 +20,12 @@
 // Workspace: x_set is never sent out of range. If |φ_set| > phi_max (rotation.phi_max, at most
 // robot.yaml's workspace.phi_max) it is clipped and r_set is
 // recomputed with the clipped angle (Eq. 6.50), so the target still lands on the impact point if
-// that translation is reachable (status kRotationClipped). If ‖r_set‖ > radius, r_set is scaled
-// back onto the workspace circle and the target will miss (status kTranslationClipped).
+// that translation is reachable (status kRotationClipped). If ‖r_set‖ is then beyond the radius,
+// the board turns further, up to phi_reach, by as little as brings r_set inside (Eq. 6.50: turning
+// the target point towards the impact's polar angle shortens r_set; status kRotationExtended:
+// still exact) — the target point of a double swung towards a far impact instead of a certain
+// miss. If no rotation up to phi_reach reaches, r_set is scaled back onto the workspace circle
+// at the rotation that comes nearest and the target will miss (status kTranslationClipped).
 //
 // Darts in the board (issue 19): with stuck darts given (PlanInput::stuck, board coordinates,
 // stuck_darts.hpp) the target point is no longer the area's centroid. The planner searches a grid
@@ -64,9 +68,12 @@ struct RotationPlannerParams {
   double k_phi;  ///< K_φ ∈ [0, 1] (Eq. 6.49a): 0.5
   double r_min;  ///< [m] below this impact radius φ_p is held (Eq. 6.49b)
   /// [rad] largest |φ_set| planned for a catch (the smaller of this and robot.yaml's
-  /// workspace.phi_max): the wrench-feasible workspace was verified for |φ| ≤ 30°, and beyond
-  /// that the elastic cables go slack at the accelerations of a catch.
+  /// workspace.phi_max): 30°, the rotations every catch was measured with.
   double phi_max;
+  /// [rad] … and for a catch whose translation would leave the workspace at phi_max: the board
+  /// turns up to this far (≥ phi_max; robot.yaml's workspace.phi_max at most) to reach it.
+  /// Optional in the file, default phi_max (configurations and logs from before it: no reach).
+  double phi_reach = 0.0;
   /// [m] set-points stay this far inside robot.yaml's workspace radius, so that the trajectory
   /// generator's overshoot after a large jump (≤ 2.4 mm, docs/trajectory-generator.md) never
   /// carries the set-point out of the workspace (the controller would stop the robot).
@@ -86,6 +93,7 @@ enum class PlanStatus : std::uint8_t {
   kRotationClipped,     ///< |φ_set| clipped to phi_max, translation adapted: still exact
   kTranslationClipped,  ///< ‖r_set‖ clipped to the workspace radius: the target will be missed
   kInvalidInput,        ///< non-finite impact or not one of the 82 target areas: x_set unchanged
+  kRotationExtended,  ///< φ_set turned past Eq. 6.49a's (≤ phi_reach) to reach the impact: exact
 };
 
 [[nodiscard]] const char* to_string(PlanStatus s);
@@ -155,6 +163,7 @@ class RotationPlanner {
   model::Dartboard board_;
   double workspace_radius_;
   double workspace_phi_;
+  double reach_phi_;  ///< min(robot workspace.phi_max, phi_reach), ≥ workspace_phi_
   model::DartBody body_;
   double phi_p_ = 0.0;
   bool turn_ = false;
@@ -173,6 +182,10 @@ class RotationPlanner {
   /// The search around stuck darts (header comment); `phi_nominal` is Eq. 6.49a's φ_set.
   [[nodiscard]] Choice choose(const PlanInput& in, const Vec3& axis, const Vec3& velocity,
                               double phi_nominal, bool use_last) const;
+  /// r_set beyond the workspace radius: turns φ_set (up to ±reach_phi_) by as little as brings
+  /// it inside, or as near as it comes (kRotationExtended). Real-time safe.
+  void reach(const Vec2& rp, const model::TargetPoint& t, double& phi_set, Vec2& r_set,
+             PlanStatus& status) const;
   [[nodiscard]] double gap_at(const PlanInput& in, const Vec3& axis, const Vec3& velocity,
                               const Vec2& b, double phi) const;
 };

@@ -13,7 +13,9 @@ rotation:
   k_phi: 0.5                # K_φ [1] ∈ [0, 1] (Table A.3, Eq. 6.49a): 0 pure translation, 1 full turn
   r_min: 0.02               # r_min [m] (Eq. 6.49b): nearer the centre φ_p is held (proposed)
   phi_max: 0.52             # largest |φ_set| of a catch [rad] (≤ robot.yaml workspace.phi_max): the
-                            # verified wrench-feasible range |φ| ≤ 30°; beyond it cables go slack
+                            # rotations every catch was measured with (30°)
+  phi_reach: 1.05           # … and of a catch the workspace cannot reach within phi_max [rad] (≥ phi_max;
+                            # optional, default phi_max): the board turns up to 60° instead of missing
   radius_margin: 0.005      # set-points stay this far inside robot.yaml's workspace radius [m], so
                             # the OTG's overshoot (≤ 2.4 mm) never leaves the workspace
   aim_offset: [0.0, 0.0]    # added to the target point, board coordinates [m] (|·| ≤ 0.01; optional):

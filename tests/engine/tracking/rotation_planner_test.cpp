@@ -222,6 +222,63 @@ TEST(RotationPlanner, ShippedCatchLimits) {
               c.robot.workspace_radius - c.rotation.radius_margin, 1e-15);
 }
 
+// A double far from a far impact: within phi_max the board would have to leave the workspace (the
+// D20 misses of `simulate --target D20`: x_set clipped, the target 7–9 mm short); turned further,
+// by as little as reaches, the target point swings towards the impact and is hit exactly.
+TEST(RotationPlanner, AFarImpactIsReachedByTurningFurtherUpToPhiReach) {
+  const config::Config& c = test::shipped_config();
+  ASSERT_GT(c.rotation.phi_reach, c.rotation.phi_max);
+  const RotationPlanner shipped(c.rotation, c.board, c.robot);
+  RotationPlannerParams no_reach_params = c.rotation;
+  no_reach_params.phi_reach = no_reach_params.phi_max;
+  const RotationPlanner no_reach(no_reach_params, c.board, c.robot);
+  const double radius = c.robot.workspace_radius - c.rotation.radius_margin;
+  const TargetArea d20{Ring::kDouble, 20};  // 12 o'clock, 0.166 m out
+  PlanOutput out;
+  // Low and to the side: within ±30° the board centre would sit 0.30 m out.
+  const Vec2 rp(0.14, -0.15);
+  RotationPlanner a = no_reach;
+  ASSERT_EQ(a.plan({rp, d20}, out), PlanStatus::kTranslationClipped);
+  const Vec2 missed = board_to_world(out.new_set_point, a.board().target_position(d20));
+  EXPECT_GT((missed - rp).norm(), 1e-3);  // today's miss
+  RotationPlanner b = shipped;
+  ASSERT_EQ(b.plan({rp, d20}, out), PlanStatus::kRotationExtended);
+  EXPECT_GT(std::abs(out.new_set_point[2]), c.rotation.phi_max);
+  EXPECT_LE(std::abs(out.new_set_point[2]), c.rotation.phi_reach);
+  EXPECT_LE(out.new_set_point.head<2>().norm(), radius);
+  EXPECT_NEAR(out.new_set_point.head<2>().norm(), radius, 1e-6);  // as little as reaches
+  EXPECT_LT((board_to_world(out.new_set_point, b.board().target_position(d20)) - rp).norm(), 1e-12);
+  // Beyond any rotation: the nearest one, clipped onto the circle and said so.
+  ASSERT_EQ(b.plan({Vec2(0.0, -0.55), d20}, out), PlanStatus::kTranslationClipped);
+  EXPECT_NEAR(out.new_set_point.head<2>().norm(), radius, 1e-12);
+  EXPECT_LE(std::abs(out.new_set_point[2]), c.rotation.phi_reach + 1e-15);
+  // Random requests: every reach plan is exact and inside both limits; whatever is reachable
+  // without it plans as without it.
+  std::mt19937 rng(7);
+  const auto areas = model::all_target_areas();
+  int extended = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const PlanInput in{random_impact(rng, 0.45), areas[static_cast<std::size_t>(trial) % 82]};
+    RotationPlanner with = shipped, without = no_reach;
+    PlanOutput o1, o2;
+    const PlanStatus s1 = with.plan(in, o1), s2 = without.plan(in, o2);
+    ASSERT_LE(o1.new_set_point.head<2>().norm(), radius * (1 + 1e-15));
+    ASSERT_LE(std::abs(o1.new_set_point[2]), c.rotation.phi_reach + 1e-15);
+    if (s2 != PlanStatus::kTranslationClipped) {
+      ASSERT_EQ(s1, s2) << trial;
+      ASSERT_EQ(o1.new_set_point, o2.new_set_point) << trial;
+    } else if (s1 == PlanStatus::kRotationExtended) {
+      ++extended;
+      ASSERT_LT((board_to_world(o1.new_set_point, with.board().target_position(in.target)) -
+                 in.predicted_impact)
+                    .norm(),
+                1e-12)
+          << trial;
+    }
+  }
+  EXPECT_GT(extended, 50);
+}
+
 TEST(RotationPlanner, InvalidInputLeavesTheSetPointUnchanged) {
   RotationPlanner pl = planner(0.5);
   PlanOutput out;
@@ -248,6 +305,20 @@ TEST(RotationPlanner, ConfigRangeIsChecked) {
   EXPECT_THROW(parse_rotation_planner_params(
                    ConfigNode::from_string("{k_phi: 0.5, rmin: 0.02}", "prediction.yaml")),
                ConfigError);
+  // phi_reach is optional (default: phi_max, no reach) and may not be below phi_max.
+  const std::string base =
+      "k_phi: 0.5, r_min: 0.02, phi_max: 0.5, radius_margin: 0.005, clearance: {margin: 0.004, "
+      "edge_margin: 0.002, arrival_pitch: 0.35, rotation_cost: 0.1}";
+  EXPECT_EQ(
+      parse_rotation_planner_params(ConfigNode::from_string("{" + base + "}", "p.yaml")).phi_reach,
+      0.5);
+  try {
+    (void)parse_rotation_planner_params(
+        ConfigNode::from_string("{" + base + ", phi_reach: 0.4}", "prediction.yaml"));
+    ADD_FAILURE() << "phi_reach below phi_max accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("phi_reach"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RotationPlanner, AimOffsetMovesThePointPutOntoTheImpact) {
