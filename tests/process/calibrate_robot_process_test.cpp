@@ -209,6 +209,17 @@ TEST(CliCalibrateRobot, ALostWatchdogIsRecoveredAnOverTorqueStopsTheStep) {
   EXPECT_FALSE(std::filesystem::exists(dir.path / "latency" / "overlay.yaml"));
   sim.write_line("quit");
   EXPECT_EQ(sim.wait(0, 10.0), 0);
+  // The stopped step left nothing energised: dartcatch-sim's closing report of its six axes
+  // ("axis N: STATE, fault F, torque T N·m") has no drive enabled and no torque.
+  const std::string out = sim.read_until("axis 6:", 1.0);
+  for (int i = 1; i <= 6; ++i) {
+    const std::string tag = "axis " + std::to_string(i) + ": ";
+    const std::size_t at = out.rfind(tag);
+    ASSERT_NE(at, std::string::npos) << out;
+    const std::string line = out.substr(at, out.find('\n', at) - at);
+    EXPECT_EQ(line.find("operation enabled"), std::string::npos) << line;
+    EXPECT_NE(line.find("torque 0.000 N"), std::string::npos) << line;
+  }
 }
 
 TEST(CliCalibrateRobot, ARobotsEndpointsAndASimulatedWorldAreExclusive) {
