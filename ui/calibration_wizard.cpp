@@ -430,7 +430,8 @@ CalibrationWizard::CalibrationWizard(CalibrationWizardOptions options, QWidget* 
          "STEP --world W`); with a robot's camera server or drive peer they move that robot "
          "(`calibrate STEP --camera C --drives D`: dartcatch-sim, or Motive and a drive "
          "gateway; the window's engine lets go of it first). The dart step fits the flights of "
-         "a folder of throw logs if one is named — on a robot it needs them."),
+         "a folder of throw logs if one is named — on a robot it needs them — with the dart's "
+         "centre of gravity as balanced on a knife edge, if given (the cameras cannot see it)."),
       intro);
   note->setWordWrap(true);
   form->addRow(note);
