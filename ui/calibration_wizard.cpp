@@ -397,26 +397,29 @@ CalibrationWizard::CalibrationWizard(CalibrationWizardOptions options, QWidget* 
   seed_->setRange(1, 1000000);
   seed_->setValue(options_.seed);
   form->addRow(tr("Seed"), seed_);
-  camera_ = new QLineEdit(options_.robot_camera, intro);
-  camera_->setObjectName("calibration_camera");
-  camera_->setPlaceholderText(tr("simulated (e.g. 127.0.0.1:1510 for a robot)"));
-  form->addRow(tr("Robot: camera server"), camera_);
-  drives_ = new QLineEdit(options_.robot_drives, intro);
-  drives_->setObjectName("calibration_drives");
-  drives_->setPlaceholderText(tr("simulated (e.g. 127.0.0.1:3402 for a robot)"));
-  form->addRow(tr("Robot: drive peer"), drives_);
-  logs_ = new QLineEdit(options_.dart_logs, intro);
-  logs_->setObjectName("calibration_logs");
-  logs_->setPlaceholderText(tr("simulated flights (a robot: the folder of its throw logs)"));
-  form->addRow(tr("Dart: throw logs"), logs_);
-  centre_of_gravity_ = new QLineEdit(options_.dart_centre_of_gravity_mm, intro);
-  centre_of_gravity_->setObjectName("calibration_centre_of_gravity");
-  centre_of_gravity_->setPlaceholderText(tr("dart.yaml's (the balance point behind marker F)"));
+  // A text field of the first page: its object name (the UI tests find it), what empty means.
+  const auto field = [&](const QString& text, const char* name, const QString& empty,
+                         const QString& label) {
+    auto* e = new QLineEdit(text, intro);
+    e->setObjectName(name);
+    e->setPlaceholderText(empty);
+    form->addRow(label, e);
+    return e;
+  };
+  camera_ = field(options_.robot_camera, "calibration_camera",
+                  tr("simulated (e.g. 127.0.0.1:1510 for a robot)"), tr("Robot: camera server"));
+  drives_ = field(options_.robot_drives, "calibration_drives",
+                  tr("simulated (e.g. 127.0.0.1:3402 for a robot)"), tr("Robot: drive peer"));
+  logs_ = field(options_.dart_logs, "calibration_logs",
+                tr("simulated flights (a robot: the folder of its throw logs)"),
+                tr("Dart: throw logs"));
+  centre_of_gravity_ = field(options_.dart_centre_of_gravity_mm, "calibration_centre_of_gravity",
+                             tr("dart.yaml's (the balance point behind marker F)"),
+                             tr("Dart: centre of gravity [mm]"));
   centre_of_gravity_->setToolTip(
       tr("l_D: from the front marker F back to the point where the dart balances on a knife "
          "edge. The cameras cannot see it, and 1 mm of it moves the lift constant by about "
          "10 %."));
-  form->addRow(tr("Dart: centre of gravity [mm]"), centre_of_gravity_);
   // A robot's endpoints make the world and the seed meaningless: shown, but not editable.
   const auto where = [this] {
     world_->setEnabled(!onRobot());

@@ -185,10 +185,10 @@ void ControlStage::choose_shaping(CatchState s, const SupervisorOutput& so,
 void ControlStage::reset(const cia402::TxArray& tx, CatchState state, bool fresh) {
   master_ = DriveMaster(master_counts_);
   master_.feedback(tx);
-  // Homing: at home, or where the encoders' reference at home puts the board (runtime.yaml).
-  const Pose at = chain_.home(home_, homing_, master_.motor_angle());
+  rec_ = ControlRecord{};
+  rec_.state = state;
   homed_ = fresh;
-  rest_at(at);
+  home_on_encoders();
   supervisor_.force_state(state);
   ++request_.reset_count;
   last_frames_ = 0;
@@ -200,8 +200,12 @@ void ControlStage::reset(const cia402::TxArray& tx, CatchState state, bool fresh
   payload_darts_ = 0;
   chain_.controller().set_payload(0.0);
   last_state_ = state;
-  rec_ = ControlRecord{};
-  rec_.state = state;
+}
+
+void ControlStage::home_on_encoders() {
+  // Homing: at home, or where the encoders' reference at home puts the board (runtime.yaml).
+  const Pose at = chain_.home(home_, homing_, master_.motor_angle());
+  rest_at(at);
   rec_.control.pose = at;
   rec_.otg.position = rec_.shaped.position = at;
 }
@@ -232,10 +236,7 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
     cycles_without_drive_data_ = 0;
     if (!homed_) {  // the drives' first answer: the homing reads their encoders now
       homed_ = true;
-      const Pose at = chain_.home(home_, homing_, master_.motor_angle());
-      rest_at(at);
-      rec_.control.pose = at;
-      rec_.otg.position = rec_.shaped.position = at;
+      home_on_encoders();
     }
   } else {
     ++cycles_without_drive_data_;

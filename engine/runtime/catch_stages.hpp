@@ -230,6 +230,9 @@ class ControlStage {
   void apply_tuning(PreparedTuning& tuning);
 
  private:
+  /// Homing on the encoders read last (MotionChain::home), everything at rest where the board
+  /// stands (the record's poses too).
+  void home_on_encoders();
   void rest_at(const Pose& pose);
   /// The deadline of a catch (shaper.yaml deadline_margin): at the first set-point of a catch,
   /// whether the shaped move can end deadline_margin before the predicted impact; if not, this

@@ -83,9 +83,8 @@ Json run_step(const std::filesystem::path& dir, const std::string& endpoints,
 TEST(CliCalibrateRobot, EveryRobotStepOverTheSocketsOfDartcatchSim) {
   if (kSanitized) GTEST_SKIP() << "needs real-time speed in both processes";
   const test_log::TempDir dir("cli_calibrate_robot");
-  test::Child sim({"--pace", "realtime", "--drive-port", "0", "--engine-port", "0", "--natnet-port",
-                   "0", "--throw-every", "0", "--world", "typical_lab", "--seed", "2", "--duration",
-                   "300"});
+  test::Child sim(test::realtime_sim_args(
+      {"--throw-every", "0", "--world", "typical_lab", "--seed", "2", "--duration", "300"}));
   ASSERT_TRUE(sim.started());
   const test::SimPorts ports = test::read_ports(sim);
   ASSERT_TRUE(ports.ok()) << ports.banner;
@@ -165,9 +164,8 @@ TEST(CliCalibrateRobot, EveryRobotStepOverTheSocketsOfDartcatchSim) {
 TEST(CliCalibrateRobot, ALostWatchdogIsRecoveredAnOverTorqueStopsTheStep) {
   if (kSanitized) GTEST_SKIP() << "needs real-time speed in both processes";
   const test_log::TempDir dir("cli_calibrate_robot");
-  test::Child sim({"--pace", "realtime", "--drive-port", "0", "--engine-port", "0", "--natnet-port",
-                   "0", "--throw-every", "0", "--world", "typical_lab", "--seed", "3", "--duration",
-                   "300", "--stdin"});
+  test::Child sim(test::realtime_sim_args({"--throw-every", "0", "--world", "typical_lab", "--seed",
+                                           "3", "--duration", "300", "--stdin"}));
   ASSERT_TRUE(sim.started());
   const test::SimPorts ports = test::read_ports(sim);
   ASSERT_TRUE(ports.ok()) << ports.banner;

@@ -15,6 +15,15 @@
 
 namespace dartcatch::test {
 
+/// dartcatch-sim's arguments for a test beside others: paced in real time, every port ephemeral
+/// (the banner names them: read_ports), then `rest`.
+inline std::vector<std::string> realtime_sim_args(const std::vector<std::string>& rest) {
+  std::vector<std::string> a = {"--pace",        "realtime", "--drive-port",  "0",
+                                "--engine-port", "0",        "--natnet-port", "0"};
+  a.insert(a.end(), rest.begin(), rest.end());
+  return a;
+}
+
 /// A child process with its stdin and (merged) stdout/stderr on pipes.
 class Child {
  public:

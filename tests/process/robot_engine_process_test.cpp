@@ -50,9 +50,8 @@ TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
   // A catch needs both processes in real time: under ThreadSanitizer the camera watchdog trips
   // on every try (seen twice in a fresh-clone TSan stage); the release stage runs it.
   if (kSanitized) GTEST_SKIP() << "needs real-time speed in both processes";
-  test::Child sim({"--pace", "realtime", "--drive-port", "0", "--engine-port", "0", "--natnet-port",
-                   "0", "--throw-every", "4", "--target", "T20", "--seed", "3", "--duration",
-                   "120"});
+  test::Child sim(test::realtime_sim_args(
+      {"--throw-every", "4", "--target", "T20", "--seed", "3", "--duration", "120"}));
   ASSERT_TRUE(sim.started());
   const test::SimPorts ports = test::read_ports(sim);
   ASSERT_TRUE(ports.ok()) << ports.banner;
@@ -114,8 +113,8 @@ TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
 /// dartcatch-sim with no throws, and the robot engine on it, enabled and ready (faults of a
 /// loaded machine on the way reset as an operator would, and printed).
 struct RobotOnSim {
-  test::Child sim{{"--pace", "realtime", "--drive-port", "0", "--engine-port", "0", "--natnet-port",
-                   "0", "--throw-every", "0", "--seed", "4", "--duration", "120"}};
+  test::Child sim{
+      test::realtime_sim_args({"--throw-every", "0", "--seed", "4", "--duration", "120"})};
   std::unique_ptr<runtime::Engine> engine;
 
   bool start() {
