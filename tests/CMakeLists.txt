@@ -96,7 +96,11 @@ if(DARTCATCH_BUILD_TESTS)
       # Two processes exchanging data every 125 µs in real time: one such test at a time (with
       # the GUI tests' own run against dartcatch-sim), or on a 2-core machine they starve each
       # other — a simulator that falls behind real time slips its camera clock.
-      gtest_discover_tests(test_process DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "app;process"
+      # One label only: gtest_discover_tests flattens a list, and "app;process" had turned
+      # RESOURCE_LOCK into the value of a property named "process" — no lock at all (the GUI
+      # tests' wizard and CliCalibrateRobot ran side by side in a fresh clone and starved each
+      # other: "no feasible cable force distribution" after 150 ms stalls).
+      gtest_discover_tests(test_process DISCOVERY_MODE PRE_TEST PROPERTIES LABELS app
                            RESOURCE_LOCK realtime_peers)
     endif()
   endif()
