@@ -54,6 +54,7 @@ const TrackingMessage& TrackingStage::process(const CameraFrame& frame,
   }
   tracker_->set_board_prior(req.board_prior);
   tracker_->set_turn(req.turn);
+  tracker_->set_wait_phi(req.wait_phi);
   const tracking::TrackerStatus status = tracker_->step(*registered, req.target, out_);
   msg_.compute_seconds = thread_cpu_seconds() - t0;
   msg_.take(status, out_);
@@ -153,6 +154,8 @@ ControlStage::ControlStage(const config::Config& c)
       home_(c.runtime.home),
       homing_(c.runtime.homing_motor_angles),
       motion_params_(c.motion),
+      rotation_(c.rotation),
+      robot_phi_(c.robot.workspace_phi),
       dart_mass_(c.dart.body.mass) {
   if (!chain_.controller().robot().within_workspace(home_)) {
     throw std::invalid_argument("runtime.yaml: home lies outside robot.yaml's workspace");
@@ -212,7 +215,9 @@ void ControlStage::home_on_encoders() {
 
 CommandResult::Kind ControlStage::command(OperatorCommand c, const model::TargetArea& target,
                                           const char** why) {
-  const CommandResult::Kind k = supervisor_.command(c, target, why);
+  if (c == OperatorCommand::kArm) wait_darts_ = payload_darts_;
+  const CommandResult::Kind k = supervisor_.command(c, target, why, desired_wait_phi());
+  request_.wait_phi = supervisor_.output().wait_phi;
   if (k != CommandResult::Kind::kRefused && supervisor_.target_set()) {
     request_.target = supervisor_.target();
   }
@@ -265,6 +270,12 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
     in.predicted_impact_time = tracking.predicted_impact_time;
   }
   in.last_frame_time = last_frame_time_;
+  const CatchState before = supervisor_.state();
+  if (payload_darts_ > wait_darts_ || before == CatchState::kReturning ||
+      before == CatchState::kDisabled) {
+    wait_darts_ = payload_darts_;
+  }
+  in.wait_phi = desired_wait_phi();
   in.drives_enabled = master_.all_enabled();
   in.drive_fault = master_.any_fault();
   in.drive_fault_axis = master_.first_fault_axis();
@@ -327,6 +338,7 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   rec_.status = chain_.control(setpoint, m, rec_.control);
   master_.command(so.drives_on, rec_.control.torque, rec_.rx);
   request_.board_prior = ms.shaped.position;
+  request_.wait_phi = so.wait_phi;
   seen_impact_.on_cycle(s, tracking, rec_.new_tracking);
   return rec_;
 }
@@ -335,6 +347,7 @@ void ControlStage::apply_tuning(PreparedTuning& tuning) {
   // Both return false only for a changed sample time, which prepare_tuning never makes.
   (void)chain_.generator().stage(tuning.config.motion, tuning.jerk);
   motion_params_ = tuning.config.motion;
+  rotation_ = tuning.config.rotation;
   (void)chain_.shaper().stage(tuning.shaper);
 }
 

@@ -72,6 +72,9 @@ struct TrackingRequest {
   /// A turn of several darts is under way (RotationPlanner::set_turn: the first dart to an edge
   /// of the area, the darts after it clear of those in the board).
   bool turn = false;
+  /// The rotation the board waits at for the throw (SupervisorOutput::wait_phi): a turn's catch
+  /// plans from it (RotationPlanner::set_wait_phi) [rad].
+  double wait_phi = 0.0;
 };
 
 /// The board seen by the cameras (tracking::BoardPose), as the control stage's outer loop takes
@@ -119,7 +122,6 @@ struct TrackingMessage {
   std::array<model::DartPose, tracking::kMaxStuckDarts> stuck{};
   /// The target area has no point clear of them (TrackerOutput::target_blocked).
   bool target_blocked = false;
-
   /// The message after the tracker's output `out` for a frame — the one definition, for the
   /// tracking stage and for the motion re-run of a log's rows (replay/motion_replay.hpp). Keeps
   /// the cumulative counters and the last valid set-point and impact; `dart_markers` and
@@ -234,6 +236,11 @@ class ControlStage {
   /// stands (the record's poses too).
   void home_on_encoders();
   void rest_at(const Pose& pose);
+  /// The rotation the board should wait at for the next throw: a turn's (turn_wait_phi of
+  /// wait_darts_), else 0.
+  [[nodiscard]] double desired_wait_phi() const {
+    return request_.turn ? tracking::turn_wait_phi(rotation_, robot_phi_, wait_darts_) : 0.0;
+  }
   /// The deadline of a catch (shaper.yaml deadline_margin): at the first set-point of a catch,
   /// whether the shaped move can end deadline_margin before the predicted impact; if not, this
   /// catch's move is not shaped. Back to shaping once the generator is at rest after it.
@@ -259,9 +266,15 @@ class ControlStage {
   int cycles_without_drive_data_ = 0;
   CatchState last_state_ = CatchState::kDisabled;
   motion::MotionParams motion_params_;
-  bool shaping_chosen_ = false;  ///< this catch's choice is made
-  double dart_mass_;             ///< dart.yaml body.mass [kg]
-  int payload_darts_ = 0;        ///< stuck darts the controller's mass carries
+  tracking::RotationPlannerParams rotation_;  ///< prediction.yaml rotation (turn_wait_phi)
+  double robot_phi_;                          ///< robot.yaml workspace.phi_max
+  bool shaping_chosen_ = false;               ///< this catch's choice is made
+  double dart_mass_;                          ///< dart.yaml body.mass [kg]
+  int payload_darts_ = 0;                     ///< stuck darts the controller's mass carries
+  /// The darts in the board the waiting rotation counts: a dart the tracker newly holds at
+  /// once; fewer (the player pulled) only at an arm or while the board returns or is disabled —
+  /// the board never turns as darts are pulled.
+  int wait_darts_ = 0;
 };
 
 /// "Board at rest" of a throw (the Sect. 7.4 timeline): the last moment the shaped set-point

@@ -156,7 +156,7 @@ void CatchSupervisor::step_stop(const SupervisorInput& in) {
 }
 
 CommandResult::Kind CatchSupervisor::command(OperatorCommand c, const model::TargetArea& target,
-                                             const char** why) {
+                                             const char** why, double wait_phi) {
   using K = CommandResult::Kind;
   const CatchState s = out_.state;
   *why = "";
@@ -214,6 +214,7 @@ CommandResult::Kind CatchSupervisor::command(OperatorCommand c, const model::Tar
       target_ = target;
       target_set_ = true;
       pending_tracker_reset_ = true;
+      out_.wait_phi = wait_phi;
       enter(CatchState::kArmed, now_);
       return K::kAccepted;
     case OperatorCommand::kDisarm:
@@ -287,6 +288,16 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
     last_dart_seen_ = t;
   }
 
+  // Between throws the board waits at home, turned for a turn's next dart (wait_phi: taken
+  // while disabled or returning, and while armed before the throw; in ready only at an arm —
+  // the player may be at the board; the control stage never lowers it for pulled darts).
+  if (out_.state == CatchState::kDisabled || out_.state == CatchState::kEnabling ||
+      out_.state == CatchState::kReturning || out_.state == CatchState::kArmed ||
+      out_.state == CatchState::kTracking) {
+    out_.wait_phi = in.wait_phi;
+  }
+  Pose waiting = params_.home;
+  waiting.z() += out_.wait_phi;
   switch (out_.state) {
     case CatchState::kDisabled:
       out_.target = params_.home;
@@ -297,16 +308,16 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
       if (in.drives_enabled) enter(CatchState::kReady, t);
       break;
     case CatchState::kReady:
-      out_.target = params_.home;
+      out_.target = waiting;
       break;
     case CatchState::kArmed:
-      out_.target = params_.home;
+      out_.target = waiting;
       if (in.frame_processed && in.tracker_status != tracking::TrackerStatus::kNoDart) {
         enter(CatchState::kTracking, t);
       }
       break;
     case CatchState::kTracking:
-      out_.target = params_.home;
+      out_.target = waiting;
       if (in.frame_processed && (in.tracker_events & tracking::kEventThrowDetected) != 0u) {
         timing_ = ThrowTiming{};
         timing_.detected = t;
@@ -324,7 +335,7 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
         timing_.predicted_impact = in.predicted_impact_time;
         if (timing_.first_prediction < 0.0) timing_.first_prediction = t;
       }
-      out_.target = have_set_point_ ? last_set_point_ : params_.home;
+      out_.target = have_set_point_ ? last_set_point_ : waiting;
       if (in.frame_processed && (in.tracker_events & tracking::kEventImpact) != 0u) {
         timing_.impact = t;
         enter(CatchState::kHold, t);
@@ -343,7 +354,7 @@ const SupervisorOutput& CatchSupervisor::step(const SupervisorInput& in) {
       }
       break;
     case CatchState::kReturning:
-      out_.target = params_.home;
+      out_.target = waiting;
       if (in.setpoint_at_rest &&
           (in.pose.head<2>() - params_.home.head<2>()).norm() < params_.home_tolerance) {
         // Stay armed: the next dart of the turn, at the same target unless re-armed meanwhile.

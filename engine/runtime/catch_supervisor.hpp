@@ -74,6 +74,11 @@ struct SupervisorInput {
   bool set_point_valid = false;
   Pose set_point = Pose::Zero();
   double predicted_impact_time = 0.0;  ///< absolute [s] (capture time + time to impact)
+  /// The rotation the board should wait at for the next throw [rad] (a turn's next dart,
+  /// tracking::turn_wait_phi; 0 outside a turn). Taken while disabled, returning after a throw
+  /// and armed before it; in ready only at an arm (the player may be at the board pulling darts;
+  /// the control stage does not lower it for pulled darts either).
+  double wait_phi = 0.0;
 };
 
 /// Timing marks of the current throw (absolute times [s], < 0 = not reached).
@@ -96,6 +101,9 @@ struct SupervisorOutput {
   bool clear_controller_fault = false;  ///< leave the controller's kStopped (reset)
   bool reset_tracker = false;           ///< forget tracks (disarm, new throw)
   bool throw_finished = false;          ///< hold → returning this cycle: ThrowTiming complete
+  /// The rotation the board waits at, added to home's φ in the target between throws
+  /// (SupervisorInput::wait_phi as last taken) [rad].
+  double wait_phi = 0.0;
 };
 
 class CatchSupervisor {
@@ -103,14 +111,17 @@ class CatchSupervisor {
   explicit CatchSupervisor(const CatchParams& params);
 
   /// Applies an operator command now; refused (with the reason in `why`, a static string) where
-  /// the state machine does not allow it. Real-time safe.
+  /// the state machine does not allow it. An arm from ready takes `wait_phi`, the rotation the
+  /// board waits at for the throw (SupervisorInput::wait_phi). Real-time safe.
   [[nodiscard]] CommandResult::Kind command(OperatorCommand c, const model::TargetArea& target,
-                                            const char** why);
+                                            const char** why, double wait_phi = 0.0);
 
   /// One control cycle. Real-time safe.
   const SupervisorOutput& step(const SupervisorInput& in);
 
   [[nodiscard]] CatchState state() const { return out_.state; }
+  /// The last step's output (and what a command since changed in it).
+  [[nodiscard]] const SupervisorOutput& output() const { return out_; }
   [[nodiscard]] FaultReason fault() const { return fault_; }
   /// Human-readable reason of the fault ("" if none).
   [[nodiscard]] const char* reason() const { return reason_.data(); }

@@ -93,6 +93,9 @@ void fill_frame_sample(const CameraFrame& frame, const tracking::TrackerOutput& 
   s.board_face_z = out.board.face_z;
   io::copy_to<3>(s.board_normal, Vec3(out.board.rotation.col(2)));
   s.board_rms = out.board.rms;
+  for (std::size_t k = 0; k < 3; ++k)
+    s.board_prior[k] = out.board_prior[static_cast<Eigen::Index>(k)];
+  s.wait_phi = out.wait_phi;
 }
 
 tracking::TrackerOutput tracker_output(const io::FrameSample& s) {
@@ -140,6 +143,8 @@ tracking::TrackerOutput tracker_output(const io::FrameSample& s) {
   o.board.face_z = s.board_face_z;
   o.board.translation = Vec3(s.board_pose[0], s.board_pose[1], s.board_face_z);
   o.board.rms = s.board_rms;
+  o.board_prior = Pose(s.board_prior[0], s.board_prior[1], s.board_prior[2]);
+  o.wait_phi = s.wait_phi;
   return o;
 }
 

@@ -11,9 +11,17 @@ namespace {
 /// Unit vector of polar angle φ (counter-clockwise from 12 o'clock): [−sin φ, cos φ].
 Vec2 direction(double phi) { return Vec2(-std::sin(phi), std::cos(phi)); }
 
+/// The world's "up" in the coordinates of a board turned by φ: where a nose-down dart's flights
+/// lean from its tip.
+Vec2 lean(double phi) { return Vec2(std::sin(phi), std::cos(phi)); }
+
 constexpr int kMaxPoints = 64;
 constexpr int kRotations = 9;  ///< rotations tried across [−phi_max, phi_max], Eq. 6.49a's added
-constexpr double kSpreadCap = 0.05;  ///< in a turn, gaps beyond this count no more [m]
+constexpr double kSpreadCap = 0.05;   ///< in a turn, gaps beyond this count no more [m]
+constexpr double kEdgeGapCap = 0.01;  ///< … and for a dart placed at its edge [m]
+/// A turn's dart before the last goes to where its flights lean, and away from where the last
+/// one's will lean by this much of it (turn_preference).
+constexpr double kLastLeanWeight = 0.5;
 using Points = std::array<Vec2, kMaxPoints>;
 
 /// A grid of points inside `area`, `margin` inside its edges (board coordinates).
@@ -61,6 +69,7 @@ RotationPlannerParams parse_rotation_planner_params(const ConfigNode& node) {
   p.r_min = node.number("r_min", 0.0, 0.5, "m");
   p.phi_max = node.number("phi_max", 0.0, 3.2, "rad");
   p.phi_reach = node.has("phi_reach") ? node.number("phi_reach", 0.0, 3.2, "rad") : p.phi_max;
+  p.turn_phi = node.has("turn_phi") ? node.number("turn_phi", 0.0, 3.2, "rad") : p.phi_max;
   if (p.phi_reach < p.phi_max) {
     throw node.error("phi_reach", std::to_string(p.phi_reach) + " rad is below phi_max (" +
                                       std::to_string(p.phi_max) +
@@ -75,9 +84,16 @@ RotationPlannerParams parse_rotation_planner_params(const ConfigNode& node) {
   p.clearance.edge_margin = c.number("edge_margin", 0.0, 0.01, "m");
   p.clearance.arrival_pitch = c.number("arrival_pitch", 0.0, 1.2, "rad");
   p.clearance.rotation_cost = c.number("rotation_cost", 0.0, 10.0, "m/rad");
+  p.clearance.commit_time = c.has("commit_time") ? c.number("commit_time", 0.0, 1.0, "s") : 0.0;
   c.reject_unknown_keys();
   node.reject_unknown_keys();
   return p;
+}
+
+double turn_wait_phi(const RotationPlannerParams& params, double workspace_phi, int stuck_darts) {
+  const double phi = std::min(params.turn_phi, workspace_phi);
+  if (stuck_darts <= 0) return phi;
+  return stuck_darts == 1 ? -phi : 0.0;
 }
 
 const char* to_string(PlanStatus s) {
@@ -104,10 +120,11 @@ RotationPlanner::RotationPlanner(const RotationPlannerParams& params,
       workspace_radius_(std::max(0.0, robot.workspace_radius - params.radius_margin)),
       workspace_phi_(std::min(robot.workspace_phi, params.phi_max)),
       reach_phi_(std::max(workspace_phi_, std::min(robot.workspace_phi, params.phi_reach))),
+      robot_phi_(robot.workspace_phi),
       body_(body) {}
 
-void RotationPlanner::reach(const Vec2& rp, const model::TargetPoint& t, double& phi_set,
-                            Vec2& r_set, PlanStatus& status) const {
+void RotationPlanner::reach(const Vec2& rp, const model::TargetPoint& t, double limit,
+                            double& phi_set, Vec2& r_set, PlanStatus& status) const {
   // ‖r_set(φ)‖² = ‖r̂_p‖² + r_t² − 2 ‖r̂_p‖ r_t cos(φ + φ_t − φ_i) (Eq. 6.50), φ_i the impact's
   // polar angle: shortest at φ* = φ_i − φ_t, within the radius R for |φ − φ*| ≤ Δ,
   // cos Δ = (‖r̂_p‖² + r_t² − R²) / (2 ‖r̂_p‖ r_t). Of that interval, the φ nearest φ_set
@@ -119,12 +136,17 @@ void RotationPlanner::reach(const Vec2& rp, const model::TargetPoint& t, double&
   const double c = (d * d + t.r * t.r - R * R) / (2.0 * d * t.r);
   const double half = c >= 1.0 ? 0.0 : std::acos(std::max(-1.0, c));
   const double off = std::remainder(phi_set - star, 2.0 * std::numbers::pi);
-  const double phi = std::clamp(star + std::clamp(off, -half, half), -reach_phi_, reach_phi_);
+  const double phi = std::clamp(star + std::clamp(off, -half, half), -limit, limit);
   const Vec2 r = rp - t.r * direction(phi + t.phi);
   if (r.norm() >= r_set.norm()) return;  // no nearer than the plan within phi_max
   phi_set = phi;
   r_set = r;
   status = PlanStatus::kRotationExtended;
+}
+
+Vec2 RotationPlanner::turn_preference(double phi) const {
+  return lean(phi) -
+         kLastLeanWeight * lean(turn_wait_phi(params_, robot_phi_, kMaxPlanStuckDarts - 1));
 }
 
 double RotationPlanner::gap_at(const PlanInput& in, const Vec3& axis, const Vec3& velocity,
@@ -148,21 +170,32 @@ double RotationPlanner::gap_at(const PlanInput& in, const Vec3& axis, const Vec3
 
 RotationPlanner::Choice RotationPlanner::choose(const PlanInput& in, const Vec3& axis,
                                                 const Vec3& velocity, double phi_nominal,
-                                                bool use_last) const {
+                                                double centre, bool use_last) const {
   const ClearanceParams& cp = params_.clearance;
   const Vec2 target = board_.target_position(in.target);
   const Vec2& rp = in.predicted_impact;
+  // ±phi_max around `centre` (0, or a turn's waiting rotation), within the rotations allowed.
+  const double limit =
+      turn_ ? std::max(workspace_phi_, std::min(robot_phi_, params_.turn_phi)) : workspace_phi_;
+  const double lo = std::max(centre - workspace_phi_, -limit);
+  const double hi = std::min(centre + workspace_phi_, limit);
   std::array<double, kRotations + 1> rotations{};
   for (int k = 0; k < kRotations; ++k) {
-    rotations[static_cast<std::size_t>(k)] =
-        -workspace_phi_ + 2.0 * workspace_phi_ * k / (kRotations - 1);
+    rotations[static_cast<std::size_t>(k)] = lo + (hi - lo) * k / (kRotations - 1);
   }
   rotations[kRotations] = phi_nominal;
-  // In a turn the widest gap wins (room for the darts that follow), else the nearest plan.
+  // In a turn: a dart before the last at its edge (turn_preference), the last one with the
+  // widest gap (safest against the prediction's error); else the nearest plan.
+  const bool edge = turn_ && in.stuck_count < kMaxPlanStuckDarts - 1;
   const double spread = turn_ ? 1.0 : 0.0;
   auto cost = [&](const Vec2& b, double phi, bool inside, double gap) {
-    return (inside ? 0.0 : 1.0) + (b - target).norm() +
-           cp.rotation_cost * std::abs(phi - phi_nominal) - spread * std::min(gap, kSpreadCap);
+    const double rotation = cp.rotation_cost * std::abs(phi - phi_nominal);
+    if (edge) {
+      return (inside ? 0.0 : 1.0) + rotation - (b - target).dot(turn_preference(phi)) -
+             std::min(gap, kEdgeGapCap);
+    }
+    return (inside ? 0.0 : 1.0) + (b - target).norm() + rotation -
+           spread * std::min(gap, kSpreadCap);
   };
   Choice best, widest;
   double best_cost = std::numeric_limits<double>::infinity();
@@ -194,13 +227,16 @@ RotationPlanner::Choice RotationPlanner::choose(const PlanInput& in, const Vec3&
       }
     }
   }
-  if (use_last && have_choice_ && best.found) {
+  if (use_last && have_choice_) {
     const bool inside = board_.area_at(last_point_) == in.target;
     const Vec2 r_set = rp - model::board_to_world(Pose(0.0, 0.0, last_phi_), last_point_);
     const double gap = gap_at(in, axis, velocity, last_point_, last_phi_);
     // Kept while it stays free: a catch's move is not sent elsewhere by a small change in the
-    // prediction.
-    if (inside >= best.inside && gap >= cp.margin && r_set.norm() <= workspace_radius_) {
+    // prediction; within commit_time of the impact while it clears at all (a late move would
+    // not be finished at the impact).
+    const bool late = in.time_to_impact < cp.commit_time;
+    const bool keep = late ? gap >= 0.0 : best.found && inside >= best.inside && gap >= cp.margin;
+    if (keep && r_set.norm() <= workspace_radius_) {
       best = {last_point_, last_phi_, r_set, gap, inside, true};
     }
   }
@@ -210,11 +246,14 @@ RotationPlanner::Choice RotationPlanner::choose(const PlanInput& in, const Vec3&
 bool RotationPlanner::area_free(const PlanInput& in) const {
   if (!model::is_target(in.target)) return false;
   if (in.stuck_count <= 0) return true;
+  // The board where it waits (home, or a turn's waiting rotation), the target point on the impact.
+  const double wait = wait_phi();
   PlanInput home = in;
-  home.predicted_impact = board_.target_position(in.target);
+  home.predicted_impact =
+      model::board_to_world(Pose(0.0, 0.0, wait), board_.target_position(in.target));
   const double pitch = params_.clearance.arrival_pitch;
   const Vec3 axis(0.0, std::sin(pitch), std::cos(pitch));  // nose-down: the flights above the tip
-  const Choice c = choose(home, axis, -axis, 0.0, false);
+  const Choice c = choose(home, axis, -axis, wait, wait, false);
   return c.found && c.inside && c.gap >= params_.clearance.margin;
 }
 
@@ -233,18 +272,23 @@ PlanStatus RotationPlanner::plan(const PlanInput& in, PlanOutput& out) {
   }
   const bool centre =
       in.target.ring == model::Ring::kBull || in.target.ring == model::Ring::kOuterBull;
-  // Eq. 6.49a (difference wrapped, see header); bulls: pure translation.
-  double phi_set =
-      centre ? 0.0 : params_.k_phi * std::remainder(phi_p_ - t.phi, 2.0 * std::numbers::pi);
+  // Eq. 6.49a (difference wrapped, see header); bulls: pure translation. In a turn the board
+  // keeps the rotation it waited at (turn_wait_phi).
+  const double wait = wait_phi();
+  double phi_set = turn_ ? wait
+                   : centre
+                       ? 0.0
+                       : params_.k_phi * std::remainder(phi_p_ - t.phi, 2.0 * std::numbers::pi);
   PlanStatus status = PlanStatus::kOk;
-  if (std::abs(phi_set) > workspace_phi_) {
+  if (!turn_ && std::abs(phi_set) > workspace_phi_) {
     phi_set = std::clamp(phi_set, -workspace_phi_, workspace_phi_);
     status = PlanStatus::kRotationClipped;
   }
   // Eq. 6.50
   Vec2 r_set = rp - t.r * direction(phi_set + t.phi);
-  if (r_set.norm() > workspace_radius_ && reach_phi_ > workspace_phi_ && t.r > 0.0) {
-    reach(rp, t, phi_set, r_set, status);
+  const double reach_limit = turn_ ? std::max(reach_phi_, std::abs(wait)) : reach_phi_;
+  if (r_set.norm() > workspace_radius_ && reach_limit > workspace_phi_ && t.r > 0.0) {
+    reach(rp, t, reach_limit, phi_set, r_set, status);
   }
   const double norm = r_set.norm();
   if (norm > workspace_radius_) {
@@ -255,34 +299,37 @@ PlanStatus RotationPlanner::plan(const PlanInput& in, PlanOutput& out) {
   out.blocked = false;
   out.gap = std::numeric_limits<double>::infinity();
   if (turn_ && in.stuck_count == 0) {
-    // The first dart of a turn: the board turned as far as it may (Eq. 6.49a's sense), the
-    // point at the area's edge its flights lean towards — the rest of the area stays free.
-    const double phi = phi_set >= 0.0 ? workspace_phi_ : -workspace_phi_;
-    const Vec2 lean(std::sin(phi), std::cos(phi));  // the world's "up" in board coordinates
+    // The first dart of a turn: the board at its waiting rotation, the point at the area's edge
+    // its flights lean towards — the rest of the area stays free.
+    const double phi = wait;
+    const Vec2 towards = turn_preference(phi);
     Points points;
     const int n = area_points(board_, in.target, params_.clearance.edge_margin, points);
     Vec2 best = out.target_point;
     for (int i = 0; i < n; ++i) {
       const Vec2& b = points[static_cast<std::size_t>(i)];
-      if ((b - out.target_point).dot(lean) > (best - out.target_point).dot(lean) + 1e-9) best = b;
+      if ((b - out.target_point).dot(towards) > (best - out.target_point).dot(towards) + 1e-9) {
+        best = b;
+      }
     }
     const Vec2 r = rp - model::board_to_world(Pose(0.0, 0.0, phi), best);
     if (r.norm() <= workspace_radius_) {
       phi_set = phi;
       r_set = r;
       out.target_point = best;
-      status = PlanStatus::kRotationClipped;
+      status = PlanStatus::kOk;
     }
   }
   if (in.stuck_count > 0 && in.incoming_axis.allFinite()) {
-    const Choice c = choose(in, in.incoming_axis, in.incoming_velocity, phi_set, true);
+    const Choice c = choose(in, in.incoming_axis, in.incoming_velocity, phi_set, wait, true);
     if (c.found) {
       phi_set = c.phi;
       r_set = c.r_set;
       out.target_point = c.point;
       out.gap = c.gap;
       out.blocked = !(c.inside && c.gap >= params_.clearance.margin);
-      status = std::abs(phi_set) >= workspace_phi_ ? PlanStatus::kRotationClipped : PlanStatus::kOk;
+      status = !turn_ && std::abs(phi_set) >= workspace_phi_ ? PlanStatus::kRotationClipped
+                                                             : PlanStatus::kOk;
       have_choice_ = true;
       last_point_ = c.point;
       last_phi_ = c.phi;

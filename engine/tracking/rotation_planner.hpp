@@ -37,14 +37,18 @@
 // (cost |b − b_t| + rotation_cost·|φ − φ_set|; the last choice is kept while it stays free, so
 // that the catch's move is not sent elsewhere by small changes of the prediction). When no point of
 // the area is free (`blocked`), it takes the free point around the area nearest to its target point
-// (up to 40 mm away), or, if none is free either, the area's point with the largest gap. Without
-// stuck darts: Eq. 6.49–6.50 exactly as above.
+// (up to 40 mm away), or, if none is free either, the area's point with the largest gap. Within
+// clearance.commit_time of the impact the last choice is kept while its path clears at all (a
+// late move is not finished at the impact). In a turn (set_turn) the board waits for each dart
+// turned (turn_wait_phi, set_wait_phi) and the catch keeps that rotation in place of Eq. 6.49a's.
+// Without stuck darts and out of a turn: Eq. 6.49–6.50 exactly as above.
 //
 // plan() is real-time safe (no allocation, no exceptions). The planner keeps the last accepted
 // φ_p and its last choice around stuck darts; reset() restores φ_p[0] = 0 for the next throw.
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "common/config_node.hpp"
 #include "common/types.hpp"
@@ -62,6 +66,10 @@ struct ClearanceParams {
       0.35;  ///< before the throw: the dart is taken to arrive this far nose-down [rad]
   double rotation_cost =
       0.1;  ///< a rotation away from Eq. 6.49a's counts like this distance [m/rad]
+  /// [s] this close to the impact the last choice is kept while its path clears the stuck darts
+  /// at all (gap ≥ 0), not only by the margin: a move begun this late is not finished at the
+  /// impact, and a board still moving is what makes a collision. Optional, default 0 (off).
+  double commit_time = 0.0;
 };
 
 struct RotationPlannerParams {
@@ -74,6 +82,11 @@ struct RotationPlannerParams {
   /// turns up to this far (≥ phi_max; robot.yaml's workspace.phi_max at most) to reach it.
   /// Optional in the file, default phi_max (configurations and logs from before it: no reach).
   double phi_reach = 0.0;
+  /// [rad] in a turn of several darts: the board waits for the turn's first dart turned by +this,
+  /// for the second by −this and for the third at 0 (turn_wait_phi), and a turn's catch turns
+  /// within ±phi_max of that (robot.yaml's workspace.phi_max at most): the stuck darts' flights
+  /// lean apart. Optional in the file, default phi_max (±phi_max, the turns of before).
+  double turn_phi = 0.0;
   /// [m] set-points stay this far inside robot.yaml's workspace radius, so that the trajectory
   /// generator's overshoot after a large jump (≤ 2.4 mm, docs/trajectory-generator.md) never
   /// carries the set-point out of the workspace (the controller would stop the robot).
@@ -87,6 +100,15 @@ struct RotationPlannerParams {
 
 /// Reads the `rotation` section of resources/config/prediction.yaml.
 RotationPlannerParams parse_rotation_planner_params(const ConfigNode& node);
+
+/// In a turn of several darts, the board's rotation while it waits for the next dart, with
+/// `stuck_darts` in the board: +turn_phi for the first, −turn_phi for the second, 0 for the third
+/// (each at most robot.yaml's `workspace_phi`). A dart arriving δ nose-down has its flights
+/// leaning up by ≈ 129·sin δ mm; turning the board between darts turns the stuck darts' leans
+/// with it — at ±90° the first two lean opposite ways when the second arrives, and sideways, away
+/// from the third's, when it does. Outside a turn the board waits at home's 0.
+[[nodiscard]] double turn_wait_phi(const RotationPlannerParams& params, double workspace_phi,
+                                   int stuck_darts);
 
 enum class PlanStatus : std::uint8_t {
   kOk = 0,              ///< exact: the target point lands on the impact point
@@ -112,6 +134,8 @@ struct PlanInput {
   /// Its velocity at the impact [m/s] (planner frame): its path past the stuck darts is swept
   /// back against it.
   Vec3 incoming_velocity = -Vec3::UnitZ();
+  /// Time from the frame to the predicted impact [s] (clearance.commit_time).
+  double time_to_impact = std::numeric_limits<double>::infinity();
 };
 
 struct PlanOutput {
@@ -142,13 +166,21 @@ class RotationPlanner {
   /// and stuck darts; its impact and axis are not used): the check before the throw. Leaves the
   /// planner's state alone. Real-time safe.
   [[nodiscard]] bool area_free(const PlanInput& in) const;
-  /// A turn of several darts is under way (CatchLoop::run_turn): a dart with no stuck dart in
-  /// the board is caught with the board turned to ±phi_max (Eq. 6.49a's sign) on the point of the
-  /// area (edge_margin inside) its flights lean towards, so the rest of the area stays free; with
-  /// stuck darts the free choice with the widest gap (up to 50 mm) wins over the nearest, leaving
-  /// room for the next. Off (default): as above. Real-time safe.
+  /// A turn of several darts is under way (CatchLoop::run_turn): the board waits for each dart
+  /// turned to turn_wait_phi (the control stage's target between throws) and the catch keeps
+  /// that rotation in place of Eq. 6.49a's, turning only within ±phi_max of it for the
+  /// clearance. A dart before the last is caught on the free point of the area (edge_margin
+  /// inside) furthest towards where its flights lean and away from where the last one's will
+  /// (turn_preference), so the middle stays free; the last dart takes the free choice with the
+  /// widest gap (up to 50 mm) over the nearest. Off (default): as above. Real-time safe.
   void set_turn(bool on) { turn_ = on; }
   [[nodiscard]] bool turn() const { return turn_; }
+  /// The rotation the board waits at for this throw (the control stage's, which takes
+  /// turn_wait_phi only while the board moves anyway or at an arm): a turn's catch keeps it and
+  /// turns within ±phi_max of it. Ignored outside a turn. Real-time safe.
+  void set_wait_phi(double phi) { wait_ = phi; }
+  [[nodiscard]] double wait_phi() const { return turn_ ? wait_ : 0.0; }
+  [[nodiscard]] double wait_set() const { return wait_; }  ///< as set, in a turn or not
   /// φ_p[0] = 0 (Eq. 6.49b) for a new throw.
   void reset() {
     phi_p_ = 0.0;
@@ -164,9 +196,11 @@ class RotationPlanner {
   double workspace_radius_;
   double workspace_phi_;
   double reach_phi_;  ///< min(robot workspace.phi_max, phi_reach), ≥ workspace_phi_
+  double robot_phi_;  ///< robot.yaml workspace.phi_max
   model::DartBody body_;
   double phi_p_ = 0.0;
   bool turn_ = false;
+  double wait_ = 0.0;         ///< set_wait_phi
   bool have_choice_ = false;  ///< last_point_ / last_phi_ hold the last choice around stuck darts
   Vec2 last_point_ = Vec2::Zero();
   double last_phi_ = 0.0;
@@ -179,13 +213,18 @@ class RotationPlanner {
     bool inside = false;  ///< a point of the area
     bool found = false;
   };
-  /// The search around stuck darts (header comment); `phi_nominal` is Eq. 6.49a's φ_set.
+  /// The search around stuck darts (header comment); `phi_nominal` is Eq. 6.49a's φ_set (in a
+  /// turn the board's waiting rotation), the rotations tried lie within ±phi_max of `centre`.
   [[nodiscard]] Choice choose(const PlanInput& in, const Vec3& axis, const Vec3& velocity,
-                              double phi_nominal, bool use_last) const;
-  /// r_set beyond the workspace radius: turns φ_set (up to ±reach_phi_) by as little as brings
+                              double phi_nominal, double centre, bool use_last) const;
+  /// r_set beyond the workspace radius: turns φ_set (up to ±limit) by as little as brings
   /// it inside, or as near as it comes (kRotationExtended). Real-time safe.
-  void reach(const Vec2& rp, const model::TargetPoint& t, double& phi_set, Vec2& r_set,
-             PlanStatus& status) const;
+  void reach(const Vec2& rp, const model::TargetPoint& t, double limit, double& phi_set,
+             Vec2& r_set, PlanStatus& status) const;
+  /// In a turn, where a dart before the last is placed, the board turned by φ: along where its
+  /// flights lean (the world's up in the board's coordinates), and against where the last dart's
+  /// will lean at its waiting rotation — the middle of the area stays free for the last.
+  [[nodiscard]] Vec2 turn_preference(double phi) const;
   [[nodiscard]] double gap_at(const PlanInput& in, const Vec3& axis, const Vec3& velocity,
                               const Vec2& b, double phi) const;
 };

@@ -93,6 +93,8 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
 
   // --- the board first: its markers are no dart's --------------------------------------------
   out.board = board_.step(frame, board_prior_);
+  out.board_prior = board_prior_;
+  out.wait_phi = planner_.wait_set();
   MarkerMask claimed = out.board.claimed;
   if (seen_face_ && out.board.valid()) {
     // The seen face plane n·(p − t) = 0 at the last predicted impact point (x, y).
@@ -281,6 +283,7 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
     pin.predicted_impact = out.impact.new_impact;
     pin.incoming_axis = model::DartModel::axis(out.impact.new_impact_state);
     pin.incoming_velocity = out.impact.new_impact_state.segment<3>(model::kVelX);
+    pin.time_to_impact = out.impact.new_time_to_impact;
     out.plan_status = planner_.plan(pin, out.plan);
     out.set_point_valid = out.plan_status != PlanStatus::kInvalidInput;
     out.target_blocked = out.plan.blocked;

@@ -98,7 +98,9 @@ struct TrackerOutput {
   /// as expected could reach clear of them (RotationPlanner::area_free); during the throw, the
   /// plan's `blocked`.
   bool target_blocked = false;
-
+  /// Where the board was expected without a recent fit (set_board_prior) this frame.
+  Pose board_prior = Pose::Zero();
+  double wait_phi = 0.0;  ///< … and the rotation it waited at (set_wait_phi)
   [[nodiscard]] bool has(TrackerEvent e) const { return (events & e) != 0u; }
 };
 
@@ -137,6 +139,9 @@ class Tracker {
 
   /// A turn of several darts is under way (RotationPlanner::set_turn). Real-time safe.
   void set_turn(bool on) { planner_.set_turn(on); }
+  /// The rotation the board waits at for the throw (RotationPlanner::set_wait_phi). Real-time
+  /// safe.
+  void set_wait_phi(double phi) { planner_.set_wait_phi(phi); }
   [[nodiscard]] bool turn() const { return planner_.turn(); }
   /// Forgets every track (e.g. when the operator arms or disarms) — not the darts in the board,
   /// which stay there. Real-time safe.

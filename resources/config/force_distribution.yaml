@@ -12,7 +12,7 @@ wrench_feasible_workspace:
   acceleration: 30         # ‖a‖ [m/s²] (a_max of Table A.3)
   moment: 30               # |M_z| [N·m]
   radius: 0.25             # |(x_C, y_C)| [m]
-  phi_max: 1.05            # |φ| [rad] (60°: prediction.yaml rotation.phi_reach)
+  phi_max: 1.6             # |φ| [rad] (robot.yaml workspace.phi_max: a turn's ±90° and the reach's 60°)
 
 # Defaults of `dartcatch-cli workspace-map` (Fig. 3.2/3.3, Eq. 3.8/3.9; φ = 0).
 workspace_map:

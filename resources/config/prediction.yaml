@@ -16,6 +16,8 @@ rotation:
                             # rotations every catch was measured with (30°)
   phi_reach: 1.05           # … and of a catch the workspace cannot reach within phi_max [rad] (≥ phi_max;
                             # optional, default phi_max): the board turns up to 60° instead of missing
+  turn_phi: 1.57            # a turn of three darts: the board waits turned +90°, −90°, 0 for darts 1, 2, 3 [rad]
+                            # (≤ robot.yaml workspace.phi_max; optional, default phi_max): their flights lean apart
   radius_margin: 0.005      # set-points stay this far inside robot.yaml's workspace radius [m], so
                             # the OTG's overshoot (≤ 2.4 mm) never leaves the workspace
   aim_offset: [0.0, 0.0]    # added to the target point, board coordinates [m] (|·| ≤ 0.01; optional):
@@ -25,3 +27,4 @@ rotation:
     edge_margin: 0.002      # target points stay this far inside the area's edges [m]
     arrival_pitch: 0.35     # before the throw the dart is taken to arrive this far nose-down [rad] (≈ 20°, PARAMETERS.md)
     rotation_cost: 0.1      # a board rotation away from Eq. 6.49a's counts like this distance of the point [m/rad]
+    commit_time: 0.1        # this close to the impact the last choice is kept while it clears at all [s] (optional, default 0)

@@ -13,6 +13,8 @@ using T = ColumnType;
 // A field of sample type S: name = member name, its type, its shape.
 #define DC_COL(S, member, type, d1, d2, unit, desc) \
   Column { #member, type, offsetof(S, member), d1, d2, unit, desc }
+#define DC_COL_OPTIONAL(S, member, type, d1, d2, unit, desc) \
+  Column { #member, type, offsetof(S, member), d1, d2, unit, desc, true }
 
 constexpr int kM = kMaxFrameMarkers;
 constexpr int kD = model::kDartStateDim;
@@ -89,6 +91,10 @@ const std::array kFrameColumns = {
     DC_COL(FrameSample, board_face_z, T::kF64, 0, 0, "m", "seen face plane at the bull"),
     DC_COL(FrameSample, board_normal, T::kF64, 3, 0, "1", "seen face normal"),
     DC_COL(FrameSample, board_rms, T::kF64, 0, 0, "m", "board fit residual RMS"),
+    DC_COL_OPTIONAL(FrameSample, board_prior, T::kF64, 3, 0, "m, m, rad",
+                    "where the board was expected without a recent fit (set-point)"),
+    DC_COL_OPTIONAL(FrameSample, wait_phi, T::kF64, 0, 0, "rad",
+                    "the rotation the board waited at (a turn's)"),
     DC_COL(FrameSample, has_truth, T::kU8, 0, 0, "bool", "simulation truth valid"),
     DC_COL(FrameSample, true_phase, T::kU8, 0, 0, "enum (simulator dart phase)", "true phase"),
     DC_COL(FrameSample, true_state, T::kF64, kD, 0, "SI", "simulation: true dart state z"),

@@ -20,6 +20,8 @@ struct Column {
   int dim2;            ///< 0: vector per row; else a dim1 × dim2 matrix per row (row-major)
   const char* unit;    ///< "m", "rad", "N", "1", "enum <Type>", …
   const char* description;
+  /// A column added after logs were written without it: the reader leaves it zero there.
+  bool optional = false;
 };
 
 [[nodiscard]] std::size_t element_size(ColumnType t);

@@ -124,6 +124,12 @@ struct FrameSample {
   double board_face_z = 0.0;       ///< face plane at the bull [m]
   Array3 board_normal{};           ///< face normal R e_z [1]
   double board_rms = 0.0;          ///< residual RMS [m]
+  // The tracking request of the frame (runtime::TrackingRequest) — optional columns: logs from
+  // before them read as home (ThrowLog::frames_have_request).
+  /// Where the tracker expected the board without a recent fit (the shaped set-point, planner
+  /// frame) [m, m, rad].
+  Array3 board_prior{};
+  double wait_phi = 0.0;  ///< the rotation the board waited at (a turn's) [rad]
 
   // Simulation truth.
   std::uint8_t has_truth = 0;
@@ -326,6 +332,8 @@ struct ThrowLog {
   bool has_outcome = false;     ///< false: the throw was closed without end_throw (shutdown)
   ThrowOutcome outcome;
   bool has_start = false;  ///< false: a log without `/start` (written before it existed)
+  /// false: the frames have no `board_prior` and `wait_phi` columns (written before them).
+  bool frames_have_request = true;
   ThrowStart start;
   std::string area_name;  ///< model::to_string(outcome.area)
   ConfigTexts config;

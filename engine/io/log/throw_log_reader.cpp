@@ -157,11 +157,13 @@ class Reader {
         offset[k] = index[k] * chunk[k];
       }
       hsize_t stored = 0;
+      // The writer fills every row it extends a dataset by: a chunk that is not allocated
+      // (HDF5 would read it as the fill value, without a checksum) is a damaged chunk index.
       if (H5Dget_chunk_storage_size(ds, offset.data(), &stored) < 0) {
         H5Eclear2(H5E_DEFAULT);
-        continue;  // not allocated: read as the fill value, no filter runs
+        stored = 0;
       }
-      if (stored != 0 && (stored < 4 || stored > max_stored)) {
+      if (stored < 4 || stored > max_stored) {
         fail("dataset " + name + " has a chunk of " + std::to_string(stored) +
              " stored bytes (corrupt chunk index)");
       }
@@ -211,12 +213,22 @@ class Reader {
 
   /// Reads every column of `group` into `rows` samples; checks shapes, types and row counts of
   /// all columns first, then allocates (within the budget left of kMaxLogSampleBytes).
+  /// An optional column (Column::optional) a log from before it lacks is left zero; returns
+  /// how many were absent.
   template <class S>
-  void table(hid_t file, const char* group, std::span<const Column> cols, std::vector<S>& out) {
+  int table(hid_t file, const char* group, std::span<const Column> cols, std::vector<S>& out) {
     h5::Id g(H5Gopen2(file, group, H5P_DEFAULT), H5Gclose);
     if (!g) fail(std::string("missing group /") + group);
+    auto absent = [&g](const Column& c) {
+      return c.optional && H5Lexists(g.get(), c.name, H5P_DEFAULT) <= 0;
+    };
+    int absent_columns = 0;
     hsize_t rows = 0;
     for (std::size_t i = 0; i < cols.size(); ++i) {
+      if (absent(cols[i])) {
+        ++absent_columns;
+        continue;
+      }
       hsize_t n = 0;
       (void)open_column(g.get(), group, cols[i], &n);
       if (i == 0) {
@@ -226,15 +238,25 @@ class Reader {
              " rows, /" + group + "/" + cols[0].name + " has " + std::to_string(rows));
       }
     }
+    if (absent_columns > 0) {
+      // An absent optional column only in a group that has nothing else: a damaged name is not
+      // taken for a log from before the column.
+      H5G_info_t info{};
+      if (H5Gget_info(g.get(), &info) < 0 ||
+          info.nlinks != cols.size() - static_cast<std::size_t>(absent_columns)) {
+        fail("/" + std::string(group) + " has a dataset this version does not know");
+      }
+    }
     if (rows > (kMaxLogSampleBytes - budget_used_) / sizeof(S)) {
       fail("/" + std::string(group) + ": " + std::to_string(rows) + " rows exceed the limit of " +
            std::to_string(kMaxLogSampleBytes) + " bytes of samples per file");
     }
     budget_used_ += rows * sizeof(S);
     out.assign(static_cast<std::size_t>(rows), S{});
-    if (rows == 0) return;
+    if (rows == 0) return absent_columns;
     std::vector<unsigned char> buf;
     for (const Column& c : cols) {
+      if (absent(c)) continue;
       const std::string name = std::string("/") + group + "/" + c.name;
       hsize_t n = 0;
       h5::Id ds = open_column(g.get(), group, c, &n);
@@ -250,6 +272,7 @@ class Reader {
         if (c.type == ColumnType::kChar) dst[rb - 1] = 0;
       }
     }
+    return absent_columns;
   }
 
   h5::Id open_file() const {
@@ -420,9 +443,12 @@ class Reader {
         log.config[name] = std::move(s);
       }
     }
-    table(f, "cycles", log_schema::cycle_columns(), log.cycles);
-    table(f, "frames", log_schema::frame_columns(), log.frames);
-    table(f, "events", log_schema::event_columns(), log.events);
+    (void)table(f, "cycles", log_schema::cycle_columns(), log.cycles);
+    // The optional frame columns so far: the request's board_prior and wait_phi, both or none.
+    const int absent = table(f, "frames", log_schema::frame_columns(), log.frames);
+    if (absent != 0 && absent != 2) fail("/frames has board_prior or wait_phi but not both");
+    log.frames_have_request = absent == 0;
+    (void)table(f, "events", log_schema::event_columns(), log.events);
     if (!file.reset()) fail("cannot close");
     return log;
   }

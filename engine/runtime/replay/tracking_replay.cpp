@@ -81,6 +81,13 @@ ReplayResult replay_tracking(const ThrowLog& log, const config::Config& config, 
     const CameraFrame raw = io::raw_frame(logged);
     CameraFrame frame = raw;
     config.camera.registration.to_robot(frame);
+    // The frame's request: where the engine expected the board (its set-point) and the rotation
+    // it waited at (logs from before them: home).
+    if (log.frames_have_request) {
+      tracker->set_board_prior(
+          Pose(logged.board_prior[0], logged.board_prior[1], logged.board_prior[2]));
+      tracker->set_wait_phi(logged.wait_phi);
+    }
     (void)tracker->step(frame, log.header.target, out);
     FrameSample again = logged;  // truth fields kept
     runtime::fill_frame_sample(raw, out, again);

@@ -204,6 +204,46 @@ TEST(ThrowLogReader, RefusesMissingAndInconsistentDatasets) {
       << msg;
 }
 
+// The frames' optional columns (the tracking request: board_prior, wait_phi, issue 19): a log
+// written before them reads with them zero and frames_have_request false, every other sample as
+// written; one of the two without the other, or one renamed (a damaged name is not an old log),
+// is refused.
+TEST(ThrowLogReader, TheFramesRequestColumnsAreOptionalTogether) {
+  LogFile f;
+  ASSERT_TRUE(read_throw_log(f.path).frames_have_request);
+  const fs::path old_log = f.dir.path / "old.h5", half = f.dir.path / "half.h5",
+                 renamed = f.dir.path / "renamed.h5";
+  for (const fs::path& p : {old_log, half, renamed}) fs::copy_file(f.path, p);
+  {
+    Tamper t(old_log);
+    ASSERT_GE(H5Ldelete(t.file, "/frames/board_prior", H5P_DEFAULT), 0);
+    ASSERT_GE(H5Ldelete(t.file, "/frames/wait_phi", H5P_DEFAULT), 0);
+  }
+  const ThrowLog got = read_throw_log(old_log);
+  EXPECT_FALSE(got.frames_have_request);
+  ASSERT_EQ(got.frames.size(), f.log.frames.size());
+  ThrowLog expected = f.log;
+  for (FrameSample& s : expected.frames) {
+    s.board_prior = {};
+    s.wait_phi = 0.0;
+  }
+  EXPECT_TRUE(same_samples(expected, got));
+  {
+    Tamper t(half);
+    ASSERT_GE(H5Ldelete(t.file, "/frames/wait_phi", H5P_DEFAULT), 0);
+  }
+  std::string msg = refusal(half);
+  EXPECT_NE(msg.find("board_prior or wait_phi but not both"), std::string::npos) << msg;
+  {
+    Tamper t(renamed);
+    ASSERT_GE(
+        H5Lmove(t.file, "/frames/wait_phi", t.file, "/frames/wait_phj", H5P_DEFAULT, H5P_DEFAULT),
+        0);
+  }
+  msg = refusal(renamed);
+  EXPECT_NE(msg.find("a dataset this version does not know"), std::string::npos) << msg;
+}
+
 TEST(ThrowLogReader, RefusesOtherFiles) {
   test_log::TempDir dir("reader_other");
   EXPECT_NE(refusal(dir.path / "nope.h5").find("nope.h5: no such file"), std::string::npos);

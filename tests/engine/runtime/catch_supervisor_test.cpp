@@ -141,6 +141,56 @@ TEST(CatchSupervisor, StayArmedArmsTheNextDartOfTheTurnAtHome) {
   EXPECT_EQ(h.cmd(OperatorCommand::kDisarm), CommandResult::Kind::kRefused);
 }
 
+// A turn's board waits turned for the next dart (SupervisorInput::wait_phi, the control stage's
+// turn_wait_phi): the target in ready, armed, tracking, catching before the first set-point and
+// returning is home turned by it; the catch's set-point replaces it; disabled stays at home (the
+// generator rests where the brakes hold the board anyway). The rotation is taken while disabled,
+// returning and armed before the throw (a dart the tracker newly holds), in ready only at an arm
+// (the player may be at the board pulling darts), never during the catch.
+TEST(CatchSupervisor, BetweenThrowsTheBoardWaitsTurnedByWaitPhi) {
+  Harness h;
+  const Pose home = test::shipped_config().runtime.home;
+  const Pose turned = home + Pose(0.0, 0.0, 1.5);
+  h.in.wait_phi = 1.5;
+  EXPECT_EQ(h.cycle().target, home);  // disabled
+  (void)h.cmd(OperatorCommand::kEnable);
+  h.cycle();  // enabling → ready (the drives report enabled)
+  ASSERT_EQ(h.sup.state(), CatchState::kReady);
+  EXPECT_EQ(h.cycle().target, turned);
+  h.in.wait_phi = -1.5;  // the player pulls a dart: the board stays
+  EXPECT_EQ(h.cycle().target, turned);
+  const char* why = "";
+  ASSERT_EQ(h.sup.command(OperatorCommand::kArm, kT20, &why, -1.5), CommandResult::Kind::kAccepted);
+  EXPECT_EQ(h.cycle().target, home + Pose(0.0, 0.0, -1.5));  // armed: the arm's rotation
+  ASSERT_EQ(h.cmd(OperatorCommand::kDisarm), CommandResult::Kind::kAccepted);
+  h.in.wait_phi = 0.0;  // (the control stage arms with the rotation it then keeps asking for)
+  ASSERT_EQ(h.sup.command(OperatorCommand::kArm, kT20, &why, 0.0), CommandResult::Kind::kAccepted);
+  EXPECT_EQ(h.cycle().target, home);  // armed at the arm's rotation …
+  h.in.wait_phi = 1.5;
+  EXPECT_EQ(h.cycle().target, turned);  // … and a dart newly held in the board turns it
+  h.in.frame_processed = true;
+  h.in.tracker_status = tracking::TrackerStatus::kHandHeld;
+  EXPECT_EQ(h.cycle().target, turned);  // tracking
+  h.in.frame_processed = true;
+  h.in.tracker_events = tracking::kEventThrowDetected;
+  EXPECT_EQ(h.cycle().target, turned);  // catching, no set-point yet
+  h.in.wait_phi = -1.5;                 // during the catch: kept
+  EXPECT_EQ(h.cycle().target, turned);
+  ASSERT_EQ(h.sup.state(), CatchState::kCatching);
+  h.in.frame_processed = true;
+  h.in.set_point_valid = true;
+  h.in.set_point = Pose(0.05, -0.02, 1.4);
+  h.in.predicted_impact_time = h.in.time + 0.3;
+  EXPECT_EQ(h.cycle().target, Pose(0.05, -0.02, 1.4));
+  h.in.frame_processed = true;
+  h.in.tracker_events = tracking::kEventImpact;
+  h.cycle();
+  for (int k = 0; k < 8000 && h.sup.state() == CatchState::kHold; ++k) h.cycle();
+  ASSERT_EQ(h.sup.state(), CatchState::kReturning);
+  h.in.wait_phi = -1.5;  // the dart stuck: the next one's rotation
+  EXPECT_EQ(h.cycle().target, home + Pose(0.0, 0.0, -1.5));
+}
+
 TEST(CatchSupervisor, ConsecutiveOverrunsRaiseAFault) {
   Harness h;
   (void)h.cmd(OperatorCommand::kEnable);

@@ -319,6 +319,17 @@ TEST(RotationPlanner, ConfigRangeIsChecked) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("phi_reach"), std::string::npos) << e.what();
   }
+  // turn_phi is optional (default: phi_max, the turns of before) and within [0, 3.2] rad.
+  EXPECT_EQ(
+      parse_rotation_planner_params(ConfigNode::from_string("{" + base + "}", "p.yaml")).turn_phi,
+      0.5);
+  EXPECT_EQ(parse_rotation_planner_params(
+                ConfigNode::from_string("{" + base + ", turn_phi: 1.57}", "p.yaml"))
+                .turn_phi,
+            1.57);
+  EXPECT_THROW((void)parse_rotation_planner_params(
+                   ConfigNode::from_string("{" + base + ", turn_phi: -0.1}", "p.yaml")),
+               ConfigError);
 }
 
 TEST(RotationPlanner, AimOffsetMovesThePointPutOntoTheImpact) {
@@ -470,6 +481,85 @@ TEST(RotationPlannerClearance, NoFreePointInTheAreaIsSaidAndTheNearestFreePointT
   // The same stuck dart leaves T20 free.
   in.target = TargetArea{Ring::kTriple, 20};
   EXPECT_TRUE(pl.area_free(in));
+}
+
+/// A turn of three darts, each arriving `down` nose-down at `impact`, planned as the catch loop
+/// does: each caught dart stuck where the plan put it, at the angle it arrived (board
+/// coordinates). Returns the three plans.
+std::array<PlanOutput, 3> plan_turn(RotationPlanner& pl, double down, const Vec2& impact) {
+  std::array<PlanOutput, 3> outs{};
+  PlanInput in{impact, TargetArea{Ring::kTriple, 20}};
+  in.incoming_axis = Vec3(0.0, std::sin(down), std::cos(down));
+  in.incoming_velocity = -5.5 * in.incoming_axis;
+  pl.set_turn(true);
+  const config::Config& c = test::shipped_config();
+  for (int k = 0; k < 3; ++k) {
+    pl.reset();
+    // Where the control stage has the board wait for it (ControlStage: turn_wait_phi).
+    pl.set_wait_phi(turn_wait_phi(pl.params(), c.robot.workspace_phi, k));
+    PlanOutput& out = outs[static_cast<std::size_t>(k)];
+    (void)pl.plan(in, out);
+    const double phi = out.new_set_point.z();
+    in.stuck[static_cast<std::size_t>(k)] = {
+        Vec3(out.target_point.x(), out.target_point.y(), 0.0),
+        Eigen::AngleAxisd(-phi, Eigen::Vector3d::UnitZ()).matrix() * in.incoming_axis};
+    in.stuck_count = k + 1;
+  }
+  return outs;
+}
+
+// A turn (issue 19): the board waits for the first dart turned by +turn_phi, for the second by
+// −turn_phi and for the third at 0 (turn_wait_phi), and each catch keeps that rotation. When
+// the third dart comes, the first two darts' flights lean sideways, away from its own: three
+// darts arriving 15° nose-down fit into T20, each path clear of the others by the margin
+// (checked on the planned poses with model::clearance, not the planner's numbers). With the
+// board turned only ±phi_max between darts (turn_phi = phi_max) the third finds no free point.
+TEST(RotationPlannerTurn, ThreeDartsFitIntoT20WithTheBoardTurnedApartBetweenThem) {
+  const config::Config& c = test::shipped_config();
+  const model::Dartboard board(c.board);
+  const TargetArea t20{Ring::kTriple, 20};
+  const double turn = std::min(c.rotation.turn_phi, c.robot.workspace_phi);
+  ASSERT_GT(turn, 1.5);
+  EXPECT_DOUBLE_EQ(turn_wait_phi(c.rotation, c.robot.workspace_phi, 0), turn);
+  EXPECT_DOUBLE_EQ(turn_wait_phi(c.rotation, c.robot.workspace_phi, 1), -turn);
+  EXPECT_DOUBLE_EQ(turn_wait_phi(c.rotation, c.robot.workspace_phi, 2), 0.0);
+  for (const Vec2 impact : {Vec2(0.02, -0.03), Vec2(-0.07, 0.05), Vec2(0.0, 0.0)}) {
+    RotationPlanner pl = shipped_planner();
+    pl.set_wait_phi(1.0);
+    EXPECT_EQ(pl.wait_phi(), 0.0) << "outside a turn the board waits at home";
+    const std::array<PlanOutput, 3> outs = plan_turn(pl, 15.0 * kDeg, impact);
+    EXPECT_NEAR(outs[0].new_set_point.z(), turn, 1e-12);
+    EXPECT_LE(outs[1].new_set_point.z(), -turn + c.rotation.phi_max + 1e-12);
+    EXPECT_LE(std::abs(outs[2].new_set_point.z()), c.rotation.phi_max + 1e-12);
+    PlanInput in{impact, t20};
+    in.incoming_axis = Vec3(0.0, std::sin(15.0 * kDeg), std::cos(15.0 * kDeg));
+    for (int k = 0; k < 3; ++k) {
+      const PlanOutput& out = outs[static_cast<std::size_t>(k)];
+      EXPECT_FALSE(out.blocked) << "dart " << k + 1;
+      EXPECT_EQ(board.area_at(out.target_point), t20) << "dart " << k + 1;
+      EXPECT_LT((board_to_world(out.new_set_point, out.target_point) - impact).norm(), 1e-9);
+    }
+    // The second dart against the first, the third against both, each as the board placed it.
+    for (int k = 1; k < 3; ++k) {
+      PlanInput at = in;
+      at.stuck_count = k;
+      for (int j = 0; j < k; ++j) {
+        const PlanOutput& o = outs[static_cast<std::size_t>(j)];
+        at.stuck[static_cast<std::size_t>(j)] = {
+            Vec3(o.target_point.x(), o.target_point.y(), 0.0),
+            Eigen::AngleAxisd(-o.new_set_point.z(), Eigen::Vector3d::UnitZ()).matrix() *
+                in.incoming_axis};
+      }
+      EXPECT_GE(gap_of(at, outs[static_cast<std::size_t>(k)], c.dart.body),
+                c.rotation.clearance.margin - 1e-9)
+          << "dart " << k + 1;
+    }
+  }
+  // The turns of before: the board turned ±phi_max between darts leaves no room for a third.
+  RotationPlannerParams narrow = c.rotation;
+  narrow.turn_phi = narrow.phi_max;
+  RotationPlanner pl(narrow, c.board, c.robot, c.dart.body);
+  EXPECT_TRUE(plan_turn(pl, 15.0 * kDeg, Vec2(0.02, -0.03))[2].blocked);
 }
 
 TEST(RotationPlannerClearance, PlanningAroundStuckDartsDoesNotAllocate) {
