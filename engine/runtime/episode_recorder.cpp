@@ -49,10 +49,12 @@ bool EpisodeRecorder::on_cycle(const ControlRecord& rec, const ControlStage& con
 
 void EpisodeRecorder::on_frame(io::FrameSample& row, std::uint32_t reset_count, double cycle_time,
                                const TruthSource* truth, const io::ThrowStart* start) {
-  if (!open_ || recorder_ == nullptr || !recorder_->recording() || reset_count != reset_count_) {
-    return;
-  }
-  if (start != nullptr) (void)recorder_->set_throw_start(*start);
+  // A frame processed before the episode's reset belongs to the state before the arm; one
+  // processed under a later reset (the armed engine lost the dart: tracking → armed) is this
+  // episode's — its tracker event kEventTrackerReset tells a replay where.
+  const bool before_episode = static_cast<std::int32_t>(reset_count - reset_count_) < 0;
+  if (!open_ || recorder_ == nullptr || !recorder_->recording() || before_episode) return;
+  if (start != nullptr && reset_count == reset_count_) (void)recorder_->set_throw_start(*start);
   if (truth != nullptr) truth->fill_truth(row);
   (void)recorder_->push(row);
   if ((row.events & tracking::kEventFirstValidPrediction) != 0) {

@@ -13,9 +13,11 @@
 //                       for "board at rest" and the board pose at the impact; returns true when
 //                       the state left the episode;
 //   on_frame(row, …)    each frame the tracking stage processed, drained after on_cycle: written
-//                       only if it was processed under the episode's tracker reset (a replay then
-//                       reproduces the file bit for bit); its "first valid prediction" flag
-//                       becomes an event at the time of the cycle that drained it;
+//                       only if it was processed under the episode's tracker reset or a later one
+//                       (the armed engine lost the dart and reset the tracker again: the frame's
+//                       kEventTrackerReset shows it, and a replay resets there, so it reproduces
+//                       the file bit for bit); its "first valid prediction" flag becomes an event
+//                       at the time of the cycle that drained it;
 //   close(rec, …)       when on_cycle returned true (or its owner ends the episode early).
 //
 // At the close: the "board at rest" event, the impact event and the outcome (the simulator's
@@ -64,7 +66,8 @@ class EpisodeRecorder {
                               const EpisodeSource& source);
   /// A processed frame's row, processed under tracker reset `reset_count`, drained in the cycle
   /// at `cycle_time`; `start`: the tracker's start, given with the frame that applied the reset
-  /// (TrackingStage::reset_applied), else null. Real-time safe.
+  /// (TrackingStage::reset_applied), else null — the file keeps the start of the episode's first
+  /// reset. Real-time safe.
   void on_frame(io::FrameSample& row, std::uint32_t reset_count, double cycle_time,
                 const TruthSource* truth, const io::ThrowStart* start = nullptr);
   /// Closes the open episode at `rec` (nothing if none is open). `outcome` null or not known:

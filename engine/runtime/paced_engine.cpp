@@ -522,11 +522,15 @@ class PacedEngine final : public Engine {
       tracking_.apply_tuning(*p);  // at a frame boundary, in a safe state (take_tuning)
       tuning_.applied(p);
     }
-    TrackingRequest req;
-    std::uint64_t seq = 0;
-    (void)tracking_out_.read(req, seq);
+    // The control thread's request with each frame: a tracker behind its cameras finds a frame
+    // waiting whenever it finishes one, and once kept one request for 5 s (the arm's tracker
+    // reset never reached it). At most kFramesPerWake frames per call, so that the thread sees
+    // a stop between calls; frames left over wait for the next frame's wake (at once if one came
+    // meanwhile) or the thread's 5 ms timeout.
     std::int64_t handed = 0;
-    while (backend_->poll_frame(frame_, handed)) {
+    for (int n = 0; n < kFramesPerWake && backend_->poll_frame(frame_, handed); ++n) {
+      (void)tracking_out_.read(request_, request_seq_);
+      const TrackingRequest& req = request_;
       TimedMessage& out = tracking_in_.begin_write();
       out.msg = tracking_.process(frame_, req);
       out.handed_ns = handed;
@@ -574,6 +578,9 @@ class PacedEngine final : public Engine {
   std::atomic<std::uint64_t> frames_dropped_{0};  ///< tracking thread: ring full
   ProcessedFrame processed_;                      ///< control thread
   Mailbox<TrackingRequest> tracking_out_;
+  TrackingRequest request_;                 ///< tracking thread: the newest request it read
+  std::uint64_t request_seq_ = 0;           ///< … and its sequence number
+  static constexpr int kFramesPerWake = 8;  ///< ≈ 22 ms of frames at 360 Hz
   Mailbox<TimedMessage> tracking_in_;
   TimedMessage latest_;
   std::uint64_t last_seq_ = 0;

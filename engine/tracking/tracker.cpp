@@ -32,6 +32,7 @@ void Tracker::reset() {
   }
   primary_ = -1;
   next_id_ = 0;  // as freshly built: a log that starts here replays bit for bit
+  reset_pending_ = true;
   planner_.reset();
   board_.reset();
   predictor_.set_surface_z(configured_face_z_);
@@ -82,7 +83,8 @@ TrackerStatus Tracker::step(const CameraFrame& frame, const model::TargetArea& t
   out.frame_number = frame.frame_number;
   out.capture_time_ns = frame.capture_time_ns;
   out.arrival_time_ns = frame.arrival_time_ns;
-  out.events = 0;
+  out.events = reset_pending_ ? kEventTrackerReset : 0u;
+  reset_pending_ = false;
   out.impact_valid = false;
   out.set_point_valid = false;
   out.impact_status = ImpactStatus::kNotAirborne;

@@ -52,6 +52,7 @@ enum TrackerEvent : std::uint32_t {
   kEventFrameRejected = 1u << 5,         ///< frame older than the tracked state: ignored
   kEventUpdateRejected = 1u << 6,        ///< a track's EKF update failed the ekf.max_nis gate
   kEventFilterRestarted = 1u << 7,       ///< the airborne EKF restarted after rejected updates
+  kEventTrackerReset = 1u << 8,          ///< the first frame after reset(): every track forgotten
 };
 
 enum class TrackerStatus : std::uint8_t {
@@ -143,8 +144,9 @@ class Tracker {
   /// safe.
   void set_wait_phi(double phi) { planner_.set_wait_phi(phi); }
   [[nodiscard]] bool turn() const { return planner_.turn(); }
-  /// Forgets every track (e.g. when the operator arms or disarms) — not the darts in the board,
-  /// which stay there. Real-time safe.
+  /// Forgets every track (e.g. when the operator arms or disarms, or the armed engine lost the
+  /// dart) — not the darts in the board, which stay there. The next step reports
+  /// kEventTrackerReset, so a throw log shows where to reset a replay's tracker. Real-time safe.
   void reset();
   /// Forgets the darts in the board too (a new session). Real-time safe.
   void forget_stuck_darts() { stuck_.reset(); }
@@ -197,7 +199,8 @@ class Tracker {
   double configured_face_z_;
   Vec2 last_impact_ = Vec2::Zero();
   std::array<Track, kMaxTracks> tracks_;
-  int primary_ = -1;  ///< index of the airborne track, −1 before a throw
+  int primary_ = -1;            ///< index of the airborne track, −1 before a throw
+  bool reset_pending_ = false;  ///< reset() since the last step: report kEventTrackerReset
   int next_id_ = 0;
 };
 

@@ -5,8 +5,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -19,8 +19,9 @@
 namespace dartcatch::test {
 
 /// Runs `run(loop)` on a fresh loop under the shipped configuration with `overrides`
-/// (`<file>.<key>=<value>`, config::apply_override), recorded, and reads back the logs of
-/// throws #1 … #`throws`. Throws std::runtime_error if the recorder does not finish.
+/// (`<file>.<key>=<value>`, config::apply_override), recorded, and reads back its throw files
+/// in the order of their names. Throws std::runtime_error if the recorder does not finish or
+/// wrote other than `throws` files.
 template <class Run>
 std::vector<io::ThrowLog> record_catch_loop(int throws, const std::vector<std::string>& overrides,
                                             Run run) {
@@ -43,13 +44,18 @@ std::vector<io::ThrowLog> record_catch_loop(int throws, const std::vector<std::s
     run(loop);
     if (!recorder.wait_idle(60.0)) throw std::runtime_error("the flight recorder did not finish");
   }
-  std::vector<io::ThrowLog> logs;
-  for (int i = 1; i <= throws; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "throw_%04d.h5", i);
-    logs.push_back(io::read_throw_log(dir / name));
+  std::vector<fs::path> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".h5") files.push_back(e.path());
   }
+  std::sort(files.begin(), files.end());
+  std::vector<io::ThrowLog> logs;
+  for (const fs::path& f : files) logs.push_back(io::read_throw_log(f));
   fs::remove_all(dir);
+  if (logs.size() != static_cast<std::size_t>(throws)) {
+    throw std::runtime_error("the recorder wrote " + std::to_string(logs.size()) +
+                             " throw files, not " + std::to_string(throws));
+  }
   return logs;
 }
 

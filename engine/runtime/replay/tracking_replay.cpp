@@ -81,6 +81,13 @@ ReplayResult replay_tracking(const ThrowLog& log, const config::Config& config, 
     const CameraFrame raw = io::raw_frame(logged);
     CameraFrame frame = raw;
     config.camera.registration.to_robot(frame);
+    // The engine reset its tracker inside the episode (the armed engine lost the dart), or at
+    // the arm before the first frame: as TrackingStage::process did, before it took the frame's
+    // request.
+    if ((logged.events & tracking::kEventTrackerReset) != 0u) {
+      tracker->reset();
+      out = tracking::TrackerOutput{};
+    }
     // The frame's request: where the engine expected the board (its set-point) and the rotation
     // it waited at (logs from before them: home).
     if (log.frames_have_request) {

@@ -12,6 +12,7 @@
 
 #include "motion/trajectory_generator.hpp"
 #include "runtime/monte_carlo.hpp"
+#include "runtime/replay/tracking_replay.hpp"
 #include "sim/thrower_params.hpp"
 #include "sim/world.hpp"
 #include "support/alloc_counter.hpp"
@@ -425,6 +426,53 @@ TEST(CatchLoop, SilentCamerasWhileArmedRaiseAFault) {
   EXPECT_EQ(loop.control().supervisor().fault(), FaultReason::kCameraSilent);
   EXPECT_LE(loop.time() - t0, cfg.runtime.watchdog.camera_timeout + 0.01);
   EXPECT_GT(run_for(loop, 0.5), 1.0);
+}
+
+/// Steps `loop` until `done()` or `seconds` of simulated time have passed; true if done.
+template <class Done>
+bool step_until(CatchLoop& loop, double seconds, Done done) {
+  const double limit = loop.time() + seconds;
+  while (!done() && loop.time() < limit) (void)loop.step();
+  return done();
+}
+
+// The armed engine that loses the dart it tracked (the player put it down, out of view, for
+// longer than runtime.yaml lost_dart_timeout) resets its tracker inside the episode. The throw
+// after that is still the episode's: its frames are in the file — they were once dropped, the
+// throw missing from its log — the frame after the reset carries kEventTrackerReset, and the
+// file replays bit for bit.
+TEST(CatchLoop, AThrowAfterTheTrackerLostTheDartIsInTheEpisodesLog) {
+  const double lost = test::shipped_config().runtime.lost_dart_timeout;
+  auto state = [](CatchLoop& l) { return l.control().supervisor().state(); };
+  const std::vector<io::ThrowLog> logs = test::record_catch_loop(1, {}, [&](CatchLoop& loop) {
+    loop.reset_ready(7);
+    ASSERT_TRUE(loop.command(OperatorCommand::kArm, kT20).ok());
+    loop.world().start_throw(71, loop.time() + 0.02, kT20);  // the player picks a dart up …
+    ASSERT_TRUE(step_until(loop, 0.3, [&] { return state(loop) == CatchState::kTracking; }));
+    loop.world().remove_dart();  // … puts it down out of view …
+    ASSERT_TRUE(step_until(loop, lost + 0.5, [&] { return state(loop) == CatchState::kArmed; }));
+    loop.world().start_throw(72, loop.time() + 0.02, kT20);  // … and throws another
+    ASSERT_TRUE(step_until(loop, 5.0, [&] { return state(loop) == CatchState::kReturning; }));
+    ASSERT_TRUE(loop.world().thrower().outcome().impacted);
+  });
+  ASSERT_EQ(logs.size(), 1u);
+  const io::ThrowLog& log = logs.front();
+  int resets = 0;
+  bool detected = false;
+  for (const io::FrameSample& f : log.frames) {
+    if ((f.events & tracking::kEventTrackerReset) != 0u) ++resets;
+    if ((f.events & tracking::kEventThrowDetected) != 0u) detected = true;
+  }
+  EXPECT_EQ(resets, 2) << "the arm's reset and the lost dart's";
+  EXPECT_TRUE(detected) << "the throw's frames are in the log";
+  ASSERT_TRUE(log.has_outcome);
+  EXPECT_EQ(log.outcome.truth, 1);
+  EXPECT_EQ(log.outcome.has_impact, 1);
+  const config::Config c = config::load_config_from_texts(log.config);
+  const replay::ReplayResult r = replay::replay_tracking(log, c, c.recorder.replay_lead_time);
+  EXPECT_TRUE(r.identical) << r.first_difference;
+  EXPECT_TRUE(r.replayed.detected);
+  EXPECT_EQ(r.max_set_point_difference, 0.0);
 }
 
 TEST(CatchLoop, AFaultedDriveIsHeldByItsBrakeAndStopsTheRobot) {

@@ -13,6 +13,8 @@
 
 #include "common/cia402.hpp"
 #include "runtime/engine_api.hpp"
+#include "runtime/hardware.hpp"
+#include "runtime/paced_engine.hpp"
 #include "runtime/replay/tracking_replay.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/engine_wait.hpp"
@@ -152,6 +154,67 @@ TEST(SimulatedEngine, TheDartsOfATurnStayInTheBoardUntilThePlayerPullsThem) {
     EXPECT_TRUE(r.identical) << entry.path() << ": " << r.first_difference;
   }
   EXPECT_GE(with_a_dart_in_the_board, 1) << "the second dart's episode";
+  std::filesystem::remove_all(dir);
+}
+
+/// The simulated cameras before a tracker that is always behind them: poll_frame waits for the
+/// next frame (up to 0.2 s) instead of answering "none", so a frame is waiting whenever the
+/// tracking thread finishes one — as under a sanitizer with several darts in view on a loaded
+/// machine, without depending on how loaded this one is.
+class BehindTheCameras final : public CameraSource {
+ public:
+  explicit BehindTheCameras(std::unique_ptr<CameraSource> inner) : inner_(std::move(inner)) {}
+  void configure() override { inner_->configure(); }
+  void activate() override { inner_->activate(); }
+  void deactivate() override { inner_->deactivate(); }
+  [[nodiscard]] std::string describe() const override { return inner_->describe(); }
+  [[nodiscard]] bool poll_frame(CameraFrame& out, std::int64_t& handed_ns) override {
+    for (int ms = 0; ms < 200; ++ms) {
+      if (inner_->poll_frame(out, handed_ns)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return false;
+  }
+  [[nodiscard]] bool link_ok() const override { return inner_->link_ok(); }
+  [[nodiscard]] std::uint64_t frames_dropped() const override { return inner_->frames_dropped(); }
+
+ private:
+  std::unique_ptr<CameraSource> inner_;
+};
+
+// The tracking thread takes the control thread's request (here: the arm's tracker reset) with
+// each frame. It once read it once per wake and then took frames while any waited: behind its
+// cameras it kept a request of seconds before (5 s in that run), the arm's reset never reached the
+// tracker, and the episode's log had neither its start nor a frame (seen under ASan in a turn of
+// darts).
+TEST(SimulatedEngine, ATrackerBehindItsCamerasStillTakesTheArmsReset) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("dartcatch_engine_slow_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  EngineHardware hw = make_simulated_hardware(test_config(), quiet_options());
+  hw.cameras = std::make_unique<BehindTheCameras>(std::move(hw.cameras));
+  PacedEngineOptions o;
+  o.seed = 5;
+  o.log_folder = dir.string();
+  o.config_texts = config::load_config_with_texts().texts;
+  auto e = make_paced_engine(test_config(), std::move(hw), o);
+  e->start();
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  ASSERT_TRUE(e->arm(kT20).ok());
+  const double armed = e->snapshot().time;
+  ASSERT_TRUE(wait_for(
+      *e, [armed](const Snapshot& s) { return s.time > armed + 0.5; }, 30.0));
+  ASSERT_TRUE(e->disarm().ok());
+  ASSERT_TRUE(wait_for(
+      *e, [](const Snapshot& s) { return s.state == CatchState::kReady; }, 30.0));
+  e->stop();
+  e.reset();  // flushes the recorder
+
+  const io::ThrowLog log = io::read_throw_log(dir / "throw_0001.h5");
+  EXPECT_TRUE(log.has_start) << "the frame that applied the arm's reset is in the log";
+  ASSERT_FALSE(log.frames.empty());
+  EXPECT_NE(log.frames.front().events & tracking::kEventTrackerReset, 0u);
   std::filesystem::remove_all(dir);
 }
 
