@@ -302,7 +302,8 @@ Json source_json(const StepOptions& o, const sim::World& world, const RigRun* ru
              {{"cycles", t.cycles},
               {"overruns", t.overruns},
               {"skipped", t.skipped},
-              {"longest_gap_ms", num(1e3 * t.longest_gap)}}}};
+              {"longest_gap_ms", num(1e3 * t.longest_gap)},
+              {"longest_gap_end_s", num(t.longest_gap_at)}}}};
   }
   return {{"kind", "simulation"}, {"world", o.world}, {"world_seed", world.seed}, {"seed", o.seed}};
 }

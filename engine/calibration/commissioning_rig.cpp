@@ -54,11 +54,16 @@ class RobotLink final : public RigLink {
       : hw_(runtime::make_robot_hardware(config, options)),
         clock_(std::llround(config.controller.sample_time * 1e9), runtime::OverrunPolicy::kSkip) {
     // The control thread's priority for the cycles (not its CPU: this is the caller's thread,
-    // given back its own scheduling when the rig ends).
+    // given back its own scheduling when the rig ends), and its memory locked and prefaulted as
+    // the engine's control thread has it (realtime.yaml lock_memory, prefault_heap,
+    // control.prefault_stack): no page of the process is paged out and read back in a cycle.
     (void)pthread_getschedparam(pthread_self(), &policy_, &param_);
     runtime::RtRequest rt;
     rt.fifo_priority = config.realtime.control.fifo_priority;
     rt.timer_slack_ns = config.realtime.control.timer_slack_ns;
+    rt.lock_memory = config.realtime.lock_memory;
+    rt.prefault_heap_bytes = config.realtime.prefault_heap_bytes;
+    rt.prefault_stack_bytes = config.realtime.control.prefault_stack_bytes;
     const runtime::RtReport report = runtime::apply_rt_request(rt);
     if (!report.all_granted()) spdlog::warn("commissioning cycle: {}", report.summary());
     hw_.cameras->activate();
@@ -73,7 +78,18 @@ class RobotLink final : public RigLink {
   [[nodiscard]] const cia402::TxArray& begin_cycle(bool& link_ok) override {
     const runtime::CycleTiming t = clock_.wait();
     if (last_wake_ns_ > 0) {
-      longest_gap_ns_ = std::max(longest_gap_ns_, t.wake_ns - last_wake_ns_);
+      const std::int64_t gap = t.wake_ns - last_wake_ns_;
+      if (gap > longest_gap_ns_) {
+        longest_gap_ns_ = gap;
+        longest_gap_at_ = hw_.clock->time();
+      }
+      // The longest gap of this second and of the one before: what a fault then followed.
+      if (t.wake_ns - window_start_ns_ > 1'000'000'000) {
+        previous_window_ = window_;
+        window_ = {};
+        window_start_ns_ = t.wake_ns;
+      }
+      if (gap > window_.gap_ns) window_ = {gap, hw_.clock->time()};
     }
     last_wake_ns_ = t.wake_ns;
     bool fresh = false;
@@ -94,13 +110,23 @@ class RobotLink final : public RigLink {
   }
   [[nodiscard]] RigTiming timing() const override {
     const runtime::CycleTimer& t = clock_.timer();
-    return {t.cycles(), t.overruns(), t.skipped_cycles(),
-            1e-9 * static_cast<double>(longest_gap_ns_)};
+    const Gap& recent = window_.gap_ns >= previous_window_.gap_ns ? window_ : previous_window_;
+    return {t.cycles(),         t.overruns(),
+            t.skipped_cycles(), 1e-9 * static_cast<double>(longest_gap_ns_),
+            longest_gap_at_,    1e-9 * static_cast<double>(recent.gap_ns),
+            recent.at};
   }
 
  private:
   std::int64_t last_wake_ns_ = 0;
   std::int64_t longest_gap_ns_ = 0;
+  double longest_gap_at_ = 0.0;
+  struct Gap {
+    std::int64_t gap_ns = 0;
+    double at = 0.0;
+  };
+  Gap window_, previous_window_;  ///< the longest gap of this second, of the one before
+  std::int64_t window_start_ns_ = 0;
   runtime::EngineHardware hw_;
   runtime::PeriodicClock clock_;
   int policy_ = SCHED_OTHER;  ///< the caller's scheduling, restored at the end
@@ -136,6 +162,15 @@ CommissioningRig::CommissioningRig(const config::Config& config, std::unique_ptr
     // clock synchronisations: NatNet echoes every natnet.yaml echo_interval and the client maps
     // frame times through the best round trip so far (io/natnet/clock.hpp), arrival-based before
     // the first — the recording starts on a settled mapping. Then a minute of recording.
+    // Its memory is touched before the first cycle: a page first touched in a cycle can stall
+    // it for 100 ms (seen on this VM: memory compaction), and touching it all between two
+    // cycles stalled them 70 ms (160 ms with a disk busy writing), past the watchdog of drives
+    // that had answered.
+    const auto cycles = static_cast<std::size_t>(60.0 / dt_);
+    rec_.fk.resize(cycles);
+    rec_.setpoint.resize(cycles);
+    rec_.frames.resize(static_cast<std::size_t>(60.0 * camera_rate_));
+    clear_recording();  // the memory is kept
     const double start = time();
     const double limit = start + 2.0 + 6.0 * config.natnet.echo_interval;
     const double synchronised = start + 6.0 * config.natnet.echo_interval;
@@ -154,13 +189,6 @@ CommissioningRig::CommissioningRig(const config::Config& config, std::unique_ptr
                                  ") did not answer within 2 s");
       }
     }
-    // Touched now, while the drives are off: a page first touched in a cycle can stall it for
-    // 100 ms (seen on this VM: memory compaction), past the drives' watchdog.
-    const auto cycles = static_cast<std::size_t>(60.0 / dt_);
-    rec_.fk.resize(cycles);
-    rec_.setpoint.resize(cycles);
-    rec_.frames.resize(static_cast<std::size_t>(60.0 * camera_rate_));
-    clear_recording();  // the memory is kept
   } else {
     bool ok = false;
     master_.feedback(link_->begin_cycle(ok));
@@ -251,10 +279,11 @@ void CommissioningRig::recover_or_throw(Trouble t) {
   ++recoveries_;
   const RigTiming timing = link_->timing();
   std::fprintf(stderr,
-               "calibrate: %s at t = %.3f s (this side: longest %.1f ms between two cycles, %lld "
-               "overruns in %lld cycles): resetting the fault and running the move again "
-               "(recovery %d of %d)\n",
-               what.c_str(), time(), 1e3 * timing.longest_gap,
+               "calibrate: %s at t = %.3f s (this side: %.1f ms between two cycles until t = "
+               "%.3f s, %.1f ms the longest, until t = %.3f s; %lld overruns in %lld cycles): "
+               "resetting the fault and running the move again (recovery %d of %d)\n",
+               what.c_str(), time(), 1e3 * timing.recent_gap, timing.recent_gap_at,
+               1e3 * timing.longest_gap, timing.longest_gap_at,
                static_cast<long long>(timing.overruns), static_cast<long long>(timing.cycles),
                recoveries_, kMaxRecoveries);
   // Drives disabled, the fault reset (again every 20 ms), until every drive has answered for

@@ -53,9 +53,12 @@ struct Recording {
 /// How a robot's control cycles kept their grid (runtime::PeriodicClock, kSkip).
 struct RigTiming {
   std::int64_t cycles = 0;
-  std::int64_t overruns = 0;  ///< cycles that ended after the next grid point
-  std::int64_t skipped = 0;   ///< grid points without a cycle
-  double longest_gap = 0.0;   ///< the longest time between two cycles' starts [s]
+  std::int64_t overruns = 0;    ///< cycles that ended after the next grid point
+  std::int64_t skipped = 0;     ///< grid points without a cycle
+  double longest_gap = 0.0;     ///< the longest time between two cycles' starts [s]
+  double longest_gap_at = 0.0;  ///< the rig's time at the end of that gap [s]
+  double recent_gap = 0.0;      ///< the longest in the last 1–2 s (what a fault followed) [s]
+  double recent_gap_at = 0.0;   ///< … and the rig's time at its end [s]
 };
 
 /// The robot under the rig: its drives' process data and its camera frames on one clock.
