@@ -46,6 +46,9 @@ struct Rig {
   /// Enables the drives as CatchLoop::reset_ready does; cycle k at base + k·T_s. Returns the
   /// number of cycles until kReady.
   long enable(double base, long limit) {
+    // On the log's clock: the enable is timed from `base`, not from 0 (a log whose episode began
+    // later than the enable timeout was refused: "the drives did not reach operation enabled").
+    loop.control().supervisor().set_clock(base);
     (void)loop.command(OperatorCommand::kEnable);
     const TrackingMessage none;
     const double dt = loop.world().sample_time();
@@ -301,6 +304,12 @@ MotionReplayResult rerun_motion(const io::ThrowLog& log, const config::Config& c
   }
   if (r.rerun.faulted) {
     r.note += std::string(r.note.empty() ? "" : "; ") + "the re-run faulted: " + r.rerun.fault;
+  }
+  if (log.has_start && log.start.turn != 0) {
+    // Not modelled (header): the board's turn and the darts in the board.
+    r.note += std::string(r.note.empty() ? "" : "; ") +
+              "a dart of a turn: the re-run starts at home, not turned as the board waited for "
+              "it, and without the darts in the board";
   }
   return r;
 }

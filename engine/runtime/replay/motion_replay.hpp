@@ -14,9 +14,12 @@
 // valid set-point x_set from the cycle its frame arrives while catching, Sect. 6.6, the hold
 // after the impact); nothing of them is repeated here.
 //
-// Start: the world at rest at home, the drives enabled as CatchLoop::reset_ready does, then
-// "arm" with the log's target in the cycle before the log's first cycle (the log's clock: the
-// first logged cycle time t₀ and T_s). The run covers the logged cycles.
+// Start: the world at rest at home, the drives enabled as CatchLoop::reset_ready does on the
+// log's clock, then "arm" with the log's target in the cycle before the log's first cycle (the
+// first logged cycle time t₀ and T_s). The run covers the logged cycles. Not modelled: how long
+// the original board had stood (a late episode's standstill differs by friction's share, ≈ 0.3
+// mm), and a turn's dart (issue 19) — the board waited for it turned, with the darts before it in
+// the board; its re-run starts at home without them, and says so (MotionReplayResult::note).
 //
 // Two runs: with the logged tracker outputs (the original set-points) — on a log of the
 // lockstep simulator made with the same configuration and plant this reproduces the recorded

@@ -66,8 +66,8 @@ TEST(MotionReplay, WithTheLogsConfigurationReproducesTheRecordedMotion) {
               r.rerun_max_position_change);
   EXPECT_EQ(r.impact_source, ImpactSource::kSimulationTruth);
   EXPECT_TRUE(r.recorded_truth);
-  // Measured: 0 (the same world and control stage fed the same messages at the same cycles are
-  // deterministic). Tolerance 10 µm / 0.1 mrad: what a warm-started solver may leave behind.
+  // Measured 4.4 µm / 23 µrad (the comment said 0: stale). The same world and control stage fed
+  // the same messages at the same cycles; tolerance 10 µm / 0.1 mrad.
   EXPECT_LT(r.original_max_position_error, 1e-5);
   EXPECT_LT(r.original_max_angle_error, 1e-4);
   // The re-run with the same configuration is the original run.
@@ -133,6 +133,37 @@ constexpr bool kOptimised =
 #else
     false;
 #endif
+
+// A log's clock is the engine's: an episode of the window's engine begins seconds or minutes after
+// its start. The re-run enables its drives on that clock (it once timed the enable from 0 and
+// refused every log whose episode began more than the enable timeout, 0.5 s, after it).
+TEST(MotionReplay, ALogThatBeganLateReproducesItsMotion) {
+  const std::vector<io::ThrowLog> logs = test::record_catch_loop(1, {}, [](CatchLoop& loop) {
+    loop.reset_ready(7);
+    const double idle = loop.time() + 3.0;
+    while (loop.time() < idle) (void)loop.step();  // ready, 3 s before the operator arms
+    ASSERT_TRUE(loop.command(OperatorCommand::kArm, kT20).ok());
+    loop.world().start_throw(7, loop.time() + 0.02, kT20);
+    const double limit = loop.time() + 5.0;
+    while (loop.control().supervisor().state() != CatchState::kReturning && loop.time() < limit) {
+      (void)loop.step();
+    }
+  });
+  const io::ThrowLog& log = logs.front();
+  ASSERT_FALSE(log.cycles.empty());
+  ASSERT_GT(log.cycles.front().time, 3.0);
+  const config::Config config = config_with(log, nullptr);
+  const replay::ReplayResult replay = replay::replay_tracking(log, config, lead(config));
+  ASSERT_TRUE(replay.identical) << replay.first_difference;
+  const MotionReplayResult r = rerun_motion(log, config, replay);
+  // Measured 0.28 mm / 0.25 mrad: the re-run's board is enabled just before the arm, the
+  // original's had stood 3 s under control (its standstill differs by the friction's share).
+  EXPECT_LT(r.original_max_position_error, 1e-3);
+  EXPECT_LT(r.original_max_angle_error, 1e-3);
+  EXPECT_EQ(r.rerun_max_position_change, 0.0);
+  ASSERT_TRUE(r.original.impact.valid);
+  EXPECT_EQ(r.original.impact.area, log.outcome.area);
+}
 
 TEST(MotionReplay, ASlowerMoveChangesTheMotionAndSettlesLater) {
   // 0.3 × : the 46 mm move takes ~140 ms instead of ~90 ms — the board settles later
