@@ -134,7 +134,7 @@ class CatchSupervisor {
   void force_state(CatchState s);
   /// The time of the cycle before the next step [s]: commands before the next step are stamped
   /// with it (a run whose first cycle is not at 0 — a motion re-run on a log's clock — so that
-  /// an enable before it is not timed from 0). Not during a run.
+  /// an enable before it is not timed from 0); the next step's time replaces it.
   void set_clock(double t) { now_ = t; }
   /// Stay armed (issue 19 item 4, a turn of three darts): a throw that ends normally (hold →
   /// returning) arms the same target again once the board is home, instead of waiting in

@@ -530,13 +530,12 @@ class PacedEngine final : public Engine {
     std::int64_t handed = 0;
     for (int n = 0; n < kFramesPerWake && backend_->poll_frame(frame_, handed); ++n) {
       (void)tracking_out_.read(request_, request_seq_);
-      const TrackingRequest& req = request_;
       TimedMessage& out = tracking_in_.begin_write();
-      out.msg = tracking_.process(frame_, req);
+      out.msg = tracking_.process(frame_, request_);
       out.handed_ns = handed;
       tracking_in_.commit();
       runtime::fill_frame_sample(frame_, tracking_.output(), frame_out_.sample);
-      frame_out_.reset_count = req.reset_count;
+      frame_out_.reset_count = request_.reset_count;
       frame_out_.reset_applied = tracking_.reset_applied();
       if (frame_out_.reset_applied) {
         const TrackingStage::Start& st = tracking_.start();

@@ -216,6 +216,22 @@ TEST(CatchSupervisor, DrivesThatDoNotEnableRaiseAFault) {
   EXPECT_NEAR(h.in.time, timeout, 1e-3);
 }
 
+// A run whose cycles start at t = 100 s (a motion re-run on a log's clock): the enable is timed
+// from the clock it was given, not from 0 (which had faulted it in the first cycle).
+TEST(CatchSupervisor, AnEnableIsTimedFromTheClockItWasGiven) {
+  Harness h;
+  h.in.drives_enabled = false;
+  h.in.time = 100.0;
+  h.sup.set_clock(h.in.time);
+  (void)h.cmd(OperatorCommand::kEnable);
+  h.cycle();
+  EXPECT_EQ(h.sup.state(), CatchState::kEnabling) << "not timed out against 0";
+  const double timeout = test::shipped_config().runtime.watchdog.enable_timeout;
+  while (h.sup.state() == CatchState::kEnabling && h.in.time < 100.0 + 2.0 * timeout) h.cycle();
+  EXPECT_EQ(h.sup.fault(), FaultReason::kEnableTimeout);
+  EXPECT_NEAR(h.in.time, 100.0 + timeout, 1e-3);
+}
+
 TEST(CatchSupervisor, TheFirstFaultReasonIsKept) {
   Harness h;
   (void)h.cmd(OperatorCommand::kEnable);
