@@ -61,6 +61,8 @@ void validate_shaper_params(const ShaperParams& p) {
   require(in(p.max_duration, 0.01, 5.0), "max_duration", p.max_duration, range(0.01, 5.0, "s"));
   require(in(p.deadline_margin, -1.0, 1.0), "deadline_margin", p.deadline_margin,
           range(-1.0, 1.0, "s"));
+  require(in(p.correction_lead, -1.0, 1.0), "correction_lead", p.correction_lead,
+          range(-1.0, 1.0, "s"));
 }
 
 ShaperParams parse_shaper_params(const ConfigNode& node, double sample_time) {
@@ -78,6 +80,9 @@ ShaperParams parse_shaper_params(const ConfigNode& node, double sample_time) {
   p.damping = node.number("damping", 0.0, 0.5, "1");
   p.max_duration = node.number("max_duration", 0.01, 5.0, "s");
   p.deadline_margin = node.number("deadline_margin", -1.0, 1.0, "s");
+  // Optional: configurations (and logs) from before it run every change shaped.
+  if (node.has("correction_lead"))
+    p.correction_lead = node.number("correction_lead", -1.0, 1.0, "s");
   const ConfigNode n = node.child("notch");
   p.notch_bandwidth = n.number("bandwidth", 0.1, 0.25 * nyquist, "Hz");
   n.reject_unknown_keys();

@@ -37,6 +37,11 @@ struct ShaperParams {
   /// predicted impact is not shaped (the residual frame vibration of an unshaped move instead of
   /// a board that arrives too late) [s]; < 0: every move is shaped.
   double deadline_margin = -1.0;
+  /// Late corrections of a catch: from this long plus the shaper's duration before the
+  /// predicted impact, the shaper keeps the move it has and every later change of the target
+  /// reaches the set-point unshaped (a shaped change would arrive a shaper's duration late,
+  /// after the impact) [s]; < 0: every change is shaped.
+  double correction_lead = -1.0;
 };
 
 /// Reads resources/config/shaper.yaml. `sample_time` [s] is the controller's cycle

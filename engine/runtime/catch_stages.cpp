@@ -132,6 +132,7 @@ std::unique_ptr<PreparedTuning> prepare_tuning(const config::Config& in_force,
   motion::validate_motion_params(c.motion);
   p->jerk = motion::make_jerk_filter_coefficients(c.motion);
   p->shaper = motion::InputShaper::prepare(c.shaper);
+  p->correction = correction_limits(c.motion, p->shaper.design);
   // A Tracker is not assignable (its tracks hold references to its model): a new one.
   p->tracker = make_tracker(c);
   return p;
@@ -182,6 +183,23 @@ void ControlStage::choose_shaping(CatchState s, const SupervisorOutput& so,
       motion::rest_to_rest_time(motion_params_, chain_.generator().output().position, so.target);
   if (t + move + shaper.duration() + margin > tracking.predicted_impact_time) {
     chain_.bypass_shaper();
+  }
+}
+
+void ControlStage::freeze_late_corrections(CatchState s, const SupervisorOutput& so,
+                                           const TrackingMessage& tracking, double t) {
+  const double lead = chain_.shaper().params().correction_lead;
+  if (lead < 0.0 || s != CatchState::kCatching || !tracking.impact_valid) return;
+  // Only a move that has arrived (the generator within runtime.yaml's settle tolerances of the
+  // target): a move still on its way, or a target still jumping, is left to the shaper, which
+  // takes a large change at the generator's full limits.
+  const Pose gap = so.target - chain_.step().otg.position;
+  if (gap.head<2>().norm() > supervisor_.params().settle_tolerance ||
+      std::abs(gap.z()) > supervisor_.params().settle_angle_tolerance) {
+    return;
+  }
+  if (tracking.predicted_impact_time - t <= chain_.shaper().duration() + lead) {
+    chain_.freeze_shaped_move(so.target);
   }
 }
 
@@ -313,6 +331,7 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
     rest_at(rec_.control.pose - outer_.offset());
   } else {
     choose_shaping(s, so, tracking, t);
+    freeze_late_corrections(s, so, tracking, t);
     (void)chain_.plan(so.target, s != CatchState::kCatching);
   }
   const MotionStep& ms = chain_.step();
@@ -321,6 +340,7 @@ const ControlRecord& ControlStage::step(double t, const cia402::TxArray& tx, boo
   rec_.shaped = ms.shaped;
   rec_.setpoint_at_rest = ms.at_rest;
   rec_.unshaped = chain_.shaper_bypassed();
+  rec_.corrections_unshaped = chain_.shaped_move_frozen();
   // The outer loop (board_loop.hpp): a new board fit while the controller follows set-points.
   BoardSighting seen;
   const bool new_fit = tracking.board.fits != last_board_fits_;
@@ -349,6 +369,7 @@ void ControlStage::apply_tuning(PreparedTuning& tuning) {
   motion_params_ = tuning.config.motion;
   rotation_ = tuning.config.rotation;
   (void)chain_.shaper().stage(tuning.shaper);
+  chain_.stage_correction(tuning.correction);
 }
 
 SettleDetector::SettleDetector(const CatchParams& params, std::size_t capacity)

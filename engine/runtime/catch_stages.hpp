@@ -48,6 +48,7 @@ struct PreparedTuning {
   config::Config config;  ///< the whole configuration in force afterwards
   motion::JerkFilterCoefficients jerk;
   motion::InputShaper::Filter shaper;
+  CorrectionLimits correction;  ///< of the shaper's design and the motion limits
   std::unique_ptr<tracking::Tracker> tracker;
 };
 
@@ -183,6 +184,8 @@ struct ControlRecord {
   bool setpoint_at_rest = true;
   bool new_tracking = false;  ///< a tracking message newer than the last cycle's was used
   bool unshaped = false;      ///< this catch's move bypasses the input shaper (its deadline)
+  /// The catch's shaped move is frozen: the target's changes go unshaped (correction_lead).
+  bool corrections_unshaped = false;
   /// The outer loop's offset Δ (board_loop.hpp): the controller's set-point is shaped + Δ.
   Pose outer_offset = Pose::Zero();
   cia402::RxArray rx{};
@@ -246,6 +249,11 @@ class ControlStage {
   /// catch's move is not shaped. Back to shaping once the generator is at rest after it.
   void choose_shaping(CatchState s, const SupervisorOutput& so, const TrackingMessage& tracking,
                       double t);
+  /// Late corrections (shaper.yaml correction_lead): from correction_lead plus the shaper's
+  /// duration before the predicted impact, the catch's shaped move is frozen and the target's
+  /// later changes go unshaped (MotionChain::freeze_shaped_move).
+  void freeze_late_corrections(CatchState s, const SupervisorOutput& so,
+                               const TrackingMessage& tracking, double t);
 
   MotionChain chain_;     ///< OTG → input shaper → PD+ (motion_chain.hpp)
   BoardOuterLoop outer_;  ///< the board seen by the cameras (board_loop.hpp)

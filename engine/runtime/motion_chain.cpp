@@ -1,13 +1,42 @@
 #include "runtime/motion_chain.hpp"
 
+#include <stdexcept>
+
 #include "model/forward_kinematics.hpp"
 
 namespace dartcatch::runtime {
 
+CorrectionLimits correction_limits(const motion::MotionParams& motion,
+                                   const motion::ShaperDesign& design) {
+  CorrectionLimits out;
+  out.params = motion;
+  // Nothing to bypass without a shaper; no bound for the notch (an IIR, negative response).
+  if (design.type == motion::ShaperType::kNone || !design.is_fir() || design.impulses.empty()) {
+    return out;
+  }
+  const double share = design.impulses.front().amplitude;
+  motion::MotionLimits& l = out.params.limits;
+  l.v_max *= share;
+  l.a_max *= share;
+  l.omega_max *= share;
+  l.omega_dot_max *= share;
+  try {
+    motion::validate_motion_params(out.params);
+    out.jerk = motion::make_jerk_filter_coefficients(out.params);
+    out.valid = true;
+  } catch (const std::invalid_argument&) {
+    out.params = motion;  // a share too small for valid limits: no late corrections
+  }
+  return out;
+}
+
 MotionChain::MotionChain(const config::Config& c)
     : otg_(c.motion),
       shaper_(c.shaper),
-      controller_(c.robot, c.controller, c.force_distribution.exact) {}
+      controller_(c.robot, c.controller, c.force_distribution.exact),
+      correction_(correction_limits(c.motion, shaper_.design()).params) {
+  corrections_valid_ = correction_limits(c.motion, shaper_.design()).valid;
+}
 
 Pose MotionChain::home(const Pose& home, const std::optional<CableVector>& reference,
                        const CableVector& motor_angle) {
@@ -32,12 +61,65 @@ void MotionChain::rest_at(const Pose& pose) {
   otg_.reset(rest);
   shaper_.reset(rest);
   unshaped_ = false;
+  frozen_ = returning_ = false;
   step_.otg = step_.shaped = otg_.output();
   step_.otg_status = motion::OtgStatus::kFinished;
   step_.at_rest = true;
 }
 
+void MotionChain::stage_correction(const CorrectionLimits& limits) {
+  staged_ = limits;
+  staged_pending_ = true;
+}
+
+void MotionChain::freeze_shaped_move(const Pose& target) {
+  if (frozen_ || unshaped_ || !corrections_valid_ || staged_pending_) return;
+  motion::TrajectoryPoint zero;
+  correction_.reset(zero);
+  frozen_ = true;
+  returning_ = false;
+  frozen_target_ = last_target_ = target;
+  main_status_ = step_.otg_status;
+}
+
+const MotionStep& MotionChain::plan_frozen(const Pose& target, bool may_resume_shaping) {
+  if (may_resume_shaping && target != last_target_) returning_ = true;
+  last_target_ = target;
+  // The correction: the target's change since the freeze once the move has finished (before,
+  // both would run at their limits); for a return, back to zero first.
+  Pose goal = Pose::Zero();
+  if (!returning_ && main_status_ == motion::OtgStatus::kFinished) goal = target - frozen_target_;
+  motion::TrajectoryPoint c;
+  const motion::OtgStatus cs = correction_.step(goal, c);
+  if (returning_ && cs == motion::OtgStatus::kFinished) frozen_target_ = target;
+  main_status_ = otg_.step(frozen_target_, step_.otg);
+  step_.shaped = shaper_.step(step_.otg);
+  step_.otg.position += c.position;
+  step_.otg.velocity += c.velocity;
+  step_.otg.acceleration += c.acceleration;
+  step_.shaped.position += c.position;
+  step_.shaped.velocity += c.velocity;
+  step_.shaped.acceleration += c.acceleration;
+  const bool finished =
+      main_status_ == motion::OtgStatus::kFinished && cs == motion::OtgStatus::kFinished;
+  step_.otg_status = main_status_ != motion::OtgStatus::kFinished ? main_status_ : cs;
+  step_.at_rest = finished && shaper_.at_rest();
+  if (step_.at_rest && may_resume_shaping) {
+    // Plain again where the set-point rests: generator and shaper there, no step.
+    otg_.reset(step_.otg);
+    shaper_.reset(step_.otg);
+    frozen_ = returning_ = false;
+  }
+  return step_;
+}
+
 const MotionStep& MotionChain::plan(const Pose& target, bool may_resume_shaping) {
+  if (frozen_) return plan_frozen(target, may_resume_shaping);
+  if (staged_pending_ && !shaper_.has_pending_params() && !otg_.has_pending_params()) {
+    // The shaper and the generator took their new parameters: the correction limits follow.
+    corrections_valid_ = staged_.valid && correction_.stage(staged_.params, staged_.jerk);
+    staged_pending_ = false;
+  }
   const motion::OtgStatus os = otg_.step(target, step_.otg);
   step_.otg_status = os;
   if (unshaped_ && may_resume_shaping && os == motion::OtgStatus::kFinished) {

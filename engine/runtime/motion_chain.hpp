@@ -9,7 +9,24 @@
 // (positioning tasks and closed-loop tests on a plant, no drives) both run it, so that a move
 // of `dartcatch-cli move` and the move of a catch are the same computation. A catch whose
 // shaped move cannot end before its deadline bypasses the shaper for that move
-// (bypass_shaper(); ControlStage decides). Real-time safe after construction.
+// (bypass_shaper(); ControlStage decides), and a catch's last corrections bypass it
+// (freeze_shaped_move(), below). Real-time safe after construction.
+//
+// Late corrections unshaped. A change of the target reaches the shaper's output a shaper's
+// duration late (the ZV's second impulse, 83 ms), so the corrections that a catch's last
+// predictions make arrive after the impact. Once frozen, the generator r goes on to the target
+// it had (the move begun, shaped as before, S(r)), and a second generator c — the correction —
+// plans the target's later changes from zero, unshaped:
+//
+//   x_d = S(r) + c,   c → target − frozen target          (position, velocity, acceleration)
+//
+// x_d keeps the generator's limits (motion.yaml), which the controller's cable forces are made
+// for (an unshaped catch runs at them): c starts only once r has finished, when the shaper's
+// output is the tail of its later impulses, within (1 − A₁) of each limit (A₁ the first
+// impulse's share, Σ A_i = 1, A_i > 0), and c runs within A₁ of each limit (ZV: A₁ ≈ 0.52).
+// A return (a new target while shaping may resume) first takes c back to zero, then r goes there,
+// shaped. Once r, c and the shaper rest and shaping may resume, the chain is plain again
+// without a step. Without a later change c stays 0 and x_d is S(r) to the bit.
 
 #include <optional>
 
@@ -19,6 +36,19 @@
 #include "motion/trajectory_generator.hpp"
 
 namespace dartcatch::runtime {
+
+/// The correction generator's limits for a shaper design (MotionChain::freeze_shaped_move): the
+/// generator's limits times the share A₁ of the design's first impulse. `valid` is false without
+/// a shaper (nothing to bypass), where the bound does not hold (the notch, an IIR) or where A₁ is
+/// too small for valid limits. Not
+/// real-time safe (builds the jerk filter's coefficients).
+struct CorrectionLimits {
+  bool valid = false;
+  motion::MotionParams params;
+  motion::JerkFilterCoefficients jerk;
+};
+[[nodiscard]] CorrectionLimits correction_limits(const motion::MotionParams& motion,
+                                                 const motion::ShaperDesign& design);
 
 /// The set-points of one cycle.
 struct MotionStep {
@@ -60,6 +90,19 @@ class MotionChain {
   /// The current move runs without the input shaper (from the next plan() on).
   void bypass_shaper() { unshaped_ = true; }
   [[nodiscard]] bool shaper_bypassed() const { return unshaped_; }
+  /// From the next plan() on, the shaper keeps the move towards `target` and the target's later
+  /// changes reach the set-point unshaped (header comment). Nothing if the shaper is bypassed,
+  /// the move already frozen, or the shaper's design has no valid correction limits (or new
+  /// ones wait for the shaper to rest). Real-time safe.
+  void freeze_shaped_move(const Pose& target);
+  /// The shaped move is frozen: changes of the target go unshaped.
+  [[nodiscard]] bool shaped_move_frozen() const { return frozen_; }
+  /// The correction generator c (its output is the unshaped part of the set-point while frozen).
+  [[nodiscard]] const motion::TrajectoryGenerator& correction() const { return correction_; }
+  /// Live tuning: the correction limits of the shaper and generator parameters just staged
+  /// (made off the real-time thread with correction_limits); they take effect once both are in
+  /// force. Real-time safe (fixed sizes).
+  void stage_correction(const CorrectionLimits& limits);
 
   [[nodiscard]] const MotionStep& step() const { return step_; }
   [[nodiscard]] motion::TrajectoryGenerator& generator() { return otg_; }
@@ -70,11 +113,23 @@ class MotionChain {
   [[nodiscard]] const control::Controller& controller() const { return controller_; }
 
  private:
+  const MotionStep& plan_frozen(const Pose& target, bool may_resume_shaping);
+
   motion::TrajectoryGenerator otg_;
   motion::InputShaper shaper_;
   control::Controller controller_;
   MotionStep step_;
   bool unshaped_ = false;
+  // Late corrections (header comment).
+  motion::TrajectoryGenerator correction_;
+  bool corrections_valid_ = false;  ///< the correction limits in force fit the shaper in force
+  CorrectionLimits staged_;
+  bool staged_pending_ = false;
+  bool frozen_ = false;
+  bool returning_ = false;  ///< frozen, and a new target came while shaping may resume
+  Pose frozen_target_ = Pose::Zero();
+  Pose last_target_ = Pose::Zero();
+  motion::OtgStatus main_status_ = motion::OtgStatus::kFinished;
 };
 
 }  // namespace dartcatch::runtime

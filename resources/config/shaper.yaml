@@ -11,6 +11,8 @@ damping: 0.03            # design damping ratio ζ [1] (Eq. 7.7, conservative; m
 max_duration: 1.0        # longest accepted shaper [s] (FIR length / notch 2 % settling)
 deadline_margin: 0.03    # a catch whose shaped move cannot end this long before the predicted
                          # impact runs unshaped [s] (issue 16: fast throws); −1 = always shaped
+correction_lead: 0.06    # from this long + the shaper's duration before the predicted impact, a
+                         # catch's later target changes bypass the shaper [s] (optional); −1 = shaped
 
 notch:
   bandwidth: 10.0        # −3 dB bandwidth Δf [Hz] (Sect. 5.2); β = 1/(1 + tan(πΔf/f_s))

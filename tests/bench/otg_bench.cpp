@@ -11,6 +11,7 @@
 #include "bench/bench_util.hpp"
 #include "config/config.hpp"
 #include "motion/trajectory_generator.hpp"
+#include "runtime/motion_chain.hpp"
 
 namespace dartcatch {
 namespace {
@@ -48,6 +49,34 @@ void BM_otg_step_unfiltered(benchmark::State& state) { run(state, motion::JerkFi
 BENCHMARK(BM_otg_step);
 BENCHMARK(BM_otg_step_iir);
 BENCHMARK(BM_otg_step_unfiltered);
+
+// A catch's late corrections (shaper.yaml correction_lead, runtime/motion_chain.hpp): a frozen
+// cycle steps the generator, the correction generator and the shaper; against the plain chain's
+// cycle (generator and shaper), both with the targets of BM_otg_step (the frozen chain's move
+// goes to the first, the correction follows the others).
+void run_chain(benchmark::State& state, bool frozen) {
+  static const config::Config config = config::load_config();
+  runtime::MotionChain chain(config);
+  chain.rest_at(Pose::Zero());
+  const auto t = targets();
+  if (frozen) chain.freeze_shaped_move(t[0]);  // then every change goes unshaped
+  std::size_t k = 0;
+  bench::TailRecorder tail;
+  for (auto _ : state) {
+    const Pose& target = t[(k++ / 1000) & 255];
+    const auto t0 = bench::now();
+    benchmark::DoNotOptimize(chain.plan(target, false).shaped.position.data());
+    tail.add(t0);
+    benchmark::ClobberMemory();
+  }
+  tail.report(state);
+}
+
+void BM_chain_plan(benchmark::State& state) { run_chain(state, false); }
+void BM_chain_plan_frozen(benchmark::State& state) { run_chain(state, true); }
+
+BENCHMARK(BM_chain_plan);
+BENCHMARK(BM_chain_plan_frozen);
 
 }  // namespace
 }  // namespace dartcatch

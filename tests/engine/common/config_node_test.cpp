@@ -72,7 +72,8 @@ TEST(Config, ShippedConfigurationLoads) {
 // from before commissioning (issue 18) lack and whose absence is the identity; those load.
 TEST(Config, EveryShippedKeyIsRequired) {
   const std::set<std::string> optional{"camera.yaml:extrinsic", "camera.yaml:clock_offset",
-                                       "board.yaml:mount", "runtime.yaml:homing"};
+                                       "board.yaml:mount", "runtime.yaml:homing",
+                                       "shaper.yaml:correction_lead"};
   const auto src = config::default_config_dir();
   const auto dir = std::filesystem::temp_directory_path() / "dartcatch_cfg_missing";
   for (const auto& entry : std::filesystem::directory_iterator(src)) {

@@ -247,6 +247,7 @@ TEST(ShaperParams, ShippedConfigParses) {
   EXPECT_DOUBLE_EQ(p.frequency, 6.0);
   EXPECT_DOUBLE_EQ(p.damping, 0.03);
   EXPECT_DOUBLE_EQ(p.sample_time, 1.0 / 8000.0);
+  EXPECT_DOUBLE_EQ(p.correction_lead, 0.06);
 }
 
 const char* kYaml = R"(
@@ -280,6 +281,13 @@ TEST(ShaperParams, ErrorsNameFileKeyAndRange) {
   e = config_error("damping: 0.03", "damping: 0.9");
   EXPECT_NE(e.find("damping"), std::string::npos) << e;
   EXPECT_NE(e.find("0.5"), std::string::npos) << e;
+  // correction_lead is optional (absent: −1, every change shaped) and checked when present.
+  EXPECT_DOUBLE_EQ(
+      parse_shaper_params(ConfigNode::from_string(kYaml, "x"), 1.0 / 8000.0).correction_lead, -1.0);
+  e = config_error("deadline_margin: 0.03", "deadline_margin: 0.03\ncorrection_lead: 2");
+  EXPECT_NE(e.find("correction_lead"), std::string::npos) << e;
+  EXPECT_EQ(config_error("deadline_margin: 0.03", "deadline_margin: 0.03\ncorrection_lead: 0.06"),
+            "");
   e = config_error("bandwidth: 10.0", "bandwidth: 0");
   EXPECT_NE(e.find("notch.bandwidth"), std::string::npos) << e;
   e = config_error("band: 0.3", "bandwith: 0.3");

@@ -134,6 +134,51 @@ TEST(CatchLoop, FastAndProThrowsAreCaughtWithoutSlackCables) {
   }
 }
 
+// shaper.yaml correction_lead: from the lead plus the shaper's duration before the predicted
+// impact, once the catch's move has arrived (the generator within the settle tolerances of the
+// target), the shaped move is frozen and its later corrections go unshaped
+// (MotionChain::freeze_shaped_move); the hold brings the chain to rest and shaping back before
+// the return. −1: never frozen, as before.
+TEST(CatchLoop, ACatchsLastCorrectionsBypassTheShaper) {
+  for (const double lead : {0.06, -1.0}) {
+    SCOPED_TRACE("correction_lead " + std::to_string(lead));
+    config::Config c = test::shipped_config();
+    c.shaper.correction_lead = lead;
+    CatchLoop loop(c, {});
+    loop.reset_ready(1);
+    ASSERT_TRUE(loop.command(OperatorCommand::kArm, kT20).ok());
+    const double start = loop.time() + 0.02;
+    loop.world().start_throw(7, start, kT20);
+    double frozen_at = std::nan(""), predicted = std::nan("");
+    Pose gap = Pose::Zero();
+    bool returned_shaped = false;
+    Pose planned = loop.record().otg.position;  // the generator's output of the cycle before
+    while (loop.time() < start + 4.0) {
+      const ControlRecord& r = loop.step();
+      if (r.corrections_unshaped && std::isnan(frozen_at)) {
+        frozen_at = r.time;
+        predicted = loop.tracking().message().predicted_impact_time;
+        gap = r.target - planned;
+        EXPECT_EQ(r.state, CatchState::kCatching);
+      }
+      planned = r.otg.position;
+      if (r.state == CatchState::kReturning) {
+        returned_shaped = !r.corrections_unshaped;
+        break;
+      }
+    }
+    EXPECT_TRUE(returned_shaped);
+    if (lead < 0.0) {
+      EXPECT_TRUE(std::isnan(frozen_at));
+      continue;
+    }
+    ASSERT_FALSE(std::isnan(frozen_at));
+    EXPECT_LE(predicted - frozen_at, loop.control().shaper().duration() + lead);
+    EXPECT_LE(gap.head<2>().norm(), c.runtime.settle_tolerance);
+    EXPECT_LE(std::abs(gap.z()), c.runtime.settle_angle_tolerance);
+  }
+}
+
 // The miss of a throw too fast for the robot, in its parts at the impact (ThrowReport): the
 // set-point's lag behind x_set and the board's distance from the set-point add up (in the board
 // plane) to the positioning error, and where the move could not end in time (pro at a 0.17 s
