@@ -34,8 +34,9 @@ MotionChain::MotionChain(const config::Config& c)
     : otg_(c.motion),
       shaper_(c.shaper),
       controller_(c.robot, c.controller, c.force_distribution.exact),
-      correction_(correction_limits(c.motion, shaper_.design()).params) {
-  corrections_valid_ = correction_limits(c.motion, shaper_.design()).valid;
+      correction_(c.motion) {
+  // The correction's limits go the way of a live tuning's: in force from the first plan().
+  stage_correction(correction_limits(c.motion, shaper_.design()));
 }
 
 Pose MotionChain::home(const Pose& home, const std::optional<CableVector>& reference,
@@ -76,6 +77,9 @@ void MotionChain::freeze_shaped_move(const Pose& target) {
   if (frozen_ || unshaped_ || !corrections_valid_ || staged_pending_) return;
   motion::TrajectoryPoint zero;
   correction_.reset(zero);
+  // One step at rest on zero puts staged limits in force (a generator takes new parameters
+  // only while it rests on its target; the first correction may already have one).
+  (void)correction_.step(Pose::Zero(), zero);
   frozen_ = true;
   returning_ = false;
   frozen_target_ = last_target_ = target;
