@@ -4,7 +4,9 @@
 # thesis measured it, then the table (markdown) and the evidence behind each row.
 #   1. the moves of Eq. 7.1, 7.3 and 7.4 (`move --csv`: set-point x_d, forward kinematics x̂ and
 #      the plant's inertial pose, which is what the thesis's IR cameras see), Eq. 7.4 with no
-#      shaper, the notch and ZV (Fig. 7.8), and a few more unshaped moves for the standstill error;
+#      shaper, the notch and ZV (Fig. 7.8), and a few more unshaped moves for the standstill error
+#      — with the thesis's PD+ (a copy of the configuration in OUT without controller.yaml's
+#      friction_compensation, which the thesis did not have);
 #   2. `simulate --log` (200 amateur throws at T20, seed 1) in four variants: the shipped
 #      configuration and the thesis's catch configuration (Table A.3: no input shaping), each with
 #      the shipped thrower (release at z 1.9–2.1 m) and with the release moved to z 2.1–2.3 m
@@ -26,19 +28,24 @@ throws=${THROWS:-200}
 mkdir -p "$out"
 run() { "$cli" --config "$cfg" "$@"; }
 
-# 1. The moves (Sect. 7.2, 7.3).
+# 1. The moves (Sect. 7.2, 7.3), with the thesis's controller.
+thesis="$out/config_thesis"
+rm -rf "$thesis" && mkdir -p "$thesis" && cp "$cfg"/*.yaml "$thesis"/
+sed -i '/^friction_compensation:/,/^$/d' "$thesis/controller.yaml"
+! grep -q friction_compensation "$thesis/controller.yaml"
+thesis_run() { "$cli" --config "$thesis" "$@"; }
 for s in none notch zv; do
-  run move --shaper "$s" --to 0.1,0,0 --time 1.5 --csv "$out/move74_$s.csv" >/dev/null
+  thesis_run move --shaper "$s" --to 0.1,0,0 --time 1.5 --csv "$out/move74_$s.csv" >/dev/null
 done
-run move --shaper none --to 0.2,0.2,0 --time 1.5 --csv "$out/move71.csv" >/dev/null
-run move --shaper none --to 0,0,1.5707963267948966 --time 1.5 --csv "$out/move73.csv" >/dev/null
-run move --shaper none --json - >"$out/moves_none.json"
+thesis_run move --shaper none --to 0.2,0.2,0 --time 1.5 --csv "$out/move71.csv" >/dev/null
+thesis_run move --shaper none --to 0,0,1.5707963267948966 --time 1.5 --csv "$out/move73.csv" >/dev/null
+thesis_run move --shaper none --json - >"$out/moves_none.json"
 still="0,0.1,0 0,-0.1,0 0.1,0,0 -0.1,0.1,0 0.1,-0.2,0 0,-0.0005,0 0,-0.002,0 0,0,0.5 0,0,-0.5 0.1,0.1,0.3"
 for to in $still; do
-  run move --shaper none --to "$to" --time 1.5 --csv "$out/still_$to.csv" >/dev/null
+  thesis_run move --shaper none --to "$to" --time 1.5 --csv "$out/still_$to.csv" >/dev/null
 done
 
-# 2. The catches (Sect. 7.4).
+# 2. The catches (Sect. 7.4), with the configuration itself.
 far="$out/config_far"
 rm -rf "$far" && mkdir -p "$far" && cp "$cfg"/*.yaml "$far"/
 sed -i '0,/z: \[1.9, 2.1\]/s//z: [2.1, 2.3]/' "$far/thrower.yaml"

@@ -65,6 +65,16 @@ Controller::Controller(const model::RobotParams& robot, const ControllerParams& 
   calibrate(Pose::Zero(), CableVector::Zero());
 }
 
+Wrench Controller::friction_push(const Pose& error) const {
+  const FrictionCompensation& f = params_.friction;
+  Wrench w = Wrench::Zero();
+  const double r = error.head<2>().norm();
+  if (f.force > 0.0 && r > 0.0)
+    w.head<2>() = (f.force * std::tanh(r / f.width) / r) * error.head<2>();
+  if (f.torque > 0.0) w[2] = f.torque * std::tanh(error[2] / f.angular_width);
+  return w;
+}
+
 CableVector Controller::cable_lengths(const CableVector& motor_angle) const {
   return q_offset_ + robot_.params().winch_ratio * motor_angle;  // Eq. 2.12 integrated
 }
@@ -225,6 +235,7 @@ ControlStatus Controller::step(const ControllerSetpoint& setpoint,
   out.error = x - sp.position;
   const Pose e_dot = xd_hat - sp.velocity;
   out.wrench = m_ee_ * sp.acceleration + gravity_ - kp_ * out.error - kd_ * e_dot;
+  if (mode_ == ControlMode::kTracking) out.wrench -= friction_push(out.error);
 
   // Winch inertia compensation, Eq. 3.14: the desired cable accelerations q̈_d = J̇ ẋ_d + J ẍ_d.
   Jacobian J_dot;

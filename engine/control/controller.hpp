@@ -4,6 +4,11 @@
 //   f_d = M_EE ẍ_d + g − K_P e_x − K_D ė_x                                   (Eq. 3.13)
 //   T_d = −ν_w τ*(f_d) + I_w/ν_w (J̇_ik ẋ_d + J_ik ẍ_d)                       (Eq. 3.15)
 //
+// and, beyond the thesis, while following set-points (never in a stop), f_d − c(e_x): the
+// guiding surface's Coulomb friction pushed against along the following error,
+// c(e) = (F_c tanh(|e_xy| / w) e_xy/|e_xy|, T_c tanh(e_φ / w_φ)) (controller.yaml
+// friction_compensation; docs/control.md "Friction compensation").
+//
 // The pose x̂ comes from the forward kinematics of the measured motor angles (Eq. 2.8, warm
 // started every cycle), the velocity from the motor velocities by least squares,
 // ẋ̂ = (J_ikᵀ J_ik)⁻¹ J_ikᵀ ν_w ξ̇. J_ik is evaluated at x̂, J̇_ik at (x̂, ẋ_d).
@@ -117,6 +122,9 @@ class Controller {
     gravity_ = robot_.gravity_wrench();
   }
   [[nodiscard]] double payload() const { return robot_.payload(); }
+  /// c(e): the friction compensation's wrench for a following error e = x̂ − x_d (f_d gets
+  /// −c(e)); zero while friction_compensation is off.
+  [[nodiscard]] Wrench friction_push(const Pose& error) const;
 
  private:
   void begin_stop(SafetyReason reason);

@@ -33,6 +33,14 @@ ControllerParams parse_controller_params(const ConfigNode& node) {
     throw node.error("cable_forces.desired",
                      "must lie within [cable_forces.min, cable_forces.max]");
   }
+  if (node.has("friction_compensation")) {  // optional: configurations from before it lack it
+    const ConfigNode c = node.child("friction_compensation");
+    p.friction.force = c.number("force", 0.0, 1000.0, "N");
+    p.friction.torque = c.number("torque", 0.0, 1000.0, "N·m");
+    p.friction.width = c.number("width", 1e-6, 0.01, "m");
+    p.friction.angular_width = c.number("angular_width", 1e-6, 0.1, "rad");
+    c.reject_unknown_keys();
+  }
   const ConfigNode s = node.child("safety");
   p.stop_deceleration = s.number("stop_deceleration", 0.1, 1000.0, "m/s²");
   p.stop_angular_deceleration = s.number("stop_angular_deceleration", 0.1, 10000.0, "rad/s²");

@@ -24,6 +24,18 @@ struct ForceLimits {
   double approach_time = 0.0;
 };
 
+/// Coulomb friction compensation (docs/control.md "Friction compensation"; beyond the thesis,
+/// whose PD+ leaves the guiding surface's stiction as a standstill error, Sect. 7.2): the wrench
+/// gets a push against the following error, −F_c tanh(|e| / w) e/|e| (x, y) and
+/// −T_c tanh(e_φ / w_φ) (φ), while the controller follows set-points — never in a stop.
+/// force = torque = 0: off (the thesis's PD+; a configuration without the section).
+struct FrictionCompensation {
+  double force = 0.0;           ///< F_c [N]
+  double torque = 0.0;          ///< T_c [N·m]
+  double width = 1e-4;          ///< w: the push is tanh(1) = 76 % of F_c at |e| = w [m]
+  double angular_width = 1e-3;  ///< w_φ [rad]
+};
+
 struct ControllerParams {
   double sample_time;  ///< T_s [s] (8 kHz → 125 µs)
   double kp;           ///< K_P [N/m] (Eq. 3.17)
@@ -31,6 +43,7 @@ struct ControllerParams {
   double kp_phi;       ///< K_P,φ [N·m/rad]
   double kd_phi;       ///< K_D,φ [N·m·s/rad]
   ForceLimits forces;
+  FrictionCompensation friction;
   /// Controlled stop after a fault: deceleration of the set-point [m/s²] and [rad/s²].
   double stop_deceleration;
   double stop_angular_deceleration;

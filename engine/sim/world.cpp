@@ -129,6 +129,7 @@ World parse_world(const ConfigNode& node) {
     d.torque_constant_relative = relative(p, "torque_constant");
     d.frame_frequency_relative = relative(p, "frame_frequency");
     d.frame_damping_relative = relative(p, "frame_damping");
+    d.surface_friction_relative = relative(p, "surface_friction");
   });
   section(node, "dart", [&](const ConfigNode& dart) {
     section(dart, "aerodynamics_relative", [&](const ConfigNode& a) {
@@ -181,6 +182,11 @@ Truth make_truth(const Configured& c, const World& w) {
   t.simulator.cables.axial_stiffness *= 1.0 + p.cable_stiffness_relative;
   t.simulator.frame.frequency *= 1.0 + p.frame_frequency_relative;
   t.simulator.frame.damping *= 1.0 + p.frame_damping_relative;
+  sim::SurfaceFriction& f = t.simulator.friction;
+  for (double* v : {&f.static_force, &f.coulomb_force, &f.viscous, &f.static_torque,
+                    &f.coulomb_torque, &f.viscous_torque}) {
+    *v *= 1.0 + p.surface_friction_relative;
+  }
   t.drives.torque_gain *= 1.0 + p.torque_constant_relative;
 
   const DartDeviation& d = w.dart;

@@ -78,6 +78,9 @@ struct PlantDeviation {
   double torque_constant_relative = 0.0;  ///< produced / commanded motor torque − 1
   double frame_frequency_relative = 0.0;  ///< simulator.yaml frame.frequency
   double frame_damping_relative = 0.0;    ///< simulator.yaml frame.damping
+  /// simulator.yaml surface_friction: its static, Coulomb and viscous force and torque (the
+  /// controller's friction_compensation stays)
+  double surface_friction_relative = 0.0;
 };
 
 struct DartDeviation {

@@ -20,6 +20,13 @@ cable_forces:            # Eq. 3.10/3.11 with ERRATA (τ_min = 10 N)
   approach_time: 0.005  # exp(−t/λ), λ [s]. At plain τ_min cables ran slack in fast moves
                          # (issue 16; docs/control.md "Slack cables")
 
+friction_compensation:   # beyond the thesis: c(e) against the guiding surface's Coulomb friction along the following
+                         # error (docs/control.md "Friction compensation"); absent or 0 and 0: the thesis's PD+
+  force: 11.0            # F_c [N]: ≈ 0.6 × the break-away force K_P × the standstill error (Sect. 7.2: 0.5 mm → 17.5 N)
+  torque: 7.0            # T_c [N·m]: ≈ 0.6 × K_P,φ × 8 mrad (11.6 N·m)
+  width: 3.0e-4          # w [m]: the push is tanh(1) = 76 % of F_c at |e| = w (slope F_c/w ≈ K_P near e = 0)
+  angular_width: 4.0e-3  # w_φ [rad] (slope T_c/w_φ ≈ 1.2 K_P,φ)
+
 safety:
   stop_deceleration: 20          # set-point deceleration of a controlled stop [m/s²]
   stop_angular_deceleration: 80  # [rad/s²]

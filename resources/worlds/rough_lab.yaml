@@ -30,6 +30,7 @@ plant_relative:                  # true = configured · (1 + value) [1]
   torque_constant: 0.06
   frame_frequency: -0.12
   frame_damping: -0.4
+  surface_friction: 0.4          # its static, Coulomb and viscous parts (controller.yaml friction_compensation stays)
 
 dart:
   aerodynamics_relative:         # [1]

@@ -31,6 +31,7 @@ plant_relative:                  # true = configured · (1 + value) [1]
   torque_constant: 0.03
   frame_frequency: -0.06
   frame_damping: -0.2
+  surface_friction: 0.2          # its static, Coulomb and viscous parts (controller.yaml friction_compensation stays)
 
 dart:
   aerodynamics_relative:         # dart.yaml aerodynamics × (1 + value) [1]

@@ -4,6 +4,7 @@
 // files, the keys and their values; the shipped configuration passes.
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <fstream>
@@ -194,6 +195,29 @@ TEST(ConfigChecks, TheHomingReferenceHasAllSixMotorAnglesOrNone) {
   const std::string msg = error_of([&] { (void)config::load_config_from_texts(texts, "three"); });
   EXPECT_NE(msg.find("motor_angles"), std::string::npos) << msg;
   EXPECT_NE(msg.find("all six"), std::string::npos) << msg;
+}
+
+TEST(ConfigChecks, FrictionCompensationIsOptionalAndCheckedWhenPresent) {
+  config::ConfigTexts texts = config::load_config_with_texts(config::default_config_dir()).texts;
+  const config::Config shipped = config::load_config_from_texts(texts, "shipped");
+  EXPECT_DOUBLE_EQ(shipped.controller.friction.force, 11.0);
+  EXPECT_DOUBLE_EQ(shipped.controller.friction.angular_width, 4.0e-3);
+  config::apply_override(texts, "controller.friction_compensation.width=0");
+  std::string msg = error_of([&] { (void)config::load_config_from_texts(texts, "zero width"); });
+  EXPECT_NE(msg.find("controller.yaml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'friction_compensation.width' = 0 is out of range"), std::string::npos)
+      << msg;
+  config::apply_override(texts, "controller.friction_compensation.width=3e-4");
+  config::apply_override(texts, "controller.friction_compensation.torque=-1");
+  msg = error_of([&] { (void)config::load_config_from_texts(texts, "negative"); });
+  EXPECT_NE(msg.find("'friction_compensation.torque'"), std::string::npos) << msg;
+  // Without the section (a configuration from before it): off, the thesis's PD+.
+  YAML::Node root = YAML::Load(texts["controller.yaml"]);
+  root.remove("friction_compensation");
+  texts["controller.yaml"] = YAML::Dump(root);
+  const config::Config old = config::load_config_from_texts(texts, "old");
+  EXPECT_EQ(old.controller.friction.force, 0.0);
+  EXPECT_EQ(old.controller.friction.torque, 0.0);
 }
 
 }  // namespace

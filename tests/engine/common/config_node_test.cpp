@@ -69,11 +69,16 @@ TEST(Config, ShippedConfigurationLoads) {
 
 // Every shipped file with one key removed fails with that key's name: a missing key is never
 // silently defaulted — except the commissioning's results, which configurations and throw logs
-// from before commissioning (issue 18) lack and whose absence is the identity; those load.
+// from before commissioning (issue 18) lack and whose absence is the identity, and the later
+// additions whose absence is the engine of before (shaper.yaml correction_lead, controller.yaml
+// friction_compensation); those load.
 TEST(Config, EveryShippedKeyIsRequired) {
-  const std::set<std::string> optional{"camera.yaml:extrinsic", "camera.yaml:clock_offset",
-                                       "board.yaml:mount", "runtime.yaml:homing",
-                                       "shaper.yaml:correction_lead"};
+  const std::set<std::string> optional{"camera.yaml:extrinsic",
+                                       "camera.yaml:clock_offset",
+                                       "board.yaml:mount",
+                                       "runtime.yaml:homing",
+                                       "shaper.yaml:correction_lead",
+                                       "controller.yaml:friction_compensation"};
   const auto src = config::default_config_dir();
   const auto dir = std::filesystem::temp_directory_path() / "dartcatch_cfg_missing";
   for (const auto& entry : std::filesystem::directory_iterator(src)) {

@@ -179,6 +179,50 @@ TEST(Controller, StepAllocatesNothing) {
   EXPECT_EQ(scope.count(), 0u);
 }
 
+TEST(Controller, FrictionCompensationPushesAgainstTheFollowingError) {
+  config::Config cfg = test::shipped_config();
+  const FrictionCompensation& f = cfg.controller.friction;
+  ASSERT_GT(f.force, 0.0);  // shipped on (controller.yaml friction_compensation)
+  ASSERT_GT(f.torque, 0.0);
+  const Controller c(cfg.robot, cfg.controller, cfg.force_distribution.exact);
+  // c(e) = (F_c tanh(|e_xy|/w) e_xy/|e_xy|, T_c tanh(e_φ/w_φ)): along the error, odd, bounded.
+  const Pose e(0.6 * f.width, -0.8 * f.width, -2.0 * f.angular_width);
+  const Wrench w = c.friction_push(e);
+  EXPECT_NEAR(w.head<2>().norm(), f.force * std::tanh(1.0), 1e-12);
+  EXPECT_NEAR(w.x() / w.y(), -0.75, 1e-12);
+  EXPECT_GT(w.x(), 0.0);
+  EXPECT_NEAR(w.z(), -f.torque * std::tanh(2.0), 1e-12);
+  EXPECT_TRUE((c.friction_push(-e) + w).isZero(1e-15));
+  EXPECT_NEAR(c.friction_push(Pose(0.05, 0.0, 0.5)).head<2>().norm(), f.force, 1e-9);
+  EXPECT_TRUE(c.friction_push(Pose::Zero()).isZero(0.0));
+  cfg.controller.friction = FrictionCompensation{};  // off: the thesis's PD+
+  const Controller off(cfg.robot, cfg.controller, cfg.force_distribution.exact);
+  EXPECT_TRUE(off.friction_push(e).isZero(0.0));
+}
+
+TEST(Controller, FrictionCompensationActsWhileTrackingAndNeverInAStop) {
+  // The same measurement and set-point with and without the compensation: f_d differs by
+  // exactly −c(e) while tracking; once stopping, not at all (a stop never energises anything).
+  config::Config on_cfg = test::shipped_config();
+  config::Config off_cfg = on_cfg;
+  off_cfg.controller.friction = FrictionCompensation{};
+  ClosedLoop on(on_cfg), off(off_cfg);
+  const ControllerSetpoint sp = at(Pose(0.0004, -0.0002, 0.003));  // a small standing error
+  ControllerMeasurement m{on.plant().motor_angle(), on.plant().motor_velocity()};
+  ControllerOutput a, b;
+  (void)on.controller().step(sp, m, a);
+  (void)off.controller().step(sp, m, b);
+  ASSERT_TRUE(a.error.isApprox(b.error));
+  EXPECT_TRUE((a.wrench - b.wrench + on.controller().friction_push(a.error)).isZero(1e-9));
+  EXPECT_GT((a.wrench - b.wrench).head<2>().norm(), 0.5 * on_cfg.controller.friction.force);
+  on.controller().request_stop(SafetyReason::kStopRequested);
+  off.controller().request_stop(SafetyReason::kStopRequested);
+  (void)on.controller().step(sp, m, a);
+  (void)off.controller().step(sp, m, b);
+  ASSERT_NE(on.controller().mode(), ControlMode::kTracking);
+  EXPECT_TRUE(a.wrench.isApprox(b.wrench, 1e-12));
+}
+
 TEST(Controller, RejectsNonPositiveGains) {
   config::Config cfg = test::shipped_config();
   cfg.controller.kd = 0.0;

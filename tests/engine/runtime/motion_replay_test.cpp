@@ -66,9 +66,13 @@ TEST(MotionReplay, WithTheLogsConfigurationReproducesTheRecordedMotion) {
               r.rerun_max_position_change);
   EXPECT_EQ(r.impact_source, ImpactSource::kSimulationTruth);
   EXPECT_TRUE(r.recorded_truth);
-  // Measured 4.4 µm / 23 µrad (the comment said 0: stale). The same world and control stage fed
-  // the same messages at the same cycles; tolerance 10 µm / 0.1 mrad.
-  EXPECT_LT(r.original_max_position_error, 1e-5);
+  // The same world and control stage fed the same messages at the same cycles; but the re-run's
+  // cameras see the board with their own noise, so the outer loop's Δ differs by micrometres
+  // (with runtime.yaml outer_loop.enabled false the difference is 0). Measured 9.3 µm / 19 µrad;
+  // 4.5 µm / 15 µrad without controller.yaml's friction compensation, which holds the stuck
+  // surface nearer its break-away, where such a difference decides whether it slips (20 µm with
+  // the compensation's width at 0.1 mm instead of 0.3). Tolerance 50 µm / 0.1 mrad.
+  EXPECT_LT(r.original_max_position_error, 5e-5);
   EXPECT_LT(r.original_max_angle_error, 1e-4);
   // The re-run with the same configuration is the original run.
   EXPECT_EQ(r.rerun_max_position_change, 0.0);
@@ -156,7 +160,10 @@ TEST(MotionReplay, ALogThatBeganLateReproducesItsMotion) {
   const replay::ReplayResult replay = replay::replay_tracking(log, config, lead(config));
   ASSERT_TRUE(replay.identical) << replay.first_difference;
   const MotionReplayResult r = rerun_motion(log, config, replay);
-  // Measured 0.28 mm / 0.25 mrad: the re-run's board is enabled just before the arm, the
+  std::printf("original run vs log: max %.3g m, %.3g rad\n", r.original_max_position_error,
+              r.original_max_angle_error);
+  // Measured 0.21 mm / 0.22 mrad (0.28 / 0.25 before controller.yaml's friction compensation):
+  // the re-run's board is enabled just before the arm, the
   // original's had stood 3 s under control (its standstill differs by the friction's share).
   EXPECT_LT(r.original_max_position_error, 1e-3);
   EXPECT_LT(r.original_max_angle_error, 1e-3);

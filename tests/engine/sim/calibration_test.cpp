@@ -3,6 +3,8 @@
 //    (Eq. 7.5);
 //  - static friction leaves ≈ 0.5 mm (y) and ≈ 8 mrad (φ) of standstill error (Sect. 7.2);
 //  - the translational move of Eq. 7.1 stays below the thesis's 1.5 mm tracking error.
+// Each with the thesis's PD+: controller.yaml's friction compensation (beyond the thesis) off;
+// the last test shows what it does to the standstill errors.
 
 #include <gtest/gtest.h>
 
@@ -18,6 +20,7 @@ namespace {
 config::Config unshaped() {
   config::Config cfg = test::shipped_config();
   cfg.shaper.type = motion::ShaperType::kNone;
+  cfg.controller.friction = control::FrictionCompensation{};
   return cfg;
 }
 
@@ -75,6 +78,45 @@ TEST(Calibration, StaticFrictionLeavesThesisSizedStandstillErrors) {
   RecordProperty("standstill_error_phi_mrad", std::to_string(r.final_error.z() * 1e3));
   EXPECT_LE(std::abs(r.final_error.z()), 9e-3);
   EXPECT_GT(std::abs(r.final_error.z()), 2e-3);  // friction is there and the PD+ cannot remove it
+  EXPECT_GT(r.min_tension, 0.0);
+}
+
+// The largest error at which the surface can hold the EE against the PD+ and the compensation:
+// k e + c tanh(e / w) = F_s (monotonic in e; bisection).
+double holding_band(double k, double c, double w, double break_away) {
+  double lo = 0.0, hi = break_away / k;
+  for (int i = 0; i < 100; ++i) {
+    const double e = 0.5 * (lo + hi);
+    (k * e + c * std::tanh(e / w) < break_away ? lo : hi) = e;
+  }
+  return hi;
+}
+
+TEST(Calibration, FrictionCompensationShrinksTheStandstillErrors) {
+  // controller.yaml friction_compensation pushes with up to F_c, T_c against the following
+  // error: the surface holds the EE only where K_P e + c(e) stays within its break-away force.
+  config::Config cfg = unshaped();
+  cfg.controller.friction = test::shipped_config().controller.friction;
+  const control::FrictionCompensation& f = cfg.controller.friction;
+  ASSERT_GT(f.force, 0.0);
+  const sim::SurfaceFriction& s = cfg.simulator.friction;
+  const double band = holding_band(cfg.controller.kp, f.force, f.width, s.static_force);
+  const double angular_band =
+      holding_band(cfg.controller.kp_phi, f.torque, f.angular_width, s.static_torque);
+  const MoveOutcome plain = run(unshaped(), Pose(0.2, 0.2, 0.0), 0.8);
+  const MoveOutcome t = run(cfg, Pose(0.2, 0.2, 0.0), 0.8);
+  RecordProperty("standstill_error_y_mm", std::to_string(t.final_error.y() * 1e3));
+  RecordProperty("holding_band_mm", std::to_string(band * 1e3));
+  EXPECT_LT(t.max_tracking_error, plain.max_tracking_error);
+  // y: x carries the frame's sideways vibration (as in the test above).
+  EXPECT_LE(std::abs(t.final_error.y()), 1.05 * band);
+  EXPECT_LT(std::abs(t.final_error.y()), std::abs(plain.final_error.y()));
+  const MoveOutcome rp = run(unshaped(), Pose(0.0, 0.0, std::numbers::pi / 2), 1.0);
+  const MoveOutcome r = run(cfg, Pose(0.0, 0.0, std::numbers::pi / 2), 1.0);
+  RecordProperty("standstill_error_phi_mrad", std::to_string(r.final_error.z() * 1e3));
+  RecordProperty("angular_holding_band_mrad", std::to_string(angular_band * 1e3));
+  EXPECT_LE(std::abs(r.final_error.z()), 1.05 * angular_band);
+  EXPECT_LT(std::abs(r.final_error.z()), std::abs(rp.final_error.z()));
   EXPECT_GT(r.min_tension, 0.0);
 }
 

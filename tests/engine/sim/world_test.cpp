@@ -73,6 +73,7 @@ TEST(WorldFile, ShippedWorldsLoad) {
   EXPECT_DOUBLE_EQ(std::abs(t.plant.ee_mass_relative), 0.05);
   EXPECT_DOUBLE_EQ(std::abs(t.plant.cable_stiffness_relative), 0.15);
   EXPECT_DOUBLE_EQ(std::abs(t.plant.frame_frequency_relative), 0.06);
+  EXPECT_DOUBLE_EQ(t.plant.surface_friction_relative, 0.2);  // the friction a lab guesses
   EXPECT_DOUBLE_EQ(std::abs(t.dart.C_f_relative), 0.10);
   EXPECT_GT(t.cameras.board_reflections.spots, 0);
   EXPECT_GT(t.cameras.hand_occlusion.probability, 0.0);
@@ -87,6 +88,7 @@ TEST(WorldFile, ShippedWorldsLoad) {
   EXPECT_DOUBLE_EQ(r.plant.ee_mass_relative, 2.0 * t.plant.ee_mass_relative);
   EXPECT_DOUBLE_EQ(r.plant.cable_stiffness_relative, 2.0 * t.plant.cable_stiffness_relative);
   EXPECT_DOUBLE_EQ(r.plant.frame_frequency_relative, 2.0 * t.plant.frame_frequency_relative);
+  EXPECT_DOUBLE_EQ(r.plant.surface_friction_relative, 2.0 * t.plant.surface_friction_relative);
   EXPECT_DOUBLE_EQ(r.dart.C_l_relative, 2.0 * t.dart.C_l_relative);
 }
 
@@ -140,6 +142,8 @@ TEST(WorldTruth, NominalIsTheConfigurationItself) {
   EXPECT_EQ(t.simulator.cables.axial_stiffness, c.simulator.cables.axial_stiffness);
   EXPECT_EQ(t.simulator.frame.frequency, c.simulator.frame.frequency);
   EXPECT_EQ(t.simulator.frame.damping, c.simulator.frame.damping);
+  EXPECT_EQ(t.simulator.friction.static_force, c.simulator.friction.static_force);
+  EXPECT_EQ(t.simulator.friction.coulomb_torque, c.simulator.friction.coulomb_torque);
   EXPECT_EQ(t.drives.torque_gain, 1.0);
   EXPECT_EQ(t.camera.noise_sigma, c.camera.noise_sigma);
   EXPECT_EQ(t.camera.latency_min, c.camera.latency_min);
@@ -169,6 +173,18 @@ TEST(WorldTruth, EachDeviationReachesTheTruth) {
   EXPECT_DOUBLE_EQ(t.simulator.frame.damping,
                    c.simulator.frame.damping * (1.0 + w.plant.frame_damping_relative));
   EXPECT_DOUBLE_EQ(t.drives.torque_gain, 1.0 + w.plant.torque_constant_relative);
+  const double friction = 1.0 + w.plant.surface_friction_relative;
+  EXPECT_DOUBLE_EQ(t.simulator.friction.static_force, c.simulator.friction.static_force * friction);
+  EXPECT_DOUBLE_EQ(t.simulator.friction.coulomb_force,
+                   c.simulator.friction.coulomb_force * friction);
+  EXPECT_DOUBLE_EQ(t.simulator.friction.viscous, c.simulator.friction.viscous * friction);
+  EXPECT_DOUBLE_EQ(t.simulator.friction.static_torque,
+                   c.simulator.friction.static_torque * friction);
+  EXPECT_DOUBLE_EQ(t.simulator.friction.coulomb_torque,
+                   c.simulator.friction.coulomb_torque * friction);
+  EXPECT_DOUBLE_EQ(t.simulator.friction.viscous_torque,
+                   c.simulator.friction.viscous_torque * friction);
+  EXPECT_EQ(t.simulator.friction.bristle_stiffness, c.simulator.friction.bristle_stiffness);
   EXPECT_TRUE(t.camera.noise_sigma.isApprox(c.camera.noise_sigma * 1.5));
   EXPECT_DOUBLE_EQ(t.dart.C_f, c.dart.C_f * 1.1);
   EXPECT_DOUBLE_EQ(t.dart.C_d, c.dart.C_d * 0.9);
