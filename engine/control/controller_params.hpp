@@ -32,8 +32,8 @@ struct ForceLimits {
 struct FrictionCompensation {
   double force = 0.0;           ///< F_c [N]
   double torque = 0.0;          ///< T_c [N·m]
-  double width = 1e-4;          ///< w: the push is tanh(1) = 76 % of F_c at |e| = w [m]
-  double angular_width = 1e-3;  ///< w_φ [rad]
+  double width = 3e-4;          ///< w: the push is tanh(1) = 76 % of F_c at |e| = w [m]
+  double angular_width = 4e-3;  ///< w_φ [rad]
 };
 
 struct ControllerParams {

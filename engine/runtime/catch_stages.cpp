@@ -189,7 +189,10 @@ void ControlStage::choose_shaping(CatchState s, const SupervisorOutput& so,
 void ControlStage::freeze_late_corrections(CatchState s, const SupervisorOutput& so,
                                            const TrackingMessage& tracking, double t) {
   const double lead = chain_.shaper().params().correction_lead;
-  if (lead < 0.0 || s != CatchState::kCatching || !tracking.impact_valid) return;
+  if (lead < 0.0 || s != CatchState::kCatching || !tracking.impact_valid ||
+      chain_.shaped_move_frozen()) {
+    return;
+  }
   // Only a move that has arrived (the generator within runtime.yaml's settle tolerances of the
   // target): a move still on its way, or a target still jumping, is left to the shaper, which
   // takes a large change at the generator's full limits.

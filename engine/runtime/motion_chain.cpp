@@ -30,6 +30,17 @@ CorrectionLimits correction_limits(const motion::MotionParams& motion,
   return out;
 }
 
+namespace {
+
+/// p += c: position, velocity and acceleration (x_d = S(r) + c).
+void add_to(motion::TrajectoryPoint& p, const motion::TrajectoryPoint& c) {
+  p.position += c.position;
+  p.velocity += c.velocity;
+  p.acceleration += c.acceleration;
+}
+
+}  // namespace
+
 MotionChain::MotionChain(const config::Config& c)
     : otg_(c.motion),
       shaper_(c.shaper),
@@ -98,12 +109,8 @@ const MotionStep& MotionChain::plan_frozen(const Pose& target, bool may_resume_s
   if (returning_ && cs == motion::OtgStatus::kFinished) frozen_target_ = target;
   main_status_ = otg_.step(frozen_target_, step_.otg);
   step_.shaped = shaper_.step(step_.otg);
-  step_.otg.position += c.position;
-  step_.otg.velocity += c.velocity;
-  step_.otg.acceleration += c.acceleration;
-  step_.shaped.position += c.position;
-  step_.shaped.velocity += c.velocity;
-  step_.shaped.acceleration += c.acceleration;
+  add_to(step_.otg, c);
+  add_to(step_.shaped, c);
   const bool finished =
       main_status_ == motion::OtgStatus::kFinished && cs == motion::OtgStatus::kFinished;
   step_.otg_status = main_status_ != motion::OtgStatus::kFinished ? main_status_ : cs;

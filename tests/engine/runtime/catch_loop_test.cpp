@@ -347,6 +347,34 @@ TEST(CatchLoop, EmergencyStopWhileCatchingIsACategoryOneStop) {
   EXPECT_LT((loop.record().control.pose.head<2>() - loop.control().home().head<2>()).norm(), 0.002);
 }
 
+TEST(CatchLoop, AnEmergencyStopDuringTheLateCorrectionsIsACategoryOneStop) {
+  // The stop while the catch's shaped move is frozen and its corrections go unshaped
+  // (shaper.yaml correction_lead): the same category-1 stop as from any catch (the stopping
+  // controller follows its own ramp, not the chain's set-points), no drive is enabled again,
+  // and the freeze ends as after a catch: in the fault the chain plans on, comes to rest and is
+  // plain again (MotionChain::plan_frozen; its rest_at comes only with the reset).
+  const config::Config& cfg = test::shipped_config();
+  ASSERT_GE(cfg.shaper.correction_lead, 0.0);
+  CatchLoop loop(cfg, {});
+  loop.reset_ready(1);
+  ASSERT_TRUE(loop.command(OperatorCommand::kArm, kT20).ok());
+  const double start = loop.time() + 0.02;
+  loop.world().start_throw(7, start, kT20);
+  while (!loop.record().corrections_unshaped && loop.time() < start + 2.0) (void)loop.step();
+  ASSERT_TRUE(loop.record().corrections_unshaped);
+  ASSERT_EQ(loop.record().state, CatchState::kCatching);
+  EXPECT_TRUE(loop.command(OperatorCommand::kEmergencyStop).ok());
+  const StopTrace tr = trace_stop(loop, 1.5);
+  EXPECT_EQ(loop.control().supervisor().fault(), FaultReason::kEmergencyStop);
+  EXPECT_EQ(loop.control().controller().mode(), control::ControlMode::kStopped);
+  EXPECT_FALSE(loop.record().corrections_unshaped);
+  EXPECT_GT(tr.drives_off_after, 0.0);
+  EXPECT_LE(tr.drives_off_after, cfg.runtime.stop.max_time + 1e-3);
+  EXPECT_EQ(tr.slack_cycles, 0);
+  EXPECT_FALSE(tr.ever_enabled_after_off);
+  EXPECT_EQ(loop.world().plant().brakes(), 0x3F);
+}
+
 TEST(CatchLoop, AnEmergencyStopWhileDisabledEnergisesNothing) {
   CatchLoop loop(test::shipped_config(), {});
   (void)run_for(loop, 0.05);
