@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -23,6 +24,7 @@ namespace {
 
 using runtime::CatchState;
 using runtime::Snapshot;
+using runtime::ThrowResult;
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 constexpr bool kSanitized = true;  ///< the drive-bus stalls of a sanitized build trip watchdogs
@@ -44,6 +46,52 @@ config::Config test_config() {
   cfg.drive_bus.local_port = 0;
   cfg.natnet.connect_timeout = 5.0;
   return cfg;
+}
+
+/// What the engine saw and did while the dart was tracked (the snapshots the test took every
+/// 5 ms), for a throw it did not catch: the prediction, the board's set-point and pose, the
+/// camera stream and the control cycle — enough to tell a late or wrong prediction from a
+/// board that did not follow.
+std::string flight_table(const std::vector<Snapshot>& flight, const Snapshot& end) {
+  std::string out =
+      "  t [s]  state     impact ok  x_p y_p [mm]  t_imp [s]  set-point x y [mm] phi [mrad]  "
+      "pose x y [mm] phi [mrad]  cam [Hz] lat [ms]  overruns\n";
+  char row[260];
+  double last_time = -1.0;
+  double first_hold = 1e300;
+  for (const Snapshot& f : flight) {
+    // From 0.1 s before the first prediction (the dart is tracked in the hand before), one row
+    // per snapshot the engine published (≈ 120 Hz).
+    if (f.time == last_time || (!f.impact_valid && f.state == CatchState::kTracking &&
+                                !std::any_of(flight.begin(), flight.end(), [&f](const Snapshot& g) {
+                                  return g.impact_valid && g.time < f.time + 0.1;
+                                }))) {
+      continue;
+    }
+    if (f.state == CatchState::kHold && f.time > first_hold + 0.05) break;
+    if (f.state == CatchState::kHold && first_hold > f.time) first_hold = f.time;
+    last_time = f.time;
+    std::snprintf(row, sizeof row,
+                  "%7.3f  %-9s %d  %7.1f %7.1f  %6.3f  %7.1f %7.1f %7.1f  %7.1f %7.1f %7.1f  "
+                  "%5.0f %6.1f  %llu\n",
+                  f.time, runtime::to_string(f.state), f.impact_valid ? 1 : 0,
+                  f.predicted_impact.x() * 1e3, f.predicted_impact.y() * 1e3,
+                  f.predicted_time_to_impact, f.board_setpoint.x() * 1e3,
+                  f.board_setpoint.y() * 1e3, f.board_setpoint.z() * 1e3, f.board_pose.x() * 1e3,
+                  f.board_pose.y() * 1e3, f.board_pose.z() * 1e3, f.camera_rate,
+                  f.camera_latency * 1e3, static_cast<unsigned long long>(f.overruns));
+    out += row;
+  }
+  const ThrowResult& r = end.last_throw;
+  std::snprintf(row, sizeof row,
+                "predicted on the board (%.1f, %.1f) mm, seen (%.1f, %.1f) mm over %d frames; "
+                "frames dropped %llu, engine latency p99 %.2f ms max %.2f ms, wake p99 %.3f ms, "
+                "control %.0f Hz\n",
+                r.predicted_impact_board.x() * 1e3, r.predicted_impact_board.y() * 1e3,
+                r.seen_impact_board.x() * 1e3, r.seen_impact_board.y() * 1e3, r.seen_frames,
+                static_cast<unsigned long long>(end.camera_frames_dropped), end.latency_p99 * 1e3,
+                end.latency_max * 1e3, end.wake_latency_p99 * 1e3, end.control_rate);
+  return out + row;
 }
 
 TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
@@ -75,6 +123,7 @@ TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
   // asks that the robot engine, over real sockets, catches a throw within a minute.
   const model::TargetArea t20{model::Ring::kTriple, 20};
   std::vector<std::string> faults;
+  std::vector<Snapshot> flight;  // every 5 ms while the dart is tracked: printed on a miss
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   CatchState last = CatchState::kDisabled;
   while (e->snapshot().throws < 1 && std::chrono::steady_clock::now() < end) {
@@ -87,7 +136,10 @@ TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
     if (now.state == CatchState::kReady) (void)e->arm(t20);
     e->heartbeat();
     last = now.state;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const bool in_flight = now.state == CatchState::kTracking ||
+                           now.state == CatchState::kCatching || now.state == CatchState::kHold;
+    if (in_flight && flight.size() < 2000) flight.push_back(now);
+    std::this_thread::sleep_for(std::chrono::milliseconds(in_flight ? 5 : 20));
   }
   for (const std::string& f : faults) std::printf("fault on the way (reset): %s\n", f.c_str());
   ASSERT_GE(e->snapshot().throws, 1) << runtime::to_string(e->snapshot().state) << ": "
@@ -96,7 +148,8 @@ TEST(RobotEngine, CatchesTheSimulatorsThrowsOverNatNetAndTheDriveBus) {
   const Snapshot s = e->snapshot();
   EXPECT_FALSE(s.last_throw.truth);
   EXPECT_TRUE(s.last_throw.area == t20)
-      << model::to_string(s.last_throw.area) << ", " << s.last_throw.miss_distance * 1e3 << " mm";
+      << model::to_string(s.last_throw.area) << ", " << s.last_throw.miss_distance * 1e3 << " mm\n"
+      << flight_table(flight, s);
   EXPECT_LT(s.last_throw.miss_distance, 0.004);
   EXPECT_TRUE(s.drive_link_ok);
   EXPECT_TRUE(s.camera_link_ok);
