@@ -49,8 +49,17 @@ if(DARTCATCH_BUILD_TESTS)
     file(GLOB _app_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
     add_executable(test_app ${_app_src})
     target_link_libraries(test_app PRIVATE dartcatch_report GTest::gtest_main)
-    gtest_discover_tests(test_app DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "app"
-                         ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+    # The CLI tests that start an engine in real time with the shipped realtime.yaml (SCHED_FIFO
+    # 80, pinned to CPU 1: console, realtime, rt latency) are real-time peers of the process
+    # tests: side by side on a 2-core machine they starved each other (a fresh clone's
+    # CliCalibrateRobot steps stalled 100 ms and stopped on "no feasible cable force
+    # distribution" while CliLog.RealtimeWritesItsSessionLogBesideTheThrowLogs ran).
+    set(_realtime_app_tests "CliConsole.*:CliLog.Realtime*:CliJson.Realtime*:CliJson.RtLatency*")
+    gtest_discover_tests(test_app DISCOVERY_MODE PRE_TEST TEST_FILTER "-${_realtime_app_tests}"
+                         PROPERTIES LABELS "app" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+    gtest_discover_tests(test_app DISCOVERY_MODE PRE_TEST TEST_FILTER "${_realtime_app_tests}"
+                         PROPERTIES LABELS "app" ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                         RESOURCE_LOCK realtime_peers)
     # CLI tests run dartcatch-cli as a child process (tests/app/cli_*_test.cpp) and parse its
     # JSON with nlohmann/json.
     find_package(nlohmann_json 3.2 REQUIRED)
