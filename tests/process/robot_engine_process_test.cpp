@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
@@ -56,20 +57,19 @@ std::string flight_table(const std::vector<Snapshot>& flight, const Snapshot& en
   std::string out =
       "  t [s]  state     impact ok  x_p y_p [mm]  t_imp [s]  set-point x y [mm] phi [mrad]  "
       "pose x y [mm] phi [mrad]  cam [Hz] lat [ms]  overruns\n";
+  // From 0.1 s before the first prediction (the dart is tracked in the hand before; every row
+  // without one) to 0.05 s into the hold, one row per snapshot the engine published (≈ 120 Hz).
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const auto predicted =
+      std::find_if(flight.begin(), flight.end(), [](const Snapshot& f) { return f.impact_valid; });
+  const auto held = std::find_if(flight.begin(), flight.end(),
+                                 [](const Snapshot& f) { return f.state == CatchState::kHold; });
+  const double from = predicted == flight.end() ? -kInf : predicted->time - 0.1;
+  const double until = held == flight.end() ? kInf : held->time + 0.05;
   char row[260];
-  double last_time = -1.0;
-  double first_hold = 1e300;
+  double last_time = -kInf;
   for (const Snapshot& f : flight) {
-    // From 0.1 s before the first prediction (the dart is tracked in the hand before), one row
-    // per snapshot the engine published (≈ 120 Hz).
-    if (f.time == last_time || (!f.impact_valid && f.state == CatchState::kTracking &&
-                                !std::any_of(flight.begin(), flight.end(), [&f](const Snapshot& g) {
-                                  return g.impact_valid && g.time < f.time + 0.1;
-                                }))) {
-      continue;
-    }
-    if (f.state == CatchState::kHold && f.time > first_hold + 0.05) break;
-    if (f.state == CatchState::kHold && first_hold > f.time) first_hold = f.time;
+    if (f.time < from || f.time > until || f.time == last_time) continue;
     last_time = f.time;
     std::snprintf(row, sizeof row,
                   "%7.3f  %-9s %d  %7.1f %7.1f  %6.3f  %7.1f %7.1f %7.1f  %7.1f %7.1f %7.1f  "
